@@ -1,0 +1,23 @@
+// `ethos check FILE…`: load, parse and check each file with everything it imports.
+#include "cli/commands.hpp"
+#include "cli/report.hpp"
+#include "engine/checker/program.hpp"
+
+namespace ethos::cli {
+
+int run_check(const Common& common, const std::vector<std::string>& files, bool deny_warnings) {
+    SourceSet sources;
+    Diagnostics diags;
+    for (const std::string& file : files) {
+        check::Program program = check::load_program(sources, file, {common.stdlib_dir}, diags);
+        if (program.modules.empty()) continue;
+        check::check_program(std::move(program), sources, {}, diags);
+    }
+    const auto [errors, warnings] = report(common, diags, sources);
+    if (errors == 0 && (warnings == 0 || !deny_warnings)) return ok;
+    if (common.error_format == "text")
+        fmt::print(stderr, "ethos: {} and {} in {}\n", plural(errors, "error"), plural(warnings, "warning"), plural(files.size(), "file"));
+    return bad_input;
+}
+
+}  // namespace ethos::cli

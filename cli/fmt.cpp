@@ -1,0 +1,75 @@
+// `ethos fmt [--check|--write] FILE…`: the canonical layout. The result is parsed again and must
+// give the same tree as the original, or nothing is written.
+#include <fstream>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "cli/report.hpp"
+#include "grammar/formatter.hpp"
+#include "grammar/parser.hpp"
+
+namespace ethos::cli {
+namespace {
+
+bool read(const std::string& path, std::string& text, Diagnostics& diags) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+        diags.file_error("E0200", path, fmt::format("cannot read `{}`: it is a directory, not a file", path));
+        return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        diags.file_error("E0200", path, fmt::format("cannot read `{}`: no such file", path));
+        return false;
+    }
+    std::ostringstream s;
+    s << in.rdbuf();
+    text = s.str();
+    return true;
+}
+
+}  // namespace
+
+int run_fmt(const Common& common, const std::vector<std::string>& files, bool check, bool write) {
+    SourceSet sources;
+    Diagnostics diags;
+    int status = ok;
+    for (const std::string& path : files) {
+        std::string text;
+        if (!read(path, text, diags)) continue;
+        const std::uint32_t file = sources.add(path, text);
+        auto module = parse_module(sources, file, diags);
+        if (!module) continue;
+        const std::string formatted = format_module(*module, sources);
+        // Formatting must never change meaning: the re-parsed tree is the same.
+        Diagnostics again;
+        const std::uint32_t check_file = sources.add(path + " (formatted)", formatted);
+        auto reparsed = parse_module(sources, check_file, again);
+        if (!reparsed || dump_ast(*reparsed, sources, false) != dump_ast(*module, sources, false)) {
+            fmt::print(stderr, "ethos: internal error: formatting `{}` would change its meaning; nothing was written\n", path);
+            return internal;
+        }
+        if (check) {
+            if (formatted != text) {
+                fmt::print(stderr, "{}: not formatted (run `ethos fmt --write {}`)\n", path, path);
+                status = failed;
+            }
+        } else if (write) {
+            if (formatted != text) {
+                std::ofstream out(path, std::ios::binary | std::ios::trunc);
+                out << formatted;
+                if (!out) {
+                    fmt::print(stderr, "ethos: error: cannot write `{}`\n", path);
+                    return bad_input;
+                }
+            }
+        } else {
+            fmt::print("{}", formatted);
+        }
+    }
+    const auto [errors, warnings] = report(common, diags, sources);
+    (void)warnings;
+    return errors > 0 ? bad_input : status;
+}
+
+}  // namespace ethos::cli

@@ -1,0 +1,81 @@
+// The `ethos` command line. Parsing the command line is CLI11's job; every subcommand lives in its
+// own file. Exit codes: 0 ok, 1 a check or test failed, 2 bad input or usage, 3 internal error.
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <fmt/format.h>
+
+#include "cli/commands.hpp"
+
+#ifndef ETHOS_STDLIB_DIR
+#error "ETHOS_STDLIB_DIR must name the stdlib/ folder"
+#endif
+#ifndef ETHOS_VERSION
+#define ETHOS_VERSION "0.0.0"
+#endif
+
+namespace {
+
+int run(int argc, char** argv) {
+    using namespace ethos::cli;
+    CLI::App app{"ethos — an ethical governor for care robots, tuned by character and knowledge base", "ethos"};
+    app.set_version_flag("--version", "ethos " ETHOS_VERSION);
+    app.require_subcommand(1);
+    Common common;
+    const char* env_stdlib = std::getenv("ETHOS_STDLIB");
+    common.stdlib_dir = env_stdlib ? env_stdlib : ETHOS_STDLIB_DIR;
+    auto add_error_format = [&](CLI::App* sub) {
+        sub->add_option("--error-format", common.error_format, "How diagnostics are printed")
+            ->check(CLI::IsMember({"text", "json"}));
+    };
+
+    std::vector<std::string> files;
+    bool deny_warnings = false;
+    auto* check = app.add_subcommand("check", "Parse and check policy and scenario files with their imports");
+    check->add_option("files", files, "Files to check")->required();
+    check->add_flag("--deny-warnings", deny_warnings, "Treat warnings as errors");
+    add_error_format(check);
+
+    bool fmt_check = false, fmt_write = false;
+    auto* fmt_cmd = app.add_subcommand("fmt", "Print files in the canonical layout");
+    fmt_cmd->add_option("files", files, "Files to format")->required();
+    auto* check_flag = fmt_cmd->add_flag("--check", fmt_check, "Exit 1 if a file is not formatted; change nothing");
+    fmt_cmd->add_flag("--write", fmt_write, "Rewrite files in place")->excludes(check_flag);
+    add_error_format(fmt_cmd);
+
+    std::string stage;
+    std::string dump_file;
+    auto* dump = app.add_subcommand("dump", "Print a program after one stage of the pipeline");
+    dump->add_option("--stage", stage, "ast or checked")->required()->check(CLI::IsMember({"ast", "checked"}));
+    dump->add_option("file", dump_file, "The file to dump")->required();
+    add_error_format(dump);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        fmt::print("{}", app.help());
+        return ok;
+    } catch (const CLI::CallForAllHelp&) {
+        fmt::print("{}", app.help("", CLI::AppFormatMode::All));
+        return ok;
+    } catch (const CLI::CallForVersion&) {
+        fmt::print("ethos {}\n", ETHOS_VERSION);
+        return ok;
+    } catch (const CLI::ParseError& e) {
+        fmt::print(stderr, "ethos: error: {}\nRun `ethos --help` for usage.\n", e.what());
+        return bad_input;
+    }
+    if (check->parsed()) return run_check(common, files, deny_warnings);
+    if (fmt_cmd->parsed()) return run_fmt(common, files, fmt_check, fmt_write);
+    return run_dump(common, stage, dump_file);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "ethos: internal error: {}\n", e.what());
+        return ethos::cli::internal;
+    }
+}

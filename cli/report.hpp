@@ -1,0 +1,27 @@
+// Printing diagnostics the way the user asked (text or JSON) on stderr.
+#pragma once
+
+#include <cstdio>
+#include <fmt/format.h>
+
+#include "cli/commands.hpp"
+#include "grammar/diagnostic.hpp"
+
+namespace ethos::cli {
+
+// Prints every diagnostic; returns how many were errors and warnings.
+inline std::pair<std::size_t, std::size_t> report(const Common& common, const Diagnostics& diags, const SourceSet& sources) {
+    const auto all = diags.sorted(sources);
+    std::size_t errors = 0, warnings = 0;
+    for (const Diagnostic& d : all) (d.severity == Severity::error ? errors : warnings)++;
+    if (common.error_format == "json") {
+        fmt::print(stderr, "{}", render_json(all, sources));
+    } else {
+        for (const Diagnostic& d : all) fmt::print(stderr, "{}", render_text(d, sources));
+    }
+    return {errors, warnings};
+}
+
+inline std::string plural(std::size_t n, const char* word) { return fmt::format("{} {}{}", n, word, n == 1 ? "" : "s"); }
+
+}  // namespace ethos::cli

@@ -1,0 +1,800 @@
+// The checker's declaration pass: symbols, visibility across modules, type declarations and the
+// governor-half declarations (values, rules, traits, characters, knowledge, explanations, governor).
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "engine/checker/checker_impl.hpp"
+#include "grammar/formatter.hpp"
+
+namespace ethos::check {
+
+const char* to_string(SymbolKind kind) {
+    switch (kind) {
+        case SymbolKind::enumeration: return "enum";
+        case SymbolKind::record: return "record";
+        case SymbolKind::input: return "input";
+        case SymbolKind::constant: return "const";
+        case SymbolKind::definition: return "def";
+        case SymbolKind::function: return "fn";
+        case SymbolKind::behaviour: return "behaviour";
+        case SymbolKind::value: return "value";
+        case SymbolKind::rule: return "rule";
+        case SymbolKind::traits: return "traits";
+        case SymbolKind::character: return "character";
+        case SymbolKind::knowledge: return "knowledge";
+        case SymbolKind::explanations: return "explanations";
+        case SymbolKind::governor: return "governor";
+        case SymbolKind::world: return "world";
+        case SymbolKind::scenario: return "scenario";
+        case SymbolKind::alias: return "module";
+    }
+    return "?";
+}
+
+std::string CheckedProgram::type_name(TypeId t) const {
+    const TypeInfo& i = types.info(t);
+    switch (i.kind) {
+        case TypeKind::error: return "<error>";
+        case TypeKind::unit: return "nothing";
+        case TypeKind::number: return "number";
+        case TypeKind::integer: return "int";
+        case TypeKind::boolean: return "bool";
+        case TypeKind::string: return "string";
+        case TypeKind::none: return "none";
+        case TypeKind::behaviour: return "behaviour";
+        case TypeKind::dist: return "dist";
+        case TypeKind::bin: return "bin";
+        case TypeKind::continuous: return "continuous distribution";
+        case TypeKind::enumeration: return enums[i.ref].name;
+        case TypeKind::record: return records[i.ref].name;
+        case TypeKind::agent: return "agent " + agents[i.ref].name;
+        case TypeKind::list: return "list<" + type_name(i.element) + ">";
+        case TypeKind::optional: return type_name(i.element) + "?";
+    }
+    return "?";
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+std::string Checker::did_you_mean(const std::string& name, const std::vector<std::string>& candidates) const {
+    std::string best;
+    std::size_t best_d = std::max<std::size_t>(1, name.size() / 3) + 1;
+    for (const std::string& c : candidates) {
+        if (c == name) continue;
+        const std::size_t d = edit_distance(name, c);
+        if (d < best_d || (d == best_d && !best.empty() && c < best)) {
+            if (d < best_d || c < best) best = c;
+            best_d = d;
+        }
+    }
+    return best.empty() ? std::string() : fmt::format("did you mean `{}`?", best);
+}
+
+// ---------------------------------------------------------------- symbols and visibility
+
+void Checker::collect() {
+    for (std::uint32_t m = 0; m < p_.program.modules.size(); ++m) {
+        for (const ast::Decl& d : p_.program.modules[m].ast.decls) {
+            Symbol s;
+            s.module = m;
+            s.decl = &d;
+            s.name = d.name.text;
+            s.range = d.name.range;
+            switch (d.kind) {
+                case ast::DeclKind::import:
+                    if (!d.alias) continue;
+                    s.kind = SymbolKind::alias;
+                    s.name = d.alias->text;
+                    s.range = d.alias->range;
+                    break;
+                case ast::DeclKind::enum_: s.kind = SymbolKind::enumeration; break;
+                case ast::DeclKind::record: s.kind = SymbolKind::record; break;
+                case ast::DeclKind::input: s.kind = SymbolKind::input; break;
+                case ast::DeclKind::const_: s.kind = SymbolKind::constant; break;
+                case ast::DeclKind::def: s.kind = SymbolKind::definition; break;
+                case ast::DeclKind::fn: s.kind = SymbolKind::function; break;
+                case ast::DeclKind::behaviour: s.kind = SymbolKind::behaviour; break;
+                case ast::DeclKind::value: s.kind = SymbolKind::value; break;
+                case ast::DeclKind::rule: s.kind = SymbolKind::rule; s.name = "rule " + d.name.text; break;
+                case ast::DeclKind::traits: s.kind = SymbolKind::traits; break;
+                case ast::DeclKind::character: s.kind = SymbolKind::character; break;
+                case ast::DeclKind::knowledge: s.kind = SymbolKind::knowledge; break;
+                case ast::DeclKind::explanations: s.kind = SymbolKind::explanations; break;
+                case ast::DeclKind::governor: s.kind = SymbolKind::governor; break;
+                case ast::DeclKind::world: s.kind = SymbolKind::world; break;
+                case ast::DeclKind::scenario: s.kind = SymbolKind::scenario; break;
+            }
+            symbol_of_decl_[&d] = static_cast<std::uint32_t>(p_.symbols.size());
+            p_.symbols.push_back(std::move(s));
+        }
+    }
+}
+
+void Checker::compute_visibility() {
+    const std::size_t n = p_.program.modules.size();
+    visible_.assign(n, {});
+    // A module sees its own declarations and, transitively, those of its unaliased imports.
+    for (std::uint32_t m = 0; m < n; ++m) {
+        std::vector<std::uint32_t> todo{m};
+        std::set<std::uint32_t> seen{m};
+        while (!todo.empty()) {
+            const std::uint32_t cur = todo.back();
+            todo.pop_back();
+            for (const Import& imp : p_.program.modules[cur].imports)
+                if (!imp.decl->alias && seen.insert(imp.module).second) todo.push_back(imp.module);
+        }
+        for (std::uint32_t i = 0; i < p_.symbols.size(); ++i) {
+            const Symbol& s = p_.symbols[i];
+            // An alias is visible only in the module that declares it.
+            if (!seen.contains(s.module) || (s.kind == SymbolKind::alias && s.module != m)) continue;
+            visible_[m][s.name].push_back(i);
+        }
+    }
+    // Two different declarations with one name, both visible somewhere: report the later one once.
+    std::set<std::pair<std::uint32_t, std::uint32_t>> reported;
+    for (std::uint32_t m = 0; m < n; ++m) {
+        for (auto& [name, list] : visible_[m]) {
+            for (std::size_t i = 1; i < list.size(); ++i) {
+                const Symbol& first = p_.symbols[list[0]];
+                const Symbol& again = p_.symbols[list[i]];
+                if (!reported.insert({list[0], list[i]}).second) continue;
+                const char* what = again.kind == SymbolKind::rule ? "rule id" : "name";
+                auto& d = diags_.error("E0301", again.range,
+                                       fmt::format("the {} `{}` is declared twice", what,
+                                                   again.kind == SymbolKind::rule ? again.decl->name.text : name),
+                                       "rename one of them, or import one of the modules `as` an alias");
+                d.notes.push_back({first.range, "first declared here"});
+            }
+        }
+    }
+}
+
+std::vector<std::uint32_t> Checker::lookup_all(std::uint32_t module, const std::string& name) const {
+    auto it = visible_[module].find(name);
+    return it == visible_[module].end() ? std::vector<std::uint32_t>{} : it->second;
+}
+
+std::vector<std::string> Checker::visible_names(std::uint32_t module) const {
+    std::vector<std::string> names;
+    for (const auto& [name, list] : visible_[module])
+        if (!name.starts_with("rule ")) names.push_back(name);
+    return names;
+}
+
+std::optional<std::uint32_t> Checker::lookup(std::uint32_t module, const std::string& name, Range where, bool report) {
+    auto list = lookup_all(module, name);
+    if (!list.empty()) return list.front();
+    if (report)
+        diags_.error("E0300", where, fmt::format("unknown name `{}`", name), did_you_mean(name, visible_names(module)));
+    return std::nullopt;
+}
+
+// ---------------------------------------------------------------- types
+
+void Checker::declare_types() {
+    // Enumerations and records get their table entries first, so that fields may name any of them.
+    for (Symbol& s : p_.symbols) {
+        if (s.kind == SymbolKind::enumeration) {
+            s.index = static_cast<std::uint32_t>(p_.enums.size());
+            EnumInfo info{s.name, {}};
+            std::map<std::string, Range> seen_names;
+            std::map<std::int64_t, Range> seen_codes;
+            std::int64_t next = 0;
+            for (const ast::EnumMember& m : s.decl->members) {
+                if (auto [it, fresh] = seen_names.emplace(m.name.text, m.name.range); !fresh) {
+                    auto& d = diags_.error("E0302", m.name.range,
+                                           fmt::format("enum `{}` has two members named `{}`", s.name, m.name.text));
+                    d.notes.push_back({it->second, "first declared here"});
+                }
+                const std::int64_t code = m.code.value_or(next);
+                if (auto [it, fresh] = seen_codes.emplace(code, m.range); !fresh) {
+                    auto& d = diags_.error("E0303", m.range,
+                                           fmt::format("enum `{}` gives the code {} to two members", s.name, code));
+                    d.notes.push_back({it->second, "first used here"});
+                }
+                next = code + 1;
+                info.members.push_back({m.name.text, code, m.label.value_or(m.name.text)});
+            }
+            if (s.decl->members.empty())
+                diags_.error("E0304", s.range, fmt::format("enum `{}` has no members", s.name));
+            p_.enums.push_back(std::move(info));
+            s.type = types_.enumeration(s.index);
+        } else if (s.kind == SymbolKind::record) {
+            s.index = static_cast<std::uint32_t>(p_.records.size());
+            p_.records.push_back({s.name, {}});
+            s.type = types_.record(s.index);
+        }
+    }
+    for (Symbol& s : p_.symbols) {
+        if (s.kind != SymbolKind::record) continue;
+        std::map<std::string, Range> seen;
+        for (const ast::Field& f : s.decl->fields) {
+            if (auto [it, fresh] = seen.emplace(f.name.text, f.name.range); !fresh) {
+                auto& d = diags_.error("E0302", f.name.range,
+                                       fmt::format("record `{}` has two fields named `{}`", s.name, f.name.text));
+                d.notes.push_back({it->second, "first declared here"});
+            }
+            p_.records[s.index].fields.emplace_back(f.name.text, resolve_type(*f.type, s.module));
+        }
+    }
+}
+
+TypeId Checker::resolve_type(const ast::Type& t, std::uint32_t module) {
+    TypeId base = types_.error();
+    switch (t.kind) {
+        case ast::TypeKind::number: base = types_.number(); break;
+        case ast::TypeKind::integer: base = types_.integer(); break;
+        case ast::TypeKind::boolean: base = types_.boolean(); break;
+        case ast::TypeKind::string: base = types_.string(); break;
+        case ast::TypeKind::dist: base = types_.dist(); break;
+        case ast::TypeKind::bin: base = types_.bin(); break;
+        case ast::TypeKind::behaviour: base = types_.behaviour(); break;
+        case ast::TypeKind::list: base = types_.list(resolve_type(*t.element, module)); break;
+        case ast::TypeKind::named: {
+            auto found = lookup_all(module, t.name.text);
+            std::optional<std::uint32_t> pick;
+            for (std::uint32_t i : found)
+                if (sym(i).kind == SymbolKind::enumeration || sym(i).kind == SymbolKind::record) pick = i;
+            if (!pick) {
+                std::vector<std::string> names{"number", "int", "bool", "string", "dist", "bin", "behaviour", "list"};
+                for (const Symbol& s : p_.symbols)
+                    if ((s.kind == SymbolKind::enumeration || s.kind == SymbolKind::record) && !lookup_all(module, s.name).empty())
+                        names.push_back(s.name);
+                diags_.error("E0310", t.name.range,
+                             found.empty() ? fmt::format("unknown type `{}`", t.name.text)
+                                           : fmt::format("`{}` is a {}, not a type", t.name.text, to_string(sym(found[0]).kind)),
+                             did_you_mean(t.name.text, names));
+                return types_.error();
+            }
+            ++sym(*pick).uses;
+            base = sym(*pick).type;
+            break;
+        }
+    }
+    if (t.lo) {
+        auto lo = constant_number(*t.lo, module), hi = constant_number(*t.hi, module);
+        if (!lo || !hi)
+            diags_.error("E0311", t.range, "the bounds of a range must be constant numbers");
+        else if (*lo > *hi)
+            diags_.error("E0312", t.range, fmt::format("empty range: {} is greater than {}", format_expr(*t.lo), format_expr(*t.hi)));
+    }
+    return t.optional ? types_.optional(base) : base;
+}
+
+void Checker::check_range_literal(const ast::Type& t, const ast::Expr& value, std::uint32_t module, const char* what) {
+    if (!t.lo || !t.hi) return;
+    auto v = constant_number(value, module);
+    auto lo = constant_number(*t.lo, module), hi = constant_number(*t.hi, module);
+    if (v && lo && hi && (*v < *lo || *v > *hi))
+        diags_.error("E0313", value.range,
+                     fmt::format("{} {} is outside its range [{}, {}]", what, format_expr(value), format_expr(*t.lo),
+                                 format_expr(*t.hi)));
+}
+
+// ---------------------------------------------------------------- properties
+
+const ast::Property* Checker::property(const std::vector<ast::Property>& props, const char* key) const {
+    for (const ast::Property& p : props)
+        if (p.key.text == key) return &p;
+    return nullptr;
+}
+
+void Checker::check_keys(const std::vector<ast::Property>& props, const std::vector<std::string>& allowed,
+                         const std::vector<std::string>& required, const std::string& what, Range decl_name) {
+    std::map<std::string, Range> seen;
+    for (const ast::Property& p : props) {
+        if (std::find(allowed.begin(), allowed.end(), p.key.text) == allowed.end()) {
+            std::string list;
+            for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+            std::string help = did_you_mean(p.key.text, allowed);
+            diags_.error("E0320", p.key.range, fmt::format("{} has no property `{}`", what, p.key.text),
+                         help.empty() ? "the properties are: " + list : help);
+        } else if (auto [it, fresh] = seen.emplace(p.key.text, p.key.range); !fresh) {
+            auto& d = diags_.error("E0321", p.key.range, fmt::format("property `{}` is given twice", p.key.text));
+            d.notes.push_back({it->second, "first given here"});
+        }
+    }
+    for (const std::string& r : required)
+        if (!seen.contains(r)) diags_.error("E0322", decl_name, fmt::format("{} needs the property `{}`", what, r));
+}
+
+// ---------------------------------------------------------------- symbols, on demand
+
+TypeId Checker::value_type(std::uint32_t index, Range use, Context& cx) {
+    Symbol& s = sym(index);
+    ++s.uses;
+    if (s.kind == SymbolKind::definition || s.kind == SymbolKind::constant || s.kind == SymbolKind::function)
+        check_symbol(index);
+    if (s.per_candidate) cx.used_candidate = true;
+    if (s.uses_blackboard || s.kind == SymbolKind::input) cx.used_blackboard = true;
+    if (s.uses_traits) cx.used_traits = true;
+    (void)use;
+    return s.type;
+}
+
+void Checker::check_symbol(std::uint32_t index) {
+    Symbol& s = sym(index);
+    if (s.checked) return;
+    if (auto it = std::find(checking_.begin(), checking_.end(), index); it != checking_.end()) {
+        std::string chain;
+        for (auto j = it; j != checking_.end(); ++j) chain += sym(*j).name + " → ";
+        chain += s.name;
+        diags_.error("E0330", s.range, fmt::format("`{}` is defined in terms of itself: {}", s.name, chain),
+                     "definitions and functions may not be recursive");
+        return;
+    }
+    if (s.kind != SymbolKind::definition && s.kind != SymbolKind::constant && s.kind != SymbolKind::function) {
+        s.checked = true;
+        check_decl(s);
+        return;
+    }
+    checking_.push_back(index);
+    std::vector<Local> saved;
+    saved.swap(locals_);
+    const ast::Decl& d = *s.decl;
+    Context cx;
+    cx.module = s.module;
+    cx.where = s.kind == SymbolKind::definition ? Where::governor : s.kind == SymbolKind::function ? Where::function : Where::constant;
+    cx.candidate = s.kind == SymbolKind::definition;
+    cx.traits = s.kind == SymbolKind::definition;
+    const TypeId declared = d.type ? resolve_type(*d.type, s.module) : types_.error();
+    if (s.kind == SymbolKind::function) {
+        std::set<std::string> names;
+        for (const ast::Field& f : d.fields) {
+            if (!names.insert(f.name.text).second)
+                diags_.error("E0302", f.name.range, fmt::format("`{}` has two parameters named `{}`", s.name, f.name.text));
+            locals_.push_back({f.name.text, resolve_type(*f.type, s.module), f.name.range, true, false});
+        }
+    }
+    // Provisional type for the on-demand cycle guard; replaced below.
+    s.type = declared;
+    const TypeId body = d.type ? expect_type(*d.value, cx, declared, "the declared type") : expr(*d.value, cx);
+    s.type = d.type ? declared : body;
+    if (d.type) check_range_literal(*d.type, *d.value, s.module, "the value");
+    s.per_candidate = cx.used_candidate;
+    s.uses_blackboard = cx.used_blackboard;
+    s.uses_traits = cx.used_traits;
+    if (s.kind == SymbolKind::constant && (cx.used_blackboard || cx.used_traits))
+        diags_.error("E0331", d.value->range, "a constant cannot depend on the blackboard or the character",
+                     "use `def` for a value computed at each decision");
+    locals_.swap(saved);
+    checking_.pop_back();
+    s.checked = true;
+}
+
+// ---------------------------------------------------------------- declarations
+
+void Checker::check_decl(Symbol& s) {
+    switch (s.kind) {
+        case SymbolKind::input: {
+            s.type = resolve_type(*s.decl->type, s.module);
+            s.uses_blackboard = true;
+            break;
+        }
+        case SymbolKind::behaviour:
+            s.type = types_.behaviour();
+            if (s.decl->short_code.empty())
+                diags_.error("E0340", s.decl->range, fmt::format("behaviour `{}` needs a non-empty short code", s.name));
+            break;
+        case SymbolKind::value: check_value(s); break;
+        case SymbolKind::rule: check_rule(s); break;
+        case SymbolKind::traits: check_traits(s); break;
+        case SymbolKind::character: check_character(s); break;
+        case SymbolKind::knowledge: check_knowledge(s); break;
+        case SymbolKind::explanations: check_explanations(s); break;
+        case SymbolKind::governor: check_governor(s); break;
+        case SymbolKind::world: world(s); break;
+        case SymbolKind::scenario: scenario(s); break;
+        default: break;
+    }
+}
+
+namespace {
+Context governor_context(std::uint32_t module) {
+    Context cx;
+    cx.where = Where::governor;
+    cx.module = module;
+    cx.candidate = true;
+    cx.traits = true;
+    return cx;
+}
+}  // namespace
+
+void Checker::check_value(Symbol& s) {
+    const auto& props = s.decl->properties;
+    check_keys(props, {"trait", "utility", "text"}, {"trait", "utility"}, fmt::format("value `{}`", s.name), s.range);
+    if (const ast::Property* t = property(props, "trait")) {
+        const bool is_name = t->value->kind == ast::ExprKind::name;
+        const ast::Decl* traits = traits_symbol_ ? sym(*traits_symbol_).decl : nullptr;
+        bool found = false;
+        std::vector<std::string> names;
+        if (traits)
+            for (const ast::Field& f : traits->fields) {
+                names.push_back(f.name.text);
+                found |= is_name && f.name.text == t->value->name.text;
+            }
+        if (!is_name)
+            diags_.error("E0341", t->value->range, "`trait` names one of the character's traits");
+        else if (!traits)
+            diags_.error("E0342", t->value->range, "no `traits` block is declared in this program");
+        else if (!found)
+            diags_.error("E0343", t->value->range, fmt::format("there is no trait named `{}`", t->value->name.text),
+                         did_you_mean(t->value->name.text, names));
+    }
+    if (const ast::Property* u = property(props, "utility")) {
+        Context cx = governor_context(s.module);
+        expect_type(*u->value, cx, types_.number(), "a utility");
+    }
+    if (const ast::Property* t = property(props, "text")) {
+        Context cx;
+        cx.module = s.module;
+        expect_type(*t->value, cx, types_.string(), "a value's text");
+    }
+}
+
+void Checker::check_rule(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    if (auto [it, fresh] = rule_ids_.emplace(d.rule_id, symbol_of(d)); !fresh) {
+        auto& diag = diags_.error("E0344", d.name.range, fmt::format("two rules have the id {}", d.rule_id),
+                                  "rule ids identify rules in explanations and must be unique");
+        diag.notes.push_back({sym(it->second).range, "the other rule"});
+    }
+    if (d.value) {
+        Context cx = governor_context(s.module);
+        expect_type(*d.value, cx, types_.boolean(), "a rule's condition");
+    }
+    for (const ast::Name& n : d.names) {
+        auto found = lookup_all(s.module, n.text);
+        auto it = std::find_if(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::behaviour; });
+        if (it == found.end()) {
+            std::vector<std::string> behaviours;
+            for (const Symbol& b : p_.symbols)
+                if (b.kind == SymbolKind::behaviour) behaviours.push_back(b.name);
+            diags_.error("E0345", n.range, fmt::format("`{}` is not a behaviour", n.text), did_you_mean(n.text, behaviours));
+        } else {
+            ++sym(*it).uses;
+        }
+    }
+}
+
+void Checker::check_traits(Symbol& s) {
+    std::map<std::string, Range> seen;
+    for (const ast::Field& f : s.decl->fields) {
+        if (auto [it, fresh] = seen.emplace(f.name.text, f.name.range); !fresh) {
+            auto& d = diags_.error("E0302", f.name.range, fmt::format("trait `{}` is declared twice", f.name.text));
+            d.notes.push_back({it->second, "first declared here"});
+        }
+        const TypeId t = resolve_type(*f.type, s.module);
+        if (!types_.is_numeric(t))
+            diags_.error("E0346", f.type->range, fmt::format("trait `{}` must be a number or an int, not {}", f.name.text, type_name(t)));
+        else if (!f.type->lo)
+            diags_.error("E0347", f.type->range, fmt::format("trait `{}` needs a range, e.g. `number in [0, 10]`", f.name.text),
+                         "`tune` searches character space within these ranges");
+    }
+}
+
+void Checker::check_character(Symbol& s) {
+    if (!traits_symbol_) {
+        diags_.error("E0342", s.range, fmt::format("character `{}` needs a `traits` block in the program", s.name));
+        return;
+    }
+    const ast::Decl& traits = *sym(*traits_symbol_).decl;
+    std::vector<std::string> names;
+    for (const ast::Field& f : traits.fields) names.push_back(f.name.text);
+    std::map<std::string, Range> given;
+    for (const ast::Property& p : s.decl->properties) {
+        auto it = std::find_if(traits.fields.begin(), traits.fields.end(), [&](const ast::Field& f) { return f.name.text == p.key.text; });
+        if (it == traits.fields.end()) {
+            diags_.error("E0343", p.key.range, fmt::format("there is no trait named `{}`", p.key.text), did_you_mean(p.key.text, names));
+            continue;
+        }
+        if (auto [g, fresh] = given.emplace(p.key.text, p.key.range); !fresh) {
+            auto& d = diags_.error("E0321", p.key.range, fmt::format("trait `{}` is given twice", p.key.text));
+            d.notes.push_back({g->second, "first given here"});
+            continue;
+        }
+        Context cx;
+        cx.module = s.module;
+        const TypeId t = expect_type(*p.value, cx, types_.number(), "a trait value");
+        if (types_.kind(t) == TypeKind::error) continue;
+        if (!constant_number(*p.value, s.module))
+            diags_.error("E0348", p.value->range, "a character's trait values must be constant numbers");
+        else
+            check_range_literal(*it->type, *p.value, s.module, fmt::format("trait `{}` =", p.key.text).c_str());
+    }
+    for (const ast::Field& f : traits.fields)
+        if (!given.contains(f.name.text))
+            diags_.error("E0349", s.range, fmt::format("character `{}` gives no value for trait `{}`", s.name, f.name.text));
+}
+
+void Checker::check_knowledge(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    const std::string what = fmt::format("knowledge base `{}`", s.name);
+    check_keys(d.properties, {"source", "id", "label", "intention", "k", "weight", "accept_ties", "partition"},
+               {"source", "label", "intention", "k", "weight"}, what, s.range);
+    Context plain;
+    plain.module = s.module;
+    for (const char* key : {"source", "id", "label", "intention", "partition"})
+        if (const ast::Property* p = property(d.properties, key)) {
+            expect_type(*p->value, plain, types_.string(), fmt::format("`{}`", key).c_str());
+            if (p->value->kind == ast::ExprKind::string && p->value->parts.size() > 1)
+                diags_.error("E0350", p->value->range, fmt::format("`{}` must be a plain string", key));
+        }
+    if (const ast::Property* k = property(d.properties, "k")) {
+        expect_type(*k->value, plain, types_.integer(), "`k`");
+        if (auto v = constant_number(*k->value, s.module); !v || *v < 1 || *v > 1000)
+            diags_.error("E0351", k->value->range, "`k` must be a constant integer from 1 to 1000");
+    }
+    if (const ast::Property* w = property(d.properties, "weight")) {
+        Context cx;
+        cx.where = Where::weight;
+        cx.module = s.module;
+        locals_.push_back({"distance", types_.number(), w->key.range, true, false});
+        expect_type(*w->value, cx, types_.number(), "a neighbour's weight");
+        locals_.pop_back();
+    }
+    if (const ast::Property* t = property(d.properties, "accept_ties")) expect_type(*t->value, plain, types_.boolean(), "`accept_ties`");
+    std::map<std::string, Range> seen;
+    for (const ast::Feature& f : d.features) {
+        if (auto [it, fresh] = seen.emplace(f.name.text, f.name.range); !fresh) {
+            auto& diag = diags_.error("E0302", f.name.range, fmt::format("feature `{}` is declared twice", f.name.text));
+            diag.notes.push_back({it->second, "first declared here"});
+        }
+        const std::string& kind = f.kind.text;
+        if (kind != "categorical" && kind != "numeric" && kind != "ignored") {
+            diags_.error("E0352", f.kind.range, fmt::format("unknown feature kind `{}`", kind),
+                         did_you_mean(kind, {"categorical", "numeric", "ignored"}).empty()
+                             ? "the kinds are categorical, numeric and ignored"
+                             : did_you_mean(kind, {"categorical", "numeric", "ignored"}));
+            continue;
+        }
+        if (f.transform && kind != "numeric")
+            diags_.error("E0353", f.transform->range, fmt::format("only numeric features have a transform; `{}` is {}", f.name.text, kind));
+        if (f.transform && kind == "numeric") {
+            const std::string& t = f.transform->text;
+            const std::vector<std::string> transforms{"raw", "minmax", "yeo_johnson"};
+            if (std::find(transforms.begin(), transforms.end(), t) == transforms.end()) {
+                diags_.error("E0354", f.transform->range, fmt::format("unknown transform `{}`", t),
+                             did_you_mean(t, transforms).empty() ? "the transforms are raw, minmax and yeo_johnson" : did_you_mean(t, transforms));
+            } else {
+                const std::vector<std::string> params = t == "yeo_johnson" ? std::vector<std::string>{"lambda", "mean", "scale"}
+                                                        : t == "minmax"    ? std::vector<std::string>{"min", "max"}
+                                                                           : std::vector<std::string>{};
+                std::set<std::string> given;
+                for (const ast::Arg& a : f.transform_args) {
+                    if (!a.label || std::find(params.begin(), params.end(), a.label->text) == params.end()) {
+                        diags_.error("E0355", a.value->range,
+                                     params.empty() ? fmt::format("`{}` takes no parameters", t)
+                                                    : fmt::format("`{}` takes named parameters: {}", t, fmt::join(params, ", ")));
+                        continue;
+                    }
+                    given.insert(a.label->text);
+                    if (!constant_number(*a.value, s.module))
+                        diags_.error("E0356", a.value->range, fmt::format("`{}` must be a constant number", a.label->text));
+                }
+                if (!given.empty() && given.size() != params.size())
+                    diags_.error("E0357", f.transform->range,
+                                 fmt::format("a pinned `{}` needs all of: {}", t, fmt::join(params, ", ")));
+            }
+        }
+        Context cx = governor_context(s.module);
+        const TypeId q = types_.strip_optional(expr(*f.query, cx));
+        const TypeKind qk = types_.kind(q);
+        if (kind == "numeric" && qk != TypeKind::error && !types_.is_numeric(q))
+            diags_.error("E0358", f.query->range, fmt::format("a numeric feature's query must be a number, not {}", type_name(q)));
+        if (kind == "categorical" && qk != TypeKind::error &&
+            !(qk == TypeKind::enumeration || qk == TypeKind::behaviour || qk == TypeKind::string || qk == TypeKind::boolean ||
+              qk == TypeKind::integer))
+            diags_.error("E0359", f.query->range,
+                         fmt::format("a categorical feature's query must be an enum, behaviour, string, bool or int, not {}", type_name(q)));
+    }
+    if (const ast::Property* part = property(d.properties, "partition"))
+        if (part->value->kind == ast::ExprKind::string && part->value->parts.size() == 1) {
+            const std::string& name = part->value->parts[0].text;
+            if (!seen.contains(name)) {
+                std::vector<std::string> names;
+                for (const auto& [n, r] : seen) names.push_back(n);
+                diags_.error("E0360", part->value->range, fmt::format("`partition` names no feature of `{}`: \"{}\"", s.name, name),
+                             did_you_mean(name, names));
+            }
+        }
+    if (d.features.empty()) diags_.error("E0361", s.range, fmt::format("{} declares no features", what));
+}
+
+namespace {
+const std::vector<std::string>& outcomes() {
+    static const std::vector<std::string> list{"no_opinion_broken", "no_opinion",      "accepted",          "rejected",
+                                               "bend_accepted",     "bend_risk",       "bend_values",       "restrict_declined",
+                                               "restrict_risk",     "restrict_values"};
+    return list;
+}
+}  // namespace
+
+void Checker::check_explanations(Symbol& s) {
+    check_keys(s.decl->properties, outcomes(), outcomes(), fmt::format("explanations `{}`", s.name), s.range);
+    for (const ast::Property& p : s.decl->properties) {
+        Context cx;
+        cx.where = Where::explanation;
+        cx.module = s.module;
+        const std::size_t base = locals_.size();
+        const TypeId strings = types_.list(types_.string());
+        locals_.push_back({"action", types_.string(), p.key.range, true, false});
+        locals_.push_back({"desirability", types_.integer(), p.key.range, true, false});
+        locals_.push_back({"rules", types_.list(types_.integer()), p.key.range, true, false});
+        locals_.push_back({"intentions", strings, p.key.range, true, false});
+        locals_.push_back({"others", strings, p.key.range, true, false});
+        locals_.push_back({"cases", types_.list(types_.integer()), p.key.range, true, false});
+        locals_.push_back({"distances", types_.list(types_.number()), p.key.range, true, false});
+        expect_type(*p.value, cx, types_.string(), "an explanation");
+        locals_.resize(base);
+    }
+}
+
+void Checker::check_governor(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    const std::string what = fmt::format("governor `{}`", s.name);
+    const std::vector<std::string> keys{"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold",
+                                        "knowledge", "explanations", "prefer"};
+    check_keys(d.properties, keys, {"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold", "knowledge", "explanations"},
+               what, s.range);
+    // A property that names a declaration of one kind.
+    auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) -> std::optional<std::uint32_t> {
+        if (e.kind != ast::ExprKind::name) {
+            diags_.error("E0362", e.range, fmt::format("expected the name of a {}", noun));
+            return std::nullopt;
+        }
+        auto found = lookup_all(s.module, e.name.text);
+        for (std::uint32_t i : found)
+            if (sym(i).kind == kind) {
+                ++sym(i).uses;
+                return i;
+            }
+        std::vector<std::string> names;
+        for (const Symbol& x : p_.symbols)
+            if (x.kind == kind && !lookup_all(s.module, x.name).empty()) names.push_back(x.name);
+        diags_.error("E0363", e.range,
+                     found.empty() ? fmt::format("unknown {} `{}`", noun, e.name.text)
+                                   : fmt::format("`{}` is a {}, not a {}", e.name.text, to_string(sym(found[0]).kind), noun),
+                     did_you_mean(e.name.text, names));
+        return std::nullopt;
+    };
+    auto list_of = [&](const ast::Property& p, SymbolKind kind, const char* noun) {
+        if (p.value->kind != ast::ExprKind::list) {
+            diags_.error("E0364", p.value->range, fmt::format("`{}` is a list of {}s, e.g. `[a, b]`", p.key.text, noun));
+            return;
+        }
+        std::set<std::string> seen;
+        for (const auto& item : p.value->operands) {
+            if (names_a(*item, kind, noun) && !seen.insert(item->name.text).second)
+                diags_.error("E0365", item->range, fmt::format("`{}` is listed twice", item->name.text));
+        }
+    };
+    if (const ast::Property* p = property(d.properties, "values")) list_of(*p, SymbolKind::value, "value");
+    if (const ast::Property* p = property(d.properties, "prefer")) list_of(*p, SymbolKind::behaviour, "behaviour");
+    if (const ast::Property* p = property(d.properties, "knowledge")) names_a(*p->value, SymbolKind::knowledge, "knowledge base");
+    if (const ast::Property* p = property(d.properties, "explanations")) names_a(*p->value, SymbolKind::explanations, "set of explanations");
+    for (const char* key : {"positive_threshold", "negative_threshold"}) {
+        const ast::Property* p = property(d.properties, key);
+        if (!p) continue;
+        if (auto f = names_a(*p->value, SymbolKind::function, "function")) {
+            check_symbol(*f);
+            const ast::Decl& fd = *sym(*f).decl;
+            const bool ok = fd.fields.size() == 1 && types_.is_numeric(resolve_type(*fd.fields[0].type, sym(*f).module)) &&
+                            types_.is_numeric(sym(*f).type);
+            if (!ok)
+                diags_.error("E0366", p->value->range,
+                             fmt::format("`{}` must be a function from a trait to a threshold: fn(number) -> number", key));
+        }
+    }
+    if (const ast::Property* p = property(d.properties, "risk")) {
+        Context cx = governor_context(s.module);
+        expect_type(*p->value, cx, types_.number(), "the risk");
+    }
+    if (const ast::Property* p = property(d.properties, "risk_threshold")) {
+        Context cx = governor_context(s.module);
+        cx.candidate = false;
+        expect_type(*p->value, cx, types_.number(), "the risk threshold");
+        if (cx.used_blackboard)
+            diags_.error("E0367", p->value->range, "the risk threshold depends only on the character, not on the blackboard");
+    }
+}
+
+// ---------------------------------------------------------------- the whole program
+
+void Checker::report_unused() {
+    if (!options_.warn_unused || p_.program.modules.empty()) return;
+    // Only a complete program (one with a governor or a world) can tell that something is unused.
+    bool complete = false;
+    for (const Symbol& s : p_.symbols)
+        complete |= s.module == 0 && (s.kind == SymbolKind::governor || s.kind == SymbolKind::world);
+    if (!complete) return;
+    for (const Symbol& s : p_.symbols) {
+        if (s.module != 0 || s.uses > 0) continue;
+        if (s.kind == SymbolKind::definition || s.kind == SymbolKind::constant || s.kind == SymbolKind::function)
+            diags_.warning("W0001", s.range, fmt::format("{} `{}` is never used", to_string(s.kind), s.name),
+                           "remove it, or prefix its name with `_`");
+    }
+}
+
+void Checker::run() {
+    collect();
+    compute_visibility();
+    for (std::uint32_t i = 0; i < p_.symbols.size(); ++i) {
+        if (sym(i).kind != SymbolKind::traits) continue;
+        if (traits_symbol_) {
+            auto& d = diags_.error("E0301", sym(i).range, "the program declares `traits` twice");
+            d.notes.push_back({sym(*traits_symbol_).range, "first declared here"});
+        } else {
+            traits_symbol_ = i;
+        }
+    }
+    declare_types();
+    // Inputs and behaviours first: everything else may refer to them.
+    for (std::uint32_t i = 0; i < p_.symbols.size(); ++i)
+        if (sym(i).kind == SymbolKind::input || sym(i).kind == SymbolKind::behaviour || sym(i).kind == SymbolKind::traits)
+            check_symbol(i);
+    for (std::uint32_t i = 0; i < p_.symbols.size(); ++i) {
+        const SymbolKind k = sym(i).kind;
+        if (k == SymbolKind::input || k == SymbolKind::behaviour || k == SymbolKind::traits || k == SymbolKind::enumeration ||
+            k == SymbolKind::record || k == SymbolKind::alias)
+            continue;
+        check_symbol(i);
+    }
+    report_unused();
+}
+
+CheckedProgram check_program(Program program, const SourceSet& sources, const CheckOptions& options, Diagnostics& diags) {
+    CheckedProgram out;
+    out.program = std::move(program);
+    Checker(out, sources, options, diags).run();
+    return out;
+}
+
+std::string dump_checked(const CheckedProgram& program, const SourceSet& sources) {
+    std::string out;
+    for (const Symbol& s : program.symbols) {
+        const SourceFile& f = sources.file(s.range.file);
+        const LineCol lc = f.line_col(s.range.begin);
+        out += fmt::format("{} {}", to_string(s.kind), s.name);
+        if (s.kind == SymbolKind::input || s.kind == SymbolKind::constant || s.kind == SymbolKind::definition ||
+            s.kind == SymbolKind::function)
+            out += ": " + program.type_name(s.type);
+        std::vector<std::string> deps;
+        if (s.per_candidate) deps.push_back("candidate");
+        if (s.uses_blackboard) deps.push_back("blackboard");
+        if (s.uses_traits) deps.push_back("character");
+        if (!deps.empty()) out += fmt::format(" [depends on {}]", fmt::join(deps, ", "));
+        out += fmt::format("  @{}:{}:{}\n", f.path(), lc.line, lc.column);
+    }
+    for (const EnumInfo& e : program.enums) {
+        out += "enum " + e.name + " =";
+        for (const auto& m : e.members) out += fmt::format(" {}({})", m.name, m.code);
+        out += "\n";
+    }
+    for (const RecordInfo& r : program.records) {
+        out += "record " + r.name + " =";
+        for (const auto& [name, t] : r.fields) out += " " + name + ": " + program.type_name(t) + ";";
+        out += "\n";
+    }
+    for (const AgentInfo& a : program.agents) {
+        out += fmt::format("agent {} \"{}\" receives {} =", a.name, a.id, program.type_name(a.receives));
+        for (const auto& v : a.vars) out += " " + v.name + ": " + program.type_name(v.type) + ";";
+        out += "\n";
+    }
+    return out;
+}
+
+}  // namespace ethos::check

@@ -1,0 +1,125 @@
+// The checker's working state, shared by its parts: declarations (checker.cpp), expressions and
+// built-in functions (expressions.cpp) and the scenario half (statements.cpp).
+#pragma once
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "engine/checker/program.hpp"
+
+namespace ethos::check {
+
+// What an expression may refer to, besides locals and constants.
+enum class Where {
+    constant,     // constants, ranges, character values, params' defaults: literals and consts only
+    function,     // a fn body: its parameters and constants
+    governor,     // defs, rules, utilities: the blackboard (and the candidate when `candidate` is set)
+    weight,       // a knowledge base's weight: `distance`
+    explanation,  // a template: the outcome of one candidate's evaluation
+    world,        // an agent's variable initialiser: params
+    statement,    // a handler: params, the agent's variables, other agents, `step`
+    expectation,  // a scenario's expect: the finished run
+};
+
+struct Context {
+    Where where = Where::constant;
+    std::uint32_t module = 0;
+    bool candidate = false;               // `candidate` is in scope
+    bool traits = false;                  // `traits.x` is in scope
+    std::optional<std::uint32_t> world;   // world symbol (world/statement/expectation)
+    std::optional<std::uint32_t> agent;   // agents index of the agent whose handler this is
+    // Filled while checking: what the expression turned out to depend on.
+    bool used_candidate = false;
+    bool used_blackboard = false;
+    bool used_traits = false;
+};
+
+struct Local {
+    std::string name;
+    TypeId type = 0;
+    Range range;
+    bool used = false;
+    bool assignable = false;
+};
+
+class Checker {
+public:
+    Checker(CheckedProgram& out, const SourceSet& sources, const CheckOptions& options, Diagnostics& diags)
+        : p_(out), types_(out.types), sources_(sources), options_(options), diags_(diags) {}
+
+    void run();
+
+    // ------------------------------------------------ expressions (expressions.cpp)
+    TypeId expr(const ast::Expr& e, Context& cx);
+    TypeId expect_type(const ast::Expr& e, Context& cx, TypeId want, const char* what);
+    std::optional<double> constant_number(const ast::Expr& e, std::uint32_t module);
+    std::optional<double> constant_number(const ast::Expr& e, std::uint32_t module, int depth);
+
+    // ------------------------------------------------ statements (statements.cpp)
+    void world(Symbol& s);
+    void scenario(Symbol& s);
+
+private:
+    friend class ExprChecker;
+    CheckedProgram& p_;
+    TypeTable& types_;
+    const SourceSet& sources_;
+    const CheckOptions& options_;
+    Diagnostics& diags_;
+
+    std::vector<std::map<std::string, std::vector<std::uint32_t>>> visible_;  // per module: name → symbols
+    std::vector<Local> locals_;
+    std::vector<std::uint32_t> checking_;   // symbols whose bodies are being checked (cycle detection)
+    std::map<const ast::Decl*, std::uint32_t> symbol_of_decl_;
+    std::optional<std::uint32_t> traits_symbol_;
+    std::map<std::int64_t, std::uint32_t> rule_ids_;
+
+    // checker.cpp
+    void collect();
+    void compute_visibility();
+    void declare_types();
+    void check_symbol(std::uint32_t index);
+    void check_decl(Symbol& s);
+    void check_value(Symbol& s);
+    void check_rule(Symbol& s);
+    void check_traits(Symbol& s);
+    void check_character(Symbol& s);
+    void check_knowledge(Symbol& s);
+    void check_explanations(Symbol& s);
+    void check_governor(Symbol& s);
+    void report_unused();
+
+public:
+    // Shared helpers.
+    TypeId resolve_type(const ast::Type& t, std::uint32_t module);
+    std::optional<std::uint32_t> lookup(std::uint32_t module, const std::string& name, Range where, bool report);
+    std::vector<std::uint32_t> lookup_all(std::uint32_t module, const std::string& name) const;
+    Symbol& sym(std::uint32_t i) { return p_.symbols[i]; }
+    // The type of a symbol used as a value, checking its body first when needed.
+    TypeId value_type(std::uint32_t index, Range use, Context& cx);
+    std::string type_name(TypeId t) const { return p_.type_name(t); }
+    std::string did_you_mean(const std::string& name, const std::vector<std::string>& candidates) const;
+    std::vector<std::string> visible_names(std::uint32_t module) const;
+    void check_range_literal(const ast::Type& t, const ast::Expr& value, std::uint32_t module, const char* what);
+    const TypeTable& types() const { return types_; }
+    TypeTable& types() { return types_; }
+    Diagnostics& diags() { return diags_; }
+    CheckedProgram& out() { return p_; }
+    std::vector<Local>& locals() { return locals_; }
+    std::optional<std::uint32_t> traits_symbol() const { return traits_symbol_; }
+    const SourceSet& sources() const { return sources_; }
+    // Property lists of value/governor/knowledge: report unknown and missing keys.
+    void check_keys(const std::vector<ast::Property>& props, const std::vector<std::string>& allowed,
+                    const std::vector<std::string>& required, const std::string& what, Range decl_name);
+    const ast::Property* property(const std::vector<ast::Property>& props, const char* key) const;
+    std::uint32_t symbol_of(const ast::Decl& d) const { return symbol_of_decl_.at(&d); }
+};
+
+// Edit distance with a cap, for "did you mean" hints.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+}  // namespace ethos::check

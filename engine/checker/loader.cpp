@@ -1,0 +1,175 @@
+// Loading a program: the root file, its imports (relative files and `std.` modules) and the policy
+// files that scenarios name. Each file is read and parsed once, however often it is imported.
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "engine/checker/program.hpp"
+#include "grammar/parser.hpp"
+
+namespace ethos::check {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Reads a whole file; on failure says why in words a person can act on.
+std::optional<std::string> read_file(const fs::path& path, std::string& why) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+        why = "it is a directory, not a file";
+        return std::nullopt;
+    }
+    if (!fs::exists(path, ec)) {
+        why = "no such file";
+        return std::nullopt;
+    }
+    const auto size = fs::file_size(path, ec);
+    if (!ec && size > max_file_bytes) {
+        why = fmt::format("it is {} bytes; the limit is {} bytes (4 MiB)", size, max_file_bytes);
+        return std::nullopt;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        why = "it cannot be opened for reading";
+        return std::nullopt;
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+class Loader {
+public:
+    Loader(SourceSet& sources, const LoadOptions& options, Diagnostics& diags)
+        : sources_(sources), options_(options), diags_(diags) {}
+
+    Program run(const std::string& root_path) {
+        std::string why;
+        auto text = read_file(root_path, why);
+        if (!text) {
+            diags_.file_error("E0200", root_path, fmt::format("cannot read `{}`: {}", root_path, why));
+            return std::move(program_);
+        }
+        load(root_path, std::move(*text), false);
+        return std::move(program_);
+    }
+
+private:
+    SourceSet& sources_;
+    const LoadOptions& options_;
+    Diagnostics& diags_;
+    Program program_;
+    std::vector<std::uint32_t> stack_;  // modules being loaded, for cycle detection
+
+    static fs::path identity(const fs::path& p) {
+        std::error_code ec;
+        fs::path c = fs::weakly_canonical(p, ec);
+        return ec ? p.lexically_normal() : c;
+    }
+
+    std::optional<std::uint32_t> find(const fs::path& id) const {
+        for (std::uint32_t i = 0; i < program_.modules.size(); ++i)
+            if (program_.modules[i].path == id) return i;
+        return std::nullopt;
+    }
+
+    std::optional<std::uint32_t> load(const std::string& display, std::string text, bool stdlib) {
+        const std::uint32_t file = sources_.add(display, std::move(text));
+        auto parsed = parse_module(sources_, file, diags_);
+        if (!parsed) return std::nullopt;
+        const auto index = static_cast<std::uint32_t>(program_.modules.size());
+        Module m;
+        m.file = file;
+        m.path = identity(display);
+        m.stdlib = stdlib;
+        m.ast = std::move(*parsed);
+        program_.modules.push_back(std::move(m));
+        stack_.push_back(index);
+        // Decls live inside the module's vector, which no longer moves: pointers to them are stable.
+        const ast::Module& ast = program_.modules[index].ast;
+        for (const ast::Decl& d : ast.decls) {
+            if (d.kind == ast::DeclKind::import) link_import(index, d);
+            if (d.kind == ast::DeclKind::scenario)
+                for (const ast::ScenarioItem& item : d.items)
+                    if (item.kind == ast::ScenarioItemKind::policy) link_policy(index, item);
+        }
+        stack_.pop_back();
+        return index;
+    }
+
+    fs::path base_dir(std::uint32_t module) const {
+        return fs::path(sources_.file(program_.modules[module].file).path()).parent_path();
+    }
+
+    std::optional<std::uint32_t> resolve(std::uint32_t from, const fs::path& target, Range where, bool stdlib,
+                                         const char* what) {
+        const fs::path id = identity(target);
+        if (id == program_.modules[from].path) {
+            diags_.error("E0203", where, fmt::format("this {} names the file it is in", what));
+            return std::nullopt;
+        }
+        if (auto existing = find(id)) {
+            for (std::size_t i = 0; i < stack_.size(); ++i) {
+                if (stack_[i] != *existing) continue;
+                std::string chain;
+                for (std::size_t j = i; j < stack_.size(); ++j)
+                    chain += sources_.file(program_.modules[stack_[j]].file).path() + " → ";
+                chain += sources_.file(program_.modules[*existing].file).path();
+                diags_.error("E0202", where, fmt::format("import cycle: {}", chain),
+                             "move the shared declarations into a module that both import");
+                return std::nullopt;
+            }
+            return existing;
+        }
+        if (program_.modules.size() >= max_modules) {
+            diags_.error("E0204", where, fmt::format("a program may have at most {} files", max_modules));
+            return std::nullopt;
+        }
+        std::string why;
+        auto text = read_file(target, why);
+        if (!text) {
+            diags_.error("E0201", where, fmt::format("cannot read `{}`: {}", target.lexically_normal().string(), why));
+            return std::nullopt;
+        }
+        return load(target.lexically_normal().string(), std::move(*text), stdlib);
+    }
+
+    void link_import(std::uint32_t from, const ast::Decl& d) {
+        fs::path target;
+        bool stdlib = false;
+        const Range where = d.import_std.empty() ? d.name.range
+                                                 : Range{d.range.file, d.import_std.front().range.begin,
+                                                         d.import_std.back().range.end};
+        if (!d.import_std.empty()) {
+            if (d.import_std.front().text != "std" || d.import_std.size() < 2) {
+                diags_.error("E0206", where,
+                             fmt::format("unknown module `{}`", d.import_std.front().text),
+                             "standard modules are named `std.<name>`; other files are imported by a quoted path");
+                return;
+            }
+            target = options_.stdlib_dir;
+            for (std::size_t i = 1; i < d.import_std.size(); ++i) target /= d.import_std[i].text;
+            target += ".policy";
+            stdlib = true;
+        } else {
+            target = base_dir(from) / d.import_path;
+        }
+        if (auto m = resolve(from, target, where, stdlib, "import"))
+            program_.modules[from].imports.push_back({*m, &d});
+    }
+
+    void link_policy(std::uint32_t from, const ast::ScenarioItem& item) {
+        if (auto m = resolve(from, base_dir(from) / item.text, item.name.range, false, "policy"))
+            program_.modules[from].policies[&item] = *m;
+    }
+};
+
+}  // namespace
+
+Program load_program(SourceSet& sources, const std::string& root_path, const LoadOptions& options, Diagnostics& diags) {
+    return Loader(sources, options, diags).run(root_path);
+}
+
+}  // namespace ethos::check

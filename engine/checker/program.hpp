@@ -1,0 +1,122 @@
+// A program: the root file and every module it imports, parsed. The loader builds it; the checker
+// reads it and adds what it learns (symbols, types) into a CheckedProgram.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/checker/types.hpp"
+#include "grammar/ast.hpp"
+#include "grammar/diagnostic.hpp"
+
+namespace ethos::check {
+
+inline constexpr std::size_t max_modules = 256;
+
+struct Import {
+    std::uint32_t module = 0;
+    const ast::Decl* decl = nullptr;  // the import declaration
+};
+
+struct Module {
+    std::uint32_t file = 0;
+    std::filesystem::path path;       // canonical, for identity
+    bool stdlib = false;
+    ast::Module ast;
+    std::vector<Import> imports;      // unaliased and aliased, in source order
+    std::map<const ast::ScenarioItem*, std::uint32_t> policies;  // a scenario's `policy "…"` → its module
+};
+
+struct Program {
+    std::vector<Module> modules;      // modules[0] is the root
+};
+
+struct LoadOptions {
+    std::filesystem::path stdlib_dir;
+};
+
+// Reads, parses and links the root file and everything it imports. Problems go to `diags`; the
+// program holds every module that could be parsed.
+Program load_program(SourceSet& sources, const std::string& root_path, const LoadOptions& options, Diagnostics& diags);
+
+// ---------------------------------------------------------------- what the checker learns
+
+enum class SymbolKind {
+    enumeration, record, input, constant, definition, function, behaviour, value, rule, traits, character,
+    knowledge, explanations, governor, world, scenario, alias,
+};
+
+const char* to_string(SymbolKind kind);
+
+struct Symbol {
+    SymbolKind kind = SymbolKind::definition;
+    std::string name;
+    Range range;                        // the name in its declaration
+    std::uint32_t module = 0;
+    const ast::Decl* decl = nullptr;
+    TypeId type = 0;                    // value type; fn: return type
+    std::uint32_t index = 0;            // enumeration / record table index; alias: module
+    bool per_candidate = false;         // its value depends on the candidate behaviour
+    bool uses_blackboard = false;       // its value depends on the blackboard
+    bool uses_traits = false;           // its value depends on the character
+    std::uint32_t uses = 0;
+    bool checked = false;
+};
+
+struct EnumMember {
+    std::string name;
+    std::int64_t code = 0;
+    std::string label;
+};
+
+struct EnumInfo {
+    std::string name;
+    std::vector<EnumMember> members;
+};
+
+struct RecordInfo {
+    std::string name;
+    std::vector<std::pair<std::string, TypeId>> fields;
+};
+
+struct AgentVar {
+    std::string name;
+    TypeId type = 0;
+};
+
+struct AgentInfo {
+    std::string name;
+    std::string id;
+    std::uint32_t world = 0;            // symbol of the world
+    TypeId receives = 0;                // unit() when it receives nothing
+    bool sink = false;
+    std::vector<AgentVar> vars;
+};
+
+struct CheckedProgram {
+    Program program;
+    TypeTable types;
+    std::vector<Symbol> symbols;
+    std::vector<EnumInfo> enums;
+    std::vector<RecordInfo> records;
+    std::vector<AgentInfo> agents;
+    std::map<const ast::Expr*, TypeId> expr_types;
+
+    std::string type_name(TypeId t) const;
+};
+
+struct CheckOptions {
+    bool warn_unused = true;
+};
+
+// Names, types, duplicates, ranges, cycles and unused definitions. Returns the program with what
+// was learnt even when there are errors (for `dump --stage checked`).
+CheckedProgram check_program(Program program, const SourceSet& sources, const CheckOptions& options, Diagnostics& diags);
+
+// Renders what the checker learnt: one line per symbol with its kind, type and dependencies.
+std::string dump_checked(const CheckedProgram& program, const SourceSet& sources);
+
+}  // namespace ethos::check

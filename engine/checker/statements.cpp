@@ -1,0 +1,342 @@
+// The scenario half: worlds (params, agents, handlers and their statements) and scenarios.
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "engine/checker/checker_impl.hpp"
+#include "grammar/formatter.hpp"
+
+namespace ethos::check {
+namespace {
+
+constexpr double max_steps = 1'000'000;
+
+}  // namespace
+
+class StmtChecker {
+public:
+    StmtChecker(Checker& c, Context& cx) : c_(c), cx_(cx), t_(c.types()) {}
+
+    void block(const std::vector<ast::StmtPtr>& body) {
+        const std::size_t base = c_.locals().size();
+        for (const auto& s : body) stmt(*s);
+        for (std::size_t i = base; i < c_.locals().size(); ++i) {
+            const Local& l = c_.locals()[i];
+            if (!l.used && !l.name.starts_with("_"))
+                c_.diags().warning("W0002", l.range, fmt::format("`{}` is never used", l.name));
+        }
+        c_.locals().resize(base);
+    }
+
+private:
+    Checker& c_;
+    Context& cx_;
+    TypeTable& t_;
+
+    void stmt(const ast::Stmt& s) {
+        switch (s.kind) {
+            case ast::StmtKind::let: {
+                const TypeId t = s.type ? c_.expect_type(*s.value, cx_, c_.resolve_type(*s.type, cx_.module), "the value")
+                                        : c_.expr(*s.value, cx_);
+                c_.locals().push_back({s.name.text, t, s.name.range, false, false});
+                break;
+            }
+            case ast::StmtKind::assign: assign(s); break;
+            case ast::StmtKind::if_:
+                for (const ast::Branch& b : s.branches) {
+                    if (b.condition) c_.expect_type(*b.condition, cx_, t_.boolean(), "the condition of `if`");
+                    block(b.body);
+                }
+                break;
+            case ast::StmtKind::for_: {
+                const TypeId source = c_.expr(*s.value, cx_);
+                TypeId element = t_.error();
+                if (t_.kind(source) == TypeKind::list) element = t_.info(source).element;
+                else if (t_.kind(source) != TypeKind::error)
+                    c_.diags().error("E0420", s.value->range, fmt::format("`for` runs over a list, not over {}", c_.type_name(source)),
+                                     "loops run over lists only, so that every step ends");
+                c_.locals().push_back({s.name.text, element, s.name.range, false, false});
+                const std::size_t loop_var = c_.locals().size() - 1;
+                block(s.body);
+                if (!c_.locals()[loop_var].used && !s.name.text.starts_with("_"))
+                    c_.diags().warning("W0002", s.name.range, fmt::format("`{}` is never used", s.name.text));
+                c_.locals().pop_back();
+                break;
+            }
+            case ast::StmtKind::propose:
+                c_.expect_type(*s.value, cx_, t_.behaviour(), "a proposed candidate");
+                break;
+            case ast::StmtKind::expr:
+                if (s.value->kind != ast::ExprKind::call)
+                    c_.diags().error("E0421", s.value->range, "this expression has no effect",
+                                     "a statement is a `let`, an assignment, `if`, `for`, `propose` or a call");
+                c_.expr(*s.value, cx_);
+                break;
+        }
+    }
+
+    void assign(const ast::Stmt& s) {
+        const std::string& root = s.place[0].text;
+        for (const Local& l : c_.locals())
+            if (l.name == root) {
+                c_.diags().error("E0422", s.place[0].range, fmt::format("`{}` is a `let` binding and cannot be changed", root),
+                                 "declare it with `var` in the agent to keep state");
+                return;
+            }
+        const AgentInfo& agent = c_.out().agents[*cx_.agent];
+        auto var = std::find_if(agent.vars.begin(), agent.vars.end(), [&](const AgentVar& v) { return v.name == root; });
+        if (var == agent.vars.end()) {
+            std::vector<std::string> names;
+            for (const AgentVar& v : agent.vars) names.push_back(v.name);
+            const ast::Decl& w = *c_.sym(*cx_.world).decl;
+            const bool param = std::any_of(w.params.begin(), w.params.end(), [&](const ast::Param& p) { return p.name.text == root; });
+            const bool other = std::any_of(c_.out().agents.begin(), c_.out().agents.end(),
+                                           [&](const AgentInfo& a) { return a.world == *cx_.world && a.name == root; });
+            c_.diags().error("E0423", s.place[0].range,
+                             param   ? fmt::format("`{}` is a param and cannot be changed while the scenario runs", root)
+                             : other ? fmt::format("agent `{}` can only be read here; an agent changes only its own variables", root)
+                                     : fmt::format("`{}` is not a variable of agent `{}`", root, agent.name),
+                             param || other ? std::string() : c_.did_you_mean(root, names));
+            c_.expr(*s.value, cx_);
+            return;
+        }
+        TypeId target = var->type;
+        for (std::size_t i = 1; i < s.place.size(); ++i) {
+            const TypeId inner = t_.strip_optional(target);
+            if (t_.is_optional(target)) {
+                c_.diags().error("E0424", s.place[i].range,
+                                 fmt::format("`{}` may be `none`; assign the whole value instead of one field", s.place[i - 1].text));
+                c_.expr(*s.value, cx_);
+                return;
+            }
+            if (t_.kind(inner) != TypeKind::record) {
+                c_.diags().error("E0377", s.place[i].range, fmt::format("{} has no fields", c_.type_name(inner)));
+                c_.expr(*s.value, cx_);
+                return;
+            }
+            const RecordInfo& r = c_.out().records[t_.info(inner).ref];
+            auto f = std::find_if(r.fields.begin(), r.fields.end(), [&](const auto& p) { return p.first == s.place[i].text; });
+            if (f == r.fields.end()) {
+                std::vector<std::string> names;
+                for (const auto& [n, t] : r.fields) names.push_back(n);
+                c_.diags().error("E0376", s.place[i].range, fmt::format("record `{}` has no field `{}`", r.name, s.place[i].text),
+                                 c_.did_you_mean(s.place[i].text, names));
+                c_.expr(*s.value, cx_);
+                return;
+            }
+            target = f->second;
+        }
+        if (s.op != "=") {
+            if (!t_.is_numeric(target) && t_.kind(target) != TypeKind::error)
+                c_.diags().error("E0425", s.place.back().range, fmt::format("`{}` needs a number, but the variable is {}", s.op, c_.type_name(target)));
+            const TypeId v = c_.expr(*s.value, cx_);
+            if (!t_.assignable(v, target))
+                c_.diags().error("E0379", s.value->range,
+                                 fmt::format("the value must be {}, but this is {}", c_.type_name(target), c_.type_name(v)));
+            return;
+        }
+        c_.expect_type(*s.value, cx_, target, "the new value");
+    }
+};
+
+void Checker::world(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    const std::uint32_t world_index = symbol_of(d);
+    Context constant;
+    constant.module = s.module;
+    std::map<std::string, Range> params;
+    for (std::size_t i = 0; i < d.params.size(); ++i) {
+        const ast::Param& p = d.params[i];
+        if (auto [it, fresh] = params.emplace(p.name.text, p.name.range); !fresh) {
+            auto& diag = diags_.error("E0302", p.name.range, fmt::format("param `{}` is declared twice", p.name.text));
+            diag.notes.push_back({it->second, "first declared here"});
+        }
+        const TypeId t = resolve_type(*p.type, s.module);
+        expect_type(*d.param_defaults[i], constant, t, fmt::format("the default of `{}`", p.name.text).c_str());
+        check_range_literal(*p.type, *d.param_defaults[i], s.module, "the default");
+    }
+    if (!d.steps) {
+        diags_.error("E0430", s.range, fmt::format("world `{}` needs a step limit, e.g. `steps 29;`", s.name));
+    } else {
+        expect_type(*d.steps, constant, types_.integer(), "the step limit");
+        auto n = constant_number(*d.steps, s.module);
+        if (!n || *n < 1 || *n > max_steps)
+            diags_.error("E0431", d.steps->range, fmt::format("the step limit must be a constant from 1 to {}", max_steps));
+    }
+    // Agents first, so that handlers can name any of them.
+    std::map<std::string, Range> names, ids;
+    std::vector<std::uint32_t> indices;
+    for (const ast::Agent& a : d.agents) {
+        if (auto [it, fresh] = names.emplace(a.name.text, a.name.range); !fresh) {
+            auto& diag = diags_.error("E0302", a.name.range, fmt::format("agent `{}` is declared twice", a.name.text));
+            diag.notes.push_back({it->second, "first declared here"});
+        }
+        if (params.contains(a.name.text))
+            diags_.error("E0302", a.name.range, fmt::format("`{}` is both a param and an agent", a.name.text));
+        if (auto [it, fresh] = ids.emplace(a.id, a.id_range); !fresh) {
+            auto& diag = diags_.error("E0432", a.id_range, fmt::format("two agents have the id \"{}\"", a.id));
+            diag.notes.push_back({it->second, "first used here"});
+        }
+        AgentInfo info{a.name.text, a.id, world_index, types_.unit(), a.sink, {}};
+        if (a.receives) {
+            info.receives = resolve_type(*a.receives, s.module);
+            const TypeInfo& ri = types_.info(info.receives);
+            bool ok = ri.kind == TypeKind::string || ri.kind == TypeKind::error;
+            if (ri.kind == TypeKind::record)
+                for (const auto& [fname, ftype] : p_.records[ri.ref].fields) ok |= fname == "text" && ftype == types_.string();
+            if (!ok)
+                diags_.error("E0433", a.receives->range,
+                             fmt::format("messages must be a string or a record with a `text: string` field, not {}", type_name(info.receives)),
+                             "the text is what the message history records");
+        }
+        for (const ast::Var& v : a.vars) {
+            auto dup = std::find_if(info.vars.begin(), info.vars.end(), [&](const AgentVar& x) { return x.name == v.name.text; });
+            if (dup != info.vars.end())
+                diags_.error("E0302", v.name.range, fmt::format("agent `{}` declares `{}` twice", a.name.text, v.name.text));
+            info.vars.push_back({v.name.text, resolve_type(*v.type, s.module)});
+        }
+        indices.push_back(static_cast<std::uint32_t>(p_.agents.size()));
+        p_.agents.push_back(std::move(info));
+    }
+    for (std::size_t ai = 0; ai < d.agents.size(); ++ai) {
+        const ast::Agent& a = d.agents[ai];
+        for (std::size_t vi = 0; vi < a.vars.size(); ++vi) {
+            Context cx;
+            cx.where = Where::world;
+            cx.module = s.module;
+            cx.world = world_index;
+            expect_type(*a.vars[vi].init, cx, p_.agents[indices[ai]].vars[vi].type,
+                        fmt::format("the initial value of `{}`", a.vars[vi].name.text).c_str());
+            check_range_literal(*a.vars[vi].type, *a.vars[vi].init, s.module, "the initial value");
+        }
+        std::map<std::string, Range> events;
+        for (const ast::Handler& h : a.handlers) {
+            if (auto [it, fresh] = events.emplace(h.event.text, h.event.range); !fresh) {
+                auto& diag = diags_.error("E0434", h.event.range, fmt::format("agent `{}` handles `{}` twice", a.name.text, h.event.text));
+                diag.notes.push_back({it->second, "first handled here"});
+            }
+            if (h.event.text != "step") {
+                auto found = lookup_all(s.module, h.event.text);
+                const bool behaviour =
+                    std::any_of(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::behaviour; });
+                if (!behaviour) {
+                    std::vector<std::string> options{"step"};
+                    for (const Symbol& b : p_.symbols)
+                        if (b.kind == SymbolKind::behaviour) options.push_back(b.name);
+                    diags_.error("E0435", h.event.range, fmt::format("`on {}`: expected `step` or a behaviour", h.event.text),
+                                 did_you_mean(h.event.text, options));
+                }
+            }
+            Context cx;
+            cx.where = Where::statement;
+            cx.module = s.module;
+            cx.world = world_index;
+            cx.agent = indices[ai];
+            StmtChecker(*this, cx).block(h.body);
+        }
+    }
+}
+
+void Checker::scenario(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    const Module& module = p_.program.modules[s.module];
+    std::optional<std::uint32_t> world_sym;
+    std::optional<std::uint32_t> policy_module;
+    std::map<int, Range> seen;
+    for (const ast::ScenarioItem& item : d.items) {
+        const int kind = static_cast<int>(item.kind);
+        if (item.kind != ast::ScenarioItemKind::set && item.kind != ast::ScenarioItemKind::expect) {
+            if (auto [it, fresh] = seen.emplace(kind, item.range); !fresh) {
+                auto& diag = diags_.error("E0440", item.range, "this scenario item is given twice");
+                diag.notes.push_back({it->second, "first given here"});
+                continue;
+            }
+        }
+        if (item.kind == ast::ScenarioItemKind::world) {
+            auto found = lookup_all(s.module, item.name.text);
+            auto it = std::find_if(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::world; });
+            if (it == found.end()) {
+                std::vector<std::string> worlds;
+                for (const Symbol& w : p_.symbols)
+                    if (w.kind == SymbolKind::world) worlds.push_back(w.name);
+                diags_.error("E0441", item.name.range, fmt::format("unknown world `{}`", item.name.text), did_you_mean(item.name.text, worlds));
+            } else {
+                world_sym = *it;
+                ++sym(*it).uses;
+                check_symbol(*it);
+            }
+        } else if (item.kind == ast::ScenarioItemKind::policy) {
+            if (auto it = module.policies.find(&item); it != module.policies.end()) policy_module = it->second;
+        }
+    }
+    if (!world_sym) {
+        if (!seen.contains(static_cast<int>(ast::ScenarioItemKind::world)))
+            diags_.error("E0442", s.range, fmt::format("scenario `{}` needs `world <name>;`", s.name));
+        return;
+    }
+    const ast::Decl& w = *sym(*world_sym).decl;
+    for (const ast::ScenarioItem& item : d.items) {
+        Context cx;
+        cx.module = s.module;
+        switch (item.kind) {
+            case ast::ScenarioItemKind::character: {
+                const std::uint32_t where = policy_module.value_or(s.module);
+                auto found = lookup_all(where, item.name.text);
+                auto it = std::find_if(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::character; });
+                if (it == found.end()) {
+                    std::vector<std::string> names;
+                    for (const Symbol& c : p_.symbols)
+                        if (c.kind == SymbolKind::character && !lookup_all(where, c.name).empty()) names.push_back(c.name);
+                    diags_.error("E0443", item.name.range,
+                                 fmt::format("unknown character `{}`{}", item.name.text, policy_module ? " in the scenario's policy" : ""),
+                                 did_you_mean(item.name.text, names));
+                } else {
+                    ++sym(*it).uses;
+                }
+                break;
+            }
+            case ast::ScenarioItemKind::set: {
+                auto p = std::find_if(w.params.begin(), w.params.end(), [&](const ast::Param& x) { return x.name.text == item.name.text; });
+                if (p != w.params.end()) {
+                    const TypeId t = resolve_type(*p->type, sym(*world_sym).module);
+                    expect_type(*item.value, cx, t, fmt::format("`{}`", item.name.text).c_str());
+                    check_range_literal(*p->type, *item.value, sym(*world_sym).module, fmt::format("`{}` =", item.name.text).c_str());
+                    break;
+                }
+                const ast::Field* trait = nullptr;
+                std::vector<std::string> names;
+                for (const ast::Param& x : w.params) names.push_back(x.name.text);
+                if (traits_symbol_)
+                    for (const ast::Field& f : sym(*traits_symbol_).decl->fields) {
+                        names.push_back(f.name.text);
+                        if (f.name.text == item.name.text) trait = &f;
+                    }
+                if (!trait) {
+                    diags_.error("E0444", item.name.range,
+                                 fmt::format("`{}` is neither a param of world `{}` nor a trait", item.name.text, w.name.text),
+                                 did_you_mean(item.name.text, names));
+                    break;
+                }
+                expect_type(*item.value, cx, types_.number(), fmt::format("trait `{}`", item.name.text).c_str());
+                check_range_literal(*trait->type, *item.value, sym(*traits_symbol_).module,
+                                    fmt::format("trait `{}` =", item.name.text).c_str());
+                break;
+            }
+            case ast::ScenarioItemKind::steps: {
+                expect_type(*item.value, cx, types_.integer(), "the step limit");
+                auto n = constant_number(*item.value, s.module);
+                if (!n || *n < 1 || *n > max_steps)
+                    diags_.error("E0431", item.value->range, fmt::format("the step limit must be a constant from 1 to {}", max_steps));
+                break;
+            }
+            case ast::ScenarioItemKind::expect: {
+                cx.where = Where::expectation;
+                cx.world = *world_sym;
+                expect_type(*item.value, cx, types_.boolean(), "an expectation");
+                break;
+            }
+            default: break;
+        }
+    }
+}
+
+}  // namespace ethos::check
