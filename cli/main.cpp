@@ -1,6 +1,7 @@
 // The `ethos` command line. Parsing the command line is CLI11's job; every subcommand lives in its
 // own file. Exit codes: 0 ok, 1 a check or test failed, 2 bad input or usage, 3 internal error.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <fmt/format.h>
 
@@ -31,13 +32,13 @@ int run(int argc, char** argv) {
     std::vector<std::string> files;
     bool deny_warnings = false;
     auto* check = app.add_subcommand("check", "Parse and check policy and scenario files with their imports");
-    check->add_option("files", files, "Files to check")->required();
+    check->add_option("FILE", files, "Files to check")->required();
     check->add_flag("--deny-warnings", deny_warnings, "Treat warnings as errors");
     add_error_format(check);
 
     bool fmt_check = false, fmt_write = false;
     auto* fmt_cmd = app.add_subcommand("fmt", "Print files in the canonical layout");
-    fmt_cmd->add_option("files", files, "Files to format")->required();
+    fmt_cmd->add_option("FILE", files, "Files to format")->required();
     auto* check_flag = fmt_cmd->add_flag("--check", fmt_check, "Exit 1 if a file is not formatted; change nothing");
     fmt_cmd->add_flag("--write", fmt_write, "Rewrite files in place")->excludes(check_flag);
     add_error_format(fmt_cmd);
@@ -46,9 +47,20 @@ int run(int argc, char** argv) {
     std::string dump_file;
     auto* dump = app.add_subcommand("dump", "Print a program after one stage of the pipeline");
     dump->add_option("--stage", stage, "ast or checked")->required()->check(CLI::IsMember({"ast", "checked"}));
-    dump->add_option("file", dump_file, "The file to dump")->required();
+    dump->add_option("FILE", dump_file, "The file to dump")->required();
     add_error_format(dump);
 
+    // CLI11 would call an unknown command "a missing subcommand"; name it instead.
+    if (argc > 1 && argv[1][0] != '-') {
+        const std::string command = argv[1];
+        const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
+        const bool known = std::any_of(subs.begin(), subs.end(), [&](const CLI::App* a) { return a->get_name() == command; });
+        if (!known) {
+            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt and dump\n"
+                               "Run `ethos --help` for usage.\n", command);
+            return bad_input;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp&) {

@@ -1,1 +1,17 @@
+find_package(doctest REQUIRED CONFIG)
+include(doctest)
 
+add_executable(ethos_tests
+  main.cpp
+  grammar_test.cpp
+  diagnostics_test.cpp
+  format_test.cpp
+  checker_test.cpp
+  golden.cpp)
+target_link_libraries(ethos_tests PRIVATE ethos_engine doctest::doctest)
+target_compile_definitions(ethos_tests PRIVATE
+  ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ETHOS_STDLIB_DIR="${ETHOS_STDLIB_DIR}"
+  ETHOS_BINARY="$<TARGET_FILE:ethos>")
+add_dependencies(ethos_tests ethos)
+doctest_discover_tests(ethos_tests)

@@ -1,0 +1,51 @@
+// Golden tests of the exact text of every diagnostic: each bad input under tests/diagnostics/ is
+// checked by the real `ethos check`, and its output and exit code must equal `<input>.golden`.
+// Files whose names start with `_` are only imported by others. The goldens are rewritten only by
+// `tools/update-goldens`.
+#include <doctest/doctest.h>
+
+#include "golden.hpp"
+
+namespace ethos::test {
+namespace {
+
+void check_goldens(const std::filesystem::path& dir, const std::vector<std::string>& suffixes, const std::string& command,
+                   std::size_t at_least) {
+    std::size_t seen = 0;
+    for (const auto& input : files_with(dir, suffixes)) {
+        if (input.filename().string().starts_with("_")) continue;
+        const std::filesystem::path golden = input.string() + ".golden";
+        const std::string args = command == "args" ? read_file(input) : command + " '" + input.filename().string() + "'";
+        std::string trimmed = args;
+        while (!trimmed.empty() && (trimmed.back() == '\n' || trimmed.back() == '\r')) trimmed.pop_back();
+        const Run run = run_ethos(input.parent_path(), trimmed);
+        const std::string actual = run.output + "[exit " + std::to_string(run.exit_code) + "]\n";
+        INFO("input: ", input.string());
+        REQUIRE_MESSAGE(std::filesystem::exists(golden), "no golden file; run tools/update-goldens");
+        const std::string expected = read_file(golden);
+        CHECK_MESSAGE(actual == expected, "golden mismatch:\n", line_diff(expected, actual));
+        ++seen;
+    }
+    CHECK(seen >= at_least);
+}
+
+}  // namespace
+
+TEST_CASE("diagnostics: every bad policy or scenario gives its golden message and exit code") {
+    check_goldens(source_dir() / "tests" / "diagnostics", {".policy", ".scenario"}, "check", 40);
+}
+
+TEST_CASE("diagnostics: the command line rejects bad usage with a clear message") {
+    check_goldens(source_dir() / "tests" / "cli", {".args"}, "args", 8);
+}
+
+TEST_CASE("diagnostics: --error-format json gives the same diagnostics as data") {
+    const auto dir = source_dir() / "tests" / "diagnostics";
+    const Run run = run_ethos(dir, "check --error-format json unknown_name.policy");
+    CHECK(run.exit_code == 2);
+    CHECK(run.output.find("\"code\": \"E0300\"") != std::string::npos);
+    CHECK(run.output.find("\"line\": ") != std::string::npos);
+    CHECK(run.output.find("\"message\": \"unknown name") != std::string::npos);
+}
+
+}  // namespace ethos::test

@@ -1,0 +1,90 @@
+// The formatter: goldens of the canonical layout, idempotence, and that formatting never changes
+// meaning (the re-parsed tree equals the original) for every file the project ships.
+#include <doctest/doctest.h>
+
+#include "golden.hpp"
+#include "grammar/formatter.hpp"
+#include "grammar/parser.hpp"
+
+namespace ethos::test {
+namespace {
+
+struct Formatted {
+    bool parsed = false;
+    std::string text;
+    std::string tree;  // the AST without positions
+};
+
+Formatted format_text(const std::string& name, const std::string& text) {
+    SourceSet sources;
+    Diagnostics diags;
+    const auto file = sources.add(name, text);
+    auto module = parse_module(sources, file, diags);
+    if (!module) return {};
+    return {true, format_module(*module, sources), dump_ast(*module, sources, false)};
+}
+
+}  // namespace
+
+TEST_CASE("format: goldens of the canonical layout") {
+    std::size_t seen = 0;
+    for (const auto& input : files_with(source_dir() / "tests" / "format", {".policy", ".scenario"})) {
+        INFO("input: ", input.string());
+        const Formatted f = format_text(input.string(), read_file(input));
+        REQUIRE(f.parsed);
+        const std::string expected = read_file(input.string() + ".fmt.golden");
+        CHECK_MESSAGE(f.text == expected, "golden mismatch:\n", line_diff(expected, f.text));
+        ++seen;
+    }
+    CHECK(seen >= 5);
+}
+
+TEST_CASE("format: formatting is idempotent and keeps the meaning of every shipped and test file") {
+    std::vector<std::filesystem::path> files;
+    for (const char* dir : {"stdlib", "policies", "scenarios", "tests/format", "tests/diagnostics"})
+        for (auto& f : files_with(source_dir() / dir, {".policy", ".scenario"})) files.push_back(f);
+    std::size_t parsed = 0;
+    for (const auto& input : files) {
+        INFO("input: ", input.string());
+        const Formatted once = format_text(input.string(), read_file(input));
+        if (!once.parsed) continue;  // a syntax-error fixture
+        const Formatted twice = format_text("formatted", once.text);
+        REQUIRE(twice.parsed);
+        CHECK(twice.text == once.text);
+        CHECK_MESSAGE(twice.tree == once.tree, "meaning changed:\n", line_diff(once.tree, twice.tree));
+        ++parsed;
+    }
+    CHECK(parsed >= 14);
+}
+
+TEST_CASE("format: comments survive, each before the item it preceded or after it on its line") {
+    const Formatted f = format_text("c.policy", "// head\n\ndef a = 1;   // trailing\n// before b\ndef b = a +   // inside\n  2;\n// tail\n");
+    REQUIRE(f.parsed);
+    CHECK(f.text == "// head\n\ndef a = 1; // trailing\n// before b\ndef b = a + 2;\n// inside\n// tail\n");
+}
+
+TEST_CASE("format: parentheses appear exactly where precedence needs them") {
+    const Formatted f = format_text("p.policy", "def x = (a - (b - c)) * ((d)) + -(e * f) - (if p then 1 else 2) == 1 and not (q and (r or s));\n");
+    REQUIRE(f.parsed);
+    CHECK(f.text == "def x = (a - (b - c)) * d + -(e * f) - (if p then 1 else 2) == 1 and not (q and (r or s));\n");
+}
+
+TEST_CASE("format: CRLF line endings and a byte-order mark are normalised") {
+    const Formatted f = format_text("crlf.policy", "\xEF\xBB\xBF" "def a = 1;\r\n\r\ndef b = 2;\r\n");
+    REQUIRE(f.parsed);
+    CHECK(f.text == "def a = 1;\n\ndef b = 2;\n");
+}
+
+TEST_CASE("format: `ethos fmt --check` fails on an unformatted file and `fmt` prints the layout") {
+    const auto dir = source_dir() / "tests" / "format";
+    const Run check = run_ethos(dir, "fmt --check layout.policy");
+    CHECK(check.exit_code == 1);
+    CHECK(check.output == "layout.policy: not formatted (run `ethos fmt --write layout.policy`)\n");
+    const Run golden = run_ethos(dir, "fmt --check layout.policy.fmt.golden");
+    CHECK(golden.exit_code == 0);
+    const Run print = run_ethos(dir, "fmt layout.policy");
+    CHECK(print.exit_code == 0);
+    CHECK(print.output == read_file(dir / "layout.policy.fmt.golden"));
+}
+
+}  // namespace ethos::test

@@ -1,0 +1,28 @@
+// Helpers shared by the golden tests: running the CLI, reading files, a readable diff.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace ethos::test {
+
+struct Run {
+    std::string output;  // stdout and stderr, interleaved as printed
+    int exit_code = -1;
+};
+
+// Runs `ethos ARGS` in directory `dir` through the shell.
+Run run_ethos(const std::filesystem::path& dir, const std::string& args);
+
+std::string read_file(const std::filesystem::path& path);
+
+// Every file under `dir` (recursively) whose name ends with one of `suffixes`, sorted.
+std::vector<std::filesystem::path> files_with(const std::filesystem::path& dir, const std::vector<std::string>& suffixes);
+
+// A line diff of two texts, for failure messages.
+std::string line_diff(const std::string& expected, const std::string& actual);
+
+std::filesystem::path source_dir();
+
+}  // namespace ethos::test

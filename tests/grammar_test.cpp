@@ -1,0 +1,88 @@
+// The grammar itself: PEGTL's analysis, limits, encodings and positions.
+#include <doctest/doctest.h>
+
+#include "golden.hpp"
+#include "grammar/parser.hpp"
+
+namespace ethos::test {
+namespace {
+
+struct Parsed {
+    bool ok = false;
+    std::string diagnostics;
+};
+
+Parsed parse_text(const std::string& text) {
+    SourceSet sources;
+    Diagnostics diags;
+    const auto file = sources.add("t.policy", text);
+    auto module = parse_module(sources, file, diags);
+    Parsed p{module.has_value(), {}};
+    for (const auto& d : diags.sorted(sources)) p.diagnostics += render_text(d, sources);
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("grammar: PEGTL's analyze() finds no problem (no infinite loops, no left recursion)") {
+    CHECK(analyze_grammar() == 0);
+}
+
+TEST_CASE("grammar: a megabyte of `(` is a positioned error, not a stack overflow") {
+    const Parsed p = parse_text("def x = " + std::string(1 << 20, '('));
+    CHECK_FALSE(p.ok);
+    CHECK(p.diagnostics.starts_with("t.policy:1:"));
+    CHECK(p.diagnostics.find("error[E0101]: nesting is deeper than 96 levels") != std::string::npos);
+    // The snippet of a one-megabyte line is clipped to a readable window.
+    CHECK(p.diagnostics.size() < 600);
+}
+
+TEST_CASE("grammar: nesting is bounded for every recursive construct") {
+    CHECK_FALSE(parse_text("def x = " + std::string(200000, '-') + "1;").ok);
+    std::string nots;
+    for (int i = 0; i < 100000; ++i) nots += "not ";
+    CHECK_FALSE(parse_text("def x = " + nots + "true;").ok);
+    std::string lists;
+    for (int i = 0; i < 100000; ++i) lists += "list<";
+    CHECK_FALSE(parse_text("input x: " + lists + "int;").ok);
+    // 90 levels are fine.
+    CHECK(parse_text("def x = " + std::string(90, '(') + "1" + std::string(90, ')') + ";").ok);
+}
+
+TEST_CASE("grammar: an empty file and a file of comments are valid modules") {
+    CHECK(parse_text("").ok);
+    CHECK(parse_text("// nothing here\n\n// at all").ok);
+}
+
+TEST_CASE("grammar: invalid UTF-8 and NUL bytes are rejected with their position") {
+    Parsed p = parse_text("def a = 1;\ndef b = \"\xC3\x28\";\n");
+    CHECK_FALSE(p.ok);
+    CHECK(p.diagnostics.starts_with("t.policy:2:10: error[E0002]: invalid UTF-8 byte 0xC3"));
+    p = parse_text(std::string("def a = 1;\0", 11));
+    CHECK_FALSE(p.ok);
+    CHECK(p.diagnostics.starts_with("t.policy:1:11: error[E0002]: file contains a NUL byte"));
+}
+
+TEST_CASE("grammar: columns count characters, not bytes, after non-ASCII text") {
+    const Parsed p = parse_text("def a = \"é→\" +;\n");
+    CHECK_FALSE(p.ok);
+    CHECK(p.diagnostics.starts_with("t.policy:1:15: error[E0100]: expected an operand"));
+}
+
+TEST_CASE("grammar: CRLF line endings keep line and column numbers right") {
+    const Parsed p = parse_text("def a = 1;\r\ndef b = ;\r\n");
+    CHECK_FALSE(p.ok);
+    CHECK(p.diagnostics.starts_with("t.policy:2:9: error[E0100]: expected an expression"));
+}
+
+TEST_CASE("grammar: a byte-order mark is skipped") {
+    CHECK(parse_text("\xEF\xBB\xBF" "def a = 1;\n").ok);
+}
+
+TEST_CASE("grammar: integer and number literals out of range are errors") {
+    CHECK(parse_text("def a = 99999999999999999999;").diagnostics.find("error[E0102]") != std::string::npos);
+    CHECK(parse_text("def a = 1e999;").diagnostics.find("error[E0102]: number literal `1e999` is out of range") !=
+          std::string::npos);
+}
+
+}  // namespace ethos::test
