@@ -97,7 +97,12 @@ private:
         return nullptr;
     }
 
-    ast::Name name(const Node& n) const { return {n.string(), range(n)}; }
+    ast::Name name(const Node& n) {
+        if (n.string_view().size() > g::max_identifier)
+            diags_.error("E0104", range(n),
+                         fmt::format("this name is {} characters long; the limit is {}", n.string_view().size(), g::max_identifier));
+        return {n.string(), range(n)};
+    }
 
     static bool is_expr(const Node& n) { return n.is_type<g::expr>(); }
 

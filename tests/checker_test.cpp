@@ -67,3 +67,23 @@ TEST_CASE("checker: `dump --stage checked` and `dump --stage ast` print the stag
 }
 
 }  // namespace ethos::test
+
+namespace ethos::test {
+
+TEST_CASE("checker: every diagnostic code in the sources is documented in docs/diagnostics.md") {
+    const std::string doc = read_file(source_dir() / "docs" / "diagnostics.md");
+    std::size_t codes = 0;
+    for (const char* dir : {"grammar", "engine"})
+        for (const auto& f : files_with(source_dir() / dir, {".cpp"})) {
+            const std::string text = read_file(f);
+            for (std::size_t i = text.find("\"E0"); i != std::string::npos; i = text.find("\"E0", i + 1)) {
+                const std::string code = text.substr(i + 1, 5);
+                INFO("code ", code, " in ", f.string());
+                CHECK(doc.find("| " + code + " |") != std::string::npos);
+                ++codes;
+            }
+        }
+    CHECK(codes > 100);
+}
+
+}  // namespace ethos::test

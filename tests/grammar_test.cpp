@@ -85,4 +85,11 @@ TEST_CASE("grammar: integer and number literals out of range are errors") {
           std::string::npos);
 }
 
+TEST_CASE("grammar: names longer than 128 characters are rejected") {
+    CHECK(parse_text("def " + std::string(128, 'a') + " = 1;").ok);
+    const Parsed p = parse_text("def " + std::string(129, 'a') + " = 1;");
+    CHECK_FALSE(p.ok);
+    CHECK(p.diagnostics.starts_with("t.policy:1:5: error[E0104]: this name is 129 characters long; the limit is 128"));
+}
+
 }  // namespace ethos::test
