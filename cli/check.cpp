@@ -14,10 +14,10 @@ int run_check(const Common& common, const std::vector<std::string>& files, bool 
         check::check_program(std::move(program), sources, {}, diags);
     }
     const auto [errors, warnings] = report(common, diags, sources);
-    if (errors == 0 && (warnings == 0 || !deny_warnings)) return ok;
-    if (common.error_format == "text")
-        fmt::print(stderr, "ethos: {} and {} in {}\n", plural(errors, "error"), plural(warnings, "warning"), plural(files.size(), "file"));
-    return bad_input;
+    if (common.error_format == "text" && errors + warnings > 0)
+        fmt::print(stderr, "ethos: {} and {} checking {}\n", plural(errors, "error"), plural(warnings, "warning"),
+                   plural(files.size(), "file"));
+    return errors == 0 && (warnings == 0 || !deny_warnings) ? ok : bad_input;
 }
 
 }  // namespace ethos::cli

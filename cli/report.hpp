@@ -11,13 +11,16 @@ namespace ethos::cli {
 
 // Prints every diagnostic; returns how many were errors and warnings.
 inline std::pair<std::size_t, std::size_t> report(const Common& common, const Diagnostics& diags, const SourceSet& sources) {
-    const auto all = diags.sorted(sources);
+    auto all = diags.sorted(sources);
     std::size_t errors = 0, warnings = 0;
     for (const Diagnostic& d : all) (d.severity == Severity::error ? errors : warnings)++;
+    const std::size_t hidden = all.size() > Diagnostics::max_reported ? all.size() - Diagnostics::max_reported : 0;
+    all.resize(all.size() - hidden);
     if (common.error_format == "json") {
         fmt::print(stderr, "{}", render_json(all, sources));
     } else {
         for (const Diagnostic& d : all) fmt::print(stderr, "{}", render_text(d, sources));
+        if (hidden > 0) fmt::print(stderr, "ethos: {} more diagnostics are not shown\n", hidden);
     }
     return {errors, warnings};
 }

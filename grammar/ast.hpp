@@ -83,6 +83,7 @@ struct Arm {
 struct Expr {
     ExprKind kind = ExprKind::none;
     Range range;
+    std::uint32_t height = 1;        // 1 + the height of the tallest sub-expression; bounded by the parser
     std::string op;                  // operator text for unary/binary: "-", "not", "+", "==", "??", "and", …
     std::int64_t int_value = 0;      // integer
     double number_value = 0.0;       // number

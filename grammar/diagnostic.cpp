@@ -36,7 +36,6 @@ std::vector<Diagnostic> Diagnostics::sorted(const SourceSet& sources) const {
         return key(a) == key(b) && a.code == b.code && a.message == b.message;
     };
     out.erase(std::unique(out.begin(), out.end(), same), out.end());
-    if (out.size() > max_reported) out.resize(max_reported);
     return out;
 }
 
@@ -51,37 +50,63 @@ std::string location(const std::optional<Range>& range, const std::string& path,
     return fmt::format("{}:{}:{}", f.path(), lc.line, lc.column);
 }
 
-// The source line and a caret line under the range (clipped to the first line of the range).
+// One display column per code point of a source line. Control characters and bytes that are not
+// UTF-8 are shown as U+FFFD, so a hostile line cannot disturb the terminal or the caret; stray
+// continuation bytes take no column, as in SourceFile::line_col.
+std::vector<std::string> display_cells(std::string_view raw) {
+    std::vector<std::string> cells;
+    for (std::size_t i = 0; i < raw.size();) {
+        const auto c = static_cast<unsigned char>(raw[i]);
+        if ((c & 0xC0) == 0x80) {
+            ++i;
+            continue;
+        }
+        const std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+        bool ok = len != 0 && i + len <= raw.size();
+        for (std::size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(raw[i + k]) & 0xC0) == 0x80;
+        if (!ok) {
+            cells.emplace_back("\uFFFD");
+            ++i;
+        } else if (c == '\t') {
+            cells.emplace_back(" ");
+            ++i;
+        } else if (c < 0x20 || c == 0x7F) {
+            cells.emplace_back("\uFFFD");
+            ++i;
+        } else {
+            cells.emplace_back(raw.substr(i, len));
+            i += len;
+        }
+    }
+    return cells;
+}
+
+// The source line and a caret line under the range (clipped to the first line of the range). A
+// very long line (minified or hostile input) is shown as a window around the caret, marked `…`.
 std::string snippet(Range range, const SourceSet& sources) {
     const SourceFile& f = sources.file(range.file);
     const LineCol begin = f.line_col(range.begin);
     const LineCol end = f.line_col(range.end);
-    std::string line;
-    std::string_view raw = f.line_text(begin.line);
-    // A very long line (minified or hostile input) is shown as a window around the column.
-    constexpr std::uint32_t window = 100;
-    std::uint32_t shift = 0;
-    if (raw.size() > 2 * window && begin.column > window / 2) {
-        const std::uint32_t from = range.begin - (f.line_col(range.begin).column - 1);  // byte offset of line start
-        std::uint32_t start = range.begin - window / 2;
-        while (start > from && (static_cast<unsigned char>(f.text()[start]) & 0xC0) == 0x80) --start;
-        shift = f.line_col(start).column - 1;
-        raw = f.text().substr(start, std::min<std::size_t>(window, f.text().size() - start));
-        const auto eol = raw.find_first_of("\r\n");
-        if (eol != std::string_view::npos) raw = raw.substr(0, eol);
-    } else if (raw.size() > 2 * window) {
-        raw = raw.substr(0, window);
-    }
-    for (char c : raw) line += (c == '\t') ? ' ' : c;
-    std::size_t line_chars = 0;
-    for (char c : line) line_chars += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+    const std::vector<std::string> cells = display_cells(f.line_text(begin.line));
+    const std::size_t col = begin.column - 1;
     std::size_t width = 1;
     if (end.line == begin.line && end.column > begin.column) width = end.column - begin.column;
-    else if (end.line != begin.line && line_chars + 1 > begin.column) width = line_chars + 1 - begin.column;
+    else if (end.line != begin.line && cells.size() > col) width = cells.size() - col;
+    constexpr std::size_t window = 100;
+    std::size_t from = 0, to = cells.size();
+    if (cells.size() > window) {
+        from = col > window / 2 ? col - window / 2 : 0;
+        to = std::min(cells.size(), from + window);
+    }
+    std::string line = from > 0 ? "…" : "";
+    for (std::size_t i = from; i < to; ++i) line += cells[i];
+    if (to < cells.size()) line += "…";
+    const std::size_t caret_at = col - from + (from > 0 ? 1 : 0);
+    const std::size_t room = (to > col ? to - col : 0) + (to < cells.size() ? 0 : 1);
+    width = std::max<std::size_t>(1, std::min(width, room));
     const std::string gutter = fmt::format("{:>5}", begin.line);
-    width = std::min<std::size_t>(width, line_chars + 1 > begin.column - shift ? line_chars + 1 - (begin.column - shift) : 1);
-    return fmt::format("{} | {}\n{} | {}{}\n", gutter, line, std::string(gutter.size(), ' '),
-                       std::string(begin.column - 1 - shift, ' '), std::string(width, '^'));
+    return fmt::format("{} | {}\n{} | {}{}\n", gutter, line, std::string(gutter.size(), ' '), std::string(caret_at, ' '),
+                       std::string(width, '^'));
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ struct Diagnostic {
 
 class Diagnostics {
 public:
-    static constexpr std::size_t max_reported = 200;
+    static constexpr std::size_t max_reported = 200;  // more are counted, not printed
 
     Diagnostic& error(std::string code, Range range, std::string message, std::string help = {});
     Diagnostic& warning(std::string code, Range range, std::string message, std::string help = {});

@@ -38,8 +38,7 @@ template <> inline constexpr const char* error_message<exponent_digits> = "expec
 template <> inline constexpr const char* error_message<str_escape_char> =
     "unknown escape sequence; use \\\", \\\\, \\n, \\t, \\{ or \\}";
 template <> inline constexpr const char* error_message<str_interp_close> = "expected `}` to close the interpolation";
-template <> inline constexpr const char* error_message<str_close> =
-    "expected `\"` to end the string (strings end on the same line; write `\\}` for a literal `}`)";
+template <> inline constexpr const char* error_message<str_close> = "expected `\"` to end the string";
 template <> inline constexpr const char* error_message<range_close> = "expected `]` to close the range";
 template <> inline constexpr const char* error_message<type_list_close> = "expected `>` to close `list<…>`";
 template <> inline constexpr const char* error_message<type> = "expected a type";
@@ -70,7 +69,8 @@ template <> inline constexpr const char* error_message<short_code> =
     "expected the behaviour's short code, a string such as \"REM\"";
 template <> inline constexpr const char* error_message<rule_id> = "expected the rule's id, an integer";
 template <> inline constexpr const char* error_message<rule_text> = "expected the rule's text, a string";
-template <> inline constexpr const char* error_message<rule_effect> = "expected `when`, `forbid` or `require`";
+template <> inline constexpr const char* error_message<rule_effect> =
+    "expected `forbid …;` or `require …;` (after at most one `when …;`)";
 template <> inline constexpr const char* error_message<rule_names> = "expected the names of behaviours";
 template <> inline constexpr const char* error_message<feature_kind> =
     "expected a feature kind: categorical, numeric or ignored";

@@ -31,6 +31,9 @@ using pegtl::two;
 
 inline constexpr std::size_t max_nesting = 96;
 inline constexpr std::size_t max_identifier = 128;
+// Long flat chains (`a + b + …`, `x.f.g…`) build tall trees without syntactic nesting; every later
+// pass recurses over the tree, so its height is bounded too.
+inline constexpr std::uint32_t max_expression_height = 400;
 
 // Bounds recursion: `R` may nest at most max_nesting levels deep, so a file of a million `(` is a
 // positioned error instead of a stack overflow.
@@ -49,7 +52,7 @@ struct nest {
             guard(const guard&) = delete;
             guard& operator=(const guard&) = delete;
         } g(in.private_depth);
-        if (in.private_depth > max_nesting)
+        if (in.private_depth > max_nesting + 1)  // the outermost level is not nesting
             throw pegtl::parse_error("nesting is deeper than 96 levels", in);
         return Control<R>::template match<A, M, Action, Control>(in, st...);
     }

@@ -2,6 +2,7 @@
 // tree into the typed AST of ast.hpp. Comments are collected by an action on the side.
 #include "grammar/parser.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
@@ -80,7 +81,15 @@ public:
     ast::Module module(const Node& root) {
         ast::Module m;
         m.file = file_;
-        for (const auto& child : root.children) m.decls.push_back(decl(*child));
+        bool declared = false;
+        for (const auto& child : root.children) {
+            m.decls.push_back(decl(*child));
+            const ast::Decl& d = m.decls.back();
+            if (d.kind != ast::DeclKind::import) declared = true;
+            else if (declared)
+                diags_.error("E0106", d.range, "imports come before the declarations of a file",
+                             "move this import to the top, so that a reader sees what the file builds on");
+        }
         return m;
     }
 
@@ -194,7 +203,7 @@ private:
         ast::ExprPtr acc = expr(at(n, 0));
         for (std::size_t i = 1; i < n.children.size();) {
             std::string op = fixed_op ? std::string(fixed_op) : at(n, i++).string();
-            acc = binary(std::move(op), std::move(acc), expr(at(n, i++)));
+            acc = measured(binary(std::move(op), std::move(acc), expr(at(n, i++))));
         }
         return acc;
     }
@@ -237,12 +246,12 @@ private:
                 auto e = make(ast::ExprKind::field, r);
                 e->name = name(at(s, 0));
                 e->operands.push_back(std::move(acc));
-                acc = std::move(e);
+                acc = measured(std::move(e));
             } else if (s.is_type<g::index_suffix>()) {
                 auto e = make(ast::ExprKind::index, r);
                 e->operands.push_back(std::move(acc));
                 e->operands.push_back(expr(at(s, 0)));
-                acc = std::move(e);
+                acc = measured(std::move(e));
             } else if (const Node* red = find<g::reduce_args>(s)) {
                 auto e = make(ast::ExprKind::reduce, r);
                 e->name = name(at(*red, 0));
@@ -250,18 +259,51 @@ private:
                 e->operands.push_back(expr(at(*red, 1)));
                 if (const Node* w = find<g::reduce_where>(*red)) e->where = expr(at(*w, 0));
                 e->operands.push_back(expr(*red->children.back()));
-                acc = std::move(e);
+                acc = measured(std::move(e));
             } else {  // call
                 auto e = make(ast::ExprKind::call, r);
                 e->operands.push_back(std::move(acc));
                 for (const auto& a : s.children) e->args.push_back(arg(*a));
-                acc = std::move(e);
+                acc = measured(std::move(e));
             }
         }
         return acc;
     }
 
-    ast::ExprPtr expr(const Node& n) {
+    // The height of a finished node, from its children; a tree taller than the limit is cut off
+    // with one error, so that no later pass can overflow the stack on it.
+    ast::ExprPtr measured(ast::ExprPtr e) {
+        std::uint32_t h = 0;
+        auto see = [&](const ast::ExprPtr& c) {
+            if (c) h = std::max(h, c->height);
+        };
+        for (const auto& c : e->operands) see(c);
+        for (const auto& a : e->args) see(a.value);
+        for (const auto& a : e->arms) {
+            see(a.value);
+            for (const auto& p : a.patterns) see(p.literal);
+        }
+        for (const auto& p : e->parts) see(p.expr);
+        see(e->where);
+        e->height = h + 1;
+        if (e->height > g::max_expression_height) {
+            if (!too_tall_) {
+                diags_.error("E0105", e->range,
+                             fmt::format("this expression is too long: more than {} operations inside one another",
+                                         g::max_expression_height),
+                             "split it into several definitions");
+                too_tall_ = true;
+            }
+            return make(ast::ExprKind::none, e->range);
+        }
+        return e;
+    }
+
+    bool too_tall_ = false;
+
+    ast::ExprPtr expr(const Node& n) { return measured(expr_unmeasured(n)); }
+
+    ast::ExprPtr expr_unmeasured(const Node& n) {
         if (n.is_type<g::expr>() || n.is_type<g::coalesce>() || n.is_type<g::or_expr>() ||
             n.is_type<g::and_expr>() || n.is_type<g::compare>() || n.is_type<g::sum>() || n.is_type<g::product>() ||
             n.is_type<g::postfix>()) {
@@ -581,6 +623,56 @@ private:
     }
 };
 
+// A syntax error as PEGTL reports it, made more helpful where the text at the error shows what
+// the author most likely meant.
+struct SyntaxError {
+    std::string message;
+    std::string help;
+    std::uint32_t at;
+};
+
+SyntaxError refine(std::string message, std::string_view text, std::uint32_t at) {
+    SyntaxError e{std::move(message), {}, at};
+    const char c = at < text.size() ? text[at] : '\0';
+    const char next = at + 1 < text.size() ? text[at + 1] : '\0';
+    auto starts = [&](std::string_view word) {
+        if (text.substr(at, word.size()) != word) return false;
+        const std::size_t after = at + word.size();
+        return after >= text.size() || !(std::isalnum(static_cast<unsigned char>(text[after])) || text[after] == '_');
+    };
+    if (e.message.starts_with("expected `;`") || e.message.starts_with("expected `{`") ||
+        e.message.starts_with("expected `then`")) {
+        if (c == '=' && next != '=' && next != '>') {
+            e.help = "to compare two values, write `==`";
+        } else if (e.message.starts_with("expected `;`") && (c == '<' || c == '>' || ((c == '=' || c == '!') && next == '='))) {
+            e.help = "comparisons do not chain: write `a < b and b < c`";
+        }
+    }
+    if (e.message.starts_with("expected `;`") && e.help.empty()) {
+        // A missing `;` is best shown right after the last token, not at the start of the next line.
+        std::uint32_t back = at;
+        while (back > 0 && std::isspace(static_cast<unsigned char>(text[back - 1]))) --back;
+        if (text.substr(back, at - back).find('\n') != std::string_view::npos) e.at = back;
+    }
+    if (e.message == "expected a name") {
+        for (const char* word : {"and", "else", "false", "for", "if", "in", "let", "match", "none", "not", "or", "propose",
+                                 "then", "true"})
+            if (starts(word)) {
+                e.message = fmt::format("`{}` is a reserved word and cannot be a name", word);
+                break;
+            }
+    }
+    if (e.message.starts_with("expected `\"` to end the string")) {
+        if (c == '}') {
+            e.message = "a `}` inside a string must be written `\\}`";
+        } else {
+            e.message = "this string is not closed before the end of the line";
+            e.help = "strings end on the line they start; write `\\n` for a line break";
+        }
+    }
+    return e;
+}
+
 }  // namespace
 
 bool validate_encoding(const SourceSet& sources, std::uint32_t file, Diagnostics& diags) {
@@ -619,11 +711,12 @@ std::optional<ast::Module> parse_module(const SourceSet& sources, std::uint32_t 
         root = pegtl::parse_tree::parse<g::file, selector, comment_action, g::control>(in, comments);
     } catch (const pegtl::parse_error& e) {
         const auto& pos = e.positions().front();
-        const auto at = static_cast<std::uint32_t>(pos.byte);
         const std::string message(e.message());
         const bool depth = message.find("nesting") != std::string::npos;
-        diags.error(depth ? "E0101" : "E0100", Range{file, at, at + (at < src.text().size() ? 1u : 0u)}, message,
-                    depth ? "split the expression into smaller definitions" : "");
+        SyntaxError s = refine(message, src.text(), static_cast<std::uint32_t>(pos.byte));
+        if (depth) s.help = "split the expression into smaller definitions";
+        diags.error(depth ? "E0101" : "E0100", Range{file, s.at, s.at + (s.at < src.text().size() ? 1u : 0u)}, s.message,
+                    s.help);
         return std::nullopt;
     }
     if (!root) {

@@ -15,7 +15,9 @@ LineCol SourceFile::line_col(std::uint32_t offset) const {
     auto it = std::upper_bound(line_starts_.begin(), line_starts_.end(), offset);
     const auto line = static_cast<std::uint32_t>(it - line_starts_.begin());
     std::uint32_t column = 1;
-    for (std::uint32_t i = line_starts_[line - 1]; i < offset; ++i)
+    std::uint32_t from = line_starts_[line - 1];
+    if (line == 1 && text_.starts_with("\xEF\xBB\xBF")) from = std::min<std::uint32_t>(3, offset);  // an invisible BOM
+    for (std::uint32_t i = from; i < offset; ++i)
         if ((static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80) ++column;  // skip UTF-8 continuation bytes
     return {line, column};
 }
@@ -24,6 +26,12 @@ std::string_view SourceFile::line_text(std::uint32_t line) const {
     if (line == 0 || line > line_starts_.size()) return {};
     const std::uint32_t begin = line_starts_[line - 1];
     std::uint32_t end = line < line_starts_.size() ? line_starts_[line] : static_cast<std::uint32_t>(text_.size());
+    const std::uint32_t skip = (line == 1 && text_.starts_with("\xEF\xBB\xBF")) ? 3 : 0;
+    if (end >= begin + skip) return trimmed(begin + skip, end);
+    return {};
+}
+
+std::string_view SourceFile::trimmed(std::uint32_t begin, std::uint32_t end) const {
     while (end > begin && (text_[end - 1] == '\n' || text_[end - 1] == '\r')) --end;
     return std::string_view(text_).substr(begin, end - begin);
 }

@@ -34,6 +34,7 @@ public:
     std::string_view line_text(std::uint32_t line) const;  // without the line break
 
 private:
+    std::string_view trimmed(std::uint32_t begin, std::uint32_t end) const;
     std::string path_;
     std::string text_;
     std::vector<std::uint32_t> line_starts_;

@@ -54,19 +54,25 @@ std::string CheckedProgram::type_name(TypeId t) const {
     return "?";
 }
 
+// Optimal string alignment distance: insertions, deletions, substitutions and transpositions of
+// neighbours (`wiat` is one edit from `wait`).
 std::size_t edit_distance(const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diag = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-            diag = up;
+    const std::size_t n = a.size(), m = b.size();
+    std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+    for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= n; ++i)
+        for (std::size_t j = 1; j <= m; ++j) {
+            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
         }
-    }
-    return row[b.size()];
+    return d[n][m];
+}
+
+std::string with_article(SymbolKind kind) {
+    const std::string word = to_string(kind);
+    const bool vowel = std::string("aeiou").find(word[0]) != std::string::npos;
+    return (vowel ? "an " : "a ") + word;
 }
 
 std::string Checker::did_you_mean(const std::string& name, const std::vector<std::string>& candidates) const {
@@ -150,12 +156,13 @@ void Checker::compute_visibility() {
             for (std::size_t i = 1; i < list.size(); ++i) {
                 const Symbol& first = p_.symbols[list[0]];
                 const Symbol& again = p_.symbols[list[i]];
+                // Rule ids (E0344) and a second `traits` block have their own, clearer errors.
+                if (again.kind == SymbolKind::rule || again.kind == SymbolKind::traits) continue;
                 if (!reported.insert({list[0], list[i]}).second) continue;
-                const char* what = again.kind == SymbolKind::rule ? "rule id" : "name";
-                auto& d = diags_.error("E0301", again.range,
-                                       fmt::format("the {} `{}` is declared twice", what,
-                                                   again.kind == SymbolKind::rule ? again.decl->name.text : name),
-                                       "rename one of them, or import one of the modules `as` an alias");
+                auto& d = diags_.error("E0301", again.range, fmt::format("the name `{}` is declared twice", name),
+                                       first.module == again.module
+                                           ? "rename one of them"
+                                           : "rename one of them, or import one of the modules `as` an alias");
                 d.notes.push_back({first.range, "first declared here"});
             }
         }
@@ -230,6 +237,26 @@ void Checker::declare_types() {
             p_.records[s.index].fields.emplace_back(f.name.text, resolve_type(*f.type, s.module));
         }
     }
+    // A record that contains itself through plain fields could never be built.
+    for (const Symbol& s : p_.symbols) {
+        if (s.kind != SymbolKind::record) continue;
+        std::vector<std::uint32_t> todo{s.index};
+        std::set<std::uint32_t> seen;
+        bool cyclic = false;
+        while (!todo.empty() && !cyclic) {
+            const std::uint32_t r = todo.back();
+            todo.pop_back();
+            for (const auto& [fname, ftype] : p_.records[r].fields) {
+                if (types_.kind(ftype) != TypeKind::record) continue;
+                const std::uint32_t inner = types_.info(ftype).ref;
+                if (inner == s.index) cyclic = true;
+                else if (seen.insert(inner).second) todo.push_back(inner);
+            }
+        }
+        if (cyclic)
+            diags_.error("E0314", s.range, fmt::format("record `{}` contains itself, so no value of it could be built", s.name),
+                         "make the field optional (`T?`) or a list");
+    }
 }
 
 TypeId Checker::resolve_type(const ast::Type& t, std::uint32_t module) {
@@ -255,7 +282,7 @@ TypeId Checker::resolve_type(const ast::Type& t, std::uint32_t module) {
                         names.push_back(s.name);
                 diags_.error("E0310", t.name.range,
                              found.empty() ? fmt::format("unknown type `{}`", t.name.text)
-                                           : fmt::format("`{}` is a {}, not a type", t.name.text, to_string(sym(found[0]).kind)),
+                                           : fmt::format("`{}` is {}, not a type", t.name.text, with_article(sym(found[0]).kind)),
                              did_you_mean(t.name.text, names));
                 return types_.error();
             }
@@ -295,11 +322,14 @@ const ast::Property* Checker::property(const std::vector<ast::Property>& props, 
 void Checker::check_keys(const std::vector<ast::Property>& props, const std::vector<std::string>& allowed,
                          const std::vector<std::string>& required, const std::string& what, Range decl_name) {
     std::map<std::string, Range> seen;
+    std::set<std::string> meant;  // required keys a misspelt property probably meant
     for (const ast::Property& p : props) {
         if (std::find(allowed.begin(), allowed.end(), p.key.text) == allowed.end()) {
             std::string list;
             for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
             std::string help = did_you_mean(p.key.text, allowed);
+            for (const auto& a : allowed)
+                if (!help.empty() && help == did_you_mean(p.key.text, {a})) meant.insert(a);
             diags_.error("E0320", p.key.range, fmt::format("{} has no property `{}`", what, p.key.text),
                          help.empty() ? "the properties are: " + list : help);
         } else if (auto [it, fresh] = seen.emplace(p.key.text, p.key.range); !fresh) {
@@ -307,8 +337,13 @@ void Checker::check_keys(const std::vector<ast::Property>& props, const std::vec
             d.notes.push_back({it->second, "first given here"});
         }
     }
+    std::vector<std::string> missing;
     for (const std::string& r : required)
-        if (!seen.contains(r)) diags_.error("E0322", decl_name, fmt::format("{} needs the property `{}`", what, r));
+        if (!seen.contains(r) && !meant.contains(r)) missing.push_back("`" + r + "`");
+    if (missing.size() == 1)
+        diags_.error("E0322", decl_name, fmt::format("{} needs the property {}", what, missing[0]));
+    else if (!missing.empty())
+        diags_.error("E0322", decl_name, fmt::format("{} needs the properties {}", what, fmt::join(missing, ", ")));
 }
 
 // ---------------------------------------------------------------- symbols, on demand
@@ -339,6 +374,19 @@ void Checker::check_symbol(std::uint32_t index) {
     if (s.kind != SymbolKind::definition && s.kind != SymbolKind::constant && s.kind != SymbolKind::function) {
         s.checked = true;
         check_decl(s);
+        return;
+    }
+    // Definitions are checked on demand, so a chain of definitions each using the next recurses;
+    // bound it like the parser bounds nesting.
+    if (checking_.size() >= max_definition_depth) {
+        if (!too_deep_reported_)
+            diags_.error("E0332", s.range,
+                     fmt::format("definitions refer to one another more than {} deep here (`{}` → `{}` → …)",
+                                 max_definition_depth, sym(checking_.front()).name, sym(checking_[1]).name),
+                     "compute intermediate results in fewer steps");
+        too_deep_reported_ = true;
+        s.type = types_.error();
+        s.checked = true;
         return;
     }
     checking_.push_back(index);
@@ -667,7 +715,7 @@ void Checker::check_governor(Symbol& s) {
             if (x.kind == kind && !lookup_all(s.module, x.name).empty()) names.push_back(x.name);
         diags_.error("E0363", e.range,
                      found.empty() ? fmt::format("unknown {} `{}`", noun, e.name.text)
-                                   : fmt::format("`{}` is a {}, not a {}", e.name.text, to_string(sym(found[0]).kind), noun),
+                                   : fmt::format("`{}` is {}, not a {}", e.name.text, with_article(sym(found[0]).kind), noun),
                      did_you_mean(e.name.text, names));
         return std::nullopt;
     };

@@ -13,6 +13,8 @@
 
 namespace ethos::check {
 
+inline constexpr std::size_t max_definition_depth = 200;
+
 // What an expression may refer to, besides locals and constants.
 enum class Where {
     constant,     // constants, ranges, character values, params' defaults: literals and consts only
@@ -77,6 +79,7 @@ private:
     std::map<const ast::Decl*, std::uint32_t> symbol_of_decl_;
     std::optional<std::uint32_t> traits_symbol_;
     std::map<std::int64_t, std::uint32_t> rule_ids_;
+    bool too_deep_reported_ = false;
 
     // checker.cpp
     void collect();
@@ -119,7 +122,9 @@ public:
     std::uint32_t symbol_of(const ast::Decl& d) const { return symbol_of_decl_.at(&d); }
 };
 
-// Edit distance with a cap, for "did you mean" hints.
+// Edit distance, for "did you mean" hints.
 std::size_t edit_distance(const std::string& a, const std::string& b);
+// "an input", "a def".
+std::string with_article(SymbolKind kind);
 
 }  // namespace ethos::check

@@ -96,10 +96,7 @@ private:
         if (auto t = world_name(n)) return *t;
         auto found = c_.lookup_all(cx_.module, n);
         if (found.empty()) {
-            std::vector<std::string> names = c_.visible_names(cx_.module);
-            for (const Local& l : locals) names.push_back(l.name);
-            if (cx_.candidate) names.push_back("candidate");
-            error("E0300", e.range, fmt::format("unknown name `{}`", n), c_.did_you_mean(n, names));
+            error("E0300", e.range, fmt::format("unknown name `{}`", n), unknown_name_help(n));
             return t_.error();
         }
         const std::uint32_t index = found.front();
@@ -108,10 +105,14 @@ private:
             case SymbolKind::input:
             case SymbolKind::definition:
                 if (cx_.where != Where::governor) {
-                    error("E0381", e.range,
-                          fmt::format("`{}` is a blackboard {}, available only in the governor half", n,
-                                      s.kind == SymbolKind::input ? "input" : "definition"),
-                          cx_.where == Where::function ? "pass it to the function as a parameter" : std::string());
+                    const char* what = s.kind == SymbolKind::input ? "input" : "definition";
+                    if (cx_.where == Where::constant)
+                        error("E0381", e.range,
+                              fmt::format("`{}` is a blackboard {}, which has a value only while the governor decides", n, what),
+                              "a `const`, a range or a character's trait takes literals and other constants; use `def` for a value computed at each decision");
+                    else
+                        error("E0381", e.range, fmt::format("`{}` is a blackboard {}, available only in the governor half", n, what),
+                              cx_.where == Where::function ? "pass it to the function as a parameter" : std::string());
                     return t_.error();
                 }
                 return c_.value_type(index, e.range, cx_);
@@ -132,9 +133,27 @@ private:
                                                         : fmt::format("build one with `{}(field: value, …)`", n));
                 return t_.error();
             default:
-                error("E0385", e.range, fmt::format("`{}` is a {}, not a value", n, to_string(s.kind)));
+                error("E0385", e.range, fmt::format("`{}` is {}, not a value", n, with_article(s.kind)));
                 return t_.error();
         }
+    }
+
+    // What an unknown name probably meant: an enum member written without its enum, a name of a
+    // module imported `as` an alias, or a near spelling.
+    std::string unknown_name_help(const std::string& n) {
+        for (const Symbol& s : c_.out().symbols)
+            if (s.kind == SymbolKind::enumeration && !c_.lookup_all(cx_.module, s.name).empty())
+                for (const auto& m : c_.out().enums[s.index].members)
+                    if (m.name == n) return fmt::format("did you mean `{}.{}`? enum members are written with their enum", s.name, n);
+        for (const Symbol& s : c_.out().symbols)
+            if (s.kind == SymbolKind::alias && s.module == cx_.module)
+                for (const Import& imp : c_.out().program.modules[s.module].imports)
+                    if (imp.decl == s.decl && !c_.lookup_all(imp.module, n).empty())
+                        return fmt::format("`{}` comes from a module imported as `{}`; write `{}.{}`", n, s.name, s.name, n);
+        std::vector<std::string> names = c_.visible_names(cx_.module);
+        for (const Local& l : c_.locals()) names.push_back(l.name);
+        if (cx_.candidate) names.push_back("candidate");
+        return c_.did_you_mean(n, names);
     }
 
     // Params, the current agent's variables and agents, in the scenario half.
@@ -214,7 +233,9 @@ private:
                 return a;
             }
             if (!t_.is_numeric(a)) {
-                error("E0371", l.range, fmt::format("the left operand of `+` must be a number, but this is {}", name_of(a)));
+                error("E0371", l.range, fmt::format("the left operand of `+` must be a number, but this is {}", name_of(a)),
+                      t_.is_optional(a) && t_.is_numeric(t_.strip_optional(a)) ? "it may be `none`: supply a default with `?? 0`"
+                                                                               : std::string());
                 sub(r);
                 return t_.error();
             }
@@ -296,11 +317,14 @@ private:
                     if (s.kind == SymbolKind::behaviour && !c_.lookup_all(cx_.module, s.name).empty() && !covered.contains(s.name))
                         missing.push_back(s.name);
             } else {
-                missing.push_back("_");
+                error("E0393", e.range, fmt::format("a `match` over {} needs a final `_ => …` arm", name_of(base)));
+                return result;
             }
             if (t_.is_optional(subject) && !none_covered) missing.insert(missing.begin(), "none");
             if (!missing.empty())
-                error("E0393", e.range, fmt::format("`match` does not cover {}", fmt::join(missing, ", ")),
+                error("E0393", e.range,
+                      fmt::format("`match` does not cover {}{}", bk == TypeKind::behaviour ? "the behaviours " : "",
+                                  fmt::join(missing, ", ")),
                       "add the missing arms or a final `_ => …` arm");
         }
         return result;
@@ -493,15 +517,19 @@ private:
 
     // Named arguments exactly as listed; returns the value of each in order (null when missing).
     std::vector<const ast::Expr*> named(const ast::Expr& e, const std::string& fname, const std::vector<std::string>& params,
-                                        std::size_t required) {
+                                        std::size_t required, const char* noun = "parameter") {
         std::vector<const ast::Expr*> out(params.size(), nullptr);
         std::size_t next_positional = 0;
+        bool misspelt = false;  // a wrong label explains a missing argument; say it once
         for (const ast::Arg& a : e.args) {
             std::size_t slot = params.size();
             if (a.label) {
                 auto it = std::find(params.begin(), params.end(), a.label->text);
                 if (it == params.end()) {
-                    error("E0397", a.label->range, fmt::format("`{}` has no parameter `{}`", fname, a.label->text),
+                    misspelt = true;
+                    error("E0397", a.label->range,
+                          std::string(noun) == "input" ? fmt::format("there is no blackboard input `{}`", a.label->text)
+                                                       : fmt::format("`{}` has no {} `{}`", fname, noun, a.label->text),
                           c_.did_you_mean(a.label->text, params).empty() ? fmt::format("its parameters are {}", fmt::join(params, ", "))
                                                                         : c_.did_you_mean(a.label->text, params));
                     sub(*a.value);
@@ -521,8 +549,9 @@ private:
             }
             out[slot] = a.value.get();
         }
-        for (std::size_t i = 0; i < required; ++i)
-            if (!out[i]) error("E0399", e.range, fmt::format("`{}` needs its `{}` argument", fname, params[i]));
+        if (!misspelt)
+            for (std::size_t i = 0; i < required; ++i)
+                if (!out[i]) error("E0399", e.range, fmt::format("`{}` needs its `{}` argument", fname, params[i]));
         return out;
     }
 
@@ -549,7 +578,7 @@ private:
             return t_.error();
         }
         error("E0402", callee.range,
-              found.empty() ? fmt::format("unknown function `{}`", f) : fmt::format("`{}` is a {}, not a function", f, to_string(c_.sym(found.front()).kind)),
+              found.empty() ? fmt::format("unknown function `{}`", f) : fmt::format("`{}` is {}, not a function", f, with_article(c_.sym(found.front()).kind)),
               c_.did_you_mean(f, names));
         for (const ast::Arg& a : e.args) sub(*a.value);
         return t_.error();
@@ -797,7 +826,7 @@ private:
                 error("E0412", a.value->range, "`decide` takes the blackboard by name, e.g. `decide(reminder: r)`");
                 return t_.behaviour();
             }
-        auto got = named(e, "decide", inputs, 0);
+        auto got = named(e, "decide", inputs, 0, "input");
         std::vector<std::string> missing;
         for (std::size_t i = 0; i < got.size(); ++i) {
             if (got[i]) want(*got[i], input_types[i], fmt::format("input `{}`", inputs[i]).c_str());
@@ -888,6 +917,7 @@ TypeId Checker::expr(const ast::Expr& e, Context& cx) { return ExprChecker(*this
 
 TypeId Checker::expect_type(const ast::Expr& e, Context& cx, TypeId want, const char* what) {
     const TypeId got = expr(e, cx);
+    if (types_.kind(got) == TypeKind::error) return got;
     if (!types_.assignable(got, want)) {
         std::string help;
         if (types_.is_optional(got) && types_.assignable(types_.strip_optional(got), want))

@@ -2,6 +2,8 @@
 // files that scenarios name. Each file is read and parsed once, however often it is imported.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -153,6 +155,19 @@ private:
             for (std::size_t i = 1; i < d.import_std.size(); ++i) target /= d.import_std[i].text;
             target += ".policy";
             stdlib = true;
+            std::error_code ec;
+            if (!fs::is_regular_file(target, ec)) {
+                std::vector<std::string> available;
+                for (const auto& entry : fs::directory_iterator(options_.stdlib_dir, ec))
+                    if (entry.path().extension() == ".policy") available.push_back("std." + entry.path().stem().string());
+                std::sort(available.begin(), available.end());
+                std::string shown;
+                for (const auto& n : d.import_std) shown += (shown.empty() ? "" : ".") + n.text;
+                diags_.error("E0206", where, fmt::format("there is no standard module `{}`", shown),
+                             available.empty() ? std::string("the standard library was not found; set ETHOS_STDLIB")
+                                               : fmt::format("the standard modules are {}", fmt::join(available, ", ")));
+                return;
+            }
         } else {
             target = base_dir(from) / d.import_path;
         }

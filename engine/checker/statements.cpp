@@ -222,7 +222,9 @@ void Checker::world(Symbol& s) {
                     std::vector<std::string> options{"step"};
                     for (const Symbol& b : p_.symbols)
                         if (b.kind == SymbolKind::behaviour) options.push_back(b.name);
-                    diags_.error("E0435", h.event.range, fmt::format("`on {}`: expected `step` or a behaviour", h.event.text),
+                    diags_.error("E0435", h.event.range,
+                                 fmt::format("`on {}`: there is no behaviour named `{}` (a handler is `on step` or `on <behaviour>`)",
+                                             h.event.text, h.event.text),
                                  did_you_mean(h.event.text, options));
                 }
             }
