@@ -1,7 +1,7 @@
 #include "grammar/formatter.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 namespace ethos {
 namespace {
@@ -25,14 +25,19 @@ int binary_prec(const std::string& op) {
 int prec(const Expr& e) {
     switch (e.kind) {
         case ExprKind::conditional:
-        case ExprKind::let: return p_prefix;
-        case ExprKind::binary: return binary_prec(e.op);
-        case ExprKind::unary: return e.op == "not" ? p_not : p_unary;
+        case ExprKind::let:
+            return p_prefix;
+        case ExprKind::binary:
+            return binary_prec(e.op);
+        case ExprKind::unary:
+            return e.op == "not" ? p_not : p_unary;
         case ExprKind::call:
         case ExprKind::reduce:
         case ExprKind::field:
-        case ExprKind::index: return p_postfix;
-        default: return p_postfix + 1;
+        case ExprKind::index:
+            return p_postfix;
+        default:
+            return p_postfix + 1;
     }
 }
 
@@ -40,13 +45,26 @@ std::string escape(const std::string& text) {
     std::string out;
     for (char c : text) {
         switch (c) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\n': out += "\\n"; break;
-            case '\t': out += "\\t"; break;
-            case '{': out += "\\{"; break;
-            case '}': out += "\\}"; break;
-            default: out += c;
+            case '"':
+                out += "\\\"";
+                break;
+            case '\\':
+                out += "\\\\";
+                break;
+            case '\n':
+                out += "\\n";
+                break;
+            case '\t':
+                out += "\\t";
+                break;
+            case '{':
+                out += "\\{";
+                break;
+            case '}':
+                out += "\\}";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -54,119 +72,162 @@ std::string escape(const std::string& text) {
 
 std::string pad(int level) { return std::string(static_cast<std::size_t>(level * indent_width), ' '); }
 
-std::string expr_text(const Expr& e, int level);
+// Where the layout printer keeps comments; expressions ask it only around match arms, the one
+// multi-line expression.
+struct CommentHook {
+    virtual ~CommentHook() = default;
+    // The comment lines (indented, each ending in a line break) that start before `offset`.
+    virtual std::string before(std::uint32_t offset, int level) = 0;
+    // ` // …` when a comment follows `end` on the same source line, else "".
+    virtual std::string trailing(std::uint32_t end) = 0;
+};
 
-std::string operand(const Expr& e, int min_prec, int level) {
-    std::string s = expr_text(e, level);
-    return prec(e) < min_prec ? "(" + s + ")" : s;
-}
+struct ExprPrinter {
+    CommentHook* hook = nullptr;
 
-std::string string_text(const std::vector<StringPart>& parts, int level) {
-    std::string out = "\"";
-    for (const StringPart& p : parts) out += p.expr ? "{" + expr_text(*p.expr, level) + "}" : escape(p.text);
-    return out + "\"";
-}
-
-std::string args_text(const std::vector<Arg>& args, int level) {
-    std::string out;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        if (i) out += ", ";
-        if (args[i].label) out += args[i].label->text + ": ";
-        out += expr_text(*args[i].value, level);
+    std::string operand(const Expr& e, int min_prec, int level) {
+        std::string s = expr_text(e, level);
+        return prec(e) < min_prec ? "(" + s + ")" : s;
     }
-    return out;
-}
 
-std::string pattern_text(const Pattern& p, int level) {
-    switch (p.kind) {
-        case PatternKind::wildcard: return "_";
-        case PatternKind::none: return "none";
-        case PatternKind::literal: return expr_text(*p.literal, level);
-        case PatternKind::path: {
-            std::string out;
-            for (std::size_t i = 0; i < p.path.size(); ++i) out += (i ? "." : "") + p.path[i].text;
-            return out;
-        }
+    std::string string_text(const std::vector<StringPart>& parts, int level) {
+        std::string out = "\"";
+        for (const StringPart& p : parts) out += p.expr ? "{" + expr_text(*p.expr, level) + "}" : escape(p.text);
+        return out + "\"";
     }
-    return {};
-}
 
-std::string expr_text(const Expr& e, int level) {
-    switch (e.kind) {
-        case ExprKind::integer:
-        case ExprKind::number: return e.spelling;
-        case ExprKind::string: return string_text(e.parts, level);
-        case ExprKind::boolean: return e.bool_value ? "true" : "false";
-        case ExprKind::none: return "none";
-        case ExprKind::name: return e.name.text;
-        case ExprKind::unary: {
-            if (e.op == "not") return "not " + operand(*e.operands[0], p_not, level);
-            std::string inner = operand(*e.operands[0], p_unary, level);
-            return (inner.starts_with("-") ? "- " : "-") + inner;
+    std::string args_text(const std::vector<Arg>& args, int level) {
+        std::string out;
+        for (std::size_t i = 0; i < args.size(); ++i) {
+            if (i) out += ", ";
+            if (args[i].label) out += args[i].label->text + ": ";
+            out += expr_text(*args[i].value, level);
         }
-        case ExprKind::binary: {
-            const int p = binary_prec(e.op);
-            const int left = p == p_compare ? p + 1 : p;
-            return operand(*e.operands[0], left, level) + " " + e.op + " " + operand(*e.operands[1], p + 1, level);
-        }
-        case ExprKind::conditional:
-            return "if " + expr_text(*e.operands[0], level) + " then " + expr_text(*e.operands[1], level) + " else " +
-                   expr_text(*e.operands[2], level);
-        case ExprKind::let:
-            return "let " + e.name.text + " = " + expr_text(*e.operands[0], level) + " in " +
-                   expr_text(*e.operands[1], level);
-        case ExprKind::match: {
-            std::string out = "match " + expr_text(*e.operands[0], level) + " {\n";
-            for (const Arm& arm : e.arms) {
-                out += pad(level + 1);
-                for (std::size_t i = 0; i < arm.patterns.size(); ++i)
-                    out += (i ? " | " : "") + pattern_text(arm.patterns[i], level + 1);
-                out += " => " + expr_text(*arm.value, level + 1) + ",\n";
+        return out;
+    }
+
+    std::string pattern_text(const Pattern& p, int level) {
+        switch (p.kind) {
+            case PatternKind::wildcard:
+                return "_";
+            case PatternKind::none:
+                return "none";
+            case PatternKind::literal:
+                return expr_text(*p.literal, level);
+            case PatternKind::path: {
+                std::string out;
+                for (std::size_t i = 0; i < p.path.size(); ++i) out += (i ? "." : "") + p.path[i].text;
+                return out;
             }
-            return out + pad(level) + "}";
         }
-        case ExprKind::call:
-            return operand(*e.operands[0], p_postfix, level) + "(" + args_text(e.args, level) + ")";
-        case ExprKind::reduce: {
-            std::string out = operand(*e.operands[0], p_postfix, level) + "(" + e.name.text + " in " +
-                              expr_text(*e.operands[1], level);
-            if (e.where) out += " where " + expr_text(*e.where, level);
-            return out + ": " + expr_text(*e.operands[2], level) + ")";
-        }
-        case ExprKind::field: return operand(*e.operands[0], p_postfix, level) + "." + e.name.text;
-        case ExprKind::index:
-            return operand(*e.operands[0], p_postfix, level) + "[" + expr_text(*e.operands[1], level) + "]";
-        case ExprKind::list: {
-            std::string out = "[";
-            for (std::size_t i = 0; i < e.operands.size(); ++i)
-                out += (i ? ", " : "") + expr_text(*e.operands[i], level);
-            return out + "]";
-        }
+        return {};
     }
-    return {};
-}
 
-std::string type_text(const Type& t, int level) {
-    std::string out;
-    switch (t.kind) {
-        case TypeKind::number: out = "number"; break;
-        case TypeKind::integer: out = "int"; break;
-        case TypeKind::boolean: out = "bool"; break;
-        case TypeKind::string: out = "string"; break;
-        case TypeKind::dist: out = "dist"; break;
-        case TypeKind::bin: out = "bin"; break;
-        case TypeKind::behaviour: out = "behaviour"; break;
-        case TypeKind::list: out = "list<" + type_text(*t.element, level) + ">"; break;
-        case TypeKind::named: out = t.name.text; break;
+    std::string expr_text(const Expr& e, int level) {
+        switch (e.kind) {
+            case ExprKind::integer:
+            case ExprKind::number:
+                return e.spelling;
+            case ExprKind::string:
+                return string_text(e.parts, level);
+            case ExprKind::boolean:
+                return e.bool_value ? "true" : "false";
+            case ExprKind::none:
+                return "none";
+            case ExprKind::name:
+                return e.name.text;
+            case ExprKind::unary: {
+                if (e.op == "not") return "not " + operand(*e.operands[0], p_not, level);
+                std::string inner = operand(*e.operands[0], p_unary, level);
+                return (inner.starts_with("-") ? "- " : "-") + inner;
+            }
+            case ExprKind::binary: {
+                const int p = binary_prec(e.op);
+                const int left = p == p_compare ? p + 1 : p;
+                return operand(*e.operands[0], left, level) + " " + e.op + " " + operand(*e.operands[1], p + 1, level);
+            }
+            case ExprKind::conditional:
+                return "if " + expr_text(*e.operands[0], level) + " then " + expr_text(*e.operands[1], level) +
+                       " else " + expr_text(*e.operands[2], level);
+            case ExprKind::let:
+                return "let " + e.name.text + " = " + expr_text(*e.operands[0], level) + " in " +
+                       expr_text(*e.operands[1], level);
+            case ExprKind::match: {
+                std::string out = "match " + expr_text(*e.operands[0], level) + " {\n";
+                for (const Arm& arm : e.arms) {
+                    if (hook) out += hook->before(arm.range.begin, level + 1);
+                    out += pad(level + 1);
+                    for (std::size_t i = 0; i < arm.patterns.size(); ++i)
+                        out += (i ? " | " : "") + pattern_text(arm.patterns[i], level + 1);
+                    out += " => " + expr_text(*arm.value, level + 1) + ",";
+                    if (hook) out += hook->trailing(arm.range.end);
+                    out += "\n";
+                }
+                if (hook) out += hook->before(e.range.end, level + 1);
+                return out + pad(level) + "}";
+            }
+            case ExprKind::call:
+                return operand(*e.operands[0], p_postfix, level) + "(" + args_text(e.args, level) + ")";
+            case ExprKind::reduce: {
+                std::string out = operand(*e.operands[0], p_postfix, level) + "(" + e.name.text + " in " +
+                                  expr_text(*e.operands[1], level);
+                if (e.where) out += " where " + expr_text(*e.where, level);
+                return out + ": " + expr_text(*e.operands[2], level) + ")";
+            }
+            case ExprKind::field:
+                return operand(*e.operands[0], p_postfix, level) + "." + e.name.text;
+            case ExprKind::index:
+                return operand(*e.operands[0], p_postfix, level) + "[" + expr_text(*e.operands[1], level) + "]";
+            case ExprKind::list: {
+                std::string out = "[";
+                for (std::size_t i = 0; i < e.operands.size(); ++i)
+                    out += (i ? ", " : "") + expr_text(*e.operands[i], level);
+                return out + "]";
+            }
+        }
+        return {};
     }
-    if (t.lo) out += " in [" + expr_text(*t.lo, level) + ", " + expr_text(*t.hi, level) + "]";
-    if (t.optional) out += "?";
-    return out;
-}
+
+    std::string type_text(const Type& t, int level) {
+        std::string out;
+        switch (t.kind) {
+            case TypeKind::number:
+                out = "number";
+                break;
+            case TypeKind::integer:
+                out = "int";
+                break;
+            case TypeKind::boolean:
+                out = "bool";
+                break;
+            case TypeKind::string:
+                out = "string";
+                break;
+            case TypeKind::dist:
+                out = "dist";
+                break;
+            case TypeKind::bin:
+                out = "bin";
+                break;
+            case TypeKind::behaviour:
+                out = "behaviour";
+                break;
+            case TypeKind::list:
+                out = "list<" + type_text(*t.element, level) + ">";
+                break;
+            case TypeKind::named:
+                out = t.name.text;
+                break;
+        }
+        if (t.lo) out += " in [" + expr_text(*t.lo, level) + ", " + expr_text(*t.hi, level) + "]";
+        if (t.optional) out += "?";
+        return out;
+    }
+};
 
 // ---------------------------------------------------------------- the layout printer
 
-class Printer {
+class Printer : CommentHook {
 public:
     Printer(const Module& m, const SourceSet& sources) : m_(m), text_(sources.file(m.file).text()) {}
 
@@ -236,7 +297,8 @@ private:
     void item_end(Range r) {
         if (next_comment_ < m_.comments.size()) {
             const Comment& c = m_.comments[next_comment_];
-            if (c.range.begin >= r.end && text_.substr(r.end, c.range.begin - r.end).find('\n') == std::string_view::npos) {
+            if (c.range.begin >= r.end &&
+                text_.substr(r.end, c.range.begin - r.end).find('\n') == std::string_view::npos) {
                 out_ += " " + std::string(comment_text(c));
                 ++next_comment_;
             }
@@ -280,7 +342,35 @@ private:
     static Range item_range(const Feature& f) { return f.range; }
     static Range item_range(const Param& p) { return p.range; }
 
-    std::string ex(const Expr& e, int level) const { return expr_text(e, level); }
+    std::string ex(const Expr& e, int level) {
+        ExprPrinter p{this};
+        return p.expr_text(e, level);
+    }
+    std::string type_text(const Type& t, int level) { return ExprPrinter{}.type_text(t, level); }
+    std::string args_text(const std::vector<Arg>& args, int level) {
+        ExprPrinter p{this};
+        return p.args_text(args, level);
+    }
+
+    std::string before(std::uint32_t offset, int level) override {
+        const std::size_t mark = out_.size();
+        flush_comments(offset, level, last_end_, last_first_);
+        std::string lines = out_.substr(mark);
+        out_.resize(mark);
+        return lines;
+    }
+
+    std::string trailing(std::uint32_t end) override {
+        if (next_comment_ < m_.comments.size()) {
+            const Comment& c = m_.comments[next_comment_];
+            if (c.range.begin >= end && text_.substr(end, c.range.begin - end).find('\n') == std::string_view::npos) {
+                ++next_comment_;
+                last_end_ = c.range.end;
+                return " " + std::string(comment_text(c));
+            }
+        }
+        return {};
+    }
 
     void property(const Property& p, int level) { out_ += p.key.text + ": " + ex(*p.value, level) + ";"; }
 
@@ -289,7 +379,8 @@ private:
             out_ += "{}";
             return;
         }
-        braces(whole, level, [&] { items(body, whole.begin, level + 1, [&](const StmtPtr& s) { stmt(*s, level + 1); }); });
+        braces(whole, level,
+               [&] { items(body, whole.begin, level + 1, [&](const StmtPtr& s) { stmt(*s, level + 1); }); });
     }
 
     bool has_comment_inside(Range r) const {
@@ -320,8 +411,12 @@ private:
                 out_ += "for " + s.name.text + " in " + ex(*s.value, level) + " ";
                 block(s.body, s.range, level);
                 break;
-            case StmtKind::propose: out_ += "propose " + ex(*s.value, level) + ";"; break;
-            case StmtKind::expr: out_ += ex(*s.value, level) + ";"; break;
+            case StmtKind::propose:
+                out_ += "propose " + ex(*s.value, level) + ";";
+                break;
+            case StmtKind::expr:
+                out_ += ex(*s.value, level) + ";";
+                break;
         }
     }
 
@@ -336,7 +431,8 @@ private:
         braces(a.range, level, [&] {
             // Canonical order: variables first, then handlers.
             items(a.vars, a.range.begin, level + 1, [&](const Var& v) {
-                out_ += "var " + v.name.text + ": " + type_text(*v.type, level + 1) + " = " + ex(*v.init, level + 1) + ";";
+                out_ +=
+                    "var " + v.name.text + ": " + type_text(*v.type, level + 1) + " = " + ex(*v.init, level + 1) + ";";
             });
             const std::uint32_t after_vars = a.vars.empty() ? a.range.begin : a.vars.back().range.end;
             items(a.handlers, after_vars, level + 1, [&](const Handler& h) {
@@ -460,9 +556,9 @@ private:
                     std::uint32_t prev = d.range.begin;
                     bool first = true;
                     while (pi < d.properties.size() || fi < d.features.size()) {
-                        const bool take_property = fi >= d.features.size() ||
-                                                   (pi < d.properties.size() &&
-                                                    d.properties[pi].range.begin < d.features[fi].range.begin);
+                        const bool take_property =
+                            fi >= d.features.size() ||
+                            (pi < d.properties.size() && d.properties[pi].range.begin < d.features[fi].range.begin);
                         const Range r = take_property ? d.properties[pi].range : d.features[fi].range;
                         item_start(r, prev, first, level + 1);
                         if (take_property) {
@@ -472,7 +568,8 @@ private:
                             out_ += "feature " + f.name.text + ": " + f.kind.text;
                             if (f.transform) {
                                 out_ += " " + f.transform->text;
-                                if (!f.transform_args.empty()) out_ += "(" + args_text(f.transform_args, level + 1) + ")";
+                                if (!f.transform_args.empty())
+                                    out_ += "(" + args_text(f.transform_args, level + 1) + ")";
                             }
                             out_ += " = " + ex(*f.query, level + 1) + ";";
                         }
@@ -492,7 +589,8 @@ private:
                 out_ += "scenario " + d.name.text + " ";
                 if (!d.doc.empty()) out_ += "\"" + escape(d.doc) + "\" ";
                 braces(d.range, level, [&] {
-                    items(d.items, d.range.begin, level + 1, [&](const ScenarioItem& s) { scenario_item(s, level + 1); });
+                    items(d.items, d.range.begin, level + 1,
+                          [&](const ScenarioItem& s) { scenario_item(s, level + 1); });
                 });
                 break;
         }
@@ -509,7 +607,8 @@ private:
         for (std::size_t i = 0; i < d.params.size(); ++i) entries.push_back({d.params[i].range, 0, i});
         if (d.steps) entries.push_back({d.steps->range, 1, 0});
         for (std::size_t i = 0; i < d.agents.size(); ++i) entries.push_back({d.agents[i].range, 2, i});
-        std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.range.begin < b.range.begin; });
+        std::sort(entries.begin(), entries.end(),
+                  [](const Entry& a, const Entry& b) { return a.range.begin < b.range.begin; });
         std::uint32_t prev = d.range.begin;
         bool first = true;
         for (const Entry& e : entries) {
@@ -533,12 +632,24 @@ private:
 
     void scenario_item(const ScenarioItem& s, int level) {
         switch (s.kind) {
-            case ScenarioItemKind::world: out_ += "world " + s.name.text + ";"; break;
-            case ScenarioItemKind::policy: out_ += "policy \"" + escape(s.text) + "\";"; break;
-            case ScenarioItemKind::character: out_ += "character " + s.name.text + ";"; break;
-            case ScenarioItemKind::set: out_ += "set " + s.name.text + " = " + ex(*s.value, level) + ";"; break;
-            case ScenarioItemKind::steps: out_ += "steps " + ex(*s.value, level) + ";"; break;
-            case ScenarioItemKind::expect: out_ += "expect " + ex(*s.value, level) + ";"; break;
+            case ScenarioItemKind::world:
+                out_ += "world " + s.name.text + ";";
+                break;
+            case ScenarioItemKind::policy:
+                out_ += "policy \"" + escape(s.text) + "\";";
+                break;
+            case ScenarioItemKind::character:
+                out_ += "character " + s.name.text + ";";
+                break;
+            case ScenarioItemKind::set:
+                out_ += "set " + s.name.text + " = " + ex(*s.value, level) + ";";
+                break;
+            case ScenarioItemKind::steps:
+                out_ += "steps " + ex(*s.value, level) + ";";
+                break;
+            case ScenarioItemKind::expect:
+                out_ += "expect " + ex(*s.value, level) + ";";
+                break;
         }
     }
 };
@@ -549,7 +660,7 @@ std::string format_module(const ast::Module& module, const SourceSet& sources) {
     return Printer(module, sources).run();
 }
 
-std::string format_expr(const ast::Expr& expr) { return expr_text(expr, 0); }
-std::string format_type(const ast::Type& type) { return type_text(type, 0); }
+std::string format_expr(const ast::Expr& expr) { return ExprPrinter{}.expr_text(expr, 0); }
+std::string format_type(const ast::Type& type) { return ExprPrinter{}.type_text(type, 0); }
 
 }  // namespace ethos
