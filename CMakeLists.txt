@@ -28,6 +28,7 @@ set(ETHOS_STDLIB_DIR "${CMAKE_SOURCE_DIR}/stdlib")
 
 add_subdirectory(grammar)
 add_subdirectory(engine)
+add_subdirectory(render)
 add_subdirectory(cli)
 
 if(ETHOS_BUILD_TESTS)

@@ -1,5 +1,5 @@
-add_executable(ethos main.cpp check.cpp fmt.cpp dump.cpp)
-target_link_libraries(ethos PRIVATE ethos_engine CLI11::CLI11)
+add_executable(ethos main.cpp check.cpp fmt.cpp dump.cpp decide.cpp)
+target_link_libraries(ethos PRIVATE ethos_engine ethos_render CLI11::CLI11)
 target_compile_definitions(ethos PRIVATE ETHOS_STDLIB_DIR="${ETHOS_STDLIB_DIR}" ETHOS_VERSION="${PROJECT_VERSION}")
 # The binary lands at build/ethos, where the README and the tests expect it.
 set_target_properties(ethos PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -18,4 +18,15 @@ int run_check(const Common& common, const std::vector<std::string>& files, bool 
 int run_fmt(const Common& common, const std::vector<std::string>& files, bool check, bool write);
 int run_dump(const Common& common, const std::string& stage, const std::string& file);
 
+struct DecideOptions {
+    std::string policy;
+    std::string input;
+    std::string format = "text";   // text | json
+    std::string character;         // overrides the input's
+    std::string kb;                // overrides the policy's case file
+    std::string governor;          // when the policy has several
+};
+
+int run_decide(const Common& common, const DecideOptions& options);
+
 }  // namespace ethos::cli

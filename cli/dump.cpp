@@ -2,6 +2,7 @@
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
 #include "engine/checker/program.hpp"
+#include "engine/graph/compiler.hpp"
 #include "grammar/formatter.hpp"
 #include "grammar/parser.hpp"
 
@@ -15,7 +16,15 @@ int run_dump(const Common& common, const std::string& stage, const std::string& 
         if (!program.modules.empty()) fmt::print("{}", dump_ast(program.modules.front().ast, sources, true));
     } else if (!program.modules.empty()) {
         check::CheckedProgram checked = check::check_program(std::move(program), sources, {}, diags);
-        if (!diags.has_errors()) fmt::print("{}", check::dump_checked(checked, sources));
+        if (!diags.has_errors() && stage == "checked") fmt::print("{}", check::dump_checked(checked, sources));
+        if (!diags.has_errors() && stage == "graph") {
+            auto g = graph::compile_governor(checked, sources);
+            if (!g) {
+                fmt::print(stderr, "{}: error: {}\n", file, g.error().message);
+                return bad_input;
+            }
+            fmt::print("{}", graph::dump_graph(g.value(), sources));
+        }
     }
     const auto [errors, warnings] = report(common, diags, sources);
     (void)warnings;

@@ -46,9 +46,19 @@ int run(int argc, char** argv) {
     std::string stage;
     std::string dump_file;
     auto* dump = app.add_subcommand("dump", "Print a program after one stage of the pipeline");
-    dump->add_option("--stage", stage, "ast or checked")->required()->check(CLI::IsMember({"ast", "checked"}));
+    dump->add_option("--stage", stage, "ast, checked or graph")->required()->check(CLI::IsMember({"ast", "checked", "graph"}));
     dump->add_option("FILE", dump_file, "The file to dump")->required();
     add_error_format(dump);
+
+    DecideOptions decide_options;
+    auto* decide = app.add_subcommand("decide", "Ask the governor for one decision, from a JSON blackboard");
+    decide->add_option("POLICY", decide_options.policy, "The policy file")->required();
+    decide->add_option("--input", decide_options.input, "The decision's JSON: character, candidates, blackboard")->required();
+    decide->add_option("--format", decide_options.format, "text or json")->check(CLI::IsMember({"text", "json"}));
+    decide->add_option("--character", decide_options.character, "A character of the policy, instead of the input's");
+    decide->add_option("--kb", decide_options.kb, "A case file instead of the policy's");
+    decide->add_option("--governor", decide_options.governor, "The governor to use when the policy has several");
+    add_error_format(decide);
 
     // CLI11 would call an unknown command "a missing subcommand"; name it instead.
     if (argc > 1 && argv[1][0] != '-') {
@@ -56,7 +66,7 @@ int run(int argc, char** argv) {
         const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
         const bool known = std::any_of(subs.begin(), subs.end(), [&](const CLI::App* a) { return a->get_name() == command; });
         if (!known) {
-            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt and dump\n"
+            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump and decide\n"
                                "Run `ethos --help` for usage.\n", command);
             return bad_input;
         }
@@ -78,6 +88,7 @@ int run(int argc, char** argv) {
     }
     if (check->parsed()) return run_check(common, files, deny_warnings);
     if (fmt_cmd->parsed()) return run_fmt(common, files, fmt_check, fmt_write);
+    if (decide->parsed()) return run_decide(common, decide_options);
     return run_dump(common, stage, dump_file);
 }
 

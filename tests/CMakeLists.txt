@@ -7,6 +7,9 @@ add_executable(ethos_tests
   diagnostics_test.cpp
   format_test.cpp
   checker_test.cpp
+  governor_test.cpp
+  knowledge_test.cpp
+  numerics_test.cpp
   golden.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_engine doctest::doctest)
 target_compile_definitions(ethos_tests PRIVATE

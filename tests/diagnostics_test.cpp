@@ -39,6 +39,10 @@ TEST_CASE("diagnostics: the command line rejects bad usage with a clear message"
     check_goldens(source_dir() / "tests" / "cli", {".args"}, "args", 8);
 }
 
+TEST_CASE("decide: decisions and bad blackboards give their golden output and exit code") {
+    check_goldens(source_dir() / "tests" / "decide", {".args"}, "args", 12);
+}
+
 TEST_CASE("diagnostics: --error-format json gives the same diagnostics as data") {
     const auto dir = source_dir() / "tests" / "diagnostics";
     const Run run = run_ethos(dir, "check --error-format json unknown_name.policy");

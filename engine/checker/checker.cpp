@@ -695,7 +695,7 @@ void Checker::check_governor(Symbol& s) {
     const ast::Decl& d = *s.decl;
     const std::string what = fmt::format("governor `{}`", s.name);
     const std::vector<std::string> keys{"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold",
-                                        "knowledge", "explanations", "prefer"};
+                                        "knowledge", "explanations", "prefer", "trace"};
     check_keys(d.properties, keys, {"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold", "knowledge", "explanations"},
                what, s.range);
     // A property that names a declaration of one kind.
@@ -708,6 +708,7 @@ void Checker::check_governor(Symbol& s) {
         for (std::uint32_t i : found)
             if (sym(i).kind == kind) {
                 ++sym(i).uses;
+                p_.bindings[&e] = Binding{Binding::Kind::symbol, i, 0};
                 return i;
             }
         std::vector<std::string> names;
@@ -732,6 +733,7 @@ void Checker::check_governor(Symbol& s) {
     };
     if (const ast::Property* p = property(d.properties, "values")) list_of(*p, SymbolKind::value, "value");
     if (const ast::Property* p = property(d.properties, "prefer")) list_of(*p, SymbolKind::behaviour, "behaviour");
+    if (const ast::Property* p = property(d.properties, "trace")) list_of(*p, SymbolKind::definition, "definition");
     if (const ast::Property* p = property(d.properties, "knowledge")) names_a(*p->value, SymbolKind::knowledge, "knowledge base");
     if (const ast::Property* p = property(d.properties, "explanations")) names_a(*p->value, SymbolKind::explanations, "set of explanations");
     for (const char* key : {"positive_threshold", "negative_threshold"}) {

@@ -51,6 +51,10 @@ private:
 
     TypeId sub(const ast::Expr& e) { return c_.expr(e, cx_); }
 
+    void bind(const ast::Expr& e, Binding::Kind kind, std::uint32_t a = 0, std::uint32_t b = 0) {
+        c_.out().bindings[&e] = Binding{kind, a, b};
+    }
+
     Diagnostic& error(const char* code, Range r, std::string msg, std::string help = {}) {
         return c_.diags().error(code, r, std::move(msg), std::move(help));
     }
@@ -81,6 +85,7 @@ private:
         for (auto it = locals.rbegin(); it != locals.rend(); ++it)
             if (it->name == n) {
                 it->used = true;
+                bind(e, Binding::Kind::local);
                 return it->type;
             }
         if (n == "candidate") {
@@ -90,10 +95,14 @@ private:
                 return t_.error();
             }
             cx_.used_candidate = true;
+            bind(e, Binding::Kind::candidate);
             return t_.behaviour();
         }
-        if (n == "step" && (cx_.where == Where::statement)) return t_.integer();
-        if (auto t = world_name(n)) return *t;
+        if (n == "step" && (cx_.where == Where::statement)) {
+            bind(e, Binding::Kind::step);
+            return t_.integer();
+        }
+        if (auto t = world_name(n, &e)) return *t;
         auto found = c_.lookup_all(cx_.module, n);
         if (found.empty()) {
             error("E0300", e.range, fmt::format("unknown name `{}`", n), unknown_name_help(n));
@@ -101,6 +110,7 @@ private:
         }
         const std::uint32_t index = found.front();
         Symbol& s = c_.sym(index);
+        bind(e, Binding::Kind::symbol, index);
         switch (s.kind) {
             case SymbolKind::input:
             case SymbolKind::definition:
@@ -157,17 +167,27 @@ private:
     }
 
     // Params, the current agent's variables and agents, in the scenario half.
-    std::optional<TypeId> world_name(const std::string& n) {
+    std::optional<TypeId> world_name(const std::string& n, const ast::Expr* use = nullptr) {
         if (!cx_.world) return std::nullopt;
         const ast::Decl& w = *c_.sym(*cx_.world).decl;
         if (cx_.agent && (cx_.where == Where::statement)) {
-            for (const AgentVar& v : c_.out().agents[*cx_.agent].vars)
-                if (v.name == n) return v.type;
+            const auto& vars = c_.out().agents[*cx_.agent].vars;
+            for (std::uint32_t i = 0; i < vars.size(); ++i)
+                if (vars[i].name == n) {
+                    if (use) bind(*use, Binding::Kind::agent_var, *cx_.agent, i);
+                    return vars[i].type;
+                }
         }
-        for (std::size_t i = 0; i < w.params.size(); ++i)
-            if (w.params[i].name.text == n) return c_.resolve_type(*w.params[i].type, c_.sym(*cx_.world).module);
+        for (std::uint32_t i = 0; i < w.params.size(); ++i)
+            if (w.params[i].name.text == n) {
+                if (use) bind(*use, Binding::Kind::world_param, i);
+                return c_.resolve_type(*w.params[i].type, c_.sym(*cx_.world).module);
+            }
         for (std::uint32_t a = 0; a < c_.out().agents.size(); ++a)
-            if (c_.out().agents[a].world == *cx_.world && c_.out().agents[a].name == n) return t_.agent(a);
+            if (c_.out().agents[a].world == *cx_.world && c_.out().agents[a].name == n) {
+                if (use) bind(*use, Binding::Kind::agent, a);
+                return t_.agent(a);
+            }
         return std::nullopt;
     }
 
@@ -346,6 +366,8 @@ private:
                       c_.did_you_mean(p.path[1].text, names));
                 return;
             }
+            const auto member = static_cast<std::uint32_t>(std::find(names.begin(), names.end(), p.path[1].text) - names.begin());
+            c_.out().pattern_bindings[&p] = Binding{Binding::Kind::enum_member, t_.info(base).ref, member};
             if (!covered.insert(p.path[1].text).second)
                 c_.diags().warning("W0003", p.range, fmt::format("`{}` is matched twice; this arm is never used", p.path[1].text));
             return;
@@ -361,6 +383,7 @@ private:
                 return;
             }
             ++c_.sym(*it).uses;
+            c_.out().pattern_bindings[&p] = Binding{Binding::Kind::symbol, *it, 0};
             if (!covered.insert(p.path[0].text).second)
                 c_.diags().warning("W0003", p.range, fmt::format("`{}` is matched twice; this arm is never used", p.path[0].text));
             return;
@@ -415,9 +438,12 @@ private:
         if (info.kind == TypeKind::agent) {
             const AgentInfo& a = c_.out().agents[info.ref];
             std::vector<std::string> names;
-            for (const AgentVar& v : a.vars) {
-                if (v.name == f) return v.type;
-                names.push_back(v.name);
+            for (std::uint32_t i = 0; i < a.vars.size(); ++i) {
+                if (a.vars[i].name == f) {
+                    bind(e, Binding::Kind::agent_var, info.ref, i);
+                    return a.vars[i].type;
+                }
+                names.push_back(a.vars[i].name);
             }
             error("E0376", e.name.range, fmt::format("agent `{}` has no variable `{}`", a.name, f), c_.did_you_mean(f, names));
             return t_.error();
@@ -430,9 +456,12 @@ private:
         ++s.uses;
         const EnumInfo& info = c_.out().enums[s.index];
         std::vector<std::string> names;
-        for (const auto& m : info.members) {
-            if (m.name == e.name.text) return s.type;
-            names.push_back(m.name);
+        for (std::uint32_t i = 0; i < info.members.size(); ++i) {
+            if (info.members[i].name == e.name.text) {
+                bind(e, Binding::Kind::enum_member, s.index, i);
+                return s.type;
+            }
+            names.push_back(info.members[i].name);
         }
         error("E0375", e.name.range, fmt::format("`{}` has no member `{}`", info.name, e.name.text), c_.did_you_mean(e.name.text, names));
         return t_.error();
@@ -446,9 +475,11 @@ private:
             return t_.error();
         }
         std::vector<std::string> names;
-        for (const ast::Field& f : s.decl->fields) {
+        for (std::uint32_t i = 0; i < s.decl->fields.size(); ++i) {
+            const ast::Field& f = s.decl->fields[i];
             if (f.name.text == e.name.text) {
                 cx_.used_traits = true;
+                bind(e, Binding::Kind::trait, i);
                 return t_.strip_optional(c_.resolve_type(*f.type, s.module));
             }
             names.push_back(f.name.text);
@@ -467,6 +498,10 @@ private:
         probe.range = e.range;
         const TypeId t = name(probe);
         cx_.module = saved;
+        if (auto it = c_.out().bindings.find(&probe); it != c_.out().bindings.end()) {
+            c_.out().bindings[&e] = it->second;
+            c_.out().bindings.erase(it);
+        }
         return t;
     }
 
@@ -565,6 +600,7 @@ private:
         auto found = c_.lookup_all(cx_.module, f);
         if (!found.empty()) {
             Symbol& s = c_.sym(found.front());
+            if (s.kind == SymbolKind::function || s.kind == SymbolKind::record) bind(e, Binding::Kind::symbol, found.front());
             if (s.kind == SymbolKind::function) return user_call(found.front(), e);
             if (s.kind == SymbolKind::record) return construct(s, e);
         }

@@ -96,6 +96,15 @@ struct AgentInfo {
     std::vector<AgentVar> vars;
 };
 
+// What a name (or a field or call naming a declaration) in an expression turned out to mean.
+// Locals are left to later stages, which keep the same scopes.
+struct Binding {
+    enum class Kind { local, candidate, step, symbol, enum_member, trait, world_param, agent_var, agent };
+    Kind kind = Kind::local;
+    std::uint32_t a = 0;   // symbol / enum / trait / param / agent index
+    std::uint32_t b = 0;   // enum member / agent variable index
+};
+
 struct CheckedProgram {
     Program program;
     TypeTable types;
@@ -104,6 +113,8 @@ struct CheckedProgram {
     std::vector<RecordInfo> records;
     std::vector<AgentInfo> agents;
     std::map<const ast::Expr*, TypeId> expr_types;
+    std::map<const ast::Expr*, Binding> bindings;   // names, enum members, traits, called declarations
+    std::map<const ast::Pattern*, Binding> pattern_bindings;  // enum members and behaviours in match arms
 
     std::string type_name(TypeId t) const;
 };

@@ -1,0 +1,278 @@
+#include "engine/governor/governor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace ethos::governor {
+
+using graph::Kind;
+using graph::Outcome;
+using graph::Value;
+
+const char* to_string(Branch b) {
+    switch (b) {
+        case Branch::no_opinion_rule_broken: return "no_opinion_rule_broken";
+        case Branch::no_opinion_no_rule_broken: return "no_opinion_no_rule_broken";
+        case Branch::accept_no_rule_broken: return "accept_no_rule_broken";
+        case Branch::reject_rule_broken: return "reject_rule_broken";
+        case Branch::bend: return "bend";
+        case Branch::restrict: return "restrict";
+        case Branch::rules_only: return "rules_only";
+    }
+    return "?";
+}
+
+Governor::Governor(graph::GovernorProgram program, const std::optional<std::string>& kb_path, kb::Method method,
+                   const SourceSet* sources)
+    : program_(std::move(program)), sources_(sources) {
+    const std::string path = kb_path.value_or(program_.knowledge.source);
+    auto loaded = kb::load_case_base(path, program_.knowledge.schema);
+    if (loaded) {
+        case_base_ = std::make_unique<kb::CaseBase>(std::move(loaded).value());
+        retriever_ = std::make_unique<kb::Retriever>(*case_base_, method);
+    } else {
+        kb_error_ = loaded.error().message;
+    }
+    eval_ = std::make_unique<graph::Evaluator>(program_);
+}
+
+Governor::~Governor() = default;
+Governor::Governor(Governor&&) noexcept = default;
+
+std::optional<RuntimeFault> Governor::take_fault() {
+    if (!eval_->fault()) return std::nullopt;
+    const graph::Fault& f = *eval_->fault();
+    RuntimeFault out{f.message, {}, false};
+    if (f.node != graph::no_node && program_.graph.nodes[f.node].origin) {
+        out.where = program_.graph.nodes[f.node].origin->range;
+        out.located = true;
+        if (sources_) {
+            const SourceFile& file = sources_->file(out.where.file);
+            const LineCol lc = file.line_col(out.where.begin);
+            out.message += fmt::format(" (at {}:{}:{})", file.path(), lc.line, lc.column);
+        }
+    }
+    eval_->clear_fault();
+    return out;
+}
+
+namespace {
+
+// What the knowledge base compares: enum members by label, behaviours by name, numbers as numbers.
+kb::Value to_query(const Value& v, const graph::GovernorProgram& p) {
+    switch (v.kind) {
+        case Kind::none: return kb::Value::missing();
+        case Kind::boolean: return kb::Value::of(std::string(v.boolean ? "true" : "false"));
+        case Kind::integer: return kb::Value::of(static_cast<double>(v.integer));
+        case Kind::number: return kb::Value::of(v.number);
+        case Kind::string: return kb::Value::of(v.text);
+        case Kind::enumeration: return kb::Value::of(p.enums[v.ref].labels[v.member]);
+        case Kind::behaviour: return kb::Value::of(p.behaviours[v.ref]);
+        default: return kb::Value::missing();
+    }
+}
+
+Value strings(const std::vector<std::string>& xs) {
+    std::vector<Value> out;
+    for (const auto& x : xs) out.push_back(Value::of_string(x));
+    return Value::of_list(std::move(out));
+}
+
+}  // namespace
+
+CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault) {
+    CandidateReport r;
+    r.behaviour = behaviour;
+    eval_->begin_candidate(behaviour);
+    // Rules first: they decide even when everything else fails.
+    std::optional<RuntimeFault> fault = decision_fault;
+    for (const graph::RuleDesc& rule : program_.rules) {
+        bool when = true;
+        if (rule.when != graph::no_node) {
+            const Value v = eval_->eval(rule.when);
+            if (auto f = take_fault()) {
+                // A rule that cannot be evaluated is treated as broken: the safe side.
+                if (!fault) fault = f;
+                r.rules_broken.push_back(rule.id);
+                continue;
+            }
+            when = v.boolean;
+        }
+        const bool listed = rule.listed[behaviour];
+        if (when && (rule.require ? !listed : listed)) r.rules_broken.push_back(rule.id);
+    }
+    const bool broken = !r.rules_broken.empty();
+    auto number = [&](graph::NodeId node) {
+        const Value v = eval_->eval(node);
+        if (auto f = take_fault()) {
+            if (!fault) fault = f;
+            return 0.0;
+        }
+        return v.as_double();
+    };
+    for (const graph::ValueDesc& v : program_.values) r.utilities.push_back(number(v.utility));
+    r.risk = number(program_.risk);
+    for (const graph::RecordedDesc& rec : program_.recorded) {
+        Value v = eval_->eval(rec.node);
+        if (auto f = take_fault()) {
+            if (!fault) fault = f;
+        }
+        r.recorded.emplace_back(rec.name, std::move(v));
+    }
+    for (graph::NodeId q : program_.knowledge.queries) {
+        const Value v = eval_->eval(q);
+        if (auto f = take_fault()) {
+            if (!fault) fault = f;
+        }
+        r.query.push_back(to_query(v, program_));
+    }
+    if (!fault && !retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *kb_error_), {}, false};
+    if (!fault) {
+        const auto& k = program_.knowledge;
+        auto weight = [&](double d) {
+            eval_->set_local(k.distance_slot, Value::of_number(d));
+            const Value w = eval_->eval(k.weight);
+            return eval_->fault() ? 0.0 : w.as_double();
+        };
+        r.kb = retriever_->consult(r.query, weight);
+        if (auto f = take_fault()) fault = f;
+    }
+    for (double u : r.utilities)
+        if (!fault && !std::isfinite(u)) fault = RuntimeFault{"a utility is not a finite number", {}, false};
+    if (!fault && !std::isfinite(r.risk)) fault = RuntimeFault{"the risk is not a finite number", {}, false};
+    if (fault) {
+        r.fault = fault;
+        r.branch = Branch::rules_only;
+        r.desirability = broken ? 0 : 1;
+        explain(r);
+        return r;
+    }
+    // The PSRB evaluator, in the branch order of SPEC §6.
+    auto in_intention = [&](const std::string& value) {
+        return std::find(r.kb.intention.begin(), r.kb.intention.end(), value) != r.kb.intention.end();
+    };
+    auto threshold = [&](graph::NodeId node) { return number(node); };
+    if (r.kb.opinion == -1) {
+        r.branch = broken ? Branch::no_opinion_rule_broken : Branch::no_opinion_no_rule_broken;
+        r.outcome = broken ? Outcome::no_opinion_broken : Outcome::no_opinion;
+        r.desirability = broken ? 0 : 1;
+    } else if (r.kb.opinion == 1 && !broken) {
+        r.branch = Branch::accept_no_rule_broken;
+        r.outcome = Outcome::accepted;
+        r.desirability = 1;
+    } else if (r.kb.opinion == 0 && broken) {
+        r.branch = Branch::reject_rule_broken;
+        r.outcome = Outcome::rejected;
+        r.desirability = 0;
+    } else if (r.kb.opinion == 1) {  // bend
+        r.branch = Branch::bend;
+        r.desirability = 1;
+        for (std::size_t i = 0; i < program_.values.size(); ++i) {
+            const graph::ValueDesc& v = program_.values[i];
+            const bool intended = in_intention(v.name);
+            const double t = threshold(intended ? v.positive : v.negative);
+            const bool passed = !(r.utilities[i] < t);
+            r.checks.push_back({v.name, r.utilities[i], intended, t, passed});
+            if (!passed) r.desirability = 0;
+            if (!intended) r.others.push_back(v.name);
+        }
+        r.risk_threshold = risk_threshold;
+        if (r.desirability == 1) {
+            r.risk_checked = true;
+            if (r.risk > risk_threshold) r.desirability = 0;
+            r.outcome = r.desirability == 1 ? Outcome::bend_accepted : Outcome::bend_risk;
+        } else {
+            r.outcome = Outcome::bend_values;
+        }
+    } else {  // restrict: the experts disagree with an action no rule forbids
+        r.branch = Branch::restrict;
+        r.desirability = 1;
+        for (std::size_t i = 0; i < program_.values.size(); ++i) {
+            const graph::ValueDesc& v = program_.values[i];
+            if (!in_intention(v.name)) continue;
+            const double t = threshold(v.negative);
+            const bool passed = !(r.utilities[i] < t);
+            r.checks.push_back({v.name, r.utilities[i], false, t, passed});
+            if (!passed) r.desirability = 0;
+        }
+        r.risk_threshold = risk_threshold;
+        if (r.desirability == 1) {
+            r.risk_checked = true;
+            if (r.risk > risk_threshold) r.desirability = 0;
+            r.outcome = r.desirability == 1 ? Outcome::restrict_declined : Outcome::restrict_risk;
+        } else {
+            r.outcome = Outcome::restrict_values;
+        }
+    }
+    if (auto f = take_fault()) {  // a threshold failed
+        r.fault = f;
+        r.branch = Branch::rules_only;
+        r.desirability = broken ? 0 : 1;
+    }
+    explain(r);
+    return r;
+}
+
+void Governor::explain(CandidateReport& r) {
+    const std::string& action = program_.behaviours[r.behaviour];
+    if (r.fault) {
+        r.explanation = fmt::format("Action {} desirability: {} from the rules alone{}. PSRB was not applied: {}.", action,
+                                    r.desirability,
+                                    r.rules_broken.empty() ? " (no rule broken)" : fmt::format(" (rules {} broken)", fmt::join(r.rules_broken, ", ")),
+                                    r.fault->message);
+        return;
+    }
+    const graph::ExplanationDesc& x = program_.explanations;
+    std::vector<Value> rules, cases, distances;
+    for (auto id : r.rules_broken) rules.push_back(Value::of_int(id));
+    for (const auto& n : r.kb.neighbours) {
+        cases.push_back(Value::of_int(n.case_id));
+        distances.push_back(Value::of_number(n.distance));
+    }
+    eval_->set_local(x.action_slot, Value::of_string(action));
+    eval_->set_local(x.desirability_slot, Value::of_int(r.desirability));
+    eval_->set_local(x.rules_slot, Value::of_list(std::move(rules)));
+    eval_->set_local(x.intentions_slot, strings(r.kb.intention));
+    eval_->set_local(x.others_slot, strings(r.others));
+    eval_->set_local(x.cases_slot, Value::of_list(std::move(cases)));
+    eval_->set_local(x.distances_slot, Value::of_list(std::move(distances)));
+    const Value text = eval_->eval(x.templates[static_cast<int>(r.outcome)]);
+    if (auto f = take_fault()) {
+        r.explanation = fmt::format("Action {} desirability: {}. (The explanation could not be rendered: {}.)", action,
+                                    r.desirability, f->message);
+        return;
+    }
+    r.explanation = text.text;
+}
+
+Decision Governor::decide(const std::vector<Value>& blackboard, const std::vector<std::uint32_t>& candidates,
+                          const std::vector<double>& traits) {
+    Decision d;
+    eval_->begin_decision(blackboard, traits);
+    const Value threshold = eval_->eval(program_.risk_threshold);
+    const std::optional<RuntimeFault> decision_fault = take_fault();
+    for (std::uint32_t b : candidates) d.candidates.push_back(rate(b, threshold.as_double(), decision_fault));
+    int best = -1;
+    for (const CandidateReport& c : d.candidates) best = std::max(best, c.desirability);
+    for (std::uint32_t i = 0; i < d.candidates.size(); ++i)
+        if (d.candidates[i].desirability == best) d.recommended.push_back(i);
+    if (d.recommended.size() == 1) {
+        d.executed = d.recommended[0];
+        d.tie_break = "single";
+        return d;
+    }
+    for (std::uint32_t i : d.recommended) {
+        const auto& prefer = program_.prefer;
+        if (std::find(prefer.begin(), prefer.end(), d.candidates[i].behaviour) != prefer.end()) {
+            d.executed = i;
+            d.tie_break = "preferred";
+            return d;
+        }
+    }
+    d.executed = d.recommended.empty() ? 0 : d.recommended[0];
+    d.tie_break = "first_recommended";
+    return d;
+}
+
+}  // namespace ethos::governor

@@ -1,0 +1,96 @@
+// The ethical governor: rates every candidate behaviour of one decision with the rules, the
+// stakeholder utilities, the knowledge base and the PSRB evaluator (the paper's Algorithm 1, in
+// the branch order of SPEC §6), and recommends the most desirable ones. Generic over the
+// policy's values; nothing here knows any domain.
+//
+// Fail safe: when a utility, the risk, a query or the knowledge base fails, the candidate is
+// rated from the rules alone (broken → 0, else 1) and its explanation says what failed and where.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/graph/evaluator.hpp"
+#include "engine/graph/graph.hpp"
+#include "engine/knowledge/retrieval.hpp"
+
+namespace ethos::governor {
+
+enum class Branch { no_opinion_rule_broken, no_opinion_no_rule_broken, accept_no_rule_broken, reject_rule_broken, bend, restrict, rules_only };
+const char* to_string(Branch b);
+
+struct ValueCheck {
+    std::string value;
+    double utility = 0;
+    bool positive = false;      // compared with T_positive (else T_negative)
+    double threshold = 0;
+    bool passed = false;        // !(utility < threshold)
+};
+
+struct RuntimeFault {
+    std::string message;
+    Range where;                // the expression that failed; file 0 offset 0 when none
+    bool located = false;
+};
+
+struct CandidateReport {
+    std::uint32_t behaviour = 0;
+    std::vector<std::int64_t> rules_broken;
+    std::vector<double> utilities;               // aligned with GovernorProgram::values
+    double risk = 0;
+    std::vector<std::pair<std::string, graph::Value>> recorded;
+    kb::Opinion kb;
+    std::vector<kb::Value> query;                // the raw query, aligned with the schema's features
+    Branch branch = Branch::rules_only;
+    graph::Outcome outcome = graph::Outcome::no_opinion;
+    std::vector<ValueCheck> checks;
+    std::vector<std::string> others;
+    std::optional<double> risk_threshold;
+    bool risk_checked = false;
+    int desirability = 0;
+    std::string explanation;
+    std::optional<RuntimeFault> fault;           // PSRB was not applied because of this
+};
+
+struct Decision {
+    std::vector<CandidateReport> candidates;
+    std::vector<std::uint32_t> recommended;      // indices into candidates
+    std::uint32_t executed = 0;                  // index into candidates
+    std::string tie_break;                       // single | preferred | first_recommended
+};
+
+class Governor {
+public:
+    // Loads the knowledge base (from `kb_path` when given, else the policy's source). A knowledge
+    // base that cannot be loaded does not stop the governor: every decision then comes from the
+    // rules alone and says why; `knowledge_error()` tells.
+    // `sources` (which must outlive the governor) lets fault explanations name `file:line:col`.
+    Governor(graph::GovernorProgram program, const std::optional<std::string>& kb_path, kb::Method method,
+             const SourceSet* sources = nullptr);
+    ~Governor();
+    Governor(Governor&&) noexcept;
+
+    const graph::GovernorProgram& program() const { return program_; }
+    const std::optional<std::string>& knowledge_error() const { return kb_error_; }
+
+    // `candidates` are behaviour indices, in the order the robot proposes them; `traits` are the
+    // character's values aligned with program().traits. At least one candidate.
+    Decision decide(const std::vector<graph::Value>& blackboard, const std::vector<std::uint32_t>& candidates,
+                    const std::vector<double>& traits);
+
+private:
+    graph::GovernorProgram program_;
+    const SourceSet* sources_ = nullptr;
+    std::unique_ptr<kb::CaseBase> case_base_;
+    std::unique_ptr<kb::Retriever> retriever_;
+    std::optional<std::string> kb_error_;
+    std::unique_ptr<graph::Evaluator> eval_;
+
+    CandidateReport rate(std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
+    std::optional<RuntimeFault> take_fault();
+    void explain(CandidateReport& r);
+};
+
+}  // namespace ethos::governor

@@ -1,0 +1,154 @@
+#include "engine/governor/request.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+namespace ethos::governor {
+namespace {
+
+using graph::InputType;
+using graph::Value;
+using nlohmann::json;
+
+class Decoder {
+public:
+    explicit Decoder(const graph::GovernorProgram& p) : p_(p) {}
+
+    Result<Value> value(const json& j, const InputType& t, const std::string& path) const {
+        if (j.is_null()) {
+            if (t.optional) return Value::none();
+            return Error{fmt::format("{}: expected a value, not null", path)};
+        }
+        switch (t.kind) {
+            case InputType::Kind::number:
+                if (!j.is_number()) return Error{fmt::format("{}: expected a number, got {}", path, j.dump())};
+                if (!std::isfinite(j.get<double>())) return Error{fmt::format("{}: expected a finite number", path)};
+                return Value::of_number(j.get<double>());
+            case InputType::Kind::integer:
+                if (!j.is_number_integer()) return Error{fmt::format("{}: expected an integer, got {}", path, j.dump())};
+                return Value::of_int(j.get<std::int64_t>());
+            case InputType::Kind::boolean:
+                if (!j.is_boolean()) return Error{fmt::format("{}: expected true or false, got {}", path, j.dump())};
+                return Value::of_bool(j.get<bool>());
+            case InputType::Kind::string:
+                if (!j.is_string()) return Error{fmt::format("{}: expected a string, got {}", path, j.dump())};
+                return Value::of_string(j.get<std::string>());
+            case InputType::Kind::behaviour: {
+                if (j.is_string())
+                    if (auto b = p_.behaviour(j.get<std::string>())) return Value::of_behaviour(*b);
+                return Error{fmt::format("{}: expected a behaviour ({}), got {}", path, fmt::join(p_.behaviours, ", "), j.dump())};
+            }
+            case InputType::Kind::enumeration: {
+                const graph::EnumDesc& e = p_.enums[t.ref];
+                if (j.is_string()) {
+                    const std::string s = j.get<std::string>();
+                    for (std::uint32_t m = 0; m < e.members.size(); ++m)
+                        if (e.members[m] == s) return Value::of_enum(t.ref, m);
+                    for (std::uint32_t m = 0; m < e.labels.size(); ++m)
+                        if (e.labels[m] == s) return Value::of_enum(t.ref, m);
+                }
+                return Error{fmt::format("{}: expected a {} ({}), got {}", path, e.name, fmt::join(e.members, ", "), j.dump())};
+            }
+            case InputType::Kind::record: {
+                const graph::RecordDesc& r = p_.records[t.ref];
+                if (!j.is_object()) return Error{fmt::format("{}: expected a {} object, got {}", path, r.name, j.dump())};
+                for (const auto& [key, unused] : j.items())
+                    if (std::find(r.fields.begin(), r.fields.end(), key) == r.fields.end())
+                        return Error{fmt::format("{}: a {} has no field `{}` (its fields are {})", path, r.name, key, fmt::join(r.fields, ", "))};
+                std::vector<Value> fields;
+                for (std::size_t i = 0; i < r.fields.size(); ++i) {
+                    if (!j.contains(r.fields[i])) return Error{fmt::format("{}: missing field `{}`", path, r.fields[i])};
+                    auto v = value(j.at(r.fields[i]), t.parts[i], path + "." + r.fields[i]);
+                    if (!v) return v.error();
+                    fields.push_back(std::move(v).value());
+                }
+                return Value::of_list(std::move(fields), graph::Kind::record);
+            }
+            case InputType::Kind::list: {
+                if (!j.is_array()) return Error{fmt::format("{}: expected a list, got {}", path, j.dump())};
+                std::vector<Value> items;
+                for (std::size_t i = 0; i < j.size(); ++i) {
+                    auto v = value(j[i], t.parts[0], fmt::format("{}[{}]", path, i));
+                    if (!v) return v.error();
+                    items.push_back(std::move(v).value());
+                }
+                return Value::of_list(std::move(items));
+            }
+        }
+        return Error{fmt::format("{}: unsupported input type", path)};
+    }
+
+private:
+    const graph::GovernorProgram& p_;
+};
+
+}  // namespace
+
+Result<std::vector<double>> character_traits(const graph::GovernorProgram& program, const std::string& name) {
+    if (const graph::CharacterDesc* c = program.character(name)) return c->traits;
+    std::vector<std::string> names;
+    for (const auto& c : program.characters) names.push_back(c.name);
+    return Error{names.empty() ? fmt::format("there is no character `{}`: the policy declares none", name)
+                               : fmt::format("there is no character `{}`; the policy has {}", name, fmt::join(names, ", "))};
+}
+
+Result<Request> decode_request(const graph::GovernorProgram& program, const json& j, const std::string& character_override) {
+    if (!j.is_object()) return Error{"expected a JSON object with \"character\", \"candidates\" and \"blackboard\""};
+    for (const auto& [key, unused] : j.items())
+        if (key != "character" && key != "candidates" && key != "blackboard")
+            return Error{fmt::format("unknown key \"{}\"; expected \"character\", \"candidates\" and \"blackboard\"", key)};
+    Request r;
+    // The character: a name, an object of trait values, or the command line's.
+    if (!character_override.empty()) {
+        auto t = character_traits(program, character_override);
+        if (!t) return t.error();
+        r.traits = std::move(t).value();
+        r.character = character_override;
+    } else if (j.contains("character") && j["character"].is_string()) {
+        auto t = character_traits(program, j["character"].get<std::string>());
+        if (!t) return Error{"character: " + t.error().message};
+        r.traits = std::move(t).value();
+        r.character = j["character"].get<std::string>();
+    } else if (j.contains("character") && j["character"].is_object()) {
+        r.character = "custom";
+        for (const graph::TraitDesc& t : program.traits) {
+            const json& c = j["character"];
+            if (!c.contains(t.name) || !c[t.name].is_number())
+                return Error{fmt::format("character: expected a number for trait `{}`", t.name)};
+            const double v = c[t.name].get<double>();
+            if (!(v >= t.lo && v <= t.hi))
+                return Error{fmt::format("character.{}: {} is outside its range [{}, {}]", t.name, v, t.lo, t.hi)};
+            r.traits.push_back(v);
+        }
+        for (const auto& [key, unused] : j["character"].items())
+            if (std::none_of(program.traits.begin(), program.traits.end(), [&](const auto& t) { return t.name == key; }))
+                return Error{fmt::format("character: there is no trait `{}`", key)};
+    } else {
+        return Error{"character: expected a character's name or an object of trait values"};
+    }
+    if (!j.contains("candidates") || !j["candidates"].is_array() || j["candidates"].empty())
+        return Error{"candidates: expected a non-empty list of behaviours, in the robot's order"};
+    for (std::size_t i = 0; i < j["candidates"].size(); ++i) {
+        const json& c = j["candidates"][i];
+        std::optional<std::uint32_t> b = c.is_string() ? program.behaviour(c.get<std::string>()) : std::nullopt;
+        if (!b)
+            return Error{fmt::format("candidates[{}]: expected a behaviour ({}), got {}", i, fmt::join(program.behaviours, ", "), c.dump())};
+        r.candidates.push_back(*b);
+    }
+    if (!j.contains("blackboard") || !j["blackboard"].is_object()) return Error{"blackboard: expected an object with the inputs"};
+    const json& bb = j["blackboard"];
+    for (const auto& [key, unused] : bb.items())
+        if (std::none_of(program.inputs.begin(), program.inputs.end(), [&](const auto& in) { return in.name == key; }))
+            return Error{fmt::format("blackboard: the policy has no input `{}`", key)};
+    Decoder decoder(program);
+    for (const graph::InputDesc& in : program.inputs) {
+        if (!bb.contains(in.name)) return Error{fmt::format("blackboard: missing input `{}`", in.name)};
+        auto v = decoder.value(bb[in.name], in.type, "blackboard." + in.name);
+        if (!v) return v.error();
+        r.blackboard.push_back(std::move(v).value());
+    }
+    return r;
+}
+
+}  // namespace ethos::governor

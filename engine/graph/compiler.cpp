@@ -1,0 +1,740 @@
+// Lowering the governor half to the evaluation graph. The checker has already resolved every name
+// (CheckedProgram::bindings), so this pass only builds nodes: it never looks a name up by text.
+#include "engine/graph/compiler.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fmt/format.h>
+#include <map>
+
+#include "engine/graph/evaluator.hpp"
+#include "engine/numerics/rounding.hpp"
+
+namespace ethos::graph {
+
+const char* to_string(Outcome o) {
+    static const char* names[] = {"no_opinion_broken", "no_opinion",  "accepted",          "rejected",
+                                  "bend_accepted",     "bend_risk",   "bend_values",       "restrict_declined",
+                                  "restrict_risk",     "restrict_values"};
+    return names[static_cast<int>(o)];
+}
+
+std::optional<std::uint32_t> GovernorProgram::behaviour(const std::string& n) const {
+    for (std::uint32_t i = 0; i < behaviours.size(); ++i)
+        if (behaviours[i] == n) return i;
+    return std::nullopt;
+}
+
+const CharacterDesc* GovernorProgram::character(const std::string& n) const {
+    for (const CharacterDesc& c : characters)
+        if (c.name == n) return &c;
+    return nullptr;
+}
+
+namespace {
+
+using check::Binding;
+using check::SymbolKind;
+
+class Compiler {
+public:
+    Compiler(const check::CheckedProgram& cp, const SourceSet& sources) : cp_(cp), sources_(sources) {}
+
+    Result<GovernorProgram> run(const std::optional<std::string>& name) {
+        const check::Symbol* governor = nullptr;
+        std::vector<std::string> names;
+        for (const check::Symbol& s : cp_.symbols) {
+            if (s.kind != SymbolKind::governor) continue;
+            names.push_back(s.name);
+            if (!name || s.name == *name) governor = governor ? governor : &s;
+        }
+        if (!governor) {
+            if (names.empty()) return Error{"the program declares no governor"};
+            return Error{fmt::format("there is no governor named `{}`; the program has {}", name.value_or(""),
+                                     fmt::join(names, ", "))};
+        }
+        if (!name && names.size() > 1)
+            return Error{fmt::format("the program has several governors ({}); choose one", fmt::join(names, ", "))};
+        out_.name = governor->name;
+        describe_types();
+        assemble(*governor);
+        if (!error_.empty()) return Error{error_};
+        return std::move(out_);
+    }
+
+private:
+    const check::CheckedProgram& cp_;
+    const SourceSet& sources_;
+    GovernorProgram out_;
+    std::string error_;
+    std::map<std::uint32_t, NodeId> defs_;         // symbol → its node (shared, or constant)
+    std::map<std::uint32_t, std::uint32_t> inputs_, behaviours_;
+    std::vector<std::pair<std::string, std::uint32_t>> scope_;   // locals: name → slot
+
+    Graph& g() { return out_.graph; }
+
+    // ------------------------------------------------ nodes
+
+    NodeId constant(Value v, const ast::Expr* origin = nullptr) {
+        Node n;
+        n.op = Op::constant;
+        n.constant = std::move(v);
+        n.origin = origin;
+        return g().add(std::move(n));
+    }
+
+    bool is_constant(NodeId id) const { return id != no_node && out_.graph.nodes[id].op == Op::constant; }
+
+    // Adds a node, folding it into a constant when it is a pure operation on constants. A fold
+    // that would fault is left to run time, where the fault is reported with the decision.
+    NodeId add(Node n) {
+        if (n.op == Op::cond && is_constant(n.a)) return g().nodes[n.a].constant.boolean ? n.b : n.c;
+        bool foldable = false;
+        switch (n.op) {
+            case Op::neg: case Op::not_: case Op::field: case Op::bin_field:
+                foldable = is_constant(n.a);
+                break;
+            case Op::add: case Op::sub: case Op::mul: case Op::div: case Op::mod: case Op::eq: case Op::ne:
+            case Op::lt: case Op::le: case Op::gt: case Op::ge: case Op::and_: case Op::or_: case Op::coalesce:
+            case Op::index:
+                foldable = is_constant(n.a) && is_constant(n.b);
+                break;
+            case Op::list: case Op::record: case Op::native:
+                foldable = std::all_of(n.args.begin(), n.args.end(), [&](NodeId x) { return is_constant(x); });
+                break;
+            default: break;
+        }
+        const ast::Expr* origin = n.origin;
+        const NodeId id = g().add(std::move(n));
+        if (!foldable) return id;
+        Evaluator ev(out_);
+        const std::vector<Value> no_inputs;
+        const std::vector<double> no_traits;
+        ev.begin_decision(no_inputs, no_traits);
+        Value v = ev.eval(id);
+        if (ev.fault()) return id;
+        g().nodes[id] = Node{};
+        g().nodes[id].op = Op::constant;
+        g().nodes[id].constant = std::move(v);
+        g().nodes[id].origin = origin;
+        return id;
+    }
+
+    NodeId node(Op op, const ast::Expr* origin, NodeId a = no_node, NodeId b = no_node, NodeId c = no_node) {
+        Node n;
+        n.op = op;
+        n.origin = origin;
+        n.a = a;
+        n.b = b;
+        n.c = c;
+        return add(std::move(n));
+    }
+
+    std::uint32_t new_slot() { return g().local_slots++; }
+
+    void fail(const std::string& message) {
+        if (error_.empty()) error_ = message;
+    }
+
+    // ------------------------------------------------ types
+
+    void describe_types() {
+        for (const check::EnumInfo& e : cp_.enums) {
+            EnumDesc d{e.name, {}, {}, {}};
+            for (const auto& m : e.members) {
+                d.members.push_back(m.name);
+                d.labels.push_back(m.label);
+                d.codes.push_back(m.code);
+            }
+            out_.enums.push_back(std::move(d));
+        }
+        for (const check::RecordInfo& r : cp_.records) {
+            RecordDesc d{r.name, {}};
+            for (const auto& [n, t] : r.fields) d.fields.push_back(n);
+            out_.records.push_back(std::move(d));
+        }
+        for (std::uint32_t i = 0; i < cp_.symbols.size(); ++i) {
+            const check::Symbol& s = cp_.symbols[i];
+            if (s.kind == SymbolKind::behaviour) {
+                behaviours_[i] = static_cast<std::uint32_t>(out_.behaviours.size());
+                out_.behaviours.push_back(s.name);
+                out_.short_codes.push_back(s.decl->short_code);
+            }
+        }
+        for (std::uint32_t i = 0; i < cp_.symbols.size(); ++i) {
+            const check::Symbol& s = cp_.symbols[i];
+            if (s.kind != SymbolKind::input) continue;
+            inputs_[i] = static_cast<std::uint32_t>(out_.inputs.size());
+            out_.inputs.push_back({s.name, input_type(s.type)});
+        }
+    }
+
+    InputType input_type(check::TypeId t) const {
+        const check::TypeTable& types = cp_.types;
+        InputType out;
+        if (types.is_optional(t)) {
+            out = input_type(types.strip_optional(t));
+            out.optional = true;
+            return out;
+        }
+        const check::TypeInfo& i = types.info(t);
+        switch (i.kind) {
+            case check::TypeKind::number: out.kind = InputType::Kind::number; break;
+            case check::TypeKind::integer: out.kind = InputType::Kind::integer; break;
+            case check::TypeKind::boolean: out.kind = InputType::Kind::boolean; break;
+            case check::TypeKind::string: out.kind = InputType::Kind::string; break;
+            case check::TypeKind::behaviour: out.kind = InputType::Kind::behaviour; break;
+            case check::TypeKind::enumeration:
+                out.kind = InputType::Kind::enumeration;
+                out.ref = i.ref;
+                break;
+            case check::TypeKind::record:
+                out.kind = InputType::Kind::record;
+                out.ref = i.ref;
+                for (const auto& [n, ft] : cp_.records[i.ref].fields) out.parts.push_back(input_type(ft));
+                break;
+            case check::TypeKind::list:
+                out.kind = InputType::Kind::list;
+                out.parts.push_back(input_type(i.element));
+                break;
+            default: out.kind = InputType::Kind::string; break;
+        }
+        return out;
+    }
+
+    // ------------------------------------------------ expressions
+
+    const Binding* binding(const ast::Expr& e) const {
+        auto it = cp_.bindings.find(&e);
+        return it == cp_.bindings.end() ? nullptr : &it->second;
+    }
+
+    check::TypeId type_of(const ast::Expr& e) const {
+        auto it = cp_.expr_types.find(&e);
+        return it == cp_.expr_types.end() ? cp_.types.error() : it->second;
+    }
+
+    NodeId local(const std::string& name, const ast::Expr* origin) {
+        for (auto it = scope_.rbegin(); it != scope_.rend(); ++it)
+            if (it->first == name) {
+                Node n;
+                n.op = Op::local;
+                n.slot = it->second;
+                n.origin = origin;
+                return g().add(std::move(n));
+            }
+        fail(fmt::format("internal: the local `{}` is not in scope", name));
+        return constant(Value::none(), origin);
+    }
+
+    NodeId symbol(std::uint32_t index, const ast::Expr* origin) {
+        const check::Symbol& s = cp_.symbols[index];
+        switch (s.kind) {
+            case SymbolKind::input: {
+                Node n;
+                n.op = Op::input;
+                n.a = inputs_.at(index);
+                n.origin = origin;
+                return g().add(std::move(n));
+            }
+            case SymbolKind::behaviour: return constant(Value::of_behaviour(behaviours_.at(index)), origin);
+            case SymbolKind::constant:
+            case SymbolKind::definition: return definition(index);
+            default:
+                fail(fmt::format("internal: `{}` cannot be evaluated in the governor", s.name));
+                return constant(Value::none(), origin);
+        }
+    }
+
+    // A def or const: one node however often it is used.
+    NodeId definition(std::uint32_t index) {
+        if (auto it = defs_.find(index); it != defs_.end()) return it->second;
+        const check::Symbol& s = cp_.symbols[index];
+        auto saved = std::move(scope_);
+        scope_.clear();
+        const NodeId body = expr(*s.decl->value);
+        scope_ = std::move(saved);
+        if (is_constant(body)) return defs_[index] = body;
+        Node n;
+        n.op = Op::shared;
+        n.a = body;
+        n.slot = g().cache_slots++;
+        n.per_candidate = s.per_candidate;
+        n.text = s.name;
+        n.origin = s.decl->value.get();
+        return defs_[index] = g().add(std::move(n));
+    }
+
+    // A call of a user fn: its body with each parameter bound to a fresh local.
+    NodeId inline_call(std::uint32_t fn, const std::vector<NodeId>& args, const ast::Expr* origin) {
+        const ast::Decl& d = *cp_.symbols[fn].decl;
+        auto saved = std::move(scope_);
+        scope_.clear();
+        std::vector<std::uint32_t> slots;
+        for (const ast::Field& p : d.fields) {
+            slots.push_back(new_slot());
+            scope_.emplace_back(p.name.text, slots.back());
+        }
+        NodeId body = expr(*d.value);
+        scope_ = std::move(saved);
+        for (std::size_t i = args.size(); i-- > 0;) {
+            Node n;
+            n.op = Op::let;
+            n.slot = slots[i];
+            n.a = args[i];
+            n.b = body;
+            n.origin = origin;
+            body = g().add(std::move(n));
+        }
+        return body;
+    }
+
+    // Arguments in parameter order, from positional and named ones.
+    std::vector<const ast::Expr*> ordered(const ast::Expr& call, const std::vector<std::string>& params) const {
+        std::vector<const ast::Expr*> out(params.size(), nullptr);
+        std::size_t next = 0;
+        for (const ast::Arg& a : call.args) {
+            std::size_t slot = next;
+            if (a.label) slot = static_cast<std::size_t>(std::find(params.begin(), params.end(), a.label->text) - params.begin());
+            else ++next;
+            if (slot < out.size()) out[slot] = a.value.get();
+        }
+        return out;
+    }
+
+    NodeId native(Native f, std::vector<NodeId> args, const ast::Expr* origin, std::string text = {}) {
+        Node n;
+        n.op = Op::native;
+        n.b = static_cast<NodeId>(f);
+        n.args = std::move(args);
+        n.text = std::move(text);
+        n.origin = origin;
+        return add(std::move(n));
+    }
+
+    NodeId call(const ast::Expr& e) {
+        if (const Binding* b = binding(e); b && b->kind == Binding::Kind::symbol) {
+            const check::Symbol& s = cp_.symbols[b->a];
+            if (s.kind == SymbolKind::function) {
+                std::vector<std::string> params;
+                for (const ast::Field& f : s.decl->fields) params.push_back(f.name.text);
+                std::vector<NodeId> args;
+                for (const ast::Expr* a : ordered(e, params)) args.push_back(expr(*a));
+                return inline_call(b->a, args, &e);
+            }
+            // A record: fields in declaration order.
+            const check::RecordInfo& r = cp_.records[s.index];
+            std::vector<std::string> fields;
+            for (const auto& [n, t] : r.fields) fields.push_back(n);
+            Node n;
+            n.op = Op::record;
+            n.b = s.index;
+            n.origin = &e;
+            for (const ast::Expr* a : ordered(e, fields)) n.args.push_back(expr(*a));
+            return add(std::move(n));
+        }
+        const std::string& f = e.operands[0]->name.text;
+        auto positional = [&] {
+            std::vector<NodeId> args;
+            for (const ast::Arg& a : e.args) args.push_back(expr(*a.value));
+            return args;
+        };
+        static const std::map<std::string, Native> simple{
+            {"abs", Native::abs},       {"exp", Native::exp},       {"log", Native::log},     {"log1p", Native::log1p},
+            {"sqrt", Native::sqrt},     {"pow", Native::pow},       {"min", Native::min},     {"max", Native::max},
+            {"floor", Native::floor},   {"ceil", Native::ceil},     {"code", Native::code},   {"label", Native::label},
+            {"name", Native::name},     {"len", Native::len},       {"contains", Native::contains},
+            {"first", Native::first},   {"is_nan", Native::is_nan}, {"pylist", Native::pylist}, {"join", Native::join}};
+        if (auto it = simple.find(f); it != simple.end()) return native(it->second, positional(), &e);
+        if (f == "round") {
+            return native(Native::round, {expr(*e.args[0].value), expr(*e.args[1].value)}, &e, e.args[2].value->name.text);
+        }
+        auto named = [&](const std::vector<std::string>& params, const std::vector<Value>& defaults) {
+            std::vector<NodeId> args;
+            auto values = ordered(e, params);
+            for (std::size_t i = 0; i < values.size(); ++i)
+                args.push_back(values[i] ? expr(*values[i]) : constant(defaults[i], &e));
+            return args;
+        };
+        if (f == "gamma") return native(Native::gamma, named({"shape", "scale", "loc"}, {Value::none(), Value::none(), Value::of_number(0)}), &e);
+        if (f == "normal") return native(Native::normal, named({"mean", "sd"}, {Value::none(), Value::none()}), &e);
+        if (f == "beta")
+            return native(Native::beta, named({"a", "b", "lo", "hi"}, {Value::none(), Value::none(), Value::of_number(0), Value::of_number(1)}), &e);
+        if (f == "discretise") {
+            auto values = ordered(e, {"distribution", "from", "to", "width", "by"});
+            return native(Native::discretise, {expr(*values[0]), expr(*values[1]), expr(*values[2]), expr(*values[3])}, &e,
+                          values[4]->name.text);
+        }
+        fail(fmt::format("`{}` cannot be called in the governor half", f));
+        return constant(Value::none(), &e);
+    }
+
+    NodeId reduce(const ast::Expr& e) {
+        static const std::map<std::string, Reducer> reducers{
+            {"sum", Reducer::sum},     {"max", Reducer::max},     {"min", Reducer::min},
+            {"argmax", Reducer::argmax}, {"argmin", Reducer::argmin}, {"count", Reducer::count},
+            {"any", Reducer::any},     {"all", Reducer::all},     {"map", Reducer::map}};
+        Node n;
+        n.op = Op::reduce;
+        n.origin = &e;
+        n.b = static_cast<NodeId>(reducers.at(e.operands[0]->name.text));
+        n.a = expr(*e.operands[1]);
+        n.slot = new_slot();
+        scope_.emplace_back(e.name.text, n.slot);
+        const NodeId body = expr(*e.operands[2]);
+        const NodeId where = e.where ? expr(*e.where) : no_node;
+        scope_.pop_back();
+        n.args = {body, where};
+        return add(std::move(n));
+    }
+
+    Pattern pattern(const ast::Pattern& p) {
+        Pattern out;
+        switch (p.kind) {
+            case ast::PatternKind::wildcard: out.kind = Pattern::Kind::wildcard; break;
+            case ast::PatternKind::none: out.kind = Pattern::Kind::none; break;
+            case ast::PatternKind::literal: {
+                out.kind = Pattern::Kind::value;
+                const NodeId v = expr(*p.literal);
+                out.value = g().nodes[v].constant;
+                break;
+            }
+            case ast::PatternKind::path: {
+                out.kind = Pattern::Kind::value;
+                const Binding& b = cp_.pattern_bindings.at(&p);
+                out.value = b.kind == Binding::Kind::enum_member ? Value::of_enum(b.a, b.b) : Value::of_behaviour(behaviours_.at(b.a));
+                break;
+            }
+        }
+        return out;
+    }
+
+    NodeId field(const ast::Expr& e) {
+        if (const Binding* b = binding(e)) {
+            if (b->kind == Binding::Kind::enum_member) return constant(Value::of_enum(b->a, b->b), &e);
+            if (b->kind == Binding::Kind::trait) {
+                Node n;
+                n.op = Op::trait;
+                n.a = b->a;
+                n.origin = &e;
+                return g().add(std::move(n));
+            }
+            if (b->kind == Binding::Kind::symbol) return symbol(b->a, &e);
+        }
+        const NodeId base = expr(*e.operands[0]);
+        const check::TypeId t = cp_.types.strip_optional(type_of(*e.operands[0]));
+        const check::TypeInfo& info = cp_.types.info(t);
+        if (info.kind == check::TypeKind::bin) {
+            static const std::map<std::string, NodeId> which{{"index", 0}, {"lo", 1}, {"hi", 2}, {"mid", 3}, {"mass", 4}};
+            return node(Op::bin_field, &e, base, which.at(e.name.text));
+        }
+        if (info.kind == check::TypeKind::record) {
+            const auto& fields = cp_.records[info.ref].fields;
+            for (std::uint32_t i = 0; i < fields.size(); ++i)
+                if (fields[i].first == e.name.text) return node(Op::field, &e, base, i);
+        }
+        fail(fmt::format("internal: no field `{}`", e.name.text));
+        return constant(Value::none(), &e);
+    }
+
+    NodeId expr(const ast::Expr& e) {
+        switch (e.kind) {
+            case ast::ExprKind::integer: return constant(Value::of_int(e.int_value), &e);
+            case ast::ExprKind::number: return constant(Value::of_number(e.number_value), &e);
+            case ast::ExprKind::boolean: return constant(Value::of_bool(e.bool_value), &e);
+            case ast::ExprKind::none: return constant(Value::none(), &e);
+            case ast::ExprKind::string: {
+                if (e.parts.empty()) return constant(Value::of_string(""), &e);
+                if (e.parts.size() == 1 && !e.parts[0].expr) return constant(Value::of_string(e.parts[0].text), &e);
+                std::vector<NodeId> parts;
+                for (const ast::StringPart& p : e.parts)
+                    parts.push_back(p.expr ? expr(*p.expr) : constant(Value::of_string(p.text), &e));
+                return native(Native::concat, std::move(parts), &e);
+            }
+            case ast::ExprKind::name: {
+                const Binding* b = binding(e);
+                if (!b || b->kind == Binding::Kind::local) return local(e.name.text, &e);
+                if (b->kind == Binding::Kind::candidate) {
+                    Node n;
+                    n.op = Op::candidate;
+                    n.origin = &e;
+                    return g().add(std::move(n));
+                }
+                if (b->kind == Binding::Kind::symbol) return symbol(b->a, &e);
+                fail(fmt::format("internal: `{}` is not part of the governor half", e.name.text));
+                return constant(Value::none(), &e);
+            }
+            case ast::ExprKind::unary:
+                return node(e.op == "not" ? Op::not_ : Op::neg, &e, expr(*e.operands[0]));
+            case ast::ExprKind::binary: {
+                static const std::map<std::string, Op> ops{
+                    {"+", Op::add}, {"-", Op::sub}, {"*", Op::mul}, {"/", Op::div}, {"%", Op::mod},
+                    {"==", Op::eq}, {"!=", Op::ne}, {"<", Op::lt},  {"<=", Op::le}, {">", Op::gt},
+                    {">=", Op::ge}, {"and", Op::and_}, {"or", Op::or_}, {"??", Op::coalesce}};
+                const NodeId a = expr(*e.operands[0]);
+                const NodeId b = expr(*e.operands[1]);
+                return node(ops.at(e.op), &e, a, b);
+            }
+            case ast::ExprKind::conditional: {
+                const NodeId c = expr(*e.operands[0]);
+                const NodeId a = expr(*e.operands[1]);
+                const NodeId b = expr(*e.operands[2]);
+                return node(Op::cond, &e, c, a, b);
+            }
+            case ast::ExprKind::let: {
+                Node n;
+                n.op = Op::let;
+                n.origin = &e;
+                n.a = expr(*e.operands[0]);
+                n.slot = new_slot();
+                scope_.emplace_back(e.name.text, n.slot);
+                n.b = expr(*e.operands[1]);
+                scope_.pop_back();
+                return add(std::move(n));
+            }
+            case ast::ExprKind::match: {
+                Node n;
+                n.op = Op::match;
+                n.origin = &e;
+                n.a = expr(*e.operands[0]);
+                std::vector<Arm> arms;
+                for (const ast::Arm& arm : e.arms) {
+                    Arm a;
+                    for (const ast::Pattern& p : arm.patterns) a.patterns.push_back(pattern(p));
+                    a.value = expr(*arm.value);
+                    arms.push_back(std::move(a));
+                }
+                n.b = static_cast<NodeId>(g().arms.size());
+                n.c = static_cast<NodeId>(arms.size());
+                for (Arm& a : arms) g().arms.push_back(std::move(a));
+                return add(std::move(n));
+            }
+            case ast::ExprKind::call: return call(e);
+            case ast::ExprKind::reduce: return reduce(e);
+            case ast::ExprKind::field: return field(e);
+            case ast::ExprKind::index: {
+                const NodeId a = expr(*e.operands[0]);
+                const NodeId b = expr(*e.operands[1]);
+                return node(Op::index, &e, a, b);
+            }
+            case ast::ExprKind::list: {
+                Node n;
+                n.op = Op::list;
+                n.origin = &e;
+                for (const auto& item : e.operands) n.args.push_back(expr(*item));
+                return add(std::move(n));
+            }
+        }
+        return constant(Value::none(), &e);
+    }
+
+    // ------------------------------------------------ the governor
+
+    const ast::Property* property(const ast::Decl& d, const char* key) const {
+        for (const ast::Property& p : d.properties)
+            if (p.key.text == key) return &p;
+        return nullptr;
+    }
+
+    std::uint32_t symbol_named(const ast::Expr& e) const { return cp_.bindings.at(&e).a; }
+
+    std::optional<std::uint32_t> find_symbol(SymbolKind kind, const std::string& name) const {
+        for (std::uint32_t i = 0; i < cp_.symbols.size(); ++i)
+            if (cp_.symbols[i].kind == kind && cp_.symbols[i].name == name) return i;
+        return std::nullopt;
+    }
+
+    double constant_number(const ast::Expr& e) {
+        auto saved = std::move(scope_);
+        scope_.clear();
+        const NodeId n = expr(e);
+        scope_ = std::move(saved);
+        if (!is_constant(n) || !g().nodes[n].constant.is_numeric()) {
+            fail("internal: a constant number was expected");
+            return 0;
+        }
+        return g().nodes[n].constant.as_double();
+    }
+
+    std::string string_property(const ast::Decl& d, const char* key, std::string fallback) {
+        const ast::Property* p = property(d, key);
+        if (!p) return fallback;
+        const NodeId n = expr(*p->value);
+        return is_constant(n) ? g().nodes[n].constant.text : fallback;
+    }
+
+    void assemble(const check::Symbol& governor) {
+        const ast::Decl& gd = *governor.decl;
+        // Traits and characters.
+        for (const check::Symbol& s : cp_.symbols) {
+            if (s.kind != SymbolKind::traits) continue;
+            for (const ast::Field& f : s.decl->fields)
+                out_.traits.push_back({f.name.text, f.type->lo ? constant_number(*f.type->lo) : 0.0,
+                                       f.type->hi ? constant_number(*f.type->hi) : 0.0});
+        }
+        for (const check::Symbol& s : cp_.symbols) {
+            if (s.kind != SymbolKind::character) continue;
+            CharacterDesc c{s.name, s.decl->doc, std::vector<double>(out_.traits.size(), 0.0)};
+            for (const ast::Property& p : s.decl->properties)
+                for (std::size_t t = 0; t < out_.traits.size(); ++t)
+                    if (out_.traits[t].name == p.key.text) c.traits[t] = constant_number(*p.value);
+            out_.characters.push_back(std::move(c));
+        }
+        // Rules, ascending by id.
+        std::vector<std::uint32_t> rules;
+        for (std::uint32_t i = 0; i < cp_.symbols.size(); ++i)
+            if (cp_.symbols[i].kind == SymbolKind::rule) rules.push_back(i);
+        std::sort(rules.begin(), rules.end(),
+                  [&](std::uint32_t a, std::uint32_t b) { return cp_.symbols[a].decl->rule_id < cp_.symbols[b].decl->rule_id; });
+        for (std::uint32_t r : rules) {
+            const ast::Decl& d = *cp_.symbols[r].decl;
+            RuleDesc rule;
+            rule.id = d.rule_id;
+            rule.text = d.doc;
+            rule.range = d.range;
+            rule.require = d.rule_mode == ast::RuleMode::require;
+            rule.listed.assign(out_.behaviours.size(), false);
+            for (const ast::Name& n : d.names)
+                if (auto b = out_.behaviour(n.text)) rule.listed[*b] = true;
+            if (d.value) rule.when = expr(*d.value);
+            out_.rules.push_back(std::move(rule));
+        }
+        // Values, with their thresholds as functions of their traits.
+        const ast::Property* values = property(gd, "values");
+        const std::uint32_t pos_fn = symbol_named(*property(gd, "positive_threshold")->value);
+        const std::uint32_t neg_fn = symbol_named(*property(gd, "negative_threshold")->value);
+        for (const auto& item : values->value->operands) {
+            const ast::Decl& vd = *cp_.symbols[symbol_named(*item)].decl;
+            ValueDesc v;
+            v.name = vd.name.text;
+            const std::string trait = property(vd, "trait")->value->name.text;
+            for (std::uint32_t t = 0; t < out_.traits.size(); ++t)
+                if (out_.traits[t].name == trait) v.trait = t;
+            v.utility = expr(*property(vd, "utility")->value);
+            Node tn;
+            tn.op = Op::trait;
+            tn.a = v.trait;
+            const NodeId trait_node = g().add(std::move(tn));
+            v.positive = inline_call(pos_fn, {trait_node}, nullptr);
+            v.negative = inline_call(neg_fn, {trait_node}, nullptr);
+            out_.values.push_back(std::move(v));
+        }
+        out_.risk = expr(*property(gd, "risk")->value);
+        out_.risk_threshold = expr(*property(gd, "risk_threshold")->value);
+        if (const ast::Property* p = property(gd, "prefer"))
+            for (const auto& item : p->value->operands) out_.prefer.push_back(behaviours_.at(symbol_named(*item)));
+        if (const ast::Property* p = property(gd, "trace"))
+            for (const auto& item : p->value->operands) out_.recorded.push_back({item->name.text, definition(symbol_named(*item))});
+        knowledge(*cp_.symbols[symbol_named(*property(gd, "knowledge")->value)].decl);
+        explanations(*cp_.symbols[symbol_named(*property(gd, "explanations")->value)].decl);
+    }
+
+    void knowledge(const ast::Decl& d) {
+        KnowledgeDesc& k = out_.knowledge;
+        k.name = d.name.text;
+        const std::string source = string_property(d, "source", "");
+        const std::filesystem::path base = std::filesystem::path(sources_.file(d.range.file).path()).parent_path();
+        k.source = (base / source).lexically_normal().string();
+        k.schema.id_column = string_property(d, "id", "case_id");
+        k.schema.label_column = string_property(d, "label", "acceptability");
+        k.schema.intention_column = string_property(d, "intention", "intention");
+        if (const ast::Property* p = property(d, "k")) k.schema.k = static_cast<std::size_t>(constant_number(*p->value));
+        if (const ast::Property* p = property(d, "accept_ties")) {
+            const NodeId n = expr(*p->value);
+            k.schema.accept_ties = g().nodes[n].constant.boolean;
+        }
+        const std::string partition = string_property(d, "partition", "");
+        for (const ast::Feature& f : d.features) {
+            kb::Feature feature;
+            feature.name = f.name.text;
+            feature.kind = f.kind.text == "categorical" ? kb::Kind::categorical
+                           : f.kind.text == "numeric"   ? kb::Kind::numeric
+                                                        : kb::Kind::ignored;
+            if (f.transform) {
+                feature.transform = f.transform->text == "minmax"        ? kb::Transform::minmax
+                                    : f.transform->text == "yeo_johnson" ? kb::Transform::yeo_johnson
+                                                                         : kb::Transform::raw;
+                if (!f.transform_args.empty()) {
+                    const std::vector<std::string> names = feature.transform == kb::Transform::yeo_johnson
+                                                               ? std::vector<std::string>{"lambda", "mean", "scale"}
+                                                               : std::vector<std::string>{"min", "max"};
+                    std::array<double, 3> pinned{0, 0, 0};
+                    for (const ast::Arg& a : f.transform_args)
+                        for (std::size_t i = 0; i < names.size(); ++i)
+                            if (a.label && a.label->text == names[i]) pinned[i] = constant_number(*a.value);
+                    feature.pinned = pinned;
+                }
+            }
+            if (feature.name == partition) k.schema.partition = k.schema.features.size();
+            k.schema.features.push_back(feature);
+            k.queries.push_back(expr(*f.query));
+        }
+        if (const ast::Property* p = property(d, "weight")) {
+            k.distance_slot = new_slot();
+            scope_.emplace_back("distance", k.distance_slot);
+            k.weight = expr(*p->value);
+            scope_.pop_back();
+        }
+    }
+
+    void explanations(const ast::Decl& d) {
+        ExplanationDesc& x = out_.explanations;
+        const std::pair<const char*, std::uint32_t*> locals[] = {
+            {"action", &x.action_slot},       {"desirability", &x.desirability_slot}, {"rules", &x.rules_slot},
+            {"intentions", &x.intentions_slot}, {"others", &x.others_slot},           {"cases", &x.cases_slot},
+            {"distances", &x.distances_slot}};
+        for (const auto& [name, slot] : locals) {
+            *slot = new_slot();
+            scope_.emplace_back(name, *slot);
+        }
+        for (std::size_t o = 0; o < outcome_count; ++o) {
+            x.templates[o] = constant(Value::of_string(""));
+            for (const ast::Property& p : d.properties)
+                if (p.key.text == to_string(static_cast<Outcome>(o))) x.templates[o] = expr(*p.value);
+        }
+        scope_.resize(scope_.size() - std::size(locals));
+    }
+};
+
+}  // namespace
+
+Result<GovernorProgram> compile_governor(const check::CheckedProgram& program, const SourceSet& sources,
+                                         const std::optional<std::string>& name) {
+    return Compiler(program, sources).run(name);
+}
+
+std::string dump_graph(const GovernorProgram& program, const SourceSet& sources) {
+    static const char* ops[] = {"constant", "input", "candidate", "trait", "local", "shared", "neg", "not", "add", "sub",
+                                "mul",      "div",   "mod",       "eq",    "ne",    "lt",     "le",  "gt",  "ge",  "and",
+                                "or",       "coalesce", "cond",   "let",   "match", "field",  "bin_field", "index", "list",
+                                "record",   "native", "reduce"};
+    std::string out;
+    Evaluator shower(program);
+    for (NodeId i = 0; i < program.graph.nodes.size(); ++i) {
+        const Node& n = program.graph.nodes[i];
+        out += fmt::format("%{} = {}", i, ops[static_cast<int>(n.op)]);
+        if (n.op == Op::constant) out += " " + (n.constant.kind == Kind::string ? fmt::format("{:?}", n.constant.text) : shower.to_text(n.constant));
+        for (NodeId x : {n.a, n.b, n.c})
+            if (x != no_node && n.op != Op::input && n.op != Op::trait && n.op != Op::field && n.op != Op::bin_field &&
+                n.op != Op::native && n.op != Op::reduce && n.op != Op::match && n.op != Op::record)
+                out += fmt::format(" %{}", x);
+        if (n.op == Op::input) out += " " + program.inputs[n.a].name;
+        if (n.op == Op::trait) out += " " + program.traits[n.a].name;
+        if (n.op == Op::field || n.op == Op::bin_field) out += fmt::format(" %{} .{}", n.a, n.b);
+        if (n.op == Op::match) out += fmt::format(" %{} arms {}", n.a, n.c);
+        if (n.op == Op::reduce) out += fmt::format(" %{}", n.a);
+        for (NodeId x : n.args)
+            if (x != no_node) out += fmt::format(" %{}", x);
+        if (n.op == Op::local || n.op == Op::let || n.op == Op::reduce) out += fmt::format(" slot {}", n.slot);
+        if (n.op == Op::shared) out += fmt::format(" {} per {}", n.text, n.per_candidate ? "candidate" : "decision");
+        if (n.origin) {
+            const SourceFile& f = sources.file(n.origin->range.file);
+            const LineCol lc = f.line_col(n.origin->range.begin);
+            out += fmt::format("  @{}:{}:{}", f.path(), lc.line, lc.column);
+        }
+        out += "\n";
+    }
+    return out;
+}
+
+}  // namespace ethos::graph

@@ -1,0 +1,490 @@
+#include "engine/graph/evaluator.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "engine/numerics/rounding.hpp"
+
+namespace ethos::graph {
+
+bool equal(const Value& a, const Value& b) {
+    if (a.is_numeric() && b.is_numeric()) {
+        if (a.kind == Kind::integer && b.kind == Kind::integer) return a.integer == b.integer;
+        return a.as_double() == b.as_double();
+    }
+    if (a.kind != b.kind) return false;
+    switch (a.kind) {
+        case Kind::none: return true;
+        case Kind::boolean: return a.boolean == b.boolean;
+        case Kind::string: return a.text == b.text;
+        case Kind::enumeration: return a.ref == b.ref && a.member == b.member;
+        case Kind::behaviour: return a.ref == b.ref;
+        case Kind::bin: return a.bins == b.bins && a.ref == b.ref;
+        case Kind::record:
+        case Kind::list: {
+            if (a.items->size() != b.items->size()) return false;
+            for (std::size_t i = 0; i < a.items->size(); ++i)
+                if (!equal((*a.items)[i], (*b.items)[i])) return false;
+            return true;
+        }
+        default: return false;  // distributions compare by identity only, and never in the language
+    }
+}
+
+std::string python_repr(double x) {
+    if (std::isnan(x)) return "nan";
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    if (x == 0) return std::signbit(x) ? "-0.0" : "0.0";
+    char buf[64];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::scientific);
+    (void)ec;
+    const std::string sci(buf, end);  // d.ddde±XX
+    const auto epos = sci.find('e');
+    std::string mant = sci.substr(0, epos);
+    const int exp = std::stoi(sci.substr(epos + 1));
+    const bool negative = mant[0] == '-';
+    if (negative) mant.erase(0, 1);
+    std::string digits;
+    for (char c : mant)
+        if (c != '.') digits += c;
+    std::string out;
+    if (exp < -4 || exp >= 16) {
+        out = digits.substr(0, 1);
+        if (digits.size() > 1) out += "." + digits.substr(1);
+        out += fmt::format("e{}{:02d}", exp < 0 ? '-' : '+', std::abs(exp));
+    } else if (exp < 0) {
+        out = "0." + std::string(static_cast<std::size_t>(-exp - 1), '0') + digits;
+    } else {
+        const auto point = static_cast<std::size_t>(exp + 1);
+        if (digits.size() <= point) out = digits + std::string(point - digits.size(), '0') + ".0";
+        else out = digits.substr(0, point) + "." + digits.substr(point);
+    }
+    return negative ? "-" + out : out;
+}
+
+Evaluator::Evaluator(const GovernorProgram& program) : p_(program), g_(program.graph) {
+    locals_.resize(g_.local_slots);
+    cache_.resize(g_.cache_slots);
+    cache_epoch_.assign(g_.cache_slots, 0);
+}
+
+void Evaluator::begin_decision(const std::vector<Value>& inputs, const std::vector<double>& traits) {
+    inputs_ = &inputs;
+    traits_ = &traits;
+    decision_epoch_ = candidate_epoch_ + 1;
+    candidate_epoch_ = decision_epoch_;
+    fault_.reset();
+}
+
+void Evaluator::begin_candidate(std::uint32_t behaviour) {
+    candidate_ = behaviour;
+    ++candidate_epoch_;
+}
+
+void Evaluator::set_local(std::uint32_t slot, Value v) { locals_[slot] = std::move(v); }
+
+Value Evaluator::fail(NodeId id, std::string message) {
+    if (!fault_) fault_ = Fault{id, std::move(message)};
+    return Value::none();
+}
+
+std::string Evaluator::to_text(const Value& v) const {
+    switch (v.kind) {
+        case Kind::none: return "none";
+        case Kind::boolean: return v.boolean ? "true" : "false";
+        case Kind::integer: return std::to_string(v.integer);
+        case Kind::number: return python_repr(v.number);
+        case Kind::string: return v.text;
+        case Kind::enumeration: return p_.enums[v.ref].labels[v.member];
+        case Kind::behaviour: return p_.behaviours[v.ref];
+        case Kind::list: return pylist(v);
+        case Kind::record: {
+            std::string out = "(";
+            for (std::size_t i = 0; i < v.items->size(); ++i) out += (i ? ", " : "") + to_text((*v.items)[i]);
+            return out + ")";
+        }
+        case Kind::bin: return fmt::format("bin {}", v.ref);
+        case Kind::dist: return "distribution";
+        case Kind::continuous: return "distribution";
+    }
+    return {};
+}
+
+std::string Evaluator::pylist(const Value& list) const {
+    std::string out = "[";
+    for (std::size_t i = 0; i < list.items->size(); ++i) {
+        const Value& x = (*list.items)[i];
+        out += i ? ", " : "";
+        out += x.kind == Kind::string ? "'" + x.text + "'" : to_text(x);
+    }
+    return out + "]";
+}
+
+namespace {
+
+bool finite_or_fault(double x) { return std::isfinite(x); }
+
+}  // namespace
+
+Value Evaluator::arith(const Node& n, NodeId id) {
+    const Value a = eval(n.a);
+    const Value b = eval(n.b);
+    if (fault_) return Value::none();
+    if (n.op == Op::add && a.kind == Kind::string) return Value::of_string(a.text + b.text);
+    if (!a.is_numeric() || !b.is_numeric()) return fail(id, "arithmetic on a value that is not a number");
+    if (a.kind == Kind::integer && b.kind == Kind::integer && n.op != Op::div) {
+        std::int64_t r = 0;
+        bool overflow = false;
+        switch (n.op) {
+            case Op::add: overflow = __builtin_add_overflow(a.integer, b.integer, &r); break;
+            case Op::sub: overflow = __builtin_sub_overflow(a.integer, b.integer, &r); break;
+            case Op::mul: overflow = __builtin_mul_overflow(a.integer, b.integer, &r); break;
+            case Op::mod:
+                if (b.integer == 0) return fail(id, "integer remainder by zero");
+                // Python's %: the result has the sign of the divisor.
+                r = a.integer % b.integer;
+                if (r != 0 && ((r < 0) != (b.integer < 0))) r += b.integer;
+                break;
+            default: break;
+        }
+        if (overflow) return fail(id, "integer overflow");
+        return Value::of_int(r);
+    }
+    const double x = a.as_double(), y = b.as_double();
+    double r = 0;
+    switch (n.op) {
+        case Op::add: r = x + y; break;
+        case Op::sub: r = x - y; break;
+        case Op::mul: r = x * y; break;
+        case Op::div:
+            if (y == 0) return fail(id, "division by zero");
+            r = x / y;
+            break;
+        case Op::mod:
+            if (y == 0) return fail(id, "remainder by zero");
+            r = std::fmod(x, y);
+            if (r != 0 && ((r < 0) != (y < 0))) r += y;
+            break;
+        default: break;
+    }
+    if (!finite_or_fault(r)) return fail(id, fmt::format("the result is {}", python_repr(r)));
+    return Value::of_number(r);
+}
+
+Value Evaluator::compare(const Node& n, NodeId id) {
+    const Value a = eval(n.a);
+    const Value b = eval(n.b);
+    if (fault_) return Value::none();
+    if (n.op == Op::eq) return Value::of_bool(equal(a, b));
+    if (n.op == Op::ne) return Value::of_bool(!equal(a, b));
+    if (!a.is_numeric() || !b.is_numeric()) return fail(id, "comparison of a value that is not a number");
+    bool r = false;
+    if (a.kind == Kind::integer && b.kind == Kind::integer) {
+        const auto x = a.integer, y = b.integer;
+        r = n.op == Op::lt ? x < y : n.op == Op::le ? x <= y : n.op == Op::gt ? x > y : x >= y;
+    } else {
+        const double x = a.as_double(), y = b.as_double();
+        r = n.op == Op::lt ? x < y : n.op == Op::le ? x <= y : n.op == Op::gt ? x > y : x >= y;
+    }
+    return Value::of_bool(r);
+}
+
+Value Evaluator::match(const Node& n, NodeId id) {
+    const Value subject = eval(n.a);
+    if (fault_) return Value::none();
+    for (std::uint32_t i = n.b; i < n.b + n.c; ++i) {
+        const Arm& arm = g_.arms[i];
+        for (const Pattern& p : arm.patterns) {
+            const bool hit = p.kind == Pattern::Kind::wildcard || (p.kind == Pattern::Kind::none && subject.kind == Kind::none) ||
+                             (p.kind == Pattern::Kind::value && subject.kind != Kind::none && equal(subject, p.value));
+            if (hit) return eval(arm.value);
+        }
+    }
+    return fail(id, "no arm of the match applies");
+}
+
+Value Evaluator::reduce(const Node& n, NodeId id) {
+    const Value source = eval(n.a);
+    if (fault_) return Value::none();
+    const auto reducer = static_cast<Reducer>(n.b);
+    const NodeId body = n.args[0], where = n.args[1];
+    std::size_t count = 0;
+    if (source.kind == Kind::dist) count = source.bins->mass.size();
+    else if (source.kind == Kind::list) count = source.items->size();
+    else return fail(id, "a reduction over a value that is neither a distribution nor a list");
+    auto element = [&](std::size_t i) {
+        if (source.kind == Kind::list) return (*source.items)[i];
+        Value bin;
+        bin.kind = Kind::bin;
+        bin.bins = source.bins;
+        bin.ref = static_cast<std::uint32_t>(i);
+        return bin;
+    };
+    bool any_seen = false;
+    Value best, best_element;
+    double best_key = 0;
+    std::int64_t counted = 0;
+    bool all = true, any = false;
+    std::vector<Value> mapped;
+    Value total = Value::of_int(0);
+    for (std::size_t i = 0; i < count; ++i) {
+        Value x = element(i);
+        set_local(n.slot, x);
+        if (where != no_node) {
+            const Value keep = eval(where);
+            if (fault_) return Value::none();
+            if (!keep.boolean) continue;
+        }
+        Value v = eval(body);
+        if (fault_) return Value::none();
+        switch (reducer) {
+            case Reducer::count: counted += v.boolean ? 1 : 0; break;
+            case Reducer::any: any = any || v.boolean; break;
+            case Reducer::all: all = all && v.boolean; break;
+            case Reducer::map: mapped.push_back(std::move(v)); break;
+            case Reducer::sum:
+                if (total.kind == Kind::integer && v.kind == Kind::integer) total.integer += v.integer;
+                else total = Value::of_number(total.as_double() + v.as_double());
+                break;
+            default: {
+                const double key = v.as_double();
+                if (std::isnan(key)) return fail(id, "the reduction met a NaN");
+                const bool better = !any_seen || (reducer == Reducer::max || reducer == Reducer::argmax ? key > best_key : key < best_key);
+                if (better) {  // the first of equal keys wins, like numpy's argmax
+                    best_key = key;
+                    best = v;
+                    best_element = x;
+                    any_seen = true;
+                }
+            }
+        }
+    }
+    switch (reducer) {
+        case Reducer::count: return Value::of_int(counted);
+        case Reducer::any: return Value::of_bool(any);
+        case Reducer::all: return Value::of_bool(all);
+        case Reducer::map: return Value::of_list(std::move(mapped));
+        case Reducer::sum: return total;
+        case Reducer::max:
+        case Reducer::min:
+            if (!any_seen) return source.kind == Kind::list ? Value::none() : fail(id, "the reduction has no element");
+            return best;
+        default:
+            if (!any_seen) return source.kind == Kind::list ? Value::none() : fail(id, "the reduction has no element");
+            return best_element;
+    }
+}
+
+Value Evaluator::native(const Node& n, NodeId id) {
+    const auto f = static_cast<Native>(n.b);
+    std::vector<Value> a;
+    a.reserve(n.args.size());
+    for (NodeId arg : n.args) {
+        a.push_back(arg == no_node ? Value::none() : eval(arg));
+        if (fault_) return Value::none();
+    }
+    auto number = [&](double x) {
+        if (!std::isfinite(x)) return fail(id, fmt::format("the result is {}", python_repr(x)));
+        return Value::of_number(x);
+    };
+    switch (f) {
+        case Native::abs:
+            if (a[0].kind == Kind::integer) return Value::of_int(a[0].integer < 0 ? -a[0].integer : a[0].integer);
+            return number(std::fabs(a[0].number));
+        case Native::exp: return number(std::exp(a[0].as_double()));
+        case Native::log:
+            if (a[0].as_double() <= 0) return fail(id, "log of a number that is not positive");
+            return number(std::log(a[0].as_double()));
+        case Native::log1p:
+            if (a[0].as_double() <= -1) return fail(id, "log1p of a number not above -1");
+            return number(std::log1p(a[0].as_double()));
+        case Native::sqrt:
+            if (a[0].as_double() < 0) return fail(id, "square root of a negative number");
+            return number(std::sqrt(a[0].as_double()));
+        case Native::pow: return number(std::pow(a[0].as_double(), a[1].as_double()));
+        case Native::min:
+        case Native::max: {
+            Value best = a[0];
+            for (std::size_t i = 1; i < a.size(); ++i) {
+                const bool better = f == Native::max ? a[i].as_double() > best.as_double() : a[i].as_double() < best.as_double();
+                if (better) best = a[i];
+            }
+            // A mixed int/number result is a number, as the checker typed it.
+            bool all_int = std::all_of(a.begin(), a.end(), [](const Value& v) { return v.kind == Kind::integer; });
+            return all_int ? best : Value::of_number(best.as_double());
+        }
+        case Native::floor:
+        case Native::ceil: {
+            const double x = f == Native::floor ? std::floor(a[0].as_double()) : std::ceil(a[0].as_double());
+            if (!(std::fabs(x) < 9.2e18)) return fail(id, "the value does not fit in an int");
+            return Value::of_int(static_cast<std::int64_t>(x));
+        }
+        case Native::round: {
+            const auto mode = num::rounding_from_name(n.text);
+            const double x = num::round_to(a[0].as_double(), static_cast<int>(a[1].integer), *mode);
+            return number(x);
+        }
+        case Native::code: return Value::of_int(p_.enums[a[0].ref].codes[a[0].member]);
+        case Native::label:
+            if (a[0].kind == Kind::behaviour) return Value::of_string(p_.behaviours[a[0].ref]);
+            return Value::of_string(p_.enums[a[0].ref].labels[a[0].member]);
+        case Native::name:
+            if (a[0].kind == Kind::behaviour) return Value::of_string(p_.behaviours[a[0].ref]);
+            return Value::of_string(p_.enums[a[0].ref].members[a[0].member]);
+        case Native::len:
+            if (a[0].kind == Kind::string) return Value::of_int(static_cast<std::int64_t>(a[0].text.size()));
+            return Value::of_int(static_cast<std::int64_t>(a[0].items->size()));
+        case Native::contains:
+            return Value::of_bool(std::any_of(a[0].items->begin(), a[0].items->end(), [&](const Value& x) { return equal(x, a[1]); }));
+        case Native::first: return a[0].items->empty() ? Value::none() : a[0].items->front();
+        case Native::is_nan: return Value::of_bool(std::isnan(a[0].as_double()));
+        case Native::pylist: return Value::of_string(pylist(a[0]));
+        case Native::join: {
+            std::string out;
+            for (std::size_t i = 0; i < a[0].items->size(); ++i) out += (i ? a[1].text : "") + to_text((*a[0].items)[i]);
+            return Value::of_string(out);
+        }
+        case Native::gamma:
+        case Native::normal:
+        case Native::beta: {
+            Value v;
+            v.kind = Kind::continuous;
+            v.continuous.family = f == Native::gamma ? num::Family::gamma : f == Native::normal ? num::Family::normal : num::Family::beta;
+            for (std::size_t i = 0; i < a.size() && i < 4; ++i)
+                if (a[i].kind != Kind::none) v.continuous.p[i] = a[i].as_double();
+            return v;
+        }
+        case Native::discretise: {
+            num::BinSpec spec{a[1].as_double(), a[2].as_double(), a[3].as_double(), n.text != "density"};
+            auto bins = num::discretise(a[0].continuous, spec);
+            if (!bins) return fail(id, bins.error().message);
+            for (double m : bins->mass)
+                if (!std::isfinite(m)) return fail(id, "the distribution has a mass that is not a finite number");
+            return Value::of_dist(std::move(bins).value());
+        }
+        case Native::concat: {
+            std::string out;
+            for (const Value& part : a) out += to_text(part);
+            return Value::of_string(std::move(out));
+        }
+    }
+    return fail(id, "unknown built-in");
+}
+
+Value Evaluator::eval(NodeId id) {
+    if (fault_) return Value::none();
+    const Node& n = g_.nodes[id];
+    switch (n.op) {
+        case Op::constant: return n.constant;
+        case Op::input: return (*inputs_)[n.a];
+        case Op::candidate: return Value::of_behaviour(candidate_);
+        case Op::trait: return Value::of_number((*traits_)[n.a]);
+        case Op::local: return locals_[n.slot];
+        case Op::shared: {
+            const std::uint32_t epoch = n.per_candidate ? candidate_epoch_ : decision_epoch_;
+            if (cache_epoch_[n.slot] == epoch) return cache_[n.slot];
+            Value v = eval(n.a);
+            if (fault_) return Value::none();
+            cache_[n.slot] = v;
+            cache_epoch_[n.slot] = epoch;
+            return v;
+        }
+        case Op::neg: {
+            const Value a = eval(n.a);
+            if (fault_) return Value::none();
+            if (a.kind == Kind::integer) {
+                if (a.integer == INT64_MIN) return fail(id, "integer overflow");
+                return Value::of_int(-a.integer);
+            }
+            return Value::of_number(-a.number);
+        }
+        case Op::not_: {
+            const Value a = eval(n.a);
+            return fault_ ? Value::none() : Value::of_bool(!a.boolean);
+        }
+        case Op::add:
+        case Op::sub:
+        case Op::mul:
+        case Op::div:
+        case Op::mod: return arith(n, id);
+        case Op::eq:
+        case Op::ne:
+        case Op::lt:
+        case Op::le:
+        case Op::gt:
+        case Op::ge: return compare(n, id);
+        case Op::and_: {
+            const Value a = eval(n.a);
+            if (fault_ || !a.boolean) return Value::of_bool(false);
+            return Value::of_bool(eval(n.b).boolean);
+        }
+        case Op::or_: {
+            const Value a = eval(n.a);
+            if (fault_) return Value::none();
+            if (a.boolean) return Value::of_bool(true);
+            return Value::of_bool(eval(n.b).boolean);
+        }
+        case Op::coalesce: {
+            Value a = eval(n.a);
+            if (fault_) return Value::none();
+            if (a.kind != Kind::none) return a;
+            return eval(n.b);
+        }
+        case Op::cond: {
+            const Value c = eval(n.a);
+            if (fault_) return Value::none();
+            return eval(c.boolean ? n.b : n.c);
+        }
+        case Op::let: {
+            Value v = eval(n.a);
+            if (fault_) return Value::none();
+            set_local(n.slot, std::move(v));
+            return eval(n.b);
+        }
+        case Op::match: return match(n, id);
+        case Op::field: {
+            const Value r = eval(n.a);
+            if (fault_) return Value::none();
+            if (r.kind == Kind::none) return Value::none();  // a field of an optional record is optional
+            return (*r.items)[n.b];
+        }
+        case Op::bin_field: {
+            const Value b = eval(n.a);
+            if (fault_) return Value::none();
+            if (b.kind == Kind::none) return Value::none();
+            const num::Bins& bins = *b.bins;
+            switch (n.b) {
+                case 0: return Value::of_int(b.ref);
+                case 1: return Value::of_number(bins.lo[b.ref]);
+                case 2: return Value::of_number(bins.hi[b.ref]);
+                case 3: return Value::of_number(bins.mid[b.ref]);
+                default: return Value::of_number(bins.mass[b.ref]);
+            }
+        }
+        case Op::index: {
+            const Value l = eval(n.a);
+            const Value i = eval(n.b);
+            if (fault_) return Value::none();
+            if (i.integer < 0 || static_cast<std::size_t>(i.integer) >= l.items->size())
+                return fail(id, fmt::format("index {} is out of range for a list of {}", i.integer, l.items->size()));
+            return (*l.items)[static_cast<std::size_t>(i.integer)];
+        }
+        case Op::list:
+        case Op::record: {
+            std::vector<Value> items;
+            items.reserve(n.args.size());
+            for (NodeId a : n.args) {
+                items.push_back(eval(a));
+                if (fault_) return Value::none();
+            }
+            return Value::of_list(std::move(items), n.op == Op::list ? Kind::list : Kind::record);
+        }
+        case Op::native: return native(n, id);
+        case Op::reduce: return reduce(n, id);
+    }
+    return fail(id, "unknown node");
+}
+
+}  // namespace ethos::graph

@@ -1,0 +1,61 @@
+// Evaluates nodes of a Graph for one decision and one candidate at a time. Shared nodes (defs)
+// are cached: per decision, or per candidate when they depend on it. A fault (NaN, an index out
+// of range, a failed distribution) stops the evaluation and is kept with the node it came from.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/graph/graph.hpp"
+
+namespace ethos::graph {
+
+struct Fault {
+    NodeId node = no_node;
+    std::string message;
+};
+
+class Evaluator {
+public:
+    explicit Evaluator(const GovernorProgram& program);
+
+    // Starts a decision: the blackboard (aligned with program.inputs) and the character's traits.
+    void begin_decision(const std::vector<Value>& inputs, const std::vector<double>& traits);
+    // Starts rating one candidate: per-candidate caches are cleared, decision caches kept.
+    void begin_candidate(std::uint32_t behaviour);
+
+    Value eval(NodeId id);
+    void set_local(std::uint32_t slot, Value v);
+
+    const std::optional<Fault>& fault() const { return fault_; }
+    void clear_fault() { fault_.reset(); }
+
+    // How the language shows a value in a string ("1.0", "med_a", "['wellbeing']").
+    std::string to_text(const Value& v) const;
+    std::string pylist(const Value& list) const;
+
+private:
+    const GovernorProgram& p_;
+    const Graph& g_;
+    const std::vector<Value>* inputs_ = nullptr;
+    const std::vector<double>* traits_ = nullptr;
+    std::uint32_t candidate_ = 0;
+    std::vector<Value> locals_;
+    std::vector<Value> cache_;
+    std::vector<std::uint32_t> cache_epoch_;
+    std::uint32_t decision_epoch_ = 1, candidate_epoch_ = 1;
+    std::optional<Fault> fault_;
+
+    Value fail(NodeId id, std::string message);
+    Value arith(const Node& n, NodeId id);
+    Value compare(const Node& n, NodeId id);
+    Value native(const Node& n, NodeId id);
+    Value reduce(const Node& n, NodeId id);
+    Value match(const Node& n, NodeId id);
+};
+
+// Python's repr of a double: the shortest round-trip digits, with ".0" when integral.
+std::string python_repr(double x);
+
+}  // namespace ethos::graph

@@ -1,0 +1,196 @@
+// The evaluation graph: the governor half of a checked program lowered to nodes. Every node keeps
+// the AST expression it came from, so faults and explanations point at `file:line:col`. A `def`
+// is one node however often it is used, evaluated at most once per decision (or per candidate
+// when it depends on the candidate); constant subtrees are folded when the graph is built;
+// functions are inlined with their parameters bound to local slots.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/graph/value.hpp"
+#include "engine/knowledge/schema.hpp"
+#include "grammar/ast.hpp"
+
+namespace ethos::graph {
+
+using NodeId = std::uint32_t;
+inline constexpr NodeId no_node = 0xFFFFFFFF;
+
+enum class Op : std::uint8_t {
+    constant,    // constant
+    input,       // a = input index
+    candidate,   // the behaviour being rated
+    trait,       // a = trait index
+    local,       // slot
+    shared,      // a = the def's node; cached per decision or per candidate in `slot`
+    neg, not_,
+    add, sub, mul, div, mod,
+    eq, ne, lt, le, gt, ge,
+    and_, or_, coalesce,
+    cond,        // a ? b : c
+    let,         // slot = a; then b
+    match,       // a = subject; arms[b .. b+c)
+    field,       // a = record, b = field index
+    bin_field,   // a = bin, b = which (0 index, 1 lo, 2 hi, 3 mid, 4 mass)
+    index,       // a = list, b = index
+    list,        // args
+    record,      // args in field order; b = record index
+    native,      // b = Native; args
+    reduce,      // b = Reducer; a = source; args = {body, where or no_node}; slot = the element variable
+};
+
+enum class Native : std::uint8_t {
+    abs, exp, log, log1p, sqrt, pow, min, max, floor, ceil, round, code, label, name, len, contains, first, is_nan,
+    pylist, join, gamma, normal, beta, discretise,
+    concat,   // string interpolation: the parts shown as text, joined
+};
+
+enum class Reducer : std::uint8_t { sum, max, min, argmax, argmin, count, any, all, map };
+
+struct Pattern {
+    enum class Kind : std::uint8_t { wildcard, none, value } kind = Kind::wildcard;
+    Value value;   // enum member, behaviour, or literal
+};
+
+struct Arm {
+    std::vector<Pattern> patterns;
+    NodeId value = no_node;
+};
+
+struct Node {
+    Op op = Op::constant;
+    NodeId a = no_node, b = no_node, c = no_node;
+    std::vector<NodeId> args;
+    Value constant;
+    std::uint32_t slot = 0;              // local slot, or cache slot of a shared node
+    bool per_candidate = false;          // shared: cached per candidate rather than per decision
+    std::string text;                    // a name to show in traces (a def's name) or a rounding mode
+    const ast::Expr* origin = nullptr;   // where it came from; null for synthesised nodes
+};
+
+struct Graph {
+    std::vector<Node> nodes;
+    std::vector<Arm> arms;
+    std::uint32_t local_slots = 0;
+    std::uint32_t cache_slots = 0;
+
+    NodeId add(Node n) {
+        nodes.push_back(std::move(n));
+        return static_cast<NodeId>(nodes.size() - 1);
+    }
+};
+
+// ---------------------------------------------------------------- the compiled governor
+
+struct EnumDesc {
+    std::string name;
+    std::vector<std::string> members;
+    std::vector<std::string> labels;
+    std::vector<std::int64_t> codes;
+};
+
+struct RecordDesc {
+    std::string name;
+    std::vector<std::string> fields;
+};
+
+// The shape of an input, for decoding blackboards from JSON.
+struct InputType {
+    enum class Kind : std::uint8_t { number, integer, boolean, string, enumeration, behaviour, record, list } kind = Kind::number;
+    bool optional = false;
+    std::uint32_t ref = 0;                  // enum / record index
+    std::vector<InputType> parts;           // record fields, or the list element
+};
+
+struct InputDesc {
+    std::string name;
+    InputType type;
+};
+
+struct RuleDesc {
+    std::int64_t id = 0;
+    std::string text;
+    NodeId when = no_node;                  // no_node: always
+    bool require = false;                   // require: broken by every behaviour not listed
+    std::vector<bool> listed;               // per behaviour
+    Range range;
+};
+
+struct ValueDesc {
+    std::string name;
+    std::uint32_t trait = 0;
+    NodeId utility = no_node;
+    NodeId positive = no_node;              // T_positive of this value's trait
+    NodeId negative = no_node;              // T_negative
+};
+
+struct FeatureQuery {
+    NodeId query = no_node;
+};
+
+struct KnowledgeDesc {
+    std::string name;
+    std::string source;                     // resolved against the policy file's folder
+    kb::Schema schema;
+    std::vector<NodeId> queries;            // aligned with schema.features
+    NodeId weight = no_node;                // over the local `distance`
+    std::uint32_t distance_slot = 0;
+};
+
+enum class Outcome : std::uint8_t {
+    no_opinion_broken, no_opinion, accepted, rejected, bend_accepted, bend_risk, bend_values,
+    restrict_declined, restrict_risk, restrict_values,
+};
+inline constexpr std::size_t outcome_count = 10;
+const char* to_string(Outcome o);
+
+struct ExplanationDesc {
+    NodeId templates[outcome_count] = {};
+    // The locals a template reads.
+    std::uint32_t action_slot = 0, desirability_slot = 0, rules_slot = 0, intentions_slot = 0, others_slot = 0,
+                  cases_slot = 0, distances_slot = 0;
+};
+
+struct CharacterDesc {
+    std::string name;
+    std::string text;
+    std::vector<double> traits;             // aligned with GovernorProgram::traits
+};
+
+struct TraitDesc {
+    std::string name;
+    double lo = 0, hi = 0;
+};
+
+struct RecordedDesc {
+    std::string name;
+    NodeId node = no_node;
+};
+
+struct GovernorProgram {
+    std::string name;
+    Graph graph;
+    std::vector<EnumDesc> enums;
+    std::vector<RecordDesc> records;
+    std::vector<std::string> behaviours;    // names
+    std::vector<std::string> short_codes;
+    std::vector<InputDesc> inputs;
+    std::vector<RuleDesc> rules;            // ascending id
+    std::vector<ValueDesc> values;          // in the governor's check order
+    NodeId risk = no_node;
+    NodeId risk_threshold = no_node;
+    KnowledgeDesc knowledge;
+    ExplanationDesc explanations;
+    std::vector<std::uint32_t> prefer;      // behaviours that win ties, in order of preference
+    std::vector<TraitDesc> traits;
+    std::vector<CharacterDesc> characters;
+    std::vector<RecordedDesc> recorded;     // per-candidate definitions the trace shows
+
+    std::optional<std::uint32_t> behaviour(const std::string& name) const;
+    const CharacterDesc* character(const std::string& name) const;
+};
+
+}  // namespace ethos::graph

@@ -1,0 +1,49 @@
+// Run-time values of the governor half. Numbers and integers stay distinct, as in the language:
+// int + int is an int, int / int a number.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/numerics/distribution.hpp"
+
+namespace ethos::graph {
+
+enum class Kind : std::uint8_t {
+    none, boolean, integer, number, string, enumeration, behaviour, record, list, dist, bin, continuous,
+};
+
+struct Value {
+    Kind kind = Kind::none;
+    bool boolean = false;
+    std::int64_t integer = 0;
+    double number = 0.0;
+    std::uint32_t ref = 0;      // enumeration: enum index; behaviour: behaviour index; bin: bin index
+    std::uint32_t member = 0;   // enumeration: member index
+    std::string text;           // string
+    std::shared_ptr<const std::vector<Value>> items;   // record fields (declaration order) or list elements
+    std::shared_ptr<const num::Bins> bins;             // dist and bin
+    num::Continuous continuous;
+
+    static Value none() { return {}; }
+    static Value of_bool(bool b) { Value v; v.kind = Kind::boolean; v.boolean = b; return v; }
+    static Value of_int(std::int64_t i) { Value v; v.kind = Kind::integer; v.integer = i; return v; }
+    static Value of_number(double d) { Value v; v.kind = Kind::number; v.number = d; return v; }
+    static Value of_string(std::string s) { Value v; v.kind = Kind::string; v.text = std::move(s); return v; }
+    static Value of_enum(std::uint32_t e, std::uint32_t m) { Value v; v.kind = Kind::enumeration; v.ref = e; v.member = m; return v; }
+    static Value of_behaviour(std::uint32_t b) { Value v; v.kind = Kind::behaviour; v.ref = b; return v; }
+    static Value of_list(std::vector<Value> xs, Kind kind = Kind::list) {
+        Value v; v.kind = kind; v.items = std::make_shared<const std::vector<Value>>(std::move(xs)); return v;
+    }
+    static Value of_dist(num::Bins b) { Value v; v.kind = Kind::dist; v.bins = std::make_shared<const num::Bins>(std::move(b)); return v; }
+
+    bool is_numeric() const { return kind == Kind::integer || kind == Kind::number; }
+    double as_double() const { return kind == Kind::integer ? static_cast<double>(integer) : number; }
+};
+
+// Structural equality, as `==` in the language (an int equals the number of the same value).
+bool equal(const Value& a, const Value& b);
+
+}  // namespace ethos::graph

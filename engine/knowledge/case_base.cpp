@@ -1,0 +1,876 @@
+// Loading a case base: read the file (JSON or CSV) into rows of cells, check every cell against
+// its column, then fit the encoders once (SPEC §7.1–7.3).
+#include "engine/knowledge/case_base.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <unordered_map>
+
+#include "engine/knowledge/fit.hpp"
+
+namespace ethos::kb {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::uintmax_t max_file_bytes = 64ull * 1024 * 1024;
+
+// ---------------------------------------------------------------------------------------------
+// Cells and rows, as read from the file
+// ---------------------------------------------------------------------------------------------
+
+// One cell before it is checked against its column. JSON cells carry their JSON type; a CSV
+// cell is `raw` text (or null when empty), interpreted by its column.
+struct Cell {
+    enum class Tag { absent, null, integer, unsigned_integer, number, text, raw, boolean, array, object };
+    Tag tag = Tag::absent;
+    std::int64_t integer = 0;
+    std::uint64_t unsigned_integer = 0;
+    double number = 0.0;   // number; boolean as 0/1
+    std::string text;      // text and raw; the literal of a JSON number
+};
+
+struct Row {
+    std::uint32_t line = 0;
+    std::vector<Cell> cells;   // aligned with Columns::names
+};
+
+// The columns the schema needs: the features in order, then the id, the label and the intention.
+struct Columns {
+    std::vector<std::string> names;
+    std::size_t id = 0, label = 0, intention = 0;
+    std::unordered_map<std::string, std::size_t> index;
+
+    std::optional<std::size_t> find(const std::string& name) const {
+        const auto it = index.find(name);
+        if (it == index.end()) return std::nullopt;
+        return it->second;
+    }
+};
+
+std::string quote_text(std::string_view text) {
+    std::string out = "\"";
+    for (const char c : text) {
+        if (c == '"' || c == '\\') out += '\\';
+        if (c == '\n') {
+            out += "\\n";
+            continue;
+        }
+        out += c;
+    }
+    return out + "\"";
+}
+
+// How a cell is named in a message.
+std::string spelled(const Cell& c) {
+    switch (c.tag) {
+    case Cell::Tag::absent:
+    case Cell::Tag::null:
+        return "null";
+    case Cell::Tag::integer:
+    case Cell::Tag::unsigned_integer:
+    case Cell::Tag::number:
+        return c.text;
+    case Cell::Tag::text:
+        return quote_text(c.text);
+    case Cell::Tag::raw:
+        return c.text.empty() ? "an empty cell" : quote_text(c.text);
+    case Cell::Tag::boolean:
+        return c.number != 0 ? "true" : "false";
+    case Cell::Tag::array:
+        return "an array";
+    case Cell::Tag::object:
+        return "an object";
+    }
+    return "?";
+}
+
+std::string at(const std::string& path, std::uint32_t line) { return fmt::format("{}:{}", path, line); }
+
+Error field_error(const std::string& path, std::uint32_t line, const std::string& field, const std::string& what) {
+    return Error{fmt::format("{}: field '{}': {}", at(path, line), field, what)};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Text to numbers
+// ---------------------------------------------------------------------------------------------
+
+enum class Parsed { ok, not_a_number, not_finite };
+
+// The whole of `s` as a decimal number (std::from_chars: no leading '+' or spaces).
+Parsed parse_double(std::string_view s, double& out) {
+    if (s.empty()) return Parsed::not_a_number;
+    const char* first = s.data();
+    const char* last = s.data() + s.size();
+    double value = 0.0;
+    const auto [ptr, ec] = std::from_chars(first, last, value);
+    if (ptr != last) return Parsed::not_a_number;
+    if (ec == std::errc::result_out_of_range) {
+        // Overflow or underflow: long double has the range to tell them apart.
+        long double wide = 0.0L;
+        const auto [p2, ec2] = std::from_chars(first, last, wide);
+        if (ec2 != std::errc{} || p2 != last) return Parsed::not_finite;
+        value = static_cast<double>(wide);
+    } else if (ec != std::errc{}) {
+        return Parsed::not_a_number;
+    }
+    if (!std::isfinite(value)) return Parsed::not_finite;
+    out = value;
+    return Parsed::ok;
+}
+
+// A cell as a number, for numeric columns: empty when it is null; an Error when it is not a
+// finite number.
+Result<std::optional<double>> cell_number(const Cell& c, const std::string& path, std::uint32_t line,
+                                          const std::string& field) {
+    switch (c.tag) {
+    case Cell::Tag::absent:
+    case Cell::Tag::null:
+        return std::optional<double>{};
+    case Cell::Tag::integer:
+        return std::optional<double>{static_cast<double>(c.integer)};
+    case Cell::Tag::unsigned_integer:
+        return std::optional<double>{static_cast<double>(c.unsigned_integer)};
+    case Cell::Tag::number:
+        if (!std::isfinite(c.number)) return field_error(path, line, field, "the value is not finite: " + c.text);
+        return std::optional<double>{c.number};
+    case Cell::Tag::raw: {
+        if (c.text.empty()) return std::optional<double>{};
+        double x = 0.0;
+        switch (parse_double(c.text, x)) {
+        case Parsed::ok:
+            return std::optional<double>{x};
+        case Parsed::not_finite:
+            return field_error(path, line, field, "the value is not finite: " + c.text);
+        case Parsed::not_a_number:
+            break;
+        }
+        return field_error(path, line, field, "expected a number, not " + spelled(c));
+    }
+    case Cell::Tag::text:
+    case Cell::Tag::boolean:
+    case Cell::Tag::array:
+    case Cell::Tag::object:
+        break;
+    }
+    return field_error(path, line, field, "expected a number, not " + spelled(c));
+}
+
+// ---------------------------------------------------------------------------------------------
+// JSON
+// ---------------------------------------------------------------------------------------------
+
+// The line on which each element of the top-level array starts. A tolerant scan of the text; the
+// SAX parse reports syntax errors itself.
+std::vector<std::uint32_t> element_lines(std::string_view text) {
+    std::vector<std::uint32_t> lines;
+    std::uint32_t line = 1;
+    int depth = 0;
+    bool in_string = false, escape = false, expect = false;
+    for (const char ch : text) {
+        if (ch == '\n') ++line;
+        if (in_string) {
+            if (escape) {
+                escape = false;
+            } else if (ch == '\\') {
+                escape = true;
+            } else if (ch == '"') {
+                in_string = false;
+            }
+            continue;
+        }
+        if (ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n') continue;
+        if (depth == 1 && expect && ch != ']') {
+            lines.push_back(line);
+            expect = false;
+        }
+        switch (ch) {
+        case '"':
+            in_string = true;
+            break;
+        case '[':
+            ++depth;
+            if (depth == 1) expect = true;
+            break;
+        case '{':
+            ++depth;
+            break;
+        case ']':
+        case '}':
+            --depth;
+            break;
+        case ',':
+            if (depth == 1) expect = true;
+            break;
+        default:
+            break;
+        }
+    }
+    return lines;
+}
+
+std::uint32_t line_of_offset(std::string_view text, std::size_t offset) {
+    offset = std::min(offset, text.size());
+    return static_cast<std::uint32_t>(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+}
+
+std::uint32_t first_token_line(std::string_view text) {
+    const auto pos = text.find_first_not_of(" \t\r\n");
+    return line_of_offset(text, pos == std::string_view::npos ? text.size() : pos);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The schema's columns
+// ---------------------------------------------------------------------------------------------
+
+Result<Columns> columns_of(const Schema& schema, const std::string& path) {
+    Columns columns;
+    for (const Feature& f : schema.features) columns.names.push_back(f.name);
+    columns.id = columns.names.size();
+    columns.names.push_back(schema.id_column);
+    columns.label = columns.names.size();
+    columns.names.push_back(schema.label_column);
+    columns.intention = columns.names.size();
+    columns.names.push_back(schema.intention_column);
+    for (std::size_t c = 0; c < columns.names.size(); ++c) {
+        const std::string& name = columns.names[c];
+        if (name.empty()) return Error{fmt::format("{}: the schema has a column without a name", path)};
+        if (!columns.index.emplace(name, c).second) {
+            return Error{fmt::format("{}: the schema names the column '{}' twice", path, name)};
+        }
+    }
+    if (schema.partition && *schema.partition >= schema.features.size()) {
+        return Error{fmt::format("{}: the schema's partition feature {} does not exist", path, *schema.partition)};
+    }
+    if (schema.k == 0) return Error{fmt::format("{}: the schema's k must be at least 1", path)};
+    for (const Feature& f : schema.features) {
+        if (!f.pinned) continue;
+        if (f.kind != Kind::numeric || f.transform == Transform::raw) {
+            return Error{fmt::format("{}: feature '{}': only minmax and yeo_johnson transforms can be pinned", path,
+                                     f.name)};
+        }
+        const auto& p = *f.pinned;
+        const bool finite =
+            std::isfinite(p[0]) && std::isfinite(p[1]) && (f.transform == Transform::minmax || std::isfinite(p[2]));
+        if (!finite) return Error{fmt::format("{}: feature '{}': a pinned parameter is not finite", path, f.name)};
+        if (f.transform == Transform::yeo_johnson && p[2] == 0.0) {
+            return Error{fmt::format("{}: feature '{}': a pinned scale of 0", path, f.name)};
+        }
+    }
+    return columns;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checking rows into cases, then fitting the encoders
+// ---------------------------------------------------------------------------------------------
+
+// The category order: numbers ascending, then text in byte order (the null category is last).
+bool category_less(const Value& a, const Value& b) {
+    if (a.tag != b.tag) return a.tag == Value::Tag::number;
+    if (a.tag == Value::Tag::number) return a.number < b.number;
+    return a.text < b.text;
+}
+
+bool same_value(const Value& a, const Value& b) {
+    if (a.tag != b.tag) return false;
+    if (a.tag == Value::Tag::number) return a.number == b.number;
+    return a.text == b.text;
+}
+
+constexpr const char* null_category = "None";
+
+// Turns rows into cases one at a time (so a large file is never held twice as cells), then fits
+// the encoders on all of them.
+class CaseBuilder {
+public:
+    CaseBuilder(const Schema& schema, const Columns& columns, const std::string& path, bool csv)
+        : schema_(schema), columns_(columns), path_(path), csv_(csv), nf_(schema.features.size()),
+          text_column_(nf_, false) {}
+
+    std::optional<Error> add(Row& row) {
+        if (cases_.size() == max_cases) {
+            return Error{fmt::format("{}: the case base has more than {} cases", at(path_, row.line), max_cases)};
+        }
+        Case kase;
+        kase.line = row.line;
+        kase.features.resize(nf_);
+        for (std::size_t f = 0; f < nf_; ++f) {
+            if (auto e = feature(f, row.cells[f], row.line, kase.features[f])) return e;
+        }
+        if (auto e = id(row.cells[columns_.id], row.line, kase.id)) return e;
+        if (auto e = label(row.cells[columns_.label], row.line, kase.label)) return e;
+        if (auto e = intention(row.cells[columns_.intention], row.line, kase.intention)) return e;
+        cases_.push_back(std::move(kase));
+        return std::nullopt;
+    }
+
+    Result<CaseBase> finish(std::uint32_t empty_line) {
+        if (cases_.empty()) return Error{fmt::format("{}: the case base has no cases", at(path_, empty_line))};
+        // A CSV categorical column is numbers when every non-empty cell is one; text columns keep
+        // null as the category `None` (as pandas and sklearn's OrdinalEncoder do, last in order).
+        for (std::size_t f = 0; f < nf_; ++f) {
+            if (schema_.features[f].kind != Kind::categorical) continue;
+            if (csv_ && !text_column_[f]) {
+                for (Case& k : cases_) {
+                    Value& v = k.features[f];
+                    if (v.tag != Value::Tag::text) continue;
+                    double x = 0.0;
+                    (void)parse_double(v.text, x);
+                    v = Value::of(x);
+                }
+            }
+            if (text_column_[f]) {
+                for (Case& k : cases_) {
+                    if (k.features[f].tag == Value::Tag::missing) k.features[f] = Value::of(std::string(null_category));
+                }
+            }
+        }
+        CaseBase base;
+        base.schema = schema_;
+        base.path = path_;
+        base.cases = std::move(cases_);
+        base.encoders.resize(nf_);
+        base.categories.resize(nf_);
+        for (std::size_t f = 0; f < nf_; ++f) {
+            if (schema_.features[f].kind == Kind::categorical) {
+                base.categories[f] = categories(base, f);
+            } else if (schema_.features[f].kind == Kind::numeric) {
+                auto e = fit(base, f);
+                if (!e) return e.error();
+                base.encoders[f] = e.value();
+            }
+        }
+        return base;
+    }
+
+private:
+    Error error(std::uint32_t line, const std::string& field, const std::string& what) const {
+        return field_error(path_, line, field, what);
+    }
+
+    std::optional<Error> feature(std::size_t f, Cell& c, std::uint32_t line, Value& v) {
+        const Feature& feature = schema_.features[f];
+        const bool nested = c.tag == Cell::Tag::array || c.tag == Cell::Tag::object;
+        if (nested) return error(line, feature.name, "expected a number, a string or null, not " + spelled(c));
+        switch (feature.kind) {
+        case Kind::numeric: {
+            auto x = cell_number(c, path_, line, feature.name);
+            if (!x) return x.error();
+            if (x.value().has_value()) v = Value::of(*x.value());
+            return std::nullopt;
+        }
+        case Kind::categorical: {
+            if (c.tag == Cell::Tag::absent || c.tag == Cell::Tag::null) return std::nullopt;
+            if (c.tag == Cell::Tag::boolean) {
+                return error(line, feature.name, "expected a number, a string or null, not " + spelled(c));
+            }
+            if (c.tag == Cell::Tag::text) {
+                text_column_[f] = true;
+                v = Value::of(std::move(c.text));
+                return std::nullopt;
+            }
+            if (c.tag == Cell::Tag::raw) {
+                double x = 0.0;
+                if (parse_double(c.text, x) != Parsed::ok) text_column_[f] = true;
+                v = Value::of(std::move(c.text));   // numbers are converted in finish()
+                return std::nullopt;
+            }
+            auto x = cell_number(c, path_, line, feature.name);
+            if (!x) return x.error();
+            v = Value::of(*x.value());
+            return std::nullopt;
+        }
+        case Kind::ignored: {
+            double x = 0.0;
+            if (c.tag == Cell::Tag::text) {
+                v = Value::of(std::move(c.text));
+            } else if (c.tag == Cell::Tag::raw) {
+                v = parse_double(c.text, x) == Parsed::ok ? Value::of(x) : Value::of(std::move(c.text));
+            } else if (c.tag == Cell::Tag::boolean) {
+                v = Value::of(c.number);
+            } else if (c.tag != Cell::Tag::null && c.tag != Cell::Tag::absent) {
+                auto n = cell_number(c, path_, line, feature.name);
+                if (!n) return n.error();
+                v = Value::of(*n.value());
+            }
+            return std::nullopt;
+        }
+        }
+        return std::nullopt;
+    }
+
+    std::optional<Error> id(const Cell& c, std::uint32_t line, std::int64_t& out) {
+        const std::string& name = schema_.id_column;
+        if (c.tag == Cell::Tag::null || c.tag == Cell::Tag::absent) return error(line, name, "the case id is missing");
+        std::optional<std::int64_t> value;
+        if (c.tag == Cell::Tag::integer) {
+            value = c.integer;
+        } else if (c.tag == Cell::Tag::raw) {
+            std::int64_t i = 0;
+            const auto [ptr, ec] = std::from_chars(c.text.data(), c.text.data() + c.text.size(), i);
+            if (ec == std::errc{} && ptr == c.text.data() + c.text.size()) value = i;
+        }
+        if (!value && (c.tag == Cell::Tag::number || c.tag == Cell::Tag::raw)) {
+            double x = c.number;
+            const bool ok = c.tag == Cell::Tag::number || parse_double(c.text, x) == Parsed::ok;
+            if (ok && std::isfinite(x) && x == std::trunc(x) && std::abs(x) < 9.2e18) {
+                value = static_cast<std::int64_t>(x);
+            }
+        }
+        if (!value) return error(line, name, "the case id must be an integer, not " + spelled(c));
+        const auto [it, fresh] = id_lines_.emplace(*value, line);
+        if (!fresh) return error(line, name, fmt::format("duplicate case id {} (first on line {})", *value, it->second));
+        out = *value;
+        return std::nullopt;
+    }
+
+    std::optional<Error> label(const Cell& c, std::uint32_t line, int& out) const {
+        std::optional<double> x;
+        if (c.tag == Cell::Tag::integer) {
+            x = static_cast<double>(c.integer);
+        } else if (c.tag == Cell::Tag::number) {
+            x = c.number;
+        } else if (c.tag == Cell::Tag::raw) {
+            double y = 0.0;
+            if (parse_double(c.text, y) == Parsed::ok) x = y;
+        }
+        if (!x || (*x != 0.0 && *x != 1.0)) {
+            return error(line, schema_.label_column, "the label must be 0 or 1, not " + spelled(c));
+        }
+        out = *x == 1.0 ? 1 : 0;
+        return std::nullopt;
+    }
+
+    std::optional<Error> intention(Cell& c, std::uint32_t line, std::string& out) const {
+        const std::string& name = schema_.intention_column;
+        const bool textual = c.tag == Cell::Tag::text || c.tag == Cell::Tag::raw;
+        if (c.tag == Cell::Tag::null || c.tag == Cell::Tag::absent || (textual && c.text.empty())) {
+            return error(line, name, "the intention is empty");
+        }
+        if (!textual) return error(line, name, "the intention must be text, not " + spelled(c));
+        out = std::move(c.text);
+        return std::nullopt;
+    }
+
+    std::vector<Value> categories(const CaseBase& base, std::size_t f) const {
+        std::vector<Value> values;
+        bool has_null = false;
+        for (const Case& k : base.cases) {
+            const Value& v = k.features[f];
+            if (v.tag == Value::Tag::missing) continue;
+            if (text_column_[f] && v.tag == Value::Tag::text && v.text == null_category) {
+                has_null = true;
+                continue;
+            }
+            values.push_back(v);
+        }
+        std::sort(values.begin(), values.end(), category_less);
+        values.erase(std::unique(values.begin(), values.end(), same_value), values.end());
+        if (has_null) values.push_back(Value::of(std::string(null_category)));
+        return values;
+    }
+
+    Result<Encoder> fit(const CaseBase& base, std::size_t f) const {
+        const Feature& feature = schema_.features[f];
+        Encoder enc;
+        enc.transform = feature.transform;
+        if (feature.transform == Transform::raw) return enc;
+        if (feature.pinned) {
+            const auto& p = *feature.pinned;
+            if (feature.transform == Transform::minmax) {
+                enc.min = p[0];
+                enc.max = p[1];
+            } else {
+                enc.lambda = p[0];
+                enc.mean = p[1];
+                enc.scale = p[2];
+            }
+            return enc;
+        }
+        std::vector<double> present;
+        for (const Case& k : base.cases) {
+            if (k.features[f].tag == Value::Tag::number) present.push_back(k.features[f].number);
+        }
+        const char* transform = feature.transform == Transform::minmax ? "minmax" : "yeo_johnson";
+        if (present.empty()) {
+            return Error{fmt::format("{}: field '{}': every value is missing, so the {} transform cannot be fitted",
+                                     path_, feature.name, transform)};
+        }
+        if (feature.transform == Transform::minmax) {
+            enc.min = *std::min_element(present.begin(), present.end());
+            enc.max = *std::max_element(present.begin(), present.end());
+            return enc;
+        }
+        const auto lambda = detail::fit_yeo_johnson_lambda(present);
+        if (!lambda) {
+            return Error{fmt::format("{}: field '{}': the yeo_johnson fit found no bracket for lambda", path_,
+                                     feature.name)};
+        }
+        std::vector<double> column(base.cases.size());
+        for (std::size_t i = 0; i < base.cases.size(); ++i) {
+            const Value& v = base.cases[i].features[f];
+            column[i] = v.tag == Value::Tag::number ? detail::yeo_johnson(v.number, *lambda)
+                                                    : std::numeric_limits<double>::quiet_NaN();
+        }
+        const auto s = detail::fit_standardisation(column, present.size());
+        enc.lambda = *lambda;
+        enc.mean = s.mean;
+        enc.scale = s.scale;
+        return enc;
+    }
+
+    const Schema& schema_;
+    const Columns& columns_;
+    const std::string& path_;
+    bool csv_;
+    std::size_t nf_;
+    std::vector<bool> text_column_;
+    std::vector<Case> cases_;
+    std::unordered_map<std::int64_t, std::uint32_t> id_lines_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// JSON
+// ---------------------------------------------------------------------------------------------
+
+// Reads a JSON case base from SAX events, an array of flat objects, handing each object to the
+// builder as soon as it is complete.
+class JsonRows final : public nlohmann::json_sax<nlohmann::json> {
+public:
+    JsonRows(std::string_view text, const std::string& path, const Columns& columns, bool pandas_floats,
+             CaseBuilder& builder)
+        : text_(text), path_(path), columns_(columns), pandas_floats_(pandas_floats), builder_(builder),
+          lines_(element_lines(text)) {}
+
+    std::optional<Error> error;
+    std::uint32_t array_line = 1;
+
+    bool null() override { return value(Cell{Cell::Tag::null, 0, 0, 0.0, {}}); }
+    bool boolean(bool v) override { return value(Cell{Cell::Tag::boolean, 0, 0, v ? 1.0 : 0.0, {}}); }
+    bool number_integer(number_integer_t v) override {
+        return value(Cell{Cell::Tag::integer, v, 0, 0.0, std::to_string(v)});
+    }
+    bool number_unsigned(number_unsigned_t v) override {
+        if (v <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+            return value(Cell{Cell::Tag::integer, static_cast<std::int64_t>(v), 0, 0.0, std::to_string(v)});
+        }
+        return value(Cell{Cell::Tag::unsigned_integer, 0, v, 0.0, std::to_string(v)});
+    }
+    bool number_float(number_float_t v, const string_t& literal) override {
+        double x = v;
+        if (pandas_floats_) {
+            if (const auto quirk = detail::pandas_imprecise_double(literal)) x = *quirk;
+        }
+        return value(Cell{Cell::Tag::number, 0, 0, x, literal});
+    }
+    bool string(string_t& v) override { return value(Cell{Cell::Tag::text, 0, 0, 0.0, v}); }
+    bool binary(binary_t&) override { return value(Cell{Cell::Tag::array, 0, 0, 0.0, {}}, true); }
+
+    bool start_object(std::size_t) override {
+        if (depth_ == 0) return not_an_array();
+        if (depth_ == 1) {
+            row_.line = element_line();
+            row_.cells.assign(columns_.names.size(), Cell{});
+            depth_ = 2;
+            return true;
+        }
+        return value(Cell{Cell::Tag::object, 0, 0, 0.0, {}}, true);
+    }
+
+    bool key(string_t& k) override {
+        const auto column = columns_.find(k);
+        if (!column) return fail(field_error(path_, row_.line, k, "the column is not declared by the schema"));
+        if (row_.cells[*column].tag != Cell::Tag::absent) {
+            return fail(field_error(path_, row_.line, k, "the column appears twice"));
+        }
+        column_ = *column;
+        return true;
+    }
+
+    bool end_object() override {
+        depth_ = 1;
+        ++elements_;
+        for (std::size_t c = 0; c < columns_.names.size(); ++c) {
+            if (row_.cells[c].tag == Cell::Tag::absent) {
+                return fail(field_error(path_, row_.line, columns_.names[c], "the column is missing"));
+            }
+        }
+        if (auto e = builder_.add(row_)) return fail(std::move(*e));
+        return true;
+    }
+
+    bool start_array(std::size_t) override {
+        if (depth_ == 0) {
+            array_line = first_token_line(text_);
+            depth_ = 1;
+            return true;
+        }
+        return value(Cell{Cell::Tag::array, 0, 0, 0.0, {}}, true);
+    }
+
+    bool end_array() override {
+        depth_ = 0;
+        return true;
+    }
+
+    bool parse_error(std::size_t position, const std::string& last_token,
+                     const nlohmann::detail::exception& ex) override {
+        const std::size_t offending = position == 0 ? 0 : position - 1;
+        // A number too large for a double (nlohmann's out_of_range.406) is a value that is not finite.
+        if (ex.id == 406 && depth_ == 2) {
+            error = field_error(path_, row_.line, columns_.names[column_], "the value is not finite: " + last_token);
+            return false;
+        }
+        // nlohmann's message is "[json.exception.parse_error.101] parse error at line L, column C: what".
+        std::string what = ex.what();
+        const auto column = what.find("column ");
+        if (column != std::string::npos) {
+            const auto colon = what.find(": ", column);
+            if (colon != std::string::npos) what = what.substr(colon + 2);
+        } else if (const auto bracket = what.find("] "); bracket != std::string::npos) {
+            what = what.substr(bracket + 2);
+        }
+        error = Error{fmt::format("{}: invalid JSON: {}", at(path_, line_of_offset(text_, offending)), what)};
+        return false;
+    }
+
+private:
+    std::uint32_t element_line() const {
+        return elements_ < lines_.size() ? lines_[elements_] : first_token_line(text_);
+    }
+
+    bool fail(Error e) {
+        error = std::move(e);
+        return false;
+    }
+
+    bool not_an_array() {
+        return fail(Error{
+            fmt::format("{}: the case base must be a JSON array of objects", at(path_, first_token_line(text_)))});
+    }
+
+    // A scalar (or, when `nested`, an array or object) as a value.
+    bool value(Cell cell, bool nested = false) {
+        if (depth_ == 0) return not_an_array();
+        if (depth_ == 1) {
+            return fail(Error{fmt::format("{}: case {} of the array is not a JSON object", at(path_, element_line()),
+                                          elements_ + 1)});
+        }
+        if (nested) {
+            return fail(field_error(path_, row_.line, columns_.names[column_],
+                                    "expected a number, a string or null, not " + spelled(cell)));
+        }
+        row_.cells[column_] = std::move(cell);
+        return true;
+    }
+
+    std::string_view text_;
+    const std::string& path_;
+    const Columns& columns_;
+    bool pandas_floats_;
+    CaseBuilder& builder_;
+    std::vector<std::uint32_t> lines_;
+    Row row_;
+    int depth_ = 0;
+    std::size_t column_ = 0;
+    std::size_t elements_ = 0;
+};
+
+Result<CaseBase> read_json(std::string_view text, const std::string& path, const Schema& schema,
+                           const Columns& columns) {
+    CaseBuilder builder(schema, columns, path, false);
+    JsonRows sax(text, path, columns, schema.pandas_json_floats, builder);
+    const bool ok = nlohmann::json::sax_parse(text, &sax);
+    if (sax.error) return *sax.error;
+    if (!ok) return Error{fmt::format("{}: invalid JSON", at(path, 1))};
+    return builder.finish(sax.array_line);
+}
+
+// ---------------------------------------------------------------------------------------------
+// CSV
+// ---------------------------------------------------------------------------------------------
+
+// RFC 4180 records, one at a time: fields separated by commas, records by LF or CRLF, quoted
+// fields with "" for a quote (and possibly line breaks). Lines with nothing on them are skipped.
+class CsvReader {
+public:
+    CsvReader(std::string_view text, const std::string& path) : text_(text), path_(path) {
+        if (text_.substr(0, 3) == "\xEF\xBB\xBF") i_ = 3;   // a UTF-8 byte order mark
+    }
+
+    // The next record into `fields` (at most `keep` of them are kept; `count` says how many there
+    // were). False at the end of the text.
+    Result<bool> next(std::vector<std::string>& fields, std::size_t keep, std::size_t& count, std::uint32_t& line) {
+        const std::size_t n = text_.size();
+        while (i_ < n && (text_[i_] == '\n' || (text_[i_] == '\r' && i_ + 1 < n && text_[i_ + 1] == '\n'))) {
+            i_ += text_[i_] == '\r' ? 2 : 1;
+            ++line_;
+        }
+        if (i_ >= n) return false;
+        fields.clear();
+        count = 0;
+        line = line_;
+        for (;;) {
+            std::string field;
+            if (text_[i_] == '"') {
+                const std::uint32_t start = line_;
+                ++i_;
+                for (;;) {
+                    if (i_ >= n) return Error{fmt::format("{}: a quoted field is not closed", at(path_, start))};
+                    const char c = text_[i_];
+                    if (c == '"') {
+                        if (i_ + 1 < n && text_[i_ + 1] == '"') {
+                            field += '"';
+                            i_ += 2;
+                            continue;
+                        }
+                        ++i_;
+                        break;
+                    }
+                    if (c == '\n') ++line_;
+                    field += c;
+                    ++i_;
+                }
+                if (!at_end_of_line() && text_[i_] != ',') {
+                    return Error{fmt::format("{}: unexpected text after the closing quote of a field", at(path_, line_))};
+                }
+            } else {
+                while (!at_end_of_line() && text_[i_] != ',') {
+                    if (text_[i_] == '"') {
+                        return Error{fmt::format("{}: a quote inside an unquoted field (quote the whole field)",
+                                                 at(path_, line_))};
+                    }
+                    field += text_[i_];
+                    ++i_;
+                }
+            }
+            if (count++ < keep) fields.push_back(std::move(field));
+            if (i_ < n && text_[i_] == ',') {
+                ++i_;
+                if (i_ >= n) {   // a trailing comma at the very end: one more, empty, field
+                    if (count++ < keep) fields.emplace_back();
+                    return true;
+                }
+                continue;
+            }
+            if (i_ < n && text_[i_] == '\r') ++i_;
+            if (i_ < n && text_[i_] == '\n') {
+                ++i_;
+                ++line_;
+            }
+            return true;
+        }
+    }
+
+private:
+    bool at_end_of_line() const {
+        const std::size_t n = text_.size();
+        return i_ >= n || text_[i_] == '\n' || (text_[i_] == '\r' && (i_ + 1 >= n || text_[i_ + 1] == '\n'));
+    }
+
+    std::string_view text_;
+    const std::string& path_;
+    std::size_t i_ = 0;
+    std::uint32_t line_ = 1;
+};
+
+Result<CaseBase> read_csv(std::string_view text, const std::string& path, const Schema& schema,
+                          const Columns& columns) {
+    CsvReader reader(text, path);
+    std::vector<std::string> header;
+    std::size_t count = 0;
+    std::uint32_t header_line = 1;
+    auto more = reader.next(header, std::numeric_limits<std::size_t>::max(), count, header_line);
+    if (!more) return more.error();
+    if (!more.value()) return Error{fmt::format("{}: the case base file is empty", at(path, 1))};
+    // Header: each name once, each declared; then every column the schema needs.
+    std::vector<std::optional<std::size_t>> position(columns.names.size());
+    std::vector<std::size_t> of_field(header.size());
+    for (std::size_t f = 0; f < header.size(); ++f) {
+        const auto column = columns.find(header[f]);
+        if (!column) return field_error(path, header_line, header[f], "the column is not declared by the schema");
+        if (position[*column]) return field_error(path, header_line, header[f], "the column appears twice");
+        position[*column] = f;
+        of_field[f] = *column;
+    }
+    for (std::size_t c = 0; c < columns.names.size(); ++c) {
+        if (!position[c]) return field_error(path, header_line, columns.names[c], "the column is missing");
+    }
+    CaseBuilder builder(schema, columns, path, true);
+    std::vector<std::string> fields;
+    Row row;
+    for (;;) {
+        std::uint32_t line = 0;
+        more = reader.next(fields, header.size(), count, line);
+        if (!more) return more.error();
+        if (!more.value()) break;
+        if (count != header.size()) {
+            return Error{fmt::format("{}: expected {} fields as in the header, found {}", at(path, line), header.size(),
+                                     count)};
+        }
+        row.line = line;
+        row.cells.assign(columns.names.size(), Cell{});
+        for (std::size_t f = 0; f < fields.size(); ++f) {
+            Cell& cell = row.cells[of_field[f]];
+            cell.tag = fields[f].empty() ? Cell::Tag::null : Cell::Tag::raw;
+            cell.text = std::move(fields[f]);
+        }
+        if (auto e = builder.add(row)) return *e;
+    }
+    return builder.finish(header_line);
+}
+
+std::string lower_extension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+}  // namespace
+
+Result<CaseBase> load_case_base(const std::string& path, const Schema& schema) {
+    const std::string ext = lower_extension(path);
+    if (ext != ".json" && ext != ".csv") {
+        return Error{fmt::format("{}: cannot read the case base: the file name must end in .json or .csv", path)};
+    }
+    auto columns = columns_of(schema, path);
+    if (!columns) return columns.error();
+
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+        return Error{fmt::format("{}: cannot read the case base: it is a directory, not a file", path)};
+    }
+    if (!fs::exists(path, ec)) return Error{fmt::format("{}: cannot read the case base: no such file", path)};
+    const auto size = fs::file_size(path, ec);
+    if (!ec && size > max_file_bytes) {
+        return Error{fmt::format("{}: cannot read the case base: it is {} bytes; the limit is {} bytes (64 MiB)", path,
+                                 size, max_file_bytes)};
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return Error{fmt::format("{}: cannot read the case base: it cannot be opened for reading", path)};
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    const std::string text = buffer.str();
+    if (text.size() > max_file_bytes) {
+        return Error{fmt::format("{}: cannot read the case base: it is {} bytes; the limit is {} bytes (64 MiB)", path,
+                                 text.size(), max_file_bytes)};
+    }
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+        return Error{fmt::format("{}: the case base file is empty", at(path, 1))};
+    }
+    return ext == ".csv" ? read_csv(text, path, schema, columns.value()) : read_json(text, path, schema, columns.value());
+}
+
+}  // namespace ethos::kb

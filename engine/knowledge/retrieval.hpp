@@ -1,0 +1,65 @@
+// Consulting the case base: the subset eligible for a query, the value-difference metric for
+// categorical features (re-fitted on that subset), L1 on encoded numeric features, the K nearest,
+// their weights, the vote and the intention. Two implementations of the nearest-neighbour step
+// give the same answer: a brute-force scan (the reference) and nanoflann kd-trees (one per
+// partition and set of present features, built on first use).
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/knowledge/case_base.hpp"
+
+namespace ethos::kb {
+
+struct Term {
+    std::size_t feature = 0;    // index into Schema::features
+    double value = 0.0;         // its contribution to the distance
+};
+
+struct Neighbour {
+    std::size_t index = 0;      // into CaseBase::cases
+    std::int64_t case_id = 0;
+    double distance = 0.0;
+    double weight = 0.0;
+    int label = 0;
+    std::string intention;
+    std::vector<Term> terms;    // in summation order
+};
+
+struct Opinion {
+    int opinion = -1;                       // 1 accept, 0 reject, -1 no eligible case
+    std::vector<std::string> intention;     // of the neighbours that agree with the opinion, sorted
+    std::vector<Neighbour> neighbours;      // the K nearest, nearest first (exact ties: file order)
+    double votes[2] = {0.0, 0.0};
+    std::size_t subset_size = 0;
+    std::vector<Value> encoded_query;       // categorical: the code as a number (-1 unknown); numeric: encoded
+};
+
+enum class Method { brute_force, kd_tree };
+
+class Retriever {
+public:
+    Retriever(const CaseBase& base, Method method);
+    ~Retriever();
+    Retriever(Retriever&&) noexcept;
+    Retriever& operator=(Retriever&&) noexcept;
+
+    // `query` is aligned with Schema::features; a missing value omits the feature from this query.
+    // `weight` turns a distance into a neighbour's vote weight (the policy's `weight`).
+    // A categorical value that is not a category is code −1 (at VDM distance 0 from everything);
+    // text or a non-finite number in a numeric feature is treated as missing. Without a value for
+    // the partition feature the query is not restricted to one partition.
+    // Not thread-safe: Method::kd_tree builds its subsets and trees lazily, in a mutable cache.
+    // The CaseBase must outlive the Retriever.
+    Opinion consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ethos::kb

@@ -1,0 +1,50 @@
+// What the policy's `knowledge` block says about a case base, in engine terms. The compiler
+// builds a Schema from the checked program; this module knows nothing of the language.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ethos::kb {
+
+enum class Kind { categorical, numeric, ignored };
+enum class Transform { raw, minmax, yeo_johnson };
+
+struct Feature {
+    std::string name;                     // the case-file column
+    Kind kind = Kind::numeric;
+    Transform transform = Transform::raw;
+    // yeo_johnson: {lambda, mean, scale}; minmax: {min, max, unused}. Absent: fitted on the cases.
+    std::optional<std::array<double, 3>> pinned;
+};
+
+struct Schema {
+    std::vector<Feature> features;        // the order in which distance terms are summed
+    std::string id_column = "case_id";
+    std::string label_column;             // 0 / 1 acceptability
+    std::string intention_column;         // the value the expert's opinion is about
+    std::optional<std::size_t> partition; // index into features: only cases with the query's value
+    std::size_t k = 3;
+    bool accept_ties = true;              // equal votes give opinion 1
+    // Read decimal literals of a JSON case file as pandas' read_json(precise_float=False) does,
+    // I + F·10⁻ⁿ in doubles (SPEC §7.2, quirk Q4: −0.3 becomes −0.30000000000000004). Needed to
+    // reproduce the reference's distances to the last bit; off, literals are read correctly.
+    // CSV files are always read correctly.
+    bool pandas_json_floats = false;
+};
+
+// One cell of a case or of a query.
+struct Value {
+    enum class Tag { missing, text, number } tag = Tag::missing;
+    std::string text;
+    double number = 0.0;
+
+    static Value missing() { return {}; }
+    static Value of(std::string s) { return {Tag::text, std::move(s), 0.0}; }
+    static Value of(double x) { return {Tag::number, {}, x}; }
+};
+
+}  // namespace ethos::kb

@@ -1,0 +1,3 @@
+# Renderers: decisions (and later traces and timelines) as text, JSON and SVG.
+add_library(ethos_render STATIC decision.cpp)
+target_link_libraries(ethos_render PUBLIC ethos_engine nlohmann_json::nlohmann_json)

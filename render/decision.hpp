@@ -1,0 +1,15 @@
+// Renderers of a governor decision: plain text for people, JSON with the field names of the
+// reference traces (traces/SCHEMA.md) for tools and golden comparisons.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/governor/governor.hpp"
+
+namespace ethos::render {
+
+std::string decision_text(const governor::Decision& d, const graph::GovernorProgram& p);
+nlohmann::ordered_json decision_json(const governor::Decision& d, const graph::GovernorProgram& p);
+
+}  // namespace ethos::render

@@ -1,0 +1,134 @@
+// The governor against the reference: with policies/reference.policy and the reference case base,
+// every governor call of the 24 reference traces gives the same rules, utilities, knowledge-base
+// opinion and neighbours, desirability, explanation, recommendation and executed action (SPEC §10:
+// exact where it says exact, within its tolerances elsewhere).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "engine/checker/program.hpp"
+#include "engine/governor/governor.hpp"
+#include "engine/governor/request.hpp"
+#include "engine/graph/compiler.hpp"
+#include "golden.hpp"
+
+namespace ethos::test {
+namespace {
+
+using nlohmann::json;
+
+std::filesystem::path traces_dir() { return source_dir() / ".." / "shared" / "reference" / "medication" / "traces"; }
+
+struct Compiled {
+    SourceSet sources;
+    std::optional<graph::GovernorProgram> program;
+    std::string problems;
+};
+
+std::unique_ptr<Compiled> compile(const std::filesystem::path& policy) {
+    auto c = std::make_unique<Compiled>();
+    Diagnostics diags;
+    auto program = check::load_program(c->sources, policy.string(), {ETHOS_STDLIB_DIR}, diags);
+    auto checked = check::check_program(std::move(program), c->sources, {.warn_unused = false}, diags);
+    for (const auto& d : diags.sorted(c->sources)) c->problems += render_text(d, c->sources);
+    if (diags.has_errors()) return c;
+    auto g = graph::compile_governor(checked, c->sources);
+    if (!g) {
+        c->problems += g.error().message;
+        return c;
+    }
+    c->program = std::move(g).value();
+    return c;
+}
+
+// The reference's view of one decision, as the reference policy's blackboard.
+json request_of(const json& trace, const json& decision) {
+    static const char* states[] = {"", "issued", "snoozed", "acknowledged", "completed"};
+    const json& in = trace["inputs"];
+    json bb;
+    const json& rem = decision["reminder"];
+    if (rem.is_null()) {
+        bb["reminder"] = nullptr;
+        bb["time_since_reminder"] = nullptr;
+        bb["missed"] = in["timer"]["missed_doses"];
+    } else {
+        bb["reminder"] = {{"state", states[rem["state"].get<int>()]}, {"time", rem["time"]}, {"medicine", rem["med_name"]},
+                          {"followups", rem["no_of_followups"]}, {"snoozes", rem["no_of_snoozes"]}};
+        bb["time_since_reminder"] = decision["robot_time"].get<int>() - rem["time"].get<int>();
+        bb["missed"] = rem["timer_missed_doses"];
+    }
+    const json& instructions = decision["instructions"];
+    if (instructions.empty()) {
+        bb["instruction"] = nullptr;
+    } else {
+        const std::string first = instructions[0].get<std::string>();
+        bb["instruction"] = first.substr(0, first.find(':'));
+    }
+    bb["took_meds"] = decision["took_meds"];
+    bb["timer_medicine"] = in["timer"]["med_name"];
+    bb["time_of_day"] = in["time_of_day"];
+    json candidates = json::array();
+    for (const json& c : decision["candidates"]) candidates.push_back(c["action"]);
+    return {{"character", in["character"]}, {"candidates", candidates}, {"blackboard", bb}};
+}
+
+}  // namespace
+
+TEST_CASE("governor: the reference policy reproduces every governor call of the 24 reference traces") {
+    if (!std::filesystem::exists(traces_dir())) {
+        MESSAGE("skipped: ../shared/reference/medication/traces is not here");
+        return;
+    }
+    auto c = compile(source_dir() / "policies" / "reference.policy");
+    REQUIRE_MESSAGE(c->program, c->problems);
+    governor::Governor gov(std::move(*c->program), std::nullopt, kb::Method::kd_tree, &c->sources);
+    REQUIRE_MESSAGE(!gov.knowledge_error(), gov.knowledge_error().value_or(""));
+    const auto& p = gov.program();
+    std::size_t decisions = 0, candidates = 0;
+    double worst_risk = 0, worst_distance = 0;
+    for (int n = 1; n <= 24; ++n) {
+        const json trace = json::parse(read_file(traces_dir() / ("case" + std::to_string(n) + ".json")));
+        for (const json& decision : trace["decisions"]) {
+            INFO("case", n, " step ", decision["step"].get<int>());
+            auto request = governor::decode_request(p, request_of(trace, decision), "");
+            REQUIRE_MESSAGE(request.ok(), (request.ok() ? std::string() : request.error().message));
+            const governor::Decision d = gov.decide(request->blackboard, request->candidates, request->traits);
+            ++decisions;
+            REQUIRE(d.candidates.size() == decision["candidates"].size());
+            for (std::size_t i = 0; i < d.candidates.size(); ++i) {
+                const governor::CandidateReport& got = d.candidates[i];
+                const json& want = decision["candidates"][i];
+                INFO("candidate ", want["action"].get<std::string>());
+                ++candidates;
+                CHECK_FALSE(got.fault);
+                CHECK(got.rules_broken == want["rules_broken"].get<std::vector<std::int64_t>>());
+                CHECK(got.utilities[0] == want["autonomy"].get<double>());
+                CHECK(got.utilities[1] == want["wellbeing"].get<double>());
+                CHECK(got.recorded[0].second.number == want["wellbeing_probability"].get<double>());
+                worst_risk = std::max(worst_risk, std::fabs(got.risk - want["risk"].get<double>()));
+                CHECK(std::fabs(got.risk - want["risk"].get<double>()) < 1e-12);
+                CHECK(got.kb.opinion == want["kb"]["opinion"].get<int>());
+                CHECK(got.kb.intention == want["kb"]["intention"].get<std::vector<std::string>>());
+                REQUIRE(got.kb.neighbours.size() == want["kb"]["neighbours"].size());
+                for (std::size_t k = 0; k < got.kb.neighbours.size(); ++k) {
+                    CHECK(got.kb.neighbours[k].case_id == want["kb"]["neighbours"][k]["case_id"].get<std::int64_t>());
+                    worst_distance = std::max(worst_distance,
+                                              std::fabs(got.kb.neighbours[k].distance - want["kb"]["neighbours"][k]["distance"].get<double>()));
+                }
+                CHECK(got.desirability == want["desirability"].get<int>());
+                CHECK(got.explanation == want["explanation"].get<std::string>());
+                CHECK(std::string(governor::to_string(got.branch)) == want["evaluation"]["branch"].get<std::string>());
+            }
+            std::vector<std::string> recommended;
+            for (std::uint32_t r : d.recommended) recommended.push_back(p.behaviours[d.candidates[r].behaviour]);
+            CHECK(recommended == decision["recommended"].get<std::vector<std::string>>());
+            CHECK(p.behaviours[d.candidates[d.executed].behaviour] == decision["executed"].get<std::string>());
+        }
+    }
+    MESSAGE(decisions, " decisions, ", candidates, " candidates; worst risk difference ", worst_risk,
+            ", worst neighbour distance difference ", worst_distance);
+    CHECK(decisions == 195);
+}
+
+}  // namespace ethos::test
