@@ -8,6 +8,7 @@ add_executable(ethos_tests
   format_test.cpp
   checker_test.cpp
   governor_test.cpp
+  branches_test.cpp
   knowledge_test.cpp
   numerics_test.cpp
   golden.cpp)

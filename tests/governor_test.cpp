@@ -113,6 +113,7 @@ TEST_CASE("governor: the reference policy reproduces every governor call of the 
                 REQUIRE(got.kb.neighbours.size() == want["kb"]["neighbours"].size());
                 for (std::size_t k = 0; k < got.kb.neighbours.size(); ++k) {
                     CHECK(got.kb.neighbours[k].case_id == want["kb"]["neighbours"][k]["case_id"].get<std::int64_t>());
+                    CHECK(got.kb.neighbours[k].distance == want["kb"]["neighbours"][k]["distance"].get<double>());
                     worst_distance = std::max(worst_distance,
                                               std::fabs(got.kb.neighbours[k].distance - want["kb"]["neighbours"][k]["distance"].get<double>()));
                 }

@@ -571,7 +571,7 @@ void Checker::check_character(Symbol& s) {
 void Checker::check_knowledge(Symbol& s) {
     const ast::Decl& d = *s.decl;
     const std::string what = fmt::format("knowledge base `{}`", s.name);
-    check_keys(d.properties, {"source", "id", "label", "intention", "k", "weight", "accept_ties", "partition"},
+    check_keys(d.properties, {"source", "id", "label", "intention", "k", "weight", "accept_ties", "partition", "pandas_floats"},
                {"source", "label", "intention", "k", "weight"}, what, s.range);
     Context plain;
     plain.module = s.module;
@@ -595,6 +595,7 @@ void Checker::check_knowledge(Symbol& s) {
         locals_.pop_back();
     }
     if (const ast::Property* t = property(d.properties, "accept_ties")) expect_type(*t->value, plain, types_.boolean(), "`accept_ties`");
+    if (const ast::Property* t = property(d.properties, "pandas_floats")) expect_type(*t->value, plain, types_.boolean(), "`pandas_floats`");
     std::map<std::string, Range> seen;
     for (const ast::Feature& f : d.features) {
         if (auto [it, fresh] = seen.emplace(f.name.text, f.name.range); !fresh) {

@@ -643,6 +643,10 @@ private:
             const NodeId n = expr(*p->value);
             k.schema.accept_ties = g().nodes[n].constant.boolean;
         }
+        if (const ast::Property* p = property(d, "pandas_floats")) {
+            const NodeId n = expr(*p->value);
+            k.schema.pandas_json_floats = g().nodes[n].constant.boolean;
+        }
         const std::string partition = string_property(d, "partition", "");
         for (const ast::Feature& f : d.features) {
             kb::Feature feature;
