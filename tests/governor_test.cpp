@@ -117,6 +117,21 @@ TEST_CASE("governor: the reference policy reproduces every governor call of the 
                     worst_distance = std::max(worst_distance,
                                               std::fabs(got.kb.neighbours[k].distance - want["kb"]["neighbours"][k]["distance"].get<double>()));
                 }
+                for (std::size_t k = 0; k < got.kb.neighbours.size(); ++k)
+                    CHECK(std::fabs(got.kb.neighbours[k].weight - want["kb"]["neighbours"][k]["weight"].get<double>()) < 1e-6);
+                // The encoded query: category codes exactly, transformed numbers within SPEC §10's 1e-6.
+                const auto& features = p.knowledge.schema.features;
+                std::size_t encoded = 0;
+                for (std::size_t f = 0; f < features.size(); ++f) {
+                    const json& we = want["kb"]["query_encoded"];
+                    if (!we.contains(features[f].name) || features[f].kind == kb::Kind::ignored) continue;
+                    REQUIRE(f < got.kb.encoded_query.size());
+                    const kb::Value& ge = got.kb.encoded_query[f];
+                    CHECK(ge.tag == kb::Value::Tag::number);
+                    CHECK(std::fabs(ge.number - we[features[f].name].get<double>()) < 1e-6);
+                    ++encoded;
+                }
+                CHECK(encoded >= 4);
                 CHECK(got.desirability == want["desirability"].get<int>());
                 CHECK(got.explanation == want["explanation"].get<std::string>());
                 CHECK(std::string(governor::to_string(got.branch)) == want["evaluation"]["branch"].get<std::string>());
