@@ -30,6 +30,7 @@ add_subdirectory(grammar)
 add_subdirectory(engine)
 add_subdirectory(render)
 add_subdirectory(cli)
+add_subdirectory(bench)
 
 if(ETHOS_BUILD_TESTS)
   enable_testing()

@@ -358,11 +358,23 @@ Value Evaluator::native(const Node& n, NodeId id) {
         }
         case Native::discretise: {
             num::BinSpec spec{a[1].as_double(), a[2].as_double(), a[3].as_double(), n.text != "density"};
-            auto bins = num::discretise(a[0].continuous, spec);
+            const num::Continuous& c = a[0].continuous;
+            const std::array<double, 9> key{static_cast<double>(c.family), c.p[0], c.p[1], c.p[2], c.p[3],
+                                            spec.from, spec.to, spec.width, spec.by_mass ? 1.0 : 0.0};
+            Value v;
+            v.kind = Kind::dist;
+            if (auto it = bins_cache_.find(key); it != bins_cache_.end()) {
+                v.bins = it->second;
+                return v;
+            }
+            auto bins = num::discretise(c, spec);
             if (!bins) return fail(id, bins.error().message);
             for (double m : bins->mass)
                 if (!std::isfinite(m)) return fail(id, "the distribution has a mass that is not a finite number");
-            return Value::of_dist(std::move(bins).value());
+            v.bins = std::make_shared<const num::Bins>(std::move(bins).value());
+            if (bins_cache_.size() >= bins_cache_limit) bins_cache_.clear();
+            bins_cache_.emplace(key, v.bins);
+            return v;
         }
         case Native::concat: {
             std::string out;

@@ -3,6 +3,8 @@
 // of range, a failed distribution) stops the evaluation and is kept with the node it came from.
 #pragma once
 
+#include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +48,10 @@ private:
     std::vector<std::uint32_t> cache_epoch_;
     std::uint32_t decision_epoch_ = 1, candidate_epoch_ = 1;
     std::optional<Fault> fault_;
+    // discretise is pure and costly (one CDF per bin edge) while its arguments repeat from one
+    // decision to the next: its results are kept, a bounded number of them.
+    std::map<std::array<double, 9>, std::shared_ptr<const num::Bins>> bins_cache_;
+    static constexpr std::size_t bins_cache_limit = 4096;
 
     Value fail(NodeId id, std::string message);
     Value arith(const Node& n, NodeId id);

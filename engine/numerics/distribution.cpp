@@ -6,6 +6,7 @@
 #include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/gamma.hpp>
 #include <boost/math/distributions/normal.hpp>
+#include <boost/math/constants/constants.hpp>
 #include <boost/math/policies/policy.hpp>
 #include <boost/math/special_functions/beta.hpp>
 #include <boost/math/special_functions/gamma.hpp>
@@ -166,9 +167,9 @@ struct Model {
                 if (y < 0.0 || std::isinf(y)) return 0.0;
                 return boost::math::gamma_p_derivative(shape, y, Quiet()) / scale;
             }
-            case Family::normal: {
-                const boost::math::normal_distribution<double, Quiet> n(d.p[0], d.p[1]);
-                return boost::math::pdf(n, x);
+            case Family::normal: {  // Boost's pdf squares x − mean before dividing, which overflows
+                const double z = (x - d.p[0]) / d.p[1];
+                return std::exp(-z * z / 2) / std::sqrt(2 * boost::math::constants::pi<double>()) / d.p[1];
             }
             case Family::beta: {
                 const double width = d.p[3] - d.p[2];
@@ -180,6 +181,18 @@ struct Model {
         return std::nan("");
     }
 };
+
+std::string describe(const Continuous& d) {
+    switch (d.family) {
+        case Family::gamma:
+            return "gamma(shape " + shortest(d.p[0]) + ", scale " + shortest(d.p[1]) + ", loc " + shortest(d.p[2]) + ")";
+        case Family::normal: return "normal(mean " + shortest(d.p[0]) + ", sd " + shortest(d.p[1]) + ")";
+        case Family::beta:
+            return "beta(a " + shortest(d.p[0]) + ", b " + shortest(d.p[1]) + ", lo " + shortest(d.p[2]) + ", hi " +
+                   shortest(d.p[3]) + ")";
+    }
+    return "the distribution";
+}
 
 std::optional<Error> validate(const Continuous& d) {
     const auto positive = [](const std::string& what, double v) -> std::optional<Error> {
@@ -231,8 +244,9 @@ Result<Bins> discretise_unguarded(const Continuous& d, const BinSpec& spec) {
         for (std::size_t i = 0; i < E.size(); ++i) {
             c[i] = model.cdf(E[i]);
             if (!(c[i] >= 0.0 && c[i] <= 1.0))
-                return Error{"discretise: the cumulative distribution could not be evaluated at " + shortest(E[i]) +
-                             " (it gave " + shortest(c[i]) + ")."};
+                return Error{"discretise: the cumulative distribution of " + describe(d) +
+                             " could not be evaluated at " + shortest(E[i]) + " (Boost.Math gave " + shortest(c[i]) +
+                             ")."};
         }
         for (std::size_t i = 0; i < n; ++i) bins.mass[i] = c[i + 1] - c[i];
     } else {
@@ -240,8 +254,8 @@ Result<Bins> discretise_unguarded(const Continuous& d, const BinSpec& spec) {
             const double p = model.pdf(bins.mid[i]);
             bins.mass[i] = p * spec.width;
             if (!(p >= 0.0) || !std::isfinite(bins.mass[i]))
-                return Error{"discretise: the density could not be evaluated at " + shortest(bins.mid[i]) +
-                             " (it gave " + shortest(p) + ")."};
+                return Error{"discretise: the density of " + describe(d) + " could not be evaluated at " +
+                             shortest(bins.mid[i]) + " (it gave " + shortest(p) + ")."};
         }
     }
     return bins;

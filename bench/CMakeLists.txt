@@ -1,0 +1,4 @@
+# Benchmarks: built with the project, run by hand (never part of ctest; these machines are noisy).
+add_executable(governor_bench governor_bench.cpp)
+target_link_libraries(governor_bench PRIVATE ethos_engine nlohmann_json::nlohmann_json)
+target_compile_definitions(governor_bench PRIVATE ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ETHOS_STDLIB_DIR="${ETHOS_STDLIB_DIR}")
