@@ -35,6 +35,7 @@ using Quiet = bp::policy<bp::domain_error<bp::ignore_error>, bp::pole_error<bp::
                          bp::indeterminate_result_error<bp::ignore_error>>;
 
 constexpr std::size_t kMaxBins = 100000;
+constexpr double kMaxShape = 1e6;
 
 // The shortest spelling that reads back as x (std::to_chars without a format).
 std::string shortest(double x) {
@@ -199,21 +200,27 @@ std::optional<Error> validate(const Continuous& d) {
         if (std::isfinite(v) && v > 0.0) return std::nullopt;
         return invalid(what, v, "a finite number greater than 0");
     };
+    // Shape parameters are bounded: Boost's incomplete gamma and beta functions take minutes on
+    // values such as 1e300, and a governor must not hang on a hostile policy.
+    const auto shape = [](const std::string& what, double v) -> std::optional<Error> {
+        if (std::isfinite(v) && v > 0.0 && v <= kMaxShape) return std::nullopt;
+        return invalid(what, v, "a number greater than 0 and at most 1e6");
+    };
     const auto finite = [](const std::string& what, double v) -> std::optional<Error> {
         if (std::isfinite(v)) return std::nullopt;
         return invalid(what, v, "a finite number");
     };
     switch (d.family) {
         case Family::gamma:
-            if (auto e = positive("the gamma shape", d.p[0])) return e;
+            if (auto e = shape("the gamma shape", d.p[0])) return e;
             if (auto e = positive("the gamma scale", d.p[1])) return e;
             return finite("the gamma loc", d.p[2]);
         case Family::normal:
             if (auto e = finite("the normal mean", d.p[0])) return e;
             return positive("the normal sd", d.p[1]);
         case Family::beta:
-            if (auto e = positive("the beta a", d.p[0])) return e;
-            if (auto e = positive("the beta b", d.p[1])) return e;
+            if (auto e = shape("the beta a", d.p[0])) return e;
+            if (auto e = shape("the beta b", d.p[1])) return e;
             if (auto e = finite("the beta lo", d.p[2])) return e;
             if (auto e = finite("the beta hi", d.p[3])) return e;
             if (!(d.p[3] - d.p[2] > 0.0) || !std::isfinite(d.p[3] - d.p[2]))
