@@ -15,6 +15,7 @@
 #include "engine/governor/governor.hpp"
 #include "engine/governor/request.hpp"
 #include "engine/graph/compiler.hpp"
+#include "tests/support/reference_trace.hpp"
 
 namespace {
 
@@ -25,31 +26,6 @@ std::string read(const std::filesystem::path& p) {
     std::stringstream s;
     s << in.rdbuf();
     return s.str();
-}
-
-// The reference's view of a decision as the reference policy's blackboard (as in tests/governor_test.cpp).
-json request_of(const json& trace, const json& d) {
-    static const char* states[] = {"", "issued", "snoozed", "acknowledged", "completed"};
-    json bb;
-    const json& rem = d["reminder"];
-    if (rem.is_null()) {
-        bb["reminder"] = nullptr;
-        bb["time_since_reminder"] = nullptr;
-        bb["missed"] = trace["inputs"]["timer"]["missed_doses"];
-    } else {
-        bb["reminder"] = {{"state", states[rem["state"].get<int>()]}, {"time", rem["time"]}, {"medicine", rem["med_name"]},
-                          {"followups", rem["no_of_followups"]}, {"snoozes", rem["no_of_snoozes"]}};
-        bb["time_since_reminder"] = d["robot_time"].get<int>() - rem["time"].get<int>();
-        bb["missed"] = rem["timer_missed_doses"];
-    }
-    const std::string first = d["instructions"].empty() ? "" : d["instructions"][0].get<std::string>();
-    bb["instruction"] = first.empty() ? json(nullptr) : json(first.substr(0, first.find(':')));
-    bb["took_meds"] = d["took_meds"];
-    bb["timer_medicine"] = trace["inputs"]["timer"]["med_name"];
-    bb["time_of_day"] = trace["inputs"]["time_of_day"];
-    json candidates = json::array();
-    for (const json& c : d["candidates"]) candidates.push_back(c["action"]);
-    return {{"character", trace["inputs"]["character"]}, {"candidates", candidates}, {"blackboard", bb}};
 }
 
 }  // namespace
@@ -74,7 +50,7 @@ int main(int argc, char** argv) {
         std::vector<governor::Request> requests;
         for (int n = 1; n <= 24; ++n) {
             const json trace = json::parse(read(traces / ("case" + std::to_string(n) + ".json")));
-            for (const json& d : trace["decisions"]) requests.push_back(governor::decode_request(gov.program(), request_of(trace, d), "").value());
+            for (const json& d : trace["decisions"]) requests.push_back(governor::decode_request(gov.program(), test::request_of(trace, d), "").value());
         }
         std::size_t candidates = 0;
         for (const auto& r : requests) candidates += r.candidates.size();

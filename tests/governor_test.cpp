@@ -12,6 +12,7 @@
 #include "engine/governor/request.hpp"
 #include "engine/graph/compiler.hpp"
 #include "golden.hpp"
+#include "support/reference_trace.hpp"
 
 namespace ethos::test {
 namespace {
@@ -40,37 +41,6 @@ std::unique_ptr<Compiled> compile(const std::filesystem::path& policy) {
     }
     c->program = std::move(g).value();
     return c;
-}
-
-// The reference's view of one decision, as the reference policy's blackboard.
-json request_of(const json& trace, const json& decision) {
-    static const char* states[] = {"", "issued", "snoozed", "acknowledged", "completed"};
-    const json& in = trace["inputs"];
-    json bb;
-    const json& rem = decision["reminder"];
-    if (rem.is_null()) {
-        bb["reminder"] = nullptr;
-        bb["time_since_reminder"] = nullptr;
-        bb["missed"] = in["timer"]["missed_doses"];
-    } else {
-        bb["reminder"] = {{"state", states[rem["state"].get<int>()]}, {"time", rem["time"]}, {"medicine", rem["med_name"]},
-                          {"followups", rem["no_of_followups"]}, {"snoozes", rem["no_of_snoozes"]}};
-        bb["time_since_reminder"] = decision["robot_time"].get<int>() - rem["time"].get<int>();
-        bb["missed"] = rem["timer_missed_doses"];
-    }
-    const json& instructions = decision["instructions"];
-    if (instructions.empty()) {
-        bb["instruction"] = nullptr;
-    } else {
-        const std::string first = instructions[0].get<std::string>();
-        bb["instruction"] = first.substr(0, first.find(':'));
-    }
-    bb["took_meds"] = decision["took_meds"];
-    bb["timer_medicine"] = in["timer"]["med_name"];
-    bb["time_of_day"] = in["time_of_day"];
-    json candidates = json::array();
-    for (const json& c : decision["candidates"]) candidates.push_back(c["action"]);
-    return {{"character", in["character"]}, {"candidates", candidates}, {"blackboard", bb}};
 }
 
 }  // namespace
