@@ -437,6 +437,8 @@ TEST_CASE("numerics: invalid bins and distributions are errors that say what is 
     fails_with(with(Family::gamma, -2, 1, -1, 0), "gamma shape");
     fails_with(with(Family::gamma, nan, 1, -1, 0), "gamma shape");
     fails_with(with(Family::gamma, kInf, 1, -1, 0), "gamma shape");
+    fails_with(with(Family::gamma, 1e7, 1, -1, 0), "at most 1e6");  // Boost would take minutes
+    fails_with(with(Family::beta, 1e-300, 1e20, 0, 1), "beta b");
     fails_with(with(Family::gamma, 2, 0, -1, 0), "gamma scale");
     fails_with(with(Family::gamma, 2, -kInf, -1, 0), "gamma scale");
     fails_with(with(Family::gamma, 2, 1, nan, 0), "gamma loc");
@@ -534,7 +536,6 @@ TEST_CASE("numerics: discretise never lets a NaN or an exception out") {
                     const auto r = discretise(c, spec);
                     if (!r.ok()) {
                         ++failed;
-                        MESSAGE(r.error().message);
                         CHECK_FALSE(r.error().message.empty());
                         continue;
                     }

@@ -44,8 +44,8 @@ std::optional<RuntimeFault> Governor::take_fault() {
     if (!eval_->fault()) return std::nullopt;
     const graph::Fault& f = *eval_->fault();
     RuntimeFault out{f.message, {}, false};
-    if (f.node != graph::no_node && program_.graph.nodes[f.node].origin) {
-        out.where = program_.graph.nodes[f.node].origin->range;
+    if (f.node != graph::no_node && program_.graph.nodes[f.node].located) {
+        out.where = program_.graph.nodes[f.node].range;
         out.located = true;
         if (sources_) {
             const SourceFile& file = sources_->file(out.where.file);

@@ -121,9 +121,11 @@ Result<Request> decode_request(const graph::GovernorProgram& program, const json
                 return Error{fmt::format("character.{}: {} is outside its range [{}, {}]", t.name, v, t.lo, t.hi)};
             r.traits.push_back(v);
         }
-        for (const auto& [key, unused] : j["character"].items())
+        for (const auto& item : j["character"].items()) {
+            const std::string key = item.key();
             if (std::none_of(program.traits.begin(), program.traits.end(), [&](const auto& t) { return t.name == key; }))
                 return Error{fmt::format("character: there is no trait `{}`", key)};
+        }
     } else {
         return Error{"character: expected a character's name or an object of trait values"};
     }
@@ -138,9 +140,11 @@ Result<Request> decode_request(const graph::GovernorProgram& program, const json
     }
     if (!j.contains("blackboard") || !j["blackboard"].is_object()) return Error{"blackboard: expected an object with the inputs"};
     const json& bb = j["blackboard"];
-    for (const auto& [key, unused] : bb.items())
+    for (const auto& item : bb.items()) {
+        const std::string key = item.key();
         if (std::none_of(program.inputs.begin(), program.inputs.end(), [&](const auto& in) { return in.name == key; }))
             return Error{fmt::format("blackboard: the policy has no input `{}`", key)};
+    }
     Decoder decoder(program);
     for (const graph::InputDesc& in : program.inputs) {
         if (!bb.contains(in.name)) return Error{fmt::format("blackboard: missing input `{}`", in.name)};

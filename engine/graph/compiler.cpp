@@ -59,6 +59,8 @@ public:
         describe_types();
         assemble(*governor);
         if (!error_.empty()) return Error{error_};
+        // The graph outlives the AST: keep source ranges, not pointers into the tree.
+        for (Node& n : out_.graph.nodes) n.origin = nullptr;
         return std::move(out_);
     }
 
@@ -113,10 +115,14 @@ private:
         ev.begin_decision(no_inputs, no_traits);
         Value v = ev.eval(id);
         if (ev.fault()) return id;
+        const Range range = g().nodes[id].range;
+        const bool located = g().nodes[id].located;
         g().nodes[id] = Node{};
         g().nodes[id].op = Op::constant;
         g().nodes[id].constant = std::move(v);
         g().nodes[id].origin = origin;
+        g().nodes[id].range = range;
+        g().nodes[id].located = located;
         return id;
     }
 
@@ -731,9 +737,9 @@ std::string dump_graph(const GovernorProgram& program, const SourceSet& sources)
             if (x != no_node) out += fmt::format(" %{}", x);
         if (n.op == Op::local || n.op == Op::let || n.op == Op::reduce) out += fmt::format(" slot {}", n.slot);
         if (n.op == Op::shared) out += fmt::format(" {} per {}", n.text, n.per_candidate ? "candidate" : "decision");
-        if (n.origin) {
-            const SourceFile& f = sources.file(n.origin->range.file);
-            const LineCol lc = f.line_col(n.origin->range.begin);
+        if (n.located) {
+            const SourceFile& f = sources.file(n.range.file);
+            const LineCol lc = f.line_col(n.range.begin);
             out += fmt::format("  @{}:{}:{}", f.path(), lc.line, lc.column);
         }
         out += "\n";

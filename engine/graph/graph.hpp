@@ -68,7 +68,9 @@ struct Node {
     std::uint32_t slot = 0;              // local slot, or cache slot of a shared node
     bool per_candidate = false;          // shared: cached per candidate rather than per decision
     std::string text;                    // a name to show in traces (a def's name) or a rounding mode
-    const ast::Expr* origin = nullptr;   // where it came from; null for synthesised nodes
+    const ast::Expr* origin = nullptr;   // while compiling: the expression it comes from (cleared after)
+    Range range;                         // where it came from, valid when `located`
+    bool located = false;
 };
 
 struct Graph {
@@ -78,6 +80,10 @@ struct Graph {
     std::uint32_t cache_slots = 0;
 
     NodeId add(Node n) {
+        if (n.origin) {
+            n.range = n.origin->range;
+            n.located = true;
+        }
         nodes.push_back(std::move(n));
         return static_cast<NodeId>(nodes.size() - 1);
     }
