@@ -859,7 +859,7 @@ private:
         }
         for (const ast::Arg& a : e.args)
             if (!a.label) {
-                error("E0412", a.value->range, "`decide` takes the blackboard by name, e.g. `decide(reminder: r)`");
+                error("E0412", a.value->range, "`decide` takes the blackboard by name, e.g. `decide(level: x)`");
                 return t_.behaviour();
             }
         auto got = named(e, "decide", inputs, 0, "input");

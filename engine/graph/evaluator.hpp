@@ -33,7 +33,7 @@ public:
     const std::optional<Fault>& fault() const { return fault_; }
     void clear_fault() { fault_.reset(); }
 
-    // How the language shows a value in a string ("1.0", "med_a", "['wellbeing']").
+    // How the language shows a value in a string ("1.0", an enum label, "['safety']").
     std::string to_text(const Value& v) const;
     std::string pylist(const Value& list) const;
 
