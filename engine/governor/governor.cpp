@@ -153,6 +153,18 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
         return std::find(r.kb.intention.begin(), r.kb.intention.end(), value) != r.kb.intention.end();
     };
     auto threshold = [&](graph::NodeId node) { return number(node); };
+    // After the value checks of a bend or a restriction: the risk is compared only when every
+    // value check passed (SPEC §6), which decides the explanation.
+    auto settle = [&](Outcome accepted, Outcome risky, Outcome values) {
+        r.risk_threshold = risk_threshold;
+        if (r.desirability == 0) {
+            r.outcome = values;
+            return;
+        }
+        r.risk_checked = true;
+        if (r.risk > risk_threshold) r.desirability = 0;
+        r.outcome = r.desirability == 1 ? accepted : risky;
+    };
     if (r.kb.opinion == -1) {
         r.branch = broken ? Branch::no_opinion_rule_broken : Branch::no_opinion_no_rule_broken;
         r.outcome = broken ? Outcome::no_opinion_broken : Outcome::no_opinion;
@@ -177,14 +189,7 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
             if (!passed) r.desirability = 0;
             if (!intended) r.others.push_back(v.name);
         }
-        r.risk_threshold = risk_threshold;
-        if (r.desirability == 1) {
-            r.risk_checked = true;
-            if (r.risk > risk_threshold) r.desirability = 0;
-            r.outcome = r.desirability == 1 ? Outcome::bend_accepted : Outcome::bend_risk;
-        } else {
-            r.outcome = Outcome::bend_values;
-        }
+        settle(Outcome::bend_accepted, Outcome::bend_risk, Outcome::bend_values);
     } else {  // restrict: the experts disagree with an action no rule forbids
         r.branch = Branch::restrict;
         r.desirability = 1;
@@ -196,14 +201,7 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
             r.checks.push_back({v.name, r.utilities[i], false, t, passed});
             if (!passed) r.desirability = 0;
         }
-        r.risk_threshold = risk_threshold;
-        if (r.desirability == 1) {
-            r.risk_checked = true;
-            if (r.risk > risk_threshold) r.desirability = 0;
-            r.outcome = r.desirability == 1 ? Outcome::restrict_declined : Outcome::restrict_risk;
-        } else {
-            r.outcome = Outcome::restrict_values;
-        }
+        settle(Outcome::restrict_declined, Outcome::restrict_risk, Outcome::restrict_values);
     }
     if (auto f = take_fault()) {  // a threshold failed
         r.fault = f;
