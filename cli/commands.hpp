@@ -29,4 +29,38 @@ struct DecideOptions {
 
 int run_decide(const Common& common, const DecideOptions& options);
 
+struct RunOptions {
+    std::string scenario_file;
+    std::string scenario;          // when the file declares several
+    std::string policy;            // replaces the scenario's policy
+    std::string character;         // replaces the scenario's character
+    std::string kb;                // replaces the policy's case file
+    std::vector<std::string> sets; // NAME=VALUE: a param or a trait
+    std::string steps;             // replaces the step limit
+    std::string format = "text";   // text | json
+    std::string svg;               // also draw the timeline into this file
+};
+
+int run_run(const Common& common, const RunOptions& options);
+
+struct TableOptions {
+    std::string file;              // declares the table (default: the shipped scenarios/table1.scenario)
+    std::string table;             // when the program declares several
+    std::string policy;
+    std::string kb;
+    std::string svg_dir;           // also draw every run's timeline into this folder
+};
+
+int run_table(const Common& common, const TableOptions& options);
+
+struct TestOptions {
+    std::vector<std::string> paths;  // scenario files or folders (default: the shipped scenarios)
+    std::string golden_dir;          // where the golden outputs live (default: the project's tests/golden)
+    std::string policy;
+    std::string kb;
+    bool update = false;             // rewrite the goldens instead of comparing
+};
+
+int run_test(const Common& common, const TestOptions& options);
+
 }  // namespace ethos::cli

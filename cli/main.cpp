@@ -60,13 +60,46 @@ int run(int argc, char** argv) {
     decide->add_option("--governor", decide_options.governor, "The governor to use when the policy has several");
     add_error_format(decide);
 
+    RunOptions run_options;
+    auto* run_cmd = app.add_subcommand("run", "Run a scenario: the timeline, the explanations, optionally an SVG");
+    run_cmd->add_option("SCENARIO", run_options.scenario_file, "The scenario file")->required();
+    run_cmd->add_option("--scenario", run_options.scenario, "The scenario to run when the file declares several");
+    run_cmd->add_option("--policy", run_options.policy, "A policy file instead of the scenario's");
+    run_cmd->add_option("--character", run_options.character, "A character of the policy instead of the scenario's");
+    run_cmd->add_option("--kb", run_options.kb, "A case file instead of the policy's");
+    run_cmd->add_option("--set", run_options.sets, "NAME=VALUE: a param of the world or a trait of the character");
+    run_cmd->add_option("--steps", run_options.steps, "The number of steps instead of the scenario's");
+    run_cmd->add_option("--format", run_options.format, "text or json")->check(CLI::IsMember({"text", "json"}));
+    run_cmd->add_option("--svg", run_options.svg, "Also draw the timeline into this SVG file");
+    add_error_format(run_cmd);
+
+    TableOptions table_options;
+    table_options.file = std::string(ETHOS_SCENARIOS_DIR) + "/table1.scenario";
+    auto* table_cmd = app.add_subcommand("table", "Run every scenario of a table with each of its characters: the paper's Table 1");
+    table_cmd->add_option("FILE", table_options.file, "The file declaring the table (default: the shipped Table 1)");
+    table_cmd->add_option("--table", table_options.table, "The table to print when the program declares several");
+    table_cmd->add_option("--policy", table_options.policy, "A policy file instead of the scenarios'");
+    table_cmd->add_option("--kb", table_options.kb, "A case file instead of the policy's");
+    table_cmd->add_option("--svg", table_options.svg_dir, "Also draw every run's timeline into this folder");
+    add_error_format(table_cmd);
+
+    TestOptions test_options;
+    test_options.golden_dir = ETHOS_GOLDEN_DIR;
+    auto* test_cmd = app.add_subcommand("test", "Run scenarios and tables: check their expectations and compare outputs with golden files");
+    test_cmd->add_option("PATH", test_options.paths, "Scenario files or folders (default: the shipped scenarios)");
+    test_cmd->add_option("--golden-dir", test_options.golden_dir, "Where the golden outputs live (default: the project's tests/golden)");
+    test_cmd->add_option("--policy", test_options.policy, "A policy file instead of the scenarios'");
+    test_cmd->add_option("--kb", test_options.kb, "A case file instead of the policy's");
+    test_cmd->add_flag("--update", test_options.update, "Rewrite the golden files with the current outputs");
+    add_error_format(test_cmd);
+
     // CLI11 would call an unknown command "a missing subcommand"; name it instead.
     if (argc > 1 && argv[1][0] != '-') {
         const std::string command = argv[1];
         const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
         const bool known = std::any_of(subs.begin(), subs.end(), [&](const CLI::App* a) { return a->get_name() == command; });
         if (!known) {
-            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump and decide\n"
+            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump, decide, run, table and test\n"
                                "Run `ethos --help` for usage.\n", command);
             return bad_input;
         }
@@ -89,6 +122,12 @@ int run(int argc, char** argv) {
     if (check->parsed()) return run_check(common, files, deny_warnings);
     if (fmt_cmd->parsed()) return run_fmt(common, files, fmt_check, fmt_write);
     if (decide->parsed()) return run_decide(common, decide_options);
+    if (run_cmd->parsed()) return run_run(common, run_options);
+    if (table_cmd->parsed()) return run_table(common, table_options);
+    if (test_cmd->parsed()) {
+        if (test_options.paths.empty()) test_options.paths.push_back(ETHOS_SCENARIOS_DIR);
+        return run_test(common, test_options);
+    }
     return run_dump(common, stage, dump_file);
 }
 

@@ -9,10 +9,14 @@ add_library(ethos_engine STATIC
   checker/checker.cpp
   checker/expressions.cpp
   checker/statements.cpp
+  checker/catalogue.cpp
   graph/compiler.cpp
   graph/evaluator.cpp
   governor/governor.cpp
   governor/request.cpp
+  scenario/interpreter.cpp
+  scenario/timeline.cpp
+  scenario/settings.cpp
   numerics/rounding.cpp
   numerics/distribution.cpp)
 target_link_libraries(ethos_engine PUBLIC ethos_grammar)

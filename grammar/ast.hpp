@@ -183,7 +183,7 @@ struct Agent {
 
 enum class DeclKind {
     import, enum_, record, input, const_, def, fn, behaviour, value, rule,
-    traits, character, knowledge, explanations, governor, world, scenario,
+    traits, character, knowledge, explanations, governor, world, scenario, catalogue, table,
 };
 
 enum class RuleMode { forbid, require };
@@ -195,6 +195,17 @@ struct ScenarioItem {
     Name name;        // world / character / set target
     std::string text; // policy path
     ExprPtr value;    // set / steps / expect
+    Range range;
+};
+
+// One entry of a catalogue: `1 "doc": "2 REM; 3 SNZ";`. The pattern is kept as text (escapes
+// decoded); the checker parses it, pointing into `pattern_range` for its errors.
+struct CatalogueItem {
+    std::int64_t id = 0;
+    Range id_range;
+    std::string doc;                 // "" when none
+    std::string pattern;
+    Range pattern_range;             // the literal, quotes included
     Range range;
 };
 
@@ -213,12 +224,12 @@ struct Decl {
     // input / const / def / fn
     TypePtr type;                    // declared type or fn return type (may be null)
     ExprPtr value;                   // const/def/fn body, rule `when` (may be null)
-    std::string doc;                 // input/behaviour/character/scenario description, rule text
+    std::string doc;                 // input/behaviour/character/scenario/catalogue/table description, rule text
     std::string short_code;          // behaviour
     std::int64_t rule_id = 0;
     RuleMode rule_mode = RuleMode::forbid;
     std::vector<Name> names;         // rule behaviours
-    // value / character / knowledge / explanations / governor
+    // value / character / knowledge / explanations / governor / table
     std::vector<Property> properties;
     std::vector<Feature> features;
     // world
@@ -228,6 +239,8 @@ struct Decl {
     std::vector<Agent> agents;
     // scenario
     std::vector<ScenarioItem> items;
+    // catalogue
+    std::vector<CatalogueItem> entries;
 };
 
 struct Comment {

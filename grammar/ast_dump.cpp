@@ -124,7 +124,7 @@ public:
     std::string decl(const Decl& d) const {
         static const char* kinds[] = {"import", "enum", "record", "input", "const", "def", "fn", "behaviour", "value",
                                       "rule", "traits", "character", "knowledge", "explanations", "governor", "world",
-                                      "scenario"};
+                                      "scenario", "catalogue", "table"};
         std::string s = std::string("(") + kinds[static_cast<int>(d.kind)] + at(d.range) + " " + d.name.text;
         if (d.alias) s += " as " + d.alias->text;
         for (const auto& m : d.members)
@@ -155,6 +155,9 @@ public:
             for (const Handler& h : a.handlers) s += "\n    (on " + h.event.text + stmts(h.body, 3) + ")";
             s += ")";
         }
+        for (const CatalogueItem& e : d.entries)
+            s += fmt::format("\n  (entry{} {}{} {:?})", at(e.range), e.id, e.doc.empty() ? "" : fmt::format(" {:?}", e.doc),
+                             e.pattern);
         for (const auto& item : d.items) {
             static const char* names[] = {"world", "policy", "character", "set", "steps", "expect"};
             s += std::string("\n  (") + names[static_cast<int>(item.kind)] + at(item.range) + " " +

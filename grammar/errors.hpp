@@ -77,10 +77,13 @@ template <> inline constexpr const char* error_message<feature_kind> =
 template <> inline constexpr const char* error_message<agent_id> = "expected the agent's id, a string";
 template <> inline constexpr const char* error_message<policy_path> = "expected the policy's file name, a string";
 template <> inline constexpr const char* error_message<handler_event> = "expected `step` or a behaviour after `on`";
+template <> inline constexpr const char* error_message<entry_colon> = "expected `:` and the entry's pattern";
+template <> inline constexpr const char* error_message<entry_pattern> =
+    "expected the entry's pattern, a string such as \"2 REM; 3 SNZ\"";
 template <> inline constexpr const char* error_message<integer_lit> = "expected an integer";
 template <> inline constexpr const char* error_message<file_end> =
     "expected a declaration (import, enum, record, input, const, def, fn, behaviour, value, rule, traits, "
-    "character, knowledge, explanations, governor, world or scenario)";
+    "character, knowledge, explanations, governor, world, scenario, catalogue or table)";
 
 struct errors {
     // Messages only replace the text of must<> failures; no rule raises on its own.

@@ -70,6 +70,16 @@ std::string escape(const std::string& text) {
     return out;
 }
 
+// A catalogue pattern has no interpolation, so its braces stay as they are.
+std::string escape_pattern(const std::string& text) {
+    std::string out;
+    for (char c : text) {
+        if (c == '{' || c == '}') out += c;
+        else out += escape(std::string(1, c));
+    }
+    return out;
+}
+
 std::string pad(int level) { return std::string(static_cast<std::size_t>(level * indent_width), ' '); }
 
 // Where the layout printer keeps comments; expressions ask it only around match arms, the one
@@ -341,6 +351,7 @@ private:
     static Range item_range(const Agent& a) { return a.range; }
     static Range item_range(const Feature& f) { return f.range; }
     static Range item_range(const Param& p) { return p.range; }
+    static Range item_range(const CatalogueItem& c) { return c.range; }
 
     std::string ex(const Expr& e, int level) {
         ExprPrinter p{this};
@@ -592,6 +603,22 @@ private:
                     items(d.items, d.range.begin, level + 1,
                           [&](const ScenarioItem& s) { scenario_item(s, level + 1); });
                 });
+                break;
+            case DeclKind::catalogue:
+                out_ += "catalogue " + d.name.text + " ";
+                if (!d.doc.empty()) out_ += "\"" + escape(d.doc) + "\" ";
+                braces(d.range, level, [&] {
+                    items(d.entries, d.range.begin, level + 1, [&](const CatalogueItem& e) {
+                        out_ += fmt::format("{}", e.id);
+                        if (!e.doc.empty()) out_ += " \"" + escape(e.doc) + "\"";
+                        out_ += ": \"" + escape_pattern(e.pattern) + "\";";
+                    });
+                });
+                break;
+            case DeclKind::table:
+                out_ += "table " + d.name.text + " ";
+                if (!d.doc.empty()) out_ += "\"" + escape(d.doc) + "\" ";
+                braces(d.range, level, [&] { simple_list_body(d, level); });
                 break;
         }
     }

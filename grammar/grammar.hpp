@@ -117,6 +117,8 @@ struct kw_scenario : TAO_PEGTL_KEYWORD("scenario") {};
 struct kw_policy : TAO_PEGTL_KEYWORD("policy") {};
 struct kw_set : TAO_PEGTL_KEYWORD("set") {};
 struct kw_expect : TAO_PEGTL_KEYWORD("expect") {};
+struct kw_catalogue : TAO_PEGTL_KEYWORD("catalogue") {};
+struct kw_table : TAO_PEGTL_KEYWORD("table") {};
 struct kw_where : TAO_PEGTL_KEYWORD("where") {};
 struct kw_number : TAO_PEGTL_KEYWORD("number") {};
 struct kw_int : TAO_PEGTL_KEYWORD("int") {};
@@ -349,9 +351,21 @@ struct scenario_item : sor<scen_world, scen_policy, scen_character, scen_set, sc
 struct scenario_decl : if_must<kw_scenario, ws, name, ws, opt<doc_string, ws>, body_open, ws, star<scenario_item, ws>,
                                body_close> {};
 
+// A catalogue of named behaviours: `1 "doc": "2 REM; 3 SNZ {…} ...";`. The pattern is a string
+// without interpolation, so braces are plain text in it; the checker parses what it says.
+struct entry_id : seq<opt<one<'-'>>, plus<digit>, not_at<ident_other>> {};
+struct entry_colon : colon {};
+struct pattern_text : plus<not_one<'"', '\\', '\n', '\r'>> {};
+struct pattern_lit : if_must<one<'"'>, star<sor<pattern_text, str_escape>>, str_close> {};
+struct entry_pattern : pattern_lit {};
+struct catalogue_entry : if_must<entry_id, ws, opt<doc_string, ws>, entry_colon, ws, entry_pattern, ws, semi> {};
+struct catalogue_decl : if_must<kw_catalogue, ws, name, ws, opt<doc_string, ws>, body_open, ws, star<catalogue_entry, ws>,
+                                body_close> {};
+struct table_decl : if_must<kw_table, ws, name, ws, opt<doc_string, ws>, body_open, ws, star<property, ws>, body_close> {};
+
 struct declaration : sor<import_decl, enum_decl, record_decl, input_decl, const_decl, def_decl, fn_decl, behaviour_decl,
                          value_decl, rule_decl, traits_decl, character_decl, knowledge_decl, explanations_decl,
-                         governor_decl, world_decl, scenario_decl> {};
+                         governor_decl, world_decl, scenario_decl, catalogue_decl, table_decl> {};
 struct file_end : eof {};
 struct file : seq<opt<bom>, ws, star<declaration, ws>, must<file_end>> {};
 

@@ -49,7 +49,8 @@ using selector = pegtl::parse_tree::selector<
         g::traits_decl, g::trait_item, g::character_decl, g::feature_decl, g::feature_kind, g::feature_transform,
         g::knowledge_decl, g::explanations_decl, g::governor_decl, g::world_decl, g::param_decl, g::steps_item,
         g::agent_decl, g::receives, g::var_decl, g::handler, g::handler_event, g::sink_decl, g::scenario_decl,
-        g::scen_world, g::scen_policy, g::scen_character, g::scen_set, g::scen_steps, g::scen_expect>>;
+        g::scen_world, g::scen_policy, g::scen_character, g::scen_set, g::scen_steps, g::scen_expect,
+        g::catalogue_decl, g::catalogue_entry, g::entry_id, g::entry_pattern, g::pattern_text, g::table_decl>>;
 
 // Comments are recorded by offset: backtracking can match the same comment more than once.
 struct CommentLog {
@@ -463,6 +464,29 @@ private:
         return a;
     }
 
+    ast::CatalogueItem catalogue_item(const Node& n) {
+        ast::CatalogueItem item;
+        item.range = range(n);
+        const Node& id = at(n, 0);
+        item.id_range = range(id);
+        const auto sv = id.string_view();
+        const auto [ptr, ec] = std::from_chars(sv.data(), sv.data() + sv.size(), item.id);
+        if (ec != std::errc() || ptr != sv.data() + sv.size())
+            diags_.error("E0102", item.id_range, fmt::format("entry id `{}` does not fit in 64 bits", sv));
+        if (const Node* doc = find<g::doc_string>(n)) item.doc = string_text(*doc);
+        const Node& pattern = *find<g::entry_pattern>(n);
+        item.pattern_range = range(pattern);
+        for (const auto& c : pattern.children) {
+            if (c->is_type<g::pattern_text>()) {
+                item.pattern += c->string_view();
+            } else {  // str_escape
+                const char e = c->string_view()[1];
+                item.pattern += e == 'n' ? '\n' : e == 't' ? '\t' : e;
+            }
+        }
+        return item;
+    }
+
     ast::Decl decl(const Node& n) {
         ast::Decl d;
         d.range = range(n);
@@ -586,6 +610,17 @@ private:
                     d.agents.push_back(agent(c));
                 }
             }
+        } else if (n.is_type<g::catalogue_decl>()) {
+            d.kind = ast::DeclKind::catalogue;
+            d.name = name(at(n, 0));
+            if (const Node* doc = find<g::doc_string>(n)) d.doc = string_text(*doc);
+            for (const auto& c : n.children)
+                if (c->is_type<g::catalogue_entry>()) d.entries.push_back(catalogue_item(*c));
+        } else if (n.is_type<g::table_decl>()) {
+            d.kind = ast::DeclKind::table;
+            d.name = name(at(n, 0));
+            if (const Node* doc = find<g::doc_string>(n)) d.doc = string_text(*doc);
+            d.properties = properties(n, 1);
         } else {  // scenario
             d.kind = ast::DeclKind::scenario;
             d.name = name(at(n, 0));

@@ -41,4 +41,10 @@ std::uint32_t SourceSet::add(std::string path, std::string text) {
     return static_cast<std::uint32_t>(files_.size() - 1);
 }
 
+std::string SourceSet::position(Range r) const {
+    const SourceFile& f = file(r.file);
+    const LineCol lc = f.line_col(r.begin);
+    return f.path() + ":" + std::to_string(lc.line) + ":" + std::to_string(lc.column);
+}
+
 }  // namespace ethos

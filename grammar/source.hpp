@@ -47,6 +47,8 @@ public:
     const SourceFile& file(std::uint32_t index) const { return *files_.at(index); }
     std::size_t size() const { return files_.size(); }
     std::string_view slice(Range r) const { return file(r.file).text().substr(r.begin, r.end - r.begin); }
+    // `path:line:column` of the start of `r`.
+    std::string position(Range r) const;
 
 private:
     std::vector<std::unique_ptr<SourceFile>> files_;

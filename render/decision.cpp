@@ -6,7 +6,6 @@
 #include "engine/graph/evaluator.hpp"
 
 namespace ethos::render {
-namespace {
 
 using nlohmann::ordered_json;
 
@@ -32,6 +31,8 @@ ordered_json value_json(const graph::Value& v, const graph::GovernorProgram& p) 
     }
     return nullptr;
 }
+
+namespace {
 
 ordered_json kb_value(const kb::Value& v) {
     if (v.tag == kb::Value::Tag::number) return v.number;

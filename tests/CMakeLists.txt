@@ -11,11 +11,20 @@ add_executable(ethos_tests
   branches_test.cpp
   knowledge_test.cpp
   numerics_test.cpp
+  render_test.cpp
+  scenario_test.cpp
   golden.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_engine doctest::doctest)
+target_link_libraries(ethos_tests PRIVATE ethos_render)
 target_compile_definitions(ethos_tests PRIVATE
   ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   ETHOS_STDLIB_DIR="${ETHOS_STDLIB_DIR}"
   ETHOS_BINARY="$<TARGET_FILE:ethos>")
 add_dependencies(ethos_tests ethos)
 doctest_discover_tests(ethos_tests)
+
+# The shipped scenarios and Table 1 against their golden outputs (tests/golden), exactly as a user
+# runs them: `ethos test`, from the project folder.
+add_test(NAME "scenarios: expectations and golden outputs of the shipped scenarios and Table 1"
+         COMMAND ethos test scenarios --golden-dir tests/golden
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -1,6 +1,10 @@
 // The checker on whole programs: the shipped files pass, and what it learns is right.
 #include <doctest/doctest.h>
 
+#include <climits>
+#include <fstream>
+
+#include "engine/checker/catalogue.hpp"
 #include "engine/checker/program.hpp"
 #include "golden.hpp"
 
@@ -84,6 +88,299 @@ TEST_CASE("checker: every diagnostic code in the sources is documented in docs/d
             }
         }
     CHECK(codes > 100);
+}
+
+}  // namespace ethos::test
+
+// ---------------------------------------------------------------- catalogues and tables
+
+namespace ethos::test {
+namespace {
+
+using check::TimelineEntry;
+using check::TimelinePattern;
+
+TimelinePattern pattern(std::string_view text) {
+    auto parsed = check::parse_pattern(text);
+    REQUIRE_MESSAGE(std::holds_alternative<check::ParsedPattern>(parsed), text);
+    return std::get<check::ParsedPattern>(parsed).pattern;
+}
+
+std::vector<TimelineEntry> timeline(std::string_view text) {
+    auto t = check::parse_timeline(text);
+    REQUIRE_MESSAGE(t.has_value(), text);
+    return *t;
+}
+
+check::PatternError pattern_error(std::string_view text) {
+    auto parsed = check::parse_pattern(text);
+    REQUIRE_MESSAGE(std::holds_alternative<check::PatternError>(parsed), text);
+    return std::get<check::PatternError>(parsed);
+}
+
+// A checked program with the sources it points into.
+struct Program {
+    SourceSet sources;
+    Diagnostics diags;
+    check::CheckedProgram checked;
+    std::string diagnostics;
+};
+
+std::unique_ptr<Program> check_whole(const std::filesystem::path& path) {
+    auto p = std::make_unique<Program>();
+    check::Program program = check::load_program(p->sources, path.string(), {ETHOS_STDLIB_DIR}, p->diags);
+    p->checked = check::check_program(std::move(program), p->sources, {}, p->diags);
+    for (const auto& d : p->diags.sorted(p->sources)) p->diagnostics += render_text(d, p->sources);
+    return p;
+}
+
+std::unique_ptr<Program> check_text(const std::string& name, const std::string& text) {
+    const auto dir = std::filesystem::temp_directory_path() / "ethos_checker_test";
+    std::filesystem::create_directories(dir);
+    const auto path = dir / name;
+    {
+        std::ofstream out(path, std::ios::binary);
+        out << text;
+    }
+    return check_whole(path);
+}
+
+const std::string tiny_domain = "behaviour wait \"W\";\nbehaviour act \"A\";\nbehaviour call \"CALL\";\n";
+
+}  // namespace
+
+TEST_CASE("catalogue: a pattern is parsed into decisions, candidates and `...`") {
+    const TimelinePattern p = pattern("2 REM; 3 SNZ;  10 FUP {FUP:0, REC:0 ,CALL:1}\t...");
+    REQUIRE(p.entries.size() == 3);
+    CHECK(p.open_ended);
+    CHECK(p.entries[0].step == 2);
+    CHECK(p.entries[0].code == "REM");
+    CHECK_FALSE(p.entries[0].candidates.has_value());
+    CHECK(p.entries[2].step == 10);
+    REQUIRE(p.entries[2].candidates.has_value());
+    CHECK(*p.entries[2].candidates == std::vector<std::pair<std::string, int>>{{"FUP", 0}, {"REC", 0}, {"CALL", 1}});
+    // The canonical text, shared with timelines.
+    CHECK(check::pattern_text(p) == "2 REM; 3 SNZ; 10 FUP {FUP:0,REC:0,CALL:1} ...");
+    CHECK(pattern("2 W; ...") == pattern("2 W ..."));
+    CHECK(pattern("2 W...") == pattern("2 W ..."));
+    CHECK(pattern("").entries.empty());
+    CHECK(pattern("...").open_ended);
+    CHECK(check::pattern_text(pattern("...")) == "...");
+    CHECK(check::pattern_text(pattern("")) == "");
+}
+
+TEST_CASE("catalogue: a timeline's text round-trips") {
+    const std::string text = "2 REM; 3 SNZ; 6 REM; 7 ACK; 10 FUP {FUP:0,REC:0,CALL:0}; 11 SNZ";
+    const auto t = timeline(text);
+    REQUIRE(t.size() == 6);
+    CHECK(t[4].candidates.size() == 3);
+    CHECK(t[5].candidates.empty());
+    CHECK(check::timeline_text(t) == text);
+    CHECK(check::timeline_text({}) == "");
+    CHECK_FALSE(check::parse_timeline("2 REM ...").has_value());       // a run has no `...`
+    CHECK_FALSE(check::parse_timeline("2 REM {REM:1}").has_value());   // nor braces around one candidate
+    CHECK_FALSE(check::parse_timeline("2 REM;").has_value());
+}
+
+TEST_CASE("catalogue: pattern syntax errors say where, as offsets into the text") {
+    auto e = pattern_error("2 W; 3 A {A:1 W:0}");
+    CHECK(e.at.begin == 14);
+    CHECK(e.message == "expected `,` or `}` in the list of candidates");
+    e = pattern_error("2 W; ...; 5 A");
+    CHECK(e.at.begin == 5);
+    CHECK(e.at.end == 8);
+    CHECK(e.message == "`...` may only end a pattern");
+    e = pattern_error("2W");
+    CHECK(e.at.begin == 1);
+    CHECK(e.message == "expected a space between the step and the short code");
+    e = pattern_error("2 W;");
+    CHECK(e.at.begin == 4);
+    CHECK(e.message == "expected a decision after `;`");
+    e = pattern_error("2 W 3 A");
+    CHECK(e.at.begin == 4);
+    e = pattern_error("REM");
+    CHECK(e.at.begin == 0);
+    e = pattern_error("2 A {A:}");
+    CHECK(e.message == "expected the desirability of `A`, 0 or 1");
+    e = pattern_error("2 A {}");
+    CHECK(e.message == "expected a candidate's short code");
+    e = pattern_error("99999999999999999999 A");
+    CHECK(e.message == "the step `99999999999999999999` does not fit in 64 bits");
+    // Desirabilities other than 0 and 1 are the checker's business, so they parse.
+    CHECK((*pattern("2 A {A:7,W:99999999999}").entries[0].candidates)[1].second == INT_MAX);
+}
+
+TEST_CASE("catalogue: matching is one decision to one entry, braces for several candidates") {
+    const TimelinePattern closed = pattern("2 W; 5 A {A:1,W:0}");
+    CHECK(check::matches(closed, timeline("2 W; 5 A {A:1,W:0}")));
+    CHECK_FALSE(check::matches(closed, timeline("2 W; 5 A {A:1,W:0}; 8 W")));  // the run went on
+    CHECK_FALSE(check::matches(closed, timeline("2 W")));                      // it stopped early
+    CHECK_FALSE(check::matches(closed, timeline("3 W; 5 A {A:1,W:0}")));       // another step
+    CHECK_FALSE(check::matches(closed, timeline("2 A; 5 A {A:1,W:0}")));       // another behaviour
+    CHECK_FALSE(check::matches(closed, timeline("2 W; 5 A {A:1,W:1}")));       // another desirability
+    CHECK_FALSE(check::matches(closed, timeline("2 W; 5 A {W:0,A:1}")));       // another order
+    CHECK_FALSE(check::matches(closed, timeline("2 W; 5 A {A:1,W:0,CALL:0}"))); // another candidate
+    // Without braces, the decision had a single candidate.
+    CHECK_FALSE(check::matches(pattern("2 W; 5 A"), timeline("2 W; 5 A {A:1,W:0}")));
+    CHECK_FALSE(check::matches(closed, timeline("2 W; 5 A")));
+    // `...`: the run may go on, but not stop early.
+    const TimelinePattern open = pattern("2 W; 5 A {A:1,W:0} ...");
+    CHECK(check::matches(open, timeline("2 W; 5 A {A:1,W:0}")));
+    CHECK(check::matches(open, timeline("2 W; 5 A {A:1,W:0}; 8 W; 9 CALL {CALL:1,W:1}")));
+    CHECK_FALSE(check::matches(open, timeline("2 W")));
+    CHECK_FALSE(check::matches(open, timeline("2 W; 6 A {A:1,W:0}; 8 W")));
+    // The empty pattern is the run without decisions; `...` alone is any run.
+    CHECK(check::matches(pattern(""), {}));
+    CHECK_FALSE(check::matches(pattern(""), timeline("2 W")));
+    CHECK(check::matches(pattern("..."), {}));
+    CHECK(check::matches(pattern("..."), timeline("2 W; 3 A")));
+}
+
+TEST_CASE("catalogue: the first matching entry gives the id") {
+    check::CatalogueInfo c;
+    c.entries.push_back({7, "waits for good", pattern("2 W; 3 W ..."), {}});
+    c.entries.push_back({3, "waits twice", pattern("2 W; 3 W"), {}});
+    c.entries.push_back({9, "anything else", pattern("..."), {}});
+    CHECK(check::match_catalogue(c, timeline("2 W; 3 W")) == 7);  // both 7 and 3 match: 7 comes first
+    CHECK(check::match_catalogue(c, timeline("2 W; 3 W; 4 A")) == 7);
+    CHECK(check::match_catalogue(c, timeline("2 A")) == 9);
+    c.entries.pop_back();
+    CHECK_FALSE(check::match_catalogue(c, timeline("2 A")).has_value());
+    CHECK_FALSE(check::match_catalogue(check::CatalogueInfo{}, timeline("2 A")).has_value());
+}
+
+TEST_CASE("catalogue: the paper's behaviours are checked into the program, and each names its own timeline") {
+    const auto p = check_whole(source_dir() / "scenarios" / "behaviours.scenario");
+    CHECK_MESSAGE(p->diagnostics.empty(), p->diagnostics);
+    REQUIRE(p->checked.catalogues.size() == 1);
+    const check::CatalogueInfo& c = p->checked.catalogues[0];
+    CHECK(p->checked.symbols[c.symbol].name == "paper_behaviours");
+    CHECK(p->checked.symbols[c.symbol].kind == check::SymbolKind::catalogue);
+    CHECK(p->checked.catalogue(c.symbol) == &c);
+    REQUIRE(c.entries.size() == 7);
+    for (std::size_t i = 0; i < c.entries.size(); ++i) {
+        const check::CatalogueEntry& e = c.entries[i];
+        INFO("behaviour ", e.id);
+        CHECK(e.id == static_cast<std::int64_t>(i + 1));
+        CHECK_FALSE(e.doc.empty());
+        CHECK(e.pattern.open_ended == (e.id == 1));
+        // The run the pattern describes, without its `...`, is the pattern's own behaviour.
+        TimelinePattern closed = e.pattern;
+        closed.open_ended = false;
+        CHECK(check::match_catalogue(c, timeline(check::pattern_text(closed))) == e.id);
+    }
+    // Behaviour 1's loop goes on in a longer run; no entry describes a run that stops at step 7.
+    const std::string b1 = check::pattern_text(TimelinePattern{c.entries[0].pattern.entries, false});
+    CHECK(check::match_catalogue(c, timeline(b1 + "; 30 REM; 31 ACK")) == 1);
+    CHECK_FALSE(check::match_catalogue(c, timeline("2 REM; 3 SNZ; 6 REM; 7 ACK")).has_value());
+    // Two of the reference's timelines (traces case3.json and case13.json).
+    CHECK(check::match_catalogue(c, timeline("2 REM; 3 SNZ; 6 REM; 7 ACK; 10 CALL {FUP:0,REC:0,CALL:1}")) == 6);
+    CHECK(check::match_catalogue(c, timeline("2 REM; 3 SNZ; 6 REM; 7 ACK; 10 FUP {FUP:0,REC:0,CALL:0}; 11 SNZ; 14 REM; "
+                                             "15 ACK; 18 REC {FUP:0,REC:1,CALL:0}")) == 7);
+}
+
+TEST_CASE("catalogue: `behaviour_id()` is bound to the catalogue the scenario sees") {
+    const auto p = check_whole(source_dir() / "scenarios" / "case1.scenario");
+    CHECK_MESSAGE(p->diagnostics.empty(), p->diagnostics);
+    std::size_t calls = 0;
+    for (const auto& m : p->checked.program.modules)
+        for (const auto& d : m.ast.decls)
+            for (const auto& item : d.items) {
+                if (item.kind != ast::ScenarioItemKind::expect || item.value->kind != ast::ExprKind::binary) continue;
+                const ast::Expr& call = *item.value->operands[0];
+                if (call.kind != ast::ExprKind::call || call.operands[0]->name.text != "behaviour_id") continue;
+                auto b = p->checked.bindings.find(&call);
+                REQUIRE(b != p->checked.bindings.end());
+                CHECK(b->second.kind == check::Binding::Kind::symbol);
+                CHECK(p->checked.symbols[b->second.a].name == "paper_behaviours");
+                CHECK(p->checked.catalogue(b->second.a) != nullptr);
+                CHECK(p->checked.type_name(p->checked.expr_types.at(&call)) == "int?");
+                ++calls;
+            }
+    CHECK(calls == 1);
+
+    // With a name, and through an alias.
+    const auto named = check_text("named.scenario", tiny_domain +
+                                                        "catalogue first { 1: \"2 W\"; }\n"
+                                                        "catalogue second { 1: \"2 A\"; 2: \"...\"; }\n"
+                                                        "world w { steps 3; }\n"
+                                                        "scenario s { world w; expect behaviour_id(second) == 2; }\n");
+    CHECK_MESSAGE(named->diagnostics.empty(), named->diagnostics);
+    bool bound = false;
+    for (const auto& [expr, b] : named->checked.bindings)
+        if (expr->kind == ast::ExprKind::call) bound = named->checked.symbols[b.a].name == "second";
+    CHECK(bound);
+    check_text("_lib.scenario", tiny_domain + "catalogue runs { 1: \"2 W\"; }\n");
+    const auto aliased = check_text("aliased.scenario", "import \"_lib.scenario\" as lib;\n"
+                                                        "world w { steps 3; }\n"
+                                                        "scenario s { world w; expect behaviour_id(lib.runs) == 1; }\n");
+    CHECK_MESSAGE(aliased->diagnostics.empty(), aliased->diagnostics);
+    // Unqualified, the aliased catalogue is not visible.
+    const auto hidden = check_text("hidden.scenario", "import \"_lib.scenario\" as lib;\n"
+                                                      "world w { steps 3; }\n"
+                                                      "scenario s { world w; expect behaviour_id() == 1; }\n");
+    CHECK(hidden->diagnostics.find("error[E0457]: no catalogue is visible here") != std::string::npos);
+}
+
+TEST_CASE("catalogue: a pattern's errors point into the string, through its escapes") {
+    const auto p = check_text("escapes.scenario", tiny_domain + "catalogue c {\n  1: \"2 W; 3 A \\{A:1,W:0\\}; 4 X\";\n}\n");
+    // Line 5: `  1: "2 W; 3 A \{A:1,W:0\}; 4 X";` — `X` is column 31 (two escapes before it).
+    CHECK(p->diagnostics.find("escapes.scenario:5:31: error[E0453]: no behaviour has the short code `X`") != std::string::npos);
+    const auto q = check_text("newline.scenario", tiny_domain + "catalogue c { 1: \"2 W;\\n3 A {A:1,W:2}\"; }\n");
+    CHECK(q->diagnostics.find("newline.scenario:4:36: error[E0456]: a desirability is 0 or 1, not 2") != std::string::npos);
+}
+
+TEST_CASE("table: the paper's Table 1 names the catalogue, six scenarios and four characters") {
+    const auto p = check_whole(source_dir() / "scenarios" / "table1.scenario");
+    CHECK_MESSAGE(p->diagnostics.empty(), p->diagnostics);
+    REQUIRE(p->checked.tables.size() == 1);
+    const check::TableInfo& t = p->checked.tables[0];
+    CHECK(p->checked.symbols[t.symbol].name == "table1");
+    CHECK(p->checked.symbols[t.symbol].kind == check::SymbolKind::table);
+    CHECK(p->checked.symbols[t.catalogue].name == "paper_behaviours");
+    REQUIRE(t.scenarios.size() == 6);
+    for (std::size_t i = 0; i < 6; ++i) {
+        CHECK(p->checked.symbols[t.scenarios[i]].kind == check::SymbolKind::scenario);
+        CHECK(p->checked.symbols[t.scenarios[i]].name == "case" + std::to_string(i + 1));
+    }
+    CHECK(t.characters == std::vector<std::string>{"a", "ar", "arw", "wr"});
+    const std::string dump = check::dump_checked(p->checked, p->sources);
+    CHECK(dump.find("table table1 = catalogue paper_behaviours; scenarios case1, case2, case3, case4, case5, case6; "
+                    "characters a, ar, arw, wr\n") != std::string::npos);
+    CHECK(dump.find("catalogue paper_behaviours entry 6 = 2 REM; 3 SNZ; 6 REM; 7 ACK; 10 CALL {FUP:0,REC:0,CALL:1}\n") !=
+          std::string::npos);
+}
+
+TEST_CASE("table: characters are looked up in each scenario's policy; wrong kinds and empty lists are errors") {
+    check_text("_policy.policy", tiny_domain + "traits { care: number in [0, 10]; }\ncharacter kind { care: 9; }\n");
+    const std::string head = "catalogue runs { 1: \"2 W\"; }\nworld w { steps 3; }\n"
+                             "scenario s { world w; policy \"_policy.policy\"; }\nscenario u { world w; }\n";
+    auto p = check_text("ok.scenario", "import \"_policy.policy\";\n" + head +
+                                           "table t { catalogue: runs; scenarios: [s]; characters: [kind]; }\n");
+    CHECK_MESSAGE(p->diagnostics.empty(), p->diagnostics);
+    // `u` has no policy: it looks in its own file, where `kind` is not declared.
+    p = check_text("own.scenario", head + "table t { catalogue: runs; scenarios: [s, u]; characters: [kind]; }\n");
+    CHECK(p->diagnostics.find("error[E0461]: there is no character `kind` for scenario `u`") != std::string::npos);
+    p = check_text("kinds.scenario", head + "table t { catalogue: s; scenarios: [runs]; characters: [\"kind\"]; }\n");
+    CHECK(p->diagnostics.find("error[E0363]: `s` is a scenario, not a catalogue") != std::string::npos);
+    CHECK(p->diagnostics.find("error[E0363]: `runs` is a catalogue, not a scenario") != std::string::npos);
+    CHECK(p->diagnostics.find("error[E0362]: expected the name of a character") != std::string::npos);
+    CHECK(p->checked.tables.empty());
+    p = check_text("empty.scenario", head + "table t { catalogue: runs; scenarios: [s]; characters: []; }\n");
+    CHECK(p->diagnostics.find("error[E0460]: table `t` lists no characters") != std::string::npos);
+    p = check_text("twice.scenario", head + "table t { catalogue: runs; catalogue: runs; scenarios: [s, s]; characters: [a]; }\n");
+    CHECK(p->diagnostics.find("error[E0321]: property `catalogue` is given twice") != std::string::npos);
+    CHECK(p->diagnostics.find("error[E0365]: `s` is listed twice") != std::string::npos);
+}
+
+TEST_CASE("catalogue and table: never reported as unused, even in a complete program") {
+    const auto p = check_text("complete.scenario", tiny_domain +
+                                                       "catalogue runs { 1: \"2 W\"; }\n"
+                                                       "world w { steps 3; }\n"
+                                                       "scenario s { world w; }\n"
+                                                       "table t { catalogue: runs; scenarios: [s]; characters: [x]; }\n");
+    CHECK(p->diagnostics.find("W0001") == std::string::npos);
+    CHECK(p->diagnostics.find("E0461") != std::string::npos);  // `x` is no character of `s`
 }
 
 }  // namespace ethos::test

@@ -43,6 +43,10 @@ TEST_CASE("decide: decisions and bad blackboards give their golden output and ex
     check_goldens(source_dir() / "tests" / "decide", {".args"}, "args", 12);
 }
 
+TEST_CASE("run, table and test: scenario runs, faults and bad flags give their golden output and exit code") {
+    check_goldens(source_dir() / "tests" / "run", {".args"}, "args", 30);
+}
+
 TEST_CASE("diagnostics: --error-format json gives the same diagnostics as data") {
     const auto dir = source_dir() / "tests" / "diagnostics";
     const Run run = run_ethos(dir, "check --error-format json unknown_name.policy");

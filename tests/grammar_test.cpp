@@ -92,4 +92,34 @@ TEST_CASE("grammar: names longer than 128 characters are rejected") {
     CHECK(p.diagnostics.starts_with("t.policy:1:5: error[E0104]: this name is 129 characters long; the limit is 128"));
 }
 
+TEST_CASE("grammar: catalogues and tables, with their own messages at each must point") {
+    CHECK(parse_text("catalogue c \"doc\" { 1 \"one\": \"2 W {W:1,A:0} ...\"; -2: \"\"; }\n"
+                     "table t \"doc\" { catalogue: c; scenarios: [s]; characters: [a]; }\n").ok);
+    CHECK(parse_text("catalogue c {}\ntable t {}\n").ok);
+    // Braces are text in a pattern, and an escape still works.
+    CHECK(parse_text("catalogue c { 1: \"2 W \\{W:1,A:0\\}\"; }").ok);
+    // The words stay usable as names.
+    CHECK(parse_text("def table = 1;\ndef catalogue = table;\n").ok);
+    Parsed p = parse_text("catalogue c { 1: 2; }");
+    CHECK(p.diagnostics.starts_with("t.policy:1:18: error[E0100]: expected the entry's pattern, a string such as \"2 REM; 3 SNZ\""));
+    p = parse_text("catalogue c { 1 \"2 W\"; }");
+    CHECK(p.diagnostics.starts_with("t.policy:1:22: error[E0100]: expected `:` and the entry's pattern"));
+    p = parse_text("catalogue c { 1: \"2 W\" }");
+    CHECK(p.diagnostics.starts_with("t.policy:1:24: error[E0100]: expected `;`"));
+    p = parse_text("catalogue c { one: \"2 W\"; }");
+    CHECK(p.diagnostics.starts_with("t.policy:1:15: error[E0100]: expected `}` to close the body, or another item"));
+    p = parse_text("catalogue c { 1: \"2 W\\q\"; }");
+    CHECK(p.diagnostics.find("error[E0100]: unknown escape sequence") != std::string::npos);
+    p = parse_text("catalogue c { 1: \"2 W; }\n");
+    CHECK(p.diagnostics.find("error[E0100]: this string is not closed before the end of the line") != std::string::npos);
+    p = parse_text("catalogue c { 1 \"{x}\": \"2 W\"; }");
+    CHECK(p.diagnostics.find("error[E0103]: interpolation is not allowed here") != std::string::npos);
+    p = parse_text("catalogue c { 99999999999999999999: \"2 W\"; }");
+    CHECK(p.diagnostics.find("error[E0102]: entry id `99999999999999999999` does not fit in 64 bits") != std::string::npos);
+    p = parse_text("table t { catalogue c; }");
+    CHECK(p.diagnostics.starts_with("t.policy:1:11: error[E0100]: expected `}` to close the body, or another item"));
+    p = parse_text("table { }");
+    CHECK(p.diagnostics.starts_with("t.policy:1:7: error[E0100]: expected a name"));
+}
+
 }  // namespace ethos::test

@@ -26,6 +26,8 @@ const char* to_string(SymbolKind kind) {
         case SymbolKind::governor: return "governor";
         case SymbolKind::world: return "world";
         case SymbolKind::scenario: return "scenario";
+        case SymbolKind::catalogue: return "catalogue";
+        case SymbolKind::table: return "table";
         case SymbolKind::alias: return "module";
     }
     return "?";
@@ -122,6 +124,8 @@ void Checker::collect() {
                 case ast::DeclKind::governor: s.kind = SymbolKind::governor; break;
                 case ast::DeclKind::world: s.kind = SymbolKind::world; break;
                 case ast::DeclKind::scenario: s.kind = SymbolKind::scenario; break;
+                case ast::DeclKind::catalogue: s.kind = SymbolKind::catalogue; break;
+                case ast::DeclKind::table: s.kind = SymbolKind::table; break;
             }
             symbol_of_decl_[&d] = static_cast<std::uint32_t>(p_.symbols.size());
             p_.symbols.push_back(std::move(s));
@@ -446,6 +450,8 @@ void Checker::check_decl(Symbol& s) {
         case SymbolKind::governor: check_governor(s); break;
         case SymbolKind::world: world(s); break;
         case SymbolKind::scenario: scenario(s); break;
+        case SymbolKind::catalogue: catalogue(s); break;
+        case SymbolKind::table: table(s); break;
         default: break;
     }
 }
@@ -844,6 +850,15 @@ std::string dump_checked(const CheckedProgram& program, const SourceSet& sources
         out += fmt::format("agent {} \"{}\" receives {} =", a.name, a.id, program.type_name(a.receives));
         for (const auto& v : a.vars) out += " " + v.name + ": " + program.type_name(v.type) + ";";
         out += "\n";
+    }
+    for (const CatalogueInfo& c : program.catalogues)
+        for (const CatalogueEntry& e : c.entries)
+            out += fmt::format("catalogue {} entry {} = {}\n", program.symbols[c.symbol].name, e.id, pattern_text(e.pattern));
+    for (const TableInfo& t : program.tables) {
+        std::vector<std::string> scenarios;
+        for (std::uint32_t sc : t.scenarios) scenarios.push_back(program.symbols[sc].name);
+        out += fmt::format("table {} = catalogue {}; scenarios {}; characters {}\n", program.symbols[t.symbol].name,
+                           program.symbols[t.catalogue].name, fmt::join(scenarios, ", "), fmt::join(t.characters, ", "));
     }
     return out;
 }

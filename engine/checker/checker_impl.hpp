@@ -64,6 +64,8 @@ public:
     // ------------------------------------------------ statements (statements.cpp)
     void world(Symbol& s);
     void scenario(Symbol& s);
+    void catalogue(Symbol& s);
+    void table(Symbol& s);
 
 private:
     friend class ExprChecker;

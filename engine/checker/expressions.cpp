@@ -841,8 +841,80 @@ private:
             positional(e, 0, f);
             return t_.string();
         }
-        positional(e, 0, f);  // behaviour_id
-        return t_.optional(t_.integer());
+        return behaviour_id(e);
+    }
+
+    // `behaviour_id()` matches the run against the one catalogue visible here, `behaviour_id(c)`
+    // against catalogue `c`; the call is bound to the catalogue's symbol.
+    TypeId behaviour_id(const ast::Expr& e) {
+        const TypeId result = t_.optional(t_.integer());
+        for (const ast::Arg& a : e.args)
+            if (a.label) {
+                error("E0395", a.label->range, "`behaviour_id` takes no named arguments");
+                return result;
+            }
+        auto catalogues_in = [&](std::uint32_t module) {
+            std::vector<std::uint32_t> out;
+            for (std::uint32_t i = 0; i < c_.out().symbols.size(); ++i) {
+                if (c_.sym(i).kind != SymbolKind::catalogue) continue;
+                const auto found = c_.lookup_all(module, c_.sym(i).name);
+                if (std::find(found.begin(), found.end(), i) != found.end()) out.push_back(i);
+            }
+            return out;
+        };
+        if (e.args.size() > 1) {
+            error("E0396", e.range, fmt::format("`behaviour_id` takes at most one argument, the catalogue, but {} were given", e.args.size()));
+            return result;
+        }
+        if (e.args.size() == 1) {
+            const ast::Expr& arg = *e.args[0].value;
+            std::uint32_t module = cx_.module;
+            const ast::Name* n = arg.kind == ast::ExprKind::name ? &arg.name : nullptr;
+            if (arg.kind == ast::ExprKind::field && arg.operands[0]->kind == ast::ExprKind::name)
+                for (std::uint32_t i : c_.lookup_all(cx_.module, arg.operands[0]->name.text))
+                    if (c_.sym(i).kind == SymbolKind::alias) {
+                        ++c_.sym(i).uses;
+                        module = alias_module(c_.sym(i));
+                        n = &arg.name;
+                    }
+            if (!n) {
+                error("E0458", arg.range, "`behaviour_id` takes the name of a catalogue");
+                return result;
+            }
+            const auto found = c_.lookup_all(module, n->text);
+            for (std::uint32_t i : found)
+                if (c_.sym(i).kind == SymbolKind::catalogue) {
+                    ++c_.sym(i).uses;
+                    bind(e, Binding::Kind::symbol, i);
+                    bind(arg, Binding::Kind::symbol, i);
+                    return result;
+                }
+            std::vector<std::string> names;
+            for (std::uint32_t i : catalogues_in(module)) names.push_back(c_.sym(i).name);
+            error("E0458", arg.range,
+                  found.empty() ? fmt::format("unknown catalogue `{}`", n->text)
+                                : fmt::format("`{}` is {}, not a catalogue", n->text, with_article(c_.sym(found[0]).kind)),
+                  c_.did_you_mean(n->text, names));
+            return result;
+        }
+        const std::vector<std::uint32_t> visible = catalogues_in(cx_.module);
+        if (visible.empty()) {
+            error("E0457", e.range, "no catalogue is visible here, so `behaviour_id()` has nothing to match the run against",
+                  "import the file that declares the catalogue of behaviours");
+            return result;
+        }
+        if (visible.size() > 1) {
+            std::vector<std::string> names;
+            for (std::uint32_t i : visible) names.push_back("`" + c_.sym(i).name + "`");
+            auto& d = error("E0457", e.range,
+                            fmt::format("`behaviour_id()` cannot tell which catalogue to use: {} are visible", fmt::join(names, ", ")),
+                            fmt::format("name one, e.g. `behaviour_id({})`", c_.sym(visible[0]).name));
+            for (std::uint32_t i : visible) d.notes.push_back({c_.sym(i).range, "a catalogue declared here"});
+            return result;
+        }
+        ++c_.sym(visible[0]).uses;
+        bind(e, Binding::Kind::symbol, visible[0]);
+        return result;
     }
 
     // `decide(input: value, …)` supplies every blackboard input of the program.

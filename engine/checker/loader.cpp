@@ -176,7 +176,8 @@ private:
     }
 
     void link_policy(std::uint32_t from, const ast::ScenarioItem& item) {
-        if (auto m = resolve(from, base_dir(from) / item.text, item.name.range, false, "policy"))
+        const fs::path target = options_.policy_override ? *options_.policy_override : base_dir(from) / item.text;
+        if (auto m = resolve(from, target, item.name.range, false, "policy"))
             program_.modules[from].policies[&item] = *m;
     }
 };

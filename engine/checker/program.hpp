@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/checker/catalogue.hpp"
 #include "engine/checker/types.hpp"
 #include "grammar/ast.hpp"
 #include "grammar/diagnostic.hpp"
@@ -36,6 +37,8 @@ struct Program {
 
 struct LoadOptions {
     std::filesystem::path stdlib_dir;
+    // Every scenario's `policy "…"` is replaced by this file (`ethos run --policy`).
+    std::optional<std::filesystem::path> policy_override = std::nullopt;
 };
 
 // Reads, parses and links the root file and everything it imports. Problems go to `diags`; the
@@ -46,7 +49,7 @@ Program load_program(SourceSet& sources, const std::string& root_path, const Loa
 
 enum class SymbolKind {
     enumeration, record, input, constant, definition, function, behaviour, value, rule, traits, character,
-    knowledge, explanations, governor, world, scenario, alias,
+    knowledge, explanations, governor, world, scenario, catalogue, table, alias,
 };
 
 const char* to_string(SymbolKind kind);
@@ -105,6 +108,15 @@ struct Binding {
     std::uint32_t b = 0;   // enum member / agent variable index
 };
 
+// A table of behaviour ids: one row per scenario, one column per character (all symbols but the
+// characters, which each scenario looks up in its own policy).
+struct TableInfo {
+    std::uint32_t symbol = 0;
+    std::uint32_t catalogue = 0;             // symbol of the catalogue
+    std::vector<std::uint32_t> scenarios;    // symbols, in order
+    std::vector<std::string> characters;     // names, in order
+};
+
 struct CheckedProgram {
     Program program;
     TypeTable types;
@@ -115,6 +127,17 @@ struct CheckedProgram {
     std::map<const ast::Expr*, TypeId> expr_types;
     std::map<const ast::Expr*, Binding> bindings;   // names, enum members, traits, called declarations
     std::map<const ast::Pattern*, Binding> pattern_bindings;  // enum members and behaviours in match arms
+    // Catalogues and tables, in symbol order. `behaviour_id()` calls are bound (in `bindings`, on the
+    // call) to the symbol of the catalogue they match against.
+    std::vector<CatalogueInfo> catalogues;
+    std::vector<TableInfo> tables;
+
+    // The catalogue declared by a symbol, if it was checked.
+    const CatalogueInfo* catalogue(std::uint32_t symbol) const {
+        for (const CatalogueInfo& c : catalogues)
+            if (c.symbol == symbol) return &c;
+        return nullptr;
+    }
 
     std::string type_name(TypeId t) const;
 };

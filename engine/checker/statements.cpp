@@ -1,7 +1,9 @@
-// The scenario half: worlds (params, agents, handlers and their statements) and scenarios.
+// The scenario half: worlds (params, agents, handlers and their statements), scenarios, and the
+// catalogues and tables that name what the runs did.
 #include <algorithm>
 #include <fmt/format.h>
 
+#include "engine/checker/catalogue.hpp"
 #include "engine/checker/checker_impl.hpp"
 #include "grammar/formatter.hpp"
 
@@ -338,6 +340,212 @@ void Checker::scenario(Symbol& s) {
             }
             default: break;
         }
+    }
+}
+
+namespace {
+
+// The source range of a part of a pattern, mapped through the escapes of its literal.
+Range inside_literal(const ast::CatalogueItem& item, std::string_view raw, PatternSpan at) {
+    auto source = [&](std::uint32_t offset) {
+        std::uint32_t src = 1, decoded = 0;  // after the opening quote
+        while (decoded < offset && src + 1 < raw.size()) {
+            src += raw[src] == '\\' ? 2 : 1;
+            ++decoded;
+        }
+        return item.pattern_range.begin + std::min<std::uint32_t>(src, static_cast<std::uint32_t>(raw.size()) - 1);
+    };
+    const std::uint32_t b = source(at.begin);
+    const std::uint32_t e = std::max(source(at.end), b + 1);
+    return {item.pattern_range.file, b, e};
+}
+
+}  // namespace
+
+void Checker::catalogue(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    CatalogueInfo info{symbol_of(d), {}};
+    // The short codes of the behaviours visible here.
+    std::map<std::string, std::uint32_t> codes;
+    for (std::uint32_t i = 0; i < p_.symbols.size(); ++i) {
+        if (sym(i).kind != SymbolKind::behaviour || sym(i).decl->short_code.empty()) continue;
+        const auto found = lookup_all(s.module, sym(i).name);
+        if (std::find(found.begin(), found.end(), i) != found.end()) codes.emplace(sym(i).decl->short_code, i);
+    }
+    std::vector<std::string> code_names;
+    for (const auto& [code, i] : codes) code_names.push_back(code);
+    std::map<std::int64_t, Range> ids;
+    for (const ast::CatalogueItem& item : d.entries) {
+        if (item.id <= 0) {
+            diags_.error("E0452", item.id_range, fmt::format("a catalogue entry's id is a positive integer, not {}", item.id));
+        } else if (auto [it, fresh] = ids.emplace(item.id, item.id_range); !fresh) {
+            auto& diag = diags_.error("E0451", item.id_range, fmt::format("catalogue `{}` has two entries with the id {}", s.name, item.id),
+                                      "an id names one behaviour");
+            diag.notes.push_back({it->second, "first used here"});
+        }
+        const std::string_view raw = sources_.slice(item.pattern_range);
+        auto at = [&](PatternSpan sp) { return inside_literal(item, raw, sp); };
+        auto parsed = parse_pattern(item.pattern);
+        if (const auto* err = std::get_if<PatternError>(&parsed)) {
+            diags_.error("E0450", at(err->at), err->message, err->help);
+            continue;
+        }
+        const ParsedPattern& pp = std::get<ParsedPattern>(parsed);
+        auto known = [&](const std::string& code, PatternSpan sp) {
+            if (auto it = codes.find(code); it != codes.end()) {
+                ++sym(it->second).uses;
+                return;
+            }
+            diags_.error("E0453", at(sp), fmt::format("no behaviour has the short code `{}`", code),
+                         codes.empty() ? std::string("the short codes come from `behaviour` declarations; import the module that declares them")
+                                       : did_you_mean(code, code_names));
+        };
+        std::optional<std::int64_t> previous;
+        for (std::size_t i = 0; i < pp.pattern.entries.size(); ++i) {
+            const TimelinePattern::Entry& e = pp.pattern.entries[i];
+            const PatternSpans::Entry& sp = pp.spans.entries[i];
+            if (e.step < 1)
+                diags_.error("E0454", at(sp.step), "steps start at 1");
+            else if (previous && e.step <= *previous)
+                diags_.error("E0454", at(sp.step), fmt::format("step {} does not come after step {}: the steps of a pattern increase", e.step, *previous),
+                             "a run decides at most once a step, in step order");
+            previous = e.step;
+            known(e.code, sp.code);
+            if (!e.candidates) continue;
+            bool own = false;
+            for (std::size_t c = 0; c < e.candidates->size(); ++c) {
+                const auto& [code, desirability] = (*e.candidates)[c];
+                known(code, sp.candidates[c].first);
+                own |= code == e.code;
+                if (desirability != 0 && desirability != 1)
+                    diags_.error("E0456", at(sp.candidates[c].second),
+                                 fmt::format("a desirability is 0 or 1, not {}", item.pattern.substr(sp.candidates[c].second.begin,
+                                                                                                    sp.candidates[c].second.end - sp.candidates[c].second.begin)));
+            }
+            if (e.candidates->size() < 2)
+                diags_.error("E0455", at(sp.braces), "a decision with a single candidate is written without braces",
+                             fmt::format("write `{} {}`", e.step, e.code));
+            else if (!own)
+                diags_.error("E0455", at(sp.braces),
+                             fmt::format("the candidates of step {} do not include `{}`, the behaviour it executed", e.step, e.code),
+                             "list every candidate of the decision, in order, the executed one among them");
+        }
+        info.entries.push_back({item.id, item.doc, pp.pattern, item.range});
+    }
+    p_.catalogues.push_back(std::move(info));
+}
+
+void Checker::table(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    const std::string what = fmt::format("table `{}`", s.name);
+    check_keys(d.properties, {"catalogue", "scenarios", "characters"}, {"catalogue", "scenarios", "characters"}, what, s.range);
+    TableInfo info;
+    info.symbol = symbol_of(d);
+    // A property that names a declaration of one kind.
+    auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) -> std::optional<std::uint32_t> {
+        if (e.kind != ast::ExprKind::name) {
+            diags_.error("E0362", e.range, fmt::format("expected the name of a {}", noun));
+            return std::nullopt;
+        }
+        auto found = lookup_all(s.module, e.name.text);
+        for (std::uint32_t i : found)
+            if (sym(i).kind == kind) {
+                ++sym(i).uses;
+                p_.bindings[&e] = Binding{Binding::Kind::symbol, i, 0};
+                return i;
+            }
+        std::vector<std::string> names;
+        for (const Symbol& x : p_.symbols)
+            if (x.kind == kind && !lookup_all(s.module, x.name).empty()) names.push_back(x.name);
+        diags_.error("E0363", e.range,
+                     found.empty() ? fmt::format("unknown {} `{}`", noun, e.name.text)
+                                   : fmt::format("`{}` is {}, not a {}", e.name.text, with_article(sym(found[0]).kind), noun),
+                     did_you_mean(e.name.text, names));
+        return std::nullopt;
+    };
+    // A non-empty list; its items, or nothing after reporting.
+    auto list_of = [&](const ast::Property& p, const char* example) -> const std::vector<ast::ExprPtr>* {
+        if (p.value->kind != ast::ExprKind::list) {
+            diags_.error("E0364", p.value->range, fmt::format("`{}` is a list, e.g. `{}`", p.key.text, example));
+            return nullptr;
+        }
+        if (p.value->operands.empty()) {
+            diags_.error("E0460", p.value->range, fmt::format("{} lists no {}", what, p.key.text), "a table needs a row and a column");
+            return nullptr;
+        }
+        return &p.value->operands;
+    };
+    std::optional<std::uint32_t> catalogue;
+    if (const ast::Property* p = property(d.properties, "catalogue")) catalogue = names_a(*p->value, SymbolKind::catalogue, "catalogue");
+    if (const ast::Property* p = property(d.properties, "scenarios"))
+        if (const auto* items = list_of(*p, "[case1, case2]")) {
+            std::map<std::string, Range> seen;
+            for (const auto& item : *items) {
+                auto sc = names_a(*item, SymbolKind::scenario, "scenario");
+                if (!sc) continue;
+                if (auto [it, fresh] = seen.emplace(item->name.text, item->range); !fresh) {
+                    auto& diag = diags_.error("E0365", item->range, fmt::format("`{}` is listed twice", item->name.text));
+                    diag.notes.push_back({it->second, "first listed here"});
+                    continue;
+                }
+                info.scenarios.push_back(*sc);
+            }
+        }
+    if (const ast::Property* p = property(d.properties, "characters"))
+        if (const auto* items = list_of(*p, "[a, b]")) {
+            std::map<std::string, Range> seen;
+            for (const auto& item : *items) {
+                if (item->kind != ast::ExprKind::name) {
+                    diags_.error("E0362", item->range, "expected the name of a character");
+                    continue;
+                }
+                const std::string& name = item->name.text;
+                if (auto [it, fresh] = seen.emplace(name, item->range); !fresh) {
+                    auto& diag = diags_.error("E0365", item->range, fmt::format("`{}` is listed twice", name));
+                    diag.notes.push_back({it->second, "first listed here"});
+                    continue;
+                }
+                // Each scenario looks its characters up in its policy, as `character x;` does.
+                std::vector<std::string> missing, names;
+                std::vector<Note> notes;
+                for (std::uint32_t sc : info.scenarios) {
+                    const Symbol& scenario = sym(sc);
+                    const Module& module = p_.program.modules[scenario.module];
+                    std::uint32_t where = scenario.module;
+                    Range policy = scenario.range;
+                    for (const ast::ScenarioItem& si : scenario.decl->items)
+                        if (si.kind == ast::ScenarioItemKind::policy)
+                            if (auto it = module.policies.find(&si); it != module.policies.end()) {
+                                where = it->second;
+                                policy = si.range;
+                            }
+                    auto found = lookup_all(where, name);
+                    auto c = std::find_if(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::character; });
+                    if (c != found.end()) {
+                        ++sym(*c).uses;
+                        continue;
+                    }
+                    missing.push_back("`" + scenario.name + "`");
+                    notes.push_back({policy, fmt::format("scenario `{}` takes its characters from here", scenario.name)});
+                    for (const Symbol& x : p_.symbols)
+                        if (x.kind == SymbolKind::character && !lookup_all(where, x.name).empty() &&
+                            std::find(names.begin(), names.end(), x.name) == names.end())
+                            names.push_back(x.name);
+                }
+                if (!missing.empty()) {
+                    auto& diag = diags_.error("E0461", item->range,
+                                              missing.size() == 1
+                                                  ? fmt::format("there is no character `{}` for scenario {}", name, missing[0])
+                                                  : fmt::format("there is no character `{}` for scenarios {}", name, fmt::join(missing, ", ")),
+                                              did_you_mean(name, names));
+                    diag.notes = std::move(notes);
+                }
+                info.characters.push_back(name);
+            }
+        }
+    if (catalogue) {
+        info.catalogue = *catalogue;
+        p_.tables.push_back(std::move(info));
     }
 }
 

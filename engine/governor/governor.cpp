@@ -47,11 +47,7 @@ std::optional<RuntimeFault> Governor::take_fault() {
     if (f.node != graph::no_node && program_.graph.nodes[f.node].located) {
         out.where = program_.graph.nodes[f.node].range;
         out.located = true;
-        if (sources_) {
-            const SourceFile& file = sources_->file(out.where.file);
-            const LineCol lc = file.line_col(out.where.begin);
-            out.message += fmt::format(" (at {}:{}:{})", file.path(), lc.line, lc.column);
-        }
+        if (sources_) out.message += " (at " + sources_->position(out.where) + ")";
     }
     eval_->clear_fault();
     return out;

@@ -63,7 +63,9 @@ public:
                     if (!v) return v.error();
                     fields.push_back(std::move(v).value());
                 }
-                return Value::of_list(std::move(fields), graph::Kind::record);
+                Value record = Value::of_list(std::move(fields), graph::Kind::record);
+                record.ref = t.ref;
+                return record;
             }
             case InputType::Kind::list: {
                 if (!j.is_array()) return Error{fmt::format("{}: expected a list, got {}", path, j.dump())};

@@ -64,6 +64,27 @@ public:
         return std::move(out_);
     }
 
+    // The governor, then every world, scenario, catalogue and table of the program.
+    Result<RunProgram> run_all(const std::optional<std::string>& name) {
+        auto governor = run(name);
+        if (!governor) return governor.error();
+        out_ = std::move(governor).value();
+        RunProgram out;
+        target_ = &out.graph;
+        defs_.clear();
+        scope_.clear();
+        catalogues(out);
+        for (std::uint32_t i = 0; i < cp_.symbols.size(); ++i)
+            if (cp_.symbols[i].kind == SymbolKind::world) worlds_[i] = lower_world(out, i);
+        for (std::uint32_t i = 0; i < cp_.symbols.size(); ++i)
+            if (cp_.symbols[i].kind == SymbolKind::scenario) lower_scenario(out, i);
+        tables(out);
+        if (!error_.empty()) return Error{error_};
+        for (Node& n : out.graph.nodes) n.origin = nullptr;
+        out.governor = std::move(out_);
+        return out;
+    }
+
 private:
     const check::CheckedProgram& cp_;
     const SourceSet& sources_;
@@ -73,7 +94,9 @@ private:
     std::map<std::uint32_t, std::uint32_t> inputs_, behaviours_;
     std::vector<std::pair<std::string, std::uint32_t>> scope_;   // locals: name → slot
 
-    Graph& g() { return out_.graph; }
+    // The graph being built: the governor's, or the worlds' while the scenario half is lowered.
+    Graph* target_ = &out_.graph;
+    Graph& g() { return *target_; }
 
     // ------------------------------------------------ nodes
 
@@ -85,7 +108,7 @@ private:
         return g().add(std::move(n));
     }
 
-    bool is_constant(NodeId id) const { return id != no_node && out_.graph.nodes[id].op == Op::constant; }
+    bool is_constant(NodeId id) const { return id != no_node && target_->nodes[id].op == Op::constant; }
 
     // Adds a node, folding it into a constant when it is a pure operation on constants. A fold
     // that would fault is left to run time, where the fault is reported with the decision.
@@ -109,7 +132,7 @@ private:
         const ast::Expr* origin = n.origin;
         const NodeId id = g().add(std::move(n));
         if (!foldable) return id;
-        Evaluator ev(out_);
+        Evaluator ev(out_, *target_);
         const std::vector<Value> no_inputs;
         const std::vector<double> no_traits;
         ev.begin_decision(no_inputs, no_traits);
@@ -319,7 +342,9 @@ private:
     }
 
     NodeId call(const ast::Expr& e) {
-        if (const Binding* b = binding(e); b && b->kind == Binding::Kind::symbol) {
+        if (const Binding* b = binding(e); b && b->kind == Binding::Kind::symbol &&
+                                           (cp_.symbols[b->a].kind == SymbolKind::function ||
+                                            cp_.symbols[b->a].kind == SymbolKind::record)) {
             const check::Symbol& s = cp_.symbols[b->a];
             if (s.kind == SymbolKind::function) {
                 std::vector<std::string> params;
@@ -371,8 +396,84 @@ private:
             return native(Native::discretise, {expr(*values[0]), expr(*values[1]), expr(*values[2]), expr(*values[3])}, &e,
                           values[4]->name.text);
         }
+        if (world_) return host_call(f, e);
         fail(fmt::format("`{}` cannot be called in the governor half", f));
         return constant(Value::none(), &e);
+    }
+
+    // ------------------------------------------------ the scenario half's names and built-ins
+
+    // Where the world's state lives: params in slots 0 .. n, then each agent's variables.
+    struct WorldLayout {
+        std::map<std::uint32_t, std::uint32_t> first_slot;   // agent (checker index) → its first var slot
+        std::map<std::uint32_t, std::uint32_t> local_index;  // agent (checker index) → index in its world
+    };
+    const WorldLayout* world_ = nullptr;
+
+    NodeId state(std::uint32_t slot, const ast::Expr* origin) {
+        Node n;
+        n.op = Op::state;
+        n.slot = slot;
+        n.origin = origin;
+        return g().add(std::move(n));
+    }
+
+    NodeId host(HostFn f, std::vector<NodeId> args, const ast::Expr* origin, NodeId a = no_node) {
+        Node n;
+        n.op = Op::host;
+        n.b = static_cast<NodeId>(f);
+        n.a = a;
+        n.args = std::move(args);
+        n.origin = origin;
+        return g().add(std::move(n));
+    }
+
+    NodeId world_name(const Binding& b, const ast::Expr& e) {
+        switch (b.kind) {
+            case Binding::Kind::world_param: return state(b.a, &e);
+            case Binding::Kind::agent_var: return state(world_->first_slot.at(b.a) + b.b, &e);
+            case Binding::Kind::agent: return constant(Value::of_int(world_->local_index.at(b.a)), &e);
+            case Binding::Kind::step: return host(HostFn::step, {}, &e);
+            default:
+                fail(fmt::format("internal: `{}` cannot be evaluated in a world", e.name.text));
+                return constant(Value::none(), &e);
+        }
+    }
+
+    NodeId host_call(const std::string& f, const ast::Expr& e) {
+        std::vector<NodeId> args;
+        if (f == "decide") {
+            // The blackboard in the governor's input order.
+            args.assign(out_.inputs.size(), no_node);
+            for (const ast::Arg& a : e.args)
+                for (std::size_t i = 0; i < out_.inputs.size(); ++i)
+                    if (a.label && out_.inputs[i].name == a.label->text) args[i] = expr(*a.value);
+            for (NodeId& x : args)
+                if (x == no_node) x = constant(Value::none(), &e);
+            return host(HostFn::decide, std::move(args), &e);
+        }
+        static const std::map<std::string, HostFn> fns{
+            {"receive", HostFn::receive},   {"send", HostFn::send},         {"note", HostFn::note},
+            {"executed", HostFn::executed}, {"recommended", HostFn::recommended}, {"timeline", HostFn::timeline},
+            {"behaviour_id", HostFn::behaviour_id}};
+        auto it = fns.find(f);
+        if (it == fns.end()) {
+            fail(fmt::format("`{}` cannot be called here", f));
+            return constant(Value::none(), &e);
+        }
+        NodeId catalogue = no_node;
+        if (it->second == HostFn::behaviour_id) {
+            if (const Binding* b = binding(e); b && b->kind == Binding::Kind::symbol) catalogue = catalogue_index(b->a);
+            return host(HostFn::behaviour_id, {}, &e, catalogue);
+        }
+        for (const ast::Arg& a : e.args) args.push_back(expr(*a.value));
+        return host(it->second, std::move(args), &e);
+    }
+
+    std::map<std::uint32_t, std::uint32_t> catalogues_;   // catalogue symbol → index in RunProgram
+    NodeId catalogue_index(std::uint32_t symbol) {
+        auto it = catalogues_.find(symbol);
+        return it == catalogues_.end() ? no_node : it->second;
     }
 
     NodeId reduce(const ast::Expr& e) {
@@ -426,6 +527,7 @@ private:
                 return g().add(std::move(n));
             }
             if (b->kind == Binding::Kind::symbol) return symbol(b->a, &e);
+            if (b->kind == Binding::Kind::agent_var && world_) return world_name(*b, e);
         }
         const NodeId base = expr(*e.operands[0]);
         const check::TypeId t = cp_.types.strip_optional(type_of(*e.operands[0]));
@@ -467,6 +569,7 @@ private:
                     return g().add(std::move(n));
                 }
                 if (b->kind == Binding::Kind::symbol) return symbol(b->a, &e);
+                if (world_) return world_name(*b, e);
                 fail(fmt::format("internal: `{}` is not part of the governor half", e.name.text));
                 return constant(Value::none(), &e);
             }
@@ -687,6 +790,263 @@ private:
         }
     }
 
+    // ------------------------------------------------ the scenario half
+
+    std::map<std::uint32_t, std::uint32_t> worlds_;   // world symbol → index in RunProgram
+    std::vector<WorldLayout> layouts_;
+    std::uint32_t current_agent_ = 0;                  // checker index of the agent being lowered
+
+    InputType ast_type(const ast::Type& t) {
+        InputType out;
+        out.optional = t.optional;
+        switch (t.kind) {
+            case ast::TypeKind::number: out.kind = InputType::Kind::number; break;
+            case ast::TypeKind::integer: out.kind = InputType::Kind::integer; break;
+            case ast::TypeKind::boolean: out.kind = InputType::Kind::boolean; break;
+            case ast::TypeKind::string: out.kind = InputType::Kind::string; break;
+            case ast::TypeKind::behaviour: out.kind = InputType::Kind::behaviour; break;
+            case ast::TypeKind::list:
+                out.kind = InputType::Kind::list;
+                out.parts.push_back(ast_type(*t.element));
+                break;
+            case ast::TypeKind::named: {
+                const std::string& n = t.name.text.substr(t.name.text.rfind('.') == std::string::npos ? 0 : t.name.text.rfind('.') + 1);
+                for (std::uint32_t i = 0; i < cp_.enums.size(); ++i)
+                    if (cp_.enums[i].name == n) {
+                        out.kind = InputType::Kind::enumeration;
+                        out.ref = i;
+                        return out;
+                    }
+                for (std::uint32_t i = 0; i < cp_.records.size(); ++i)
+                    if (cp_.records[i].name == n) {
+                        out.kind = InputType::Kind::record;
+                        out.ref = i;
+                        for (const auto& [fname, ftype] : cp_.records[i].fields) out.parts.push_back(input_type(ftype));
+                        return out;
+                    }
+                out.kind = InputType::Kind::string;
+                break;
+            }
+            default: out.kind = InputType::Kind::string; break;
+        }
+        return out;
+    }
+
+    std::uint32_t lower_world(RunProgram& out, std::uint32_t symbol) {
+        const ast::Decl& d = *cp_.symbols[symbol].decl;
+        WorldProgram w;
+        w.name = d.name.text;
+        WorldLayout layout;
+        for (std::size_t i = 0; i < d.params.size(); ++i) {
+            const ast::Param& p = d.params[i];
+            ParamDesc desc;
+            desc.name = p.name.text;
+            desc.type = ast_type(*p.type);
+            if (p.type->lo) desc.lo = constant_number(*p.type->lo);
+            if (p.type->hi) desc.hi = constant_number(*p.type->hi);
+            w.params.push_back(std::move(desc));
+        }
+        std::uint32_t slot = static_cast<std::uint32_t>(w.params.size());
+        std::vector<std::uint32_t> agents;   // checker indices, in declaration order
+        for (std::uint32_t a = 0; a < cp_.agents.size(); ++a)
+            if (cp_.agents[a].world == symbol) agents.push_back(a);
+        for (std::uint32_t i = 0; i < agents.size(); ++i) {
+            layout.local_index[agents[i]] = i;
+            layout.first_slot[agents[i]] = slot;
+            slot += static_cast<std::uint32_t>(cp_.agents[agents[i]].vars.size());
+        }
+        w.state_slots = slot;
+        layouts_.push_back(std::move(layout));
+        world_ = &layouts_.back();
+        for (std::size_t i = 0; i < d.params.size(); ++i) w.params[i].default_value = expr(*d.param_defaults[i]);
+        w.steps = d.steps ? static_cast<std::int64_t>(constant_number(*d.steps)) : 1;
+        for (std::uint32_t i = 0; i < agents.size(); ++i) {
+            const ast::Agent& a = d.agents[i];
+            current_agent_ = agents[i];
+            AgentProgram ap;
+            ap.name = a.name.text;
+            ap.id = a.id;
+            ap.sink = a.sink;
+            ap.receives = a.receives != nullptr;
+            ap.first_slot = world_->first_slot.at(agents[i]);
+            for (const ast::Var& v : a.vars) {
+                ap.vars.push_back(v.name.text);
+                ap.inits.push_back(expr(*v.init));
+            }
+            ap.on_behaviour.assign(out_.behaviours.size(), std::nullopt);
+            for (const ast::Handler& h : a.handlers) {
+                const std::uint32_t block = lower_block(out, h.body);
+                if (h.event.text == "step") ap.on_step = block;
+                else if (auto b = out_.behaviour(h.event.text)) ap.on_behaviour[*b] = block;
+            }
+            w.agents.push_back(std::move(ap));
+        }
+        world_ = nullptr;
+        out.worlds.push_back(std::move(w));
+        return static_cast<std::uint32_t>(out.worlds.size() - 1);
+    }
+
+    std::uint32_t lower_block(RunProgram& out, const std::vector<ast::StmtPtr>& body) {
+        const std::uint32_t index = static_cast<std::uint32_t>(out.blocks.size());
+        out.blocks.emplace_back();
+        const std::size_t scope = scope_.size();
+        std::vector<Stmt> stmts;
+        for (const ast::StmtPtr& s : body) stmts.push_back(lower_stmt(out, *s));
+        scope_.resize(scope);
+        out.blocks[index].stmts = std::move(stmts);
+        return index;
+    }
+
+    Stmt lower_stmt(RunProgram& out, const ast::Stmt& s) {
+        Stmt st;
+        st.range = s.range;
+        switch (s.kind) {
+            case ast::StmtKind::let:
+                st.kind = Stmt::Kind::let;
+                st.value = expr(*s.value);
+                st.slot = new_slot();
+                scope_.emplace_back(s.name.text, st.slot);
+                break;
+            case ast::StmtKind::assign: lower_assign(st, s); break;
+            case ast::StmtKind::if_:
+                st.kind = Stmt::Kind::if_;
+                for (const ast::Branch& b : s.branches)
+                    st.branches.emplace_back(b.condition ? expr(*b.condition) : no_node, lower_block(out, b.body));
+                break;
+            case ast::StmtKind::for_:
+                st.kind = Stmt::Kind::for_;
+                st.value = expr(*s.value);
+                st.slot = new_slot();
+                scope_.emplace_back(s.name.text, st.slot);
+                st.body = lower_block(out, s.body);
+                scope_.pop_back();
+                break;
+            case ast::StmtKind::propose:
+                st.kind = Stmt::Kind::propose;
+                st.value = expr(*s.value);
+                break;
+            case ast::StmtKind::expr:
+                st.kind = Stmt::Kind::eval;
+                st.value = expr(*s.value);
+                break;
+        }
+        return st;
+    }
+
+    // `a.b.c op= v`: the state slot of `a`, the field path, and the new value (the read-modify-
+    // write of `+=` and `-=` is ordinary arithmetic on the current value).
+    void lower_assign(Stmt& st, const ast::Stmt& s) {
+        st.kind = Stmt::Kind::assign;
+        const check::AgentInfo& agent = cp_.agents[current_agent_];
+        std::uint32_t var = 0;
+        while (var < agent.vars.size() && agent.vars[var].name != s.place[0].text) ++var;
+        st.slot = world_->first_slot.at(current_agent_) + var;
+        check::TypeId t = agent.vars[var].type;
+        NodeId current = state(st.slot, nullptr);
+        for (std::size_t i = 1; i < s.place.size(); ++i) {
+            const check::RecordInfo& r = cp_.records[cp_.types.info(cp_.types.strip_optional(t)).ref];
+            std::uint32_t f = 0;
+            while (f < r.fields.size() && r.fields[f].first != s.place[i].text) ++f;
+            st.path.push_back(f);
+            current = node(Op::field, nullptr, current, f);
+            t = r.fields[f].second;
+        }
+        const NodeId v = expr(*s.value);
+        st.op = s.op == "+=" ? Stmt::Assign::add : s.op == "-=" ? Stmt::Assign::sub : Stmt::Assign::set;
+        if (st.op == Stmt::Assign::set) {
+            st.value = v;
+        } else {
+            Node n;
+            n.op = st.op == Stmt::Assign::add ? Op::add : Op::sub;
+            n.a = current;
+            n.b = v;
+            n.origin = s.value.get();
+            st.value = g().add(std::move(n));
+        }
+    }
+
+    void lower_scenario(RunProgram& out, std::uint32_t symbol) {
+        const check::Symbol& sym = cp_.symbols[symbol];
+        const ast::Decl& d = *sym.decl;
+        ScenarioDesc sc;
+        sc.name = sym.name;
+        sc.doc = d.doc;
+        sc.range = d.range;
+        const ast::Decl* world = nullptr;
+        for (const ast::ScenarioItem& item : d.items)
+            if (item.kind == ast::ScenarioItemKind::world)
+                for (const auto& [ws, wi] : worlds_)
+                    if (cp_.symbols[ws].name == item.name.text) {
+                        sc.world = wi;
+                        world = cp_.symbols[ws].decl;
+                    }
+        if (!world) {
+            fail(fmt::format("scenario `{}` names no world", sym.name));
+            return;
+        }
+        world_ = &layouts_[sc.world];
+        const WorldProgram& w = out.worlds[sc.world];
+        for (const ast::ScenarioItem& item : d.items) {
+            switch (item.kind) {
+                case ast::ScenarioItemKind::policy: sc.policy = item.text; break;
+                case ast::ScenarioItemKind::character: sc.character = item.name.text; break;
+                case ast::ScenarioItemKind::steps: sc.steps = static_cast<std::int64_t>(constant_number(*item.value)); break;
+                case ast::ScenarioItemKind::set: {
+                    bool found = false;
+                    for (std::uint32_t p = 0; p < w.params.size(); ++p)
+                        if (w.params[p].name == item.name.text) {
+                            sc.param_sets.emplace_back(p, expr(*item.value));
+                            found = true;
+                        }
+                    for (std::uint32_t t = 0; !found && t < out_.traits.size(); ++t)
+                        if (out_.traits[t].name == item.name.text) sc.trait_sets.emplace_back(t, expr(*item.value));
+                    break;
+                }
+                case ast::ScenarioItemKind::expect: {
+                    ExpectDesc x;
+                    x.range = item.value->range;
+                    x.text = std::string(sources_.file(item.value->range.file).text().substr(
+                        item.value->range.begin, item.value->range.end - item.value->range.begin));
+                    x.check = expr(*item.value);
+                    if (item.value->kind == ast::ExprKind::binary &&
+                        (item.value->op == "==" || item.value->op == "!=" || item.value->op == "<" || item.value->op == "<=" ||
+                         item.value->op == ">" || item.value->op == ">=")) {
+                        x.lhs = expr(*item.value->operands[0]);
+                        x.rhs = expr(*item.value->operands[1]);
+                    }
+                    sc.expects.push_back(std::move(x));
+                    break;
+                }
+                default: break;
+            }
+        }
+        world_ = nullptr;
+        scenarios_[symbol] = static_cast<std::uint32_t>(out.scenarios.size());
+        out.scenarios.push_back(std::move(sc));
+    }
+
+    std::map<std::uint32_t, std::uint32_t> scenarios_;   // scenario symbol → index in RunProgram
+
+    void catalogues(RunProgram& out) {
+        for (const check::CatalogueInfo& c : cp_.catalogues) {
+            catalogues_[c.symbol] = static_cast<std::uint32_t>(out.catalogues.size());
+            out.catalogues.push_back({cp_.symbols[c.symbol].name, cp_.symbols[c.symbol].decl->doc, c});
+        }
+    }
+
+    void tables(RunProgram& out) {
+        for (const check::TableInfo& t : cp_.tables) {
+            TableDesc d;
+            d.name = cp_.symbols[t.symbol].name;
+            d.doc = cp_.symbols[t.symbol].decl->doc;
+            d.range = cp_.symbols[t.symbol].decl->range;
+            d.catalogue = catalogues_.at(t.catalogue);
+            for (std::uint32_t s : t.scenarios) d.scenarios.push_back(scenarios_.at(s));
+            d.characters = t.characters;
+            out.tables.push_back(std::move(d));
+        }
+    }
+
     void explanations(const ast::Decl& d) {
         ExplanationDesc& x = out_.explanations;
         const std::pair<const char*, std::uint32_t*> locals[] = {
@@ -713,11 +1073,16 @@ Result<GovernorProgram> compile_governor(const check::CheckedProgram& program, c
     return Compiler(program, sources).run(name);
 }
 
+Result<RunProgram> compile_run(const check::CheckedProgram& program, const SourceSet& sources,
+                               const std::optional<std::string>& name) {
+    return Compiler(program, sources).run_all(name);
+}
+
 std::string dump_graph(const GovernorProgram& program, const SourceSet& sources) {
     static const char* ops[] = {"constant", "input", "candidate", "trait", "local", "shared", "neg", "not", "add", "sub",
                                 "mul",      "div",   "mod",       "eq",    "ne",    "lt",     "le",  "gt",  "ge",  "and",
                                 "or",       "coalesce", "cond",   "let",   "match", "field",  "bin_field", "index", "list",
-                                "record",   "native", "reduce"};
+                                "record",   "native", "reduce", "state", "host"};
     std::string out;
     Evaluator shower(program);
     for (NodeId i = 0; i < program.graph.nodes.size(); ++i) {

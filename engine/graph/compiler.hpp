@@ -6,6 +6,7 @@
 
 #include "engine/checker/program.hpp"
 #include "engine/graph/graph.hpp"
+#include "engine/graph/world.hpp"
 #include "engine/result.hpp"
 
 namespace ethos::graph {
@@ -14,6 +15,10 @@ namespace ethos::graph {
 // passed the checker without errors.
 Result<GovernorProgram> compile_governor(const check::CheckedProgram& program, const SourceSet& sources,
                                          const std::optional<std::string>& name = std::nullopt);
+
+// The governor and the scenario half: worlds, scenarios, catalogues and tables.
+Result<RunProgram> compile_run(const check::CheckedProgram& program, const SourceSet& sources,
+                               const std::optional<std::string>& name = std::nullopt);
 
 // `ethos dump --stage graph`: one line per node.
 std::string dump_graph(const GovernorProgram& program, const SourceSet& sources);

@@ -64,7 +64,9 @@ std::string python_repr(double x) {
     return negative ? "-" + out : out;
 }
 
-Evaluator::Evaluator(const GovernorProgram& program) : p_(program), g_(program.graph) {
+Evaluator::Evaluator(const GovernorProgram& program) : Evaluator(program, program.graph) {}
+
+Evaluator::Evaluator(const GovernorProgram& program, const Graph& graph) : p_(program), g_(graph) {
     locals_.resize(g_.local_slots);
     cache_.resize(g_.cache_slots);
     cache_epoch_.assign(g_.cache_slots, 0);
@@ -491,10 +493,22 @@ Value Evaluator::eval(NodeId id) {
                 items.push_back(eval(a));
                 if (fault_) return Value::none();
             }
-            return Value::of_list(std::move(items), n.op == Op::list ? Kind::list : Kind::record);
+            Value v = Value::of_list(std::move(items), n.op == Op::list ? Kind::list : Kind::record);
+            if (n.op == Op::record) v.ref = n.b;   // which record type, for its field names
+            return v;
         }
         case Op::native: return native(n, id);
         case Op::reduce: return reduce(n, id);
+        case Op::state: return (*state_)[n.slot];
+        case Op::host: {
+            std::vector<Value> args;
+            args.reserve(n.args.size());
+            for (NodeId a : n.args) {
+                args.push_back(eval(a));
+                if (fault_) return Value::none();
+            }
+            return host_->call(static_cast<HostFn>(n.b), std::move(args), id);
+        }
     }
     return fail(id, "unknown node");
 }

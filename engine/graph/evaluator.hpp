@@ -18,9 +18,28 @@ struct Fault {
     std::string message;
 };
 
+// The scenario interpreter behind `Op::host` nodes.
+class Host {
+public:
+    virtual Value call(HostFn fn, std::vector<Value> args, NodeId node) = 0;
+
+protected:
+    ~Host() = default;
+};
+
 class Evaluator {
 public:
     explicit Evaluator(const GovernorProgram& program);
+    // Evaluates another graph (a world's) with the program's types, behaviours and enums.
+    Evaluator(const GovernorProgram& program, const Graph& graph);
+
+    // For a world's graph: the state that `Op::state` reads and the host that runs `Op::host`.
+    void attach_world(const std::vector<Value>* state, Host* host) {
+        state_ = state;
+        host_ = host;
+    }
+    // A fault raised by the host for the node it was called from.
+    Value fail_at(NodeId id, std::string message) { return fail(id, std::move(message)); }
 
     // Starts a decision: the blackboard (aligned with program.inputs) and the character's traits.
     void begin_decision(const std::vector<Value>& inputs, const std::vector<double>& traits);
@@ -42,6 +61,8 @@ private:
     const Graph& g_;
     const std::vector<Value>* inputs_ = nullptr;
     const std::vector<double>* traits_ = nullptr;
+    const std::vector<Value>* state_ = nullptr;
+    Host* host_ = nullptr;
     std::uint32_t candidate_ = 0;
     std::vector<Value> locals_;
     std::vector<Value> cache_;

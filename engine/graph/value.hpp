@@ -20,7 +20,7 @@ struct Value {
     bool boolean = false;
     std::int64_t integer = 0;
     double number = 0.0;
-    std::uint32_t ref = 0;      // enumeration: enum index; behaviour: behaviour index; bin: bin index
+    std::uint32_t ref = 0;      // enumeration: enum index; behaviour: behaviour index; bin: bin index; record: its type
     std::uint32_t member = 0;   // enumeration: member index
     std::string text;           // string
     std::shared_ptr<const std::vector<Value>> items;   // record fields (declaration order) or list elements

@@ -1,0 +1,70 @@
+#include "cli/session.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "cli/report.hpp"
+#include "engine/graph/compiler.hpp"
+
+namespace ethos::cli {
+
+std::unique_ptr<Session> open_session(const Common& common, const SessionOptions& o, int& exit) {
+    exit = bad_input;
+    auto s = std::make_unique<Session>();
+    Diagnostics diags;
+    check::LoadOptions load{common.stdlib_dir};
+    if (!o.policy.empty()) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(o.policy, ec)) {
+            fmt::print(stderr, "--policy {}: error: no such file\n", o.policy);
+            return nullptr;
+        }
+        load.policy_override = o.policy;
+    }
+    check::Program program = check::load_program(s->sources, o.file, load, diags);
+    if (program.modules.empty() || diags.has_errors()) {
+        report(common, diags, s->sources);
+        return nullptr;
+    }
+    check::CheckedProgram checked = check::check_program(std::move(program), s->sources, {.warn_unused = false}, diags);
+    if (diags.has_errors()) {
+        report(common, diags, s->sources);
+        return nullptr;
+    }
+    if (o.skip_if_idle && std::none_of(checked.symbols.begin(), checked.symbols.end(), [](const check::Symbol& x) {
+            return x.module == 0 && (x.kind == check::SymbolKind::scenario || x.kind == check::SymbolKind::table);
+        })) {
+        exit = ok;
+        return s;
+    }
+    auto compiled = graph::compile_run(checked, s->sources);
+    if (!compiled) {
+        fmt::print(stderr, "{}: error: {}\n", o.file, compiled.error().message);
+        return nullptr;
+    }
+    s->run = std::move(compiled).value();
+    const std::string kb_path = o.kb.empty() ? s->run.governor.knowledge.source : o.kb;
+    s->governor = std::make_unique<governor::Governor>(s->run.governor, o.kb.empty() ? std::nullopt : std::optional(o.kb),
+                                                       kb::Method::kd_tree, &s->sources);
+    if (s->governor->knowledge_error()) {
+        // A case file that is there but wrong is bad input to fix; one that is missing is a fault
+        // the governor survives, deciding from the rules alone.
+        std::error_code ec;
+        if (std::filesystem::is_regular_file(kb_path, ec)) {
+            fmt::print(stderr, "{}\n", *s->governor->knowledge_error());
+            return nullptr;
+        }
+        fmt::print(stderr, "ethos: warning: {}; deciding from the rules alone\n", *s->governor->knowledge_error());
+    }
+    exit = ok;
+    return s;
+}
+
+std::vector<std::uint32_t> root_scenarios(const Session& s) {
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t i = 0; i < s.run.scenarios.size(); ++i)
+        if (s.run.scenarios[i].range.file == 0) out.push_back(i);
+    return out;
+}
+
+}  // namespace ethos::cli

@@ -1,0 +1,38 @@
+// What `run`, `table` and `test` share: a scenario file loaded, checked and compiled with its
+// policy (or the one given by --policy), and the governor built with its knowledge base (or the
+// one given by --kb). Problems are reported on stderr; the exit code says which kind.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cli/commands.hpp"
+#include "engine/checker/program.hpp"
+#include "engine/governor/governor.hpp"
+#include "engine/graph/world.hpp"
+
+namespace ethos::cli {
+
+struct SessionOptions {
+    std::string file;
+    std::string policy;     // replaces every scenario's policy
+    std::string kb;         // replaces the policy's case file
+    bool skip_if_idle = false;   // a file with no scenario or table: a session without a governor
+};
+
+struct Session {
+    // Null only with `skip_if_idle` for a file that declares nothing to run.
+    SourceSet sources;      // outlives the governor, whose faults name file:line:col
+    graph::RunProgram run;
+    std::unique_ptr<governor::Governor> governor;
+    std::uint32_t root_module = 0;
+};
+
+// Null when loading failed; `exit` then says why (bad_input).
+std::unique_ptr<Session> open_session(const Common& common, const SessionOptions& options, int& exit);
+
+// The scenarios declared in the file itself (not in its imports), in order.
+std::vector<std::uint32_t> root_scenarios(const Session& s);
+
+}  // namespace ethos::cli

@@ -1,0 +1,154 @@
+// `ethos test [PATH…]`: runs every scenario and table declared in the given files (or the
+// .scenario files of the given folders), checks the scenarios' `expect` items, and compares each
+// output with its golden file, printing a unified diff when they differ. `--update` rewrites the
+// goldens instead: the only way they change.
+#include <algorithm>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "cli/diff.hpp"
+#include "cli/session.hpp"
+#include "cli/table.hpp"
+#include "engine/scenario/interpreter.hpp"
+#include "render/run_text.hpp"
+
+namespace ethos::cli {
+
+bool write_file(const std::string& path, const std::string& text, const char* flag);
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Tally {
+    std::size_t passed = 0, failed = 0, updated = 0;
+};
+
+std::optional<std::string> read_text(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) return std::nullopt;
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// Compares `actual` with the golden file, or rewrites it. Returns whether it passed.
+bool golden(const fs::path& path, const std::string& actual, bool update, Tally& tally, std::string& why) {
+    const std::optional<std::string> expected = read_text(path);
+    if (update) {
+        if (expected == actual) return true;
+        std::error_code ec;
+        fs::create_directories(path.parent_path(), ec);
+        if (!write_file(path.string(), actual, "--update")) {
+            why = fmt::format("cannot write {}", path.string());
+            return false;
+        }
+        ++tally.updated;
+        return true;
+    }
+    if (!expected) {
+        why = fmt::format("there is no golden file {}; run `ethos test --update` to write it", path.string());
+        return false;
+    }
+    why = unified_diff(*expected, actual, path.string(), "actual output");
+    return why.empty();
+}
+
+std::vector<std::string> expand(const std::vector<std::string>& paths, bool& bad) {
+    std::vector<std::string> files;
+    for (const std::string& p : paths) {
+        std::error_code ec;
+        if (fs::is_directory(p, ec)) {
+            std::vector<std::string> found;
+            for (const fs::directory_entry& e : fs::recursive_directory_iterator(p, ec))
+                if (e.is_regular_file() && e.path().extension() == ".scenario") found.push_back(e.path().string());
+            std::sort(found.begin(), found.end());
+            files.insert(files.end(), found.begin(), found.end());
+        } else if (fs::is_regular_file(p, ec)) {
+            files.push_back(p);
+        } else {
+            fmt::print(stderr, "{}: error: no such file or folder\n", p);
+            bad = true;
+        }
+    }
+    return files;
+}
+
+}  // namespace
+
+int run_test(const Common& common, const TestOptions& o) {
+    bool bad = false;
+    const std::vector<std::string> files = expand(o.paths, bad);
+    if (bad) return bad_input;
+    Tally tally;
+    auto verdict = [&](const std::string& name, bool passed, const std::string& why) {
+        if (passed) {
+            ++tally.passed;
+            fmt::print("PASS {}\n", name);
+        } else {
+            ++tally.failed;
+            fmt::print("FAIL {}\n{}", name, why.ends_with('\n') || why.empty() ? why : why + "\n");
+        }
+    };
+    for (const std::string& file : files) {
+        int exit = ok;
+        auto session = open_session(common, {file, o.policy, o.kb, true}, exit);
+        if (!session) return exit;
+        if (!session->governor) continue;   // a world or a catalogue: nothing to run
+        const graph::GovernorProgram& program = session->governor->program();
+        scenario::Interpreter interpreter(session->run, *session->governor);
+        for (std::uint32_t s : root_scenarios(*session)) {
+            const graph::ScenarioDesc& sc = session->run.scenarios[s];
+            auto setup = interpreter.setup(s);
+            if (!setup) {
+                verdict(sc.name, false, setup.error().message);
+                continue;
+            }
+            const scenario::Trace trace = interpreter.run(setup.value());
+            std::string why;
+            bool passed = true;
+            if (trace.fault) {
+                passed = false;
+                why += fmt::format("  the run stopped at step {}: {}{}\n", trace.fault->step, trace.fault->message,
+                                   trace.fault->located ? " (at " + session->sources.position(trace.fault->where) + ")" : "");
+            }
+            for (const scenario::ExpectationResult& r : interpreter.expectations(setup.value(), trace)) {
+                if (r.passed) continue;
+                passed = false;
+                why += fmt::format("  {}: expectation failed: `{}`{}\n", session->sources.position(r.range), r.text,
+                                   r.detail.empty() ? "" : ": " + r.detail);
+            }
+            std::string diff;
+            if (!golden(fs::path(o.golden_dir) / (sc.name + ".txt"), render::run_text(trace, program), o.update, tally, diff)) {
+                passed = false;
+                why += diff;
+            }
+            verdict(sc.name, passed, why);
+        }
+        for (std::uint32_t t = 0; t < session->run.tables.size(); ++t) {
+            const graph::TableDesc& table = session->run.tables[t];
+            if (table.range.file != 0) continue;   // only the tables the file itself declares
+            const fs::path dir = fs::path(o.golden_dir) / table.name;
+            auto report = compute_table(*session, t, [&](const std::string& scenario, const std::string& character,
+                                                         const scenario::Trace& trace) {
+                std::string why;
+                const bool passed = golden(dir / fmt::format("{}-{}.txt", scenario, character), render::run_text(trace, program),
+                                           o.update, tally, why);
+                verdict(fmt::format("{}/{}-{}", table.name, scenario, character), passed, why);
+                return true;
+            });
+            if (!report) return bad_input;
+            std::string why;
+            const bool passed = golden(fs::path(o.golden_dir) / (table.name + ".txt"), table_text(*report), o.update, tally, why);
+            verdict(table.name, passed, why);
+        }
+    }
+    if (o.update) fmt::print("ethos test: {} passed, {} failed; {} golden files written\n", tally.passed, tally.failed, tally.updated);
+    else fmt::print("ethos test: {} passed, {} failed\n", tally.passed, tally.failed);
+    return tally.failed ? failed : ok;
+}
+
+}  // namespace ethos::cli

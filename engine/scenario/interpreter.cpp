@@ -1,0 +1,355 @@
+#include "engine/scenario/interpreter.hpp"
+
+#include <fmt/format.h>
+
+#include "engine/graph/evaluator.hpp"
+#include "engine/scenario/timeline.hpp"
+
+namespace ethos::scenario {
+
+using graph::HostFn;
+using graph::Kind;
+using graph::NodeId;
+using graph::Stmt;
+using graph::Value;
+
+namespace {
+
+// A copy of `root` with the field at `path[i..]` replaced by `v`. Records are values.
+Value with_field(const Value& root, const std::vector<std::uint32_t>& path, std::size_t i, Value v) {
+    if (i == path.size()) return v;
+    std::vector<Value> items = *root.items;
+    items[path[i]] = with_field(items[path[i]], path, i + 1, std::move(v));
+    Value out = Value::of_list(std::move(items), Kind::record);
+    out.ref = root.ref;
+    return out;
+}
+
+}  // namespace
+
+struct Interpreter::Impl final : graph::Host {
+    const graph::RunProgram& run;
+    governor::Governor& gov;
+    const graph::GovernorProgram& program;
+    graph::Evaluator eval;
+
+    // The run in progress.
+    const graph::WorldProgram* world = nullptr;
+    const Setup* setup = nullptr;
+    Trace* trace = nullptr;
+    std::vector<Value> state;
+    std::vector<std::vector<Value>> mailboxes;
+    std::vector<std::uint32_t> proposed;
+    std::uint32_t agent = 0;
+    std::int64_t step = 0;
+    bool stopped = false;
+
+    Impl(const graph::RunProgram& r, governor::Governor& g)
+        : run(r), gov(g), program(g.program()), eval(g.program(), r.graph) {
+        eval.attach_world(&state, this);
+        static const std::vector<Value> no_inputs;
+        static const std::vector<double> no_traits;
+        eval.begin_decision(no_inputs, no_traits);
+    }
+
+    // ------------------------------------------------ evaluation with faults that stop the run
+
+    std::optional<Value> value(NodeId id) {
+        Value v = eval.eval(id);
+        if (const auto& f = eval.fault()) {
+            stop(f->message, f->node);
+            return std::nullopt;
+        }
+        if (stopped) return std::nullopt;
+        return v;
+    }
+
+    void stop(const std::string& message, NodeId node) {
+        if (stopped) return;
+        stopped = true;
+        RunFault f;
+        f.message = message;
+        f.step = step;
+        if (node != graph::no_node && run.graph.nodes[node].located) {
+            f.where = run.graph.nodes[node].range;
+            f.located = true;
+        }
+        trace->fault = std::move(f);
+    }
+
+    // ------------------------------------------------ statements
+
+    bool exec(std::uint32_t block) {
+        for (const Stmt& s : run.blocks[block].stmts) {
+            if (stopped) return false;
+            switch (s.kind) {
+                case Stmt::Kind::eval:
+                    if (!value(s.value)) return false;
+                    break;
+                case Stmt::Kind::let: {
+                    auto v = value(s.value);
+                    if (!v) return false;
+                    eval.set_local(s.slot, std::move(*v));
+                    break;
+                }
+                case Stmt::Kind::assign: {
+                    auto v = value(s.value);
+                    if (!v) return false;
+                    state[s.slot] = with_field(state[s.slot], s.path, 0, std::move(*v));
+                    break;
+                }
+                case Stmt::Kind::if_:
+                    for (const auto& [condition, body] : s.branches) {
+                        bool taken = true;
+                        if (condition != graph::no_node) {
+                            auto c = value(condition);
+                            if (!c) return false;
+                            taken = c->boolean;
+                        }
+                        if (taken) {
+                            if (!exec(body)) return false;
+                            break;
+                        }
+                    }
+                    break;
+                case Stmt::Kind::for_: {
+                    auto list = value(s.value);
+                    if (!list) return false;
+                    for (const Value& item : *list->items) {
+                        eval.set_local(s.slot, item);
+                        if (!exec(s.body)) return false;
+                    }
+                    break;
+                }
+                case Stmt::Kind::propose: {
+                    auto b = value(s.value);
+                    if (!b) return false;
+                    proposed.push_back(b->ref);
+                    break;
+                }
+            }
+        }
+        return !stopped;
+    }
+
+    // ------------------------------------------------ what the world asks of its host
+
+    std::string message_text(const Value& m) const {
+        if (m.kind == Kind::string) return m.text;
+        const graph::RecordDesc& r = program.records[m.ref];
+        for (std::size_t i = 0; i < r.fields.size(); ++i)
+            if (r.fields[i] == "text") return (*m.items)[i].text;
+        return {};
+    }
+
+    Value call(HostFn fn, std::vector<Value> args, NodeId node) override {
+        switch (fn) {
+            case HostFn::step: return Value::of_int(step);
+            case HostFn::receive: {
+                std::vector<Value> inbox = std::move(mailboxes[agent]);
+                mailboxes[agent].clear();
+                return Value::of_list(std::move(inbox));
+            }
+            case HostFn::send: {
+                const auto to = static_cast<std::uint32_t>(args[0].integer);
+                trace->messages.push_back({step, agent, to, message_text(args[1])});
+                if (!world->agents[to].sink) mailboxes[to].push_back(std::move(args[1]));
+                return Value::none();
+            }
+            case HostFn::note:
+                trace->notes.push_back({step, agent, args[0].text});
+                return Value::none();
+            case HostFn::decide: return decide(std::move(args), node);
+            case HostFn::executed:
+            case HostFn::recommended:
+            case HostFn::timeline:
+            case HostFn::behaviour_id: return finished_run(fn, args, node);
+        }
+        return Value::none();
+    }
+
+    Value decide(std::vector<Value> blackboard, NodeId node) {
+        if (proposed.empty()) {
+            stop("`decide` was called with no candidate proposed", node);
+            return Value::none();
+        }
+        DecisionRecord record;
+        record.step = step;
+        record.agent = agent;
+        record.decision = gov.decide(blackboard, proposed, setup->traits);
+        record.blackboard = std::move(blackboard);
+        proposed.clear();
+        const std::uint32_t executed = record.decision.candidates[record.decision.executed].behaviour;
+        trace->decisions.push_back(std::move(record));
+        if (const auto& handler = world->agents[agent].on_behaviour[executed]) exec(*handler);
+        return Value::of_behaviour(executed);
+    }
+
+    // ------------------------------------------------ expectations over the finished run
+
+    const Trace* finished = nullptr;
+
+    Value finished_run(HostFn fn, const std::vector<Value>& args, NodeId node) {
+        switch (fn) {
+            case HostFn::executed: {
+                const DecisionRecord* d = finished->decision_at(args[0].integer);
+                return d ? Value::of_behaviour(d->decision.candidates[d->decision.executed].behaviour) : Value::none();
+            }
+            case HostFn::recommended: {
+                std::vector<Value> out;
+                if (const DecisionRecord* d = finished->decision_at(args[0].integer))
+                    for (std::uint32_t i : d->decision.recommended) out.push_back(Value::of_behaviour(d->decision.candidates[i].behaviour));
+                return Value::of_list(std::move(out));
+            }
+            case HostFn::timeline: return Value::of_string(timeline_text(*finished, program));
+            default: {
+                const graph::Node& n = run.graph.nodes[node];
+                if (n.a == graph::no_node || n.a >= run.catalogues.size()) return Value::none();
+                auto id = check::match_catalogue(run.catalogues[n.a].info, timeline_of(*finished, program));
+                return id ? Value::of_int(*id) : Value::none();
+            }
+        }
+    }
+
+    // ------------------------------------------------ a run
+
+    void start(const Setup& s, Trace& t) {
+        setup = &s;
+        trace = &t;
+        const graph::ScenarioDesc& sc = run.scenarios[s.scenario];
+        world = &run.worlds[sc.world];
+        stopped = false;
+        step = 0;
+        agent = 0;
+        proposed.clear();
+        state.assign(world->state_slots, Value::none());
+        mailboxes.assign(world->agents.size(), {});
+        for (std::size_t p = 0; p < world->params.size(); ++p) state[p] = s.params[p];
+        for (std::uint32_t a = 0; a < world->agents.size(); ++a) {
+            agent = a;
+            const graph::AgentProgram& ap = world->agents[a];
+            for (std::size_t v = 0; v < ap.inits.size(); ++v) {
+                auto init = value(ap.inits[v]);
+                if (!init) return;
+                state[ap.first_slot + v] = std::move(*init);
+            }
+        }
+    }
+
+    void describe(const Setup& s, Trace& t) const {
+        const graph::ScenarioDesc& sc = run.scenarios[s.scenario];
+        const graph::WorldProgram& w = run.worlds[sc.world];
+        t.scenario = sc.name;
+        t.description = sc.doc;
+        t.world = w.name;
+        t.policy = sc.policy;
+        t.governor = program.name;
+        t.character = s.character;
+        for (std::size_t i = 0; i < program.traits.size(); ++i) t.traits.emplace_back(program.traits[i].name, s.traits[i]);
+        for (std::size_t i = 0; i < w.params.size(); ++i) t.params.emplace_back(w.params[i].name, s.params[i]);
+        t.step_limit = s.steps;
+        for (const graph::AgentProgram& a : w.agents) t.agents.push_back({a.name, a.id, a.sink});
+    }
+
+    void finish(Trace& t) const {
+        for (const graph::AgentProgram& a : world->agents) {
+            std::vector<VarState> vars;
+            for (std::size_t v = 0; v < a.vars.size(); ++v) vars.push_back({a.vars[v], state[a.first_slot + v]});
+            t.final_state.push_back(std::move(vars));
+        }
+    }
+};
+
+Interpreter::Interpreter(const graph::RunProgram& run, governor::Governor& governor)
+    : impl_(std::make_unique<Impl>(run, governor)) {}
+
+Interpreter::~Interpreter() = default;
+
+Result<Setup> Interpreter::setup(std::uint32_t scenario, const std::optional<std::string>& character) const {
+    const graph::RunProgram& run = impl_->run;
+    const graph::GovernorProgram& program = impl_->program;
+    const graph::ScenarioDesc& sc = run.scenarios[scenario];
+    const graph::WorldProgram& w = run.worlds[sc.world];
+    Setup s;
+    s.scenario = scenario;
+    s.character = character.value_or(sc.character);
+    if (s.character.empty()) {
+        if (program.characters.empty()) return Error{fmt::format("scenario `{}` names no character and the policy has none", sc.name)};
+        return Error{fmt::format("scenario `{}` names no character; choose one of the policy's with --character", sc.name)};
+    }
+    const graph::CharacterDesc* c = program.character(s.character);
+    if (!c) {
+        std::string names;
+        for (const graph::CharacterDesc& x : program.characters) names += (names.empty() ? "" : ", ") + x.name;
+        return Error{fmt::format("the policy has no character `{}`; it has {}", s.character, names.empty() ? "none" : names)};
+    }
+    s.traits = c->traits;
+    graph::Evaluator eval(program, run.graph);
+    const std::vector<Value> no_inputs;
+    const std::vector<double> no_traits;
+    eval.begin_decision(no_inputs, no_traits);
+    for (const graph::ParamDesc& p : w.params) s.params.push_back(eval.eval(p.default_value));
+    for (const auto& [p, node] : sc.param_sets) s.params[p] = eval.eval(node);
+    for (const auto& [t, node] : sc.trait_sets) s.traits[t] = eval.eval(node).as_double();
+    s.steps = sc.steps.value_or(w.steps);
+    return s;
+}
+
+Trace Interpreter::run(const Setup& setup) {
+    Impl& m = *impl_;
+    Trace t;
+    m.describe(setup, t);
+    m.start(setup, t);
+    for (std::int64_t step = 1; step <= setup.steps && !m.stopped; ++step) {
+        m.step = step;
+        t.steps_run = step;
+        for (std::uint32_t a = 0; a < m.world->agents.size() && !m.stopped; ++a) {
+            const graph::AgentProgram& ap = m.world->agents[a];
+            if (!ap.on_step) continue;
+            m.agent = a;
+            m.proposed.clear();
+            m.exec(*ap.on_step);
+        }
+    }
+    m.finish(t);
+    m.trace = nullptr;
+    return t;
+}
+
+std::vector<ExpectationResult> Interpreter::expectations(const Setup& setup, const Trace& trace) {
+    Impl& m = *impl_;
+    const graph::ScenarioDesc& sc = m.run.scenarios[setup.scenario];
+    // The agents' variables as the run left them.
+    m.state.assign(m.run.worlds[sc.world].state_slots, Value::none());
+    for (std::size_t p = 0; p < setup.params.size(); ++p) m.state[p] = setup.params[p];
+    const graph::WorldProgram& w = m.run.worlds[sc.world];
+    for (std::size_t a = 0; a < w.agents.size() && a < trace.final_state.size(); ++a)
+        for (std::size_t v = 0; v < trace.final_state[a].size(); ++v) m.state[w.agents[a].first_slot + v] = trace.final_state[a][v].value;
+    m.finished = &trace;
+    std::vector<ExpectationResult> out;
+    for (const graph::ExpectDesc& x : sc.expects) {
+        ExpectationResult r;
+        r.text = x.text;
+        r.range = x.range;
+        m.eval.clear_fault();
+        const Value v = m.eval.eval(x.check);
+        if (const auto& f = m.eval.fault()) {
+            r.detail = f->message;
+        } else {
+            r.passed = v.boolean;
+            if (!r.passed && x.lhs != graph::no_node) {
+                const Value lhs = m.eval.eval(x.lhs);
+                const Value rhs = m.eval.eval(x.rhs);
+                const std::string l = lhs.kind == Kind::string ? fmt::format("{:?}", lhs.text) : m.eval.to_text(lhs);
+                const std::string rt = rhs.kind == Kind::string ? fmt::format("{:?}", rhs.text) : m.eval.to_text(rhs);
+                r.detail = fmt::format("the left side is {}, the right side {}", l, rt);
+            }
+        }
+        out.push_back(std::move(r));
+    }
+    m.eval.clear_fault();
+    m.finished = nullptr;
+    return out;
+}
+
+}  // namespace ethos::scenario

@@ -1,0 +1,54 @@
+// The scenario interpreter: steps a world's agents in declared order, once per step, up to the
+// step limit; keeps their mailboxes and the message history; asks the governor at every
+// `decide` with the candidates in the order they were proposed; runs the handler of the executed
+// behaviour; and records it all in a Trace. Deterministic: no clock, no randomness, no hashing.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/governor/governor.hpp"
+#include "engine/graph/world.hpp"
+#include "engine/scenario/trace.hpp"
+
+namespace ethos::scenario {
+
+// What one run uses, everything resolved: params aligned with the world's, traits with the
+// governor's.
+struct Setup {
+    std::uint32_t scenario = 0;
+    std::string character;                 // its name, for the trace
+    std::vector<double> traits;
+    std::vector<graph::Value> params;
+    std::int64_t steps = 0;
+};
+
+struct ExpectationResult {
+    std::string text;                      // the expression as written
+    Range range;
+    bool passed = false;
+    std::string detail;                    // for a failed comparison: what each side was
+};
+
+class Interpreter {
+public:
+    // `governor` must be built from `run.governor` (its program gives the types and behaviours).
+    Interpreter(const graph::RunProgram& run, governor::Governor& governor);
+    ~Interpreter();
+
+    // The scenario's own settings: its character (or `character` when given), its `set`s, its
+    // step limit. Fails on an unknown character.
+    Result<Setup> setup(std::uint32_t scenario, const std::optional<std::string>& character = std::nullopt) const;
+
+    Trace run(const Setup& setup);
+
+    // The scenario's `expect` items over a finished run.
+    std::vector<ExpectationResult> expectations(const Setup& setup, const Trace& trace);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ethos::scenario

@@ -1,0 +1,161 @@
+#include "engine/scenario/settings.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "engine/graph/evaluator.hpp"
+
+namespace ethos::scenario {
+
+using graph::InputType;
+using graph::Value;
+
+namespace {
+
+constexpr std::int64_t max_steps = 1'000'000;
+
+std::string trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    return std::string(s);
+}
+
+std::optional<std::int64_t> parse_int(const std::string& s) {
+    std::int64_t v = 0;
+    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || end != s.data() + s.size() || s.empty()) return std::nullopt;
+    return v;
+}
+
+std::optional<double> parse_number(const std::string& s) {
+    double v = 0;
+    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || end != s.data() + s.size() || s.empty() || !std::isfinite(v)) return std::nullopt;
+    return v;
+}
+
+std::string type_name(const InputType& t, const graph::GovernorProgram& p) {
+    std::string base;
+    switch (t.kind) {
+        case InputType::Kind::number: base = "a number"; break;
+        case InputType::Kind::integer: base = "an integer"; break;
+        case InputType::Kind::boolean: base = "true or false"; break;
+        case InputType::Kind::string: base = "a string"; break;
+        case InputType::Kind::enumeration: base = fmt::format("one of {}", fmt::join(p.enums[t.ref].members, ", ")); break;
+        case InputType::Kind::behaviour: base = "a behaviour"; break;
+        case InputType::Kind::record: base = fmt::format("a {} record", p.records[t.ref].name); break;
+        case InputType::Kind::list: base = fmt::format("a list of {}", type_name(t.parts[0], p)); break;
+    }
+    return t.optional ? base + " or none" : base;
+}
+
+Result<Value> parse_value(const std::string& text, const InputType& t, const graph::GovernorProgram& p) {
+    if (t.optional && text == "none") return Value::none();
+    auto wrong = [&]() -> Result<Value> { return Error{fmt::format("expected {}, not `{}`", type_name(t, p), text)}; };
+    switch (t.kind) {
+        case InputType::Kind::number: {
+            auto v = parse_number(text);
+            return v ? Result<Value>(Value::of_number(*v)) : wrong();
+        }
+        case InputType::Kind::integer: {
+            auto v = parse_int(text);
+            return v ? Result<Value>(Value::of_int(*v)) : wrong();
+        }
+        case InputType::Kind::boolean:
+            if (text == "true" || text == "false") return Value::of_bool(text == "true");
+            return wrong();
+        case InputType::Kind::string: return Value::of_string(text);
+        case InputType::Kind::enumeration: {
+            const graph::EnumDesc& e = p.enums[t.ref];
+            // `member` or `Enum.member`.
+            const std::string member = text.starts_with(e.name + ".") ? text.substr(e.name.size() + 1) : text;
+            for (std::uint32_t m = 0; m < e.members.size(); ++m)
+                if (e.members[m] == member) return Value::of_enum(t.ref, m);
+            return wrong();
+        }
+        case InputType::Kind::behaviour:
+            if (auto b = p.behaviour(text)) return Value::of_behaviour(*b);
+            return wrong();
+        case InputType::Kind::record:
+            return Error{fmt::format("a {} record cannot be given on the command line", p.records[t.ref].name)};
+        case InputType::Kind::list: {
+            // `[a, b]` or `a,b`; `[]` is the empty list.
+            std::string inner = trim(text);
+            if (inner.starts_with("[") && inner.ends_with("]")) inner = trim(std::string_view(inner).substr(1, inner.size() - 2));
+            std::vector<Value> items;
+            if (!inner.empty()) {
+                std::size_t start = 0;
+                while (true) {
+                    const std::size_t comma = inner.find(',', start);
+                    const std::string item = trim(std::string_view(inner).substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+                    auto v = parse_value(item, t.parts[0], p);
+                    if (!v) return Error{fmt::format("in the list: {}", v.error().message)};
+                    items.push_back(std::move(v).value());
+                    if (comma == std::string::npos) break;
+                    start = comma + 1;
+                }
+            }
+            return Value::of_list(std::move(items));
+        }
+    }
+    return wrong();
+}
+
+std::string number_text(double x) { return graph::python_repr(x); }
+
+}  // namespace
+
+Result<bool> apply_set(const graph::RunProgram& run, const graph::GovernorProgram& p, Setup& setup, const std::string& assignment) {
+    const std::size_t eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        return Error{fmt::format("--set {}: expected NAME=VALUE, e.g. --set missed_doses=2", assignment)};
+    const std::string name = trim(std::string_view(assignment).substr(0, eq));
+    const std::string text = trim(std::string_view(assignment).substr(eq + 1));
+    const graph::WorldProgram& w = run.worlds[run.scenarios[setup.scenario].world];
+    for (std::size_t i = 0; i < w.params.size(); ++i) {
+        const graph::ParamDesc& param = w.params[i];
+        if (param.name != name) continue;
+        auto v = parse_value(text, param.type, p);
+        if (!v) return Error{fmt::format("--set {}: param `{}` {}", assignment, name, v.error().message)};
+        if (v->is_numeric() && ((param.lo && v->as_double() < *param.lo) || (param.hi && v->as_double() > *param.hi)))
+        {
+            const bool integer = param.type.kind == InputType::Kind::integer;
+            auto bound = [&](std::optional<double> b, double none) {
+                return integer && b ? std::to_string(static_cast<std::int64_t>(*b)) : number_text(b.value_or(none));
+            };
+            return Error{fmt::format("--set {}: param `{}` must be in [{}, {}]", assignment, name, bound(param.lo, -INFINITY),
+                                     bound(param.hi, INFINITY))};
+        }
+        setup.params[i] = std::move(v).value();
+        return true;
+    }
+    for (std::size_t i = 0; i < p.traits.size(); ++i) {
+        const graph::TraitDesc& trait = p.traits[i];
+        if (trait.name != name) continue;
+        auto v = parse_number(text);
+        if (!v) return Error{fmt::format("--set {}: trait `{}` expected a number, not `{}`", assignment, name, text)};
+        if (*v < trait.lo || *v > trait.hi)
+            return Error{fmt::format("--set {}: trait `{}` must be in [{}, {}]", assignment, name, number_text(trait.lo), number_text(trait.hi))};
+        setup.traits[i] = *v;
+        setup.character += fmt::format(" with {}={}", name, text);
+        return true;
+    }
+    std::vector<std::string> names;
+    for (const graph::ParamDesc& param : w.params) names.push_back(param.name);
+    std::vector<std::string> traits;
+    for (const graph::TraitDesc& t : p.traits) traits.push_back(t.name);
+    return Error{fmt::format("--set {}: `{}` is neither a param of world `{}` ({}) nor a trait ({})", assignment, name, w.name,
+                             names.empty() ? "it has none" : fmt::format("{}", fmt::join(names, ", ")),
+                             traits.empty() ? "there are none" : fmt::format("{}", fmt::join(traits, ", ")))};
+}
+
+Result<std::int64_t> parse_steps(const std::string& text) {
+    auto v = parse_int(trim(text));
+    if (!v || *v < 1 || *v > max_steps)
+        return Error{fmt::format("--steps {}: expected a whole number of steps from 1 to {}", text, max_steps)};
+    return *v;
+}
+
+}  // namespace ethos::scenario

@@ -1,0 +1,20 @@
+// `--set NAME=VALUE` on the command line: a world param or a character trait, parsed against
+// its declared type and range.
+#pragma once
+
+#include <string>
+
+#include "engine/graph/world.hpp"
+#include "engine/result.hpp"
+#include "engine/scenario/interpreter.hpp"
+
+namespace ethos::scenario {
+
+// Applies one `NAME=VALUE` to the setup. Errors name the flag and say what was expected.
+Result<bool> apply_set(const graph::RunProgram& run, const graph::GovernorProgram& program, Setup& setup,
+                       const std::string& assignment);
+
+// `--steps N`: from 1 to the checker's limit of a million.
+Result<std::int64_t> parse_steps(const std::string& text);
+
+}  // namespace ethos::scenario

@@ -1,0 +1,19 @@
+#include "engine/scenario/timeline.hpp"
+
+namespace ethos::scenario {
+
+std::vector<check::TimelineEntry> timeline_of(const Trace& trace, const graph::GovernorProgram& program) {
+    std::vector<check::TimelineEntry> out;
+    for (const DecisionRecord& d : trace.decisions) {
+        check::TimelineEntry e;
+        e.step = d.step;
+        e.code = program.short_codes[d.decision.candidates[d.decision.executed].behaviour];
+        if (d.decision.candidates.size() > 1)
+            for (const governor::CandidateReport& c : d.decision.candidates)
+                e.candidates.emplace_back(program.short_codes[c.behaviour], c.desirability);
+        out.push_back(std::move(e));
+    }
+    return out;
+}
+
+}  // namespace ethos::scenario

@@ -1,0 +1,149 @@
+// The scenario interpreter end to end. With policies/reference.policy and the reference case base,
+// `ethos run --format json` of each paper case reproduces the 24 reference traces (SPEC §10: the
+// executed action at every step, the message history, the records, and at every governor call
+// the candidates' rules, utilities, opinion, neighbours, desirability and explanation). With the
+// shipped facility policy and the project's own case base, every run gives the reference's
+// timeline, so Table 1 comes out as in the paper.
+#include <doctest/doctest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/checker/program.hpp"
+#include "engine/graph/compiler.hpp"
+#include "engine/scenario/interpreter.hpp"
+#include "engine/scenario/timeline.hpp"
+#include "golden.hpp"
+#include "render/run_json.hpp"
+
+namespace ethos::test {
+namespace {
+
+using nlohmann::json;
+
+std::filesystem::path traces_dir() { return source_dir() / ".." / "shared" / "reference" / "medication" / "traces"; }
+
+struct Loaded {
+    SourceSet sources;
+    std::optional<graph::RunProgram> run;
+    std::unique_ptr<governor::Governor> governor;
+    std::string problems;
+};
+
+std::unique_ptr<Loaded> load(const std::filesystem::path& scenario, const std::optional<std::filesystem::path>& policy) {
+    auto l = std::make_unique<Loaded>();
+    Diagnostics diags;
+    check::LoadOptions options{ETHOS_STDLIB_DIR};
+    options.policy_override = policy;
+    auto program = check::load_program(l->sources, scenario.string(), options, diags);
+    auto checked = check::check_program(std::move(program), l->sources, {.warn_unused = false}, diags);
+    for (const auto& d : diags.sorted(l->sources)) l->problems += render_text(d, l->sources);
+    if (diags.has_errors()) return l;
+    auto compiled = graph::compile_run(checked, l->sources);
+    if (!compiled) {
+        l->problems += compiled.error().message;
+        return l;
+    }
+    l->run = std::move(compiled).value();
+    l->governor = std::make_unique<governor::Governor>(l->run->governor, std::nullopt, kb::Method::kd_tree, &l->sources);
+    if (l->governor->knowledge_error()) l->problems += *l->governor->knowledge_error();
+    return l;
+}
+
+json read_json(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return json::parse(in);
+}
+
+// The paper case (scenario file) and character of reference trace N (traces/INDEX.md).
+struct Paper {
+    int scenario;
+    const char* character;
+};
+constexpr Paper paper_runs[24] = {{1, "arw"}, {2, "arw"}, {3, "arw"}, {4, "arw"}, {5, "arw"}, {6, "arw"}, {1, "ar"}, {2, "ar"},
+                                  {3, "ar"},  {1, "wr"},  {2, "wr"},  {3, "wr"},  {4, "ar"},  {5, "ar"},  {6, "ar"},  {1, "a"},
+                                  {2, "a"},   {3, "a"},   {4, "a"},   {5, "a"},   {6, "a"},   {4, "wr"},  {5, "wr"},  {6, "wr"}};
+
+json run_case(int scenario, const char* character, const std::optional<std::filesystem::path>& policy) {
+    auto l = load(source_dir() / "scenarios" / ("case" + std::to_string(scenario) + ".scenario"), policy);
+    REQUIRE_MESSAGE(l->governor, l->problems);
+    REQUIRE_MESSAGE(l->problems.empty(), l->problems);
+    scenario::Interpreter interpreter(*l->run, *l->governor);
+    auto setup = interpreter.setup(0, std::string(character));
+    REQUIRE_MESSAGE(setup, setup.error().message);
+    const scenario::Trace trace = interpreter.run(setup.value());
+    REQUIRE(!trace.fault);
+    for (const auto& e : interpreter.expectations(setup.value(), trace))
+        if (std::string(character) == "arw") CHECK_MESSAGE(e.passed, e.text, ": ", e.detail);
+    return render::run_json(trace, l->governor->program(), &l->sources);
+}
+
+}  // namespace
+
+TEST_CASE("run: with the reference policy, each paper case reproduces its reference trace") {
+    if (!std::filesystem::exists(traces_dir())) {
+        MESSAGE("skipped: ../shared/reference/medication/traces is not here");
+        return;
+    }
+    std::size_t calls = 0, candidates = 0;
+    for (int n = 1; n <= 24; ++n) {
+        const json ref = read_json(traces_dir() / ("case" + std::to_string(n) + ".json"));
+        const json got = run_case(paper_runs[n - 1].scenario, paper_runs[n - 1].character, source_dir() / "policies" / "reference.policy");
+        INFO("trace case", n, ".json");
+        CHECK(got["timeline"] == ref["timeline"]);
+        CHECK(got["records"] == ref["records"]);
+        REQUIRE(got["messages"].size() == ref["messages"].size());
+        for (std::size_t m = 0; m < ref["messages"].size(); ++m)
+            for (const char* k : {"step", "from", "to", "text"}) CHECK(got["messages"][m][k] == ref["messages"][m][k]);
+        REQUIRE(got["decisions"].size() == ref["decisions"].size());
+        for (std::size_t d = 0; d < ref["decisions"].size(); ++d) {
+            const json& gd = got["decisions"][d];
+            const json& rd = ref["decisions"][d];
+            INFO("step ", rd["step"]);
+            CHECK(gd["step"] == rd["step"]);
+            CHECK(gd["recommended"] == rd["recommended"]);
+            CHECK(gd["executed"] == rd["executed"]);
+            REQUIRE(gd["candidates"].size() == rd["candidates"].size());
+            for (std::size_t c = 0; c < rd["candidates"].size(); ++c) {
+                const json& gc = gd["candidates"][c];
+                const json& rc = rd["candidates"][c];
+                for (const char* k : {"action", "rules_broken", "autonomy", "wellbeing", "wellbeing_probability", "desirability", "explanation"})
+                    CHECK_MESSAGE(gc[k] == rc[k], k);
+                CHECK(gc["kb"]["opinion"] == rc["kb"]["opinion"]);
+                CHECK(gc["kb"]["intention"] == rc["kb"]["intention"]);
+                std::vector<int> gn, rn;
+                for (const json& x : gc["kb"]["neighbours"]) gn.push_back(x["case_id"].get<int>());
+                for (const json& x : rc["kb"]["neighbours"]) rn.push_back(x["case_id"].get<int>());
+                CHECK(gn == rn);
+                ++candidates;
+            }
+            ++calls;
+        }
+        CHECK(got["final_state"]["robot"]["missed_count"] == ref["final_state"]["timer_missed_doses"]);
+        CHECK(got["final_state"]["resident"]["next_response"] == ref["final_state"]["resident_response_index"]);
+    }
+    CHECK(calls == 195);
+    CHECK(candidates == 301);
+}
+
+TEST_CASE("run: with the facility policy and the shipped case base, every paper run has the reference's timeline") {
+    if (!std::filesystem::exists(traces_dir())) {
+        MESSAGE("skipped: ../shared/reference/medication/traces is not here");
+        return;
+    }
+    for (int n = 1; n <= 24; ++n) {
+        const json ref = read_json(traces_dir() / ("case" + std::to_string(n) + ".json"));
+        const json got = run_case(paper_runs[n - 1].scenario, paper_runs[n - 1].character, std::nullopt);
+        INFO("trace case", n, ".json");
+        CHECK(got["timeline"] == ref["timeline"]);
+        CHECK(got["messages"].size() == ref["messages"].size());
+    }
+}
+
+TEST_CASE("run: the same inputs give byte-identical traces") {
+    const json a = run_case(2, "ar", std::nullopt);
+    const json b = run_case(2, "ar", std::nullopt);
+    CHECK(a.dump() == b.dump());
+}
+
+}  // namespace ethos::test
