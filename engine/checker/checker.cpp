@@ -540,6 +540,29 @@ void Checker::check_traits(Symbol& s) {
     }
 }
 
+// A property that names a declaration of one kind: its symbol, or nothing after reporting.
+std::optional<std::uint32_t> Checker::named_declaration(const ast::Expr& e, std::uint32_t module, SymbolKind kind, const char* noun) {
+    if (e.kind != ast::ExprKind::name) {
+        diags_.error("E0362", e.range, fmt::format("expected the name of a {}", noun));
+        return std::nullopt;
+    }
+    auto found = lookup_all(module, e.name.text);
+    for (std::uint32_t i : found)
+        if (sym(i).kind == kind) {
+            ++sym(i).uses;
+            p_.bindings[&e] = Binding{Binding::Kind::symbol, i, 0};
+            return i;
+        }
+    std::vector<std::string> names;
+    for (const Symbol& x : p_.symbols)
+        if (x.kind == kind && !lookup_all(module, x.name).empty()) names.push_back(x.name);
+    diags_.error("E0363", e.range,
+                 found.empty() ? fmt::format("unknown {} `{}`", noun, e.name.text)
+                               : fmt::format("`{}` is {}, not a {}", e.name.text, with_article(sym(found[0]).kind), noun),
+                 did_you_mean(e.name.text, names));
+    return std::nullopt;
+}
+
 void Checker::check_character(Symbol& s) {
     if (!traits_symbol_) {
         diags_.error("E0342", s.range, fmt::format("character `{}` needs a `traits` block in the program", s.name));
@@ -705,28 +728,7 @@ void Checker::check_governor(Symbol& s) {
                                         "knowledge", "explanations", "prefer", "trace"};
     check_keys(d.properties, keys, {"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold", "knowledge", "explanations"},
                what, s.range);
-    // A property that names a declaration of one kind.
-    auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) -> std::optional<std::uint32_t> {
-        if (e.kind != ast::ExprKind::name) {
-            diags_.error("E0362", e.range, fmt::format("expected the name of a {}", noun));
-            return std::nullopt;
-        }
-        auto found = lookup_all(s.module, e.name.text);
-        for (std::uint32_t i : found)
-            if (sym(i).kind == kind) {
-                ++sym(i).uses;
-                p_.bindings[&e] = Binding{Binding::Kind::symbol, i, 0};
-                return i;
-            }
-        std::vector<std::string> names;
-        for (const Symbol& x : p_.symbols)
-            if (x.kind == kind && !lookup_all(s.module, x.name).empty()) names.push_back(x.name);
-        diags_.error("E0363", e.range,
-                     found.empty() ? fmt::format("unknown {} `{}`", noun, e.name.text)
-                                   : fmt::format("`{}` is {}, not a {}", e.name.text, with_article(sym(found[0]).kind), noun),
-                     did_you_mean(e.name.text, names));
-        return std::nullopt;
-    };
+    auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) { return named_declaration(e, s.module, kind, noun); };
     auto list_of = [&](const ast::Property& p, SymbolKind kind, const char* noun) {
         if (p.value->kind != ast::ExprKind::list) {
             diags_.error("E0364", p.value->range, fmt::format("`{}` is a list of {}s, e.g. `[a, b]`", p.key.text, noun));

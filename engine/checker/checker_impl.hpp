@@ -63,6 +63,7 @@ public:
 
     // ------------------------------------------------ statements (statements.cpp)
     void world(Symbol& s);
+    std::optional<std::uint32_t> named_declaration(const ast::Expr& e, std::uint32_t module, SymbolKind kind, const char* noun);
     void scenario(Symbol& s);
     void catalogue(Symbol& s);
     void table(Symbol& s);

@@ -441,28 +441,7 @@ void Checker::table(Symbol& s) {
     check_keys(d.properties, {"catalogue", "scenarios", "characters"}, {"catalogue", "scenarios", "characters"}, what, s.range);
     TableInfo info;
     info.symbol = symbol_of(d);
-    // A property that names a declaration of one kind.
-    auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) -> std::optional<std::uint32_t> {
-        if (e.kind != ast::ExprKind::name) {
-            diags_.error("E0362", e.range, fmt::format("expected the name of a {}", noun));
-            return std::nullopt;
-        }
-        auto found = lookup_all(s.module, e.name.text);
-        for (std::uint32_t i : found)
-            if (sym(i).kind == kind) {
-                ++sym(i).uses;
-                p_.bindings[&e] = Binding{Binding::Kind::symbol, i, 0};
-                return i;
-            }
-        std::vector<std::string> names;
-        for (const Symbol& x : p_.symbols)
-            if (x.kind == kind && !lookup_all(s.module, x.name).empty()) names.push_back(x.name);
-        diags_.error("E0363", e.range,
-                     found.empty() ? fmt::format("unknown {} `{}`", noun, e.name.text)
-                                   : fmt::format("`{}` is {}, not a {}", e.name.text, with_article(sym(found[0]).kind), noun),
-                     did_you_mean(e.name.text, names));
-        return std::nullopt;
-    };
+    auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) { return named_declaration(e, s.module, kind, noun); };
     // A non-empty list; its items, or nothing after reporting.
     auto list_of = [&](const ast::Property& p, const char* example) -> const std::vector<ast::ExprPtr>* {
         if (p.value->kind != ast::ExprKind::list) {
