@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
         std::puts("table_bench: the shipped Table 1 does not compile");
         return 2;
     }
-    governor::Governor gov(run->governor, std::nullopt, kb::Method::kd_tree, &sources);
+    governor::Governor gov(std::move(run->governor), std::nullopt, kb::Method::kd_tree, &sources);
     scenario::Interpreter interpreter(run.value(), gov);
     const graph::TableDesc& t = run->tables[0];
     std::vector<scenario::Setup> setups;

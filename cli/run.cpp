@@ -14,6 +14,8 @@
 
 namespace ethos::cli {
 
+namespace {
+
 // The scenario `name` of the file, or its only one.
 std::optional<std::uint32_t> pick_scenario(const Session& s, const std::string& file, const std::string& name) {
     const std::vector<std::uint32_t> mine = root_scenarios(s);
@@ -33,16 +35,7 @@ std::optional<std::uint32_t> pick_scenario(const Session& s, const std::string& 
     return std::nullopt;
 }
 
-bool write_file(const std::string& path, const std::string& text, const char* flag) {
-    std::ofstream out(path, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) {
-        fmt::print(stderr, "{} {}: error: cannot write the file\n", flag, path);
-        return false;
-    }
-    return true;
-}
+}  // namespace
 
 int run_run(const Common& common, const RunOptions& o) {
     int exit = ok;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "cli/report.hpp"
 #include "engine/graph/compiler.hpp"
@@ -44,7 +45,7 @@ std::unique_ptr<Session> open_session(const Common& common, const SessionOptions
     }
     s->run = std::move(compiled).value();
     const std::string kb_path = o.kb.empty() ? s->run.governor.knowledge.source : o.kb;
-    s->governor = std::make_unique<governor::Governor>(s->run.governor, o.kb.empty() ? std::nullopt : std::optional(o.kb),
+    s->governor = std::make_unique<governor::Governor>(std::move(s->run.governor), o.kb.empty() ? std::nullopt : std::optional(o.kb),
                                                        kb::Method::kd_tree, &s->sources);
     if (s->governor->knowledge_error()) {
         // A case file that is there but wrong is bad input to fix; one that is missing is a fault
@@ -58,6 +59,17 @@ std::unique_ptr<Session> open_session(const Common& common, const SessionOptions
     }
     exit = ok;
     return s;
+}
+
+bool write_file(const std::string& path, const std::string& text, const char* flag) {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) {
+        fmt::print(stderr, "{} {}: error: cannot write the file\n", flag, path);
+        return false;
+    }
+    return true;
 }
 
 std::vector<std::uint32_t> root_scenarios(const Session& s) {

@@ -13,8 +13,6 @@
 
 namespace ethos::cli {
 
-bool write_file(const std::string& path, const std::string& text, const char* flag);
-
 namespace {
 
 std::string pad(const std::string& s, std::size_t width) {

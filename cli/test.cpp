@@ -17,8 +17,6 @@
 
 namespace ethos::cli {
 
-bool write_file(const std::string& path, const std::string& text, const char* flag);
-
 namespace {
 
 namespace fs = std::filesystem;

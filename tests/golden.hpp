@@ -25,4 +25,7 @@ std::string line_diff(const std::string& expected, const std::string& actual);
 
 std::filesystem::path source_dir();
 
+// The reference traces, when ../shared is present.
+inline std::filesystem::path traces_dir() { return source_dir() / ".." / "shared" / "reference" / "medication" / "traces"; }
+
 }  // namespace ethos::test

@@ -19,8 +19,6 @@ namespace {
 
 using nlohmann::json;
 
-std::filesystem::path traces_dir() { return source_dir() / ".." / "shared" / "reference" / "medication" / "traces"; }
-
 struct Compiled {
     SourceSet sources;
     std::optional<graph::GovernorProgram> program;

@@ -21,8 +21,6 @@ namespace {
 
 using nlohmann::json;
 
-std::filesystem::path traces_dir() { return source_dir() / ".." / "shared" / "reference" / "medication" / "traces"; }
-
 struct Loaded {
     SourceSet sources;
     std::optional<graph::RunProgram> run;
@@ -45,7 +43,7 @@ std::unique_ptr<Loaded> load(const std::filesystem::path& scenario, const std::o
         return l;
     }
     l->run = std::move(compiled).value();
-    l->governor = std::make_unique<governor::Governor>(l->run->governor, std::nullopt, kb::Method::kd_tree, &l->sources);
+    l->governor = std::make_unique<governor::Governor>(std::move(l->run->governor), std::nullopt, kb::Method::kd_tree, &l->sources);
     if (l->governor->knowledge_error()) l->problems += *l->governor->knowledge_error();
     return l;
 }

@@ -124,6 +124,7 @@ struct CheckedProgram {
     std::vector<EnumInfo> enums;
     std::vector<RecordInfo> records;
     std::vector<AgentInfo> agents;
+    std::map<std::uint32_t, std::vector<TypeId>> world_params;   // world symbol → its params' types
     std::map<const ast::Expr*, TypeId> expr_types;
     std::map<const ast::Expr*, Binding> bindings;   // names, enum members, traits, called declarations
     std::map<const ast::Pattern*, Binding> pattern_bindings;  // enum members and behaviours in match arms

@@ -153,6 +153,7 @@ void Checker::world(Symbol& s) {
             diag.notes.push_back({it->second, "first declared here"});
         }
         const TypeId t = resolve_type(*p.type, s.module);
+        p_.world_params[world_index].push_back(t);
         expect_type(*d.param_defaults[i], constant, t, fmt::format("the default of `{}`", p.name.text).c_str());
         check_range_literal(*p.type, *d.param_defaults[i], s.module, "the default");
     }

@@ -796,42 +796,6 @@ private:
     std::vector<WorldLayout> layouts_;
     std::uint32_t current_agent_ = 0;                  // checker index of the agent being lowered
 
-    InputType ast_type(const ast::Type& t) {
-        InputType out;
-        out.optional = t.optional;
-        switch (t.kind) {
-            case ast::TypeKind::number: out.kind = InputType::Kind::number; break;
-            case ast::TypeKind::integer: out.kind = InputType::Kind::integer; break;
-            case ast::TypeKind::boolean: out.kind = InputType::Kind::boolean; break;
-            case ast::TypeKind::string: out.kind = InputType::Kind::string; break;
-            case ast::TypeKind::behaviour: out.kind = InputType::Kind::behaviour; break;
-            case ast::TypeKind::list:
-                out.kind = InputType::Kind::list;
-                out.parts.push_back(ast_type(*t.element));
-                break;
-            case ast::TypeKind::named: {
-                const std::string& n = t.name.text.substr(t.name.text.rfind('.') == std::string::npos ? 0 : t.name.text.rfind('.') + 1);
-                for (std::uint32_t i = 0; i < cp_.enums.size(); ++i)
-                    if (cp_.enums[i].name == n) {
-                        out.kind = InputType::Kind::enumeration;
-                        out.ref = i;
-                        return out;
-                    }
-                for (std::uint32_t i = 0; i < cp_.records.size(); ++i)
-                    if (cp_.records[i].name == n) {
-                        out.kind = InputType::Kind::record;
-                        out.ref = i;
-                        for (const auto& [fname, ftype] : cp_.records[i].fields) out.parts.push_back(input_type(ftype));
-                        return out;
-                    }
-                out.kind = InputType::Kind::string;
-                break;
-            }
-            default: out.kind = InputType::Kind::string; break;
-        }
-        return out;
-    }
-
     std::uint32_t lower_world(RunProgram& out, std::uint32_t symbol) {
         const ast::Decl& d = *cp_.symbols[symbol].decl;
         WorldProgram w;
@@ -841,7 +805,7 @@ private:
             const ast::Param& p = d.params[i];
             ParamDesc desc;
             desc.name = p.name.text;
-            desc.type = ast_type(*p.type);
+            desc.type = input_type(cp_.world_params.at(symbol).at(i));
             if (p.type->lo) desc.lo = constant_number(*p.type->lo);
             if (p.type->hi) desc.hi = constant_number(*p.type->hi);
             w.params.push_back(std::move(desc));
@@ -1008,11 +972,11 @@ private:
                     x.text = std::string(sources_.file(item.value->range.file).text().substr(
                         item.value->range.begin, item.value->range.end - item.value->range.begin));
                     x.check = expr(*item.value);
-                    if (item.value->kind == ast::ExprKind::binary &&
-                        (item.value->op == "==" || item.value->op == "!=" || item.value->op == "<" || item.value->op == "<=" ||
-                         item.value->op == ">" || item.value->op == ">=")) {
-                        x.lhs = expr(*item.value->operands[0]);
-                        x.rhs = expr(*item.value->operands[1]);
+                    // A comparison left for run time shows its two sides when it fails.
+                    const Node& n = g().nodes[x.check];
+                    if (n.op == Op::eq || n.op == Op::ne || n.op == Op::lt || n.op == Op::le || n.op == Op::gt || n.op == Op::ge) {
+                        x.lhs = n.a;
+                        x.rhs = n.b;
                     }
                     sc.expects.push_back(std::move(x));
                     break;

@@ -387,6 +387,15 @@ Value Evaluator::native(const Node& n, NodeId id) {
     return fail(id, "unknown built-in");
 }
 
+bool Evaluator::eval_args(const Node& n, std::vector<Value>& out) {
+    out.reserve(n.args.size());
+    for (NodeId a : n.args) {
+        out.push_back(eval(a));
+        if (fault_) return false;
+    }
+    return true;
+}
+
 Value Evaluator::eval(NodeId id) {
     if (fault_) return Value::none();
     const Node& n = g_.nodes[id];
@@ -488,11 +497,7 @@ Value Evaluator::eval(NodeId id) {
         case Op::list:
         case Op::record: {
             std::vector<Value> items;
-            items.reserve(n.args.size());
-            for (NodeId a : n.args) {
-                items.push_back(eval(a));
-                if (fault_) return Value::none();
-            }
+            if (!eval_args(n, items)) return Value::none();
             Value v = Value::of_list(std::move(items), n.op == Op::list ? Kind::list : Kind::record);
             if (n.op == Op::record) v.ref = n.b;   // which record type, for its field names
             return v;
@@ -502,11 +507,7 @@ Value Evaluator::eval(NodeId id) {
         case Op::state: return (*state_)[n.slot];
         case Op::host: {
             std::vector<Value> args;
-            args.reserve(n.args.size());
-            for (NodeId a : n.args) {
-                args.push_back(eval(a));
-                if (fault_) return Value::none();
-            }
+            if (!eval_args(n, args)) return Value::none();
             return host_->call(static_cast<HostFn>(n.b), std::move(args), id);
         }
     }

@@ -75,6 +75,7 @@ private:
     static constexpr std::size_t bins_cache_limit = 4096;
 
     Value fail(NodeId id, std::string message);
+    bool eval_args(const Node& n, std::vector<Value>& out);   // false on a fault
     Value arith(const Node& n, NodeId id);
     Value compare(const Node& n, NodeId id);
     Value native(const Node& n, NodeId id);

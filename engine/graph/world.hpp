@@ -95,7 +95,7 @@ struct TableDesc {
 
 // One governor with everything that runs it.
 struct RunProgram {
-    GovernorProgram governor;
+    GovernorProgram governor;                // moved into the governor::Governor that runs it
     Graph graph;                             // the worlds' and scenarios' expressions
     std::vector<Block> blocks;
     std::vector<WorldProgram> worlds;
