@@ -63,4 +63,20 @@ struct TestOptions {
 
 int run_test(const Common& common, const TestOptions& options);
 
+struct AnalysisFlags {
+    std::string file;                // the scenarios (default: the shipped scenarios/table1.scenario)
+    std::string policy;
+    std::string kb;
+    std::string catalogue;           // names the behaviour ids
+    std::vector<std::string> fixes;  // TRAIT=VALUE
+};
+
+struct TuneOptions {
+    AnalysisFlags analysis;
+    std::vector<std::string> wants;  // SCENARIO=ID or SCENARIO@STEP=BEHAVIOUR
+    std::string format = "text";     // text | json
+};
+
+int run_tune(const Common& common, const TuneOptions& options);
+
 }  // namespace ethos::cli

@@ -93,13 +93,29 @@ int run(int argc, char** argv) {
     test_cmd->add_flag("--update", test_options.update, "Rewrite the golden files with the current outputs");
     add_error_format(test_cmd);
 
+    auto add_analysis = [&](CLI::App* sub, AnalysisFlags& flags) {
+        flags.file = std::string(ETHOS_SCENARIOS_DIR) + "/table1.scenario";
+        sub->add_option("FILE", flags.file, "The scenarios to analyse, with their imports (default: the shipped Table 1)");
+        sub->add_option("--policy", flags.policy, "A policy file instead of the scenarios'");
+        sub->add_option("--kb", flags.kb, "A case file instead of the policy's");
+        sub->add_option("--catalogue", flags.catalogue, "The catalogue that names behaviour ids (default: the program's only one)");
+        sub->add_option("--fix", flags.fixes, "TRAIT=VALUE: keep a trait at this value");
+        add_error_format(sub);
+    };
+
+    TuneOptions tune_options;
+    auto* tune_cmd = app.add_subcommand("tune", "The exact region of characters that give wanted behaviours, or why none can");
+    add_analysis(tune_cmd, tune_options.analysis);
+    tune_cmd->add_option("--want", tune_options.wants, "SCENARIO=ID (a catalogue behaviour) or SCENARIO@STEP=BEHAVIOUR");
+    tune_cmd->add_option("--format", tune_options.format, "text or json")->check(CLI::IsMember({"text", "json"}));
+
     // CLI11 would call an unknown command "a missing subcommand"; name it instead.
     if (argc > 1 && argv[1][0] != '-') {
         const std::string command = argv[1];
         const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
         const bool known = std::any_of(subs.begin(), subs.end(), [&](const CLI::App* a) { return a->get_name() == command; });
         if (!known) {
-            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump, decide, run, table and test\n"
+            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump, decide, run, table, test and tune\n"
                                "Run `ethos --help` for usage.\n", command);
             return bad_input;
         }
@@ -124,6 +140,7 @@ int run(int argc, char** argv) {
     if (decide->parsed()) return run_decide(common, decide_options);
     if (run_cmd->parsed()) return run_run(common, run_options);
     if (table_cmd->parsed()) return run_table(common, table_options);
+    if (tune_cmd->parsed()) return run_tune(common, tune_options);
     if (test_cmd->parsed()) {
         if (test_options.paths.empty()) test_options.paths.push_back(ETHOS_SCENARIOS_DIR);
         return run_test(common, test_options);

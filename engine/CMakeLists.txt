@@ -17,6 +17,10 @@ add_library(ethos_engine STATIC
   scenario/interpreter.cpp
   scenario/timeline.cpp
   scenario/settings.cpp
+  analysis/trait_use.cpp
+  analysis/region.cpp
+  analysis/explorer.cpp
+  analysis/tune.cpp
   numerics/rounding.cpp
   numerics/distribution.cpp)
 target_link_libraries(ethos_engine PUBLIC ethos_grammar)

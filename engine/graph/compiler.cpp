@@ -679,7 +679,7 @@ private:
             if (s.kind != SymbolKind::traits) continue;
             for (const ast::Field& f : s.decl->fields)
                 out_.traits.push_back({f.name.text, f.type->lo ? constant_number(*f.type->lo) : 0.0,
-                                       f.type->hi ? constant_number(*f.type->hi) : 0.0});
+                                       f.type->hi ? constant_number(*f.type->hi) : 0.0, f.type->kind == ast::TypeKind::integer});
         }
         for (const check::Symbol& s : cp_.symbols) {
             if (s.kind != SymbolKind::character) continue;

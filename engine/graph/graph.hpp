@@ -174,6 +174,7 @@ struct CharacterDesc {
 struct TraitDesc {
     std::string name;
     double lo = 0, hi = 0;
+    bool integer = false;                   // declared `int in [lo, hi]`
 };
 
 struct RecordedDesc {

@@ -266,25 +266,31 @@ Interpreter::Interpreter(const graph::RunProgram& run, governor::Governor& gover
 Interpreter::~Interpreter() = default;
 
 Result<Setup> Interpreter::setup(std::uint32_t scenario, const std::optional<std::string>& character) const {
-    const graph::RunProgram& run = impl_->run;
     const graph::GovernorProgram& program = impl_->program;
+    const graph::ScenarioDesc& sc = impl_->run.scenarios[scenario];
+    const std::string name = character.value_or(sc.character);
+    if (name.empty()) {
+        if (program.characters.empty()) return Error{fmt::format("scenario `{}` names no character and the policy has none", sc.name)};
+        return Error{fmt::format("scenario `{}` names no character; choose one of the policy's with --character", sc.name)};
+    }
+    const graph::CharacterDesc* c = program.character(name);
+    if (!c) {
+        std::string names;
+        for (const graph::CharacterDesc& x : program.characters) names += (names.empty() ? "" : ", ") + x.name;
+        return Error{fmt::format("the policy has no character `{}`; it has {}", name, names.empty() ? "none" : names)};
+    }
+    return setup_for(scenario, c->traits, name);
+}
+
+Setup Interpreter::setup_for(std::uint32_t scenario, std::vector<double> traits, std::string label) const {
+    const graph::RunProgram& run = impl_->run;
     const graph::ScenarioDesc& sc = run.scenarios[scenario];
     const graph::WorldProgram& w = run.worlds[sc.world];
     Setup s;
     s.scenario = scenario;
-    s.character = character.value_or(sc.character);
-    if (s.character.empty()) {
-        if (program.characters.empty()) return Error{fmt::format("scenario `{}` names no character and the policy has none", sc.name)};
-        return Error{fmt::format("scenario `{}` names no character; choose one of the policy's with --character", sc.name)};
-    }
-    const graph::CharacterDesc* c = program.character(s.character);
-    if (!c) {
-        std::string names;
-        for (const graph::CharacterDesc& x : program.characters) names += (names.empty() ? "" : ", ") + x.name;
-        return Error{fmt::format("the policy has no character `{}`; it has {}", s.character, names.empty() ? "none" : names)};
-    }
-    s.traits = c->traits;
-    graph::Evaluator eval(program, run.graph);
+    s.character = std::move(label);
+    s.traits = std::move(traits);
+    graph::Evaluator eval(impl_->program, run.graph);
     const std::vector<Value> no_inputs;
     const std::vector<double> no_traits;
     eval.begin_decision(no_inputs, no_traits);

@@ -40,6 +40,8 @@ public:
     // The scenario's own settings: its character (or `character` when given), its `set`s, its
     // step limit. Fails on an unknown character.
     Result<Setup> setup(std::uint32_t scenario, const std::optional<std::string>& character = std::nullopt) const;
+    // The same for given traits (the scenario's own `set`s of traits still win), shown as `label`.
+    Setup setup_for(std::uint32_t scenario, std::vector<double> traits, std::string label) const;
 
     Trace run(const Setup& setup);
 

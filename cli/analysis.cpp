@@ -1,0 +1,106 @@
+#include "cli/analysis.hpp"
+
+#include <charconv>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+namespace ethos::cli {
+
+namespace {
+
+// `--fix TRAIT=VALUE`: pins the trait to a value in its range.
+bool apply_fix(analysis::Box& space, const graph::GovernorProgram& p, const std::string& text) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos) {
+        fmt::print(stderr, "--fix {}: error: expected TRAIT=VALUE\n", text);
+        return false;
+    }
+    const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
+    std::size_t t = 0;
+    while (t < p.traits.size() && p.traits[t].name != name) ++t;
+    if (t == p.traits.size()) {
+        std::vector<std::string> names;
+        for (const graph::TraitDesc& d : p.traits) names.push_back(d.name);
+        fmt::print(stderr, "--fix {}: error: the policy has no trait `{}`; it has {}\n", text, name, fmt::join(names, ", "));
+        return false;
+    }
+    const graph::TraitDesc& trait = p.traits[t];
+    double x = 0;
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), x);
+    if (value.empty() || ec != std::errc{} || end != value.data() + value.size() || !std::isfinite(x)) {
+        fmt::print(stderr, "--fix {}: error: expected a number for trait `{}`, found `{}`\n", text, name, value);
+        return false;
+    }
+    if (x < trait.lo || x > trait.hi || (trait.integer && x != std::floor(x))) {
+        fmt::print(stderr, "--fix {}: error: trait `{}` takes {} in [{}, {}]\n", text, name, trait.integer ? "an int" : "a number",
+                   fmt::format("{}", trait.lo), fmt::format("{}", trait.hi));
+        return false;
+    }
+    space.traits[t] = {{x + 0.0, analysis::no_reason}, {x + 0.0, analysis::no_reason}};
+    return true;
+}
+
+}  // namespace
+
+const analysis::Exploration* Analysis::exploration(std::uint32_t scenario) {
+    auto it = explored.find(scenario);
+    if (it != explored.end()) return &it->second;
+    auto ex = explorer->explore(scenario, space);
+    if (!ex) {
+        fmt::print(stderr, "{}: error: {}\n", session->run.scenarios[scenario].name, ex.error().message);
+        return nullptr;
+    }
+    return &explored.emplace(scenario, std::move(ex).value()).first->second;
+}
+
+std::unique_ptr<Analysis> open_analysis(const Common& common, const AnalysisFlags& o, int& exit) {
+    auto a = std::make_unique<Analysis>();
+    a->session = open_session(common, {o.file, o.policy, o.kb}, exit);
+    if (!a->session) return nullptr;
+    exit = bad_input;
+    const graph::RunProgram& run = a->session->run;
+    if (run.scenarios.empty()) {
+        fmt::print(stderr, "{}: error: the program declares no scenario to analyse\n", o.file);
+        return nullptr;
+    }
+    a->interpreter = std::make_unique<scenario::Interpreter>(run, *a->session->governor);
+    a->explorer = std::make_unique<analysis::Explorer>(run, *a->session->governor, *a->interpreter);
+    if (auto shape = a->explorer->shape_error()) {
+        const std::string where = shape->located ? a->session->sources.position(shape->where) : o.file;
+        fmt::print(stderr, "{}: error: {}\n", where, shape->message);
+        return nullptr;
+    }
+    a->space = analysis::whole_space(a->program().traits);
+    for (const std::string& fix : o.fixes)
+        if (!apply_fix(a->space, a->program(), fix)) return nullptr;
+    if (!o.catalogue.empty()) {
+        for (const graph::CatalogueDesc& c : run.catalogues)
+            if (c.name == o.catalogue) a->catalogue = &c;
+        if (!a->catalogue) {
+            std::vector<std::string> names;
+            for (const graph::CatalogueDesc& c : run.catalogues) names.push_back(c.name);
+            fmt::print(stderr, "--catalogue {}: error: the program has no such catalogue; it has {}\n", o.catalogue,
+                       names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")));
+            return nullptr;
+        }
+    } else if (run.catalogues.size() == 1) {
+        a->catalogue = &run.catalogues[0];
+    } else if (run.tables.size() == 1) {
+        a->catalogue = &run.catalogues[run.tables[0].catalogue];
+    }
+    exit = ok;
+    return a;
+}
+
+std::optional<std::uint32_t> scenario_named(const Analysis& a, const std::string& name, const std::string& flag) {
+    const graph::RunProgram& run = a.session->run;
+    std::vector<std::string> names;
+    for (std::uint32_t i = 0; i < run.scenarios.size(); ++i) {
+        if (run.scenarios[i].name == name) return i;
+        names.push_back(run.scenarios[i].name);
+    }
+    fmt::print(stderr, "{}: error: the program has no scenario `{}`; it has {}\n", flag, name, fmt::join(names, ", "));
+    return std::nullopt;
+}
+
+}  // namespace ethos::cli

@@ -1,0 +1,113 @@
+// `ethos tune [FILE] --want SCENARIO=ID …`: the exact region of character space whose runs show
+// every wanted behaviour, or why no character can. Exit 0 with a region, 1 without.
+#include <charconv>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "cli/analysis.hpp"
+#include "cli/commands.hpp"
+#include "engine/analysis/tune.hpp"
+#include "render/tuning.hpp"
+
+namespace ethos::cli {
+
+namespace {
+
+std::optional<std::int64_t> integer(const std::string& s) {
+    std::int64_t x = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+    if (s.empty() || ec != std::errc{} || end != s.data() + s.size()) return std::nullopt;
+    return x;
+}
+
+// `SCENARIO=ID` (a catalogue id) or `SCENARIO@STEP=BEHAVIOUR` (its name or short code).
+std::optional<analysis::Want> parse_want(const Analysis& a, const std::string& text) {
+    const std::string flag = "--want " + text;
+    const auto eq = text.find('=');
+    if (eq == std::string::npos) {
+        fmt::print(stderr, "{}: error: expected SCENARIO=ID or SCENARIO@STEP=BEHAVIOUR\n", flag);
+        return std::nullopt;
+    }
+    std::string name = text.substr(0, eq);
+    const std::string what = text.substr(eq + 1);
+    analysis::Want w;
+    w.text = text;
+    const auto at = name.find('@');
+    std::optional<std::int64_t> step;
+    if (at != std::string::npos) {
+        step = integer(name.substr(at + 1));
+        if (!step || *step < 1) {
+            fmt::print(stderr, "{}: error: expected a step number from 1 after `@`, found `{}`\n", flag, name.substr(at + 1));
+            return std::nullopt;
+        }
+        name = name.substr(0, at);
+    }
+    auto scenario = scenario_named(a, name, flag);
+    if (!scenario) return std::nullopt;
+    w.scenario = *scenario;
+    const graph::GovernorProgram& p = a.program();
+    if (step) {
+        w.step = *step;
+        for (std::uint32_t b = 0; b < p.behaviours.size(); ++b)
+            if (p.behaviours[b] == what || p.short_codes[b] == what) {
+                w.action = b;
+                return w;
+            }
+        fmt::print(stderr, "{}: error: the policy has no behaviour `{}`; it has {}\n", flag, what, fmt::join(p.behaviours, ", "));
+        return std::nullopt;
+    }
+    const auto id = integer(what);
+    if (!id) {
+        fmt::print(stderr, "{}: error: expected a behaviour id of the catalogue after `=`, found `{}` (for an action at a step, "
+                           "write SCENARIO@STEP=BEHAVIOUR)\n", flag, what);
+        return std::nullopt;
+    }
+    if (!a.catalogue) {
+        fmt::print(stderr, "{}: error: the program declares no catalogue of behaviours (or several: choose one with --catalogue)\n", flag);
+        return std::nullopt;
+    }
+    std::vector<std::int64_t> ids;
+    for (const check::CatalogueEntry& e : a.catalogue->info.entries) {
+        if (e.id == *id) {
+            w.behaviour = *id;
+            return w;
+        }
+        ids.push_back(e.id);
+    }
+    fmt::print(stderr, "{}: error: catalogue `{}` has no behaviour {}; it has {}\n", flag, a.catalogue->name, *id, fmt::join(ids, ", "));
+    return std::nullopt;
+}
+
+}  // namespace
+
+int run_tune(const Common& common, const TuneOptions& o) {
+    int exit = ok;
+    auto a = open_analysis(common, o.analysis, exit);
+    if (!a) return exit;
+    if (o.wants.empty()) {
+        fmt::print(stderr, "ethos tune: error: give at least one --want SCENARIO=ID\n");
+        return bad_input;
+    }
+    std::vector<analysis::Want> wants;
+    for (const std::string& text : o.wants) {
+        auto w = parse_want(*a, text);
+        if (!w) return bad_input;
+        wants.push_back(std::move(*w));
+    }
+    std::vector<const analysis::Exploration*> explorations;
+    for (const analysis::Want& w : wants) {
+        const analysis::Exploration* ex = a->exploration(w.scenario);
+        if (!ex) return bad_input;
+        explorations.push_back(ex);
+    }
+    const analysis::TuneAnswer answer = analysis::tune(explorations, wants, a->catalogue ? &a->catalogue->info : nullptr, a->program().traits);
+    const render::TuningView view{answer, wants, a->explorer->constraints(), a->session->run, a->program(),
+                                  a->catalogue ? &a->catalogue->info : nullptr};
+    if (o.format == "json")
+        fmt::print("{}\n", render::tuning_json(view).dump(2));
+    else
+        fmt::print("{}", render::tuning_text(view));
+    return answer.region.empty() ? failed : ok;
+}
+
+}  // namespace ethos::cli

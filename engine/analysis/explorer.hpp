@@ -1,0 +1,80 @@
+// The exact map from characters to runs. A scenario's world sees only the behaviour the governor
+// executes, and the governor sees the character only through its thresholds (trait_use.hpp), so
+// at each decision the character space splits along the breakpoints of that decision's threshold
+// comparisons, and nowhere else. The explorer runs the scenario once per distinct run: at every
+// decision it cuts the current region at the breakpoints, rates each cell at a point inside it,
+// keeps the cells that decide as the run did, and queues the others, which diverge there, for a
+// run of their own. The leaves partition the space: every character lies in exactly one, and the
+// leaf's run is that character's run.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "engine/analysis/region.hpp"
+#include "engine/analysis/trait_use.hpp"
+#include "engine/checker/catalogue.hpp"
+#include "engine/governor/governor.hpp"
+#include "engine/graph/world.hpp"
+#include "engine/result.hpp"
+#include "engine/scenario/interpreter.hpp"
+
+namespace ethos::analysis {
+
+// One threshold comparison of one candidate at one decision: the reason a bound is where it is.
+struct Constraint {
+    enum class Kind : std::uint8_t { value, risk } kind = Kind::value;
+    std::uint32_t scenario = 0;
+    std::int64_t step = 0;
+    std::uint32_t candidate = 0;     // behaviour
+    std::uint32_t value = 0;         // kind value: index into GovernorProgram::values
+    bool positive = false;           // kind value: against T_positive (else T_negative)
+    bool bend = false;               // the comparison of a bend (else of a restriction)
+    double quantity = 0;             // the utility, or the risk
+    std::uint32_t trait = 0;
+    double breakpoint = 0;           // the last trait value on the low side
+    bool passes_low = false;         // the check passes for trait values up to the breakpoint
+};
+
+struct Leaf {
+    std::vector<Box> region;
+    scenario::Trace trace;           // the run of every character in the region
+    std::vector<check::TimelineEntry> timeline;
+};
+
+struct Exploration {
+    std::uint32_t scenario = 0;
+    Box space;                       // the part of character space explored
+    std::vector<Leaf> leaves;        // in the order they were found
+    std::size_t runs = 0;            // scenario runs it took
+    std::size_t cells = 0;           // cells rated
+};
+
+// Called for every cell rated: the decision as the trace has it, and the cell's own decision.
+using CellObserver = std::function<void(std::uint32_t scenario, const scenario::DecisionRecord& at, const governor::Decision& cell)>;
+
+class Explorer {
+public:
+    // `governor` and `interpreter` are used for the runs and must be built from `run`.
+    Explorer(const graph::RunProgram& run, governor::Governor& governor, scenario::Interpreter& interpreter);
+    ~Explorer();
+
+    // The policy's shape, checked once: fails when traits reach the decision other than through
+    // monotone one-trait thresholds (trait_use.hpp).
+    std::optional<ShapeError> shape_error() const;
+
+    // The leaves of `scenario` over `space` (a box of the traits' ranges; a fixed trait is a
+    // one-point interval). A scenario's own `set` of a trait pins it.
+    Result<Exploration> explore(std::uint32_t scenario, const Box& space, const CellObserver& observe = {});
+
+    // Every constraint a box bound refers to, across all explorations.
+    const std::vector<Constraint>& constraints() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ethos::analysis

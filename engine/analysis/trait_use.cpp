@@ -1,0 +1,221 @@
+#include "engine/analysis/trait_use.hpp"
+
+#include <bit>
+#include <fmt/format.h>
+#include <unordered_map>
+
+namespace ethos::analysis {
+
+using graph::Native;
+using graph::NodeId;
+using graph::Op;
+
+namespace {
+
+// Direction of a value in the traits it depends on. `none` for a trait-free value.
+enum class Dir : std::uint8_t { none, rising, falling, mixed };
+
+Dir flip(Dir d) { return d == Dir::rising ? Dir::falling : d == Dir::falling ? Dir::rising : d; }
+
+// Two monotone parts added (or taken min/max of, or chosen between by a trait-free condition).
+Dir join(Dir a, Dir b) {
+    if (a == Dir::none) return b;
+    if (b == Dir::none || a == b) return a;
+    return Dir::mixed;
+}
+
+struct Use {
+    std::uint64_t traits = 0;
+    Dir dir = Dir::none;
+};
+
+Use combine(Use a, Use b) { return {a.traits | b.traits, join(a.dir, b.dir)}; }
+
+// Any use of a trait-dependent operand that is not known to keep its order.
+Use opaque(std::uint64_t traits) { return {traits, traits ? Dir::mixed : Dir::none}; }
+
+class Walker {
+public:
+    explicit Walker(const graph::Graph& g) : g_(g) {}
+
+    Use walk(NodeId id) {
+        if (id == graph::no_node) return {};
+        if (++visits_ > budget) return opaque(~std::uint64_t{0});
+        const graph::Node& n = g_.nodes[id];
+        switch (n.op) {
+            case Op::constant: case Op::input: case Op::candidate: case Op::state: return {};
+            case Op::trait: return {std::uint64_t{1} << (n.a % 64), Dir::rising};
+            case Op::local: {
+                auto it = locals_.find(n.slot);
+                return it == locals_.end() ? Use{} : it->second;
+            }
+            case Op::shared: {
+                auto it = shared_.find(id);
+                if (it != shared_.end()) return it->second;
+                const Use u = walk(n.a);
+                shared_.emplace(id, u);
+                return u;
+            }
+            case Op::neg: {
+                Use u = walk(n.a);
+                u.dir = flip(u.dir);
+                return u;
+            }
+            case Op::add: return combine(walk(n.a), walk(n.b));
+            case Op::sub: {
+                Use b = walk(n.b);
+                b.dir = flip(b.dir);
+                return combine(walk(n.a), b);
+            }
+            case Op::mul:
+            case Op::div: {
+                const Use a = walk(n.a), b = walk(n.b);
+                if (!a.traits && !b.traits) return {};
+                // Scaling by a constant keeps (or, negative, reverses) the order; dividing a
+                // constant by a trait-dependent value is left opaque.
+                if (b.traits == 0 && constant(n.b)) {
+                    const double k = *constant(n.b);
+                    if (k == 0) return n.op == Op::mul ? Use{} : opaque(a.traits);
+                    return {a.traits, k > 0 ? a.dir : flip(a.dir)};
+                }
+                if (n.op == Op::mul && a.traits == 0 && constant(n.a)) {
+                    const double k = *constant(n.a);
+                    if (k == 0) return {};
+                    return {b.traits, k > 0 ? b.dir : flip(b.dir)};
+                }
+                return opaque(a.traits | b.traits);
+            }
+            case Op::cond: {
+                const Use c = walk(n.a);
+                const Use u = combine(walk(n.b), walk(n.c));
+                return c.traits ? opaque(c.traits | u.traits) : u;
+            }
+            case Op::let: {
+                const Use bound = walk(n.a);
+                auto saved = locals_.find(n.slot) == locals_.end() ? std::optional<Use>{} : std::optional<Use>{locals_[n.slot]};
+                locals_[n.slot] = bound;
+                const Use body = walk(n.b);
+                if (saved) locals_[n.slot] = *saved; else locals_.erase(n.slot);
+                return body;
+            }
+            case Op::match: {
+                const Use subject = walk(n.a);
+                Use u;
+                for (std::uint32_t i = n.b; i < n.b + n.c; ++i) u = combine(u, walk(g_.arms[i].value));
+                return subject.traits ? opaque(subject.traits | u.traits) : u;
+            }
+            case Op::native: {
+                std::uint64_t all = 0;
+                std::vector<Use> args;
+                for (NodeId a : n.args) {
+                    args.push_back(walk(a));
+                    all |= args.back().traits;
+                }
+                if (!all) return {};
+                switch (static_cast<Native>(n.b)) {
+                    // Increasing in their (first) argument.
+                    case Native::exp: case Native::log: case Native::log1p: case Native::sqrt:
+                    case Native::floor: case Native::ceil:
+                        return args[0];
+                    case Native::round:   // round(x, digits, mode): increasing in x for fixed digits
+                        return args.size() > 1 && args[1].traits == 0 ? args[0] : opaque(all);
+                    case Native::min: case Native::max: {
+                        Use u;
+                        for (const Use& a : args) u = combine(u, a);
+                        return u;
+                    }
+                    default: return opaque(all);
+                }
+            }
+            default: {
+                // Everything else (comparisons, records, lists, reductions, host calls) is
+                // opaque when a trait reaches it. Only some operations keep node ids in b.
+                const bool b_is_node = n.op == Op::mod || n.op == Op::eq || n.op == Op::ne || n.op == Op::lt ||
+                                       n.op == Op::le || n.op == Op::gt || n.op == Op::ge || n.op == Op::and_ ||
+                                       n.op == Op::or_ || n.op == Op::coalesce || n.op == Op::index;
+                std::uint64_t all = (n.op == Op::host ? 0 : walk(n.a).traits) | (b_is_node ? walk(n.b).traits : 0);
+                for (NodeId a : n.args) all |= walk(a).traits;
+                return opaque(all);
+            }
+        }
+    }
+
+private:
+    static constexpr std::uint64_t budget = 1'000'000;
+    const graph::Graph& g_;
+    std::unordered_map<std::uint32_t, Use> locals_;
+    std::unordered_map<NodeId, Use> shared_;
+    std::uint64_t visits_ = 0;
+
+    std::optional<double> constant(NodeId id) const {
+        const graph::Node& n = g_.nodes[id];
+        if (n.op != Op::constant || !n.constant.is_numeric()) return std::nullopt;
+        return n.constant.as_double();
+    }
+};
+
+std::string trait_names(const graph::GovernorProgram& p, std::uint64_t traits) {
+    std::string out;
+    for (std::size_t t = 0; t < p.traits.size() && t < 64; ++t)
+        if (traits >> t & 1) out += (out.empty() ? "" : ", ") + p.traits[t].name;
+    return out;
+}
+
+}  // namespace
+
+TraitUse trait_use(const graph::Graph& graph, graph::NodeId node) {
+    const Use u = Walker(graph).walk(node);
+    return {u.traits, u.dir != Dir::mixed};
+}
+
+std::optional<ShapeError> check_tunable(const graph::GovernorProgram& p) {
+    auto at = [&](NodeId node, std::string message) {
+        ShapeError e{std::move(message), {}, false};
+        if (node != graph::no_node && p.graph.nodes[node].located) {
+            e.where = p.graph.nodes[node].range;
+            e.located = true;
+        }
+        return e;
+    };
+    if (p.traits.size() > 64) return ShapeError{"the analysis handles at most 64 traits", {}, false};
+    auto trait_free = [&](NodeId node, const std::string& what) -> std::optional<ShapeError> {
+        if (node == graph::no_node) return std::nullopt;
+        const TraitUse u = trait_use(p.graph, node);
+        if (!u.traits) return std::nullopt;
+        return at(node, fmt::format("{} depends on the character's traits ({}); the analysis needs traits to reach a "
+                                    "decision only through the thresholds",
+                                    what, trait_names(p, u.traits)));
+    };
+    for (const graph::RuleDesc& r : p.rules)
+        if (auto e = trait_free(r.when, fmt::format("rule {}", r.id))) {
+            if (!e->located) e->where = r.range, e->located = true;
+            return e;
+        }
+    for (const graph::ValueDesc& v : p.values)
+        if (auto e = trait_free(v.utility, fmt::format("the utility of `{}`", v.name))) return e;
+    if (auto e = trait_free(p.risk, "the risk")) return e;
+    for (const graph::RecordedDesc& r : p.recorded)
+        if (auto e = trait_free(r.node, fmt::format("the traced value `{}`", r.name))) return e;
+    for (std::size_t i = 0; i < p.knowledge.queries.size(); ++i)
+        if (auto e = trait_free(p.knowledge.queries[i], fmt::format("the knowledge-base feature `{}`", p.knowledge.schema.features[i].name)))
+            return e;
+    if (auto e = trait_free(p.knowledge.weight, "the knowledge base's weight")) return e;
+    auto threshold = [&](NodeId node, const std::string& what) -> std::optional<ShapeError> {
+        const TraitUse u = trait_use(p.graph, node);
+        if (std::popcount(u.traits) > 1)
+            return at(node, fmt::format("{} depends on several traits ({}); the analysis needs each threshold to depend on one",
+                                        what, trait_names(p, u.traits)));
+        if (!u.monotone)
+            return at(node, fmt::format("{} is not provably monotone in `{}`; the analysis needs each threshold to only rise "
+                                        "or only fall with its trait",
+                                        what, trait_names(p, u.traits)));
+        return std::nullopt;
+    };
+    for (const graph::ValueDesc& v : p.values) {
+        if (auto e = threshold(v.positive, fmt::format("the positive threshold of `{}`", v.name))) return e;
+        if (auto e = threshold(v.negative, fmt::format("the negative threshold of `{}`", v.name))) return e;
+    }
+    return threshold(p.risk_threshold, "the risk threshold");
+}
+
+}  // namespace ethos::analysis

@@ -1,0 +1,97 @@
+#include "engine/analysis/tune.hpp"
+
+#include <algorithm>
+#include <map>
+
+namespace ethos::analysis {
+
+namespace {
+
+std::optional<std::int64_t> outcome_of(const Want& want, const Leaf& leaf, const check::CatalogueInfo* catalogue) {
+    if (want.behaviour) return catalogue ? check::match_catalogue(*catalogue, leaf.timeline) : std::nullopt;
+    const scenario::DecisionRecord* d = leaf.trace.decision_at(want.step);
+    if (!d) return std::nullopt;
+    return d->decision.candidates[d->decision.executed].behaviour;
+}
+
+std::optional<std::int64_t> wanted_id(const Want& want) {
+    return want.behaviour ? want.behaviour : std::optional<std::int64_t>{want.action};
+}
+
+// Where `a` and `b` are apart, trait by trait; nothing when they meet.
+std::optional<Separation> apart(const Box& a, const Box& b) {
+    for (std::uint32_t t = 0; t < a.traits.size(); ++t) {
+        if (a.traits[t].hi.value < b.traits[t].lo.value) return Separation{t, a.traits[t].hi, b.traits[t].lo, true};
+        if (b.traits[t].hi.value < a.traits[t].lo.value) return Separation{t, a.traits[t].lo, b.traits[t].hi, false};
+    }
+    return std::nullopt;
+}
+
+std::vector<Separation> separations(const std::vector<Box>& left, const std::vector<Box>& right) {
+    std::vector<Separation> out;
+    for (const Box& a : left)
+        for (const Box& b : right) {
+            auto s = apart(a, b);
+            if (!s) continue;
+            const bool seen = std::any_of(out.begin(), out.end(), [&](const Separation& x) {
+                return x.trait == s->trait && x.left.value == s->left.value && x.right.value == s->right.value &&
+                       x.left.why == s->left.why && x.right.why == s->right.why;
+            });
+            if (!seen) out.push_back(*s);
+        }
+    return out;
+}
+
+}  // namespace
+
+bool satisfies(const Want& want, const Leaf& leaf, const check::CatalogueInfo* catalogue) {
+    const auto got = outcome_of(want, leaf, catalogue);
+    return got && got == wanted_id(want);
+}
+
+TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::vector<Want>& wants,
+                const check::CatalogueInfo* catalogue, const std::vector<graph::TraitDesc>& traits) {
+    TuneAnswer out;
+    for (std::size_t i = 0; i < wants.size(); ++i) {
+        WantAnswer w;
+        std::map<std::optional<std::int64_t>, std::vector<Box>> by_outcome;
+        for (const Leaf& leaf : explorations[i]->leaves) {
+            auto& boxes = by_outcome[outcome_of(wants[i], leaf, catalogue)];
+            boxes.insert(boxes.end(), leaf.region.begin(), leaf.region.end());
+        }
+        for (auto& [id, boxes] : by_outcome) {
+            simplify(boxes, traits);
+            if (id && id == wanted_id(wants[i])) w.region = boxes;
+            w.outcomes.push_back({id, std::move(boxes)});
+        }
+        // std::nullopt sorts first in the map; list it last.
+        std::rotate(w.outcomes.begin(), std::find_if(w.outcomes.begin(), w.outcomes.end(), [](const Outcome& o) { return o.id.has_value(); }),
+                    w.outcomes.end());
+        if (w.region.empty()) out.impossible.push_back(i);
+        out.wants.push_back(std::move(w));
+    }
+    if (wants.empty() || !out.impossible.empty()) return out;
+    std::vector<Box> region = out.wants[0].region;
+    for (std::size_t k = 1; k < wants.size(); ++k) {
+        std::vector<Box> next = intersect(region, out.wants[k].region);
+        simplify(next, traits);
+        if (next.empty()) {
+            // The conflict: one earlier want alone if there is one, else all the earlier ones.
+            Conflict c;
+            c.right = k;
+            for (std::size_t i = 0; i < k && c.left.empty(); ++i)
+                if (intersect(out.wants[i].region, out.wants[k].region).empty()) c.left = {i};
+            if (c.left.empty())
+                for (std::size_t i = 0; i < k; ++i) c.left.push_back(i);
+            c.separations = separations(c.left.size() == 1 ? out.wants[c.left[0]].region : region, out.wants[k].region);
+            out.conflict = std::move(c);
+            return out;
+        }
+        region = std::move(next);
+    }
+    out.region = std::move(region);
+    out.representative = simple_point(out.region.front(), traits);
+    return out;
+}
+
+}  // namespace ethos::analysis

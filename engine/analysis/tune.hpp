@@ -1,0 +1,64 @@
+// Tuning: the exact region of character space whose runs show every wanted behaviour, or the
+// proof that there is none, with the thresholds that conflict. Built on the explorer's leaves:
+// each want selects leaves of its scenario, the region is the intersection of their unions.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/explorer.hpp"
+
+namespace ethos::analysis {
+
+struct Want {
+    std::uint32_t scenario = 0;
+    std::optional<std::int64_t> behaviour;   // a catalogue entry's id; else:
+    std::int64_t step = 0;                   // the behaviour executed at `step`
+    std::uint32_t action = 0;
+    std::string text;                        // as the user wrote it, e.g. `case1=2`
+};
+
+// Whether a run (a leaf) shows the wanted behaviour. `catalogue` is needed for behaviour ids.
+bool satisfies(const Want& want, const Leaf& leaf, const check::CatalogueInfo* catalogue);
+
+// What else a scenario can do: one outcome (a behaviour id, or the action at the want's step;
+// none: no match) with the characters that get it.
+struct Outcome {
+    std::optional<std::int64_t> id;          // behaviour id or action index
+    std::vector<Box> region;
+};
+
+struct WantAnswer {
+    std::vector<Box> region;                 // the characters that satisfy this want alone
+    std::vector<Outcome> outcomes;           // every outcome of its scenario, by id (none last)
+};
+
+// Why two regions do not meet: along `trait`, everything in the left region lies at or below
+// `left` and everything in the right one at or above `right` (left.value < right.value).
+struct Separation {
+    std::uint32_t trait = 0;
+    Bound left, right;
+    bool left_is_low = true;                 // false: the left region lies above the right one
+};
+
+struct Conflict {
+    std::vector<std::size_t> left;           // wants whose common region ...
+    std::size_t right = 0;                   // ... does not meet this want's
+    std::vector<Separation> separations;     // deduplicated
+};
+
+struct TuneAnswer {
+    std::vector<Box> region;                 // empty: no character
+    std::vector<double> representative;      // a character inside the region, when there is one
+    std::vector<WantAnswer> wants;           // aligned with the wants
+    std::vector<std::size_t> impossible;     // wants no character satisfies even alone
+    std::optional<Conflict> conflict;        // when every want is possible alone but not together
+};
+
+// `explorations[i]` must be the exploration of `wants[i].scenario` (the same one may repeat).
+TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::vector<Want>& wants,
+                const check::CatalogueInfo* catalogue, const std::vector<graph::TraitDesc>& traits);
+
+}  // namespace ethos::analysis

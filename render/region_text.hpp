@@ -1,0 +1,34 @@
+// Regions of character space and the reasons for their bounds, as text: shared by the renderers
+// of `tune`, `sweep` and `lint`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/analysis/explorer.hpp"
+
+namespace ethos::render {
+
+// A bound value as short as it can be written exactly: `3`, `4.93`.
+std::string number_text(double x);
+
+// `[0, 4)`: closed where the bound itself is short, open at its neighbour where that is shorter
+// (the set is the same: a trait is a double).
+std::string interval_text(const analysis::Interval& i, bool integer);
+
+// `wellbeing [0, 4), autonomy [0, 10], risk_propensity [4.93, 10]`; a one-point interval is
+// written `wellbeing 4`.
+std::string box_text(const analysis::Box& box, const std::vector<graph::TraitDesc>& traits);
+
+// The point as `wellbeing 2, autonomy 8, risk_propensity 6`.
+std::string point_text(const std::vector<double>& point, const std::vector<graph::TraitDesc>& traits);
+
+// Why a box has this bound: `wellbeing < 4: at step 26 of case1, …`. `upper`: the box's upper
+// bound (the box lies on the low side of the constraint's breakpoint).
+std::string bound_reason(const analysis::Constraint& c, bool upper, const graph::RunProgram& run,
+                         const graph::GovernorProgram& program);
+
+// `wellbeing < 4` or `wellbeing ≥ 4.93`.
+std::string bound_text(const analysis::Bound& b, bool upper, std::uint32_t trait, const std::vector<graph::TraitDesc>& traits);
+
+}  // namespace ethos::render

@@ -1,0 +1,25 @@
+// The answer of `ethos tune` as text and as JSON: the region (or the conflict), a representative
+// character, and for each want the bounds it imposes with the threshold comparison behind each.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/tune.hpp"
+
+namespace ethos::render {
+
+struct TuningView {
+    const analysis::TuneAnswer& answer;
+    const std::vector<analysis::Want>& wants;
+    const std::vector<analysis::Constraint>& constraints;
+    const graph::RunProgram& run;
+    const graph::GovernorProgram& program;
+    const check::CatalogueInfo* catalogue;   // for naming behaviour ids; may be null
+};
+
+std::string tuning_text(const TuningView& v);
+nlohmann::ordered_json tuning_json(const TuningView& v);
+
+}  // namespace ethos::render
