@@ -13,7 +13,9 @@ add_executable(ethos_tests
   numerics_test.cpp
   render_test.cpp
   scenario_test.cpp
-  golden.cpp)
+  tuning_test.cpp
+  golden.cpp
+  support/loaded_run.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_engine doctest::doctest)
 target_link_libraries(ethos_tests PRIVATE ethos_render)
 target_compile_definitions(ethos_tests PRIVATE

@@ -9,44 +9,16 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "engine/checker/program.hpp"
-#include "engine/graph/compiler.hpp"
 #include "engine/scenario/interpreter.hpp"
 #include "engine/scenario/timeline.hpp"
 #include "golden.hpp"
+#include "support/loaded_run.hpp"
 #include "render/run_json.hpp"
 
 namespace ethos::test {
 namespace {
 
 using nlohmann::json;
-
-struct Loaded {
-    SourceSet sources;
-    std::optional<graph::RunProgram> run;
-    std::unique_ptr<governor::Governor> governor;
-    std::string problems;
-};
-
-std::unique_ptr<Loaded> load(const std::filesystem::path& scenario, const std::optional<std::filesystem::path>& policy) {
-    auto l = std::make_unique<Loaded>();
-    Diagnostics diags;
-    check::LoadOptions options{ETHOS_STDLIB_DIR};
-    options.policy_override = policy;
-    auto program = check::load_program(l->sources, scenario.string(), options, diags);
-    auto checked = check::check_program(std::move(program), l->sources, {.warn_unused = false}, diags);
-    for (const auto& d : diags.sorted(l->sources)) l->problems += render_text(d, l->sources);
-    if (diags.has_errors()) return l;
-    auto compiled = graph::compile_run(checked, l->sources);
-    if (!compiled) {
-        l->problems += compiled.error().message;
-        return l;
-    }
-    l->run = std::move(compiled).value();
-    l->governor = std::make_unique<governor::Governor>(std::move(l->run->governor), std::nullopt, kb::Method::kd_tree, &l->sources);
-    if (l->governor->knowledge_error()) l->problems += *l->governor->knowledge_error();
-    return l;
-}
 
 json read_json(const std::filesystem::path& p) {
     std::ifstream in(p);
@@ -63,7 +35,7 @@ constexpr Paper paper_runs[24] = {{1, "arw"}, {2, "arw"}, {3, "arw"}, {4, "arw"}
                                   {2, "a"},   {3, "a"},   {4, "a"},   {5, "a"},   {6, "a"},   {4, "wr"},  {5, "wr"},  {6, "wr"}};
 
 json run_case(int scenario, const char* character, const std::optional<std::filesystem::path>& policy) {
-    auto l = load(source_dir() / "scenarios" / ("case" + std::to_string(scenario) + ".scenario"), policy);
+    auto l = load_run(source_dir() / "scenarios" / ("case" + std::to_string(scenario) + ".scenario"), policy);
     REQUIRE_MESSAGE(l->governor, l->problems);
     REQUIRE_MESSAGE(l->problems.empty(), l->problems);
     scenario::Interpreter interpreter(*l->run, *l->governor);

@@ -161,6 +161,22 @@ std::string trait_names(const graph::GovernorProgram& p, std::uint64_t traits) {
     return out;
 }
 
+// The node itself when it knows where it came from, else the first of its operands that does:
+// an inlined call's own node has no place, its body has.
+std::optional<Range> place(const graph::Graph& g, NodeId id, int depth = 0) {
+    if (id == graph::no_node || id >= g.nodes.size() || depth > 64) return std::nullopt;
+    const graph::Node& n = g.nodes[id];
+    if (n.located) return n.range;
+    if (n.op == Op::constant || n.op == Op::input || n.op == Op::trait || n.op == Op::local || n.op == Op::candidate) return std::nullopt;
+    for (NodeId next : {n.op == Op::let ? n.b : n.a, n.op == Op::let ? n.a : n.b})
+        if (n.op == Op::let || n.op == Op::shared || n.op == Op::neg || n.op == Op::add || n.op == Op::sub || n.op == Op::mul ||
+            n.op == Op::div || n.op == Op::cond)
+            if (auto r = place(g, next, depth + 1)) return r;
+    for (NodeId a : n.args)
+        if (auto r = place(g, a, depth + 1)) return r;
+    return std::nullopt;
+}
+
 }  // namespace
 
 TraitUse trait_use(const graph::Graph& graph, graph::NodeId node) {
@@ -171,8 +187,8 @@ TraitUse trait_use(const graph::Graph& graph, graph::NodeId node) {
 std::optional<ShapeError> check_tunable(const graph::GovernorProgram& p) {
     auto at = [&](NodeId node, std::string message) {
         ShapeError e{std::move(message), {}, false};
-        if (node != graph::no_node && p.graph.nodes[node].located) {
-            e.where = p.graph.nodes[node].range;
+        if (auto r = place(p.graph, node)) {
+            e.where = *r;
             e.located = true;
         }
         return e;
@@ -182,7 +198,7 @@ std::optional<ShapeError> check_tunable(const graph::GovernorProgram& p) {
         if (node == graph::no_node) return std::nullopt;
         const TraitUse u = trait_use(p.graph, node);
         if (!u.traits) return std::nullopt;
-        return at(node, fmt::format("{} depends on the character's traits ({}); the analysis needs traits to reach a "
+        return at(node, fmt::format("{} depends on the character's traits ({}); the tuning analysis needs traits to reach a "
                                     "decision only through the thresholds",
                                     what, trait_names(p, u.traits)));
     };
@@ -203,10 +219,10 @@ std::optional<ShapeError> check_tunable(const graph::GovernorProgram& p) {
     auto threshold = [&](NodeId node, const std::string& what) -> std::optional<ShapeError> {
         const TraitUse u = trait_use(p.graph, node);
         if (std::popcount(u.traits) > 1)
-            return at(node, fmt::format("{} depends on several traits ({}); the analysis needs each threshold to depend on one",
+            return at(node, fmt::format("{} depends on several traits ({}); the tuning analysis needs each threshold to depend on one",
                                         what, trait_names(p, u.traits)));
         if (!u.monotone)
-            return at(node, fmt::format("{} is not provably monotone in `{}`; the analysis needs each threshold to only rise "
+            return at(node, fmt::format("{} is not provably monotone in `{}`; the tuning analysis needs each threshold to only rise "
                                         "or only fall with its trait",
                                         what, trait_names(p, u.traits)));
         return std::nullopt;

@@ -1,0 +1,286 @@
+// The tuning analysis. The explorer's leaves must partition character space exactly: at random
+// characters, and on both sides of every breakpoint that bounds a box, re-running the scenario
+// with that character gives its leaf's timeline. On that ground: the paper's Limitations claim,
+// the paper characters' regions, and the policies whose shape the analysis must refuse.
+#include <doctest/doctest.h>
+
+#include <cstdint>
+
+#include "engine/analysis/explorer.hpp"
+#include "engine/analysis/trait_use.hpp"
+#include "engine/analysis/tune.hpp"
+#include "engine/checker/program.hpp"
+#include "engine/graph/compiler.hpp"
+#include "engine/scenario/timeline.hpp"
+#include "golden.hpp"
+#include "support/loaded_run.hpp"
+
+namespace ethos::test {
+namespace {
+
+using analysis::Box;
+using analysis::Exploration;
+
+// A fixed sequence of characters, the same on every run.
+struct Lcg {
+    std::uint64_t state = 0x9E3779B97F4A7C15u;
+    double uniform(double lo, double hi) {
+        state = state * 6364136223846793005u + 1442695040888963407u;
+        return lo + (hi - lo) * static_cast<double>(state >> 11) / 9007199254740992.0;
+    }
+};
+
+std::vector<const analysis::Leaf*> leaves_at(const Exploration& ex, const std::vector<double>& point) {
+    std::vector<const analysis::Leaf*> out;
+    for (const analysis::Leaf& leaf : ex.leaves)
+        for (const Box& b : leaf.region)
+            if (b.contains(point)) out.push_back(&leaf);
+    return out;
+}
+
+// The characters to try: random ones, and each side of every bound a run set.
+std::vector<std::vector<double>> probe_points(const Exploration& ex, const std::vector<graph::TraitDesc>& traits, int random) {
+    std::vector<std::vector<double>> out;
+    Lcg lcg;
+    for (int i = 0; i < random; ++i) {
+        std::vector<double> p;
+        for (const graph::TraitDesc& t : traits) p.push_back(lcg.uniform(t.lo, t.hi));
+        out.push_back(p);
+    }
+    for (const analysis::Leaf& leaf : ex.leaves)
+        for (const Box& b : leaf.region) {
+            const std::vector<double> mid = analysis::simple_point(b, traits);
+            for (std::size_t t = 0; t < traits.size(); ++t) {
+                const analysis::Interval& i = b.traits[t];
+                if (i.lo.why != analysis::no_reason)
+                    for (double x : {i.lo.value, analysis::next_down(i.lo.value, traits[t].integer)}) {
+                        out.push_back(mid);
+                        out.back()[t] = x;
+                    }
+                if (i.hi.why != analysis::no_reason)
+                    for (double x : {i.hi.value, analysis::next_up(i.hi.value, traits[t].integer)}) {
+                        out.push_back(mid);
+                        out.back()[t] = x;
+                    }
+            }
+        }
+    return out;
+}
+
+struct Explored {
+    std::unique_ptr<LoadedRun> loaded;
+    std::unique_ptr<scenario::Interpreter> interpreter;
+    std::unique_ptr<analysis::Explorer> explorer;
+};
+
+Explored explorer_for(const std::filesystem::path& file) {
+    Explored e;
+    e.loaded = load_run(file);
+    REQUIRE_MESSAGE(e.loaded->governor, e.loaded->problems);
+    REQUIRE_MESSAGE(e.loaded->problems.empty(), e.loaded->problems);
+    e.interpreter = std::make_unique<scenario::Interpreter>(*e.loaded->run, *e.loaded->governor);
+    e.explorer = std::make_unique<analysis::Explorer>(*e.loaded->run, *e.loaded->governor, *e.interpreter);
+    REQUIRE(!e.explorer->shape_error());
+    return e;
+}
+
+std::uint32_t scenario_index(const graph::RunProgram& run, const std::string& name) {
+    for (std::uint32_t i = 0; i < run.scenarios.size(); ++i)
+        if (run.scenarios[i].name == name) return i;
+    FAIL("no scenario " << name);
+    return 0;
+}
+
+}  // namespace
+
+TEST_CASE("explorer: every character's run is the run of the one leaf that holds it, on both sides of every breakpoint") {
+    for (int n = 1; n <= 6; ++n) {
+        CAPTURE(n);
+        Explored e = explorer_for(source_dir() / "scenarios" / ("case" + std::to_string(n) + ".scenario"));
+        const auto& program = e.loaded->governor->program();
+        auto ex = e.explorer->explore(0, analysis::whole_space(program.traits));
+        REQUIRE_MESSAGE(ex, ex.error().message);
+        // Cases 3, 5 and 6 give behaviour 6 for every character; the others split.
+        CHECK(ex->leaves.size() >= (n == 3 || n == 5 || n == 6 ? 1u : 2u));
+        const auto points = probe_points(ex.value(), program.traits, 40);
+        for (const auto& point : points) {
+            CAPTURE(point);
+            const auto holders = leaves_at(ex.value(), point);
+            REQUIRE(holders.size() == 1);
+            const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(0, point, "probe"));
+            CHECK(check::timeline_text(scenario::timeline_of(trace, program)) == check::timeline_text(holders[0]->timeline));
+        }
+    }
+}
+
+TEST_CASE("explorer: a fixed trait is explored as one value, and a scenario's own trait setting pins it") {
+    Explored e = explorer_for(source_dir() / "scenarios" / "case1.scenario");
+    const auto& program = e.loaded->governor->program();
+    Box space = analysis::whole_space(program.traits);
+    space.traits[1] = {{9, analysis::no_reason}, {9, analysis::no_reason}};   // autonomy 9
+    auto ex = e.explorer->explore(0, space);
+    REQUIRE(ex);
+    for (const analysis::Leaf& leaf : ex->leaves)
+        for (const Box& b : leaf.region) {
+            CHECK(b.traits[1].lo.value == 9);
+            CHECK(b.traits[1].hi.value == 9);
+        }
+}
+
+namespace {
+
+// The paper's Table 1, column by column: each character's behaviour in cases 1..6.
+struct Column {
+    const char* character;
+    int behaviours[6];
+};
+constexpr Column table1[4] = {{"a", {1, 4, 6, 1, 6, 6}}, {"ar", {2, 5, 6, 7, 6, 6}}, {"arw", {2, 4, 6, 1, 6, 6}}, {"wr", {3, 6, 6, 6, 6, 6}}};
+
+struct Tuning {
+    Explored e;
+    const check::CatalogueInfo* catalogue = nullptr;
+    std::map<std::uint32_t, Exploration> explored;
+
+    Tuning() : e(explorer_for(source_dir() / "scenarios" / "table1.scenario")) {
+        REQUIRE(e.loaded->run->catalogues.size() == 1);
+        catalogue = &e.loaded->run->catalogues[0].info;
+    }
+
+    analysis::TuneAnswer tune(const std::vector<std::pair<std::string, int>>& wants_given, std::vector<analysis::Want>* wants_out = nullptr) {
+        const auto& program = e.loaded->governor->program();
+        std::vector<analysis::Want> wants;
+        std::vector<const Exploration*> explorations;
+        for (const auto& [name, id] : wants_given) {
+            analysis::Want w;
+            w.scenario = scenario_index(*e.loaded->run, name);
+            w.behaviour = id;
+            w.text = name + "=" + std::to_string(id);
+            if (!explored.count(w.scenario)) {
+                auto ex = e.explorer->explore(w.scenario, analysis::whole_space(program.traits));
+                REQUIRE_MESSAGE(ex, ex.error().message);
+                explored.emplace(w.scenario, std::move(ex).value());
+            }
+            explorations.push_back(&explored.at(w.scenario));
+            wants.push_back(w);
+        }
+        if (wants_out) *wants_out = wants;
+        return analysis::tune(explorations, wants, catalogue, program.traits);
+    }
+
+    std::optional<std::int64_t> behaviour_at(const std::string& scenario, const std::vector<double>& traits) {
+        const std::uint32_t s = scenario_index(*e.loaded->run, scenario);
+        const scenario::Trace t = e.interpreter->run(e.interpreter->setup_for(s, traits, "probe"));
+        return check::match_catalogue(*catalogue, scenario::timeline_of(t, e.loaded->governor->program()));
+    }
+};
+
+}  // namespace
+
+TEST_CASE("tune: the paper's Limitations claim — no character gives behaviour 2 in case 2 with behaviour 6 in case 1") {
+    Tuning t;
+    const analysis::TuneAnswer a = t.tune({{"case2", 2}, {"case1", 6}});
+    CHECK(a.region.empty());
+    // The reason ethos finds is stronger than the paper's: behaviour 2 is out of reach in case 2
+    // for every character, whatever case 1 needs.
+    REQUIRE(a.impossible == std::vector<std::size_t>{0});
+    REQUIRE(!a.wants[1].region.empty());
+    std::vector<std::int64_t> reachable;
+    for (const analysis::Outcome& o : a.wants[0].outcomes) reachable.push_back(o.id.value_or(-1));
+    CHECK(reachable == std::vector<std::int64_t>{4, 5, 6});
+    // Simulation agrees: characters across the space never give behaviour 2 in case 2.
+    Lcg lcg;
+    for (int i = 0; i < 30; ++i) {
+        const std::vector<double> c{lcg.uniform(0, 10), lcg.uniform(0, 10), lcg.uniform(0, 10)};
+        CHECK(t.behaviour_at("case2", c) != std::optional<std::int64_t>{2});
+    }
+}
+
+TEST_CASE("tune: each paper character's column of Table 1 gives a region that holds the character") {
+    Tuning t;
+    const auto& program = t.e.loaded->governor->program();
+    for (const Column& col : table1) {
+        CAPTURE(col.character);
+        std::vector<std::pair<std::string, int>> wants;
+        for (int n = 0; n < 6; ++n) wants.emplace_back("case" + std::to_string(n + 1), col.behaviours[n]);
+        const analysis::TuneAnswer a = t.tune(wants);
+        REQUIRE(!a.region.empty());
+        const graph::CharacterDesc* c = program.character(col.character);
+        REQUIRE(c);
+        CHECK(std::any_of(a.region.begin(), a.region.end(), [&](const Box& b) { return b.contains(c->traits); }));
+        // The representative and the middle of every box really give the column.
+        std::vector<std::vector<double>> inside{a.representative};
+        for (const Box& b : a.region) inside.push_back(analysis::simple_point(b, program.traits));
+        for (const auto& p : inside)
+            for (int n = 0; n < 6; ++n) CHECK(t.behaviour_at(wants[n].first, p) == std::optional<std::int64_t>{col.behaviours[n]});
+        // Just outside a bound that a run set, some case differs (unless another box takes over).
+        for (const Box& b : a.region) {
+            const std::vector<double> mid = analysis::simple_point(b, program.traits);
+            for (std::size_t tr = 0; tr < program.traits.size(); ++tr)
+                for (bool upper : {false, true}) {
+                    const analysis::Bound& bound = upper ? b.traits[tr].hi : b.traits[tr].lo;
+                    if (bound.why == analysis::no_reason) continue;
+                    std::vector<double> out = mid;
+                    out[tr] = upper ? analysis::next_up(bound.value, false) : analysis::next_down(bound.value, false);
+                    if (std::any_of(a.region.begin(), a.region.end(), [&](const Box& x) { return x.contains(out); })) continue;
+                    bool differs = false;
+                    for (int n = 0; n < 6 && !differs; ++n)
+                        differs = t.behaviour_at(wants[n].first, out) != std::optional<std::int64_t>{col.behaviours[n]};
+                    CHECK_MESSAGE(differs, "just outside the region at trait ", tr);
+                }
+        }
+    }
+}
+
+TEST_CASE("tune: wants that conflict name the bounds that separate them") {
+    Tuning t;
+    // Behaviour 3 in case 1 needs wellbeing at least 8.25; behaviour 1 in case 1's neighbour case
+    // 4 is found only below it, or not: whatever the answer, a conflict must come with separations.
+    const analysis::TuneAnswer a = t.tune({{"case1", 3}, {"case1", 2}});
+    CHECK(a.region.empty());
+    CHECK(a.impossible.empty());
+    REQUIRE(a.conflict);
+    CHECK(a.conflict->left == std::vector<std::size_t>{0});
+    CHECK(a.conflict->right == 1);
+    CHECK(!a.conflict->separations.empty());
+}
+
+namespace {
+
+std::optional<analysis::ShapeError> shape_of(const std::string& policy, SourceSet& sources) {
+    Diagnostics diags;
+    auto program = check::load_program(sources, (source_dir() / "tests" / "tune" / policy).string(), {ETHOS_STDLIB_DIR}, diags);
+    auto checked = check::check_program(std::move(program), sources, {.warn_unused = false}, diags);
+    REQUIRE(!diags.has_errors());
+    auto g = graph::compile_governor(checked, sources);
+    REQUIRE(g);
+    return analysis::check_tunable(g.value());
+}
+
+std::string shape_text(const std::string& policy) {
+    SourceSet sources;
+    auto e = shape_of(policy, sources);
+    if (!e) return "tunable";
+    std::string where = e->located ? sources.position(e->where) + ": " : std::string();
+    const std::string root = (source_dir() / "").string();
+    if (where.starts_with(root)) where = where.substr(root.size());
+    return where + e->message;
+}
+
+}  // namespace
+
+TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decision other than through monotone one-trait thresholds") {
+    CHECK(shape_text("../../policies/facility.policy") == "tunable");
+    CHECK(shape_text("../../policies/reference.policy") == "tunable");
+    CHECK(shape_text("../decide/door.policy") == "tunable");
+    CHECK(shape_text("shape_trait_in_utility.policy") ==
+          "tests/tune/shape_trait_in_utility.policy:7:14: the utility of `autonomy` depends on the character's traits "
+          "(autonomy); the tuning analysis needs traits to reach a decision only through the thresholds");
+    CHECK(shape_text("shape_two_traits.policy") ==
+          "tests/tune/shape_two_traits.policy:35:21: the risk threshold depends on several traits (safety, risk_propensity); the "
+          "tuning analysis needs each threshold to depend on one");
+    CHECK(shape_text("shape_not_monotone.policy") ==
+          "tests/tune/shape_not_monotone.policy:5:36: the positive threshold of `autonomy` is not provably monotone in `autonomy`; "
+          "the tuning analysis needs each threshold to only rise or only fall with its trait");
+}
+
+}  // namespace ethos::test
