@@ -5,3 +5,6 @@ target_compile_definitions(governor_bench PRIVATE ETHOS_SOURCE_DIR="${CMAKE_SOUR
 add_executable(table_bench table_bench.cpp)
 target_link_libraries(table_bench PRIVATE ethos_engine)
 target_compile_definitions(table_bench PRIVATE ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ETHOS_STDLIB_DIR="${ETHOS_STDLIB_DIR}")
+add_executable(tune_bench tune_bench.cpp)
+target_link_libraries(tune_bench PRIVATE ethos_engine)
+target_compile_definitions(tune_bench PRIVATE ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ETHOS_STDLIB_DIR="${ETHOS_STDLIB_DIR}")
