@@ -90,7 +90,17 @@ TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::
         region = std::move(next);
     }
     out.region = std::move(region);
-    out.representative = simple_point(out.region.front(), traits);
+    // The representative sits in the widest box, far from the breakpoints where it can.
+    auto volume = [&](const Box& b) {
+        double v = 1;
+        for (std::size_t t = 0; t < traits.size(); ++t)
+            if (traits[t].hi > traits[t].lo) v *= (b.traits[t].hi.value - b.traits[t].lo.value) / (traits[t].hi - traits[t].lo);
+        return v;
+    };
+    const Box* widest = &out.region.front();
+    for (const Box& b : out.region)
+        if (volume(b) > volume(*widest)) widest = &b;
+    out.representative = simple_point(*widest, traits);
     return out;
 }
 
