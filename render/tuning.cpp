@@ -67,6 +67,17 @@ std::string tuning_text(const TuningView& v) {
                 out += fmt::format("  {}: {}\n", outcome_name(v.wants[i], o.id, v.program), plural(o.region.size(), "box", "boxes"));
                 boxes_text(out, o.region, v, "    ", false);
             }
+            if (!a.wants[i].departures.empty()) out += fmt::format("Where the runs leave behaviour {}:\n", *v.wants[i].behaviour);
+            for (const analysis::Departure& d : a.wants[i].departures) {
+                if (d.got.empty())
+                    out += fmt::format("  the run ends before `{}`, for {}\n", d.wanted, plural(d.region.size(), "box", "boxes"));
+                else if (d.wanted.empty())
+                    out += fmt::format("  the run goes on with `{}`, for {}\n", d.got, plural(d.region.size(), "box", "boxes"));
+                else
+                    out += fmt::format("  at step {} the run does `{}` where it needs `{}`, for {}\n", d.step, d.got, d.wanted,
+                                       plural(d.region.size(), "box", "boxes"));
+                boxes_text(out, d.region, v, "    ", false);
+            }
         }
         if (a.conflict) {
             const analysis::Conflict& c = *a.conflict;
@@ -160,6 +171,13 @@ ordered_json tuning_json(const TuningView& v) {
         for (const analysis::Outcome& o : a.wants[i].outcomes)
             outcomes.push_back({{"outcome", outcome_name(v.wants[i], o.id, v.program)}, {"region", boxes_json(o.region, v)}});
         w["outcomes"] = outcomes;
+        ordered_json departures = ordered_json::array();
+        for (const analysis::Departure& d : a.wants[i].departures)
+            departures.push_back({{"step", d.step},
+                                  {"got", d.got.empty() ? ordered_json(nullptr) : ordered_json(d.got)},
+                                  {"wanted", d.wanted.empty() ? ordered_json(nullptr) : ordered_json(d.wanted)},
+                                  {"region", boxes_json(d.region, v)}});
+        w["departures"] = departures;
         wants.push_back(w);
     }
     out["wants"] = wants;

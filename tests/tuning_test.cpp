@@ -187,6 +187,14 @@ TEST_CASE("tune: the paper's Limitations claim — no character gives behaviour 
     std::vector<std::int64_t> reachable;
     for (const analysis::Outcome& o : a.wants[0].outcomes) reachable.push_back(o.id.value_or(-1));
     CHECK(reachable == std::vector<std::int64_t>{4, 5, 6});
+    // Where the runs leave behaviour 2: the call approved at step 10, the snooze restricted at
+    // step 19, or, for the characters that get past both, the call approved over recording at 26.
+    std::vector<std::int64_t> steps;
+    for (const analysis::Departure& d : a.wants[0].departures) steps.push_back(d.step);
+    CHECK(steps == std::vector<std::int64_t>{10, 19, 26});
+    REQUIRE(a.wants[0].departures.size() == 3);
+    CHECK(a.wants[0].departures[2].got == "26 CALL {FUP:0,REC:0,CALL:1}");
+    CHECK(a.wants[0].departures[2].wanted == "26 REC {FUP:0,REC:1,CALL:0}");
     // Simulation agrees: characters across the space never give behaviour 2 in case 2.
     Lcg lcg;
     for (int i = 0; i < 30; ++i) {

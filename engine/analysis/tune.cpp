@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <tuple>
 
 namespace ethos::analysis {
 
@@ -42,6 +43,38 @@ std::vector<Separation> separations(const std::vector<Box>& left, const std::vec
     return out;
 }
 
+std::vector<Departure> departures(const Exploration& ex, std::int64_t id, const check::CatalogueInfo& catalogue,
+                                  const std::vector<graph::TraitDesc>& traits) {
+    const check::CatalogueEntry* entry = nullptr;
+    for (const check::CatalogueEntry& e : catalogue.entries)
+        if (e.id == id) entry = &e;
+    std::vector<Departure> out;
+    if (!entry) return out;
+    const check::TimelinePattern& pattern = entry->pattern;
+    for (const Leaf& leaf : ex.leaves) {
+        // A leaf that matches the pattern still misses the id when an earlier entry matches first.
+        const std::size_t i = check::first_mismatch(pattern, leaf.timeline).value_or(pattern.entries.size());
+        Departure d;
+        d.index = i;
+        if (i < leaf.timeline.size()) {
+            d.step = leaf.timeline[i].step;
+            d.got = check::timeline_text({leaf.timeline[i]});
+        }
+        if (i < pattern.entries.size()) {
+            check::TimelinePattern one;
+            one.entries = {pattern.entries[i]};
+            d.wanted = check::pattern_text(one);
+            if (!d.step) d.step = pattern.entries[i].step;
+        }
+        auto same = std::find_if(out.begin(), out.end(), [&](const Departure& x) { return x.index == d.index && x.got == d.got && x.wanted == d.wanted; });
+        if (same == out.end()) same = out.insert(out.end(), std::move(d));
+        same->region.insert(same->region.end(), leaf.region.begin(), leaf.region.end());
+    }
+    for (Departure& d : out) simplify(d.region, traits);
+    std::sort(out.begin(), out.end(), [](const Departure& a, const Departure& b) { return std::tie(a.index, a.got) < std::tie(b.index, b.got); });
+    return out;
+}
+
 }  // namespace
 
 bool satisfies(const Want& want, const Leaf& leaf, const check::CatalogueInfo* catalogue) {
@@ -67,7 +100,10 @@ TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::
         // std::nullopt sorts first in the map; list it last.
         std::rotate(w.outcomes.begin(), std::find_if(w.outcomes.begin(), w.outcomes.end(), [](const Outcome& o) { return o.id.has_value(); }),
                     w.outcomes.end());
-        if (w.region.empty()) out.impossible.push_back(i);
+        if (w.region.empty()) {
+            out.impossible.push_back(i);
+            if (wants[i].behaviour && catalogue) w.departures = departures(*explorations[i], *wants[i].behaviour, *catalogue, traits);
+        }
         out.wants.push_back(std::move(w));
     }
     if (wants.empty() || !out.impossible.empty()) return out;

@@ -30,9 +30,20 @@ struct Outcome {
     std::vector<Box> region;
 };
 
+// Where the runs of some characters leave a wanted catalogue behaviour: at decision `index` of
+// the pattern they do `got` (or end, or go on) where the behaviour needs `wanted`.
+struct Departure {
+    std::size_t index = 0;
+    std::int64_t step = 0;                   // the step of the decision that differs (0: none)
+    std::string got;                         // the run's entry, "" when the run ends there
+    std::string wanted;                      // the pattern's entry, "" when the pattern ends there
+    std::vector<Box> region;
+};
+
 struct WantAnswer {
     std::vector<Box> region;                 // the characters that satisfy this want alone
     std::vector<Outcome> outcomes;           // every outcome of its scenario, by id (none last)
+    std::vector<Departure> departures;       // for a catalogue want no character satisfies
 };
 
 // Why two regions do not meet: along `trait`, everything in the left region lies at or below

@@ -210,11 +210,16 @@ std::string pattern_text(const TimelinePattern& pattern) {
 }
 
 bool matches(const TimelinePattern& pattern, const std::vector<TimelineEntry>& timeline) {
+    return !first_mismatch(pattern, timeline);
+}
+
+std::optional<std::size_t> first_mismatch(const TimelinePattern& pattern, const std::vector<TimelineEntry>& timeline) {
     const std::size_t n = pattern.entries.size();
-    if (timeline.size() < n || (!pattern.open_ended && timeline.size() != n)) return false;
-    for (std::size_t i = 0; i < n; ++i)
-        if (!entry_matches(pattern.entries[i], timeline[i])) return false;
-    return true;
+    for (std::size_t i = 0; i < n && i < timeline.size(); ++i)
+        if (!entry_matches(pattern.entries[i], timeline[i])) return i;
+    if (timeline.size() < n) return timeline.size();
+    if (!pattern.open_ended && timeline.size() > n) return n;
+    return std::nullopt;
 }
 
 std::optional<std::int64_t> match_catalogue(const CatalogueInfo& catalogue, const std::vector<TimelineEntry>& timeline) {

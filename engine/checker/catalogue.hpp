@@ -108,6 +108,10 @@ std::string pattern_text(const TimelinePattern& pattern);
 // timeline's text equals the pattern's, or (open-ended) begins with it.
 bool matches(const TimelinePattern& pattern, const std::vector<TimelineEntry>& timeline);
 
+// Where a timeline leaves a pattern: the index of the first entry that differs (the pattern's
+// length when the timeline ends early or goes on past a closed pattern); nothing when it matches.
+std::optional<std::size_t> first_mismatch(const TimelinePattern& pattern, const std::vector<TimelineEntry>& timeline);
+
 // The id of the first entry, in source order, whose pattern the timeline matches.
 std::optional<std::int64_t> match_catalogue(const CatalogueInfo& catalogue, const std::vector<TimelineEntry>& timeline);
 
