@@ -1,6 +1,8 @@
 // `ethos tune [FILE] --want SCENARIO=ID …`: the exact region of character space whose runs show
 // every wanted behaviour, or why no character can. Exit 0 with a region, 1 without.
+#include <algorithm>
 #include <charconv>
+#include <variant>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -20,12 +22,38 @@ std::optional<std::int64_t> integer(const std::string& s) {
     return x;
 }
 
-// `SCENARIO=ID` (a catalogue id) or `SCENARIO@STEP=BEHAVIOUR` (its name or short code).
+// `SCENARIO=TIMELINE`: a timeline pattern in the catalogue's format, its codes the policy's.
+std::optional<analysis::Want> timeline_want(const Analysis& a, analysis::Want w, const std::string& text, const std::string& flag) {
+    auto parsed = check::parse_pattern(text);
+    if (const auto* e = std::get_if<check::PatternError>(&parsed)) {
+        fmt::print(stderr, "{}: error: expected a behaviour id or a timeline such as `2 REM; 3 SNZ ...` after `=`: at column {} of the "
+                           "timeline, {}\n", flag, e->at.begin + 1, e->message);
+        return std::nullopt;
+    }
+    check::TimelinePattern pattern = std::get<check::ParsedPattern>(std::move(parsed)).pattern;
+    const auto& codes = a.program().short_codes;
+    auto known = [&](const std::string& code) { return std::find(codes.begin(), codes.end(), code) != codes.end(); };
+    for (const auto& entry : pattern.entries) {
+        std::vector<std::string> used{entry.code};
+        if (entry.candidates)
+            for (const auto& [code, d] : *entry.candidates) used.push_back(code);
+        for (const std::string& code : used)
+            if (!known(code)) {
+                fmt::print(stderr, "{}: error: the policy has no behaviour with the code `{}`; the codes are {}\n", flag, code, fmt::join(codes, ", "));
+                return std::nullopt;
+            }
+    }
+    w.pattern = std::move(pattern);
+    return w;
+}
+
+// `SCENARIO=ID` (a catalogue id), `SCENARIO=TIMELINE` or `SCENARIO@STEP=BEHAVIOUR` (its name or
+// short code).
 std::optional<analysis::Want> parse_want(const Analysis& a, const std::string& text) {
     const std::string flag = "--want " + text;
     const auto eq = text.find('=');
     if (eq == std::string::npos) {
-        fmt::print(stderr, "{}: error: expected SCENARIO=ID or SCENARIO@STEP=BEHAVIOUR\n", flag);
+        fmt::print(stderr, "{}: error: expected SCENARIO=ID, SCENARIO=TIMELINE or SCENARIO@STEP=BEHAVIOUR\n", flag);
         return std::nullopt;
     }
     std::string name = text.substr(0, eq);
@@ -57,11 +85,7 @@ std::optional<analysis::Want> parse_want(const Analysis& a, const std::string& t
         return std::nullopt;
     }
     const auto id = integer(what);
-    if (!id) {
-        fmt::print(stderr, "{}: error: expected a behaviour id of the catalogue after `=`, found `{}` (for an action at a step, "
-                           "write SCENARIO@STEP=BEHAVIOUR)\n", flag, what);
-        return std::nullopt;
-    }
+    if (!id) return timeline_want(a, std::move(w), what, flag);
     if (!a.catalogue) {
         fmt::print(stderr, "{}: error: the program declares no catalogue of behaviours (or several: choose one with --catalogue)\n", flag);
         return std::nullopt;

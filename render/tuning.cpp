@@ -13,8 +13,8 @@ using nlohmann::ordered_json;
 namespace {
 
 std::string outcome_name(const analysis::Want& w, const std::optional<std::int64_t>& id, const graph::GovernorProgram& p) {
-    if (!id) return w.behaviour ? "no behaviour of the catalogue" : fmt::format("no decision at step {}", w.step);
-    if (w.behaviour) return fmt::format("behaviour {}", *id);
+    if (!id) return w.behaviour || w.pattern ? "no behaviour of the catalogue" : fmt::format("no decision at step {}", w.step);
+    if (w.behaviour || w.pattern) return fmt::format("behaviour {}", *id);
     return fmt::format("`{}` at step {}", p.behaviours[static_cast<std::size_t>(*id)], w.step);
 }
 
@@ -67,7 +67,9 @@ std::string tuning_text(const TuningView& v) {
                 out += fmt::format("  {}: {}\n", outcome_name(v.wants[i], o.id, v.program), plural(o.region.size(), "box", "boxes"));
                 boxes_text(out, o.region, v, "    ", false);
             }
-            if (!a.wants[i].departures.empty()) out += fmt::format("Where the runs leave behaviour {}:\n", *v.wants[i].behaviour);
+            if (!a.wants[i].departures.empty())
+                out += v.wants[i].behaviour ? fmt::format("Where the runs leave behaviour {}:\n", *v.wants[i].behaviour)
+                                            : std::string("Where the runs leave the timeline:\n");
             for (const analysis::Departure& d : a.wants[i].departures) {
                 if (d.got.empty())
                     out += fmt::format("  the run ends before `{}`, for {}\n", d.wanted, plural(d.region.size(), "box", "boxes"));

@@ -239,6 +239,27 @@ TEST_CASE("tune: each paper character's column of Table 1 gives a region that ho
     }
 }
 
+TEST_CASE("tune: a timeline wanted is the same want as the catalogue behaviour it spells out") {
+    Tuning t;
+    const auto& program = t.e.loaded->governor->program();
+    for (std::int64_t id : {1, 2, 3}) {
+        CAPTURE(id);
+        std::vector<analysis::Want> by_id;
+        const analysis::TuneAnswer a = t.tune({{"case1", static_cast<int>(id)}}, &by_id);
+        analysis::Want by_timeline = by_id[0];
+        by_timeline.behaviour.reset();
+        for (const check::CatalogueEntry& e : t.catalogue->entries)
+            if (e.id == id) by_timeline.pattern = e.pattern;
+        const analysis::TuneAnswer b = analysis::tune({&t.explored.at(by_timeline.scenario)}, {by_timeline}, t.catalogue, program.traits);
+        REQUIRE(a.region.size() == b.region.size());
+        for (std::size_t i = 0; i < a.region.size(); ++i)
+            for (std::size_t tr = 0; tr < program.traits.size(); ++tr) {
+                CHECK(a.region[i].traits[tr].lo.value == b.region[i].traits[tr].lo.value);
+                CHECK(a.region[i].traits[tr].hi.value == b.region[i].traits[tr].hi.value);
+            }
+    }
+}
+
 TEST_CASE("tune: wants that conflict name the bounds that separate them") {
     Tuning t;
     // Behaviour 3 in case 1 needs wellbeing at least 8.25; behaviour 1 in case 1's neighbour case

@@ -9,14 +9,19 @@ namespace ethos::analysis {
 namespace {
 
 std::optional<std::int64_t> outcome_of(const Want& want, const Leaf& leaf, const check::CatalogueInfo* catalogue) {
-    if (want.behaviour) return catalogue ? check::match_catalogue(*catalogue, leaf.timeline) : std::nullopt;
+    if (want.behaviour || want.pattern) return catalogue ? check::match_catalogue(*catalogue, leaf.timeline) : std::nullopt;
     const scenario::DecisionRecord* d = leaf.trace.decision_at(want.step);
     if (!d) return std::nullopt;
     return d->decision.candidates[d->decision.executed].behaviour;
 }
 
-std::optional<std::int64_t> wanted_id(const Want& want) {
-    return want.behaviour ? want.behaviour : std::optional<std::int64_t>{want.action};
+// The timeline a behaviour or timeline want asks for.
+const check::TimelinePattern* wanted_pattern(const Want& want, const check::CatalogueInfo* catalogue) {
+    if (want.pattern) return &*want.pattern;
+    if (want.behaviour && catalogue)
+        for (const check::CatalogueEntry& e : catalogue->entries)
+            if (e.id == *want.behaviour) return &e.pattern;
+    return nullptr;
 }
 
 // Where `a` and `b` are apart, trait by trait; nothing when they meet.
@@ -43,14 +48,8 @@ std::vector<Separation> separations(const std::vector<Box>& left, const std::vec
     return out;
 }
 
-std::vector<Departure> departures(const Exploration& ex, std::int64_t id, const check::CatalogueInfo& catalogue,
-                                  const std::vector<graph::TraitDesc>& traits) {
-    const check::CatalogueEntry* entry = nullptr;
-    for (const check::CatalogueEntry& e : catalogue.entries)
-        if (e.id == id) entry = &e;
+std::vector<Departure> departures(const Exploration& ex, const check::TimelinePattern& pattern, const std::vector<graph::TraitDesc>& traits) {
     std::vector<Departure> out;
-    if (!entry) return out;
-    const check::TimelinePattern& pattern = entry->pattern;
     for (const Leaf& leaf : ex.leaves) {
         // A leaf that matches the pattern still misses the id when an earlier entry matches first.
         const std::size_t i = check::first_mismatch(pattern, leaf.timeline).value_or(pattern.entries.size());
@@ -78,8 +77,11 @@ std::vector<Departure> departures(const Exploration& ex, std::int64_t id, const 
 }  // namespace
 
 bool satisfies(const Want& want, const Leaf& leaf, const check::CatalogueInfo* catalogue) {
-    const auto got = outcome_of(want, leaf, catalogue);
-    return got && got == wanted_id(want);
+    // A behaviour is the first catalogue entry the run matches, not any entry it matches.
+    if (want.behaviour) return catalogue && check::match_catalogue(*catalogue, leaf.timeline) == want.behaviour;
+    if (want.pattern) return check::matches(*want.pattern, leaf.timeline);
+    const scenario::DecisionRecord* d = leaf.trace.decision_at(want.step);
+    return d && d->decision.candidates[d->decision.executed].behaviour == want.action;
 }
 
 TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::vector<Want>& wants,
@@ -91,10 +93,11 @@ TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::
         for (const Leaf& leaf : explorations[i]->leaves) {
             auto& boxes = by_outcome[outcome_of(wants[i], leaf, catalogue)];
             boxes.insert(boxes.end(), leaf.region.begin(), leaf.region.end());
+            if (satisfies(wants[i], leaf, catalogue)) w.region.insert(w.region.end(), leaf.region.begin(), leaf.region.end());
         }
+        simplify(w.region, traits);
         for (auto& [id, boxes] : by_outcome) {
             simplify(boxes, traits);
-            if (id && id == wanted_id(wants[i])) w.region = boxes;
             w.outcomes.push_back({id, std::move(boxes)});
         }
         // std::nullopt sorts first in the map; list it last.
@@ -102,7 +105,7 @@ TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::
                     w.outcomes.end());
         if (w.region.empty()) {
             out.impossible.push_back(i);
-            if (wants[i].behaviour && catalogue) w.departures = departures(*explorations[i], *wants[i].behaviour, *catalogue, traits);
+            if (const check::TimelinePattern* p = wanted_pattern(wants[i], catalogue)) w.departures = departures(*explorations[i], *p, traits);
         }
         out.wants.push_back(std::move(w));
     }

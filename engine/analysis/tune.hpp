@@ -12,10 +12,12 @@
 
 namespace ethos::analysis {
 
+// What a run must show: a catalogue behaviour, a timeline pattern, or an action at a step.
 struct Want {
     std::uint32_t scenario = 0;
-    std::optional<std::int64_t> behaviour;   // a catalogue entry's id; else:
-    std::int64_t step = 0;                   // the behaviour executed at `step`
+    std::optional<std::int64_t> behaviour;   // a catalogue entry's id
+    std::optional<check::TimelinePattern> pattern;   // else a timeline (the catalogue's format)
+    std::int64_t step = 0;                   // else the behaviour executed at `step`
     std::uint32_t action = 0;
     std::string text;                        // as the user wrote it, e.g. `case1=2`
 };
@@ -23,8 +25,9 @@ struct Want {
 // Whether a run (a leaf) shows the wanted behaviour. `catalogue` is needed for behaviour ids.
 bool satisfies(const Want& want, const Leaf& leaf, const check::CatalogueInfo* catalogue);
 
-// What else a scenario can do: one outcome (a behaviour id, or the action at the want's step;
-// none: no match) with the characters that get it.
+// What else a scenario can do: one outcome (the catalogue behaviour of the run for a behaviour or
+// timeline want, the action at the want's step for an action want; none: no match or no
+// decision) with the characters that get it.
 struct Outcome {
     std::optional<std::int64_t> id;          // behaviour id or action index
     std::vector<Box> region;
