@@ -127,6 +127,14 @@ TEST_CASE("explorer: a fixed trait is explored as one value, and a scenario's ow
         }
 }
 
+TEST_CASE("explorer: past its limit of cells it stops with an error instead of running on") {
+    Explored e = explorer_for(source_dir() / "scenarios" / "case1.scenario");
+    auto ex = e.explorer->explore(0, analysis::whole_space(e.loaded->governor->program().traits), {}, 10);
+    REQUIRE(!ex);
+    CHECK(ex.error().message ==
+          "the analysis of scenario `case1` needs more than 10 cells of character space; fix some traits (--fix) to analyse a slice of it");
+}
+
 namespace {
 
 // The paper's Table 1, column by column: each character's behaviour in cases 1..6.

@@ -155,7 +155,7 @@ struct Explorer::Impl {
         return out;
     }
 
-    Result<Exploration> explore(std::uint32_t scenario, const Box& requested, const CellObserver& observe) {
+    Result<Exploration> explore(std::uint32_t scenario, const Box& requested, const CellObserver& observe, std::size_t max_cells) {
         if (shape) return Error{shape->message};
         Exploration ex;
         ex.scenario = scenario;
@@ -190,7 +190,10 @@ struct Explorer::Impl {
                     auto split = cells(box, cmps, d);
                     if (!split) return split.error();
                     for (Box& cell : split.value()) {
-                        ++ex.cells;
+                        if (++ex.cells > max_cells)
+                            return Error{fmt::format("the analysis of scenario `{}` needs more than {} cells of character space; fix some "
+                                                     "traits (--fix) to analyse a slice of it",
+                                                     run.scenarios[scenario].name, max_cells)};
                         const governor::Decision decision = gov.decide(d.blackboard, candidates, simple_point(cell, program.traits));
                         if (observe) observe(scenario, d, decision);
                         const std::vector<int> key = outcome_key(decision);
@@ -225,8 +228,8 @@ Explorer::~Explorer() = default;
 
 std::optional<ShapeError> Explorer::shape_error() const { return impl_->shape; }
 
-Result<Exploration> Explorer::explore(std::uint32_t scenario, const Box& space, const CellObserver& observe) {
-    return impl_->explore(scenario, space, observe);
+Result<Exploration> Explorer::explore(std::uint32_t scenario, const Box& space, const CellObserver& observe, std::size_t max_cells) {
+    return impl_->explore(scenario, space, observe, max_cells);
 }
 
 const std::vector<Constraint>& Explorer::constraints() const { return impl_->constraints; }

@@ -66,8 +66,12 @@ public:
     std::optional<ShapeError> shape_error() const;
 
     // The leaves of `scenario` over `space` (a box of the traits' ranges; a fixed trait is a
-    // one-point interval). A scenario's own `set` of a trait pins it.
-    Result<Exploration> explore(std::uint32_t scenario, const Box& space, const CellObserver& observe = {});
+    // one-point interval). A scenario's own `set` of a trait pins it. A policy whose decisions cut
+    // the space very finely would take hours and gigabytes: past `max_cells` rated cells the
+    // explorer stops and says so.
+    Result<Exploration> explore(std::uint32_t scenario, const Box& space, const CellObserver& observe = {},
+                                std::size_t max_cells = default_max_cells);
+    static constexpr std::size_t default_max_cells = 2'000'000;
 
     // Every constraint a box bound refers to, across all explorations.
     const std::vector<Constraint>& constraints() const;
