@@ -79,4 +79,27 @@ struct TuneOptions {
 
 int run_tune(const Common& common, const TuneOptions& options);
 
+struct SweepOptions {
+    AnalysisFlags analysis;
+    std::string step;                    // the grid's step along every trait (required)
+    std::vector<std::string> scenarios;  // default: the tables' scenarios, else all
+    std::string csv;                     // the atlas's file (default: stdout, unless svg_dir)
+    std::string svg_dir;                 // heat maps, one per scenario and slice
+    std::vector<std::string> slices;     // TRAIT=VALUE
+    std::string jobs = "1";              // threads
+    std::string shard;                   // i/n: the i-th of n parts of the grid
+    bool naive = false;                  // run every character instead of exploring once
+};
+
+int run_sweep(const Common& common, const SweepOptions& options);
+
+struct LintOptions {
+    AnalysisFlags analysis;
+    std::string distance;            // L003's limit; empty: the default
+    std::string margin;              // L005's margin; empty: the default
+    std::string format = "text";     // text | json
+};
+
+int run_lint(const Common& common, const LintOptions& options);
+
 }  // namespace ethos::cli

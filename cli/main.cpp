@@ -106,8 +106,28 @@ int run(int argc, char** argv) {
     TuneOptions tune_options;
     auto* tune_cmd = app.add_subcommand("tune", "The exact region of characters that give wanted behaviours, or why none can");
     add_analysis(tune_cmd, tune_options.analysis);
-    tune_cmd->add_option("--want", tune_options.wants, "SCENARIO=ID (a catalogue behaviour) or SCENARIO@STEP=BEHAVIOUR");
+    tune_cmd->add_option("--want", tune_options.wants,
+                         "SCENARIO=ID (a catalogue behaviour), SCENARIO=TIMELINE (e.g. '2 REM; 3 SNZ ...') or SCENARIO@STEP=BEHAVIOUR");
     tune_cmd->add_option("--format", tune_options.format, "text or json")->check(CLI::IsMember({"text", "json"}));
+
+    LintOptions lint_options;
+    auto* lint_cmd = app.add_subcommand("lint", "What a policy never does in its scenarios, its case base's holes and contradictions, characters on a breakpoint");
+    add_analysis(lint_cmd, lint_options.analysis);
+    lint_cmd->add_option("--distance", lint_options.distance, "L003: a query with no case this near is a coverage hole (default 0.5)");
+    lint_cmd->add_option("--margin", lint_options.margin, "L005: a character this near a breakpoint sits on it (default 0.05)");
+    lint_cmd->add_option("--format", lint_options.format, "text or json")->check(CLI::IsMember({"text", "json"}));
+
+    SweepOptions sweep_options;
+    auto* sweep_cmd = app.add_subcommand("sweep", "The behaviour atlas: the behaviour of every character of a grid in each scenario, as CSV and heat maps");
+    add_analysis(sweep_cmd, sweep_options.analysis);
+    sweep_cmd->add_option("--step", sweep_options.step, "The grid's step along every trait, e.g. 0.1 (required)");
+    sweep_cmd->add_option("--scenario", sweep_options.scenarios, "A scenario to sweep (default: the scenarios of the file's tables, else all)");
+    sweep_cmd->add_option("--csv", sweep_options.csv, "Write the atlas as CSV into this file (default: stdout, unless --svg)");
+    sweep_cmd->add_option("--svg", sweep_options.svg_dir, "Draw heat maps into this folder, one per scenario and slice");
+    sweep_cmd->add_option("--slice", sweep_options.slices, "TRAIT=VALUE: a heat map's slice (default: the last trait at its lowest, middle and highest value)");
+    sweep_cmd->add_option("--jobs", sweep_options.jobs, "Threads to use (default 1)");
+    sweep_cmd->add_option("--shard", sweep_options.shard, "i/n: only the i-th of n contiguous parts of the grid");
+    sweep_cmd->add_flag("--naive", sweep_options.naive, "Run every scenario for every character instead of exploring each once");
 
     // CLI11 would call an unknown command "a missing subcommand"; name it instead.
     if (argc > 1 && argv[1][0] != '-') {
@@ -115,7 +135,7 @@ int run(int argc, char** argv) {
         const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
         const bool known = std::any_of(subs.begin(), subs.end(), [&](const CLI::App* a) { return a->get_name() == command; });
         if (!known) {
-            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump, decide, run, table, test and tune\n"
+            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump, decide, run, table, test, tune, lint and sweep\n"
                                "Run `ethos --help` for usage.\n", command);
             return bad_input;
         }
@@ -141,6 +161,8 @@ int run(int argc, char** argv) {
     if (run_cmd->parsed()) return run_run(common, run_options);
     if (table_cmd->parsed()) return run_table(common, table_options);
     if (tune_cmd->parsed()) return run_tune(common, tune_options);
+    if (sweep_cmd->parsed()) return run_sweep(common, sweep_options);
+    if (lint_cmd->parsed()) return run_lint(common, lint_options);
     if (test_cmd->parsed()) {
         if (test_options.paths.empty()) test_options.paths.push_back(ETHOS_SCENARIOS_DIR);
         return run_test(common, test_options);

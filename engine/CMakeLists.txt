@@ -21,6 +21,8 @@ add_library(ethos_engine STATIC
   analysis/region.cpp
   analysis/explorer.cpp
   analysis/tune.cpp
+  analysis/atlas.cpp
+  analysis/lint.cpp
   numerics/rounding.cpp
   numerics/distribution.cpp)
 target_link_libraries(ethos_engine PUBLIC ethos_grammar)

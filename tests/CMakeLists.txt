@@ -14,6 +14,8 @@ add_executable(ethos_tests
   render_test.cpp
   scenario_test.cpp
   tuning_test.cpp
+  atlas_test.cpp
+  lint_test.cpp
   golden.cpp
   support/loaded_run.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_engine doctest::doctest)

@@ -74,6 +74,8 @@ public:
 
     const graph::GovernorProgram& program() const { return program_; }
     const std::optional<std::string>& knowledge_error() const { return kb_error_; }
+    // The loaded case base; null after a knowledge error.
+    const kb::CaseBase* case_base() const { return case_base_.get(); }
 
     // `candidates` are behaviour indices, in the order the robot proposes them; `traits` are the
     // character's values aligned with program().traits. At least one candidate.

@@ -188,6 +188,7 @@ private:
                 behaviours_[i] = static_cast<std::uint32_t>(out_.behaviours.size());
                 out_.behaviours.push_back(s.name);
                 out_.short_codes.push_back(s.decl->short_code);
+                out_.behaviour_ranges.push_back(s.decl->range);
             }
         }
         for (std::uint32_t i = 0; i < cp_.symbols.size(); ++i) {
@@ -683,7 +684,7 @@ private:
         }
         for (const check::Symbol& s : cp_.symbols) {
             if (s.kind != SymbolKind::character) continue;
-            CharacterDesc c{s.name, s.decl->doc, std::vector<double>(out_.traits.size(), 0.0)};
+            CharacterDesc c{s.name, s.decl->doc, std::vector<double>(out_.traits.size(), 0.0), s.decl->range};
             for (const ast::Property& p : s.decl->properties)
                 for (std::size_t t = 0; t < out_.traits.size(); ++t)
                     if (out_.traits[t].name == p.key.text) c.traits[t] = constant_number(*p.value);
@@ -741,6 +742,7 @@ private:
     void knowledge(const ast::Decl& d) {
         KnowledgeDesc& k = out_.knowledge;
         k.name = d.name.text;
+        k.range = d.range;
         const std::string source = string_property(d, "source", "");
         const std::filesystem::path base = std::filesystem::path(sources_.file(d.range.file).path()).parent_path();
         k.source = (base / source).lexically_normal().string();

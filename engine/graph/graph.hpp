@@ -146,6 +146,7 @@ struct KnowledgeDesc {
     std::string name;
     std::string source;                     // resolved against the policy file's folder
     kb::Schema schema;
+    Range range;                            // the declaration, for findings about the case base
     std::vector<NodeId> queries;            // aligned with schema.features
     NodeId weight = no_node;                // over the local `distance`
     std::uint32_t distance_slot = 0;
@@ -169,6 +170,7 @@ struct CharacterDesc {
     std::string name;
     std::string text;
     std::vector<double> traits;             // aligned with GovernorProgram::traits
+    Range range;                            // the declaration
 };
 
 struct TraitDesc {
@@ -189,6 +191,7 @@ struct GovernorProgram {
     std::vector<RecordDesc> records;
     std::vector<std::string> behaviours;    // names
     std::vector<std::string> short_codes;
+    std::vector<Range> behaviour_ranges;    // the declarations
     std::vector<InputDesc> inputs;
     std::vector<RuleDesc> rules;            // ascending id
     std::vector<ValueDesc> values;          // in the governor's check order

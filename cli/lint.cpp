@@ -1,0 +1,64 @@
+// `ethos lint [FILE]`: explores every scenario of the program over all characters and reports
+// what the policy never does, the holes and contradictions of its case base, and the characters
+// a hair from another behaviour. Exit 0 without findings, 1 with some.
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "cli/analysis.hpp"
+#include "cli/commands.hpp"
+#include "engine/analysis/lint.hpp"
+#include "render/lint.hpp"
+
+namespace ethos::cli {
+
+namespace {
+
+// A finite number ≥ 0 for `flag`, or the default when the flag was not given.
+bool non_negative(const std::string& flag, const std::string& text, double& out) {
+    if (text.empty()) return true;
+    double x = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+    if (ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(x) || x < 0) {
+        fmt::print(stderr, "{} {}: error: expected a number from 0, found `{}`\n", flag, text, text);
+        return false;
+    }
+    out = x;
+    return true;
+}
+
+}  // namespace
+
+int run_lint(const Common& common, const LintOptions& o) {
+    analysis::LintOptions options;
+    if (!non_negative("--distance", o.distance, options.distance) || !non_negative("--margin", o.margin, options.margin))
+        return bad_input;
+    int exit = ok;
+    auto a = open_analysis(common, o.analysis, exit);
+    if (!a) return exit;
+    const graph::RunProgram& run = a->session->run;
+    analysis::RecommendationLog log(a->program().behaviours.size());
+    std::vector<analysis::Exploration> explorations;
+    for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) {
+        auto ex = a->explorer->explore(s, a->space, [&](std::uint32_t scenario, const scenario::DecisionRecord& at, const governor::Decision& cell) {
+            log.record(scenario, at, cell);
+        });
+        if (!ex) {
+            fmt::print(stderr, "{}: error: {}\n", run.scenarios[s].name, ex.error().message);
+            return bad_input;
+        }
+        explorations.push_back(std::move(ex).value());
+    }
+    const kb::CaseBase* cases = a->session->governor->case_base();
+    const std::vector<analysis::Finding> findings =
+        analysis::lint({run, a->program(), cases, explorations, log, a->space}, options);
+    const render::LintView view{findings, a->explorer->constraints(), run, a->program(), cases,
+                                a->catalogue ? &a->catalogue->info : nullptr, a->session->sources, options};
+    if (o.format == "json")
+        fmt::print("{}\n", render::lint_json(view).dump(2));
+    else
+        fmt::print("{}", render::lint_text(view));
+    return findings.empty() ? ok : failed;
+}
+
+}  // namespace ethos::cli

@@ -1,0 +1,341 @@
+// `ethos sweep [FILE] --step S`: the behaviour atlas. For every character of a grid over character
+// space, the behaviour it shows in each scenario, as CSV and as heat maps. Exact by default: each
+// scenario is explored once and the grid painted from the leaves; `--naive` runs every character.
+// The grid goes in blocks, so memory stays small however large the sweep, and the CSV is written
+// as it goes.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <unistd.h>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "cli/analysis.hpp"
+#include "cli/commands.hpp"
+#include "engine/analysis/atlas.hpp"
+#include "render/atlas_csv.hpp"
+#include "render/atlas_svg.hpp"
+#include "render/atlas_text.hpp"
+
+namespace ethos::cli {
+
+namespace {
+
+constexpr std::size_t block = std::size_t{1} << 16;  // characters computed, then written, at a time
+constexpr unsigned max_jobs = 256;
+
+std::optional<std::uint64_t> whole(const std::string& s) {
+    std::uint64_t x = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+    if (s.empty() || ec != std::errc{} || end != s.data() + s.size()) return std::nullopt;
+    return x;
+}
+
+std::optional<double> number(const std::string& s) {
+    double x = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+    if (s.empty() || ec != std::errc{} || end != s.data() + s.size() || !std::isfinite(x)) return std::nullopt;
+    return x;
+}
+
+std::string trait_names(const graph::GovernorProgram& p) {
+    std::vector<std::string> names;
+    for (const graph::TraitDesc& t : p.traits) names.push_back(t.name);
+    return fmt::format("{}", fmt::join(names, ", "));
+}
+
+// `--slice TRAIT=VALUE`: a value on the trait's grid.
+std::optional<analysis::Slice> parse_slice(const Analysis& a, const analysis::Grid& grid, const std::string& text) {
+    const std::string flag = "--slice " + text;
+    const auto eq = text.find('=');
+    if (eq == std::string::npos) {
+        fmt::print(stderr, "{}: error: expected TRAIT=VALUE\n", flag);
+        return std::nullopt;
+    }
+    const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
+    const graph::GovernorProgram& p = a.program();
+    std::uint32_t t = 0;
+    while (t < p.traits.size() && p.traits[t].name != name) ++t;
+    if (t == p.traits.size()) {
+        fmt::print(stderr, "{}: error: the policy has no trait `{}`; it has {}\n", flag, name, trait_names(p));
+        return std::nullopt;
+    }
+    const auto x = number(value);
+    if (!x) {
+        fmt::print(stderr, "{}: error: expected a number for trait `{}`, found `{}`\n", flag, name, value);
+        return std::nullopt;
+    }
+    const auto index = analysis::grid_index(grid, t, *x);
+    if (!index) {
+        const std::vector<double>& v = grid.values[t];
+        fmt::print(stderr, "{}: error: {} is not on the grid of `{}`: {}\n", flag, value, name,
+                   render::grid_values_text(v, grid.step));
+        return std::nullopt;
+    }
+    return analysis::Slice{t, *index};
+}
+
+// A progress line on stderr, only on a terminal and only once the sweep has run for a second.
+class ProgressBar {
+public:
+    explicit ProgressBar(std::size_t total) : total_(total), on_(isatty(STDERR_FILENO) == 1), start_(Clock::now()) {}
+    ~ProgressBar() {
+        if (drawn_) fmt::print(stderr, "\r\033[K");
+    }
+    void update(std::size_t done) {
+        if (!on_) return;
+        const auto now = Clock::now();
+        if (now - start_ < std::chrono::seconds(1) || (drawn_ && now - last_ < std::chrono::milliseconds(100))) return;
+        last_ = now;
+        drawn_ = true;
+        const double seconds = std::chrono::duration<double>(now - start_).count();
+        fmt::print(stderr, "\r{}\033[K", render::progress_line(done, total_, seconds));
+        std::fflush(stderr);
+    }
+
+private:
+    using Clock = std::chrono::steady_clock;
+    std::size_t total_;
+    bool on_;
+    bool drawn_ = false;
+    Clock::time_point start_, last_;
+};
+
+}  // namespace
+
+int run_sweep(const Common& common, const SweepOptions& o) {
+    // The flags that need no program first: a typo should not wait for a load.
+    if (o.step.empty()) {
+        fmt::print(stderr, "ethos sweep: error: give the grid's step with --step S, e.g. --step 0.1\n");
+        return bad_input;
+    }
+    const auto step = number(o.step);
+    if (!step || !(*step > 0)) {
+        fmt::print(stderr, "--step {}: error: expected a number greater than 0\n", o.step);
+        return bad_input;
+    }
+    const auto jobs = whole(o.jobs);
+    if (!jobs || *jobs < 1 || *jobs > max_jobs) {
+        fmt::print(stderr, "--jobs {}: error: expected a number of threads from 1 to {}\n", o.jobs, max_jobs);
+        return bad_input;
+    }
+    std::uint64_t shard = 1, shards = 1;
+    if (!o.shard.empty()) {
+        const auto slash = o.shard.find('/');
+        const auto i = slash == std::string::npos ? std::nullopt : whole(o.shard.substr(0, slash));
+        const auto n = slash == std::string::npos ? std::nullopt : whole(o.shard.substr(slash + 1));
+        if (!i || !n || *i < 1 || *i > *n) {
+            fmt::print(stderr, "--shard {}: error: expected i/n with 1 <= i <= n, e.g. --shard 2/4\n", o.shard);
+            return bad_input;
+        }
+        shard = *i;
+        shards = *n;
+    }
+
+    int exit = ok;
+    auto a = open_analysis(common, o.analysis, exit);
+    if (!a) return exit;
+    const graph::GovernorProgram& program = a->program();
+    const graph::RunProgram& run = a->session->run;
+    auto made = analysis::make_grid(program.traits, a->space, *step);
+    if (!made) {
+        fmt::print(stderr, "--step {}: error: {}\n", o.step, made.error().message);
+        return bad_input;
+    }
+    const analysis::Grid grid = std::move(made).value();
+
+    std::vector<std::uint32_t> scenarios;
+    const auto add = [&](std::uint32_t s) {
+        if (std::find(scenarios.begin(), scenarios.end(), s) == scenarios.end()) scenarios.push_back(s);
+    };
+    for (const std::string& name : o.scenarios) {
+        const auto s = scenario_named(*a, name, "--scenario " + name);
+        if (!s) return bad_input;
+        add(*s);
+    }
+    if (o.scenarios.empty()) {
+        for (const graph::TableDesc& t : run.tables)
+            for (std::uint32_t s : t.scenarios) add(s);
+        if (run.tables.empty())
+            for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) add(s);
+    }
+
+    std::vector<analysis::Slice> slices;
+    for (const std::string& text : o.slices) {
+        const auto slice = parse_slice(*a, grid, text);
+        if (!slice) return bad_input;
+        if (std::find(slices.begin(), slices.end(), *slice) == slices.end()) slices.push_back(*slice);
+    }
+    if (slices.empty()) slices = analysis::default_slices(grid);
+
+    if (!a->catalogue) {
+        fmt::print(
+            stderr,
+            "{}: error: the program declares no catalogue of behaviours (or several: choose one with --catalogue)\n",
+            o.analysis.file);
+        return bad_input;
+    }
+    const check::CatalogueInfo& catalogue = a->catalogue->info;
+    const analysis::Span span = analysis::shard(grid.size(), shard, shards);
+    if (!o.svg_dir.empty() && span.size() != grid.size()) {
+        fmt::print(stderr, "--svg {}: error: a heat map needs the whole grid; sweep without --shard to draw them\n",
+                   o.svg_dir);
+        return bad_input;
+    }
+
+    // The outputs are opened before the sweep, which can be long; the folder first, as the CSV may go
+    // into it.
+    if (!o.svg_dir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(o.svg_dir, ec);
+        if (!std::filesystem::is_directory(o.svg_dir, ec)) {
+            fmt::print(stderr, "--svg {}: error: cannot create the folder\n", o.svg_dir);
+            return bad_input;
+        }
+    }
+    std::ofstream csv_file;
+    if (!o.csv.empty()) {
+        csv_file.open(o.csv, std::ios::binary);
+        if (!csv_file) {
+            fmt::print(stderr, "--csv {}: error: cannot write the file\n", o.csv);
+            return bad_input;
+        }
+    }
+    const bool csv_to_stdout = o.csv.empty() && o.svg_dir.empty();
+    const auto emit = [&](const std::string& text) {
+        if (csv_to_stdout)
+            std::fwrite(text.data(), 1, text.size(), stdout);
+        else if (!o.csv.empty())
+            csv_file.write(text.data(), static_cast<std::streamsize>(text.size()));
+    };
+
+    std::vector<std::string> trait_names_list, scenario_names;
+    for (const graph::TraitDesc& t : program.traits) trait_names_list.push_back(t.name);
+    for (std::uint32_t s : scenarios) scenario_names.push_back(run.scenarios[s].name);
+
+    // Exact: one exploration per scenario, looked up. Naive: one governor and interpreter per
+    // thread (a governor's retriever is not thread-safe); the run program is shared, read-only.
+    std::vector<analysis::Painter> painters;
+    std::vector<std::unique_ptr<governor::Governor>> governors;
+    std::vector<std::unique_ptr<scenario::Interpreter>> interpreters;
+    std::vector<scenario::Interpreter*> workers;
+    std::size_t runs = 0;
+    if (!o.naive) {
+        for (std::uint32_t s : scenarios) {
+            const analysis::Exploration* ex = a->exploration(s);
+            if (!ex) return bad_input;
+            runs += ex->runs;
+            painters.emplace_back(grid, *ex, catalogue, program.traits);
+        }
+    } else {
+        workers.push_back(a->interpreter.get());
+        const std::optional<std::string> kb = o.analysis.kb.empty() ? std::nullopt : std::optional(o.analysis.kb);
+        for (unsigned w = 1; w < *jobs; ++w) {
+            governors.push_back(
+                std::make_unique<governor::Governor>(program, kb, kb::Method::kd_tree, &a->session->sources));
+            interpreters.push_back(std::make_unique<scenario::Interpreter>(run, *governors.back()));
+            workers.push_back(interpreters.back().get());
+        }
+        runs = span.size() * scenarios.size();
+    }
+    const analysis::Filler filler = [&](std::size_t s, analysis::Span part, std::span<analysis::Behaviour> out,
+                                        unsigned worker) -> std::optional<Error> {
+        if (o.naive) {
+            analysis::run_each(grid, part, scenarios[s], *workers[worker], program, catalogue, out);
+            return std::nullopt;
+        }
+        if (auto error = painters[s].paint(part, out)) return Error{scenario_names[s] + ": " + error->message};
+        return std::nullopt;
+    };
+
+    // The heat maps' cells are picked from the blocks as they pass.
+    struct Map {
+        analysis::Frame frame;
+        std::vector<std::size_t> characters;
+        std::vector<std::vector<analysis::Behaviour>> cells;  // per scenario
+    };
+    std::vector<Map> maps;
+    if (!o.svg_dir.empty())
+        for (const analysis::Slice& slice : slices) {
+            Map m{analysis::frame_of(grid, slice), {}, {}};
+            m.characters = analysis::frame_characters(grid, m.frame);
+            m.cells.assign(scenarios.size(), std::vector<analysis::Behaviour>(m.characters.size()));
+            maps.push_back(std::move(m));
+        }
+
+    if (shard == 1) emit(render::atlas_csv_header(trait_names_list, scenario_names));
+    std::vector<std::map<analysis::Behaviour, std::size_t>> counts(scenarios.size());
+    ProgressBar bar(span.size() * scenarios.size());
+    std::vector<analysis::Behaviour> marks;
+    for (std::size_t from = span.begin; from < span.end; from += block) {
+        const analysis::Span part{from, std::min(span.end, from + block)};
+        const std::size_t before = (from - span.begin) * scenarios.size();
+        auto error = analysis::fill(part, scenarios.size(), static_cast<unsigned>(*jobs), o.naive ? 4 : 4096, filler,
+                                    marks, [&](std::size_t done) { bar.update(before + done); });
+        if (error) {
+            fmt::print(stderr, "ethos sweep: internal error: {}\n", error->message);
+            return internal;
+        }
+        for (std::size_t s = 0; s < scenarios.size(); ++s) {
+            // Neighbours mostly agree: count runs of equal behaviours, not each one.
+            const analysis::Behaviour* run_of = &marks[s * part.size()];
+            std::size_t length = 0;
+            for (std::size_t i = 0; i < part.size(); ++i) {
+                const analysis::Behaviour& b = marks[s * part.size() + i];
+                if (!(b == *run_of)) {
+                    counts[s][*run_of] += length;
+                    run_of = &b;
+                    length = 0;
+                }
+                ++length;
+            }
+            if (length) counts[s][*run_of] += length;
+        }
+        for (Map& m : maps)
+            for (std::size_t c = 0; c < m.characters.size(); ++c)
+                if (m.characters[c] >= part.begin && m.characters[c] < part.end)
+                    for (std::size_t s = 0; s < scenarios.size(); ++s)
+                        m.cells[s][c] = marks[s * part.size() + (m.characters[c] - part.begin)];
+        emit(render::atlas_csv_rows(grid, part, scenarios.size(), marks));
+    }
+
+    std::vector<std::string> wrote;
+    if (!o.csv.empty()) {
+        csv_file.close();
+        if (!csv_file) {
+            fmt::print(stderr, "--csv {}: error: cannot write the file\n", o.csv);
+            return bad_input;
+        }
+        wrote.push_back(o.csv);
+    }
+    if (!o.svg_dir.empty()) {
+        std::size_t files = 0;
+        for (std::size_t s = 0; s < scenarios.size(); ++s)
+            for (const Map& m : maps) {
+                render::HeatMap view{scenario_names[s],
+                                     run.scenarios[scenarios[s]].doc,
+                                     a->catalogue->name,
+                                     &catalogue,
+                                     trait_names_list,
+                                     &grid,
+                                     m.frame,
+                                     m.cells[s]};
+                const std::string name =
+                    render::heat_map_file(scenario_names[s], trait_names_list, grid, m.frame.slice);
+                if (!write_file((std::filesystem::path(o.svg_dir) / name).string(), render::atlas_svg(view), "--svg"))
+                    return bad_input;
+                ++files;
+            }
+        wrote.push_back(fmt::format("{} heat map{} into {}", files, files == 1 ? "" : "s", o.svg_dir));
+    }
+    if (csv_to_stdout) return ok;
+    render::SweepSummary summary{trait_names_list,   &grid,          span,   shard, shards, o.naive, runs,
+                                 a->catalogue->name, scenario_names, counts, wrote};
+    fmt::print("{}", render::sweep_summary(summary));
+    return ok;
+}
+
+}  // namespace ethos::cli

@@ -1,0 +1,189 @@
+#include "engine/analysis/lint.hpp"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "engine/graph/evaluator.hpp"
+
+namespace ethos::analysis {
+
+namespace {
+
+// Every decision of every run, once per run; runs share their first decisions, so a decision
+// point (scenario, step) may repeat with the same or a different blackboard.
+template <typename F>
+void each_decision(const std::vector<Exploration>& explorations, F&& f) {
+    for (const Exploration& ex : explorations)
+        for (const Leaf& leaf : ex.leaves)
+            for (const scenario::DecisionRecord& d : leaf.trace.decisions) f(ex.scenario, leaf, d);
+}
+
+std::vector<double> traits_of(const scenario::Trace& trace) {
+    std::vector<double> out;
+    for (const auto& [name, value] : trace.traits) out.push_back(value);
+    return out;
+}
+
+void rules_never_fired(const LintInput& in, std::vector<Finding>& out) {
+    const auto& rules = in.program.rules;
+    std::vector<bool> fired(rules.size(), false);
+    each_decision(in.explorations, [&](std::uint32_t, const Leaf&, const scenario::DecisionRecord& d) {
+        for (const governor::CandidateReport& c : d.decision.candidates)
+            for (std::int64_t id : c.rules_broken)
+                for (std::size_t r = 0; r < rules.size(); ++r)
+                    if (rules[r].id == id) fired[r] = true;
+    });
+    // For a rule that never fired: whether its condition ever held, i.e. whether only complying
+    // candidates were proposed when it did, or it never applied at all.
+    graph::Evaluator eval(in.program);
+    std::vector<std::set<Site>> held(rules.size());
+    each_decision(in.explorations, [&](std::uint32_t scenario, const Leaf& leaf, const scenario::DecisionRecord& d) {
+        eval.begin_decision(d.blackboard, traits_of(leaf.trace));
+        for (const governor::CandidateReport& c : d.decision.candidates) {
+            eval.begin_candidate(c.behaviour);
+            for (std::size_t r = 0; r < rules.size(); ++r) {
+                if (fired[r]) continue;
+                bool when = true;
+                if (rules[r].when != graph::no_node) {
+                    const graph::Value v = eval.eval(rules[r].when);
+                    when = !eval.fault() && v.boolean;
+                    eval.clear_fault();
+                }
+                if (when) held[r].insert({scenario, d.step});
+            }
+        }
+    });
+    for (std::size_t r = 0; r < rules.size(); ++r) {
+        if (fired[r]) continue;
+        RuleNeverFires f{static_cast<std::uint32_t>(r), held[r].size(), std::nullopt};
+        if (!held[r].empty()) f.first_hold = *held[r].begin();
+        out.emplace_back(f);
+    }
+}
+
+void never_recommended(const LintInput& in, std::vector<Finding>& out) {
+    for (std::uint32_t b = 0; b < in.log.proposed.size(); ++b)
+        if (!in.log.proposed[b].empty() && !in.log.recommended[b])
+            out.emplace_back(NeverRecommended{b, in.log.proposed[b].size(), in.log.proposed[b].front()});
+}
+
+void coverage_holes(const LintInput& in, double limit, std::vector<Finding>& out) {
+    if (!in.cases) return;
+    // Runs repeat their shared decisions: one finding per distinct query outcome, in site order.
+    std::map<std::tuple<Site, std::uint32_t, double, std::size_t>, CoverageHole> holes;
+    each_decision(in.explorations, [&](std::uint32_t scenario, const Leaf&, const scenario::DecisionRecord& d) {
+        for (const governor::CandidateReport& c : d.decision.candidates) {
+            // A candidate that failed before the case base was consulted made no query.
+            if (c.fault && c.kb.neighbours.empty()) continue;
+            CoverageHole h{{scenario, d.step}, c.behaviour, std::nullopt, std::nullopt};
+            if (!c.kb.neighbours.empty()) {
+                if (!(c.kb.neighbours.front().distance > limit)) continue;
+                h.distance = c.kb.neighbours.front().distance;
+                h.nearest = c.kb.neighbours.front().index;
+            }
+            // No eligible case sorts after every distance.
+            holes.emplace(std::tuple{h.at, c.behaviour, h.distance.value_or(1e308), h.nearest.value_or(0)}, h);
+        }
+    });
+    for (const auto& [key, h] : holes) out.emplace_back(h);
+}
+
+// Two cases are the same to the retriever when every feature it compares has the same value.
+bool same_features(const kb::CaseBase& base, const kb::Case& a, const kb::Case& b) {
+    for (std::size_t f = 0; f < base.schema.features.size(); ++f) {
+        if (base.schema.features[f].kind == kb::Kind::ignored) continue;
+        const kb::Value &x = a.features[f], &y = b.features[f];
+        if (x.tag != y.tag) return false;
+        if (x.tag == kb::Value::Tag::number && !(x.number == y.number)) return false;
+        if (x.tag == kb::Value::Tag::text && x.text != y.text) return false;
+    }
+    return true;
+}
+
+void contradictory_cases(const LintInput& in, std::vector<Finding>& out) {
+    if (!in.cases) return;
+    const auto& cases = in.cases->cases;
+    for (std::size_t i = 0; i < cases.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (cases[j].label != cases[i].label && same_features(*in.cases, cases[j], cases[i])) {
+                out.emplace_back(ContradictoryCases{j, i});
+                break;
+            }
+}
+
+// The characters a hair from another behaviour: along each trait (the others kept), the nearest
+// point within the margin, below and above, whose leaf has another timeline.
+void near_breakpoints(const LintInput& in, double margin, std::vector<Finding>& out) {
+    const auto& traits = in.program.traits;
+    for (std::uint32_t ch = 0; ch < in.program.characters.size(); ++ch) {
+        std::vector<double> point = in.program.characters[ch].traits;
+        if (!in.space.contains(point)) continue;   // a trait of it was fixed at another value
+        for (const Exploration& ex : in.explorations) {
+            std::vector<double> at = point;
+            for (std::size_t t = 0; t < traits.size(); ++t)   // the scenario's own settings
+                if (ex.space.traits[t].lo.value == ex.space.traits[t].hi.value) at[t] = ex.space.traits[t].lo.value;
+            const Leaf* home = nullptr;
+            for (const Leaf& leaf : ex.leaves)
+                for (const Box& b : leaf.region)
+                    if (b.contains(at)) home = &leaf;
+            if (!home) continue;
+            for (std::uint32_t t = 0; t < traits.size(); ++t) {
+                if (ex.space.traits[t].lo.value == ex.space.traits[t].hi.value) continue;
+                const double x = at[t];
+                // The nearest other-timeline bound below and above: (gap, bound, leaf).
+                std::optional<std::tuple<double, Bound, const Leaf*>> below, above;
+                for (const Leaf& leaf : ex.leaves) {
+                    if (leaf.timeline == home->timeline) continue;
+                    for (const Box& b : leaf.region) {
+                        bool others = true;
+                        for (std::size_t u = 0; u < traits.size() && others; ++u)
+                            if (u != t && !b.traits[u].contains(at[u])) others = false;
+                        if (!others) continue;
+                        const Interval& i = b.traits[t];
+                        if (i.hi.value < x && x - i.hi.value <= margin && (!below || x - i.hi.value < std::get<0>(*below)))
+                            below = std::tuple{x - i.hi.value, i.hi, &leaf};
+                        if (i.lo.value > x && i.lo.value - x <= margin && (!above || i.lo.value - x < std::get<0>(*above)))
+                            above = std::tuple{i.lo.value - x, i.lo, &leaf};
+                    }
+                }
+                if (below) {
+                    const auto& [gap, bound, leaf] = *below;
+                    out.emplace_back(NearBreakpoint{ch, ex.scenario, t, bound.value, bound.why, false, home->timeline, leaf->timeline});
+                }
+                if (above) {
+                    const auto& [gap, bound, leaf] = *above;
+                    out.emplace_back(NearBreakpoint{ch, ex.scenario, t, next_down(bound.value, traits[t].integer), bound.why, true,
+                                                    home->timeline, leaf->timeline});
+                }
+            }
+        }
+    }
+}
+
+}  // namespace
+
+RecommendationLog::RecommendationLog(std::size_t behaviours) : proposed(behaviours), recommended(behaviours, false) {}
+
+void RecommendationLog::record(std::uint32_t scenario, const scenario::DecisionRecord& at, const governor::Decision& cell) {
+    const Site site{scenario, at.step};
+    for (const governor::CandidateReport& c : cell.candidates) {
+        auto& sites = proposed[c.behaviour];
+        const auto it = std::lower_bound(sites.begin(), sites.end(), site);
+        if (it == sites.end() || *it != site) sites.insert(it, site);
+    }
+    for (std::uint32_t i : cell.recommended) recommended[cell.candidates[i].behaviour] = true;
+}
+
+std::vector<Finding> lint(const LintInput& in, const LintOptions& options) {
+    std::vector<Finding> out;
+    rules_never_fired(in, out);
+    never_recommended(in, out);
+    coverage_holes(in, options.distance, out);
+    contradictory_cases(in, out);
+    near_breakpoints(in, options.margin, out);
+    return out;
+}
+
+}  // namespace ethos::analysis

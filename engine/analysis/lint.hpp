@@ -1,0 +1,98 @@
+// `ethos lint`: what a policy never does in its scenarios, for any character, where its case base
+// is thin or contradicts itself, and which of its characters sit a hair from another behaviour.
+// Exact, like tuning: it reads the explorer's leaves (every character's run) and the decisions
+// of every cell the explorer rated, never a sample. Each finding keeps what it is about; the
+// renderer (render/lint.hpp) places it and words it.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <variant>
+#include <vector>
+
+#include "engine/analysis/explorer.hpp"
+#include "engine/knowledge/case_base.hpp"
+
+namespace ethos::analysis {
+
+struct LintOptions {
+    // L003: the retriever's distance (sum of the per-feature terms) beyond which a query has no
+    // case near it. 0.5 is half of one whole feature apart: a min-max feature across half its
+    // range, a standardised one half a standard deviation off, or a categorical value whose
+    // labels split a quarter differently.
+    double distance = 0.5;
+    // L005: how close to a breakpoint, in trait units, a character sits a hair from it.
+    double margin = 0.05;
+};
+
+// A decision point: the step of a scenario's runs.
+struct Site {
+    std::uint32_t scenario = 0;
+    std::int64_t step = 0;
+    friend auto operator<=>(const Site&, const Site&) = default;
+};
+
+// L001: no candidate breaks the rule at any decision of any run.
+struct RuleNeverFires {
+    std::uint32_t rule = 0;                  // index into GovernorProgram::rules
+    std::size_t holds = 0;                   // decision points where its condition held for a candidate
+    std::optional<Site> first_hold;
+};
+
+// L002: proposed, but at every decision some other candidate was more desirable, for every character.
+struct NeverRecommended {
+    std::uint32_t behaviour = 0;
+    std::size_t proposed = 0;                // decision points where it was a candidate
+    Site first;
+};
+
+// L003: a query with no case within LintOptions::distance.
+struct CoverageHole {
+    Site at;
+    std::uint32_t candidate = 0;             // behaviour
+    std::optional<double> distance;          // to the nearest case; none: no case is eligible
+    std::optional<std::size_t> nearest;      // index into CaseBase::cases
+};
+
+// L004: `second` has the same features as the earlier `first` and the opposite label.
+struct ContradictoryCases {
+    std::size_t first = 0, second = 0;       // indices into CaseBase::cases
+};
+
+// L005: moving one trait of a character by at most the margin changes a scenario's timeline.
+struct NearBreakpoint {
+    std::uint32_t character = 0;
+    std::uint32_t scenario = 0;
+    std::uint32_t trait = 0;
+    double breakpoint = 0;                   // the last value on the low side
+    std::int32_t why = no_reason;            // the constraint behind it
+    bool above = false;                      // the other behaviour lies above the character's value
+    std::vector<check::TimelineEntry> here, there;   // the character's timeline, and across
+};
+
+using Finding = std::variant<RuleNeverFires, NeverRecommended, CoverageHole, ContradictoryCases, NearBreakpoint>;
+
+// Which behaviours the cells of the explorations proposed and recommended: feed it every cell
+// (Explorer::explore's CellObserver) before linting.
+struct RecommendationLog {
+    explicit RecommendationLog(std::size_t behaviours);
+    void record(std::uint32_t scenario, const scenario::DecisionRecord& at, const governor::Decision& cell);
+
+    std::vector<std::vector<Site>> proposed;      // per behaviour, sorted, distinct
+    std::vector<bool> recommended;                // per behaviour
+};
+
+struct LintInput {
+    const graph::RunProgram& run;                 // its scenarios
+    const graph::GovernorProgram& program;
+    const kb::CaseBase* cases = nullptr;          // null: no case base loaded
+    const std::vector<Exploration>& explorations; // one per scenario explored, over `space`
+    const RecommendationLog& log;
+    const Box& space;                             // the characters explored
+};
+
+// Every finding, by code, each code in a fixed order (rule, behaviour, scenario and step, case
+// file line, character).
+std::vector<Finding> lint(const LintInput& in, const LintOptions& options);
+
+}  // namespace ethos::analysis

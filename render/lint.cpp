@@ -1,0 +1,192 @@
+#include "render/lint.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "render/region_text.hpp"
+
+namespace ethos::render {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+struct Placed {
+    std::string file;
+    std::uint32_t line = 0;
+    std::uint32_t column = 0;                 // 0: a case-file row, which has no column
+    std::string code;
+    std::string message;
+    ordered_json data;
+};
+
+std::string plural(std::size_t n, const char* one, const char* many) { return fmt::format("{} {}", n, n == 1 ? one : many); }
+
+Placed at(const LintView& v, Range r, const char* code) {
+    const LineCol lc = v.sources.file(r.file).line_col(r.begin);
+    return {v.sources.file(r.file).path(), lc.line, lc.column, code, {}, ordered_json::object()};
+}
+
+std::string scenarios_text(const graph::RunProgram& run) {
+    std::vector<std::string> names;
+    for (const graph::ScenarioDesc& s : run.scenarios) names.push_back(fmt::format("`{}`", s.name));
+    return names.size() == 1 ? "scenario " + names[0] : fmt::format("scenarios {}", fmt::join(names, ", "));
+}
+
+std::string site_text(const analysis::Site& s, const graph::RunProgram& run) {
+    return fmt::format("step {} of `{}`", s.step, run.scenarios[s.scenario].name);
+}
+
+Placed rule_finding(const LintView& v, const analysis::RuleNeverFires& f) {
+    const graph::RuleDesc& rule = v.program.rules[f.rule];
+    Placed p = at(v, rule.range, "L001");
+    if (!f.first_hold)
+        p.message = fmt::format("rule {} never fires: its condition holds at no decision of the {}, for any character", rule.id,
+                                scenarios_text(v.run));
+    else
+        p.message = fmt::format("rule {} never fires: its condition holds at {} of the {} (first at {}), but only candidates that "
+                                "comply with it are proposed there, for any character",
+                                rule.id, plural(f.holds, "decision point", "decision points"), scenarios_text(v.run),
+                                site_text(*f.first_hold, v.run));
+    p.data = {{"rule", rule.id}, {"condition_holds", f.holds}};
+    return p;
+}
+
+Placed behaviour_finding(const LintView& v, const analysis::NeverRecommended& f) {
+    Placed p = at(v, v.program.behaviour_ranges[f.behaviour], "L002");
+    p.message = fmt::format("behaviour `{}` is never recommended: it is a candidate at {} of the {} (first at {}), and at every one "
+                            "another candidate is more desirable, for every character",
+                            v.program.behaviours[f.behaviour], plural(f.proposed, "decision point", "decision points"),
+                            scenarios_text(v.run), site_text(f.first, v.run));
+    p.data = {{"behaviour", v.program.behaviours[f.behaviour]}, {"proposed", f.proposed}};
+    return p;
+}
+
+Placed hole_finding(const LintView& v, const analysis::CoverageHole& f) {
+    Placed p = at(v, v.program.knowledge.range, "L003");
+    const std::string query = fmt::format("the query for `{}` at {}", v.program.behaviours[f.candidate], site_text(f.at, v.run));
+    p.data = {{"scenario", v.run.scenarios[f.at.scenario].name}, {"step", f.at.step}, {"candidate", v.program.behaviours[f.candidate]},
+              {"limit", v.options.distance}};
+    if (!f.distance) {
+        const auto& schema = v.cases->schema;
+        const std::string partition =
+            schema.partition ? fmt::format(" the query's `{}` and", schema.features[*schema.partition].name) : std::string();
+        p.message = fmt::format("knowledge `{}` has no case eligible for {}: none has{} a value for every feature the query has",
+                                v.program.knowledge.name, query, partition);
+        p.data["distance"] = nullptr;
+        p.data["nearest_case"] = nullptr;
+        return p;
+    }
+    const kb::Case& nearest = v.cases->cases[*f.nearest];
+    p.message = fmt::format("knowledge `{}` has no case within {} of {}: the nearest, case {} ({}:{}), is at distance {}",
+                            v.program.knowledge.name, number_text(v.options.distance), query, nearest.id, v.cases->path, nearest.line,
+                            number_text(*f.distance));
+    p.data["distance"] = *f.distance;
+    p.data["nearest_case"] = nearest.id;
+    return p;
+}
+
+Placed cases_finding(const LintView& v, const analysis::ContradictoryCases& f) {
+    const kb::Case& first = v.cases->cases[f.first];
+    const kb::Case& second = v.cases->cases[f.second];
+    Placed p{v.cases->path, second.line, 0, "L004", {}, ordered_json::object()};
+    p.message = fmt::format("case {} contradicts case {} (line {}): the same value in every feature the distance compares, but "
+                            "label {} against {}",
+                            second.id, first.id, first.line, second.label, first.label);
+    p.data = {{"case", second.id}, {"label", second.label}, {"first_case", first.id}, {"first_line", first.line}, {"first_label", first.label}};
+    return p;
+}
+
+// `behaviour 7` when the catalogue names the timeline, else the timeline itself; both timelines
+// when the catalogue gives them one name.
+std::pair<std::string, std::string> behaviours_text(const LintView& v, const analysis::NearBreakpoint& f) {
+    std::optional<std::int64_t> here, there;
+    if (v.catalogue) {
+        here = check::match_catalogue(*v.catalogue, f.here);
+        there = check::match_catalogue(*v.catalogue, f.there);
+    }
+    if (here && there && *here == *there) here = there = std::nullopt;
+    auto name = [](const std::optional<std::int64_t>& id, const std::vector<check::TimelineEntry>& timeline) {
+        return id ? fmt::format("behaviour {}", *id) : fmt::format("timeline `{}`", check::timeline_text(timeline));
+    };
+    return {name(here, f.here), name(there, f.there)};
+}
+
+Placed breakpoint_finding(const LintView& v, const analysis::NearBreakpoint& f) {
+    const graph::CharacterDesc& ch = v.program.characters[f.character];
+    const graph::TraitDesc& trait = v.program.traits[f.trait];
+    Placed p = at(v, ch.range, "L005");
+    const double x = ch.traits[f.trait];
+    const double other = f.above ? analysis::next_up(f.breakpoint, trait.integer) : f.breakpoint;
+    const bool on = other == (f.above ? analysis::next_up(x, trait.integer) : analysis::next_down(x, trait.integer));
+    // The other side: above the breakpoint, or at it and below.
+    const std::string across = f.above ? bound_text({other, f.why}, false, f.trait, v.program.traits)
+                                       : bound_text({f.breakpoint, f.why}, true, f.trait, v.program.traits);
+    const auto [here, there] = behaviours_text(v, f);
+    const std::string& scenario = v.run.scenarios[f.scenario].name;
+    p.message = fmt::format("character `{}` sits {} a breakpoint of `{}`: {} {} gives {}, {} gives {}", ch.name,
+                            on ? "on" : fmt::format("within {} of", number_text(v.options.margin)), scenario, trait.name,
+                            number_text(x), here, across, there);
+    if (f.why != analysis::no_reason)
+        p.message += "; " + bound_reason(v.constraints[static_cast<std::size_t>(f.why)], f.above, v.run, v.program) +
+                     fmt::format(" at {} {}", trait.name, number_text(x));
+    p.data = {{"character", ch.name}, {"scenario", scenario}, {"trait", trait.name}, {"value", x}, {"breakpoint", f.breakpoint},
+              {"side", f.above ? "above" : "below"}, {"on", on}, {"behaviour", here}, {"across", there},
+              {"timeline", check::timeline_text(f.here)}, {"across_timeline", check::timeline_text(f.there)}};
+    return p;
+}
+
+std::vector<Placed> placed(const LintView& v) {
+    std::vector<Placed> out;
+    for (const analysis::Finding& f : v.findings)
+        out.push_back(std::visit(
+            [&](const auto& x) {
+                using T = std::decay_t<decltype(x)>;
+                if constexpr (std::is_same_v<T, analysis::RuleNeverFires>) return rule_finding(v, x);
+                else if constexpr (std::is_same_v<T, analysis::NeverRecommended>) return behaviour_finding(v, x);
+                else if constexpr (std::is_same_v<T, analysis::CoverageHole>) return hole_finding(v, x);
+                else if constexpr (std::is_same_v<T, analysis::ContradictoryCases>) return cases_finding(v, x);
+                else return breakpoint_finding(v, x);
+            },
+            f));
+    // Stable: findings at one place keep the engine's order (scenario, step, candidate).
+    std::stable_sort(out.begin(), out.end(), [](const Placed& a, const Placed& b) {
+        return std::tie(a.file, a.line, a.column, a.code) < std::tie(b.file, b.line, b.column, b.code);
+    });
+    return out;
+}
+
+}  // namespace
+
+std::string lint_text(const LintView& v) {
+    std::string out;
+    const std::vector<Placed> all = placed(v);
+    for (const Placed& p : all)
+        out += p.column ? fmt::format("{}:{}:{}: warning[{}]: {}\n", p.file, p.line, p.column, p.code, p.message)
+                        : fmt::format("{}:{}: warning[{}]: {}\n", p.file, p.line, p.code, p.message);
+    if (!all.empty()) out += plural(all.size(), "warning\n", "warnings\n");
+    return out;
+}
+
+ordered_json lint_json(const LintView& v) {
+    ordered_json findings = ordered_json::array();
+    for (const Placed& p : placed(v)) {
+        ordered_json j;
+        j["code"] = p.code;
+        j["file"] = p.file;
+        j["line"] = p.line;
+        j["column"] = p.column ? ordered_json(p.column) : ordered_json(nullptr);
+        j["message"] = p.message;
+        j["data"] = p.data;
+        findings.push_back(j);
+    }
+    ordered_json out;
+    out["schema"] = "ethos-lint/1";
+    out["distance"] = v.options.distance;
+    out["margin"] = v.options.margin;
+    out["findings"] = findings;
+    return out;
+}
+
+}  // namespace ethos::render

@@ -1,0 +1,29 @@
+// The findings of `ethos lint` as text (`file:line:col: warning[L00n]: message`, a case-file row
+// as `file:line:`) and as JSON, sorted by where they are, then by code.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/lint.hpp"
+#include "grammar/source.hpp"
+
+namespace ethos::render {
+
+struct LintView {
+    const std::vector<analysis::Finding>& findings;
+    const std::vector<analysis::Constraint>& constraints;
+    const graph::RunProgram& run;
+    const graph::GovernorProgram& program;
+    const kb::CaseBase* cases;                  // may be null when there are no case findings
+    const check::CatalogueInfo* catalogue;      // for naming behaviour ids; may be null
+    const SourceSet& sources;
+    const analysis::LintOptions& options;
+};
+
+// One line per finding, then `N warnings`; nothing at all without findings.
+std::string lint_text(const LintView& v);
+nlohmann::ordered_json lint_json(const LintView& v);
+
+}  // namespace ethos::render
