@@ -10,6 +10,7 @@
 
 #include "render/atlas_csv.hpp"
 #include "render/run_text.hpp"
+#include "render/svg.hpp"
 
 namespace ethos::render {
 
@@ -18,7 +19,7 @@ namespace {
 using I = std::int64_t;
 
 constexpr I pad_x = 20;
-constexpr I char_w_16 = 10, char_w_12 = 7, char_w_11 = 6;  // estimated advances, as in run_svg
+using svg::char_w_16, svg::char_w_12, svg::char_w_11;
 constexpr std::size_t legend_chars = 100;                  // a legend text wraps here
 
 constexpr const char* ink = "#222222";
@@ -30,33 +31,9 @@ constexpr const char* palette[] = {"#4c72b0", "#dd8452", "#55a868", "#c44e52", "
 constexpr const char* unmatched_colour = "#d9d9d9";
 constexpr const char* fault_colour = "#111111";
 
-std::string esc(std::string_view s) {
-    std::string out;
-    for (char c : one_line(s)) {
-        switch (c) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            case '\'':
-                out += "&apos;";
-                break;
-            default:
-                out += c;
-        }
-    }
-    return out;
-}
+using svg::width_of;
 
-I width_of(std::string_view s, I char_w) { return static_cast<I>(text_width(s)) * char_w; }
+std::string esc(std::string_view s) { return svg::escape(s); }
 
 std::string text(I x, I y, std::string_view s, I size, const char* fill, std::string_view extra = {}) {
     return fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\" fill=\"{}\"{}>{}</text>\n", x, y, size, fill, extra,
@@ -249,16 +226,7 @@ std::string atlas_svg(const HeatMap& m) {
     }
     const I height = ly + 20;
 
-    std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    out += fmt::format(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
-        "font-family=\"sans-serif\">\n",
-        width, height);
-    out += fmt::format("<title>{}</title>\n", esc(title));
-    out += fmt::format("<rect x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>\n", width, height);
-    out += body;
-    out += "</svg>\n";
-    return out;
+    return svg::document(width, height, title, body);
 }
 
 }  // namespace ethos::render

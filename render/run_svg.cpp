@@ -9,14 +9,14 @@
 #include <vector>
 
 #include "render/run_text.hpp"
+#include "render/svg.hpp"
 
 namespace ethos::render {
 namespace {
 
 using I = std::int64_t;
 
-// Estimated advance of one character of sans-serif, by font size (integers keep the output fixed).
-constexpr I char_w_16 = 10, char_w_12 = 7, char_w_11 = 6;
+using svg::char_w_16, svg::char_w_12, svg::char_w_11;
 constexpr I chip_h = 16;        // a behaviour code's box
 constexpr I row_h = 20;         // a box and the gap below it
 constexpr I label_chars = 18;   // message labels are shortened to this many characters
@@ -33,23 +33,9 @@ constexpr const char* recommended_colour = "#55a868";
 constexpr const char* candidate_text = "#2f6b3f";
 constexpr const char* fault_colour = "#c44e52";
 
-// Text and attribute values: valid UTF-8 without control characters, the five XML specials escaped.
-std::string esc(std::string_view s) {
-    std::string out;
-    for (char c : one_line(s)) {
-        switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&apos;"; break;
-            default: out += c;
-        }
-    }
-    return out;
-}
+using svg::width_of;
 
-I width_of(std::string_view s, I char_w) { return static_cast<I>(text_width(s)) * char_w; }
+std::string esc(std::string_view s) { return svg::escape(s); }
 
 enum class LaneKind { messages, executed, recommended };
 
@@ -329,16 +315,7 @@ std::string run_svg(const scenario::Trace& t, const graph::GovernorProgram& p) {
     }
     const I height = ly + 18;
 
-    std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    out += fmt::format(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
-        "font-family=\"sans-serif\">\n",
-        width, height);
-    out += fmt::format("<title>{}</title>\n", esc(title));
-    out += fmt::format("<rect x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>\n", width, height);
-    out += svg.out;
-    out += "</svg>\n";
-    return out;
+    return svg::document(width, height, title, svg.out);
 }
 
 }  // namespace ethos::render
