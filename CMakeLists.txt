@@ -11,6 +11,7 @@ endif()
 
 option(ETHOS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ETHOS_BUILD_TESTS "Build the test suite" ON)
+option(ETHOS_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; see tools/fuzz)" OFF)
 
 find_package(pegtl 3.2.7 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
@@ -31,6 +32,9 @@ add_subdirectory(engine)
 add_subdirectory(render)
 add_subdirectory(cli)
 add_subdirectory(bench)
+if(ETHOS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(ETHOS_BUILD_TESTS)
   enable_testing()

@@ -156,7 +156,8 @@ std::string render_json(const std::vector<Diagnostic>& ds, const SourceSet& sour
         }
         all.push_back(j);
     }
-    return all.dump(2) + "\n";
+    // A file name need not be UTF-8 (and a message quotes it): its bad bytes become U+FFFD.
+    return all.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace ethos

@@ -13,6 +13,7 @@ add_executable(ethos_tests
   numerics_test.cpp
   render_test.cpp
   scenario_test.cpp
+  fuzz_regressions_test.cpp
   tuning_test.cpp
   atlas_test.cpp
   lint_test.cpp

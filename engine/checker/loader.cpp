@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <fmt/ranges.h>
 #include <fstream>
-#include <sstream>
 #include <system_error>
 
 #include "engine/checker/program.hpp"
@@ -16,8 +15,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Reads a whole file; on failure says why in words a person can act on.
-std::optional<std::string> read_file(const fs::path& path, std::string& why) {
+// Reads a whole file; on failure says why in words a person can act on. An import must name a
+// regular file (a device or a pipe could block or never end); a root file named on the command
+// line may be a pipe (`ethos check /dev/stdin`). Either way at most max_file_bytes are read.
+std::optional<std::string> read_file(const fs::path& path, std::string& why, bool regular_only) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) {
         why = "it is a directory, not a file";
@@ -25,6 +26,10 @@ std::optional<std::string> read_file(const fs::path& path, std::string& why) {
     }
     if (!fs::exists(path, ec)) {
         why = "no such file";
+        return std::nullopt;
+    }
+    if (regular_only && !fs::is_regular_file(path, ec)) {
+        why = "it is not a regular file";
         return std::nullopt;
     }
     const auto size = fs::file_size(path, ec);
@@ -37,9 +42,16 @@ std::optional<std::string> read_file(const fs::path& path, std::string& why) {
         why = "it cannot be opened for reading";
         return std::nullopt;
     }
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
+    std::string text;
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+        text.append(chunk, static_cast<std::size_t>(in.gcount()));
+        if (text.size() > max_file_bytes) {
+            why = fmt::format("it is longer than the limit of {} bytes (4 MiB)", max_file_bytes);
+            return std::nullopt;
+        }
+    }
+    return text;
 }
 
 class Loader {
@@ -49,7 +61,7 @@ public:
 
     Program run(const std::string& root_path) {
         std::string why;
-        auto text = read_file(root_path, why);
+        auto text = read_file(root_path, why, false);
         if (!text) {
             diags_.file_error("E0200", root_path, fmt::format("cannot read `{}`: {}", root_path, why));
             return std::move(program_);
@@ -130,7 +142,7 @@ private:
             return std::nullopt;
         }
         std::string why;
-        auto text = read_file(target, why);
+        auto text = read_file(target, why, true);
         if (!text) {
             diags_.error("E0201", where, fmt::format("cannot read `{}`: {}", target.lexically_normal().string(), why));
             return std::nullopt;

@@ -1,6 +1,7 @@
 #include "engine/governor/request.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -10,6 +11,26 @@ namespace {
 using graph::InputType;
 using graph::Value;
 using nlohmann::json;
+
+// A value as an error message shows it: its JSON text, cut after 120 bytes. json::dump recurses
+// once per level, so a value nested deeper than 64 levels (a hostile input can nest a million)
+// is named, not printed.
+std::string shown(const json& j) {
+    constexpr std::size_t max_depth = 64, max_bytes = 120;
+    std::vector<std::pair<const json*, std::size_t>> todo{{&j, 0}};
+    while (!todo.empty()) {
+        const auto [v, depth] = todo.back();
+        todo.pop_back();
+        if (depth > max_depth) return fmt::format("a value nested more than {} levels deep", max_depth);
+        if (v->is_structured())
+            for (const json& child : *v) todo.emplace_back(&child, depth + 1);
+    }
+    std::string text = j.dump();
+    if (text.size() <= max_bytes) return text;
+    std::size_t cut = max_bytes;
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 sequence
+    return text.substr(0, cut) + "…";
+}
 
 class Decoder {
 public:
@@ -22,22 +43,25 @@ public:
         }
         switch (t.kind) {
             case InputType::Kind::number:
-                if (!j.is_number()) return Error{fmt::format("{}: expected a number, got {}", path, j.dump())};
+                if (!j.is_number()) return Error{fmt::format("{}: expected a number, got {}", path, shown(j))};
                 if (!std::isfinite(j.get<double>())) return Error{fmt::format("{}: expected a finite number", path)};
                 return Value::of_number(j.get<double>());
             case InputType::Kind::integer:
-                if (!j.is_number_integer()) return Error{fmt::format("{}: expected an integer, got {}", path, j.dump())};
+                if (!j.is_number_integer()) return Error{fmt::format("{}: expected an integer, got {}", path, shown(j))};
+                // Above 2^63 − 1 get<std::int64_t>() would wrap around to a negative number.
+                if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX))
+                    return Error{fmt::format("{}: {} is too large for an integer (at most {})", path, shown(j), INT64_MAX)};
                 return Value::of_int(j.get<std::int64_t>());
             case InputType::Kind::boolean:
-                if (!j.is_boolean()) return Error{fmt::format("{}: expected true or false, got {}", path, j.dump())};
+                if (!j.is_boolean()) return Error{fmt::format("{}: expected true or false, got {}", path, shown(j))};
                 return Value::of_bool(j.get<bool>());
             case InputType::Kind::string:
-                if (!j.is_string()) return Error{fmt::format("{}: expected a string, got {}", path, j.dump())};
+                if (!j.is_string()) return Error{fmt::format("{}: expected a string, got {}", path, shown(j))};
                 return Value::of_string(j.get<std::string>());
             case InputType::Kind::behaviour: {
                 if (j.is_string())
                     if (auto b = p_.behaviour(j.get<std::string>())) return Value::of_behaviour(*b);
-                return Error{fmt::format("{}: expected a behaviour ({}), got {}", path, fmt::join(p_.behaviours, ", "), j.dump())};
+                return Error{fmt::format("{}: expected a behaviour ({}), got {}", path, fmt::join(p_.behaviours, ", "), shown(j))};
             }
             case InputType::Kind::enumeration: {
                 const graph::EnumDesc& e = p_.enums[t.ref];
@@ -48,11 +72,11 @@ public:
                     for (std::uint32_t m = 0; m < e.labels.size(); ++m)
                         if (e.labels[m] == s) return Value::of_enum(t.ref, m);
                 }
-                return Error{fmt::format("{}: expected a {} ({}), got {}", path, e.name, fmt::join(e.members, ", "), j.dump())};
+                return Error{fmt::format("{}: expected a {} ({}), got {}", path, e.name, fmt::join(e.members, ", "), shown(j))};
             }
             case InputType::Kind::record: {
                 const graph::RecordDesc& r = p_.records[t.ref];
-                if (!j.is_object()) return Error{fmt::format("{}: expected a {} object, got {}", path, r.name, j.dump())};
+                if (!j.is_object()) return Error{fmt::format("{}: expected a {} object, got {}", path, r.name, shown(j))};
                 for (const auto& [key, unused] : j.items())
                     if (std::find(r.fields.begin(), r.fields.end(), key) == r.fields.end())
                         return Error{fmt::format("{}: a {} has no field `{}` (its fields are {})", path, r.name, key, fmt::join(r.fields, ", "))};
@@ -68,7 +92,7 @@ public:
                 return record;
             }
             case InputType::Kind::list: {
-                if (!j.is_array()) return Error{fmt::format("{}: expected a list, got {}", path, j.dump())};
+                if (!j.is_array()) return Error{fmt::format("{}: expected a list, got {}", path, shown(j))};
                 std::vector<Value> items;
                 for (std::size_t i = 0; i < j.size(); ++i) {
                     auto v = value(j[i], t.parts[0], fmt::format("{}[{}]", path, i));
@@ -137,7 +161,7 @@ Result<Request> decode_request(const graph::GovernorProgram& program, const json
         const json& c = j["candidates"][i];
         std::optional<std::uint32_t> b = c.is_string() ? program.behaviour(c.get<std::string>()) : std::nullopt;
         if (!b)
-            return Error{fmt::format("candidates[{}]: expected a behaviour ({}), got {}", i, fmt::join(program.behaviours, ", "), c.dump())};
+            return Error{fmt::format("candidates[{}]: expected a behaviour ({}), got {}", i, fmt::join(program.behaviours, ", "), shown(c))};
         r.candidates.push_back(*b);
     }
     if (!j.contains("blackboard") || !j["blackboard"].is_object()) return Error{"blackboard: expected an object with the inputs"};

@@ -853,6 +853,8 @@ Result<CaseBase> load_case_base(const std::string& path, const Schema& schema) {
         return Error{fmt::format("{}: cannot read the case base: it is a directory, not a file", path)};
     }
     if (!fs::exists(path, ec)) return Error{fmt::format("{}: cannot read the case base: no such file", path)};
+    // A device or a pipe could block or never end.
+    if (!fs::is_regular_file(path, ec)) return Error{fmt::format("{}: cannot read the case base: it is not a regular file", path)};
     const auto size = fs::file_size(path, ec);
     if (!ec && size > max_file_bytes) {
         return Error{fmt::format("{}: cannot read the case base: it is {} bytes; the limit is {} bytes (64 MiB)", path,
