@@ -3,8 +3,8 @@
 // two trees are equal without positions (formatting keeps the meaning), and the same comments
 // are there (each may move, none is lost, changed or duplicated). Each broken property is a
 // finding, reported by abort().
-#include <cstddef>
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
