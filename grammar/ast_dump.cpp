@@ -125,7 +125,9 @@ public:
         static const char* kinds[] = {"import", "enum", "record", "input", "const", "def", "fn", "behaviour", "value",
                                       "rule", "traits", "character", "knowledge", "explanations", "governor", "world",
                                       "scenario", "catalogue", "table"};
-        std::string s = std::string("(") + kinds[static_cast<int>(d.kind)] + at(d.range) + " " + d.name.text;
+        // A rule's id is a number: `rule 09` and `rule 9` are the same rule (the formatter writes 9).
+        const std::string name = d.kind == DeclKind::rule ? std::to_string(d.rule_id) : d.name.text;
+        std::string s = std::string("(") + kinds[static_cast<int>(d.kind)] + at(d.range) + " " + name;
         if (d.alias) s += " as " + d.alias->text;
         for (const auto& m : d.members)
             s += "\n  (member " + m.name.text + (m.code ? fmt::format(" {}", *m.code) : "") +
