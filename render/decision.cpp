@@ -83,7 +83,8 @@ ordered_json decision_json(const governor::Decision& d, const graph::GovernorPro
         e["value_checks"] = checks;
         e["risk_threshold"] = c.risk_threshold ? ordered_json(*c.risk_threshold) : ordered_json(nullptr);
         e["risk_checked"] = c.risk_checked;
-        if (c.fault) e["fault"] = c.fault->message;
+        if (c.fault)
+            e["fault"] = {{"message", c.fault->message}, {"at", c.fault->at.empty() ? ordered_json(nullptr) : ordered_json(c.fault->at)}};
         j["evaluation"] = e;
         candidates.push_back(j);
     }
@@ -111,7 +112,7 @@ std::string decision_text(const governor::Decision& d, const graph::GovernorProg
         for (std::size_t i = 0; i < p.values.size(); ++i) utils.push_back(fmt::format("{} {}", p.values[i].name, number(c.utilities[i])));
         out += fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), number(c.risk));
         if (c.fault) {
-            out += fmt::format("  PSRB not applied: {}\n", c.fault->message);
+            out += fmt::format("  PSRB not applied: {}\n", c.fault->text());
         } else {
             const char* opinion = c.kb.opinion == 1 ? "accept" : c.kb.opinion == 0 ? "reject" : "no opinion";
             std::vector<std::string> ns;

@@ -18,6 +18,8 @@ add_executable(ethos_tests
   atlas_test.cpp
   lint_test.cpp
   golden.cpp
+  faults_test.cpp
+  support/loaded_governor.cpp
   support/loaded_run.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_engine doctest::doctest)
 target_link_libraries(ethos_tests PRIVATE ethos_render)

@@ -5,11 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/checker/program.hpp"
 #include "engine/governor/governor.hpp"
-#include "engine/governor/request.hpp"
-#include "engine/graph/compiler.hpp"
 #include "golden.hpp"
+#include "support/loaded_governor.hpp"
 
 namespace ethos::test {
 namespace {
@@ -17,31 +15,22 @@ namespace {
 using nlohmann::json;
 
 struct Fixture {
-    SourceSet sources;
-    std::unique_ptr<governor::Governor> gov;
+    std::unique_ptr<LoadedGovernor> loaded;
+    governor::Governor* gov = nullptr;
 
     explicit Fixture(const std::string& kb = "") {
-        Diagnostics diags;
-        const auto policy = source_dir() / "tests" / "governor" / "branches.policy";
-        auto program = check::load_program(sources, policy.string(), {ETHOS_STDLIB_DIR}, diags);
-        auto checked = check::check_program(std::move(program), sources, {.warn_unused = false}, diags);
-        REQUIRE_FALSE(diags.has_errors());
-        auto g = graph::compile_governor(checked, sources);
-        REQUIRE(g.ok());
-        gov = std::make_unique<governor::Governor>(std::move(g).value(), kb.empty() ? std::nullopt : std::optional(kb),
-                                                   kb::Method::brute_force, &sources);
+        loaded = load_governor(source_dir() / "tests" / "governor" / "branches.policy", kb.empty() ? std::nullopt : std::optional(kb));
+        REQUIRE(loaded->problems == "");
+        gov = loaded->governor.get();
     }
 
     governor::Decision decide(const char* scenario, bool broken, double ua, double uw, double risk,
                               std::vector<std::string> candidates = {"act"}, double level = 1.0) {
-        json request = {{"character", "middling"},
-                        {"candidates", candidates},
-                        {"blackboard",
-                         {{"scenario", scenario}, {"broken", broken}, {"u_autonomy", ua}, {"u_wellbeing", uw}, {"risk", risk},
-                          {"level", level}}}};
-        auto r = governor::decode_request(gov->program(), request, "");
-        REQUIRE(r.ok());
-        return gov->decide(r->blackboard, r->candidates, r->traits);
+        return loaded->decide({{"character", "middling"},
+                               {"candidates", candidates},
+                               {"blackboard",
+                                {{"scenario", scenario}, {"broken", broken}, {"u_autonomy", ua}, {"u_wellbeing", uw}, {"risk", risk},
+                                 {"level", level}}}});
     }
 };
 
@@ -144,7 +133,7 @@ TEST_CASE("fail safe: a utility that cannot be computed leaves the rules to deci
     CHECK(c.desirability == 0);
     CHECK(std::string(governor::to_string(c.branch)) == "rules_only");
     CHECK(c.explanation.find("Action act desirability: 0 from the rules alone (rules 1 broken). PSRB was not applied: "
-                             "log of a number that is not positive (at ") == 0);
+                             "the utility of `autonomy`: log of a number that is not positive (at ") == 0);
     CHECK(c.explanation.find("branches.policy:42:33).") != std::string::npos);
     const governor::Decision ok = f.decide("accept_autonomy", false, 0.9, 0.9, 0.0, {"act"}, 0.0);
     CHECK(ok.candidates[0].desirability == 1);

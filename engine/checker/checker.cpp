@@ -716,6 +716,7 @@ void Checker::check_explanations(Symbol& s) {
         locals_.push_back({"others", strings, p.key.range, true, false});
         locals_.push_back({"cases", types_.list(types_.integer()), p.key.range, true, false});
         locals_.push_back({"distances", types_.list(types_.number()), p.key.range, true, false});
+        locals_.push_back({"no_case", types_.string(), p.key.range, true, false});
         expect_type(*p.value, cx, types_.string(), "an explanation");
         locals_.resize(base);
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+
 #include <fmt/format.h>
 
 namespace ethos::governor {
@@ -26,8 +27,8 @@ const char* to_string(Branch b) {
 Governor::Governor(graph::GovernorProgram program, const std::optional<std::string>& kb_path, kb::Method method,
                    const SourceSet* sources)
     : program_(std::move(program)), sources_(sources) {
-    const std::string path = kb_path.value_or(program_.knowledge.source);
-    auto loaded = kb::load_case_base(path, program_.knowledge.schema);
+    kb_path_ = kb_path.value_or(program_.knowledge.source);
+    auto loaded = kb::load_case_base(kb_path_, program_.knowledge.schema);
     if (loaded) {
         case_base_ = std::make_unique<kb::CaseBase>(std::move(loaded).value());
         retriever_ = std::make_unique<kb::Retriever>(*case_base_, method);
@@ -40,17 +41,30 @@ Governor::Governor(graph::GovernorProgram program, const std::optional<std::stri
 Governor::~Governor() = default;
 Governor::Governor(Governor&&) noexcept = default;
 
-std::optional<RuntimeFault> Governor::take_fault() {
-    if (!eval_->fault()) return std::nullopt;
-    const graph::Fault& f = *eval_->fault();
-    RuntimeFault out{f.message, {}, false};
-    if (f.node != graph::no_node && program_.graph.nodes[f.node].located) {
-        out.where = program_.graph.nodes[f.node].range;
+RuntimeFault Governor::fault_at(graph::NodeId node, std::string message) const {
+    if (!message.empty() && message.back() == '.') message.pop_back();  // "(at …)" ends the sentence
+    RuntimeFault out{std::move(message), {}, false, {}};
+    if (node != graph::no_node && program_.graph.nodes[node].located) {
+        out.where = program_.graph.nodes[node].range;
         out.located = true;
-        if (sources_) out.message += " (at " + sources_->position(out.where) + ")";
+        if (sources_) out.at = sources_->position(out.where);
     }
+    return out;
+}
+
+std::optional<RuntimeFault> Governor::take_fault(std::string_view what, std::string_view name) {
+    if (!eval_->fault()) return std::nullopt;
+    const std::string context = name.empty() ? std::string(what) : fmt::format("{} `{}`", what, name);
+    RuntimeFault out = fault_at(eval_->fault()->node, fmt::format("{}: {}", context, eval_->fault()->message));
     eval_->clear_fault();
     return out;
+}
+
+std::string Governor::no_case_text(const kb::Opinion& op) const {
+    if (op.opinion != -1 || op.no_case.empty()) return "";
+    const graph::KnowledgeDesc& k = program_.knowledge;
+    const std::string decl = sources_ ? fmt::format(" at {}", sources_->position(k.range)) : "";
+    return fmt::format("in {}, {}; knowledge `{}`{}", kb_path_, op.no_case, k.name, decl);
 }
 
 namespace {
@@ -87,7 +101,8 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
         bool when = true;
         if (rule.when != graph::no_node) {
             const Value v = eval_->eval(rule.when);
-            if (auto f = take_fault()) {
+            if (eval_->fault()) {
+                auto f = take_fault(fmt::format("the condition of rule {}", rule.id));
                 // A rule that cannot be evaluated is treated as broken: the safe side.
                 if (!fault) fault = f;
                 r.rules_broken.push_back(rule.id);
@@ -99,44 +114,55 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
         if (when && (rule.require ? !listed : listed)) r.rules_broken.push_back(rule.id);
     }
     const bool broken = !r.rules_broken.empty();
-    auto number = [&](graph::NodeId node) {
+    auto number = [&](graph::NodeId node, const char* what, std::string_view name) {
         const Value v = eval_->eval(node);
-        if (auto f = take_fault()) {
+        if (auto f = take_fault(what, name)) {
             if (!fault) fault = f;
             return 0.0;
         }
         return v.as_double();
     };
-    for (const graph::ValueDesc& v : program_.values) r.utilities.push_back(number(v.utility));
-    r.risk = number(program_.risk);
+    for (const graph::ValueDesc& v : program_.values) r.utilities.push_back(number(v.utility, "the utility of", v.name));
+    r.risk = number(program_.risk, "the risk", {});
     for (const graph::RecordedDesc& rec : program_.recorded) {
         Value v = eval_->eval(rec.node);
-        if (auto f = take_fault()) {
+        if (auto f = take_fault("the traced value", rec.name)) {
             if (!fault) fault = f;
         }
         r.recorded.emplace_back(rec.name, std::move(v));
     }
-    for (graph::NodeId q : program_.knowledge.queries) {
-        const Value v = eval_->eval(q);
-        if (auto f = take_fault()) {
+    for (std::size_t i = 0; i < program_.knowledge.queries.size(); ++i) {
+        const Value v = eval_->eval(program_.knowledge.queries[i]);
+        if (auto f = take_fault("the query's feature", program_.knowledge.schema.features[i].name)) {
             if (!fault) fault = f;
         }
         r.query.push_back(to_query(v, program_));
     }
-    if (!fault && !retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *kb_error_), {}, false};
+    if (!fault && !retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *kb_error_), {}, false, {}};
     if (!fault) {
         const auto& k = program_.knowledge;
+        std::optional<RuntimeFault> bad_weight;  // a vote must not be negative, NaN or infinite
         auto weight = [&](double d) {
             eval_->set_local(k.distance_slot, Value::of_number(d));
             const Value w = eval_->eval(k.weight);
-            return eval_->fault() ? 0.0 : w.as_double();
+            if (eval_->fault()) return 0.0;
+            const double x = w.as_double();
+            if (!bad_weight && !(std::isfinite(x) && x >= 0.0))
+                bad_weight = fault_at(k.weight, fmt::format("the weight of a case at distance {} is {}; a weight must be a finite number of at least 0",
+                                                            graph::python_repr(d), graph::python_repr(x)));
+            return x;
         };
         r.kb = retriever_->consult(r.query, weight);
-        if (auto f = take_fault()) fault = f;
+        if (auto f = take_fault("the weight of a neighbour")) fault = f;
+        if (!fault && bad_weight) fault = bad_weight;
     }
-    for (double u : r.utilities)
-        if (!fault && !std::isfinite(u)) fault = RuntimeFault{"a utility is not a finite number", {}, false};
-    if (!fault && !std::isfinite(r.risk)) fault = RuntimeFault{"the risk is not a finite number", {}, false};
+    // The evaluator refuses non-finite arithmetic; this also catches a non-finite constant or input.
+    for (std::size_t i = 0; i < r.utilities.size() && !fault; ++i)
+        if (!std::isfinite(r.utilities[i]))
+            fault = fault_at(program_.values[i].utility, fmt::format("the utility of `{}` is {}", program_.values[i].name,
+                                                                     graph::python_repr(r.utilities[i])));
+    if (!fault && !std::isfinite(r.risk))
+        fault = fault_at(program_.risk, fmt::format("the risk is {}", graph::python_repr(r.risk)));
     if (fault) {
         r.fault = fault;
         r.branch = Branch::rules_only;
@@ -148,7 +174,7 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
     auto in_intention = [&](const std::string& value) {
         return std::find(r.kb.intention.begin(), r.kb.intention.end(), value) != r.kb.intention.end();
     };
-    auto threshold = [&](graph::NodeId node) { return number(node); };
+    auto threshold = [&](graph::NodeId node, const std::string& value) { return number(node, "the threshold of", value); };
     // After the value checks of a bend or a restriction: the risk is compared only when every
     // value check passed (SPEC §6), which decides the explanation.
     auto settle = [&](Outcome accepted, Outcome risky, Outcome values) {
@@ -179,7 +205,7 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
         for (std::size_t i = 0; i < program_.values.size(); ++i) {
             const graph::ValueDesc& v = program_.values[i];
             const bool intended = in_intention(v.name);
-            const double t = threshold(intended ? v.positive : v.negative);
+            const double t = threshold(intended ? v.positive : v.negative, v.name);
             const bool passed = !(r.utilities[i] < t);
             r.checks.push_back({v.name, r.utilities[i], intended, t, passed});
             if (!passed) r.desirability = 0;
@@ -192,15 +218,15 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
         for (std::size_t i = 0; i < program_.values.size(); ++i) {
             const graph::ValueDesc& v = program_.values[i];
             if (!in_intention(v.name)) continue;
-            const double t = threshold(v.negative);
+            const double t = threshold(v.negative, v.name);
             const bool passed = !(r.utilities[i] < t);
             r.checks.push_back({v.name, r.utilities[i], false, t, passed});
             if (!passed) r.desirability = 0;
         }
         settle(Outcome::restrict_declined, Outcome::restrict_risk, Outcome::restrict_values);
     }
-    if (auto f = take_fault()) {  // a threshold failed
-        r.fault = f;
+    if (fault) {  // a threshold failed
+        r.fault = fault;
         r.branch = Branch::rules_only;
         r.desirability = broken ? 0 : 1;
     }
@@ -214,7 +240,7 @@ void Governor::explain(CandidateReport& r) {
         r.explanation = fmt::format("Action {} desirability: {} from the rules alone{}. PSRB was not applied: {}.", action,
                                     r.desirability,
                                     r.rules_broken.empty() ? " (no rule broken)" : fmt::format(" (rules {} broken)", fmt::join(r.rules_broken, ", ")),
-                                    r.fault->message);
+                                    r.fault->text());
         return;
     }
     const graph::ExplanationDesc& x = program_.explanations;
@@ -231,10 +257,11 @@ void Governor::explain(CandidateReport& r) {
     eval_->set_local(x.others_slot, strings(r.others));
     eval_->set_local(x.cases_slot, Value::of_list(std::move(cases)));
     eval_->set_local(x.distances_slot, Value::of_list(std::move(distances)));
+    eval_->set_local(x.no_case_slot, Value::of_string(no_case_text(r.kb)));
     const Value text = eval_->eval(x.templates[static_cast<int>(r.outcome)]);
-    if (auto f = take_fault()) {
+    if (auto f = take_fault("the template", graph::to_string(r.outcome))) {
         r.explanation = fmt::format("Action {} desirability: {}. (The explanation could not be rendered: {}.)", action,
-                                    r.desirability, f->message);
+                                    r.desirability, f->text());
         return;
     }
     r.explanation = text.text;
@@ -245,7 +272,7 @@ Decision Governor::decide(const std::vector<Value>& blackboard, const std::vecto
     Decision d;
     eval_->begin_decision(blackboard, traits);
     const Value threshold = eval_->eval(program_.risk_threshold);
-    const std::optional<RuntimeFault> decision_fault = take_fault();
+    const std::optional<RuntimeFault> decision_fault = take_fault("the risk threshold");
     for (std::uint32_t b : candidates) d.candidates.push_back(rate(b, threshold.as_double(), decision_fault));
     int best = -1;
     for (const CandidateReport& c : d.candidates) best = std::max(best, c.desirability);

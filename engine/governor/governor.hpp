@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/graph/evaluator.hpp"
@@ -30,9 +31,12 @@ struct ValueCheck {
 };
 
 struct RuntimeFault {
-    std::string message;
+    std::string message;        // what failed, e.g. "the utility of `autonomy`: the result is inf"
     Range where;                // the expression that failed; file 0 offset 0 when none
     bool located = false;
+    std::string at;             // `where` as file:line:col, when located and the sources are known
+
+    std::string text() const { return at.empty() ? message : message + " (at " + at + ")"; }
 };
 
 struct CandidateReport {
@@ -87,11 +91,15 @@ private:
     const SourceSet* sources_ = nullptr;
     std::unique_ptr<kb::CaseBase> case_base_;
     std::unique_ptr<kb::Retriever> retriever_;
+    std::string kb_path_;                       // the case file, as given
     std::optional<std::string> kb_error_;
     std::unique_ptr<graph::Evaluator> eval_;
 
     CandidateReport rate(std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
-    std::optional<RuntimeFault> take_fault();
+    // The evaluator's fault, if any, as "<what> `<name>`: <message> (at file:line:col)"; clears it.
+    std::optional<RuntimeFault> take_fault(std::string_view what, std::string_view name = {});
+    RuntimeFault fault_at(graph::NodeId node, std::string message) const;  // with `file:line:col` when known
+    std::string no_case_text(const kb::Opinion& op) const;              // the `no_case` of an explanation
     void explain(CandidateReport& r);
 };
 

@@ -1018,7 +1018,7 @@ private:
         const std::pair<const char*, std::uint32_t*> locals[] = {
             {"action", &x.action_slot},       {"desirability", &x.desirability_slot}, {"rules", &x.rules_slot},
             {"intentions", &x.intentions_slot}, {"others", &x.others_slot},           {"cases", &x.cases_slot},
-            {"distances", &x.distances_slot}};
+            {"distances", &x.distances_slot}, {"no_case", &x.no_case_slot}};
         for (const auto& [name, slot] : locals) {
             *slot = new_slot();
             scope_.emplace_back(name, *slot);

@@ -163,7 +163,7 @@ struct ExplanationDesc {
     NodeId templates[outcome_count] = {};
     // The locals a template reads.
     std::uint32_t action_slot = 0, desirability_slot = 0, rules_slot = 0, intentions_slot = 0, others_slot = 0,
-                  cases_slot = 0, distances_slot = 0;
+                  cases_slot = 0, distances_slot = 0, no_case_slot = 0;
 };
 
 struct CharacterDesc {

@@ -14,11 +14,14 @@
 #include <cstdint>
 #include <limits>
 #include <map>
-#include <nanoflann.hpp>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <tuple>
 #include <unordered_map>
+
+#include <fmt/format.h>
+#include <nanoflann.hpp>
 
 namespace ethos::kb {
 
@@ -182,6 +185,39 @@ struct Retriever::Impl {
             if (ok) subset.push_back(i);
         }
         return subset;
+    }
+
+    // Why subset_of(q) is empty, in words: no case in the query's partition, or which feature the
+    // partition's first case lacks. Only computed when it is empty.
+    std::string why_no_case(const Query& q, const std::vector<Value>& raw) const {
+        const auto& features = base->schema.features;
+        const auto& partition = base->schema.partition;
+        const bool partitioned = partition && q.carried[*partition];
+        std::string part;  // e.g. "action `lonely`"
+        if (partitioned) {
+            const Value& v = raw[*partition];
+            part = fmt::format("{} `{}`", features[*partition].name, v.tag == Value::Tag::text ? v.text : fmt::format("{}", v.number));
+        }
+        std::size_t count = 0;
+        std::optional<std::size_t> first;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (partitioned && !(at(*partition, i) == q.value[*partition])) continue;
+            if (!first) first = i;
+            ++count;
+        }
+        if (count == 0) return fmt::format("no case has {}", part);
+        std::size_t lacking = 0;
+        for (std::size_t f = 0; f < nf; ++f)
+            if (q.carried[f] && std::isnan(at(f, *first))) {
+                lacking = f;
+                break;
+            }
+        const std::string with = part.empty() ? "" : " with " + part;
+        if (count == 1)
+            return fmt::format("the one case{} (case {}) has no `{}`, which the query carries", with, base->cases[*first].id,
+                               features[lacking].name);
+        return fmt::format("none of the {} cases{} has every feature the query carries (case {} has no `{}`)", count, with,
+                           base->cases[*first].id, features[lacking].name);
     }
 
     bool vdm_feature(const Query& q, std::size_t f) const {
@@ -394,6 +430,7 @@ struct Retriever::Impl {
         op.subset_size = subset->size();
         if (subset->empty()) {
             op.opinion = -1;
+            op.no_case = why_no_case(q, query);
             return op;
         }
         const auto tables = term_tables(q, *vdm);

@@ -37,6 +37,7 @@ struct Opinion {
     double votes[2] = {0.0, 0.0};
     std::size_t subset_size = 0;
     std::vector<Value> encoded_query;       // categorical: the code as a number (-1 unknown); numeric: encoded
+    std::string no_case;                    // when no case is eligible: why, e.g. "no case has action `LONE`"
 };
 
 enum class Method { brute_force, kd_tree };

@@ -265,6 +265,9 @@ Result<Bins> discretise_unguarded(const Continuous& d, const BinSpec& spec) {
                              shortest(bins.mid[i]) + " (it gave " + shortest(p) + ")."};
         }
     }
+    // All-zero masses would still pick a "most likely" bin (the first): a decision on nothing.
+    if (std::all_of(bins.mass.begin(), bins.mass.end(), [](double m) { return m == 0.0; }))
+        return Error{"discretise: " + describe(d) + " has no mass in [" + shortest(spec.from) + ", " + shortest(spec.to) + "]."};
     return bins;
 }
 
