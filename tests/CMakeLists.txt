@@ -19,6 +19,7 @@ add_executable(ethos_tests
   lint_test.cpp
   golden.cpp
   faults_test.cpp
+  limits_test.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_engine doctest::doctest)

@@ -775,6 +775,19 @@ TEST_CASE("knowledge: bad files - an empty intention") {
     CHECK(error_of(num) == num.string() + ":1: field 'intention': the intention must be text, not 3");
 }
 
+TEST_CASE("knowledge: bad files - an intention that is not one of the governor's values") {
+    TempDir tmp("intention_names");
+    Schema s = small_schema();
+    s.intentions = {"autonomy", "wellbeing"};
+    const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1,1,autonomy\n2,u,1,0,wellbeeing\n");
+    CHECK(error_of(p, s) == p.string() + ":3: field 'intention': the intention `wellbeeing` is not a value of the governor; it must be one of autonomy, wellbeing");
+    const fs::path both = tmp.write("both.csv", std::string(header) + "1,u,1,1,autonomy;wellbeing\n");
+    CHECK(error_of(both, s) == both.string() + ":2: field 'intention': the intention `autonomy;wellbeing` is not a value of the governor; it must be one of autonomy, wellbeing");
+    const fs::path j = tmp.write("c.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"Autonomy\"}]");
+    CHECK(error_of(j, s) == j.string() + ":1: field 'intention': the intention `Autonomy` is not a value of the governor; it must be one of autonomy, wellbeing");
+    CHECK(error_of(p) == "(loaded)");   // a schema without values accepts any intention
+}
+
 TEST_CASE("knowledge: bad files - malformed JSON and CSV") {
     TempDir tmp("syntax");
     const fs::path j = tmp.write("s.json", "[\n  {\"case_id\": 1, \"a\": \"u\",\n   \"x\": tru, \"label\": 1}\n]\n");

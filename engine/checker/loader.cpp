@@ -76,6 +76,7 @@ private:
     Diagnostics& diags_;
     Program program_;
     std::vector<std::uint32_t> stack_;  // modules being loaded, for cycle detection
+    std::size_t bytes_ = 0;             // of every file read so far (max_program_bytes)
 
     static fs::path identity(const fs::path& p) {
         std::error_code ec;
@@ -90,6 +91,7 @@ private:
     }
 
     std::optional<std::uint32_t> load(const std::string& display, std::string text, bool stdlib) {
+        bytes_ += text.size();
         const std::uint32_t file = sources_.add(display, std::move(text));
         auto parsed = parse_module(sources_, file, diags_);
         if (!parsed) return std::nullopt;
@@ -145,6 +147,13 @@ private:
         auto text = read_file(target, why, true);
         if (!text) {
             diags_.error("E0201", where, fmt::format("cannot read `{}`: {}", target.lexically_normal().string(), why));
+            return std::nullopt;
+        }
+        if (bytes_ + text->size() > max_program_bytes) {
+            diags_.error("E0205", where,
+                         fmt::format("cannot read `{}`: with its {} bytes the program's files would hold {} bytes together; the limit is {} bytes (8 MiB)",
+                                     target.lexically_normal().string(), text->size(), bytes_ + text->size(), max_program_bytes),
+                         "a policy with its imports is normally a few kilobytes");
             return std::nullopt;
         }
         return load(target.lexically_normal().string(), std::move(*text), stdlib);

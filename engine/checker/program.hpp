@@ -16,6 +16,9 @@
 namespace ethos::check {
 
 inline constexpr std::size_t max_modules = 256;
+// All the files of a program together: one file may hold 4 MiB, and a parsed byte costs about
+// 160 bytes of syntax tree, so 256 full files would exhaust any machine's memory.
+inline constexpr std::size_t max_program_bytes = 8u << 20;
 
 struct Import {
     std::uint32_t module = 0;

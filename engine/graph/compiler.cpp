@@ -736,6 +736,7 @@ private:
         if (const ast::Property* p = property(gd, "trace"))
             for (const auto& item : p->value->operands) out_.recorded.push_back({item->name.text, definition(symbol_named(*item))});
         knowledge(*cp_.symbols[symbol_named(*property(gd, "knowledge")->value)].decl);
+        for (const ValueDesc& v : out_.values) out_.knowledge.schema.intentions.push_back(v.name);
         explanations(*cp_.symbols[symbol_named(*property(gd, "explanations")->value)].decl);
     }
 

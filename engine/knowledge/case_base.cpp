@@ -3,6 +3,7 @@
 #include "engine/knowledge/case_base.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <charconv>
@@ -460,6 +461,10 @@ private:
             return error(line, name, "the intention is empty");
         }
         if (!textual) return error(line, name, "the intention must be text, not " + spelled(c));
+        const auto& allowed = schema_.intentions;
+        if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), c.text) == allowed.end())
+            return error(line, name, fmt::format("the intention `{}` is not a value of the governor; it must be one of {}", c.text,
+                                                 fmt::join(allowed, ", ")));
         out = std::move(c.text);
         return std::nullopt;
     }

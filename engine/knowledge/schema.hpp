@@ -26,6 +26,7 @@ struct Schema {
     std::string id_column = "case_id";
     std::string label_column;             // 0 / 1 acceptability
     std::string intention_column;         // the value the expert's opinion is about
+    std::vector<std::string> intentions;  // the values an intention may name (the governor's); empty: any
     std::optional<std::size_t> partition; // index into features: only cases with the query's value
     std::size_t k = 3;
     bool accept_ties = true;              // equal votes give opinion 1
