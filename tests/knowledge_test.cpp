@@ -677,9 +677,9 @@ TEST_CASE("knowledge: bad files - an empty file, and a file without cases") {
 TEST_CASE("knowledge: bad files - a wrong column count") {
     TempDir tmp("count");
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1.5,1,w\n2,u,1.5,1\n");
-    CHECK(error_of(p) == p.string() + ":3: expected 5 fields as in the header, found 4");
+    CHECK(error_of(p) == p.string() + ":3:10: expected 5 fields as in the header, found 4");
     const fs::path q = tmp.write("d.csv", std::string(header) + "1,u,1.5,1,w,extra,more\n");
-    CHECK(error_of(q) == q.string() + ":2: expected 5 fields as in the header, found 7");
+    CHECK(error_of(q) == q.string() + ":2:13: expected 5 fields as in the header, found 7");
 }
 
 TEST_CASE("knowledge: bad files - a column the schema needs is missing") {
@@ -688,47 +688,47 @@ TEST_CASE("knowledge: bad files - a column the schema needs is missing") {
     CHECK(error_of(p) == p.string() + ":1: field 'x': the column is missing");
     const fs::path j = tmp.write("c.json", "[\n  {\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"},\n"
                                            "  {\"case_id\": 2, \"a\": \"u\", \"label\": 1, \"intention\": \"w\"}\n]\n");
-    CHECK(error_of(j) == j.string() + ":3: field 'x': the column is missing");
+    CHECK(error_of(j) == j.string() + ":3:3: field 'x': the column is missing");
 }
 
 TEST_CASE("knowledge: bad files - a column the schema does not declare, or one given twice") {
     TempDir tmp("undeclared");
     const fs::path p = tmp.write("c.csv", "case_id,a,x,y,label,intention\n1,u,1,2,1,w\n");
-    CHECK(error_of(p) == p.string() + ":1: field 'y': the column is not declared by the schema");
+    CHECK(error_of(p) == p.string() + ":1:13: field 'y': the column is not declared by the schema");
     const fs::path j = tmp.write("c.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\",\n"
                                            "  \"y\": 2}]");
-    CHECK(error_of(j) == j.string() + ":1: field 'y': the column is not declared by the schema");
+    CHECK(error_of(j) == j.string() + ":2:3: field 'y': the column is not declared by the schema");
     const fs::path twice = tmp.write("t.csv", "case_id,a,x,x,label,intention\n1,u,1,2,1,w\n");
-    CHECK(error_of(twice) == twice.string() + ":1: field 'x': the column appears twice");
+    CHECK(error_of(twice) == twice.string() + ":1:13: field 'x': the column appears twice");
     const fs::path jtwice = tmp.write("t.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"x\": 2, \"label\": 1, \"intention\": \"w\"}]");
-    CHECK(error_of(jtwice) == jtwice.string() + ":1: field 'x': the column appears twice");
+    CHECK(error_of(jtwice) == jtwice.string() + ":1:35: field 'x': the column appears twice");
 }
 
 TEST_CASE("knowledge: bad files - a non-numeric value in a numeric feature") {
     TempDir tmp("nonnumeric");
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1.5,1,w\n2,u,high,1,w\n");
-    CHECK(error_of(p) == p.string() + ":3: field 'x': expected a number, not \"high\"");
+    CHECK(error_of(p) == p.string() + ":3:5: field 'x': expected a number, not \"high\"");
     const fs::path j = tmp.write("c.json", "[\n  {\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"},\n"
                                            "  {\"case_id\": 2,\n   \"a\": \"u\", \"x\": \"high\", \"label\": 1, \"intention\": \"w\"}\n]\n");
-    CHECK(error_of(j) == j.string() + ":3: field 'x': expected a number, not \"high\"");
+    CHECK(error_of(j) == j.string() + ":4:19: field 'x': expected a number, not \"high\"");
     const fs::path b = tmp.write("b.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": true, \"label\": 1, \"intention\": \"w\"}]");
-    CHECK(error_of(b) == b.string() + ":1: field 'x': expected a number, not true");
+    CHECK(error_of(b) == b.string() + ":1:32: field 'x': expected a number, not true");
     const fs::path nested = tmp.write("n.json", "[{\"case_id\": 1, \"a\": [1], \"x\": 1, \"label\": 1, \"intention\": \"w\"}]");
-    CHECK(error_of(nested) == nested.string() + ":1: field 'a': expected a number, a string or null, not an array");
+    CHECK(error_of(nested) == nested.string() + ":1:22: field 'a': expected a number, a string or null, not an array");
 }
 
 TEST_CASE("knowledge: bad files - NaN and infinity") {
     TempDir tmp("nonfinite");
     const fs::path nan = tmp.write("n.csv", std::string(header) + "1,u,nan,1,w\n");
-    CHECK(error_of(nan) == nan.string() + ":2: field 'x': the value is not finite: nan");
+    CHECK(error_of(nan) == nan.string() + ":2:5: field 'x': the value is not finite: nan");
     const fs::path inf = tmp.write("i.csv", std::string(header) + "1,u,-inf,1,w\n");
-    CHECK(error_of(inf) == inf.string() + ":2: field 'x': the value is not finite: -inf");
+    CHECK(error_of(inf) == inf.string() + ":2:5: field 'x': the value is not finite: -inf");
     const fs::path huge = tmp.write("h.csv", std::string(header) + "1,u,1e999,1,w\n");
-    CHECK(error_of(huge) == huge.string() + ":2: field 'x': the value is not finite: 1e999");
+    CHECK(error_of(huge) == huge.string() + ":2:5: field 'x': the value is not finite: 1e999");
     const fs::path j = tmp.write("h.json", "[\n{\"case_id\": 1, \"a\": \"u\", \"x\": 1e999, \"label\": 1, \"intention\": \"w\"}]");
-    CHECK(error_of(j) == j.string() + ":2: field 'x': the value is not finite: 1e999");
+    CHECK(error_of(j) == j.string() + ":2:31: field 'x': the value is not finite: 1e999");
     const fs::path cat = tmp.write("c.json", "[{\"case_id\": 1, \"a\": -1e999, \"x\": 1, \"label\": 1, \"intention\": \"w\"}]");
-    CHECK(error_of(cat) == cat.string() + ":1: field 'a': the value is not finite: -1e999");
+    CHECK(error_of(cat) == cat.string() + ":1:22: field 'a': the value is not finite: -1e999");
     // A tiny number underflows to 0 and is fine.
     const fs::path tiny = tmp.write("t.csv", std::string(header) + "1,u,1e-400,1,w\n");
     CHECK(error_of(tiny) == "(loaded)");
@@ -737,26 +737,26 @@ TEST_CASE("knowledge: bad files - NaN and infinity") {
 TEST_CASE("knowledge: bad files - a duplicate case id, or one that is not an integer") {
     TempDir tmp("ids");
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1,1,w\n2,u,1,1,w\n1,u,1,0,w\n");
-    CHECK(error_of(p) == p.string() + ":4: field 'case_id': duplicate case id 1 (first on line 2)");
+    CHECK(error_of(p) == p.string() + ":4:1: field 'case_id': duplicate case id 1 (first on line 2)");
     const fs::path j = tmp.write("c.json", "[\n{\"case_id\": 7, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"},\n"
                                            "{\"case_id\": 7.0, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"}]");
-    CHECK(error_of(j) == j.string() + ":3: field 'case_id': duplicate case id 7 (first on line 2)");
+    CHECK(error_of(j) == j.string() + ":3:13: field 'case_id': duplicate case id 7 (first on line 2)");
     const fs::path frac = tmp.write("f.csv", std::string(header) + "1.5,u,1,1,w\n");
-    CHECK(error_of(frac) == frac.string() + ":2: field 'case_id': the case id must be an integer, not \"1.5\"");
+    CHECK(error_of(frac) == frac.string() + ":2:1: field 'case_id': the case id must be an integer, not \"1.5\"");
     const fs::path none = tmp.write("n.csv", std::string(header) + ",u,1,1,w\n");
-    CHECK(error_of(none) == none.string() + ":2: field 'case_id': the case id is missing");
+    CHECK(error_of(none) == none.string() + ":2:1: field 'case_id': the case id is missing");
 }
 
 TEST_CASE("knowledge: bad files - a label other than 0/1") {
     TempDir tmp("labels");
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1,2,w\n");
-    CHECK(error_of(p) == p.string() + ":2: field 'label': the label must be 0 or 1, not \"2\"");
+    CHECK(error_of(p) == p.string() + ":2:7: field 'label': the label must be 0 or 1, not \"2\"");
     const fs::path e = tmp.write("e.csv", std::string(header) + "1,u,1,,w\n");
-    CHECK(error_of(e) == e.string() + ":2: field 'label': the label must be 0 or 1, not null");
+    CHECK(error_of(e) == e.string() + ":2:7: field 'label': the label must be 0 or 1, not null");
     const fs::path j = tmp.write("c.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": \"yes\", \"intention\": \"w\"}]");
-    CHECK(error_of(j) == j.string() + ":1: field 'label': the label must be 0 or 1, not \"yes\"");
+    CHECK(error_of(j) == j.string() + ":1:44: field 'label': the label must be 0 or 1, not \"yes\"");
     const fs::path n = tmp.write("n.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 0.5, \"intention\": \"w\"}]");
-    CHECK(error_of(n) == n.string() + ":1: field 'label': the label must be 0 or 1, not 0.5");
+    CHECK(error_of(n) == n.string() + ":1:44: field 'label': the label must be 0 or 1, not 0.5");
     const fs::path ok = tmp.write("ok.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1.0, \"intention\": \"w\"}]");
     CHECK(error_of(ok) == "(loaded)");
 }
@@ -764,15 +764,15 @@ TEST_CASE("knowledge: bad files - a label other than 0/1") {
 TEST_CASE("knowledge: bad files - an empty intention") {
     TempDir tmp("intentions");
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1,1,w\n2,u,1,1,\n");
-    CHECK(error_of(p) == p.string() + ":3: field 'intention': the intention is empty");
+    CHECK(error_of(p) == p.string() + ":3:9: field 'intention': the intention is empty");
     const fs::path q = tmp.write("q.csv", std::string(header) + "1,u,1,1,\"\"\n");
-    CHECK(error_of(q) == q.string() + ":2: field 'intention': the intention is empty");
+    CHECK(error_of(q) == q.string() + ":2:9: field 'intention': the intention is empty");
     const fs::path j = tmp.write("c.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"\"}]");
-    CHECK(error_of(j) == j.string() + ":1: field 'intention': the intention is empty");
+    CHECK(error_of(j) == j.string() + ":1:60: field 'intention': the intention is empty");
     const fs::path n = tmp.write("n.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": null}]");
-    CHECK(error_of(n) == n.string() + ":1: field 'intention': the intention is empty");
+    CHECK(error_of(n) == n.string() + ":1:60: field 'intention': the intention is empty");
     const fs::path num = tmp.write("num.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": 3}]");
-    CHECK(error_of(num) == num.string() + ":1: field 'intention': the intention must be text, not 3");
+    CHECK(error_of(num) == num.string() + ":1:60: field 'intention': the intention must be text, not 3");
 }
 
 TEST_CASE("knowledge: bad files - an intention that is not one of the governor's values") {
@@ -780,11 +780,11 @@ TEST_CASE("knowledge: bad files - an intention that is not one of the governor's
     Schema s = small_schema();
     s.intentions = {"autonomy", "wellbeing"};
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1,1,autonomy\n2,u,1,0,wellbeeing\n");
-    CHECK(error_of(p, s) == p.string() + ":3: field 'intention': the intention `wellbeeing` is not a value of the governor; it must be one of autonomy, wellbeing");
+    CHECK(error_of(p, s) == p.string() + ":3:9: field 'intention': the intention `wellbeeing` is not a value of the governor; it must be one of autonomy, wellbeing");
     const fs::path both = tmp.write("both.csv", std::string(header) + "1,u,1,1,autonomy;wellbeing\n");
-    CHECK(error_of(both, s) == both.string() + ":2: field 'intention': the intention `autonomy;wellbeing` is not a value of the governor; it must be one of autonomy, wellbeing");
+    CHECK(error_of(both, s) == both.string() + ":2:9: field 'intention': the intention `autonomy;wellbeing` is not a value of the governor; it must be one of autonomy, wellbeing");
     const fs::path j = tmp.write("c.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"Autonomy\"}]");
-    CHECK(error_of(j, s) == j.string() + ":1: field 'intention': the intention `Autonomy` is not a value of the governor; it must be one of autonomy, wellbeing");
+    CHECK(error_of(j, s) == j.string() + ":1:60: field 'intention': the intention `Autonomy` is not a value of the governor; it must be one of autonomy, wellbeing");
     CHECK(error_of(p) == "(loaded)");   // a schema without values accepts any intention
 }
 
@@ -801,11 +801,11 @@ TEST_CASE("knowledge: bad files - malformed JSON and CSV") {
     const fs::path element = tmp.write("e.json", "[\n{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"},\n 5]");
     CHECK(error_of(element) == element.string() + ":3: case 2 of the array is not a JSON object");
     const fs::path quote = tmp.write("q.csv", std::string(header) + "1,\"u,1,1,w\n");
-    CHECK(error_of(quote) == quote.string() + ":2: a quoted field is not closed");
+    CHECK(error_of(quote) == quote.string() + ":2:3: a quoted field is not closed");
     const fs::path stray = tmp.write("s.csv", std::string(header) + "1,u\"v,1,1,w\n");
-    CHECK(error_of(stray) == stray.string() + ":2: a quote inside an unquoted field (quote the whole field)");
+    CHECK(error_of(stray) == stray.string() + ":2:4: a quote inside an unquoted field (quote the whole field)");
     const fs::path after = tmp.write("a.csv", std::string(header) + "1,\"u\"v,1,1,w\n");
-    CHECK(error_of(after) == after.string() + ":2: unexpected text after the closing quote of a field");
+    CHECK(error_of(after) == after.string() + ":2:6: unexpected text after the closing quote of a field");
 }
 
 // -----------------------------------------------------------------------------------------------

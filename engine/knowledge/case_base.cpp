@@ -34,6 +34,12 @@ constexpr std::uintmax_t max_file_bytes = 64ull * 1024 * 1024;
 
 // One cell before it is checked against its column. JSON cells carry their JSON type; a CSV
 // cell is `raw` text (or null when empty), interpreted by its column.
+// Where a cell is in its file; column 0 when only the line is known.
+struct Pos {
+    std::uint32_t line = 0;
+    std::uint32_t column = 0;   // 1-based, in bytes
+};
+
 struct Cell {
     enum class Tag { absent, null, integer, unsigned_integer, number, text, raw, boolean, array, object };
     Tag tag = Tag::absent;
@@ -41,6 +47,7 @@ struct Cell {
     std::uint64_t unsigned_integer = 0;
     double number = 0.0;   // number; boolean as 0/1
     std::string text;      // text and raw; the literal of a JSON number
+    Pos pos;               // of the value (CSV: the field; JSON: the value after its key)
 };
 
 struct Row {
@@ -99,9 +106,12 @@ std::string spelled(const Cell& c) {
 }
 
 std::string at(const std::string& path, std::uint32_t line) { return fmt::format("{}:{}", path, line); }
+std::string at(const std::string& path, Pos pos) {
+    return pos.column == 0 ? at(path, pos.line) : fmt::format("{}:{}:{}", path, pos.line, pos.column);
+}
 
-Error field_error(const std::string& path, std::uint32_t line, const std::string& field, const std::string& what) {
-    return Error{fmt::format("{}: field '{}': {}", at(path, line), field, what)};
+Error field_error(const std::string& path, Pos pos, const std::string& field, const std::string& what) {
+    return Error{fmt::format("{}: field '{}': {}", at(path, pos), field, what)};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -134,8 +144,7 @@ Parsed parse_double(std::string_view s, double& out) {
 
 // A cell as a number, for numeric columns: empty when it is null; an Error when it is not a
 // finite number.
-Result<std::optional<double>> cell_number(const Cell& c, const std::string& path, std::uint32_t line,
-                                          const std::string& field) {
+Result<std::optional<double>> cell_number(const Cell& c, const std::string& path, Pos line, const std::string& field) {
     switch (c.tag) {
     case Cell::Tag::absent:
     case Cell::Tag::null:
@@ -307,12 +316,14 @@ public:
         Case kase;
         kase.line = row.line;
         kase.features.resize(nf_);
+        // A cell's own position when the reader knows it, else its row's line.
+        auto pos = [&](const Cell& c) { return c.pos.line != 0 ? c.pos : Pos{row.line, 0}; };
         for (std::size_t f = 0; f < nf_; ++f) {
-            if (auto e = feature(f, row.cells[f], row.line, kase.features[f])) return e;
+            if (auto e = feature(f, row.cells[f], pos(row.cells[f]), kase.features[f])) return e;
         }
-        if (auto e = id(row.cells[columns_.id], row.line, kase.id)) return e;
-        if (auto e = label(row.cells[columns_.label], row.line, kase.label)) return e;
-        if (auto e = intention(row.cells[columns_.intention], row.line, kase.intention)) return e;
+        if (auto e = id(row.cells[columns_.id], pos(row.cells[columns_.id]), kase.id)) return e;
+        if (auto e = label(row.cells[columns_.label], pos(row.cells[columns_.label]), kase.label)) return e;
+        if (auto e = intention(row.cells[columns_.intention], pos(row.cells[columns_.intention]), kase.intention)) return e;
         cases_.push_back(std::move(kase));
         return std::nullopt;
     }
@@ -357,11 +368,11 @@ public:
     }
 
 private:
-    Error error(std::uint32_t line, const std::string& field, const std::string& what) const {
+    Error error(Pos line, const std::string& field, const std::string& what) const {
         return field_error(path_, line, field, what);
     }
 
-    std::optional<Error> feature(std::size_t f, Cell& c, std::uint32_t line, Value& v) {
+    std::optional<Error> feature(std::size_t f, Cell& c, Pos line, Value& v) {
         const Feature& feature = schema_.features[f];
         const bool nested = c.tag == Cell::Tag::array || c.tag == Cell::Tag::object;
         if (nested) return error(line, feature.name, "expected a number, a string or null, not " + spelled(c));
@@ -412,7 +423,7 @@ private:
         return std::nullopt;
     }
 
-    std::optional<Error> id(const Cell& c, std::uint32_t line, std::int64_t& out) {
+    std::optional<Error> id(const Cell& c, Pos line, std::int64_t& out) {
         const std::string& name = schema_.id_column;
         if (c.tag == Cell::Tag::null || c.tag == Cell::Tag::absent) return error(line, name, "the case id is missing");
         std::optional<std::int64_t> value;
@@ -431,13 +442,13 @@ private:
             }
         }
         if (!value) return error(line, name, "the case id must be an integer, not " + spelled(c));
-        const auto [it, fresh] = id_lines_.emplace(*value, line);
+        const auto [it, fresh] = id_lines_.emplace(*value, line.line);
         if (!fresh) return error(line, name, fmt::format("duplicate case id {} (first on line {})", *value, it->second));
         out = *value;
         return std::nullopt;
     }
 
-    std::optional<Error> label(const Cell& c, std::uint32_t line, int& out) const {
+    std::optional<Error> label(const Cell& c, Pos line, int& out) const {
         std::optional<double> x;
         if (c.tag == Cell::Tag::integer) {
             x = static_cast<double>(c.integer);
@@ -454,7 +465,7 @@ private:
         return std::nullopt;
     }
 
-    std::optional<Error> intention(Cell& c, std::uint32_t line, std::string& out) const {
+    std::optional<Error> intention(Cell& c, Pos line, std::string& out) const {
         const std::string& name = schema_.intention_column;
         const bool textual = c.tag == Cell::Tag::text || c.tag == Cell::Tag::raw;
         if (c.tag == Cell::Tag::null || c.tag == Cell::Tag::absent || (textual && c.text.empty())) {
@@ -562,43 +573,45 @@ public:
     std::optional<Error> error;
     std::uint32_t array_line = 1;
 
-    bool null() override { return value(Cell{Cell::Tag::null, 0, 0, 0.0, {}}); }
-    bool boolean(bool v) override { return value(Cell{Cell::Tag::boolean, 0, 0, v ? 1.0 : 0.0, {}}); }
+    bool null() override { return value(Cell{Cell::Tag::null, 0, 0, 0.0, {}, {}}); }
+    bool boolean(bool v) override { return value(Cell{Cell::Tag::boolean, 0, 0, v ? 1.0 : 0.0, {}, {}}); }
     bool number_integer(number_integer_t v) override {
-        return value(Cell{Cell::Tag::integer, v, 0, 0.0, std::to_string(v)});
+        return value(Cell{Cell::Tag::integer, v, 0, 0.0, std::to_string(v), {}});
     }
     bool number_unsigned(number_unsigned_t v) override {
         if (v <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
-            return value(Cell{Cell::Tag::integer, static_cast<std::int64_t>(v), 0, 0.0, std::to_string(v)});
+            return value(Cell{Cell::Tag::integer, static_cast<std::int64_t>(v), 0, 0.0, std::to_string(v), {}});
         }
-        return value(Cell{Cell::Tag::unsigned_integer, 0, v, 0.0, std::to_string(v)});
+        return value(Cell{Cell::Tag::unsigned_integer, 0, v, 0.0, std::to_string(v), {}});
     }
     bool number_float(number_float_t v, const string_t& literal) override {
         double x = v;
         if (pandas_floats_) {
             if (const auto quirk = detail::pandas_imprecise_double(literal)) x = *quirk;
         }
-        return value(Cell{Cell::Tag::number, 0, 0, x, literal});
+        return value(Cell{Cell::Tag::number, 0, 0, x, literal, {}});
     }
-    bool string(string_t& v) override { return value(Cell{Cell::Tag::text, 0, 0, 0.0, v}); }
-    bool binary(binary_t&) override { return value(Cell{Cell::Tag::array, 0, 0, 0.0, {}}, true); }
+    bool string(string_t& v) override { return value(Cell{Cell::Tag::text, 0, 0, 0.0, v, {}}); }
+    bool binary(binary_t&) override { return value(Cell{Cell::Tag::array, 0, 0, 0.0, {}, {}}, true); }
 
     bool start_object(std::size_t) override {
         if (depth_ == 0) return not_an_array();
         if (depth_ == 1) {
             row_.line = element_line();
+            object_pos_ = next_object();
             row_.cells.assign(columns_.names.size(), Cell{});
             depth_ = 2;
             return true;
         }
-        return value(Cell{Cell::Tag::object, 0, 0, 0.0, {}}, true);
+        return value(Cell{Cell::Tag::object, 0, 0, 0.0, {}, {}}, true);
     }
 
     bool key(string_t& k) override {
+        const Pos key_pos = next_key();
         const auto column = columns_.find(k);
-        if (!column) return fail(field_error(path_, row_.line, k, "the column is not declared by the schema"));
+        if (!column) return fail(field_error(path_, key_pos, k, "the column is not declared by the schema"));
         if (row_.cells[*column].tag != Cell::Tag::absent) {
-            return fail(field_error(path_, row_.line, k, "the column appears twice"));
+            return fail(field_error(path_, key_pos, k, "the column appears twice"));
         }
         column_ = *column;
         return true;
@@ -609,7 +622,7 @@ public:
         ++elements_;
         for (std::size_t c = 0; c < columns_.names.size(); ++c) {
             if (row_.cells[c].tag == Cell::Tag::absent) {
-                return fail(field_error(path_, row_.line, columns_.names[c], "the column is missing"));
+                return fail(field_error(path_, object_pos_, columns_.names[c], "the column is missing"));
             }
         }
         if (auto e = builder_.add(row_)) return fail(std::move(*e));
@@ -622,7 +635,7 @@ public:
             depth_ = 1;
             return true;
         }
-        return value(Cell{Cell::Tag::array, 0, 0, 0.0, {}}, true);
+        return value(Cell{Cell::Tag::array, 0, 0, 0.0, {}, {}}, true);
     }
 
     bool end_array() override {
@@ -635,7 +648,7 @@ public:
         const std::size_t offending = position == 0 ? 0 : position - 1;
         // A number too large for a double (nlohmann's out_of_range.406) is a value that is not finite.
         if (ex.id == 406 && depth_ == 2) {
-            error = field_error(path_, row_.line, columns_.names[column_], "the value is not finite: " + last_token);
+            error = field_error(path_, value_pos_, columns_.names[column_], "the value is not finite: " + last_token);
             return false;
         }
         // nlohmann's message is "[json.exception.parse_error.101] parse error at line L, column C: what".
@@ -652,6 +665,60 @@ public:
     }
 
 private:
+    // Positions for messages, from a scan of the text that runs alongside the SAX parse: the SAX
+    // reports objects and keys in document order, so each call finds the next one after the last.
+    // The scan only moves forward (the whole file is scanned once) and skips strings.
+    static bool blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+    std::size_t skip_string(std::size_t i) const {  // i at the opening quote → after the closing one
+        for (++i; i < text_.size() && text_[i] != '"';) i += text_[i] == '\\' ? 2 : 1;
+        return i + 1;
+    }
+
+    Pos walk_to(std::size_t to) {
+        to = std::min(to, text_.size());
+        for (; scan_ < to; ++scan_)
+            if (text_[scan_] == '\n') {
+                ++scan_line_;
+                line_start_ = scan_ + 1;
+            }
+        return Pos{scan_line_, static_cast<std::uint32_t>(scan_ - line_start_ + 1)};
+    }
+
+    Pos next_object() {
+        for (std::size_t i = scan_; i < text_.size();) {
+            if (text_[i] == '"') {
+                i = skip_string(i);
+            } else if (text_[i] == '{') {
+                return walk_to(i);
+            } else {
+                ++i;
+            }
+        }
+        return Pos{row_.line, 0};
+    }
+
+    // The next key's position; value_pos_ becomes where its value starts.
+    Pos next_key() {
+        for (std::size_t i = scan_; i < text_.size();) {
+            if (text_[i] != '"') {
+                ++i;
+                continue;
+            }
+            const std::size_t start = i;
+            i = skip_string(i);
+            std::size_t j = i;
+            while (j < text_.size() && blank(text_[j])) ++j;
+            if (j >= text_.size() || text_[j] != ':') continue;
+            for (++j; j < text_.size() && blank(text_[j]);) ++j;
+            const Pos key = walk_to(start);
+            value_pos_ = walk_to(j);
+            return key;
+        }
+        value_pos_ = Pos{row_.line, 0};
+        return value_pos_;
+    }
+
     std::uint32_t element_line() const {
         return elements_ < lines_.size() ? lines_[elements_] : first_token_line(text_);
     }
@@ -674,9 +741,10 @@ private:
                                           elements_ + 1)});
         }
         if (nested) {
-            return fail(field_error(path_, row_.line, columns_.names[column_],
+            return fail(field_error(path_, value_pos_, columns_.names[column_],
                                     "expected a number, a string or null, not " + spelled(cell)));
         }
+        cell.pos = value_pos_;
         row_.cells[column_] = std::move(cell);
         return true;
     }
@@ -691,6 +759,9 @@ private:
     int depth_ = 0;
     std::size_t column_ = 0;
     std::size_t elements_ = 0;
+    std::size_t scan_ = 0, line_start_ = 0;   // the position scan
+    std::uint32_t scan_line_ = 1;
+    Pos object_pos_, value_pos_;
 };
 
 Result<CaseBase> read_json(std::string_view text, const std::string& path, const Schema& schema,
@@ -715,22 +786,23 @@ public:
         if (text_.substr(0, 3) == "\xEF\xBB\xBF") i_ = 3;   // a UTF-8 byte order mark
     }
 
-    // The next record into `fields` (at most `keep` of them are kept; `count` says how many there
-    // were). False at the end of the text.
-    Result<bool> next(std::vector<std::string>& fields, std::size_t keep, std::size_t& count, std::uint32_t& line) {
+    // The next record into `fields` (at most `keep` of them are kept, with their positions;
+    // `count` says how many there were, `end` where the record ends). False at the end of the text.
+    Result<bool> next(std::vector<std::string>& fields, std::vector<Pos>& positions, std::size_t keep, std::size_t& count,
+                      Pos& end) {
         const std::size_t n = text_.size();
         while (i_ < n && (text_[i_] == '\n' || (text_[i_] == '\r' && i_ + 1 < n && text_[i_ + 1] == '\n'))) {
             i_ += text_[i_] == '\r' ? 2 : 1;
-            ++line_;
+            new_line();
         }
         if (i_ >= n) return false;
         fields.clear();
+        positions.clear();
         count = 0;
-        line = line_;
         for (;;) {
             std::string field;
+            const Pos start = here();
             if (text_[i_] == '"') {
-                const std::uint32_t start = line_;
                 ++i_;
                 for (;;) {
                     if (i_ >= n) return Error{fmt::format("{}: a quoted field is not closed", at(path_, start))};
@@ -744,42 +816,56 @@ public:
                         ++i_;
                         break;
                     }
-                    if (c == '\n') ++line_;
                     field += c;
                     ++i_;
+                    if (c == '\n') new_line();
                 }
                 if (!at_end_of_line() && text_[i_] != ',') {
-                    return Error{fmt::format("{}: unexpected text after the closing quote of a field", at(path_, line_))};
+                    return Error{fmt::format("{}: unexpected text after the closing quote of a field", at(path_, here()))};
                 }
             } else {
                 while (!at_end_of_line() && text_[i_] != ',') {
                     if (text_[i_] == '"') {
                         return Error{fmt::format("{}: a quote inside an unquoted field (quote the whole field)",
-                                                 at(path_, line_))};
+                                                 at(path_, here()))};
                     }
                     field += text_[i_];
                     ++i_;
                 }
             }
-            if (count++ < keep) fields.push_back(std::move(field));
+            if (count++ < keep) {
+                fields.push_back(std::move(field));
+                positions.push_back(start);
+            }
             if (i_ < n && text_[i_] == ',') {
                 ++i_;
                 if (i_ >= n) {   // a trailing comma at the very end: one more, empty, field
-                    if (count++ < keep) fields.emplace_back();
+                    end = here();
+                    if (count++ < keep) {
+                        fields.emplace_back();
+                        positions.push_back(end);
+                    }
                     return true;
                 }
                 continue;
             }
+            end = here();
             if (i_ < n && text_[i_] == '\r') ++i_;
             if (i_ < n && text_[i_] == '\n') {
                 ++i_;
-                ++line_;
+                new_line();
             }
             return true;
         }
     }
 
 private:
+    Pos here() const { return Pos{line_, static_cast<std::uint32_t>(i_ - line_start_ + 1)}; }
+    void new_line() {  // i_ is just past a line break
+        ++line_;
+        line_start_ = i_;
+    }
+
     bool at_end_of_line() const {
         const std::size_t n = text_.size();
         return i_ >= n || text_[i_] == '\n' || (text_[i_] == '\r' && (i_ + 1 >= n || text_[i_ + 1] == '\n'));
@@ -788,6 +874,7 @@ private:
     std::string_view text_;
     const std::string& path_;
     std::size_t i_ = 0;
+    std::size_t line_start_ = 0;
     std::uint32_t line_ = 1;
 };
 
@@ -795,9 +882,10 @@ Result<CaseBase> read_csv(std::string_view text, const std::string& path, const 
                           const Columns& columns) {
     CsvReader reader(text, path);
     std::vector<std::string> header;
+    std::vector<Pos> header_pos;
     std::size_t count = 0;
-    std::uint32_t header_line = 1;
-    auto more = reader.next(header, std::numeric_limits<std::size_t>::max(), count, header_line);
+    Pos header_end;
+    auto more = reader.next(header, header_pos, std::numeric_limits<std::size_t>::max(), count, header_end);
     if (!more) return more.error();
     if (!more.value()) return Error{fmt::format("{}: the case base file is empty", at(path, 1))};
     // Header: each name once, each declared; then every column the schema needs.
@@ -805,36 +893,40 @@ Result<CaseBase> read_csv(std::string_view text, const std::string& path, const 
     std::vector<std::size_t> of_field(header.size());
     for (std::size_t f = 0; f < header.size(); ++f) {
         const auto column = columns.find(header[f]);
-        if (!column) return field_error(path, header_line, header[f], "the column is not declared by the schema");
-        if (position[*column]) return field_error(path, header_line, header[f], "the column appears twice");
+        if (!column) return field_error(path, header_pos[f], header[f], "the column is not declared by the schema");
+        if (position[*column]) return field_error(path, header_pos[f], header[f], "the column appears twice");
         position[*column] = f;
         of_field[f] = *column;
     }
     for (std::size_t c = 0; c < columns.names.size(); ++c) {
-        if (!position[c]) return field_error(path, header_line, columns.names[c], "the column is missing");
+        if (!position[c]) return field_error(path, Pos{header_pos[0].line, 0}, columns.names[c], "the column is missing");
     }
     CaseBuilder builder(schema, columns, path, true);
     std::vector<std::string> fields;
+    std::vector<Pos> positions;
     Row row;
     for (;;) {
-        std::uint32_t line = 0;
-        more = reader.next(fields, header.size(), count, line);
+        Pos end;
+        // One more than the header, to point at the first field too many.
+        more = reader.next(fields, positions, header.size() + 1, count, end);
         if (!more) return more.error();
         if (!more.value()) break;
         if (count != header.size()) {
-            return Error{fmt::format("{}: expected {} fields as in the header, found {}", at(path, line), header.size(),
+            const Pos where = count > header.size() ? positions[header.size()] : end;
+            return Error{fmt::format("{}: expected {} fields as in the header, found {}", at(path, where), header.size(),
                                      count)};
         }
-        row.line = line;
+        row.line = positions[0].line;
         row.cells.assign(columns.names.size(), Cell{});
         for (std::size_t f = 0; f < fields.size(); ++f) {
             Cell& cell = row.cells[of_field[f]];
             cell.tag = fields[f].empty() ? Cell::Tag::null : Cell::Tag::raw;
             cell.text = std::move(fields[f]);
+            cell.pos = positions[f];
         }
         if (auto e = builder.add(row)) return *e;
     }
-    return builder.finish(header_line);
+    return builder.finish(header_pos[0].line);
 }
 
 std::string lower_extension(const std::string& path) {
