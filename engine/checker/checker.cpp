@@ -71,10 +71,23 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     return d[n][m];
 }
 
+std::string with_article(std::string_view word) {
+    const bool vowel = !word.empty() && std::string_view("aeiou").find(word[0]) != std::string_view::npos;
+    return (vowel ? "an " : "a ") + std::string(word);
+}
+
 std::string with_article(SymbolKind kind) {
-    const std::string word = to_string(kind);
-    const bool vowel = std::string("aeiou").find(word[0]) != std::string::npos;
-    return (vowel ? "an " : "a ") + word;
+    switch (kind) {  // in words, not keywords: "a function", not "a fn"
+        case SymbolKind::record: return "a record type";
+        case SymbolKind::constant: return "a constant";
+        case SymbolKind::definition: return "a definition";
+        case SymbolKind::function: return "a function";
+        case SymbolKind::value: return "a stakeholder value";
+        case SymbolKind::traits: return "the traits block";
+        case SymbolKind::knowledge: return "a knowledge base";
+        case SymbolKind::explanations: return "a set of explanations";
+        default: return with_article(to_string(kind));
+    }
 }
 
 std::string Checker::did_you_mean(const std::string& name, const std::vector<std::string>& candidates) const {
@@ -419,9 +432,7 @@ void Checker::check_symbol(std::uint32_t index) {
     s.per_candidate = cx.used_candidate;
     s.uses_blackboard = cx.used_blackboard;
     s.uses_traits = cx.used_traits;
-    if (s.kind == SymbolKind::constant && (cx.used_blackboard || cx.used_traits))
-        diags_.error("E0331", d.value->range, "a constant cannot depend on the blackboard or the character",
-                     "use `def` for a value computed at each decision");
+    // (A `const` naming an input or definition gets E0381, a trait E0386, where the name is.)
     locals_.swap(saved);
     checking_.pop_back();
     s.checked = true;

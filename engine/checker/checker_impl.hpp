@@ -127,7 +127,8 @@ public:
 
 // Edit distance, for "did you mean" hints.
 std::size_t edit_distance(const std::string& a, const std::string& b);
-// "an input", "a def".
+// "an input", "a definition", "a knowledge base".
 std::string with_article(SymbolKind kind);
+std::string with_article(std::string_view word);  // "a record", "an int"
 
 }  // namespace ethos::check

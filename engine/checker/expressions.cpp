@@ -143,7 +143,7 @@ private:
                                                         : fmt::format("build one with `{}(field: value, …)`", n));
                 return t_.error();
             default:
-                error("E0385", e.range, fmt::format("`{}` is {}, not a value", n, with_article(s.kind)));
+                error("E0385", e.range, fmt::format("`{}` is {}, which an expression cannot use", n, with_article(s.kind)));
                 return t_.error();
         }
     }
@@ -218,6 +218,10 @@ private:
         if (op == "??") {
             const TypeId a = sub(l), b = sub(r);
             if (bad(a) || bad(b)) return t_.error();
+            if (a == t_.none()) {
+                error("E0372", l.range, "the left side of `??` is always `none`", "write the fallback alone");
+                return b;
+            }
             if (!t_.is_optional(a)) {
                 error("E0372", l.range, fmt::format("the left side of `??` is {}, which is never `none`", name_of(a)));
                 return a;
@@ -310,13 +314,13 @@ private:
                     case ast::PatternKind::wildcard: wildcard = true; break;
                     case ast::PatternKind::none:
                         if (!bad(subject) && !t_.is_optional(subject))
-                            error("E0390", p.range, fmt::format("`none` cannot match a {}", name_of(subject)));
+                            error("E0390", p.range, fmt::format("`none` cannot match {}", with_article(name_of(subject))));
                         none_covered = true;
                         break;
                     case ast::PatternKind::literal: {
                         const TypeId lt = c_.expr(*p.literal, cx_);
                         if (!bad(base) && !t_.assignable(lt, base) && !(t_.is_numeric(lt) && t_.is_numeric(base)))
-                            error("E0391", p.range, fmt::format("a {} pattern cannot match a {}", name_of(lt), name_of(subject)));
+                            error("E0391", p.range, fmt::format("{} pattern cannot match {}", with_article(name_of(lt)), with_article(name_of(subject))));
                         break;
                     }
                     case ast::PatternKind::path: pattern_path(p, base, covered); break;
@@ -390,7 +394,7 @@ private:
         }
         std::string shown;
         for (const auto& n : p.path) shown += (shown.empty() ? "" : ".") + n.text;
-        error("E0391", p.range, fmt::format("the pattern `{}` cannot match a {}", shown, name_of(base)));
+        error("E0391", p.range, fmt::format("the pattern `{}` cannot match {}", shown, with_article(name_of(base))));
     }
 
     // ------------------------------------------------ fields, indexing, lists
@@ -993,7 +997,7 @@ private:
             if (!p.expr) continue;
             const TypeId t = sub(*p.expr);
             if (t == t_.unit() || t_.kind(t) == TypeKind::dist || t_.kind(t) == TypeKind::continuous || t_.kind(t) == TypeKind::agent)
-                error("E0416", p.expr->range, fmt::format("a {} cannot be shown in a string", name_of(t)));
+                error("E0416", p.expr->range, fmt::format("{} cannot be shown in a string", with_article(name_of(t))));
         }
         return t_.string();
     }
