@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "golden.hpp"
+#include "grammar/parser.hpp"
 
 namespace ethos::test {
 namespace {
@@ -53,6 +54,16 @@ TEST_CASE("limits: the files of one program may hold 8 MiB together") {
                                   "      |        ^^^^^^^^^^\n"
                                   "  help: a policy with its imports is normally a few kilobytes\n"
                                   "ethos: 1 error and 0 warnings checking 1 file\n"));
+}
+
+TEST_CASE("limits: the parser refuses a text over 4 MiB however it was read (E0001)") {
+    SourceSet sources;
+    Diagnostics diags;
+    const std::uint32_t file = sources.add("big.policy", comments((4u << 20) + 1));
+    CHECK_FALSE(parse_module(sources, file, diags));
+    std::string text;
+    for (const auto& d : diags.sorted(sources)) text += render_text(d, sources);
+    CHECK(text == "big.policy: error[E0001]: file is 4194305 bytes; the limit is 4194304 bytes (4 MiB)\n");
 }
 
 TEST_CASE("limits: a program may have at most 256 files") {

@@ -1,6 +1,7 @@
 // Typing expressions: names, operators, `if`/`let`/`match`, fields, calls of built-in and user
 // functions, record construction and reductions over bins.
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 
 #include "engine/checker/checker_impl.hpp"
@@ -1058,11 +1059,23 @@ std::optional<double> Checker::constant_number(const ast::Expr& e, std::uint32_t
         case ast::ExprKind::binary: {
             auto a = constant_number(*e.operands[0], module, depth + 1), b = constant_number(*e.operands[1], module, depth + 1);
             if (!a || !b) return std::nullopt;
-            if (e.op == "+") return *a + *b;
-            if (e.op == "-") return *a - *b;
-            if (e.op == "*") return *a * *b;
-            if (e.op == "/" && *b != 0) return *a / *b;
-            return std::nullopt;
+            double r = 0;
+            if (e.op == "+") {
+                r = *a + *b;
+            } else if (e.op == "-") {
+                r = *a - *b;
+            } else if (e.op == "*") {
+                r = *a * *b;
+            } else if (e.op == "/" && *b != 0) {
+                r = *a / *b;
+            } else if (e.op == "%" && *b != 0) {  // Python's %, as the evaluator computes it
+                r = std::fmod(*a, *b);
+                if (r != 0 && ((r < 0) != (*b < 0))) r += *b;
+            } else {
+                return std::nullopt;
+            }
+            if (!std::isfinite(r)) return std::nullopt;
+            return r;
         }
         case ast::ExprKind::name: {
             for (std::uint32_t i : lookup_all(module, e.name.text)) {
