@@ -226,6 +226,7 @@ struct Decl {
     ExprPtr value;                   // const/def/fn body, rule `when` (may be null)
     std::string doc;                 // input/behaviour/character/scenario/catalogue/table description, rule text
     std::string short_code;          // behaviour
+    Range short_code_range;          // behaviour: the quoted short code
     std::int64_t rule_id = 0;
     RuleMode rule_mode = RuleMode::forbid;
     std::vector<Name> names;         // rule behaviours

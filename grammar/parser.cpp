@@ -554,6 +554,7 @@ private:
             d.kind = ast::DeclKind::behaviour;
             d.name = name(at(n, 0));
             d.short_code = string_text(at(n, 1));
+            d.short_code_range = range(at(n, 1));
             if (const Node* doc = find<g::doc_string>(n)) d.doc = string_text(*doc);
         } else if (n.is_type<g::value_decl>() || n.is_type<g::explanations_decl>() || n.is_type<g::governor_decl>()) {
             d.kind = n.is_type<g::value_decl>()          ? ast::DeclKind::value

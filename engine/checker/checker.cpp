@@ -450,7 +450,8 @@ void Checker::check_decl(Symbol& s) {
         case SymbolKind::behaviour:
             s.type = types_.behaviour();
             if (s.decl->short_code.empty())
-                diags_.error("E0340", s.decl->range, fmt::format("behaviour `{}` needs a non-empty short code", s.name));
+                diags_.error("E0340", s.decl->short_code_range, fmt::format("behaviour `{}` needs a non-empty short code", s.name),
+                             "the short code is how timelines show the behaviour, e.g. \"WAIT\"");
             break;
         case SymbolKind::value: check_value(s); break;
         case SymbolKind::rule: check_rule(s); break;

@@ -251,7 +251,8 @@ void Checker::scenario(Symbol& s) {
         const int kind = static_cast<int>(item.kind);
         if (item.kind != ast::ScenarioItemKind::set && item.kind != ast::ScenarioItemKind::expect) {
             if (auto [it, fresh] = seen.emplace(kind, item.range); !fresh) {
-                auto& diag = diags_.error("E0440", item.range, "this scenario item is given twice");
+                static constexpr const char* words[] = {"world", "policy", "character", "set", "steps", "expect"};
+                auto& diag = diags_.error("E0440", item.range, fmt::format("`{}` is given twice in this scenario", words[kind]));
                 diag.notes.push_back({it->second, "first given here"});
                 continue;
             }
