@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/graph/evaluator.hpp"
 #include "golden.hpp"
 #include "grammar/parser.hpp"
 
@@ -40,7 +41,77 @@ std::string comments(std::size_t bytes) {
     return text;
 }
 
+// The decision governor of tests/governor/branches.policy, with its wellbeing utility computed
+// through `defs` definitions, each adding `height` operations to the one before, declared before
+// the value (so the checker meets them in order) or after it (so it meets them through it).
+std::string deep_policy(int defs, int height, bool defs_first) {
+    std::string chain = "def d0: number = 0.0;\n";
+    for (int i = 1; i < defs; ++i) {
+        std::string e = fmt::format("d{}", i - 1);
+        for (int k = 0; k < height; ++k) e += " + 0.0";
+        chain += fmt::format("def d{}: number = {};\n", i, e);
+    }
+    std::string policy = read_file(source_dir() / "tests" / "governor" / "branches.policy");
+    const std::string utility = "utility: u_wellbeing;";
+    policy.replace(policy.find(utility), utility.size(), fmt::format("utility: u_wellbeing + d{};", defs - 1));
+    if (!defs_first) return policy + chain;
+    const std::size_t at = policy.find("behaviour act");
+    return policy.substr(0, at) + chain + policy.substr(at);
+}
+
+const char* const request =
+    R"({"character": "middling", "candidates": ["act"], "blackboard": {"scenario": "accept_autonomy", "broken": false,
+        "u_autonomy": 0.5, "u_wellbeing": 0.5, "risk": 0.0, "level": 1.0}})";
+
 }  // namespace
+
+// Found while writing these tests: 199 definitions of 390 operations each were within every
+// limit of the day and overflowed the stack (in the checker, or in the compiler when the
+// definitions came first). Depth is now counted through the definitions an expression uses.
+TEST_CASE("limits: expressions nest at most 1000 deep, counted through the definitions they use (E0333)") {
+    Folder dir("depth");
+    dir.write("branches.csv", read_file(source_dir() / "tests" / "governor" / "branches.csv"));
+    dir.write("in.json", request);
+    dir.write("through.policy", deep_policy(199, 390, false));
+    const Run through = run_ethos(dir.path, "decide through.policy --input in.json");
+    INFO(through.output.substr(0, 400));
+    CHECK(through.exit_code == 2);
+    CHECK(through.output.find("through.policy:268:20: error[E0333]: expressions and the definitions they use nest more than 1000 deep here "
+                              "(`d198` → `d197` → …)\n") == 0);
+    dir.write("ordered.policy", deep_policy(199, 390, true));
+    const Run ordered = run_ethos(dir.path, "decide ordered.policy --input in.json");
+    INFO(ordered.output.substr(0, 400));
+    CHECK(ordered.exit_code == 2);
+    CHECK(ordered.output.find("ordered.policy:22:18: error[E0333]: expressions and the definitions they use nest more than 1000 deep here\n") == 0);
+    // Just under the limit, the governor compiles and decides.
+    dir.write("near.policy", deep_policy(4, 330, true));
+    const Run near = run_ethos(dir.path, "decide near.policy --input in.json");
+    CHECK(near.exit_code == 0);
+    CHECK(near.output.find("decision: act") == 0);
+}
+
+// The evaluator's own bound, for graphs built by other means than the compiler: a fault, not a
+// stack overflow.
+TEST_CASE("limits: evaluation deeper than the evaluator's bound is a fault") {
+    graph::GovernorProgram p;
+    graph::Node zero;
+    zero.constant = graph::Value::of_number(0.0);
+    p.graph.add(zero);
+    for (std::uint32_t i = 1; i <= graph::Evaluator::max_depth + 10; ++i) {
+        graph::Node n;
+        n.op = graph::Op::neg;
+        n.a = i - 1;
+        p.graph.add(n);
+    }
+    graph::Evaluator eval(p);
+    eval.begin_decision({}, {});
+    (void)eval.eval(static_cast<graph::NodeId>(p.graph.nodes.size() - 1));
+    REQUIRE(eval.fault());
+    CHECK(eval.fault()->message == "the evaluation nests more than 4000 deep");
+    eval.clear_fault();
+    CHECK(eval.eval(graph::Evaluator::max_depth - 1).as_double() == 0.0);   // 4000 nested evaluations are fine
+    CHECK_FALSE(eval.fault());
+}
 
 TEST_CASE("limits: the files of one program may hold 8 MiB together") {
     Folder dir("program_bytes");

@@ -368,12 +368,16 @@ void Checker::check_keys(const std::vector<ast::Property>& props, const std::vec
 TypeId Checker::value_type(std::uint32_t index, Range use, Context& cx) {
     Symbol& s = sym(index);
     ++s.uses;
-    if (s.kind == SymbolKind::definition || s.kind == SymbolKind::constant || s.kind == SymbolKind::function)
+    if (s.kind == SymbolKind::definition || s.kind == SymbolKind::constant || s.kind == SymbolKind::function) {
         check_symbol(index);
+        // Used here, its body nests this much deeper (the compiler and the evaluator recurse into it).
+        const std::size_t depth = expression_depth_ + s.height;
+        reached_ = std::max(reached_, depth);
+        if (depth > max_expression_depth) too_deep(use);
+    }
     if (s.per_candidate) cx.used_candidate = true;
     if (s.uses_blackboard || s.kind == SymbolKind::input) cx.used_blackboard = true;
     if (s.uses_traits) cx.used_traits = true;
-    (void)use;
     return s.type;
 }
 
@@ -426,7 +430,11 @@ void Checker::check_symbol(std::uint32_t index) {
     }
     // Provisional type for the on-demand cycle guard; replaced below.
     s.type = declared;
+    const std::size_t base = expression_depth_, outer = reached_;
+    reached_ = base;
     const TypeId body = d.type ? expect_type(*d.value, cx, declared, "the declared type") : expr(*d.value, cx);
+    s.height = reached_ - base;
+    reached_ = std::max(outer, reached_);
     s.type = d.type ? declared : body;
     if (d.type) check_range_literal(*d.type, *d.value, s.module, "the value");
     s.per_candidate = cx.used_candidate;
@@ -792,7 +800,8 @@ void Checker::report_unused() {
     bool complete = false;
     for (const Symbol& s : p_.symbols)
         complete |= s.module == 0 && (s.kind == SymbolKind::governor || s.kind == SymbolKind::world);
-    if (!complete) return;
+    // After E0333 the rest of a too-deep chain was not looked at: its uses are unknown.
+    if (!complete || too_deep_reported_) return;
     for (const Symbol& s : p_.symbols) {
         if (s.module != 0 || s.uses > 0) continue;
         if (s.kind == SymbolKind::definition || s.kind == SymbolKind::constant || s.kind == SymbolKind::function)

@@ -14,6 +14,9 @@
 namespace ethos::check {
 
 inline constexpr std::size_t max_definition_depth = 200;
+// Expressions inside the definitions they use, counted together: a definition is checked where it
+// is first used, so the checker (and the compiler after it) recurse through all of them at once.
+inline constexpr std::size_t max_expression_depth = 1000;
 
 // What an expression may refer to, besides locals and constants.
 enum class Where {
@@ -83,6 +86,9 @@ private:
     std::optional<std::uint32_t> traits_symbol_;
     std::map<std::int64_t, std::uint32_t> rule_ids_;
     bool too_deep_reported_ = false;
+    void too_deep(Range where);             // E0333, once
+    std::size_t expression_depth_ = 0;      // Checker::expr calls in progress
+    std::size_t reached_ = 0;               // the deepest nesting in the symbol being checked, uses included
 
     // checker.cpp
     void collect();

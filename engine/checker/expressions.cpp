@@ -1026,7 +1026,28 @@ private:
     }
 };
 
-TypeId Checker::expr(const ast::Expr& e, Context& cx) { return ExprChecker(*this, cx).run(e); }
+TypeId Checker::expr(const ast::Expr& e, Context& cx) {
+    if (expression_depth_ >= max_expression_depth) {
+        too_deep(e.range);
+        return types_.error();
+    }
+    ++expression_depth_;
+    reached_ = std::max(reached_, expression_depth_);
+    const TypeId t = ExprChecker(*this, cx).run(e);
+    --expression_depth_;
+    return t;
+}
+
+void Checker::too_deep(Range where) {
+    if (!too_deep_reported_) {
+        const std::string chain =
+            checking_.size() >= 2 ? fmt::format(" (`{}` → `{}` → …)", sym(checking_.front()).name, sym(checking_[1]).name) : "";
+        diags_.error("E0333", where,
+                     fmt::format("expressions and the definitions they use nest more than {} deep here{}", max_expression_depth, chain),
+                     "compute intermediate results in fewer, shallower steps");
+    }
+    too_deep_reported_ = true;
+}
 
 TypeId Checker::expect_type(const ast::Expr& e, Context& cx, TypeId want, const char* what) {
     const TypeId got = expr(e, cx);

@@ -70,6 +70,7 @@ struct Symbol {
     bool uses_traits = false;           // its value depends on the character
     std::uint32_t uses = 0;
     bool checked = false;
+    std::size_t height = 0;             // how deep its body nests, through what it uses (max_expression_depth)
 };
 
 struct EnumMember {

@@ -546,7 +546,25 @@ private:
         return constant(Value::none(), &e);
     }
 
+    // Definitions and functions are lowered where they are first used, so lowering recurses
+    // through them: bounded, like the checker, well before the end of the stack.
+    static constexpr std::size_t max_depth = 2000;
+    std::size_t depth_ = 0;
+
     NodeId expr(const ast::Expr& e) {
+        if (depth_ >= max_depth) {
+            fail(fmt::format("{}: expressions and the definitions and functions they use nest more than {} deep here; "
+                             "compute intermediate results in fewer, shallower steps",
+                             sources_.position(e.range), max_depth));
+            return constant(Value::none(), &e);
+        }
+        ++depth_;
+        const NodeId n = lower(e);
+        --depth_;
+        return n;
+    }
+
+    NodeId lower(const ast::Expr& e) {
         switch (e.kind) {
             case ast::ExprKind::integer: return constant(Value::of_int(e.int_value), &e);
             case ast::ExprKind::number: return constant(Value::of_number(e.number_value), &e);

@@ -398,6 +398,14 @@ bool Evaluator::eval_args(const Node& n, std::vector<Value>& out) {
 
 Value Evaluator::eval(NodeId id) {
     if (fault_) return Value::none();
+    if (depth_ >= max_depth) return fail(id, fmt::format("the evaluation nests more than {} deep", max_depth));
+    ++depth_;
+    Value v = eval_node(id);
+    --depth_;
+    return v;
+}
+
+Value Evaluator::eval_node(NodeId id) {
     const Node& n = g_.nodes[id];
     switch (n.op) {
         case Op::constant: return n.constant;

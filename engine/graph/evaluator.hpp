@@ -49,6 +49,10 @@ public:
     Value eval(NodeId id);
     void set_local(std::uint32_t slot, Value v);
 
+    // Definitions used by definitions make tall graphs, and evaluation recurses along them: deeper
+    // than this is a fault, well before the end of a thread's stack.
+    static constexpr std::uint32_t max_depth = 4000;
+
     const std::optional<Fault>& fault() const { return fault_; }
     void clear_fault() { fault_.reset(); }
 
@@ -69,12 +73,14 @@ private:
     std::vector<std::uint32_t> cache_epoch_;
     std::uint32_t decision_epoch_ = 1, candidate_epoch_ = 1;
     std::optional<Fault> fault_;
+    std::uint32_t depth_ = 0;   // of eval() calls in progress
     // discretise is pure and costly (one CDF per bin edge) while its arguments repeat from one
     // decision to the next: its results are kept, a bounded number of them.
     std::map<std::array<double, 9>, std::shared_ptr<const num::Bins>> bins_cache_;
     static constexpr std::size_t bins_cache_limit = 4096;
 
     Value fail(NodeId id, std::string message);
+    Value eval_node(NodeId id);
     bool eval_args(const Node& n, std::vector<Value>& out);   // false on a fault
     Value arith(const Node& n, NodeId id);
     Value compare(const Node& n, NodeId id);
