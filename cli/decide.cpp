@@ -55,17 +55,13 @@ int run_decide(const Common& common, const DecideOptions& o) {
         fmt::print(stderr, "{}: error: {}\n", o.input, request.error().message);
         return bad_input;
     }
-    const std::string kb_path = o.kb.empty() ? compiled->knowledge.source : o.kb;
     governor::Governor gov(std::move(compiled).value(), o.kb.empty() ? std::nullopt : std::optional(o.kb), kb::Method::kd_tree,
                            &sources);
     if (gov.knowledge_error()) {
-        // A case file that is there but wrong is bad input to fix; one that is missing at run time
-        // is a fault the governor survives, deciding from the rules alone.
-        if (std::filesystem::is_regular_file(kb_path, ec)) {
-            fmt::print(stderr, "{}\n", *gov.knowledge_error());
-            return bad_input;
-        }
-        fmt::print(stderr, "ethos: warning: {}; deciding from the rules alone\n", *gov.knowledge_error());
+        // Here a facility tries its files, so a case base that cannot be used is bad input. (A
+        // governor embedded in a robot survives it, deciding from the rules alone.)
+        fmt::print(stderr, "{}\n", *gov.knowledge_error());
+        return bad_input;
     }
     const governor::Decision d = gov.decide(request->blackboard, request->candidates, request->traits);
     if (o.format == "json")

@@ -44,18 +44,13 @@ std::unique_ptr<Session> open_session(const Common& common, const SessionOptions
         return nullptr;
     }
     s->run = std::move(compiled).value();
-    const std::string kb_path = o.kb.empty() ? s->run.governor.knowledge.source : o.kb;
     s->governor = std::make_unique<governor::Governor>(std::move(s->run.governor), o.kb.empty() ? std::nullopt : std::optional(o.kb),
                                                        kb::Method::kd_tree, &s->sources);
     if (s->governor->knowledge_error()) {
-        // A case file that is there but wrong is bad input to fix; one that is missing is a fault
-        // the governor survives, deciding from the rules alone.
-        std::error_code ec;
-        if (std::filesystem::is_regular_file(kb_path, ec)) {
-            fmt::print(stderr, "{}\n", *s->governor->knowledge_error());
-            return nullptr;
-        }
-        fmt::print(stderr, "ethos: warning: {}; deciding from the rules alone\n", *s->governor->knowledge_error());
+        // Here a facility tries its files, so a case base that cannot be used is bad input. (A
+        // governor embedded in a robot survives it, deciding from the rules alone.)
+        fmt::print(stderr, "{}\n", *s->governor->knowledge_error());
+        return nullptr;
     }
     exit = ok;
     return s;
