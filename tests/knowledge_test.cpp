@@ -664,9 +664,9 @@ TEST_CASE("knowledge: bad files - an empty file, and a file without cases") {
     TempDir tmp("empty");
     for (const char* name : {"e.csv", "e.json"}) {
         const fs::path p = tmp.write(name, "");
-        CHECK(error_of(p) == p.string() + ":1: the case base file is empty");
+        CHECK(error_of(p) == p.string() + ":1:1: the case base file is empty");
         const fs::path blank = tmp.write(std::string("blank-") + name, "\n  \n");
-        CHECK(error_of(blank) == blank.string() + ":1: the case base file is empty");
+        CHECK(error_of(blank) == blank.string() + ":1:1: the case base file is empty");
     }
     const fs::path csv = tmp.write("h.csv", header);
     CHECK(error_of(csv) == csv.string() + ":1: the case base has no cases");
@@ -792,14 +792,14 @@ TEST_CASE("knowledge: bad files - malformed JSON and CSV") {
     TempDir tmp("syntax");
     const fs::path j = tmp.write("s.json", "[\n  {\"case_id\": 1, \"a\": \"u\",\n   \"x\": tru, \"label\": 1}\n]\n");
     const std::string e = error_of(j);
-    CHECK_MESSAGE(e.rfind(j.string() + ":3: invalid JSON: syntax error while parsing value", 0) == 0, e);
+    CHECK_MESSAGE(e.rfind(j.string() + ":3:12: invalid JSON: syntax error while parsing value", 0) == 0, e);
     const fs::path unclosed = tmp.write("u.json", "[\n  {\"case_id\": 1,\n");
     const std::string eu = error_of(unclosed);
-    CHECK_MESSAGE(eu.rfind(unclosed.string() + ":3: invalid JSON: ", 0) == 0, eu);
+    CHECK_MESSAGE(eu.rfind(unclosed.string() + ":3:1: invalid JSON: ", 0) == 0, eu);
     const fs::path object = tmp.write("o.json", "\n{\"case_id\": 1}");
-    CHECK(error_of(object) == object.string() + ":2: the case base must be a JSON array of objects");
+    CHECK(error_of(object) == object.string() + ":2:1: the case base must be a JSON array of objects");
     const fs::path element = tmp.write("e.json", "[\n{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"},\n 5]");
-    CHECK(error_of(element) == element.string() + ":3: case 2 of the array is not a JSON object");
+    CHECK(error_of(element) == element.string() + ":3:2: case 2 of the array is not a JSON object");
     const fs::path quote = tmp.write("q.csv", std::string(header) + "1,\"u,1,1,w\n");
     CHECK(error_of(quote) == quote.string() + ":2:3: a quoted field is not closed");
     const fs::path stray = tmp.write("s.csv", std::string(header) + "1,u\"v,1,1,w\n");

@@ -182,15 +182,20 @@ Result<std::optional<double>> cell_number(const Cell& c, const std::string& path
 // JSON
 // ---------------------------------------------------------------------------------------------
 
-// The line on which each element of the top-level array starts. A tolerant scan of the text; the
-// SAX parse reports syntax errors itself.
-std::vector<std::uint32_t> element_lines(std::string_view text) {
-    std::vector<std::uint32_t> lines;
+// Where each element of the top-level array starts. A tolerant scan of the text; the SAX parse
+// reports syntax errors itself.
+std::vector<Pos> element_starts(std::string_view text) {
+    std::vector<Pos> starts;
     std::uint32_t line = 1;
+    std::size_t line_start = 0;
     int depth = 0;
     bool in_string = false, escape = false, expect = false;
-    for (const char ch : text) {
-        if (ch == '\n') ++line;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char ch = text[i];
+        if (ch == '\n') {
+            ++line;
+            line_start = i + 1;
+        }
         if (in_string) {
             if (escape) {
                 escape = false;
@@ -203,7 +208,7 @@ std::vector<std::uint32_t> element_lines(std::string_view text) {
         }
         if (ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n') continue;
         if (depth == 1 && expect && ch != ']') {
-            lines.push_back(line);
+            starts.push_back(Pos{line, static_cast<std::uint32_t>(i - line_start + 1)});
             expect = false;
         }
         switch (ch) {
@@ -228,17 +233,20 @@ std::vector<std::uint32_t> element_lines(std::string_view text) {
             break;
         }
     }
-    return lines;
+    return starts;
 }
 
-std::uint32_t line_of_offset(std::string_view text, std::size_t offset) {
+Pos pos_of_offset(std::string_view text, std::size_t offset) {
     offset = std::min(offset, text.size());
-    return static_cast<std::uint32_t>(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+    const std::string_view before = text.substr(0, offset);
+    const auto line = static_cast<std::uint32_t>(1 + std::count(before.begin(), before.end(), '\n'));
+    const std::size_t line_start = before.rfind('\n') == std::string_view::npos ? 0 : before.rfind('\n') + 1;
+    return Pos{line, static_cast<std::uint32_t>(offset - line_start + 1)};
 }
 
-std::uint32_t first_token_line(std::string_view text) {
+Pos first_token(std::string_view text) {
     const auto pos = text.find_first_not_of(" \t\r\n");
-    return line_of_offset(text, pos == std::string_view::npos ? text.size() : pos);
+    return pos_of_offset(text, pos == std::string_view::npos ? text.size() : pos);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -568,7 +576,7 @@ public:
     JsonRows(std::string_view text, const std::string& path, const Columns& columns, bool pandas_floats,
              CaseBuilder& builder)
         : text_(text), path_(path), columns_(columns), pandas_floats_(pandas_floats), builder_(builder),
-          lines_(element_lines(text)) {}
+          starts_(element_starts(text)) {}
 
     std::optional<Error> error;
     std::uint32_t array_line = 1;
@@ -631,7 +639,7 @@ public:
 
     bool start_array(std::size_t) override {
         if (depth_ == 0) {
-            array_line = first_token_line(text_);
+            array_line = first_token(text_).line;
             depth_ = 1;
             return true;
         }
@@ -660,7 +668,7 @@ public:
         } else if (const auto bracket = what.find("] "); bracket != std::string::npos) {
             what = what.substr(bracket + 2);
         }
-        error = Error{fmt::format("{}: invalid JSON: {}", at(path_, line_of_offset(text_, offending)), what)};
+        error = Error{fmt::format("{}: invalid JSON: {}", at(path_, pos_of_offset(text_, offending)), what)};
         return false;
     }
 
@@ -719,9 +727,8 @@ private:
         return value_pos_;
     }
 
-    std::uint32_t element_line() const {
-        return elements_ < lines_.size() ? lines_[elements_] : first_token_line(text_);
-    }
+    Pos element_pos() const { return elements_ < starts_.size() ? starts_[elements_] : first_token(text_); }
+    std::uint32_t element_line() const { return element_pos().line; }
 
     bool fail(Error e) {
         error = std::move(e);
@@ -730,14 +737,14 @@ private:
 
     bool not_an_array() {
         return fail(Error{
-            fmt::format("{}: the case base must be a JSON array of objects", at(path_, first_token_line(text_)))});
+            fmt::format("{}: the case base must be a JSON array of objects", at(path_, first_token(text_)))});
     }
 
     // A scalar (or, when `nested`, an array or object) as a value.
     bool value(Cell cell, bool nested = false) {
         if (depth_ == 0) return not_an_array();
         if (depth_ == 1) {
-            return fail(Error{fmt::format("{}: case {} of the array is not a JSON object", at(path_, element_line()),
+            return fail(Error{fmt::format("{}: case {} of the array is not a JSON object", at(path_, element_pos()),
                                           elements_ + 1)});
         }
         if (nested) {
@@ -754,7 +761,7 @@ private:
     const Columns& columns_;
     bool pandas_floats_;
     CaseBuilder& builder_;
-    std::vector<std::uint32_t> lines_;
+    std::vector<Pos> starts_;
     Row row_;
     int depth_ = 0;
     std::size_t column_ = 0;
@@ -770,7 +777,7 @@ Result<CaseBase> read_json(std::string_view text, const std::string& path, const
     JsonRows sax(text, path, columns, schema.pandas_json_floats, builder);
     const bool ok = nlohmann::json::sax_parse(text, &sax);
     if (sax.error) return *sax.error;
-    if (!ok) return Error{fmt::format("{}: invalid JSON", at(path, 1))};
+    if (!ok) return Error{fmt::format("{}: invalid JSON", at(path, Pos{1, 1}))};
     return builder.finish(sax.array_line);
 }
 
@@ -887,7 +894,7 @@ Result<CaseBase> read_csv(std::string_view text, const std::string& path, const 
     Pos header_end;
     auto more = reader.next(header, header_pos, std::numeric_limits<std::size_t>::max(), count, header_end);
     if (!more) return more.error();
-    if (!more.value()) return Error{fmt::format("{}: the case base file is empty", at(path, 1))};
+    if (!more.value()) return Error{fmt::format("{}: the case base file is empty", at(path, Pos{1, 1}))};
     // Header: each name once, each declared; then every column the schema needs.
     std::vector<std::optional<std::size_t>> position(columns.names.size());
     std::vector<std::size_t> of_field(header.size());
@@ -967,7 +974,7 @@ Result<CaseBase> load_case_base(const std::string& path, const Schema& schema) {
                                  text.size(), max_file_bytes)};
     }
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
-        return Error{fmt::format("{}: the case base file is empty", at(path, 1))};
+        return Error{fmt::format("{}: the case base file is empty", at(path, Pos{1, 1}))};
     }
     return ext == ".csv" ? read_csv(text, path, schema, columns.value()) : read_json(text, path, schema, columns.value());
 }
