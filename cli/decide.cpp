@@ -1,7 +1,6 @@
 // `ethos decide POLICY --input BLACKBOARD.json`: one governor decision, explained.
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
@@ -41,11 +40,21 @@ int run_decide(const Common& common, const DecideOptions& o) {
         fmt::print(stderr, "{}: error: cannot read the blackboard: no such file\n", o.input);
         return bad_input;
     }
-    std::stringstream text;
-    text << in.rdbuf();
+    // A blackboard is a few hundred bytes; the bound keeps `--input /dev/zero` from reading forever.
+    constexpr std::size_t max_input_bytes = 4u << 20;
+    std::string text;
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+        text.append(chunk, static_cast<std::size_t>(in.gcount()));
+        if (text.size() > max_input_bytes) {
+            fmt::print(stderr, "{}: error: cannot read the blackboard: it is longer than the limit of {} bytes (4 MiB)\n", o.input,
+                       max_input_bytes);
+            return bad_input;
+        }
+    }
     nlohmann::json json;
     try {  // nlohmann reports the line and column of a syntax error only through its exception
-        json = nlohmann::json::parse(text.str());
+        json = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error& e) {
         fmt::print(stderr, "{}: error: not valid JSON: {}\n", o.input, e.what());
         return bad_input;
