@@ -7,39 +7,16 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "engine/checker/program.hpp"
 #include "engine/governor/governor.hpp"
 #include "engine/governor/request.hpp"
-#include "engine/graph/compiler.hpp"
 #include "golden.hpp"
+#include "support/loaded_governor.hpp"
 #include "support/reference_trace.hpp"
 
 namespace ethos::test {
 namespace {
 
 using nlohmann::json;
-
-struct Compiled {
-    SourceSet sources;
-    std::optional<graph::GovernorProgram> program;
-    std::string problems;
-};
-
-std::unique_ptr<Compiled> compile(const std::filesystem::path& policy) {
-    auto c = std::make_unique<Compiled>();
-    Diagnostics diags;
-    auto program = check::load_program(c->sources, policy.string(), {ETHOS_STDLIB_DIR}, diags);
-    auto checked = check::check_program(std::move(program), c->sources, {.warn_unused = false}, diags);
-    for (const auto& d : diags.sorted(c->sources)) c->problems += render_text(d, c->sources);
-    if (diags.has_errors()) return c;
-    auto g = graph::compile_governor(checked, c->sources);
-    if (!g) {
-        c->problems += g.error().message;
-        return c;
-    }
-    c->program = std::move(g).value();
-    return c;
-}
 
 }  // namespace
 
@@ -48,9 +25,9 @@ TEST_CASE("governor: the reference policy reproduces every governor call of the 
         MESSAGE("skipped: ../shared/reference/medication/traces is not here");
         return;
     }
-    auto c = compile(source_dir() / "policies" / "reference.policy");
-    REQUIRE_MESSAGE(c->program, c->problems);
-    governor::Governor gov(std::move(*c->program), std::nullopt, kb::Method::kd_tree, &c->sources);
+    auto loaded = load_governor(source_dir() / "policies" / "reference.policy", std::nullopt, kb::Method::kd_tree);
+    REQUIRE_MESSAGE(loaded->governor, loaded->problems);
+    governor::Governor& gov = *loaded->governor;
     REQUIRE_MESSAGE(!gov.knowledge_error(), gov.knowledge_error().value_or(""));
     const auto& p = gov.program();
     std::size_t decisions = 0, candidates = 0;

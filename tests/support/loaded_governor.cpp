@@ -2,7 +2,7 @@
 
 #include <doctest/doctest.h>
 
-#include "engine/checker/program.hpp"
+#include "checked_program.hpp"
 #include "engine/governor/request.hpp"
 #include "engine/graph/compiler.hpp"
 
@@ -10,12 +10,9 @@ namespace ethos::test {
 
 std::unique_ptr<LoadedGovernor> load_governor(const std::filesystem::path& policy, const std::optional<std::string>& kb, kb::Method method) {
     auto l = std::make_unique<LoadedGovernor>();
-    Diagnostics diags;
-    auto program = check::load_program(l->sources, policy.string(), {ETHOS_STDLIB_DIR}, diags);
-    auto checked = check::check_program(std::move(program), l->sources, {.warn_unused = false}, diags);
-    for (const auto& d : diags.sorted(l->sources)) l->problems += render_text(d, l->sources);
-    if (diags.has_errors()) return l;
-    auto compiled = graph::compile_governor(checked, l->sources);
+    const auto checked = load_checked(l->sources, policy, {ETHOS_STDLIB_DIR}, l->problems);
+    if (!checked) return l;
+    auto compiled = graph::compile_governor(*checked, l->sources);
     if (!compiled) {
         l->problems += compiled.error().message;
         return l;
