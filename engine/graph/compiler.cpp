@@ -547,113 +547,138 @@ private:
     }
 
     // Definitions and functions are lowered where they are first used, so lowering recurses
-    // through them: bounded, like the checker, well before the end of the stack.
+    // through them: bounded, like the checker, well before the end of the stack. Each level costs
+    // the frames of expr(), lower() and one lower_*(), so those are kept small: each kind of
+    // expression has its own function (with its own temporaries), never inlined into lower().
     static constexpr std::size_t max_depth = 2000;
     std::size_t depth_ = 0;
 
     NodeId expr(const ast::Expr& e) {
-        if (depth_ >= max_depth) {
-            fail(fmt::format("{}: expressions and the definitions and functions they use nest more than {} deep here; "
-                             "compute intermediate results in fewer, shallower steps",
-                             sources_.position(e.range), max_depth));
-            return constant(Value::none(), &e);
-        }
+        if (depth_ >= max_depth) return too_deep(e);
         ++depth_;
         const NodeId n = lower(e);
         --depth_;
         return n;
     }
 
+    [[gnu::noinline]] NodeId too_deep(const ast::Expr& e) {
+        fail(fmt::format("{}: expressions and the definitions and functions they use nest more than {} deep here; "
+                         "compute intermediate results in fewer, shallower steps",
+                         sources_.position(e.range), max_depth));
+        return constant(Value::none(), &e);
+    }
+
     NodeId lower(const ast::Expr& e) {
+        switch (e.kind) {
+            case ast::ExprKind::integer:
+            case ast::ExprKind::number:
+            case ast::ExprKind::boolean:
+            case ast::ExprKind::none: return lower_literal(e);
+            case ast::ExprKind::string: return lower_string(e);
+            case ast::ExprKind::name: return lower_name(e);
+            case ast::ExprKind::unary:
+            case ast::ExprKind::binary:
+            case ast::ExprKind::conditional:
+            case ast::ExprKind::index: return lower_operator(e);
+            case ast::ExprKind::let: return lower_let(e);
+            case ast::ExprKind::match: return lower_match(e);
+            case ast::ExprKind::call: return call(e);
+            case ast::ExprKind::reduce: return reduce(e);
+            case ast::ExprKind::field: return field(e);
+            case ast::ExprKind::list: return lower_list(e);
+        }
+        return lower_literal(e);
+    }
+
+    [[gnu::noinline]] NodeId lower_literal(const ast::Expr& e) {
         switch (e.kind) {
             case ast::ExprKind::integer: return constant(Value::of_int(e.int_value), &e);
             case ast::ExprKind::number: return constant(Value::of_number(e.number_value), &e);
             case ast::ExprKind::boolean: return constant(Value::of_bool(e.bool_value), &e);
-            case ast::ExprKind::none: return constant(Value::none(), &e);
-            case ast::ExprKind::string: {
-                if (e.parts.empty()) return constant(Value::of_string(""), &e);
-                if (e.parts.size() == 1 && !e.parts[0].expr) return constant(Value::of_string(e.parts[0].text), &e);
-                std::vector<NodeId> parts;
-                for (const ast::StringPart& p : e.parts)
-                    parts.push_back(p.expr ? expr(*p.expr) : constant(Value::of_string(p.text), &e));
-                return native(Native::concat, std::move(parts), &e);
-            }
-            case ast::ExprKind::name: {
-                const Binding* b = binding(e);
-                if (!b || b->kind == Binding::Kind::local) return local(e.name.text, &e);
-                if (b->kind == Binding::Kind::candidate) {
-                    Node n;
-                    n.op = Op::candidate;
-                    n.origin = &e;
-                    return g().add(std::move(n));
-                }
-                if (b->kind == Binding::Kind::symbol) return symbol(b->a, &e);
-                if (world_) return world_name(*b, e);
-                fail(fmt::format("internal: `{}` is not part of the governor half", e.name.text));
-                return constant(Value::none(), &e);
-            }
-            case ast::ExprKind::unary:
-                return node(e.op == "not" ? Op::not_ : Op::neg, &e, expr(*e.operands[0]));
-            case ast::ExprKind::binary: {
-                static const std::map<std::string, Op> ops{
-                    {"+", Op::add}, {"-", Op::sub}, {"*", Op::mul}, {"/", Op::div}, {"%", Op::mod},
-                    {"==", Op::eq}, {"!=", Op::ne}, {"<", Op::lt},  {"<=", Op::le}, {">", Op::gt},
-                    {">=", Op::ge}, {"and", Op::and_}, {"or", Op::or_}, {"??", Op::coalesce}};
-                const NodeId a = expr(*e.operands[0]);
-                const NodeId b = expr(*e.operands[1]);
-                return node(ops.at(e.op), &e, a, b);
-            }
+            default: return constant(Value::none(), &e);
+        }
+    }
+
+    [[gnu::noinline]] NodeId lower_string(const ast::Expr& e) {
+        if (e.parts.empty()) return constant(Value::of_string(""), &e);
+        if (e.parts.size() == 1 && !e.parts[0].expr) return constant(Value::of_string(e.parts[0].text), &e);
+        std::vector<NodeId> parts;
+        for (const ast::StringPart& p : e.parts) parts.push_back(p.expr ? expr(*p.expr) : constant(Value::of_string(p.text), &e));
+        return native(Native::concat, std::move(parts), &e);
+    }
+
+    [[gnu::noinline]] NodeId lower_name(const ast::Expr& e) {
+        const Binding* b = binding(e);
+        if (!b || b->kind == Binding::Kind::local) return local(e.name.text, &e);
+        if (b->kind == Binding::Kind::candidate) {
+            Node n;
+            n.op = Op::candidate;
+            n.origin = &e;
+            return g().add(std::move(n));
+        }
+        if (b->kind == Binding::Kind::symbol) return symbol(b->a, &e);
+        if (world_) return world_name(*b, e);
+        fail(fmt::format("internal: `{}` is not part of the governor half", e.name.text));
+        return constant(Value::none(), &e);
+    }
+
+    [[gnu::noinline]] NodeId lower_operator(const ast::Expr& e) {
+        static const std::map<std::string, Op> ops{
+            {"+", Op::add}, {"-", Op::sub}, {"*", Op::mul}, {"/", Op::div}, {"%", Op::mod},
+            {"==", Op::eq}, {"!=", Op::ne}, {"<", Op::lt},  {"<=", Op::le}, {">", Op::gt},
+            {">=", Op::ge}, {"and", Op::and_}, {"or", Op::or_}, {"??", Op::coalesce}};
+        switch (e.kind) {
+            case ast::ExprKind::unary: return node(e.op == "not" ? Op::not_ : Op::neg, &e, expr(*e.operands[0]));
             case ast::ExprKind::conditional: {
                 const NodeId c = expr(*e.operands[0]);
                 const NodeId a = expr(*e.operands[1]);
                 const NodeId b = expr(*e.operands[2]);
                 return node(Op::cond, &e, c, a, b);
             }
-            case ast::ExprKind::let: {
-                Node n;
-                n.op = Op::let;
-                n.origin = &e;
-                n.a = expr(*e.operands[0]);
-                n.slot = new_slot();
-                scope_.emplace_back(e.name.text, n.slot);
-                n.b = expr(*e.operands[1]);
-                scope_.pop_back();
-                return add(std::move(n));
-            }
-            case ast::ExprKind::match: {
-                Node n;
-                n.op = Op::match;
-                n.origin = &e;
-                n.a = expr(*e.operands[0]);
-                std::vector<Arm> arms;
-                for (const ast::Arm& arm : e.arms) {
-                    Arm a;
-                    for (const ast::Pattern& p : arm.patterns) a.patterns.push_back(pattern(p));
-                    a.value = expr(*arm.value);
-                    arms.push_back(std::move(a));
-                }
-                n.b = static_cast<NodeId>(g().arms.size());
-                n.c = static_cast<NodeId>(arms.size());
-                for (Arm& a : arms) g().arms.push_back(std::move(a));
-                return add(std::move(n));
-            }
-            case ast::ExprKind::call: return call(e);
-            case ast::ExprKind::reduce: return reduce(e);
-            case ast::ExprKind::field: return field(e);
-            case ast::ExprKind::index: {
+            default: {  // binary, index
                 const NodeId a = expr(*e.operands[0]);
                 const NodeId b = expr(*e.operands[1]);
-                return node(Op::index, &e, a, b);
-            }
-            case ast::ExprKind::list: {
-                Node n;
-                n.op = Op::list;
-                n.origin = &e;
-                for (const auto& item : e.operands) n.args.push_back(expr(*item));
-                return add(std::move(n));
+                return node(e.kind == ast::ExprKind::index ? Op::index : ops.at(e.op), &e, a, b);
             }
         }
-        return constant(Value::none(), &e);
+    }
+
+    [[gnu::noinline]] NodeId lower_let(const ast::Expr& e) {
+        Node n;
+        n.op = Op::let;
+        n.origin = &e;
+        n.a = expr(*e.operands[0]);
+        n.slot = new_slot();
+        scope_.emplace_back(e.name.text, n.slot);
+        n.b = expr(*e.operands[1]);
+        scope_.pop_back();
+        return add(std::move(n));
+    }
+
+    [[gnu::noinline]] NodeId lower_match(const ast::Expr& e) {
+        Node n;
+        n.op = Op::match;
+        n.origin = &e;
+        n.a = expr(*e.operands[0]);
+        std::vector<Arm> arms;
+        for (const ast::Arm& arm : e.arms) {
+            Arm a;
+            for (const ast::Pattern& p : arm.patterns) a.patterns.push_back(pattern(p));
+            a.value = expr(*arm.value);
+            arms.push_back(std::move(a));
+        }
+        n.b = static_cast<NodeId>(g().arms.size());
+        n.c = static_cast<NodeId>(arms.size());
+        for (Arm& a : arms) g().arms.push_back(std::move(a));
+        return add(std::move(n));
+    }
+
+    [[gnu::noinline]] NodeId lower_list(const ast::Expr& e) {
+        Node n;
+        n.op = Op::list;
+        n.origin = &e;
+        for (const auto& item : e.operands) n.args.push_back(expr(*item));
+        return add(std::move(n));
     }
 
     // ------------------------------------------------ the governor

@@ -398,11 +398,18 @@ bool Evaluator::eval_args(const Node& n, std::vector<Value>& out) {
 
 Value Evaluator::eval(NodeId id) {
     if (fault_) return Value::none();
-    if (depth_ >= max_depth) return fail(id, fmt::format("the evaluation nests more than {} deep", max_depth));
+    const auto frame = reinterpret_cast<std::uintptr_t>(__builtin_frame_address(0));
+    if (depth_ == 0) stack_base_ = frame;
+    if (depth_ >= max_depth || stack_base_ - frame > max_stack_bytes) return too_deep(id);
     ++depth_;
     Value v = eval_node(id);
     --depth_;
     return v;
+}
+
+Value Evaluator::too_deep(NodeId id) {
+    return fail(id, depth_ >= max_depth ? fmt::format("the evaluation nests more than {} deep", max_depth)
+                                        : fmt::format("the evaluation nests too deep for the stack ({} MiB)", max_stack_bytes >> 20));
 }
 
 Value Evaluator::eval_node(NodeId id) {

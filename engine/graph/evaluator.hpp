@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -50,8 +51,10 @@ public:
     void set_local(std::uint32_t slot, Value v);
 
     // Definitions used by definitions make tall graphs, and evaluation recurses along them: deeper
-    // than this is a fault, well before the end of a thread's stack.
-    static constexpr std::uint32_t max_depth = 4000;
+    // than this, or more stack than this (frames are several times larger under the sanitizers),
+    // is a fault, well before the end of a thread's stack.
+    static constexpr std::uint32_t max_depth = 2000;
+    static constexpr std::uintptr_t max_stack_bytes = 3u << 20;
 
     const std::optional<Fault>& fault() const { return fault_; }
     void clear_fault() { fault_.reset(); }
@@ -74,6 +77,7 @@ private:
     std::uint32_t decision_epoch_ = 1, candidate_epoch_ = 1;
     std::optional<Fault> fault_;
     std::uint32_t depth_ = 0;   // of eval() calls in progress
+    std::uintptr_t stack_base_ = 0;   // the frame of the outermost eval() in progress
     // discretise is pure and costly (one CDF per bin edge) while its arguments repeat from one
     // decision to the next: its results are kept, a bounded number of them.
     std::map<std::array<double, 9>, std::shared_ptr<const num::Bins>> bins_cache_;
@@ -81,6 +85,7 @@ private:
 
     Value fail(NodeId id, std::string message);
     Value eval_node(NodeId id);
+    [[gnu::noinline]] Value too_deep(NodeId id);
     bool eval_args(const Node& n, std::vector<Value>& out);   // false on a fault
     Value arith(const Node& n, NodeId id);
     Value compare(const Node& n, NodeId id);
