@@ -9,30 +9,20 @@
 #include <cstdlib>
 #include <vector>
 
-#include "engine/checker/program.hpp"
-#include "engine/graph/compiler.hpp"
-#include "engine/scenario/interpreter.hpp"
+#include "api/access.hpp"
+#include "ethos/scenarios.hpp"
 
 int main(int argc, char** argv) {
     using namespace ethos;
     const int rounds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 50;
-    SourceSet sources;
-    Diagnostics diags;
-    const std::string table = std::string(ETHOS_SOURCE_DIR) + "/scenarios/table1.scenario";
-    auto program = check::load_program(sources, table, {ETHOS_STDLIB_DIR}, diags);
-    auto checked = check::check_program(std::move(program), sources, {.warn_unused = false}, diags);
-    if (diags.has_errors()) {
-        std::puts("table_bench: the shipped Table 1 does not check");
+    const Loaded<Scenarios> loaded = Scenarios::load(std::string(ETHOS_SOURCE_DIR) + "/scenarios/table1.scenario");
+    if (!loaded || detail::Access::data(*loaded.value)->run.tables.empty()) {
+        std::printf("table_bench: the shipped Table 1 does not load\n%s", loaded.text().c_str());
         return 2;
     }
-    auto run = graph::compile_run(checked, sources);
-    if (!run || run->tables.empty()) {
-        std::puts("table_bench: the shipped Table 1 does not compile");
-        return 2;
-    }
-    governor::Governor gov(std::move(run->governor), std::nullopt, kb::Method::kd_tree, &sources);
-    scenario::Interpreter interpreter(run.value(), gov);
-    const graph::TableDesc& t = run->tables[0];
+    Runner runner(*loaded.value);
+    scenario::Interpreter& interpreter = detail::Access::data(runner).interpreter;
+    const graph::TableDesc& t = detail::Access::data(*loaded.value)->run.tables[0];
     std::vector<scenario::Setup> setups;
     for (std::uint32_t s : t.scenarios)
         for (const std::string& c : t.characters) setups.push_back(interpreter.setup(s, c).value());

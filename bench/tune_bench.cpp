@@ -9,30 +9,27 @@
 #include <cstdlib>
 #include <vector>
 
+#include "api/access.hpp"
 #include "engine/analysis/explorer.hpp"
-#include "engine/checker/program.hpp"
-#include "engine/graph/compiler.hpp"
+#include "ethos/scenarios.hpp"
 
 int main(int argc, char** argv) {
     using namespace ethos;
     const int rounds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 20;
-    SourceSet sources;
-    Diagnostics diags;
-    const std::string table = std::string(ETHOS_SOURCE_DIR) + "/scenarios/table1.scenario";
-    auto program = check::load_program(sources, table, {ETHOS_STDLIB_DIR}, diags);
-    auto checked = check::check_program(std::move(program), sources, {.warn_unused = false}, diags);
-    auto run = diags.has_errors() ? Result<graph::RunProgram>(Error{"check"}) : graph::compile_run(checked, sources);
-    if (!run || run->tables.empty()) {
-        std::puts("tune_bench: the shipped Table 1 does not compile");
+    const Loaded<Scenarios> loaded = Scenarios::load(std::string(ETHOS_SOURCE_DIR) + "/scenarios/table1.scenario");
+    if (!loaded || detail::Access::data(*loaded.value)->run.tables.empty()) {
+        std::printf("tune_bench: the shipped Table 1 does not load\n%s", loaded.text().c_str());
         return 2;
     }
-    governor::Governor gov(std::move(run->governor), std::nullopt, kb::Method::kd_tree, &sources);
-    scenario::Interpreter interpreter(run.value(), gov);
-    const graph::TableDesc& t = run->tables[0];
+    Runner runner(*loaded.value);
+    governor::Workspace& gov = detail::Access::data(runner).workspace;
+    scenario::Interpreter& interpreter = detail::Access::data(runner).interpreter;
+    const graph::RunProgram& run = detail::Access::data(*loaded.value)->run;
+    const graph::TableDesc& t = run.tables[0];
     std::vector<double> times;
     std::size_t runs = 0, cells = 0, leaves = 0;
     for (int r = 0; r < rounds; ++r) {
-        analysis::Explorer explorer(run.value(), gov, interpreter);   // a fresh one: no constraints kept
+        analysis::Explorer explorer(run, gov, interpreter);   // a fresh one: no constraints kept
         runs = cells = leaves = 0;
         const auto start = std::chrono::steady_clock::now();
         for (std::uint32_t s : t.scenarios) {

@@ -66,7 +66,7 @@ std::unique_ptr<Analysis> open_analysis(const Common& common, const AnalysisFlag
     a->interpreter = std::make_unique<scenario::Interpreter>(run, *a->session->governor);
     a->explorer = std::make_unique<analysis::Explorer>(run, *a->session->governor, *a->interpreter);
     if (auto shape = a->explorer->shape_error()) {
-        const std::string where = shape->located ? a->session->sources.position(shape->where) : o.file;
+        const std::string where = shape->located ? a->session->sources().position(shape->where) : o.file;
         fmt::print(stderr, "{}: error: {}\n", where, shape->message);
         return nullptr;
     }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,7 @@ enum Exit : int { ok = 0, failed = 1, bad_input = 2, internal = 3 };
 
 struct Common {
     std::string error_format = "text";  // text | json
-    std::filesystem::path stdlib_dir;
+    std::optional<std::filesystem::path> stdlib_dir;   // ETHOS_STDLIB; none: the built-in standard library
 };
 
 int run_check(const Common& common, const std::vector<std::string>& files, bool deny_warnings);

@@ -1,32 +1,34 @@
-// `ethos dump --stage ast|checked FILE`: the program after one stage of the pipeline.
+// `ethos dump --stage ast|checked|graph FILE`: the program after one stage of the pipeline.
+#include "api/pipeline.hpp"
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
-#include "engine/checker/program.hpp"
-#include "engine/graph/compiler.hpp"
 #include "grammar/formatter.hpp"
 #include "grammar/parser.hpp"
 
 namespace ethos::cli {
 
 int run_dump(const Common& common, const std::string& stage, const std::string& file) {
-    SourceSet sources;
-    Diagnostics diags;
-    check::Program program = check::load_program(sources, file, {common.stdlib_dir}, diags);
+    pipeline::Files input;
+    input.roots = {file};
+    input.stdlib = common.stdlib_dir;
+    input.parse_only = stage == "ast";
+    const pipeline::Checked checked = pipeline::check(input);
+    const SourceSet& sources = *checked.sources;
     if (stage == "ast") {
-        if (!program.modules.empty()) fmt::print("{}", dump_ast(program.modules.front().ast, sources, true));
-    } else if (!program.modules.empty()) {
-        check::CheckedProgram checked = check::check_program(std::move(program), sources, {}, diags);
-        if (!diags.has_errors() && stage == "checked") fmt::print("{}", check::dump_checked(checked, sources));
-        if (!diags.has_errors() && stage == "graph") {
-            auto g = graph::compile_governor(checked, sources);
+        if (!checked.parsed.empty()) fmt::print("{}", dump_ast(checked.parsed.front().modules.front().ast, sources, true));
+    } else if (checked.ok()) {
+        const check::CheckedProgram& program = checked.programs.front();
+        if (stage == "checked") fmt::print("{}", check::dump_checked(program, sources));
+        if (stage == "graph") {
+            auto g = pipeline::graph_text(program, sources);
             if (!g) {
                 fmt::print(stderr, "{}: error: {}\n", file, g.error().message);
                 return bad_input;
             }
-            fmt::print("{}", graph::dump_graph(g.value(), sources));
+            fmt::print("{}", g.value());
         }
     }
-    const auto [errors, warnings] = report(common, diags, sources);
+    const auto [errors, warnings] = report(common, checked.diags, sources);
     (void)warnings;
     return errors > 0 ? bad_input : ok;
 }

@@ -49,11 +49,11 @@ int run_lint(const Common& common, const LintOptions& o) {
         }
         explorations.push_back(std::move(ex).value());
     }
-    const kb::CaseBase* cases = a->session->governor->case_base();
+    const kb::CaseBase* cases = a->session->governor->governor().case_base();
     const std::vector<analysis::Finding> findings =
         analysis::lint({run, a->program(), cases, explorations, log, a->space}, options);
     const render::LintView view{findings, a->explorer->constraints(), run, a->program(), cases,
-                                a->catalogue ? &a->catalogue->info : nullptr, a->session->sources, options};
+                                a->catalogue ? &a->catalogue->info : nullptr, a->session->sources(), options};
     if (o.format == "json")
         fmt::print("{}\n", render::lint_json(view).dump(2));
     else

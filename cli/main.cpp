@@ -7,9 +7,6 @@
 
 #include "cli/commands.hpp"
 
-#ifndef ETHOS_STDLIB_DIR
-#error "ETHOS_STDLIB_DIR must name the stdlib/ folder"
-#endif
 #ifndef ETHOS_VERSION
 #define ETHOS_VERSION "0.0.0"
 #endif
@@ -22,8 +19,8 @@ int run(int argc, char** argv) {
     app.set_version_flag("--version", "ethos " ETHOS_VERSION);
     app.require_subcommand(1);
     Common common;
-    const char* env_stdlib = std::getenv("ETHOS_STDLIB");
-    common.stdlib_dir = env_stdlib ? env_stdlib : ETHOS_STDLIB_DIR;
+    // The standard library is built in; ETHOS_STDLIB names a folder that replaces it.
+    if (const char* env_stdlib = std::getenv("ETHOS_STDLIB"); env_stdlib && *env_stdlib) common.stdlib_dir = env_stdlib;
     auto add_error_format = [&](CLI::App* sub) {
         sub->add_option("--error-format", common.error_format, "How diagnostics are printed")
             ->check(CLI::IsMember({"text", "json"}));

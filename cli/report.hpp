@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include "cli/commands.hpp"
+#include "ethos/json.hpp"
+#include "ethos/result.hpp"
 #include "grammar/diagnostic.hpp"
 
 namespace ethos::cli {
@@ -23,6 +25,28 @@ inline std::pair<std::size_t, std::size_t> report(const Common& common, const Di
         if (hidden > 0) fmt::print(stderr, "ethos: {} more diagnostics are not shown\n", hidden);
     }
     return {errors, warnings};
+}
+
+// The same for what loading through the API found. Problems without a code (a case file that
+// cannot be read, a compile error) are printed as text either way.
+template <typename T>
+std::pair<std::size_t, std::size_t> report(const Common& common, const Loaded<T>& loaded) {
+    std::size_t errors = 0, warnings = 0;
+    std::vector<Problem> coded;
+    for (const Problem& p : loaded.problems) {
+        (p.severity == Severity::error ? errors : warnings)++;
+        if (!p.code.empty()) coded.push_back(p);
+    }
+    if (common.error_format == "json" && !coded.empty()) {
+        fmt::print(stderr, "{}", problems_json(coded));
+    } else {
+        for (const Problem& p : loaded.problems)
+            if (!p.code.empty()) fmt::print(stderr, "{}", p.text);
+        if (loaded.unlisted > 0) fmt::print(stderr, "ethos: {} more diagnostics are not shown\n", loaded.unlisted);
+    }
+    for (const Problem& p : loaded.problems)
+        if (p.code.empty()) fmt::print(stderr, "{}", p.text);
+    return {errors + loaded.unlisted, warnings};
 }
 
 inline std::string plural(std::size_t n, const char* word) { return fmt::format("{} {}{}", n, word, n == 1 ? "" : "s"); }

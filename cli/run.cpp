@@ -69,12 +69,12 @@ int run_run(const Common& common, const RunOptions& o) {
     trace.policy = o.policy.empty() ? trace.policy : o.policy;
     const graph::GovernorProgram& program = session->governor->program();
     if (o.format == "json")
-        fmt::print("{}\n", render::run_json(trace, program, &session->sources).dump(2));
+        fmt::print("{}\n", render::run_json(trace, program, &session->sources()).dump(2));
     else
         fmt::print("{}", render::run_text(trace, program));
     if (!o.svg.empty() && !write_file(o.svg, render::run_svg(trace, program), "--svg")) return bad_input;
     if (trace.fault) {
-        const std::string where = trace.fault->located ? session->sources.position(trace.fault->where) + ": " : "";
+        const std::string where = trace.fault->located ? session->sources().position(trace.fault->where) + ": " : "";
         fmt::print(stderr, "{}error: the run stopped at step {}: {}\n", where, trace.fault->step, trace.fault->message);
         return bad_input;
     }

@@ -1,16 +1,15 @@
-// What `run`, `table` and `test` share: a scenario file loaded, checked and compiled with its
-// policy (or the one given by --policy), and the governor built with its knowledge base (or the
-// one given by --kb). Problems are reported on stderr; the exit code says which kind.
+// What `run`, `table` and `test` share: a scenario file loaded through the API with its policy
+// (or the one given by --policy) and its knowledge base (or the one given by --kb), and one
+// thread's governor workspace over it. Problems are reported on stderr; the exit code says which kind.
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "api/access.hpp"
 #include "cli/commands.hpp"
-#include "engine/checker/program.hpp"
-#include "engine/governor/governor.hpp"
-#include "engine/graph/world.hpp"
+#include "ethos/scenarios.hpp"
 
 namespace ethos::cli {
 
@@ -22,11 +21,14 @@ struct SessionOptions {
 };
 
 struct Session {
-    // Null only with `skip_if_idle` for a file that declares nothing to run.
-    SourceSet sources;      // outlives the governor, whose faults name file:line:col
-    graph::RunProgram run;
-    std::unique_ptr<governor::Governor> governor;
-    std::uint32_t root_module = 0;
+    explicit Session(Scenarios s);
+
+    Scenarios scenarios;
+    const graph::RunProgram& run;
+    // This thread's; null only with `skip_if_idle` for a file that declares nothing to run.
+    std::unique_ptr<governor::Workspace> governor;
+
+    const SourceSet& sources() const;    // every file of the program, for positions
 };
 
 // Null when loading failed; `exit` then says why (bad_input).

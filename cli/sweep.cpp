@@ -216,10 +216,10 @@ int run_sweep(const Common& common, const SweepOptions& o) {
     for (const graph::TraitDesc& t : program.traits) trait_names_list.push_back(t.name);
     for (std::uint32_t s : scenarios) scenario_names.push_back(run.scenarios[s].name);
 
-    // Exact: one exploration per scenario, looked up. Naive: one governor and interpreter per
-    // thread (a governor's retriever is not thread-safe); the run program is shared, read-only.
+    // Exact: one exploration per scenario, looked up. Naive: one workspace and interpreter per
+    // thread, over the one governor and run program, which are shared, read-only.
     std::vector<analysis::Painter> painters;
-    std::vector<std::unique_ptr<governor::Governor>> governors;
+    std::vector<std::unique_ptr<governor::Workspace>> workspaces;
     std::vector<std::unique_ptr<scenario::Interpreter>> interpreters;
     std::vector<scenario::Interpreter*> workers;
     std::size_t runs = 0;
@@ -232,11 +232,9 @@ int run_sweep(const Common& common, const SweepOptions& o) {
         }
     } else {
         workers.push_back(a->interpreter.get());
-        const std::optional<std::string> kb = o.analysis.kb.empty() ? std::nullopt : std::optional(o.analysis.kb);
         for (unsigned w = 1; w < *jobs; ++w) {
-            governors.push_back(
-                std::make_unique<governor::Governor>(program, kb, kb::Method::kd_tree, &a->session->sources));
-            interpreters.push_back(std::make_unique<scenario::Interpreter>(run, *governors.back()));
+            workspaces.push_back(std::make_unique<governor::Workspace>(a->session->governor->governor()));
+            interpreters.push_back(std::make_unique<scenario::Interpreter>(run, *workspaces.back()));
             workers.push_back(interpreters.back().get());
         }
         runs = span.size() * scenarios.size();

@@ -111,12 +111,12 @@ int run_test(const Common& common, const TestOptions& o) {
             if (trace.fault) {
                 passed = false;
                 why += fmt::format("  the run stopped at step {}: {}{}\n", trace.fault->step, trace.fault->message,
-                                   trace.fault->located ? " (at " + session->sources.position(trace.fault->where) + ")" : "");
+                                   trace.fault->located ? " (at " + session->sources().position(trace.fault->where) + ")" : "");
             }
             for (const scenario::ExpectationResult& r : interpreter.expectations(setup.value(), trace)) {
                 if (r.passed) continue;
                 passed = false;
-                why += fmt::format("  {}: expectation failed: `{}`{}\n", session->sources.position(r.range), r.text,
+                why += fmt::format("  {}: expectation failed: `{}`{}\n", session->sources().position(r.range), r.text,
                                    r.detail.empty() ? "" : ": " + r.detail);
             }
             std::string diff;

@@ -1,6 +1,27 @@
-# The engine: today the checker (names, types, modules); the compiler, governor, knowledge base
-# and interpreter join it in later stages of the pipeline.
+# The engine: the checker (modules, names, types), the compiler and evaluator, the knowledge base,
+# the governor, the interpreter and the analyses.
+
+# The standard library is compiled in: each stdlib/*.policy becomes a raw string literal.
+file(GLOB ETHOS_STDLIB_FILES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/stdlib/*.policy")
+list(SORT ETHOS_STDLIB_FILES)
+set(ETHOS_STDLIB_DEFINITIONS "")
+set(ETHOS_STDLIB_TABLE "")
+set(index 0)
+foreach(file IN LISTS ETHOS_STDLIB_FILES)
+  file(READ "${file}" text)
+  if(text MATCHES "\\)ethos_stdlib\"")
+    message(FATAL_ERROR "${file} contains the delimiter of its embedding")
+  endif()
+  get_filename_component(name "${file}" NAME)
+  string(APPEND ETHOS_STDLIB_DEFINITIONS "constexpr char text${index}[] = R\"ethos_stdlib(${text})ethos_stdlib\";\n")
+  string(APPEND ETHOS_STDLIB_TABLE "    {\"${name}\", {text${index}, sizeof text${index} - 1}},\n")
+  math(EXPR index "${index} + 1")
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ETHOS_STDLIB_FILES})
+configure_file(checker/stdlib_embedded.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/stdlib_embedded.cpp" @ONLY)
+
 add_library(ethos_engine STATIC
+  "${CMAKE_CURRENT_BINARY_DIR}/stdlib_embedded.cpp"
   knowledge/fit.cpp
   knowledge/case_base.cpp
   knowledge/retrieval.cpp

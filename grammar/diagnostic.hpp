@@ -7,11 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "ethos/result.hpp"
 #include "grammar/source.hpp"
 
 namespace ethos {
-
-enum class Severity { error, warning };
 
 struct Note {
     Range range;

@@ -20,11 +20,9 @@ add_executable(ethos_tests
   golden.cpp
   faults_test.cpp
   limits_test.cpp
-  support/checked_program.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)
-target_link_libraries(ethos_tests PRIVATE ethos_engine doctest::doctest)
-target_link_libraries(ethos_tests PRIVATE ethos_render)
+target_link_libraries(ethos_tests PRIVATE ethos_api doctest::doctest)
 target_compile_definitions(ethos_tests PRIVATE
   ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   ETHOS_STDLIB_DIR="${ETHOS_STDLIB_DIR}"

@@ -16,7 +16,7 @@ using nlohmann::json;
 
 struct Fixture {
     std::unique_ptr<LoadedGovernor> loaded;
-    governor::Governor* gov = nullptr;
+    governor::Workspace* gov = nullptr;
 
     explicit Fixture(const std::string& kb = "") {
         loaded = load_governor(source_dir() / "tests" / "governor" / "branches.policy", kb.empty() ? std::nullopt : std::optional(kb));
@@ -141,7 +141,7 @@ TEST_CASE("fail safe: a utility that cannot be computed leaves the rules to deci
 
 TEST_CASE("fail safe: a missing case file leaves the rules to decide, with the reason") {
     Fixture f("no-such-cases.csv");
-    REQUIRE(f.gov->knowledge_error());
+    REQUIRE(f.gov->governor().knowledge_error());
     const governor::Decision d = f.decide("accept_autonomy", true, 0.9, 0.9, 0.0, {"act", "lonely"});
     for (const auto& c : d.candidates) {
         CHECK(c.fault);

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "engine/checker/catalogue.hpp"
+#include "api/pipeline.hpp"
 #include "engine/checker/program.hpp"
 #include "golden.hpp"
 
@@ -19,16 +20,11 @@ struct Checked {
 };
 
 Checked check_file(const std::filesystem::path& path) {
-    SourceSet sources;
-    Diagnostics diags;
-    check::Program program = check::load_program(sources, path.string(), {ETHOS_STDLIB_DIR}, diags);
+    const pipeline::Checked checked = pipeline::check(pipeline::root(path.string()));
     Checked out;
-    if (!program.modules.empty()) {
-        auto checked = check::check_program(std::move(program), sources, {}, diags);
-        out.dump = check::dump_checked(checked, sources);
-    }
-    for (const auto& d : diags.sorted(sources)) out.diagnostics += render_text(d, sources);
-    out.errors = diags.error_count();
+    if (!checked.programs.empty()) out.dump = check::dump_checked(checked.programs.front(), *checked.sources);
+    for (const auto& d : checked.diags.sorted(*checked.sources)) out.diagnostics += render_text(d, *checked.sources);
+    out.errors = checked.diags.error_count();
     return out;
 }
 
@@ -150,18 +146,20 @@ check::PatternError pattern_error(std::string_view text) {
 
 // A checked program with the sources it points into.
 struct Program {
-    SourceSet sources;
-    Diagnostics diags;
-    check::CheckedProgram checked;
+    pipeline::Checked result;
+    const SourceSet& sources;
+    const Diagnostics& diags;
+    const check::CheckedProgram& checked;
     std::string diagnostics;
+
+    explicit Program(pipeline::Checked r)
+        : result(std::move(r)), sources(*result.sources), diags(result.diags), checked(result.programs.at(0)) {
+        for (const auto& d : diags.sorted(sources)) diagnostics += render_text(d, sources);
+    }
 };
 
 std::unique_ptr<Program> check_whole(const std::filesystem::path& path) {
-    auto p = std::make_unique<Program>();
-    check::Program program = check::load_program(p->sources, path.string(), {ETHOS_STDLIB_DIR}, p->diags);
-    p->checked = check::check_program(std::move(program), p->sources, {}, p->diags);
-    for (const auto& d : p->diags.sorted(p->sources)) p->diagnostics += render_text(d, p->sources);
-    return p;
+    return std::make_unique<Program>(pipeline::check(pipeline::root(path.string())));
 }
 
 std::unique_ptr<Program> check_text(const std::string& name, const std::string& text) {

@@ -7,6 +7,7 @@
 
 #include <fstream>
 
+#include "api/pipeline.hpp"
 #include "engine/checker/program.hpp"
 #include "engine/knowledge/case_base.hpp"
 #include "golden.hpp"
@@ -24,12 +25,10 @@ struct Loaded {
 };
 
 Loaded load(const fs::path& path) {
-    SourceSet sources;
-    Diagnostics diags;
-    check::Program program = check::load_program(sources, path.string(), {ETHOS_STDLIB_DIR}, diags);
+    const pipeline::Checked checked = pipeline::check(pipeline::root(path.string(), true));
     Loaded out;
-    out.modules = program.modules.size();
-    for (const auto& d : diags.sorted(sources)) out.diagnostics += render_text(d, sources);
+    out.modules = checked.parsed.empty() ? 0 : checked.parsed.front().modules.size();
+    for (const auto& d : checked.diags.sorted(*checked.sources)) out.diagnostics += render_text(d, *checked.sources);
     return out;
 }
 
@@ -84,11 +83,9 @@ TEST_CASE("fuzz regressions: a case file that is a device or a pipe is refused, 
 // Found with the hostile file names of the same target: `--error-format json` threw (exit 3,
 // "internal error") on a file name that is not UTF-8, since JSON text must be.
 TEST_CASE("fuzz regressions: --error-format json reports a file name that is not UTF-8") {
-    SourceSet sources;
-    Diagnostics diags;
-    (void)check::load_program(sources, "no_such_\xFF.policy", {ETHOS_STDLIB_DIR}, diags);
-    REQUIRE(diags.error_count() == 1);
-    const std::string json = render_json(diags.sorted(sources), sources);
+    const pipeline::Checked checked = pipeline::check(pipeline::root("no_such_\xFF.policy"));
+    REQUIRE(checked.diags.error_count() == 1);
+    const std::string json = render_json(checked.diags.sorted(*checked.sources), *checked.sources);
     CHECK(json.find("\"file\": \"no_such_\xEF\xBF\xBD.policy\"") != std::string::npos);
     const Run run = run_ethos(fs::temp_directory_path(), "check --error-format json \"$(printf 'no_such_\\377.policy')\"");
     CHECK(run.exit_code == 2);

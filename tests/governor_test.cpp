@@ -25,10 +25,10 @@ TEST_CASE("governor: the reference policy reproduces every governor call of the 
         MESSAGE("skipped: ../shared/reference/medication/traces is not here");
         return;
     }
-    auto loaded = load_governor(source_dir() / "policies" / "reference.policy", std::nullopt, kb::Method::kd_tree);
+    auto loaded = load_governor(source_dir() / "policies" / "reference.policy", std::nullopt, Retrieval::kd_tree);
     REQUIRE_MESSAGE(loaded->governor, loaded->problems);
-    governor::Governor& gov = *loaded->governor;
-    REQUIRE_MESSAGE(!gov.knowledge_error(), gov.knowledge_error().value_or(""));
+    governor::Workspace& gov = *loaded->governor;
+    REQUIRE_MESSAGE(!gov.governor().knowledge_error(), gov.governor().knowledge_error().value_or(""));
     const auto& p = gov.program();
     std::size_t decisions = 0, candidates = 0;
     double worst_risk = 0, worst_distance = 0;

@@ -68,7 +68,7 @@ Linted lint(const std::filesystem::path& scenario, const std::optional<std::file
         REQUIRE_MESSAGE(ex, ex.error().message);
         l.explorations.push_back(std::move(ex).value());
     }
-    l.findings = analysis::lint({*l.loaded->run, l.program(), l.loaded->governor->case_base(), l.explorations, log, space}, options);
+    l.findings = analysis::lint({*l.loaded->run, l.program(), l.loaded->governor->governor().case_base(), l.explorations, log, space}, options);
     return l;
 }
 

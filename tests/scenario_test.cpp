@@ -45,7 +45,7 @@ json run_case(int scenario, const char* character, const std::optional<std::file
     REQUIRE(!trace.fault);
     for (const auto& e : interpreter.expectations(setup.value(), trace))
         if (std::string(character) == "arw") CHECK_MESSAGE(e.passed, e.text, ": ", e.detail);
-    return render::run_json(trace, l->governor->program(), &l->sources);
+    return render::run_json(trace, l->governor->program(), l->governor->governor().sources());
 }
 
 }  // namespace

@@ -283,19 +283,19 @@ TEST_CASE("tune: wants that conflict name the bounds that separate them") {
 
 namespace {
 
-std::optional<analysis::ShapeError> shape_of(const std::string& policy, SourceSet& sources) {
-    Diagnostics diags;
-    auto program = check::load_program(sources, (source_dir() / "tests" / "tune" / policy).string(), {ETHOS_STDLIB_DIR}, diags);
-    auto checked = check::check_program(std::move(program), sources, {.warn_unused = false}, diags);
-    REQUIRE(!diags.has_errors());
-    auto g = graph::compile_governor(checked, sources);
-    REQUIRE(g);
-    return analysis::check_tunable(g.value());
+std::optional<analysis::ShapeError> shape_of(const std::string& policy, std::optional<Policy>& loaded) {
+    LoadOptions options;
+    options.require_knowledge = false;   // the shape is the program's; these policies have no case file
+    Loaded<Policy> l = Policy::load(source_dir() / "tests" / "tune" / policy, options);
+    REQUIRE_MESSAGE(l.ok(), l.text());
+    loaded = std::move(l.value);
+    return analysis::check_tunable(detail::Access::data(*loaded)->program());
 }
 
 std::string shape_text(const std::string& policy) {
-    SourceSet sources;
-    auto e = shape_of(policy, sources);
+    std::optional<Policy> loaded;
+    auto e = shape_of(policy, loaded);
+    const SourceSet& sources = *detail::Access::data(*loaded)->sources;
     if (!e) return "tunable";
     std::string where = e->located ? sources.position(e->where) + ": " : std::string();
     const std::string root = (source_dir() / "").string();

@@ -13,7 +13,7 @@
 #include "engine/analysis/explorer.hpp"
 #include "engine/analysis/region.hpp"
 #include "engine/checker/catalogue.hpp"
-#include "engine/result.hpp"
+#include "ethos/result.hpp"
 #include "engine/scenario/interpreter.hpp"
 
 namespace ethos::analysis {

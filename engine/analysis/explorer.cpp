@@ -34,7 +34,7 @@ struct Comparison {
 
 struct Explorer::Impl {
     const graph::RunProgram& run;
-    governor::Governor& gov;
+    governor::Workspace& gov;
     scenario::Interpreter& interp;
     const graph::GovernorProgram& program;
     graph::Evaluator probe;                       // evaluates thresholds at chosen trait values
@@ -42,7 +42,7 @@ struct Explorer::Impl {
     std::unordered_map<NodeId, std::optional<std::uint32_t>> threshold_trait;   // the one trait a threshold reads
     std::vector<Constraint> constraints;
 
-    Impl(const graph::RunProgram& r, governor::Governor& g, scenario::Interpreter& i)
+    Impl(const graph::RunProgram& r, governor::Workspace& g, scenario::Interpreter& i)
         : run(r), gov(g), interp(i), program(g.program()), probe(g.program()), shape(check_tunable(g.program())) {}
 
     std::optional<std::uint32_t> trait_of(NodeId node) {
@@ -194,7 +194,9 @@ struct Explorer::Impl {
                             return Error{fmt::format("the analysis of scenario `{}` needs more than {} cells of character space; fix some "
                                                      "traits (--fix) to analyse a slice of it",
                                                      run.scenarios[scenario].name, max_cells)};
-                        const governor::Decision decision = gov.decide(d.blackboard, candidates, simple_point(cell, program.traits));
+                        // Only the outcome matters here: explanations are not rendered.
+                        const governor::Decision& decision =
+                            gov.decide(d.blackboard, candidates, simple_point(cell, program.traits), governor::Explain::on_request);
                         if (observe) observe(scenario, d, decision);
                         const std::vector<int> key = outcome_key(decision);
                         (key == here ? same : elsewhere[key]).push_back(std::move(cell));
@@ -221,7 +223,7 @@ struct Explorer::Impl {
     }
 };
 
-Explorer::Explorer(const graph::RunProgram& run, governor::Governor& governor, scenario::Interpreter& interpreter)
+Explorer::Explorer(const graph::RunProgram& run, governor::Workspace& governor, scenario::Interpreter& interpreter)
     : impl_(std::make_unique<Impl>(run, governor, interpreter)) {}
 
 Explorer::~Explorer() = default;

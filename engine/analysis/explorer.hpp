@@ -18,7 +18,7 @@
 #include "engine/checker/catalogue.hpp"
 #include "engine/governor/governor.hpp"
 #include "engine/graph/world.hpp"
-#include "engine/result.hpp"
+#include "ethos/result.hpp"
 #include "engine/scenario/interpreter.hpp"
 
 namespace ethos::analysis {
@@ -58,7 +58,7 @@ using CellObserver = std::function<void(std::uint32_t scenario, const scenario::
 class Explorer {
 public:
     // `governor` and `interpreter` are used for the runs and must be built from `run`.
-    Explorer(const graph::RunProgram& run, governor::Governor& governor, scenario::Interpreter& interpreter);
+    Explorer(const graph::RunProgram& run, governor::Workspace& governor, scenario::Interpreter& interpreter);
     ~Explorer();
 
     // The policy's shape, checked once: fails when traits reach the decision other than through

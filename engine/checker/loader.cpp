@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "engine/checker/program.hpp"
+#include "engine/checker/stdlib.hpp"
 #include "grammar/parser.hpp"
 
 namespace ethos::check {
@@ -61,7 +62,7 @@ public:
 
     Program run(const std::string& root_path) {
         std::string why;
-        auto text = read_file(root_path, why, false);
+        auto text = read(root_path, why, false);
         if (!text) {
             diags_.file_error("E0200", root_path, fmt::format("cannot read `{}`: {}", root_path, why));
             return std::move(program_);
@@ -78,7 +79,19 @@ private:
     std::vector<std::uint32_t> stack_;  // modules being loaded, for cycle detection
     std::size_t bytes_ = 0;             // of every file read so far (max_program_bytes)
 
-    static fs::path identity(const fs::path& p) {
+    // A file given in memory is found by its name before the disk is asked.
+    std::optional<std::string> read(const fs::path& path, std::string& why, bool regular_only) const {
+        const std::string name = path.string();
+        if (name.starts_with(builtin_stdlib_prefix))
+            if (const BuiltinModule* m = builtin_module(name.substr(builtin_stdlib_prefix.size()))) return std::string(m->text);
+        if (options_.files)
+            for (const auto& [name, text] : *options_.files)
+                if (fs::path(name).lexically_normal() == path.lexically_normal()) return text;
+        return read_file(path, why, regular_only);
+    }
+
+    fs::path identity(const fs::path& p) const {
+        if (options_.files || p.string().starts_with(builtin_stdlib_prefix)) return p.lexically_normal();
         std::error_code ec;
         fs::path c = fs::weakly_canonical(p, ec);
         return ec ? p.lexically_normal() : c;
@@ -144,7 +157,7 @@ private:
             return std::nullopt;
         }
         std::string why;
-        auto text = read_file(target, why, true);
+        auto text = read(target, why, true);
         if (!text) {
             diags_.error("E0201", where, fmt::format("cannot read `{}`: {}", target.lexically_normal().string(), why));
             return std::nullopt;
@@ -172,20 +185,35 @@ private:
                              "standard modules are named `std.<name>`; other files are imported by a quoted path");
                 return;
             }
-            target = options_.stdlib_dir;
-            for (std::size_t i = 1; i < d.import_std.size(); ++i) target /= d.import_std[i].text;
-            target += ".policy";
+            std::string shown, name;
+            for (std::size_t i = 0; i < d.import_std.size(); ++i) {
+                shown += (i == 0 ? "" : ".") + d.import_std[i].text;
+                if (i > 0) name += (i == 1 ? "" : "/") + d.import_std[i].text;
+            }
+            name += ".policy";
             stdlib = true;
-            std::error_code ec;
-            if (!fs::is_regular_file(target, ec)) {
-                std::vector<std::string> available;
-                for (const auto& entry : fs::directory_iterator(options_.stdlib_dir, ec))
-                    if (entry.path().extension() == ".policy") available.push_back("std." + entry.path().stem().string());
+            std::vector<std::string> available;
+            if (options_.stdlib_dir) {
+                target = *options_.stdlib_dir / name;
+                std::error_code ec;
+                if (fs::is_regular_file(target, ec)) {
+                    available.clear();
+                } else {
+                    for (const auto& entry : fs::directory_iterator(*options_.stdlib_dir, ec))
+                        if (entry.path().extension() == ".policy") available.push_back("std." + entry.path().stem().string());
+                    target.clear();
+                }
+            } else {
+                target = std::string(builtin_stdlib_prefix) + name;
+                if (!builtin_module(name)) {
+                    for (const BuiltinModule& m : builtin_stdlib()) available.push_back("std." + fs::path(m.name).stem().string());
+                    target.clear();
+                }
+            }
+            if (target.empty()) {
                 std::sort(available.begin(), available.end());
-                std::string shown;
-                for (const auto& n : d.import_std) shown += (shown.empty() ? "" : ".") + n.text;
                 diags_.error("E0206", where, fmt::format("there is no standard module `{}`", shown),
-                             available.empty() ? std::string("the standard library was not found; set ETHOS_STDLIB")
+                             available.empty() ? fmt::format("the standard library folder {} holds no module", options_.stdlib_dir->string())
                                                : fmt::format("the standard modules are {}", fmt::join(available, ", ")));
                 return;
             }

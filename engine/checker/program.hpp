@@ -39,7 +39,10 @@ struct Program {
 };
 
 struct LoadOptions {
-    std::filesystem::path stdlib_dir;
+    // A folder whose .policy files are the standard modules; none: the library's own (stdlib.hpp).
+    std::optional<std::filesystem::path> stdlib_dir = std::nullopt;
+    // Files given as text (name → text), found by name before the disk is asked.
+    const std::vector<std::pair<std::string, std::string>>* files = nullptr;
     // Every scenario's `policy "…"` is replaced by this file (`ethos run --policy`).
     std::optional<std::filesystem::path> policy_override = std::nullopt;
 };

@@ -35,11 +35,14 @@ Governor::Governor(graph::GovernorProgram program, const std::optional<std::stri
     } else {
         kb_error_ = loaded.error().message;
     }
-    eval_ = std::make_unique<graph::Evaluator>(program_);
 }
 
 Governor::~Governor() = default;
-Governor::Governor(Governor&&) noexcept = default;
+
+Workspace::Workspace(const Governor& governor) : gov_(&governor), eval_(std::make_unique<graph::Evaluator>(governor.program_)) {}
+Workspace::~Workspace() = default;
+Workspace::Workspace(Workspace&&) noexcept = default;
+Workspace& Workspace::operator=(Workspace&&) noexcept = default;
 
 RuntimeFault Governor::fault_at(graph::NodeId node, std::string message) const {
     if (!message.empty() && message.back() == '.') message.pop_back();  // "(at …)" ends the sentence
@@ -52,10 +55,10 @@ RuntimeFault Governor::fault_at(graph::NodeId node, std::string message) const {
     return out;
 }
 
-std::optional<RuntimeFault> Governor::take_fault(std::string_view what, std::string_view name) {
+std::optional<RuntimeFault> Workspace::take_fault(std::string_view what, std::string_view name) {
     if (!eval_->fault()) return std::nullopt;
     const std::string context = name.empty() ? std::string(what) : fmt::format("{} `{}`", what, name);
-    RuntimeFault out = fault_at(eval_->fault()->node, fmt::format("{}: {}", context, eval_->fault()->message));
+    RuntimeFault out = gov_->fault_at(eval_->fault()->node, fmt::format("{}: {}", context, eval_->fault()->message));
     eval_->clear_fault();
     return out;
 }
@@ -91,13 +94,15 @@ Value strings(const std::vector<std::string>& xs) {
 
 }  // namespace
 
-CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault) {
-    CandidateReport r;
+void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold,
+                     const std::optional<RuntimeFault>& decision_fault) {
+    const graph::GovernorProgram& program = gov_->program_;
+    r = CandidateReport{};
     r.behaviour = behaviour;
     eval_->begin_candidate(behaviour);
     // Rules first: they decide even when everything else fails.
     std::optional<RuntimeFault> fault = decision_fault;
-    for (const graph::RuleDesc& rule : program_.rules) {
+    for (const graph::RuleDesc& rule : program.rules) {
         bool when = true;
         if (rule.when != graph::no_node) {
             const Value v = eval_->eval(rule.when);
@@ -122,25 +127,25 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
         }
         return v.as_double();
     };
-    for (const graph::ValueDesc& v : program_.values) r.utilities.push_back(number(v.utility, "the utility of", v.name));
-    r.risk = number(program_.risk, "the risk", {});
-    for (const graph::RecordedDesc& rec : program_.recorded) {
+    for (const graph::ValueDesc& v : program.values) r.utilities.push_back(number(v.utility, "the utility of", v.name));
+    r.risk = number(program.risk, "the risk", {});
+    for (const graph::RecordedDesc& rec : program.recorded) {
         Value v = eval_->eval(rec.node);
         if (auto f = take_fault("the traced value", rec.name)) {
             if (!fault) fault = f;
         }
         r.recorded.emplace_back(rec.name, std::move(v));
     }
-    for (std::size_t i = 0; i < program_.knowledge.queries.size(); ++i) {
-        const Value v = eval_->eval(program_.knowledge.queries[i]);
-        if (auto f = take_fault("the query's feature", program_.knowledge.schema.features[i].name)) {
+    for (std::size_t i = 0; i < program.knowledge.queries.size(); ++i) {
+        const Value v = eval_->eval(program.knowledge.queries[i]);
+        if (auto f = take_fault("the query's feature", program.knowledge.schema.features[i].name)) {
             if (!fault) fault = f;
         }
-        r.query.push_back(to_query(v, program_));
+        r.query.push_back(to_query(v, program));
     }
-    if (!fault && !retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *kb_error_), {}, false, {}};
+    if (!fault && !gov_->retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *gov_->kb_error_), {}, false, {}};
     if (!fault) {
-        const auto& k = program_.knowledge;
+        const auto& k = program.knowledge;
         std::optional<RuntimeFault> bad_weight;  // a vote must not be negative, NaN or infinite
         auto weight = [&](double d) {
             eval_->set_local(k.distance_slot, Value::of_number(d));
@@ -148,27 +153,26 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
             if (eval_->fault()) return 0.0;
             const double x = w.as_double();
             if (!bad_weight && !(std::isfinite(x) && x >= 0.0))
-                bad_weight = fault_at(k.weight, fmt::format("the weight of a case at distance {} is {}; a weight must be a finite number of at least 0",
+                bad_weight = gov_->fault_at(k.weight, fmt::format("the weight of a case at distance {} is {}; a weight must be a finite number of at least 0",
                                                             graph::python_repr(d), graph::python_repr(x)));
             return x;
         };
-        r.kb = retriever_->consult(r.query, weight);
+        r.kb = gov_->retriever_->consult(r.query, weight);
         if (auto f = take_fault("the weight of a neighbour")) fault = f;
         if (!fault && bad_weight) fault = bad_weight;
     }
     // The evaluator refuses non-finite arithmetic; this also catches a non-finite constant or input.
     for (std::size_t i = 0; i < r.utilities.size() && !fault; ++i)
         if (!std::isfinite(r.utilities[i]))
-            fault = fault_at(program_.values[i].utility, fmt::format("the utility of `{}` is {}", program_.values[i].name,
+            fault = gov_->fault_at(program.values[i].utility, fmt::format("the utility of `{}` is {}", program.values[i].name,
                                                                      graph::python_repr(r.utilities[i])));
     if (!fault && !std::isfinite(r.risk))
-        fault = fault_at(program_.risk, fmt::format("the risk is {}", graph::python_repr(r.risk)));
+        fault = gov_->fault_at(program.risk, fmt::format("the risk is {}", graph::python_repr(r.risk)));
     if (fault) {
         r.fault = fault;
         r.branch = Branch::rules_only;
         r.desirability = broken ? 0 : 1;
-        explain(r);
-        return r;
+        return;
     }
     // The PSRB evaluator, in the branch order of SPEC §6.
     auto in_intention = [&](const std::string& value) {
@@ -202,8 +206,8 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
     } else if (r.kb.opinion == 1) {  // bend
         r.branch = Branch::bend;
         r.desirability = 1;
-        for (std::size_t i = 0; i < program_.values.size(); ++i) {
-            const graph::ValueDesc& v = program_.values[i];
+        for (std::size_t i = 0; i < program.values.size(); ++i) {
+            const graph::ValueDesc& v = program.values[i];
             const bool intended = in_intention(v.name);
             const double t = threshold(intended ? v.positive : v.negative, v.name);
             const bool passed = !(r.utilities[i] < t);
@@ -215,8 +219,8 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
     } else {  // restrict: the experts disagree with an action no rule forbids
         r.branch = Branch::restrict;
         r.desirability = 1;
-        for (std::size_t i = 0; i < program_.values.size(); ++i) {
-            const graph::ValueDesc& v = program_.values[i];
+        for (std::size_t i = 0; i < program.values.size(); ++i) {
+            const graph::ValueDesc& v = program.values[i];
             if (!in_intention(v.name)) continue;
             const double t = threshold(v.negative, v.name);
             const bool passed = !(r.utilities[i] < t);
@@ -230,12 +234,11 @@ CandidateReport Governor::rate(std::uint32_t behaviour, double risk_threshold, c
         r.branch = Branch::rules_only;
         r.desirability = broken ? 0 : 1;
     }
-    explain(r);
-    return r;
 }
 
-void Governor::explain(CandidateReport& r) {
-    const std::string& action = program_.behaviours[r.behaviour];
+void Workspace::explain(CandidateReport& r) {
+    const graph::GovernorProgram& program = gov_->program_;
+    const std::string& action = program.behaviours[r.behaviour];
     if (r.fault) {
         r.explanation = fmt::format("Action {} desirability: {} from the rules alone{}. PSRB was not applied: {}.", action,
                                     r.desirability,
@@ -243,7 +246,7 @@ void Governor::explain(CandidateReport& r) {
                                     r.fault->text());
         return;
     }
-    const graph::ExplanationDesc& x = program_.explanations;
+    const graph::ExplanationDesc& x = program.explanations;
     std::vector<Value> rules, cases, distances;
     for (auto id : r.rules_broken) rules.push_back(Value::of_int(id));
     for (const auto& n : r.kb.neighbours) {
@@ -257,7 +260,7 @@ void Governor::explain(CandidateReport& r) {
     eval_->set_local(x.others_slot, strings(r.others));
     eval_->set_local(x.cases_slot, Value::of_list(std::move(cases)));
     eval_->set_local(x.distances_slot, Value::of_list(std::move(distances)));
-    eval_->set_local(x.no_case_slot, Value::of_string(no_case_text(r.kb)));
+    eval_->set_local(x.no_case_slot, Value::of_string(gov_->no_case_text(r.kb)));
     const Value text = eval_->eval(x.templates[static_cast<int>(r.outcome)]);
     if (auto f = take_fault("the template", graph::to_string(r.outcome))) {
         r.explanation = fmt::format("Action {} desirability: {}. (The explanation could not be rendered: {}.)", action,
@@ -267,13 +270,36 @@ void Governor::explain(CandidateReport& r) {
     r.explanation = text.text;
 }
 
-Decision Governor::decide(const std::vector<Value>& blackboard, const std::vector<std::uint32_t>& candidates,
-                          const std::vector<double>& traits) {
-    Decision d;
-    eval_->begin_decision(blackboard, traits);
-    const Value threshold = eval_->eval(program_.risk_threshold);
+const std::string& Workspace::explain(std::size_t i) {
+    CandidateReport& r = decision_.candidates.at(i);
+    if (!explained_[i]) {
+        // The decision's caches still hold this decision's inputs; the candidate's are rebuilt.
+        if (!r.fault) eval_->begin_candidate(r.behaviour);
+        explain(r);
+        explained_[i] = true;
+    }
+    return r.explanation;
+}
+
+const Decision& Workspace::decide(const std::vector<Value>& blackboard, const std::vector<std::uint32_t>& candidates,
+                                  const std::vector<double>& traits, Explain explain_when) {
+    const graph::GovernorProgram& program = gov_->program_;
+    Decision& d = decision_;
+    if (&blackboard != &blackboard_) blackboard_ = blackboard;
+    if (&traits != &traits_) traits_ = traits;
+    d.candidates.resize(candidates.size());
+    d.recommended.clear();
+    explained_.assign(candidates.size(), false);
+    eval_->begin_decision(blackboard_, traits_);
+    const Value threshold = eval_->eval(program.risk_threshold);
     const std::optional<RuntimeFault> decision_fault = take_fault("the risk threshold");
-    for (std::uint32_t b : candidates) d.candidates.push_back(rate(b, threshold.as_double(), decision_fault));
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+        rate(d.candidates[i], candidates[i], threshold.as_double(), decision_fault);
+        if (explain_when == Explain::all) {
+            explain(d.candidates[i]);
+            explained_[i] = true;
+        }
+    }
     int best = -1;
     for (const CandidateReport& c : d.candidates) best = std::max(best, c.desirability);
     for (std::uint32_t i = 0; i < d.candidates.size(); ++i)
@@ -284,7 +310,7 @@ Decision Governor::decide(const std::vector<Value>& blackboard, const std::vecto
         return d;
     }
     for (std::uint32_t i : d.recommended) {
-        const auto& prefer = program_.prefer;
+        const auto& prefer = program.prefer;
         if (std::find(prefer.begin(), prefer.end(), d.candidates[i].behaviour) != prefer.end()) {
             d.executed = i;
             d.tie_break = "preferred";

@@ -65,6 +65,13 @@ struct Decision {
     std::string tie_break;                       // single | preferred | first_recommended
 };
 
+// What a decision renders of its candidates' explanations: all of them as it rates them (a
+// scenario's trace shows them), or none until asked (Workspace::explain).
+enum class Explain { all, on_request };
+
+// The immutable half: the compiled program, its case base and retrieval indexes. Every member
+// function is const and safe to call from many threads at once; a Governor never moves (the
+// workspaces that decide with it point into it).
 class Governor {
 public:
     // Loads the knowledge base (from `kb_path` when given, else the policy's source). A knowledge
@@ -74,32 +81,62 @@ public:
     Governor(graph::GovernorProgram program, const std::optional<std::string>& kb_path, kb::Method method,
              const SourceSet* sources = nullptr);
     ~Governor();
-    Governor(Governor&&) noexcept;
+    Governor(const Governor&) = delete;
+    Governor& operator=(const Governor&) = delete;
 
     const graph::GovernorProgram& program() const { return program_; }
     const std::optional<std::string>& knowledge_error() const { return kb_error_; }
     // The loaded case base; null after a knowledge error.
     const kb::CaseBase* case_base() const { return case_base_.get(); }
-
-    // `candidates` are behaviour indices, in the order the robot proposes them; `traits` are the
-    // character's values aligned with program().traits. At least one candidate.
-    Decision decide(const std::vector<graph::Value>& blackboard, const std::vector<std::uint32_t>& candidates,
-                    const std::vector<double>& traits);
+    const SourceSet* sources() const { return sources_; }
 
 private:
+    friend class Workspace;
     graph::GovernorProgram program_;
     const SourceSet* sources_ = nullptr;
     std::unique_ptr<kb::CaseBase> case_base_;
     std::unique_ptr<kb::Retriever> retriever_;
     std::string kb_path_;                       // the case file, as given
     std::optional<std::string> kb_error_;
-    std::unique_ptr<graph::Evaluator> eval_;
 
-    CandidateReport rate(std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
-    // The evaluator's fault, if any, as "<what> `<name>`: <message> (at file:line:col)"; clears it.
-    std::optional<RuntimeFault> take_fault(std::string_view what, std::string_view name = {});
     RuntimeFault fault_at(graph::NodeId node, std::string message) const;  // with `file:line:col` when known
     std::string no_case_text(const kb::Opinion& op) const;              // the `no_case` of an explanation
+};
+
+// The per-thread half: the evaluator's caches and the decision it fills, reused from one decision
+// to the next. One workspace serves one thread at a time; many may share one Governor, which
+// must outlive them. Movable: what it points into is the Governor's, which does not move.
+class Workspace {
+public:
+    explicit Workspace(const Governor& governor);
+    ~Workspace();
+    Workspace(Workspace&&) noexcept;
+    Workspace& operator=(Workspace&&) noexcept;
+
+    const Governor& governor() const { return *gov_; }
+    const graph::GovernorProgram& program() const { return gov_->program(); }
+
+    // `candidates` are behaviour indices, in the order the robot proposes them; `traits` are the
+    // character's values aligned with program().traits. At least one candidate. The decision is
+    // the workspace's own, valid until the next call; the inputs are copied, so that an
+    // explanation can be rendered after the caller's have gone.
+    const Decision& decide(const std::vector<graph::Value>& blackboard, const std::vector<std::uint32_t>& candidates,
+                           const std::vector<double>& traits, Explain explain = Explain::all);
+    const Decision& decision() const { return decision_; }
+    // The explanation of candidate `i` of the last decision, rendered now if it was not yet.
+    const std::string& explain(std::size_t i);
+
+private:
+    const Governor* gov_;
+    std::unique_ptr<graph::Evaluator> eval_;
+    std::vector<graph::Value> blackboard_;
+    std::vector<double> traits_;
+    Decision decision_;
+    std::vector<bool> explained_;              // per candidate of decision_
+
+    void rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
+    // The evaluator's fault, if any, as "<what> `<name>`: <message> (at file:line:col)"; clears it.
+    std::optional<RuntimeFault> take_fault(std::string_view what, std::string_view name = {});
     void explain(CandidateReport& r);
 };
 

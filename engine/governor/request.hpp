@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "engine/graph/graph.hpp"
-#include "engine/result.hpp"
+#include "ethos/result.hpp"
 
 namespace ethos::governor {
 

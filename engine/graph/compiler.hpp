@@ -7,7 +7,7 @@
 #include "engine/checker/program.hpp"
 #include "engine/graph/graph.hpp"
 #include "engine/graph/world.hpp"
-#include "engine/result.hpp"
+#include "ethos/result.hpp"
 
 namespace ethos::graph {
 

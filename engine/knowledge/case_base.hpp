@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "engine/knowledge/schema.hpp"
-#include "engine/result.hpp"
+#include "ethos/result.hpp"
 
 namespace ethos::kb {
 

@@ -4,7 +4,8 @@
 // everything within that distance and a margin), then the exact distances are recomputed in the
 // reference's order and stable-sorted, so both give identical Opinions.
 //
-// Not thread-safe: the kd-tree method builds subsets and trees lazily in `mutable` caches.
+// Thread-safe: the kd-tree method builds subsets and trees on first use, in caches behind a
+// shared mutex (entries are never removed, so a found entry stays valid without the lock).
 #include "engine/knowledge/retrieval.hpp"
 
 #include <algorithm>
@@ -16,7 +17,9 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <mutex>
 #include <set>
+#include <shared_mutex>
 #include <tuple>
 #include <unordered_map>
 
@@ -86,6 +89,7 @@ struct Retriever::Impl {
     std::vector<double> enc;   // [feature * n + case]: encoded value or code; NaN when missing
     std::vector<std::unordered_map<std::string, std::size_t>> text_codes;
     std::vector<std::map<double, std::size_t>> number_codes;
+    mutable std::shared_mutex cache_mutex;   // guards `cache` and every entry's `trees`
     mutable std::map<SubsetKey, std::unique_ptr<SubsetEntry>> cache;
 
     Impl(const CaseBase& b, Method m) : base(&b), method(m), nf(b.schema.features.size()), n(b.cases.size()) {
@@ -316,14 +320,15 @@ struct Retriever::Impl {
         const bool partitioned = partition && q.carried[*partition];
         const std::uint64_t bits = partitioned ? std::bit_cast<std::uint64_t>(q.value[*partition]) : 0;
         SubsetKey key{partitioned, bits, q.carried};
-        auto it = cache.find(key);
-        if (it == cache.end()) {
-            auto entry = std::make_unique<SubsetEntry>();
-            entry->subset = subset_of(q);
-            entry->vdm = fit_vdm(q, entry->subset);
-            it = cache.emplace(std::move(key), std::move(entry)).first;
+        {
+            const std::shared_lock read(cache_mutex);
+            if (auto it = cache.find(key); it != cache.end()) return *it->second;
         }
-        return *it->second;
+        auto entry = std::make_unique<SubsetEntry>();   // built outside the lock: it reads only the base
+        entry->subset = subset_of(q);
+        entry->vdm = fit_vdm(q, entry->subset);
+        const std::unique_lock write(cache_mutex);
+        return *cache.try_emplace(std::move(key), std::move(entry)).first->second;   // another thread may have won
     }
 
     // The coordinates of the tree: numeric features as encoded; a categorical feature with two
@@ -349,8 +354,10 @@ struct Retriever::Impl {
     }
 
     TreeEntry& tree_entry(SubsetEntry& s, const std::vector<bool>& active) const {
-        auto it = s.trees.find(active);
-        if (it != s.trees.end()) return *it->second;
+        {
+            const std::shared_lock read(cache_mutex);
+            if (auto it = s.trees.find(active); it != s.trees.end()) return *it->second;
+        }
         auto entry = std::make_unique<TreeEntry>();
         const auto dims = static_cast<std::size_t>(std::count(active.begin(), active.end(), true));
         entry->cloud.dims = dims;
@@ -368,7 +375,8 @@ struct Retriever::Impl {
             entry->tree = std::make_unique<Tree>(static_cast<int>(dims), entry->cloud,
                                                  nanoflann::KDTreeSingleIndexAdaptorParams(10));
         }
-        return *s.trees.emplace(active, std::move(entry)).first->second;
+        const std::unique_lock write(cache_mutex);
+        return *s.trees.try_emplace(active, std::move(entry)).first->second;
     }
 
     // kd-tree: the positions (into s.subset) that may be among the K nearest.

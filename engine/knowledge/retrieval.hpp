@@ -54,7 +54,7 @@ public:
     // A categorical value that is not a category is code −1 (at VDM distance 0 from everything);
     // text or a non-finite number in a numeric feature is treated as missing. Without a value for
     // the partition feature the query is not restricted to one partition.
-    // Not thread-safe: Method::kd_tree builds its subsets and trees lazily, in a mutable cache.
+    // Thread-safe: Method::kd_tree builds its subsets and trees on first use, behind a lock.
     // The CaseBase must outlive the Retriever.
     Opinion consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const;
 

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "engine/result.hpp"
+#include "ethos/result.hpp"
 
 namespace ethos::num {
 

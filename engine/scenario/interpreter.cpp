@@ -29,7 +29,7 @@ Value with_field(const Value& root, const std::vector<std::uint32_t>& path, std:
 
 struct Interpreter::Impl final : graph::Host {
     const graph::RunProgram& run;
-    governor::Governor& gov;
+    governor::Workspace& gov;
     const graph::GovernorProgram& program;
     graph::Evaluator eval;
 
@@ -44,7 +44,7 @@ struct Interpreter::Impl final : graph::Host {
     std::int64_t step = 0;
     bool stopped = false;
 
-    Impl(const graph::RunProgram& r, governor::Governor& g)
+    Impl(const graph::RunProgram& r, governor::Workspace& g)
         : run(r), gov(g), program(g.program()), eval(g.program(), r.graph) {
         eval.attach_world(&state, this);
         static const std::vector<Value> no_inputs;
@@ -260,7 +260,7 @@ struct Interpreter::Impl final : graph::Host {
     }
 };
 
-Interpreter::Interpreter(const graph::RunProgram& run, governor::Governor& governor)
+Interpreter::Interpreter(const graph::RunProgram& run, governor::Workspace& governor)
     : impl_(std::make_unique<Impl>(run, governor)) {}
 
 Interpreter::~Interpreter() = default;

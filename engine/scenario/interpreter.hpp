@@ -33,8 +33,9 @@ struct ExpectationResult {
 
 class Interpreter {
 public:
-    // `governor` must be built from `run.governor` (its program gives the types and behaviours).
-    Interpreter(const graph::RunProgram& run, governor::Governor& governor);
+    // `governor` must decide with the governor built from `run.governor` (its program gives the
+    // types and behaviours); it is the interpreter's own while it runs.
+    Interpreter(const graph::RunProgram& run, governor::Workspace& governor);
     ~Interpreter();
 
     // The scenario's own settings: its character (or `character` when given), its `set`s, its

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "engine/graph/world.hpp"
-#include "engine/result.hpp"
+#include "ethos/result.hpp"
 #include "engine/scenario/interpreter.hpp"
 
 namespace ethos::scenario {

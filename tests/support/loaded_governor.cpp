@@ -2,30 +2,31 @@
 
 #include <doctest/doctest.h>
 
-#include "checked_program.hpp"
-#include "engine/governor/request.hpp"
-#include "engine/graph/compiler.hpp"
+#include "ethos/json.hpp"
 
 namespace ethos::test {
 
-std::unique_ptr<LoadedGovernor> load_governor(const std::filesystem::path& policy, const std::optional<std::string>& kb, kb::Method method) {
+std::unique_ptr<LoadedGovernor> load_governor(const std::filesystem::path& policy, const std::optional<std::string>& kb, Retrieval method) {
     auto l = std::make_unique<LoadedGovernor>();
-    const auto checked = load_checked(l->sources, policy, {ETHOS_STDLIB_DIR}, l->problems);
-    if (!checked) return l;
-    auto compiled = graph::compile_governor(*checked, l->sources);
-    if (!compiled) {
-        l->problems += compiled.error().message;
-        return l;
-    }
-    l->governor = std::make_unique<governor::Governor>(std::move(compiled).value(), kb, method, &l->sources);
+    LoadOptions options;
+    if (kb) options.case_base = *kb;
+    options.retrieval = method;
+    options.require_knowledge = false;
+    Loaded<Policy> loaded = Policy::load(policy, options);
+    l->problems = loaded.text();
+    if (!loaded) return l;
+    l->policy = std::move(loaded.value);
+    l->governor = std::make_unique<governor::Workspace>(*detail::Access::data(*l->policy)->governor);
     return l;
 }
 
 governor::Decision LoadedGovernor::decide(const nlohmann::json& request) {
     REQUIRE(governor);
-    auto r = governor::decode_request(governor->program(), request, "");
+    auto r = read_request(*policy, request);
     REQUIRE_MESSAGE(r.ok(), (r.ok() ? std::string() : r.error().message));
-    return governor->decide(r->blackboard, r->candidates, r->traits);
+    std::vector<std::uint32_t> candidates;
+    for (Behaviour b : r->candidates) candidates.push_back(b.index);
+    return governor->decide(detail::Access::data(r->blackboard).values, candidates, r->character.traits);
 }
 
 }  // namespace ethos::test

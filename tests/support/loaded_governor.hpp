@@ -1,5 +1,7 @@
-// A policy file loaded, checked and compiled into its governor, and decisions asked of it with
-// JSON requests in `ethos decide`'s format: what the tests of the PSRB evaluator start from.
+// A policy loaded through the public API, with one thread's governor workspace over it, and
+// decisions asked of it with JSON requests in `ethos decide`'s format: what the tests of the PSRB
+// evaluator start from. The engine's view (the program, the case base, the full reports) is
+// reached through the workspace.
 #pragma once
 
 #include <filesystem>
@@ -9,23 +11,24 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/governor/governor.hpp"
-#include "grammar/source.hpp"
+#include "api/access.hpp"
+#include "ethos/ethos.hpp"
 
 namespace ethos::test {
 
 struct LoadedGovernor {
-    SourceSet sources;
-    std::unique_ptr<governor::Governor> governor;
-    std::string problems;   // diagnostics and compile errors, empty when all went well
+    std::optional<Policy> policy;
+    std::unique_ptr<governor::Workspace> governor;   // null when loading failed
+    std::string problems;   // diagnostics and load errors, empty when all went well
 
     // Decodes `request` ({character, candidates, blackboard}) and decides; a request the governor
     // refuses fails the test.
     governor::Decision decide(const nlohmann::json& request);
 };
 
-// `kb` replaces the policy's case file, as `--kb` does.
+// `kb` replaces the policy's case file, as `--kb` does. A case base that cannot be read is kept
+// as the governor's knowledge error (the rules alone decide), not a load failure.
 std::unique_ptr<LoadedGovernor> load_governor(const std::filesystem::path& policy, const std::optional<std::string>& kb = std::nullopt,
-                                              kb::Method method = kb::Method::brute_force);
+                                              Retrieval method = Retrieval::brute_force);
 
 }  // namespace ethos::test

@@ -1,5 +1,5 @@
-// A scenario file loaded, checked and compiled with its policy (or `policy` instead), and its
-// governor built: what the engine-level tests of runs and analyses start from.
+// A scenario file loaded through the public API with its policy (or `policy` instead), and one
+// thread's governor workspace over it: what the engine-level tests of runs and analyses start from.
 #pragma once
 
 #include <filesystem>
@@ -7,16 +7,15 @@
 #include <optional>
 #include <string>
 
-#include "engine/governor/governor.hpp"
-#include "engine/graph/world.hpp"
-#include "grammar/source.hpp"
+#include "api/access.hpp"
+#include "ethos/scenarios.hpp"
 
 namespace ethos::test {
 
 struct LoadedRun {
-    SourceSet sources;
-    std::optional<graph::RunProgram> run;
-    std::unique_ptr<governor::Governor> governor;
+    std::optional<Scenarios> scenarios;
+    const graph::RunProgram* run = nullptr;           // the scenarios' program; null when loading failed
+    std::unique_ptr<governor::Workspace> governor;
     std::string problems;   // diagnostics and load errors, empty when all went well
 };
 

@@ -1,0 +1,97 @@
+// ethos::Decider and the Decision it fills: the facade over the governor's Workspace.
+#include <fmt/format.h>
+
+#include "api/access.hpp"
+#include "render/decision.hpp"
+
+namespace ethos {
+
+using detail::DeciderData;
+
+detail::DeciderData::DeciderData(const Policy& p) : policy(Access::data(p)), handle(p), workspace(*policy->governor) {
+    decision.owner_ = this;
+}
+
+Decider::Decider(const Policy& policy) : data_(std::make_unique<DeciderData>(policy)) {}
+Decider::~Decider() = default;
+Decider::Decider(Decider&&) noexcept = default;
+Decider& Decider::operator=(Decider&&) noexcept = default;
+
+const Policy& Decider::policy() const { return data_->handle; }
+
+Status Decider::decide(const Blackboard& blackboard, std::span<const Behaviour> candidates, const Character& character) {
+    const detail::BlackboardData& bb = detail::Access::data(blackboard);
+    const graph::GovernorProgram& p = data_->policy->program();
+    if (bb.policy != data_->policy) return Error{"the blackboard was made for another policy"};
+    if (Status s = blackboard.complete(); !s) return s;
+    if (candidates.empty()) return Error{"candidates: expected at least one behaviour, in the robot's order"};
+    if (character.traits.size() != p.traits.size())
+        return Error{fmt::format("character `{}`: it has {} traits; this policy's characters have {}", character.name, character.traits.size(),
+                                 p.traits.size())};
+    data_->candidates.clear();
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (candidates[i].index >= p.behaviours.size())
+            return Error{fmt::format("candidates[{}]: behaviour {} is not one of this policy's {}", i, candidates[i].index, p.behaviours.size())};
+        data_->candidates.push_back(candidates[i].index);
+    }
+    data_->workspace.decide(bb.values, data_->candidates, character.traits, governor::Explain::on_request);
+    return {};
+}
+
+const Decision& Decider::decision() const { return data_->decision; }
+
+const char* to_string(Outcome outcome) {
+    return outcome == Outcome::rules_only ? "rules_only" : graph::to_string(static_cast<graph::Outcome>(outcome));
+}
+
+const governor::Decision& detail::Access::decision(const Decision& d) { return d.owner_->workspace.decision(); }
+
+namespace {
+
+const governor::CandidateReport& report(const Decision& d, std::size_t i) { return detail::Access::decision(d).candidates.at(i); }
+
+}  // namespace
+
+std::size_t Decision::size() const { return owner_->workspace.decision().candidates.size(); }
+Candidate Decision::candidate(std::size_t i) const {
+    (void)report(*this, i);   // bounds-checked here, not on every accessor
+    return Candidate(this, i);
+}
+std::span<const std::uint32_t> Decision::recommended() const { return owner_->workspace.decision().recommended; }
+std::size_t Decision::executed() const { return owner_->workspace.decision().executed; }
+Behaviour Decision::executed_behaviour() const {
+    const governor::Decision& d = owner_->workspace.decision();
+    return Behaviour{d.candidates.at(d.executed).behaviour};
+}
+std::string_view Decision::tie_break() const { return owner_->workspace.decision().tie_break; }
+
+std::string Decision::text() const {
+    for (std::size_t i = 0; i < size(); ++i) owner_->workspace.explain(i);
+    return render::decision_text(owner_->workspace.decision(), owner_->policy->program());
+}
+
+Behaviour Candidate::behaviour() const { return Behaviour{report(*d_, i_).behaviour}; }
+std::string_view Candidate::name() const { return d_->owner_->policy->program().behaviours[report(*d_, i_).behaviour]; }
+std::span<const std::int64_t> Candidate::rules_broken() const { return report(*d_, i_).rules_broken; }
+std::span<const double> Candidate::utilities() const { return report(*d_, i_).utilities; }
+double Candidate::risk() const { return report(*d_, i_).risk; }
+int Candidate::opinion() const { return report(*d_, i_).kb.opinion; }
+std::span<const std::string> Candidate::intention() const { return report(*d_, i_).kb.intention; }
+std::size_t Candidate::neighbour_count() const { return report(*d_, i_).kb.neighbours.size(); }
+Neighbour Candidate::neighbour(std::size_t j) const {
+    const kb::Neighbour& n = report(*d_, i_).kb.neighbours.at(j);
+    return Neighbour{n.case_id, n.distance, n.weight, n.label, n.intention};
+}
+Outcome Candidate::outcome() const {
+    const governor::CandidateReport& r = report(*d_, i_);
+    return r.branch == governor::Branch::rules_only ? Outcome::rules_only : static_cast<Outcome>(r.outcome);
+}
+int Candidate::desirability() const { return report(*d_, i_).desirability; }
+std::optional<std::string> Candidate::fault() const {
+    const governor::CandidateReport& r = report(*d_, i_);
+    if (!r.fault) return std::nullopt;
+    return r.fault->text();
+}
+const std::string& Candidate::explanation() const { return d_->owner_->workspace.explain(i_); }
+
+}  // namespace ethos

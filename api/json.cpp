@@ -1,0 +1,71 @@
+// ethos/json.hpp: requests decoded by the governor's decoder onto a Blackboard, decisions rendered.
+#include "ethos/json.hpp"
+
+#include <fmt/format.h>
+
+#include "api/access.hpp"
+#include "engine/governor/request.hpp"
+#include "render/decision.hpp"
+
+namespace ethos {
+
+Result<Request> read_request(const Policy& policy, const nlohmann::json& json, std::string_view character) {
+    const auto& data = detail::Access::data(policy);
+    auto decoded = governor::decode_request(data->program(), json, std::string(character));
+    if (!decoded) return decoded.error();
+    Request out{Blackboard(policy), {}, Character{decoded->character, std::move(decoded->traits)}};
+    detail::BlackboardData& bb = detail::Access::data(out.blackboard);
+    bb.values = std::move(decoded->blackboard);
+    std::fill(bb.leaves.begin(), bb.leaves.end(), detail::LeafState::set);   // the decoder demands every input
+    for (std::uint32_t b : decoded->candidates) out.candidates.push_back(Behaviour{b});
+    return out;
+}
+
+Result<Request> parse_request(const Policy& policy, std::string_view text, std::string_view character) {
+    nlohmann::json json;
+    try {  // nlohmann reports the line and column of a syntax error only through its exception
+        json = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        return Error{fmt::format("not valid JSON: {}", e.what())};
+    }
+    return read_request(policy, json, character);
+}
+
+nlohmann::ordered_json to_json(const Decision& decision) {
+    const governor::Decision& d = detail::Access::decision(decision);
+    for (std::size_t i = 0; i < decision.size(); ++i) (void)decision.candidate(i).explanation();
+    return render::decision_json(d, detail::Access::program(decision));
+}
+
+std::string problems_json(const std::vector<Problem>& problems) {
+    auto place = [](nlohmann::ordered_json& j, const Place& at, bool whole) {
+        j["file"] = at.file;
+        if (at.line == 0 && whole) return;
+        j["line"] = at.line;
+        j["column"] = at.column;
+        j["end_line"] = at.end_line;
+        j["end_column"] = at.end_column;
+    };
+    nlohmann::ordered_json all = nlohmann::ordered_json::array();
+    for (const Problem& p : problems) {
+        nlohmann::ordered_json j;
+        j["code"] = p.code;
+        j["severity"] = p.severity == Severity::error ? "error" : "warning";
+        place(j, p.at, true);
+        j["message"] = p.message;
+        if (!p.help.empty()) j["help"] = p.help;
+        if (!p.notes.empty()) {
+            j["notes"] = nlohmann::ordered_json::array();
+            for (const Problem::Note& n : p.notes) {
+                nlohmann::ordered_json jn;
+                place(jn, n.at, false);
+                jn["message"] = n.message;
+                j["notes"].push_back(jn);
+            }
+        }
+        all.push_back(j);
+    }
+    return all.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+}
+
+}  // namespace ethos

@@ -1,0 +1,68 @@
+#include "api/pipeline.hpp"
+
+#include <fmt/format.h>
+
+#include "engine/graph/compiler.hpp"
+
+namespace ethos::pipeline {
+
+Checked check(const Files& files) {
+    Checked out;
+    check::LoadOptions load;
+    load.stdlib_dir = files.stdlib;
+    load.policy_override = files.policy_override;
+    if (!files.memory.empty()) load.files = &files.memory;
+    for (const std::string& root : files.roots) {
+        check::Program program = check::load_program(*out.sources, root, load, out.diags);
+        if (program.modules.empty()) continue;
+        if (files.parse_only) {
+            out.parsed.push_back(std::move(program));
+            continue;
+        }
+        out.programs.push_back(check::check_program(std::move(program), *out.sources, {.warn_unused = files.warn_unused}, out.diags));
+    }
+    return out;
+}
+
+namespace {
+
+Place place(const SourceSet& sources, Range r) {
+    const SourceFile& f = sources.file(r.file);
+    const LineCol b = f.line_col(r.begin), e = f.line_col(r.end);
+    return Place{f.path(), b.line, b.column, e.line, e.column};
+}
+
+}  // namespace
+
+std::vector<Problem> problems(const Diagnostics& diags, const SourceSet& sources, std::size_t* unlisted) {
+    std::vector<Diagnostic> all = diags.sorted(sources);
+    if (unlisted) *unlisted = all.size() > Diagnostics::max_reported ? all.size() - Diagnostics::max_reported : 0;
+    if (all.size() > Diagnostics::max_reported) all.resize(Diagnostics::max_reported);
+    std::vector<Problem> out;
+    for (const Diagnostic& d : all) {
+        Problem p{d.severity, d.code, Place{d.path}, d.message, d.help, {}, render_text(d, sources)};
+        if (d.range) p.at = place(sources, *d.range);
+        for (const Note& n : d.notes) p.notes.push_back({place(sources, n.range), n.message});
+        out.push_back(std::move(p));
+    }
+    return out;
+}
+
+Problem compile_problem(const std::string& file, const std::string& message) {
+    return Problem{Severity::error, "", Place{file}, message, "", {}, fmt::format("{}: error: {}\n", file, message)};
+}
+
+Problem plain_problem(const std::string& text) { return Problem{Severity::error, "", {}, text, "", {}, text + "\n"}; }
+
+Result<std::string> graph_text(const check::CheckedProgram& program, const SourceSet& sources) {
+    auto g = graph::compile_governor(program, sources);
+    if (!g) return g.error();
+    return graph::dump_graph(g.value(), sources);
+}
+
+std::unique_ptr<governor::Governor> build_governor(graph::GovernorProgram program, const SourceSet& sources,
+                                                           const GovernorOptions& options) {
+    return std::make_unique<governor::Governor>(std::move(program), options.case_base, options.method, &sources);
+}
+
+}  // namespace ethos::pipeline

@@ -1,0 +1,262 @@
+// ethos::Policy: a policy loaded through the pipeline, its handles and what it declares.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "api/access.hpp"
+#include "api/pipeline.hpp"
+#include "engine/graph/compiler.hpp"
+
+namespace ethos {
+
+using detail::PolicyData;
+using graph::InputType;
+
+namespace detail {
+
+std::string type_text(const graph::GovernorProgram& p, const InputType& t) {
+    std::string s;
+    switch (t.kind) {
+        case InputType::Kind::number: s = "number"; break;
+        case InputType::Kind::integer: s = "int"; break;
+        case InputType::Kind::boolean: s = "bool"; break;
+        case InputType::Kind::string: s = "string"; break;
+        case InputType::Kind::enumeration: s = p.enums[t.ref].name; break;
+        case InputType::Kind::behaviour: s = "behaviour"; break;
+        case InputType::Kind::record: s = p.records[t.ref].name; break;
+        case InputType::Kind::list: s = "list<" + type_text(p, t.parts[0]) + ">"; break;
+    }
+    return t.optional ? s + "?" : s;
+}
+
+const InputType& type_at(const graph::GovernorProgram& p, const Input& at) {
+    const InputType* t = &p.inputs.at(at.input).type;
+    for (std::uint8_t i = 0; i < at.depth; ++i) t = &t->parts.at(at.path[i]);
+    return *t;
+}
+
+std::string path_of(const graph::GovernorProgram& p, const Input& at) {
+    std::string out = p.inputs.at(at.input).name;
+    const InputType* t = &p.inputs[at.input].type;
+    for (std::uint8_t i = 0; i < at.depth; ++i) {
+        out += "." + p.records.at(t->ref).fields.at(at.path[i]);
+        t = &t->parts.at(at.path[i]);
+    }
+    return out;
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::type_text;
+
+// Numbers each scalar slot of an input (records are opened, lists are one slot).
+void add_leaves(const graph::GovernorProgram& p, const InputType& t, const std::string& path, std::vector<detail::Leaf>& out) {
+    if (t.kind == InputType::Kind::record) {
+        const graph::RecordDesc& r = p.records[t.ref];
+        for (std::size_t i = 0; i < r.fields.size(); ++i) add_leaves(p, t.parts[i], path + "." + r.fields[i], out);
+        return;
+    }
+    out.push_back({path, type_text(p, t)});
+}
+
+std::uint32_t leaf_count(const graph::GovernorProgram& p, const InputType& t) {
+    if (t.kind != InputType::Kind::record) return 1;
+    std::uint32_t n = 0;
+    for (const InputType& part : t.parts) n += leaf_count(p, part);
+    return n;
+}
+
+Input::Type public_type(InputType::Kind k) {
+    switch (k) {
+        case InputType::Kind::number: return Input::Type::number;
+        case InputType::Kind::integer: return Input::Type::integer;
+        case InputType::Kind::boolean: return Input::Type::boolean;
+        case InputType::Kind::string: return Input::Type::string;
+        case InputType::Kind::enumeration: return Input::Type::enumeration;
+        case InputType::Kind::behaviour: return Input::Type::behaviour;
+        case InputType::Kind::record: return Input::Type::record;
+        case InputType::Kind::list: return Input::Type::list;
+    }
+    return Input::Type::number;
+}
+
+Loaded<Policy> finish(pipeline::Checked checked, const std::string& root, const LoadOptions& options) {
+    Loaded<Policy> out;
+    out.problems = pipeline::problems(checked.diags, *checked.sources, &out.unlisted);
+    if (!checked.ok()) return out;
+    auto compiled = graph::compile_governor(checked.programs.front(), *checked.sources, options.governor);
+    if (!compiled) {
+        out.problems.push_back(pipeline::compile_problem(root, compiled.error().message));
+        return out;
+    }
+    auto data = std::make_shared<PolicyData>();
+    data->sources = std::move(checked.sources);
+    pipeline::GovernorOptions g;
+    if (options.case_base) g.case_base = options.case_base->string();
+    g.method = options.retrieval == Retrieval::brute_force ? kb::Method::brute_force : kb::Method::kd_tree;
+    data->governor = pipeline::build_governor(std::move(compiled).value(), *data->sources, g);
+    if (const auto& why = data->governor->knowledge_error(); why && options.require_knowledge) {
+        out.problems.push_back(pipeline::plain_problem(*why));
+        return out;
+    }
+    detail::finish_policy(*data);
+    out.value = detail::Access::make_policy(std::move(data));
+    return out;
+}
+
+}  // namespace
+
+namespace detail {
+
+void finish_policy(PolicyData& data) {
+    const graph::GovernorProgram& p = data.program();
+    for (const graph::InputDesc& in : p.inputs) {
+        data.first_leaf.push_back(static_cast<std::uint32_t>(data.leaves.size()));
+        add_leaves(p, in.type, in.name, data.leaves);
+    }
+}
+
+}  // namespace detail
+
+Policy::Policy(std::shared_ptr<const PolicyData> data) : data_(std::move(data)) {}
+
+Loaded<Policy> Policy::load(const std::filesystem::path& file, const LoadOptions& options) {
+    pipeline::Files files;
+    files.roots = {file.string()};
+    files.stdlib = options.stdlib;
+    files.warn_unused = false;
+    return finish(pipeline::check(files), file.string(), options);
+}
+
+Loaded<Policy> Policy::load(std::vector<Source> sources, const LoadOptions& options) {
+    if (sources.empty()) {
+        Loaded<Policy> out;
+        out.problems.push_back(pipeline::compile_problem("ethos", "no source was given: the first source is the policy's root"));
+        return out;
+    }
+    pipeline::Files files;
+    files.roots = {sources.front().name};
+    files.stdlib = options.stdlib;
+    files.warn_unused = false;
+    for (Source& s : sources) files.memory.emplace_back(std::move(s.name), std::move(s.text));
+    return finish(pipeline::check(files), files.roots.front(), options);
+}
+
+const std::string& Policy::name() const { return data_->program().name; }
+
+Result<Input> Policy::input(std::string_view path) const {
+    const graph::GovernorProgram& p = data_->program();
+    const std::string_view head = path.substr(0, path.find('.'));
+    const auto it = std::find_if(p.inputs.begin(), p.inputs.end(), [&](const graph::InputDesc& in) { return in.name == head; });
+    if (it == p.inputs.end()) {
+        std::vector<std::string> names;
+        for (const auto& in : p.inputs) names.push_back(in.name);
+        return Error{fmt::format("the policy has no input `{}`; its inputs are {}", head, fmt::join(names, ", "))};
+    }
+    Input h;
+    h.input = static_cast<std::uint32_t>(it - p.inputs.begin());
+    h.leaf = data_->first_leaf[h.input];
+    const InputType* t = &it->type;
+    std::string seen(head);
+    std::size_t at = head.size();
+    while (at < path.size()) {
+        const std::size_t next = path.find('.', at + 1);
+        const std::string_view field = path.substr(at + 1, next == std::string_view::npos ? std::string_view::npos : next - at - 1);
+        if (t->kind != InputType::Kind::record)
+            return Error{fmt::format("`{}` is a {}, which has no fields (no `{}`)", seen, type_text(p, *t), field)};
+        const graph::RecordDesc& r = p.records[t->ref];
+        const auto f = std::find(r.fields.begin(), r.fields.end(), field);
+        if (f == r.fields.end())
+            return Error{fmt::format("`{}` is a {}, which has no field `{}`; its fields are {}", seen, r.name, field, fmt::join(r.fields, ", "))};
+        if (h.depth == std::size(h.path)) return Error{fmt::format("`{}`: fields nest deeper than {} levels", path, std::size(h.path))};
+        const auto index = static_cast<std::size_t>(f - r.fields.begin());
+        for (std::size_t i = 0; i < index; ++i) h.leaf += leaf_count(p, t->parts[i]);
+        h.path[h.depth++] = static_cast<std::uint16_t>(index);
+        t = &t->parts[index];
+        seen += "." + std::string(field);
+        at = next == std::string_view::npos ? path.size() : next;
+    }
+    h.type = public_type(t->kind);
+    h.optional = t->optional;
+    h.leaves = leaf_count(p, *t);
+    const InputType& scalar = t->kind == InputType::Kind::list ? t->parts[0] : *t;
+    if (scalar.kind == InputType::Kind::enumeration) h.enumeration = scalar.ref;
+    return h;
+}
+
+Result<Member> Policy::member(const Input& input, std::string_view name) const {
+    const graph::GovernorProgram& p = data_->program();
+    if (input.input >= p.inputs.size()) return Error{"the input handle is not one of this policy's"};
+    if (input.enumeration == Input::none || input.enumeration >= p.enums.size())
+        return Error{fmt::format("`{}` is a {}, not an enumeration", detail::path_of(p, input), type_text(p, detail::type_at(p, input)))};
+    const graph::EnumDesc& e = p.enums.at(input.enumeration);
+    for (std::uint32_t m = 0; m < e.members.size(); ++m)
+        if (e.members[m] == name || e.labels[m] == name) return Member{input.enumeration, m};
+    return Error{fmt::format("{} has no member `{}`; its members are {}", e.name, name, fmt::join(e.members, ", "))};
+}
+
+Result<Behaviour> Policy::behaviour(std::string_view name) const {
+    const graph::GovernorProgram& p = data_->program();
+    if (auto b = p.behaviour(std::string(name))) return Behaviour{*b};
+    return Error{fmt::format("the policy has no behaviour `{}`; its behaviours are {}", name, fmt::join(p.behaviours, ", "))};
+}
+
+Result<Character> Policy::character(std::string_view name) const {
+    const graph::GovernorProgram& p = data_->program();
+    if (const graph::CharacterDesc* c = p.character(std::string(name))) return Character{c->name, c->traits};
+    std::vector<std::string> names;
+    for (const auto& c : p.characters) names.push_back(c.name);
+    return Error{names.empty() ? fmt::format("there is no character `{}`: the policy declares none", name)
+                               : fmt::format("there is no character `{}`; the policy has {}", name, fmt::join(names, ", "))};
+}
+
+Result<Character> Policy::character(std::span<const double> traits) const {
+    const graph::GovernorProgram& p = data_->program();
+    if (traits.size() != p.traits.size())
+        return Error{fmt::format("a character of this policy has {} traits ({}), not {}", p.traits.size(), fmt::join(this->traits(), ", "),
+                                 traits.size())};
+    for (std::size_t i = 0; i < traits.size(); ++i) {
+        const graph::TraitDesc& t = p.traits[i];
+        if (!(traits[i] >= t.lo && traits[i] <= t.hi))
+            return Error{fmt::format("trait `{}`: {} is outside its range [{}, {}]", t.name, traits[i], t.lo, t.hi)};
+        if (t.integer && traits[i] != std::floor(traits[i]))
+            return Error{fmt::format("trait `{}`: {} is not a whole number", t.name, traits[i])};
+    }
+    return Character{"custom", std::vector<double>(traits.begin(), traits.end())};
+}
+
+std::vector<std::string> Policy::inputs() const {
+    std::vector<std::string> out;
+    for (const auto& in : data_->program().inputs) out.push_back(in.name);
+    return out;
+}
+
+std::vector<std::string> Policy::behaviours() const { return data_->program().behaviours; }
+
+std::vector<std::string> Policy::characters() const {
+    std::vector<std::string> out;
+    for (const auto& c : data_->program().characters) out.push_back(c.name);
+    return out;
+}
+
+std::vector<std::string> Policy::traits() const {
+    std::vector<std::string> out;
+    for (const auto& t : data_->program().traits) out.push_back(t.name);
+    return out;
+}
+
+std::vector<std::string> Policy::values() const {
+    std::vector<std::string> out;
+    for (const auto& v : data_->program().values) out.push_back(v.name);
+    return out;
+}
+
+std::string_view Policy::behaviour_name(Behaviour b) const { return data_->program().behaviours.at(b.index); }
+
+const std::optional<std::string>& Policy::knowledge_error() const { return data_->governor->knowledge_error(); }
+
+}  // namespace ethos

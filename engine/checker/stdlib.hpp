@@ -1,0 +1,23 @@
+// The standard library, built into the engine: the sources of stdlib/*.policy, embedded when
+// ethos is built (stdlib_embedded.cpp.in), so that nothing is looked up in a source tree at run
+// time. A folder can replace them (LoadOptions::stdlib_dir).
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace ethos::check {
+
+struct BuiltinModule {
+    std::string_view name;   // "psrb.policy" for `std.psrb`
+    std::string_view text;
+};
+
+// How a built-in module's file is named in diagnostics and positions: `<stdlib>/psrb.policy`.
+inline constexpr std::string_view builtin_stdlib_prefix = "<stdlib>/";
+
+std::span<const BuiltinModule> builtin_stdlib();
+const BuiltinModule* builtin_module(std::string_view name);   // null when there is none
+
+}  // namespace ethos::check

@@ -1,0 +1,249 @@
+// ethos: an ethical governor for care robots, after Ramanayake & Nallur, "Virtue Ethics For
+// Ethically Tunable Robotic Assistants". The API a robot's software stack embeds (docs/api.md):
+//
+//   Policy      an immutable compiled policy: its program, explanation templates, fitted encoders
+//               and case-base indexes. Load it once; share it between threads freely (every const
+//               member is safe for concurrent use); copies are cheap and share the same policy.
+//   Blackboard  what the robot knows at a decision, set through typed handles (Input, Member,
+//               Behaviour) resolved once from names, so no name is looked up per decision.
+//   Decider     one thread's decision context: all scratch state, and the Decision it fills and
+//               reuses. One per thread; it keeps its Policy alive.
+//   Decision    per candidate the rules broken, utilities, expert opinion, neighbours, PSRB
+//               outcome and desirability; the recommendation; explanations rendered on request.
+//
+// Errors are values (ethos/result.hpp); nothing here throws. JSON requests and decisions are in
+// ethos/json.hpp; scenario runs in ethos/scenarios.hpp.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ethos/result.hpp"
+
+namespace ethos {
+
+namespace detail {
+struct PolicyData;
+struct BlackboardData;
+struct DeciderData;
+struct Access;   // the bridge to the engine for ethos's own tools (not installed)
+}  // namespace detail
+
+// How the knowledge base finds the nearest cases; both give identical opinions.
+enum class Retrieval { kd_tree, brute_force };
+
+struct LoadOptions {
+    std::optional<std::string> governor;              // which governor, when the program declares several
+    std::optional<std::filesystem::path> case_base;   // replaces the policy's case file
+    // A folder whose .policy files replace the standard library built into ethos (`std.psrb` is
+    // psrb.policy there).
+    std::optional<std::filesystem::path> stdlib;
+    Retrieval retrieval = Retrieval::kd_tree;
+    // A case base that cannot be read is a load problem (its text names file:line:col). When
+    // false, the policy loads and every decision comes from the rules alone, saying why
+    // (Policy::knowledge_error).
+    bool require_knowledge = true;
+};
+
+// A file given as text. Imports and `policy "…"` items name other sources by relative path,
+// resolved against the importing source's name, as on disk.
+struct Source {
+    std::string name;   // e.g. "policies/facility.policy"
+    std::string text;
+};
+
+// A candidate behaviour, by its index in the policy.
+struct Behaviour {
+    std::uint32_t index = 0;
+    friend bool operator==(Behaviour, Behaviour) = default;
+};
+
+// A member of an enumeration, for a blackboard input of that enumeration.
+struct Member {
+    std::uint32_t enumeration = 0;
+    std::uint32_t index = 0;
+};
+
+// A blackboard input, or a field inside a record input: `reminder` or `reminder.state`.
+struct Input {
+    static constexpr std::uint32_t none = 0xFFFFFFFF;
+    enum class Type : std::uint8_t { number, integer, boolean, string, enumeration, behaviour, record, list };
+    Type type = Type::number;
+    bool optional = false;          // accepts none (Blackboard::clear)
+    std::uint32_t input = 0;        // index among the policy's inputs
+    std::uint32_t leaf = 0;         // first leaf (scalar slot) of this input or field
+    std::uint32_t leaves = 1;       // how many leaves it spans
+    std::uint32_t enumeration = none;   // of its value, or of a list's elements; `none` when it has none
+    std::uint8_t depth = 0;         // fields below the input
+    std::uint16_t path[6] = {};     // field indices, outermost first
+};
+
+// A character: one value per trait of the policy, in the policy's trait order.
+struct Character {
+    std::string name;               // "custom" when built from values
+    std::vector<double> traits;
+};
+
+class Policy {
+public:
+    // Reads, checks and compiles `file` with everything it imports, and loads its case base.
+    static Loaded<Policy> load(const std::filesystem::path& file, const LoadOptions& options = {});
+    // The same from text; `files[0]` is the root. A case file is still read from disk, relative
+    // to the root's name, unless `options.case_base` names one.
+    static Loaded<Policy> load(std::vector<Source> files, const LoadOptions& options = {});
+
+    const std::string& name() const;                 // the governor's
+
+    // Handles, resolved once. Each fails with a sentence listing what the policy has.
+    Result<Input> input(std::string_view path) const;               // "reminder.state"
+    Result<Member> member(const Input& input, std::string_view name) const;   // by name or label
+    Result<Behaviour> behaviour(std::string_view name) const;
+    Result<Character> character(std::string_view name) const;
+    // A character from trait values in the policy's order; each must lie in its trait's range.
+    Result<Character> character(std::span<const double> traits) const;
+
+    std::vector<std::string> inputs() const;          // names, in declaration order
+    std::vector<std::string> behaviours() const;      // names, by index
+    std::vector<std::string> characters() const;      // names, in declaration order
+    std::vector<std::string> traits() const;          // names, in the order of Character::traits
+    std::vector<std::string> values() const;          // the stakeholder values, in check order
+    std::string_view behaviour_name(Behaviour b) const;
+
+    // Why the case base could not be used (only with require_knowledge = false).
+    const std::optional<std::string>& knowledge_error() const;
+
+private:
+    friend struct detail::Access;
+    explicit Policy(std::shared_ptr<const detail::PolicyData> data);
+    std::shared_ptr<const detail::PolicyData> data_;
+};
+
+// What the robot knows at one decision. Optional inputs start as none; every other input (and
+// every field of a record that is present) must be set before a decision. Setting a value of
+// the wrong type fails, and the blackboard remembers it: Decider::decide refuses it until the
+// input is set again.
+class Blackboard {
+public:
+    explicit Blackboard(const Policy& policy);
+    ~Blackboard();
+    Blackboard(const Blackboard&);
+    Blackboard(Blackboard&&) noexcept;
+    Blackboard& operator=(const Blackboard&);
+    Blackboard& operator=(Blackboard&&) noexcept;
+
+    Status set(const Input& at, double value);             // number (finite)
+    Status set(const Input& at, std::int64_t value);       // int or number
+    Status set(const Input& at, int value) { return set(at, static_cast<std::int64_t>(value)); }
+    Status set(const Input& at, bool value);
+    Status set(const Input& at, std::string_view value);   // string
+    Status set(const Input& at, const char* value) { return set(at, std::string_view(value)); }
+    Status set(const Input& at, Member value);
+    Status set(const Input& at, Behaviour value);
+    Status set(const Input& at, std::span<const double> values);         // list<number>
+    Status set(const Input& at, std::span<const std::int64_t> values);   // list<int>
+    Status set(const Input& at, std::span<const Member> values);         // list of an enumeration
+    Status clear(const Input& at);                                       // none, for an optional
+
+    // The first input that is not set or was set wrongly, as an Error; ok when all are set.
+    Status complete() const;
+
+private:
+    friend struct detail::Access;
+    std::unique_ptr<detail::BlackboardData> data_;
+};
+
+class Decision;
+
+// One thread's decision context. Cheap to keep, costly to create (it sizes its caches to the
+// policy): keep one per thread and decide with it again and again. Not for concurrent use.
+class Decider {
+public:
+    explicit Decider(const Policy& policy);
+    ~Decider();
+    Decider(Decider&&) noexcept;
+    Decider& operator=(Decider&&) noexcept;
+
+    const Policy& policy() const;
+
+    // Rates every candidate, in the robot's order, and recommends. Fails (and decides nothing) on
+    // an incomplete blackboard or one of another policy, no candidate, or a character of another
+    // policy's shape.
+    Status decide(const Blackboard& blackboard, std::span<const Behaviour> candidates, const Character& character);
+    // The last decision: the decider's own, reused, valid until the next decide.
+    const Decision& decision() const;
+
+private:
+    friend struct detail::Access;
+    friend class Decision;
+    std::unique_ptr<detail::DeciderData> data_;
+};
+
+// The PSRB evaluator's outcome for a candidate (the paper's Algorithm 1); `rules_only` when a
+// run-time fault left the candidate to the rules alone.
+enum class Outcome : std::uint8_t {
+    no_opinion_broken, no_opinion, accepted, rejected, bend_accepted, bend_risk, bend_values,
+    restrict_declined, restrict_risk, restrict_values, rules_only,
+};
+const char* to_string(Outcome outcome);
+
+struct Neighbour {
+    std::int64_t case_id = 0;
+    double distance = 0;
+    double weight = 0;
+    int label = 0;                  // 1 acceptable, 0 not
+    std::string_view intention;
+};
+
+// One candidate of a Decision; a view into it, valid as long as the Decision is.
+class Candidate {
+public:
+    Behaviour behaviour() const;
+    std::string_view name() const;
+    std::span<const std::int64_t> rules_broken() const;       // rule ids, ascending
+    std::span<const double> utilities() const;               // aligned with Policy::values()
+    double risk() const;
+    int opinion() const;                                     // 1 accept, 0 reject, -1 no eligible case
+    std::span<const std::string> intention() const;          // the values the agreeing experts had in mind
+    std::size_t neighbour_count() const;
+    Neighbour neighbour(std::size_t i) const;                // nearest first
+    Outcome outcome() const;
+    int desirability() const;                                // 0 or 1
+    // What failed while rating it, with `file:line:col`, when the rules alone decided.
+    std::optional<std::string> fault() const;
+    // The explanation, rendered from the policy's templates on first request.
+    const std::string& explanation() const;
+
+private:
+    friend class Decision;
+    Candidate(const Decision* decision, std::size_t index) : d_(decision), i_(index) {}
+    const Decision* d_;
+    std::size_t i_;
+};
+
+class Decision {
+public:
+    std::size_t size() const;                                // candidates, in the robot's order
+    Candidate candidate(std::size_t i) const;
+    std::span<const std::uint32_t> recommended() const;      // indices of the most desirable
+    std::size_t executed() const;                            // the index the robot should execute
+    Behaviour executed_behaviour() const;
+    std::string_view tie_break() const;                      // single | preferred | first_recommended
+    // Every candidate's explanation, and what is recommended, as `ethos decide` prints it.
+    std::string text() const;
+
+private:
+    friend class Candidate;
+    friend class Decider;
+    friend struct detail::Access;
+    friend struct detail::DeciderData;
+    Decision() = default;
+    detail::DeciderData* owner_ = nullptr;
+};
+
+}  // namespace ethos
