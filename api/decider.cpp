@@ -59,13 +59,15 @@ Candidate Decision::candidate(std::size_t i) const {
 }
 std::span<const std::uint32_t> Decision::recommended() const { return owner_->workspace.decision().recommended; }
 std::size_t Decision::executed() const { return owner_->workspace.decision().executed; }
-Behaviour Decision::executed_behaviour() const {
+std::optional<Behaviour> Decision::executed_behaviour() const {
     const governor::Decision& d = owner_->workspace.decision();
-    return Behaviour{d.candidates.at(d.executed).behaviour};
+    if (d.candidates.empty()) return std::nullopt;
+    return Behaviour{d.candidates[d.executed].behaviour};
 }
 std::string_view Decision::tie_break() const { return owner_->workspace.decision().tie_break; }
 
 std::string Decision::text() const {
+    if (empty()) return "";
     for (std::size_t i = 0; i < size(); ++i) owner_->workspace.explain(i);
     return render::decision_text(owner_->workspace.decision(), owner_->policy->program());
 }

@@ -33,6 +33,7 @@ Result<Request> parse_request(const Policy& policy, std::string_view text, std::
 
 nlohmann::ordered_json to_json(const Decision& decision) {
     const governor::Decision& d = detail::Access::decision(decision);
+    if (decision.empty()) return nullptr;
     for (std::size_t i = 0; i < decision.size(); ++i) (void)decision.candidate(i).explanation();
     return render::decision_json(d, detail::Access::program(decision));
 }

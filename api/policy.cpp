@@ -70,6 +70,10 @@ std::uint32_t leaf_count(const graph::GovernorProgram& p, const InputType& t) {
     return n;
 }
 
+std::string with_article(const std::string& noun) {
+    return (noun.find_first_of("aeiouAEIOU") == 0 ? "an " : "a ") + noun;
+}
+
 Input::Type public_type(InputType::Kind k) {
     switch (k) {
         case InputType::Kind::number: return Input::Type::number;
@@ -167,11 +171,11 @@ Result<Input> Policy::input(std::string_view path) const {
         const std::size_t next = path.find('.', at + 1);
         const std::string_view field = path.substr(at + 1, next == std::string_view::npos ? std::string_view::npos : next - at - 1);
         if (t->kind != InputType::Kind::record)
-            return Error{fmt::format("`{}` is a {}, which has no fields (no `{}`)", seen, type_text(p, *t), field)};
+            return Error{fmt::format("`{}` is {}, which has no fields (no `{}`)", seen, with_article(type_text(p, *t)), field)};
         const graph::RecordDesc& r = p.records[t->ref];
         const auto f = std::find(r.fields.begin(), r.fields.end(), field);
         if (f == r.fields.end())
-            return Error{fmt::format("`{}` is a {}, which has no field `{}`; its fields are {}", seen, r.name, field, fmt::join(r.fields, ", "))};
+            return Error{fmt::format("`{}` is {}, which has no field `{}`; its fields are {}", seen, with_article(r.name), field, fmt::join(r.fields, ", "))};
         if (h.depth == std::size(h.path)) return Error{fmt::format("`{}`: fields nest deeper than {} levels", path, std::size(h.path))};
         const auto index = static_cast<std::size_t>(f - r.fields.begin());
         for (std::size_t i = 0; i < index; ++i) h.leaf += leaf_count(p, t->parts[i]);
@@ -192,7 +196,7 @@ Result<Member> Policy::member(const Input& input, std::string_view name) const {
     const graph::GovernorProgram& p = data_->program();
     if (input.input >= p.inputs.size()) return Error{"the input handle is not one of this policy's"};
     if (input.enumeration == Input::none || input.enumeration >= p.enums.size())
-        return Error{fmt::format("`{}` is a {}, not an enumeration", detail::path_of(p, input), type_text(p, detail::type_at(p, input)))};
+        return Error{fmt::format("`{}` is {}, not an enumeration", detail::path_of(p, input), with_article(type_text(p, detail::type_at(p, input))))};
     const graph::EnumDesc& e = p.enums.at(input.enumeration);
     for (std::uint32_t m = 0; m < e.members.size(); ++m)
         if (e.members[m] == name || e.labels[m] == name) return Member{input.enumeration, m};

@@ -25,7 +25,6 @@ add_executable(ethos_tests
 target_link_libraries(ethos_tests PRIVATE ethos_api doctest::doctest)
 target_compile_definitions(ethos_tests PRIVATE
   ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  ETHOS_STDLIB_DIR="${ETHOS_STDLIB_DIR}"
   ETHOS_BINARY="$<TARGET_FILE:ethos>")
 add_dependencies(ethos_tests ethos)
 doctest_discover_tests(ethos_tests)
@@ -35,3 +34,20 @@ doctest_discover_tests(ethos_tests)
 add_test(NAME "scenarios: expectations and golden outputs of the shipped scenarios and Table 1"
          COMMAND ethos test scenarios --golden-dir tests/golden
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# The public API (include/ethos/) as an embedder uses it: only the installed headers, linked to
+# ethos_api. Reference traces are read from ../shared/reference/medication (skipped when absent).
+add_executable(ethos_api_tests
+  api/main.cpp
+  api/diagnostics_test.cpp
+  api/policy_test.cpp
+  api/handles_test.cpp
+  api/equivalence_test.cpp
+  api/threads_test.cpp
+  api/moves_test.cpp
+  api/scenarios_test.cpp)
+target_link_libraries(ethos_api_tests PRIVATE ethos_api doctest::doctest)
+target_compile_definitions(ethos_api_tests PRIVATE
+  ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ETHOS_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/../shared/reference/medication")
+doctest_discover_tests(ethos_api_tests)

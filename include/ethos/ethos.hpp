@@ -226,13 +226,16 @@ private:
     std::size_t i_;
 };
 
+// Before its Decider's first decide, a Decision is empty: no candidate, no behaviour to execute,
+// an empty text and a null JSON.
 class Decision {
 public:
     std::size_t size() const;                                // candidates, in the robot's order
-    Candidate candidate(std::size_t i) const;
+    bool empty() const { return size() == 0; }
+    Candidate candidate(std::size_t i) const;                // i < size()
     std::span<const std::uint32_t> recommended() const;      // indices of the most desirable
     std::size_t executed() const;                            // the index the robot should execute
-    Behaviour executed_behaviour() const;
+    std::optional<Behaviour> executed_behaviour() const;     // none only when empty
     std::string_view tie_break() const;                      // single | preferred | first_recommended
     // Every candidate's explanation, and what is recommended, as `ethos decide` prints it.
     std::string text() const;
