@@ -6,10 +6,11 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "ETHOS_FUZZ needs clang (libFuzzer): CC=clang-14 CXX=clang++-14 cmake -DETHOS_FUZZ=ON …")
 endif()
 
-# The libraries get coverage instrumentation and the sanitizers; whatever links them (the fuzz
-# targets, and the ethos binary and the benchmark if they are built here) links the sanitizers.
+# The libraries (the engine and the facade over it, ethos_api) get coverage instrumentation and
+# the sanitizers; whatever links them (the fuzz targets, and the ethos binary and the benchmark
+# if they are built here) links the sanitizers.
 set(ethos_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-foreach(lib ethos_grammar ethos_engine ethos_render)
+foreach(lib ethos_grammar ethos_engine ethos_render ethos_api)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${ethos_fuzz_sanitizers})
   target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
 endforeach()
@@ -19,8 +20,10 @@ foreach(name parser check format cases decide scenario)
   add_executable(fuzz_${name} ${name}.cpp)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${ethos_fuzz_sanitizers})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_${name} PRIVATE ethos_engine ethos_render)
-  target_compile_definitions(fuzz_${name} PRIVATE ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ETHOS_STDLIB_DIR="${ETHOS_STDLIB_DIR}")
+  # The policies and scenarios come through the public API (ethos/ethos.hpp, ethos/scenarios.hpp)
+  # or, for a target that fuzzes one stage, api/pipeline.hpp; the standard library is built in.
+  target_link_libraries(fuzz_${name} PRIVATE ethos_api)
+  target_compile_definitions(fuzz_${name} PRIVATE ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   list(APPEND ethos_fuzz_targets fuzz_${name})
 endforeach()
 add_custom_target(fuzzers DEPENDS ${ethos_fuzz_targets})

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <string>
 
+#include "api/access.hpp"
 #include "common.hpp"
 #include "engine/knowledge/case_base.hpp"
 #include "engine/knowledge/retrieval.hpp"
@@ -18,12 +19,11 @@ namespace {
 
 using namespace ethos;
 
+// The schema of the facility policy's `knowledge` block, from the policy loaded once.
 const kb::Schema& facility_schema() {
     static const kb::Schema schema = [] {
-        auto c = fuzz::load_checked(fuzz::source_dir() / "policies" / "facility.policy");
-        auto compiled = graph::compile_governor(*c->checked, c->sources);
-        if (!compiled) fuzz::finding("the facility policy does not compile", compiled.error().message);
-        return compiled->knowledge.schema;
+        const Policy policy = fuzz::load_policy(fuzz::source_dir() / "policies" / "facility.policy");
+        return detail::Access::data(policy)->program().knowledge.schema;
     }();
     return schema;
 }

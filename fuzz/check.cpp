@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "api/pipeline.hpp"
 #include "common.hpp"
 
 namespace {
@@ -34,12 +35,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     using namespace ethos;
     static const fs::path path = make_workspace();
     fuzz::write_bytes(path, std::string_view(reinterpret_cast<const char*>(data), size));
-    SourceSet sources;
-    Diagnostics diags;
-    check::Program program = check::load_program(sources, path.string(), {fuzz::stdlib_dir()}, diags);
-    if (!program.modules.empty()) {
-        check::CheckedProgram checked = check::check_program(std::move(program), sources, {}, diags);
-        (void)check::dump_checked(checked, sources);
+    // The check stage alone, with the built-in standard library: pipeline::check loads (parses and
+    // links) the file with what it imports and checks each program it could load.
+    pipeline::Files files;
+    files.roots = {path.string()};
+    const pipeline::Checked checked = pipeline::check(files);
+    const SourceSet& sources = *checked.sources;
+    const Diagnostics& diags = checked.diags;
+    if (!checked.programs.empty()) {
+        for (const check::CheckedProgram& program : checked.programs) (void)check::dump_checked(program, sources);
     } else if (!diags.has_errors()) {
         fuzz::finding("the loader returned no module without a diagnostic");
     }

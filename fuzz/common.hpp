@@ -1,5 +1,6 @@
 // What the fuzz targets share: where the project's files are, a private scratch folder for the
-// targets whose engine entry point reads a file, and the facility policy compiled once.
+// targets whose engine entry point reads a file, and the shipped policies and scenarios loaded
+// once through the public API (ethos/ethos.hpp, ethos/scenarios.hpp).
 //
 // A target reports a finding by crashing: a sanitizer report, an uncaught exception, or abort()
 // after printing what property failed. Everything else (any diagnostic, any Error) is a pass.
@@ -15,16 +16,16 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
-#include "engine/checker/program.hpp"
-#include "engine/graph/compiler.hpp"
+#include "ethos/ethos.hpp"
+#include "ethos/scenarios.hpp"
 
 namespace ethos::fuzz {
 
 namespace fs = std::filesystem;
 
 inline fs::path source_dir() { return ETHOS_SOURCE_DIR; }
-inline fs::path stdlib_dir() { return ETHOS_STDLIB_DIR; }
 
 // A folder of this process's own, removed at exit: /tmp/ethos-fuzz-<target>-<pid>.
 inline const fs::path& scratch_dir(const char* target) {
@@ -61,25 +62,20 @@ inline void write_bytes(const fs::path& path, std::string_view bytes) {
     std::abort();
 }
 
-// A policy or scenario loaded, checked and compiled, with the sources its ranges point into.
-struct Compiled {
-    SourceSet sources;
-    std::optional<check::CheckedProgram> checked;
-};
+// Loads a shipped policy (checked, compiled, its case base loaded) with the built-in standard
+// library; aborts on any problem, since the shipped files must pass.
+inline Policy load_policy(const fs::path& file) {
+    Loaded<Policy> policy = Policy::load(file);
+    if (!policy) finding("a shipped policy does not load", policy.text());
+    return std::move(*policy.value);
+}
 
-// Loads and checks `file`; aborts on any error, since the shipped files must pass.
-inline std::unique_ptr<Compiled> load_checked(const fs::path& file) {
-    auto c = std::make_unique<Compiled>();
-    Diagnostics diags;
-    check::Program program = check::load_program(c->sources, file.string(), {stdlib_dir()}, diags);
-    if (!program.modules.empty() && !diags.has_errors())
-        c->checked = check::check_program(std::move(program), c->sources, {.warn_unused = false}, diags);
-    if (diags.has_errors()) {
-        std::string text;
-        for (const Diagnostic& d : diags.sorted(c->sources)) text += render_text(d, c->sources);
-        finding("a shipped file does not check", text);
-    }
-    return c;
+// The same for a shipped scenario file and the policy it names.
+inline Scenarios load_scenarios(const fs::path& file) {
+    Loaded<Scenarios> scenarios = Scenarios::load(file);
+    if (!scenarios) finding("a shipped scenario file does not load", scenarios.text());
+    if (!scenarios.value->has_governor()) finding("a shipped scenario file loaded without a governor");
+    return std::move(*scenarios.value);
 }
 
 }  // namespace ethos::fuzz

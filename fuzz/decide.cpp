@@ -1,13 +1,13 @@
-// Fuzz target: one governor decision on a fuzzed request, with the governor compiled once from
-// policies/facility.policy and its case base. Two kinds of input:
+// Fuzz target: one governor decision on a fuzzed request, with policies/facility.policy and its
+// case base loaded once (ethos::Policy) and one ethos::Decider deciding. Two kinds of input:
 //   - text starting with `{` (after blanks) is the JSON `ethos decide --input` reads
 //     ({"character": …, "candidates": […], "blackboard": {…}}), for the decoder's sake;
 //   - any other bytes are read by a FuzzedDataProvider into a request of the right shape (every
 //     input of its type: edge numbers, enum members or labels, records, lists, none), so that
-//     nearly every input reaches the governor; it goes through the same decoder.
+//     nearly every input reaches the governor; it goes through the same decoder (read_request).
 // JSON that does not parse, or a request the decoder rejects, is a pass. A decoded request is
-// decided and the decision rendered as text and JSON. The decision must rate every candidate,
-// recommend and execute one of them.
+// decided (the decider refusing it is a finding) and the decision rendered as text and JSON. The
+// decision must rate every candidate, recommend and execute one of them.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <array>
@@ -17,32 +17,26 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "api/access.hpp"
 #include "common.hpp"
-#include "engine/governor/governor.hpp"
-#include "engine/governor/request.hpp"
-#include "render/decision.hpp"
+#include "ethos/json.hpp"
 
 namespace {
 
 using namespace ethos;
 using nlohmann::json;
 
+// The facility policy (a case base that does not load is a load problem, so a finding) and the
+// one decider of this thread, kept from one input to the next as a robot keeps it.
 struct Facility {
-    std::unique_ptr<fuzz::Compiled> compiled;
-    std::unique_ptr<governor::Governor> governor;
+    Policy policy;
+    Decider decider;
+
+    explicit Facility(Policy p) : policy(std::move(p)), decider(policy) {}
 };
 
 Facility& facility() {
-    static Facility f = [] {
-        Facility out;
-        out.compiled = fuzz::load_checked(fuzz::source_dir() / "policies" / "facility.policy");
-        auto program = graph::compile_governor(*out.compiled->checked, out.compiled->sources);
-        if (!program) fuzz::finding("the facility policy does not compile", program.error().message);
-        out.governor = std::make_unique<governor::Governor>(std::move(program).value(), std::nullopt, kb::Method::kd_tree,
-                                                            &out.compiled->sources);
-        if (out.governor->knowledge_error()) fuzz::finding("the facility case base does not load", *out.governor->knowledge_error());
-        return out;
-    }();
+    static Facility f(fuzz::load_policy(fuzz::source_dir() / "policies" / "facility.policy"));
     return f;
 }
 
@@ -126,7 +120,9 @@ json structured_request(FuzzedDataProvider& in, const graph::GovernorProgram& p)
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    governor::Governor& gov = *facility().governor;
+    Facility& f = facility();
+    // The program's types, for building a request of the right shape.
+    const graph::GovernorProgram& program = detail::Access::data(f.policy)->program();
     const std::string_view text(reinterpret_cast<const char*>(data), size);
     const std::size_t first = text.find_first_not_of(" \t\r\n");
     json request_json;
@@ -135,17 +131,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (request_json.is_discarded()) return 0;
     } else {
         FuzzedDataProvider in(data, size);
-        request_json = structured_request(in, gov.program());
+        request_json = structured_request(in, program);
     }
-    auto request = governor::decode_request(gov.program(), request_json, "");
+    auto request = read_request(f.policy, request_json);
     if (!request) return 0;
-    const governor::Decision d = gov.decide(request->blackboard, request->candidates, request->traits);
-    if (d.candidates.size() != request->candidates.size()) fuzz::finding("the decision rated a different number of candidates");
-    if (d.executed >= d.candidates.size()) fuzz::finding("the executed candidate is not one of the candidates");
-    if (d.recommended.empty()) fuzz::finding("the decision recommends nothing");
-    for (std::uint32_t r : d.recommended)
-        if (r >= d.candidates.size()) fuzz::finding("a recommended candidate is not one of the candidates");
-    (void)render::decision_text(d, gov.program());
-    (void)render::decision_json(d, gov.program()).dump();
+    if (Status done = f.decider.decide(request->blackboard, request->candidates, request->character); !done)
+        fuzz::finding("the decider refused a request the decoder accepted", done.error().message);
+    const Decision& d = f.decider.decision();
+    if (d.size() != request->candidates.size()) fuzz::finding("the decision rated a different number of candidates");
+    if (d.executed() >= d.size()) fuzz::finding("the executed candidate is not one of the candidates");
+    if (d.recommended().empty()) fuzz::finding("the decision recommends nothing");
+    for (std::uint32_t r : d.recommended())
+        if (r >= d.size()) fuzz::finding("a recommended candidate is not one of the candidates");
+    (void)d.text();
+    (void)to_json(d).dump();
     return 0;
 }

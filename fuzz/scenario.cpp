@@ -1,5 +1,6 @@
-// Fuzz target: a run of scenarios/case1.scenario with fuzzed settings, the session (policy, case
-// base, governor) built once. The input is lines, each one command-line setting:
+// Fuzz target: a run of scenarios/case1.scenario with fuzzed settings, the session (the scenario
+// file with its policy, case base and governor, as ethos::Scenarios, and the governor's
+// workspace) built once. The input is lines, each one command-line setting:
 //   NAME=VALUE       as `ethos run --set NAME=VALUE` (a world param or a character trait)
 //   steps=N          as `--steps N`, capped at 64 steps so that a run stays fast
 //   character=NAME   as `--character NAME`
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "api/access.hpp"
 #include "common.hpp"
 #include "engine/scenario/interpreter.hpp"
 #include "engine/scenario/settings.hpp"
@@ -23,31 +25,32 @@ using namespace ethos;
 
 constexpr std::int64_t step_cap = 64;
 
+// The scenarios loaded once, and the one governor workspace that decides for every run (what a
+// Runner holds, but each input gets an interpreter of its own). A run here needs more than
+// Runner::timeline gives (settings, expectations, the trace), so the run program and the
+// governor come through detail::Access.
 struct Session {
-    std::unique_ptr<fuzz::Compiled> compiled;
-    graph::RunProgram run;
-    std::unique_ptr<governor::Governor> governor;
+    Scenarios scenarios;
+    const detail::ScenariosData& data;
+    governor::Workspace workspace;
+
+    explicit Session(Scenarios s)
+        : scenarios(std::move(s)), data(*detail::Access::data(scenarios)), workspace(*data.policy_data->governor) {}
+
+    const graph::RunProgram& run() const { return data.run; }
+    const graph::GovernorProgram& program() const { return workspace.program(); }
+    const SourceSet* sources() const { return data.policy_data->sources.get(); }
 };
 
 Session& session() {
-    static Session s = [] {
-        Session out;
-        out.compiled = fuzz::load_checked(fuzz::source_dir() / "scenarios" / "case1.scenario");
-        auto run = graph::compile_run(*out.compiled->checked, out.compiled->sources);
-        if (!run) fuzz::finding("case1.scenario does not compile", run.error().message);
-        out.run = std::move(run).value();
-        out.governor = std::make_unique<governor::Governor>(std::move(out.run.governor), std::nullopt, kb::Method::kd_tree,
-                                                            &out.compiled->sources);
-        if (out.governor->knowledge_error()) fuzz::finding("the facility case base does not load", *out.governor->knowledge_error());
-        return out;
-    }();
+    static Session s(fuzz::load_scenarios(fuzz::source_dir() / "scenarios" / "case1.scenario"));
     return s;
 }
 
 // The scenario declared by case1.scenario itself (its imports declare none).
 std::uint32_t case1(const Session& s) {
-    for (std::uint32_t i = 0; i < s.run.scenarios.size(); ++i)
-        if (s.run.scenarios[i].name == "case1") return i;
+    for (std::uint32_t i = 0; i < s.run().scenarios.size(); ++i)
+        if (s.run().scenarios[i].name == "case1") return i;
     fuzz::finding("case1.scenario has no scenario case1");
 }
 
@@ -62,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         lines.push_back(text.substr(start, end - start));
         start = end + 1;
     }
-    scenario::Interpreter interpreter(s.run, *s.governor);
+    scenario::Interpreter interpreter(s.run(), s.workspace);
     std::optional<std::string> character;
     for (const std::string& line : lines)
         if (line.starts_with("character=")) character = line.substr(10);
@@ -76,11 +79,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (steps) setup->steps = std::min(steps.value(), step_cap);
             continue;
         }
-        (void)scenario::apply_set(s.run, s.governor->program(), setup.value(), line);
+        (void)scenario::apply_set(s.run(), s.program(), setup.value(), line);
     }
     const scenario::Trace trace = interpreter.run(setup.value());
     (void)interpreter.expectations(setup.value(), trace);
-    (void)render::run_text(trace, s.governor->program());
-    (void)render::run_json(trace, s.governor->program(), &s.compiled->sources).dump();
+    (void)render::run_text(trace, s.program());
+    (void)render::run_json(trace, s.program(), s.sources()).dump();
     return 0;
 }
