@@ -9,7 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-option(ETHOS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# address (or ON): AddressSanitizer and UndefinedBehaviorSanitizer; thread: ThreadSanitizer.
+set(ETHOS_SANITIZE "OFF" CACHE STRING "Build with sanitizers: OFF, address (ON) or thread")
+set_property(CACHE ETHOS_SANITIZE PROPERTY STRINGS OFF ON address thread)
 option(ETHOS_BUILD_TESTS "Build the test suite" ON)
 option(ETHOS_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; see tools/fuzz)" OFF)
 
@@ -19,13 +21,16 @@ find_package(nlohmann_json REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 
 add_compile_options(-Wall -Wextra -Werror -Wpedantic)
-if(ETHOS_SANITIZE)
+if(ETHOS_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(ETHOS_SANITIZE STREQUAL "address" OR ETHOS_SANITIZE STREQUAL "ON")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+elseif(ETHOS_SANITIZE AND NOT ETHOS_SANITIZE STREQUAL "OFF")
+  message(FATAL_ERROR "ETHOS_SANITIZE is ${ETHOS_SANITIZE}; expected OFF, address (ON) or thread")
 endif()
 
-# Where the standard library's .policy files are found at run time (overridable by ETHOS_STDLIB).
-set(ETHOS_STDLIB_DIR "${CMAKE_SOURCE_DIR}/stdlib")
 
 add_subdirectory(grammar)
 add_subdirectory(engine)

@@ -32,6 +32,7 @@ Governor::Governor(graph::GovernorProgram program, const std::optional<std::stri
     if (loaded) {
         case_base_ = std::make_unique<kb::CaseBase>(std::move(loaded).value());
         retriever_ = std::make_unique<kb::Retriever>(*case_base_, method);
+        retriever_->prepare();
     } else {
         kb_error_ = loaded.error().message;
     }

@@ -417,6 +417,30 @@ struct Retriever::Impl {
         return positions;
     }
 
+    // Builds, ahead of any query, the subset and the tree a query carrying every feature uses in
+    // each partition (the governor's usual query), so that no decision pays for them.
+    void prepare() const {
+        if (method != Method::kd_tree) return;
+        const auto& partition = base->schema.partition;
+        const std::size_t partitions = partition ? code_count(*partition) : 1;
+        for (std::size_t c = 0; c < partitions; ++c) {
+            Query q;
+            q.carried.assign(nf, true);
+            q.value.assign(nf, 0.0);
+            if (partition) q.value[*partition] = static_cast<double>(c);
+            SubsetEntry& s = subset_entry(q);
+            for (std::size_t f = 0; f < nf; ++f) {   // a code the subset has, so the feature is active
+                if (base->schema.features[f].kind != Kind::categorical || is_partition(f) || s.vdm.counts.size() <= f) continue;
+                for (std::size_t code = 0; code < s.vdm.counts[f].size(); ++code)
+                    if (s.vdm.total(f, code) > 0) {
+                        q.value[f] = static_cast<double>(code);
+                        break;
+                    }
+            }
+            if (s.subset.size() > base->schema.k) (void)tree_entry(s, active_dims(q, s.vdm));
+        }
+    }
+
     Opinion consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const {
         const Query q = encode(query);
         Opinion op;
@@ -481,6 +505,8 @@ Retriever::Retriever(const CaseBase& base, Method method) : impl_(std::make_uniq
 Retriever::~Retriever() = default;
 Retriever::Retriever(Retriever&&) noexcept = default;
 Retriever& Retriever::operator=(Retriever&&) noexcept = default;
+
+void Retriever::prepare() const { impl_->prepare(); }
 
 Opinion Retriever::consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const {
     return impl_->consult(query, weight);

@@ -57,6 +57,9 @@ public:
     // Thread-safe: Method::kd_tree builds its subsets and trees on first use, behind a lock.
     // The CaseBase must outlive the Retriever.
     Opinion consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const;
+    // Builds the subsets and trees of the usual query (every feature carried) in each partition
+    // now, rather than on first use. Other queries still build theirs when they first come.
+    void prepare() const;
 
 private:
     struct Impl;
