@@ -93,8 +93,7 @@ namespace {
 // Checks the handle against this blackboard's policy and places the value, or refuses it.
 Status place(BlackboardData& d, const Input& at, const std::function<Result<Value>(const InputType&)>& make) {
     const detail::PolicyData& p = *d.policy;
-    if (at.input >= p.program().inputs.size() || at.leaf + at.leaves > p.leaves.size())
-        return Error{"blackboard: the input handle is not one of this policy's"};
+    if (at.policy != &p) return Error{"blackboard: the input handle was resolved by another policy (or by none)"};
     const InputType& t = detail::type_at(p.program(), at);
     auto v = make(t);
     if (!v) {
@@ -152,6 +151,7 @@ Status Blackboard::set(const Input& at, std::string_view value) {
 Status Blackboard::set(const Input& at, Member value) {
     const auto& p = data_->policy->program();
     return place(*data_, at, [&](const InputType& t) -> Result<Value> {
+        if (value.policy != data_->policy.get()) return Error{"the member was resolved by another policy (or by none)"};
         if (t.kind != InputType::Kind::enumeration || t.ref != value.enumeration || value.index >= p.enums[t.ref].members.size())
             return expected(t, p, value.enumeration < p.enums.size() ? fmt::format("a member of {}", p.enums[value.enumeration].name)
                                                                      : std::string("a member of no enumeration of this policy"));
@@ -209,6 +209,7 @@ Status Blackboard::set(const Input& at, std::span<const std::int64_t> values) {
 Status Blackboard::set(const Input& at, std::span<const Member> values) {
     const auto& p = data_->policy->program();
     return set_list(*data_, at, values, "members", [&](const InputType& e, Member m) -> Result<Value> {
+        if (m.policy != data_->policy.get()) return Error{"the member was resolved by another policy (or by none)"};
         if (e.kind != InputType::Kind::enumeration || e.ref != m.enumeration || m.index >= p.enums[e.ref].members.size())
             return expected(e, p, "a member of another enumeration");
         return Value::of_enum(m.enumeration, m.index);

@@ -162,6 +162,7 @@ Result<Input> Policy::input(std::string_view path) const {
         return Error{fmt::format("the policy has no input `{}`; its inputs are {}", head, fmt::join(names, ", "))};
     }
     Input h;
+    h.policy = data_.get();
     h.input = static_cast<std::uint32_t>(it - p.inputs.begin());
     h.leaf = data_->first_leaf[h.input];
     const InputType* t = &it->type;
@@ -194,12 +195,12 @@ Result<Input> Policy::input(std::string_view path) const {
 
 Result<Member> Policy::member(const Input& input, std::string_view name) const {
     const graph::GovernorProgram& p = data_->program();
-    if (input.input >= p.inputs.size()) return Error{"the input handle is not one of this policy's"};
+    if (input.policy != data_.get()) return Error{"the input handle was resolved by another policy"};
     if (input.enumeration == Input::none || input.enumeration >= p.enums.size())
         return Error{fmt::format("`{}` is {}, not an enumeration", detail::path_of(p, input), with_article(type_text(p, detail::type_at(p, input))))};
     const graph::EnumDesc& e = p.enums.at(input.enumeration);
     for (std::uint32_t m = 0; m < e.members.size(); ++m)
-        if (e.members[m] == name || e.labels[m] == name) return Member{input.enumeration, m};
+        if (e.members[m] == name || e.labels[m] == name) return Member{data_.get(), input.enumeration, m};
     return Error{fmt::format("{} has no member `{}`; its members are {}", e.name, name, fmt::join(e.members, ", "))};
 }
 

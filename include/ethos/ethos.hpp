@@ -66,6 +66,7 @@ struct Behaviour {
 
 // A member of an enumeration, for a blackboard input of that enumeration.
 struct Member {
+    const void* policy = nullptr;   // which loaded policy resolved it (a blackboard checks it)
     std::uint32_t enumeration = 0;
     std::uint32_t index = 0;
 };
@@ -74,6 +75,7 @@ struct Member {
 struct Input {
     static constexpr std::uint32_t none = 0xFFFFFFFF;
     enum class Type : std::uint8_t { number, integer, boolean, string, enumeration, behaviour, record, list };
+    const void* policy = nullptr;   // which loaded policy resolved it (a blackboard checks it)
     Type type = Type::number;
     bool optional = false;          // accepts none (Blackboard::clear)
     std::uint32_t input = 0;        // index among the policy's inputs

@@ -245,3 +245,23 @@ TEST_CASE("api: read_request names the JSON path of what is wrong") {
 }
 
 }  // namespace ethos::api_test
+
+namespace ethos::api_test {
+
+// Handles carry the policy that resolved them: one from another load of the same file (same
+// indices) would otherwise write into this blackboard's inputs unnoticed.
+TEST_CASE("api: a handle or member resolved by another policy is refused") {
+    const Policy& p = reference_policy();
+    const Policy other = load_policy(source_dir() / "policies" / "reference.policy");
+    Blackboard bb(p);
+    const Input missed_there = must(other.input("missed"));
+    CHECK(error_of(bb.set(missed_there, std::int64_t{2})) == "blackboard: the input handle was resolved by another policy (or by none)");
+    CHECK(error_of(bb.set(Input{}, std::int64_t{2})) == "blackboard: the input handle was resolved by another policy (or by none)");
+    const Input timer = must(p.input("timer_medicine"));
+    const Member med_a_there = must(other.member(must(other.input("timer_medicine")), "med_a"));
+    CHECK(error_of(bb.set(timer, med_a_there)) == "blackboard.timer_medicine: the member was resolved by another policy (or by none)");
+    CHECK(error_of(p.member(missed_there, "med_a")) == "the input handle was resolved by another policy");
+    must_ok(bb.set(timer, must(p.member(timer, "med_a"))));
+}
+
+}  // namespace ethos::api_test
