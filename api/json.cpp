@@ -5,6 +5,7 @@
 
 #include "api/access.hpp"
 #include "engine/governor/request.hpp"
+#include "grammar/diagnostic.hpp"
 #include "render/decision.hpp"
 
 namespace ethos {
@@ -38,35 +39,6 @@ nlohmann::ordered_json to_json(const Decision& decision) {
     return render::decision_json(d, detail::Access::program(decision));
 }
 
-std::string problems_json(const std::vector<Problem>& problems) {
-    auto place = [](nlohmann::ordered_json& j, const Place& at, bool whole) {
-        j["file"] = at.file;
-        if (at.line == 0 && whole) return;
-        j["line"] = at.line;
-        j["column"] = at.column;
-        j["end_line"] = at.end_line;
-        j["end_column"] = at.end_column;
-    };
-    nlohmann::ordered_json all = nlohmann::ordered_json::array();
-    for (const Problem& p : problems) {
-        nlohmann::ordered_json j;
-        j["code"] = p.code;
-        j["severity"] = p.severity == Severity::error ? "error" : "warning";
-        place(j, p.at, true);
-        j["message"] = p.message;
-        if (!p.help.empty()) j["help"] = p.help;
-        if (!p.notes.empty()) {
-            j["notes"] = nlohmann::ordered_json::array();
-            for (const Problem::Note& n : p.notes) {
-                nlohmann::ordered_json jn;
-                place(jn, n.at, false);
-                jn["message"] = n.message;
-                j["notes"].push_back(jn);
-            }
-        }
-        all.push_back(j);
-    }
-    return all.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
-}
+std::string problems_json(const std::vector<Problem>& problems) { return render_json(problems); }
 
 }  // namespace ethos

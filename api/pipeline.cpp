@@ -24,27 +24,12 @@ Checked check(const Files& files) {
     return out;
 }
 
-namespace {
-
-Place place(const SourceSet& sources, Range r) {
-    const SourceFile& f = sources.file(r.file);
-    const LineCol b = f.line_col(r.begin), e = f.line_col(r.end);
-    return Place{f.path(), b.line, b.column, e.line, e.column};
-}
-
-}  // namespace
-
 std::vector<Problem> problems(const Diagnostics& diags, const SourceSet& sources, std::size_t* unlisted) {
     std::vector<Diagnostic> all = diags.sorted(sources);
     if (unlisted) *unlisted = all.size() > Diagnostics::max_reported ? all.size() - Diagnostics::max_reported : 0;
     if (all.size() > Diagnostics::max_reported) all.resize(Diagnostics::max_reported);
     std::vector<Problem> out;
-    for (const Diagnostic& d : all) {
-        Problem p{d.severity, d.code, Place{d.path}, d.message, d.help, {}, render_text(d, sources)};
-        if (d.range) p.at = place(sources, *d.range);
-        for (const Note& n : d.notes) p.notes.push_back({place(sources, n.range), n.message});
-        out.push_back(std::move(p));
-    }
+    for (const Diagnostic& d : all) out.push_back(to_problem(d, sources));
     return out;
 }
 

@@ -123,33 +123,45 @@ std::string render_text(const Diagnostic& d, const SourceSet& sources) {
     return out;
 }
 
-std::string render_json(const std::vector<Diagnostic>& ds, const SourceSet& sources) {
-    auto place = [&](nlohmann::ordered_json& j, const std::optional<Range>& range, const std::string& path) {
-        if (!range) {
-            j["file"] = path;
-            return;
-        }
-        const SourceFile& f = sources.file(range->file);
-        const LineCol b = f.line_col(range->begin), e = f.line_col(range->end);
-        j["file"] = f.path();
-        j["line"] = b.line;
-        j["column"] = b.column;
-        j["end_line"] = e.line;
-        j["end_column"] = e.column;
+namespace {
+
+Place place_of(Range r, const SourceSet& sources) {
+    const SourceFile& f = sources.file(r.file);
+    const LineCol b = f.line_col(r.begin), e = f.line_col(r.end);
+    return Place{f.path(), b.line, b.column, e.line, e.column};
+}
+
+}  // namespace
+
+Problem to_problem(const Diagnostic& d, const SourceSet& sources) {
+    Problem p{d.severity, d.code, Place{d.path}, d.message, d.help, {}, render_text(d, sources)};
+    if (d.range) p.at = place_of(*d.range, sources);
+    for (const Note& n : d.notes) p.notes.push_back({place_of(n.range, sources), n.message});
+    return p;
+}
+
+std::string render_json(const std::vector<Problem>& problems) {
+    auto place = [](nlohmann::ordered_json& j, const Place& at) {
+        j["file"] = at.file;
+        if (at.line == 0) return;   // no text involved: a file that cannot be read
+        j["line"] = at.line;
+        j["column"] = at.column;
+        j["end_line"] = at.end_line;
+        j["end_column"] = at.end_column;
     };
     nlohmann::ordered_json all = nlohmann::ordered_json::array();
-    for (const Diagnostic& d : ds) {
+    for (const Problem& p : problems) {
         nlohmann::ordered_json j;
-        j["code"] = d.code;
-        j["severity"] = severity_name(d.severity);
-        place(j, d.range, d.path);
-        j["message"] = d.message;
-        if (!d.help.empty()) j["help"] = d.help;
-        if (!d.notes.empty()) {
+        j["code"] = p.code;
+        j["severity"] = severity_name(p.severity);
+        place(j, p.at);
+        j["message"] = p.message;
+        if (!p.help.empty()) j["help"] = p.help;
+        if (!p.notes.empty()) {
             j["notes"] = nlohmann::ordered_json::array();
-            for (const Note& n : d.notes) {
+            for (const Problem::Note& n : p.notes) {
                 nlohmann::ordered_json jn;
-                place(jn, n.range, {});
+                place(jn, n.at);
                 jn["message"] = n.message;
                 j["notes"].push_back(jn);
             }
@@ -158,6 +170,12 @@ std::string render_json(const std::vector<Diagnostic>& ds, const SourceSet& sour
     }
     // A file name need not be UTF-8 (and a message quotes it): its bad bytes become U+FFFD.
     return all.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+}
+
+std::string render_json(const std::vector<Diagnostic>& ds, const SourceSet& sources) {
+    std::vector<Problem> problems;
+    for (const Diagnostic& d : ds) problems.push_back(to_problem(d, sources));
+    return render_json(problems);
 }
 
 }  // namespace ethos

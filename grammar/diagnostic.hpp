@@ -55,4 +55,9 @@ std::string render_text(const Diagnostic& d, const SourceSet& sources);
 // One JSON array of objects with the same content.
 std::string render_json(const std::vector<Diagnostic>& ds, const SourceSet& sources);
 
+// A diagnostic as the public API's value: its places in lines and columns, its text rendered.
+Problem to_problem(const Diagnostic& d, const SourceSet& sources);
+// Problems as one JSON array, as `--error-format json` prints them.
+std::string render_json(const std::vector<Problem>& problems);
+
 }  // namespace ethos
