@@ -63,8 +63,7 @@ std::unique_ptr<Analysis> open_analysis(const Common& common, const AnalysisFlag
         fmt::print(stderr, "{}: error: the program declares no scenario to analyse\n", o.file);
         return nullptr;
     }
-    a->interpreter = std::make_unique<scenario::Interpreter>(run, *a->session->governor);
-    a->explorer = std::make_unique<analysis::Explorer>(run, *a->session->governor, *a->interpreter);
+    a->explorer = std::make_unique<analysis::Explorer>(run, *a->session->governor, *a->session->interpreter);
     if (auto shape = a->explorer->shape_error()) {
         const std::string where = shape->located ? a->session->sources().position(shape->where) : o.file;
         fmt::print(stderr, "{}: error: {}\n", where, shape->message);

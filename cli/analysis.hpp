@@ -18,7 +18,6 @@ namespace ethos::cli {
 
 struct Analysis {
     std::unique_ptr<Session> session;
-    std::unique_ptr<scenario::Interpreter> interpreter;
     std::unique_ptr<analysis::Explorer> explorer;
     analysis::Box space;                               // the traits' ranges, fixed traits pinned
     const graph::CatalogueDesc* catalogue = nullptr;   // null when the program has none

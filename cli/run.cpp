@@ -43,7 +43,7 @@ int run_run(const Common& common, const RunOptions& o) {
     if (!session) return exit;
     auto scenario = pick_scenario(*session, o.scenario_file, o.scenario);
     if (!scenario) return bad_input;
-    scenario::Interpreter interpreter(session->run, *session->governor);
+    scenario::Interpreter& interpreter = *session->interpreter;
     auto setup = interpreter.setup(*scenario, o.character.empty() ? std::nullopt : std::optional(o.character));
     if (!setup) {
         fmt::print(stderr, "{}{}: error: {}\n", o.character.empty() ? "" : "--character ", o.character.empty() ? o.scenario_file : o.character,

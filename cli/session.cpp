@@ -7,8 +7,10 @@
 namespace ethos::cli {
 
 Session::Session(Scenarios s) : scenarios(std::move(s)), run(detail::Access::data(scenarios)->run) {
-    if (scenarios.has_governor())
-        governor = std::make_unique<governor::Workspace>(*detail::Access::data(scenarios.policy())->governor);
+    if (!scenarios.has_governor()) return;
+    runner.emplace(scenarios);
+    governor = &detail::Access::data(*runner).workspace;
+    interpreter = &detail::Access::data(*runner).interpreter;
 }
 
 const SourceSet& Session::sources() const {

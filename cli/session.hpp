@@ -25,8 +25,11 @@ struct Session {
 
     Scenarios scenarios;
     const graph::RunProgram& run;
-    // This thread's; null only with `skip_if_idle` for a file that declares nothing to run.
-    std::unique_ptr<governor::Workspace> governor;
+    // This thread's runner, and its governor workspace and interpreter; null only with
+    // `skip_if_idle` for a file that declares nothing to run.
+    std::optional<Runner> runner;
+    governor::Workspace* governor = nullptr;
+    scenario::Interpreter* interpreter = nullptr;
 
     const SourceSet& sources() const;    // every file of the program, for positions
 };

@@ -219,8 +219,7 @@ int run_sweep(const Common& common, const SweepOptions& o) {
     // Exact: one exploration per scenario, looked up. Naive: one workspace and interpreter per
     // thread, over the one governor and run program, which are shared, read-only.
     std::vector<analysis::Painter> painters;
-    std::vector<std::unique_ptr<governor::Workspace>> workspaces;
-    std::vector<std::unique_ptr<scenario::Interpreter>> interpreters;
+    std::vector<Runner> runners;   // one per extra thread, on the session's one Scenarios
     std::vector<scenario::Interpreter*> workers;
     std::size_t runs = 0;
     if (!o.naive) {
@@ -231,11 +230,10 @@ int run_sweep(const Common& common, const SweepOptions& o) {
             painters.emplace_back(grid, *ex, catalogue, program.traits);
         }
     } else {
-        workers.push_back(a->interpreter.get());
+        workers.push_back(a->session->interpreter);
         for (unsigned w = 1; w < *jobs; ++w) {
-            workspaces.push_back(std::make_unique<governor::Workspace>(a->session->governor->governor()));
-            interpreters.push_back(std::make_unique<scenario::Interpreter>(run, *workspaces.back()));
-            workers.push_back(interpreters.back().get());
+            runners.emplace_back(a->session->scenarios);
+            workers.push_back(&detail::Access::data(runners.back()).interpreter);
         }
         runs = span.size() * scenarios.size();
     }

@@ -25,7 +25,7 @@ std::optional<TableReport> compute_table(Session& session, std::uint32_t table, 
     const graph::TableDesc& t = session.run.tables[table];
     const graph::CatalogueDesc& catalogue = session.run.catalogues[t.catalogue];
     const graph::GovernorProgram& program = session.governor->program();
-    scenario::Interpreter interpreter(session.run, *session.governor);
+    scenario::Interpreter& interpreter = *session.interpreter;
     TableReport out;
     out.title = t.doc.empty() ? t.name : t.doc;
     out.characters = t.characters;

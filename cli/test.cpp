@@ -97,7 +97,7 @@ int run_test(const Common& common, const TestOptions& o) {
         if (!session) return exit;
         if (!session->governor) continue;   // a world or a catalogue: nothing to run
         const graph::GovernorProgram& program = session->governor->program();
-        scenario::Interpreter interpreter(session->run, *session->governor);
+        scenario::Interpreter& interpreter = *session->interpreter;
         for (std::uint32_t s : root_scenarios(*session)) {
             const graph::ScenarioDesc& sc = session->run.scenarios[s];
             auto setup = interpreter.setup(s);
