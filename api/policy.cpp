@@ -260,7 +260,10 @@ std::vector<std::string> Policy::values() const {
     return out;
 }
 
-std::string_view Policy::behaviour_name(Behaviour b) const { return data_->program().behaviours.at(b.index); }
+std::string_view Policy::behaviour_name(Behaviour b) const {
+    const auto& names = data_->program().behaviours;
+    return b.index < names.size() ? std::string_view(names[b.index]) : std::string_view();
+}
 
 const std::optional<std::string>& Policy::knowledge_error() const { return data_->governor->knowledge_error(); }
 

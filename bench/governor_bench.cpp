@@ -1,9 +1,11 @@
 // How long one governor decision takes: every governor call of the 24 reference runs, replayed
 // through policies/reference.policy with the reference case base, many times, through the public
-// API as a robot stack embeds it (one Decider; explanations are rendered on request, so not here). Prints the median
+// API as a robot stack embeds it (one Decider; explanations are rendered on request, so not here).
+// With THREADS > 1, that many threads decide at once, each with its own Decider on the one shared
+// Policy: on a quiet machine with as many cores, the median should not move (no contention). Prints the median
 // and the spread of the per-decision time over the rounds, for both nearest-neighbour methods.
 //
-//   build/bench/governor_bench [rounds]
+//   build/bench/governor_bench [rounds] [threads]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "ethos/ethos.hpp"
 #include "ethos/json.hpp"
@@ -32,6 +35,7 @@ std::string read(const std::filesystem::path& p) {
 int main(int argc, char** argv) {
     using namespace ethos;
     const int rounds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 50;
+    const int threads = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
     const std::filesystem::path root = ETHOS_SOURCE_DIR;
     const auto traces = root / ".." / "shared" / "reference" / "medication" / "traces";
     if (!std::filesystem::exists(traces)) {
@@ -46,7 +50,6 @@ int main(int argc, char** argv) {
             std::fputs(policy.text().c_str(), stderr);
             return 2;
         }
-        Decider decider(*policy.value);
         std::vector<Request> requests;
         for (int n = 1; n <= 24; ++n) {
             const json trace = json::parse(read(traces / ("case" + std::to_string(n) + ".json")));
@@ -54,21 +57,35 @@ int main(int argc, char** argv) {
         }
         std::size_t candidates = 0;
         for (const auto& r : requests) candidates += r.candidates.size();
-        std::vector<double> per_decision;
-        int executed = 0;
-        for (int round = 0; round < rounds; ++round) {
-            const auto start = std::chrono::steady_clock::now();
-            for (const auto& r : requests) {
-                if (!decider.decide(r.blackboard, r.candidates, r.character)) return 2;
-                executed += static_cast<int>(decider.decision().executed());
+        // Each thread: its own Decider, every request once per round; the per-decision time of
+        // every thread's every round is one sample.
+        std::vector<std::vector<double>> samples(static_cast<std::size_t>(threads));
+        std::vector<int> checksums(static_cast<std::size_t>(threads), 0);
+        auto work = [&](std::size_t t) {
+            Decider decider(*policy.value);
+            for (int round = 0; round < rounds; ++round) {
+                const auto start = std::chrono::steady_clock::now();
+                for (const auto& r : requests) {
+                    if (!decider.decide(r.blackboard, r.candidates, r.character)) std::abort();
+                    checksums[t] += static_cast<int>(decider.decision().executed());
+                }
+                const std::chrono::duration<double, std::micro> took = std::chrono::steady_clock::now() - start;
+                samples[t].push_back(took.count() / static_cast<double>(requests.size()));
             }
-            const std::chrono::duration<double, std::micro> took = std::chrono::steady_clock::now() - start;
-            per_decision.push_back(took.count() / static_cast<double>(requests.size()));
-        }
+        };
+        std::vector<std::thread> pool;
+        for (std::size_t t = 1; t < samples.size(); ++t) pool.emplace_back(work, t);
+        work(0);
+        for (std::thread& th : pool) th.join();
+        std::vector<double> per_decision;
+        for (const auto& s : samples) per_decision.insert(per_decision.end(), s.begin(), s.end());
+        const int executed = checksums[0];
+        for (int c : checksums)
+            if (c != executed) return 3;   // the threads must all decide alike
         std::sort(per_decision.begin(), per_decision.end());
-        std::printf("%-11s %zu decisions (%zu candidates) x %d rounds: median %.2f us per decision (%.2f us per candidate), "
+        std::printf("%-11s %zu decisions (%zu candidates) x %d rounds x %d threads: median %.2f us per decision (%.2f us per candidate), "
                     "fastest round %.2f, slowest %.2f  [checksum %d]\n",
-                    method == Retrieval::kd_tree ? "kd-tree" : "brute-force", requests.size(), candidates, rounds,
+                    method == Retrieval::kd_tree ? "kd-tree" : "brute-force", requests.size(), candidates, rounds, threads,
                     per_decision[per_decision.size() / 2],
                     per_decision[per_decision.size() / 2] * static_cast<double>(requests.size()) / static_cast<double>(candidates),
                     per_decision.front(), per_decision.back(), executed);

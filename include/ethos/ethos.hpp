@@ -11,8 +11,9 @@
 //   Decision    per candidate the rules broken, utilities, expert opinion, neighbours, PSRB
 //               outcome and desirability; the recommendation; explanations rendered on request.
 //
-// Errors are values (ethos/result.hpp); nothing here throws. JSON requests and decisions are in
-// ethos/json.hpp; scenario runs in ethos/scenarios.hpp.
+// Errors are values (ethos/result.hpp). Nothing here throws, but for std::bad_alloc and for an
+// index past the end (Decision::candidate, Candidate::neighbour: std::out_of_range, a bug in the
+// caller). JSON requests and decisions are in ethos/json.hpp; scenario runs in ethos/scenarios.hpp.
 #pragma once
 
 #include <cstdint>
@@ -115,7 +116,7 @@ public:
     std::vector<std::string> characters() const;      // names, in declaration order
     std::vector<std::string> traits() const;          // names, in the order of Character::traits
     std::vector<std::string> values() const;          // the stakeholder values, in check order
-    std::string_view behaviour_name(Behaviour b) const;
+    std::string_view behaviour_name(Behaviour b) const;   // empty for a behaviour it does not have
 
     // Why the case base could not be used (only with require_knowledge = false).
     const std::optional<std::string>& knowledge_error() const;
