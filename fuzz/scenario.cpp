@@ -25,20 +25,17 @@ using namespace ethos;
 
 constexpr std::int64_t step_cap = 64;
 
-// The scenarios loaded once, and the one governor workspace that decides for every run (what a
-// Runner holds, but each input gets an interpreter of its own). A run here needs more than
+// The scenarios loaded once; each input gets a Runner of its own. A run here needs more than
 // Runner::timeline gives (settings, expectations, the trace), so the run program and the
-// governor come through detail::Access.
+// runner's interpreter come through detail::Access.
 struct Session {
     Scenarios scenarios;
     const detail::ScenariosData& data;
-    governor::Workspace workspace;
 
-    explicit Session(Scenarios s)
-        : scenarios(std::move(s)), data(*detail::Access::data(scenarios)), workspace(*data.policy_data->governor) {}
+    explicit Session(Scenarios s) : scenarios(std::move(s)), data(*detail::Access::data(scenarios)) {}
 
     const graph::RunProgram& run() const { return data.run; }
-    const graph::GovernorProgram& program() const { return workspace.program(); }
+    const graph::GovernorProgram& program() const { return data.policy_data->program(); }
     const SourceSet* sources() const { return data.policy_data->sources.get(); }
 };
 
@@ -65,7 +62,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         lines.push_back(text.substr(start, end - start));
         start = end + 1;
     }
-    scenario::Interpreter interpreter(s.run(), s.workspace);
+    Runner runner(s.scenarios);
+    scenario::Interpreter& interpreter = detail::Access::data(runner).interpreter;
     std::optional<std::string> character;
     for (const std::string& line : lines)
         if (line.starts_with("character=")) character = line.substr(10);

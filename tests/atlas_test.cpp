@@ -244,7 +244,7 @@ TEST_CASE(
         REQUIRE_MESSAGE(loaded->problems.empty(), loaded->problems);
         const graph::RunProgram& run = *loaded->run;
         const graph::GovernorProgram& program = loaded->governor->program();
-        scenario::Interpreter interpreter(run, *loaded->governor);
+        scenario::Interpreter& interpreter = *loaded->interpreter;
         analysis::Explorer explorer(run, *loaded->governor, interpreter);
         const check::CatalogueInfo& catalogue = run.catalogues.at(0).info;
         const Grid g = grid_of(program.traits, 2.5);

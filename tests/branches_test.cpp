@@ -21,7 +21,7 @@ struct Fixture {
     explicit Fixture(const std::string& kb = "") {
         loaded = load_governor(source_dir() / "tests" / "governor" / "branches.policy", kb.empty() ? std::nullopt : std::optional(kb));
         REQUIRE(loaded->problems == "");
-        gov = loaded->governor.get();
+        gov = loaded->governor;
     }
 
     governor::Decision decide(const char* scenario, bool broken, double ua, double uw, double risk,

@@ -29,7 +29,7 @@ struct Lcg {
 
 struct Linted {
     std::unique_ptr<LoadedRun> loaded;
-    std::unique_ptr<scenario::Interpreter> interpreter;
+    scenario::Interpreter* interpreter = nullptr;
     std::unique_ptr<analysis::Explorer> explorer;
     std::vector<analysis::Exploration> explorations;
     std::vector<analysis::Finding> findings;
@@ -56,7 +56,7 @@ Linted lint(const std::filesystem::path& scenario, const std::optional<std::file
     l.loaded = load_run(scenario, policy);
     REQUIRE_MESSAGE(l.loaded->governor, l.loaded->problems);
     REQUIRE_MESSAGE(l.loaded->problems.empty(), l.loaded->problems);
-    l.interpreter = std::make_unique<scenario::Interpreter>(*l.loaded->run, *l.loaded->governor);
+    l.interpreter = l.loaded->interpreter;
     l.explorer = std::make_unique<analysis::Explorer>(*l.loaded->run, *l.loaded->governor, *l.interpreter);
     REQUIRE(!l.explorer->shape_error());
     const analysis::Box space = analysis::whole_space(l.program().traits);

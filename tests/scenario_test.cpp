@@ -38,7 +38,7 @@ json run_case(int scenario, const char* character, const std::optional<std::file
     auto l = load_run(source_dir() / "scenarios" / ("case" + std::to_string(scenario) + ".scenario"), policy);
     REQUIRE_MESSAGE(l->governor, l->problems);
     REQUIRE_MESSAGE(l->problems.empty(), l->problems);
-    scenario::Interpreter interpreter(*l->run, *l->governor);
+    scenario::Interpreter& interpreter = *l->interpreter;
     auto setup = interpreter.setup(0, std::string(character));
     REQUIRE_MESSAGE(setup, setup.error().message);
     const scenario::Trace trace = interpreter.run(setup.value());

@@ -69,7 +69,7 @@ std::vector<std::vector<double>> probe_points(const Exploration& ex, const std::
 
 struct Explored {
     std::unique_ptr<LoadedRun> loaded;
-    std::unique_ptr<scenario::Interpreter> interpreter;
+    scenario::Interpreter* interpreter = nullptr;
     std::unique_ptr<analysis::Explorer> explorer;
 };
 
@@ -78,7 +78,7 @@ Explored explorer_for(const std::filesystem::path& file) {
     e.loaded = load_run(file);
     REQUIRE_MESSAGE(e.loaded->governor, e.loaded->problems);
     REQUIRE_MESSAGE(e.loaded->problems.empty(), e.loaded->problems);
-    e.interpreter = std::make_unique<scenario::Interpreter>(*e.loaded->run, *e.loaded->governor);
+    e.interpreter = e.loaded->interpreter;
     e.explorer = std::make_unique<analysis::Explorer>(*e.loaded->run, *e.loaded->governor, *e.interpreter);
     REQUIRE(!e.explorer->shape_error());
     return e;

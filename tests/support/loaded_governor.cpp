@@ -16,7 +16,8 @@ std::unique_ptr<LoadedGovernor> load_governor(const std::filesystem::path& polic
     l->problems = loaded.text();
     if (!loaded) return l;
     l->policy = std::move(loaded.value);
-    l->governor = std::make_unique<governor::Workspace>(*detail::Access::data(*l->policy)->governor);
+    l->decider.emplace(*l->policy);
+    l->governor = &detail::Access::workspace(*l->decider);
     return l;
 }
 

@@ -1,7 +1,6 @@
-// A policy loaded through the public API, with one thread's governor workspace over it, and
-// decisions asked of it with JSON requests in `ethos decide`'s format: what the tests of the PSRB
-// evaluator start from. The engine's view (the program, the case base, the full reports) is
-// reached through the workspace.
+// A policy loaded through the public API, with one Decider over it, and decisions asked of it
+// with JSON requests in `ethos decide`'s format: what the tests of the PSRB evaluator start from.
+// The engine's view (the program, the case base, the full reports) is the Decider's workspace.
 #pragma once
 
 #include <filesystem>
@@ -18,7 +17,8 @@ namespace ethos::test {
 
 struct LoadedGovernor {
     std::optional<Policy> policy;
-    std::unique_ptr<governor::Workspace> governor;   // null when loading failed
+    std::optional<Decider> decider;
+    governor::Workspace* governor = nullptr;   // the decider's; null when loading failed
     std::string problems;   // diagnostics and load errors, empty when all went well
 
     // Decodes `request` ({character, candidates, blackboard}) and decides; a request the governor

@@ -12,7 +12,9 @@ std::unique_ptr<LoadedRun> load_run(const std::filesystem::path& scenario, const
     l->scenarios = std::move(loaded.value);
     const auto& data = detail::Access::data(*l->scenarios);
     l->run = &data->run;
-    l->governor = std::make_unique<governor::Workspace>(*data->policy_data->governor);
+    l->runner.emplace(*l->scenarios);
+    l->governor = &detail::Access::data(*l->runner).workspace;
+    l->interpreter = &detail::Access::data(*l->runner).interpreter;
     return l;
 }
 

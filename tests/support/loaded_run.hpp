@@ -1,5 +1,6 @@
 // A scenario file loaded through the public API with its policy (or `policy` instead), and one
-// thread's governor workspace over it: what the engine-level tests of runs and analyses start from.
+// Runner over it, whose interpreter and governor workspace the engine-level tests of runs and
+// analyses use.
 #pragma once
 
 #include <filesystem>
@@ -14,8 +15,11 @@ namespace ethos::test {
 
 struct LoadedRun {
     std::optional<Scenarios> scenarios;
-    const graph::RunProgram* run = nullptr;           // the scenarios' program; null when loading failed
-    std::unique_ptr<governor::Workspace> governor;
+    std::optional<Runner> runner;
+    // The scenarios' program, and the runner's workspace and interpreter; null when loading failed.
+    const graph::RunProgram* run = nullptr;
+    governor::Workspace* governor = nullptr;
+    scenario::Interpreter* interpreter = nullptr;
     std::string problems;   // diagnostics and load errors, empty when all went well
 };
 
