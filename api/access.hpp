@@ -18,7 +18,7 @@ namespace ethos::detail {
 // A scalar slot of the blackboard: an input, or a field (at any depth) of a record input.
 struct Leaf {
     std::string path;                   // "reminder.state"
-    std::string expected;               // "a ReminderState", for errors
+    std::string expected;               // its type as written ("int?", "ReminderState"), for errors
 };
 
 struct ScenariosData;

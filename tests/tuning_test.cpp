@@ -283,21 +283,16 @@ TEST_CASE("tune: wants that conflict name the bounds that separate them") {
 
 namespace {
 
-std::optional<analysis::ShapeError> shape_of(const std::string& policy, std::optional<Policy>& loaded) {
+// The shape error of a policy of tests/tune, as text with its position ("tunable" when none).
+std::string shape_text(const std::string& policy) {
     LoadOptions options;
     options.require_knowledge = false;   // the shape is the program's; these policies have no case file
-    Loaded<Policy> l = Policy::load(source_dir() / "tests" / "tune" / policy, options);
-    REQUIRE_MESSAGE(l.ok(), l.text());
-    loaded = std::move(l.value);
-    return analysis::check_tunable(detail::Access::data(*loaded)->program());
-}
-
-std::string shape_text(const std::string& policy) {
-    std::optional<Policy> loaded;
-    auto e = shape_of(policy, loaded);
-    const SourceSet& sources = *detail::Access::data(*loaded)->sources;
+    const Loaded<Policy> loaded = Policy::load(source_dir() / "tests" / "tune" / policy, options);
+    REQUIRE_MESSAGE(loaded.ok(), loaded.text());
+    const std::shared_ptr<const detail::PolicyData> data = detail::Access::data(loaded.value.value());
+    const auto e = analysis::check_tunable(data->program());
     if (!e) return "tunable";
-    std::string where = e->located ? sources.position(e->where) + ": " : std::string();
+    std::string where = e->located ? data->sources->position(e->where) + ": " : std::string();
     const std::string root = (source_dir() / "").string();
     if (where.starts_with(root)) where = where.substr(root.size());
     return where + e->message;
