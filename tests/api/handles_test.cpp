@@ -5,17 +5,7 @@
 namespace ethos::api_test {
 namespace {
 
-// A complete blackboard for case1's first call: no reminder yet, the timer set for med_a.
-void fill_idle(const Policy& p, Blackboard& bb) {
-    const Handles h(p);
-    must_ok(bb.clear(h.reminder));
-    must_ok(bb.clear(h.instruction));
-    must_ok(bb.set(h.took_meds, false));
-    must_ok(bb.set(h.missed, 0));
-    must_ok(bb.clear(h.time_since_reminder));
-    must_ok(bb.set(h.timer_medicine, h.timer_medicines.at("med_a")));
-    must_ok(bb.set(h.time_of_day, h.times_of_day.at("day")));
-}
+void fill_idle(const Policy& p, Blackboard& bb) { Handles(p).fill_idle(bb); }
 
 }  // namespace
 

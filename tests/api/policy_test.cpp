@@ -78,13 +78,7 @@ TEST_CASE("api: a case base that cannot be read is a load problem, or with requi
     const Policy& p = *lax.value;
     const Handles h(p);
     Blackboard bb(p);
-    must_ok(bb.clear(h.reminder));
-    must_ok(bb.clear(h.instruction));
-    must_ok(bb.set(h.took_meds, false));
-    must_ok(bb.set(h.missed, 0));
-    must_ok(bb.clear(h.time_since_reminder));
-    must_ok(bb.set(h.timer_medicine, h.timer_medicines.at("med_a")));
-    must_ok(bb.set(h.time_of_day, h.times_of_day.at("day")));
+    h.fill_idle(bb);
     Decider d(p);
     const Behaviour remind = h.behaviours.at("remind_medication");
     must_ok(d.decide(bb, std::span<const Behaviour>(&remind, 1), must(p.character("arw"))));

@@ -117,6 +117,17 @@ struct Handles {
         for (const std::string& b : p.behaviours()) behaviours.emplace(b, must(p.behaviour(b)));
     }
 
+    // A complete blackboard for case1's first call: no reminder yet, the timer set for med_a.
+    void fill_idle(Blackboard& bb) const {
+        must_ok(bb.clear(reminder));
+        must_ok(bb.clear(instruction));
+        must_ok(bb.set(took_meds, false));
+        must_ok(bb.set(missed, 0));
+        must_ok(bb.clear(time_since_reminder));
+        must_ok(bb.set(timer_medicine, timer_medicines.at("med_a")));
+        must_ok(bb.set(time_of_day, times_of_day.at("day")));
+    }
+
     // Writes the reference's view of a call onto `bb` (which may hold an earlier call's values),
     // straight from the trace, without its JSON request. Record fields in reverse order on
     // purpose: a record is created by its first field, whichever it is.
