@@ -1,5 +1,7 @@
 // `ethos dump --stage ast`: the tree as an S-expression, one declaration per line group.
 #include <fmt/format.h>
+#include <string>
+#include <string_view>
 
 #include "grammar/formatter.hpp"
 
@@ -18,13 +20,26 @@ public:
         return fmt::format("@{}:{}", lc.line, lc.column);
     }
 
+    // The pieces are appended to one string (not chained `operator+` on temporaries, which makes g++ 12 at -O3
+    // report false -Wrestrict overlaps inside std::string::insert).
     std::string expr(const Expr& e) const {
-        auto node = [&](std::string head, std::string body) {
-            return "(" + head + at(e.range) + (body.empty() ? "" : " " + body) + ")";
+        auto node = [&](std::string_view head, const std::string& body) {
+            std::string s = "(";
+            s += head;
+            s += at(e.range);
+            if (!body.empty()) {
+                s += ' ';
+                s += body;
+            }
+            s += ')';
+            return s;
         };
         auto join = [&](const std::vector<ExprPtr>& xs) {
             std::string s;
-            for (const auto& x : xs) s += (s.empty() ? "" : " ") + expr(*x);
+            for (const auto& x : xs) {
+                if (!s.empty()) s += ' ';
+                s += expr(*x);
+            }
             return s;
         };
         switch (e.kind) {
@@ -32,8 +47,10 @@ public:
             case ExprKind::number: return node("number", e.spelling);
             case ExprKind::string: {
                 std::string s;
-                for (const auto& p : e.parts)
-                    s += (s.empty() ? "" : " ") + (p.expr ? expr(*p.expr) : fmt::format("{:?}", p.text));
+                for (const auto& p : e.parts) {
+                    if (!s.empty()) s += ' ';
+                    s += p.expr ? expr(*p.expr) : fmt::format("{:?}", p.text);
+                }
                 return node("string", s);
             }
             case ExprKind::boolean: return node("bool", e.bool_value ? "true" : "false");
@@ -42,29 +59,54 @@ public:
             case ExprKind::unary: return node(e.op == "not" ? "not" : "neg", join(e.operands));
             case ExprKind::binary: return node(e.op, join(e.operands));
             case ExprKind::conditional: return node("if", join(e.operands));
-            case ExprKind::let: return node("let", e.name.text + " " + join(e.operands));
+            case ExprKind::let: return node("let", fmt::format("{} {}", e.name.text, join(e.operands)));
             case ExprKind::match: {
                 std::string s = expr(*e.operands[0]);
                 for (const Arm& a : e.arms) {
                     s += " (arm";
-                    for (const Pattern& p : a.patterns) s += " " + pattern(p);
-                    s += " " + expr(*a.value) + ")";
+                    for (const Pattern& p : a.patterns) {
+                        s += ' ';
+                        s += pattern(p);
+                    }
+                    s += ' ';
+                    s += expr(*a.value);
+                    s += ')';
                 }
                 return node("match", s);
             }
             case ExprKind::call: {
                 std::string s = expr(*e.operands[0]);
-                for (const Arg& a : e.args) s += " " + (a.label ? a.label->text + ":" : "") + expr(*a.value);
+                append_args(s, e.args);
                 return node("call", s);
             }
-            case ExprKind::reduce:
-                return node("reduce", expr(*e.operands[0]) + " " + e.name.text + " " + expr(*e.operands[1]) +
-                                          (e.where ? " (where " + expr(*e.where) + ")" : "") + " " + expr(*e.operands[2]));
-            case ExprKind::field: return node("field", expr(*e.operands[0]) + " " + e.name.text);
+            case ExprKind::reduce: {
+                std::string s = fmt::format("{} {} {}", expr(*e.operands[0]), e.name.text, expr(*e.operands[1]));
+                if (e.where) {
+                    s += " (where ";
+                    s += expr(*e.where);
+                    s += ')';
+                }
+                s += ' ';
+                s += expr(*e.operands[2]);
+                return node("reduce", s);
+            }
+            case ExprKind::field: return node("field", fmt::format("{} {}", expr(*e.operands[0]), e.name.text));
             case ExprKind::index: return node("index", join(e.operands));
             case ExprKind::list: return node("list", join(e.operands));
         }
         return {};
+    }
+
+    // ` label:value` for each argument, appended to `s`.
+    void append_args(std::string& s, const std::vector<Arg>& args) const {
+        for (const Arg& a : args) {
+            s += ' ';
+            if (a.label) {
+                s += a.label->text;
+                s += ':';
+            }
+            s += expr(*a.value);
+        }
     }
 
     std::string pattern(const Pattern& p) const {
@@ -72,52 +114,64 @@ public:
             case PatternKind::wildcard: return "_";
             case PatternKind::none: return "none";
             case PatternKind::literal: return expr(*p.literal);
-            case PatternKind::path: {
-                std::string s;
-                for (const auto& n : p.path) s += (s.empty() ? "" : ".") + n.text;
-                return s;
-            }
+            case PatternKind::path: return dotted(p.path);
         }
         return {};
     }
 
-    std::string type(const Type& t) const {
-        std::string s = format_type(t);
-        return "(type" + at(t.range) + " " + s + ")";
+    static std::string dotted(const std::vector<Name>& names) {
+        std::string s;
+        for (const auto& n : names) {
+            if (!s.empty()) s += '.';
+            s += n.text;
+        }
+        return s;
     }
+
+    std::string type(const Type& t) const { return fmt::format("(type{} {})", at(t.range), format_type(t)); }
 
     std::string stmts(const std::vector<StmtPtr>& body, int level) const {
         std::string s;
-        for (const auto& st : body) s += "\n" + std::string(static_cast<std::size_t>(level * 2), ' ') + stmt(*st, level);
+        for (const auto& st : body) {
+            s += '\n';
+            s.append(static_cast<std::size_t>(level * 2), ' ');
+            s += stmt(*st, level);
+        }
         return s;
     }
 
     std::string stmt(const Stmt& s, int level) const {
         const std::string here = at(s.range);
         switch (s.kind) {
-            case StmtKind::let: return "(let" + here + " " + s.name.text + (s.type ? " " + type(*s.type) : "") + " " + expr(*s.value) + ")";
-            case StmtKind::assign: {
-                std::string place;
-                for (const auto& n : s.place) place += (place.empty() ? "" : ".") + n.text;
-                return "(assign" + here + " " + place + " " + s.op + " " + expr(*s.value) + ")";
-            }
+            case StmtKind::let:
+                return fmt::format("(let{} {}{}{} {})", here, s.name.text, s.type ? " " : "", s.type ? type(*s.type) : "",
+                                   expr(*s.value));
+            case StmtKind::assign:
+                return fmt::format("(assign{} {} {} {})", here, dotted(s.place), s.op, expr(*s.value));
             case StmtKind::if_: {
                 std::string out = "(if" + here;
-                for (const Branch& b : s.branches)
-                    out += "\n" + std::string(static_cast<std::size_t>(level * 2 + 2), ' ') + "(branch " +
-                           (b.condition ? expr(*b.condition) : "else") + stmts(b.body, level + 2) + ")";
-                return out + ")";
+                for (const Branch& b : s.branches) {
+                    out += '\n';
+                    out.append(static_cast<std::size_t>(level * 2 + 2), ' ');
+                    out += "(branch ";
+                    out += b.condition ? expr(*b.condition) : "else";
+                    out += stmts(b.body, level + 2);
+                    out += ')';
+                }
+                out += ')';
+                return out;
             }
-            case StmtKind::for_: return "(for" + here + " " + s.name.text + " " + expr(*s.value) + stmts(s.body, level + 1) + ")";
-            case StmtKind::propose: return "(propose" + here + " " + expr(*s.value) + ")";
-            case StmtKind::expr: return "(do" + here + " " + expr(*s.value) + ")";
+            case StmtKind::for_:
+                return fmt::format("(for{} {} {}{})", here, s.name.text, expr(*s.value), stmts(s.body, level + 1));
+            case StmtKind::propose: return fmt::format("(propose{} {})", here, expr(*s.value));
+            case StmtKind::expr: return fmt::format("(do{} {})", here, expr(*s.value));
         }
         return {};
     }
 
     std::string properties(const std::vector<Property>& ps) const {
         std::string s;
-        for (const auto& p : ps) s += "\n  (" + p.key.text + at(p.range) + " " + expr(*p.value) + ")";
+        for (const auto& p : ps) s += fmt::format("\n  ({}{} {})", p.key.text, at(p.range), expr(*p.value));
         return s;
     }
 
@@ -127,46 +181,75 @@ public:
                                       "scenario", "catalogue", "table"};
         // A rule's id is a number: `rule 09` and `rule 9` are the same rule (the formatter writes 9).
         const std::string name = d.kind == DeclKind::rule ? std::to_string(d.rule_id) : d.name.text;
-        std::string s = std::string("(") + kinds[static_cast<int>(d.kind)] + at(d.range) + " " + name;
-        if (d.alias) s += " as " + d.alias->text;
-        for (const auto& m : d.members)
-            s += "\n  (member " + m.name.text + (m.code ? fmt::format(" {}", *m.code) : "") +
-                 (m.label ? fmt::format(" {:?}", *m.label) : "") + ")";
-        for (const auto& f : d.fields) s += "\n  (field " + f.name.text + " " + type(*f.type) + ")";
+        std::string s = fmt::format("({}{} {}", kinds[static_cast<int>(d.kind)], at(d.range), name);
+        if (d.alias) {
+            s += " as ";
+            s += d.alias->text;
+        }
+        for (const auto& m : d.members) {
+            s += "\n  (member ";
+            s += m.name.text;
+            if (m.code) s += fmt::format(" {}", *m.code);
+            if (m.label) s += fmt::format(" {:?}", *m.label);
+            s += ')';
+        }
+        for (const auto& f : d.fields) s += fmt::format("\n  (field {} {})", f.name.text, type(*f.type));
         if (!d.doc.empty()) s += fmt::format(" {:?}", d.doc);
         if (!d.short_code.empty()) s += fmt::format(" {:?}", d.short_code);
-        if (d.type) s += " " + type(*d.type);
+        if (d.type) {
+            s += ' ';
+            s += type(*d.type);
+        }
         if (d.kind == DeclKind::rule) {
             s += d.rule_mode == RuleMode::require ? " require" : " forbid";
-            for (const auto& n : d.names) s += " " + n.text;
+            for (const auto& n : d.names) {
+                s += ' ';
+                s += n.text;
+            }
         }
-        if (d.value) s += " " + expr(*d.value);
+        if (d.value) {
+            s += ' ';
+            s += expr(*d.value);
+        }
         s += properties(d.properties);
         for (const auto& f : d.features) {
-            s += "\n  (feature " + f.name.text + " " + f.kind.text + (f.transform ? " " + f.transform->text : "");
-            for (const Arg& a : f.transform_args) s += " " + (a.label ? a.label->text + ":" : "") + expr(*a.value);
-            s += " " + expr(*f.query) + ")";
+            s += fmt::format("\n  (feature {} {}", f.name.text, f.kind.text);
+            if (f.transform) {
+                s += ' ';
+                s += f.transform->text;
+            }
+            append_args(s, f.transform_args);
+            s += ' ';
+            s += expr(*f.query);
+            s += ')';
         }
         for (std::size_t i = 0; i < d.params.size(); ++i)
-            s += "\n  (param " + d.params[i].name.text + " " + type(*d.params[i].type) + " " + expr(*d.param_defaults[i]) + ")";
-        if (d.steps) s += "\n  (steps " + expr(*d.steps) + ")";
+            s += fmt::format("\n  (param {} {} {})", d.params[i].name.text, type(*d.params[i].type),
+                             expr(*d.param_defaults[i]));
+        if (d.steps) s += fmt::format("\n  (steps {})", expr(*d.steps));
         for (const Agent& a : d.agents) {
-            s += std::string("\n  (") + (a.sink ? "sink " : "agent ") + a.name.text + fmt::format(" {:?}", a.id);
-            if (a.receives) s += " (receives " + type(*a.receives) + ")";
-            for (const Var& v : a.vars) s += "\n    (var " + v.name.text + " " + type(*v.type) + " " + expr(*v.init) + ")";
-            for (const Handler& h : a.handlers) s += "\n    (on " + h.event.text + stmts(h.body, 3) + ")";
-            s += ")";
+            s += fmt::format("\n  ({}{} {:?}", a.sink ? "sink " : "agent ", a.name.text, a.id);
+            if (a.receives) s += fmt::format(" (receives {})", type(*a.receives));
+            for (const Var& v : a.vars)
+                s += fmt::format("\n    (var {} {} {})", v.name.text, type(*v.type), expr(*v.init));
+            for (const Handler& h : a.handlers) s += fmt::format("\n    (on {}{})", h.event.text, stmts(h.body, 3));
+            s += ')';
         }
         for (const CatalogueItem& e : d.entries)
             s += fmt::format("\n  (entry{} {}{} {:?})", at(e.range), e.id, e.doc.empty() ? "" : fmt::format(" {:?}", e.doc),
                              e.pattern);
         for (const auto& item : d.items) {
             static const char* names[] = {"world", "policy", "character", "set", "steps", "expect"};
-            s += std::string("\n  (") + names[static_cast<int>(item.kind)] + at(item.range) + " " +
-                 (item.kind == ScenarioItemKind::policy ? fmt::format("{:?}", item.text) : item.name.text) +
-                 (item.value ? " " + expr(*item.value) : "") + ")";
+            s += fmt::format("\n  ({}{} {}", names[static_cast<int>(item.kind)], at(item.range),
+                             item.kind == ScenarioItemKind::policy ? fmt::format("{:?}", item.text) : item.name.text);
+            if (item.value) {
+                s += ' ';
+                s += expr(*item.value);
+            }
+            s += ')';
         }
-        return s + ")";
+        s += ')';
+        return s;
     }
 
 private:
@@ -179,7 +262,10 @@ private:
 std::string dump_ast(const ast::Module& module, const SourceSet& sources, bool positions) {
     Dumper d(sources, positions);
     std::string out;
-    for (const auto& decl : module.decls) out += d.decl(decl) + "\n";
+    for (const auto& decl : module.decls) {
+        out += d.decl(decl);
+        out += '\n';
+    }
     return out;
 }
 

@@ -108,7 +108,12 @@ std::string indented(const std::string& text, std::size_t indent) {
             continue;
         }
         rstrip(line);
-        if (!out.empty() || !line.empty()) out += out.empty() ? line : "\n" + (line.empty() ? line : std::string(indent, ' ') + line);
+        // Appended piece by piece: `"\n" + temporary` makes g++ 12 at -O3 report a false -Wrestrict.
+        if (!out.empty()) {
+            out += '\n';
+            if (!line.empty()) out.append(indent, ' ');
+        }
+        out += line;
         line.clear();
     }
     return out;
@@ -176,7 +181,7 @@ std::string value_text(const graph::Value& v, const graph::GovernorProgram& p) {
         case Kind::boolean: return v.boolean ? "true" : "false";
         case Kind::integer: return std::to_string(v.integer);
         case Kind::number: return graph::python_repr(v.number);
-        case Kind::string: return "'" + one_line(v.text) + "'";
+        case Kind::string: return fmt::format("'{}'", one_line(v.text));
         case Kind::enumeration:
             if (v.ref < p.enums.size() && v.member < p.enums[v.ref].labels.size()) return one_line(p.enums[v.ref].labels[v.member]);
             return fmt::format("enum {}.{}", v.ref, v.member);

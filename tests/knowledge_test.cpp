@@ -647,9 +647,11 @@ TEST_CASE("knowledge: bad files - a missing file, a directory, an unknown extens
 TEST_CASE("knowledge: bad files - more than max_cases cases") {
     TempDir tmp("limit");
     Schema s;
-    s.id_column = "i";
-    s.label_column = "l";
-    s.intention_column = "w";
+    // Moved in, not assigned from a literal: assigning a one-character literal makes g++ 12 at -O3 report a false
+    // -Wrestrict in std::string::_M_replace (GCC bug 105329).
+    s.id_column = std::string("i");
+    s.label_column = std::string("l");
+    s.intention_column = std::string("w");
     std::string csv = "i,l,w\n";
     csv.reserve(16 * (max_cases + 2));
     for (std::size_t i = 1; i <= max_cases + 1; ++i) {

@@ -155,7 +155,13 @@ TEST_CASE("render: run_svg is well-formed and shows every step and code") {
     const std::string svg = render::run_svg(medication_run(), program());
     CHECK_MESSAGE(xml_check(svg) == "", xml_check(svg));
     CHECK(svg.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"", 0) == 0);
-    for (int step = 1; step <= 11; ++step) CHECK(svg.find(">" + std::to_string(step) + "</text>") != std::string::npos);
+    for (int step = 1; step <= 11; ++step) {
+        // Appended, not `">" + temporary`: g++ 12 at -O3 reports a false -Wrestrict in std::string::insert.
+        std::string text = ">";
+        text += std::to_string(step);
+        text += "</text>";
+        CHECK(svg.find(text) != std::string::npos);
+    }
     CHECK(svg.find(">12</text>") == std::string::npos);
     for (const char* code : {"REM", "SNZ", "ACK", "FUP", "REC", "CALL"})
         CHECK(svg.find(std::string(">") + code + "</text>") != std::string::npos);

@@ -1098,7 +1098,11 @@ std::string dump_graph(const GovernorProgram& program, const SourceSet& sources)
     for (NodeId i = 0; i < program.graph.nodes.size(); ++i) {
         const Node& n = program.graph.nodes[i];
         out += fmt::format("%{} = {}", i, ops[static_cast<int>(n.op)]);
-        if (n.op == Op::constant) out += " " + (n.constant.kind == Kind::string ? fmt::format("{:?}", n.constant.text) : shower.to_text(n.constant));
+        if (n.op == Op::constant) {
+            // Appended, not `" " + temporary`: g++ 12 at -O3 reports a false -Wrestrict in std::string::insert.
+            out += ' ';
+            out += n.constant.kind == Kind::string ? fmt::format("{:?}", n.constant.text) : shower.to_text(n.constant);
+        }
         for (NodeId x : {n.a, n.b, n.c})
             if (x != no_node && n.op != Op::input && n.op != Op::trait && n.op != Op::field && n.op != Op::bin_field &&
                 n.op != Op::native && n.op != Op::reduce && n.op != Op::match && n.op != Op::record)

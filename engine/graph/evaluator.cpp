@@ -49,19 +49,33 @@ std::string python_repr(double x) {
     std::string digits;
     for (char c : mant)
         if (c != '.') digits += c;
+    // Appended piece by piece: chains of `operator+` on temporaries make g++ 12 at -O3 report false -Wrestrict.
     std::string out;
+    if (negative) out += '-';
     if (exp < -4 || exp >= 16) {
-        out = digits.substr(0, 1);
-        if (digits.size() > 1) out += "." + digits.substr(1);
+        out += digits[0];
+        if (digits.size() > 1) {
+            out += '.';
+            out.append(digits, 1);
+        }
         out += fmt::format("e{}{:02d}", exp < 0 ? '-' : '+', std::abs(exp));
     } else if (exp < 0) {
-        out = "0." + std::string(static_cast<std::size_t>(-exp - 1), '0') + digits;
+        out += "0.";
+        out.append(static_cast<std::size_t>(-exp - 1), '0');
+        out += digits;
     } else {
         const auto point = static_cast<std::size_t>(exp + 1);
-        if (digits.size() <= point) out = digits + std::string(point - digits.size(), '0') + ".0";
-        else out = digits.substr(0, point) + "." + digits.substr(point);
+        if (digits.size() <= point) {
+            out += digits;
+            out.append(point - digits.size(), '0');
+            out += ".0";
+        } else {
+            out.append(digits, 0, point);
+            out += '.';
+            out.append(digits, point);
+        }
     }
-    return negative ? "-" + out : out;
+    return out;
 }
 
 Evaluator::Evaluator(const GovernorProgram& program) : Evaluator(program, program.graph) {}
