@@ -12,15 +12,32 @@ endif()
 # address (or ON): AddressSanitizer and UndefinedBehaviorSanitizer; thread: ThreadSanitizer.
 set(ETHOS_SANITIZE "OFF" CACHE STRING "Build with sanitizers: OFF, address (ON) or thread")
 set_property(CACHE ETHOS_SANITIZE PROPERTY STRINGS OFF ON address thread)
-option(ETHOS_BUILD_TESTS "Build the test suite" ON)
+option(ETHOS_BUILD_CLI "Build the ethos command line" ON)
+option(ETHOS_BUILD_TESTS "Build the test suite (needs the command line)" ON)
+option(ETHOS_BUILD_BENCHES "Build the benchmarks in bench/" ON)
+option(ETHOS_BUILD_EXAMPLES "Build the embedding example in examples/embed/" ON)
+# Developers and CI build with warnings as errors (.ci/run, docs/developing.md); a user's build
+# never fails on a warning that a newer compiler invents.
+option(ETHOS_WERROR "Treat compiler warnings as errors" OFF)
 option(ETHOS_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; see tools/fuzz)" OFF)
+if(ETHOS_BUILD_TESTS AND NOT ETHOS_BUILD_CLI)
+  message(FATAL_ERROR "ETHOS_BUILD_TESTS needs ETHOS_BUILD_CLI: the tests run the ethos command line")
+endif()
 
 find_package(pegtl 3.2.7 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+find_package(Boost REQUIRED)                 # header-only Boost.Math: the Gamma distribution
+find_package(nanoflann REQUIRED CONFIG)      # kd-trees for the knowledge base
 
-add_compile_options(-Wall -Wextra -Werror -Wpedantic)
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(ETHOS_WERROR)
+  add_compile_options(-Werror)
+endif()
+# No path of the source or build tree reaches a binary (debug information, __FILE__): the CLI and
+# the library are relocatable, and an installed ethos never looks into the tree it was built in.
+add_compile_options("-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=" "-ffile-prefix-map=${PROJECT_BINARY_DIR}/=")
 if(ETHOS_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
@@ -31,19 +48,47 @@ elseif(ETHOS_SANITIZE AND NOT ETHOS_SANITIZE STREQUAL "OFF")
   message(FATAL_ERROR "ETHOS_SANITIZE is ${ETHOS_SANITIZE}; expected OFF, address (ON) or thread")
 endif()
 
+include(GNUInstallDirs)
 
+# The layers (grammar → engine → render → api) are object libraries that see the tree's own
+# headers; the one library that ships, libethos.a (ethos::engine), is all of them together and
+# shows its users nothing but include/ethos/.
+add_library(ethos_build_tree INTERFACE)
+target_include_directories(ethos_build_tree INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 add_subdirectory(grammar)
 add_subdirectory(engine)
 add_subdirectory(render)
 add_subdirectory(api)
-add_subdirectory(cli)
-add_subdirectory(bench)
+
+add_library(ethos_library STATIC
+  $<TARGET_OBJECTS:ethos_grammar> $<TARGET_OBJECTS:ethos_engine> $<TARGET_OBJECTS:ethos_render> $<TARGET_OBJECTS:ethos_api>)
+set_target_properties(ethos_library PROPERTIES OUTPUT_NAME ethos EXPORT_NAME engine LINKER_LANGUAGE CXX)
+target_include_directories(ethos_library PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(ethos_library PUBLIC cxx_std_20)
+target_link_libraries(ethos_library PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+add_library(ethos::engine ALIAS ethos_library)
+
+# What the project's own programs (the CLI, the tests, the benches, the fuzz targets) link: the
+# library, and the tree's internal headers with the header-only libraries they include.
+add_library(ethos_internals INTERFACE)
+target_link_libraries(ethos_internals INTERFACE ethos_library ethos_build_tree taocpp::pegtl fmt::fmt
+                      nlohmann_json::nlohmann_json Boost::headers nanoflann::nanoflann)
+
+if(ETHOS_BUILD_CLI)
+  add_subdirectory(cli)
+endif()
+if(ETHOS_BUILD_BENCHES)
+  add_subdirectory(bench)
+endif()
 if(ETHOS_FUZZ)
   add_subdirectory(fuzz)
 endif()
-
 if(ETHOS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-add_subdirectory(examples)
+if(ETHOS_BUILD_EXAMPLES)
+  add_subdirectory(examples/embed)
+endif()
+include(cmake/install.cmake)

@@ -1,5 +1,7 @@
-# The facade: the public API of include/ethos/ over the one pipeline (pipeline.hpp). Everything
-# that embeds ethos — the CLI, the tests, the benches, the fuzz targets — links this.
-add_library(ethos_api STATIC pipeline.cpp policy.cpp blackboard.cpp decider.cpp json.cpp scenarios.cpp)
+# The facade: the public API of include/ethos/ over the one pipeline (pipeline.hpp).
+add_library(ethos_api OBJECT pipeline.cpp policy.cpp blackboard.cpp decider.cpp json.cpp scenarios.cpp project.cpp)
 target_link_libraries(ethos_api PUBLIC ethos_engine ethos_render nlohmann_json::nlohmann_json)
-add_library(ethos::engine ALIAS ethos_api)
+# toml++ reads ethos.toml, the project file. It is used header-only: Debian's CMake package names a
+# shared library that the -dev package does not ship.
+find_path(ETHOS_TOMLPLUSPLUS_INCLUDE toml++/toml.h REQUIRED)
+target_include_directories(ethos_api PRIVATE ${ETHOS_TOMLPLUSPLUS_INCLUDE})

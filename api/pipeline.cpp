@@ -11,6 +11,7 @@ Checked check(const Files& files) {
     check::LoadOptions load;
     load.stdlib_dir = files.stdlib;
     load.policy_override = files.policy_override;
+    load.import_path = files.import_path;
     if (!files.memory.empty()) load.files = &files.memory;
     for (const std::string& root : files.roots) {
         check::Program program = check::load_program(*out.sources, root, load, out.diags);

@@ -23,6 +23,7 @@ struct Files {
     std::vector<std::string> roots;                              // each checked with what it imports
     std::optional<std::filesystem::path> stdlib;                 // none: the built-in standard library
     std::optional<std::filesystem::path> policy_override;        // replaces every scenario's policy
+    std::vector<std::filesystem::path> import_path;              // searched for imports not beside their file
     std::vector<std::pair<std::string, std::string>> memory;     // files given as text, by name
     bool warn_unused = true;
     bool parse_only = false;                                     // stop after parsing and linking (`dump --stage ast`)

@@ -132,6 +132,7 @@ Loaded<Policy> Policy::load(const std::filesystem::path& file, const LoadOptions
     pipeline::Files files;
     files.roots = {file.string()};
     files.stdlib = options.stdlib;
+    files.import_path = options.import_path;
     files.warn_unused = false;
     return finish(pipeline::check(files), file.string(), options);
 }
@@ -145,6 +146,7 @@ Loaded<Policy> Policy::load(std::vector<Source> sources, const LoadOptions& opti
     pipeline::Files files;
     files.roots = {sources.front().name};
     files.stdlib = options.stdlib;
+    files.import_path = options.import_path;
     files.warn_unused = false;
     for (Source& s : sources) files.memory.emplace_back(std::move(s.name), std::move(s.text));
     return finish(pipeline::check(files), files.roots.front(), options);

@@ -19,6 +19,7 @@ Loaded<Scenarios> Scenarios::load(const std::filesystem::path& file, const Scena
     pipeline::Files files;
     files.roots = {file.string()};
     files.stdlib = options.stdlib;
+    files.import_path = options.import_path;
     files.policy_override = options.policy;
     files.warn_unused = false;
     if (options.policy) {

@@ -9,6 +9,7 @@ int run_check(const Common& common, const std::vector<std::string>& files, bool 
     pipeline::Files input;
     input.roots = files;
     input.stdlib = common.stdlib_dir;
+    input.import_path = common.import_path;
     const pipeline::Checked checked = pipeline::check(input);
     const auto [errors, warnings] = report(common, checked.diags, *checked.sources);
     if (common.error_format == "text" && errors + warnings > 0)

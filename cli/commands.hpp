@@ -13,6 +13,7 @@ enum Exit : int { ok = 0, failed = 1, bad_input = 2, internal = 3 };
 struct Common {
     std::string error_format = "text";  // text | json
     std::optional<std::filesystem::path> stdlib_dir;   // ETHOS_STDLIB; none: the built-in standard library
+    std::vector<std::filesystem::path> import_path;    // the project's, then the shipped share/ethos
 };
 
 int run_check(const Common& common, const std::vector<std::string>& files, bool deny_warnings);
@@ -45,7 +46,7 @@ struct RunOptions {
 int run_run(const Common& common, const RunOptions& options);
 
 struct TableOptions {
-    std::string file;              // declares the table (default: the shipped scenarios/table1.scenario)
+    std::string file;              // declares the table (default: the project's `table`)
     std::string table;             // when the program declares several
     std::string policy;
     std::string kb;
@@ -55,8 +56,8 @@ struct TableOptions {
 int run_table(const Common& common, const TableOptions& options);
 
 struct TestOptions {
-    std::vector<std::string> paths;  // scenario files or folders (default: the shipped scenarios)
-    std::string golden_dir;          // where the golden outputs live (default: the project's tests/golden)
+    std::vector<std::string> paths;  // scenario files or folders (default: the project's `scenarios`)
+    std::string golden_dir;          // where the golden outputs live (default: the project's `golden`)
     std::string policy;
     std::string kb;
     bool update = false;             // rewrite the goldens instead of comparing
@@ -65,7 +66,7 @@ struct TestOptions {
 int run_test(const Common& common, const TestOptions& options);
 
 struct AnalysisFlags {
-    std::string file;                // the scenarios (default: the shipped scenarios/table1.scenario)
+    std::string file;                // the scenarios (default: the project's `table`)
     std::string policy;
     std::string kb;
     std::string catalogue;           // names the behaviour ids

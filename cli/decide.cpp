@@ -14,6 +14,7 @@ int run_decide(const Common& common, const DecideOptions& o) {
     if (!o.governor.empty()) options.governor = o.governor;
     if (!o.kb.empty()) options.case_base = o.kb;
     options.stdlib = common.stdlib_dir;
+    options.import_path = common.import_path;
     // Here a facility tries its files, so a case base that cannot be used is bad input. (A
     // governor embedded in a robot may survive it, deciding from the rules alone.)
     options.require_knowledge = true;

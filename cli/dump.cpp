@@ -11,6 +11,7 @@ int run_dump(const Common& common, const std::string& stage, const std::string& 
     pipeline::Files input;
     input.roots = {file};
     input.stdlib = common.stdlib_dir;
+    input.import_path = common.import_path;
     input.parse_only = stage == "ast";
     const pipeline::Checked checked = pipeline::check(input);
     const SourceSet& sources = *checked.sources;

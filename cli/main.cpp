@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.hpp"
+#include "cli/project.hpp"
 
 #ifndef ETHOS_VERSION
 #define ETHOS_VERSION "0.0.0"
@@ -71,9 +72,8 @@ int run(int argc, char** argv) {
     add_error_format(run_cmd);
 
     TableOptions table_options;
-    table_options.file = std::string(ETHOS_SCENARIOS_DIR) + "/table1.scenario";
     auto* table_cmd = app.add_subcommand("table", "Run every scenario of a table with each of its characters: the paper's Table 1");
-    table_cmd->add_option("FILE", table_options.file, "The file declaring the table (default: the shipped Table 1)");
+    table_cmd->add_option("FILE", table_options.file, "The file declaring the table (default: the project's `table`)");
     table_cmd->add_option("--table", table_options.table, "The table to print when the program declares several");
     table_cmd->add_option("--policy", table_options.policy, "A policy file instead of the scenarios'");
     table_cmd->add_option("--kb", table_options.kb, "A case file instead of the policy's");
@@ -81,18 +81,16 @@ int run(int argc, char** argv) {
     add_error_format(table_cmd);
 
     TestOptions test_options;
-    test_options.golden_dir = ETHOS_GOLDEN_DIR;
     auto* test_cmd = app.add_subcommand("test", "Run scenarios and tables: check their expectations and compare outputs with golden files");
-    test_cmd->add_option("PATH", test_options.paths, "Scenario files or folders (default: the shipped scenarios)");
-    test_cmd->add_option("--golden-dir", test_options.golden_dir, "Where the golden outputs live (default: the project's tests/golden)");
+    test_cmd->add_option("PATH", test_options.paths, "Scenario files or folders (default: the project's `scenarios`)");
+    test_cmd->add_option("--golden-dir", test_options.golden_dir, "Where the golden outputs live (default: the project's `golden`)");
     test_cmd->add_option("--policy", test_options.policy, "A policy file instead of the scenarios'");
     test_cmd->add_option("--kb", test_options.kb, "A case file instead of the policy's");
     test_cmd->add_flag("--update", test_options.update, "Rewrite the golden files with the current outputs");
     add_error_format(test_cmd);
 
     auto add_analysis = [&](CLI::App* sub, AnalysisFlags& flags) {
-        flags.file = std::string(ETHOS_SCENARIOS_DIR) + "/table1.scenario";
-        sub->add_option("FILE", flags.file, "The scenarios to analyse, with their imports (default: the shipped Table 1)");
+        sub->add_option("FILE", flags.file, "The scenarios to analyse, with their imports (default: the project's `table`)");
         sub->add_option("--policy", flags.policy, "A policy file instead of the scenarios'");
         sub->add_option("--kb", flags.kb, "A case file instead of the policy's");
         sub->add_option("--catalogue", flags.catalogue, "The catalogue that names behaviour ids (default: the program's only one)");
@@ -152,16 +150,27 @@ int run(int argc, char** argv) {
         fmt::print(stderr, "ethos: error: {}\nRun `ethos --help` for usage.\n", e.what());
         return bad_input;
     }
-    if (check->parsed()) return run_check(common, files, deny_warnings);
     if (fmt_cmd->parsed()) return run_fmt(common, files, fmt_check, fmt_write);
+
+    // Every other command reads programs: the project gives their import path and the defaults.
+    int exit = ok;
+    const std::optional<Projects> projects = find_projects(common, exit);
+    if (!projects) return exit;
+    common.import_path = projects->import_path();
+    auto need_file = [&](std::string& file, const char* command) {
+        if (file.empty())
+            if (auto found = default_file(*projects, command, "table")) file = *found;
+        return !file.empty();
+    };
+    if (check->parsed()) return run_check(common, files, deny_warnings);
     if (decide->parsed()) return run_decide(common, decide_options);
     if (run_cmd->parsed()) return run_run(common, run_options);
-    if (table_cmd->parsed()) return run_table(common, table_options);
-    if (tune_cmd->parsed()) return run_tune(common, tune_options);
-    if (sweep_cmd->parsed()) return run_sweep(common, sweep_options);
-    if (lint_cmd->parsed()) return run_lint(common, lint_options);
+    if (table_cmd->parsed()) return need_file(table_options.file, "table") ? run_table(common, table_options) : bad_input;
+    if (tune_cmd->parsed()) return need_file(tune_options.analysis.file, "tune") ? run_tune(common, tune_options) : bad_input;
+    if (sweep_cmd->parsed()) return need_file(sweep_options.analysis.file, "sweep") ? run_sweep(common, sweep_options) : bad_input;
+    if (lint_cmd->parsed()) return need_file(lint_options.analysis.file, "lint") ? run_lint(common, lint_options) : bad_input;
     if (test_cmd->parsed()) {
-        if (test_options.paths.empty()) test_options.paths.push_back(ETHOS_SCENARIOS_DIR);
+        if (!test_defaults(*projects, test_options)) return bad_input;
         return run_test(common, test_options);
     }
     return run_dump(common, stage, dump_file);

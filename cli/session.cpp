@@ -24,6 +24,7 @@ std::unique_ptr<Session> open_session(const Common& common, const SessionOptions
     if (!o.policy.empty()) options.policy = o.policy;
     if (!o.kb.empty()) options.case_base = o.kb;
     options.stdlib = common.stdlib_dir;
+    options.import_path = common.import_path;
     options.allow_idle = o.skip_if_idle;
     Loaded<Scenarios> loaded = Scenarios::load(o.file, options);
     report(common, loaded);

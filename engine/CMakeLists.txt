@@ -2,7 +2,7 @@
 # the governor, the interpreter and the analyses.
 
 # The standard library is compiled in: each stdlib/*.policy becomes a raw string literal.
-file(GLOB ETHOS_STDLIB_FILES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/stdlib/*.policy")
+file(GLOB ETHOS_STDLIB_FILES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/stdlib/*.policy")
 list(SORT ETHOS_STDLIB_FILES)
 set(ETHOS_STDLIB_DEFINITIONS "")
 set(ETHOS_STDLIB_TABLE "")
@@ -20,7 +20,7 @@ endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ETHOS_STDLIB_FILES})
 configure_file(checker/stdlib_embedded.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/stdlib_embedded.cpp" @ONLY)
 
-add_library(ethos_engine STATIC
+add_library(ethos_engine OBJECT
   "${CMAKE_CURRENT_BINARY_DIR}/stdlib_embedded.cpp"
   knowledge/fit.cpp
   knowledge/case_base.cpp
@@ -47,7 +47,5 @@ add_library(ethos_engine STATIC
   numerics/rounding.cpp
   numerics/distribution.cpp)
 target_link_libraries(ethos_engine PUBLIC ethos_grammar)
-find_package(Boost REQUIRED)  # header-only Boost.Math for the distributions
-target_link_libraries(ethos_engine PRIVATE Boost::headers)
-find_package(nanoflann REQUIRED CONFIG)  # kd-trees for the knowledge base
-target_link_libraries(ethos_engine PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json)
+target_link_libraries(ethos_engine PUBLIC Boost::headers)  # Boost.Math: the distributions
+target_link_libraries(ethos_engine PUBLIC nanoflann::nanoflann nlohmann_json::nlohmann_json)  # kd-trees for the case base

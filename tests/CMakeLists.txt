@@ -22,9 +22,9 @@ add_executable(ethos_tests
   limits_test.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)
-target_link_libraries(ethos_tests PRIVATE ethos_api doctest::doctest)
+target_link_libraries(ethos_tests PRIVATE ethos_internals doctest::doctest)
 target_compile_definitions(ethos_tests PRIVATE
-  ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ETHOS_BINARY="$<TARGET_FILE:ethos>")
 add_dependencies(ethos_tests ethos)
 doctest_discover_tests(ethos_tests)
@@ -33,7 +33,7 @@ doctest_discover_tests(ethos_tests)
 # runs them: `ethos test`, from the project folder.
 add_test(NAME "scenarios: expectations and golden outputs of the shipped scenarios and Table 1"
          COMMAND ethos test scenarios --golden-dir tests/golden
-         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The public API (include/ethos/) as an embedder uses it: only the installed headers, linked to
 # ethos_api. Reference traces are read from ../shared/reference/medication (skipped when absent).
@@ -46,8 +46,17 @@ add_executable(ethos_api_tests
   api/threads_test.cpp
   api/moves_test.cpp
   api/scenarios_test.cpp)
-target_link_libraries(ethos_api_tests PRIVATE ethos_api doctest::doctest)
+target_link_libraries(ethos_api_tests PRIVATE ethos::engine doctest::doctest)
+target_include_directories(ethos_api_tests PRIVATE ${PROJECT_SOURCE_DIR})   # for tests/support/ only
 target_compile_definitions(ethos_api_tests PRIVATE
-  ETHOS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  ETHOS_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/../shared/reference/medication")
+  ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ETHOS_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference/medication")
 doctest_discover_tests(ethos_api_tests)
+
+if(ETHOS_BUILD_EXAMPLES)
+  # What docs/api.md shows an embedder, built and run here so that the page cannot go stale.
+  add_test(NAME "examples: the embedding example decides the paper's case 1 at step 19 and explains"
+           COMMAND embed ${PROJECT_SOURCE_DIR}/policies/facility.policy)
+  set_tests_properties("examples: the embedding example decides the paper's case 1 at step 19 and explains" PROPERTIES PASS_REGULAR_EXPRESSION
+    "^snooze: The action snooze breaks no rule\\. Experts consider this action undesirable in this context \\(cases 19, 22, 20\\), but it does not reduce wellbeing by a considerable amount and its outcome is within the accepted risk level, so the PSRB system does not restrict it and the action remains acceptable\\.\n$")
+endif()

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/checker/program.hpp"
+#include "grammar/suggest.hpp"
 
 namespace ethos::check {
 
@@ -114,7 +115,6 @@ public:
     // The type of a symbol used as a value, checking its body first when needed.
     TypeId value_type(std::uint32_t index, Range use, Context& cx);
     std::string type_name(TypeId t) const { return p_.type_name(t); }
-    std::string did_you_mean(const std::string& name, const std::vector<std::string>& candidates) const;
     std::vector<std::string> visible_names(std::uint32_t module) const;
     void check_range_literal(const ast::Type& t, const ast::Expr& value, std::uint32_t module, const char* what);
     const TypeTable& types() const { return types_; }
@@ -131,8 +131,6 @@ public:
     std::uint32_t symbol_of(const ast::Decl& d) const { return symbol_of_decl_.at(&d); }
 };
 
-// Edit distance, for "did you mean" hints.
-std::size_t edit_distance(const std::string& a, const std::string& b);
 // "an input", "a definition", "a knowledge base".
 std::string with_article(SymbolKind kind);
 std::string with_article(std::string_view word);  // "a record", "an int"

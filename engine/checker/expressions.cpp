@@ -164,7 +164,7 @@ private:
         std::vector<std::string> names = c_.visible_names(cx_.module);
         for (const Local& l : c_.locals()) names.push_back(l.name);
         if (cx_.candidate) names.push_back("candidate");
-        return c_.did_you_mean(n, names);
+        return did_you_mean(n, names);
     }
 
     // Params, the current agent's variables and agents, in the scenario half.
@@ -368,7 +368,7 @@ private:
             for (const auto& m : info.members) names.push_back(m.name);
             if (std::find(names.begin(), names.end(), p.path[1].text) == names.end()) {
                 error("E0375", p.path[1].range, fmt::format("`{}` has no member `{}`", info.name, p.path[1].text),
-                      c_.did_you_mean(p.path[1].text, names));
+                      did_you_mean(p.path[1].text, names));
                 return;
             }
             const auto member = static_cast<std::uint32_t>(std::find(names.begin(), names.end(), p.path[1].text) - names.begin());
@@ -384,7 +384,7 @@ private:
                 std::vector<std::string> names;
                 for (const Symbol& s : c_.out().symbols)
                     if (s.kind == SymbolKind::behaviour) names.push_back(s.name);
-                error("E0345", p.range, fmt::format("`{}` is not a behaviour", p.path[0].text), c_.did_you_mean(p.path[0].text, names));
+                error("E0345", p.range, fmt::format("`{}` is not a behaviour", p.path[0].text), did_you_mean(p.path[0].text, names));
                 return;
             }
             ++c_.sym(*it).uses;
@@ -429,15 +429,15 @@ private:
                 if (fname == f) return wrap(ftype);
                 names.push_back(fname);
             }
-            error("E0376", e.name.range, fmt::format("record `{}` has no field `{}`", r.name, f), c_.did_you_mean(f, names));
+            error("E0376", e.name.range, fmt::format("record `{}` has no field `{}`", r.name, f), did_you_mean(f, names));
             return t_.error();
         }
         if (info.kind == TypeKind::bin) {
             if (f == "index") return wrap(t_.integer());
             if (one_of(f, {"lo", "hi", "mid", "mass"})) return wrap(t_.number());
             error("E0376", e.name.range, fmt::format("a bin has no field `{}`", f),
-                  c_.did_you_mean(f, {"index", "lo", "hi", "mid", "mass"}).empty() ? "its fields are index, lo, hi, mid and mass"
-                                                                                  : c_.did_you_mean(f, {"index", "lo", "hi", "mid", "mass"}));
+                  did_you_mean(f, {"index", "lo", "hi", "mid", "mass"}).empty() ? "its fields are index, lo, hi, mid and mass"
+                                                                                  : did_you_mean(f, {"index", "lo", "hi", "mid", "mass"}));
             return t_.error();
         }
         if (info.kind == TypeKind::agent) {
@@ -450,7 +450,7 @@ private:
                 }
                 names.push_back(a.vars[i].name);
             }
-            error("E0376", e.name.range, fmt::format("agent `{}` has no variable `{}`", a.name, f), c_.did_you_mean(f, names));
+            error("E0376", e.name.range, fmt::format("agent `{}` has no variable `{}`", a.name, f), did_you_mean(f, names));
             return t_.error();
         }
         error("E0377", e.name.range, fmt::format("{} has no fields", name_of(bt)));
@@ -468,7 +468,7 @@ private:
             }
             names.push_back(info.members[i].name);
         }
-        error("E0375", e.name.range, fmt::format("`{}` has no member `{}`", info.name, e.name.text), c_.did_you_mean(e.name.text, names));
+        error("E0375", e.name.range, fmt::format("`{}` has no member `{}`", info.name, e.name.text), did_you_mean(e.name.text, names));
         return t_.error();
     }
 
@@ -489,7 +489,7 @@ private:
             }
             names.push_back(f.name.text);
         }
-        error("E0343", e.name.range, fmt::format("there is no trait named `{}`", e.name.text), c_.did_you_mean(e.name.text, names));
+        error("E0343", e.name.range, fmt::format("there is no trait named `{}`", e.name.text), did_you_mean(e.name.text, names));
         return t_.error();
     }
 
@@ -570,8 +570,8 @@ private:
                     error("E0397", a.label->range,
                           std::string(noun) == "input" ? fmt::format("there is no blackboard input `{}`", a.label->text)
                                                        : fmt::format("`{}` has no {} `{}`", fname, noun, a.label->text),
-                          c_.did_you_mean(a.label->text, params).empty() ? fmt::format("its parameters are {}", fmt::join(params, ", "))
-                                                                        : c_.did_you_mean(a.label->text, params));
+                          did_you_mean(a.label->text, params).empty() ? fmt::format("its parameters are {}", fmt::join(params, ", "))
+                                                                        : did_you_mean(a.label->text, params));
                     sub(*a.value);
                     continue;
                 }
@@ -620,7 +620,7 @@ private:
         }
         error("E0402", callee.range,
               found.empty() ? fmt::format("unknown function `{}`", f) : fmt::format("`{}` is {}, not a function", f, with_article(c_.sym(found.front()).kind)),
-              c_.did_you_mean(f, names));
+              did_you_mean(f, names));
         for (const ast::Arg& a : e.args) sub(*a.value);
         return t_.error();
     }
@@ -695,7 +695,7 @@ private:
             const ast::Expr& mode = *args[2].value;
             if (mode.kind != ast::ExprKind::name ||
                 std::find(rounding_modes().begin(), rounding_modes().end(), mode.name.text) == rounding_modes().end()) {
-                const std::string help = mode.kind == ast::ExprKind::name ? c_.did_you_mean(mode.name.text, rounding_modes()) : "";
+                const std::string help = mode.kind == ast::ExprKind::name ? did_you_mean(mode.name.text, rounding_modes()) : "";
                 error("E0404", mode.range, "expected a rounding mode",
                       help.empty() ? fmt::format("the modes are {}", fmt::join(rounding_modes(), ", ")) : help);
             }
@@ -899,7 +899,7 @@ private:
             error("E0458", arg.range,
                   found.empty() ? fmt::format("unknown catalogue `{}`", n->text)
                                 : fmt::format("`{}` is {}, not a catalogue", n->text, with_article(c_.sym(found[0]).kind)),
-                  c_.did_you_mean(n->text, names));
+                  did_you_mean(n->text, names));
             return result;
         }
         const std::vector<std::uint32_t> visible = catalogues_in(cx_.module);

@@ -97,6 +97,25 @@ private:
         return ec ? p.lexically_normal() : c;
     }
 
+    bool exists(const fs::path& path) const {
+        if (options_.files)
+            for (const auto& [name, text] : *options_.files)
+                if (fs::path(name).lexically_normal() == path.lexically_normal()) return true;
+        std::error_code ec;
+        return fs::exists(path, ec);
+    }
+
+    // A relative path names a file beside the importing one or, when there is none, the first
+    // one along the import search path (a project's folders, then the shipped share/ethos).
+    // When it is found nowhere, the file beside the importer is the one reported missing.
+    fs::path locate(std::uint32_t from, const fs::path& relative) const {
+        const fs::path beside = base_dir(from) / relative;
+        if (relative.is_absolute() || exists(beside)) return beside;
+        for (const fs::path& dir : options_.import_path)
+            if (exists(dir / relative)) return dir / relative;
+        return beside;
+    }
+
     std::optional<std::uint32_t> find(const fs::path& id) const {
         for (std::uint32_t i = 0; i < program_.modules.size(); ++i)
             if (program_.modules[i].path == id) return i;
@@ -133,7 +152,7 @@ private:
     }
 
     std::optional<std::uint32_t> resolve(std::uint32_t from, const fs::path& target, Range where, bool stdlib,
-                                         const char* what) {
+                                         const char* what, bool searched) {
         const fs::path id = identity(target);
         if (id == program_.modules[from].path) {
             diags_.error("E0203", where, fmt::format("this {} names the file it is in", what));
@@ -159,7 +178,12 @@ private:
         std::string why;
         auto text = read(target, why, true);
         if (!text) {
-            diags_.error("E0201", where, fmt::format("cannot read `{}`: {}", target.lexically_normal().string(), why));
+            auto& d = diags_.error("E0201", where, fmt::format("cannot read `{}`: {}", target.lexically_normal().string(), why));
+            if (searched && !options_.import_path.empty() && why == "no such file") {
+                std::vector<std::string> dirs;
+                for (const fs::path& dir : options_.import_path) dirs.push_back(dir.string());
+                d.help = fmt::format("it is not along the import path either: {}", fmt::join(dirs, ", "));
+            }
             return std::nullopt;
         }
         if (bytes_ + text->size() > max_program_bytes) {
@@ -218,15 +242,15 @@ private:
                 return;
             }
         } else {
-            target = base_dir(from) / d.import_path;
+            target = locate(from, d.import_path);
         }
-        if (auto m = resolve(from, target, where, stdlib, "import"))
+        if (auto m = resolve(from, target, where, stdlib, "import", !stdlib && !fs::path(d.import_path).is_absolute()))
             program_.modules[from].imports.push_back({*m, &d});
     }
 
     void link_policy(std::uint32_t from, const ast::ScenarioItem& item) {
-        const fs::path target = options_.policy_override ? *options_.policy_override : base_dir(from) / item.text;
-        if (auto m = resolve(from, target, item.name.range, false, "policy"))
+        const fs::path target = options_.policy_override ? *options_.policy_override : locate(from, item.text);
+        if (auto m = resolve(from, target, item.name.range, false, "policy", !options_.policy_override))
             program_.modules[from].policies[&item] = *m;
     }
 };

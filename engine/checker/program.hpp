@@ -45,6 +45,8 @@ struct LoadOptions {
     const std::vector<std::pair<std::string, std::string>>* files = nullptr;
     // Every scenario's `policy "…"` is replaced by this file (`ethos run --policy`).
     std::optional<std::filesystem::path> policy_override = std::nullopt;
+    // Folders searched, in order, for an import or a `policy "…"` that is not beside its file.
+    std::vector<std::filesystem::path> import_path = {};
 };
 
 // Reads, parses and links the root file and everything it imports. Problems go to `diags`; the

@@ -97,7 +97,7 @@ private:
                              param   ? fmt::format("`{}` is a param and cannot be changed while the scenario runs", root)
                              : other ? fmt::format("agent `{}` can only be read here; an agent changes only its own variables", root)
                                      : fmt::format("`{}` is not a variable of agent `{}`", root, agent.name),
-                             param || other ? std::string() : c_.did_you_mean(root, names));
+                             param || other ? std::string() : did_you_mean(root, names));
             c_.expr(*s.value, cx_);
             return;
         }
@@ -121,7 +121,7 @@ private:
                 std::vector<std::string> names;
                 for (const auto& [n, t] : r.fields) names.push_back(n);
                 c_.diags().error("E0376", s.place[i].range, fmt::format("record `{}` has no field `{}`", r.name, s.place[i].text),
-                                 c_.did_you_mean(s.place[i].text, names));
+                                 did_you_mean(s.place[i].text, names));
                 c_.expr(*s.value, cx_);
                 return;
             }

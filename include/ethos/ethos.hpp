@@ -45,6 +45,9 @@ struct LoadOptions {
     // A folder whose .policy files replace the standard library built into ethos (`std.psrb` is
     // psrb.policy there).
     std::optional<std::filesystem::path> stdlib;
+    // Folders searched in order for an import that is not beside the importing file (a project's
+    // import path, docs/projects.md).
+    std::vector<std::filesystem::path> import_path;
     Retrieval retrieval = Retrieval::kd_tree;
     // A case base that cannot be read is a load problem (its text names file:line:col). When
     // false, the policy loads and every decision comes from the rules alone, saying why

@@ -26,6 +26,7 @@ struct ScenarioOptions {
     std::optional<std::filesystem::path> policy;      // replaces every scenario's `policy "…"`
     std::optional<std::filesystem::path> case_base;   // replaces the policy's case file
     std::optional<std::filesystem::path> stdlib;      // replaces the built-in standard library
+    std::vector<std::filesystem::path> import_path;   // searched for imports and policies not beside their file
     // A file that declares no scenario and no table (a world, a catalogue) loads without a
     // governor; has_governor() tells.
     bool allow_idle = false;

@@ -1,0 +1,225 @@
+// ethos.toml: a project's manifest (docs/projects.md). TOML is read by toml++, built without
+// exceptions so that a parse error is a value here, at the third-party edge.
+#define TOML_EXCEPTIONS 0
+#include <toml++/toml.h>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "api/pipeline.hpp"
+#include "ethos/project.hpp"
+#include "grammar/diagnostic.hpp"
+#include "grammar/suggest.hpp"
+
+namespace ethos {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t max_manifest_bytes = 64 * 1024;   // a manifest is a few lines
+
+// The byte offset of a toml++ line and column (1-based, columns in code points).
+std::uint32_t offset_of(std::string_view text, toml::source_position at) {
+    std::size_t offset = 0;
+    for (toml::source_index line = 1; line < at.line && offset < text.size(); ++line) {
+        const std::size_t eol = text.find('\n', offset);
+        if (eol == std::string_view::npos) return static_cast<std::uint32_t>(text.size());
+        offset = eol + 1;
+    }
+    for (toml::source_index column = 1; column < at.column && offset < text.size() && text[offset] != '\n'; ++column) {
+        ++offset;
+        while (offset < text.size() && (static_cast<unsigned char>(text[offset]) & 0xC0) == 0x80) ++offset;
+    }
+    return static_cast<std::uint32_t>(std::min(offset, text.size()));
+}
+
+class ManifestReader {
+    enum class Kind { file, entry, folder };   // a file; a file or a folder; a folder
+
+public:
+    ManifestReader(SourceSet& sources, std::uint32_t file, Diagnostics& diags)
+        : sources_(sources), file_(file), diags_(diags) {}
+
+    Range range(const toml::source_region& where) const {
+        const std::string_view text = sources_.file(file_).text();
+        const std::uint32_t begin = offset_of(text, where.begin);
+        std::uint32_t end = where.end ? offset_of(text, where.end) : begin;
+        if (end <= begin) end = std::min<std::uint32_t>(begin + 1, static_cast<std::uint32_t>(text.size()));
+        return Range{file_, begin, end};
+    }
+
+    void read(const toml::table& table, const fs::path& root, Project& out) {
+        static const std::vector<std::string> keys = {"name", "policy", "scenarios", "table", "golden", "import_path"};
+        for (auto&& [key, node] : table) {
+            const std::string name(key.str());
+            const Range where = range(key.source());
+            if (name == "name") {
+                if (auto text = string(node, name)) out.name = *text;
+            } else if (name == "policy") {
+                out.policy = file(node, name, root);
+            } else if (name == "table") {
+                out.table = file(node, name, root);
+            } else if (name == "golden") {
+                out.golden = golden(node, root);
+            } else if (name == "scenarios") {
+                for (const auto& [path, at] : strings(node, name))
+                    if (auto p = existing(path, at, root, Kind::entry)) out.scenarios.push_back(*p);
+            } else if (name == "import_path") {
+                for (const auto& [path, at] : strings(node, name))
+                    if (auto p = existing(path, at, root, Kind::folder)) out.import_path.push_back(*p);
+            } else {
+                diags_.error("E0801", where, fmt::format("unknown key `{}` in the project file", name),
+                             [&] {
+                                 std::string hint = did_you_mean(name, keys);
+                                 return hint.empty() ? fmt::format("the keys are {}", fmt::format("`{}`", fmt::join(keys, "`, `"))) : hint;
+                             }());
+            }
+        }
+    }
+
+private:
+    SourceSet& sources_;
+    std::uint32_t file_;
+    Diagnostics& diags_;
+
+    std::optional<std::string> string(const toml::node& node, const std::string& key) {
+        if (const auto* s = node.as_string()) return s->get();
+        diags_.error("E0802", range(node.source()), fmt::format("`{}` must be a string", key));
+        return std::nullopt;
+    }
+
+    // A string or an array of strings, each with its place.
+    std::vector<std::pair<std::string, Range>> strings(const toml::node& node, const std::string& key) {
+        std::vector<std::pair<std::string, Range>> out;
+        if (const auto* s = node.as_string()) {
+            out.emplace_back(s->get(), range(node.source()));
+            return out;
+        }
+        const auto* array = node.as_array();
+        if (!array) {
+            diags_.error("E0802", range(node.source()), fmt::format("`{}` must be an array of strings", key));
+            return out;
+        }
+        for (const toml::node& item : *array) {
+            if (const auto* s = item.as_string()) out.emplace_back(s->get(), range(item.source()));
+            else diags_.error("E0802", range(item.source()), fmt::format("every item of `{}` must be a string", key));
+        }
+        return out;
+    }
+
+    static fs::path resolved(const std::string& path, const fs::path& root) {
+        return (root / fs::path(path)).lexically_normal();
+    }
+
+    std::optional<fs::path> existing(const std::string& path, Range at, const fs::path& root, Kind kind) {
+        const char* what = kind == Kind::folder ? "folder" : kind == Kind::file ? "file" : "scenario file or folder";
+        if (path.empty()) {
+            diags_.error("E0802", at, fmt::format("an empty path where a {} was expected", what));
+            return std::nullopt;
+        }
+        const fs::path p = resolved(path, root);
+        std::error_code ec;
+        if (!fs::exists(p, ec) || (kind == Kind::folder && !fs::is_directory(p, ec))) {
+            diags_.error("E0803", at, fmt::format("there is no {} `{}` in {}", what, path, root.string()),
+                         "paths in the project file are relative to the folder that holds it");
+            return std::nullopt;
+        }
+        return p;
+    }
+
+    std::optional<fs::path> file(const toml::node& node, const std::string& key, const fs::path& root) {
+        auto text = string(node, key);
+        if (!text) return std::nullopt;
+        const Range at = range(node.source());
+        auto p = existing(*text, at, root, Kind::file);
+        std::error_code ec;
+        if (p && fs::is_directory(*p, ec)) {
+            diags_.error("E0803", at, fmt::format("`{}` must name a file; `{}` is a folder", key, *text));
+            return std::nullopt;
+        }
+        return p;
+    }
+
+    // The one place the CLI writes by itself (`ethos test --update`): inside the project.
+    std::optional<fs::path> golden(const toml::node& node, const fs::path& root) {
+        auto text = string(node, "golden");
+        if (!text) return std::nullopt;
+        const Range at = range(node.source());
+        const fs::path p = resolved(*text, root);
+        const fs::path rel = p.lexically_relative(root);
+        if (text->empty() || rel.empty() || *rel.begin() == "..") {
+            diags_.error("E0804", at, fmt::format("the golden folder `{}` is outside the project", *text),
+                         "ethos writes golden files only inside the project: name a folder under the one that holds ethos.toml");
+            return std::nullopt;
+        }
+        return p;
+    }
+};
+
+}  // namespace
+
+std::optional<fs::path> Project::locate(const fs::path& start) {
+    std::error_code ec;
+    fs::path dir = fs::absolute(start, ec);
+    if (ec) return std::nullopt;
+    dir = dir.lexically_normal();
+    for (;;) {
+        const fs::path manifest = dir / file_name;
+        if (fs::is_regular_file(manifest, ec)) return manifest;
+        if (!dir.has_relative_path()) return std::nullopt;
+        dir = dir.parent_path();
+    }
+}
+
+bool Project::contains(const fs::path& path) const {
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
+    const fs::path base = fs::weakly_canonical(root, ec);
+    const fs::path rel = p.lexically_relative(base);
+    return !rel.empty() && *rel.begin() != "..";
+}
+
+Loaded<Project> Project::load(const fs::path& manifest) {
+    Loaded<Project> out;
+    const std::string shown = manifest.string();
+    std::error_code ec;
+    const auto size = fs::file_size(manifest, ec);
+    if (ec || size > max_manifest_bytes) {
+        out.problems.push_back(pipeline::compile_problem(
+            shown, ec ? "cannot read the project file" : fmt::format("the project file is {} bytes; the limit is {} bytes", size, max_manifest_bytes)));
+        return out;
+    }
+    std::ifstream in(manifest, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in) {
+        out.problems.push_back(pipeline::compile_problem(shown, "cannot read the project file"));
+        return out;
+    }
+
+    SourceSet sources;
+    Diagnostics diags;
+    const std::uint32_t file = sources.add(shown, text.str());
+    ManifestReader reader(sources, file, diags);
+    const std::string_view view = sources.file(file).text();
+    toml::parse_result parsed = toml::parse(view, shown);
+    Project project;
+    project.root = fs::absolute(manifest, ec).parent_path().lexically_normal();
+    if (!parsed) {
+        const toml::parse_error& error = parsed.error();
+        diags.error("E0800", reader.range(error.source()),
+                    fmt::format("the project file is not valid TOML: {}", error.description()));
+    } else {
+        reader.read(parsed.table(), project.root, project);
+    }
+    out.problems = pipeline::problems(diags, sources, &out.unlisted);
+    if (!diags.has_errors()) out.value = std::move(project);
+    return out;
+}
+
+}  // namespace ethos

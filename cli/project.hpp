@@ -1,0 +1,40 @@
+// The project a command works on (docs/projects.md): the one whose ethos.toml is in the current
+// directory or above it, else the shipped example installed beside the binary (share/ethos).
+// Its files are the defaults of a missing FILE, PATH or --golden-dir; its import path, then the
+// shipped share/ethos, is searched for imports that are not beside their file.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "cli/commands.hpp"
+#include "ethos/project.hpp"
+
+namespace ethos::cli {
+
+struct Projects {
+    std::optional<Project> here;       // the project that contains the current directory
+    std::optional<Project> shipped;    // share/ethos beside the binary, when installed
+    std::filesystem::path shipped_dir; // where the shipped example is looked for
+
+    const Project* active() const { return here ? &*here : shipped ? &*shipped : nullptr; }
+    // The import search path: the project's own, then the shipped share/ethos.
+    std::vector<std::filesystem::path> import_path() const;
+};
+
+// Finds both; on a project file with errors prints them and gives none (`exit` says why).
+std::optional<Projects> find_projects(const Common& common, int& exit);
+
+// What a command uses when it is given no FILE: the active project's file (`table` or `policy`),
+// shown relative to the current directory. Without one, says so on stderr and gives none.
+std::optional<std::string> default_file(const Projects& projects, const char* command, const char* key);
+
+// `test`'s defaults: the active project's `scenarios` and `golden`. `--update` never rewrites the
+// shipped example's golden files. Says what is missing on stderr and gives false.
+bool test_defaults(const Projects& projects, TestOptions& options);
+
+// A path as a person reads it: relative to the current directory when it lies inside it.
+std::string shown(const std::filesystem::path& path);
+
+}  // namespace ethos::cli
