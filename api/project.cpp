@@ -125,7 +125,7 @@ private:
         const fs::path p = resolved(path, root);
         std::error_code ec;
         if (!fs::exists(p, ec) || (kind == Kind::folder && !fs::is_directory(p, ec))) {
-            diags_.error("E0803", at, fmt::format("there is no {} `{}` in {}", what, path, root.string()),
+            diags_.error("E0803", at, fmt::format("there is no {} `{}` in the project", what, path),
                          "paths in the project file are relative to the folder that holds it");
             return std::nullopt;
         }

@@ -23,7 +23,7 @@ fs::path shipped_dir() {
 }
 
 std::optional<Project> load(const Common& common, const fs::path& manifest, int& exit) {
-    Loaded<Project> loaded = Project::load(manifest);
+    Loaded<Project> loaded = Project::load(shown(manifest));
     report(common, loaded);
     if (!loaded) exit = bad_input;
     return std::move(loaded.value);
@@ -33,8 +33,10 @@ std::optional<Project> load(const Common& common, const fs::path& manifest, int&
 
 std::vector<fs::path> Projects::import_path() const {
     std::vector<fs::path> out;
-    if (here) out = here->import_path;
-    if (shipped) out.push_back(shipped->root);
+    if (here)
+        for (const fs::path& dir : here->import_path) out.push_back(shown(dir));
+    std::error_code ec;
+    if (!shipped_dir.empty() && fs::is_directory(shipped_dir, ec)) out.push_back(shipped_dir);
     return out;
 }
 
@@ -47,7 +49,8 @@ std::optional<Projects> find_projects(const Common& common, int& exit) {
         out.here = load(common, *manifest, exit);
         if (!out.here) return std::nullopt;
     }
-    if (!out.shipped_dir.empty() && fs::is_regular_file(out.shipped_dir / Project::file_name, ec)) {
+    // The shipped example's own files are the defaults only outside any project.
+    if (!out.here && !out.shipped_dir.empty() && fs::is_regular_file(out.shipped_dir / Project::file_name, ec)) {
         out.shipped = load(common, out.shipped_dir / Project::file_name, exit);
         if (!out.shipped) return std::nullopt;
     }

@@ -15,8 +15,8 @@ namespace ethos::cli {
 
 struct Projects {
     std::optional<Project> here;       // the project that contains the current directory
-    std::optional<Project> shipped;    // share/ethos beside the binary, when installed
-    std::filesystem::path shipped_dir; // where the shipped example is looked for
+    std::optional<Project> shipped;    // share/ethos beside the binary, when installed, outside any project
+    std::filesystem::path shipped_dir; // where the shipped example is looked for (share/ethos)
 
     const Project* active() const { return here ? &*here : shipped ? &*shipped : nullptr; }
     // The import search path: the project's own, then the shipped share/ethos.

@@ -6,14 +6,14 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "ETHOS_FUZZ needs clang (libFuzzer): CC=clang-14 CXX=clang++-14 cmake -DETHOS_FUZZ=ON …")
 endif()
 
-# The libraries (the engine and the facade over it, ethos_api) get coverage instrumentation and
+# The layers of libethos.a (the engine and the facade over it) get coverage instrumentation and
 # the sanitizers; whatever links them (the fuzz targets, and the ethos binary and the benchmark
 # if they are built here) links the sanitizers.
 set(ethos_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-foreach(lib ethos_grammar ethos_engine ethos_render ethos_api)
-  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${ethos_fuzz_sanitizers})
-  target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
+foreach(layer ethos_grammar ethos_engine ethos_render ethos_api)
+  target_compile_options(${layer} PRIVATE -fsanitize=fuzzer-no-link ${ethos_fuzz_sanitizers})
 endforeach()
+target_link_options(ethos_library INTERFACE -fsanitize=address,undefined)
 
 set(ethos_fuzz_targets)
 foreach(name parser check format cases decide scenario)

@@ -30,9 +30,9 @@ add_dependencies(ethos_tests ethos)
 doctest_discover_tests(ethos_tests)
 
 # The shipped scenarios and Table 1 against their golden outputs (tests/golden), exactly as a user
-# runs them: `ethos test`, from the project folder.
+# runs them: `ethos test` with no argument, in the project of ethos.toml.
 add_test(NAME "scenarios: expectations and golden outputs of the shipped scenarios and Table 1"
-         COMMAND ethos test scenarios --golden-dir tests/golden
+         COMMAND ethos test
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The public API (include/ethos/) as an embedder uses it: only the installed headers, linked to
@@ -45,7 +45,8 @@ add_executable(ethos_api_tests
   api/equivalence_test.cpp
   api/threads_test.cpp
   api/moves_test.cpp
-  api/scenarios_test.cpp)
+  api/scenarios_test.cpp
+  api/project_test.cpp)
 target_link_libraries(ethos_api_tests PRIVATE ethos::engine doctest::doctest)
 target_include_directories(ethos_api_tests PRIVATE ${PROJECT_SOURCE_DIR})   # for tests/support/ only
 target_compile_definitions(ethos_api_tests PRIVATE
@@ -59,4 +60,11 @@ if(ETHOS_BUILD_EXAMPLES)
            COMMAND embed ${PROJECT_SOURCE_DIR}/policies/facility.policy)
   set_tests_properties("examples: the embedding example decides the paper's case 1 at step 19 and explains" PROPERTIES PASS_REGULAR_EXPRESSION
     "^snooze: The action snooze breaks no rule\\. Experts consider this action undesirable in this context \\(cases 19, 22, 20\\), but it does not reduce wellbeing by a considerable amount and its outcome is within the accepted risk level, so the PSRB system does not restrict it and the action remains acceptable\\.\n$")
+endif()
+
+# The installed tree as a user meets it (tests/install/installed.sh). A sanitized library cannot
+# be linked by a plain build of the example, so this runs in the ordinary build only.
+if(ETHOS_SANITIZE STREQUAL "OFF" AND NOT ETHOS_FUZZ)
+  add_test(NAME "install: find_package and pkg-config builds of the example, a relocatable CLI that opens nothing of the tree"
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/installed.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 endif()

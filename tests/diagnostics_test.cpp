@@ -4,6 +4,8 @@
 // `tools/update-goldens`.
 #include <doctest/doctest.h>
 
+#include <unistd.h>
+
 #include "golden.hpp"
 
 namespace ethos::test {
@@ -45,6 +47,27 @@ TEST_CASE("decide: decisions and bad blackboards give their golden output and ex
 
 TEST_CASE("run, table and test: scenario runs, faults and bad flags give their golden output and exit code") {
     check_goldens(source_dir() / "tests" / "run", {".args"}, "args", 30);
+}
+
+TEST_CASE("projects: bad project files, missing defaults and the import path give their golden output and exit code") {
+    check_goldens(source_dir() / "tests" / "projects", {".args"}, "args", 8);
+}
+
+TEST_CASE("projects: outside any project, with no shipped example beside the binary, a command without FILE says where it looked") {
+    // The build tree's binary has no share/ethos beside it; a fresh folder under /tmp has no project.
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ethos-no-project-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    for (const char* command : {"table", "tune", "lint", "sweep --step 5", "test"}) {
+        const Run run = run_ethos(dir, command);
+        INFO(command, ": ", run.output);
+        CHECK(run.exit_code == 2);
+        const std::string what = std::string(command) == "test" ? "PATH" : "FILE";
+        const std::string name = std::string(command).substr(0, std::string(command).find(' '));
+        CHECK(run.output.starts_with("ethos " + name + ": error: no " + what + " given, and no project here: there is no ethos.toml in " + dir.string() +
+                                     " or a folder above it, and no shipped example at "));
+        CHECK(run.output.ends_with("help: give the " + what + ", or run in a project (docs/projects.md)\n"));
+    }
+    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("diagnostics: --error-format json gives the same diagnostics as data") {

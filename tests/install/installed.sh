@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# The installed ethos as a user meets it: `cmake --install` into a temporary prefix, which is then
+# moved (an installed tree is relocatable); the embedding example built against it with only
+# find_package(ethos), and again with only pkg-config; the installed CLI run in folders outside
+# the source tree, traced with strace to show that it opens no path of the source or build tree;
+# and `strings` on the installed binary and library, which must hold no such path either.
+#
+#   tests/install/installed.sh SOURCE_DIR BUILD_DIR
+set -euo pipefail
+source_dir=$(cd "$1" && pwd -P)
+build_dir=$(cd "$2" && pwd -P)
+work=$(mktemp -d /tmp/ethos-install.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+step() { echo "-- $*"; }
+
+expected_decision="snooze: The action snooze breaks no rule. Experts consider this action undesirable in this context (cases 19, 22, 20), but it does not reduce wellbeing by a considerable amount and its outcome is within the accepted risk level, so the PSRB system does not restrict it and the action remains acceptable."
+
+step "install into a prefix, then move the prefix"
+cmake --install "$build_dir" --prefix "$work/staged" > "$work/install.log"
+mv "$work/staged" "$work/prefix"
+prefix="$work/prefix"
+for f in bin/ethos include/ethos/ethos.hpp include/ethos/project.hpp share/ethos/ethos.toml \
+         share/ethos/policies/facility.policy share/ethos/policies/cases/medication.csv \
+         share/ethos/scenarios/table1.scenario share/ethos/stdlib/psrb.policy share/ethos/tests/golden/table1.txt; do
+  [ -e "$prefix/$f" ] || fail "the install has no $f"
+done
+libdir=$(dirname "$(find "$prefix" -name libethos.a | head -n 1)")
+[ -f "$libdir/libethos.a" ] || fail "the install has no libethos.a"
+[ -f "$libdir/cmake/ethos/ethosConfig.cmake" ] || fail "the install has no ethosConfig.cmake"
+[ -f "$libdir/cmake/ethos/ethosConfigVersion.cmake" ] || fail "the install has no ethosConfigVersion.cmake"
+[ -f "$libdir/pkgconfig/ethos.pc" ] || fail "the install has no ethos.pc"
+
+step "no path of the source or build tree in the installed binary and library"
+for f in "$prefix/bin/ethos" "$libdir/libethos.a"; do
+  if strings "$f" | grep -F -e "$source_dir" -e "$build_dir" > "$work/paths"; then
+    head -n 5 "$work/paths" >&2
+    fail "$(basename "$f") holds paths of the tree it was built in"
+  fi
+done
+
+step "examples/embed built with find_package(ethos) against the moved prefix"
+cp -r "$source_dir/examples/embed" "$work/embed-src"
+cmake -S "$work/embed-src" -B "$work/embed-build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_PREFIX_PATH="$prefix" > "$work/embed-configure.log" || { cat "$work/embed-configure.log" >&2; fail "configure"; }
+cmake --build "$work/embed-build" > "$work/embed-build.log" || { cat "$work/embed-build.log" >&2; fail "build"; }
+actual=$("$work/embed-build/embed" "$prefix/share/ethos/policies/facility.policy")
+[ "$actual" = "$expected_decision" ] || fail "the example printed: $actual"
+
+step "the same program built with pkg-config only"
+flags=$(PKG_CONFIG_PATH="$libdir/pkgconfig" pkg-config --cflags --libs ethos)
+# shellcheck disable=SC2086
+c++ -std=c++20 -O1 -o "$work/embed-pc" "$work/embed-src/embed.cpp" $flags
+actual=$("$work/embed-pc" "$prefix/share/ethos/policies/facility.policy")
+[ "$actual" = "$expected_decision" ] || fail "the pkg-config build printed: $actual"
+
+ethos="$prefix/bin/ethos"
+traced() {   # traced LOG CMD...: runs CMD under strace; fails if it opened a path of the tree
+  local log=$1; shift
+  strace -f -qq -o "$log" -e trace=%file "$@"
+  if grep -F -e "$source_dir" -e "$build_dir" "$log" > "$work/opened"; then
+    head -n 5 "$work/opened" >&2
+    fail "\`$*\` opened paths of the source or build tree"
+  fi
+}
+
+step "ethos table outside any project: the shipped example, Table 1"
+mkdir "$work/elsewhere"
+cd "$work/elsewhere"
+traced "$work/table.strace" "$ethos" table > "$work/table.txt"
+diff -u "$source_dir/tests/golden/table1.txt" "$work/table.txt" || fail "ethos table printed another Table 1"
+
+step "ethos test --update refuses to rewrite the shipped example"
+if "$ethos" test --update > /dev/null 2> "$work/update.err"; then fail "ethos test --update wrote into the install"; fi
+grep -q "would rewrite the golden files of the shipped example" "$work/update.err" || { cat "$work/update.err" >&2; fail "no reason given"; }
+
+step "ethos test in a copied project tests the copy, and only the copy"
+cp -r "$prefix/share/ethos" "$work/copy"
+cd "$work/copy/scenarios"
+traced "$work/test.strace" "$ethos" test > "$work/test.txt" || { cat "$work/test.txt" >&2; fail "ethos test failed in a faithful copy"; }
+grep -q "passed, 0 failed" "$work/test.txt" || fail "ethos test: $(tail -n 1 "$work/test.txt")"
+grep -F "$work/copy" "$work/test.strace" > /dev/null || fail "ethos test did not read the copy"
+# It may look at its own binary and at whether share/ethos exists (the import path's last folder).
+if grep -F "$prefix/" "$work/test.strace" | grep -v -e "$prefix/bin/ethos\"" -e "$prefix/share/ethos\"" > "$work/opened"; then
+  head -n 5 "$work/opened" >&2
+  fail "ethos test in the copy read the installed files"
+fi
+sed -i 's/expect behaviour_id() == 2;/expect behaviour_id() == 5;/' "$work/copy/scenarios/case1.scenario"
+if "$ethos" test > "$work/broken.txt"; then fail "ethos test passed a copy with a broken expectation"; fi
+grep -q "^FAIL case1" "$work/broken.txt" || { cat "$work/broken.txt" >&2; fail "the broken expectation was not reported"; }
+
+step "a facility's policy imports the shipped medication domain by name"
+mkdir -p "$work/facility"
+cat > "$work/facility/ethos.toml" <<'EOF'
+name = "st-anne"
+policy = "st-anne.policy"
+EOF
+cat > "$work/facility/st-anne.policy" <<'EOF'
+import "policies/medication/domain.policy";
+EOF
+cd "$work/facility"
+traced "$work/check.strace" "$ethos" check st-anne.policy > "$work/check.txt" 2>&1 || { cat "$work/check.txt" >&2; fail "the import along the search path"; }
+grep -F "$prefix/share/ethos/policies/medication/domain.policy" "$work/check.strace" > /dev/null || fail "the domain was not read from share/ethos"
+echo "ok"
