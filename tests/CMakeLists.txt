@@ -20,6 +20,7 @@ add_executable(ethos_tests
   golden.cpp
   faults_test.cpp
   limits_test.cpp
+  docs_test.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_internals doctest::doctest)
