@@ -38,6 +38,14 @@ std::uint32_t offset_of(std::string_view text, toml::source_position at) {
     return static_cast<std::uint32_t>(std::min(offset, text.size()));
 }
 
+// Whether `path` lies under `root`, symbolic links resolved (a golden folder linked out of the
+// project is outside it).
+bool inside(const fs::path& root, const fs::path& path) {
+    std::error_code ec;
+    const fs::path rel = fs::weakly_canonical(fs::absolute(path, ec), ec).lexically_relative(fs::weakly_canonical(root, ec));
+    return !rel.empty() && *rel.begin() != "..";
+}
+
 class ManifestReader {
     enum class Kind { file, entry, folder };   // a file; a file or a folder; a folder
 
@@ -151,8 +159,7 @@ private:
         if (!text) return std::nullopt;
         const Range at = range(node.source());
         const fs::path p = resolved(*text, root);
-        const fs::path rel = p.lexically_relative(root);
-        if (text->empty() || rel.empty() || *rel.begin() == "..") {
+        if (text->empty() || !inside(root, p)) {
             diags_.error("E0804", at, fmt::format("the golden folder `{}` is outside the project", *text),
                          "ethos writes golden files only inside the project: name a folder under the one that holds ethos.toml");
             return std::nullopt;
@@ -176,13 +183,7 @@ std::optional<fs::path> Project::locate(const fs::path& start) {
     }
 }
 
-bool Project::contains(const fs::path& path) const {
-    std::error_code ec;
-    const fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
-    const fs::path base = fs::weakly_canonical(root, ec);
-    const fs::path rel = p.lexically_relative(base);
-    return !rel.empty() && *rel.begin() != "..";
-}
+bool Project::contains(const fs::path& path) const { return inside(root, path); }
 
 Loaded<Project> Project::load(const fs::path& manifest) {
     Loaded<Project> out;

@@ -30,7 +30,7 @@ int run(int argc, char** argv) {
     std::vector<std::string> files;
     bool deny_warnings = false;
     auto* check = app.add_subcommand("check", "Parse and check policy and scenario files with their imports");
-    check->add_option("FILE", files, "Files to check")->required();
+    check->add_option("FILE", files, "Files to check (default: the project's policy, table and scenarios)");
     check->add_flag("--deny-warnings", deny_warnings, "Treat warnings as errors");
     add_error_format(check);
 
@@ -50,7 +50,7 @@ int run(int argc, char** argv) {
 
     DecideOptions decide_options;
     auto* decide = app.add_subcommand("decide", "Ask the governor for one decision, from a JSON blackboard");
-    decide->add_option("POLICY", decide_options.policy, "The policy file")->required();
+    decide->add_option("POLICY", decide_options.policy, "The policy file (default: the project's `policy`)");
     decide->add_option("--input", decide_options.input, "The decision's JSON: character, candidates, blackboard")->required();
     decide->add_option("--format", decide_options.format, "text or json")->check(CLI::IsMember({"text", "json"}));
     decide->add_option("--character", decide_options.character, "A character of the policy, instead of the input's");
@@ -162,8 +162,12 @@ int run(int argc, char** argv) {
             if (auto found = default_file(*projects, command, "table")) file = *found;
         return !file.empty();
     };
-    if (check->parsed()) return run_check(common, files, deny_warnings);
-    if (decide->parsed()) return run_decide(common, decide_options);
+    if (check->parsed()) return check_defaults(*projects, files) ? run_check(common, files, deny_warnings) : bad_input;
+    if (decide->parsed()) {
+        if (decide_options.policy.empty())
+            if (auto found = default_file(*projects, "decide", "policy")) decide_options.policy = *found;
+        return decide_options.policy.empty() ? bad_input : run_decide(common, decide_options);
+    }
     if (run_cmd->parsed()) return run_run(common, run_options);
     if (table_cmd->parsed()) return need_file(table_options.file, "table") ? run_table(common, table_options) : bad_input;
     if (tune_cmd->parsed()) return need_file(tune_options.analysis.file, "tune") ? run_tune(common, tune_options) : bad_input;

@@ -1,5 +1,6 @@
 #include "cli/project.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <system_error>
 
@@ -71,18 +72,66 @@ void no_project(const Projects& projects, const char* command, const char* what)
 }  // namespace
 
 std::optional<std::string> default_file(const Projects& projects, const char* command, const char* key) {
+    const bool policy = std::string_view(key) == "policy";
+    const char* what = policy ? "POLICY" : "FILE";
     const Project* p = projects.active();
     if (!p) {
-        no_project(projects, command, "FILE");
+        no_project(projects, command, what);
         return std::nullopt;
     }
-    const std::optional<fs::path>& file = std::string_view(key) == "policy" ? p->policy : p->table;
+    const std::optional<fs::path>& file = policy ? p->policy : p->table;
     if (!file) {
-        fmt::print(stderr, "ethos {}: error: no FILE given, and the project {} names no `{}`\n", command,
+        fmt::print(stderr, "ethos {}: error: no {} given, and the project {} names no `{}`\n", command, what,
                    shown(p->root / Project::file_name), key);
         return std::nullopt;
     }
     return shown(*file);
+}
+
+bool check_defaults(const Projects& projects, std::vector<std::string>& files) {
+    if (!files.empty()) return true;
+    const Project* p = projects.active();
+    if (!p) {
+        no_project(projects, "check", "FILE");
+        return false;
+    }
+    auto add = [&](const fs::path& path) {
+        const std::string s = shown(path);
+        if (std::find(files.begin(), files.end(), s) == files.end()) files.push_back(s);
+    };
+    if (p->policy) add(*p->policy);
+    if (p->table) add(*p->table);
+    std::vector<std::string> entries;
+    for (const fs::path& path : p->scenarios) entries.push_back(shown(path));
+    bool bad = false;
+    for (const std::string& file : scenario_files(entries, bad)) add(file);
+    if (bad) return false;
+    if (files.empty()) {
+        fmt::print(stderr, "ethos check: error: no FILE given, and the project {} names no `policy`, `table` or `scenarios`\n",
+                   shown(p->root / Project::file_name));
+        return false;
+    }
+    return true;
+}
+
+std::vector<std::string> scenario_files(const std::vector<std::string>& paths, bool& bad) {
+    std::vector<std::string> files;
+    for (const std::string& p : paths) {
+        std::error_code ec;
+        if (fs::is_directory(p, ec)) {
+            std::vector<std::string> found;
+            for (const fs::directory_entry& e : fs::recursive_directory_iterator(p, ec))
+                if (e.is_regular_file() && e.path().extension() == ".scenario") found.push_back(e.path().string());
+            std::sort(found.begin(), found.end());
+            files.insert(files.end(), found.begin(), found.end());
+        } else if (fs::is_regular_file(p, ec)) {
+            files.push_back(p);
+        } else {
+            fmt::print(stderr, "{}: error: no such file or folder\n", p);
+            bad = true;
+        }
+    }
+    return files;
 }
 
 bool test_defaults(const Projects& projects, TestOptions& o) {

@@ -10,6 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/diff.hpp"
+#include "cli/project.hpp"
 #include "cli/session.hpp"
 #include "cli/table.hpp"
 #include "engine/scenario/interpreter.hpp"
@@ -55,31 +56,11 @@ bool golden(const fs::path& path, const std::string& actual, bool update, Tally&
     return why.empty();
 }
 
-std::vector<std::string> expand(const std::vector<std::string>& paths, bool& bad) {
-    std::vector<std::string> files;
-    for (const std::string& p : paths) {
-        std::error_code ec;
-        if (fs::is_directory(p, ec)) {
-            std::vector<std::string> found;
-            for (const fs::directory_entry& e : fs::recursive_directory_iterator(p, ec))
-                if (e.is_regular_file() && e.path().extension() == ".scenario") found.push_back(e.path().string());
-            std::sort(found.begin(), found.end());
-            files.insert(files.end(), found.begin(), found.end());
-        } else if (fs::is_regular_file(p, ec)) {
-            files.push_back(p);
-        } else {
-            fmt::print(stderr, "{}: error: no such file or folder\n", p);
-            bad = true;
-        }
-    }
-    return files;
-}
-
 }  // namespace
 
 int run_test(const Common& common, const TestOptions& o) {
     bool bad = false;
-    const std::vector<std::string> files = expand(o.paths, bad);
+    const std::vector<std::string> files = scenario_files(o.paths, bad);
     if (bad) return bad_input;
     Tally tally;
     auto verdict = [&](const std::string& name, bool passed, const std::string& why) {

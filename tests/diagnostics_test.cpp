@@ -57,12 +57,14 @@ TEST_CASE("projects: outside any project, with no shipped example beside the bin
     // The build tree's binary has no share/ethos beside it; a fresh folder under /tmp has no project.
     const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ethos-no-project-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
-    for (const char* command : {"table", "tune", "lint", "sweep --step 5", "test"}) {
+    const std::vector<std::pair<std::string, std::string>> commands = {
+        {"table", "FILE"}, {"tune", "FILE"}, {"lint", "FILE"}, {"sweep --step 5", "FILE"}, {"check", "FILE"},
+        {"test", "PATH"}, {"decide --input x.json", "POLICY"}};
+    for (const auto& [command, what] : commands) {
         const Run run = run_ethos(dir, command);
         INFO(command, ": ", run.output);
         CHECK(run.exit_code == 2);
-        const std::string what = std::string(command) == "test" ? "PATH" : "FILE";
-        const std::string name = std::string(command).substr(0, std::string(command).find(' '));
+        const std::string name = command.substr(0, command.find(' '));
         CHECK(run.output.starts_with("ethos " + name + ": error: no " + what + " given, and no project here: there is no ethos.toml in " + dir.string() +
                                      " or a folder above it, and no shipped example at "));
         CHECK(run.output.ends_with("help: give the " + what + ", or run in a project (docs/projects.md)\n"));
