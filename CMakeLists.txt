@@ -13,21 +13,19 @@ endif()
 set(ETHOS_SANITIZE "OFF" CACHE STRING "Build with sanitizers: OFF, address (ON) or thread")
 set_property(CACHE ETHOS_SANITIZE PROPERTY STRINGS OFF ON address thread)
 option(ETHOS_BUILD_CLI "Build the ethos command line" ON)
-option(ETHOS_BUILD_TESTS "Build the test suite (needs the command line)" ON)
+include(CMakeDependentOption)
+# The tests run the command line: without it there are none.
+cmake_dependent_option(ETHOS_BUILD_TESTS "Build the test suite" ON "ETHOS_BUILD_CLI" OFF)
 option(ETHOS_BUILD_BENCHES "Build the benchmarks in bench/" ON)
 option(ETHOS_BUILD_EXAMPLES "Build the embedding example in examples/embed/" ON)
 # Developers and CI build with warnings as errors (.ci/run, docs/developing.md); a user's build
 # never fails on a warning that a newer compiler invents.
 option(ETHOS_WERROR "Treat compiler warnings as errors" OFF)
 option(ETHOS_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; see tools/fuzz)" OFF)
-if(ETHOS_BUILD_TESTS AND NOT ETHOS_BUILD_CLI)
-  message(FATAL_ERROR "ETHOS_BUILD_TESTS needs ETHOS_BUILD_CLI: the tests run the ethos command line")
-endif()
 
 find_package(pegtl 3.2.7 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
-find_package(CLI11 REQUIRED CONFIG)
 find_package(Boost REQUIRED)                 # header-only Boost.Math: the Gamma distribution
 find_package(nanoflann REQUIRED CONFIG)      # kd-trees for the knowledge base
 
