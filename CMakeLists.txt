@@ -5,19 +5,21 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
 # address (or ON): AddressSanitizer and UndefinedBehaviorSanitizer; thread: ThreadSanitizer.
 set(ETHOS_SANITIZE "OFF" CACHE STRING "Build with sanitizers: OFF, address (ON) or thread")
 set_property(CACHE ETHOS_SANITIZE PROPERTY STRINGS OFF ON address thread)
+# Inside another project (add_subdirectory) only the library and the CLI are built by default.
 option(ETHOS_BUILD_CLI "Build the ethos command line" ON)
 include(CMakeDependentOption)
 # The tests run the command line: without it there are none.
-cmake_dependent_option(ETHOS_BUILD_TESTS "Build the test suite" ON "ETHOS_BUILD_CLI" OFF)
-option(ETHOS_BUILD_BENCHES "Build the benchmarks in bench/" ON)
-option(ETHOS_BUILD_EXAMPLES "Build the embedding example in examples/embed/" ON)
+cmake_dependent_option(ETHOS_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL} "ETHOS_BUILD_CLI" OFF)
+option(ETHOS_BUILD_BENCHES "Build the benchmarks in bench/" ${PROJECT_IS_TOP_LEVEL})
+option(ETHOS_BUILD_EXAMPLES "Build the embedding example in examples/embed/" ${PROJECT_IS_TOP_LEVEL})
+option(ETHOS_INSTALL "Generate the install rules (cmake/install.cmake)" ${PROJECT_IS_TOP_LEVEL})
 # Developers and CI build with warnings as errors (.ci/run, docs/developing.md); a user's build
 # never fails on a warning that a newer compiler invents.
 option(ETHOS_WERROR "Treat compiler warnings as errors" OFF)
@@ -89,4 +91,6 @@ endif()
 if(ETHOS_BUILD_EXAMPLES)
   add_subdirectory(examples/embed)
 endif()
-include(cmake/install.cmake)
+if(ETHOS_INSTALL)
+  include(cmake/install.cmake)
+endif()
