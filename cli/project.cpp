@@ -1,0 +1,174 @@
+#include "cli/project.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <system_error>
+
+#include "cli/report.hpp"
+
+#ifndef ETHOS_DATA_FROM_BIN
+#define ETHOS_DATA_FROM_BIN "../share/ethos"
+#endif
+
+namespace ethos::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+// share/ethos, found from the binary's own place: an installed tree can move as a whole.
+fs::path shipped_dir() {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (ec) return {};
+    return (exe.parent_path() / ETHOS_DATA_FROM_BIN).lexically_normal();
+}
+
+std::optional<Project> load(const Common& common, const fs::path& manifest, int& exit) {
+    Loaded<Project> loaded = Project::load(shown(manifest));
+    report(common, loaded);
+    if (!loaded) exit = bad_input;
+    return std::move(loaded.value);
+}
+
+}  // namespace
+
+std::vector<fs::path> Projects::import_path() const {
+    std::vector<fs::path> out;
+    if (here)
+        for (const fs::path& dir : here->import_path) out.push_back(shown(dir));
+    std::error_code ec;
+    if (!shipped_dir.empty() && fs::is_directory(shipped_dir, ec)) out.push_back(shipped_dir);
+    return out;
+}
+
+std::optional<Projects> find_projects(const Common& common, int& exit) {
+    exit = ok;
+    Projects out;
+    out.shipped_dir = shipped_dir();
+    std::error_code ec;
+    if (auto manifest = Project::locate(fs::current_path(ec))) {
+        out.here = load(common, *manifest, exit);
+        if (!out.here) return std::nullopt;
+    }
+    // The shipped example's own files are the defaults only outside any project.
+    if (!out.here && !out.shipped_dir.empty() && fs::is_regular_file(out.shipped_dir / Project::file_name, ec)) {
+        out.shipped = load(common, out.shipped_dir / Project::file_name, exit);
+        if (!out.shipped) return std::nullopt;
+    }
+    return out;
+}
+
+namespace {
+
+void no_project(const Projects& projects, const char* command, const char* what) {
+    std::error_code ec;
+    fmt::print(stderr,
+               "ethos {}: error: no {} given, and no project here: there is no {} in {} or a folder above it, "
+               "and no shipped example at {}\n"
+               "help: give the {}, or run in a project (docs/projects.md)\n",
+               command, what, Project::file_name, fs::current_path(ec).string(), projects.shipped_dir.string(), what);
+}
+
+}  // namespace
+
+std::optional<std::string> default_file(const Projects& projects, const char* command, const char* key) {
+    const bool policy = std::string_view(key) == "policy";
+    const char* what = policy ? "POLICY" : "FILE";
+    const Project* p = projects.active();
+    if (!p) {
+        no_project(projects, command, what);
+        return std::nullopt;
+    }
+    const std::optional<fs::path>& file = policy ? p->policy : p->table;
+    if (!file) {
+        fmt::print(stderr, "ethos {}: error: no {} given, and the project {} names no `{}`\n", command, what,
+                   shown(p->root / Project::file_name), key);
+        return std::nullopt;
+    }
+    return shown(*file);
+}
+
+bool check_defaults(const Projects& projects, std::vector<std::string>& files) {
+    if (!files.empty()) return true;
+    const Project* p = projects.active();
+    if (!p) {
+        no_project(projects, "check", "FILE");
+        return false;
+    }
+    auto add = [&](const fs::path& path) {
+        const std::string s = shown(path);
+        if (std::find(files.begin(), files.end(), s) == files.end()) files.push_back(s);
+    };
+    if (p->policy) add(*p->policy);
+    if (p->table) add(*p->table);
+    std::vector<std::string> entries;
+    for (const fs::path& path : p->scenarios) entries.push_back(shown(path));
+    bool bad = false;
+    for (const std::string& file : scenario_files(entries, bad)) add(file);
+    if (bad) return false;
+    if (files.empty()) {
+        fmt::print(stderr, "ethos check: error: no FILE given, and the project {} names no `policy`, `table` or `scenarios`\n",
+                   shown(p->root / Project::file_name));
+        return false;
+    }
+    return true;
+}
+
+std::vector<std::string> scenario_files(const std::vector<std::string>& paths, bool& bad) {
+    std::vector<std::string> files;
+    for (const std::string& p : paths) {
+        std::error_code ec;
+        if (fs::is_directory(p, ec)) {
+            std::vector<std::string> found;
+            for (const fs::directory_entry& e : fs::recursive_directory_iterator(p, ec))
+                if (e.is_regular_file() && e.path().extension() == ".scenario") found.push_back(e.path().string());
+            std::sort(found.begin(), found.end());
+            files.insert(files.end(), found.begin(), found.end());
+        } else if (fs::is_regular_file(p, ec)) {
+            files.push_back(p);
+        } else {
+            fmt::print(stderr, "{}: error: no such file or folder\n", p);
+            bad = true;
+        }
+    }
+    return files;
+}
+
+bool test_defaults(const Projects& projects, TestOptions& o) {
+    const Project* p = projects.active();
+    if (o.paths.empty()) {
+        if (!p) {
+            no_project(projects, "test", "PATH");
+            return false;
+        }
+        if (p->scenarios.empty()) {
+            fmt::print(stderr, "ethos test: error: no PATH given, and the project {} names no `scenarios`\n", shown(p->root / Project::file_name));
+            return false;
+        }
+        for (const fs::path& path : p->scenarios) o.paths.push_back(shown(path));
+    }
+    if (!o.golden_dir.empty()) return true;
+    if (!p || !p->golden) {
+        if (!p) no_project(projects, "test", "--golden-dir");
+        else fmt::print(stderr, "ethos test: error: no --golden-dir given, and the project {} names no `golden`\n", shown(p->root / Project::file_name));
+        return false;
+    }
+    if (o.update && !projects.here) {
+        fmt::print(stderr,
+                   "ethos test: error: --update would rewrite the golden files of the shipped example in {}\n"
+                   "help: run it in your own project (docs/projects.md), or name the folder to write with --golden-dir\n",
+                   p->golden->string());
+        return false;
+    }
+    o.golden_dir = shown(*p->golden);
+    return true;
+}
+
+std::string shown(const fs::path& path) {
+    std::error_code ec;
+    const fs::path rel = path.lexically_relative(fs::current_path(ec));
+    if (ec || rel.empty() || *rel.begin() == "..") return path.string();
+    return rel.string();
+}
+
+}  // namespace ethos::cli
