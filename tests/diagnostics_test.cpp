@@ -60,7 +60,9 @@ TEST_CASE("projects: outside any project, with no shipped example beside the bin
     const std::vector<std::pair<std::string, std::string>> commands = {
         {"table", "FILE"}, {"tune", "FILE"}, {"lint", "FILE"}, {"sweep --step 5", "FILE"}, {"check", "FILE"},
         {"test", "PATH"}, {"decide --input x.json", "POLICY"}};
-    for (const auto& [command, what] : commands) {
+    for (const auto& entry : commands) {
+        const std::string& command = entry.first;   // not a structured binding: clang 14 cannot capture one in INFO
+        const std::string& what = entry.second;
         const Run run = run_ethos(dir, command);
         INFO(command, ": ", run.output);
         CHECK(run.exit_code == 2);
