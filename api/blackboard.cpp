@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "api/access.hpp"
+#include "engine/governor/request.hpp"
 
 namespace ethos {
 
@@ -105,6 +106,13 @@ Status place(BlackboardData& d, const Input& at, const std::function<Result<Valu
     return {};
 }
 
+// A number or integer inside the input's declared range, or why not.
+Result<Value> in_range(const InputType& t, Value v) {
+    const auto integer = v.kind == graph::Kind::integer ? std::optional<std::int64_t>(v.integer) : std::nullopt;
+    if (auto why = governor::outside(t, v.as_double(), integer)) return Error{*why};
+    return v;
+}
+
 Error expected(const InputType& t, const graph::GovernorProgram& p, std::string_view got) {
     std::string what = kind_text(t);
     if (t.kind == InputType::Kind::enumeration) what = fmt::format("a {}", p.enums[t.ref].name);
@@ -119,15 +127,15 @@ Status Blackboard::set(const Input& at, double value) {
     return place(*data_, at, [&](const InputType& t) -> Result<Value> {
         if (t.kind != InputType::Kind::number) return expected(t, p, fmt::format("the number {}", value));
         if (!std::isfinite(value)) return Error{"expected a finite number"};
-        return Value::of_number(value);
+        return in_range(t, Value::of_number(value));
     });
 }
 
 Status Blackboard::set(const Input& at, std::int64_t value) {
     const auto& p = data_->policy->program();
     return place(*data_, at, [&](const InputType& t) -> Result<Value> {
-        if (t.kind == InputType::Kind::integer) return Value::of_int(value);
-        if (t.kind == InputType::Kind::number) return Value::of_number(static_cast<double>(value));
+        if (t.kind == InputType::Kind::integer) return in_range(t, Value::of_int(value));
+        if (t.kind == InputType::Kind::number) return in_range(t, Value::of_number(static_cast<double>(value)));
         return expected(t, p, fmt::format("the integer {}", value));
     });
 }
@@ -193,15 +201,15 @@ Status Blackboard::set(const Input& at, std::span<const double> values) {
     return set_list(*data_, at, values, "numbers", [&](const InputType& e, double x) -> Result<Value> {
         if (e.kind != InputType::Kind::number) return expected(e, p, "a number");
         if (!std::isfinite(x)) return Error{"expected a finite number"};
-        return Value::of_number(x);
+        return in_range(e, Value::of_number(x));
     });
 }
 
 Status Blackboard::set(const Input& at, std::span<const std::int64_t> values) {
     const auto& p = data_->policy->program();
     return set_list(*data_, at, values, "integers", [&](const InputType& e, std::int64_t x) -> Result<Value> {
-        if (e.kind == InputType::Kind::integer) return Value::of_int(x);
-        if (e.kind == InputType::Kind::number) return Value::of_number(static_cast<double>(x));
+        if (e.kind == InputType::Kind::integer) return in_range(e, Value::of_int(x));
+        if (e.kind == InputType::Kind::number) return in_range(e, Value::of_number(static_cast<double>(x)));
         return expected(e, p, "an integer");
     });
 }

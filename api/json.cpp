@@ -32,6 +32,10 @@ Result<Request> parse_request(const Policy& policy, std::string_view text, std::
     return read_request(policy, json, character);
 }
 
+nlohmann::ordered_json request_schema(const Policy& policy) {
+    return governor::request_schema(detail::Access::data(policy)->program());
+}
+
 nlohmann::ordered_json to_json(const Decision& decision) {
     const governor::Decision& d = detail::Access::decision(decision);
     if (decision.empty()) return nullptr;

@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED CONFIG)
-add_executable(ethos main.cpp project.cpp check.cpp fmt.cpp dump.cpp decide.cpp session.cpp run.cpp table.cpp test.cpp diff.cpp analysis.cpp tune.cpp sweep.cpp lint.cpp)
+add_executable(ethos main.cpp project.cpp check.cpp fmt.cpp dump.cpp decide.cpp schema.cpp session.cpp run.cpp table.cpp test.cpp diff.cpp analysis.cpp tune.cpp sweep.cpp lint.cpp)
 target_link_libraries(ethos PRIVATE ethos_internals CLI11::CLI11)
 # The shipped example (share/ethos) is found from the binary's own place, never by an absolute path.
 file(RELATIVE_PATH ethos_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/ethos)

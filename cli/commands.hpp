@@ -31,6 +31,13 @@ struct DecideOptions {
 
 int run_decide(const Common& common, const DecideOptions& options);
 
+struct SchemaOptions {
+    std::string policy;
+    std::string governor;          // when the policy has several
+};
+
+int run_schema(const Common& common, const SchemaOptions& options);
+
 struct RunOptions {
     std::string scenario_file;
     std::string scenario;          // when the file declares several

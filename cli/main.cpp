@@ -58,6 +58,12 @@ int run(int argc, char** argv) {
     decide->add_option("--governor", decide_options.governor, "The governor to use when the policy has several");
     add_error_format(decide);
 
+    SchemaOptions schema_options;
+    auto* schema = app.add_subcommand("schema", "Print the JSON Schema (2020-12) of the policy's decision request");
+    schema->add_option("POLICY", schema_options.policy, "The policy file (default: the project's `policy`)");
+    schema->add_option("--governor", schema_options.governor, "The governor to use when the policy has several");
+    add_error_format(schema);
+
     RunOptions run_options;
     auto* run_cmd = app.add_subcommand("run", "Run a scenario: the timeline, the explanations, optionally an SVG");
     run_cmd->add_option("SCENARIO", run_options.scenario_file, "The scenario file")->required();
@@ -130,7 +136,7 @@ int run(int argc, char** argv) {
         const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
         const bool known = std::any_of(subs.begin(), subs.end(), [&](const CLI::App* a) { return a->get_name() == command; });
         if (!known) {
-            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump, decide, run, table, test, tune, lint and sweep\n"
+            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump, decide, schema, run, table, test, tune, lint and sweep\n"
                                "Run `ethos --help` for usage.\n", command);
             return bad_input;
         }
@@ -167,6 +173,11 @@ int run(int argc, char** argv) {
         if (decide_options.policy.empty())
             if (auto found = default_file(*projects, "decide", "policy")) decide_options.policy = *found;
         return decide_options.policy.empty() ? bad_input : run_decide(common, decide_options);
+    }
+    if (schema->parsed()) {
+        if (schema_options.policy.empty())
+            if (auto found = default_file(*projects, "schema", "policy")) schema_options.policy = *found;
+        return schema_options.policy.empty() ? bad_input : run_schema(common, schema_options);
     }
     if (run_cmd->parsed()) return run_run(common, run_options);
     if (table_cmd->parsed()) return need_file(table_options.file, "table") ? run_table(common, table_options) : bad_input;

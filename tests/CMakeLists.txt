@@ -69,3 +69,8 @@ if(ETHOS_SANITIZE STREQUAL "OFF" AND NOT ETHOS_FUZZ)
   add_test(NAME "install: find_package and pkg-config builds of the example, a relocatable CLI that opens nothing of the tree"
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/installed.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 endif()
+
+# `ethos schema` says exactly what `ethos decide` accepts: validated with Debian's python3-jsonschema
+# over every governor call of the paper's 24 runs and hostile variants (tests/schema/validate.py).
+add_test(NAME "schema: the JSON Schema of a policy's request and ethos decide agree on every call of the 24 runs and on hostile requests"
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/schema/validate.py $<TARGET_FILE:ethos> ${PROJECT_SOURCE_DIR})

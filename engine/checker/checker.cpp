@@ -287,6 +287,8 @@ TypeId Checker::resolve_type(const ast::Type& t, std::uint32_t module) {
             diags_.error("E0311", t.range, "the bounds of a range must be constant numbers");
         else if (*lo > *hi)
             diags_.error("E0312", t.range, fmt::format("empty range: {} is greater than {}", format_expr(*t.lo), format_expr(*t.hi)));
+        else
+            p_.type_bounds[&t] = {*lo, *hi};
     }
     return t.optional ? types_.optional(base) : base;
 }

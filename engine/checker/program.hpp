@@ -137,6 +137,8 @@ struct CheckedProgram {
     std::map<const ast::Expr*, TypeId> expr_types;
     std::map<const ast::Expr*, Binding> bindings;   // names, enum members, traits, called declarations
     std::map<const ast::Pattern*, Binding> pattern_bindings;  // enum members and behaviours in match arms
+    // The range of every `number in [lo, hi]` or `int in [lo, hi]` type written in the program.
+    std::map<const ast::Type*, std::pair<double, double>> type_bounds;
     // Catalogues and tables, in symbol order. `behaviour_id()` calls are bound (in `bindings`, on the
     // call) to the symbol of the catalogue they match against.
     std::vector<CatalogueInfo> catalogues;

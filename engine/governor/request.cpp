@@ -32,6 +32,17 @@ std::string shown(const json& j) {
     return text.substr(0, cut) + "…";
 }
 
+}  // namespace
+
+std::optional<std::string> outside(const graph::InputType& t, double value, std::optional<std::int64_t> integer) {
+    if ((!t.lo || value >= *t.lo) && (!t.hi || value <= *t.hi)) return std::nullopt;
+    const std::string shown = integer ? std::to_string(*integer) : fmt::format("{}", value);
+    return fmt::format("{} is outside its range [{}, {}]", shown, t.lo ? fmt::format("{}", *t.lo) : "-inf",
+                       t.hi ? fmt::format("{}", *t.hi) : "inf");
+}
+
+namespace {
+
 class Decoder {
 public:
     explicit Decoder(const graph::GovernorProgram& p) : p_(p) {}
@@ -45,12 +56,24 @@ public:
             case InputType::Kind::number:
                 if (!j.is_number()) return Error{fmt::format("{}: expected a number, got {}", path, shown(j))};
                 if (!std::isfinite(j.get<double>())) return Error{fmt::format("{}: expected a finite number", path)};
+                if (auto why = outside(t, j.get<double>())) return Error{fmt::format("{}: {}", path, *why)};
                 return Value::of_number(j.get<double>());
             case InputType::Kind::integer:
+                // As in JSON Schema, a number with no fractional part is an integer (5.0 is 5).
+                if (j.is_number_float()) {
+                    const double x = j.get<double>();
+                    if (!(std::trunc(x) == x && x >= -9223372036854775808.0 && x < 9223372036854775808.0))
+                        return Error{fmt::format("{}: expected an integer, got {}", path, shown(j))};
+                    const auto v = static_cast<std::int64_t>(x);
+                    if (auto why = outside(t, x, v)) return Error{fmt::format("{}: {}", path, *why)};
+                    return Value::of_int(v);
+                }
                 if (!j.is_number_integer()) return Error{fmt::format("{}: expected an integer, got {}", path, shown(j))};
                 // Above 2^63 − 1 get<std::int64_t>() would wrap around to a negative number.
                 if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX))
                     return Error{fmt::format("{}: {} is too large for an integer (at most {})", path, shown(j), INT64_MAX)};
+                if (auto why = outside(t, static_cast<double>(j.get<std::int64_t>()), j.get<std::int64_t>()))
+                    return Error{fmt::format("{}: {}", path, *why)};
                 return Value::of_int(j.get<std::int64_t>());
             case InputType::Kind::boolean:
                 if (!j.is_boolean()) return Error{fmt::format("{}: expected true or false, got {}", path, shown(j))};
@@ -117,6 +140,130 @@ Result<std::vector<double>> character_traits(const graph::GovernorProgram& progr
     for (const auto& c : program.characters) names.push_back(c.name);
     return Error{names.empty() ? fmt::format("there is no character `{}`: the policy declares none", name)
                                : fmt::format("there is no character `{}`; the policy has {}", name, fmt::join(names, ", "))};
+}
+
+namespace {
+
+// The schema of one input type; enums and records are defined once, in `defs`. It says exactly
+// what Decoder::value accepts.
+class SchemaWriter {
+public:
+    SchemaWriter(const graph::GovernorProgram& p, nlohmann::ordered_json& defs) : p_(p), defs_(defs) {}
+
+    nlohmann::ordered_json type(const InputType& t) {
+        nlohmann::ordered_json s = plain(t);
+        if (!t.optional) return s;
+        return {{"anyOf", nlohmann::ordered_json::array({std::move(s), {{"type", "null"}}})}};
+    }
+
+private:
+    const graph::GovernorProgram& p_;
+    nlohmann::ordered_json& defs_;
+
+    nlohmann::ordered_json plain(const InputType& t) {
+        nlohmann::ordered_json s;
+        switch (t.kind) {
+            case InputType::Kind::number:
+                s["type"] = "number";
+                bounds(s, t);
+                return s;
+            case InputType::Kind::integer:
+                s["type"] = "integer";
+                // The decoder's integers are 64-bit.
+                // Integer bounds: the integers of the declared range (ceil and floor of its ends).
+                s["minimum"] = t.lo ? integer_bound(std::ceil(*t.lo), INT64_MIN) : INT64_MIN;
+                s["maximum"] = t.hi ? integer_bound(std::floor(*t.hi), INT64_MAX) : INT64_MAX;
+                return s;
+            case InputType::Kind::boolean: return {{"type", "boolean"}};
+            case InputType::Kind::string: return {{"type", "string"}};
+            case InputType::Kind::behaviour: return {{"enum", p_.behaviours}};
+            case InputType::Kind::enumeration: {
+                const graph::EnumDesc& e = p_.enums[t.ref];
+                if (!defs_.contains(e.name)) {
+                    // A member's name or its label: both decode.
+                    std::vector<std::string> names = e.members;
+                    for (const std::string& label : e.labels)
+                        if (std::find(names.begin(), names.end(), label) == names.end()) names.push_back(label);
+                    defs_[e.name] = {{"description", fmt::format("a {}: a member's name or label", e.name)}, {"enum", names}};
+                }
+                return {{"$ref", "#/$defs/" + e.name}};
+            }
+            case InputType::Kind::record: {
+                const graph::RecordDesc& r = p_.records[t.ref];
+                if (!defs_.contains(r.name)) {
+                    defs_[r.name] = nullptr;   // reserved before its fields: a field may name another record
+                    nlohmann::ordered_json properties = nlohmann::ordered_json::object();
+                    for (std::size_t i = 0; i < r.fields.size(); ++i) properties[r.fields[i]] = type(t.parts[i]);
+                    defs_[r.name] = {{"type", "object"}, {"properties", std::move(properties)}, {"required", r.fields},
+                                     {"additionalProperties", false}};
+                }
+                return {{"$ref", "#/$defs/" + r.name}};
+            }
+            case InputType::Kind::list: return {{"type", "array"}, {"items", type(t.parts[0])}};
+        }
+        return s;
+    }
+
+    static std::int64_t integer_bound(double x, std::int64_t limit) {
+        if (!(x > -9223372036854775808.0 && x < 9223372036854775808.0)) return limit;
+        return static_cast<std::int64_t>(x);
+    }
+
+    static void bounds(nlohmann::ordered_json& s, const InputType& t) {
+        if (t.lo) s["minimum"] = *t.lo;
+        if (t.hi) s["maximum"] = *t.hi;
+    }
+};
+
+}  // namespace
+
+nlohmann::ordered_json request_schema(const graph::GovernorProgram& program) {
+    using ojson = nlohmann::ordered_json;
+    ojson defs = ojson::object();
+    SchemaWriter writer(program, defs);
+
+    ojson traits = ojson::object();
+    std::vector<std::string> trait_names;
+    for (const graph::TraitDesc& t : program.traits) {
+        traits[t.name] = {{"type", "number"}, {"minimum", t.lo}, {"maximum", t.hi}};
+        trait_names.push_back(t.name);
+    }
+    ojson by_traits = {{"description", "a character given by its trait values"}, {"type", "object"}, {"properties", traits},
+                       {"required", trait_names}, {"additionalProperties", false}};
+    std::vector<std::string> characters;
+    for (const graph::CharacterDesc& c : program.characters) characters.push_back(c.name);
+    ojson character = by_traits;
+    if (!characters.empty())
+        character = {{"anyOf", ojson::array({{{"description", "a character of the policy, by name"}, {"enum", characters}}, by_traits})}};
+
+    ojson inputs = ojson::object();
+    std::vector<std::string> input_names;
+    for (const graph::InputDesc& in : program.inputs) {
+        ojson s = writer.type(in.type);
+        if (!in.doc.empty()) {
+            ojson described = {{"description", in.doc}};
+            described.update(s);
+            s = std::move(described);
+        }
+        inputs[in.name] = std::move(s);
+        input_names.push_back(in.name);
+    }
+
+    ojson schema = {
+        {"$schema", "https://json-schema.org/draft/2020-12/schema"},
+        {"title", "a decision request"},
+        {"description", "what `ethos decide --input` and the `decide` request of `ethos serve` accept: the character, the candidate behaviours in the robot's order, and a value for every input"},
+        {"type", "object"},
+        {"properties",
+         {{"character", character},
+          {"candidates", {{"description", "the candidate behaviours, in the robot's order"}, {"type", "array"}, {"minItems", 1},
+                          {"items", {{"enum", program.behaviours}}}}},
+          {"blackboard", {{"type", "object"}, {"properties", inputs}, {"required", input_names}, {"additionalProperties", false}}}}},
+        {"required", {"character", "candidates", "blackboard"}},
+        {"additionalProperties", false},
+    };
+    if (!defs.empty()) schema["$defs"] = std::move(defs);
+    return schema;
 }
 
 Result<Request> decode_request(const graph::GovernorProgram& program, const json& j, const std::string& character_override) {

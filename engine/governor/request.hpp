@@ -8,6 +8,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,15 @@ struct Request {
 
 Result<Request> decode_request(const graph::GovernorProgram& program, const nlohmann::json& json,
                                const std::string& character_override);
+
+// The JSON Schema (2020-12) of what decode_request accepts for this program: the inputs with
+// their types and declared ranges, enums as their members' names or labels, records as objects
+// with every field, optionals as null, behaviours by name, characters by name or by traits.
+nlohmann::ordered_json request_schema(const graph::GovernorProgram& program);
+
+// Why `value` is outside the declared range of `t` ("99 is outside its range [0, 23]"), or none.
+// `integer` is the value as written, when it is an integer.
+std::optional<std::string> outside(const graph::InputType& t, double value, std::optional<std::int64_t> integer = std::nullopt);
 
 // A character by name, or an Error listing the ones the policy has.
 Result<std::vector<double>> character_traits(const graph::GovernorProgram& program, const std::string& name);

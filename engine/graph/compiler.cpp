@@ -195,18 +195,25 @@ private:
             const check::Symbol& s = cp_.symbols[i];
             if (s.kind != SymbolKind::input) continue;
             inputs_[i] = static_cast<std::uint32_t>(out_.inputs.size());
-            out_.inputs.push_back({s.name, input_type(s.type)});
+            out_.inputs.push_back({s.name, input_type(s.type, s.decl->type.get()), s.decl->doc});
         }
     }
 
-    InputType input_type(check::TypeId t) const {
+    // The type of a value that comes from outside (an input, a world param), with the ranges
+    // written in its declaration (`declared`, when there is one) at every level.
+    InputType input_type(check::TypeId t, const ast::Type* declared = nullptr) const {
         const check::TypeTable& types = cp_.types;
         InputType out;
         if (types.is_optional(t)) {
-            out = input_type(types.strip_optional(t));
+            out = input_type(types.strip_optional(t), declared);
             out.optional = true;
             return out;
         }
+        if (declared)
+            if (auto b = cp_.type_bounds.find(declared); b != cp_.type_bounds.end()) {
+                out.lo = b->second.first;
+                out.hi = b->second.second;
+            }
         const check::TypeInfo& i = types.info(t);
         switch (i.kind) {
             case check::TypeKind::number: out.kind = InputType::Kind::number; break;
@@ -218,18 +225,28 @@ private:
                 out.kind = InputType::Kind::enumeration;
                 out.ref = i.ref;
                 break;
-            case check::TypeKind::record:
+            case check::TypeKind::record: {
                 out.kind = InputType::Kind::record;
                 out.ref = i.ref;
-                for (const auto& [n, ft] : cp_.records[i.ref].fields) out.parts.push_back(input_type(ft));
+                const ast::Decl* record = record_decl(i.ref);
+                const auto& fields = cp_.records[i.ref].fields;
+                for (std::size_t f = 0; f < fields.size(); ++f)
+                    out.parts.push_back(input_type(fields[f].second, record && f < record->fields.size() ? record->fields[f].type.get() : nullptr));
                 break;
+            }
             case check::TypeKind::list:
                 out.kind = InputType::Kind::list;
-                out.parts.push_back(input_type(i.element));
+                out.parts.push_back(input_type(i.element, declared ? declared->element.get() : nullptr));
                 break;
             default: out.kind = InputType::Kind::string; break;
         }
         return out;
+    }
+
+    const ast::Decl* record_decl(std::uint32_t record) const {
+        for (const check::Symbol& s : cp_.symbols)
+            if (s.kind == SymbolKind::record && s.index == record) return s.decl;
+        return nullptr;
     }
 
     // ------------------------------------------------ expressions
@@ -851,7 +868,7 @@ private:
             const ast::Param& p = d.params[i];
             ParamDesc desc;
             desc.name = p.name.text;
-            desc.type = input_type(cp_.world_params.at(symbol).at(i));
+            desc.type = input_type(cp_.world_params.at(symbol).at(i), p.type.get());
             if (p.type->lo) desc.lo = constant_number(*p.type->lo);
             if (p.type->hi) desc.hi = constant_number(*p.type->hi);
             w.params.push_back(std::move(desc));

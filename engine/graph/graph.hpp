@@ -114,11 +114,13 @@ struct InputType {
     bool optional = false;
     std::uint32_t ref = 0;                  // enum / record index
     std::vector<InputType> parts;           // record fields, or the list element
+    std::optional<double> lo, hi;           // a number's or integer's declared range
 };
 
 struct InputDesc {
     std::string name;
     InputType type;
+    std::string doc;                        // its declared description
 };
 
 struct RuleDesc {

@@ -25,6 +25,11 @@ Result<Request> read_request(const Policy& policy, const nlohmann::json& request
 // The same from text; a syntax error names its line and column.
 Result<Request> parse_request(const Policy& policy, std::string_view text, std::string_view character = {});
 
+// The JSON Schema (2020-12) of what read_request accepts for this policy (docs/serve.md): its
+// inputs with their types and declared ranges, enums as member names or labels, records as
+// objects with every field, optionals as null, characters by name or by trait values.
+nlohmann::ordered_json request_schema(const Policy& policy);
+
 // The decision with every candidate's report and explanation, in the field names of `ethos decide
 // --format json`.
 nlohmann::ordered_json to_json(const Decision& decision);

@@ -255,3 +255,31 @@ TEST_CASE("api: a handle or member resolved by another policy is refused") {
 }
 
 }  // namespace ethos::api_test
+
+namespace ethos::api_test {
+
+// `input hour: int in [0, 23]`: a value outside the declared range is refused, by the Blackboard
+// and by read_request, at both ends.
+TEST_CASE("api: a value outside its input's declared range is refused, by the Blackboard and by read_request") {
+    Loaded<Policy> loaded = Policy::load(source_dir() / "tests" / "decide" / "door.policy");
+    REQUIRE_MESSAGE(loaded, loaded.text());
+    const Policy& p = *loaded.value;
+    const Input hour = must(p.input("hour"));
+    Blackboard bb(p);
+    must_ok(bb.set(hour, std::int64_t{0}));
+    must_ok(bb.set(hour, std::int64_t{23}));
+    CHECK(error_of(bb.set(hour, std::int64_t{24})) == "blackboard.hour: 24 is outside its range [0, 23]");
+    CHECK(error_of(bb.set(hour, std::int64_t{-1})) == "blackboard.hour: -1 is outside its range [0, 23]");
+
+    json request = json::parse(R"({"character": "careful", "candidates": ["open_door"],
+        "blackboard": {"visitor": "stranger", "hour": 23, "asked_to_open": true}})");
+    must(read_request(p, request));
+    request["blackboard"]["hour"] = 24;
+    CHECK(error_of(read_request(p, request)) == "blackboard.hour: 24 is outside its range [0, 23]");
+    request["blackboard"]["hour"] = 7.0;   // an integer, as in JSON Schema
+    must(read_request(p, request));
+    request["blackboard"]["hour"] = 7.5;
+    CHECK(error_of(read_request(p, request)) == "blackboard.hour: expected an integer, got 7.5");
+}
+
+}  // namespace ethos::api_test
