@@ -163,27 +163,20 @@ int run(int argc, char** argv) {
     const std::optional<Projects> projects = find_projects(common, exit);
     if (!projects) return exit;
     common.import_path = projects->import_path();
-    auto need_file = [&](std::string& file, const char* command) {
+    // A missing FILE (`table`) or POLICY (`policy`) is the project's; false when it has none.
+    auto need = [&](std::string& file, const char* command, const char* key) {
         if (file.empty())
-            if (auto found = default_file(*projects, command, "table")) file = *found;
+            if (auto found = default_file(*projects, command, key)) file = *found;
         return !file.empty();
     };
     if (check->parsed()) return check_defaults(*projects, files) ? run_check(common, files, deny_warnings) : bad_input;
-    if (decide->parsed()) {
-        if (decide_options.policy.empty())
-            if (auto found = default_file(*projects, "decide", "policy")) decide_options.policy = *found;
-        return decide_options.policy.empty() ? bad_input : run_decide(common, decide_options);
-    }
-    if (schema->parsed()) {
-        if (schema_options.policy.empty())
-            if (auto found = default_file(*projects, "schema", "policy")) schema_options.policy = *found;
-        return schema_options.policy.empty() ? bad_input : run_schema(common, schema_options);
-    }
+    if (decide->parsed()) return need(decide_options.policy, "decide", "policy") ? run_decide(common, decide_options) : bad_input;
+    if (schema->parsed()) return need(schema_options.policy, "schema", "policy") ? run_schema(common, schema_options) : bad_input;
     if (run_cmd->parsed()) return run_run(common, run_options);
-    if (table_cmd->parsed()) return need_file(table_options.file, "table") ? run_table(common, table_options) : bad_input;
-    if (tune_cmd->parsed()) return need_file(tune_options.analysis.file, "tune") ? run_tune(common, tune_options) : bad_input;
-    if (sweep_cmd->parsed()) return need_file(sweep_options.analysis.file, "sweep") ? run_sweep(common, sweep_options) : bad_input;
-    if (lint_cmd->parsed()) return need_file(lint_options.analysis.file, "lint") ? run_lint(common, lint_options) : bad_input;
+    if (table_cmd->parsed()) return need(table_options.file, "table", "table") ? run_table(common, table_options) : bad_input;
+    if (tune_cmd->parsed()) return need(tune_options.analysis.file, "tune", "table") ? run_tune(common, tune_options) : bad_input;
+    if (sweep_cmd->parsed()) return need(sweep_options.analysis.file, "sweep", "table") ? run_sweep(common, sweep_options) : bad_input;
+    if (lint_cmd->parsed()) return need(lint_options.analysis.file, "lint", "table") ? run_lint(common, lint_options) : bad_input;
     if (test_cmd->parsed()) {
         if (!test_defaults(*projects, test_options)) return bad_input;
         return run_test(common, test_options);

@@ -84,10 +84,15 @@ private:
         const std::string name = path.string();
         if (name.starts_with(builtin_stdlib_prefix))
             if (const BuiltinModule* m = builtin_module(name.substr(builtin_stdlib_prefix.size()))) return std::string(m->text);
+        if (const std::string* text = in_memory(path)) return *text;
+        return read_file(path, why, regular_only);
+    }
+
+    const std::string* in_memory(const fs::path& path) const {
         if (options_.files)
             for (const auto& [name, text] : *options_.files)
-                if (fs::path(name).lexically_normal() == path.lexically_normal()) return text;
-        return read_file(path, why, regular_only);
+                if (fs::path(name).lexically_normal() == path.lexically_normal()) return &text;
+        return nullptr;
     }
 
     fs::path identity(const fs::path& p) const {
@@ -98,11 +103,8 @@ private:
     }
 
     bool exists(const fs::path& path) const {
-        if (options_.files)
-            for (const auto& [name, text] : *options_.files)
-                if (fs::path(name).lexically_normal() == path.lexically_normal()) return true;
         std::error_code ec;
-        return fs::exists(path, ec);
+        return in_memory(path) || fs::exists(path, ec);
     }
 
     // A relative path names a file beside the importing one or, when there is none, the first

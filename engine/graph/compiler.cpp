@@ -869,8 +869,6 @@ private:
             ParamDesc desc;
             desc.name = p.name.text;
             desc.type = input_type(cp_.world_params.at(symbol).at(i), p.type.get());
-            if (p.type->lo) desc.lo = constant_number(*p.type->lo);
-            if (p.type->hi) desc.hi = constant_number(*p.type->hi);
             w.params.push_back(std::move(desc));
         }
         std::uint32_t slot = static_cast<std::uint32_t>(w.params.size());

@@ -33,8 +33,7 @@ struct Block {
 
 struct ParamDesc {
     std::string name;
-    InputType type;
-    std::optional<double> lo, hi;            // a ranged number or int
+    InputType type;                          // with its declared range (type.lo, type.hi)
     NodeId default_value = no_node;
 };
 

@@ -119,14 +119,14 @@ Result<bool> apply_set(const graph::RunProgram& run, const graph::GovernorProgra
         if (param.name != name) continue;
         auto v = parse_value(text, param.type, p);
         if (!v) return Error{fmt::format("--set {}: param `{}` {}", assignment, name, v.error().message)};
-        if (v->is_numeric() && ((param.lo && v->as_double() < *param.lo) || (param.hi && v->as_double() > *param.hi)))
+        if (v->is_numeric() && ((param.type.lo && v->as_double() < *param.type.lo) || (param.type.hi && v->as_double() > *param.type.hi)))
         {
             const bool integer = param.type.kind == InputType::Kind::integer;
             auto bound = [&](std::optional<double> b, double none) {
                 return integer && b ? std::to_string(static_cast<std::int64_t>(*b)) : number_text(b.value_or(none));
             };
-            return Error{fmt::format("--set {}: param `{}` must be in [{}, {}]", assignment, name, bound(param.lo, -INFINITY),
-                                     bound(param.hi, INFINITY))};
+            return Error{fmt::format("--set {}: param `{}` must be in [{}, {}]", assignment, name, bound(param.type.lo, -INFINITY),
+                                     bound(param.type.hi, INFINITY))};
         }
         setup.params[i] = std::move(v).value();
         return true;
