@@ -76,6 +76,7 @@ target_link_libraries(ethos_internals INTERFACE ethos_library ethos_build_tree t
                       nlohmann_json::nlohmann_json Boost::headers nanoflann::nanoflann)
 
 if(ETHOS_BUILD_CLI)
+  add_subdirectory(server)
   add_subdirectory(cli)
 endif()
 if(ETHOS_BUILD_BENCHES)

@@ -29,6 +29,7 @@ struct PolicyData {
     std::unique_ptr<governor::Governor> governor;
     std::vector<Leaf> leaves;                      // every input's leaves, input by input
     std::vector<std::uint32_t> first_leaf;         // per input
+    std::string digest;                            // Policy::digest
 
     const graph::GovernorProgram& program() const { return governor->program(); }
 };

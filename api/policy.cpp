@@ -8,6 +8,7 @@
 #include "api/access.hpp"
 #include "api/pipeline.hpp"
 #include "engine/graph/compiler.hpp"
+#include "grammar/digest.hpp"
 
 namespace ethos {
 
@@ -118,6 +119,17 @@ namespace detail {
 
 void finish_policy(PolicyData& data) {
     const graph::GovernorProgram& p = data.program();
+    Sha256 digest;
+    for (std::size_t i = 0; i < data.sources->size(); ++i) {
+        const SourceFile& f = data.sources->file(static_cast<std::uint32_t>(i));
+        digest.add_framed(f.path()).add_framed(f.text());
+    }
+    digest.add_framed(p.name);
+    if (const kb::CaseBase* cases = data.governor->case_base())
+        digest.add_framed(cases->path).add_framed(cases->digest);
+    else
+        digest.add_framed(data.governor->knowledge_error().value_or(""));
+    data.digest = "sha256:" + digest.hex();
     for (const graph::InputDesc& in : p.inputs) {
         data.first_leaf.push_back(static_cast<std::uint32_t>(data.leaves.size()));
         add_leaves(p, in.type, in.name, data.leaves);
@@ -268,5 +280,6 @@ std::string_view Policy::behaviour_name(Behaviour b) const {
 }
 
 const std::optional<std::string>& Policy::knowledge_error() const { return data_->governor->knowledge_error(); }
+const std::string& Policy::digest() const { return data_->digest; }
 
 }  // namespace ethos

@@ -38,6 +38,19 @@ struct SchemaOptions {
 
 int run_schema(const Common& common, const SchemaOptions& options);
 
+struct ServeOptions {
+    std::vector<std::string> policies;
+    std::string socket;                   // a Unix-domain socket to listen on
+    std::optional<int> tcp_port;          // a port of 127.0.0.1
+    std::string governor;                 // when the policy has several (one policy only)
+    std::string kb;                       // replaces the policy's case file (one policy only)
+    std::size_t threads = 0;              // 0: one per core
+    std::size_t max_clients = 64;
+    std::size_t max_line_bytes = 1u << 20;
+};
+
+int run_serve(const Common& common, const ServeOptions& options);
+
 struct RunOptions {
     std::string scenario_file;
     std::string scenario;          // when the file declares several

@@ -64,6 +64,20 @@ int run(int argc, char** argv) {
     schema->add_option("--governor", schema_options.governor, "The governor to use when the policy has several");
     add_error_format(schema);
 
+    ServeOptions serve_options;
+    auto* serve = app.add_subcommand("serve", "Keep policies loaded and answer JSON-RPC requests on stdio, a Unix socket or loopback TCP");
+    serve->add_option("POLICY", serve_options.policies, "Policy files, each served under its governor's name (default: the project's `policy`)");
+    serve->add_option("--socket", serve_options.socket, "Listen on this Unix-domain socket");
+    serve->add_option("--tcp", serve_options.tcp_port, "Listen on this TCP port of 127.0.0.1 (0: a free one, printed on stderr)")
+        ->check(CLI::Range(0, 65535));
+    serve->add_option("--governor", serve_options.governor, "The governor to use when the policy has several");
+    serve->add_option("--kb", serve_options.kb, "A case file instead of the policy's");
+    serve->add_option("--threads", serve_options.threads, "Threads answering clients (default: one per core)")->check(CLI::Range(1, 256));
+    serve->add_option("--max-clients", serve_options.max_clients, "Clients connected at once (default 64)")->check(CLI::Range(1, 65536));
+    serve->add_option("--max-line-bytes", serve_options.max_line_bytes, "The longest request line (default 1048576)")
+        ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 30));
+    add_error_format(serve);
+
     RunOptions run_options;
     auto* run_cmd = app.add_subcommand("run", "Run a scenario: the timeline, the explanations, optionally an SVG");
     run_cmd->add_option("SCENARIO", run_options.scenario_file, "The scenario file")->required();
@@ -136,7 +150,7 @@ int run(int argc, char** argv) {
         const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
         const bool known = std::any_of(subs.begin(), subs.end(), [&](const CLI::App* a) { return a->get_name() == command; });
         if (!known) {
-            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump, decide, schema, run, table, test, tune, lint and sweep\n"
+            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump, decide, schema, serve, run, table, test, tune, lint and sweep\n"
                                "Run `ethos --help` for usage.\n", command);
             return bad_input;
         }
@@ -172,6 +186,14 @@ int run(int argc, char** argv) {
     if (check->parsed()) return check_defaults(*projects, files) ? run_check(common, files, deny_warnings) : bad_input;
     if (decide->parsed()) return need(decide_options.policy, "decide", "policy") ? run_decide(common, decide_options) : bad_input;
     if (schema->parsed()) return need(schema_options.policy, "schema", "policy") ? run_schema(common, schema_options) : bad_input;
+    if (serve->parsed()) {
+        if (serve_options.policies.empty()) {
+            std::string policy;
+            if (!need(policy, "serve", "policy")) return bad_input;
+            serve_options.policies.push_back(policy);
+        }
+        return run_serve(common, serve_options);
+    }
     if (run_cmd->parsed()) return run_run(common, run_options);
     if (table_cmd->parsed()) return need(table_options.file, "table", "table") ? run_table(common, table_options) : bad_input;
     if (tune_cmd->parsed()) return need(tune_options.analysis.file, "tune", "table") ? run_tune(common, tune_options) : bad_input;

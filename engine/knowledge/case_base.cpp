@@ -20,6 +20,7 @@
 #include <unordered_map>
 
 #include "engine/knowledge/fit.hpp"
+#include "grammar/digest.hpp"
 
 namespace ethos::kb {
 namespace fs = std::filesystem;
@@ -976,7 +977,9 @@ Result<CaseBase> load_case_base(const std::string& path, const Schema& schema) {
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
         return Error{fmt::format("{}: the case base file is empty", at(path, Pos{1, 1}))};
     }
-    return ext == ".csv" ? read_csv(text, path, schema, columns.value()) : read_json(text, path, schema, columns.value());
+    auto out = ext == ".csv" ? read_csv(text, path, schema, columns.value()) : read_json(text, path, schema, columns.value());
+    if (out) out.value().digest = sha256_hex(text);
+    return out;
 }
 
 }  // namespace ethos::kb

@@ -38,6 +38,7 @@ struct CaseBase {
     std::vector<Encoder> encoders;     // aligned with Schema::features (raw for non-numeric)
     // Categorical features: the sorted distinct values of each, so a value's code is its index.
     std::vector<std::vector<Value>> categories;
+    std::string digest;                // SHA-256 of the file's bytes, as read (Policy::digest)
 };
 
 // Text cells of categorical features keep JSON null as its own category `None` (as the

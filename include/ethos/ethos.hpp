@@ -124,6 +124,11 @@ public:
     // Why the case base could not be used (only with require_knowledge = false).
     const std::optional<std::string>& knowledge_error() const;
 
+    // "sha256:…": what this policy was made from — every source file (names and bytes, the
+    // standard library's included), the governor chosen, and the case file's name and bytes.
+    // Two loads with the same digest decide alike; `ethos serve` names it in every answer.
+    const std::string& digest() const;
+
 private:
     friend struct detail::Access;
     explicit Policy(std::shared_ptr<const detail::PolicyData> data);

@@ -1,0 +1,98 @@
+// The governor as a service: JSON-RPC 2.0 requests, one per line, answered from policies kept
+// loaded (docs/serve.md). No transport here: `ethos serve` carries the lines over stdio, a Unix
+// socket and loopback TCP; an embedder may carry them over its own.
+//
+//   Service   the loaded policies and the server's counters, shared by every client. Copies share
+//             one service; every member is safe to call from any thread. Reload is atomic: a
+//             request holds the policies it started with until it is answered.
+//   Session   one client's context (its deciders). Not for concurrent use: one per connection.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ethos/ethos.hpp"
+
+namespace ethos {
+
+namespace detail {
+struct ServiceData;
+struct SessionData;
+}  // namespace detail
+
+// The error codes of the protocol: JSON-RPC's own, and the server's (−32000 to −32099).
+enum class RpcError : int {
+    parse_error = -32700,        // the line is not JSON
+    invalid_request = -32600,    // JSON, but not a JSON-RPC 2.0 request
+    method_not_found = -32601,
+    invalid_params = -32602,     // the message names the JSON path, e.g. params.blackboard.hour
+    internal_error = -32603,
+    line_too_long = -32000,      // longer than ServiceOptions::max_line_bytes
+    too_many_clients = -32001,   // the transport's limit on clients
+    reload_failed = -32002,      // the old policies stay; data.problems says why
+};
+
+struct ServiceOptions {
+    std::vector<std::filesystem::path> policies;   // each served under its governor's name
+    LoadOptions load;                              // for every policy, at start and at each reload
+    std::size_t max_line_bytes = 1u << 20;         // one request (1 MiB); a transport enforces it too
+};
+
+struct ServedPolicy {
+    std::string name;              // the governor's: what a request's "policy" names
+    std::string digest;            // Policy::digest
+    std::string file;
+};
+
+struct ServiceStats {
+    double uptime_seconds = 0;
+    std::uint64_t clients = 0;     // sessions open now
+    std::uint64_t requests = 0;    // requests answered or executed (a batch counts each)
+    std::uint64_t decisions = 0;
+    std::uint64_t errors = 0;      // error answers
+    std::uint64_t reloads = 0;
+    std::uint64_t failed_reloads = 0;
+};
+
+class Service {
+public:
+    // Loads every policy; their governors' names must differ.
+    static Loaded<Service> start(ServiceOptions options);
+
+    // Loads every policy again from its file, all or none: when any fails to load, nothing
+    // changes and the problems say why. Requests in flight finish on the policies they began with.
+    Loaded<std::vector<ServedPolicy>> reload() const;
+    std::vector<ServedPolicy> policies() const;
+    ServiceStats stats() const;
+    const ServiceOptions& options() const;
+
+    // An error answer with `id: null`, for what a transport refuses before any request is read.
+    static std::string error_line(RpcError code, std::string_view message);
+
+private:
+    friend class Session;
+    explicit Service(std::shared_ptr<detail::ServiceData> data);
+    std::shared_ptr<detail::ServiceData> data_;
+};
+
+class Session {
+public:
+    explicit Session(Service service);
+    ~Session();
+    Session(const Session&) = delete;
+    Session& operator=(const Session&) = delete;
+
+    // The answer to one line, without its line break: empty for a notification, a batch of
+    // notifications or a blank line. Never throws but std::bad_alloc.
+    std::string answer(std::string_view line);
+
+private:
+    Service service_;
+    std::unique_ptr<detail::SessionData> deciders_;
+};
+
+}  // namespace ethos

@@ -1,0 +1,395 @@
+// One io_context run by a pool of threads. Each connection's handlers run on its own strand, so
+// one client is answered strictly in order while clients run in parallel; the acceptors and the
+// signals share a control strand. A connection reads again only after it has answered every
+// complete line it holds and written the answers: a client that sends faster than it reads is
+// slowed down by its socket, never buffered without bound.
+#include "server/server.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <atomic>
+#include <boost/asio.hpp>
+#include <csignal>
+#include <cstring>
+#include <fmt/format.h>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace ethos::server {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+using unix_socket = asio::local::stream_protocol;
+
+namespace {
+
+constexpr std::size_t read_chunk = 64 * 1024;
+constexpr std::size_t lines_per_turn = 16;   // then the strand lets other work in
+
+// The lines of a byte stream, with the limit on a line's length: what every transport shares.
+class LineBuffer {
+public:
+    explicit LineBuffer(std::size_t max_line) : max_line_(max_line) {}
+
+    void append(const char* data, std::size_t n) { bytes_.append(data, n); }
+
+    // Answers up to `most` complete lines into `out`; returns whether complete lines remain.
+    bool answer(Session& session, std::string& out, std::size_t most) {
+        std::size_t begin = 0, answered = 0;
+        while (answered < most) {
+            const std::size_t nl = bytes_.find('\n', begin);
+            if (nl == std::string::npos) break;
+            const std::string_view line(bytes_.data() + begin, nl - begin);
+            begin = nl + 1;
+            if (discarding_) {   // the tail of a line already refused
+                discarding_ = false;
+                continue;
+            }
+            emit(out, session.answer(line));
+            ++answered;
+        }
+        bytes_.erase(0, begin);
+        if (discarding_) {
+            bytes_.clear();
+        } else if (bytes_.size() > max_line_ && bytes_.find('\n') == std::string::npos) {
+            // Refused now, not once it ends: a line without end must not fill the memory.
+            emit(out, Service::error_line(RpcError::line_too_long,
+                                          fmt::format("the line is longer than the limit of {} bytes; it is skipped up to its end", max_line_)));
+            bytes_.clear();
+            discarding_ = true;
+        }
+        return bytes_.find('\n') != std::string::npos;
+    }
+
+    // At the end of the stream, a last line without its line break is still a request.
+    void finish(Session& session, std::string& out) {
+        if (!discarding_ && !bytes_.empty()) emit(out, session.answer(bytes_));
+        bytes_.clear();
+    }
+
+private:
+    static void emit(std::string& out, const std::string& answer) {
+        if (answer.empty()) return;
+        out += answer;
+        out += '\n';
+    }
+    std::size_t max_line_;
+    std::string bytes_;
+    bool discarding_ = false;
+};
+
+class Server;
+
+// What the server can ask of any connection, whatever its socket.
+class Peer {
+public:
+    virtual ~Peer() = default;
+    virtual void drain() = 0;
+};
+
+class Server {
+public:
+    Server(const Service& service, const Options& options)
+        : service_(service), options_(options), control_(asio::make_strand(io_)), signals_(control_) {}
+
+    Status run() {
+        // A client that disconnects must not kill the server when it is answered.
+        std::signal(SIGPIPE, SIG_IGN);
+        signals_.add(SIGINT);
+        signals_.add(SIGTERM);
+        signals_.add(SIGHUP);
+        wait_for_signal();
+        if (options_.socket)
+            if (Status s = open_unix(*options_.socket); !s) return s;
+        if (options_.tcp_port)
+            if (Status s = open_tcp(*options_.tcp_port); !s) return s;
+        const bool stdio = !options_.socket && !options_.tcp_port;
+        if (::pipe2(wake_, O_CLOEXEC) != 0) return Error{fmt::format("cannot create a pipe: {}", std::strerror(errno))};
+        std::thread stdio_thread;
+        if (stdio) stdio_thread = std::thread([this] { serve_stdio(); });
+        options_.log(stdio ? "ready: one request per line on stdin, answers on stdout" : "ready");
+
+        std::size_t threads = options_.threads ? options_.threads : std::max(1u, std::thread::hardware_concurrency());
+        std::vector<std::thread> pool;
+        for (std::size_t i = 1; i < threads; ++i) pool.emplace_back([this] { io_.run(); });
+        io_.run();
+        for (std::thread& t : pool) t.join();
+        if (stdio_thread.joinable()) stdio_thread.join();
+        ::close(wake_[0]);
+        ::close(wake_[1]);
+        if (unix_path_) {
+            std::error_code ec;
+            std::filesystem::remove(*unix_path_, ec);
+        }
+        options_.log("stopped");
+        return {};
+    }
+
+    const Service& service() const { return service_; }
+    bool draining() const { return draining_; }
+    std::size_t max_line() const { return service_.options().max_line_bytes; }
+
+    void enrol(const std::shared_ptr<Peer>& peer) {
+        std::lock_guard lock(mutex_);
+        std::erase_if(peers_, [](const std::weak_ptr<Peer>& p) { return p.expired(); });
+        peers_.push_back(peer);
+    }
+    std::atomic<std::size_t>& clients() { return clients_; }
+    const Options& options() const { return options_; }
+
+    // Ends the stdio transport or the listeners, from any thread.
+    void stop() {
+        asio::post(control_, [this] { begin_drain(); });
+    }
+
+private:
+    void wait_for_signal() {
+        signals_.async_wait([this](const boost::system::error_code& ec, int signal) {
+            if (ec) return;   // cancelled by the drain
+            if (signal == SIGHUP) {
+                reload();
+                wait_for_signal();
+                return;
+            }
+            options_.log(fmt::format("{}: draining", signal == SIGTERM ? "SIGTERM" : "SIGINT"));
+            begin_drain();
+        });
+    }
+
+    void reload() {
+        auto reloaded = service_.reload();
+        if (!reloaded) {
+            options_.log(fmt::format("SIGHUP: reload failed; the old policies stay:\n{}", reloaded.text()));
+            return;
+        }
+        for (const ServedPolicy& p : *reloaded.value) options_.log(fmt::format("SIGHUP: reloaded {} ({}) from {}", p.name, p.digest, p.file));
+    }
+
+    // On the control strand: no new connection or request; every peer finishes what it holds.
+    void begin_drain() {
+        if (draining_.exchange(true)) return;
+        boost::system::error_code ignored;
+        if (unix_acceptor_) unix_acceptor_->close(ignored);
+        if (tcp_acceptor_) tcp_acceptor_->close(ignored);
+        signals_.cancel(ignored);
+        const char byte = 1;
+        [[maybe_unused]] const auto n = ::write(wake_[1], &byte, 1);
+        std::lock_guard lock(mutex_);
+        for (const std::weak_ptr<Peer>& p : peers_)
+            if (auto peer = p.lock()) peer->drain();
+    }
+
+    Status open_unix(const std::filesystem::path& path);
+    Status open_tcp(std::uint16_t port);
+    template <typename Acceptor>
+    void accept(Acceptor& acceptor);
+    void serve_stdio();
+
+    Service service_;
+    Options options_;
+    asio::io_context io_;
+    asio::strand<asio::io_context::executor_type> control_;
+    asio::signal_set signals_;
+    std::optional<unix_socket::acceptor> unix_acceptor_;
+    std::optional<tcp::acceptor> tcp_acceptor_;
+    std::optional<std::filesystem::path> unix_path_;   // created here, removed at the end
+    std::atomic<bool> draining_{false};
+    std::atomic<std::size_t> clients_{0};
+    std::mutex mutex_;                                 // guards peers_
+    std::vector<std::weak_ptr<Peer>> peers_;
+    int wake_[2] = {-1, -1};                           // wakes the stdio thread for the drain
+};
+
+template <typename Socket>
+class Connection : public Peer, public std::enable_shared_from_this<Connection<Socket>> {
+public:
+    Connection(Server& server, Socket socket)
+        : server_(server), socket_(std::move(socket)), session_(server.service()), lines_(server.max_line()) {
+        ++server_.clients();
+    }
+    ~Connection() override { --server_.clients(); }
+
+    void start() { read(); }
+
+    void drain() override {
+        asio::post(socket_.get_executor(), [self = this->shared_from_this()] {
+            boost::system::error_code ignored;
+            if (self->reading_) self->socket_.cancel(ignored);   // what it has answered is written already
+        });
+    }
+
+private:
+    void read() {
+        if (server_.draining()) return close();
+        reading_ = true;
+        socket_.async_read_some(asio::buffer(chunk_), [self = this->shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
+            self->reading_ = false;
+            self->lines_.append(self->chunk_.data(), n);
+            if (ec) {
+                // The client has closed its side (its last line may lack its break), or the drain
+                // cancelled the read: answer what is complete, then close.
+                if (ec == asio::error::eof) self->lines_.finish(self->session_, self->out_);
+                self->closing_ = true;
+            }
+            self->work();
+        });
+    }
+
+    void work() {
+        const bool more = lines_.answer(session_, out_, lines_per_turn);
+        if (!out_.empty()) return write(more);
+        if (more) return asio::post(socket_.get_executor(), [self = this->shared_from_this()] { self->work(); });
+        if (closing_) return close();
+        read();
+    }
+
+    void write(bool more) {
+        asio::async_write(socket_, asio::buffer(out_), [self = this->shared_from_this(), more](const boost::system::error_code& ec, std::size_t) {
+            self->out_.clear();
+            if (ec) return self->close();   // the client went away; its answers go nowhere
+            if (more) return self->work();
+            if (self->closing_) return self->close();
+            self->read();
+        });
+    }
+
+    void close() {
+        boost::system::error_code ignored;
+        socket_.shutdown(Socket::shutdown_both, ignored);
+        socket_.close(ignored);
+    }
+
+    Server& server_;
+    Socket socket_;
+    Session session_;
+    LineBuffer lines_;
+    std::string out_;
+    std::array<char, read_chunk> chunk_{};
+    bool reading_ = false;
+    bool closing_ = false;
+};
+
+template <typename Acceptor>
+void Server::accept(Acceptor& acceptor) {
+    using Socket = typename Acceptor::protocol_type::socket;
+    acceptor.async_accept(asio::make_strand(io_), [this, &acceptor](const boost::system::error_code& ec, Socket socket) {
+        if (draining_ || !acceptor.is_open()) return;
+        if (!ec) {
+            if (clients_ >= options_.max_clients) {
+                // Told why, then closed; the line is small enough for the socket's buffer.
+                const std::string line = Service::error_line(RpcError::too_many_clients,
+                                                             fmt::format("the server has {} clients, its limit (--max-clients); try again later",
+                                                                         options_.max_clients)) + "\n";
+                boost::system::error_code ignored;
+                asio::write(socket, asio::buffer(line), ignored);
+                socket.close(ignored);
+            } else {
+                auto connection = std::make_shared<Connection<Socket>>(*this, std::move(socket));
+                enrol(connection);
+                connection->start();
+            }
+        } else if (ec == asio::error::operation_aborted) {
+            return;
+        }
+        // EMFILE and its kind: the listener goes on, or it would stop serving everyone.
+        accept(acceptor);
+    });
+}
+
+Status Server::open_unix(const std::filesystem::path& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(path, ec);
+    if (fs::exists(st)) {
+        if (!fs::is_socket(st)) return Error{fmt::format("--socket {}: it exists and is not a socket; not replacing it", path.string())};
+        // A socket left by a server that died is replaced; one that answers is another server's.
+        unix_socket::socket probe(io_);
+        boost::system::error_code refused;
+        probe.connect(unix_socket::endpoint(path.string()), refused);
+        if (!refused) return Error{fmt::format("--socket {}: another server is listening on it", path.string())};
+        fs::remove(path, ec);
+    }
+    boost::system::error_code error;
+    unix_acceptor_.emplace(control_);
+    unix_acceptor_->open(unix_socket(), error);
+    if (!error) unix_acceptor_->bind(unix_socket::endpoint(path.string()), error);
+    if (!error) unix_acceptor_->listen(asio::socket_base::max_listen_connections, error);
+    if (error) return Error{fmt::format("--socket {}: cannot listen: {}", path.string(), error.message())};
+    unix_path_ = path;
+    options_.log(fmt::format("listening on unix:{}", path.string()));
+    accept(*unix_acceptor_);
+    return {};
+}
+
+Status Server::open_tcp(std::uint16_t port) {
+    boost::system::error_code error;
+    tcp_acceptor_.emplace(control_);
+    const tcp::endpoint at(asio::ip::address_v4::loopback(), port);
+    tcp_acceptor_->open(at.protocol(), error);
+    if (!error) tcp_acceptor_->set_option(asio::socket_base::reuse_address(true), error);
+    if (!error) tcp_acceptor_->bind(at, error);
+    if (!error) tcp_acceptor_->listen(asio::socket_base::max_listen_connections, error);
+    if (error) return Error{fmt::format("--tcp {}: cannot listen on 127.0.0.1:{}: {}", port, port, error.message())};
+    options_.log(fmt::format("listening on tcp:127.0.0.1:{}", tcp_acceptor_->local_endpoint().port()));
+    accept(*tcp_acceptor_);
+    return {};
+}
+
+// Blocking reads on a thread of its own: stdin may be a file, which epoll cannot watch. poll()
+// on stdin and the wake pipe lets the drain interrupt a read that waits.
+void Server::serve_stdio() {
+    Session session(service_);
+    LineBuffer lines(max_line());
+    std::string out;
+    std::array<char, read_chunk> chunk{};
+    auto flush = [&] {
+        std::size_t done = 0;
+        while (done < out.size()) {
+            const ssize_t n = ::write(STDOUT_FILENO, out.data() + done, out.size() - done);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) return false;   // the reader is gone
+            done += static_cast<std::size_t>(n);
+        }
+        out.clear();
+        return true;
+    };
+    for (;;) {
+        pollfd fds[2] = {{STDIN_FILENO, POLLIN, 0}, {wake_[0], POLLIN, 0}};
+        if (::poll(fds, 2, -1) < 0) {
+            if (errno == EINTR) continue;
+            break;
+        }
+        if (fds[1].revents) break;   // draining: what was read is answered already
+        const ssize_t n = ::read(STDIN_FILENO, chunk.data(), chunk.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            lines.finish(session, out);
+            flush();
+            break;
+        }
+        lines.append(chunk.data(), static_cast<std::size_t>(n));
+        bool more = true;
+        while (more) {
+            more = lines.answer(session, out, lines_per_turn);
+            if (!flush()) return stop();
+        }
+    }
+    stop();
+}
+
+}  // namespace
+
+Status serve(const Service& service, const Options& options) {
+    Server server(service, options);
+    return server.run();
+}
+
+}  // namespace ethos::server

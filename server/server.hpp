@@ -1,0 +1,33 @@
+// The transports of `ethos serve` (docs/serve.md): JSON lines over stdin/stdout, or over a Unix
+// socket and a loopback TCP port for concurrent clients, each client with its own ethos::Session.
+// Built on Boost.Asio and the public API only; the protocol itself is ethos::Service's.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string_view>
+
+#include "ethos/result.hpp"
+#include "ethos/service.hpp"
+
+namespace ethos::server {
+
+struct Options {
+    std::optional<std::filesystem::path> socket;   // a Unix-domain socket to create
+    std::optional<std::uint16_t> tcp_port;         // on 127.0.0.1; 0 picks a free port
+    // Clients connected at once; one more is answered with too_many_clients and closed.
+    std::size_t max_clients = 64;
+    std::size_t threads = 0;                       // 0: one per core
+    // One line to stderr per event (listening, reloads, draining): who is served and how.
+    std::function<void(std::string_view)> log = [](std::string_view) {};
+};
+
+// With neither a socket nor a port, serves stdin and stdout until stdin ends. Otherwise serves
+// the listeners until SIGTERM or SIGINT. Either way SIGHUP reloads the policies, and the end is a
+// drain: no new connection or request is taken, every request already received is answered,
+// then serve returns ok. It fails only when a listener cannot be opened.
+Status serve(const Service& service, const Options& options);
+
+}  // namespace ethos::server
