@@ -21,6 +21,7 @@ add_executable(ethos_tests
   faults_test.cpp
   limits_test.cpp
   docs_test.cpp
+  digest_test.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_internals doctest::doctest)
@@ -47,7 +48,8 @@ add_executable(ethos_api_tests
   api/threads_test.cpp
   api/moves_test.cpp
   api/scenarios_test.cpp
-  api/project_test.cpp)
+  api/project_test.cpp
+  api/service_test.cpp)
 target_link_libraries(ethos_api_tests PRIVATE ethos::engine doctest::doctest)
 target_include_directories(ethos_api_tests PRIVATE ${PROJECT_SOURCE_DIR})   # for tests/support/ only
 target_compile_definitions(ethos_api_tests PRIVATE
