@@ -28,7 +28,7 @@ option(ETHOS_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; see tools/
 find_package(pegtl 3.2.7 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
-find_package(Boost REQUIRED)                 # header-only Boost.Math: the Gamma distribution
+find_package(Boost REQUIRED)                 # header-only: Boost.Math (the Gamma distribution), Boost.Asio (serve)
 find_package(nanoflann REQUIRED CONFIG)      # kd-trees for the knowledge base
 
 add_compile_options(-Wall -Wextra -Wpedantic)

@@ -8,3 +8,11 @@ target_compile_definitions(table_bench PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURC
 add_executable(tune_bench tune_bench.cpp)
 target_link_libraries(tune_bench PRIVATE ethos_internals)
 target_compile_definitions(tune_bench PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# serve_bench talks to the real `ethos` binary (a separate process), so it needs the CLI.
+if(TARGET ethos)
+  find_package(Threads REQUIRED)
+  add_executable(serve_bench serve_bench.cpp)
+  target_link_libraries(serve_bench PRIVATE nlohmann_json::nlohmann_json Boost::headers Threads::Threads)
+  target_compile_definitions(serve_bench PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ETHOS_BINARY="$<TARGET_FILE:ethos>")
+  add_dependencies(serve_bench ethos)
+endif()

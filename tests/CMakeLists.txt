@@ -65,6 +65,18 @@ if(ETHOS_BUILD_EXAMPLES)
     "^snooze: The action snooze breaks no rule\\. Experts consider this action undesirable in this context \\(cases 19, 22, 20\\), but it does not reduce wellbeing by a considerable amount and its outcome is within the accepted risk level, so the PSRB system does not restrict it and the action remains acceptable\\.\n$")
 endif()
 
+# What docs/serve.md shows a robot stack: a Python client of `ethos serve`, run as a user runs it.
+add_test(NAME "examples: the Python client of ethos serve decides the paper's case 1 at step 19 and explains"
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/examples/serve/client.py $<TARGET_FILE:ethos>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties("examples: the Python client of ethos serve decides the paper's case 1 at step 19 and explains" PROPERTIES PASS_REGULAR_EXPRESSION
+  "(^|\n)snooze: The action snooze breaks no rule\\. Experts consider this action undesirable in this context \\(cases 19, 22, 20\\), but it does not reduce wellbeing by a considerable amount and its outcome is within the accepted risk level, so the PSRB system does not restrict it and the action remains acceptable\\.\n")
+
+# `ethos serve` over loopback TCP, a Unix socket and stdio, with concurrent and hostile clients,
+# reloads under load and draining (tests/serve/serve_test.py).
+add_test(NAME "serve: concurrent clients on TCP and a Unix socket, malformed lines, disconnects, reloads under load, SIGHUP and SIGTERM"
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/serve/serve_test.py $<TARGET_FILE:ethos> ${PROJECT_SOURCE_DIR})
+
 # The installed tree as a user meets it (tests/install/installed.sh). A sanitized library cannot
 # be linked by a plain build of the example, so this runs in the ordinary build only.
 if(ETHOS_SANITIZE STREQUAL "OFF" AND NOT ETHOS_FUZZ)
