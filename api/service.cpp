@@ -317,6 +317,26 @@ std::optional<Failure> malformed(const Json& j) {
     return std::nullopt;
 }
 
+// Whether JSON text nests arrays and objects deeper than `limit` (brackets in strings do not count).
+bool nested_deeper(std::string_view text, std::size_t limit) {
+    std::size_t depth = 0;
+    bool in_string = false, escaped = false;
+    for (const char c : text) {
+        if (in_string) {
+            if (escaped) escaped = false;
+            else if (c == '\\') escaped = true;
+            else if (c == '"') in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > limit) return true;
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+    return false;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -349,6 +369,15 @@ std::string Service::error_line(RpcError code, std::string_view message) {
 
 Session::Session(Service service) : service_(std::move(service)), deciders_(std::make_unique<detail::SessionData>()) { ++service_.data_->clients; }
 Session::~Session() { --service_.data_->clients; }
+
+std::string Session::too_long() {
+    ServiceData& service = *service_.data_;
+    ++service.requests;
+    ++service.errors;
+    return dump(response(nullptr, Failure{RpcError::line_too_long,
+                                          fmt::format("the line is longer than the limit of {} bytes (--max-line-bytes); it is skipped",
+                                                      service.options.max_line_bytes)}));
+}
 
 namespace {
 
@@ -385,16 +414,20 @@ std::optional<Json> answer_one(ServiceData& service, detail::SessionData& decide
 
 std::string Session::answer(std::string_view line) {
     ServiceData& service = *service_.data_;
-    while (!line.empty() && (line.back() == '\r' || line.back() == '\n' || line.back() == ' ' || line.back() == '\t')) line.remove_suffix(1);
+    if (!line.empty() && line.back() == '\n') line.remove_suffix(1);
+    // The limit counts the line as sent (without its \n), as a transport counts it on the wire.
+    if (line.size() > service.options.max_line_bytes) return too_long();
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.remove_suffix(1);
     if (line.find_first_not_of(" \t") == std::string_view::npos) return "";
     auto refuse = [&](RpcError code, std::string message) {
         ++service.requests;
         ++service.errors;
         return dump(response(nullptr, Failure{code, std::move(message)}));
     };
-    if (line.size() > service.options.max_line_bytes)
-        return refuse(RpcError::line_too_long,
-                      fmt::format("the line is {} bytes; the limit is {} bytes", line.size(), service.options.max_line_bytes));
+    // nlohmann's parser and its copies recurse: a line of 50,000 `[` must not take the stack.
+    if (nested_deeper(line, service.options.max_nesting))
+        return refuse(RpcError::invalid_request,
+                      fmt::format("the line nests arrays and objects more than {} deep, the limit", service.options.max_nesting));
     Json j;
     try {   // nlohmann reports where a syntax error is only through its exception
         j = Json::parse(line);

@@ -10,12 +10,19 @@
 // (records, which the trace writes as lists in field order, become objects by the schema's $defs).
 // Every answer is checked to be a result with its request's id (the timed loops look at the
 // answer's head only, so that the clients do not parse kilobytes on a core the server needs); the
-// warm-up parses every answer, and every decide process's output must equal serve's decision.
+// warm-up parses every answer, every decide process's output must equal serve's decision, the
+// server's `stats` must count every decision sent, and the server must exit 0 on SIGTERM; any
+// failure stops the bench (and kills the server). Beside each serve row: the CPU time per decision
+// of the server (from /proc, so Linux only) and of the bench's own client threads, which share
+// the machine's cores with it.
 //
-//   build/bench/serve_bench [seconds per configuration, default 2] [decide runs, default 50] [ethos]
+//   build/bench/serve_bench [seconds per serve configuration, default 2] [decide processes, default 50] [ethos binary]
+//
+// (run from anywhere; the ethos binary defaults to the build's own, the commands run in the source dir)
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,6 +37,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -54,11 +62,14 @@ using ojson = nlohmann::ordered_json;   // field order matters: records are list
 
 constexpr const char* policy = "policies/facility.policy";
 pid_t server_pid = -1;
+fs::path temp_dir;   // the socket and the decide requests
 
 [[noreturn]] void fatal(const std::string& what) {
     std::fprintf(stderr, "serve_bench: FAILED: %s\n", what.c_str());
-    if (server_pid > 0) ::kill(server_pid, SIGKILL);   // our own child, by its id
     std::fflush(nullptr);
+    if (server_pid > 0 && ::kill(server_pid, SIGKILL) == 0) ::waitpid(server_pid, nullptr, 0);   // our own child, by its id
+    std::error_code ignored;
+    if (!temp_dir.empty()) fs::remove_all(temp_dir, ignored);
     std::_Exit(1);
 }
 
@@ -220,10 +231,28 @@ struct Client {
 using UnixClient = Client<asio::local::stream_protocol::socket>;
 using TcpClient = Client<asio::ip::tcp::socket>;
 
+// CPU seconds (user + system) the server has used so far, from /proc (Linux), and the bench's own.
+double server_cpu() {
+    std::ifstream in("/proc/" + std::to_string(server_pid) + "/stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::istringstream fields(stat.substr(stat.rfind(')') + 2));   // after the command's name: field 3 on
+    std::string field;
+    double ticks = 0;
+    for (int i = 3; i <= 15 && fields >> field; ++i)
+        if (i >= 14) ticks += std::stod(field);                    // utime, stime
+    return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+double own_cpu() {
+    rusage u{};
+    ::getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e6;
+}
+
 struct Measured {
     std::string what;
     std::size_t count = 0;
     double seconds = 0, p50_us = 0, p99_us = 0;
+    double server_cpu_us = -1, client_cpu_us = -1;   // per decision
     double rate() const { return static_cast<double>(count) / seconds; }
 };
 
@@ -264,11 +293,13 @@ Measured run_clients(const std::string& what, std::size_t clients, double second
             }
         });
     }
+    const double server0 = server_cpu(), own0 = own_cpu();
     begin = Clock::now();
     deadline = begin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
     start.arrive_and_wait();
     for (std::thread& t : threads) t.join();
     const double wall = std::chrono::duration<double>(Clock::now() - begin).count();
+    const double server_used = server_cpu() - server0, own_used = own_cpu() - own0;
     next_id = base + static_cast<long long>(clients) * 1'000'000'000LL;
     std::vector<double> all;
     for (const auto& l : latencies) all.insert(all.end(), l.begin(), l.end());
@@ -276,6 +307,8 @@ Measured run_clients(const std::string& what, std::size_t clients, double second
     Measured m{what, all.size(), wall, 0, 0};
     m.p50_us = percentile(all, 0.50);
     m.p99_us = percentile(all, 0.99);
+    m.server_cpu_us = server_used * 1e6 / static_cast<double>(m.count);
+    m.client_cpu_us = own_used * 1e6 / static_cast<double>(m.count);
     return m;
 }
 
@@ -299,7 +332,7 @@ int main(int argc, char** argv) {
 
     char dir_template[] = "/tmp/serve_bench.XXXXXX";
     if (!::mkdtemp(dir_template)) fatal("cannot make a temporary directory");
-    const fs::path dir = dir_template;
+    const fs::path dir = temp_dir = dir_template;
     const std::string socket_path = (dir / "ethos.sock").string();
 
     // The server: its stderr comes to us through a pipe, read by a thread.
@@ -331,6 +364,7 @@ int main(int argc, char** argv) {
     if (!serving || !tcp || !log.wait_for("ready")) fatal("the server did not get ready; its stderr:\n" + log.all());
     const auto port = static_cast<unsigned short>(std::stoi(tcp->substr(tcp->rfind(':') + 1)));
     std::printf("  server pid %d: %s; unix:%s, tcp:127.0.0.1:%u\n", server_pid, serving->c_str(), socket_path.c_str(), port);
+    std::fflush(stdout);
 
     asio::io_context io;
     auto unix_client = [&](asio::io_context& ctx) {
@@ -439,16 +473,18 @@ int main(int argc, char** argv) {
     std::error_code ec;
     fs::remove_all(dir, ec);
 
-    std::printf("\n  %-32s %12s %10s %10s %10s\n", "", "decisions/s", "p50 us", "p99 us", "requests");
+    std::printf("\n  %-32s %12s %10s %10s %10s %14s\n", "", "decisions/s", "p50 us", "p99 us", "requests", "cpu us/decision");
     auto row = [](const Measured& m) {
-        std::printf("  %-32s %12.1f %10.1f %10.1f %10zu\n", m.what.c_str(), m.rate(), m.p50_us, m.p99_us, m.count);
+        std::printf("  %-32s %12.1f %10.1f %10.1f %10zu", m.what.c_str(), m.rate(), m.p50_us, m.p99_us, m.count);
+        if (m.server_cpu_us >= 0) std::printf("   server %.0f, clients %.0f", m.server_cpu_us, m.client_cpu_us);
+        std::printf("\n");
     };
     row(spawned);
     for (const Measured& m : serve) row(m);
     row(over_tcp);
-    std::printf("\n  %-32s %12s %16s\n", "against one process per decision", "throughput x", "p50 latency /");
-    for (const Measured& m : serve) std::printf("  %-32s %12.1f %16.1f\n", m.what.c_str(), m.rate() / spawned.rate(), spawned.p50_us / m.p50_us);
-    std::printf("  %-32s %12.1f %16.1f\n", over_tcp.what.c_str(), over_tcp.rate() / spawned.rate(), spawned.p50_us / over_tcp.p50_us);
+    std::printf("\n  %-32s %12s %22s\n", "against one process per decision", "throughput x", "decide p50 / serve p50");
+    for (const Measured& m : serve) std::printf("  %-32s %12.1f %22.1f\n", m.what.c_str(), m.rate() / spawned.rate(), spawned.p50_us / m.p50_us);
+    std::printf("  %-32s %12.1f %22.1f\n", over_tcp.what.c_str(), over_tcp.rate() / spawned.rate(), spawned.p50_us / over_tcp.p50_us);
     std::printf("\n  every answer a result with its id; %zu decisions counted by the server's stats; the server exited 0 on SIGTERM\n",
                 decided);
     return 0;

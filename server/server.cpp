@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <atomic>
 #include <boost/asio.hpp>
 #include <csignal>
@@ -61,8 +62,7 @@ public:
             bytes_.clear();
         } else if (bytes_.size() > max_line_ && bytes_.find('\n') == std::string::npos) {
             // Refused now, not once it ends: a line without end must not fill the memory.
-            emit(out, Service::error_line(RpcError::line_too_long,
-                                          fmt::format("the line is longer than the limit of {} bytes; it is skipped up to its end", max_line_)));
+            emit(out, session.too_long());
             bytes_.clear();
             discarding_ = true;
         }
@@ -92,8 +92,13 @@ class Server;
 class Peer {
 public:
     virtual ~Peer() = default;
-    virtual void drain() = 0;
+    virtual void drain() = 0;   // answer what has arrived, then close
+    virtual void abort() = 0;   // close now: the drain's deadline has passed
 };
+
+// How long a drain waits for clients to take their answers (a client that never reads would
+// otherwise hold the server up for ever).
+constexpr auto drain_deadline = std::chrono::seconds(10);
 
 class Server {
 public:
@@ -110,7 +115,10 @@ public:
         if (options_.socket)
             if (Status s = open_unix(*options_.socket); !s) return s;
         if (options_.tcp_port)
-            if (Status s = open_tcp(*options_.tcp_port); !s) return s;
+            if (Status s = open_tcp(*options_.tcp_port); !s) {
+                remove_socket_file();
+                return s;
+            }
         const bool stdio = !options_.socket && !options_.tcp_port;
         if (::pipe2(wake_, O_CLOEXEC) != 0) return Error{fmt::format("cannot create a pipe: {}", std::strerror(errno))};
         std::thread stdio_thread;
@@ -125,10 +133,7 @@ public:
         if (stdio_thread.joinable()) stdio_thread.join();
         ::close(wake_[0]);
         ::close(wake_[1]);
-        if (unix_path_) {
-            std::error_code ec;
-            std::filesystem::remove(*unix_path_, ec);
-        }
+        remove_socket_file();
         options_.log("stopped");
         return {};
     }
@@ -142,7 +147,10 @@ public:
         std::erase_if(peers_, [](const std::weak_ptr<Peer>& p) { return p.expired(); });
         peers_.push_back(peer);
     }
-    std::atomic<std::size_t>& clients() { return clients_; }
+    void connected() { ++clients_; }
+    void disconnected() {
+        if (--clients_ == 0 && draining_) asio::post(control_, [this] { drain_timer_.cancel(); });
+    }
     const Options& options() const { return options_; }
 
     // Ends the stdio transport or the listeners, from any thread.
@@ -151,6 +159,13 @@ public:
     }
 
 private:
+    void remove_socket_file() {
+        if (!unix_path_) return;
+        std::error_code ec;
+        std::filesystem::remove(*unix_path_, ec);
+        unix_path_.reset();
+    }
+
     void wait_for_signal() {
         signals_.async_wait([this](const boost::system::error_code& ec, int signal) {
             if (ec) return;   // cancelled by the drain
@@ -182,9 +197,21 @@ private:
         signals_.cancel(ignored);
         const char byte = 1;
         [[maybe_unused]] const auto n = ::write(wake_[1], &byte, 1);
-        std::lock_guard lock(mutex_);
-        for (const std::weak_ptr<Peer>& p : peers_)
-            if (auto peer = p.lock()) peer->drain();
+        {
+            std::lock_guard lock(mutex_);
+            for (const std::weak_ptr<Peer>& p : peers_)
+                if (auto peer = p.lock()) peer->drain();
+        }
+        drain_timer_.expires_after(drain_deadline);
+        drain_timer_.async_wait([this](const boost::system::error_code& ec) {
+            if (ec) return;   // every client took its answers
+            options_.log(fmt::format("draining: {} clients had not taken their answers after {} s; closed", clients_.load(),
+                                     std::chrono::duration_cast<std::chrono::seconds>(drain_deadline).count()));
+            std::lock_guard lock(mutex_);
+            for (const std::weak_ptr<Peer>& p : peers_)
+                if (auto peer = p.lock()) peer->abort();
+        });
+        if (clients_ == 0) drain_timer_.cancel();
     }
 
     Status open_unix(const std::filesystem::path& path);
@@ -198,6 +225,7 @@ private:
     asio::io_context io_;
     asio::strand<asio::io_context::executor_type> control_;
     asio::signal_set signals_;
+    asio::steady_timer drain_timer_{control_};
     std::optional<unix_socket::acceptor> unix_acceptor_;
     std::optional<tcp::acceptor> tcp_acceptor_;
     std::optional<std::filesystem::path> unix_path_;   // created here, removed at the end
@@ -213,9 +241,9 @@ class Connection : public Peer, public std::enable_shared_from_this<Connection<S
 public:
     Connection(Server& server, Socket socket)
         : server_(server), socket_(std::move(socket)), session_(server.service()), lines_(server.max_line()) {
-        ++server_.clients();
+        server_.connected();
     }
-    ~Connection() override { --server_.clients(); }
+    ~Connection() override { server_.disconnected(); }
 
     void start() { read(); }
 
@@ -226,12 +254,17 @@ public:
         });
     }
 
+    void abort() override {
+        asio::post(socket_.get_executor(), [self = this->shared_from_this()] { self->close(); });
+    }
+
 private:
     void read() {
-        if (server_.draining()) return close();
+        if (server_.draining()) return read_what_has_arrived();
         reading_ = true;
         socket_.async_read_some(asio::buffer(chunk_), [self = this->shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
             self->reading_ = false;
+            if (ec == asio::error::operation_aborted && self->server_.draining()) return self->read_what_has_arrived();
             self->lines_.append(self->chunk_.data(), n);
             if (ec) {
                 // The client has closed its side (its last line may lack its break), or the drain
@@ -241,6 +274,18 @@ private:
             }
             self->work();
         });
+    }
+
+    // Draining: the requests already received (in the socket's buffer) are answered too; then the
+    // connection closes, and a line still arriving is not a request any more.
+    void read_what_has_arrived() {
+        boost::system::error_code ec;
+        const std::size_t ready = socket_.available(ec);
+        if (ec || ready == 0 || !socket_.is_open()) return close();
+        const std::size_t n = socket_.read_some(asio::buffer(chunk_.data(), std::min(ready, chunk_.size())), ec);
+        lines_.append(chunk_.data(), n);
+        if (ec) closing_ = true;
+        work();
     }
 
     void work() {
@@ -367,7 +412,11 @@ void Server::serve_stdio() {
             if (errno == EINTR) continue;
             break;
         }
-        if (fds[1].revents) break;   // draining: what was read is answered already
+        // Draining: what has arrived on stdin is still answered; then it stops.
+        if (fds[1].revents) {
+            pollfd in = {STDIN_FILENO, POLLIN, 0};
+            if (::poll(&in, 1, 0) <= 0 || !(in.revents & (POLLIN | POLLHUP))) break;
+        }
         const ssize_t n = ::read(STDIN_FILENO, chunk.data(), chunk.size());
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) {

@@ -39,7 +39,8 @@ enum class RpcError : int {
 struct ServiceOptions {
     std::vector<std::filesystem::path> policies;   // each served under its governor's name
     LoadOptions load;                              // for every policy, at start and at each reload
-    std::size_t max_line_bytes = 1u << 20;         // one request (1 MiB); a transport enforces it too
+    std::size_t max_line_bytes = 1u << 20;         // one line (1 MiB) as sent, without its \n
+    std::size_t max_nesting = 64;                  // arrays and objects within one another
 };
 
 struct ServedPolicy {
@@ -89,6 +90,9 @@ public:
     // The answer to one line, without its line break: empty for a notification, a batch of
     // notifications or a blank line. Never throws but std::bad_alloc.
     std::string answer(std::string_view line);
+    // The answer to a line longer than max_line_bytes, for a transport that refuses it before
+    // its end has arrived (and skips the rest of it): the same as answer() gives it whole.
+    std::string too_long();
 
 private:
     Service service_;

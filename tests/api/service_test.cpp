@@ -121,9 +121,16 @@ TEST_CASE("serve: malformed lines are answered with JSON-RPC's error codes and e
     CHECK(error_of(call("schema", R"j({"governor": "door"})j")) ==
           R"j({"jsonrpc":"2.0","id":1,"error":{"code":-32602,"message":"params: unknown key \"governor\"; `schema` takes only \"policy\""}})j");
     CHECK(error_of(std::string(300, ' ') + "{}") ==
-          R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32000,"message":"the line is 302 bytes; the limit is 256 bytes"}})j");
+          R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32000,"message":"the line is longer than the limit of 256 bytes (--max-line-bytes); it is skipped"}})j");
     CHECK(error_of("[]") == R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32600,"message":"an empty batch: expected at least one request"}})j");
-    CHECK(service.stats().errors == 13);
+    CHECK(error_of(std::string(65, '[') + std::string(65, ']')) ==
+          R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32600,"message":"the line nests arrays and objects more than 64 deep, the limit"}})j");
+    CHECK(error_of(R"j(["[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[\"["])j") ==
+          R"j([{"jsonrpc":"2.0","id":null,"error":{"code":-32600,"message":"expected a JSON-RPC 2.0 request: an object with \"jsonrpc\": \"2.0\" and \"method\""}}])j");
+    // The limit counts the line as sent, its \r included: 256 bytes are read, 257 are not.
+    CHECK(json::parse(error_of(std::string(253, ' ') + "{}\r\n"))["error"]["code"] == -32600);
+    CHECK(json::parse(error_of(std::string(254, ' ') + "{}\r\n"))["error"]["code"] == -32000);
+    CHECK(service.stats().errors == 17);
 }
 
 TEST_CASE("serve: a decide request's problems name their JSON path under params") {

@@ -1,0 +1,1335 @@
+#!/usr/bin/python3
+"""`ethos serve` as robot stacks use it: JSON-RPC 2.0 lines over loopback TCP, a Unix socket and stdio.
+
+The requests are every governor call of the paper's six cases (`ethos run scenarios/caseN.scenario
+--format json`, with the trace's character), turned into decide requests as tests/schema/validate.py
+does; the answer each must get is `ethos decide POLICY --input F --format json` for the same request.
+
+- concurrency: 8 clients at once over TCP and the Unix socket, pipelined and one at a time: every
+  request answered exactly once, in order per connection, each decision equal to `ethos decide`'s,
+  each digest the ping's;
+- malformed lines: not JSON, not a request, unknown methods, bad params (exact messages with their
+  JSON path), batches, notifications (no answer: the next answer is the following ping's);
+- --max-line-bytes: an oversized line, whole or arriving slowly without its newline, is answered
+  with -32000 and the connection goes on; a line of exactly the limit is served;
+- clients that go away mid-request (half a line, unread answers, resets) harm no other client;
+- reload under load, by `reload` and by SIGHUP, in a copy of the project whose policy is edited:
+  every answer carries the old or the new digest and that version's decision, and requests sent
+  after the reload carry the new one; failed reloads (syntax and type errors) keep the old policy;
+- SIGTERM drains: every request sent before it is answered, exit 0, the socket file is removed;
+  a client that never reads its answers holds the drain up for 10 s, no longer; stdio mode
+  answers everything at the end of stdin;
+- --max-clients: one client too many gets -32001 and is closed; a place that frees is taken again;
+- the `schema` method's schema accepts every request sent that must succeed and rejects the
+  hostile ones;
+- deeply nested JSON within the line limit is refused without harm to the server;
+- startup: a plain file or a live server's socket is not taken over, a stale socket is, a busy
+  TCP port fails the start and leaves no socket file behind.
+
+    serve_test.py ETHOS SOURCE_DIR
+"""
+import collections
+import concurrent.futures
+import copy
+import json
+import os
+import random
+import re
+import select
+import shutil
+import signal
+import socket
+import struct
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import traceback
+
+from jsonschema import Draft202012Validator
+
+ETHOS, ROOT = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+POLICY = "policies/facility.policy"
+GOVERNOR = "facility_governor"
+TIMEOUT = 30.0                 # the longest any single wait may take
+
+failures = []
+counts = collections.Counter()
+_lock = threading.Lock()
+_servers = []
+started = time.monotonic()
+
+
+def check(ok, what):
+    """Records one assertion; `what` (a string or a function giving one) describes its failure."""
+    with _lock:
+        counts["assertions"] += 1
+        if not ok:
+            failures.append(what() if callable(what) else what)
+    return ok
+
+
+def short(value, n=300):
+    text = value if isinstance(value, str) else json.dumps(value)
+    return text if len(text) <= n else text[:n] + "…"
+
+
+def same(a, b):
+    """Equal as JSON values: true is not 1, 1 is not 1.0."""
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
+    return a == b
+
+
+def ethos(*args, cwd=ROOT, timeout=120, **kwargs):
+    return subprocess.run([ETHOS, *args], cwd=cwd, capture_output=True, text=True, timeout=timeout, **kwargs)
+
+
+def rpc(method, params=None, id=None, notification=False):
+    r = {"jsonrpc": "2.0", "method": method}
+    if params is not None:
+        r["params"] = params
+    if not notification:
+        r["id"] = id
+    return r
+
+
+def line(obj):
+    return (json.dumps(obj, separators=(",", ":")) + "\n").encode()
+
+
+def key_of(request):
+    return json.dumps(request, sort_keys=True)
+
+
+# ---------------------------------------------------------------------------------------------
+# The server and its clients
+
+class Server:
+    """`ethos serve ARGS` in `cwd`; its stderr is collected line by line."""
+
+    def __init__(self, args, cwd=ROOT, stdio=False, ready=True):
+        self.args = args
+        self.proc = subprocess.Popen([ETHOS, "serve", *args], cwd=cwd, stdin=subprocess.PIPE if stdio else subprocess.DEVNULL,
+                                     stdout=subprocess.PIPE if stdio else subprocess.DEVNULL, stderr=subprocess.PIPE)
+        _servers.append(self)
+        self.log = []
+        self.cond = threading.Condition()
+        self.eof = False
+        threading.Thread(target=self._read_stderr, daemon=True).start()
+        self.port = None
+        if ready:
+            if self.wait_log(lambda l: l.startswith("ethos serve: ready")) is None:
+                raise AssertionError(f"`ethos serve {' '.join(args)}` is not ready within {TIMEOUT:.0f} s; stderr:\n{self.stderr()}")
+            for l in self.lines():
+                m = re.fullmatch(r"ethos serve: listening on tcp:127\.0\.0\.1:(\d+)", l)
+                if m:
+                    self.port = int(m.group(1))
+
+    def _read_stderr(self):
+        for raw in self.proc.stderr:
+            with self.cond:
+                self.log.append(raw.decode(errors="replace").rstrip("\n"))
+                self.cond.notify_all()
+        with self.cond:
+            self.eof = True
+            self.cond.notify_all()
+
+    def lines(self):
+        with self.cond:
+            return list(self.log)
+
+    def stderr(self):
+        return "\n".join(self.lines())
+
+    def wait_log(self, predicate, start=0, timeout=TIMEOUT):
+        """The index of the first stderr line from `start` on that satisfies `predicate`, or None."""
+        deadline = time.monotonic() + timeout
+        with self.cond:
+            while True:
+                for i in range(start, len(self.log)):
+                    if predicate(self.log[i]):
+                        return i
+                left = deadline - time.monotonic()
+                if self.eof or left <= 0:
+                    return None
+                self.cond.wait(left)
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def wait(self, timeout=TIMEOUT):
+        """The exit code, or None when it does not exit in time (it is killed then)."""
+        try:
+            code = self.proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            self.kill()
+            return None
+        with self.cond:   # the rest of stderr
+            deadline = time.monotonic() + TIMEOUT
+            while not self.eof and time.monotonic() < deadline:
+                self.cond.wait(deadline - time.monotonic())
+        return code
+
+    def kill(self):
+        if self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+        return self.wait()
+
+
+class Client:
+    def __init__(self, sock):
+        sock.settimeout(TIMEOUT)
+        self.sock = sock
+        self.buf = bytearray()
+
+    @staticmethod
+    def tcp(port):
+        return Client(socket.create_connection(("127.0.0.1", port), timeout=TIMEOUT))
+
+    @staticmethod
+    def unix(path):
+        s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        s.settimeout(TIMEOUT)
+        s.connect(path)
+        return Client(s)
+
+    def send(self, *objs):
+        self.sock.sendall(b"".join(line(o) for o in objs))
+
+    def raw(self, data):
+        self.sock.sendall(data)
+
+    def line(self):
+        """The next answer line, or None at the end of the stream."""
+        while True:
+            i = self.buf.find(b"\n")
+            if i >= 0:
+                out = bytes(self.buf[:i])
+                del self.buf[:i + 1]
+                return out
+            chunk = self.sock.recv(1 << 16)
+            if not chunk:
+                if self.buf:
+                    raise AssertionError(f"the stream ends with an answer without its line break: {short(self.buf.decode(errors='replace'))}")
+                return None
+            self.buf += chunk
+
+    def recv(self):
+        l = self.line()
+        if l is None:
+            raise AssertionError("the server closed the connection where an answer was due")
+        return json.loads(l)
+
+    def call(self, method, params=None, id="call"):
+        self.send(rpc(method, params, id))
+        return self.recv()
+
+    def shutdown_write(self):
+        self.sock.shutdown(socket.SHUT_WR)
+
+    def close(self):
+        try:
+            self.sock.close()
+        except OSError:
+            pass
+
+
+def connect(server, kind, path=None):
+    return Client.tcp(server.port) if kind == "tcp" else Client.unix(path)
+
+
+# ---------------------------------------------------------------------------------------------
+# Requests and the answers they must get
+
+def as_request(schema, decision, character):
+    """A governor call of `ethos run --format json` as a decision request (tests/schema/validate.py)."""
+    defs = schema.get("$defs", {})
+    inputs = schema["properties"]["blackboard"]["properties"]
+
+    def value(v, s):
+        for option in s.get("anyOf", [s]):
+            if "$ref" in option and isinstance(v, list):
+                record = defs[option["$ref"].split("/")[-1]]
+                return {name: value(x, record["properties"][name]) for name, x in zip(record["properties"], v)}
+        return v
+
+    return {"character": character, "candidates": [c["action"] for c in decision["candidates"]],
+            "blackboard": {name: value(v, inputs[name]) for name, v in decision["blackboard"].items()}}
+
+
+def case_requests(cwd, schema):
+    """The distinct decide requests of the six cases' governor calls, with where each comes from."""
+    out, seen = [], set()
+    for case in range(1, 7):
+        run = ethos("run", f"scenarios/case{case}.scenario", "--format", "json", cwd=cwd)
+        assert run.returncode == 0, run.stderr
+        trace = json.loads(run.stdout)
+        character = trace["run"]["character_label"]
+        for d in trace["decisions"]:
+            r = as_request(schema, d, character)
+            if key_of(r) not in seen:
+                seen.add(key_of(r))
+                out.append((f"case{case} {character} step {d['step']}", r))
+    return out
+
+
+def cli_decisions(cwd, requests, policy=POLICY):
+    """key -> `ethos decide POLICY --input F --format json` of each request, parsed."""
+    tmp = tempfile.mkdtemp(prefix="ethos-serve-decide-")
+
+    def one(i_request):
+        i, request = i_request
+        path = os.path.join(tmp, f"r{i}.json")
+        with open(path, "w") as f:
+            json.dump(request, f)
+        run = ethos("decide", policy, "--input", path, "--format", "json", cwd=cwd)
+        assert run.returncode == 0, f"`ethos decide` refuses {short(request)}: {run.stderr}"
+        return key_of(request), json.loads(run.stdout)
+
+    try:
+        with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+            return dict(pool.map(one, enumerate(requests)))
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def check_decision(what, answer, request, expected, digests=None):
+    """A decide answer: a result for the served policy whose digest is one of `digests` (or any of
+    `expected`'s), whose decision is that version's `ethos decide`. `expected`: digest -> key -> decision."""
+    result = answer.get("result") if isinstance(answer, dict) else None
+    if not check(isinstance(result, dict), lambda: f"{what}: expected a decide result, got {short(answer)}"):
+        return None
+    digest = result.get("digest")
+    allowed = digests if digests is not None else set(expected)
+    check(result.get("policy") == GOVERNOR, lambda: f"{what}: policy {result.get('policy')!r}, expected {GOVERNOR!r}")
+    if not check(digest in allowed, lambda: f"{what}: digest {digest}, expected {' or '.join(sorted(allowed))}"):
+        return digest
+    with _lock:
+        counts["decisions compared with `ethos decide`"] += 1
+    want = expected[digest][key_of(request)]
+    check(same(result.get("decision"), want),
+          lambda: f"{what}: the decision differs from `ethos decide`'s for digest {digest[:19]}…\n  request: {short(request)}\n"
+                  f"  served:  {short(result.get('decision'), 600)}\n  decide:  {short(want, 600)}")
+    return digest
+
+
+def check_ping(what, answer, digest, file=POLICY):
+    want = {"policies": [{"name": GOVERNOR, "digest": digest, "file": file}]}
+    check(isinstance(answer, dict) and same(answer.get("result"), want), lambda: f"{what}: expected the ping result {short(want)}, got {short(answer)}")
+
+
+def check_error(what, answer, code, id, message=None, prefix=None):
+    err = answer.get("error") if isinstance(answer, dict) else None
+    ok = (isinstance(err, dict) and err.get("code") == code and same(answer.get("id"), id) and "result" not in answer
+          and answer.get("jsonrpc") == "2.0"
+          and (message is None or err.get("message") == message)
+          and (prefix is None or str(err.get("message", "")).startswith(prefix)))
+    check(ok, lambda: f"{what}: expected error {code} with id {json.dumps(id)}"
+                      f"{'' if message is None else ' and message ' + json.dumps(message)}"
+                      f"{'' if prefix is None else ' and a message beginning ' + json.dumps(prefix)}, got {short(answer, 500)}")
+    return err
+
+
+def counted(n=1, what="answers checked"):
+    with _lock:
+        counts[what] += n
+
+
+# ---------------------------------------------------------------------------------------------
+# Load: clients that decide while something else happens
+
+class Load:
+    """Clients deciding `requests` without pause until stopped, each answer checked against the
+    expected decisions of its digest. While `must` is a digest, a request sent and answered with no
+    reload begun in between must carry it."""
+
+    def __init__(self, requests, expected):
+        self.requests = requests
+        self.expected = expected
+        self.gen = 0
+        self.must = None
+        self.stopping = threading.Event()
+        self.answered = collections.Counter()   # digest -> answers
+        self.telling = collections.Counter()    # digest -> answers whose decision differs between the versions
+        self.strict = collections.Counter()     # digest -> answers that had to carry that digest
+        self.cv = threading.Condition()
+        self.threads = []
+
+    def set(self, must, begin=False):
+        with self.cv:
+            if begin:
+                self.gen += 1
+            self.must = must
+
+    def state(self):
+        with self.cv:
+            return self.gen, self.must
+
+    def count(self, digest):
+        with self.cv:
+            return self.answered[digest]
+
+    def wait_count(self, digest, n, timeout=TIMEOUT):
+        deadline = time.monotonic() + timeout
+        with self.cv:
+            while self.answered[digest] < n:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self.cv.wait(left)
+            return True
+
+    def start(self, opener, name, pipelined):
+        t = threading.Thread(target=self._run, args=(opener, name, pipelined), daemon=True)
+        t.start()
+        self.threads.append(t)
+
+    def _run(self, opener, name, pipelined):
+        rng = random.Random(name)
+        n = 0
+        try:
+            client = opener()
+            try:
+                while not self.stopping.is_set():
+                    batch = rng.sample(self.requests, k=min(8 if pipelined else 1, len(self.requests)))
+                    sent = []
+                    for label, request in batch:
+                        gen, must = self.state()
+                        n += 1
+                        sent.append((f"{name}-{n}", label, request, gen, must))
+                        client.send(rpc("decide", request, f"{name}-{n}"))
+                    for id, label, request, gen, must in sent:
+                        answer = client.recv()
+                        now_gen, _ = self.state()
+                        what = f"load {name} request {id} ({label})"
+                        if not check(isinstance(answer, dict) and answer.get("id") == id,
+                                     lambda: f"{what}: answered out of order or not at all: got {short(answer)}"):
+                            raise AssertionError("stopping this client")
+                        digests = {must} if must is not None and now_gen == gen else None
+                        digest = check_decision(what, answer, request, self.expected, digests)
+                        counted()
+                        decisions = [e.get(key_of(request)) for e in self.expected.values()]
+                        with self.cv:
+                            self.answered[digest] += 1
+                            self.telling[digest] += any(not same(d, decisions[0]) for d in decisions)
+                            self.strict[digest] += digests is not None
+                            self.cv.notify_all()
+                client.shutdown_write()
+                check(client.line() is None, f"load {name}: an answer more than requests")
+            finally:
+                client.close()
+        except Exception as e:   # noqa: BLE001 — any failure of a client is a failure of the test
+            check(False, f"load {name}: {type(e).__name__}: {e}")
+
+    def stop(self):
+        self.stopping.set()
+        for t in self.threads:
+            t.join(TIMEOUT * 2)
+            check(not t.is_alive(), "a load client does not finish")
+
+
+# ---------------------------------------------------------------------------------------------
+# The tests
+
+def test_concurrent_clients(ctx):
+    """8 clients at once, TCP and Unix, pipelined and one at a time."""
+    path = os.path.join(ctx["tmp"], "concurrent.sock")
+    server = Server(["--socket", path, "--tcp", "0", "--threads", "4"])
+    try:
+        check(server.port is not None, lambda: f"no `listening on tcp:127.0.0.1:PORT` line on stderr:\n{server.stderr()}")
+        check(f"ethos serve: listening on unix:{path}" in server.lines(), lambda: f"no `listening on unix:{path}` line:\n{server.stderr()}")
+        serving = [re.fullmatch(r"ethos serve: serving (\S+) \((sha256:[0-9a-f]{64})\) from (.*)", l) for l in server.lines()]
+        serving = [m for m in serving if m]
+        check(len(serving) == 1 and serving[0].group(1) == GOVERNOR and serving[0].group(3) == POLICY,
+              lambda: f"expected one `serving {GOVERNOR} (sha256:…) from {POLICY}` line:\n{server.stderr()}")
+        c = Client.tcp(server.port)
+        ping = c.call("ping", id=0)
+        digest = ping.get("result", {}).get("policies", [{}])[0].get("digest")
+        check(bool(serving) and digest == serving[0].group(2), lambda: f"the ping's digest {digest} is not the logged one")
+        check_ping("ping over TCP", ping, digest)
+        u = Client.unix(path)
+        check_ping("ping over the Unix socket", u.call("ping", id="u"), digest)
+        u.close()
+        ctx["digest"] = digest
+        test_schema(ctx, c, digest)
+        c.close()
+
+        expected = {digest: ctx["expected"]}
+        requests = ctx["requests"]
+        rounds = 3
+
+        def plan(w):
+            rng = random.Random(w)
+            items = []
+            for r in range(rounds):
+                order = list(requests)
+                rng.shuffle(order)
+                for i, (label, request) in enumerate(order):
+                    id = (w * 100000 + len(items)) if w % 3 else f"w{w}-{len(items)}"
+                    if i % 11 == 5:
+                        items.append((id, "ping", None, None))
+                    elif i % 7 == 3:   # naming the policy changes nothing
+                        items.append((id, "decide", label, {**request, "policy": GOVERNOR}))
+                    else:
+                        items.append((id, "decide", label, request))
+            return items
+
+        def verify(what, answer, item):
+            id, method, label, request = item
+            if not check(isinstance(answer, dict) and same(answer.get("id"), id),
+                         lambda: f"{what}: expected the answer to id {json.dumps(id)} next, got {short(answer)}"):
+                return False
+            if method == "ping":
+                check_ping(f"{what} ping {id}", answer, digest)
+            else:
+                plain = {k: v for k, v in request.items() if k != "policy"}
+                check_decision(f"{what} {id} ({label})", answer, plain, expected, {digest})
+            counted()
+            return True
+
+        def worker(w):
+            kind = "tcp" if w % 2 else "unix"
+            pipelined = (w // 2) % 2 == 0
+            what = f"client {w} ({kind}, {'pipelined' if pipelined else 'one at a time'})"
+            items = plan(w)
+            client = connect(server, kind, path)
+            try:
+                if pipelined:
+                    def send():
+                        try:
+                            for i in range(0, len(items), 16):
+                                client.send(*(rpc(m, r, id) for id, m, _, r in items[i:i + 16]))
+                            client.shutdown_write()
+                        except Exception as e:   # noqa: BLE001
+                            check(False, f"{what}: sending: {e}")
+                    sender = threading.Thread(target=send, daemon=True)
+                    sender.start()
+                    for item in items:
+                        if not verify(what, client.recv(), item):
+                            return
+                    sender.join(TIMEOUT)
+                else:
+                    for item in items:
+                        id, method, _, request = item
+                        client.send(rpc(method, request, id))
+                        if not verify(what, client.recv(), item):
+                            return
+                    client.shutdown_write()
+                extra = client.line()
+                check(extra is None, lambda: f"{what}: an answer more than its {len(items)} requests: {short(extra.decode())}")
+            except Exception as e:   # noqa: BLE001
+                check(False, f"{what}: {type(e).__name__}: {e}")
+            finally:
+                client.close()
+
+        threads = [threading.Thread(target=worker, args=(w,), daemon=True) for w in range(8)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(TIMEOUT * 3)
+            check(not t.is_alive(), "a client of the concurrency test does not finish")
+
+        c = Client.unix(path)
+        stats = c.call("stats", id="stats").get("result", {})
+        want_decisions = sum(1 for w in range(8) for item in plan(w) if item[1] == "decide")
+        check(stats.get("decisions") == want_decisions, lambda: f"stats: {stats.get('decisions')} decisions, expected {want_decisions}: {short(stats)}")
+        check(stats.get("errors") == 0, lambda: f"stats: {stats.get('errors')} errors, expected none: {short(stats)}")
+        c.close()
+    finally:
+        code = server.stop()
+        check(code == 0, lambda: f"the concurrency server exits with {code} at SIGTERM; stderr:\n{server.stderr()}")
+
+
+def test_schema(ctx, client, digest):
+    """The `schema` method: `ethos schema` plus "policy"; every request the tests send to succeed
+    validates, the hostile ones do not."""
+    answer = client.call("schema", id="schema")
+    result = answer.get("result", {})
+    served = result.get("schema")
+    check(result.get("policy") == GOVERNOR and result.get("digest") == digest, lambda: f"schema: {short(answer)}")
+    if not check(isinstance(served, dict), lambda: f"schema: no schema in {short(answer)}"):
+        return
+    Draft202012Validator.check_schema(served)
+    cli = ctx["cli_schema"]
+    policy_property = served.get("properties", {}).get("policy", {})
+    check(policy_property.get("const") == GOVERNOR, lambda: f"schema: params.policy is not the const {GOVERNOR!r}: {short(policy_property)}")
+    without = copy.deepcopy(served)
+    without.get("properties", {}).pop("policy", None)
+    check(same(without, cli), "schema: the `schema` result is not `ethos schema`'s plus a \"policy\" property")
+    named = client.call("schema", {"policy": GOVERNOR}, id="named")
+    check(same(named.get("result"), result), lambda: f"schema with \"policy\": {short(named)}")
+    ctx["validator"] = Draft202012Validator(served)
+    for label, request in ctx["requests"]:
+        for r in (request, {**request, "policy": GOVERNOR}):
+            errors = list(ctx["validator"].iter_errors(r))
+            check(not errors, lambda: f"schema: the request of {label} does not validate: {errors[0].message}")
+            counted(what="requests validated against the schema")
+    check(not ctx["validator"].is_valid({**ctx["requests"][0][1], "policy": "door"}), "schema: accepts another policy's name")
+
+
+def hostile(base):
+    """(what, params, exact message or None) of decide requests the server must refuse with -32602."""
+    def changed(f):
+        r = copy.deepcopy(base)
+        f(r)
+        return r
+
+    bb = "params.blackboard"
+    behaviours = "remind_medication, snooze, acknowledge, followup, record, record_and_call_careworker"
+    yield "took_meds 1", changed(lambda r: r["blackboard"].update(took_meds=1)), f"{bb}.took_meds: expected true or false, got 1"
+    yield "missed 0.5", changed(lambda r: r["blackboard"].update(missed=0.5)), f"{bb}.missed: expected an integer, got 0.5"
+    yield "missed \"7\"", changed(lambda r: r["blackboard"].update(missed="7")), f"{bb}.missed: expected an integer, got \"7\""
+    yield "missed null", changed(lambda r: r["blackboard"].update(missed=None)), f"{bb}.missed: expected a value, not null"
+    yield "missed 2^63", changed(lambda r: r["blackboard"].update(missed=2 ** 63)), \
+        f"{bb}.missed: 9223372036854775808 is too large for an integer (at most 9223372036854775807)"
+    yield "time_of_day dusk", changed(lambda r: r["blackboard"].update(time_of_day="dusk")), \
+        f"{bb}.time_of_day: expected a TimeOfDay (day, night), got \"dusk\""
+    yield "no reminder", changed(lambda r: r["blackboard"].pop("reminder")), f"{bb}: missing input `reminder`"
+    yield "an unknown input", changed(lambda r: r["blackboard"].update(weather="rain")), f"{bb}: the policy has no input `weather`"
+    yield "a reminder without snoozes", changed(lambda r: r["blackboard"].update(
+        reminder={"state": "issued", "time": 17, "medicine": "med_a", "followups": 4})), f"{bb}.reminder: missing field `snoozes`"
+    yield "a reminder of med_d", changed(lambda r: r["blackboard"].update(
+        reminder={"state": "issued", "time": 17, "medicine": "med_d", "followups": 4, "snoozes": 2})), \
+        f"{bb}.reminder.medicine: expected a Medicine (med_a, med_b, med_c), got \"med_d\""
+    yield "wellbeing 11", changed(lambda r: r.update(character={"wellbeing": 11, "autonomy": 1, "risk_propensity": 1})), \
+        "params.character.wellbeing: 11 is outside its range [0, 10]"
+    yield "risk_propensity -0.5", changed(lambda r: r.update(character={"wellbeing": 1, "autonomy": 1, "risk_propensity": -0.5})), \
+        "params.character.risk_propensity: -0.5 is outside its range [0, 10]"
+    yield "a trait missing", changed(lambda r: r.update(character={"wellbeing": 1, "autonomy": 1})), \
+        "params.character: expected a number for trait `risk_propensity`"
+    yield "an unknown character", changed(lambda r: r.update(character="nobody")), \
+        "params.character: there is no character `nobody`; the policy has a, ar, arw, wr"
+    yield "no candidate", changed(lambda r: r.update(candidates=[])), "params.candidates: expected a non-empty list of behaviours, in the robot's order"
+    yield "an unknown behaviour", changed(lambda r: r["candidates"].append("fly")), \
+        f"params.candidates[{len(base['candidates'])}]: expected a behaviour ({behaviours}), got \"fly\""
+    yield "an unknown top-level key", changed(lambda r: r.update(extra=1)), \
+        "params: unknown key \"extra\"; expected \"character\", \"candidates\" and \"blackboard\""
+    yield "a policy of another name", changed(lambda r: r.update(policy="facility_govrnor")), \
+        f"params.policy: this server serves no policy `facility_govrnor`; it serves {GOVERNOR} (did you mean `{GOVERNOR}`?)"
+    yield "a policy by number", changed(lambda r: r.update(policy=7)), f"params.policy: expected a policy's name ({GOVERNOR}), got 7"
+    yield "no blackboard", changed(lambda r: r.pop("blackboard")), None
+
+
+def test_malformed(ctx):
+    """Bad lines on one connection, each answered as the protocol says, the connection going on."""
+    digest = ctx["digest"]
+    server = Server(["--tcp", "0", "--max-line-bytes", "4096"])
+    try:
+        c = Client.tcp(server.port)
+        base_label, base = max(ctx["requests"], key=lambda lr: sum(v is not None for v in lr[1]["blackboard"].values()))
+
+        def expect_ping_next(what, id):
+            c.send(rpc("ping", id=id))
+            check_ping(f"{what}: the next answer", c.recv(), digest)
+
+        c.raw(b"nope\n")
+        check_error("not JSON", c.recv(), -32700, None, prefix="not valid JSON: parse error at line 1, column ")
+        c.raw(b'{"jsonrpc":"2.0","id":24,"method":"ping"\n')
+        check_error("an unfinished object", c.recv(), -32700, None,
+                    "not valid JSON: parse error at line 1, column 41: syntax error while parsing object - unexpected end of input; expected '}'")
+        c.raw(b"[]\n")
+        check_error("an empty batch", c.recv(), -32600, None, "an empty batch: expected at least one request")
+        c.raw(b'"hello"\n')
+        check_error("a string", c.recv(), -32600, None, "expected a JSON-RPC 2.0 request: an object with \"jsonrpc\": \"2.0\" and \"method\"")
+        c.raw(b'{"jsonrpc":"1.0","id":18,"method":"ping"}\n')
+        check_error("jsonrpc 1.0", c.recv(), -32600, 18, "jsonrpc: expected \"2.0\"")
+        c.raw(b'{"id":19,"method":"ping"}\n')
+        check_error("no jsonrpc", c.recv(), -32600, 19, "jsonrpc: expected \"2.0\"")
+        c.raw(b'{"method":"ping"}\n')   # invalid, and answered although it has no id
+        check_error("an invalid request without id", c.recv(), -32600, None, "jsonrpc: expected \"2.0\"")
+        c.raw(b'{"jsonrpc":"2.0","id":1.5,"method":"ping"}\n')
+        check_error("a fractional id", c.recv(), -32600, None, "id: expected a string, an integer or null")
+        c.raw(b'{"jsonrpc":"2.0","id":20,"method":"ping","extra":1}\n')
+        check_error("an unknown member", c.recv(), -32600, 20, "unknown member \"extra\"; a request has \"jsonrpc\", \"id\", \"method\" and \"params\"")
+        c.raw(b'{"jsonrpc":"2.0","id":21,"method":7}\n')
+        check_error("a method by number", c.recv(), -32600, 21, "method: expected the method's name, a string")
+        c.send(rpc("pong", id=2))
+        check_error("an unknown method", c.recv(), -32601, 2,
+                    "there is no method `pong`; the methods are decide, schema, reload, ping, stats (did you mean `ping`?)")
+        c.send(rpc("ping", {"a": 1}, id=13))
+        check_error("ping with params", c.recv(), -32602, 13, "params: `ping` takes no parameters")
+        c.send(rpc("schema", {"a": 1}, id=15))
+        check_error("schema with an unknown key", c.recv(), -32602, 15, "params: unknown key \"a\"; `schema` takes only \"policy\"")
+        c.raw(b'{"jsonrpc":"2.0","id":6,"method":"decide","params":[1]}\n')
+        check_error("positional params", c.recv(), -32602, 6, "params: expected an object (ethos takes parameters by name)")
+        c.send(rpc("decide", id=7))
+        check_error("decide without params", c.recv(), -32602, 7,
+                    "params: expected an object with \"character\", \"candidates\" and \"blackboard\" (and \"policy\" when several are served)")
+        c.send(rpc("decide", base, id=None))
+        check_decision("decide with id null", c.recv(), base, {digest: ctx["expected"]}, {digest})
+
+        validator = ctx["validator"]
+        n = 0
+        for what, params, message in hostile(base):
+            n += 1
+            c.send(rpc("decide", params, id=f"hostile-{n}"))
+            answer = c.recv()
+            if message is None:
+                check_error(f"decide with {what}", answer, -32602, f"hostile-{n}", prefix="params")
+            else:
+                check_error(f"decide with {what}", answer, -32602, f"hostile-{n}", message)
+            check(not validator.is_valid(params), f"schema: accepts the hostile request with {what}")
+            counted(what="hostile requests refused")
+        # Friendly variants the schema accepts and the server serves (and `ethos decide` too).
+        friendly = [("missed as 0.0", {**base, "blackboard": {**base["blackboard"], "missed": float(base["blackboard"]["missed"])}}),
+                    ("a character by its traits", {**base, "character": {"wellbeing": 4, "autonomy": 7, "risk_propensity": 5}})]
+        expected = cli_decisions(ROOT, [r for _, r in friendly])
+        for what, params in friendly:
+            check(validator.is_valid(params), f"schema: rejects the friendly request with {what}")
+            c.send(rpc("decide", params, id=what))
+            check_decision(f"decide with {what}", c.recv(), params, {digest: expected}, {digest})
+
+        # Notifications: no answer, so the next answer is the following ping's.
+        c.send(rpc("ping", notification=True))
+        expect_ping_next("a notification", "after-notification")
+        c.send(rpc("decide", base, notification=True))
+        expect_ping_next("a decide notification", "after-decide-notification")
+        c.send(rpc("nope", notification=True))
+        expect_ping_next("a notification of an unknown method", "after-unknown-notification")
+        c.send(rpc("decide", {"character": "nobody"}, notification=True))
+        expect_ping_next("a notification with bad params", "after-bad-notification")
+        c.raw(b"\n   \n")
+        expect_ping_next("blank lines", "after-blank")
+        # Batches: an array of the answers, notifications left out.
+        c.raw(line([rpc("ping", id=23), rpc("ping", notification=True), 5, rpc("nope", id="b"), rpc("decide", base, id="d")]))
+        batch = c.recv()
+        if check(isinstance(batch, list) and len(batch) == 4, lambda: f"a batch: expected an array of 4 answers, got {short(batch)}"):
+            check_ping("a batch's ping", batch[0], digest)
+            check_error("a batch's 5", batch[1], -32600, None, "expected a JSON-RPC 2.0 request: an object with \"jsonrpc\": \"2.0\" and \"method\"")
+            check_error("a batch's unknown method", batch[2], -32601, "b", prefix="there is no method `nope`")
+            check_decision("a batch's decide", batch[3], base, {digest: ctx["expected"]}, {digest})
+        c.raw(line([rpc("ping", notification=True), rpc("decide", base, notification=True)]))
+        expect_ping_next("a batch of notifications", "after-notification-batch")
+        # CR LF line ends.
+        c.raw(line(rpc("ping", id="crlf"))[:-1] + b"\r\n")
+        check_ping("a line ending in CR LF", c.recv(), digest)
+
+        # --max-line-bytes 4096: a line of exactly the limit is served, one byte more is not.
+        head = b'{"jsonrpc":"2.0","id":"limit","method":"ping"'
+        c.raw(head + b" " * (4096 - len(head) - 1) + b"}\n")
+        check_ping("a line of exactly 4096 bytes", c.recv(), digest)
+        c.raw(head + b" " * (4097 - len(head) - 1) + b"}\n")
+        check_error("a line of 4097 bytes", c.recv(), -32000, None)
+        expect_ping_next("a line of 4097 bytes", "after-4097")
+        c.raw((b'{"jsonrpc":"2.0","id":"x","method":"ping","params":{"pad":"' + b"x" * 5000 + b'"}}\n') * 3 + line(rpc("ping", id="after-3")))
+        for i in range(3):
+            check_error(f"oversized line {i + 1} of 3", c.recv(), -32000, None)
+        check_ping("the ping after 3 oversized lines", c.recv(), digest)
+        # One longer than a read: refused once, the rest skipped, the next line served.
+        c.raw(b'{"jsonrpc":"2.0","id":"big","method":"ping","params":{"pad":"' + b"y" * 300000 + b'"}}\n' + line(rpc("ping", id="after-big")))
+        check_error("a line of 300 kB", c.recv(), -32000, None)
+        check_ping("the ping after a line of 300 kB", c.recv(), digest)
+        # One that arrives slowly, without its newline: refused as soon as it passes the limit.
+        c.raw(b'{"jsonrpc":"2.0","id":"slow","method":"ping","params":{"pad":"')
+        for _ in range(11):
+            c.raw(b"z" * 400)
+            time.sleep(0.01)
+        answer = c.recv()   # 4450 bytes sent, no newline yet
+        check_error("a slow line past the limit, before its newline", answer, -32000, None,
+                    "the line is longer than the limit of 4096 bytes (--max-line-bytes); it is skipped")
+        for _ in range(20):
+            c.raw(b"z" * 500 + b'\\"}} {"jsonrpc":"2.0","id":"inside","method":"ping"}')
+            time.sleep(0.005)
+        c.raw(b'"}}\n' + line(rpc("ping", id="after-slow")))
+        check_ping("the ping after the slow oversized line (its tail unanswered)", c.recv(), digest)
+        # Whether a line is within the limit does not depend on how it arrives: a line of exactly
+        # the limit ending in CR LF or in spaces, whole or with its newline in a later segment.
+        exact = head + b" " * (4096 - len(head) - 1) + b"}"
+        for ending in (b"\r", b"   "):
+            c.raw(exact + ending + b"\n")
+            whole = c.recv()
+            c.raw(exact + ending)
+            time.sleep(0.05)
+            c.raw(b"\n")
+            split = c.recv()
+            check(same(whole.get("result"), split.get("result")) and (whole.get("error") or {}).get("code") == (split.get("error") or {}).get("code"),
+                  lambda: f"a line of 4096 bytes ending in {ending!r}: answered {short(whole, 150)} when it arrives whole, "
+                          f"{short(split, 150)} when its newline comes later")
+            expect_ping_next(f"a line of 4096 bytes ending in {ending!r}", f"after-{len(ending)}")
+        # Ids are echoed exactly; invalid UTF-8 is not JSON, and the answer is still valid UTF-8.
+        for id in (2 ** 64 - 1, -2 ** 63, 0, "é\n\u0000\u2028 ☃", ""):
+            c.send(rpc("ping", id=id))
+            answer = c.recv()
+            check(same(answer.get("id"), id) and "result" in answer, lambda: f"ping with id {json.dumps(id)}: {short(answer)}")
+        c.raw(b'{"jsonrpc":"2.0","id":"\xff","method":"ping"}\n')
+        check_error("invalid UTF-8", c.recv(), -32700, None, prefix="not valid JSON: parse error at line 1, column 24")
+        c.send(rpc("stats", id="stats"))
+        stats = c.recv().get("result", {})
+        check(stats.get("clients") == 1, lambda: f"stats: expected 1 client, got {short(stats)}")
+        # A last line without its newline, before the client shuts its side, is still answered.
+        c.raw(line(rpc("ping", id="last"))[:-1])
+        c.shutdown_write()
+        check_ping("a last line without its newline", c.recv(), digest)
+        check(c.line() is None, "the connection does not end after the client's end was answered")
+        c.close()
+        c = Client.tcp(server.port)
+        check_ping("a new connection after all that", c.call("ping", id="new"), digest)
+        c.close()
+    finally:
+        code = server.stop()
+        check(code == 0, lambda: f"the malformed-lines server exits with {code}; stderr:\n{server.stderr()}")
+
+    # stats count a refused line as an error answer, whichever way it arrived.
+    server = Server(["--tcp", "0", "--max-line-bytes", "4096"])
+    try:
+        c = Client.tcp(server.port)
+        c.raw(b"x" * 5000)
+        check_error("an oversized line before its newline", c.recv(), -32000, None)
+        c.raw(b"\n" + b"y" * 5000 + b"\n")
+        check_error("an oversized line whole", c.recv(), -32000, None)
+        stats = c.call("stats", id="stats").get("result", {})
+        check(stats.get("errors") == 2, lambda: f"stats after two -32000 answers (one refused before its newline, one whole): "
+                                                f"errors {stats.get('errors')}, expected 2; requests {stats.get('requests')}")
+        c.close()
+    finally:
+        code = server.stop()
+        check(code == 0, lambda: f"the stats server exits with {code}; stderr:\n{server.stderr()}")
+
+
+def test_disconnects(ctx):
+    """Clients that go away mid-request, while others decide."""
+    digest = ctx["digest"]
+    path = os.path.join(ctx["tmp"], "disconnects.sock")
+    server = Server(["--socket", path, "--tcp", "0"])
+    expected = {digest: ctx["expected"]}
+    load = Load(ctx["requests"], expected)
+    load.set(digest)
+    try:
+        for i, (kind, pipelined) in enumerate([("tcp", True), ("unix", True), ("tcp", False), ("unix", False)]):
+            load.start(lambda kind=kind: connect(server, kind, path), f"good{i}", pipelined)
+        request_lines = [line(rpc("decide", r, f"gone-{i}")) for i, (_, r) in enumerate(ctx["requests"])]
+
+        def reset(client):
+            client.sock.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0))
+            client.close()
+
+        ways = {
+            "half a line, then close": lambda cl: (cl.raw(request_lines[0][:120]), cl.close()),
+            "half a line, then reset": lambda cl: (cl.raw(request_lines[1][:200]), reset(cl)),
+            "requests, then close unread": lambda cl: (cl.raw(b"".join(request_lines[:30])), cl.close()),
+            "requests, then reset": lambda cl: (cl.raw(b"".join(request_lines[:30])), reset(cl)),
+            "a request and a half, then shut the write side and close": lambda cl: (
+                cl.raw(request_lines[2] + request_lines[3][:50]), cl.shutdown_write(), cl.close()),
+            "many requests, one answer read, then close": lambda cl: (
+                cl.raw(b"".join(request_lines) * 3), cl.line(), cl.close()),
+            "connect and close": lambda cl: cl.close(),
+        }
+        done = 0
+        for round_ in range(6):
+            for name, way in ways.items():
+                for kind in ("tcp", "unix"):
+                    try:
+                        way(connect(server, kind, path))
+                        done += 1
+                    except OSError as e:
+                        check(False, f"a client that {name} ({kind}): {e}")
+            # The good clients go on meanwhile: at least some answers per round.
+            check(load.wait_count(digest, (round_ + 1) * 20), "the good clients get no answers while others disconnect")
+        counted(done, "clients that went away mid-request")
+        load.stop()
+        check(server.alive(), lambda: f"the server died with clients that go away; stderr:\n{server.stderr()}")
+        c = Client.unix(path)
+        check_ping("a ping after the disconnects", c.call("ping", id="after"), digest)
+        # Every connection that went away is closed by the server: only this one stays.
+        deadline = time.monotonic() + TIMEOUT
+        while True:
+            stats = c.call("stats", id="stats").get("result", {})
+            if stats.get("clients") == 1 or time.monotonic() > deadline:
+                break
+            time.sleep(0.05)
+        check(stats.get("clients") == 1, lambda: f"stats: the server still counts {stats.get('clients')} clients after the others left")
+        c.close()
+    finally:
+        load.stopping.set()
+        code = server.stop()
+        check(code == 0, lambda: f"the disconnects server exits with {code}; stderr:\n{server.stderr()}")
+
+
+def stdio_digest(cwd):
+    """The digest `ethos serve` gives the project in `cwd`, by a ping on stdio."""
+    run = subprocess.run([ETHOS, "serve"], cwd=cwd, input=line(rpc("ping", id=1)), capture_output=True, timeout=TIMEOUT * 2)
+    assert run.returncode == 0, run.stderr.decode(errors="replace")
+    return json.loads(run.stdout)["result"]["policies"][0]["digest"]
+
+
+def test_reload(ctx):
+    """Reload under load in a copy of the project: `reload`, SIGHUP, failed reloads."""
+    copy_dir = os.path.join(ctx["tmp"], "project")
+    os.makedirs(copy_dir)
+    shutil.copy(os.path.join(ROOT, "ethos.toml"), copy_dir)
+    for d in ("policies", "scenarios"):
+        shutil.copytree(os.path.join(ROOT, d), os.path.join(copy_dir, d))
+    run = ethos("check", cwd=copy_dir)
+    assert run.returncode == 0, f"`ethos check` fails in the copy of the project: {run.stdout}{run.stderr}"
+    characters = os.path.join(copy_dir, "policies", "characters.policy")
+    facility = os.path.join(copy_dir, POLICY)
+    original_characters = open(characters).read()
+    original_facility = open(facility).read()
+    arw = 'character arw "leans towards autonomy with moderate concern for wellbeing and moderate risk propensity" {\n' \
+          '  wellbeing: 4;\n  autonomy: 7;\n  risk_propensity: 5;\n}'
+    assert arw in original_characters, "policies/characters.policy no longer declares arw as this test expects"
+    # Version B: arw cares for wellbeing and not for autonomy.
+    edited_characters = original_characters.replace(arw, arw.replace("wellbeing: 4;", "wellbeing: 9;").replace("autonomy: 7;", "autonomy: 1;"))
+
+    def write(path, text):
+        with open(path, "w") as f:
+            f.write(text)
+
+    requests = ctx["requests"]
+    expected_a = cli_decisions(copy_dir, [r for _, r in requests])
+    digest_a = stdio_digest(copy_dir)
+    write(characters, edited_characters)
+    expected_b = cli_decisions(copy_dir, [r for _, r in requests])
+    digest_b = stdio_digest(copy_dir)
+    write(characters, original_characters)
+    check(digest_a != digest_b and digest_a.startswith("sha256:") and digest_b.startswith("sha256:"),
+          f"the edit does not change the digest: {digest_a} and {digest_b}")
+    check(stdio_digest(copy_dir) == digest_a, "the digest of the same files differs from one load to the next")
+    differing = [label for label, r in requests if not same(expected_a[key_of(r)], expected_b[key_of(r)])]
+    assert differing, "the edit of arw changes no decision of the six cases; choose another"
+    counted(len(differing), "decisions the reload's edit changes")
+
+    path = os.path.join(ctx["tmp"], "reload.sock")
+    server = Server(["--socket", path, "--tcp", "0"], cwd=copy_dir)
+    load = None
+    try:
+        control = Client.unix(path)
+        check_ping("ping of the copy", control.call("ping", id="ping"), digest_a)
+        expected = {digest_a: expected_a, digest_b: expected_b}
+        load = Load(requests, expected)
+        load.set(digest_a)
+        for i, (kind, pipelined) in enumerate([("tcp", True), ("unix", True), ("tcp", False), ("unix", False), ("unix", True), ("tcp", False)]):
+            load.start(lambda kind=kind: connect(server, kind, path), f"r{i}", pipelined)
+        check(load.wait_count(digest_a, 2 * len(requests)), "no answers before the reload")
+
+        # 1. Version B by `reload`, with the clients deciding all along.
+        load.set(None, begin=True)
+        write(characters, edited_characters)
+        # Not yet reloaded: the clients meanwhile still decide with A and must say so.
+        answer = control.call("reload", id="reload")
+        result = answer.get("result", {})
+        policies = result.get("policies", [])
+        want = {"policies": [{"name": GOVERNOR, "digest": digest_b, "file": POLICY, "changed": True}]}
+        check(same(answer.get("result"), want), lambda: f"reload: expected {short(want)}, got {short(answer)}")
+        load.set(digest_b)
+        check_ping("ping after the reload", control.call("ping", id="ping-b"), digest_b)
+        check(load.wait_count(digest_b, 3 * len(requests)), "too few answers with the new digest after the reload")
+
+        # 2. Back to version A by SIGHUP.
+        mark = len(server.lines())
+        load.set(None, begin=True)
+        write(characters, original_characters)
+        server.proc.send_signal(signal.SIGHUP)
+        logged = server.wait_log(lambda l: l == f"ethos serve: SIGHUP: reloaded {GOVERNOR} ({digest_a}) from {POLICY}", mark)
+        check(logged is not None, lambda: f"SIGHUP: no `SIGHUP: reloaded {GOVERNOR} ({digest_a}) from {POLICY}` line (the "
+                                          f"original bytes again, the original digest); stderr:\n{server.stderr()}")
+        load.set(digest_a)
+        check_ping("ping after SIGHUP", control.call("ping", id="ping-hup"), digest_a)
+        base = load.count(digest_a)
+        check(load.wait_count(digest_a, base + 3 * len(requests)), "too few answers with the old digest after SIGHUP")
+
+        # 3. A failed reload: a syntax error. Every answer meanwhile is version A's.
+        broken = original_facility.rstrip("\n") + "\ndef broken: number = ;\n"
+        broken_line = broken.count("\n")
+        write(facility, broken)
+        answer = control.call("reload", id="reload-broken")
+        err = check_error("reload of a syntax error", answer, -32002, "reload-broken", "reload failed: 1 problem; the old policies stay")
+        problems = (err or {}).get("data", {}).get("problems") if isinstance((err or {}).get("data"), dict) else None
+        check(isinstance(problems, list) and len(problems) == 1 and problems[0].get("file") == POLICY and problems[0].get("line") == broken_line
+              and problems[0].get("severity") == "error" and problems[0].get("code") == "E0100"
+              and problems[0].get("message") == "expected an expression",
+              lambda: f"reload of a syntax error: expected data.problems naming {POLICY}:{broken_line} (E0100), got {short(err, 600)}")
+        check_ping("ping after a failed reload", control.call("ping", id="ping-failed"), digest_a)
+        base = load.count(digest_a)
+        check(load.wait_count(digest_a, base + 2 * len(requests)), "too few answers after the failed reload")
+
+        # 4. A failed SIGHUP: a type error in an imported file.
+        write(facility, original_facility)
+        mistyped = original_characters.replace("wellbeing: 4;", 'wellbeing: "four";')
+        at = mistyped.index('"four"')
+        where = f"policies/characters.policy:{mistyped[:at].count(chr(10)) + 1}:{at - mistyped.rfind(chr(10), 0, at)}: error[E0379]"
+        write(characters, mistyped)
+        mark = len(server.lines())
+        server.proc.send_signal(signal.SIGHUP)
+        logged = server.wait_log(lambda l: l.startswith("ethos serve: SIGHUP: reload failed"), mark)
+        check(logged is not None, lambda: f"SIGHUP with a type error: no `SIGHUP: reload failed` line; stderr:\n{server.stderr()}")
+        if logged is not None:
+            tail = "\n".join(server.lines()[logged:])
+            check(where in tail, lambda: f"SIGHUP with a type error: the log does not name {where}: {short(tail, 800)}")
+        check_ping("ping after a failed SIGHUP", control.call("ping", id="ping-hup-failed"), digest_a)
+        base = load.count(digest_a)
+        check(load.wait_count(digest_a, base + 2 * len(requests)), "too few answers after the failed SIGHUP")
+        check(server.alive(), "the server died at a failed SIGHUP")
+
+        # 5. Repaired: a reload that changes nothing.
+        write(characters, original_characters)
+        answer = control.call("reload", id="reload-same")
+        want = {"policies": [{"name": GOVERNOR, "digest": digest_a, "file": POLICY, "changed": False}]}
+        check(same(answer.get("result"), want), lambda: f"reload of the same files: expected {short(want)}, got {short(answer)}")
+        load.stop()
+        stats = control.call("stats", id="stats").get("result", {})
+        check(stats.get("reloads") == 3 and stats.get("failed_reloads") == 2,
+              lambda: f"stats: expected 3 reloads and 2 failed ones, got {short(stats)}")
+        for d in (digest_a, digest_b):
+            counted(load.answered[d], f"answers with digest {'A' if d == digest_a else 'B'} (reload test)")
+        check(load.strict[digest_b] > 0 and load.strict[digest_a] > 0 and load.telling[digest_b] > 0 and load.telling[digest_a] > 0,
+              lambda: f"the reload test did not tell the versions apart: {dict(load.strict)} answers of a required digest, "
+                      f"{dict(load.telling)} whose decision differs between the versions")
+        counted(load.telling[digest_a] + load.telling[digest_b], "answers that tell the versions apart (reload test)")
+        control.close()
+    finally:
+        if load:
+            load.stopping.set()
+        code = server.stop()
+        check(code == 0, lambda: f"the reload server exits with {code}; stderr:\n{server.stderr()}")
+
+
+def test_sigterm(ctx):
+    """SIGTERM drains: what was sent is answered, the socket file goes, exit 0."""
+    digest = ctx["digest"]
+    requests = ctx["requests"]
+    expected = {digest: ctx["expected"]}
+    for n, kind in ((100, "tcp"), (400, "unix")):
+        path = os.path.join(ctx["tmp"], f"sigterm{n}.sock")
+        server = Server(["--socket", path, "--tcp", "0"])
+        try:
+            what = f"SIGTERM with {n} pipelined requests ({kind})"
+            idle = Client.unix(path)               # connected, sends nothing
+            partial = Client.tcp(server.port)      # half a line, never finished
+            partial.raw(line(rpc("ping", id="partial"))[:20])
+            client = connect(server, kind, path)
+            items = [(f"t{i}", requests[i % len(requests)][1]) for i in range(n)]
+            data = b"".join(line(rpc("decide", r, id)) for id, r in items)
+            answers = []
+            got_first = threading.Event()
+            reader_error = []
+
+            def read():
+                try:
+                    while True:
+                        l = client.line()
+                        if l is None:
+                            return
+                        answers.append(json.loads(l))
+                        got_first.set()
+                except Exception as e:   # noqa: BLE001
+                    reader_error.append(e)
+                    got_first.set()
+
+            reader = threading.Thread(target=read, daemon=True)
+            reader.start()
+            client.raw(data)   # all in the server's socket buffer once this returns
+            check(got_first.wait(TIMEOUT), f"{what}: no first answer")
+            server.proc.send_signal(signal.SIGTERM)
+            reader.join(TIMEOUT * 2)
+            check(not reader.is_alive(), f"{what}: the connection is not closed after the drain")
+            check(not reader_error, lambda: f"{what}: reading the answers: {reader_error[0]!r}")
+            got = [a.get("id") for a in answers]
+            check(got == [id for id, _ in items], lambda: f"{what}: {len(got)} of the {n} requests sent before SIGTERM are answered"
+                                                       f"{' (in order)' if got == [id for id, _ in items][:len(got)] else ' (not in order)'}")
+            for (id, r), a in zip(items, answers):
+                check_decision(f"{what}: {id}", a, r, expected, {digest})
+            counted(len(answers))
+            check(partial.line() is None, f"{what}: the client with half a line is not closed (or its half line is answered)")
+            check(idle.line() is None, f"{what}: the idle client is not closed")
+            code = server.wait()
+            check(code == 0, lambda: f"{what}: exit code {code}; stderr:\n{server.stderr()}")
+            lines = server.lines()
+            check("ethos serve: SIGTERM: draining" in lines and lines[-1:] == ["ethos serve: stopped"],
+                  lambda: f"{what}: expected `SIGTERM: draining` then `stopped` on stderr:\n{server.stderr()}")
+            check(not os.path.exists(path), f"{what}: the socket file {path} is not removed")
+            for c in (idle, partial, client):
+                c.close()
+        finally:
+            server.kill()
+
+
+def test_drain_deadline(ctx):
+    """A client that never reads its answers holds the drain up for 10 s at most, then is closed."""
+    requests = ctx["requests"]
+    path = os.path.join(ctx["tmp"], "deadline.sock")
+    server = Server(["--socket", path])
+    try:
+        client = Client.unix(path)
+        client.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+        data = b"".join(line(rpc("decide", requests[i % len(requests)][1], f"d{i}")) for i in range(300))
+        sender = threading.Thread(target=lambda: client.sock.sendall(data), daemon=True)
+        sender.start()
+        time.sleep(0.5)   # its answers fill the socket; it reads none
+        start = time.monotonic()
+        server.proc.send_signal(signal.SIGTERM)
+        code = server.wait(timeout=30)
+        took = time.monotonic() - start
+        check(code == 0, lambda: f"drain deadline: exit code {code}; stderr:\n{server.stderr()}")
+        check(8 < took < 25, f"drain deadline: the server stopped {took:.1f} s after SIGTERM; expected about 10 s")
+        check(any("clients had not taken their answers after 10 s; closed" in l for l in server.lines()),
+              lambda: f"drain deadline: no line about the client that did not read:\n{server.stderr()}")
+        client.close()
+    finally:
+        server.kill()
+
+
+def test_stdio(ctx):
+    """stdio mode: every line of stdin answered, in order, exit 0 at its end; SIGINT drains too."""
+    digest = ctx["digest"]
+    requests = ctx["requests"]
+    lines = []
+    ids = []
+    for i, (label, r) in enumerate(requests):
+        lines.append(line(rpc("decide", r, i)))
+        ids.append(i)
+        if i % 10 == 0:
+            lines.append(b"not json\n")
+            ids.append(None)
+    lines.append(line(rpc("ping", id="last"))[:-1])   # no newline at the end
+    ids.append("last")
+    run = subprocess.run([ETHOS, "serve"], cwd=ROOT, input=b"".join(lines), capture_output=True, timeout=TIMEOUT * 2)
+    check(run.returncode == 0, lambda: f"stdio: exit code {run.returncode}; stderr:\n{run.stderr.decode(errors='replace')}")
+    answers = [json.loads(l) for l in run.stdout.decode().splitlines()]
+    check([a.get("id") for a in answers] == ids, lambda: f"stdio: answered ids {[a.get('id') for a in answers][:80]}, expected {ids[:80]}")
+    for i, (label, r) in enumerate(requests):
+        a = next((a for a in answers if a.get("id") == i), {})
+        check_decision(f"stdio: {label}", a, r, {digest: ctx["expected"]}, {digest})
+    for a in answers:
+        if a.get("id") is None:
+            check_error("stdio: not json", a, -32700, None, prefix="not valid JSON")
+    if answers:
+        check_ping("stdio: the last line without newline", answers[-1], digest)
+    counted(len(answers))
+    err = run.stderr.decode(errors="replace").splitlines()
+    check("ethos serve: ready: one request per line on stdin, answers on stdout" in err and err[-1:] == ["ethos serve: stopped"],
+          lambda: f"stdio: unexpected stderr:\n{run.stderr.decode(errors='replace')}")
+
+    # Two policies: decide must name one.
+    door = "tests/decide/door.policy"
+    night = json.load(open(os.path.join(ROOT, "tests/decide/stranger_at_night.json")))
+    out_of_range = json.load(open(os.path.join(ROOT, "tests/decide/hour_out_of_range.json")))
+    base = requests[0][1]
+    stdin = b"".join([line(rpc("decide", base, 1)), line(rpc("decide", {**base, "policy": GOVERNOR}, 2)),
+                      line(rpc("decide", {**night, "policy": "door"}, 3)), line(rpc("decide", {**out_of_range, "policy": "door"}, 4)),
+                      line(rpc("schema", {"policy": "door"}, 5)), line(rpc("schema", id=6))])
+    run = subprocess.run([ETHOS, "serve", POLICY, door], cwd=ROOT, input=stdin, capture_output=True, timeout=TIMEOUT * 2)
+    answers = [json.loads(l) for l in run.stdout.decode().splitlines()]
+    check(run.returncode == 0 and len(answers) == 6, lambda: f"two policies: exit {run.returncode}, {len(answers)} answers of 6: {run.stderr.decode()}")
+    if len(answers) == 6:
+        check_error("two policies: decide without policy", answers[0], -32602, 1, f"params.policy: this server serves {GOVERNOR}, door; name one")
+        check_decision("two policies: decide with facility", answers[1], base, {digest: ctx["expected"]}, {digest})
+        door_decision = json.loads(ethos("decide", door, "--input", "tests/decide/stranger_at_night.json", "--format", "json").stdout)
+        result = answers[2].get("result", {})
+        check(result.get("policy") == "door" and same(result.get("decision"), door_decision),
+              lambda: f"two policies: the door decision is not `ethos decide`'s: {short(answers[2])}")
+        check_error("two policies: hour 24", answers[3], -32602, 4, "params.blackboard.hour: 24 is outside its range [0, 23]")
+        door_schema = answers[4].get("result", {}).get("schema")
+        check(isinstance(door_schema, dict) and Draft202012Validator(door_schema).is_valid({**night, "policy": "door"})
+              and not Draft202012Validator(door_schema).is_valid({**out_of_range, "policy": "door"})
+              and not Draft202012Validator(door_schema).is_valid({**night, "policy": GOVERNOR}),
+              lambda: f"two policies: door's schema: {short(answers[4])}")
+        check_error("two policies: schema without policy", answers[5], -32602, 6, f"params.policy: this server serves {GOVERNOR}, door; name one")
+
+    # SIGINT in stdio mode, stdin still open.
+    server = Server([], stdio=True)
+    try:
+        server.proc.stdin.write(line(rpc("ping", id="int")))
+        server.proc.stdin.flush()
+        ready, _, _ = select.select([server.proc.stdout], [], [], TIMEOUT)
+        first = server.proc.stdout.readline() if ready else b""
+        check_ping("stdio SIGINT: the ping", json.loads(first or b"{}"), digest)
+        server.proc.send_signal(signal.SIGINT)
+        code = server.wait()
+        check(code == 0 and "ethos serve: SIGINT: draining" in server.lines(),
+              lambda: f"stdio SIGINT: exit {code}; stderr:\n{server.stderr()}")
+    finally:
+        server.kill()
+        for f in (server.proc.stdin, server.proc.stdout):
+            try:
+                f.close()
+            except OSError:
+                pass
+
+
+def test_max_clients(ctx):
+    """--max-clients 2: a third gets -32001 and is closed; a freed place is taken again."""
+    digest = ctx["digest"]
+    path = os.path.join(ctx["tmp"], "max.sock")
+    server = Server(["--socket", path, "--tcp", "0", "--max-clients", "2"])
+    try:
+        one, two = Client.unix(path), Client.tcp(server.port)
+        check_ping("max-clients: the first client", one.call("ping", id=1), digest)
+        check_ping("max-clients: the second client", two.call("ping", id=2), digest)
+        for kind in ("unix", "tcp"):
+            third = connect(server, kind, path)
+            refused = third.line()
+            answer = json.loads(refused) if refused else None
+            check_error(f"max-clients: a third client ({kind})", answer, -32001, None,
+                        "the server has 2 clients, its limit (--max-clients); try again later")
+            check(refused is not None and refused.startswith(b'{"jsonrpc":"2.0","id":null,"error":{"code":-32001,'),
+                  lambda: f"max-clients: the refusal is not the compact line the protocol shows: {refused!r}")
+            check(third.line() is None, f"max-clients: the third client ({kind}) is not closed after its refusal")
+            third.close()
+        stats = one.call("stats", id="stats").get("result", {})
+        check(stats.get("clients") == 2, lambda: f"max-clients: stats counts {stats.get('clients')} clients, expected 2")
+        check_ping("max-clients: the first client still", one.call("ping", id=3), digest)
+        one.close()
+        # The place frees once the server has seen the client go: poll until a new one is served.
+        deadline = time.monotonic() + TIMEOUT
+        served = None
+        tries = 0
+        while time.monotonic() < deadline:
+            tries += 1
+            c = Client.tcp(server.port)
+            try:
+                c.send(rpc("ping", id="again"))
+                answer = c.recv()
+            except (OSError, AssertionError):
+                answer = None
+            if answer and answer.get("id") == "again":
+                served = c
+                break
+            check(answer is None or (answer.get("error", {}).get("code") == -32001), lambda: f"max-clients: while waiting, got {short(answer)}")
+            c.close()
+            time.sleep(0.02)
+        if check(served is not None, "max-clients: no new client is served after one of two left"):
+            check_ping("max-clients: the new client", answer, digest)
+            check_ping("max-clients: the second client still", two.call("ping", id=4), digest)
+            third = Client.unix(path)
+            check_error("max-clients: again one too many", json.loads(third.line() or b"{}"), -32001, None)
+            third.close()
+            served.close()
+        two.close()
+    finally:
+        code = server.stop()
+        check(code == 0, lambda: f"the max-clients server exits with {code}; stderr:\n{server.stderr()}")
+
+
+def test_deep_nesting(ctx):
+    """Deeply nested values within the default line limit: refused, and the server goes on."""
+    digest = ctx["digest"]
+    path = os.path.join(ctx["tmp"], "deep.sock")
+    depth = 200000   # 400 kB: within the default --max-line-bytes of 1 MiB
+    nested = "[" * depth + "]" * depth
+    cases = [
+        ("a batch of one request nested 200000 deep", nested, (-32700, -32600)),
+        ("params.a nested 200000 deep, the last member", json.dumps(rpc("ping", {"a": "X"}, 1)).replace('"X"', nested), (-32700, -32600, -32602)),
+        ("an id nested 200000 deep, followed by another member",
+         json.dumps({"jsonrpc": "2.0", "id": "X", "method": "ping"}).replace('"X"', nested), (-32700, -32600)),
+        ("a character nested 200000 deep, followed by the blackboard",
+         json.dumps(rpc("decide", {**ctx["requests"][0][1], "character": "X"}, "deep")).replace('"X"', nested), (-32700, -32600, -32602)),
+    ]
+    for what, text, codes in cases:
+        server = Server(["--socket", path])
+        try:
+            try:
+                c = Client.unix(path)
+                c.raw(text.encode() + b"\n" + line(rpc("ping", id="after")))
+                answer = c.recv()
+                answers = answer if isinstance(answer, list) else [answer]
+                check(all((a.get("error") or {}).get("code") in codes for a in answers),
+                      lambda: f"{what}: expected an error {' or '.join(map(str, codes))}, got {short(answer)}")
+                check_ping(f"{what}: the next ping", c.recv(), digest)
+                c.close()
+            except (OSError, AssertionError) as e:
+                check(False, f"{what}: {type(e).__name__}: {e}")
+            code = server.stop()
+            check(code == 0, lambda: f"{what}: exit code {code}{' (' + signal.Signals(-code).name + ')' if code and code < 0 else ''}, "
+                                     f"expected the server alive until SIGTERM and 0; stderr:\n{server.stderr()}")
+        finally:
+            server.kill()
+
+
+def test_startup(ctx):
+    """What a listener refuses to take over, and what it leaves behind when it cannot start."""
+    digest = ctx["digest"]
+    tmp = ctx["tmp"]
+    plain = os.path.join(tmp, "plain-file")
+    with open(plain, "w") as f:
+        f.write("not a socket\n")
+    run = ethos("serve", "--socket", plain, timeout=TIMEOUT * 2)
+    check(run.returncode == 2 and f"--socket {plain}: it exists and is not a socket; not replacing it" in run.stderr,
+          lambda: f"--socket on a plain file: exit {run.returncode}, stderr {run.stderr!r}")
+    check(os.path.isfile(plain) and open(plain).read() == "not a socket\n", "--socket on a plain file: the file is not left as it was")
+
+    path = os.path.join(tmp, "startup.sock")
+    first = Server(["--socket", path, "--tcp", "0"])
+    try:
+        run = ethos("serve", "--socket", path, timeout=TIMEOUT * 2)
+        check(run.returncode == 2 and f"--socket {path}: another server is listening on it" in run.stderr,
+              lambda: f"--socket of a live server: exit {run.returncode}, stderr {run.stderr!r}")
+        c = Client.unix(path)
+        check_ping("the first server, after a second tried its socket", c.call("ping", id=1), digest)
+        c.close()
+        other = os.path.join(tmp, "other.sock")
+        run = ethos("serve", "--socket", other, "--tcp", str(first.port), timeout=TIMEOUT * 2)
+        check(run.returncode == 2 and f"--tcp {first.port}: cannot listen on 127.0.0.1:{first.port}" in run.stderr,
+              lambda: f"--tcp of a port in use: exit {run.returncode}, stderr {run.stderr!r}")
+        check(not os.path.exists(other), f"a server that cannot listen on its --tcp port leaves its --socket file {other} behind")
+    finally:
+        first.kill()   # SIGKILL: the socket file stays, stale
+    check(os.path.exists(path), "SIGKILL removed the socket file?")
+    again = Server(["--socket", path])
+    try:
+        c = Client.unix(path)
+        check_ping("a server on the stale socket of a killed one", c.call("ping", id=2), digest)
+        c.close()
+    finally:
+        code = again.stop()
+        check(code == 0 and not os.path.exists(path), lambda: f"the server on a stale socket: exit {code}, socket file left: {os.path.exists(path)}")
+
+
+# ---------------------------------------------------------------------------------------------
+
+def main():
+    tests = [test_concurrent_clients, test_malformed, test_disconnects, test_reload, test_sigterm, test_drain_deadline, test_stdio, test_max_clients,
+             test_startup, test_deep_nesting]
+    with tempfile.TemporaryDirectory(prefix="ethos-serve-test-") as tmp:
+        ctx = {"tmp": tmp}
+        run = ethos("schema", POLICY)
+        assert run.returncode == 0, run.stderr
+        ctx["cli_schema"] = json.loads(run.stdout)
+        ctx["requests"] = case_requests(ROOT, ctx["cli_schema"])
+        ctx["expected"] = cli_decisions(ROOT, [r for _, r in ctx["requests"]])
+        ctx["validator"] = Draft202012Validator(ctx["cli_schema"])
+        check(len(ctx["requests"]) >= 40, f"only {len(ctx['requests'])} distinct governor calls in the six cases")
+        ran = 0
+        for test in tests:
+            if test is not test_concurrent_clients and "digest" not in ctx:
+                check(False, f"{test.__name__}: skipped, the concurrency test found no digest")
+                continue
+            t0 = time.monotonic()
+            try:
+                test(ctx)
+                ran += 1
+            except Exception as e:   # noqa: BLE001
+                check(False, f"{test.__name__}: {type(e).__name__}: {e}\n{traceback.format_exc(limit=4)}")
+            finally:
+                for s in _servers:
+                    s.kill()
+            counts[f"seconds in {test.__name__}"] = round(time.monotonic() - t0, 1)
+    return ran, len(tests)
+
+
+if __name__ == "__main__":
+    try:
+        ran, total = main()
+    finally:
+        for s in _servers:
+            s.kill()
+    shown = failures[:60]
+    for f in shown:
+        print("FAIL", f)
+    if len(failures) > len(shown):
+        print(f"FAIL … and {len(failures) - len(shown)} more")
+    timing = ", ".join(f"{k[len('seconds in test_'):]} {v} s" for k, v in counts.items() if k.startswith("seconds in "))
+    checked = ", ".join(f"{v} {k}" for k, v in counts.items() if not k.startswith("seconds in "))
+    print(f"serve_test: {ran} of {total} tests ran; {checked}; {len(failures)} failures; {time.monotonic() - started:.1f} s ({timing})")
+    sys.exit(1 if failures else 0)
