@@ -66,7 +66,8 @@ fs::path temp_dir;   // the socket and the decide requests
 
 [[noreturn]] void fatal(const std::string& what) {
     std::fprintf(stderr, "serve_bench: FAILED: %s\n", what.c_str());
-    std::fflush(nullptr);
+    std::fflush(stdout);   // not fflush(nullptr): that would wait for the log reader's FILE lock
+    std::fflush(stderr);
     if (server_pid > 0 && ::kill(server_pid, SIGKILL) == 0) ::waitpid(server_pid, nullptr, 0);   // our own child, by its id
     std::error_code ignored;
     if (!temp_dir.empty()) fs::remove_all(temp_dir, ignored);
