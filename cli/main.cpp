@@ -150,8 +150,11 @@ int run(int argc, char** argv) {
         const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
         const bool known = std::any_of(subs.begin(), subs.end(), [&](const CLI::App* a) { return a->get_name() == command; });
         if (!known) {
-            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are check, fmt, dump, decide, schema, serve, run, table, test, tune, lint and sweep\n"
-                               "Run `ethos --help` for usage.\n", command);
+            std::string names;   // in the order they were added: "check, fmt, … and sweep"
+            for (std::size_t i = 0; i < subs.size(); ++i)
+                names += (i == 0 ? "" : i + 1 == subs.size() ? " and " : ", ") + subs[i]->get_name();
+            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are {}\n"
+                               "Run `ethos --help` for usage.\n", command, names);
             return bad_input;
         }
     }

@@ -111,6 +111,7 @@ public:
         signals_.add(SIGINT);
         signals_.add(SIGTERM);
         signals_.add(SIGHUP);
+        if (::pipe2(wake_, O_CLOEXEC) != 0) return Error{fmt::format("cannot create a pipe: {}", std::strerror(errno))};
         wait_for_signal();
         if (options_.socket)
             if (Status s = open_unix(*options_.socket); !s) return s;
@@ -120,7 +121,6 @@ public:
                 return s;
             }
         const bool stdio = !options_.socket && !options_.tcp_port;
-        if (::pipe2(wake_, O_CLOEXEC) != 0) return Error{fmt::format("cannot create a pipe: {}", std::strerror(errno))};
         std::thread stdio_thread;
         if (stdio) stdio_thread = std::thread([this] { serve_stdio(); });
         options_.log(stdio ? "ready: one request per line on stdin, answers on stdout" : "ready");
