@@ -22,6 +22,8 @@ add_executable(ethos_tests
   limits_test.cpp
   docs_test.cpp
   digest_test.cpp
+  integers_test.cpp
+  budgets_test.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_internals doctest::doctest)

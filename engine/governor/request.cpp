@@ -41,6 +41,29 @@ std::optional<std::string> outside(const graph::InputType& t, double value, std:
                        t.hi ? fmt::format("{}", *t.hi) : "inf");
 }
 
+std::optional<std::string> outside_declared(const graph::GovernorProgram& p, const graph::InputType& t, const Value& v,
+                                            const std::string& path) {
+    using Kind = InputType::Kind;
+    switch (t.kind) {
+        case Kind::number:
+        case Kind::integer:
+            if (!v.is_numeric()) return std::nullopt;
+            if (auto why = outside(t, v.as_double(), v.kind == graph::Kind::integer ? std::optional(v.integer) : std::nullopt))
+                return fmt::format("{}: {}", path, *why);
+            return std::nullopt;
+        case Kind::record:
+        case Kind::list:
+            if (!v.items) return std::nullopt;
+            for (std::size_t i = 0; i < v.items->size(); ++i) {
+                const InputType& part = t.kind == Kind::list ? t.parts.at(0) : t.parts.at(i);
+                const std::string at = t.kind == Kind::list ? fmt::format("{}[{}]", path, i) : fmt::format("{}.{}", path, p.records[t.ref].fields.at(i));
+                if (auto why = outside_declared(p, part, (*v.items)[i], at)) return why;
+            }
+            return std::nullopt;
+        default: return std::nullopt;
+    }
+}
+
 namespace {
 
 class Decoder {

@@ -36,6 +36,12 @@ nlohmann::ordered_json request_schema(const graph::GovernorProgram& program);
 // `integer` is the value as written, when it is an integer.
 std::optional<std::string> outside(const graph::InputType& t, double value, std::optional<std::int64_t> integer = std::nullopt);
 
+// Why a value made at run time (a world's `decide(...)`) is outside what `t` declares — a number
+// outside its range, at any depth of records and lists — as "blackboard.hour: 24 is outside its
+// range [0, 23]", or none. Its type is the checker's business; only ranges are looked at here.
+std::optional<std::string> outside_declared(const graph::GovernorProgram& p, const graph::InputType& t, const graph::Value& v,
+                                            const std::string& path);
+
 // A character by name, or an Error listing the ones the policy has.
 Result<std::vector<double>> character_traits(const graph::GovernorProgram& program, const std::string& name);
 

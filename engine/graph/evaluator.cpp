@@ -92,11 +92,34 @@ void Evaluator::begin_decision(const std::vector<Value>& inputs, const std::vect
     decision_epoch_ = candidate_epoch_ + 1;
     candidate_epoch_ = decision_epoch_;
     fault_.reset();
+    begin_budget("decision");
+}
+
+bool Evaluator::charge(std::uint64_t n, NodeId id) {
+    spent_ += n;
+    if (spent_ <= max_operations) return true;
+    over_budget(id);
+    return false;
+}
+
+Value Evaluator::over_budget(NodeId id) {
+    return fail(id, fmt::format("the {} needs more than its budget of {} operations", budget_of_, max_operations));
+}
+
+bool Evaluator::string_fits(std::size_t bytes, NodeId id) {
+    if (bytes > max_string_bytes) {
+        fail(id, fmt::format("a string of {} bytes; the limit is {} bytes (1 MiB)", bytes, max_string_bytes));
+        return false;
+    }
+    return charge(bytes / string_bytes_per_operation, id);
 }
 
 void Evaluator::begin_candidate(std::uint32_t behaviour) {
     candidate_ = behaviour;
     ++candidate_epoch_;
+    // Each candidate its own budget: one that spends without end fails alone, and the others are
+    // still rated (their rules above all).
+    begin_budget("candidate's rating");
 }
 
 void Evaluator::set_local(std::uint32_t slot, Value v) { locals_[slot] = std::move(v); }
@@ -148,7 +171,10 @@ Value Evaluator::arith(const Node& n, NodeId id) {
     const Value a = eval(n.a);
     const Value b = eval(n.b);
     if (fault_) return Value::none();
-    if (n.op == Op::add && a.kind == Kind::string) return Value::of_string(a.text + b.text);
+    if (n.op == Op::add && a.kind == Kind::string) {
+        if (!string_fits(a.text.size() + b.text.size(), id)) return Value::none();
+        return Value::of_string(a.text + b.text);
+    }
     if (!a.is_numeric() || !b.is_numeric()) return fail(id, "arithmetic on a value that is not a number");
     if (a.kind == Kind::integer && b.kind == Kind::integer && n.op != Op::div) {
         std::int64_t r = 0;
@@ -159,13 +185,18 @@ Value Evaluator::arith(const Node& n, NodeId id) {
             case Op::mul: overflow = __builtin_mul_overflow(a.integer, b.integer, &r); break;
             case Op::mod:
                 if (b.integer == 0) return fail(id, "integer remainder by zero");
+                // Every int leaves 0 by -1; C++'s INT64_MIN % -1 would trap (SIGFPE), as its quotient overflows.
+                if (b.integer == -1) break;
                 // Python's %: the result has the sign of the divisor.
                 r = a.integer % b.integer;
                 if (r != 0 && ((r < 0) != (b.integer < 0))) r += b.integer;
                 break;
             default: break;
         }
-        if (overflow) return fail(id, "integer overflow");
+        if (overflow) {
+            const char* op = n.op == Op::add ? "+" : n.op == Op::sub ? "-" : "*";
+            return fail(id, fmt::format("integer overflow: {} {} {} does not fit in an int", a.integer, op, b.integer));
+        }
         return Value::of_int(r);
     }
     const double x = a.as_double(), y = b.as_double();
@@ -261,8 +292,11 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
             case Reducer::all: all = all && v.boolean; break;
             case Reducer::map: mapped.push_back(std::move(v)); break;
             case Reducer::sum:
-                if (total.kind == Kind::integer && v.kind == Kind::integer) total.integer += v.integer;
-                else total = Value::of_number(total.as_double() + v.as_double());
+                if (total.kind == Kind::integer && v.kind == Kind::integer) {
+                    if (__builtin_add_overflow(total.integer, v.integer, &total.integer)) return fail(id, "integer overflow in the sum");
+                } else {
+                    total = Value::of_number(total.as_double() + v.as_double());
+                }
                 break;
             default: {
                 const double key = v.as_double();
@@ -282,7 +316,9 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
         case Reducer::any: return Value::of_bool(any);
         case Reducer::all: return Value::of_bool(all);
         case Reducer::map: return Value::of_list(std::move(mapped));
-        case Reducer::sum: return total;
+        case Reducer::sum:
+            if (total.kind == Kind::number && !std::isfinite(total.number)) return fail(id, fmt::format("the sum is {}", python_repr(total.number)));
+            return total;
         case Reducer::max:
         case Reducer::min:
             if (!any_seen) return source.kind == Kind::list ? Value::none() : fail(id, "the reduction has no element");
@@ -307,7 +343,10 @@ Value Evaluator::native(const Node& n, NodeId id) {
     };
     switch (f) {
         case Native::abs:
-            if (a[0].kind == Kind::integer) return Value::of_int(a[0].integer < 0 ? -a[0].integer : a[0].integer);
+            if (a[0].kind == Kind::integer) {
+                if (a[0].integer == INT64_MIN) return fail(id, "integer overflow: abs(-9223372036854775808) does not fit in an int");
+                return Value::of_int(a[0].integer < 0 ? -a[0].integer : a[0].integer);
+            }
             return number(std::fabs(a[0].number));
         case Native::exp: return number(std::exp(a[0].as_double()));
         case Native::log:
@@ -339,7 +378,10 @@ Value Evaluator::native(const Node& n, NodeId id) {
         }
         case Native::round: {
             const auto mode = num::rounding_from_name(n.text);
-            const double x = num::round_to(a[0].as_double(), static_cast<int>(a[1].integer), *mode);
+            // Beyond ±400 places every double rounds as at ±400 (round_to), so the clamp loses nothing
+            // and an absurd count cannot wrap around in the conversion to int.
+            const auto digits = static_cast<int>(std::clamp<std::int64_t>(a[1].integer, -400, 400));
+            const double x = num::round_to(a[0].as_double(), digits, *mode);
             return number(x);
         }
         case Native::code: return Value::of_int(p_.enums[a[0].ref].codes[a[0].member]);
@@ -356,11 +398,20 @@ Value Evaluator::native(const Node& n, NodeId id) {
             return Value::of_bool(std::any_of(a[0].items->begin(), a[0].items->end(), [&](const Value& x) { return equal(x, a[1]); }));
         case Native::first: return a[0].items->empty() ? Value::none() : a[0].items->front();
         case Native::is_nan: return Value::of_bool(std::isnan(a[0].as_double()));
-        case Native::pylist: return Value::of_string(pylist(a[0]));
+        case Native::pylist: {
+            std::string out = pylist(a[0]);
+            if (!string_fits(out.size(), id)) return Value::none();
+            return Value::of_string(std::move(out));
+        }
         case Native::join: {
             std::string out;
-            for (std::size_t i = 0; i < a[0].items->size(); ++i) out += (i ? a[1].text : "") + to_text((*a[0].items)[i]);
-            return Value::of_string(out);
+            for (std::size_t i = 0; i < a[0].items->size(); ++i) {
+                if (i) out += a[1].text;
+                out += to_text((*a[0].items)[i]);
+                if (out.size() > max_string_bytes) break;   // refused below, before it grows further
+            }
+            if (!string_fits(out.size(), id)) return Value::none();
+            return Value::of_string(std::move(out));
         }
         case Native::gamma:
         case Native::normal:
@@ -394,7 +445,11 @@ Value Evaluator::native(const Node& n, NodeId id) {
         }
         case Native::concat: {
             std::string out;
-            for (const Value& part : a) out += to_text(part);
+            for (const Value& part : a) {
+                out += to_text(part);
+                if (out.size() > max_string_bytes) break;   // refused below, before it grows further
+            }
+            if (!string_fits(out.size(), id)) return Value::none();
             return Value::of_string(std::move(out));
         }
     }
@@ -415,6 +470,7 @@ Value Evaluator::eval(NodeId id) {
     const auto frame = reinterpret_cast<std::uintptr_t>(__builtin_frame_address(0));
     if (depth_ == 0) stack_base_ = frame;
     if (depth_ >= max_depth || stack_base_ - frame > max_stack_bytes) return too_deep(id);
+    if (++spent_ > max_operations) return over_budget(id);
     ++depth_;
     Value v = eval_node(id);
     --depth_;
@@ -447,7 +503,7 @@ Value Evaluator::eval_node(NodeId id) {
             const Value a = eval(n.a);
             if (fault_) return Value::none();
             if (a.kind == Kind::integer) {
-                if (a.integer == INT64_MIN) return fail(id, "integer overflow");
+                if (a.integer == INT64_MIN) return fail(id, "integer overflow: -(-9223372036854775808) does not fit in an int");
                 return Value::of_int(-a.integer);
             }
             return Value::of_number(-a.number);

@@ -56,6 +56,21 @@ public:
     static constexpr std::uint32_t max_depth = 2000;
     static constexpr std::uintptr_t max_stack_bytes = 3u << 20;
 
+    // What rating one candidate (or what a decision computes before them), or one step of a
+    // scenario, may cost (docs/reliability.md): evaluating a node is one operation, and building a
+    // string one per 16 bytes of it. Beyond the budget, or a string beyond its limit, is a fault.
+    static constexpr std::uint64_t max_operations = 10'000'000;
+    static constexpr std::size_t max_string_bytes = 1u << 20;
+    static constexpr std::size_t string_bytes_per_operation = 16;
+    // A new budget, for `what` ("step"); begin_decision and begin_candidate start their own.
+    void begin_budget(const char* what) {
+        spent_ = 0;
+        budget_of_ = what;
+    }
+    // Spends `n` operations on work outside the graph (a statement of a world); false, with a
+    // fault at `id`, when the budget is gone.
+    bool charge(std::uint64_t n, NodeId id);
+
     const std::optional<Fault>& fault() const { return fault_; }
     void clear_fault() { fault_.reset(); }
 
@@ -78,6 +93,8 @@ private:
     std::optional<Fault> fault_;
     std::uint32_t depth_ = 0;   // of eval() calls in progress
     std::uintptr_t stack_base_ = 0;   // the frame of the outermost eval() in progress
+    std::uint64_t spent_ = 0;         // operations of the current budget
+    const char* budget_of_ = "decision";
     // discretise is pure and costly (one CDF per bin edge) while its arguments repeat from one
     // decision to the next: its results are kept, a bounded number of them.
     std::map<std::array<double, 9>, std::shared_ptr<const num::Bins>> bins_cache_;
@@ -86,6 +103,9 @@ private:
     Value fail(NodeId id, std::string message);
     Value eval_node(NodeId id);
     [[gnu::noinline]] Value too_deep(NodeId id);
+    [[gnu::noinline]] Value over_budget(NodeId id);
+    // Whether a string of `bytes` may be made: within max_string_bytes, and paid for (else a fault).
+    bool string_fits(std::size_t bytes, NodeId id);
     bool eval_args(const Node& n, std::vector<Value>& out);   // false on a fault
     Value arith(const Node& n, NodeId id);
     Value compare(const Node& n, NodeId id);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/governor/request.hpp"
 #include "engine/graph/evaluator.hpp"
 #include "engine/scenario/timeline.hpp"
 
@@ -82,6 +83,7 @@ struct Interpreter::Impl final : graph::Host {
     bool exec(std::uint32_t block) {
         for (const Stmt& s : run.blocks[block].stmts) {
             if (stopped) return false;
+            if (!spend(s.value)) return false;
             switch (s.kind) {
                 case Stmt::Kind::eval:
                     if (!value(s.value)) return false;
@@ -116,6 +118,7 @@ struct Interpreter::Impl final : graph::Host {
                     auto list = value(s.value);
                     if (!list) return false;
                     for (const Value& item : *list->items) {
+                        if (!spend(s.value)) return false;   // an iteration costs, even of an empty body
                         eval.set_local(s.slot, item);
                         if (!exec(s.body)) return false;
                     }
@@ -124,6 +127,10 @@ struct Interpreter::Impl final : graph::Host {
                 case Stmt::Kind::propose: {
                     auto b = value(s.value);
                     if (!b) return false;
+                    if (proposed.size() >= max_per_step) {
+                        stop(fmt::format("more than {} behaviours proposed for one decision", max_per_step), s.value);
+                        return false;
+                    }
                     proposed.push_back(b->ref);
                     break;
                 }
@@ -132,7 +139,18 @@ struct Interpreter::Impl final : graph::Host {
         return !stopped;
     }
 
+    // One operation of the step's budget for a statement (its position: `at`); false when spent.
+    bool spend(NodeId at) {
+        if (eval.charge(1, at)) return true;
+        stop(eval.fault()->message, eval.fault()->node);
+        return false;
+    }
+
     // ------------------------------------------------ what the world asks of its host
+
+    // Messages sent, notes written and behaviours proposed in one step, each (docs/reliability.md).
+    static constexpr std::size_t max_per_step = 10'000;
+    std::size_t sent_this_step = 0, noted_this_step = 0;
 
     std::string message_text(const Value& m) const {
         if (m.kind == Kind::string) return m.text;
@@ -151,12 +169,16 @@ struct Interpreter::Impl final : graph::Host {
                 return Value::of_list(std::move(inbox));
             }
             case HostFn::send: {
+                if (++sent_this_step > max_per_step)
+                    return eval.fail_at(node, fmt::format("more than {} messages sent in one step", max_per_step));
                 const auto to = static_cast<std::uint32_t>(args[0].integer);
                 trace->messages.push_back({step, agent, to, message_text(args[1])});
                 if (!world->agents[to].sink) mailboxes[to].push_back(std::move(args[1]));
                 return Value::none();
             }
             case HostFn::note:
+                if (++noted_this_step > max_per_step)
+                    return eval.fail_at(node, fmt::format("more than {} notes written in one step", max_per_step));
                 trace->notes.push_back({step, agent, args[0].text});
                 return Value::none();
             case HostFn::decide: return decide(std::move(args), node);
@@ -173,6 +195,13 @@ struct Interpreter::Impl final : graph::Host {
             stop("`decide` was called with no candidate proposed", node);
             return Value::none();
         }
+        // What a world puts on the blackboard is held to the policy's declared types and ranges, as
+        // what a robot sends is (`decide --input`).
+        for (std::size_t i = 0; i < blackboard.size() && i < program.inputs.size(); ++i)
+            if (auto why = governor::outside_declared(program, program.inputs[i].type, blackboard[i], "blackboard." + program.inputs[i].name)) {
+                stop("decide: " + *why, node);
+                return Value::none();
+            }
         DecisionRecord record;
         record.step = step;
         record.agent = agent;
@@ -309,6 +338,8 @@ Trace Interpreter::run(const Setup& setup) {
     for (std::int64_t step = 1; step <= setup.steps && !m.stopped; ++step) {
         m.step = step;
         t.steps_run = step;
+        m.eval.begin_budget("step");
+        m.sent_this_step = m.noted_this_step = 0;
         for (std::uint32_t a = 0; a < m.world->agents.size() && !m.stopped; ++a) {
             const graph::AgentProgram& ap = m.world->agents[a];
             if (!ap.on_step) continue;

@@ -1,0 +1,93 @@
+// Budgets and size limits at run time (issue 15, class 3; docs/reliability.md): a candidate's
+// rating and a scenario step each have an operation budget, strings a size, and a step a number
+// of notes, messages and proposals. Each is tested on both sides of its limit, through the CLI.
+#include <doctest/doctest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/graph/evaluator.hpp"
+#include "golden.hpp"
+
+namespace ethos::test {
+namespace {
+
+std::filesystem::path run_dir() { return source_dir() / "tests" / "run"; }
+
+// The first line of the output that says `error:`, or "" when there is none.
+std::string error_line(const Run& run) {
+    std::size_t at = 0;
+    while (at < run.output.size()) {
+        const std::size_t end = run.output.find('\n', at);
+        const std::string line = run.output.substr(at, end == std::string::npos ? std::string::npos : end - at);
+        if (line.find("error:") != std::string::npos) return line;
+        if (end == std::string::npos) break;
+        at = end + 1;
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("budgets: a string may grow to 1 MiB and no further") {
+    static_assert(graph::Evaluator::max_string_bytes == 1u << 20);
+    const Run at = run_ethos(run_dir(), "run budgets_world.scenario --scenario doubling --steps 19 --format json");
+    REQUIRE(at.exit_code == 0);
+    const auto trace = nlohmann::json::parse(at.output.substr(at.output.find('{')));
+    CHECK(trace["final_state"]["robot"]["t"].get<std::string>().size() == graph::Evaluator::max_string_bytes);
+    const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario doubling --steps 20");
+    CHECK(over.exit_code == 2);
+    CHECK(error_line(over) ==
+          "budgets_world.scenario:16:13: error: the run stopped at step 20: a string of 2097152 bytes; the limit is 1048576 bytes (1 MiB)");
+}
+
+TEST_CASE("budgets: a step may write 10000 notes, and not one more") {
+    const Run at = run_ethos(run_dir(), "run budgets_world.scenario --scenario notes");
+    CHECK(at.exit_code == 0);
+    CHECK(error_line(at) == "");
+    const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario notes --set extra=true");
+    CHECK(over.exit_code == 2);
+    // (stderr's line may follow a note that stdout has begun)
+    CHECK(over.output.find("budgets_world.scenario:25:11: error: the run stopped at step 1: more than 10000 notes written in one step\n") !=
+          std::string::npos);
+}
+
+TEST_CASE("budgets: a decision may have 10000 candidates proposed, and not one more") {
+    const Run at = run_ethos(run_dir(), "run budgets_world.scenario --scenario proposals --format json");
+    REQUIRE(at.exit_code == 0);
+    const auto trace = nlohmann::json::parse(at.output.substr(at.output.find('{')));
+    CHECK(trace["decisions"][0]["candidates"].size() == 10000);
+    const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario proposals --set extra=true");
+    CHECK(over.exit_code == 2);
+    CHECK(error_line(over) == "budgets_world.scenario:45:19: error: the run stopped at step 1: more than 10000 behaviours proposed for one decision");
+}
+
+TEST_CASE("budgets: a step of 10^4 iterations runs; one of 10^8 stops at the budget of 10^7 operations") {
+    static_assert(graph::Evaluator::max_operations == 10'000'000);
+    const Run at = run_ethos(run_dir(), "run budgets_world.scenario --scenario notes");   // 10^4 iterations, 10^4 notes
+    CHECK(at.exit_code == 0);
+    const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario loops");
+    CHECK(over.exit_code == 2);
+    CHECK(error_line(over) ==
+          "budgets_world.scenario:32:25: error: the run stopped at step 1: the step needs more than its budget of 10000000 operations");
+}
+
+TEST_CASE("budgets: a candidate whose rating spends without end fails alone; the rules decide and say why") {
+    const std::filesystem::path dir = source_dir() / "tests" / "decide";
+    const Run light = run_ethos(dir, "decide ../governor/budget.policy --input stranger_at_night.json --format json");
+    CHECK(light.exit_code == 2);   // stranger_at_night.json has no `heavy`: the policy is door's plus one input
+    CHECK(error_line(light) == "stranger_at_night.json: error: blackboard: missing input `heavy`");
+    const Run heavy = run_ethos(dir, "decide ../governor/budget.policy --input budget_heavy.json --format json");
+    REQUIRE(heavy.exit_code == 0);
+    const auto d = nlohmann::json::parse(heavy.output);
+    REQUIRE(d["candidates"].size() == 2);
+    for (const auto& c : d["candidates"]) {
+        const std::string explanation = c["explanation"];
+        CHECK(explanation.find("PSRB was not applied: the utility of `safety`: the candidate's rating needs more than its budget of "
+                               "10000000 operations (at ../governor/budget.policy:58:70)") != std::string::npos);
+    }
+    // Its own budget for each candidate: keep_closed's rules are still evaluated (rule 2 only).
+    CHECK(d["candidates"][1]["rules_broken"] == nlohmann::json::array({2}));
+}
+
+}  // namespace ethos::test

@@ -1,0 +1,103 @@
+// Integer arithmetic at its edges (issue 15, class 1): every operation on ints is checked, so
+// that the smallest int, overflows and absurd digit counts are a candidate's fault, positioned,
+// with the rules deciding — never a trap (SIGFPE), never a wrong number.
+#include <doctest/doctest.h>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "golden.hpp"
+#include "support/loaded_governor.hpp"
+
+namespace ethos::test {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::int64_t min_int = std::numeric_limits<std::int64_t>::min();
+constexpr std::int64_t max_int = std::numeric_limits<std::int64_t>::max();
+
+// tests/governor/integers.policy computes `probe` by operation `op` on the inputs n, m and x.
+struct Integers {
+    std::unique_ptr<LoadedGovernor> loaded = load_governor(source_dir() / "tests" / "governor" / "integers.policy");
+
+    governor::Decision decide(int op, std::int64_t n, std::int64_t m, double x = 0) {
+        return loaded->decide({{"character", "middling"},
+                               {"candidates", {"act", "wait"}},
+                               {"blackboard", {{"op", op}, {"n", n}, {"m", m}, {"x", x}}}});
+    }
+
+    // The fault of both candidates (the utility is per candidate), without the fixture's folder.
+    std::string fault(const governor::Decision& d) {
+        REQUIRE(d.candidates.size() == 2);
+        REQUIRE(d.candidates[0].fault);
+        REQUIRE(d.candidates[1].fault);
+        CHECK(d.candidates[0].fault->text() == d.candidates[1].fault->text());
+        CHECK(d.executed == 1);   // the rules alone: act breaks rule 1
+        std::string text = d.candidates[0].fault->text();
+        const std::string dir = (source_dir() / "tests" / "governor").string() + "/";
+        if (const auto at = text.find(dir); at != std::string::npos) text.erase(at, dir.size());
+        return text;
+    }
+
+    // The autonomy utility: 0.5 when the probe is positive, -0.5 when not.
+    double autonomy(const governor::Decision& d) {
+        REQUIRE_FALSE(d.candidates[0].fault);
+        return d.candidates[0].utilities[0];
+    }
+};
+
+}  // namespace
+
+TEST_CASE("integers: the fixture decides without a fault on ordinary values") {
+    Integers f;
+    REQUIRE(f.loaded->problems == "");
+    CHECK(f.autonomy(f.decide(0, 7, 3)) == 0.5);    // 7 % 3 = 1
+    CHECK(f.autonomy(f.decide(0, -7, 3)) == 0.5);   // Python's %: 2
+    CHECK(f.autonomy(f.decide(0, 7, -3)) == -0.5);  // -2
+    CHECK(f.autonomy(f.decide(3, max_int - 1, 1)) == 0.5);
+    CHECK(f.autonomy(f.decide(4, min_int + 1, 1)) == -0.5);
+    CHECK(f.autonomy(f.decide(1, min_int + 1, 0)) == 0.5);
+}
+
+TEST_CASE("integers: the smallest int by -1 leaves 0, and does not trap") {
+    Integers f;
+    CHECK(f.autonomy(f.decide(0, min_int, -1)) == -0.5);
+    CHECK(f.autonomy(f.decide(0, max_int, -1)) == -0.5);
+    CHECK(f.fault(f.decide(0, 5, 0)) == "the utility of `autonomy`: integer remainder by zero (at integers.policy:30:34)");
+}
+
+TEST_CASE("integers: every overflow is a positioned fault, with the operation that overflowed") {
+    Integers f;
+    CHECK(f.fault(f.decide(1, min_int, 0)) ==
+          "the utility of `autonomy`: integer overflow: abs(-9223372036854775808) does not fit in an int (at integers.policy:31:26)");
+    CHECK(f.fault(f.decide(2, min_int, 0)) ==
+          "the utility of `autonomy`: integer overflow: -(-9223372036854775808) does not fit in an int (at integers.policy:32:26)");
+    CHECK(f.fault(f.decide(3, max_int, 1)) ==
+          "the utility of `autonomy`: integer overflow: 9223372036854775807 + 1 does not fit in an int (at integers.policy:33:26)");
+    CHECK(f.fault(f.decide(4, min_int, 1)) ==
+          "the utility of `autonomy`: integer overflow: -9223372036854775808 - 1 does not fit in an int (at integers.policy:34:26)");
+    CHECK(f.fault(f.decide(5, max_int, 2)) ==
+          "the utility of `autonomy`: integer overflow: 9223372036854775807 * 2 does not fit in an int (at integers.policy:35:26)");
+    CHECK(f.fault(f.decide(6, max_int, 1)) == "the utility of `autonomy`: integer overflow in the sum (at integers.policy:36:26)");
+    CHECK(f.fault(f.decide(7, 0, 0, 1e19)) == "the utility of `autonomy`: the value does not fit in an int (at integers.policy:37:26)");
+    CHECK(f.fault(f.decide(8, 0, 0, -1e300)) == "the utility of `autonomy`: the value does not fit in an int (at integers.policy:38:10)");
+}
+
+TEST_CASE("integers: round with an absurd number of digits rounds as at ±400 places, not at a wrapped count") {
+    Integers f;
+    // The wellbeing utility is round(0.25, n, half_even).
+    auto wellbeing = [&](std::int64_t digits) {
+        const governor::Decision d = f.decide(0, digits, 1);
+        REQUIRE_FALSE(d.candidates[0].fault);
+        return d.candidates[0].utilities[1];
+    };
+    CHECK(wellbeing(9'000'000'000'000'000'000) == 0.25);
+    CHECK(wellbeing(4'294'967'296) == 0.25);   // 2^32: 0 when truncated to an int
+    CHECK(wellbeing(1) == 0.2);                // half to even
+    CHECK(wellbeing(0) == 0.0);
+    CHECK(wellbeing(min_int) == 0.0);
+}
+
+}  // namespace ethos::test
