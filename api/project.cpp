@@ -14,6 +14,7 @@
 #include "api/pipeline.hpp"
 #include "ethos/project.hpp"
 #include "grammar/diagnostic.hpp"
+#include "grammar/read_file.hpp"
 #include "grammar/suggest.hpp"
 
 namespace ethos {
@@ -177,7 +178,9 @@ std::optional<fs::path> Project::locate(const fs::path& start) {
     dir = dir.lexically_normal();
     for (;;) {
         const fs::path manifest = dir / file_name;
-        if (fs::is_regular_file(manifest, ec)) return manifest;
+        // Anything but a folder by that name is the project's file; one that cannot be read (a FIFO)
+        // is then an error that says so, rather than a project not found.
+        if (fs::exists(manifest, ec) && !fs::is_directory(manifest, ec)) return manifest;
         if (!dir.has_relative_path()) return std::nullopt;
         dir = dir.parent_path();
     }
@@ -188,28 +191,20 @@ bool Project::contains(const fs::path& path) const { return inside(root, path); 
 Loaded<Project> Project::load(const fs::path& manifest) {
     Loaded<Project> out;
     const std::string shown = manifest.string();
-    std::error_code ec;
-    const auto size = fs::file_size(manifest, ec);
-    if (ec || size > max_manifest_bytes) {
-        out.problems.push_back(pipeline::compile_problem(
-            shown, ec ? "cannot read the project file" : fmt::format("the project file is {} bytes; the limit is {} bytes", size, max_manifest_bytes)));
-        return out;
-    }
-    std::ifstream in(manifest, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in) {
-        out.problems.push_back(pipeline::compile_problem(shown, "cannot read the project file"));
+    auto text = read_file(manifest, max_manifest_bytes);
+    if (!text) {
+        out.problems.push_back(pipeline::compile_problem(shown, "cannot read the project file: " + text.error().message));
         return out;
     }
 
     SourceSet sources;
     Diagnostics diags;
-    const std::uint32_t file = sources.add(shown, text.str());
+    const std::uint32_t file = sources.add(shown, std::move(text).value());
     ManifestReader reader(sources, file, diags);
     const std::string_view view = sources.file(file).text();
     toml::parse_result parsed = toml::parse(view, shown);
     Project project;
+    std::error_code ec;
     project.root = fs::absolute(manifest, ec).parent_path().lexically_normal();
     if (!parsed) {
         const toml::parse_error& error = parsed.error();

@@ -1,11 +1,10 @@
 // `ethos decide POLICY --input BLACKBOARD.json`: one governor decision, explained.
-#include <filesystem>
-#include <fstream>
 
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
 #include "ethos/ethos.hpp"
 #include "ethos/json.hpp"
+#include "grammar/read_file.hpp"
 
 namespace ethos::cli {
 
@@ -21,28 +20,15 @@ int run_decide(const Common& common, const DecideOptions& o) {
     const Loaded<Policy> policy = Policy::load(o.policy, options);
     report(common, policy);
     if (!policy) return bad_input;
-    std::error_code ec;
-    if (std::filesystem::is_directory(o.input, ec)) {
-        fmt::print(stderr, "{}: error: it is a directory, not a file\n", o.input);
-        return bad_input;
-    }
-    std::ifstream in(o.input, std::ios::binary);
-    if (!in) {
-        fmt::print(stderr, "{}: error: cannot read the blackboard: no such file\n", o.input);
-        return bad_input;
-    }
-    // A blackboard is a few hundred bytes; the bound keeps `--input /dev/zero` from reading forever.
+    // A blackboard is a few hundred bytes; the bound keeps `--input /dev/zero` from reading forever,
+    // and a pipe is read only when asked for by name (`--input -`), so a FIFO cannot block it.
     constexpr std::size_t max_input_bytes = 4u << 20;
-    std::string text;
-    char chunk[1 << 16];
-    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
-        text.append(chunk, static_cast<std::size_t>(in.gcount()));
-        if (text.size() > max_input_bytes) {
-            fmt::print(stderr, "{}: error: cannot read the blackboard: it is longer than the limit of {} bytes (4 MiB)\n", o.input,
-                       max_input_bytes);
-            return bad_input;
-        }
+    const auto read = o.input == "-" ? read_stdin(max_input_bytes) : read_file(o.input, max_input_bytes);
+    if (!read) {
+        fmt::print(stderr, "{}: error: cannot read the blackboard: {}\n", o.input == "-" ? "<stdin>" : o.input, read.error().message);
+        return bad_input;
     }
+    const std::string& text = read.value();
     const auto request = parse_request(*policy.value, text, o.character);
     if (!request) {
         fmt::print(stderr, "{}: error: {}\n", o.input, request.error().message);

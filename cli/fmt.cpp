@@ -7,24 +7,18 @@
 #include "cli/report.hpp"
 #include "grammar/formatter.hpp"
 #include "grammar/parser.hpp"
+#include "grammar/read_file.hpp"
 
 namespace ethos::cli {
 namespace {
 
 bool read(const std::string& path, std::string& text, Diagnostics& diags) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-        diags.file_error("E0200", path, fmt::format("cannot read `{}`: it is a directory, not a file", path));
+    auto read = read_file(path, max_file_bytes, Streams::allowed);   // as `check` reads a file it is given
+    if (!read) {
+        diags.file_error("E0200", path, fmt::format("cannot read `{}`: {}", path, read.error().message));
         return false;
     }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        diags.file_error("E0200", path, fmt::format("cannot read `{}`: no such file", path));
-        return false;
-    }
-    std::ostringstream s;
-    s << in.rdbuf();
-    text = s.str();
+    text = std::move(read).value();
     return true;
 }
 

@@ -14,6 +14,7 @@
 #include "cli/session.hpp"
 #include "cli/table.hpp"
 #include "engine/scenario/interpreter.hpp"
+#include "grammar/read_file.hpp"
 #include "render/run_text.hpp"
 
 namespace ethos::cli {
@@ -26,12 +27,11 @@ struct Tally {
     std::size_t passed = 0, failed = 0, updated = 0;
 };
 
+// A golden file's text; none when there is none to read (it is then written, or reported missing).
 std::optional<std::string> read_text(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    if (!in) return std::nullopt;
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
+    auto text = read_file(p, 64u << 20);
+    if (!text) return std::nullopt;
+    return std::move(text).value();
 }
 
 // Compares `actual` with the golden file, or rewrites it. Returns whether it passed.

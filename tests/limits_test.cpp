@@ -5,6 +5,9 @@
 // long_def_chain.policy, step counts in tests/run/steps_*.args, the case count in knowledge_test.)
 #include <doctest/doctest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fstream>
 
 #include <fmt/format.h>
@@ -159,6 +162,42 @@ TEST_CASE("limits: a 4 MiB file of definitions is checked in bounded time and me
     dir.write("many.policy", text);
     const Run r = run_ethos(dir.path, "check many.policy");
     CHECK(r.exit_code == 0);   // unused definitions are not warned about in a root policy file
+}
+
+}  // namespace ethos::test
+
+namespace ethos::test {
+
+// Issue 15, class 5: a FIFO (or a device) never blocks a reader, whatever ethos reads — a
+// blackboard, a case base, a project file, an import — since every reader goes through one
+// function (grammar/read_file.hpp).
+TEST_CASE("limits: a FIFO given as a blackboard, a case base, a project file or an import is refused, not waited on") {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ethos-fifo-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::filesystem::path fifo = dir / "pipe.json";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const std::string policy = (source_dir() / "tests" / "decide" / "door.policy").string();
+    const Run input = run_ethos(dir, "decide '" + policy + "' --input pipe.json");
+    CHECK(input.output == "pipe.json: error: cannot read the blackboard: it is not a regular file\n");
+    CHECK(input.exit_code == 2);
+    std::filesystem::rename(fifo, dir / "pipe.csv");
+    const Run cases = run_ethos(dir, "decide '" + policy + "' --input '" + (source_dir() / "tests/decide/stranger_at_night.json").string() +
+                                         "' --kb pipe.csv");
+    CHECK(cases.output == "pipe.csv: cannot read the case base: it is not a regular file\n");
+    CHECK(cases.exit_code == 2);
+    std::filesystem::rename(dir / "pipe.csv", dir / "ethos.toml");
+    const Run project = run_ethos(dir, "table");
+    CHECK(project.output.find("ethos.toml: error: cannot read the project file: it is not a regular file") != std::string::npos);
+    CHECK(project.exit_code == 2);
+    std::filesystem::rename(dir / "ethos.toml", dir / "pipe.policy");
+    {
+        std::ofstream(dir / "root.policy") << "import \"pipe.policy\";\n";
+    }
+    const Run import = run_ethos(dir, "check root.policy");
+    CHECK(import.output.find("cannot read `pipe.policy`: it is not a regular file") != std::string::npos);
+    CHECK(import.exit_code == 2);
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace ethos::test

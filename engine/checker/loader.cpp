@@ -10,49 +10,22 @@
 #include "engine/checker/program.hpp"
 #include "engine/checker/stdlib.hpp"
 #include "grammar/parser.hpp"
+#include "grammar/read_file.hpp"
 
 namespace ethos::check {
 namespace fs = std::filesystem;
 
 namespace {
 
-// Reads a whole file; on failure says why in words a person can act on. An import must name a
-// regular file (a device or a pipe could block or never end); a root file named on the command
-// line may be a pipe (`ethos check /dev/stdin`). Either way at most max_file_bytes are read.
-std::optional<std::string> read_file(const fs::path& path, std::string& why, bool regular_only) {
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) {
-        why = "it is a directory, not a file";
+// An import must name a regular file (a device or a pipe could block or never end); a root file
+// named on the command line may be a pipe (`ethos check /dev/stdin`).
+std::optional<std::string> read_source(const fs::path& path, std::string& why, bool regular_only) {
+    auto text = read_file(path, max_file_bytes, regular_only ? Streams::refused : Streams::allowed);
+    if (!text) {
+        why = text.error().message;
         return std::nullopt;
     }
-    if (!fs::exists(path, ec)) {
-        why = "no such file";
-        return std::nullopt;
-    }
-    if (regular_only && !fs::is_regular_file(path, ec)) {
-        why = "it is not a regular file";
-        return std::nullopt;
-    }
-    const auto size = fs::file_size(path, ec);
-    if (!ec && size > max_file_bytes) {
-        why = fmt::format("it is {} bytes; the limit is {} bytes (4 MiB)", size, max_file_bytes);
-        return std::nullopt;
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        why = "it cannot be opened for reading";
-        return std::nullopt;
-    }
-    std::string text;
-    char chunk[1 << 16];
-    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
-        text.append(chunk, static_cast<std::size_t>(in.gcount()));
-        if (text.size() > max_file_bytes) {
-            why = fmt::format("it is longer than the limit of {} bytes (4 MiB)", max_file_bytes);
-            return std::nullopt;
-        }
-    }
-    return text;
+    return std::move(text).value();
 }
 
 class Loader {
@@ -85,7 +58,7 @@ private:
         if (name.starts_with(builtin_stdlib_prefix))
             if (const BuiltinModule* m = builtin_module(name.substr(builtin_stdlib_prefix.size()))) return std::string(m->text);
         if (const std::string* text = in_memory(path)) return *text;
-        return read_file(path, why, regular_only);
+        return read_source(path, why, regular_only);
     }
 
     const std::string* in_memory(const fs::path& path) const {

@@ -21,13 +21,14 @@
 
 #include "engine/knowledge/fit.hpp"
 #include "grammar/digest.hpp"
+#include "grammar/read_file.hpp"
 
 namespace ethos::kb {
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::uintmax_t max_file_bytes = 64ull * 1024 * 1024;
+constexpr std::size_t max_file_bytes = 64u << 20;
 
 // ---------------------------------------------------------------------------------------------
 // Cells and rows, as read from the file
@@ -953,27 +954,9 @@ Result<CaseBase> load_case_base(const std::string& path, const Schema& schema) {
     auto columns = columns_of(schema, path);
     if (!columns) return columns.error();
 
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) {
-        return Error{fmt::format("{}: cannot read the case base: it is a directory, not a file", path)};
-    }
-    if (!fs::exists(path, ec)) return Error{fmt::format("{}: cannot read the case base: no such file", path)};
-    // A device or a pipe could block or never end.
-    if (!fs::is_regular_file(path, ec)) return Error{fmt::format("{}: cannot read the case base: it is not a regular file", path)};
-    const auto size = fs::file_size(path, ec);
-    if (!ec && size > max_file_bytes) {
-        return Error{fmt::format("{}: cannot read the case base: it is {} bytes; the limit is {} bytes (64 MiB)", path,
-                                 size, max_file_bytes)};
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Error{fmt::format("{}: cannot read the case base: it cannot be opened for reading", path)};
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    const std::string text = buffer.str();
-    if (text.size() > max_file_bytes) {
-        return Error{fmt::format("{}: cannot read the case base: it is {} bytes; the limit is {} bytes (64 MiB)", path,
-                                 text.size(), max_file_bytes)};
-    }
+    auto read = read_file(path, max_file_bytes);
+    if (!read) return Error{fmt::format("{}: cannot read the case base: {}", path, read.error().message)};
+    const std::string text = std::move(read).value();
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
         return Error{fmt::format("{}: the case base file is empty", at(path, Pos{1, 1}))};
     }
