@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "api/access.hpp"
+#include "api/strict_json.hpp"
 #include "engine/governor/request.hpp"
 #include "grammar/diagnostic.hpp"
 #include "render/decision.hpp"
@@ -23,13 +24,9 @@ Result<Request> read_request(const Policy& policy, const nlohmann::json& json, s
 }
 
 Result<Request> parse_request(const Policy& policy, std::string_view text, std::string_view character) {
-    nlohmann::json json;
-    try {  // nlohmann reports the line and column of a syntax error only through its exception
-        json = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-        return Error{fmt::format("not valid JSON: {}", e.what())};
-    }
-    return read_request(policy, json, character);
+    auto parsed = detail::parse_strict<nlohmann::json>(text, detail::max_request_nesting);
+    if (auto* why = std::get_if<detail::StrictJsonError>(&parsed)) return Error{why->message};
+    return read_request(policy, std::get<nlohmann::json>(parsed), character);
 }
 
 nlohmann::ordered_json request_schema(const Policy& policy) {

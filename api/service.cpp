@@ -13,6 +13,7 @@
 #include <variant>
 
 #include "api/pipeline.hpp"
+#include "api/strict_json.hpp"
 #include "ethos/json.hpp"
 #include "grammar/suggest.hpp"
 
@@ -113,12 +114,6 @@ Json response(const Json& id, const Failure& f) { return Json{{"jsonrpc", "2.0"}
 
 constexpr std::string_view methods[] = {"decide", "schema", "reload", "ping", "stats"};
 
-// nlohmann's messages begin with "[json.exception.parse_error.101] "; the rest is the sentence.
-std::string without_exception_tag(std::string_view what) {
-    if (!what.empty() && what.front() == '[')
-        if (const auto end = what.find("] "); end != std::string_view::npos) what.remove_prefix(end + 2);
-    return std::string(what);
-}
 
 // Loads every policy again; swaps them in only when all loaded.
 Loaded<std::vector<ServedPolicy>> reload_all(ServiceData& service) {
@@ -317,26 +312,6 @@ std::optional<Failure> malformed(const Json& j) {
     return std::nullopt;
 }
 
-// Whether JSON text nests arrays and objects deeper than `limit` (brackets in strings do not count).
-bool nested_deeper(std::string_view text, std::size_t limit) {
-    std::size_t depth = 0;
-    bool in_string = false, escaped = false;
-    for (const char c : text) {
-        if (in_string) {
-            if (escaped) escaped = false;
-            else if (c == '\\') escaped = true;
-            else if (c == '"') in_string = false;
-        } else if (c == '"') {
-            in_string = true;
-        } else if (c == '[' || c == '{') {
-            if (++depth > limit) return true;
-        } else if ((c == ']' || c == '}') && depth > 0) {
-            --depth;
-        }
-    }
-    return false;
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -424,16 +399,12 @@ std::string Session::answer(std::string_view line) {
         ++service.errors;
         return dump(response(nullptr, Failure{code, std::move(message)}));
     };
-    // nlohmann's parser and its copies recurse: a line of 50,000 `[` must not take the stack.
-    if (nested_deeper(line, service.options.max_nesting))
-        return refuse(RpcError::invalid_request,
-                      fmt::format("the line nests arrays and objects more than {} deep, the limit", service.options.max_nesting));
-    Json j;
-    try {   // nlohmann reports where a syntax error is only through its exception
-        j = Json::parse(line);
-    } catch (const Json::exception& e) {
-        return refuse(RpcError::parse_error, fmt::format("not valid JSON: {}", without_exception_tag(e.what())));
-    }
+    // nlohmann's parser and its copies recurse: a line of 50,000 `[` must not take the stack; and a
+    // key given twice is refused, not silently the last one.
+    auto parsed = detail::parse_strict<Json>(line, service.options.max_nesting);
+    if (auto* why = std::get_if<detail::StrictJsonError>(&parsed))
+        return refuse(why->kind == detail::StrictJsonError::Kind::syntax ? RpcError::parse_error : RpcError::invalid_request, why->message);
+    const Json j = std::move(std::get<Json>(parsed));
     if (!j.is_array()) {
         auto one = answer_one(service, *deciders_, j);
         return one ? dump(*one) : "";

@@ -93,7 +93,9 @@ TEST_CASE("fuzz regressions: --error-format json reports a file name that is not
 }
 
 // Found with a hostile blackboard for the decide target: a value nested a million levels deep
-// overflowed the stack while the error message printed it (json::dump recurses per level).
+// overflowed the stack while the error message printed it (json::dump recurses per level). Such
+// text is now refused before it is parsed (api/strict_json.hpp); a value nested less deep than
+// that limit reaches the decoder, which names its path (tests/api/service_test.cpp).
 TEST_CASE("fuzz regressions: a deeply nested blackboard value is an error, not a stack overflow") {
     const std::size_t depth = 200000;
     const fs::path input = write_temp("deep_blackboard.json",
@@ -102,9 +104,7 @@ TEST_CASE("fuzz regressions: a deeply nested blackboard value is an error, not a
                                           ", \"hour\": 23, \"asked_to_open\": true}}\n");
     const Run run = run_ethos(source_dir() / "tests" / "decide", "decide door.policy --input '" + input.string() + "'");
     CHECK(run.exit_code == 2);
-    CHECK(run.output == input.string() +
-                            ": error: blackboard.visitor: expected a Visitor (known, stranger), got a value nested more than 64 "
-                            "levels deep\n");
+    CHECK(run.output == input.string() + ": error: the JSON nests arrays and objects more than 512 deep, the limit\n");
 }
 
 TEST_CASE("fuzz regressions: an integer input above 2^63 - 1 is refused, not wrapped to a negative number") {

@@ -40,7 +40,7 @@ struct ServiceOptions {
     std::vector<std::filesystem::path> policies;   // each served under its governor's name
     LoadOptions load;                              // for every policy, at start and at each reload
     std::size_t max_line_bytes = 1u << 20;         // one line (1 MiB) as sent, without its \n
-    std::size_t max_nesting = 64;                  // arrays and objects within one another
+    std::size_t max_nesting = 512;                 // arrays and objects within one another
 };
 
 struct ServedPolicy {

@@ -123,14 +123,29 @@ TEST_CASE("serve: malformed lines are answered with JSON-RPC's error codes and e
     CHECK(error_of(std::string(300, ' ') + "{}") ==
           R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32000,"message":"the line is longer than the limit of 256 bytes (--max-line-bytes); it is skipped"}})j");
     CHECK(error_of("[]") == R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32600,"message":"an empty batch: expected at least one request"}})j");
-    CHECK(error_of(std::string(65, '[') + std::string(65, ']')) ==
-          R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32600,"message":"the line nests arrays and objects more than 64 deep, the limit"}})j");
     CHECK(error_of(R"j(["[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[\"["])j") ==
           R"j([{"jsonrpc":"2.0","id":null,"error":{"code":-32600,"message":"expected a JSON-RPC 2.0 request: an object with \"jsonrpc\": \"2.0\" and \"method\""}}])j");
     // The limit counts the line as sent, its \r included: 256 bytes are read, 257 are not.
     CHECK(json::parse(error_of(std::string(253, ' ') + "{}\r\n"))["error"]["code"] == -32600);
     CHECK(json::parse(error_of(std::string(254, ' ') + "{}\r\n"))["error"]["code"] == -32000);
-    CHECK(service.stats().errors == 17);
+    CHECK(service.stats().errors == 16);
+}
+
+TEST_CASE("serve: a line nested too deep, or with a key given twice, is refused before it is read") {
+    const Service service = start({door()});
+    Session session(service);
+    CHECK(session.answer(std::string(513, '[') + std::string(513, ']')) ==
+          R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32600,"message":"the JSON nests arrays and objects more than 512 deep, the limit"}})j");
+    CHECK(session.answer(R"j({"jsonrpc": "2.0", "id": 9, "method": "ping", "id": 10})j") ==
+          R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32600,"message":"the key \"id\" is given twice"}})j");
+    std::string twice = stranger;
+    twice.insert(twice.find("\"hour\""), R"j("hour": 3, )j");
+    CHECK(json::parse(session.answer(call("decide", twice)))["error"]["message"] == "params.blackboard: the key \"hour\" is given twice");
+    // Within the limit, a deep value reaches the decoder, which names where it is.
+    std::string deep = stranger;
+    deep.replace(deep.find("\"stranger\""), 10, std::string(100, '[') + std::string(100, ']'));
+    CHECK(json::parse(session.answer(call("decide", deep)))["error"]["message"] ==
+          "params.blackboard.visitor: expected a Visitor (known, stranger), got a value nested more than 64 levels deep");
 }
 
 TEST_CASE("serve: a decide request's problems name their JSON path under params") {
