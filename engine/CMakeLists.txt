@@ -30,6 +30,7 @@ add_library(ethos_engine OBJECT
   checker/checker.cpp
   checker/expressions.cpp
   checker/statements.cpp
+  checker/expansion.cpp
   checker/catalogue.cpp
   graph/compiler.cpp
   graph/evaluator.cpp

@@ -809,6 +809,7 @@ void Checker::run() {
             continue;
         check_symbol(i);
     }
+    if (!diags_.has_errors()) check_expansion();   // it follows the bindings, complete only without errors
     report_unused();
 }
 

@@ -18,6 +18,8 @@ inline constexpr std::size_t max_definition_depth = 200;
 // Expressions inside the definitions they use, counted together: a definition is checked where it
 // is first used, so the checker (and the compiler after it) recurse through all of them at once.
 inline constexpr std::size_t max_expression_depth = 1000;
+// The evaluation graph of a whole program, every call of a function expanded (expansion.cpp, E0334).
+inline constexpr std::uint64_t max_graph_nodes = 1'000'000;
 
 // What an expression may refer to, besides locals and constants.
 enum class Where {
@@ -72,8 +74,19 @@ public:
     void catalogue(Symbol& s);
     void table(Symbol& s);
 
+    // ------------------------------------------------ the graph's size (expansion.cpp)
+    void check_expansion();
+
 private:
     friend class ExprChecker;
+    struct Heaviest {
+        std::uint32_t fn = 0;
+        std::uint64_t size = 0;
+    };
+    std::uint64_t expanded_size(const ast::Expr& e, Heaviest& heaviest);
+    std::uint64_t function_size(std::uint32_t fn);
+    std::uint64_t statements_size(const std::vector<ast::StmtPtr>& body, Heaviest& heaviest);
+    std::map<std::uint32_t, std::uint64_t> function_sizes_;
     CheckedProgram& p_;
     TypeTable& types_;
     const SourceSet& sources_;
