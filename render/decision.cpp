@@ -109,8 +109,11 @@ std::string decision_text(const governor::Decision& d, const graph::GovernorProg
         out += fmt::format("\n{}: desirability {}\n", p.behaviours[c.behaviour], c.desirability);
         out += c.rules_broken.empty() ? "  rules: none broken\n" : fmt::format("  rules broken: {}\n", fmt::join(c.rules_broken, ", "));
         std::vector<std::string> utils;
-        for (std::size_t i = 0; i < p.values.size(); ++i) utils.push_back(fmt::format("{} {}", p.values[i].name, number(c.utilities[i])));
-        out += fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), number(c.risk));
+        // A value that faulted has none: "not computed", never the 0.0 it holds.
+        auto shown = [&](double x, bool faulted) { return faulted ? std::string("not computed") : number(x); };
+        for (std::size_t i = 0; i < p.values.size(); ++i)
+            utils.push_back(fmt::format("{} {}", p.values[i].name, shown(c.utilities[i], i < c.utility_faulted.size() && c.utility_faulted[i])));
+        out += fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), shown(c.risk, c.risk_faulted));
         if (c.fault) {
             out += fmt::format("  PSRB not applied: {}\n", c.fault->text());
         } else {

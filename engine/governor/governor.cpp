@@ -120,16 +120,22 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         if (when && (rule.require ? !listed : listed)) r.rules_broken.push_back(rule.id);
     }
     const bool broken = !r.rules_broken.empty();
-    auto number = [&](graph::NodeId node, const char* what, std::string_view name) {
+    auto number = [&](graph::NodeId node, const char* what, std::string_view name, bool& faulted) {
         const Value v = eval_->eval(node);
+        faulted = false;
         if (auto f = take_fault(what, name)) {
             if (!fault) fault = f;
+            faulted = true;
             return 0.0;
         }
         return v.as_double();
     };
-    for (const graph::ValueDesc& v : program.values) r.utilities.push_back(number(v.utility, "the utility of", v.name));
-    r.risk = number(program.risk, "the risk", {});
+    for (const graph::ValueDesc& v : program.values) {
+        bool faulted = false;
+        r.utilities.push_back(number(v.utility, "the utility of", v.name, faulted));
+        r.utility_faulted.push_back(faulted);
+    }
+    r.risk = number(program.risk, "the risk", {}, r.risk_faulted);
     for (const graph::RecordedDesc& rec : program.recorded) {
         Value v = eval_->eval(rec.node);
         if (auto f = take_fault("the traced value", rec.name)) {
@@ -179,7 +185,10 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
     auto in_intention = [&](const std::string& value) {
         return std::find(r.kb.intention.begin(), r.kb.intention.end(), value) != r.kb.intention.end();
     };
-    auto threshold = [&](graph::NodeId node, const std::string& value) { return number(node, "the threshold of", value); };
+    auto threshold = [&](graph::NodeId node, const std::string& value) {
+        bool faulted = false;   // a faulted threshold is the candidate's fault, shown with it
+        return number(node, "the threshold of", value, faulted);
+    };
     // After the value checks of a bend or a restriction: the risk is compared only when every
     // value check passed (SPEC §6), which decides the explanation.
     auto settle = [&](Outcome accepted, Outcome risky, Outcome values) {

@@ -44,6 +44,9 @@ struct CandidateReport {
     std::vector<std::int64_t> rules_broken;
     std::vector<double> utilities;               // aligned with GovernorProgram::values
     double risk = 0;
+    // Which of them faulted (and hold 0, which is not a value): a text must not show them as one.
+    std::vector<bool> utility_faulted;
+    bool risk_faulted = false;
     std::vector<std::pair<std::string, graph::Value>> recorded;
     kb::Opinion kb;
     std::vector<kb::Value> query;                // the raw query, aligned with the schema's features
