@@ -53,8 +53,12 @@ public:
             return Error{fmt::format("there is no governor named `{}`; the program has {}", name.value_or(""),
                                      fmt::join(names, ", "))};
         }
-        if (!name && names.size() > 1)
-            return Error{fmt::format("the program has several governors ({}); choose one", fmt::join(names, ", "))};
+        if (!name && names.size() > 1) {
+            std::vector<std::string> placed;
+            for (const check::Symbol& s : cp_.symbols)
+                if (s.kind == SymbolKind::governor) placed.push_back(fmt::format("`{}` at {}", s.name, sources_.position(s.range)));
+            return Error{fmt::format("the program has several governors ({}); choose one with --governor", fmt::join(placed, ", "))};
+        }
         out_.name = governor->name;
         describe_types();
         assemble(*governor);
