@@ -1,5 +1,7 @@
 #include "cli/analysis.hpp"
 
+#include <algorithm>
+
 #include <charconv>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -70,8 +72,16 @@ std::unique_ptr<Analysis> open_analysis(const Common& common, const AnalysisFlag
         return nullptr;
     }
     a->space = analysis::whole_space(a->program().traits);
-    for (const std::string& fix : o.fixes)
+    std::vector<std::string> fixed;   // a trait pinned twice is ambiguous, even to the same value
+    for (const std::string& fix : o.fixes) {
+        const std::string trait = fix.substr(0, fix.find('='));
+        if (std::find(fixed.begin(), fixed.end(), trait) != fixed.end()) {
+            fmt::print(stderr, "--fix {}: error: trait `{}` is fixed twice; give it one value\n", fix, trait);
+            return nullptr;
+        }
+        fixed.push_back(trait);
         if (!apply_fix(a->space, a->program(), fix)) return nullptr;
+    }
     if (!o.catalogue.empty()) {
         for (const graph::CatalogueDesc& c : run.catalogues)
             if (c.name == o.catalogue) a->catalogue = &c;

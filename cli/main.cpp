@@ -173,6 +173,16 @@ int run(int argc, char** argv) {
         fmt::print(stderr, "ethos: error: {}\nRun `ethos --help` for usage.\n", e.what());
         return bad_input;
     }
+    // An empty value (`--steps ''`, `--csv ''`) is a mistake, never "the default".
+    for (const CLI::App* sub : app.get_subcommands())
+        for (const CLI::Option* opt : sub->get_options())
+            if (opt->get_type_size() != 0)
+                for (const std::string& value : opt->results())
+                    if (value.empty()) {
+                        fmt::print(stderr, "ethos: error: {}: expected a value, got an empty one\nRun `ethos --help` for usage.\n",
+                                   opt->get_name(false, true));
+                        return bad_input;
+                    }
     if (fmt_cmd->parsed()) return run_fmt(common, files, fmt_check, fmt_write);
 
     // Every other command reads programs: the project gives their import path and the defaults.

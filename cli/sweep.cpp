@@ -179,6 +179,10 @@ int run_sweep(const Common& common, const SweepOptions& o) {
         return bad_input;
     }
     const check::CatalogueInfo& catalogue = a->catalogue->info;
+    if (shards > grid.size()) {   // some shards would be empty: an exit 0 with nothing in it misleads
+        fmt::print(stderr, "--shard {}: error: the grid has {} characters; it cannot be cut into {} parts\n", o.shard, grid.size(), shards);
+        return bad_input;
+    }
     const analysis::Span span = analysis::shard(grid.size(), shard, shards);
     if (!o.svg_dir.empty() && span.size() != grid.size()) {
         fmt::print(stderr, "--svg {}: error: a heat map needs the whole grid; sweep without --shard to draw them\n",
