@@ -785,9 +785,38 @@ void Checker::report_unused() {
     }
 }
 
+// Names that only the language may give: a declaration by one of them could never be used as a
+// type (the built-in wins), so it is refused where it is made (E0369).
+constexpr std::string_view builtin_type_names[] = {"number", "int", "bool", "string", "dist", "bin", "behaviour", "list"};
+
+void Checker::check_reserved_and_codes() {
+    std::map<std::string, std::uint32_t> codes;   // short code → the behaviour that has it
+    for (std::uint32_t i = 0; i < p_.symbols.size(); ++i) {
+        const Symbol& s = sym(i);
+        if (s.kind == SymbolKind::enumeration || s.kind == SymbolKind::record) {
+            for (std::string_view name : builtin_type_names)
+                if (s.name == name)
+                    diags_.error("E0369", s.range, fmt::format("`{}` is the name of a built-in type; {} cannot take it", s.name, with_article(s.kind)),
+                                 "choose another name");
+        }
+        // Timelines show behaviours by their short codes: two alike would make them ambiguous.
+        if (s.kind == SymbolKind::behaviour && s.decl && !s.decl->short_code.empty()) {
+            auto [it, fresh] = codes.emplace(s.decl->short_code, i);
+            if (!fresh) {
+                auto& d = diags_.error("E0368", s.decl->short_code_range,
+                                       fmt::format("behaviours `{}` and `{}` have the same short code \"{}\"", sym(it->second).name, s.name,
+                                                   s.decl->short_code),
+                                       "timelines show a behaviour by its short code: give each its own");
+                d.notes.push_back({sym(it->second).decl->short_code_range, "the first has it here"});
+            }
+        }
+    }
+}
+
 void Checker::run() {
     collect();
     compute_visibility();
+    check_reserved_and_codes();
     for (std::uint32_t i = 0; i < p_.symbols.size(); ++i) {
         if (sym(i).kind != SymbolKind::traits) continue;
         if (traits_symbol_) {

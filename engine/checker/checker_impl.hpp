@@ -74,6 +74,8 @@ public:
     void catalogue(Symbol& s);
     void table(Symbol& s);
 
+    void check_reserved_and_codes();   // E0368, E0369
+
     // ------------------------------------------------ the graph's size (expansion.cpp)
     void check_expansion();
 
