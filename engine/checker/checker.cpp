@@ -802,7 +802,8 @@ void Checker::check_reserved_and_codes() {
         // Timelines show behaviours by their short codes: two alike would make them ambiguous.
         if (s.kind == SymbolKind::behaviour && s.decl && !s.decl->short_code.empty()) {
             auto [it, fresh] = codes.emplace(s.decl->short_code, i);
-            if (!fresh) {
+            // The same name and code in two modules (a scenario's and its policy's) read alike.
+            if (!fresh && sym(it->second).name != s.name) {
                 auto& d = diags_.error("E0368", s.decl->short_code_range,
                                        fmt::format("behaviours `{}` and `{}` have the same short code \"{}\"", sym(it->second).name, s.name,
                                                    s.decl->short_code),
