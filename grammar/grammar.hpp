@@ -62,7 +62,9 @@ struct nest {
 
 struct bom : pegtl::utf8::bom {};
 struct comment : seq<two<'/'>, star<not_one<'\n', '\r'>>> {};
-struct ws : star<sor<pegtl::space, comment>> {};
+// Whitespace is the four characters docs/language.md lists; a form feed or a vertical tab is an
+// error where it stands, not a silent space.
+struct ws : star<sor<one<' ', '\t', '\n', '\r'>, comment>> {};
 
 struct ident_first : sor<alpha, one<'_'>> {};
 struct ident_other : sor<alnum, one<'_'>> {};
