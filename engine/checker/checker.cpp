@@ -799,6 +799,14 @@ void Checker::check_reserved_and_codes() {
                     diags_.error("E0369", s.range, fmt::format("`{}` is the name of a built-in type; {} cannot take it", s.name, with_article(s.kind)),
                                  "choose another name");
         }
+        // `candidate` and `step` are the language's: a declaration by either name would never be seen.
+        const bool value = s.kind == SymbolKind::definition || s.kind == SymbolKind::constant || s.kind == SymbolKind::function ||
+                           s.kind == SymbolKind::input;
+        if (value && (s.name == "candidate" || s.name == "step"))
+            diags_.error("E0387", s.range,
+                         fmt::format("`{}` is a name the language gives ({}); {} by that name would never be seen", s.name,
+                                     s.name == "candidate" ? "the behaviour being rated" : "the step of a scenario", with_article(s.kind)),
+                         "choose another name");
         // Timelines show behaviours by their short codes: two alike would make them ambiguous.
         if (s.kind == SymbolKind::behaviour && s.decl && !s.decl->short_code.empty()) {
             auto [it, fresh] = codes.emplace(s.decl->short_code, i);

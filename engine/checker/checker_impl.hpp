@@ -74,7 +74,7 @@ public:
     void catalogue(Symbol& s);
     void table(Symbol& s);
 
-    void check_reserved_and_codes();   // E0368, E0369
+    void check_reserved_and_codes();   // E0368, E0369, E0387
 
     // ------------------------------------------------ the graph's size (expansion.cpp)
     void check_expansion();
