@@ -12,6 +12,7 @@
 
 #include "grammar/errors.hpp"
 #include "grammar/grammar.hpp"
+#include "grammar/utf8.hpp"
 
 namespace ethos {
 namespace {
@@ -718,21 +719,10 @@ bool validate_encoding(const SourceSet& sources, std::uint32_t file, Diagnostics
                          fmt::format("file is {} bytes; the limit is {} bytes (4 MiB)", text.size(), max_file_bytes));
         return false;
     }
-    for (std::size_t i = 0; i < text.size();) {
-        const auto c = static_cast<unsigned char>(text[i]);
-        std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-        bool ok = len != 0 && i + len <= text.size() && c != 0;
-        for (std::size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
-        if (ok && len == 2) ok = c >= 0xC2;  // no overlong encodings
-        if (!ok) {
-            const Range r{file, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1)};
-            if (c == 0)
-                diags.error("E0002", r, "file contains a NUL byte; policy files are UTF-8 text");
-            else
-                diags.error("E0002", r, fmt::format("invalid UTF-8 byte 0x{:02X}; policy files are UTF-8 text", c));
-            return false;
-        }
-        i += len;
+    if (const auto bad = check_utf8(text)) {
+        const Range r{file, static_cast<std::uint32_t>(bad->at), static_cast<std::uint32_t>(bad->at + 1)};
+        diags.error("E0002", r, fmt::format("{}; policy files are UTF-8 text", bad->what == "a NUL byte" ? "file contains a NUL byte" : bad->what));
+        return false;
     }
     return true;
 }

@@ -742,7 +742,8 @@ TEST_CASE("knowledge: bad files - a duplicate case id, or one that is not an int
     CHECK(error_of(p) == p.string() + ":4:1: field 'case_id': duplicate case id 1 (first on line 2)");
     const fs::path j = tmp.write("c.json", "[\n{\"case_id\": 7, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"},\n"
                                            "{\"case_id\": 7.0, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"}]");
-    CHECK(error_of(j) == j.string() + ":3:13: field 'case_id': duplicate case id 7 (first on line 2)");
+    // 7.0 is not an id (issue 15): an id is written as an integer.
+    CHECK(error_of(j) == j.string() + ":3:13: field 'case_id': the case id must be an integer, not 7.0");
     const fs::path frac = tmp.write("f.csv", std::string(header) + "1.5,u,1,1,w\n");
     CHECK(error_of(frac) == frac.string() + ":2:1: field 'case_id': the case id must be an integer, not \"1.5\"");
     const fs::path none = tmp.write("n.csv", std::string(header) + ",u,1,1,w\n");

@@ -22,6 +22,7 @@
 #include "engine/knowledge/fit.hpp"
 #include "grammar/digest.hpp"
 #include "grammar/read_file.hpp"
+#include "grammar/utf8.hpp"
 
 namespace ethos::kb {
 namespace fs = std::filesystem;
@@ -444,13 +445,8 @@ private:
             const auto [ptr, ec] = std::from_chars(c.text.data(), c.text.data() + c.text.size(), i);
             if (ec == std::errc{} && ptr == c.text.data() + c.text.size()) value = i;
         }
-        if (!value && (c.tag == Cell::Tag::number || c.tag == Cell::Tag::raw)) {
-            double x = c.number;
-            const bool ok = c.tag == Cell::Tag::number || parse_double(c.text, x) == Parsed::ok;
-            if (ok && std::isfinite(x) && x == std::trunc(x) && std::abs(x) < 9.2e18) {
-                value = static_cast<std::int64_t>(x);
-            }
-        }
+        // `1.0` is refused too: an id is written as an integer, and a float that happens to be whole
+        // is more likely a column of numbers given as the id by mistake.
         if (!value) return error(line, name, "the case id must be an integer, not " + spelled(c));
         const auto [it, fresh] = id_lines_.emplace(*value, line.line);
         if (!fresh) return error(line, name, fmt::format("duplicate case id {} (first on line {})", *value, it->second));
@@ -927,6 +923,8 @@ Result<CaseBase> read_csv(std::string_view text, const std::string& path, const 
         }
         row.line = positions[0].line;
         row.cells.assign(columns.names.size(), Cell{});
+        for (std::size_t f = 0; f < fields.size(); ++f)
+            if (const auto bad = check_utf8(fields[f])) return field_error(path, positions[f], header[f], "the field has " + bad->what);
         for (std::size_t f = 0; f < fields.size(); ++f) {
             Cell& cell = row.cells[of_field[f]];
             cell.tag = fields[f].empty() ? Cell::Tag::null : Cell::Tag::raw;

@@ -161,8 +161,9 @@ def medication_calls(schema):
 
 def door_requests(schema):
     for path in sorted(glob.glob(os.path.join(ROOT, "tests", "decide", "*.json"))):
+        # (a run with another case file says nothing of the request: its --kb may be the bad input)
         candidates = [a for a in glob.glob(os.path.join(ROOT, "tests", "decide", "*.args"))
-                      if os.path.basename(path) in open(a).read() and "door.policy" in open(a).read()]
+                      if os.path.basename(path) in open(a).read() and "door.policy" in open(a).read() and "--kb" not in open(a).read()]
         if not candidates:
             continue
         try:
