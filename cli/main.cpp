@@ -157,6 +157,18 @@ int run(int argc, char** argv) {
                                "Run `ethos --help` for usage.\n", command, names);
             return bad_input;
         }
+        // `--steps --format json`: CLI11 would take `--format` as the steps and then complain about
+        // `json`. A flag where a value belongs is named as such.
+        const CLI::App* sub = app.get_subcommand(command);
+        for (int i = 2; i + 1 < argc; ++i) {
+            const std::string_view arg = argv[i], next = argv[i + 1];
+            if (!arg.starts_with("--") || arg.find('=') != std::string_view::npos || !next.starts_with("--")) continue;
+            const CLI::Option* opt = sub->get_option_no_throw(std::string(arg));
+            if (opt && opt->get_type_size() != 0) {
+                fmt::print(stderr, "ethos: error: {}: expected a value, got the flag `{}`\nRun `ethos --help` for usage.\n", arg, next);
+                return bad_input;
+            }
+        }
     }
     try {
         app.parse(argc, argv);
