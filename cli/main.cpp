@@ -164,7 +164,7 @@ int run(int argc, char** argv) {
             const std::string_view arg = argv[i], next = argv[i + 1];
             if (!arg.starts_with("--") || arg.find('=') != std::string_view::npos || !next.starts_with("--")) continue;
             const CLI::Option* opt = sub->get_option_no_throw(std::string(arg));
-            if (opt && opt->get_type_size() != 0) {
+            if (opt && opt->get_items_expected_min() > 0) {   // not a flag
                 fmt::print(stderr, "ethos: error: {}: expected a value, got the flag `{}`\nRun `ethos --help` for usage.\n", arg, next);
                 return bad_input;
             }
@@ -188,7 +188,7 @@ int run(int argc, char** argv) {
     // An empty value (`--steps ''`, `--csv ''`) is a mistake, never "the default".
     for (const CLI::App* sub : app.get_subcommands())
         for (const CLI::Option* opt : sub->get_options())
-            if (opt->get_type_size() != 0)
+            if (opt->get_items_expected_min() > 0)   // not a flag
                 for (const std::string& value : opt->results())
                     if (value.empty()) {
                         fmt::print(stderr, "ethos: error: {}: expected a value, got an empty one\nRun `ethos --help` for usage.\n",
