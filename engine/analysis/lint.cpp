@@ -1,6 +1,9 @@
 #include "engine/analysis/lint.hpp"
 
 #include <algorithm>
+#include <array>
+#include <string>
+#include <unordered_map>
 #include <map>
 #include <set>
 #include <tuple>
@@ -90,27 +93,39 @@ void coverage_holes(const LintInput& in, double limit, std::vector<Finding>& out
     for (const auto& [key, h] : holes) out.emplace_back(h);
 }
 
-// Two cases are the same to the retriever when every feature it compares has the same value.
-bool same_features(const kb::CaseBase& base, const kb::Case& a, const kb::Case& b) {
+// Two cases are the same to the retriever when every feature it compares has the same value: the
+// key of a case is those values, so that cases alike fall together in one pass (a pairwise scan
+// took minutes on a case base of 200,000 rows).
+std::string feature_key(const kb::CaseBase& base, const kb::Case& c) {
+    std::string key;
     for (std::size_t f = 0; f < base.schema.features.size(); ++f) {
         if (base.schema.features[f].kind == kb::Kind::ignored) continue;
-        const kb::Value &x = a.features[f], &y = b.features[f];
-        if (x.tag != y.tag) return false;
-        if (x.tag == kb::Value::Tag::number && !(x.number == y.number)) return false;
-        if (x.tag == kb::Value::Tag::text && x.text != y.text) return false;
+        const kb::Value& v = c.features[f];
+        key += static_cast<char>(v.tag);
+        if (v.tag == kb::Value::Tag::number) {
+            const double x = v.number == 0 ? 0.0 : v.number;   // -0.0 and 0.0 compare equal
+            key.append(reinterpret_cast<const char*>(&x), sizeof x);
+        } else if (v.tag == kb::Value::Tag::text) {
+            const auto size = static_cast<std::uint32_t>(v.text.size());
+            key.append(reinterpret_cast<const char*>(&size), sizeof size);
+            key += v.text;
+        }
     }
-    return true;
+    return key;
 }
 
+// Each case whose features equal an earlier case's of the other label, with the first such case.
 void contradictory_cases(const LintInput& in, std::vector<Finding>& out) {
     if (!in.cases) return;
     const auto& cases = in.cases->cases;
-    for (std::size_t i = 0; i < cases.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j)
-            if (cases[j].label != cases[i].label && same_features(*in.cases, cases[j], cases[i])) {
-                out.emplace_back(ContradictoryCases{j, i});
-                break;
-            }
+    std::unordered_map<std::string, std::array<std::size_t, 2>> first;   // key → first case with label 0, 1
+    constexpr std::size_t none = static_cast<std::size_t>(-1);
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        auto [it, fresh] = first.try_emplace(feature_key(*in.cases, cases[i]), std::array<std::size_t, 2>{none, none});
+        const int label = cases[i].label == 1 ? 1 : 0;
+        if (const std::size_t other = it->second[1 - label]; other != none) out.emplace_back(ContradictoryCases{other, i});
+        if (it->second[label] == none) it->second[label] = i;
+    }
 }
 
 // The characters a hair from another behaviour: along each trait (the others kept), the nearest
