@@ -16,7 +16,7 @@ endforeach()
 target_link_options(ethos_library INTERFACE -fsanitize=address,undefined)
 
 set(ethos_fuzz_targets)
-foreach(name parser check format cases decide scenario serve)
+foreach(name parser check format cases decide scenario serve retrieval)
   add_executable(fuzz_${name} ${name}.cpp)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${ethos_fuzz_sanitizers})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -64,8 +64,8 @@ inline void write_bytes(const fs::path& path, std::string_view bytes) {
 
 // Loads a shipped policy (checked, compiled, its case base loaded) with the built-in standard
 // library; aborts on any problem, since the shipped files must pass.
-inline Policy load_policy(const fs::path& file) {
-    Loaded<Policy> policy = Policy::load(file);
+inline Policy load_policy(const fs::path& file, const LoadOptions& options = {}) {
+    Loaded<Policy> policy = Policy::load(file, options);
     if (!policy) finding("a shipped policy does not load", policy.text());
     return std::move(*policy.value);
 }

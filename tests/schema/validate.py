@@ -25,6 +25,9 @@ import tempfile
 
 from jsonschema import Draft202012Validator
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from trace_requests import as_request  # noqa: E402
+
 ETHOS, ROOT = sys.argv[1], sys.argv[2]
 failures = []
 checked = 0
@@ -58,23 +61,6 @@ def agree(policy, validator, request, what, expect=None):
         failures.append(f"{what}: the schema {'accepts' if valid else 'rejects'} it, `ethos decide` "
                         f"{'accepts' if accepted else 'rejects'} it{'' if expect is None else ', expected ' + ('accept' if expect else 'reject')}"
                         f"\n  request: {json.dumps(request)[:300]}\n  decide: {run.stderr.strip()[:300]}")
-
-
-def as_request(schema, decision, character):
-    """A governor call of `ethos run --format json` as a decision request: records, which the
-    trace writes as lists in field order, become objects."""
-    defs = schema.get("$defs", {})
-    inputs = schema["properties"]["blackboard"]["properties"]
-
-    def value(v, s):
-        for option in s.get("anyOf", [s]):
-            if "$ref" in option and isinstance(v, list):
-                record = defs[option["$ref"].split("/")[-1]]
-                return {name: value(x, record["properties"][name]) for name, x in zip(record["properties"], v)}
-        return v
-
-    return {"character": character, "candidates": [c["action"] for c in decision["candidates"]],
-            "blackboard": {name: value(v, inputs[name]) for name, v in decision["blackboard"].items()}}
 
 
 def variants(schema, base):

@@ -49,6 +49,9 @@ import traceback
 
 from jsonschema import Draft202012Validator
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from trace_requests import as_request  # noqa: E402
+
 ETHOS, ROOT = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 POLICY = "policies/facility.policy"
 GOVERNOR = "facility_governor"
@@ -251,22 +254,6 @@ def connect(server, kind, path=None):
 
 # ---------------------------------------------------------------------------------------------
 # Requests and the answers they must get
-
-def as_request(schema, decision, character):
-    """A governor call of `ethos run --format json` as a decision request (tests/schema/validate.py)."""
-    defs = schema.get("$defs", {})
-    inputs = schema["properties"]["blackboard"]["properties"]
-
-    def value(v, s):
-        for option in s.get("anyOf", [s]):
-            if "$ref" in option and isinstance(v, list):
-                record = defs[option["$ref"].split("/")[-1]]
-                return {name: value(x, record["properties"][name]) for name, x in zip(record["properties"], v)}
-        return v
-
-    return {"character": character, "candidates": [c["action"] for c in decision["candidates"]],
-            "blackboard": {name: value(v, inputs[name]) for name, v in decision["blackboard"].items()}}
-
 
 def case_requests(cwd, schema):
     """The distinct decide requests of the six cases' governor calls, with where each comes from."""
