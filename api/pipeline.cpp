@@ -46,6 +46,20 @@ Result<std::string> graph_text(const check::CheckedProgram& program, const Sourc
     return graph::dump_graph(g.value(), sources);
 }
 
+std::vector<Problem> compile_problems(const Checked& checked) {
+    std::vector<Problem> out;
+    for (const check::CheckedProgram& program : checked.programs) {
+        if (program.program.modules.empty()) continue;
+        const std::string root = checked.sources->file(program.program.modules[0].file).path();
+        for (const check::Symbol& s : program.symbols) {
+            if (s.kind != check::SymbolKind::governor) continue;
+            auto compiled = graph::compile_governor(program, *checked.sources, s.name);
+            if (!compiled) out.push_back(compile_problem(root, compiled.error().message));
+        }
+    }
+    return out;
+}
+
 std::unique_ptr<governor::Governor> build_governor(graph::GovernorProgram program, const SourceSet& sources,
                                                            const GovernorOptions& options) {
     return std::make_unique<governor::Governor>(std::move(program), options.case_base, options.method, &sources);

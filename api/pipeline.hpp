@@ -63,6 +63,10 @@ Problem plain_problem(const std::string& text);
 // `dump --stage graph`: the program's governor compiled, one line per node.
 Result<std::string> graph_text(const check::CheckedProgram& program, const SourceSet& sources);
 
+// What compiling each governor of the checked programs finds that checking cannot: a constant
+// whose folding faults (`ethos check` reports them with the diagnostics).
+std::vector<Problem> compile_problems(const Checked& checked);
+
 struct GovernorOptions {
     std::optional<std::string> name;             // the governor, when there are several
     std::optional<std::string> case_base;        // replaces the policy's case file

@@ -306,6 +306,20 @@ private:
         const NodeId body = expr(*s.decl->value);
         scope_ = std::move(saved);
         if (is_constant(body)) return defs_[index] = body;
+        // A const is folded when the program is compiled (docs/language.md); one whose folding
+        // faults (1/0, log(-1), an overflow) is an error of the program, not of every decision.
+        if (s.kind == SymbolKind::constant) {
+            Evaluator ev(out_, *target_);
+            const std::vector<Value> no_inputs;
+            const std::vector<double> no_traits;
+            ev.begin_decision(no_inputs, no_traits);
+            (void)ev.eval(body);
+            if (const auto& f = ev.fault()) {
+                const bool located = f->node != no_node && g().nodes[f->node].located;
+                fail(fmt::format("constant `{}` cannot be computed: {} (at {})", s.name, f->message,
+                                 sources_.position(located ? g().nodes[f->node].range : s.range)));
+            }
+        }
         Node n;
         n.op = Op::shared;
         n.a = body;
