@@ -51,7 +51,7 @@ int run(int argc, char** argv) {
     DecideOptions decide_options;
     auto* decide = app.add_subcommand("decide", "Ask the governor for one decision, from a JSON blackboard");
     decide->add_option("POLICY", decide_options.policy, "The policy file (default: the project's `policy`)");
-    decide->add_option("--input", decide_options.input, "The decision's JSON: character, candidates, blackboard")->required();
+    decide->add_option("--input", decide_options.input, "The decision's JSON: character, candidates, blackboard (- for stdin)")->required();
     decide->add_option("--format", decide_options.format, "text or json")->check(CLI::IsMember({"text", "json"}));
     decide->add_option("--character", decide_options.character, "A character of the policy, instead of the input's");
     decide->add_option("--kb", decide_options.kb, "A case file instead of the policy's");
