@@ -104,6 +104,12 @@ class Server {
 public:
     Server(const Service& service, const Options& options)
         : service_(service), options_(options), control_(asio::make_strand(io_)), signals_(control_) {}
+    ~Server() {
+        for (int fd : wake_)
+            if (fd >= 0) ::close(fd);
+    }
+    Server(const Server&) = delete;
+    Server& operator=(const Server&) = delete;
 
     Status run() {
         // A client that disconnects must not kill the server when it is answered.
@@ -131,8 +137,6 @@ public:
         io_.run();
         for (std::thread& t : pool) t.join();
         if (stdio_thread.joinable()) stdio_thread.join();
-        ::close(wake_[0]);
-        ::close(wake_[1]);
         remove_socket_file();
         options_.log("stopped");
         return {};
