@@ -35,6 +35,8 @@ template <> inline constexpr const char* error_message<if_open> = "expected `{` 
 template <> inline constexpr const char* error_message<nest<block>> = "expected `{` to open a block";
 template <> inline constexpr const char* error_message<else_body> = "expected `if` or `{` after `else`";
 template <> inline constexpr const char* error_message<exponent_digits> = "expected digits in the exponent";
+template <> inline constexpr const char* error_message<number_end> =
+    "a number cannot run into a letter or `_`: there are no hexadecimal or suffixed numbers (write 16, not 0x10)";
 template <> inline constexpr const char* error_message<str_escape_char> =
     "unknown escape sequence; use \\\", \\\\, \\n, \\t, \\{ or \\}";
 template <> inline constexpr const char* error_message<str_interp_close> = "expected `}` to close the interpolation";

@@ -156,8 +156,11 @@ struct rangle : one<'>'> {};
 struct exponent_digits : plus<digit> {};
 struct exponent : seq<one<'e', 'E'>, opt<one<'+', '-'>>, must<exponent_digits>> {};
 struct fraction : seq<one<'.'>, plus<digit>> {};
-struct number_lit : seq<plus<digit>, sor<seq<fraction, opt<exponent>>, exponent>> {};
-struct integer_lit : seq<plus<digit>, not_at<ident_other>> {};
+// A number never runs into a name: `0x10` or `5kg` is an error at the letter, not a puzzling
+// "expected an expression" at the `0`.
+struct number_end : not_at<ident_other> {};
+struct number_lit : seq<plus<digit>, sor<seq<fraction, opt<exponent>>, exponent>, must<number_end>> {};
+struct integer_lit : seq<plus<digit>, must<number_end>> {};
 struct numeric_lit : sor<number_lit, integer_lit> {};
 
 struct expr;
