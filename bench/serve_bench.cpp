@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <barrier>
 #include <chrono>
@@ -41,7 +42,6 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -114,16 +114,35 @@ struct Request {
     std::string params;   // compact JSON
 };
 
-// The names in `key: [x, y, z];` of the table file.
+// The names in `key: [x, y, z];` of the table file. (By hand: std::regex trips g++ 12's false
+// -Wmaybe-uninitialized at -O3 under the sanitizers, which CI builds with warnings as errors.)
 std::vector<std::string> listed(const std::string& text, const std::string& key) {
-    std::smatch m;
-    if (!std::regex_search(text, m, std::regex(key + R"(\s*:\s*\[([^\]]*)\])"))) fatal("table1.scenario has no `" + key + ": [...]`");
-    std::vector<std::string> out;
-    const std::string items = m[1];
-    const std::regex name(R"([A-Za-z_][A-Za-z0-9_]*)");
-    for (std::sregex_iterator it(items.begin(), items.end(), name), end; it != end; ++it)
-        out.push_back(it->str());
-    return out;
+    auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    auto skip_space = [&](std::size_t i) {
+        while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+        return i;
+    };
+    for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+        if ((at > 0 && ident(text[at - 1])) || (at + key.size() < text.size() && ident(text[at + key.size()]))) continue;
+        std::size_t i = skip_space(at + key.size());
+        if (i >= text.size() || text[i] != ':') continue;
+        i = skip_space(i + 1);
+        if (i >= text.size() || text[i] != '[') continue;
+        const std::size_t close = text.find(']', i);
+        if (close == std::string::npos) break;
+        std::vector<std::string> out;
+        std::string name;
+        for (std::size_t k = i + 1; k <= close; ++k) {
+            if (k < close && ident(text[k])) {
+                name += text[k];
+            } else if (!name.empty()) {
+                out.push_back(name);
+                name.clear();
+            }
+        }
+        return out;
+    }
+    fatal("table1.scenario has no `" + key + ": [...]`");
 }
 
 std::vector<Request> table_requests(const std::string& ethos, std::size_t& runs) {
