@@ -282,6 +282,11 @@ TypeId Checker::resolve_type(const ast::Type& t, std::uint32_t module) {
         }
     }
     if (t.lo) {
+        // The constants a bound names are checked first, through the cycle guard: a range naming
+        // the constant it types, directly or through others, is E0330, not a range folded from
+        // the value it is meant to bound.
+        check_constants_named(*t.lo, module);
+        check_constants_named(*t.hi, module);
         auto lo = constant_number(*t.lo, module), hi = constant_number(*t.hi, module);
         if (!lo || !hi)
             diags_.error("E0311", t.range, "the bounds of a range must be constant numbers");
@@ -291,6 +296,14 @@ TypeId Checker::resolve_type(const ast::Type& t, std::uint32_t module) {
             p_.type_bounds[&t] = {*lo, *hi};
     }
     return t.optional ? types_.optional(base) : base;
+}
+
+void Checker::check_constants_named(const ast::Expr& e, std::uint32_t module) {
+    if (e.kind == ast::ExprKind::name)
+        for (std::uint32_t i : lookup_all(module, e.name.text))
+            if (sym(i).kind == SymbolKind::constant) check_symbol(i);
+    for (const ast::ExprPtr& operand : e.operands)
+        if (operand) check_constants_named(*operand, module);
 }
 
 void Checker::check_range_literal(const ast::Type& t, const ast::Expr& value, std::uint32_t module, const char* what) {

@@ -132,6 +132,8 @@ public:
     std::string type_name(TypeId t) const { return p_.type_name(t); }
     std::vector<std::string> visible_names(std::uint32_t module) const;
     void check_range_literal(const ast::Type& t, const ast::Expr& value, std::uint32_t module, const char* what);
+    // Checks every constant that `e` names (the bounds of a range), so that cycles through them are found.
+    void check_constants_named(const ast::Expr& e, std::uint32_t module);
     const TypeTable& types() const { return types_; }
     TypeTable& types() { return types_; }
     Diagnostics& diags() { return diags_; }
