@@ -6,6 +6,22 @@
 
 namespace ethos::pipeline {
 
+namespace {
+
+// The docs promise that constants are computed when the program is compiled: one that cannot be
+// is an error of checking (E0389), whether or not a governor uses it, rather than a fault of every
+// decision that reaches it.
+void fold_constants(const check::CheckedProgram& program, const SourceSet& sources, Diagnostics& diags) {
+    for (const graph::ConstantFault& f : graph::fold_constants(program, sources)) {
+        Diagnostic& d = diags.error("E0389", f.where, fmt::format("constant `{}` cannot be computed: {}", f.constant, f.message),
+                                    "a constant is computed once, when the program is compiled: as it is, every decision "
+                                    "that used it would fail");
+        if (f.elsewhere) d.notes.push_back({f.declared, fmt::format("`{}` is declared here", f.constant)});
+    }
+}
+
+}  // namespace
+
 Checked check(const Files& files) {
     Checked out;
     check::LoadOptions load;
@@ -20,7 +36,9 @@ Checked check(const Files& files) {
             out.parsed.push_back(std::move(program));
             continue;
         }
+        const std::size_t errors = out.diags.error_count();
         out.programs.push_back(check::check_program(std::move(program), *out.sources, {.warn_unused = files.warn_unused}, out.diags));
+        if (out.diags.error_count() == errors) fold_constants(out.programs.back(), *out.sources, out.diags);
     }
     return out;
 }

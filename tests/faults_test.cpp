@@ -64,13 +64,13 @@ TEST_CASE("run-time faults: the fixture decides normally when nothing fails") {
 
 TEST_CASE("run-time faults: a utility that overflows to +inf or -inf") {
     Faults f;
-    check_rules_decide(f.decide({{"u_autonomy", 10.0}, {"scale", 1e308}}), "the utility of `autonomy`: the result is inf (at faults.policy:41:14)");
-    check_rules_decide(f.decide({{"u_autonomy", -10.0}, {"scale", 1e308}}), "the utility of `autonomy`: the result is -inf (at faults.policy:41:14)");
+    check_rules_decide(f.decide({{"u_autonomy", 10.0}, {"scale", 1e308}}), "the utility of `autonomy`: the result is too large for a number (inf) (at faults.policy:41:14)");
+    check_rules_decide(f.decide({{"u_autonomy", -10.0}, {"scale", 1e308}}), "the utility of `autonomy`: the result is too large for a number (-inf) (at faults.policy:41:14)");
 }
 
 TEST_CASE("run-time faults: a utility that is NaN") {
     Faults f;
-    check_rules_decide(f.decide({{"root_of", -1.0}}), "the utility of `wellbeing`: the result is nan (at faults.policy:46:14)");
+    check_rules_decide(f.decide({{"root_of", -1.0}}), "the utility of `wellbeing`: the result is not a number (nan) (at faults.policy:46:14)");
 }
 
 TEST_CASE("run-time faults: a distribution with no mass in its range") {

@@ -89,11 +89,23 @@ public:
         return out;
     }
 
+    // Every `const` of the program folded, whether or not a governor uses it.
+    std::vector<ConstantFault> fold_constants() {
+        std::vector<ConstantFault> faults;
+        faults_ = &faults;
+        describe_types();
+        for (std::uint32_t i = 0; i < cp_.symbols.size(); ++i)
+            if (cp_.symbols[i].kind == SymbolKind::constant) (void)definition(i);
+        faults_ = nullptr;
+        return faults;
+    }
+
 private:
     const check::CheckedProgram& cp_;
     const SourceSet& sources_;
     GovernorProgram out_;
     std::string error_;
+    std::vector<ConstantFault>* faults_ = nullptr;   // where fold_constants collects, instead of failing
     std::map<std::uint32_t, NodeId> defs_;         // symbol → its node (shared, or constant)
     std::map<std::uint32_t, std::uint32_t> inputs_, behaviours_;
     std::vector<std::pair<std::string, std::uint32_t>> scope_;   // locals: name → slot
@@ -316,8 +328,13 @@ private:
             (void)ev.eval(body);
             if (const auto& f = ev.fault()) {
                 const bool located = f->node != no_node && g().nodes[f->node].located;
-                fail(fmt::format("constant `{}` cannot be computed: {} (at {})", s.name, f->message,
-                                 sources_.position(located ? g().nodes[f->node].range : s.range)));
+                const Range where = located ? g().nodes[f->node].range : s.range;
+                if (faults_)
+                    faults_->push_back({s.name, where, s.range, f->message,
+                                        where.file != s.decl->range.file || where.begin < s.decl->range.begin ||
+                                            where.end > s.decl->range.end});
+                else
+                    fail(fmt::format("constant `{}` cannot be computed: {} (at {})", s.name, f->message, sources_.position(where)));
             }
         }
         Node n;
@@ -1114,6 +1131,10 @@ private:
 Result<GovernorProgram> compile_governor(const check::CheckedProgram& program, const SourceSet& sources,
                                          const std::optional<std::string>& name) {
     return Compiler(program, sources).run(name);
+}
+
+std::vector<ConstantFault> fold_constants(const check::CheckedProgram& program, const SourceSet& sources) {
+    return Compiler(program, sources).fold_constants();
 }
 
 Result<RunProgram> compile_run(const check::CheckedProgram& program, const SourceSet& sources,

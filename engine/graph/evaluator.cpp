@@ -33,6 +33,16 @@ bool equal(const Value& a, const Value& b) {
     }
 }
 
+namespace {
+
+// Why a number that is not finite is a fault, in words a reader of an explanation follows.
+std::string not_finite(double x) {
+    return std::isnan(x) ? "the result is not a number (nan)"
+                         : fmt::format("the result is too large for a number ({})", x > 0 ? "inf" : "-inf");
+}
+
+}  // namespace
+
 std::string python_repr(double x) {
     if (std::isnan(x)) return "nan";
     if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
@@ -216,7 +226,7 @@ Value Evaluator::arith(const Node& n, NodeId id) {
             break;
         default: break;
     }
-    if (!finite_or_fault(r)) return fail(id, fmt::format("the result is {}", python_repr(r)));
+    if (!finite_or_fault(r)) return fail(id, not_finite(r));
     return Value::of_number(r);
 }
 
@@ -338,7 +348,7 @@ Value Evaluator::native(const Node& n, NodeId id) {
         if (fault_) return Value::none();
     }
     auto number = [&](double x) {
-        if (!std::isfinite(x)) return fail(id, fmt::format("the result is {}", python_repr(x)));
+        if (!std::isfinite(x)) return fail(id, not_finite(x));
         return Value::of_number(x);
     };
     switch (f) {
