@@ -4,23 +4,43 @@
 
 namespace ethos {
 
+namespace {
+
+constexpr std::uint32_t block = 64;
+
+// A column counts characters: UTF-8 continuation bytes are skipped.
+bool continuation(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
+
+}  // namespace
+
 SourceFile::SourceFile(std::string path, std::string text) : path_(std::move(path)), text_(std::move(text)) {
     // LF, CRLF and a lone CR (old Mac files) each end a line, as the grammar's comments end there.
     line_starts_.push_back(0);
     for (std::uint32_t i = 0; i < text_.size(); ++i)
         if (text_[i] == '\n' || (text_[i] == '\r' && (i + 1 == text_.size() || text_[i + 1] != '\n'))) line_starts_.push_back(i + 1);
+    std::uint32_t chars = 0;
+    for (std::uint32_t i = 0; i < text_.size(); ++i) {
+        if (i % block == 0) chars_before_block_.push_back(chars);
+        if (!continuation(text_[i])) ++chars;
+    }
+}
+
+std::uint32_t SourceFile::chars_before(std::uint32_t offset) const {
+    if (offset == 0) return 0;
+    const std::uint32_t b = (offset - 1) / block;
+    std::uint32_t chars = chars_before_block_[b];
+    for (std::uint32_t i = b * block; i < offset; ++i)
+        if (!continuation(text_[i])) ++chars;
+    return chars;
 }
 
 LineCol SourceFile::line_col(std::uint32_t offset) const {
     offset = std::min<std::uint32_t>(offset, static_cast<std::uint32_t>(text_.size()));
     auto it = std::upper_bound(line_starts_.begin(), line_starts_.end(), offset);
     const auto line = static_cast<std::uint32_t>(it - line_starts_.begin());
-    std::uint32_t column = 1;
     std::uint32_t from = line_starts_[line - 1];
     if (line == 1 && text_.starts_with("\xEF\xBB\xBF")) from = std::min<std::uint32_t>(3, offset);  // an invisible BOM
-    for (std::uint32_t i = from; i < offset; ++i)
-        if ((static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80) ++column;  // skip UTF-8 continuation bytes
-    return {line, column};
+    return {line, 1 + chars_before(offset) - chars_before(from)};
 }
 
 std::string_view SourceFile::line_text(std::uint32_t line) const {

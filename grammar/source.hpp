@@ -38,6 +38,10 @@ private:
     std::string path_;
     std::string text_;
     std::vector<std::uint32_t> line_starts_;
+    // The number of characters (UTF-8 lead bytes) before each 64-byte block, so that a column is
+    // counted from the nearest block, not from the start of a line that may be megabytes long.
+    std::vector<std::uint32_t> chars_before_block_;
+    std::uint32_t chars_before(std::uint32_t offset) const;
 };
 
 // Owns every file of one run; ranges index into it. Files are never removed.

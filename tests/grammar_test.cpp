@@ -69,6 +69,28 @@ TEST_CASE("grammar: columns count characters, not bytes, after non-ASCII text") 
     CHECK(p.diagnostics.starts_with("t.policy:1:15: error[E0100]: expected an operand"));
 }
 
+TEST_CASE("grammar: columns in a long line count every character, across the blocks they are indexed by") {
+    // Columns are counted from an index every 64 bytes: characters of two and three bytes that
+    // straddle block boundaries, on a line far longer than a block, on the second line of a file
+    // that starts with a byte-order mark.
+    std::string line = "const s: string = \"";
+    for (int i = 0; i < 5000; ++i) line += (i % 3 == 0 ? "é" : i % 3 == 1 ? "→" : "a");
+    line += "\" +;\n";
+    const Parsed p = parse_text("\xEF\xBB\xBF" "const a: int = 1;\n" + line);
+    CHECK_FALSE(p.ok);
+    // 18 characters before the string, 5002 in it with its quotes, then ` +;`: the `;` is column 5023.
+    CHECK(p.diagnostics.starts_with("t.policy:2:5023: error[E0100]: expected an operand"));
+    SourceSet sources;
+    const auto file = sources.add("u.policy", "\xEF\xBB\xBF" "ab\n" + std::string(200, 'x') + "é" + std::string(100, 'y'));
+    const SourceFile& f = sources.file(file);
+    CHECK(f.line_col(3).column == 1);                       // just after the mark
+    CHECK(f.line_col(5).column == 3);
+    CHECK(f.line_col(6 + 200).column == 201);               // the é
+    CHECK(f.line_col(6 + 202).column == 202);               // after it, one character on
+    CHECK(f.line_col(6 + 302).column == 302);               // the end of the file
+    CHECK(f.line_col(6 + 302).line == 2);
+}
+
 TEST_CASE("grammar: CRLF line endings keep line and column numbers right") {
     const Parsed p = parse_text("def a = 1;\r\ndef b = ;\r\n");
     CHECK_FALSE(p.ok);
