@@ -23,9 +23,21 @@ using Node = pegtl::parse_tree::node;
 
 // ---------------------------------------------------------------- parse tree selection
 
+// A precedence level with a single operand is only that operand (the builder reads it so): it is
+// replaced by its child as soon as it is made, so that a value in a long list keeps one node, not
+// one per level of precedence. Unlike PEGTL's fold_one, a level with several operands keeps its
+// content, whose end is the expression's range.
+struct fold_single : pegtl::parse_tree::apply<fold_single> {
+    template <typename N, typename... States>
+    static void transform(std::unique_ptr<N>& n, States&&...) noexcept {
+        if (n->children.size() == 1) n = std::move(n->children.front());
+    }
+};
+
 template <typename Rule>
 using selector = pegtl::parse_tree::selector<
     Rule,
+    fold_single::on<g::coalesce, g::or_expr, g::and_expr, g::compare, g::sum, g::product, g::postfix>,
     pegtl::parse_tree::store_content::on<
         // tokens
         g::identifier, g::name, g::integer_lit, g::number_lit, g::string_lit, g::doc_string, g::short_code,
@@ -36,10 +48,9 @@ using selector = pegtl::parse_tree::selector<
         g::type, g::type_list, g::type_ranged, g::type_range, g::kw_number, g::kw_int, g::kw_bool, g::kw_string,
         g::kw_dist, g::kw_bin, g::kw_behaviour_type, g::type_named, g::type_optional,
         // expressions
-        g::expr, g::if_expr, g::let_expr, g::coalesce, g::or_expr, g::and_expr, g::not_apply, g::compare, g::sum,
-        g::product, g::neg_expr, g::postfix, g::field_suffix, g::call_suffix, g::index_suffix, g::reduce_args,
-        g::reduce_where, g::call_arg, g::arg_label, g::list_lit, g::match_expr, g::match_arm, g::pattern,
-        g::pattern_path, g::pattern_neg,
+        g::expr, g::if_expr, g::let_expr, g::not_apply, g::neg_expr, g::field_suffix, g::call_suffix,
+        g::index_suffix, g::reduce_args, g::reduce_where, g::call_arg, g::arg_label, g::list_lit, g::match_expr,
+        g::match_arm, g::pattern, g::pattern_path, g::pattern_neg,
         // statements
         g::block, g::let_stmt, g::assign_stmt, g::place, g::if_stmt, g::else_branch, g::else_if, g::for_stmt,
         g::propose_stmt, g::expr_stmt,
