@@ -15,4 +15,8 @@ if(TARGET ethos)
   target_link_libraries(serve_bench PRIVATE nlohmann_json::nlohmann_json Boost::headers Threads::Threads)
   target_compile_definitions(serve_bench PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ETHOS_BINARY="$<TARGET_FILE:ethos>")
   add_dependencies(serve_bench ethos)
+  # scale_bench, too, times the binary, as a user runs `ethos check` and `ethos lint`.
+  add_executable(scale_bench scale_bench.cpp)
+  target_compile_definitions(scale_bench PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ETHOS_BINARY="$<TARGET_FILE:ethos>")
+  add_dependencies(scale_bench ethos)
 endif()
