@@ -292,8 +292,11 @@ TypeId Checker::resolve_type(const ast::Type& t, std::uint32_t module) {
             diags_.error("E0311", t.range, "the bounds of a range must be constant numbers");
         else if (*lo > *hi)
             diags_.error("E0312", t.range, fmt::format("empty range: {} is greater than {}", format_expr(*t.lo), format_expr(*t.hi)));
-        else
+        else {
             p_.type_bounds[&t] = {*lo, *hi};
+            if (t.kind == ast::TypeKind::integer)
+                p_.int_bounds[&t] = {int_bound(*t.lo, *lo, module, false), int_bound(*t.hi, *hi, module, true)};
+        }
     }
     return t.optional ? types_.optional(base) : base;
 }
@@ -310,7 +313,11 @@ void Checker::check_range_literal(const ast::Type& t, const ast::Expr& value, st
     if (!t.lo || !t.hi) return;
     auto v = constant_number(value, module);
     auto lo = constant_number(*t.lo, module), hi = constant_number(*t.hi, module);
-    if (v && lo && hi && (*v < *lo || *v > *hi))
+    bool out = v && lo && hi && (*v < *lo || *v > *hi);
+    // An int against an int range: exactly, since doubles round past 2^53.
+    if (auto i = constant_integer(value, module); i && v && lo && hi && t.kind == ast::TypeKind::integer)
+        out = *i < int_bound(*t.lo, *lo, module, false) || *i > int_bound(*t.hi, *hi, module, true);
+    if (out)
         diags_.error("E0313", value.range,
                      fmt::format("{} {} is outside its range [{}, {}]", what, format_expr(value), format_expr(*t.lo),
                                  format_expr(*t.hi)));

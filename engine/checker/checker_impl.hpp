@@ -66,6 +66,11 @@ public:
     TypeId expect_type(const ast::Expr& e, Context& cx, TypeId want, const char* what);
     std::optional<double> constant_number(const ast::Expr& e, std::uint32_t module);
     std::optional<double> constant_number(const ast::Expr& e, std::uint32_t module, int depth);
+    // The exact value of a constant expression of ints (literals, constants, + - * % and negation,
+    // none overflowing), or none when it is not one.
+    std::optional<std::int64_t> constant_integer(const ast::Expr& e, std::uint32_t module, int depth = 0);
+    // The ints of a range, exactly: `int_bound(*t.lo, lo, module, false)`.
+    std::int64_t int_bound(const ast::Expr& e, double folded, std::uint32_t module, bool upper);
 
     // ------------------------------------------------ statements (statements.cpp)
     void world(Symbol& s);

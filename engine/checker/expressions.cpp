@@ -2,6 +2,7 @@
 // functions, record construction and reductions over bins.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 
 #include "engine/checker/checker_impl.hpp"
@@ -1062,6 +1063,51 @@ TypeId Checker::expect_type(const ast::Expr& e, Context& cx, TypeId want, const 
         return types_.error();
     }
     return want;
+}
+
+std::optional<std::int64_t> Checker::constant_integer(const ast::Expr& e, std::uint32_t module, int depth) {
+    if (depth > 64) return std::nullopt;   // as constant_number
+    switch (e.kind) {
+        case ast::ExprKind::integer: return e.int_value;
+        case ast::ExprKind::unary: {
+            auto a = e.op == "-" ? constant_integer(*e.operands[0], module, depth + 1) : std::nullopt;
+            std::int64_t r = 0;
+            if (!a || __builtin_sub_overflow(std::int64_t{0}, *a, &r)) return std::nullopt;
+            return r;
+        }
+        case ast::ExprKind::binary: {
+            auto a = constant_integer(*e.operands[0], module, depth + 1), b = constant_integer(*e.operands[1], module, depth + 1);
+            if (!a || !b) return std::nullopt;
+            std::int64_t r = 0;
+            if (e.op == "+") return __builtin_add_overflow(*a, *b, &r) ? std::nullopt : std::optional(r);
+            if (e.op == "-") return __builtin_sub_overflow(*a, *b, &r) ? std::nullopt : std::optional(r);
+            if (e.op == "*") return __builtin_mul_overflow(*a, *b, &r) ? std::nullopt : std::optional(r);
+            if (e.op == "%" && *b != 0) {   // Python's %, as the evaluator computes it; x % -1 is 0
+                if (*b == -1) return std::int64_t{0};
+                r = *a % *b;
+                if (r != 0 && ((r < 0) != (*b < 0))) r += *b;
+                return r;
+            }
+            return std::nullopt;
+        }
+        case ast::ExprKind::name:
+            for (std::uint32_t i : lookup_all(module, e.name.text)) {
+                const Symbol& s = sym(i);
+                if (s.kind == SymbolKind::constant && s.decl->value && s.decl->value.get() != &e)
+                    return constant_integer(*s.decl->value, s.module, depth + 1);
+            }
+            return std::nullopt;
+        default: return std::nullopt;
+    }
+}
+
+std::int64_t Checker::int_bound(const ast::Expr& e, double folded, std::uint32_t module, bool upper) {
+    if (auto exact = constant_integer(e, module)) return *exact;
+    // A bound that is a number: the ints inside it, within the ints there are (2^63 is not one).
+    const double d = upper ? std::floor(folded) : std::ceil(folded);
+    if (d >= 9223372036854775808.0) return std::numeric_limits<std::int64_t>::max();
+    if (d < -9223372036854775808.0) return std::numeric_limits<std::int64_t>::min();
+    return static_cast<std::int64_t>(d);
 }
 
 std::optional<double> Checker::constant_number(const ast::Expr& e, std::uint32_t module) {

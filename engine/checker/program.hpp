@@ -139,6 +139,9 @@ struct CheckedProgram {
     std::map<const ast::Pattern*, Binding> pattern_bindings;  // enum members and behaviours in match arms
     // The range of every `number in [lo, hi]` or `int in [lo, hi]` type written in the program.
     std::map<const ast::Type*, std::pair<double, double>> type_bounds;
+    // …and of every `int in [lo, hi]`, exactly: the ints as written (a bound beyond 2^53 does not
+    // round), or the ints inside a bound that is a number.
+    std::map<const ast::Type*, std::pair<std::int64_t, std::int64_t>> int_bounds;
     // Catalogues and tables, in symbol order. `behaviour_id()` calls are bound (in `bindings`, on the
     // call) to the symbol of the catalogue they match against.
     std::vector<CatalogueInfo> catalogues;

@@ -35,6 +35,10 @@ std::string shown(const json& j) {
 }  // namespace
 
 std::optional<std::string> outside(const graph::InputType& t, double value, std::optional<std::int64_t> integer) {
+    if (integer && t.int_lo && t.int_hi) {   // an int against an int's range: exactly, not in rounded doubles
+        if (*integer >= *t.int_lo && *integer <= *t.int_hi) return std::nullopt;
+        return fmt::format("{} is outside its range [{}, {}]", *integer, *t.int_lo, *t.int_hi);
+    }
     if ((!t.lo || value >= *t.lo) && (!t.hi || value <= *t.hi)) return std::nullopt;
     const std::string shown = integer ? std::to_string(*integer) : fmt::format("{}", value);
     return fmt::format("{} is outside its range [{}, {}]", shown, t.lo ? fmt::format("{}", *t.lo) : "-inf",
@@ -193,9 +197,9 @@ private:
             case InputType::Kind::integer:
                 s["type"] = "integer";
                 // The decoder's integers are 64-bit.
-                // Integer bounds: the integers of the declared range (ceil and floor of its ends).
-                s["minimum"] = t.lo ? integer_bound(std::ceil(*t.lo), INT64_MIN) : INT64_MIN;
-                s["maximum"] = t.hi ? integer_bound(std::floor(*t.hi), INT64_MAX) : INT64_MAX;
+                // Integer bounds: the integers of the declared range, exactly.
+                s["minimum"] = t.int_lo.value_or(INT64_MIN);
+                s["maximum"] = t.int_hi.value_or(INT64_MAX);
                 return s;
             case InputType::Kind::boolean: return {{"type", "boolean"}};
             case InputType::Kind::string: return {{"type", "string"}};
@@ -225,11 +229,6 @@ private:
             case InputType::Kind::list: return {{"type", "array"}, {"items", type(t.parts[0])}};
         }
         return s;
-    }
-
-    static std::int64_t integer_bound(double x, std::int64_t limit) {
-        if (!(x > -9223372036854775808.0 && x < 9223372036854775808.0)) return limit;
-        return static_cast<std::int64_t>(x);
     }
 
     static void bounds(nlohmann::ordered_json& s, const InputType& t) {

@@ -230,6 +230,11 @@ private:
                 out.lo = b->second.first;
                 out.hi = b->second.second;
             }
+        if (declared)
+            if (auto b = cp_.int_bounds.find(declared); b != cp_.int_bounds.end()) {
+                out.int_lo = b->second.first;
+                out.int_hi = b->second.second;
+            }
         const check::TypeInfo& i = types.info(t);
         switch (i.kind) {
             case check::TypeKind::number: out.kind = InputType::Kind::number; break;

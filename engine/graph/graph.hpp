@@ -115,6 +115,7 @@ struct InputType {
     std::uint32_t ref = 0;                  // enum / record index
     std::vector<InputType> parts;           // record fields, or the list element
     std::optional<double> lo, hi;           // a number's or integer's declared range
+    std::optional<std::int64_t> int_lo, int_hi;   // an integer's, exactly (a double rounds past 2^53)
 };
 
 struct InputDesc {

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "engine/governor/request.hpp"
 #include "engine/graph/evaluator.hpp"
 
 namespace ethos::scenario {
@@ -119,14 +120,13 @@ Result<bool> apply_set(const graph::RunProgram& run, const graph::GovernorProgra
         if (param.name != name) continue;
         auto v = parse_value(text, param.type, p);
         if (!v) return Error{fmt::format("--set {}: param `{}` {}", assignment, name, v.error().message)};
-        if (v->is_numeric() && ((param.type.lo && v->as_double() < *param.type.lo) || (param.type.hi && v->as_double() > *param.type.hi)))
-        {
-            const bool integer = param.type.kind == InputType::Kind::integer;
-            auto bound = [&](std::optional<double> b, double none) {
-                return integer && b ? std::to_string(static_cast<std::int64_t>(*b)) : number_text(b.value_or(none));
-            };
-            return Error{fmt::format("--set {}: param `{}` must be in [{}, {}]", assignment, name, bound(param.type.lo, -INFINITY),
-                                     bound(param.type.hi, INFINITY))};
+        const auto integer = v->kind == graph::Kind::integer ? std::optional(v->integer) : std::nullopt;
+        if (v->is_numeric() && governor::outside(param.type, v->as_double(), integer)) {
+            const InputType& t = param.type;
+            const bool exact = t.int_lo && t.int_hi;   // an int's range, as written
+            return Error{fmt::format("--set {}: param `{}` must be in [{}, {}]", assignment, name,
+                                     exact ? std::to_string(*t.int_lo) : number_text(t.lo.value_or(-INFINITY)),
+                                     exact ? std::to_string(*t.int_hi) : number_text(t.hi.value_or(INFINITY)))};
         }
         setup.params[i] = std::move(v).value();
         return true;

@@ -1,5 +1,7 @@
 // Handles resolved from names, and what the Blackboard and the Decider refuse, with the sentences
 // they refuse it with.
+#include <limits>
+
 #include "support.hpp"
 
 namespace ethos::api_test {
@@ -280,6 +282,27 @@ TEST_CASE("api: a value outside its input's declared range is refused, by the Bl
     must(read_request(p, request));
     request["blackboard"]["hour"] = 7.5;
     CHECK(error_of(read_request(p, request)) == "blackboard.hour: expected an integer, got 7.5");
+}
+
+// Past 2^53 a double rounds: an int's range is held exactly by every way in.
+TEST_CASE("api: an int's range is held exactly past 2^53, by the Blackboard and by read_request") {
+    Loaded<Policy> loaded = Policy::load(source_dir() / "tests" / "governor" / "int_range_exact.policy");
+    REQUIRE_MESSAGE(loaded, loaded.text());
+    const Policy& p = *loaded.value;
+    const Input n = must(p.input("n")), top = must(p.input("top"));
+    Blackboard bb(p);
+    must_ok(bb.set(n, std::int64_t{9007199254740992}));
+    CHECK(error_of(bb.set(n, std::int64_t{9007199254740993})) ==
+          "blackboard.n: 9007199254740993 is outside its range [0, 9007199254740992]");
+    must_ok(bb.set(top, std::numeric_limits<std::int64_t>::max()));
+    must_ok(bb.set(top, std::int64_t{9223372036854775806}));
+    CHECK(error_of(bb.set(top, std::int64_t{9223372036854775805})) ==
+          "blackboard.top: 9223372036854775805 is outside its range [9223372036854775806, 9223372036854775807]");
+    json request = json::parse(R"({"character": "middling", "candidates": ["act"],
+        "blackboard": {"n": 9007199254740993, "top": 9223372036854775807}})");
+    CHECK(error_of(read_request(p, request)) == "blackboard.n: 9007199254740993 is outside its range [0, 9007199254740992]");
+    request["blackboard"]["n"] = 9007199254740992;
+    must(read_request(p, request));
 }
 
 }  // namespace ethos::api_test
