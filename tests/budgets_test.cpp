@@ -38,7 +38,7 @@ TEST_CASE("budgets: a string may grow to 1 MiB and no further") {
     const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario doubling --steps 20");
     CHECK(over.exit_code == 2);
     CHECK(error_line(over) ==
-          "budgets_world.scenario:16:13: error: the run stopped at step 20: a string of 2097152 bytes; the limit is 1048576 bytes (1 MiB)");
+          "budgets_world.scenario:17:13: error: the run stopped at step 20: a string of 2097152 bytes; the limit is 1048576 bytes (1 MiB)");
 }
 
 TEST_CASE("budgets: a step may write 10000 notes, and not one more") {
@@ -48,8 +48,31 @@ TEST_CASE("budgets: a step may write 10000 notes, and not one more") {
     const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario notes --set extra=true");
     CHECK(over.exit_code == 2);
     // (stderr's line may follow a note that stdout has begun)
-    CHECK(over.output.find("budgets_world.scenario:25:11: error: the run stopped at step 1: more than 10000 notes written in one step\n") !=
+    CHECK(over.output.find("budgets_world.scenario:26:11: error: the run stopped at step 1: more than 10000 notes written in one step\n") !=
           std::string::npos);
+}
+
+TEST_CASE("budgets: a mailbox may hold 10000 unread messages, and not one more") {
+    const Run at = run_ethos(run_dir(), "run budgets_world.scenario --scenario unread --steps 2");
+    CHECK(at.exit_code == 0);
+    CHECK(error_line(at) == "");
+    const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario unread --steps 3");
+    CHECK(over.exit_code == 2);
+    CHECK(over.output.find("budgets_world.scenario:58:15: error: the run stopped at step 3: the mailbox of `listener` already holds "
+                           "10000 unread messages, the limit\n") != std::string::npos);
+}
+
+TEST_CASE("budgets: a run may keep 64 MiB of notes and messages, and not one byte more") {
+    // Nineteen steps double a string to 1 MiB; the twentieth notes it 64 times.
+    const Run at = run_ethos(run_dir(), "run budgets_world.scenario --scenario kept --steps 20 --format json");
+    REQUIRE(at.exit_code == 0);
+    const auto trace = nlohmann::json::parse(at.output.substr(at.output.find('{')));
+    REQUIRE(trace["records"].size() == 64);
+    CHECK(trace["records"][63].get<std::string>().size() == std::size_t{1} << 20);
+    const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario kept --steps 20 --set extra=true");
+    CHECK(over.exit_code == 2);
+    CHECK(over.output.find("budgets_world.scenario:77:13: error: the run stopped at step 20: the notes and messages of the run would "
+                           "pass 64 MiB, the limit\n") != std::string::npos);
 }
 
 TEST_CASE("budgets: a decision may have 10000 candidates proposed, and not one more") {
@@ -59,7 +82,7 @@ TEST_CASE("budgets: a decision may have 10000 candidates proposed, and not one m
     CHECK(trace["decisions"][0]["candidates"].size() == 10000);
     const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario proposals --set extra=true");
     CHECK(over.exit_code == 2);
-    CHECK(error_line(over) == "budgets_world.scenario:45:19: error: the run stopped at step 1: more than 10000 behaviours proposed for one decision");
+    CHECK(error_line(over) == "budgets_world.scenario:46:19: error: the run stopped at step 1: more than 10000 behaviours proposed for one decision");
 }
 
 TEST_CASE("budgets: a step of 10^4 iterations runs; one of 10^8 stops at the budget of 10^7 operations") {
@@ -69,7 +92,7 @@ TEST_CASE("budgets: a step of 10^4 iterations runs; one of 10^8 stops at the bud
     const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario loops");
     CHECK(over.exit_code == 2);
     CHECK(error_line(over) ==
-          "budgets_world.scenario:32:25: error: the run stopped at step 1: the step needs more than its budget of 10000000 operations");
+          "budgets_world.scenario:33:25: error: the run stopped at step 1: the step needs more than its budget of 10000000 operations");
 }
 
 TEST_CASE("budgets: a candidate whose rating spends without end fails alone; the rules decide and say why") {

@@ -151,6 +151,19 @@ struct Interpreter::Impl final : graph::Host {
     // Messages sent, notes written and behaviours proposed in one step, each (docs/reliability.md).
     static constexpr std::size_t max_per_step = 10'000;
     std::size_t sent_this_step = 0, noted_this_step = 0;
+    // What a whole run may hold: unread messages in one mailbox, and the text of every note and
+    // message its trace keeps (a 1 MiB string noted 10^4 times a step would otherwise be 10 GB).
+    static constexpr std::size_t max_unread = 10'000;
+    static constexpr std::size_t max_kept_bytes = std::size_t{64} << 20;
+    std::size_t kept_bytes = 0;
+
+    // Whether the trace may keep `text` too; else the fault that stops the run.
+    bool keep(const std::string& text, NodeId node) {
+        kept_bytes += text.size();
+        if (kept_bytes <= max_kept_bytes) return true;
+        eval.fail_at(node, fmt::format("the notes and messages of the run would pass {} MiB, the limit", max_kept_bytes >> 20));
+        return false;
+    }
 
     std::string message_text(const Value& m) const {
         if (m.kind == Kind::string) return m.text;
@@ -172,13 +185,19 @@ struct Interpreter::Impl final : graph::Host {
                 if (++sent_this_step > max_per_step)
                     return eval.fail_at(node, fmt::format("more than {} messages sent in one step", max_per_step));
                 const auto to = static_cast<std::uint32_t>(args[0].integer);
-                trace->messages.push_back({step, agent, to, message_text(args[1])});
+                if (!world->agents[to].sink && mailboxes[to].size() >= max_unread)
+                    return eval.fail_at(node, fmt::format("the mailbox of `{}` already holds {} unread messages, the limit",
+                                                          world->agents[to].name, max_unread));
+                std::string text = message_text(args[1]);
+                if (!keep(text, node)) return Value::none();
+                trace->messages.push_back({step, agent, to, std::move(text)});
                 if (!world->agents[to].sink) mailboxes[to].push_back(std::move(args[1]));
                 return Value::none();
             }
             case HostFn::note:
                 if (++noted_this_step > max_per_step)
                     return eval.fail_at(node, fmt::format("more than {} notes written in one step", max_per_step));
+                if (!keep(args[0].text, node)) return Value::none();
                 trace->notes.push_back({step, agent, args[0].text});
                 return Value::none();
             case HostFn::decide: return decide(std::move(args), node);
@@ -253,6 +272,7 @@ struct Interpreter::Impl final : graph::Host {
         proposed.clear();
         state.assign(world->state_slots, Value::none());
         mailboxes.assign(world->agents.size(), {});
+        kept_bytes = 0;
         for (std::size_t p = 0; p < world->params.size(); ++p) state[p] = s.params[p];
         for (std::uint32_t a = 0; a < world->agents.size(); ++a) {
             agent = a;
