@@ -7,7 +7,9 @@
 #include <string>
 
 #include "engine/graph/evaluator.hpp"
+#include "engine/scenario/interpreter.hpp"
 #include "golden.hpp"
+#include "support/loaded_run.hpp"
 
 namespace ethos::test {
 namespace {
@@ -111,6 +113,58 @@ TEST_CASE("budgets: a candidate whose rating spends without end fails alone; the
     }
     // Its own budget for each candidate: keep_closed's rules are still evaluated (rule 2 only).
     CHECK(d["candidates"][1]["rules_broken"] == nlohmann::json::array({2}));
+}
+
+TEST_CASE("budgets: a decision's candidates share a budget of 10^8 operations; those rated after it is spent fail safe") {
+    static_assert(graph::Evaluator::max_decision_operations == 100'000'000);
+    // Twenty candidates of some 9 million operations each: eleven are rated, and from the twelfth
+    // on the rest fault, each decided by its rules and saying why.
+    const std::filesystem::path dir = source_dir() / "tests" / "decide";
+    const Run run = run_ethos(dir, "decide ../governor/decision_budget.policy --input decision_budget_heavy.json --format json");
+    REQUIRE(run.exit_code == 0);
+    const auto d = nlohmann::json::parse(run.output);
+    REQUIRE(d["candidates"].size() == 20);
+    for (std::size_t i = 0; i < 20; ++i) {
+        const std::string explanation = d["candidates"][i]["explanation"];
+        INFO("candidate ", i, ": ", explanation);
+        const bool spent = explanation.find("the decision needs more than its budget of 100000000 operations") != std::string::npos;
+        CHECK(spent == (i >= 11));
+    }
+    CHECK(d["candidates"][11]["explanation"] ==
+          "Action b12 desirability: 1 from the rules alone (no rule broken). PSRB was not applied: the utility of `safety`: the "
+          "decision needs more than its budget of 100000000 operations (at ../governor/decision_budget.policy:49:89).");
+    // b02 … b11, rated in full and breaking no rule, and b12, whose rules alone give it 1.
+    CHECK(d["recommended"].size() == 11);
+}
+
+TEST_CASE("budgets: a run's steps and decisions share its budget; a run that needs more stops at the step that passes it") {
+    static_assert(scenario::max_run_operations == 10'000'000'000);
+    auto l = load_run(run_dir() / "budgets_world.scenario");
+    REQUIRE_MESSAGE(l->interpreter, l->problems);
+    scenario::Interpreter& interpreter = *l->interpreter;
+    std::uint32_t notes = 0;
+    while (l->run->scenarios[notes].name != "notes") ++notes;
+    auto found = interpreter.setup(notes);
+    REQUIRE(found);
+    scenario::Setup setup = std::move(found).value();
+    setup.steps = 5;   // each step writes 10^4 notes
+    const scenario::Trace whole = interpreter.run(setup);
+    REQUIRE(!whole.fault);
+    CHECK(whole.notes.size() == 50'000);
+    // It needs 201,663 operations (the agents' initial values, then 5 steps of some 40,000): on a
+    // budget of exactly that it runs to its end, and on one operation less it stops in its last step.
+    setup.max_operations = 201'663;
+    CHECK(!interpreter.run(setup).fault);
+    setup.max_operations = 201'662;
+    const scenario::Trace cut = interpreter.run(setup);
+    REQUIRE(cut.fault);
+    CHECK(cut.steps_run == 5);
+    CHECK(cut.fault->message == "the run needs more than its budget of 201662 operations");
+    // The interpreter is reused: the run after one that stopped starts clean.
+    setup.max_operations = scenario::max_run_operations;
+    const scenario::Trace again = interpreter.run(setup);
+    CHECK(!again.fault);
+    CHECK(again.notes.size() == 50'000);
 }
 
 }  // namespace ethos::test

@@ -280,11 +280,13 @@ void Workspace::explain(CandidateReport& r) {
     r.explanation = text.text;
 }
 
+std::uint64_t Workspace::operations() const { return eval_->decision_spent(); }
+
 const std::string& Workspace::explain(std::size_t i) {
     CandidateReport& r = decision_.candidates.at(i);
     if (!explained_[i]) {
         // The decision's caches still hold this decision's inputs; the candidate's are rebuilt.
-        if (!r.fault) eval_->begin_candidate(r.behaviour);
+        if (!r.fault) eval_->begin_explanation(r.behaviour);
         explain(r);
         explained_[i] = true;
     }

@@ -126,6 +126,8 @@ public:
     const Decision& decide(const std::vector<graph::Value>& blackboard, const std::vector<std::uint32_t>& candidates,
                            const std::vector<double>& traits, Explain explain = Explain::all);
     const Decision& decision() const { return decision_; }
+    // The operations the last decision spent, every candidate's rating included.
+    std::uint64_t operations() const;
     // The explanation of candidate `i` of the last decision, rendered now if it was not yet.
     const std::string& explain(std::size_t i);
 

@@ -102,17 +102,20 @@ void Evaluator::begin_decision(const std::vector<Value>& inputs, const std::vect
     decision_epoch_ = candidate_epoch_ + 1;
     candidate_epoch_ = decision_epoch_;
     fault_.reset();
+    decision_spent_ = 0;
     begin_budget("decision");
 }
 
 bool Evaluator::charge(std::uint64_t n, NodeId id) {
     spent_ += n;
-    if (spent_ <= max_operations) return true;
+    if (spent_ <= limit_) return true;
     over_budget(id);
     return false;
 }
 
 Value Evaluator::over_budget(NodeId id) {
+    if (outer_of_ && limit_ < max_operations)
+        return fail(id, fmt::format("the {} needs more than its budget of {} operations", outer_of_, outer_limit_));
     return fail(id, fmt::format("the {} needs more than its budget of {} operations", budget_of_, max_operations));
 }
 
@@ -128,7 +131,16 @@ void Evaluator::begin_candidate(std::uint32_t behaviour) {
     candidate_ = behaviour;
     ++candidate_epoch_;
     // Each candidate its own budget: one that spends without end fails alone, and the others are
-    // still rated (their rules above all).
+    // still rated (their rules above all), while the decision's budget lasts.
+    decision_spent_ += spent_;
+    begin_budget("candidate's rating", "decision", max_decision_operations, decision_spent_);
+}
+
+void Evaluator::begin_explanation(std::uint32_t behaviour) {
+    candidate_ = behaviour;
+    ++candidate_epoch_;
+    // Asked for after the decision: a budget of its own, so that the order in which explanations
+    // are asked for changes none of them.
     begin_budget("candidate's rating");
 }
 
@@ -480,7 +492,7 @@ Value Evaluator::eval(NodeId id) {
     const auto frame = reinterpret_cast<std::uintptr_t>(__builtin_frame_address(0));
     if (depth_ == 0) stack_base_ = frame;
     if (depth_ >= max_depth || stack_base_ - frame > max_stack_bytes) return too_deep(id);
-    if (++spent_ > max_operations) return over_budget(id);
+    if (++spent_ > limit_) return over_budget(id);
     ++depth_;
     Value v = eval_node(id);
     --depth_;

@@ -46,6 +46,8 @@ public:
     void begin_decision(const std::vector<Value>& inputs, const std::vector<double>& traits);
     // Starts rating one candidate: per-candidate caches are cleared, decision caches kept.
     void begin_candidate(std::uint32_t behaviour);
+    // Starts explaining one candidate after the decision: as begin_candidate, on a budget of its own.
+    void begin_explanation(std::uint32_t behaviour);
 
     Value eval(NodeId id);
     void set_local(std::uint32_t slot, Value v);
@@ -59,14 +61,27 @@ public:
     // What rating one candidate (or what a decision computes before them), or one step of a
     // scenario, may cost (docs/reliability.md): evaluating a node is one operation, and building a
     // string one per 16 bytes of it. Beyond the budget, or a string beyond its limit, is a fault.
+    // Every candidate's rating draws on one budget for the whole decision too, so that many
+    // candidates that each stay within theirs still end: once it is spent, the candidates left
+    // fault at once and are decided by their rules.
     static constexpr std::uint64_t max_operations = 10'000'000;
+    static constexpr std::uint64_t max_decision_operations = 100'000'000;
     static constexpr std::size_t max_string_bytes = 1u << 20;
     static constexpr std::size_t string_bytes_per_operation = 16;
-    // A new budget, for `what` ("step"); begin_decision and begin_candidate start their own.
-    void begin_budget(const char* what) {
+    // A new budget of max_operations, for `what` ("step"), drawn from an outer one ("run") of
+    // `outer_limit` operations of which `outer_spent` are gone; begin_decision and begin_candidate
+    // start their own.
+    void begin_budget(const char* what, const char* outer = nullptr, std::uint64_t outer_limit = 0, std::uint64_t outer_spent = 0) {
         spent_ = 0;
         budget_of_ = what;
+        outer_of_ = outer;
+        outer_limit_ = outer_limit;
+        limit_ = outer ? std::min(max_operations, outer_limit - std::min(outer_spent, outer_limit)) : max_operations;
     }
+    // The operations spent in the current budget.
+    std::uint64_t spent() const { return spent_; }
+    // …and in the current decision, its candidates' ratings included.
+    std::uint64_t decision_spent() const { return decision_spent_ + spent_; }
     // Spends `n` operations on work outside the graph (a statement of a world); false, with a
     // fault at `id`, when the budget is gone.
     bool charge(std::uint64_t n, NodeId id);
@@ -94,7 +109,11 @@ private:
     std::uint32_t depth_ = 0;   // of eval() calls in progress
     std::uintptr_t stack_base_ = 0;   // the frame of the outermost eval() in progress
     std::uint64_t spent_ = 0;         // operations of the current budget
+    std::uint64_t limit_ = max_operations;   // …and what it may spend: less when an outer budget is nearly gone
     const char* budget_of_ = "decision";
+    const char* outer_of_ = nullptr;
+    std::uint64_t outer_limit_ = 0;
+    std::uint64_t decision_spent_ = 0;   // by the budgets of this decision before the current one
     // discretise is pure and costly (one CDF per bin edge) while its arguments repeat from one
     // decision to the next: its results are kept, a bounded number of them.
     std::map<std::array<double, 9>, std::shared_ptr<const num::Bins>> bins_cache_;

@@ -154,6 +154,7 @@ struct Interpreter::Impl final : graph::Host {
     // What a whole run may hold: unread messages in one mailbox, and the text of every note and
     // message its trace keeps (a 1 MiB string noted 10^4 times a step would otherwise be 10 GB).
     static constexpr std::size_t max_unread = 10'000;
+    std::uint64_t run_spent = 0;   // the run's operations (Setup::max_operations) before the current step
     static constexpr std::size_t max_kept_bytes = std::size_t{64} << 20;
     std::size_t kept_bytes = 0;
 
@@ -225,6 +226,11 @@ struct Interpreter::Impl final : graph::Host {
         record.step = step;
         record.agent = agent;
         record.decision = gov.decide(blackboard, proposed, setup->traits);
+        run_spent += gov.operations();
+        if (run_spent + eval.spent() > setup->max_operations) {
+            stop(fmt::format("the run needs more than its budget of {} operations", setup->max_operations), node);
+            return Value::none();
+        }
         record.blackboard = std::move(blackboard);
         proposed.clear();
         const std::uint32_t executed = record.decision.candidates[record.decision.executed].behaviour;
@@ -273,6 +279,10 @@ struct Interpreter::Impl final : graph::Host {
         state.assign(world->state_slots, Value::none());
         mailboxes.assign(world->agents.size(), {});
         kept_bytes = 0;
+        // A run starts clean, whatever stopped the one before (the interpreter is reused from run
+        // to run), and the agents' initial values are its first work, on a budget within its own.
+        eval.clear_fault();
+        eval.begin_budget("step", "run", s.max_operations, 0);
         for (std::size_t p = 0; p < world->params.size(); ++p) state[p] = s.params[p];
         for (std::uint32_t a = 0; a < world->agents.size(); ++a) {
             agent = a;
@@ -283,6 +293,7 @@ struct Interpreter::Impl final : graph::Host {
                 state[ap.first_slot + v] = std::move(*init);
             }
         }
+        run_spent = eval.spent();
     }
 
     void describe(const Setup& s, Trace& t) const {
@@ -358,7 +369,7 @@ Trace Interpreter::run(const Setup& setup) {
     for (std::int64_t step = 1; step <= setup.steps && !m.stopped; ++step) {
         m.step = step;
         t.steps_run = step;
-        m.eval.begin_budget("step");
+        m.eval.begin_budget("step", "run", setup.max_operations, m.run_spent);
         m.sent_this_step = m.noted_this_step = 0;
         for (std::uint32_t a = 0; a < m.world->agents.size() && !m.stopped; ++a) {
             const graph::AgentProgram& ap = m.world->agents[a];
@@ -367,6 +378,7 @@ Trace Interpreter::run(const Setup& setup) {
             m.proposed.clear();
             m.exec(*ap.on_step);
         }
+        m.run_spent += m.eval.spent();
     }
     m.finish(t);
     m.trace = nullptr;

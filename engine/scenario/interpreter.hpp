@@ -14,6 +14,11 @@
 
 namespace ethos::scenario {
 
+// A whole run's budget of operations, its world's and its governor's decisions' together
+// (docs/reliability.md): steps and decisions each have their own, and this bounds a run of many
+// steps that each stay within theirs. About a hundred seconds of work.
+inline constexpr std::uint64_t max_run_operations = 10'000'000'000;
+
 // What one run uses, everything resolved: params aligned with the world's, traits with the
 // governor's.
 struct Setup {
@@ -22,6 +27,7 @@ struct Setup {
     std::vector<double> traits;
     std::vector<graph::Value> params;
     std::int64_t steps = 0;
+    std::uint64_t max_operations = max_run_operations;   // an embedder (or a test) may ask for less
 };
 
 struct ExpectationResult {
