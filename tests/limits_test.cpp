@@ -142,6 +142,22 @@ TEST_CASE("limits: the parser refuses a text over 4 MiB however it was read (E00
     CHECK(text == "big.policy: error[E0001]: file is 4194305 bytes; the limit is 4194304 bytes (4 MiB)\n");
 }
 
+TEST_CASE("limits: a blackboard file may be 4 MiB and not a byte more") {
+    Folder dir("blackboard");
+    const std::string request = R"({"character": "trusting", "candidates": ["open_door"],
+        "blackboard": {"visitor": "stranger", "hour": 23, "asked_to_open": true}})";
+    const std::size_t limit = 4u << 20;
+    dir.write("at.json", request + std::string(limit - request.size(), ' '));
+    dir.write("over.json", request + std::string(limit - request.size() + 1, ' '));
+    const std::string policy = (source_dir() / "tests" / "decide" / "door.policy").string();
+    const Run at = run_ethos(dir.path, "decide '" + policy + "' --input at.json");
+    CHECK(at.exit_code == 0);
+    CHECK(at.output.find("decision: ") == 0);
+    const Run over = run_ethos(dir.path, "decide '" + policy + "' --input over.json");
+    CHECK(over.exit_code == 2);
+    CHECK(over.output == "over.json: error: cannot read the blackboard: it is 4194305 bytes; the limit is 4194304 bytes (4 MiB)\n");
+}
+
 TEST_CASE("limits: a program may have at most 256 files") {
     Folder dir("modules");
     std::string root;
