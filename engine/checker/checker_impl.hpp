@@ -68,6 +68,8 @@ public:
     std::optional<double> constant_number(const ast::Expr& e, std::uint32_t module, int depth);
     // The exact value of a constant expression of ints (literals, constants, + - * % and negation,
     // none overflowing), or none when it is not one.
+    // The constant a name refers to (one with a value, not the name's own declaration), or null.
+    const Symbol* constant_named(const ast::Expr& name, std::uint32_t module);
     std::optional<std::int64_t> constant_integer(const ast::Expr& e, std::uint32_t module, int depth = 0);
     // The ints of a range, exactly: `int_bound(*t.lo, lo, module, false)`.
     std::int64_t int_bound(const ast::Expr& e, double folded, std::uint32_t module, bool upper);

@@ -1065,6 +1065,14 @@ TypeId Checker::expect_type(const ast::Expr& e, Context& cx, TypeId want, const 
     return want;
 }
 
+const Symbol* Checker::constant_named(const ast::Expr& name, std::uint32_t module) {
+    for (std::uint32_t i : lookup_all(module, name.name.text)) {
+        const Symbol& s = sym(i);
+        if (s.kind == SymbolKind::constant && s.decl->value && s.decl->value.get() != &name) return &s;
+    }
+    return nullptr;
+}
+
 std::optional<std::int64_t> Checker::constant_integer(const ast::Expr& e, std::uint32_t module, int depth) {
     if (depth > 64) return std::nullopt;   // as constant_number
     switch (e.kind) {
@@ -1090,13 +1098,10 @@ std::optional<std::int64_t> Checker::constant_integer(const ast::Expr& e, std::u
             }
             return std::nullopt;
         }
-        case ast::ExprKind::name:
-            for (std::uint32_t i : lookup_all(module, e.name.text)) {
-                const Symbol& s = sym(i);
-                if (s.kind == SymbolKind::constant && s.decl->value && s.decl->value.get() != &e)
-                    return constant_integer(*s.decl->value, s.module, depth + 1);
-            }
-            return std::nullopt;
+        case ast::ExprKind::name: {
+            const Symbol* s = constant_named(e, module);
+            return s ? constant_integer(*s->decl->value, s->module, depth + 1) : std::nullopt;
+        }
         default: return std::nullopt;
     }
 }
@@ -1145,12 +1150,8 @@ std::optional<double> Checker::constant_number(const ast::Expr& e, std::uint32_t
             return r;
         }
         case ast::ExprKind::name: {
-            for (std::uint32_t i : lookup_all(module, e.name.text)) {
-                const Symbol& s = sym(i);
-                if (s.kind == SymbolKind::constant && s.decl->value && s.decl->value.get() != &e)
-                    return constant_number(*s.decl->value, s.module, depth + 1);
-            }
-            return std::nullopt;
+            const Symbol* s = constant_named(e, module);
+            return s ? constant_number(*s->decl->value, s->module, depth + 1) : std::nullopt;
         }
         default: return std::nullopt;
     }
