@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "engine/graph/value.hpp"
 #include "golden.hpp"
 #include "support/loaded_governor.hpp"
 
@@ -98,6 +99,33 @@ TEST_CASE("integers: round with an absurd number of digits rounds as at ±400 pl
     CHECK(wellbeing(1) == 0.2);                // half to even
     CHECK(wellbeing(0) == 0.0);
     CHECK(wellbeing(min_int) == 0.0);
+}
+
+// Ints and numbers are ordered exactly, as Python orders them: past 2^53 a double rounds, and an
+// order taken in doubles would call 2^53 + 1 equal to 2.0^53 (so `max` kept the wrong int).
+TEST_CASE("integers: ints and numbers compare exactly, across the range where doubles round") {
+    using graph::Value;
+    const Value big = Value::of_int(9007199254740993), two_53 = Value::of_number(9007199254740992.0);
+    CHECK(graph::compare_numbers(big, two_53) > 0);
+    CHECK(graph::compare_numbers(two_53, big) < 0);
+    CHECK_FALSE(graph::equal(big, two_53));
+    CHECK(graph::equal(Value::of_int(9007199254740992), two_53));
+    CHECK(graph::compare_numbers(Value::of_int(max_int), Value::of_number(9223372036854775808.0)) < 0);
+    CHECK(graph::compare_numbers(Value::of_int(min_int), Value::of_number(-9223372036854775808.0)) == 0);
+    CHECK(graph::compare_numbers(Value::of_int(-1), Value::of_number(-0.5)) < 0);
+    CHECK(graph::compare_numbers(Value::of_int(0), Value::of_number(-0.0)) == 0);
+    CHECK(graph::compare_numbers(Value::of_int(3), Value::of_number(std::numeric_limits<double>::quiet_NaN())) ==
+          std::partial_ordering::unordered);
+    // Through a policy: max, min, a reduction and the comparisons, in the decision's trace.
+    const Run run = run_ethos(source_dir() / "tests" / "decide",
+                              "decide ../governor/int_min_max_exact.policy --input int_min_max_exact.json --format json");
+    REQUIRE(run.exit_code == 0);
+    const json c = json::parse(run.output)["candidates"][0];
+    CHECK(c["top"] == 9007199254740993);
+    CHECK(c["low"] == 9007199254740992);
+    CHECK(c["top_of_list"] == 9007199254740993);
+    CHECK(c["above"] == true);
+    CHECK(c["same"] == false);
 }
 
 }  // namespace ethos::test

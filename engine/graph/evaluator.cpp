@@ -9,11 +9,30 @@
 
 namespace ethos::graph {
 
+namespace {
+
+std::partial_ordering int_and_double(std::int64_t i, double d) {
+    if (std::isnan(d)) return std::partial_ordering::unordered;
+    if (d >= 9223372036854775808.0) return std::partial_ordering::less;
+    if (d < -9223372036854775808.0) return std::partial_ordering::greater;
+    const double whole = std::floor(d);
+    const auto w = static_cast<std::int64_t>(whole);   // exact: |whole| < 2^63
+    if (i != w) return i <=> w;
+    return whole < d ? std::partial_ordering::less : std::partial_ordering::equivalent;
+}
+
+}  // namespace
+
+std::partial_ordering compare_numbers(const Value& a, const Value& b) {
+    const bool ai = a.kind == Kind::integer, bi = b.kind == Kind::integer;
+    if (ai && bi) return a.integer <=> b.integer;
+    if (ai) return int_and_double(a.integer, b.number);
+    if (bi) return 0 <=> int_and_double(b.integer, a.number);
+    return a.number <=> b.number;
+}
+
 bool equal(const Value& a, const Value& b) {
-    if (a.is_numeric() && b.is_numeric()) {
-        if (a.kind == Kind::integer && b.kind == Kind::integer) return a.integer == b.integer;
-        return a.as_double() == b.as_double();
-    }
+    if (a.is_numeric() && b.is_numeric()) return compare_numbers(a, b) == 0;
     if (a.kind != b.kind) return false;
     switch (a.kind) {
         case Kind::none: return true;
@@ -249,15 +268,8 @@ Value Evaluator::compare(const Node& n, NodeId id) {
     if (n.op == Op::eq) return Value::of_bool(equal(a, b));
     if (n.op == Op::ne) return Value::of_bool(!equal(a, b));
     if (!a.is_numeric() || !b.is_numeric()) return fail(id, "comparison of a value that is not a number");
-    bool r = false;
-    if (a.kind == Kind::integer && b.kind == Kind::integer) {
-        const auto x = a.integer, y = b.integer;
-        r = n.op == Op::lt ? x < y : n.op == Op::le ? x <= y : n.op == Op::gt ? x > y : x >= y;
-    } else {
-        const double x = a.as_double(), y = b.as_double();
-        r = n.op == Op::lt ? x < y : n.op == Op::le ? x <= y : n.op == Op::gt ? x > y : x >= y;
-    }
-    return Value::of_bool(r);
+    const std::partial_ordering c = compare_numbers(a, b);
+    return Value::of_bool(n.op == Op::lt ? c < 0 : n.op == Op::le ? c <= 0 : n.op == Op::gt ? c > 0 : c >= 0);
 }
 
 Value Evaluator::match(const Node& n, NodeId id) {
@@ -293,7 +305,6 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
     };
     bool any_seen = false;
     Value best, best_element;
-    double best_key = 0;
     std::int64_t counted = 0;
     bool all = true, any = false;
     std::vector<Value> mapped;
@@ -321,11 +332,10 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
                 }
                 break;
             default: {
-                const double key = v.as_double();
-                if (std::isnan(key)) return fail(id, "the reduction met a NaN");
-                const bool better = !any_seen || (reducer == Reducer::max || reducer == Reducer::argmax ? key > best_key : key < best_key);
+                if (v.kind == Kind::number && std::isnan(v.number)) return fail(id, "the reduction met a NaN");
+                const bool more = reducer == Reducer::max || reducer == Reducer::argmax;
+                const bool better = !any_seen || (more ? compare_numbers(v, best) > 0 : compare_numbers(v, best) < 0);
                 if (better) {  // the first of equal keys wins, like numpy's argmax
-                    best_key = key;
                     best = v;
                     best_element = x;
                     any_seen = true;
@@ -385,7 +395,8 @@ Value Evaluator::native(const Node& n, NodeId id) {
         case Native::max: {
             Value best = a[0];
             for (std::size_t i = 1; i < a.size(); ++i) {
-                const bool better = f == Native::max ? a[i].as_double() > best.as_double() : a[i].as_double() < best.as_double();
+                const std::partial_ordering c = compare_numbers(a[i], best);
+                const bool better = f == Native::max ? c > 0 : c < 0;
                 if (better) best = a[i];
             }
             // A mixed int/number result is a number, as the checker typed it.

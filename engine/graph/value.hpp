@@ -2,6 +2,7 @@
 // int + int is an int, int / int a number.
 #pragma once
 
+#include <compare>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -45,5 +46,9 @@ struct Value {
 
 // Structural equality, as `==` in the language (an int equals the number of the same value).
 bool equal(const Value& a, const Value& b);
+
+// The order of two numbers, exact across int and number as Python's is: an int and a double are
+// never rounded to one another (2^53 + 1 is above 2.0^53). Unordered when either is NaN.
+std::partial_ordering compare_numbers(const Value& a, const Value& b);
 
 }  // namespace ethos::graph
