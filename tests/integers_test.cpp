@@ -83,6 +83,11 @@ TEST_CASE("integers: every overflow is a positioned fault, with the operation th
           "the utility of `autonomy`: integer overflow: 9223372036854775807 * 2 does not fit in an int (at integers.policy:35:26)");
     CHECK(f.fault(f.decide(6, max_int, 1)) == "the utility of `autonomy`: integer overflow in the sum (at integers.policy:36:26)");
     CHECK(f.fault(f.decide(7, 0, 0, 1e19)) == "the utility of `autonomy`: the value does not fit in an int (at integers.policy:37:26)");
+    // The largest double below 2^63 fits; 2^63 does not.
+    CHECK(f.autonomy(f.decide(7, 0, 0, 9223372036854774784.0)) == 0.5);
+    CHECK(f.fault(f.decide(7, 0, 0, 9223372036854775808.0)) ==
+          "the utility of `autonomy`: the value does not fit in an int (at integers.policy:37:26)");
+    CHECK(f.autonomy(f.decide(8, 0, 0, -9223372036854775808.0)) == -0.5);   // ceil(-2^63) is the smallest int
     CHECK(f.fault(f.decide(8, 0, 0, -1e300)) == "the utility of `autonomy`: the value does not fit in an int (at integers.policy:38:10)");
 }
 
@@ -116,7 +121,7 @@ TEST_CASE("integers: ints and numbers compare exactly, across the range where do
     CHECK(graph::compare_numbers(Value::of_int(0), Value::of_number(-0.0)) == 0);
     CHECK(graph::compare_numbers(Value::of_int(3), Value::of_number(std::numeric_limits<double>::quiet_NaN())) ==
           std::partial_ordering::unordered);
-    // Through a policy: max, min, a reduction and the comparisons, in the decision's trace.
+    // Through a policy: max, min, a reduction, the comparisons and floor, in the decision's trace.
     const Run run = run_ethos(source_dir() / "tests" / "decide",
                               "decide ../governor/int_min_max_exact.policy --input int_min_max_exact.json --format json");
     REQUIRE(run.exit_code == 0);
@@ -126,6 +131,7 @@ TEST_CASE("integers: ints and numbers compare exactly, across the range where do
     CHECK(c["top_of_list"] == 9007199254740993);
     CHECK(c["above"] == true);
     CHECK(c["same"] == false);
+    CHECK(c["floored"] == 9007199254740993);   // floor of an int is the int
 }
 
 }  // namespace ethos::test

@@ -405,8 +405,9 @@ Value Evaluator::native(const Node& n, NodeId id) {
         }
         case Native::floor:
         case Native::ceil: {
-            const double x = f == Native::floor ? std::floor(a[0].as_double()) : std::ceil(a[0].as_double());
-            if (!(std::fabs(x) < 9.2e18)) return fail(id, "the value does not fit in an int");
+            if (a[0].kind == Kind::integer) return a[0];   // already whole: through a double it could round
+            const double x = f == Native::floor ? std::floor(a[0].number) : std::ceil(a[0].number);
+            if (!(x >= -9223372036854775808.0 && x < 9223372036854775808.0)) return fail(id, "the value does not fit in an int");
             return Value::of_int(static_cast<std::int64_t>(x));
         }
         case Native::round: {
