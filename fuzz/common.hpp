@@ -78,4 +78,60 @@ inline Scenarios load_scenarios(const fs::path& file) {
     return std::move(*scenarios.value);
 }
 
+// What a generated policy around one behaviour needs besides its own inputs and definitions: the
+// behaviour `act`, three traits and a middling character, two values of 0.5, no risk, a knowledge
+// base of one case in `case_file` (beside the policy, case_id,action,ok,why) and the governor
+// `name`, left open for the caller's own properties and its closing brace.
+inline std::string one_behaviour_governor(const std::string& name, const std::string& case_file) {
+    return R"(
+behaviour act "ACT";
+
+traits {
+    wellbeing: number in [0, 10];
+    autonomy: number in [0, 10];
+    risk_propensity: number in [0, 10];
+}
+
+character middling {
+    wellbeing: 5;
+    autonomy: 5;
+    risk_propensity: 5;
+}
+
+value autonomy {
+    trait: autonomy;
+    utility: 0.5;
+}
+
+value wellbeing {
+    trait: wellbeing;
+    utility: 0.5;
+}
+
+def the_risk: number = 0.0;
+
+knowledge cases {
+    source: ")" + case_file + R"(";
+    label: "ok";
+    intention: "why";
+    k: 1;
+    weight: 1.0;
+    partition: "action";
+    feature action: categorical = candidate;
+}
+
+governor )" + name + R"( {
+    values: [autonomy, wellbeing];
+    positive_threshold: t_positive;
+    negative_threshold: t_negative;
+    risk: the_risk;
+    risk_threshold: risk_threshold(traits.risk_propensity);
+    knowledge: cases;
+    explanations: plain;
+)";
+}
+
+// Its one case, for the file named above.
+inline constexpr const char* one_behaviour_cases = "case_id,action,ok,why\n1,act,1,autonomy\n";
+
 }  // namespace ethos::fuzz

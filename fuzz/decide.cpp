@@ -5,8 +5,10 @@
 //   - any other bytes are read by a FuzzedDataProvider into a request of the right shape (every
 //     input of its type: edge numbers, enum members or labels, records, lists, none), so that
 //     nearly every input reaches the governor; it goes through the same decoder (read_request).
-// JSON that does not parse, or a request the decoder rejects, is a pass. A decoded request is
-// decided (the decider refusing it is a finding) and the decision rendered as text and JSON. The
+// JSON that does not parse, or a request the decoder rejects, is a pass. An accepted request's
+// blackboard must hold only values of the inputs' declared types, inside their declared [lo, hi]
+// (fuzz/requests.hpp: outside_declared; fuzz/blackboard.cpp does the same on generated ranges at
+// the edges of int and double). A decoded request is decided (the decider refusing it is a finding) and the decision rendered as text and JSON. The
 // decision must rate every candidate, recommend and execute one of them.
 #include <fuzzer/FuzzedDataProvider.h>
 
@@ -59,6 +61,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     auto request = read_request(f.policy, request_json);
     if (!request) return 0;
+    if (std::string why = fuzz::outside_declared(request->blackboard, program); !why.empty())
+        fuzz::finding("read_request accepted a value outside its input's declared type or range", why + "\n" + request_json.dump());
     if (Status done = f.decider.decide(request->blackboard, request->candidates, request->character); !done)
         fuzz::finding("the decider refused a request the decoder accepted", done.error().message);
     const Decision& d = f.decider.decision();

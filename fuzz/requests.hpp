@@ -1,15 +1,18 @@
 // What the decision targets share: a request of the right shape for a policy, read from fuzzed
 // bytes by a FuzzedDataProvider (every input of its type: edge numbers, enum members or labels,
-// records, lists, none), so that nearly every input reaches the governor.
+// records, lists, none), so that nearly every input reaches the governor; and the check that a
+// blackboard read_request accepted holds only values of the inputs' declared types and ranges.
 #pragma once
 
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "api/access.hpp"
 
@@ -90,6 +93,66 @@ inline json structured_request(FuzzedDataProvider& in, const graph::GovernorProg
     for (const graph::InputDesc& input : p.inputs) bb[input.name] = value(in, input.type, p, 0);
     r["blackboard"] = bb;
     return r;
+}
+
+// Why `v` is not a value of the declared type `t` (its kind, its [lo, hi] compared exactly — an int
+// against a double bound without rounding the int — an enum member or behaviour that exists, a
+// record with every field, a list of such elements); empty when it is one.
+inline std::string outside_declared(const graph::InputType& t, const graph::Value& v, const graph::GovernorProgram& p,
+                                    const std::string& path) {
+    using Kind = graph::InputType::Kind;
+    using VK = graph::Kind;
+    if (v.kind == VK::none) return t.optional ? "" : path + ": none for an input that is not optional";
+    // long double holds every int64 and every double exactly (x86-64: a 64-bit significand).
+    auto in_range = [&](long double x) -> std::string {
+        if ((t.lo && x < static_cast<long double>(*t.lo)) || (t.hi && x > static_cast<long double>(*t.hi)))
+            return path + ": " + (v.kind == VK::integer ? std::to_string(v.integer) : json(v.number).dump()) + " is outside its declared range";
+        return "";
+    };
+    switch (t.kind) {
+        case Kind::number:
+            if (v.kind != VK::number) return path + ": a number input holds another kind of value";
+            if (!std::isfinite(v.number)) return path + ": a number input holds a value that is not finite";
+            return in_range(static_cast<long double>(v.number));
+        case Kind::integer:
+            if (v.kind != VK::integer) return path + ": an int input holds another kind of value";
+            return in_range(static_cast<long double>(v.integer));
+        case Kind::boolean: return v.kind == VK::boolean ? "" : path + ": a bool input holds another kind of value";
+        case Kind::string: return v.kind == VK::string ? "" : path + ": a string input holds another kind of value";
+        case Kind::enumeration:
+            if (v.kind != VK::enumeration || v.ref != t.ref || v.member >= p.enums[t.ref].members.size())
+                return path + ": not a member of the input's enumeration";
+            return "";
+        case Kind::behaviour:
+            return v.kind == VK::behaviour && v.ref < p.behaviours.size() ? "" : path + ": not a behaviour of the policy";
+        case Kind::record: {
+            if (!v.items || v.items->size() != t.parts.size()) return path + ": a record without its fields";
+            const graph::RecordDesc& d = p.records[t.ref];
+            for (std::size_t i = 0; i < t.parts.size(); ++i)
+                if (std::string why = outside_declared(t.parts[i], (*v.items)[i], p, path + "." + (i < d.fields.size() ? d.fields[i] : "?"));
+                    !why.empty())
+                    return why;
+            return "";
+        }
+        case Kind::list: {
+            if (!v.items || t.parts.empty()) return path + ": a list input holds no list";
+            for (std::size_t i = 0; i < v.items->size(); ++i)
+                if (std::string why = outside_declared(t.parts[0], (*v.items)[i], p, path + "[" + std::to_string(i) + "]"); !why.empty())
+                    return why;
+            return "";
+        }
+    }
+    return "";
+}
+
+// The same for every input of an accepted blackboard.
+inline std::string outside_declared(const Blackboard& blackboard, const graph::GovernorProgram& p) {
+    const detail::BlackboardData& held = detail::Access::data(blackboard);
+    if (held.values.size() != p.inputs.size()) return "the blackboard does not hold one value per input";
+    for (std::size_t i = 0; i < p.inputs.size(); ++i)
+        if (std::string why = outside_declared(p.inputs[i].type, held.values[i], p, "blackboard." + p.inputs[i].name); !why.empty())
+            return why;
+    return "";
 }
 
 }  // namespace ethos::fuzz
