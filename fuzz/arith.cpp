@@ -225,19 +225,10 @@ input c: int;
 input x: number;
 )";
 
-const std::filesystem::path& folder() {
-    static const std::filesystem::path dir = [] {
-        const std::filesystem::path d = fuzz::scratch_dir("arith");
-        fuzz::write_bytes(d / "arith.csv", fuzz::one_behaviour_cases);
-        return d;
-    }();
-    return dir;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    const std::filesystem::path& dir = folder();
+    const std::filesystem::path& dir = fuzz::one_behaviour_folder("arith", "arith.csv");
     FuzzedDataProvider in(data, size);
     const std::int64_t a = fuzz_int(in), b = fuzz_int(in), c = fuzz_int(in);
     double x = in.ConsumeBool() ? static_cast<double>(fuzz_int(in)) + (in.ConsumeBool() ? 0.5 : 0.0) : in.ConsumeFloatingPoint<double>();

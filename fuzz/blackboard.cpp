@@ -159,19 +159,10 @@ std::string check_held(const json& j, const Scalar& s, const graph::Value& v, co
     return "";
 }
 
-const std::filesystem::path& folder() {
-    static const std::filesystem::path dir = [] {
-        const std::filesystem::path d = fuzz::scratch_dir("blackboard");
-        fuzz::write_bytes(d / "blackboard.csv", fuzz::one_behaviour_cases);
-        return d;
-    }();
-    return dir;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    const std::filesystem::path& dir = folder();
+    const std::filesystem::path& dir = fuzz::one_behaviour_folder("blackboard", "blackboard.csv");
     FuzzedDataProvider in(data, size);
     std::vector<Spec> specs(static_cast<std::size_t>(in.ConsumeIntegralInRange(1, 4)));
     std::string text = "import std.psrb;\n\n";

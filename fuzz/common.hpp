@@ -131,7 +131,15 @@ governor )" + name + R"( {
 )";
 }
 
-// Its one case, for the file named above.
-inline constexpr const char* one_behaviour_cases = "case_id,action,ok,why\n1,act,1,autonomy\n";
+// The scratch folder of `target` with that one case written into `case_file`, made on the first
+// call (each target is its own process and calls it with one name).
+inline const fs::path& one_behaviour_folder(const char* target, const char* case_file) {
+    static const fs::path dir = [&] {
+        const fs::path d = scratch_dir(target);
+        write_bytes(d / case_file, "case_id,action,ok,why\n1,act,1,autonomy\n");
+        return d;
+    }();
+    return dir;
+}
 
 }  // namespace ethos::fuzz
