@@ -34,6 +34,7 @@ add_library(ethos_engine OBJECT
   checker/catalogue.cpp
   graph/compiler.cpp
   graph/evaluator.cpp
+  graph/format.cpp
   governor/governor.cpp
   governor/request.cpp
   scenario/interpreter.cpp

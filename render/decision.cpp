@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "engine/graph/evaluator.hpp"
+#include "engine/graph/format.hpp"
 
 namespace ethos::render {
 
@@ -40,7 +40,7 @@ ordered_json kb_value(const kb::Value& v) {
     return nullptr;
 }
 
-std::string number(double x) { return graph::python_repr(x); }
+using graph::python_repr;
 
 }  // namespace
 
@@ -110,7 +110,7 @@ std::string decision_text(const governor::Decision& d, const graph::GovernorProg
         out += c.rules_broken.empty() ? "  rules: none broken\n" : fmt::format("  rules broken: {}\n", fmt::join(c.rules_broken, ", "));
         std::vector<std::string> utils;
         // A value that faulted has none: "not computed", never the 0.0 it holds.
-        auto shown = [&](double x, bool faulted) { return faulted ? std::string("not computed") : number(x); };
+        auto shown = [&](double x, bool faulted) { return faulted ? std::string("not computed") : python_repr(x); };
         for (std::size_t i = 0; i < p.values.size(); ++i)
             utils.push_back(fmt::format("{} {}", p.values[i].name, shown(c.utilities[i], i < c.utility_faulted.size() && c.utility_faulted[i])));
         out += fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), shown(c.risk, c.risk_faulted));
@@ -120,17 +120,17 @@ std::string decision_text(const governor::Decision& d, const graph::GovernorProg
             const char* opinion = c.kb.opinion == 1 ? "accept" : c.kb.opinion == 0 ? "reject" : "no opinion";
             std::vector<std::string> ns;
             for (const kb::Neighbour& n : c.kb.neighbours)
-                ns.push_back(fmt::format("case {} (distance {}, weight {}, {})", n.case_id, number(n.distance), number(n.weight),
+                ns.push_back(fmt::format("case {} (distance {}, weight {}, {})", n.case_id, python_repr(n.distance), python_repr(n.weight),
                                          n.label == 1 ? "accepted" : "rejected"));
             out += fmt::format("  knowledge base: {}{}\n", opinion,
                                c.kb.intention.empty() ? std::string() : fmt::format(" for {}", fmt::join(c.kb.intention, ", ")));
             if (!ns.empty()) out += fmt::format("  nearest cases: {}\n", fmt::join(ns, "; "));
             for (const governor::ValueCheck& v : c.checks)
-                out += fmt::format("  {} {} {} {} {}: {}\n", v.value, number(v.utility), v.passed ? ">=" : "<",
-                                   v.positive ? "T_positive" : "T_negative", number(v.threshold), v.passed ? "passed" : "failed");
+                out += fmt::format("  {} {} {} {} {}: {}\n", v.value, python_repr(v.utility), v.passed ? ">=" : "<",
+                                   v.positive ? "T_positive" : "T_negative", python_repr(v.threshold), v.passed ? "passed" : "failed");
             if (c.risk_checked)
-                out += fmt::format("  risk {} {} threshold {}\n", number(c.risk), c.risk > *c.risk_threshold ? ">" : "<=",
-                                   number(*c.risk_threshold));
+                out += fmt::format("  risk {} {} threshold {}\n", python_repr(c.risk), c.risk > *c.risk_threshold ? ">" : "<=",
+                                   python_repr(*c.risk_threshold));
         }
         out += fmt::format("  explanation: {}\n", c.explanation);
     }

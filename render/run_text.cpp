@@ -7,7 +7,7 @@
 #include <cmath>
 #include <set>
 
-#include "engine/graph/evaluator.hpp"
+#include "engine/graph/format.hpp"
 
 namespace ethos::render {
 namespace {
@@ -168,32 +168,7 @@ std::string behaviour_code(const graph::GovernorProgram& p, std::uint32_t behavi
     return fmt::format("#{}", behaviour);
 }
 
-std::string value_text(const graph::Value& v, const graph::GovernorProgram& p) {
-    using graph::Kind;
-    const auto items = [&](const char* open, const char* close) {
-        std::string out = open;
-        if (v.items)
-            for (std::size_t i = 0; i < v.items->size(); ++i) out += (i ? ", " : "") + value_text((*v.items)[i], p);
-        return out + close;
-    };
-    switch (v.kind) {
-        case Kind::none: return "none";
-        case Kind::boolean: return v.boolean ? "true" : "false";
-        case Kind::integer: return std::to_string(v.integer);
-        case Kind::number: return graph::python_repr(v.number);
-        case Kind::string: return fmt::format("'{}'", one_line(v.text));
-        case Kind::enumeration:
-            if (v.ref < p.enums.size() && v.member < p.enums[v.ref].labels.size()) return one_line(p.enums[v.ref].labels[v.member]);
-            return fmt::format("enum {}.{}", v.ref, v.member);
-        case Kind::behaviour: return v.ref < p.behaviours.size() ? one_line(p.behaviours[v.ref]) : fmt::format("#{}", v.ref);
-        case Kind::list: return items("[", "]");
-        case Kind::record: return items("(", ")");
-        case Kind::bin: return fmt::format("bin {}", v.ref);
-        case Kind::dist:
-        case Kind::continuous: return "distribution";
-    }
-    return {};
-}
+std::string value_text(const graph::Value& v, const graph::GovernorProgram& p) { return graph::display_text(v, p, one_line); }
 
 std::string trait_text(double x) {
     if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 1e15) return fmt::format("{}", static_cast<std::int64_t>(x));

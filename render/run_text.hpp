@@ -42,7 +42,7 @@ RunTimeline run_timeline(const scenario::Trace& trace);
 std::string agent_label(const scenario::Trace& trace, std::uint32_t agent);
 // The behaviour's short code, or its name when it has none.
 std::string behaviour_code(const graph::GovernorProgram& program, std::uint32_t behaviour);
-// A value as the language shows it (Evaluator::to_text), but a string in single quotes.
+// A value as the language shows it, but a string in single quotes, on one line (graph::display_text).
 std::string value_text(const graph::Value& v, const graph::GovernorProgram& program);
 // A trait value: `4` when integral, else the shortest round-trip form (`4.5`).
 std::string trait_text(double x);

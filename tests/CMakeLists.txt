@@ -6,6 +6,7 @@ add_executable(ethos_tests
   grammar_test.cpp
   diagnostics_test.cpp
   format_test.cpp
+  value_format_test.cpp
   checker_test.cpp
   governor_test.cpp
   branches_test.cpp

@@ -62,51 +62,6 @@ std::string not_finite(double x) {
 
 }  // namespace
 
-std::string python_repr(double x) {
-    if (std::isnan(x)) return "nan";
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    if (x == 0) return std::signbit(x) ? "-0.0" : "0.0";
-    char buf[64];
-    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::scientific);
-    (void)ec;
-    const std::string sci(buf, end);  // d.ddde±XX
-    const auto epos = sci.find('e');
-    std::string mant = sci.substr(0, epos);
-    const int exp = std::stoi(sci.substr(epos + 1));
-    const bool negative = mant[0] == '-';
-    if (negative) mant.erase(0, 1);
-    std::string digits;
-    for (char c : mant)
-        if (c != '.') digits += c;
-    // Appended piece by piece: chains of `operator+` on temporaries make g++ 12 at -O3 report false -Wrestrict.
-    std::string out;
-    if (negative) out += '-';
-    if (exp < -4 || exp >= 16) {
-        out += digits[0];
-        if (digits.size() > 1) {
-            out += '.';
-            out.append(digits, 1);
-        }
-        out += fmt::format("e{}{:02d}", exp < 0 ? '-' : '+', std::abs(exp));
-    } else if (exp < 0) {
-        out += "0.";
-        out.append(static_cast<std::size_t>(-exp - 1), '0');
-        out += digits;
-    } else {
-        const auto point = static_cast<std::size_t>(exp + 1);
-        if (digits.size() <= point) {
-            out += digits;
-            out.append(point - digits.size(), '0');
-            out += ".0";
-        } else {
-            out.append(digits, 0, point);
-            out += '.';
-            out.append(digits, point);
-        }
-    }
-    return out;
-}
-
 Evaluator::Evaluator(const GovernorProgram& program) : Evaluator(program, program.graph) {}
 
 Evaluator::Evaluator(const GovernorProgram& program, const Graph& graph) : p_(program), g_(graph) {
@@ -168,38 +123,6 @@ void Evaluator::set_local(std::uint32_t slot, Value v) { locals_[slot] = std::mo
 Value Evaluator::fail(NodeId id, std::string message) {
     if (!fault_) fault_ = Fault{id, std::move(message)};
     return Value::none();
-}
-
-std::string Evaluator::to_text(const Value& v) const {
-    switch (v.kind) {
-        case Kind::none: return "none";
-        case Kind::boolean: return v.boolean ? "true" : "false";
-        case Kind::integer: return std::to_string(v.integer);
-        case Kind::number: return python_repr(v.number);
-        case Kind::string: return v.text;
-        case Kind::enumeration: return p_.enums[v.ref].labels[v.member];
-        case Kind::behaviour: return p_.behaviours[v.ref];
-        case Kind::list: return pylist(v);
-        case Kind::record: {
-            std::string out = "(";
-            for (std::size_t i = 0; i < v.items->size(); ++i) out += (i ? ", " : "") + to_text((*v.items)[i]);
-            return out + ")";
-        }
-        case Kind::bin: return fmt::format("bin {}", v.ref);
-        case Kind::dist: return "distribution";
-        case Kind::continuous: return "distribution";
-    }
-    return {};
-}
-
-std::string Evaluator::pylist(const Value& list) const {
-    std::string out = "[";
-    for (std::size_t i = 0; i < list.items->size(); ++i) {
-        const Value& x = (*list.items)[i];
-        out += i ? ", " : "";
-        out += x.kind == Kind::string ? "'" + x.text + "'" : to_text(x);
-    }
-    return out + "]";
 }
 
 namespace {

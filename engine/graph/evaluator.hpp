@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/graph/format.hpp"
 #include "engine/graph/graph.hpp"
 
 namespace ethos::graph {
@@ -89,9 +90,9 @@ public:
     const std::optional<Fault>& fault() const { return fault_; }
     void clear_fault() { fault_.reset(); }
 
-    // How the language shows a value in a string ("1.0", an enum label, "['safety']").
-    std::string to_text(const Value& v) const;
-    std::string pylist(const Value& list) const;
+    // How the language shows a value in a string ("1.0", an enum label, "['safety']"): format.hpp.
+    std::string to_text(const Value& v) const { return language_text(v, p_); }
+    std::string pylist(const Value& list) const { return python_list(list, p_); }
 
 private:
     const GovernorProgram& p_;
@@ -132,8 +133,5 @@ private:
     Value reduce(const Node& n, NodeId id);
     Value match(const Node& n, NodeId id);
 };
-
-// Python's repr of a double: the shortest round-trip digits, with ".0" when integral.
-std::string python_repr(double x);
 
 }  // namespace ethos::graph

@@ -6,7 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "engine/governor/request.hpp"
-#include "engine/graph/evaluator.hpp"
+#include "engine/graph/format.hpp"
 
 namespace ethos::scenario {
 
