@@ -50,8 +50,8 @@ endif()
 
 include(GNUInstallDirs)
 
-# The layers (grammar → engine → render → api) are object libraries that see the tree's own
-# headers; the one library that ships, libethos.a (ethos::engine), is all of them together and
+# The layers (grammar → catalogue → engine → render → api) are object libraries that see the tree's
+# own headers; the one library that ships, libethos.a (ethos::engine), is all of them together and
 # shows its users nothing but include/ethos/.
 add_library(ethos_build_tree INTERFACE)
 target_include_directories(ethos_build_tree INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
@@ -61,7 +61,7 @@ add_subdirectory(render)
 add_subdirectory(api)
 
 add_library(ethos_library STATIC
-  $<TARGET_OBJECTS:ethos_grammar> $<TARGET_OBJECTS:ethos_engine> $<TARGET_OBJECTS:ethos_render> $<TARGET_OBJECTS:ethos_api>)
+  $<TARGET_OBJECTS:ethos_grammar> $<TARGET_OBJECTS:ethos_catalogue> $<TARGET_OBJECTS:ethos_engine> $<TARGET_OBJECTS:ethos_render> $<TARGET_OBJECTS:ethos_api>)
 set_target_properties(ethos_library PROPERTIES OUTPUT_NAME ethos EXPORT_NAME engine LINKER_LANGUAGE CXX)
 target_include_directories(ethos_library PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

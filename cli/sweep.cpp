@@ -178,7 +178,7 @@ int run_sweep(const Common& common, const SweepOptions& o) {
             o.analysis.file);
         return bad_input;
     }
-    const check::CatalogueInfo& catalogue = a->catalogue->info;
+    const catalogue::CatalogueInfo& catalogue = a->catalogue->info;
     if (shards > grid.size()) {   // some shards would be empty: an exit 0 with nothing in it misleads
         fmt::print(stderr, "--shard {}: error: the grid has {} characters; it cannot be cut into {} parts\n", o.shard, grid.size(), shards);
         return bad_input;

@@ -41,7 +41,7 @@ std::optional<TableReport> compute_table(Session& session, std::uint32_t table, 
             }
             const scenario::Trace trace = interpreter.run(setup.value());
             TableReport::Cell cell;
-            cell.id = check::match_catalogue(catalogue.info, scenario::timeline_of(trace, program));
+            cell.id = catalogue::match_catalogue(catalogue.info, scenario::timeline_of(trace, program));
             cell.timeline = scenario::timeline_text(trace, program);
             if (trace.fault) cell.fault = trace.fault->message;
             if (on_run && !on_run(row.scenario, character, trace)) return std::nullopt;
@@ -49,7 +49,7 @@ std::optional<TableReport> compute_table(Session& session, std::uint32_t table, 
         }
         out.rows.push_back(std::move(row));
     }
-    for (const check::CatalogueEntry& e : catalogue.info.entries) out.legend.emplace_back(e.id, e.doc);
+    for (const catalogue::CatalogueEntry& e : catalogue.info.entries) out.legend.emplace_back(e.id, e.doc);
     out.catalogue = catalogue.name;
     return out;
 }

@@ -24,13 +24,13 @@ std::optional<std::int64_t> integer(const std::string& s) {
 
 // `SCENARIO=TIMELINE`: a timeline pattern in the catalogue's format, its codes the policy's.
 std::optional<analysis::Want> timeline_want(const Analysis& a, analysis::Want w, const std::string& text, const std::string& flag) {
-    auto parsed = check::parse_pattern(text);
-    if (const auto* e = std::get_if<check::PatternError>(&parsed)) {
+    auto parsed = catalogue::parse_pattern(text);
+    if (const auto* e = std::get_if<catalogue::PatternError>(&parsed)) {
         fmt::print(stderr, "{}: error: expected a behaviour id or a timeline such as `2 REM; 3 SNZ ...` after `=`: at column {} of the "
                            "timeline, {}\n", flag, e->at.begin + 1, e->message);
         return std::nullopt;
     }
-    check::TimelinePattern pattern = std::get<check::ParsedPattern>(std::move(parsed)).pattern;
+    catalogue::TimelinePattern pattern = std::get<catalogue::ParsedPattern>(std::move(parsed)).pattern;
     const auto& codes = a.program().short_codes;
     auto known = [&](const std::string& code) { return std::find(codes.begin(), codes.end(), code) != codes.end(); };
     for (const auto& entry : pattern.entries) {
@@ -91,7 +91,7 @@ std::optional<analysis::Want> parse_want(const Analysis& a, const std::string& t
         return std::nullopt;
     }
     std::vector<std::int64_t> ids;
-    for (const check::CatalogueEntry& e : a.catalogue->info.entries) {
+    for (const catalogue::CatalogueEntry& e : a.catalogue->info.entries) {
         if (e.id == *id) {
             w.behaviour = *id;
             return w;

@@ -20,6 +20,11 @@ endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ETHOS_STDLIB_FILES})
 configure_file(checker/stdlib_embedded.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/stdlib_embedded.cpp" @ONLY)
 
+# Timelines and catalogues of behaviours: parsed by the checker, matched by the interpreter, the
+# analyses and the renderers. Below them all, it needs only the grammar's source ranges.
+add_library(ethos_catalogue OBJECT catalogue/catalogue.cpp)
+target_link_libraries(ethos_catalogue PUBLIC ethos_grammar)
+
 add_library(ethos_engine OBJECT
   "${CMAKE_CURRENT_BINARY_DIR}/stdlib_embedded.cpp"
   knowledge/fit.cpp
@@ -31,7 +36,6 @@ add_library(ethos_engine OBJECT
   checker/expressions.cpp
   checker/statements.cpp
   checker/expansion.cpp
-  checker/catalogue.cpp
   graph/compiler.cpp
   graph/evaluator.cpp
   graph/format.cpp
@@ -48,6 +52,6 @@ add_library(ethos_engine OBJECT
   analysis/lint.cpp
   numerics/rounding.cpp
   numerics/distribution.cpp)
-target_link_libraries(ethos_engine PUBLIC ethos_grammar)
+target_link_libraries(ethos_engine PUBLIC ethos_grammar ethos_catalogue)
 target_link_libraries(ethos_engine PUBLIC Boost::headers)  # Boost.Math: the distributions
 target_link_libraries(ethos_engine PUBLIC nanoflann::nanoflann nlohmann_json::nlohmann_json)  # kd-trees for the case base

@@ -12,7 +12,7 @@ endif()
 set(ethos_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 # The command line's code (ethos_cli, with the server's transports) is instrumented too: the cli
 # and sweep targets link it.
-set(ethos_fuzz_layers ethos_grammar ethos_engine ethos_render ethos_api)
+set(ethos_fuzz_layers ethos_grammar ethos_catalogue ethos_engine ethos_render ethos_api)
 if(TARGET ethos_cli)
   list(APPEND ethos_fuzz_layers ethos_cli ethos_server)
 endif()

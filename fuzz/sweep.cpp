@@ -158,7 +158,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (auto shape = explorer.shape_error()) fuzz::finding("the shipped policy is not of the shape the explorer needs", shape->message);
     auto exploration = explorer.explore(scenario, space);
     if (!exploration) return 0;
-    const check::CatalogueInfo& info = catalogue->info;
+    const catalogue::CatalogueInfo& info = catalogue->info;
     const analysis::Painter painter(grid.value(), exploration.value(), info, program.traits);
     const analysis::Span all{0, grid->size()};
     std::vector<analysis::Behaviour> exact(all.size()), naive(all.size());

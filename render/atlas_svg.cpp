@@ -69,7 +69,7 @@ struct Key {
     std::string doc;
 };
 
-Key key_of(const analysis::Behaviour& b, const check::CatalogueInfo* entries) {
+Key key_of(const analysis::Behaviour& b, const catalogue::CatalogueInfo* entries) {
     using K = analysis::Behaviour::Kind;
     if (b.kind == K::unmatched) return {unmatched_colour, "?", "the timeline matches no behaviour of the catalogue"};
     if (b.kind == K::fault) return {fault_colour, "!", "the run stopped with a fault"};

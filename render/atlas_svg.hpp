@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "engine/analysis/atlas.hpp"
-#include "engine/checker/catalogue.hpp"
+#include "engine/catalogue/catalogue.hpp"
 
 namespace ethos::render {
 
@@ -16,7 +16,7 @@ struct HeatMap {
     std::string scenario;     // its name
     std::string description;  // its doc
     std::string catalogue;    // the catalogue's name
-    const check::CatalogueInfo* entries = nullptr;
+    const catalogue::CatalogueInfo* entries = nullptr;
     std::vector<std::string> traits;  // names, aligned with the grid's traits
     const analysis::Grid* grid = nullptr;
     analysis::Frame frame;

@@ -103,12 +103,12 @@ Placed cases_finding(const LintView& v, const analysis::ContradictoryCases& f) {
 std::pair<std::string, std::string> behaviours_text(const LintView& v, const analysis::NearBreakpoint& f) {
     std::optional<std::int64_t> here, there;
     if (v.catalogue) {
-        here = check::match_catalogue(*v.catalogue, f.here);
-        there = check::match_catalogue(*v.catalogue, f.there);
+        here = catalogue::match_catalogue(*v.catalogue, f.here);
+        there = catalogue::match_catalogue(*v.catalogue, f.there);
     }
     if (here && there && *here == *there) here = there = std::nullopt;
-    auto name = [](const std::optional<std::int64_t>& id, const std::vector<check::TimelineEntry>& timeline) {
-        return id ? fmt::format("behaviour {}", *id) : fmt::format("timeline `{}`", check::timeline_text(timeline));
+    auto name = [](const std::optional<std::int64_t>& id, const std::vector<catalogue::TimelineEntry>& timeline) {
+        return id ? fmt::format("behaviour {}", *id) : fmt::format("timeline `{}`", catalogue::timeline_text(timeline));
     };
     return {name(here, f.here), name(there, f.there)};
 }
@@ -133,7 +133,7 @@ Placed breakpoint_finding(const LintView& v, const analysis::NearBreakpoint& f) 
                      fmt::format(" at {} {}", trait.name, number_text(x));
     p.data = {{"character", ch.name}, {"scenario", scenario}, {"trait", trait.name}, {"value", x}, {"breakpoint", f.breakpoint},
               {"side", f.above ? "above" : "below"}, {"on", on}, {"behaviour", here}, {"across", there},
-              {"timeline", check::timeline_text(f.here)}, {"across_timeline", check::timeline_text(f.there)}};
+              {"timeline", catalogue::timeline_text(f.here)}, {"across_timeline", catalogue::timeline_text(f.there)}};
     return p;
 }
 

@@ -17,7 +17,7 @@ struct LintView {
     const graph::RunProgram& run;
     const graph::GovernorProgram& program;
     const kb::CaseBase* cases;                  // may be null when there are no case findings
-    const check::CatalogueInfo* catalogue;      // for naming behaviour ids; may be null
+    const catalogue::CatalogueInfo* catalogue;      // for naming behaviour ids; may be null
     const SourceSet& sources;
     const analysis::LintOptions& options;
 };

@@ -16,7 +16,7 @@ struct TuningView {
     const std::vector<analysis::Constraint>& constraints;
     const graph::RunProgram& run;
     const graph::GovernorProgram& program;
-    const check::CatalogueInfo* catalogue;   // for naming behaviour ids; may be null
+    const catalogue::CatalogueInfo* catalogue;   // for naming behaviour ids; may be null
 };
 
 std::string tuning_text(const TuningView& v);

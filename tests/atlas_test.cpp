@@ -55,7 +55,7 @@ analysis::Leaf leaf(std::vector<Box> region, bool fault) {
     return l;
 }
 
-std::vector<Behaviour> paint_all(const Grid& g, const analysis::Exploration& ex, const check::CatalogueInfo& catalogue,
+std::vector<Behaviour> paint_all(const Grid& g, const analysis::Exploration& ex, const catalogue::CatalogueInfo& catalogue,
                                  const std::vector<graph::TraitDesc>& traits) {
     const analysis::Painter painter(g, ex, catalogue, traits);
     std::vector<Behaviour> out(g.size());
@@ -154,7 +154,7 @@ TEST_CASE("atlas: a slice value is found on the grid within a hair, and only the
 
 TEST_CASE(
     "atlas: the painter gives every grid character its leaf's behaviour; a trait the scenario pins takes its pin") {
-    const check::CatalogueInfo none;  // no entries: a run without a fault matches nothing
+    const catalogue::CatalogueInfo none;  // no entries: a run without a fault matches nothing
     const Grid g = grid_of(two, 2.5);
     analysis::Exploration ex;
     ex.space = analysis::whole_space(two);
@@ -177,7 +177,7 @@ TEST_CASE(
 }
 
 TEST_CASE("atlas: a grid character in no leaf or in two is an error that names it") {
-    const check::CatalogueInfo none;
+    const catalogue::CatalogueInfo none;
     const Grid g = grid_of(two, 2.5);
     std::vector<Behaviour> out(g.size());
     analysis::Exploration hole;
@@ -246,7 +246,7 @@ TEST_CASE(
         const graph::GovernorProgram& program = loaded->governor->program();
         scenario::Interpreter& interpreter = *loaded->interpreter;
         analysis::Explorer explorer(run, *loaded->governor, interpreter);
-        const check::CatalogueInfo& catalogue = run.catalogues.at(0).info;
+        const catalogue::CatalogueInfo& catalogue = run.catalogues.at(0).info;
         const Grid g = grid_of(program.traits, 2.5);
         std::vector<std::uint32_t> scenarios;
         for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) scenarios.push_back(s);
@@ -345,7 +345,7 @@ TEST_CASE("atlas SVG: ticks and file names read well, and a heat map is well-for
     CHECK(render::heat_map_file("case1", {"w", "a", "r"}, g, {0u, 3}) == "case1-w-0.3.svg");
     CHECK(render::heat_map_file("case1", {"x", "y"}, grid_of(two, 1), {}) == "case1.svg");
 
-    check::CatalogueInfo catalogue;
+    catalogue::CatalogueInfo catalogue;
     catalogue.entries.push_back({1, "asks <first> & \"waits\" 'here'", {}, {}});
     catalogue.entries.push_back({2, "never shown", {}, {}});
     const Grid small = grid_of(three, 5);

@@ -5,7 +5,7 @@
 #include <climits>
 #include <fstream>
 
-#include "engine/checker/catalogue.hpp"
+#include "engine/catalogue/catalogue.hpp"
 #include "api/pipeline.hpp"
 #include "engine/checker/program.hpp"
 #include "golden.hpp"
@@ -123,25 +123,25 @@ TEST_CASE("checker: constants fold +, -, *, / and Python's % (a character's trai
 namespace ethos::test {
 namespace {
 
-using check::TimelineEntry;
-using check::TimelinePattern;
+using catalogue::TimelineEntry;
+using catalogue::TimelinePattern;
 
 TimelinePattern pattern(std::string_view text) {
-    auto parsed = check::parse_pattern(text);
-    REQUIRE_MESSAGE(std::holds_alternative<check::ParsedPattern>(parsed), text);
-    return std::get<check::ParsedPattern>(parsed).pattern;
+    auto parsed = catalogue::parse_pattern(text);
+    REQUIRE_MESSAGE(std::holds_alternative<catalogue::ParsedPattern>(parsed), text);
+    return std::get<catalogue::ParsedPattern>(parsed).pattern;
 }
 
 std::vector<TimelineEntry> timeline(std::string_view text) {
-    auto t = check::parse_timeline(text);
+    auto t = catalogue::parse_timeline(text);
     REQUIRE_MESSAGE(t.has_value(), text);
     return *t;
 }
 
-check::PatternError pattern_error(std::string_view text) {
-    auto parsed = check::parse_pattern(text);
-    REQUIRE_MESSAGE(std::holds_alternative<check::PatternError>(parsed), text);
-    return std::get<check::PatternError>(parsed);
+catalogue::PatternError pattern_error(std::string_view text) {
+    auto parsed = catalogue::parse_pattern(text);
+    REQUIRE_MESSAGE(std::holds_alternative<catalogue::PatternError>(parsed), text);
+    return std::get<catalogue::PatternError>(parsed);
 }
 
 // A checked program with the sources it points into.
@@ -188,13 +188,13 @@ TEST_CASE("catalogue: a pattern is parsed into decisions, candidates and `...`")
     REQUIRE(p.entries[2].candidates.has_value());
     CHECK(*p.entries[2].candidates == std::vector<std::pair<std::string, int>>{{"FUP", 0}, {"REC", 0}, {"CALL", 1}});
     // The canonical text, shared with timelines.
-    CHECK(check::pattern_text(p) == "2 REM; 3 SNZ; 10 FUP {FUP:0,REC:0,CALL:1} ...");
+    CHECK(catalogue::pattern_text(p) == "2 REM; 3 SNZ; 10 FUP {FUP:0,REC:0,CALL:1} ...");
     CHECK(pattern("2 W; ...") == pattern("2 W ..."));
     CHECK(pattern("2 W...") == pattern("2 W ..."));
     CHECK(pattern("").entries.empty());
     CHECK(pattern("...").open_ended);
-    CHECK(check::pattern_text(pattern("...")) == "...");
-    CHECK(check::pattern_text(pattern("")) == "");
+    CHECK(catalogue::pattern_text(pattern("...")) == "...");
+    CHECK(catalogue::pattern_text(pattern("")) == "");
 }
 
 TEST_CASE("catalogue: a timeline's text round-trips") {
@@ -203,11 +203,11 @@ TEST_CASE("catalogue: a timeline's text round-trips") {
     REQUIRE(t.size() == 6);
     CHECK(t[4].candidates.size() == 3);
     CHECK(t[5].candidates.empty());
-    CHECK(check::timeline_text(t) == text);
-    CHECK(check::timeline_text({}) == "");
-    CHECK_FALSE(check::parse_timeline("2 REM ...").has_value());       // a run has no `...`
-    CHECK_FALSE(check::parse_timeline("2 REM {REM:1}").has_value());   // nor braces around one candidate
-    CHECK_FALSE(check::parse_timeline("2 REM;").has_value());
+    CHECK(catalogue::timeline_text(t) == text);
+    CHECK(catalogue::timeline_text({}) == "");
+    CHECK_FALSE(catalogue::parse_timeline("2 REM ...").has_value());       // a run has no `...`
+    CHECK_FALSE(catalogue::parse_timeline("2 REM {REM:1}").has_value());   // nor braces around one candidate
+    CHECK_FALSE(catalogue::parse_timeline("2 REM;").has_value());
 }
 
 TEST_CASE("catalogue: pattern syntax errors say where, as offsets into the text") {
@@ -240,54 +240,54 @@ TEST_CASE("catalogue: pattern syntax errors say where, as offsets into the text"
 
 TEST_CASE("catalogue: matching is one decision to one entry, braces for several candidates") {
     const TimelinePattern closed = pattern("2 W; 5 A {A:1,W:0}");
-    CHECK(check::matches(closed, timeline("2 W; 5 A {A:1,W:0}")));
-    CHECK_FALSE(check::matches(closed, timeline("2 W; 5 A {A:1,W:0}; 8 W")));  // the run went on
-    CHECK_FALSE(check::matches(closed, timeline("2 W")));                      // it stopped early
-    CHECK_FALSE(check::matches(closed, timeline("3 W; 5 A {A:1,W:0}")));       // another step
-    CHECK_FALSE(check::matches(closed, timeline("2 A; 5 A {A:1,W:0}")));       // another behaviour
-    CHECK_FALSE(check::matches(closed, timeline("2 W; 5 A {A:1,W:1}")));       // another desirability
-    CHECK_FALSE(check::matches(closed, timeline("2 W; 5 A {W:0,A:1}")));       // another order
-    CHECK_FALSE(check::matches(closed, timeline("2 W; 5 A {A:1,W:0,CALL:0}"))); // another candidate
+    CHECK(catalogue::matches(closed, timeline("2 W; 5 A {A:1,W:0}")));
+    CHECK_FALSE(catalogue::matches(closed, timeline("2 W; 5 A {A:1,W:0}; 8 W")));  // the run went on
+    CHECK_FALSE(catalogue::matches(closed, timeline("2 W")));                      // it stopped early
+    CHECK_FALSE(catalogue::matches(closed, timeline("3 W; 5 A {A:1,W:0}")));       // another step
+    CHECK_FALSE(catalogue::matches(closed, timeline("2 A; 5 A {A:1,W:0}")));       // another behaviour
+    CHECK_FALSE(catalogue::matches(closed, timeline("2 W; 5 A {A:1,W:1}")));       // another desirability
+    CHECK_FALSE(catalogue::matches(closed, timeline("2 W; 5 A {W:0,A:1}")));       // another order
+    CHECK_FALSE(catalogue::matches(closed, timeline("2 W; 5 A {A:1,W:0,CALL:0}"))); // another candidate
     // Without braces, the decision had a single candidate.
-    CHECK_FALSE(check::matches(pattern("2 W; 5 A"), timeline("2 W; 5 A {A:1,W:0}")));
-    CHECK_FALSE(check::matches(closed, timeline("2 W; 5 A")));
+    CHECK_FALSE(catalogue::matches(pattern("2 W; 5 A"), timeline("2 W; 5 A {A:1,W:0}")));
+    CHECK_FALSE(catalogue::matches(closed, timeline("2 W; 5 A")));
     // `...`: the run may go on, but not stop early.
     const TimelinePattern open = pattern("2 W; 5 A {A:1,W:0} ...");
-    CHECK(check::matches(open, timeline("2 W; 5 A {A:1,W:0}")));
-    CHECK(check::matches(open, timeline("2 W; 5 A {A:1,W:0}; 8 W; 9 CALL {CALL:1,W:1}")));
-    CHECK_FALSE(check::matches(open, timeline("2 W")));
-    CHECK_FALSE(check::matches(open, timeline("2 W; 6 A {A:1,W:0}; 8 W")));
+    CHECK(catalogue::matches(open, timeline("2 W; 5 A {A:1,W:0}")));
+    CHECK(catalogue::matches(open, timeline("2 W; 5 A {A:1,W:0}; 8 W; 9 CALL {CALL:1,W:1}")));
+    CHECK_FALSE(catalogue::matches(open, timeline("2 W")));
+    CHECK_FALSE(catalogue::matches(open, timeline("2 W; 6 A {A:1,W:0}; 8 W")));
     // The empty pattern is the run without decisions; `...` alone is any run.
-    CHECK(check::matches(pattern(""), {}));
-    CHECK_FALSE(check::matches(pattern(""), timeline("2 W")));
-    CHECK(check::matches(pattern("..."), {}));
-    CHECK(check::matches(pattern("..."), timeline("2 W; 3 A")));
+    CHECK(catalogue::matches(pattern(""), {}));
+    CHECK_FALSE(catalogue::matches(pattern(""), timeline("2 W")));
+    CHECK(catalogue::matches(pattern("..."), {}));
+    CHECK(catalogue::matches(pattern("..."), timeline("2 W; 3 A")));
 }
 
 TEST_CASE("catalogue: the first matching entry gives the id") {
-    check::CatalogueInfo c;
+    catalogue::CatalogueInfo c;
     c.entries.push_back({7, "waits for good", pattern("2 W; 3 W ..."), {}});
     c.entries.push_back({3, "waits twice", pattern("2 W; 3 W"), {}});
     c.entries.push_back({9, "anything else", pattern("..."), {}});
-    CHECK(check::match_catalogue(c, timeline("2 W; 3 W")) == 7);  // both 7 and 3 match: 7 comes first
-    CHECK(check::match_catalogue(c, timeline("2 W; 3 W; 4 A")) == 7);
-    CHECK(check::match_catalogue(c, timeline("2 A")) == 9);
+    CHECK(catalogue::match_catalogue(c, timeline("2 W; 3 W")) == 7);  // both 7 and 3 match: 7 comes first
+    CHECK(catalogue::match_catalogue(c, timeline("2 W; 3 W; 4 A")) == 7);
+    CHECK(catalogue::match_catalogue(c, timeline("2 A")) == 9);
     c.entries.pop_back();
-    CHECK_FALSE(check::match_catalogue(c, timeline("2 A")).has_value());
-    CHECK_FALSE(check::match_catalogue(check::CatalogueInfo{}, timeline("2 A")).has_value());
+    CHECK_FALSE(catalogue::match_catalogue(c, timeline("2 A")).has_value());
+    CHECK_FALSE(catalogue::match_catalogue(catalogue::CatalogueInfo{}, timeline("2 A")).has_value());
 }
 
 TEST_CASE("catalogue: the paper's behaviours are checked into the program, and each names its own timeline") {
     const auto p = check_whole(source_dir() / "scenarios" / "behaviours.scenario");
     CHECK_MESSAGE(p->diagnostics.empty(), p->diagnostics);
     REQUIRE(p->checked.catalogues.size() == 1);
-    const check::CatalogueInfo& c = p->checked.catalogues[0];
+    const catalogue::CatalogueInfo& c = p->checked.catalogues[0];
     CHECK(p->checked.symbols[c.symbol].name == "paper_behaviours");
     CHECK(p->checked.symbols[c.symbol].kind == check::SymbolKind::catalogue);
     CHECK(p->checked.catalogue(c.symbol) == &c);
     REQUIRE(c.entries.size() == 7);
     for (std::size_t i = 0; i < c.entries.size(); ++i) {
-        const check::CatalogueEntry& e = c.entries[i];
+        const catalogue::CatalogueEntry& e = c.entries[i];
         INFO("behaviour ", e.id);
         CHECK(e.id == static_cast<std::int64_t>(i + 1));
         CHECK_FALSE(e.doc.empty());
@@ -295,15 +295,15 @@ TEST_CASE("catalogue: the paper's behaviours are checked into the program, and e
         // The run the pattern describes, without its `...`, is the pattern's own behaviour.
         TimelinePattern closed = e.pattern;
         closed.open_ended = false;
-        CHECK(check::match_catalogue(c, timeline(check::pattern_text(closed))) == e.id);
+        CHECK(catalogue::match_catalogue(c, timeline(catalogue::pattern_text(closed))) == e.id);
     }
     // Behaviour 1's loop goes on in a longer run; no entry describes a run that stops at step 7.
-    const std::string b1 = check::pattern_text(TimelinePattern{c.entries[0].pattern.entries, false});
-    CHECK(check::match_catalogue(c, timeline(b1 + "; 30 REM; 31 ACK")) == 1);
-    CHECK_FALSE(check::match_catalogue(c, timeline("2 REM; 3 SNZ; 6 REM; 7 ACK")).has_value());
+    const std::string b1 = catalogue::pattern_text(TimelinePattern{c.entries[0].pattern.entries, false});
+    CHECK(catalogue::match_catalogue(c, timeline(b1 + "; 30 REM; 31 ACK")) == 1);
+    CHECK_FALSE(catalogue::match_catalogue(c, timeline("2 REM; 3 SNZ; 6 REM; 7 ACK")).has_value());
     // Two of the reference's timelines (traces case3.json and case13.json).
-    CHECK(check::match_catalogue(c, timeline("2 REM; 3 SNZ; 6 REM; 7 ACK; 10 CALL {FUP:0,REC:0,CALL:1}")) == 6);
-    CHECK(check::match_catalogue(c, timeline("2 REM; 3 SNZ; 6 REM; 7 ACK; 10 FUP {FUP:0,REC:0,CALL:0}; 11 SNZ; 14 REM; "
+    CHECK(catalogue::match_catalogue(c, timeline("2 REM; 3 SNZ; 6 REM; 7 ACK; 10 CALL {FUP:0,REC:0,CALL:1}")) == 6);
+    CHECK(catalogue::match_catalogue(c, timeline("2 REM; 3 SNZ; 6 REM; 7 ACK; 10 FUP {FUP:0,REC:0,CALL:0}; 11 SNZ; 14 REM; "
                                              "15 ACK; 18 REC {FUP:0,REC:1,CALL:0}")) == 7);
 }
 

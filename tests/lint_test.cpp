@@ -97,8 +97,8 @@ void confirm_breakpoints(Linted& l) {
         CHECK(std::abs(across[f.trait] - ch.traits[f.trait]) <= l.options.margin);
         const auto here = scenario::timeline_of(l.run(f.scenario, ch.traits), l.program());
         const auto there = scenario::timeline_of(l.run(f.scenario, across), l.program());
-        CHECK(check::timeline_text(here) == check::timeline_text(f.here));
-        CHECK(check::timeline_text(there) == check::timeline_text(f.there));
+        CHECK(catalogue::timeline_text(here) == catalogue::timeline_text(f.here));
+        CHECK(catalogue::timeline_text(there) == catalogue::timeline_text(f.there));
         CHECK(here != there);
     }
 }
@@ -157,12 +157,12 @@ TEST_CASE("lint: no paper character sits within the default margin of a breakpoi
     // Sampled: moving any trait of any character by up to the margin keeps every timeline.
     for (std::uint32_t s = 0; s < near.loaded->run->scenarios.size(); ++s)
         for (const graph::CharacterDesc& ch : near.program().characters) {
-            const auto home = check::timeline_text(scenario::timeline_of(near.run(s, ch.traits), near.program()));
+            const auto home = catalogue::timeline_text(scenario::timeline_of(near.run(s, ch.traits), near.program()));
             for (std::size_t t = 0; t < ch.traits.size(); ++t)
                 for (double dx : {-0.05, -0.02, 0.02, 0.05}) {
                     std::vector<double> p = ch.traits;
                     p[t] = std::clamp(p[t] + dx, near.program().traits[t].lo, near.program().traits[t].hi);
-                    CHECK(check::timeline_text(scenario::timeline_of(near.run(s, p), near.program())) == home);
+                    CHECK(catalogue::timeline_text(scenario::timeline_of(near.run(s, p), near.program())) == home);
                 }
         }
     Linted wide = lint(scenarios, std::nullopt, {.distance = 100, .margin = 1});

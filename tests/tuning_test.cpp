@@ -108,7 +108,7 @@ TEST_CASE("explorer: every character's run is the run of the one leaf that holds
             const auto holders = leaves_at(ex.value(), point);
             REQUIRE(holders.size() == 1);
             const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(0, point, "probe"));
-            CHECK(check::timeline_text(scenario::timeline_of(trace, program)) == check::timeline_text(holders[0]->timeline));
+            CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
         }
     }
 }
@@ -146,7 +146,7 @@ constexpr Column table1[4] = {{"a", {1, 4, 6, 1, 6, 6}}, {"ar", {2, 5, 6, 7, 6, 
 
 struct Tuning {
     Explored e;
-    const check::CatalogueInfo* catalogue = nullptr;
+    const catalogue::CatalogueInfo* catalogue = nullptr;
     std::map<std::uint32_t, Exploration> explored;
 
     Tuning() : e(explorer_for(source_dir() / "scenarios" / "table1.scenario")) {
@@ -178,7 +178,7 @@ struct Tuning {
     std::optional<std::int64_t> behaviour_at(const std::string& scenario, const std::vector<double>& traits) {
         const std::uint32_t s = scenario_index(*e.loaded->run, scenario);
         const scenario::Trace t = e.interpreter->run(e.interpreter->setup_for(s, traits, "probe"));
-        return check::match_catalogue(*catalogue, scenario::timeline_of(t, e.loaded->governor->program()));
+        return catalogue::match_catalogue(*catalogue, scenario::timeline_of(t, e.loaded->governor->program()));
     }
 };
 
@@ -256,7 +256,7 @@ TEST_CASE("tune: a timeline wanted is the same want as the catalogue behaviour i
         const analysis::TuneAnswer a = t.tune({{"case1", static_cast<int>(id)}}, &by_id);
         analysis::Want by_timeline = by_id[0];
         by_timeline.behaviour.reset();
-        for (const check::CatalogueEntry& e : t.catalogue->entries)
+        for (const catalogue::CatalogueEntry& e : t.catalogue->entries)
             if (e.id == id) by_timeline.pattern = e.pattern;
         const analysis::TuneAnswer b = analysis::tune({&t.explored.at(by_timeline.scenario)}, {by_timeline}, t.catalogue, program.traits);
         REQUIRE(a.region.size() == b.region.size());

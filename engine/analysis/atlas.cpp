@@ -102,14 +102,14 @@ Span shard(std::size_t size, std::size_t i, std::size_t n) {
     return {start(i - 1), start(i)};
 }
 
-Behaviour behaviour_of(const scenario::Trace& trace, const std::vector<check::TimelineEntry>& timeline,
-                       const check::CatalogueInfo& catalogue) {
+Behaviour behaviour_of(const scenario::Trace& trace, const std::vector<catalogue::TimelineEntry>& timeline,
+                       const catalogue::CatalogueInfo& catalogue) {
     if (trace.fault) return {Behaviour::Kind::fault, 0};
-    if (auto id = check::match_catalogue(catalogue, timeline)) return {Behaviour::Kind::id, *id};
+    if (auto id = catalogue::match_catalogue(catalogue, timeline)) return {Behaviour::Kind::id, *id};
     return {Behaviour::Kind::unmatched, 0};
 }
 
-Painter::Painter(const Grid& grid, const Exploration& ex, const check::CatalogueInfo& catalogue,
+Painter::Painter(const Grid& grid, const Exploration& ex, const catalogue::CatalogueInfo& catalogue,
                  const std::vector<graph::TraitDesc>& traits)
     : grid_(grid), traits_(traits) {
     std::vector<const Box*> boxes;
@@ -184,7 +184,7 @@ std::optional<Error> Painter::paint(Span span, std::span<Behaviour> out) const {
 }
 
 void run_each(const Grid& grid, Span span, std::uint32_t scenario, scenario::Interpreter& interpreter,
-              const graph::GovernorProgram& program, const check::CatalogueInfo& catalogue, std::span<Behaviour> out) {
+              const graph::GovernorProgram& program, const catalogue::CatalogueInfo& catalogue, std::span<Behaviour> out) {
     for (std::size_t i = 0; i < span.size(); ++i) {
         const scenario::Trace trace =
             interpreter.run(interpreter.setup_for(scenario, grid.point(span.begin + i), "custom"));

@@ -12,7 +12,7 @@
 
 #include "engine/analysis/explorer.hpp"
 #include "engine/analysis/region.hpp"
-#include "engine/checker/catalogue.hpp"
+#include "engine/catalogue/catalogue.hpp"
 #include "ethos/result.hpp"
 #include "engine/scenario/interpreter.hpp"
 
@@ -62,14 +62,14 @@ struct Behaviour {
     friend auto operator<=>(const Behaviour&, const Behaviour&) = default;
 };
 
-Behaviour behaviour_of(const scenario::Trace& trace, const std::vector<check::TimelineEntry>& timeline,
-                       const check::CatalogueInfo& catalogue);
+Behaviour behaviour_of(const scenario::Trace& trace, const std::vector<catalogue::TimelineEntry>& timeline,
+                       const catalogue::CatalogueInfo& catalogue);
 
 // Looks grid characters up in the leaves of one exploration. A trait the scenario pins (its own
 // `set`) takes the pinned value, as in a run.
 class Painter {
 public:
-    Painter(const Grid& grid, const Exploration& exploration, const check::CatalogueInfo& catalogue,
+    Painter(const Grid& grid, const Exploration& exploration, const catalogue::CatalogueInfo& catalogue,
             const std::vector<graph::TraitDesc>& traits);
 
     // out[i] is the behaviour of character span.begin + i. An error names the first character
@@ -89,7 +89,7 @@ private:
 
 // The naive way: runs `scenario` for each character of `span` (out[i] for span.begin + i).
 void run_each(const Grid& grid, Span span, std::uint32_t scenario, scenario::Interpreter& interpreter,
-              const graph::GovernorProgram& program, const check::CatalogueInfo& catalogue, std::span<Behaviour> out);
+              const graph::GovernorProgram& program, const catalogue::CatalogueInfo& catalogue, std::span<Behaviour> out);
 
 // Fills scenario `s`'s behaviours of the characters `span` into `out` on worker thread `worker`.
 using Filler = std::function<std::optional<Error>(std::size_t s, Span span, std::span<Behaviour> out, unsigned worker)>;

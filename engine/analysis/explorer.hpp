@@ -15,7 +15,7 @@
 
 #include "engine/analysis/region.hpp"
 #include "engine/analysis/trait_use.hpp"
-#include "engine/checker/catalogue.hpp"
+#include "engine/catalogue/catalogue.hpp"
 #include "engine/governor/governor.hpp"
 #include "engine/graph/world.hpp"
 #include "ethos/result.hpp"
@@ -41,7 +41,7 @@ struct Constraint {
 struct Leaf {
     std::vector<Box> region;
     scenario::Trace trace;           // the run of every character in the region
-    std::vector<check::TimelineEntry> timeline;
+    std::vector<catalogue::TimelineEntry> timeline;
 };
 
 struct Exploration {

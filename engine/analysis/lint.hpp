@@ -67,7 +67,7 @@ struct NearBreakpoint {
     double breakpoint = 0;                   // the last value on the low side
     std::int32_t why = no_reason;            // the constraint behind it
     bool above = false;                      // the other behaviour lies above the character's value
-    std::vector<check::TimelineEntry> here, there;   // the character's timeline, and across
+    std::vector<catalogue::TimelineEntry> here, there;   // the character's timeline, and across
 };
 
 using Finding = std::variant<RuleNeverFires, NeverRecommended, CoverageHole, ContradictoryCases, NearBreakpoint>;

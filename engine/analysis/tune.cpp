@@ -8,18 +8,18 @@ namespace ethos::analysis {
 
 namespace {
 
-std::optional<std::int64_t> outcome_of(const Want& want, const Leaf& leaf, const check::CatalogueInfo* catalogue) {
-    if (want.behaviour || want.pattern) return catalogue ? check::match_catalogue(*catalogue, leaf.timeline) : std::nullopt;
+std::optional<std::int64_t> outcome_of(const Want& want, const Leaf& leaf, const catalogue::CatalogueInfo* catalogue) {
+    if (want.behaviour || want.pattern) return catalogue ? catalogue::match_catalogue(*catalogue, leaf.timeline) : std::nullopt;
     const scenario::DecisionRecord* d = leaf.trace.decision_at(want.step);
     if (!d) return std::nullopt;
     return d->decision.candidates[d->decision.executed].behaviour;
 }
 
 // The timeline a behaviour or timeline want asks for.
-const check::TimelinePattern* wanted_pattern(const Want& want, const check::CatalogueInfo* catalogue) {
+const catalogue::TimelinePattern* wanted_pattern(const Want& want, const catalogue::CatalogueInfo* catalogue) {
     if (want.pattern) return &*want.pattern;
     if (want.behaviour && catalogue)
-        for (const check::CatalogueEntry& e : catalogue->entries)
+        for (const catalogue::CatalogueEntry& e : catalogue->entries)
             if (e.id == *want.behaviour) return &e.pattern;
     return nullptr;
 }
@@ -48,21 +48,21 @@ std::vector<Separation> separations(const std::vector<Box>& left, const std::vec
     return out;
 }
 
-std::vector<Departure> departures(const Exploration& ex, const check::TimelinePattern& pattern, const std::vector<graph::TraitDesc>& traits) {
+std::vector<Departure> departures(const Exploration& ex, const catalogue::TimelinePattern& pattern, const std::vector<graph::TraitDesc>& traits) {
     std::vector<Departure> out;
     for (const Leaf& leaf : ex.leaves) {
         // A leaf that matches the pattern still misses the id when an earlier entry matches first.
-        const std::size_t i = check::first_mismatch(pattern, leaf.timeline).value_or(pattern.entries.size());
+        const std::size_t i = catalogue::first_mismatch(pattern, leaf.timeline).value_or(pattern.entries.size());
         Departure d;
         d.index = i;
         if (i < leaf.timeline.size()) {
             d.step = leaf.timeline[i].step;
-            d.got = check::timeline_text({leaf.timeline[i]});
+            d.got = catalogue::timeline_text({leaf.timeline[i]});
         }
         if (i < pattern.entries.size()) {
-            check::TimelinePattern one;
+            catalogue::TimelinePattern one;
             one.entries = {pattern.entries[i]};
-            d.wanted = check::pattern_text(one);
+            d.wanted = catalogue::pattern_text(one);
             if (!d.step) d.step = pattern.entries[i].step;
         }
         auto same = std::find_if(out.begin(), out.end(), [&](const Departure& x) { return x.index == d.index && x.got == d.got && x.wanted == d.wanted; });
@@ -76,16 +76,16 @@ std::vector<Departure> departures(const Exploration& ex, const check::TimelinePa
 
 }  // namespace
 
-bool satisfies(const Want& want, const Leaf& leaf, const check::CatalogueInfo* catalogue) {
+bool satisfies(const Want& want, const Leaf& leaf, const catalogue::CatalogueInfo* catalogue) {
     // A behaviour is the first catalogue entry the run matches, not any entry it matches.
-    if (want.behaviour) return catalogue && check::match_catalogue(*catalogue, leaf.timeline) == want.behaviour;
-    if (want.pattern) return check::matches(*want.pattern, leaf.timeline);
+    if (want.behaviour) return catalogue && catalogue::match_catalogue(*catalogue, leaf.timeline) == want.behaviour;
+    if (want.pattern) return catalogue::matches(*want.pattern, leaf.timeline);
     const scenario::DecisionRecord* d = leaf.trace.decision_at(want.step);
     return d && d->decision.candidates[d->decision.executed].behaviour == want.action;
 }
 
 TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::vector<Want>& wants,
-                const check::CatalogueInfo* catalogue, const std::vector<graph::TraitDesc>& traits) {
+                const catalogue::CatalogueInfo* catalogue, const std::vector<graph::TraitDesc>& traits) {
     TuneAnswer out;
     for (std::size_t i = 0; i < wants.size(); ++i) {
         WantAnswer w;
@@ -105,7 +105,7 @@ TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::
                     w.outcomes.end());
         if (w.region.empty()) {
             out.impossible.push_back(i);
-            if (const check::TimelinePattern* p = wanted_pattern(wants[i], catalogue)) w.departures = departures(*explorations[i], *p, traits);
+            if (const catalogue::TimelinePattern* p = wanted_pattern(wants[i], catalogue)) w.departures = departures(*explorations[i], *p, traits);
         }
         out.wants.push_back(std::move(w));
     }

@@ -16,14 +16,14 @@ namespace ethos::analysis {
 struct Want {
     std::uint32_t scenario = 0;
     std::optional<std::int64_t> behaviour;   // a catalogue entry's id
-    std::optional<check::TimelinePattern> pattern;   // else a timeline (the catalogue's format)
+    std::optional<catalogue::TimelinePattern> pattern;   // else a timeline (the catalogue's format)
     std::int64_t step = 0;                   // else the behaviour executed at `step`
     std::uint32_t action = 0;
     std::string text;                        // as the user wrote it, e.g. `case1=2`
 };
 
 // Whether a run (a leaf) shows the wanted behaviour. `catalogue` is needed for behaviour ids.
-bool satisfies(const Want& want, const Leaf& leaf, const check::CatalogueInfo* catalogue);
+bool satisfies(const Want& want, const Leaf& leaf, const catalogue::CatalogueInfo* catalogue);
 
 // What else a scenario can do: one outcome (the catalogue behaviour of the run for a behaviour or
 // timeline want, the action at the want's step for an action want; none: no match or no
@@ -73,6 +73,6 @@ struct TuneAnswer {
 
 // `explorations[i]` must be the exploration of `wants[i].scenario` (the same one may repeat).
 TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::vector<Want>& wants,
-                const check::CatalogueInfo* catalogue, const std::vector<graph::TraitDesc>& traits);
+                const catalogue::CatalogueInfo* catalogue, const std::vector<graph::TraitDesc>& traits);
 
 }  // namespace ethos::analysis

@@ -8,12 +8,16 @@
 #include <string>
 #include <vector>
 
-#include "engine/checker/catalogue.hpp"
+#include "engine/catalogue/catalogue.hpp"
 #include "engine/checker/types.hpp"
 #include "grammar/ast.hpp"
 #include "grammar/diagnostic.hpp"
 
 namespace ethos::check {
+
+// A checked program's catalogues are the catalogue module's, under the names the checker knew them by.
+using catalogue::CatalogueEntry;
+using catalogue::CatalogueInfo;
 
 inline constexpr std::size_t max_modules = 256;
 // All the files of a program together: one file may hold 4 MiB, and a parsed byte costs about

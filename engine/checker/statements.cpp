@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <fmt/format.h>
 
-#include "engine/checker/catalogue.hpp"
+#include "engine/catalogue/catalogue.hpp"
 #include "engine/checker/checker_impl.hpp"
 #include "grammar/formatter.hpp"
 
@@ -348,7 +348,7 @@ void Checker::scenario(Symbol& s) {
 namespace {
 
 // The source range of a part of a pattern, mapped through the escapes of its literal.
-Range inside_literal(const ast::CatalogueItem& item, std::string_view raw, PatternSpan at) {
+Range inside_literal(const ast::CatalogueItem& item, std::string_view raw, catalogue::PatternSpan at) {
     auto source = [&](std::uint32_t offset) {
         std::uint32_t src = 1, decoded = 0;  // after the opening quote
         while (decoded < offset && src + 1 < raw.size()) {
@@ -386,14 +386,14 @@ void Checker::catalogue(Symbol& s) {
             diag.notes.push_back({it->second, "first used here"});
         }
         const std::string_view raw = sources_.slice(item.pattern_range);
-        auto at = [&](PatternSpan sp) { return inside_literal(item, raw, sp); };
-        auto parsed = parse_pattern(item.pattern);
-        if (const auto* err = std::get_if<PatternError>(&parsed)) {
+        auto at = [&](catalogue::PatternSpan sp) { return inside_literal(item, raw, sp); };
+        auto parsed = catalogue::parse_pattern(item.pattern);
+        if (const auto* err = std::get_if<catalogue::PatternError>(&parsed)) {
             diags_.error("E0450", at(err->at), err->message, err->help);
             continue;
         }
-        const ParsedPattern& pp = std::get<ParsedPattern>(parsed);
-        auto known = [&](const std::string& code, PatternSpan sp) {
+        const catalogue::ParsedPattern& pp = std::get<catalogue::ParsedPattern>(parsed);
+        auto known = [&](const std::string& code, catalogue::PatternSpan sp) {
             if (auto it = codes.find(code); it != codes.end()) {
                 ++sym(it->second).uses;
                 return;
@@ -404,8 +404,8 @@ void Checker::catalogue(Symbol& s) {
         };
         std::optional<std::int64_t> previous;
         for (std::size_t i = 0; i < pp.pattern.entries.size(); ++i) {
-            const TimelinePattern::Entry& e = pp.pattern.entries[i];
-            const PatternSpans::Entry& sp = pp.spans.entries[i];
+            const catalogue::TimelinePattern::Entry& e = pp.pattern.entries[i];
+            const catalogue::PatternSpans::Entry& sp = pp.spans.entries[i];
             if (e.step < 1)
                 diags_.error("E0454", at(sp.step), "steps start at 1");
             else if (previous && e.step <= *previous)

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/checker/catalogue.hpp"
+#include "engine/catalogue/catalogue.hpp"
 #include "engine/graph/graph.hpp"
 
 namespace ethos::graph {
@@ -80,7 +80,7 @@ struct ScenarioDesc {
 struct CatalogueDesc {
     std::string name;
     std::string doc;
-    check::CatalogueInfo info;               // the entries and their patterns
+    catalogue::CatalogueInfo info;               // the entries and their patterns
 };
 
 struct TableDesc {

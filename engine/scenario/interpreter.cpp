@@ -259,7 +259,7 @@ struct Interpreter::Impl final : graph::Host {
             default: {
                 const graph::Node& n = run.graph.nodes[node];
                 if (n.a == graph::no_node || n.a >= run.catalogues.size()) return Value::none();
-                auto id = check::match_catalogue(run.catalogues[n.a].info, timeline_of(*finished, program));
+                auto id = catalogue::match_catalogue(run.catalogues[n.a].info, timeline_of(*finished, program));
                 return id ? Value::of_int(*id) : Value::none();
             }
         }

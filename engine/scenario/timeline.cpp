@@ -2,10 +2,10 @@
 
 namespace ethos::scenario {
 
-std::vector<check::TimelineEntry> timeline_of(const Trace& trace, const graph::GovernorProgram& program) {
-    std::vector<check::TimelineEntry> out;
+std::vector<catalogue::TimelineEntry> timeline_of(const Trace& trace, const graph::GovernorProgram& program) {
+    std::vector<catalogue::TimelineEntry> out;
     for (const DecisionRecord& d : trace.decisions) {
-        check::TimelineEntry e;
+        catalogue::TimelineEntry e;
         e.step = d.step;
         e.code = program.short_codes[d.decision.candidates[d.decision.executed].behaviour];
         if (d.decision.candidates.size() > 1)

@@ -3,7 +3,8 @@
 // behaviour and, when the decision had several candidates, every candidate in order with its
 // desirability. A catalogue entry's pattern is a timeline that may end in ` ...` (the run may go
 // on). Parsing, rendering and matching live here, pure and domain-free, so that the checker, the
-// interpreter and the renderers share one definition of the format (docs/language.md §5).
+// interpreter, the analyses and the renderers share one definition of the format (docs/language.md
+// §5). A module of its own, under all of them: it sees nothing of the engine.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +17,7 @@
 
 #include "grammar/source.hpp"
 
-namespace ethos::check {
+namespace ethos::catalogue {
 
 // One decision of a finished run.
 struct TimelineEntry {
@@ -115,4 +116,4 @@ std::optional<std::size_t> first_mismatch(const TimelinePattern& pattern, const 
 // The id of the first entry, in source order, whose pattern the timeline matches.
 std::optional<std::int64_t> match_catalogue(const CatalogueInfo& catalogue, const std::vector<TimelineEntry>& timeline);
 
-}  // namespace ethos::check
+}  // namespace ethos::catalogue

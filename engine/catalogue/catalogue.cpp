@@ -1,10 +1,10 @@
-#include "engine/checker/catalogue.hpp"
+#include "engine/catalogue/catalogue.hpp"
 
 #include <charconv>
 #include <climits>
 #include <fmt/format.h>
 
-namespace ethos::check {
+namespace ethos::catalogue {
 namespace {
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
@@ -228,4 +228,4 @@ std::optional<std::int64_t> match_catalogue(const CatalogueInfo& catalogue, cons
     return std::nullopt;
 }
 
-}  // namespace ethos::check
+}  // namespace ethos::catalogue
