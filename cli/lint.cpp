@@ -37,21 +37,13 @@ int run_lint(const Common& common, const LintOptions& o) {
     auto a = open_analysis(common, o.analysis, exit);
     if (!a) return exit;
     const graph::RunProgram& run = a->session->run;
-    analysis::RecommendationLog log(a->program().behaviours.size());
-    std::vector<analysis::Exploration> explorations;
-    for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) {
-        auto ex = a->explorer->explore(s, a->space, [&](std::uint32_t scenario, const scenario::DecisionRecord& at, const governor::Decision& cell) {
-            log.record(scenario, at, cell);
-        });
-        if (!ex) {
-            fmt::print(stderr, "{}: error: {}\n", run.scenarios[s].name, ex.error().message);
-            return bad_input;
-        }
-        explorations.push_back(std::move(ex).value());
-    }
     const kb::CaseBase* cases = a->session->governor->governor().case_base();
-    const std::vector<analysis::Finding> findings =
-        analysis::lint({run, a->program(), cases, explorations, log, a->space}, options);
+    const analysis::LintRun linted = analysis::lint_program(*a->explorer, run, a->program(), cases, a->space, options);
+    if (linted.failed) {
+        fmt::print(stderr, "{}: error: {}\n", run.scenarios[linted.failed->first].name, linted.failed->second.message);
+        return bad_input;
+    }
+    const std::vector<analysis::Finding>& findings = linted.findings;
     const render::LintView view{findings, a->explorer->constraints(), run, a->program(), cases,
                                 a->catalogue ? &a->catalogue->info : nullptr, a->session->sources(), options};
     if (o.format == "json")

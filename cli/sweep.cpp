@@ -1,8 +1,8 @@
 // `ethos sweep [FILE] --step S`: the behaviour atlas. For every character of a grid over character
 // space, the behaviour it shows in each scenario, as CSV and as heat maps. Exact by default: each
 // scenario is explored once and the grid painted from the leaves; `--naive` runs every character.
-// The grid goes in blocks, so memory stays small however large the sweep, and the CSV is written
-// as it goes.
+// The sweep itself (threads, blocks, counts) is the engine's (engine/analysis/sweep.hpp); here are
+// its flags, its files and what it prints. The CSV is written block by block, as the sweep goes.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <unistd.h>
@@ -15,7 +15,7 @@
 
 #include "cli/analysis.hpp"
 #include "cli/commands.hpp"
-#include "engine/analysis/atlas.hpp"
+#include "engine/analysis/sweep.hpp"
 #include "render/atlas_csv.hpp"
 #include "render/atlas_svg.hpp"
 #include "render/atlas_text.hpp"
@@ -24,7 +24,6 @@ namespace ethos::cli {
 
 namespace {
 
-constexpr std::size_t block = std::size_t{1} << 16;  // characters computed, then written, at a time
 constexpr unsigned max_jobs = 256;
 
 std::optional<std::uint64_t> whole(const std::string& s) {
@@ -220,86 +219,42 @@ int run_sweep(const Common& common, const SweepOptions& o) {
     for (const graph::TraitDesc& t : program.traits) trait_names_list.push_back(t.name);
     for (std::uint32_t s : scenarios) scenario_names.push_back(run.scenarios[s].name);
 
-    // Exact: one exploration per scenario, looked up. Naive: one workspace and interpreter per
-    // thread, over the one governor and run program, which are shared, read-only.
-    std::vector<analysis::Painter> painters;
+    // Exact: one exploration per scenario, looked up. Naive: one interpreter per thread, over the
+    // one governor and run program, which are shared, read-only.
+    analysis::SweepOptions sweep;
+    sweep.grid = &grid;
+    sweep.span = span;
+    sweep.run = &run;
+    sweep.program = &program;
+    sweep.catalogue = &catalogue;
+    sweep.scenarios = scenarios;
+    sweep.jobs = static_cast<unsigned>(*jobs);
+    sweep.naive = o.naive;
     std::vector<Runner> runners;   // one per extra thread, on the session's one Scenarios
-    std::vector<scenario::Interpreter*> workers;
-    std::size_t runs = 0;
     if (!o.naive) {
         for (std::uint32_t s : scenarios) {
             const analysis::Exploration* ex = a->exploration(s);
             if (!ex) return bad_input;
-            runs += ex->runs;
-            painters.emplace_back(grid, *ex, catalogue, program.traits);
+            sweep.explorations.push_back(ex);
         }
     } else {
-        workers.push_back(a->session->interpreter);
+        sweep.interpreters.push_back(a->session->interpreter);
+        runners.reserve(*jobs);
         for (unsigned w = 1; w < *jobs; ++w) {
             runners.emplace_back(a->session->scenarios);
-            workers.push_back(&detail::Access::data(runners.back()).interpreter);
+            sweep.interpreters.push_back(&detail::Access::data(runners.back()).interpreter);
         }
-        runs = span.size() * scenarios.size();
     }
-    const analysis::Filler filler = [&](std::size_t s, analysis::Span part, std::span<analysis::Behaviour> out,
-                                        unsigned worker) -> std::optional<Error> {
-        if (o.naive) {
-            analysis::run_each(grid, part, scenarios[s], *workers[worker], program, catalogue, out);
-            return std::nullopt;
-        }
-        if (auto error = painters[s].paint(part, out)) return Error{scenario_names[s] + ": " + error->message};
-        return std::nullopt;
-    };
-
-    // The heat maps' cells are picked from the blocks as they pass.
-    struct Map {
-        analysis::Frame frame;
-        std::vector<std::size_t> characters;
-        std::vector<std::vector<analysis::Behaviour>> cells;  // per scenario
-    };
-    std::vector<Map> maps;
-    if (!o.svg_dir.empty())
-        for (const analysis::Slice& slice : slices) {
-            Map m{analysis::frame_of(grid, slice), {}, {}};
-            m.characters = analysis::frame_characters(grid, m.frame);
-            m.cells.assign(scenarios.size(), std::vector<analysis::Behaviour>(m.characters.size()));
-            maps.push_back(std::move(m));
-        }
+    if (!o.svg_dir.empty()) sweep.maps = slices;
 
     if (shard == 1) emit(render::atlas_csv_header(trait_names_list, scenario_names));
-    std::vector<std::map<analysis::Behaviour, std::size_t>> counts(scenarios.size());
     ProgressBar bar(span.size() * scenarios.size());
-    std::vector<analysis::Behaviour> marks;
-    for (std::size_t from = span.begin; from < span.end; from += block) {
-        const analysis::Span part{from, std::min(span.end, from + block)};
-        const std::size_t before = (from - span.begin) * scenarios.size();
-        auto error = analysis::fill(part, scenarios.size(), static_cast<unsigned>(*jobs), o.naive ? 4 : 4096, filler,
-                                    marks, [&](std::size_t done) { bar.update(before + done); });
-        if (error) {
-            fmt::print(stderr, "ethos sweep: internal error: {}\n", error->message);
-            return internal;
-        }
-        for (std::size_t s = 0; s < scenarios.size(); ++s) {
-            // Neighbours mostly agree: count runs of equal behaviours, not each one.
-            const analysis::Behaviour* run_of = &marks[s * part.size()];
-            std::size_t length = 0;
-            for (std::size_t i = 0; i < part.size(); ++i) {
-                const analysis::Behaviour& b = marks[s * part.size() + i];
-                if (!(b == *run_of)) {
-                    counts[s][*run_of] += length;
-                    run_of = &b;
-                    length = 0;
-                }
-                ++length;
-            }
-            if (length) counts[s][*run_of] += length;
-        }
-        for (Map& m : maps)
-            for (std::size_t c = 0; c < m.characters.size(); ++c)
-                if (m.characters[c] >= part.begin && m.characters[c] < part.end)
-                    for (std::size_t s = 0; s < scenarios.size(); ++s)
-                        m.cells[s][c] = marks[s * part.size() + (m.characters[c] - part.begin)];
-        emit(render::atlas_csv_rows(grid, part, scenarios.size(), marks));
+    auto swept = analysis::sweep(
+        sweep, [&](analysis::Span part, const std::vector<analysis::Behaviour>& marks) { emit(render::atlas_csv_rows(grid, part, scenarios.size(), marks)); },
+        [&](std::size_t done) { bar.update(done); });
+    if (!swept) {
+        fmt::print(stderr, "ethos sweep: internal error: {}\n", swept.error().message);
+        return internal;
     }
 
     std::vector<std::string> wrote;
@@ -314,7 +269,7 @@ int run_sweep(const Common& common, const SweepOptions& o) {
     if (!o.svg_dir.empty()) {
         std::size_t files = 0;
         for (std::size_t s = 0; s < scenarios.size(); ++s)
-            for (const Map& m : maps) {
+            for (const analysis::HeatMapCells& m : swept->maps) {
                 render::HeatMap view{scenario_names[s],
                                      run.scenarios[scenarios[s]].doc,
                                      a->catalogue->name,
@@ -332,8 +287,8 @@ int run_sweep(const Common& common, const SweepOptions& o) {
         wrote.push_back(fmt::format("{} heat map{} into {}", files, files == 1 ? "" : "s", o.svg_dir));
     }
     if (csv_to_stdout) return ok;
-    render::SweepSummary summary{trait_names_list,   &grid,          span,   shard, shards, o.naive, runs,
-                                 a->catalogue->name, scenario_names, counts, wrote};
+    render::SweepSummary summary{trait_names_list,   &grid,          span,           shard, shards, o.naive, swept->runs,
+                                 a->catalogue->name, scenario_names, swept->counts, wrote};
     fmt::print("{}", render::sweep_summary(summary));
     return ok;
 }

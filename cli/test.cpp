@@ -12,10 +12,11 @@
 #include "cli/diff.hpp"
 #include "cli/project.hpp"
 #include "cli/session.hpp"
-#include "cli/table.hpp"
 #include "engine/scenario/interpreter.hpp"
+#include "engine/scenario/table.hpp"
 #include "grammar/read_file.hpp"
 #include "render/run_text.hpp"
+#include "render/table_text.hpp"
 
 namespace ethos::cli {
 
@@ -111,17 +112,21 @@ int run_test(const Common& common, const TestOptions& o) {
             const graph::TableDesc& table = session->run.tables[t];
             if (table.range.file != 0) continue;   // only the tables the file itself declares
             const fs::path dir = fs::path(o.golden_dir) / table.name;
-            auto report = compute_table(*session, t, [&](const std::string& scenario, const std::string& character,
-                                                         const scenario::Trace& trace) {
+            auto report = scenario::compute_table(session->run, program, *session->interpreter, t,
+                                                  [&](const std::string& scenario, const std::string& character,
+                                                      const scenario::Trace& trace) {
                 std::string why;
                 const bool passed = golden(dir / fmt::format("{}-{}.txt", scenario, character), render::run_text(trace, program),
                                            o.update, tally, why);
                 verdict(fmt::format("{}/{}-{}", table.name, scenario, character), passed, why);
                 return true;
             });
-            if (!report) return bad_input;
+            if (!report) {
+                fmt::print(stderr, "table {}: error: {}\n", table.name, report.error().message);
+                return bad_input;
+            }
             std::string why;
-            const bool passed = golden(fs::path(o.golden_dir) / (table.name + ".txt"), table_text(*report), o.update, tally, why);
+            const bool passed = golden(fs::path(o.golden_dir) / (table.name + ".txt"), render::table_text(report.value()), o.update, tally, why);
             verdict(table.name, passed, why);
         }
     }

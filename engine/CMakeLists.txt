@@ -44,11 +44,13 @@ add_library(ethos_engine OBJECT
   scenario/interpreter.cpp
   scenario/timeline.cpp
   scenario/settings.cpp
+  scenario/table.cpp
   analysis/trait_use.cpp
   analysis/region.cpp
   analysis/explorer.cpp
   analysis/tune.cpp
   analysis/atlas.cpp
+  analysis/sweep.cpp
   analysis/lint.cpp
   numerics/rounding.cpp
   numerics/distribution.cpp)

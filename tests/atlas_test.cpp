@@ -9,6 +9,7 @@
 #include <set>
 
 #include "engine/analysis/atlas.hpp"
+#include "engine/analysis/sweep.hpp"
 #include "golden.hpp"
 #include "render/atlas_csv.hpp"
 #include "render/atlas_svg.hpp"
@@ -423,6 +424,100 @@ TEST_CASE("sweep: the CSV is byte-identical across runs and --jobs, and its shar
     // The naive sweep of a shard, on two threads, is the exact one.
     CHECK(run_ethos(dir, "sweep --step 0.5 --shard 40/97 --naive --jobs 2").output ==
           run_ethos(dir, "sweep --step 0.5 --shard 40/97").output);
+}
+
+TEST_CASE("sweep: the engine's sweep gives the same blocks, counts and heat-map cells on one thread and two, exact or naive") {
+    auto loaded = load_run(source_dir() / "scenarios" / "table1.scenario");
+    REQUIRE_MESSAGE(loaded->problems.empty(), loaded->problems);
+    const graph::RunProgram& run = *loaded->run;
+    const graph::GovernorProgram& program = loaded->governor->program();
+    Runner second(*loaded->scenarios);
+    analysis::Explorer explorer(run, *loaded->governor, *loaded->interpreter);
+    const Grid g = grid_of(program.traits, 2.5);
+    std::vector<std::uint32_t> scenarios;
+    for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) scenarios.push_back(s);
+    std::vector<analysis::Exploration> explored;
+    for (std::uint32_t s : scenarios) {
+        auto ex = explorer.explore(s, analysis::whole_space(program.traits));
+        REQUIRE_MESSAGE(ex, ex.error().message);
+        explored.push_back(std::move(ex).value());
+    }
+
+    struct Swept {
+        std::vector<Behaviour> blocks;   // every block's marks, in the order handed on
+        analysis::SweepResult result;
+        std::size_t last_progress = 0;
+    };
+    const auto sweep = [&](unsigned jobs, bool naive) {
+        analysis::SweepOptions o;
+        o.grid = &g;
+        o.span = {3, g.size() - 2};
+        o.run = &run;
+        o.program = &program;
+        o.catalogue = &run.catalogues.at(0).info;
+        o.scenarios = scenarios;
+        o.jobs = jobs;
+        o.naive = naive;
+        if (naive) o.interpreters = {loaded->interpreter, &detail::Access::data(second).interpreter};
+        else
+            for (const analysis::Exploration& ex : explored) o.explorations.push_back(&ex);
+        o.maps = analysis::default_slices(g);
+        o.block = 7;   // several blocks, and the last one short
+        Swept out;
+        auto r = analysis::sweep(
+            o, [&](Span, const std::vector<Behaviour>& marks) { out.blocks.insert(out.blocks.end(), marks.begin(), marks.end()); },
+            [&](std::size_t done) { out.last_progress = done; });
+        REQUIRE_MESSAGE(r, r.error().message);
+        out.result = std::move(r).value();
+        return out;
+    };
+    const Swept one = sweep(1, false);
+    const std::size_t characters = g.size() - 5;
+    CHECK(one.blocks.size() == characters * scenarios.size());
+    CHECK(one.last_progress == characters * scenarios.size());
+    REQUIRE(one.result.counts.size() == scenarios.size());
+    for (const auto& counts : one.result.counts) {
+        std::size_t total = 0;
+        for (const auto& [behaviour, n] : counts) total += n;
+        CHECK(total == characters);
+    }
+    REQUIRE(one.result.maps.size() == 3);
+    CHECK(one.result.maps[0].cells.size() == scenarios.size());
+    for (const auto& [jobs, naive] : {std::pair{2u, false}, std::pair{1u, true}, std::pair{2u, true}}) {
+        CAPTURE(jobs);
+        CAPTURE(naive);
+        const Swept other = sweep(jobs, naive);
+        CHECK(other.blocks == one.blocks);
+        CHECK(other.result.counts == one.result.counts);
+        CHECK(other.result.runs == (naive ? characters * scenarios.size() : one.result.runs));
+        REQUIRE(other.result.maps.size() == one.result.maps.size());
+        for (std::size_t m = 0; m < one.result.maps.size(); ++m) {
+            CHECK(other.result.maps[m].characters == one.result.maps[m].characters);
+            CHECK(other.result.maps[m].cells == one.result.maps[m].cells);
+        }
+    }
+}
+
+TEST_CASE("sweep: a naive sweep without interpreters, or an exact one without its explorations, is refused") {
+    const Grid g = grid_of(two, 5);
+    const graph::RunProgram run;
+    const graph::GovernorProgram program;
+    const catalogue::CatalogueInfo catalogue;
+    analysis::SweepOptions o;
+    o.grid = &g;
+    o.span = {0, g.size()};
+    o.run = &run;
+    o.program = &program;
+    o.catalogue = &catalogue;
+    o.scenarios = {0};
+    o.naive = true;
+    auto naive = analysis::sweep(o);
+    REQUIRE(!naive);
+    CHECK(naive.error().message == "a naive sweep needs an interpreter for each thread");
+    o.naive = false;
+    auto exact = analysis::sweep(o);
+    REQUIRE(!exact);
+    CHECK(exact.error().message == "an exact sweep needs one exploration of each scenario");
 }
 
 }  // namespace ethos::test

@@ -60,15 +60,13 @@ Linted lint(const std::filesystem::path& scenario, const std::optional<std::file
     l.explorer = std::make_unique<analysis::Explorer>(*l.loaded->run, *l.loaded->governor, *l.interpreter);
     REQUIRE(!l.explorer->shape_error());
     const analysis::Box space = analysis::whole_space(l.program().traits);
-    analysis::RecommendationLog log(l.program().behaviours.size());
-    for (std::uint32_t s = 0; s < l.loaded->run->scenarios.size(); ++s) {
-        auto ex = l.explorer->explore(s, space, [&](std::uint32_t sc, const scenario::DecisionRecord& at, const governor::Decision& cell) {
-            log.record(sc, at, cell);
-        });
-        REQUIRE_MESSAGE(ex, ex.error().message);
-        l.explorations.push_back(std::move(ex).value());
-    }
-    l.findings = analysis::lint({*l.loaded->run, l.program(), l.loaded->governor->governor().case_base(), l.explorations, log, space}, options);
+    // As `ethos lint` does: every scenario explored, every cell logged, then linted.
+    analysis::LintRun linted = analysis::lint_program(*l.explorer, *l.loaded->run, l.program(),
+                                                      l.loaded->governor->governor().case_base(), space, options);
+    REQUIRE_MESSAGE(!linted.failed, (linted.failed ? linted.failed->second.message : std::string()));
+    CHECK(linted.explorations.size() == l.loaded->run->scenarios.size());
+    l.explorations = std::move(linted.explorations);
+    l.findings = std::move(linted.findings);
     return l;
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/scenario/interpreter.hpp"
+#include "engine/scenario/table.hpp"
 #include "engine/scenario/timeline.hpp"
 #include "golden.hpp"
 #include "support/loaded_run.hpp"
@@ -114,6 +115,50 @@ TEST_CASE("run: the same inputs give byte-identical traces") {
     const json a = run_case(2, "ar", std::nullopt);
     const json b = run_case(2, "ar", std::nullopt);
     CHECK(a.dump() == b.dump());
+}
+
+TEST_CASE("table: every scenario of Table 1 with every character, in order, each run handed on, and a sink that says stop stops it") {
+    auto loaded = load_run(source_dir() / "scenarios" / "table1.scenario");
+    REQUIRE_MESSAGE(loaded->problems.empty(), loaded->problems);
+    const graph::RunProgram& run = *loaded->run;
+    const graph::GovernorProgram& program = loaded->governor->program();
+    REQUIRE(run.tables.size() == 1);
+    const graph::TableDesc& table = run.tables[0];
+    std::vector<std::string> seen;
+    auto report = scenario::compute_table(run, program, *loaded->interpreter, 0,
+                                          [&](const std::string& s, const std::string& c, const scenario::Trace&) {
+                                              seen.push_back(s + "/" + c);
+                                              return true;
+                                          });
+    REQUIRE_MESSAGE(report, report.error().message);
+    CHECK(report->characters == table.characters);
+    REQUIRE(report->rows.size() == table.scenarios.size());
+    CHECK(seen.size() == table.scenarios.size() * table.characters.size());
+    CHECK(seen.front() == run.scenarios[table.scenarios.front()].name + "/" + table.characters.front());
+    for (std::size_t r = 0; r < report->rows.size(); ++r) {
+        CHECK(report->rows[r].scenario == run.scenarios[table.scenarios[r]].name);
+        REQUIRE(report->rows[r].cells.size() == table.characters.size());
+        for (const scenario::TableReport::Cell& cell : report->rows[r].cells) {
+            CHECK(cell.id.has_value());   // every run of Table 1 is one of the catalogue's behaviours
+            CHECK(cell.fault.empty());
+        }
+    }
+    CHECK(report->legend.size() == run.catalogues[table.catalogue].info.entries.size());
+    CHECK(report->catalogue == run.catalogues[table.catalogue].name);
+    auto again = scenario::compute_table(run, program, *loaded->interpreter, 0);   // no sink: the same table
+    REQUIRE(again);
+    for (std::size_t r = 0; r < report->rows.size(); ++r)
+        for (std::size_t c = 0; c < report->rows[r].cells.size(); ++c) {
+            CHECK(again->rows[r].cells[c].id == report->rows[r].cells[c].id);
+            CHECK(again->rows[r].cells[c].timeline == report->rows[r].cells[c].timeline);
+        }
+
+    std::size_t runs = 0;
+    auto stopped = scenario::compute_table(run, program, *loaded->interpreter, 0,
+                                           [&](const std::string&, const std::string&, const scenario::Trace&) { return ++runs < 2; });
+    REQUIRE(!stopped);
+    CHECK(stopped.error().message == "stopped by the caller");
+    CHECK(runs == 2);
 }
 
 }  // namespace ethos::test

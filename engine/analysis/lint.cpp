@@ -201,4 +201,21 @@ std::vector<Finding> lint(const LintInput& in, const LintOptions& options) {
     return out;
 }
 
+LintRun lint_program(Explorer& explorer, const graph::RunProgram& run, const graph::GovernorProgram& program,
+                     const kb::CaseBase* cases, const Box& space, const LintOptions& options) {
+    LintRun out{{}, RecommendationLog(program.behaviours.size()), {}, std::nullopt};
+    for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) {
+        auto ex = explorer.explore(s, space, [&](std::uint32_t scenario, const scenario::DecisionRecord& at, const governor::Decision& cell) {
+            out.log.record(scenario, at, cell);
+        });
+        if (!ex) {
+            out.failed.emplace(s, ex.error());
+            return out;
+        }
+        out.explorations.push_back(std::move(ex).value());
+    }
+    out.findings = lint({run, program, cases, out.explorations, out.log, space}, options);
+    return out;
+}
+
 }  // namespace ethos::analysis

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -94,5 +95,18 @@ struct LintInput {
 // Every finding, by code, each code in a fixed order (rule, behaviour, scenario and step, case
 // file line, character).
 std::vector<Finding> lint(const LintInput& in, const LintOptions& options);
+
+// What `ethos lint` computes: every scenario of `run` explored over `space` (each rated cell
+// logged), then linted. When a scenario cannot be explored, `failed` names it with the explorer's
+// error, and nothing is linted.
+struct LintRun {
+    std::vector<Exploration> explorations;       // one per scenario, in order
+    RecommendationLog log;
+    std::vector<Finding> findings;
+    std::optional<std::pair<std::uint32_t, Error>> failed;
+};
+
+LintRun lint_program(Explorer& explorer, const graph::RunProgram& run, const graph::GovernorProgram& program,
+                     const kb::CaseBase* cases, const Box& space, const LintOptions& options);
 
 }  // namespace ethos::analysis

@@ -1,0 +1,46 @@
+// A `table` computed: every scenario of the table run with every one of its characters, and the
+// behaviour of the catalogue each run shows (the paper's Table 1). `ethos table` prints it and
+// `ethos test` compares it with its golden file (render/table_text.hpp writes it).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/graph/world.hpp"
+#include "engine/scenario/interpreter.hpp"
+#include "engine/scenario/trace.hpp"
+#include "ethos/result.hpp"
+
+namespace ethos::scenario {
+
+struct TableReport {
+    struct Cell {
+        std::optional<std::int64_t> id;    // the catalogue entry matched; none: no entry matches
+        std::string timeline;
+        std::string fault;                 // empty: the run ended without one
+    };
+    struct Row {
+        std::string scenario, description;
+        std::vector<Cell> cells;           // aligned with `characters`
+    };
+    std::string title, catalogue;
+    std::vector<std::string> characters;
+    std::vector<Row> rows;
+    std::vector<std::pair<std::int64_t, std::string>> legend;   // the catalogue's ids and docs
+};
+
+// Each run, as it ends (scenario, character, trace), e.g. to draw it or compare it with a golden
+// file; false stops the table.
+using RunSink = std::function<bool(const std::string& scenario, const std::string& character, const Trace& trace)>;
+
+// Runs every cell of `run.tables[table]` on `interpreter`, in order: scenario by scenario, each with
+// the characters in order. Fails when a character cannot be set up (the interpreter's message), or
+// when `on_run` stops it ("stopped by the caller").
+Result<TableReport> compute_table(const graph::RunProgram& run, const graph::GovernorProgram& program,
+                                  Interpreter& interpreter, std::uint32_t table, const RunSink& on_run = {});
+
+}  // namespace ethos::scenario
