@@ -483,7 +483,9 @@ TEST_CASE("sweep: the engine's sweep gives the same blocks, counts and heat-map 
     }
     REQUIRE(one.result.maps.size() == 3);
     CHECK(one.result.maps[0].cells.size() == scenarios.size());
-    for (const auto& [jobs, naive] : {std::pair{2u, false}, std::pair{1u, true}, std::pair{2u, true}}) {
+    for (const std::pair<unsigned, bool>& config : {std::pair{2u, false}, std::pair{1u, true}, std::pair{2u, true}}) {
+        const unsigned jobs = config.first;   // not a structured binding: clang 14 cannot capture one
+        const bool naive = config.second;
         CAPTURE(jobs);
         CAPTURE(naive);
         const Swept other = sweep(jobs, naive);
