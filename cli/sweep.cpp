@@ -77,6 +77,45 @@ std::optional<analysis::Slice> parse_slice(const Analysis& a, const analysis::Gr
     return analysis::Slice{t, *index};
 }
 
+// The scenarios of `--scenario` (each once), else those of the tables, else all.
+std::optional<std::vector<std::uint32_t>> chosen_scenarios(const Analysis& a, const std::vector<std::string>& names) {
+    const graph::RunProgram& run = a.session->run;
+    std::vector<std::uint32_t> scenarios;
+    const auto add = [&](std::uint32_t s) {
+        if (std::find(scenarios.begin(), scenarios.end(), s) == scenarios.end()) scenarios.push_back(s);
+    };
+    for (const std::string& name : names) {
+        const auto s = scenario_named(a, name, "--scenario " + name);
+        if (!s) return std::nullopt;
+        add(*s);
+    }
+    if (names.empty()) {
+        for (const graph::TableDesc& t : run.tables)
+            for (std::uint32_t s : t.scenarios) add(s);
+        if (run.tables.empty())
+            for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) add(s);
+    }
+    return scenarios;
+}
+
+// One heat map per scenario and map into `dir`; how many, or nothing when one cannot be written.
+std::optional<std::size_t> write_heat_maps(const Analysis& a, const analysis::Grid& grid, const std::vector<std::uint32_t>& scenarios,
+                                           const std::vector<analysis::HeatMapCells>& maps, const std::string& dir) {
+    const graph::RunProgram& run = a.session->run;
+    std::vector<std::string> traits;
+    for (const graph::TraitDesc& t : a.program().traits) traits.push_back(t.name);
+    std::size_t files = 0;
+    for (std::size_t s = 0; s < scenarios.size(); ++s)
+        for (const analysis::HeatMapCells& m : maps) {
+            const graph::ScenarioDesc& scenario = run.scenarios[scenarios[s]];
+            const render::HeatMap view{scenario.name, scenario.doc, a.catalogue->name, &a.catalogue->info, traits, &grid, m.frame, m.cells[s]};
+            const std::string name = render::heat_map_file(scenario.name, traits, grid, m.frame.slice);
+            if (!write_file((std::filesystem::path(dir) / name).string(), render::atlas_svg(view), "--svg")) return std::nullopt;
+            ++files;
+        }
+    return files;
+}
+
 // A progress line on stderr, only on a terminal and only once the sweep has run for a second.
 class ProgressBar {
 public:
@@ -146,21 +185,9 @@ int run_sweep(const Common& common, const SweepOptions& o) {
     }
     const analysis::Grid grid = std::move(made).value();
 
-    std::vector<std::uint32_t> scenarios;
-    const auto add = [&](std::uint32_t s) {
-        if (std::find(scenarios.begin(), scenarios.end(), s) == scenarios.end()) scenarios.push_back(s);
-    };
-    for (const std::string& name : o.scenarios) {
-        const auto s = scenario_named(*a, name, "--scenario " + name);
-        if (!s) return bad_input;
-        add(*s);
-    }
-    if (o.scenarios.empty()) {
-        for (const graph::TableDesc& t : run.tables)
-            for (std::uint32_t s : t.scenarios) add(s);
-        if (run.tables.empty())
-            for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) add(s);
-    }
+    const auto chosen = chosen_scenarios(*a, o.scenarios);
+    if (!chosen) return bad_input;
+    const std::vector<std::uint32_t>& scenarios = *chosen;
 
     std::vector<analysis::Slice> slices;
     for (const std::string& text : o.slices) {
@@ -267,24 +294,9 @@ int run_sweep(const Common& common, const SweepOptions& o) {
         wrote.push_back(o.csv);
     }
     if (!o.svg_dir.empty()) {
-        std::size_t files = 0;
-        for (std::size_t s = 0; s < scenarios.size(); ++s)
-            for (const analysis::HeatMapCells& m : swept->maps) {
-                render::HeatMap view{scenario_names[s],
-                                     run.scenarios[scenarios[s]].doc,
-                                     a->catalogue->name,
-                                     &catalogue,
-                                     trait_names_list,
-                                     &grid,
-                                     m.frame,
-                                     m.cells[s]};
-                const std::string name =
-                    render::heat_map_file(scenario_names[s], trait_names_list, grid, m.frame.slice);
-                if (!write_file((std::filesystem::path(o.svg_dir) / name).string(), render::atlas_svg(view), "--svg"))
-                    return bad_input;
-                ++files;
-            }
-        wrote.push_back(fmt::format("{} heat map{} into {}", files, files == 1 ? "" : "s", o.svg_dir));
+        const auto files = write_heat_maps(*a, grid, scenarios, swept->maps, o.svg_dir);
+        if (!files) return bad_input;
+        wrote.push_back(fmt::format("{} heat map{} into {}", *files, *files == 1 ? "" : "s", o.svg_dir));
     }
     if (csv_to_stdout) return ok;
     render::SweepSummary summary{trait_names_list,   &grid,          span,           shard, shards, o.naive, swept->runs,
