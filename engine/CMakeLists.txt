@@ -25,6 +25,8 @@ add_library(ethos_engine OBJECT
   knowledge/fit.cpp
   knowledge/case_base.cpp
   knowledge/retrieval.cpp
+  builtins/registry.cpp
+  builtins/docs.cpp
   checker/types.cpp
   checker/loader.cpp
   checker/checker.cpp

@@ -24,6 +24,7 @@ add_executable(ethos_tests
   digest_test.cpp
   integers_test.cpp
   budgets_test.cpp
+  builtins_test.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_internals doctest::doctest)

@@ -4,9 +4,10 @@
 #include <fmt/format.h>
 #include <unordered_map>
 
+#include "engine/builtins/registry.hpp"
+
 namespace ethos::analysis {
 
-using graph::Native;
 using graph::NodeId;
 using graph::Op;
 
@@ -112,20 +113,22 @@ public:
                     all |= args.back().traits;
                 }
                 if (!all) return {};
-                switch (static_cast<Native>(n.b)) {
-                    // Increasing in their (first) argument.
-                    case Native::exp: case Native::log: case Native::log1p: case Native::sqrt:
-                    case Native::floor: case Native::ceil:
+                switch (builtins::at(n.b).monotone) {
+                    case builtins::Monotone::in_first: return args[0];
+                    // round(x, digits, mode): increasing in x for fixed digits
+                    case builtins::Monotone::in_first_when_rest_trait_free: {
+                        for (std::size_t i = 1; i < args.size(); ++i)
+                            if (args[i].traits) return opaque(all);
                         return args[0];
-                    case Native::round:   // round(x, digits, mode): increasing in x for fixed digits
-                        return args.size() > 1 && args[1].traits == 0 ? args[0] : opaque(all);
-                    case Native::min: case Native::max: {
+                    }
+                    case builtins::Monotone::in_every: {   // min, max
                         Use u;
                         for (const Use& a : args) u = combine(u, a);
                         return u;
                     }
-                    default: return opaque(all);
+                    case builtins::Monotone::opaque: return opaque(all);
                 }
+                return opaque(all);
             }
             default: {
                 // Everything else (comparisons, records, lists, reductions, host calls) is

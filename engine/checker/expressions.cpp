@@ -5,6 +5,7 @@
 #include <limits>
 #include <fmt/format.h>
 
+#include "engine/builtins/registry.hpp"
 #include "engine/checker/checker_impl.hpp"
 #include "grammar/formatter.hpp"
 
@@ -21,11 +22,17 @@ const std::vector<std::string>& rounding_modes() {
     return modes;
 }
 
+// The names a call may use without declaring them: the built-ins (engine/builtins) and the
+// scenario interpreter's host functions.
 const std::vector<std::string>& builtin_names() {
-    static const std::vector<std::string> names{
-        "abs", "exp", "log", "log1p", "sqrt", "pow", "min", "max", "floor", "ceil", "round", "code", "label", "len",
-        "contains", "first", "is_nan", "pylist", "join", "gamma", "normal", "beta", "discretise", "receive", "send",
-        "note", "decide", "executed", "recommended", "timeline", "behaviour_id", "name"};
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> out;
+        for (const builtins::Builtin& b : builtins::all())
+            if (b.callable) out.emplace_back(b.name);
+        for (const char* host : {"receive", "send", "note", "decide", "executed", "recommended", "timeline", "behaviour_id"})
+            out.emplace_back(host);
+        return out;
+    }();
     return names;
 }
 
@@ -655,41 +662,56 @@ private:
         return s.type;
     }
 
+    // A call of a built-in, typed by its entry's rule.
     TypeId builtin(const std::string& f, const ast::Expr& e) {
-        const auto& args = e.args;
-        if (one_of(f, {"exp", "log", "log1p", "sqrt"})) {
-            if (positional(e, 1, f)) numeric(*args[0].value, fmt::format("the argument of `{}`", f).c_str());
-            return t_.number();
+        const auto index = builtins::find(f);
+        if (!index) return scenario_builtin(f, e);
+        const builtins::Builtin& b = builtins::at(*index);
+        switch (b.typing) {
+            case builtins::Typing::numbers_to_number:
+            case builtins::Typing::numbers_to_int:
+            case builtins::Typing::numbers_to_bool:
+            case builtins::Typing::numbers_keep_kind: return numbers(b, e);
+            default: return own_rule(b, e);
         }
-        if (f == "abs") {
-            if (!positional(e, 1, f)) return t_.number();
-            return numeric(*args[0].value, "the argument of `abs`");
-        }
-        if (one_of(f, {"floor", "ceil"})) {
-            if (positional(e, 1, f)) numeric(*args[0].value, fmt::format("the argument of `{}`", f).c_str());
-            return t_.integer();
-        }
-        if (f == "pow") {
-            if (positional(e, 2, f)) {
-                numeric(*args[0].value, "the base of `pow`");
-                numeric(*args[1].value, "the exponent of `pow`");
-            }
-            return t_.number();
-        }
-        if (one_of(f, {"min", "max"})) {
-            if (args.size() < 2) {
+    }
+
+    // Each argument a number, named in a diagnostic by its parameter's `what` (every argument of
+    // min and max by the first's).
+    TypeId numbers(const builtins::Builtin& b, const ast::Expr& e) {
+        const std::string f(b.name);
+        const TypeId result = b.typing == builtins::Typing::numbers_to_int    ? t_.integer()
+                              : b.typing == builtins::Typing::numbers_to_bool ? t_.boolean()
+                                                                              : t_.number();
+        const bool keep_kind = b.typing == builtins::Typing::numbers_keep_kind;
+        if (b.arity == builtins::Arity::two_or_more) {
+            if (e.args.size() < 2) {
                 error("E0396", e.range, fmt::format("`{}` takes two or more numbers", f),
                       fmt::format("over a list or distribution, write `{}(x in xs: x)`", f));
                 return t_.error();
             }
             bool all_int = true;
-            for (const ast::Arg& a : args) {
-                const TypeId t = numeric(*a.value, fmt::format("an argument of `{}`", f).c_str());
-                all_int &= t == t_.integer();
-            }
-            return all_int ? t_.integer() : t_.number();
+            for (const ast::Arg& a : e.args) all_int &= numeric(*a.value, std::string(b.params[0].what).c_str()) == t_.integer();
+            return keep_kind && all_int ? t_.integer() : result;
         }
-        if (f == "round") {
+        if (!positional(e, b.param_count(), f)) return result;
+        bool all_int = true, any_bad = false;
+        for (std::size_t i = 0; i < e.args.size(); ++i) {
+            const TypeId t = numeric(*e.args[i].value, std::string(b.params[i].what).c_str());
+            all_int &= t == t_.integer();
+            any_bad |= bad(t);
+        }
+        if (!keep_kind) return result;
+        if (any_bad) return t_.error();
+        return all_int ? t_.integer() : t_.number();
+    }
+
+    // The built-ins whose typing is their own (builtins::Typing other than numbers_*).
+    TypeId own_rule(const builtins::Builtin& b, const ast::Expr& e) {
+        using builtins::Typing;
+        const std::string f(b.name);
+        const auto& args = e.args;
+        if (b.typing == Typing::rounding) {
             if (!positional(e, 3, f)) return t_.number();
             numeric(*args[0].value, "the value to round");
             want(*args[1].value, t_.integer(), "the number of digits");
@@ -702,7 +724,7 @@ private:
             }
             return t_.number();
         }
-        if (f == "code" || f == "label" || f == "name") {
+        if (b.typing == Typing::enum_code || b.typing == Typing::enum_text) {
             if (!positional(e, 1, f)) return t_.error();
             const TypeId t = t_.strip_optional(sub(*args[0].value));
             const bool ok = t_.kind(t) == TypeKind::enumeration || (f != "code" && t_.kind(t) == TypeKind::behaviour);
@@ -710,14 +732,14 @@ private:
                 error("E0405", args[0].value->range, fmt::format("`{}` takes an enum value{}, not {}", f, f == "code" ? "" : " or a behaviour", name_of(t)));
             return f == "code" ? t_.integer() : t_.string();
         }
-        if (f == "len") {
+        if (b.typing == Typing::length) {
             if (!positional(e, 1, f)) return t_.integer();
             const TypeId t = sub(*args[0].value);
             if (!bad(t) && t_.kind(t) != TypeKind::list && t_.kind(t) != TypeKind::string)
                 error("E0405", args[0].value->range, fmt::format("`len` takes a list or a string, not {}", name_of(t)));
             return t_.integer();
         }
-        if (f == "contains") {
+        if (b.typing == Typing::membership) {
             if (!positional(e, 2, f)) return t_.boolean();
             const TypeId l = sub(*args[0].value);
             const TypeId x = sub(*args[1].value);
@@ -727,7 +749,7 @@ private:
                 error("E0374", args[1].value->range, fmt::format("a list<{}> cannot contain {}", name_of(t_.info(l).element), name_of(x)));
             return t_.boolean();
         }
-        if (f == "first") {
+        if (b.typing == Typing::first_element) {
             if (!positional(e, 1, f)) return t_.error();
             const TypeId l = sub(*args[0].value);
             if (bad(l)) return l;
@@ -737,18 +759,14 @@ private:
             }
             return t_.optional(t_.info(l).element);
         }
-        if (f == "is_nan") {
-            if (positional(e, 1, f)) numeric(*args[0].value, "the argument of `is_nan`");
-            return t_.boolean();
-        }
-        if (f == "pylist") {
+        if (b.typing == Typing::list_text) {
             if (!positional(e, 1, f)) return t_.string();
             const TypeId l = sub(*args[0].value);
             if (!bad(l) && t_.kind(l) != TypeKind::list)
                 error("E0405", args[0].value->range, fmt::format("`pylist` takes a list, not {}", name_of(l)));
             return t_.string();
         }
-        if (f == "join") {
+        if (b.typing == Typing::joined) {
             if (!positional(e, 2, f)) return t_.string();
             const TypeId l = sub(*args[0].value);
             if (!bad(l) && t_.kind(l) != TypeKind::list)
@@ -756,17 +774,16 @@ private:
             want(*args[1].value, t_.string(), "the separator");
             return t_.string();
         }
-        if (f == "gamma" || f == "normal" || f == "beta") {
-            const std::vector<std::string> params = f == "gamma"    ? std::vector<std::string>{"shape", "scale", "loc"}
-                                                    : f == "normal" ? std::vector<std::string>{"mean", "sd"}
-                                                                    : std::vector<std::string>{"a", "b", "lo", "hi"};
-            auto got = named(e, f, params, f == "gamma" ? 2 : params.size() == 4 ? 2 : 2);
+        std::vector<std::string> params;
+        for (std::size_t i = 0; i < b.param_count(); ++i) params.emplace_back(b.params[i].name);
+        if (b.typing == Typing::distribution) {
+            auto got = named(e, f, params, b.required);
             for (std::size_t i = 0; i < got.size(); ++i)
-                if (got[i]) numeric(*got[i], fmt::format("`{}`", params[i]).c_str());
+                if (got[i]) numeric(*got[i], std::string(b.params[i].what).c_str());
             return t_.continuous();
         }
-        if (f == "discretise") {
-            auto got = named(e, f, {"distribution", "from", "to", "width", "by"}, 5);
+        if (b.typing == Typing::discretise) {
+            auto got = named(e, f, params, b.required);
             if (got[0]) want(*got[0], t_.continuous(), "the distribution to discretise");
             for (std::size_t i = 1; i < 4; ++i)
                 if (got[i]) {
@@ -787,7 +804,7 @@ private:
                 error("E0408", got[4]->range, "`by` is `mass` (a CDF difference) or `density` (density × width)");
             return t_.dist();
         }
-        return scenario_builtin(f, e);
+        return t_.error();   // Typing::interpolation: no call names it
     }
 
     TypeId scenario_builtin(const std::string& f, const ast::Expr& e) {

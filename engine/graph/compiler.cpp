@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <map>
 
+#include "engine/builtins/registry.hpp"
 #include "engine/graph/evaluator.hpp"
 #include "engine/numerics/rounding.hpp"
 
@@ -389,10 +390,10 @@ private:
         return out;
     }
 
-    NodeId native(Native f, std::vector<NodeId> args, const ast::Expr* origin, std::string text = {}) {
+    NodeId native(std::uint32_t builtin, std::vector<NodeId> args, const ast::Expr* origin, std::string text = {}) {
         Node n;
         n.op = Op::native;
-        n.b = static_cast<NodeId>(f);
+        n.b = builtin;
         n.args = std::move(args);
         n.text = std::move(text);
         n.origin = origin;
@@ -423,40 +424,33 @@ private:
             return add(std::move(n));
         }
         const std::string& f = e.operands[0]->name.text;
-        auto positional = [&] {
-            std::vector<NodeId> args;
-            for (const ast::Arg& a : e.args) args.push_back(expr(*a.value));
-            return args;
-        };
-        static const std::map<std::string, Native> simple{
-            {"abs", Native::abs},       {"exp", Native::exp},       {"log", Native::log},     {"log1p", Native::log1p},
-            {"sqrt", Native::sqrt},     {"pow", Native::pow},       {"min", Native::min},     {"max", Native::max},
-            {"floor", Native::floor},   {"ceil", Native::ceil},     {"code", Native::code},   {"label", Native::label},
-            {"name", Native::name},     {"len", Native::len},       {"contains", Native::contains},
-            {"first", Native::first},   {"is_nan", Native::is_nan}, {"pylist", Native::pylist}, {"join", Native::join}};
-        if (auto it = simple.find(f); it != simple.end()) return native(it->second, positional(), &e);
-        if (f == "round") {
-            return native(Native::round, {expr(*e.args[0].value), expr(*e.args[1].value)}, &e, e.args[2].value->name.text);
-        }
-        auto named = [&](const std::vector<std::string>& params, const std::vector<Value>& defaults) {
-            std::vector<NodeId> args;
-            auto values = ordered(e, params);
-            for (std::size_t i = 0; i < values.size(); ++i)
-                args.push_back(values[i] ? expr(*values[i]) : constant(defaults[i], &e));
-            return args;
-        };
-        if (f == "gamma") return native(Native::gamma, named({"shape", "scale", "loc"}, {Value::none(), Value::none(), Value::of_number(0)}), &e);
-        if (f == "normal") return native(Native::normal, named({"mean", "sd"}, {Value::none(), Value::none()}), &e);
-        if (f == "beta")
-            return native(Native::beta, named({"a", "b", "lo", "hi"}, {Value::none(), Value::none(), Value::of_number(0), Value::of_number(1)}), &e);
-        if (f == "discretise") {
-            auto values = ordered(e, {"distribution", "from", "to", "width", "by"});
-            return native(Native::discretise, {expr(*values[0]), expr(*values[1]), expr(*values[2]), expr(*values[3])}, &e,
-                          values[4]->name.text);
-        }
+        if (auto builtin = builtins::find(f)) return builtin_call(*builtin, e);
         if (world_) return host_call(f, e);
         fail(fmt::format("`{}` cannot be called in the governor half", f));
         return constant(Value::none(), &e);
+    }
+
+    // A built-in's arguments in its parameters' order, a left-out named one as its default; a
+    // keyword argument (a rounding mode, `by: mass`) is kept as the node's text.
+    NodeId builtin_call(std::uint32_t index, const ast::Expr& e) {
+        const builtins::Builtin& b = builtins::at(index);
+        std::vector<const ast::Expr*> values;
+        if (b.arity == builtins::Arity::named) {
+            std::vector<std::string> params;
+            for (std::size_t i = 0; i < b.param_count(); ++i) params.emplace_back(b.params[i].name);
+            values = ordered(e, params);
+        } else {
+            for (const ast::Arg& a : e.args) values.push_back(a.value.get());
+        }
+        std::vector<NodeId> args;
+        std::string text;
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            const builtins::Param* p = i < b.param_count() ? &b.params[i] : nullptr;
+            if (p && p->keyword) text = values[i]->name.text;
+            else if (values[i]) args.push_back(expr(*values[i]));
+            else args.push_back(constant(p && p->fallback ? Value::of_number(*p->fallback) : Value::none(), &e));
+        }
+        return native(index, std::move(args), &e, std::move(text));
     }
 
     // ------------------------------------------------ the scenario half's names and built-ins
@@ -661,7 +655,7 @@ private:
         if (e.parts.size() == 1 && !e.parts[0].expr) return constant(Value::of_string(e.parts[0].text), &e);
         std::vector<NodeId> parts;
         for (const ast::StringPart& p : e.parts) parts.push_back(p.expr ? expr(*p.expr) : constant(Value::of_string(p.text), &e));
-        return native(Native::concat, std::move(parts), &e);
+        return native(builtins::interpolation(), std::move(parts), &e);
     }
 
     [[gnu::noinline]] NodeId lower_name(const ast::Expr& e) {

@@ -5,7 +5,8 @@
 #include <cmath>
 #include <fmt/format.h>
 
-#include "engine/numerics/rounding.hpp"
+#include "engine/builtins/call.hpp"
+#include "engine/builtins/registry.hpp"
 
 namespace ethos::graph {
 
@@ -361,133 +362,39 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
     }
 }
 
+// A built-in's view of the evaluator, for the call at node `id`.
+class Evaluator::NativeCall final : public builtins::Call {
+public:
+    NativeCall(Evaluator& ev, NodeId id, const std::vector<Value>& args, const std::string& text)
+        : Call(args, text), ev_(ev), id_(id) {}
+
+    Value fail(std::string message) override { return ev_.fail(id_, std::move(message)); }
+    Value number(double x) override {
+        if (!std::isfinite(x)) return ev_.fail(id_, not_finite(x));
+        return Value::of_number(x);
+    }
+    bool string_fits(std::size_t bytes) override { return ev_.string_fits(bytes, id_); }
+    std::string to_text(const Value& v) const override { return ev_.to_text(v); }
+    std::string pylist(const Value& list) const override { return ev_.pylist(list); }
+    const GovernorProgram& program() const override { return ev_.p_; }
+    builtins::BinsCache& bins_cache() override { return ev_.bins_cache_; }
+
+private:
+    Evaluator& ev_;
+    NodeId id_;
+};
+
+static_assert(Evaluator::max_string_bytes == builtins::max_string_bytes);
+
 Value Evaluator::native(const Node& n, NodeId id) {
-    const auto f = static_cast<Native>(n.b);
     std::vector<Value> a;
     a.reserve(n.args.size());
     for (NodeId arg : n.args) {
         a.push_back(arg == no_node ? Value::none() : eval(arg));
         if (fault_) return Value::none();
     }
-    auto number = [&](double x) {
-        if (!std::isfinite(x)) return fail(id, not_finite(x));
-        return Value::of_number(x);
-    };
-    switch (f) {
-        case Native::abs:
-            if (a[0].kind == Kind::integer) {
-                if (a[0].integer == INT64_MIN) return fail(id, "integer overflow: abs(-9223372036854775808) does not fit in an int");
-                return Value::of_int(a[0].integer < 0 ? -a[0].integer : a[0].integer);
-            }
-            return number(std::fabs(a[0].number));
-        case Native::exp: return number(std::exp(a[0].as_double()));
-        case Native::log:
-            if (a[0].as_double() <= 0) return fail(id, "log of a number that is not positive");
-            return number(std::log(a[0].as_double()));
-        case Native::log1p:
-            if (a[0].as_double() <= -1) return fail(id, "log1p of a number not above -1");
-            return number(std::log1p(a[0].as_double()));
-        case Native::sqrt:
-            if (a[0].as_double() < 0) return fail(id, "square root of a negative number");
-            return number(std::sqrt(a[0].as_double()));
-        case Native::pow: return number(std::pow(a[0].as_double(), a[1].as_double()));
-        case Native::min:
-        case Native::max: {
-            Value best = a[0];
-            for (std::size_t i = 1; i < a.size(); ++i) {
-                const std::partial_ordering c = compare_numbers(a[i], best);
-                const bool better = f == Native::max ? c > 0 : c < 0;
-                if (better) best = a[i];
-            }
-            // A mixed int/number result is a number, as the checker typed it.
-            bool all_int = std::all_of(a.begin(), a.end(), [](const Value& v) { return v.kind == Kind::integer; });
-            return all_int ? best : Value::of_number(best.as_double());
-        }
-        case Native::floor:
-        case Native::ceil: {
-            if (a[0].kind == Kind::integer) return a[0];   // already whole: through a double it could round
-            const double x = f == Native::floor ? std::floor(a[0].number) : std::ceil(a[0].number);
-            if (!(x >= -9223372036854775808.0 && x < 9223372036854775808.0)) return fail(id, "the value does not fit in an int");
-            return Value::of_int(static_cast<std::int64_t>(x));
-        }
-        case Native::round: {
-            const auto mode = num::rounding_from_name(n.text);
-            // Beyond ±400 places every double rounds as at ±400 (round_to), so the clamp loses nothing
-            // and an absurd count cannot wrap around in the conversion to int.
-            const auto digits = static_cast<int>(std::clamp<std::int64_t>(a[1].integer, -400, 400));
-            const double x = num::round_to(a[0].as_double(), digits, *mode);
-            return number(x);
-        }
-        case Native::code: return Value::of_int(p_.enums[a[0].ref].codes[a[0].member]);
-        case Native::label:
-            if (a[0].kind == Kind::behaviour) return Value::of_string(p_.behaviours[a[0].ref]);
-            return Value::of_string(p_.enums[a[0].ref].labels[a[0].member]);
-        case Native::name:
-            if (a[0].kind == Kind::behaviour) return Value::of_string(p_.behaviours[a[0].ref]);
-            return Value::of_string(p_.enums[a[0].ref].members[a[0].member]);
-        case Native::len:
-            if (a[0].kind == Kind::string) return Value::of_int(static_cast<std::int64_t>(a[0].text.size()));
-            return Value::of_int(static_cast<std::int64_t>(a[0].items->size()));
-        case Native::contains:
-            return Value::of_bool(std::any_of(a[0].items->begin(), a[0].items->end(), [&](const Value& x) { return equal(x, a[1]); }));
-        case Native::first: return a[0].items->empty() ? Value::none() : a[0].items->front();
-        case Native::is_nan: return Value::of_bool(std::isnan(a[0].as_double()));
-        case Native::pylist: {
-            std::string out = pylist(a[0]);
-            if (!string_fits(out.size(), id)) return Value::none();
-            return Value::of_string(std::move(out));
-        }
-        case Native::join: {
-            std::string out;
-            for (std::size_t i = 0; i < a[0].items->size(); ++i) {
-                if (i) out += a[1].text;
-                out += to_text((*a[0].items)[i]);
-                if (out.size() > max_string_bytes) break;   // refused below, before it grows further
-            }
-            if (!string_fits(out.size(), id)) return Value::none();
-            return Value::of_string(std::move(out));
-        }
-        case Native::gamma:
-        case Native::normal:
-        case Native::beta: {
-            Value v;
-            v.kind = Kind::continuous;
-            v.continuous.family = f == Native::gamma ? num::Family::gamma : f == Native::normal ? num::Family::normal : num::Family::beta;
-            for (std::size_t i = 0; i < a.size() && i < 4; ++i)
-                if (a[i].kind != Kind::none) v.continuous.p[i] = a[i].as_double();
-            return v;
-        }
-        case Native::discretise: {
-            num::BinSpec spec{a[1].as_double(), a[2].as_double(), a[3].as_double(), n.text != "density"};
-            const num::Continuous& c = a[0].continuous;
-            const std::array<double, 9> key{static_cast<double>(c.family), c.p[0], c.p[1], c.p[2], c.p[3],
-                                            spec.from, spec.to, spec.width, spec.by_mass ? 1.0 : 0.0};
-            Value v;
-            v.kind = Kind::dist;
-            if (auto it = bins_cache_.find(key); it != bins_cache_.end()) {
-                v.bins = it->second;
-                return v;
-            }
-            auto bins = num::discretise(c, spec);
-            if (!bins) return fail(id, bins.error().message);
-            for (double m : bins->mass)
-                if (!std::isfinite(m)) return fail(id, "the distribution has a mass that is not a finite number");
-            v.bins = std::make_shared<const num::Bins>(std::move(bins).value());
-            if (bins_cache_.size() >= bins_cache_limit) bins_cache_.clear();
-            bins_cache_.emplace(key, v.bins);
-            return v;
-        }
-        case Native::concat: {
-            std::string out;
-            for (const Value& part : a) {
-                out += to_text(part);
-                if (out.size() > max_string_bytes) break;   // refused below, before it grows further
-            }
-            if (!string_fits(out.size(), id)) return Value::none();
-            return Value::of_string(std::move(out));
-        }
-    }
-    return fail(id, "unknown built-in");
+    NativeCall call(*this, id, a, n.text);
+    return builtins::at(n.b).evaluate(call);
 }
 
 bool Evaluator::eval_args(const Node& n, std::vector<Value>& out) {

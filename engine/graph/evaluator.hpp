@@ -114,10 +114,10 @@ private:
     const char* outer_of_ = nullptr;
     std::uint64_t outer_limit_ = 0;
     std::uint64_t decision_spent_ = 0;   // by the budgets of this decision before the current one
-    // discretise is pure and costly (one CDF per bin edge) while its arguments repeat from one
-    // decision to the next: its results are kept, a bounded number of them.
+    // The discretised distributions kept by the built-in discretise (builtins::BinsCache).
     std::map<std::array<double, 9>, std::shared_ptr<const num::Bins>> bins_cache_;
-    static constexpr std::size_t bins_cache_limit = 4096;
+
+    class NativeCall;   // a built-in's view of this evaluator (builtins::Call)
 
     Value fail(NodeId id, std::string message);
     Value eval_node(NodeId id);

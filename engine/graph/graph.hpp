@@ -38,7 +38,7 @@ enum class Op : std::uint8_t {
     index,       // a = list, b = index
     list,        // args
     record,      // args in field order; b = record index
-    native,      // b = Native; args
+    native,      // b = the built-in's index in builtins::all() (engine/builtins/registry.hpp); args
     reduce,      // b = Reducer; a = source; args = {body, where or no_node}; slot = the element variable
     state,       // the world: slot = a param or an agent's variable
     host,        // b = HostFn; args; a = catalogue index for behaviour_id. Run by the interpreter
@@ -46,12 +46,6 @@ enum class Op : std::uint8_t {
 
 // What only the scenario interpreter can do: its mailboxes, the governor, the finished run.
 enum class HostFn : std::uint8_t { step, receive, send, note, decide, executed, recommended, timeline, behaviour_id };
-
-enum class Native : std::uint8_t {
-    abs, exp, log, log1p, sqrt, pow, min, max, floor, ceil, round, code, label, name, len, contains, first, is_nan,
-    pylist, join, gamma, normal, beta, discretise,
-    concat,   // string interpolation: the parts shown as text, joined
-};
 
 enum class Reducer : std::uint8_t { sum, max, min, argmax, argmin, count, any, all, map };
 

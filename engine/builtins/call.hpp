@@ -1,0 +1,48 @@
+// What a built-in's evaluation sees: its evaluated arguments and what of the evaluator it may use
+// (faults, string limits, how values are shown, the program's enums and behaviours, the cache of
+// discretised distributions). The evaluator implements it (graph/evaluator.cpp).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "engine/graph/graph.hpp"
+
+namespace ethos::builtins {
+
+// discretise is pure and costly (one CDF per bin edge) while its arguments repeat from one
+// decision to the next: its results are kept, a bounded number of them.
+using BinsKey = std::array<double, 9>;
+using BinsCache = std::map<BinsKey, std::shared_ptr<const num::Bins>>;
+inline constexpr std::size_t bins_cache_limit = 4096;
+// The longest string an evaluation may make (Evaluator::max_string_bytes).
+inline constexpr std::size_t max_string_bytes = std::size_t{1} << 20;
+
+class Call {
+public:
+    Call(std::span<const graph::Value> arguments, std::string_view kept) : args(arguments), text(kept) {}
+
+    std::span<const graph::Value> args;
+    std::string_view text;   // what the compiler kept of a keyword argument (a rounding mode, `density`)
+
+    // A fault of this call: the evaluation stops, and the message is shown with the call's place.
+    virtual graph::Value fail(std::string message) = 0;
+    // `x` as a number, or a fault when it is not finite.
+    virtual graph::Value number(double x) = 0;
+    // Whether a string of `bytes` may be made (else a fault).
+    virtual bool string_fits(std::size_t bytes) = 0;
+    virtual std::string to_text(const graph::Value& v) const = 0;
+    virtual std::string pylist(const graph::Value& list) const = 0;
+    virtual const graph::GovernorProgram& program() const = 0;
+    virtual BinsCache& bins_cache() = 0;
+
+protected:
+    ~Call() = default;
+};
+
+}  // namespace ethos::builtins

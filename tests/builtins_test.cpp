@@ -1,0 +1,146 @@
+// The table of built-in functions (engine/builtins/registry.hpp): every entry complete and its
+// name unique, the section of docs/language.md written from it, and the built-ins' results and
+// faults, evaluated alone and through a policy.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <string>
+
+#include "engine/builtins/call.hpp"
+#include "engine/builtins/registry.hpp"
+#include "engine/graph/evaluator.hpp"
+#include "golden.hpp"
+#include "support/loaded_governor.hpp"
+
+namespace ethos::test {
+namespace {
+
+using graph::Kind;
+using graph::Value;
+
+// A built-in evaluated on its own: its faults are kept rather than positioned.
+struct LoneCall final : builtins::Call {
+    explicit LoneCall(const std::vector<Value>& args, std::string_view text = {}) : Call(args, text) {}
+    std::string fault;
+    graph::GovernorProgram empty;
+    builtins::BinsCache cache;
+
+    Value fail(std::string message) override {
+        if (fault.empty()) fault = std::move(message);
+        return Value::none();
+    }
+    Value number(double x) override { return std::isfinite(x) ? Value::of_number(x) : fail("not finite"); }
+    bool string_fits(std::size_t bytes) override { return bytes <= builtins::max_string_bytes; }
+    std::string to_text(const Value& v) const override {
+        return v.kind == Kind::integer ? std::to_string(v.integer) : graph::python_repr(v.number);
+    }
+    std::string pylist(const Value&) const override { return "[]"; }
+    const graph::GovernorProgram& program() const override { return empty; }
+    builtins::BinsCache& bins_cache() override { return cache; }
+};
+
+// Evaluates built-in `name` on `args`; `fault` gets what it faulted with.
+Value evaluate(std::string_view name, const std::vector<Value>& args, std::string* fault = nullptr) {
+    const auto index = builtins::find(name);
+    REQUIRE(index);
+    LoneCall call(args);
+    Value v = builtins::at(*index).evaluate(call);
+    if (fault) *fault = call.fault;
+    else CHECK_MESSAGE(call.fault.empty(), call.fault);
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("builtins: every entry has a unique name, its parameters, an evaluation, a signature and a line of docs") {
+    std::set<std::string_view> names;
+    std::size_t uncallable = 0;
+    for (const builtins::Builtin& b : builtins::all()) {
+        INFO("built-in: ", std::string(b.name));
+        CHECK(!b.name.empty());
+        CHECK(names.insert(b.name).second);
+        CHECK(static_cast<bool>(b.evaluate));
+        CHECK(!b.doc.empty());
+        CHECK(b.doc.back() != '.');   // the docs add it
+        CHECK(!b.signature.empty());
+        if (!b.callable) {
+            ++uncallable;
+            CHECK(b.typing == builtins::Typing::interpolation);
+            CHECK_FALSE(builtins::find(b.name));
+            continue;
+        }
+        REQUIRE(builtins::find(b.name));
+        CHECK(&builtins::at(*builtins::find(b.name)) == &b);
+        CHECK(b.param_count() >= 1);
+        for (std::size_t i = b.param_count(); i < builtins::max_params; ++i) CHECK(b.params[i].name.empty());
+        // Each overload of the signature names the function and its parameters, in order.
+        std::string_view rest = b.signature;
+        while (!rest.empty()) {
+            const std::size_t cut = rest.find(" | ");
+            const std::string_view overload = rest.substr(0, cut);
+            CHECK(overload.starts_with(std::string(b.name) + "("));
+            std::size_t at = 0;
+            for (std::size_t i = 0; i < b.param_count(); ++i) {
+                at = overload.find(b.params[i].name, at);
+                CHECK_MESSAGE(at != std::string_view::npos, "the signature leaves out ", std::string(b.params[i].name));
+            }
+            rest = cut == std::string_view::npos ? std::string_view{} : rest.substr(cut + 3);
+        }
+        const bool numbers = b.typing == builtins::Typing::numbers_to_number || b.typing == builtins::Typing::numbers_to_int ||
+                             b.typing == builtins::Typing::numbers_to_bool || b.typing == builtins::Typing::numbers_keep_kind;
+        for (std::size_t i = 0; i < b.param_count(); ++i) {
+            // A generic rule names each argument in its diagnostics; a left-out argument needs a name.
+            if (numbers) CHECK(!b.params[i].what.empty());
+            if (b.params[i].fallback) CHECK(b.arity == builtins::Arity::named);
+        }
+        if (b.arity == builtins::Arity::named) {
+            CHECK(b.required <= b.param_count());
+            for (std::size_t i = b.required; i < b.param_count(); ++i) CHECK(b.params[i].fallback);
+        } else {
+            CHECK(b.required == 0);
+        }
+        if (b.arity == builtins::Arity::two_or_more) CHECK(b.param_count() == 1);
+    }
+    CHECK(uncallable == 1);
+    CHECK_FALSE(builtins::at(builtins::interpolation()).callable);
+    CHECK_FALSE(builtins::find("receive"));   // the scenario interpreter's, not a built-in of the table
+}
+
+// The section is rewritten, not compared, when ETHOS_UPDATE_BUILTINS_DOCS is set:
+// tools/update-builtins-docs runs this test so.
+TEST_CASE("docs: the built-ins section of docs/language.md is the one written from the table") {
+    const std::filesystem::path path = source_dir() / "docs" / "language.md";
+    std::string page = read_file(path);
+    const std::size_t begin = page.find(builtins::reference_begin);
+    const std::size_t end = page.find(builtins::reference_end, begin == std::string::npos ? 0 : begin);
+    REQUIRE_MESSAGE(begin != std::string::npos, "docs/language.md has no line ", std::string(builtins::reference_begin));
+    REQUIRE_MESSAGE(end != std::string::npos, "docs/language.md has no line ", std::string(builtins::reference_end));
+    const std::size_t length = end + builtins::reference_end.size() - begin;
+    const std::string expected = builtins::reference_section();
+    if (std::getenv("ETHOS_UPDATE_BUILTINS_DOCS")) {
+        page.replace(begin, length, expected);
+        std::ofstream(path, std::ios::binary) << page;
+        MESSAGE("rewrote the built-ins section of ", path.string());
+        return;
+    }
+    const std::string actual = page.substr(begin, length);
+    CHECK_MESSAGE(actual == expected, "docs/language.md's built-ins differ from the table; run tools/update-builtins-docs:\n",
+                  line_diff(expected, actual));
+}
+
+TEST_CASE("builtins: min and max keep the first of equals and are exact across ints and numbers") {
+    const Value big = Value::of_int(9007199254740993), two_53 = Value::of_number(9007199254740992.0);
+    CHECK(evaluate("max", {two_53, big}).kind == Kind::number);
+    CHECK(evaluate("max", {two_53, big}).number == 9007199254740992.0);
+    CHECK(evaluate("max", {Value::of_int(9007199254740992), big}).integer == 9007199254740993);
+    CHECK(evaluate("min", {Value::of_int(3), Value::of_int(-4), Value::of_int(7)}).integer == -4);
+    std::string fault;
+    evaluate("abs", {Value::of_int(std::numeric_limits<std::int64_t>::min())}, &fault);
+    CHECK(fault == "integer overflow: abs(-9223372036854775808) does not fit in an int");
+}
+
+}  // namespace ethos::test
