@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "engine/analysis/trait_use.hpp"
 #include "engine/builtins/call.hpp"
 #include "engine/builtins/registry.hpp"
 #include "engine/graph/evaluator.hpp"
@@ -141,6 +142,96 @@ TEST_CASE("builtins: min and max keep the first of equals and are exact across i
     std::string fault;
     evaluate("abs", {Value::of_int(std::numeric_limits<std::int64_t>::min())}, &fault);
     CHECK(fault == "integer overflow: abs(-9223372036854775808) does not fit in an int");
+}
+
+TEST_CASE("builtins: clamp holds a value within its bounds, exactly, and gives an int when every argument is one") {
+    const auto i = [](std::int64_t v) { return Value::of_int(v); };
+    const auto x = [](double v) { return Value::of_number(v); };
+    CHECK(evaluate("clamp", {i(7), i(0), i(5)}).kind == Kind::integer);
+    CHECK(evaluate("clamp", {i(7), i(0), i(5)}).integer == 5);
+    CHECK(evaluate("clamp", {i(-3), i(0), i(5)}).integer == 0);
+    CHECK(evaluate("clamp", {i(3), i(0), i(5)}).integer == 3);
+    CHECK(evaluate("clamp", {i(9), i(4), i(4)}).integer == 4);   // equal bounds hold everything at them
+    CHECK(evaluate("clamp", {x(2.5), x(-1.0), x(1.0)}).number == 1.0);
+    CHECK(evaluate("clamp", {x(-0.25), x(-1.0), x(1.0)}).number == -0.25);
+    // A number among the arguments makes the result a number, whichever argument is chosen.
+    const Value mixed = evaluate("clamp", {i(1), x(0.5), i(2)});
+    CHECK(mixed.kind == Kind::number);
+    CHECK(mixed.number == 1.0);
+    // Past 2^53 ints are compared as ints, and an int with a number exactly, as `<` compares.
+    CHECK(evaluate("clamp", {i(9007199254740992), i(9007199254740993), i(9007199254740995)}).integer == 9007199254740993);
+    CHECK(evaluate("clamp", {i(9007199254740996), i(9007199254740993), i(9007199254740995)}).integer == 9007199254740995);
+    const Value above = evaluate("clamp", {i(9007199254740993), i(0), x(9007199254740992.0)});
+    CHECK(above.kind == Kind::number);
+    CHECK(above.number == 9007199254740992.0);
+}
+
+TEST_CASE("builtins: clamp faults when its bounds are the wrong way round or an argument is nan") {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::string fault;
+    evaluate("clamp", {Value::of_int(1), Value::of_int(3), Value::of_int(1)}, &fault);
+    CHECK(fault == "`clamp` needs lo <= hi, but lo is 3 and hi is 1");
+    evaluate("clamp", {Value::of_number(1.0), Value::of_number(0.5), Value::of_number(0.25)}, &fault);
+    CHECK(fault == "`clamp` needs lo <= hi, but lo is 0.5 and hi is 0.25");
+    for (const std::vector<Value>& args : {std::vector<Value>{Value::of_number(nan), Value::of_int(0), Value::of_int(1)},
+                                           std::vector<Value>{Value::of_int(0), Value::of_number(nan), Value::of_int(1)},
+                                           std::vector<Value>{Value::of_int(0), Value::of_int(0), Value::of_number(nan)}}) {
+        evaluate("clamp", args, &fault);
+        CHECK(fault == "`clamp` of a value that is not a number (nan)");
+    }
+}
+
+TEST_CASE("builtins: the trait analysis takes clamp as rising in each of its arguments") {
+    graph::Graph g;
+    const auto add = [&](graph::Op op, graph::NodeId a = graph::no_node, std::vector<graph::NodeId> args = {}, Value v = {}) {
+        graph::Node n;
+        n.op = op;
+        n.a = op == graph::Op::trait ? 0 : a;
+        if (op == graph::Op::native) n.b = *builtins::find("clamp");
+        n.args = std::move(args);
+        n.constant = std::move(v);
+        return g.add(std::move(n));
+    };
+    const graph::NodeId trait = add(graph::Op::trait), zero = add(graph::Op::constant, graph::no_node, {}, Value::of_number(0)),
+                        one = add(graph::Op::constant, graph::no_node, {}, Value::of_number(1));
+    const analysis::TraitUse rising = analysis::trait_use(g, add(graph::Op::native, graph::no_node, {trait, zero, one}));
+    CHECK(rising.traits == 1);
+    CHECK(rising.monotone);
+    CHECK(analysis::trait_use(g, add(graph::Op::native, graph::no_node, {zero, trait, one})).monotone);
+    // Rising in one argument and falling in another: no direction.
+    const graph::NodeId falling = add(graph::Op::neg, trait);
+    CHECK_FALSE(analysis::trait_use(g, add(graph::Op::native, graph::no_node, {falling, trait, one})).monotone);
+}
+
+TEST_CASE("builtins: clamp through a policy, its results traced and its fault the candidate's, at the call") {
+    using nlohmann::json;
+    const Run run = run_ethos(source_dir() / "tests" / "decide", "decide ../governor/clamp.policy --input clamp.json --format json");
+    REQUIRE(run.exit_code == 0);
+    const json c = json::parse(run.output)["candidates"][0];
+    CHECK(c["held"] == 5);
+    CHECK(c["held_number"] == 1.0);
+    CHECK(c["mixed"] == 2.0);
+    CHECK(c["exact"] == 9007199254740993);
+
+    const auto loaded = load_governor(source_dir() / "tests" / "governor" / "clamp.policy");
+    REQUIRE(loaded->problems == "");
+    const auto decide = [&](std::int64_t lo, std::int64_t hi) {
+        return loaded->decide({{"character", "middling"},
+                               {"candidates", {"act", "wait"}},
+                               {"blackboard", {{"n", 2}, {"lo", lo}, {"hi", hi}, {"x", 0.5}}}});
+    };
+    const governor::Decision fine = decide(-5, 5);
+    REQUIRE_FALSE(fine.candidates[0].fault);
+    CHECK(fine.candidates[0].utilities[0] == 0.5);   // clamp(2, -5, 5) = 2 > 0
+    CHECK(decide(-5, -1).candidates[0].utilities[0] == -0.5);   // clamp(2, -5, -1) = -1
+    const governor::Decision wrong = decide(3, 1);
+    REQUIRE(wrong.candidates.size() == 2);
+    REQUIRE(wrong.candidates[1].fault);
+    std::string text = wrong.candidates[1].fault->text();
+    const std::string dir = (source_dir() / "tests" / "governor").string() + "/";
+    if (const auto at = text.find(dir); at != std::string::npos) text.erase(at, dir.size());
+    CHECK(text == "the utility of `autonomy`: `clamp` needs lo <= hi, but lo is 3 and hi is 1 (at clamp.policy:8:17)");
+    CHECK(wrong.executed == 1);   // the rules alone: act breaks rule 1, so wait
 }
 
 }  // namespace ethos::test

@@ -62,6 +62,19 @@ Value extreme(Call& c) {
     return all_int(c) ? best : Value::of_number(best.as_double());
 }
 
+// x held within [lo, hi], compared exactly as `<` compares; bounds the wrong way round, or a NaN
+// (which no bound orders), are a fault rather than a silent pick of one bound.
+Value clamp_of(Call& c) {
+    const Value &x = c.args[0], &lo = c.args[1], &hi = c.args[2];
+    const std::partial_ordering bounds = graph::compare_numbers(lo, hi);
+    if (bounds == std::partial_ordering::unordered || graph::compare_numbers(x, lo) == std::partial_ordering::unordered)
+        return c.fail("`clamp` of a value that is not a number (nan)");
+    if (bounds > 0)
+        return c.fail(fmt::format("`clamp` needs lo <= hi, but lo is {} and hi is {}", c.to_text(lo), c.to_text(hi)));
+    const Value& held = graph::compare_numbers(x, lo) < 0 ? lo : graph::compare_numbers(x, hi) > 0 ? hi : x;
+    return all_int(c) ? held : Value::of_number(held.as_double());
+}
+
 template <bool down>
 Value whole(Call& c) {
     const Value& x = c.args[0];
@@ -243,6 +256,11 @@ constexpr Builtin table[] = {
      .doc = "the distribution's bins from `from` to `to`, each `width` wide, with constant bounds (below)"},
     {.name = "concat", .typing = Typing::interpolation, .evaluate = interpolate, .signature = "\"…{x}…\"",
      .doc = "string interpolation: the parts shown as text, joined", .callable = false},
+    {.name = "clamp",
+     .params = {{"x", "the value to clamp"}, {"lo", "the lower bound of `clamp`"}, {"hi", "the upper bound of `clamp`"}},
+     .typing = Typing::numbers_keep_kind, .evaluate = clamp_of, .monotone = Monotone::in_every,
+     .signature = "clamp(x: int, lo: int, hi: int) -> int | clamp(x: number, lo: number, hi: number) -> number",
+     .doc = "lo when x is below it, hi when x is above it, else x, compared exactly; a fault when lo > hi or an argument is nan"},
 };
 
 }  // namespace
