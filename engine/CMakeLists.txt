@@ -22,6 +22,8 @@ configure_file(checker/stdlib_embedded.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/stdli
 
 add_library(ethos_engine OBJECT
   "${CMAKE_CURRENT_BINARY_DIR}/stdlib_embedded.cpp"
+  knowledge/cell.cpp
+  knowledge/feature_kinds.cpp
   knowledge/fit.cpp
   knowledge/case_base.cpp
   knowledge/retrieval.cpp

@@ -10,6 +10,7 @@ add_executable(ethos_tests
   governor_test.cpp
   branches_test.cpp
   knowledge_test.cpp
+  feature_kinds_test.cpp
   numerics_test.cpp
   render_test.cpp
   scenario_test.cpp

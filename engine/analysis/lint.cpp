@@ -99,7 +99,7 @@ void coverage_holes(const LintInput& in, double limit, std::vector<Finding>& out
 std::string feature_key(const kb::CaseBase& base, const kb::Case& c) {
     std::string key;
     for (std::size_t f = 0; f < base.schema.features.size(); ++f) {
-        if (base.schema.features[f].kind == kb::Kind::ignored) continue;
+        if (kb::entry(base.schema.features[f].kind).metric == kb::Metric::none) continue;
         const kb::Value& v = c.features[f];
         key += static_cast<char>(v.tag);
         if (v.tag == kb::Value::Tag::number) {

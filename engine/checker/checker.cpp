@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "engine/checker/checker_impl.hpp"
+#include "engine/knowledge/feature_kinds.hpp"
 #include "grammar/formatter.hpp"
 
 namespace ethos::check {
@@ -612,6 +613,49 @@ void Checker::check_character(Symbol& s) {
             diags_.error("E0349", s.range, fmt::format("character `{}` gives no value for trait `{}`", s.name, f.name.text));
 }
 
+namespace {
+// Whether a feature's query of type kind `k` is one its kind's entry accepts.
+bool accepts(const kb::QueryTypes& t, TypeKind k) {
+    switch (k) {
+    case TypeKind::number: return t.any || t.number;
+    case TypeKind::integer: return t.any || t.integer;
+    case TypeKind::boolean: return t.any || t.boolean;
+    case TypeKind::string: return t.any || t.string;
+    case TypeKind::enumeration: return t.any || t.enumeration;
+    case TypeKind::behaviour: return t.any || t.behaviour;
+    default: return t.any;
+    }
+}
+}  // namespace
+
+// A numeric feature's transform: a known one, with its named parameters, pinned all or none.
+void Checker::check_transform(const ast::Feature& f, std::uint32_t module) {
+    const std::string& t = f.transform->text;
+    const std::optional<kb::Transform> transform = kb::transform_named(t);
+    if (!transform) {
+        const std::string hint = did_you_mean(t, kb::transform_names());
+        diags_.error("E0354", f.transform->range, fmt::format("unknown transform `{}`", t),
+                     hint.empty() ? "the transforms are " + kb::listed(kb::transform_names()) : hint);
+        return;
+    }
+    const kb::TransformEntry& entry = kb::entry(*transform);
+    const std::vector<std::string> params(entry.params.begin(), entry.params.begin() + static_cast<std::ptrdiff_t>(entry.param_count));
+    std::set<std::string> given;
+    for (const ast::Arg& a : f.transform_args) {
+        if (!a.label || std::find(params.begin(), params.end(), a.label->text) == params.end()) {
+            diags_.error("E0355", a.value->range,
+                         params.empty() ? fmt::format("`{}` takes no parameters", t)
+                                        : fmt::format("`{}` takes named parameters: {}", t, fmt::join(params, ", ")));
+            continue;
+        }
+        given.insert(a.label->text);
+        if (!constant_number(*a.value, module))
+            diags_.error("E0356", a.value->range, fmt::format("`{}` must be a constant number", a.label->text));
+    }
+    if (!given.empty() && given.size() != params.size())
+        diags_.error("E0357", f.transform->range, fmt::format("a pinned `{}` needs all of: {}", t, fmt::join(params, ", ")));
+}
+
 void Checker::check_knowledge(Symbol& s) {
     const ast::Decl& d = *s.decl;
     const std::string what = fmt::format("knowledge base `{}`", s.name);
@@ -646,53 +690,23 @@ void Checker::check_knowledge(Symbol& s) {
             auto& diag = diags_.error("E0302", f.name.range, fmt::format("feature `{}` is declared twice", f.name.text));
             diag.notes.push_back({it->second, "first declared here"});
         }
-        const std::string& kind = f.kind.text;
-        if (kind != "categorical" && kind != "numeric" && kind != "ignored") {
-            diags_.error("E0352", f.kind.range, fmt::format("unknown feature kind `{}`", kind),
-                         did_you_mean(kind, {"categorical", "numeric", "ignored"}).empty()
-                             ? "the kinds are categorical, numeric and ignored"
-                             : did_you_mean(kind, {"categorical", "numeric", "ignored"}));
+        const std::optional<kb::Kind> kind = kb::kind_named(f.kind.text);
+        if (!kind) {
+            const std::string hint = did_you_mean(f.kind.text, kb::kind_names());
+            diags_.error("E0352", f.kind.range, fmt::format("unknown feature kind `{}`", f.kind.text),
+                         hint.empty() ? "the kinds are " + kb::listed(kb::kind_names()) : hint);
             continue;
         }
-        if (f.transform && kind != "numeric")
-            diags_.error("E0353", f.transform->range, fmt::format("only numeric features have a transform; `{}` is {}", f.name.text, kind));
-        if (f.transform && kind == "numeric") {
-            const std::string& t = f.transform->text;
-            const std::vector<std::string> transforms{"raw", "minmax", "yeo_johnson"};
-            if (std::find(transforms.begin(), transforms.end(), t) == transforms.end()) {
-                diags_.error("E0354", f.transform->range, fmt::format("unknown transform `{}`", t),
-                             did_you_mean(t, transforms).empty() ? "the transforms are raw, minmax and yeo_johnson" : did_you_mean(t, transforms));
-            } else {
-                const std::vector<std::string> params = t == "yeo_johnson" ? std::vector<std::string>{"lambda", "mean", "scale"}
-                                                        : t == "minmax"    ? std::vector<std::string>{"min", "max"}
-                                                                           : std::vector<std::string>{};
-                std::set<std::string> given;
-                for (const ast::Arg& a : f.transform_args) {
-                    if (!a.label || std::find(params.begin(), params.end(), a.label->text) == params.end()) {
-                        diags_.error("E0355", a.value->range,
-                                     params.empty() ? fmt::format("`{}` takes no parameters", t)
-                                                    : fmt::format("`{}` takes named parameters: {}", t, fmt::join(params, ", ")));
-                        continue;
-                    }
-                    given.insert(a.label->text);
-                    if (!constant_number(*a.value, s.module))
-                        diags_.error("E0356", a.value->range, fmt::format("`{}` must be a constant number", a.label->text));
-                }
-                if (!given.empty() && given.size() != params.size())
-                    diags_.error("E0357", f.transform->range,
-                                 fmt::format("a pinned `{}` needs all of: {}", t, fmt::join(params, ", ")));
-            }
-        }
+        const kb::KindEntry& entry = kb::entry(*kind);
+        if (f.transform && !entry.transforms)
+            diags_.error("E0353", f.transform->range, fmt::format("only {} features have a transform; `{}` is {}",
+                                                                  kb::kinds_with_transforms(), f.name.text, entry.name));
+        if (f.transform && entry.transforms) check_transform(f, s.module);
         Context cx = governor_context(s.module);
         const TypeId q = types_.strip_optional(expr(*f.query, cx));
-        const TypeKind qk = types_.kind(q);
-        if (kind == "numeric" && qk != TypeKind::error && !types_.is_numeric(q))
-            diags_.error("E0358", f.query->range, fmt::format("a numeric feature's query must be a number, not {}", type_name(q)));
-        if (kind == "categorical" && qk != TypeKind::error &&
-            !(qk == TypeKind::enumeration || qk == TypeKind::behaviour || qk == TypeKind::string || qk == TypeKind::boolean ||
-              qk == TypeKind::integer))
-            diags_.error("E0359", f.query->range,
-                         fmt::format("a categorical feature's query must be an enum, behaviour, string, bool or int, not {}", type_name(q)));
+        if (types_.kind(q) != TypeKind::error && !accepts(entry.query, types_.kind(q)))
+            diags_.error(std::string(entry.query_code), f.query->range,
+                         fmt::format("a {} feature's query must be {}, not {}", entry.name, entry.query_wants, type_name(q)));
     }
     if (const ast::Property* part = property(d.properties, "partition"))
         if (part->value->kind == ast::ExprKind::string && part->value->parts.size() == 1) {

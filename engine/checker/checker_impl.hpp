@@ -124,6 +124,7 @@ private:
     void check_traits(Symbol& s);
     void check_character(Symbol& s);
     void check_knowledge(Symbol& s);
+    void check_transform(const ast::Feature& f, std::uint32_t module);
     void check_explanations(Symbol& s);
     void check_governor(Symbol& s);
     void report_unused();

@@ -863,17 +863,11 @@ private:
         for (const ast::Feature& f : d.features) {
             kb::Feature feature;
             feature.name = f.name.text;
-            feature.kind = f.kind.text == "categorical" ? kb::Kind::categorical
-                           : f.kind.text == "numeric"   ? kb::Kind::numeric
-                                                        : kb::Kind::ignored;
+            feature.kind = kb::kind_named(f.kind.text).value_or(kb::Kind::ignored);   // the checker refuses other names
             if (f.transform) {
-                feature.transform = f.transform->text == "minmax"        ? kb::Transform::minmax
-                                    : f.transform->text == "yeo_johnson" ? kb::Transform::yeo_johnson
-                                                                         : kb::Transform::raw;
+                feature.transform = kb::transform_named(f.transform->text).value_or(kb::Transform::raw);
                 if (!f.transform_args.empty()) {
-                    const std::vector<std::string> names = feature.transform == kb::Transform::yeo_johnson
-                                                               ? std::vector<std::string>{"lambda", "mean", "scale"}
-                                                               : std::vector<std::string>{"min", "max"};
+                    const auto& names = kb::entry(feature.transform).params;
                     std::array<double, 3> pinned{0, 0, 0};
                     for (const ast::Arg& a : f.transform_args)
                         for (std::size_t i = 0; i < names.size(); ++i)

@@ -19,6 +19,7 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "engine/knowledge/cell.hpp"
 #include "engine/knowledge/fit.hpp"
 #include "grammar/digest.hpp"
 #include "grammar/read_file.hpp"
@@ -34,24 +35,6 @@ constexpr std::size_t max_file_bytes = 64u << 20;
 // ---------------------------------------------------------------------------------------------
 // Cells and rows, as read from the file
 // ---------------------------------------------------------------------------------------------
-
-// One cell before it is checked against its column. JSON cells carry their JSON type; a CSV
-// cell is `raw` text (or null when empty), interpreted by its column.
-// Where a cell is in its file; column 0 when only the line is known.
-struct Pos {
-    std::uint32_t line = 0;
-    std::uint32_t column = 0;   // 1-based, in bytes
-};
-
-struct Cell {
-    enum class Tag { absent, null, integer, unsigned_integer, number, text, raw, boolean, array, object };
-    Tag tag = Tag::absent;
-    std::int64_t integer = 0;
-    std::uint64_t unsigned_integer = 0;
-    double number = 0.0;   // number; boolean as 0/1
-    std::string text;      // text and raw; the literal of a JSON number
-    Pos pos;               // of the value (CSV: the field; JSON: the value after its key)
-};
 
 struct Row {
     std::uint32_t line = 0;
@@ -71,43 +54,6 @@ struct Columns {
     }
 };
 
-std::string quote_text(std::string_view text) {
-    std::string out = "\"";
-    for (const char c : text) {
-        if (c == '"' || c == '\\') out += '\\';
-        if (c == '\n') {
-            out += "\\n";
-            continue;
-        }
-        out += c;
-    }
-    return out + "\"";
-}
-
-// How a cell is named in a message.
-std::string spelled(const Cell& c) {
-    switch (c.tag) {
-    case Cell::Tag::absent:
-    case Cell::Tag::null:
-        return "null";
-    case Cell::Tag::integer:
-    case Cell::Tag::unsigned_integer:
-    case Cell::Tag::number:
-        return c.text;
-    case Cell::Tag::text:
-        return quote_text(c.text);
-    case Cell::Tag::raw:
-        return c.text.empty() ? "an empty cell" : quote_text(c.text);
-    case Cell::Tag::boolean:
-        return c.number != 0 ? "true" : "false";
-    case Cell::Tag::array:
-        return "an array";
-    case Cell::Tag::object:
-        return "an object";
-    }
-    return "?";
-}
-
 std::string at(const std::string& path, std::uint32_t line) { return fmt::format("{}:{}", path, line); }
 std::string at(const std::string& path, Pos pos) {
     return pos.column == 0 ? at(path, pos.line) : fmt::format("{}:{}:{}", path, pos.line, pos.column);
@@ -115,70 +61,6 @@ std::string at(const std::string& path, Pos pos) {
 
 Error field_error(const std::string& path, Pos pos, const std::string& field, const std::string& what) {
     return Error{fmt::format("{}: field '{}': {}", at(path, pos), field, what)};
-}
-
-// ---------------------------------------------------------------------------------------------
-// Text to numbers
-// ---------------------------------------------------------------------------------------------
-
-enum class Parsed { ok, not_a_number, not_finite };
-
-// The whole of `s` as a decimal number (std::from_chars: no leading '+' or spaces).
-Parsed parse_double(std::string_view s, double& out) {
-    if (s.empty()) return Parsed::not_a_number;
-    const char* first = s.data();
-    const char* last = s.data() + s.size();
-    double value = 0.0;
-    const auto [ptr, ec] = std::from_chars(first, last, value);
-    if (ptr != last) return Parsed::not_a_number;
-    if (ec == std::errc::result_out_of_range) {
-        // Overflow or underflow: long double has the range to tell them apart.
-        long double wide = 0.0L;
-        const auto [p2, ec2] = std::from_chars(first, last, wide);
-        if (ec2 != std::errc{} || p2 != last) return Parsed::not_finite;
-        value = static_cast<double>(wide);
-    } else if (ec != std::errc{}) {
-        return Parsed::not_a_number;
-    }
-    if (!std::isfinite(value)) return Parsed::not_finite;
-    out = value;
-    return Parsed::ok;
-}
-
-// A cell as a number, for numeric columns: empty when it is null; an Error when it is not a
-// finite number.
-Result<std::optional<double>> cell_number(const Cell& c, const std::string& path, Pos line, const std::string& field) {
-    switch (c.tag) {
-    case Cell::Tag::absent:
-    case Cell::Tag::null:
-        return std::optional<double>{};
-    case Cell::Tag::integer:
-        return std::optional<double>{static_cast<double>(c.integer)};
-    case Cell::Tag::unsigned_integer:
-        return std::optional<double>{static_cast<double>(c.unsigned_integer)};
-    case Cell::Tag::number:
-        if (!std::isfinite(c.number)) return field_error(path, line, field, "the value is not finite: " + c.text);
-        return std::optional<double>{c.number};
-    case Cell::Tag::raw: {
-        if (c.text.empty()) return std::optional<double>{};
-        double x = 0.0;
-        switch (parse_double(c.text, x)) {
-        case Parsed::ok:
-            return std::optional<double>{x};
-        case Parsed::not_finite:
-            return field_error(path, line, field, "the value is not finite: " + c.text);
-        case Parsed::not_a_number:
-            break;
-        }
-        return field_error(path, line, field, "expected a number, not " + spelled(c));
-    }
-    case Cell::Tag::text:
-    case Cell::Tag::boolean:
-    case Cell::Tag::array:
-    case Cell::Tag::object:
-        break;
-    }
-    return field_error(path, line, field, "expected a number, not " + spelled(c));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -278,17 +160,15 @@ Result<Columns> columns_of(const Schema& schema, const std::string& path) {
     if (schema.k == 0) return Error{fmt::format("{}: the schema's k must be at least 1", path)};
     for (const Feature& f : schema.features) {
         if (!f.pinned) continue;
-        if (f.kind != Kind::numeric || f.transform == Transform::raw) {
-            return Error{fmt::format("{}: feature '{}': only minmax and yeo_johnson transforms can be pinned", path,
-                                     f.name)};
+        const TransformEntry& t = entry(f.transform);
+        if (!entry(f.kind).transforms || t.param_count == 0) {
+            return Error{fmt::format("{}: feature '{}': only {} transforms can be pinned", path, f.name, pinnable_transforms())};
         }
         const auto& p = *f.pinned;
-        const bool finite =
-            std::isfinite(p[0]) && std::isfinite(p[1]) && (f.transform == Transform::minmax || std::isfinite(p[2]));
-        if (!finite) return Error{fmt::format("{}: feature '{}': a pinned parameter is not finite", path, f.name)};
-        if (f.transform == Transform::yeo_johnson && p[2] == 0.0) {
-            return Error{fmt::format("{}: feature '{}': a pinned scale of 0", path, f.name)};
-        }
+        if (!std::all_of(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(t.param_count), [](double x) { return std::isfinite(x); }))
+            return Error{fmt::format("{}: feature '{}': a pinned parameter is not finite", path, f.name)};
+        if (const std::string_view problem = t.check_pinned(p); !problem.empty())
+            return Error{fmt::format("{}: feature '{}': {}", path, f.name, problem)};
     }
     return columns;
 }
@@ -341,10 +221,10 @@ public:
 
     Result<CaseBase> finish(std::uint32_t empty_line) {
         if (cases_.empty()) return Error{fmt::format("{}: the case base has no cases", at(path_, empty_line))};
-        // A CSV categorical column is numbers when every non-empty cell is one; text columns keep
-        // null as the category `None` (as pandas and sklearn's OrdinalEncoder do, last in order).
+        // A CSV column coded by categories is numbers when every non-empty cell is one; text columns
+        // keep null as the category `None` (as pandas and sklearn's OrdinalEncoder do, last in order).
         for (std::size_t f = 0; f < nf_; ++f) {
-            if (schema_.features[f].kind != Kind::categorical) continue;
+            if (entry(schema_.features[f].kind).coding != Coding::categories) continue;
             if (csv_ && !text_column_[f]) {
                 for (Case& k : cases_) {
                     Value& v = k.features[f];
@@ -367,9 +247,10 @@ public:
         base.encoders.resize(nf_);
         base.categories.resize(nf_);
         for (std::size_t f = 0; f < nf_; ++f) {
-            if (schema_.features[f].kind == Kind::categorical) {
+            const Coding coding = entry(schema_.features[f].kind).coding;
+            if (coding == Coding::categories) {
                 base.categories[f] = categories(base, f);
-            } else if (schema_.features[f].kind == Kind::numeric) {
+            } else if (coding == Coding::transform) {
                 auto e = fit(base, f);
                 if (!e) return e.error();
                 base.encoders[f] = e.value();
@@ -387,50 +268,10 @@ private:
         const Feature& feature = schema_.features[f];
         const bool nested = c.tag == Cell::Tag::array || c.tag == Cell::Tag::object;
         if (nested) return error(line, feature.name, "expected a number, a string or null, not " + spelled(c));
-        switch (feature.kind) {
-        case Kind::numeric: {
-            auto x = cell_number(c, path_, line, feature.name);
-            if (!x) return x.error();
-            if (x.value().has_value()) v = Value::of(*x.value());
-            return std::nullopt;
-        }
-        case Kind::categorical: {
-            if (c.tag == Cell::Tag::absent || c.tag == Cell::Tag::null) return std::nullopt;
-            if (c.tag == Cell::Tag::boolean) {
-                return error(line, feature.name, "expected a number, a string or null, not " + spelled(c));
-            }
-            if (c.tag == Cell::Tag::text) {
-                text_column_[f] = true;
-                v = Value::of(std::move(c.text));
-                return std::nullopt;
-            }
-            if (c.tag == Cell::Tag::raw) {
-                double x = 0.0;
-                if (parse_double(c.text, x) != Parsed::ok) text_column_[f] = true;
-                v = Value::of(std::move(c.text));   // numbers are converted in finish()
-                return std::nullopt;
-            }
-            auto x = cell_number(c, path_, line, feature.name);
-            if (!x) return x.error();
-            v = Value::of(*x.value());
-            return std::nullopt;
-        }
-        case Kind::ignored: {
-            double x = 0.0;
-            if (c.tag == Cell::Tag::text) {
-                v = Value::of(std::move(c.text));
-            } else if (c.tag == Cell::Tag::raw) {
-                v = parse_double(c.text, x) == Parsed::ok ? Value::of(x) : Value::of(std::move(c.text));
-            } else if (c.tag == Cell::Tag::boolean) {
-                v = Value::of(c.number);
-            } else if (c.tag != Cell::Tag::null && c.tag != Cell::Tag::absent) {
-                auto n = cell_number(c, path_, line, feature.name);
-                if (!n) return n.error();
-                v = Value::of(*n.value());
-            }
-            return std::nullopt;
-        }
-        }
+        auto read = entry(feature.kind).read(c);
+        if (!read) return error(line, feature.name, read.error().message);
+        v = std::move(read.value().value);
+        if (read.value().text) text_column_[f] = true;
         return std::nullopt;
     }
 
@@ -506,51 +347,23 @@ private:
 
     Result<Encoder> fit(const CaseBase& base, std::size_t f) const {
         const Feature& feature = schema_.features[f];
-        Encoder enc;
-        enc.transform = feature.transform;
-        if (feature.transform == Transform::raw) return enc;
-        if (feature.pinned) {
-            const auto& p = *feature.pinned;
-            if (feature.transform == Transform::minmax) {
-                enc.min = p[0];
-                enc.max = p[1];
-            } else {
-                enc.lambda = p[0];
-                enc.mean = p[1];
-                enc.scale = p[2];
-            }
-            return enc;
-        }
-        std::vector<double> present;
-        for (const Case& k : base.cases) {
-            if (k.features[f].tag == Value::Tag::number) present.push_back(k.features[f].number);
-        }
-        const char* transform = feature.transform == Transform::minmax ? "minmax" : "yeo_johnson";
-        if (present.empty()) {
-            return Error{fmt::format("{}: field '{}': every value is missing, so the {} transform cannot be fitted",
-                                     path_, feature.name, transform)};
-        }
-        if (feature.transform == Transform::minmax) {
-            enc.min = *std::min_element(present.begin(), present.end());
-            enc.max = *std::max_element(present.begin(), present.end());
-            return enc;
-        }
-        const auto lambda = detail::fit_yeo_johnson_lambda(present);
-        if (!lambda) {
-            return Error{fmt::format("{}: field '{}': the yeo_johnson fit found no bracket for lambda", path_,
-                                     feature.name)};
-        }
-        std::vector<double> column(base.cases.size());
+        const TransformEntry& t = entry(feature.transform);
+        if (t.param_count == 0) return t.pin({});
+        if (feature.pinned) return t.pin(*feature.pinned);
+        std::vector<double> present, column(base.cases.size(), std::numeric_limits<double>::quiet_NaN());
         for (std::size_t i = 0; i < base.cases.size(); ++i) {
             const Value& v = base.cases[i].features[f];
-            column[i] = v.tag == Value::Tag::number ? detail::yeo_johnson(v.number, *lambda)
-                                                    : std::numeric_limits<double>::quiet_NaN();
+            if (v.tag != Value::Tag::number) continue;
+            present.push_back(v.number);
+            column[i] = v.number;
         }
-        const auto s = detail::fit_standardisation(column, present.size());
-        enc.lambda = *lambda;
-        enc.mean = s.mean;
-        enc.scale = s.scale;
-        return enc;
+        if (present.empty()) {
+            return Error{fmt::format("{}: field '{}': every value is missing, so the {} transform cannot be fitted",
+                                     path_, feature.name, t.name)};
+        }
+        auto fitted = t.fit(present, column);
+        if (!fitted) return Error{fmt::format("{}: field '{}': {}", path_, feature.name, fitted.error().message)};
+        return fitted;
     }
 
     const Schema& schema_;

@@ -23,26 +23,19 @@ struct Case {
     std::uint32_t line = 0;        // where it is in the file, for messages
 };
 
-// A fitted encoder of one numeric feature.
-struct Encoder {
-    Transform transform = Transform::raw;
-    double lambda = 1.0, mean = 0.0, scale = 1.0;   // yeo_johnson (standardised)
-    double min = 0.0, max = 1.0;                    // minmax
-    double encode(double x) const;
-};
-
 struct CaseBase {
     Schema schema;
     std::string path;
     std::vector<Case> cases;           // file order
-    std::vector<Encoder> encoders;     // aligned with Schema::features (raw for non-numeric)
-    // Categorical features: the sorted distinct values of each, so a value's code is its index.
+    std::vector<Encoder> encoders;     // aligned with Schema::features (raw but for Coding::transform)
+    // Features coded by categories: the sorted distinct values of each, so a value's code is its index.
     std::vector<std::vector<Value>> categories;
     std::string digest;                // SHA-256 of the file's bytes, as read (Policy::digest)
 };
 
 // Text cells of categorical features keep JSON null as its own category `None` (as the
 // reference's pandas does); null or an empty CSV cell in a numeric feature is missing.
+// How each kind reads its cells is its entry's `read` (feature_kinds.hpp).
 //
 // Details: the format follows the extension (.json or .csv, any case). Categories are ordered
 // numbers ascending, then text in byte order, then `None` last (sklearn's OrdinalEncoder puts

@@ -1,4 +1,4 @@
-// The numerics of fitting the encoders (SPEC §7.3, Appendix A), and Encoder::encode. Every
+// The numerics of fitting the encoders (SPEC §7.3, Appendix A). Every
 // operation is in doubles in the order the reference's numpy / scipy / sklearn perform it, with
 // the C library's pow / log / log1p, so that λ, mean and scale come out bit for bit.
 #include "engine/knowledge/fit.hpp"
@@ -312,24 +312,5 @@ std::optional<double> pandas_imprecise_double(std::string_view s) {
 }
 
 }  // namespace detail
-
-double Encoder::encode(double x) const {
-    switch (transform) {
-    case Transform::raw:
-        return x;
-    case Transform::minmax: {
-        // sklearn's MinMaxScaler to [0, 1]: scale = 1/range (a range below 10·eps counts as 1),
-        // offset = 0 − min·scale, code = x·scale + offset.
-        double range = max - min;
-        if (range < 10 * detail::epsilon) range = 1.0;
-        const double scale_ = 1.0 / range;
-        const double offset = 0.0 - min * scale_;
-        return x * scale_ + offset;
-    }
-    case Transform::yeo_johnson:
-        return (detail::yeo_johnson(x, lambda) - mean) / scale;
-    }
-    return x;
-}
 
 }  // namespace ethos::kb

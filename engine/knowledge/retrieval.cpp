@@ -86,6 +86,7 @@ struct Retriever::Impl {
     const CaseBase* base = nullptr;
     Method method = Method::brute_force;
     std::size_t nf = 0, n = 0;
+    std::vector<Metric> metric;   // of each feature, from its kind's entry (read in the hot loop)
     std::vector<double> enc;   // [feature * n + case]: encoded value or code; NaN when missing
     std::vector<std::unordered_map<std::string, std::size_t>> text_codes;
     std::vector<std::map<double, std::size_t>> number_codes;
@@ -95,6 +96,7 @@ struct Retriever::Impl {
     Impl(const CaseBase& b, Method m) : base(&b), method(m), nf(b.schema.features.size()), n(b.cases.size()) {
         text_codes.resize(nf);
         number_codes.resize(nf);
+        for (const Feature& feature : b.schema.features) metric.push_back(entry(feature.kind).metric);
         for (std::size_t f = 0; f < nf; ++f) {
             if (f >= b.categories.size()) break;
             const auto& cats = b.categories[f];
@@ -108,19 +110,22 @@ struct Retriever::Impl {
         }
         enc.assign(nf * n, missing_code);
         for (std::size_t f = 0; f < nf; ++f) {
-            const Feature& feature = b.schema.features[f];
+            const KindEntry& kind = entry(b.schema.features[f].kind);
             for (std::size_t i = 0; i < n; ++i) {
                 const Value& v = b.cases[i].features[f];
                 if (v.tag == Value::Tag::missing) continue;
                 double& e = enc[f * n + i];
-                switch (feature.kind) {
-                case Kind::categorical:
+                switch (kind.coding) {
+                case Coding::categories:
                     e = code_of(f, v);
                     break;
-                case Kind::numeric:
+                case Coding::transform:
                     e = v.tag == Value::Tag::number ? b.encoders[f].encode(v.number) : missing_code;
                     break;
-                case Kind::ignored:
+                case Coding::own:
+                    e = kind.code(v).value_or(missing_code);
+                    break;
+                case Coding::none:
                     e = 0.0;
                     break;
                 }
@@ -155,19 +160,27 @@ struct Retriever::Impl {
         for (std::size_t f = 0; f < nf && f < query.size(); ++f) {
             const Value& v = query[f];
             if (v.tag == Value::Tag::missing) continue;
-            switch (base->schema.features[f].kind) {
-            case Kind::categorical:
+            const KindEntry& kind = entry(base->schema.features[f].kind);
+            switch (kind.coding) {
+            case Coding::categories:
                 if (v.tag == Value::Tag::number && !std::isfinite(v.number)) continue;
                 q.value[f] = code_of(f, v);
                 q.encoded[f] = Value::of(q.value[f]);
                 break;
-            case Kind::numeric:
+            case Coding::transform:
                 // Text or a non-finite number cannot be compared: the feature is left out.
                 if (v.tag != Value::Tag::number || !std::isfinite(v.number)) continue;
                 q.value[f] = base->encoders[f].encode(v.number);
                 q.encoded[f] = Value::of(q.value[f]);
                 break;
-            case Kind::ignored:
+            case Coding::own: {
+                const auto code = kind.code(v);
+                if (!code) continue;   // as above: a value the kind cannot code is left out
+                q.value[f] = *code;
+                q.encoded[f] = Value::of(q.value[f]);
+                break;
+            }
+            case Coding::none:
                 q.encoded[f] = v;
                 break;
             }
@@ -225,7 +238,7 @@ struct Retriever::Impl {
     }
 
     bool vdm_feature(const Query& q, std::size_t f) const {
-        return q.carried[f] && base->schema.features[f].kind == Kind::categorical && !is_partition(f);
+        return q.carried[f] && metric[f] == Metric::value_difference && !is_partition(f);
     }
 
     Vdm fit_vdm(const Query& q, const std::vector<std::size_t>& subset) const {
@@ -279,13 +292,13 @@ struct Retriever::Impl {
         for (std::size_t f = 0; f < nf; ++f) {
             if (!q.carried[f] || is_partition(f)) continue;
             double t = 0.0;
-            switch (base->schema.features[f].kind) {
-            case Kind::ignored:
+            switch (metric[f]) {
+            case Metric::none:
                 continue;
-            case Kind::categorical:
+            case Metric::value_difference:
                 t = tables[f][static_cast<std::size_t>(at(f, i))];
                 break;
-            case Kind::numeric:
+            case Metric::absolute_difference:
                 t = std::abs(at(f, i) - q.value[f]);
                 break;
             }
@@ -331,16 +344,15 @@ struct Retriever::Impl {
         return *cache.try_emplace(std::move(key), std::move(entry)).first->second;   // another thread may have won
     }
 
-    // The coordinates of the tree: numeric features as encoded; a categorical feature with two
-    // classes as 2·p(v, 1) (then |2p(a,1) − 2p(b,1)| is its VDM term); a categorical feature with
+    // The coordinates of the tree: absolute-difference features as coded; a value-difference
+    // feature with two classes as 2·p(v, 1) (then |2p(a,1) − 2p(b,1)| is its VDM term); one with
     // one class, or whose query code is absent from the subset, contributes 0 and is dropped.
     std::vector<bool> active_dims(const Query& q, const Vdm& vdm) const {
         std::vector<bool> active(nf, false);
         for (std::size_t f = 0; f < nf; ++f) {
             if (!q.carried[f] || is_partition(f)) continue;
-            const Kind kind = base->schema.features[f].kind;
-            if (kind == Kind::numeric) active[f] = true;
-            if (kind == Kind::categorical && vdm.classes.size() == 2 && q.value[f] >= 0 &&
+            if (metric[f] == Metric::absolute_difference) active[f] = true;
+            if (metric[f] == Metric::value_difference && vdm.classes.size() == 2 && q.value[f] >= 0 &&
                 vdm.total(f, static_cast<std::size_t>(q.value[f])) > 0) {
                 active[f] = true;
             }
@@ -349,7 +361,7 @@ struct Retriever::Impl {
     }
 
     double coordinate(const Vdm& vdm, std::size_t f, double value) const {
-        if (base->schema.features[f].kind == Kind::categorical) return 2.0 * vdm.p(f, static_cast<std::size_t>(value), 1);
+        if (metric[f] == Metric::value_difference) return 2.0 * vdm.p(f, static_cast<std::size_t>(value), 1);
         return value;
     }
 
@@ -430,7 +442,7 @@ struct Retriever::Impl {
             if (partition) q.value[*partition] = static_cast<double>(c);
             SubsetEntry& s = subset_entry(q);
             for (std::size_t f = 0; f < nf; ++f) {   // a code the subset has, so the feature is active
-                if (base->schema.features[f].kind != Kind::categorical || is_partition(f) || s.vdm.counts.size() <= f) continue;
+                if (metric[f] != Metric::value_difference || is_partition(f) || s.vdm.counts.size() <= f) continue;
                 for (std::size_t code = 0; code < s.vdm.counts[f].size(); ++code)
                     if (s.vdm.total(f, code) > 0) {
                         q.value[f] = static_cast<double>(code);

@@ -1,5 +1,6 @@
-// Consulting the case base: the subset eligible for a query, the value-difference metric for
-// categorical features (re-fitted on that subset), L1 on encoded numeric features, the K nearest,
+// Consulting the case base: the subset eligible for a query, the distance terms of each feature's
+// kind (feature_kinds.hpp: the value-difference metric for categorical features, re-fitted on that
+// subset; the absolute difference of the codes of the others), the K nearest,
 // their weights, the vote and the intention. Two implementations of the nearest-neighbour step
 // give the same answer: a brute-force scan (the reference) and nanoflann kd-trees (one per
 // partition and set of present features, built on first use).
@@ -36,7 +37,8 @@ struct Opinion {
     std::vector<Neighbour> neighbours;      // the K nearest, nearest first (exact ties: file order)
     double votes[2] = {0.0, 0.0};
     std::size_t subset_size = 0;
-    std::vector<Value> encoded_query;       // categorical: the code as a number (-1 unknown); numeric: encoded
+    std::vector<Value> encoded_query;       // the code as a number (categorical: -1 unknown; numeric: encoded);
+                                            // ignored: the value as given
     std::string no_case;                    // when no case is eligible: why, e.g. "no case has action `LONE`"
 };
 
@@ -52,8 +54,9 @@ public:
     // `query` is aligned with Schema::features; a missing value omits the feature from this query.
     // `weight` turns a distance into a neighbour's vote weight (the policy's `weight`).
     // A categorical value that is not a category is code −1 (at VDM distance 0 from everything);
-    // text or a non-finite number in a numeric feature is treated as missing. Without a value for
-    // the partition feature the query is not restricted to one partition.
+    // text or a non-finite number in a numeric feature, or a value another kind cannot code, is
+    // treated as missing. Without a value for the partition feature the query is
+    // not restricted to one partition.
     // Thread-safe: Method::kd_tree builds its subsets and trees on first use, behind a lock.
     // The CaseBase must outlive the Retriever.
     Opinion consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const;

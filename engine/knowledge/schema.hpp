@@ -8,16 +8,16 @@
 #include <string>
 #include <vector>
 
-namespace ethos::kb {
+#include "engine/knowledge/feature_kinds.hpp"
 
-enum class Kind { categorical, numeric, ignored };
-enum class Transform { raw, minmax, yeo_johnson };
+namespace ethos::kb {
 
 struct Feature {
     std::string name;                     // the case-file column
     Kind kind = Kind::numeric;
     Transform transform = Transform::raw;
-    // yeo_johnson: {lambda, mean, scale}; minmax: {min, max, unused}. Absent: fitted on the cases.
+    // The transform's parameters in its entry's order (yeo_johnson: lambda, mean, scale; minmax:
+    // min, max), the rest unused. Absent: fitted on the cases.
     std::optional<std::array<double, 3>> pinned;
 };
 
@@ -35,17 +35,6 @@ struct Schema {
     // reproduce the reference's distances to the last bit; off, literals are read correctly.
     // CSV files are always read correctly.
     bool pandas_json_floats = false;
-};
-
-// One cell of a case or of a query.
-struct Value {
-    enum class Tag { missing, text, number } tag = Tag::missing;
-    std::string text;
-    double number = 0.0;
-
-    static Value missing() { return {}; }
-    static Value of(std::string s) { return {Tag::text, std::move(s), 0.0}; }
-    static Value of(double x) { return {Tag::number, {}, x}; }
 };
 
 }  // namespace ethos::kb
