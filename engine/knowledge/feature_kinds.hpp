@@ -21,7 +21,7 @@
 
 namespace ethos::kb {
 
-enum class Kind : std::uint8_t { categorical, numeric, ignored };   // `kinds` below, in order
+enum class Kind : std::uint8_t { categorical, numeric, ignored, boolean };   // `kinds` below, in order
 enum class Transform : std::uint8_t { raw, minmax, yeo_johnson };            // `transforms` below, in order
 
 // A fitted encoder of one numeric feature.
@@ -143,6 +143,33 @@ inline Result<ReadCell> read_ignored(Cell& c) {
     }
 }
 
+// JSON true / false; in CSV the spellings pandas reads as booleans. Null or an empty CSV cell is
+// missing, as in a numeric feature. Kept as the text "true" / "false", as the governor's query is.
+inline Result<ReadCell> read_boolean(Cell& c) {
+    switch (c.tag) {
+    case Cell::Tag::absent:
+    case Cell::Tag::null:
+        return ReadCell{};
+    case Cell::Tag::boolean:
+        return ReadCell{Value::of(std::string(c.number != 0 ? "true" : "false"))};
+    case Cell::Tag::raw:
+        if (c.text == "true" || c.text == "True" || c.text == "TRUE") return ReadCell{Value::of(std::string("true"))};
+        if (c.text == "false" || c.text == "False" || c.text == "FALSE") return ReadCell{Value::of(std::string("false"))};
+        break;
+    default:
+        break;
+    }
+    return Error{"expected true or false, not " + spelled(c)};
+}
+
+// true 1, false 0; anything else (a query can only be a bool) is missing.
+inline std::optional<double> code_boolean(const Value& v) {
+    if (v.tag != Value::Tag::text) return std::nullopt;
+    if (v.text == "true") return 1.0;
+    if (v.text == "false") return 0.0;
+    return std::nullopt;
+}
+
 }  // namespace kinds_detail
 
 inline constexpr auto kinds = std::to_array<KindEntry>({
@@ -158,6 +185,11 @@ inline constexpr auto kinds = std::to_array<KindEntry>({
      &kinds_detail::read_numeric, nullptr},
     {Kind::ignored, "ignored", "kept with each case for reports but not compared (when the query carries it, a case still needs a value)", false,
      {.any = true}, "", "", Coding::none, Metric::none, &kinds_detail::read_ignored, nullptr},
+    {Kind::boolean, "boolean",
+     "`true` or `false` (JSON booleans; in CSV `true`, `True`, `TRUE`, `false`, `False`, `FALSE`), compared by the Hamming "
+     "distance: 0 when equal, 1 when not; null, or an empty CSV cell, is missing",
+     false, {.boolean = true}, "E0339", "a bool", Coding::own, Metric::absolute_difference, &kinds_detail::read_boolean,
+     &kinds_detail::code_boolean},
 });
 
 // ---------------------------------------------------------------------------------------------
