@@ -27,6 +27,8 @@ target_link_libraries(ethos_catalogue PUBLIC ethos_grammar)
 
 add_library(ethos_engine OBJECT
   "${CMAKE_CURRENT_BINARY_DIR}/stdlib_embedded.cpp"
+  knowledge/cell.cpp
+  knowledge/feature_kinds.cpp
   knowledge/fit.cpp
   knowledge/case_base.cpp
   knowledge/retrieval.cpp
