@@ -40,10 +40,6 @@ Status Decider::decide(const Blackboard& blackboard, std::span<const Behaviour> 
 
 const Decision& Decider::decision() const { return data_->decision; }
 
-const char* to_string(Outcome outcome) {
-    return outcome == Outcome::rules_only ? "rules_only" : graph::to_string(static_cast<graph::Outcome>(outcome));
-}
-
 const governor::Decision& detail::Access::decision(const Decision& d) { return d.owner_->workspace.decision(); }
 
 namespace {
@@ -84,10 +80,8 @@ Neighbour Candidate::neighbour(std::size_t j) const {
     const kb::Neighbour& n = report(*d_, i_).kb.neighbours.at(j);
     return Neighbour{n.case_id, n.distance, n.weight, n.label, n.intention};
 }
-Outcome Candidate::outcome() const {
-    const governor::CandidateReport& r = report(*d_, i_);
-    return r.branch == governor::Branch::rules_only ? Outcome::rules_only : static_cast<Outcome>(r.outcome);
-}
+std::string_view Candidate::outcome() const { return report(*d_, i_).outcome; }
+std::string_view Candidate::branch() const { return report(*d_, i_).branch; }
 int Candidate::desirability() const { return report(*d_, i_).desirability; }
 std::optional<std::string> Candidate::fault() const {
     const governor::CandidateReport& r = report(*d_, i_);

@@ -28,6 +28,7 @@ add_library(ethos_engine OBJECT
   checker/types.cpp
   checker/loader.cpp
   checker/checker.cpp
+  checker/evaluator.cpp
   checker/expressions.cpp
   checker/statements.cpp
   checker/expansion.cpp

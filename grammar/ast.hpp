@@ -229,7 +229,7 @@ struct Decl {
     Range short_code_range;          // behaviour: the quoted short code
     std::int64_t rule_id = 0;
     RuleMode rule_mode = RuleMode::forbid;
-    std::vector<Name> names;         // rule behaviours
+    std::vector<Name> names;         // rule behaviours; explanations: the evaluator after `for`
     // value / character / knowledge / explanations / governor / table
     std::vector<Property> properties;
     std::vector<Feature> features;

@@ -532,6 +532,7 @@ private:
                          : d.kind == DeclKind::explanations ? "explanations "
                                                             : "governor ") +
                         d.name.text + " ";
+                if (d.kind == DeclKind::explanations && !d.names.empty()) out_ += "for " + d.names[0].text + " ";
                 braces(d.range, level, [&] { simple_list_body(d, level); });
                 break;
             case DeclKind::character:

@@ -328,7 +328,8 @@ struct feature_decl : if_must<kw_feature, ws, name, ws, colon, ws, feature_kind,
                               expr, ws, semi> {};
 struct knowledge_item : sor<feature_decl, property> {};
 struct knowledge_decl : if_must<kw_knowledge, ws, name, ws, body_open, ws, star<knowledge_item, ws>, body_close> {};
-struct explanations_decl : if_must<kw_explanations, ws, name, ws, body_open, ws, star<property, ws>, body_close> {};
+struct explanations_for : if_must<kw_for, ws, name> {};   // the evaluator whose outcomes it names
+struct explanations_decl : if_must<kw_explanations, ws, name, ws, opt<explanations_for, ws>, body_open, ws, star<property, ws>, body_close> {};
 struct governor_decl : if_must<kw_governor, ws, name, ws, body_open, ws, star<property, ws>, body_close> {};
 
 struct param_decl : if_must<kw_param, ws, name, ws, colon, ws, type, ws, equals, ws, expr, ws, semi> {};

@@ -59,7 +59,7 @@ using selector = pegtl::parse_tree::selector<
         g::field_decl, g::input_decl, g::const_decl, g::def_decl, g::type_annotation, g::fn_decl, g::fn_param,
         g::fn_return, g::behaviour_decl, g::property, g::value_decl, g::rule_decl, g::rule_when, g::rule_effect,
         g::traits_decl, g::trait_item, g::character_decl, g::feature_decl, g::feature_kind, g::feature_transform,
-        g::knowledge_decl, g::explanations_decl, g::governor_decl, g::world_decl, g::param_decl, g::steps_item,
+        g::knowledge_decl, g::explanations_for, g::explanations_decl, g::governor_decl, g::world_decl, g::param_decl, g::steps_item,
         g::agent_decl, g::receives, g::var_decl, g::handler, g::handler_event, g::sink_decl, g::scenario_decl,
         g::scen_world, g::scen_policy, g::scen_character, g::scen_set, g::scen_steps, g::scen_expect,
         g::catalogue_decl, g::catalogue_entry, g::entry_id, g::entry_pattern, g::pattern_text, g::table_decl>>;
@@ -573,6 +573,7 @@ private:
                      : n.is_type<g::explanations_decl>() ? ast::DeclKind::explanations
                                                          : ast::DeclKind::governor;
             d.name = name(at(n, 0));
+            if (const Node* f = find<g::explanations_for>(n)) d.names.push_back(name(at(*f, 0)));
             d.properties = properties(n, 1);
         } else if (n.is_type<g::character_decl>()) {
             d.kind = ast::DeclKind::character;

@@ -16,6 +16,7 @@ ordered_json value_json(const graph::Value& v, const graph::GovernorProgram& p) 
         case Kind::boolean: return v.boolean;
         case Kind::integer: return v.integer;
         case Kind::number: return v.number;
+        case Kind::threshold: return v.ref;
         case Kind::string: return v.text;
         case Kind::enumeration: return p.enums[v.ref].labels[v.member];
         case Kind::behaviour: return p.behaviours[v.ref];
@@ -75,7 +76,7 @@ ordered_json decision_json(const governor::Decision& d, const graph::GovernorPro
         j["desirability"] = c.desirability;
         j["explanation"] = c.explanation;
         ordered_json e;
-        e["branch"] = governor::to_string(c.branch);
+        e["branch"] = c.branch;
         ordered_json checks = ordered_json::array();
         for (const governor::ValueCheck& v : c.checks)
             checks.push_back({{"value", v.value}, {"utility", v.utility}, {"threshold_kind", v.positive ? "T_pos" : "T_neg"},

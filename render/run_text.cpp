@@ -181,6 +181,7 @@ std::string value_text(const graph::Value& v, const graph::GovernorProgram& p) {
         case Kind::boolean: return v.boolean ? "true" : "false";
         case Kind::integer: return std::to_string(v.integer);
         case Kind::number: return graph::python_repr(v.number);
+        case Kind::threshold: return fmt::format("threshold {}", v.ref);
         case Kind::string: return fmt::format("'{}'", one_line(v.text));
         case Kind::enumeration:
             if (v.ref < p.enums.size() && v.member < p.enums[v.ref].labels.size()) return one_line(p.enums[v.ref].labels[v.member]);

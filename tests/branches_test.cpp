@@ -92,7 +92,7 @@ TEST_CASE("PSRB: each branch of Algorithm 1 gives its desirability and explanati
         const governor::CandidateReport& c = d.candidates[0];
         CHECK_FALSE(c.fault);
         CHECK(c.desirability == row.desirability);
-        CHECK(std::string(governor::to_string(c.branch)) == row.branch);
+        CHECK(std::string(c.branch) == row.branch);
         if (row.explanation) CHECK(c.explanation == row.explanation);
     }
 }
@@ -131,7 +131,7 @@ TEST_CASE("fail safe: a utility that cannot be computed leaves the rules to deci
     const governor::CandidateReport& c = d.candidates[0];
     REQUIRE(c.fault);
     CHECK(c.desirability == 0);
-    CHECK(std::string(governor::to_string(c.branch)) == "rules_only");
+    CHECK(std::string(c.branch) == "rules_only");
     CHECK(c.explanation.find("Action act desirability: 0 from the rules alone (rules 1 broken). PSRB was not applied: "
                              "the utility of `autonomy`: log of a number that is not positive (at ") == 0);
     CHECK(c.explanation.find("branches.policy:42:33).") != std::string::npos);

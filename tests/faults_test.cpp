@@ -45,7 +45,7 @@ void check_rules_decide(const governor::Decision& d, const std::string& fault) {
                                  "Action wait desirability: 1 from the rules alone (no rule broken). PSRB was not applied: " + fault + ".\n");
     for (const auto& c : d.candidates) {
         CHECK(c.fault);
-        CHECK(std::string(governor::to_string(c.branch)) == "rules_only");
+        CHECK(std::string(c.branch) == "rules_only");
     }
     CHECK(d.recommended == std::vector<std::uint32_t>{1});
     CHECK(d.executed == 1);

@@ -79,7 +79,7 @@ TEST_CASE("governor: the reference policy reproduces every governor call of the 
                 CHECK(encoded >= 4);
                 CHECK(got.desirability == want["desirability"].get<int>());
                 CHECK(got.explanation == want["explanation"].get<std::string>());
-                CHECK(std::string(governor::to_string(got.branch)) == want["evaluation"]["branch"].get<std::string>());
+                CHECK(std::string(got.branch) == want["evaluation"]["branch"].get<std::string>());
             }
             std::vector<std::string> recommended;
             for (std::uint32_t r : d.recommended) recommended.push_back(p.behaviours[d.candidates[r].behaviour]);

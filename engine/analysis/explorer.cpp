@@ -28,6 +28,7 @@ std::vector<int> outcome_key(const governor::Decision& d) {
 struct Comparison {
     Constraint c;
     NodeId node = graph::no_node;
+    graph::ThresholdTest test;
 };
 
 }  // namespace
@@ -55,32 +56,27 @@ struct Explorer::Impl {
         return t;
     }
 
-    // The comparisons the candidates of decision `d` make, as the report at one character shows
-    // them; which comparisons are made does not depend on the character, only their outcomes.
-    std::vector<Comparison> comparisons(std::uint32_t scenario, const scenario::DecisionRecord& d) {
+    // The threshold tests the candidates of a decision made, at the character it was rated at.
+    // Which tests an evaluator makes depends only on the outcomes of the tests before them, so a
+    // cell where every test it makes has one outcome decides alike everywhere (explore refines
+    // the cells until that holds).
+    std::vector<Comparison> comparisons(std::uint32_t scenario, std::int64_t step, const governor::Decision& decision) {
         std::vector<Comparison> out;
-        for (const governor::CandidateReport& r : d.decision.candidates) {
-            if (r.branch != governor::Branch::bend && r.branch != governor::Branch::restrict) continue;
+        for (const governor::CandidateReport& r : decision.candidates) {
             Constraint base;
             base.scenario = scenario;
-            base.step = d.step;
+            base.step = step;
             base.candidate = r.behaviour;
-            base.bend = r.branch == governor::Branch::bend;
-            for (const governor::ValueCheck& check : r.checks) {
-                std::uint32_t vi = 0;
-                while (vi < program.values.size() && program.values[vi].name != check.value) ++vi;
-                if (vi == program.values.size()) continue;
-                Comparison cmp{base, check.positive ? program.values[vi].positive : program.values[vi].negative};
-                cmp.c.kind = Constraint::Kind::value;
-                cmp.c.value = vi;
-                cmp.c.positive = check.positive;
-                cmp.c.quantity = check.utility;
+            base.bend = r.branch == "bend";
+            for (const graph::ThresholdTest& test : r.tests) {
+                const graph::ThresholdDesc& t = program.evaluator.thresholds[test.threshold];
+                Comparison cmp{base, t.node, test};
+                cmp.c.kind = t.kind == graph::ThresholdDesc::Kind::risk ? Constraint::Kind::risk : Constraint::Kind::value;
+                cmp.c.value = t.value;
+                cmp.c.positive = t.kind == graph::ThresholdDesc::Kind::positive;
+                cmp.c.quantity = test.quantity;
                 out.push_back(cmp);
             }
-            Comparison risk{base, program.risk_threshold};
-            risk.c.kind = Constraint::Kind::risk;
-            risk.c.quantity = r.risk;
-            out.push_back(risk);
         }
         return out;
     }
@@ -97,8 +93,7 @@ struct Explorer::Impl {
             probe.clear_fault();
             return Error{message};
         }
-        const double threshold = t.as_double();
-        return cmp.c.kind == Constraint::Kind::value ? !(cmp.c.quantity < threshold) : !(cmp.c.quantity > threshold);
+        return cmp.test.holds_at(t.as_double());
     }
 
     // Cuts `box` along every breakpoint of `cmps` inside it.
@@ -155,6 +150,55 @@ struct Explorer::Impl {
         return out;
     }
 
+    static bool same_test(const Comparison& a, const Comparison& b) {
+        return a.c.candidate == b.c.candidate && a.test.threshold == b.test.threshold && a.test.op == b.test.op &&
+               a.test.threshold_left == b.test.threshold_left && a.test.quantity == b.test.quantity;
+    }
+
+    // The cells of `box` at decision `d`, each with the outcome of its character. The box is cut
+    // along the tests the decision made; when a cell's character makes a test that was not cut
+    // along (an evaluator tests the risk only once the values pass, say), the whole box is cut
+    // again with it, until every test made anywhere in the box is a cut: then each cell decides
+    // alike throughout.
+    Result<std::vector<std::pair<Box, std::vector<int>>>> rate_cells(std::uint32_t scenario, const Box& box, const scenario::DecisionRecord& d,
+                                                                      std::vector<Comparison> cmps, Exploration& ex,
+                                                                      const CellObserver& observe, std::size_t max_cells) {
+        std::vector<std::uint32_t> candidates;
+        for (const governor::CandidateReport& c : d.decision.candidates) candidates.push_back(c.behaviour);
+        for (;;) {
+            const std::size_t reasons = constraints.size();
+            auto split = cells(box, cmps, d);
+            if (!split) return split.error();
+            std::vector<std::pair<Box, std::vector<int>>> out;
+            std::vector<governor::Decision> seen;   // for `observe`, once the cells are final
+            bool grew = false;
+            for (Box& cell : split.value()) {
+                if (ex.cells + out.size() + 1 > max_cells)
+                    return Error{fmt::format("the analysis of scenario `{}` needs more than {} cells of character space; fix some "
+                                             "traits (--fix) to analyse a slice of it",
+                                             run.scenarios[scenario].name, max_cells)};
+                // Only the outcome matters here: explanations are not rendered.
+                const governor::Decision& decision =
+                    gov.decide(d.blackboard, candidates, simple_point(cell, program.traits), governor::Explain::on_request);
+                for (const Comparison& made : comparisons(scenario, d.step, decision))
+                    if (std::none_of(cmps.begin(), cmps.end(), [&](const Comparison& c) { return same_test(c, made); })) {
+                        cmps.push_back(made);
+                        grew = true;
+                    }
+                if (grew) break;
+                if (observe) seen.push_back(decision);
+                out.emplace_back(std::move(cell), outcome_key(decision));
+            }
+            if (grew) {
+                constraints.resize(reasons);   // cut again: the reasons are found again
+                continue;
+            }
+            ex.cells += out.size();
+            for (const governor::Decision& decision : seen) observe(scenario, d, decision);
+            return out;
+        }
+    }
+
     Result<Exploration> explore(std::uint32_t scenario, const Box& requested, const CellObserver& observe, std::size_t max_cells) {
         if (shape) return Error{shape->message};
         Exploration ex;
@@ -181,26 +225,13 @@ struct Explorer::Impl {
             for (std::size_t i = p.from; i < trace.decisions.size(); ++i) {
                 const scenario::DecisionRecord& d = trace.decisions[i];
                 const std::vector<int> here = outcome_key(d.decision);
-                const std::vector<Comparison> cmps = comparisons(scenario, d);
-                std::vector<std::uint32_t> candidates;
-                for (const governor::CandidateReport& c : d.decision.candidates) candidates.push_back(c.behaviour);
+                const std::vector<Comparison> cmps = comparisons(scenario, d.step, d.decision);
                 std::vector<Box> same;
                 std::map<std::vector<int>, std::vector<Box>> elsewhere;
                 for (const Box& box : region) {
-                    auto split = cells(box, cmps, d);
-                    if (!split) return split.error();
-                    for (Box& cell : split.value()) {
-                        if (++ex.cells > max_cells)
-                            return Error{fmt::format("the analysis of scenario `{}` needs more than {} cells of character space; fix some "
-                                                     "traits (--fix) to analyse a slice of it",
-                                                     run.scenarios[scenario].name, max_cells)};
-                        // Only the outcome matters here: explanations are not rendered.
-                        const governor::Decision& decision =
-                            gov.decide(d.blackboard, candidates, simple_point(cell, program.traits), governor::Explain::on_request);
-                        if (observe) observe(scenario, d, decision);
-                        const std::vector<int> key = outcome_key(decision);
-                        (key == here ? same : elsewhere[key]).push_back(std::move(cell));
-                    }
+                    auto rated = rate_cells(scenario, box, d, cmps, ex, observe, max_cells);
+                    if (!rated) return rated.error();
+                    for (auto& [cell, key] : rated.value()) (key == here ? same : elsewhere[key]).push_back(std::move(cell));
                 }
                 if (same.empty())
                     return Error{fmt::format("the analysis of scenario `{}` lost its run at step {}: the decision taken there "

@@ -47,6 +47,7 @@ std::string CheckedProgram::type_name(TypeId t) const {
         case TypeKind::dist: return "dist";
         case TypeKind::bin: return "bin";
         case TypeKind::continuous: return "continuous distribution";
+        case TypeKind::threshold: return "threshold";
         case TypeKind::enumeration: return enums[i.ref].name;
         case TypeKind::record: return records[i.ref].name;
         case TypeKind::agent: return "agent " + agents[i.ref].name;
@@ -265,8 +266,14 @@ TypeId Checker::resolve_type(const ast::Type& t, std::uint32_t module) {
             std::optional<std::uint32_t> pick;
             for (std::uint32_t i : found)
                 if (sym(i).kind == SymbolKind::enumeration || sym(i).kind == SymbolKind::record) pick = i;
+            // Not a keyword: a name only in type position, so `risk_threshold` and a field called
+            // `threshold` stay ordinary names.
+            if (!pick && found.empty() && t.name.text == "threshold") {
+                base = types_.threshold();
+                break;
+            }
             if (!pick) {
-                std::vector<std::string> names{"number", "int", "bool", "string", "dist", "bin", "behaviour", "list"};
+                std::vector<std::string> names{"number", "int", "bool", "string", "dist", "bin", "behaviour", "list", "threshold"};
                 for (const Symbol& s : p_.symbols)
                     if ((s.kind == SymbolKind::enumeration || s.kind == SymbolKind::record) && !lookup_all(module, s.name).empty())
                         names.push_back(s.name);
@@ -707,17 +714,12 @@ void Checker::check_knowledge(Symbol& s) {
     if (d.features.empty()) diags_.error("E0361", s.range, fmt::format("{} declares no features", what));
 }
 
-namespace {
-const std::vector<std::string>& outcomes() {
-    static const std::vector<std::string> list{"no_opinion_broken", "no_opinion",      "accepted",          "rejected",
-                                               "bend_accepted",     "bend_risk",       "bend_values",       "restrict_declined",
-                                               "restrict_risk",     "restrict_values"};
-    return list;
-}
-}  // namespace
-
 void Checker::check_explanations(Symbol& s) {
-    check_keys(s.decl->properties, outcomes(), outcomes(), fmt::format("explanations `{}`", s.name), s.range);
+    const auto fn = evaluator_of(*s.decl, s.module);
+    if (fn || s.decl->names.empty()) {
+        const std::vector<std::string> outcomes = fn ? outcomes_of(*fn, s.decl->names.empty() ? s.range : s.decl->names[0].range) : paper_outcomes();
+        check_keys(s.decl->properties, outcomes, outcomes, fmt::format("explanations `{}`", s.name), s.range);
+    }
     for (const ast::Property& p : s.decl->properties) {
         Context cx;
         cx.where = Where::explanation;
@@ -741,7 +743,7 @@ void Checker::check_governor(Symbol& s) {
     const ast::Decl& d = *s.decl;
     const std::string what = fmt::format("governor `{}`", s.name);
     const std::vector<std::string> keys{"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold",
-                                        "knowledge", "explanations", "prefer", "trace"};
+                                        "knowledge", "explanations", "prefer", "trace", "evaluator"};
     check_keys(d.properties, keys, {"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold", "knowledge", "explanations"},
                what, s.range);
     auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) { return named_declaration(e, s.module, kind, noun); };
@@ -785,6 +787,7 @@ void Checker::check_governor(Symbol& s) {
         if (cx.used_blackboard)
             diags_.error("E0367", p->value->range, "the risk threshold depends only on the character, not on the blackboard");
     }
+    check_evaluator(s);
 }
 
 // ---------------------------------------------------------------- the whole program
@@ -807,7 +810,7 @@ void Checker::report_unused() {
 
 // Names that only the language may give: a declaration by one of them could never be used as a
 // type (the built-in wins), so it is refused where it is made (E0369).
-constexpr std::string_view builtin_type_names[] = {"number", "int", "bool", "string", "dist", "bin", "behaviour", "list"};
+constexpr std::string_view builtin_type_names[] = {"number", "int", "bool", "string", "dist", "bin", "behaviour", "list", "threshold"};
 
 void Checker::check_reserved_and_codes() {
     std::map<std::string, std::uint32_t> codes;   // short code → the behaviour that has it

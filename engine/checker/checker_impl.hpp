@@ -54,6 +54,10 @@ struct Local {
     bool assignable = false;
 };
 
+// The outcomes of the paper's evaluator (std.psrb's `outcome` enum), which an explanations set
+// names when it says no `for` and std.psrb is not imported.
+const std::vector<std::string>& paper_outcomes();
+
 class Checker {
 public:
     Checker(CheckedProgram& out, const SourceSet& sources, const CheckOptions& options, Diagnostics& diags)
@@ -126,6 +130,13 @@ private:
     void check_knowledge(Symbol& s);
     void check_explanations(Symbol& s);
     void check_governor(Symbol& s);
+    // evaluator.cpp
+    void check_evaluator(Symbol& governor);
+    std::optional<std::uint32_t> default_evaluator() const;   // std.psrb's `psrb`, when loaded
+    // The evaluator a governor or an explanations set (`for f`) names, or the default.
+    std::optional<std::uint32_t> evaluator_of(const ast::Decl& d, std::uint32_t module);
+    std::optional<EvaluatorInfo> evaluator_shape(std::uint32_t fn, Range where);
+    std::vector<std::string> outcomes_of(std::uint32_t fn, Range where);   // its outcome enum's members
     void report_unused();
 
 public:

@@ -66,9 +66,11 @@ private:
 
     TypeId want(const ast::Expr& e, TypeId type, const char* what) { return c_.expect_type(e, cx_, type, what); }
 
-    TypeId numeric(const ast::Expr& e, const char* what) {
-        const TypeId t = sub(e);
-        if (bad(t)) return t;
+    TypeId numeric(const ast::Expr& e, const char* what) { return operand_numeric(e, sub(e), what, false); }
+
+    // `t` is the type of `e`, already checked; a threshold is let through when `threshold_ok`.
+    TypeId operand_numeric(const ast::Expr& e, TypeId t, const char* what, bool threshold_ok) {
+        if (bad(t) || threshold_ok) return t;
         if (!t_.is_numeric(t)) {
             error("E0371", e.range, fmt::format("{} must be a number, but this is {}", what, name_of(t)),
                   t_.is_optional(t) && t_.is_numeric(t_.strip_optional(t))
@@ -243,8 +245,15 @@ private:
             return t_.boolean();
         }
         if (one_of(op, {"<", "<=", ">", ">="})) {
-            numeric(l, fmt::format("the left operand of `{}`", op).c_str());
-            numeric(r, fmt::format("the right operand of `{}`", op).c_str());
+            // A threshold is compared with a number and with nothing else: the comparisons an
+            // evaluator makes are then all the character can change, which the analysis relies on.
+            const TypeId a = sub(l);
+            const bool ta = t_.kind(a) == TypeKind::threshold;
+            operand_numeric(l, a, fmt::format("the left operand of `{}`", op).c_str(), ta);
+            const TypeId b = sub(r);
+            const bool tb = t_.kind(b) == TypeKind::threshold;
+            operand_numeric(r, b, fmt::format("the right operand of `{}`", op).c_str(), tb);
+            if (ta && tb) error("E0374", e.range, "cannot compare a threshold with a threshold; compare a number with one");
             return t_.boolean();
         }
         // + - * / %

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/checker/catalogue.hpp"
+#include "engine/checker/evaluator_shape.hpp"
 #include "engine/checker/types.hpp"
 #include "grammar/ast.hpp"
 #include "grammar/diagnostic.hpp"
@@ -146,6 +147,8 @@ struct CheckedProgram {
     // call) to the symbol of the catalogue they match against.
     std::vector<CatalogueInfo> catalogues;
     std::vector<TableInfo> tables;
+    // Each governor's evaluator, resolved.
+    std::vector<EvaluatorInfo> evaluators;
 
     // The catalogue declared by a symbol, if it was checked.
     const CatalogueInfo* catalogue(std::uint32_t symbol) const {

@@ -5,7 +5,7 @@ namespace ethos::check {
 TypeTable::TypeTable() {
     for (TypeKind k : {TypeKind::error, TypeKind::unit, TypeKind::number, TypeKind::integer, TypeKind::boolean,
                        TypeKind::string, TypeKind::none, TypeKind::behaviour, TypeKind::dist, TypeKind::bin,
-                       TypeKind::continuous})
+                       TypeKind::continuous, TypeKind::threshold})
         types_.push_back({k, 0, 0});
 }
 

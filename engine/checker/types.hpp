@@ -21,6 +21,7 @@ enum class TypeKind {
     dist,        // a binned distribution
     bin,         // one bin of a distribution
     continuous,  // a continuous distribution, before `discretise`
+    threshold,   // a character's threshold, seen by an evaluator: only compared, never computed with
     enumeration, // ref: enum index
     record,      // ref: record index
     agent,       // ref: agent index
@@ -55,6 +56,7 @@ public:
     TypeId dist() const { return 8; }
     TypeId bin() const { return 9; }
     TypeId continuous() const { return 10; }
+    TypeId threshold() const { return 11; }
     TypeId list(TypeId element) { return intern({TypeKind::list, 0, element}); }
     TypeId optional(TypeId element);  // T?? is T?
     TypeId enumeration(std::uint32_t index) { return intern({TypeKind::enumeration, index, 0}); }

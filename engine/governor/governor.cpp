@@ -8,21 +8,7 @@
 namespace ethos::governor {
 
 using graph::Kind;
-using graph::Outcome;
 using graph::Value;
-
-const char* to_string(Branch b) {
-    switch (b) {
-        case Branch::no_opinion_rule_broken: return "no_opinion_rule_broken";
-        case Branch::no_opinion_no_rule_broken: return "no_opinion_no_rule_broken";
-        case Branch::accept_no_rule_broken: return "accept_no_rule_broken";
-        case Branch::reject_rule_broken: return "reject_rule_broken";
-        case Branch::bend: return "bend";
-        case Branch::restrict: return "restrict";
-        case Branch::rules_only: return "rules_only";
-    }
-    return "?";
-}
 
 Governor::Governor(graph::GovernorProgram program, const std::optional<std::string>& kb_path, kb::Method method,
                    const SourceSet* sources)
@@ -177,73 +163,98 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         fault = gov_->fault_at(program.risk, fmt::format("the risk is {}", graph::python_repr(r.risk)));
     if (fault) {
         r.fault = fault;
-        r.branch = Branch::rules_only;
         r.desirability = broken ? 0 : 1;
         return;
     }
-    // The PSRB evaluator, in the branch order of SPEC §6.
-    auto in_intention = [&](const std::string& value) {
-        return std::find(r.kb.intention.begin(), r.kb.intention.end(), value) != r.kb.intention.end();
-    };
-    auto threshold = [&](graph::NodeId node, const std::string& value) {
-        bool faulted = false;   // a faulted threshold is the candidate's fault, shown with it
-        return number(node, "the threshold of", value, faulted);
-    };
-    // After the value checks of a bend or a restriction: the risk is compared only when every
-    // value check passed (SPEC §6), which decides the explanation.
-    auto settle = [&](Outcome accepted, Outcome risky, Outcome values) {
-        r.risk_threshold = risk_threshold;
-        if (r.desirability == 0) {
-            r.outcome = values;
-            return;
-        }
-        r.risk_checked = true;
-        if (r.risk > risk_threshold) r.desirability = 0;
-        r.outcome = r.desirability == 1 ? accepted : risky;
-    };
-    if (r.kb.opinion == -1) {
-        r.branch = broken ? Branch::no_opinion_rule_broken : Branch::no_opinion_no_rule_broken;
-        r.outcome = broken ? Outcome::no_opinion_broken : Outcome::no_opinion;
-        r.desirability = broken ? 0 : 1;
-    } else if (r.kb.opinion == 1 && !broken) {
-        r.branch = Branch::accept_no_rule_broken;
-        r.outcome = Outcome::accepted;
-        r.desirability = 1;
-    } else if (r.kb.opinion == 0 && broken) {
-        r.branch = Branch::reject_rule_broken;
-        r.outcome = Outcome::rejected;
-        r.desirability = 0;
-    } else if (r.kb.opinion == 1) {  // bend
-        r.branch = Branch::bend;
-        r.desirability = 1;
-        for (std::size_t i = 0; i < program.values.size(); ++i) {
-            const graph::ValueDesc& v = program.values[i];
-            const bool intended = in_intention(v.name);
-            const double t = threshold(intended ? v.positive : v.negative, v.name);
-            const bool passed = !(r.utilities[i] < t);
-            r.checks.push_back({v.name, r.utilities[i], intended, t, passed});
-            if (!passed) r.desirability = 0;
-            if (!intended) r.others.push_back(v.name);
-        }
-        settle(Outcome::bend_accepted, Outcome::bend_risk, Outcome::bend_values);
-    } else {  // restrict: the experts disagree with an action no rule forbids
-        r.branch = Branch::restrict;
-        r.desirability = 1;
-        for (std::size_t i = 0; i < program.values.size(); ++i) {
-            const graph::ValueDesc& v = program.values[i];
-            if (!in_intention(v.name)) continue;
-            const double t = threshold(v.negative, v.name);
-            const bool passed = !(r.utilities[i] < t);
-            r.checks.push_back({v.name, r.utilities[i], false, t, passed});
-            if (!passed) r.desirability = 0;
-        }
-        settle(Outcome::restrict_declined, Outcome::restrict_risk, Outcome::restrict_values);
-    }
-    if (fault) {  // a threshold failed
+    fault = evaluate(r, risk_threshold);
+    if (fault) {  // the evaluator failed
         r.fault = fault;
-        r.branch = Branch::rules_only;
+        r.branch = r.outcome = rules_only;
+        r.checks.clear();
+        r.others.clear();
+        r.risk_threshold.reset();
+        r.risk_checked = false;
         r.desirability = broken ? 0 : 1;
     }
+}
+
+std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_threshold) {
+    const graph::GovernorProgram& program = gov_->program_;
+    const graph::EvaluatorDesc& ev = program.evaluator;
+    const check::EvaluatorInfo& shape = ev.shape;
+    std::vector<Value> fields;
+    fields.reserve(shape.assessment.size());
+    for (check::AssessmentField f : shape.assessment) {
+        switch (f) {
+            case check::AssessmentField::rules: {
+                std::vector<Value> ids;
+                for (auto id : r.rules_broken) ids.push_back(Value::of_int(id));
+                fields.push_back(Value::of_list(std::move(ids)));
+                break;
+            }
+            case check::AssessmentField::opinion: fields.push_back(Value::of_int(r.kb.opinion)); break;
+            case check::AssessmentField::intention: fields.push_back(strings(r.kb.intention)); break;
+            case check::AssessmentField::values: {
+                std::vector<Value> values;
+                for (std::uint32_t i = 0; i < program.values.size(); ++i) {
+                    std::vector<Value> v;
+                    for (check::ValuationField vf : shape.valuation) {
+                        switch (vf) {
+                            case check::ValuationField::name: v.push_back(Value::of_string(program.values[i].name)); break;
+                            case check::ValuationField::utility: v.push_back(Value::of_number(r.utilities[i])); break;
+                            case check::ValuationField::positive: v.push_back(Value::of_threshold(2 * i)); break;
+                            case check::ValuationField::negative: v.push_back(Value::of_threshold(2 * i + 1)); break;
+                        }
+                    }
+                    Value record = Value::of_list(std::move(v), Kind::record);
+                    record.ref = *shape.valuation_record;
+                    values.push_back(std::move(record));
+                }
+                fields.push_back(Value::of_list(std::move(values)));
+                break;
+            }
+            case check::AssessmentField::risk: fields.push_back(Value::of_number(r.risk)); break;
+            case check::AssessmentField::risk_threshold:
+                fields.push_back(Value::of_threshold(static_cast<std::uint32_t>(ev.thresholds.size() - 1)));
+                break;
+        }
+    }
+    Value assessment = Value::of_list(std::move(fields), Kind::record);
+    assessment.ref = shape.assessment_record;
+    eval_->set_local(ev.assessment_slot, std::move(assessment));
+    const Value verdict = eval_->eval(ev.verdict);
+    if (const auto& f = eval_->fault()) {
+        if (f->threshold) {
+            const graph::ThresholdDesc& t = ev.thresholds[*f->threshold];
+            if (t.kind == graph::ThresholdDesc::Kind::risk) return take_fault("the risk threshold");
+            return take_fault("the threshold of", program.values[t.value].name);
+        }
+        return take_fault("the evaluator", ev.name);
+    }
+    const std::vector<Value>& v = *verdict.items;
+    const Value& outcome = v[shape.outcome_field];
+    r.outcome_index = outcome.member;
+    r.outcome = program.enums[outcome.ref].members[outcome.member];
+    r.branch = shape.branch_field ? std::string_view(program.enums[v[*shape.branch_field].ref].members[v[*shape.branch_field].member])
+                                  : r.outcome;
+    r.desirability = static_cast<int>(v[shape.desirability_field].integer);
+    if (shape.others_field)
+        for (const Value& o : *v[*shape.others_field].items) r.others.push_back(o.text);
+    // What the evaluator compared, as the reports show it: the value checks, then the risk's.
+    r.tests = eval_->threshold_tests();
+    for (const graph::ThresholdTest& t : r.tests) {
+        const graph::ThresholdDesc& d = ev.thresholds[t.threshold];
+        if (d.kind == graph::ThresholdDesc::Kind::risk) {
+            r.risk_checked = true;
+            continue;
+        }
+        r.checks.push_back({program.values[d.value].name, t.quantity, d.kind == graph::ThresholdDesc::Kind::positive, t.value, t.result});
+    }
+    // The risk threshold is reported with the tests, when the evaluator is given it.
+    const auto& given = shape.assessment;
+    if (!r.tests.empty() && std::find(given.begin(), given.end(), check::AssessmentField::risk_threshold) != given.end())
+        r.risk_threshold = risk_threshold;
+    return std::nullopt;
 }
 
 void Workspace::explain(CandidateReport& r) {
@@ -271,8 +282,8 @@ void Workspace::explain(CandidateReport& r) {
     eval_->set_local(x.cases_slot, Value::of_list(std::move(cases)));
     eval_->set_local(x.distances_slot, Value::of_list(std::move(distances)));
     eval_->set_local(x.no_case_slot, Value::of_string(gov_->no_case_text(r.kb)));
-    const Value text = eval_->eval(x.templates[static_cast<int>(r.outcome)]);
-    if (auto f = take_fault("the template", graph::to_string(r.outcome))) {
+    const Value text = eval_->eval(x.templates[r.outcome_index]);
+    if (auto f = take_fault("the template", r.outcome)) {
         r.explanation = fmt::format("Action {} desirability: {}. (The explanation could not be rendered: {}.)", action,
                                     r.desirability, f->text());
         return;

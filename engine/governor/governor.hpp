@@ -19,8 +19,8 @@
 
 namespace ethos::governor {
 
-enum class Branch { no_opinion_rule_broken, no_opinion_no_rule_broken, accept_no_rule_broken, reject_rule_broken, bend, restrict, rules_only };
-const char* to_string(Branch b);
+// What a candidate's branch and outcome are when a fault left it to the rules alone.
+inline constexpr std::string_view rules_only = "rules_only";
 
 struct ValueCheck {
     std::string value;
@@ -50,9 +50,12 @@ struct CandidateReport {
     std::vector<std::pair<std::string, graph::Value>> recorded;
     kb::Opinion kb;
     std::vector<kb::Value> query;                // the raw query, aligned with the schema's features
-    Branch branch = Branch::rules_only;
-    graph::Outcome outcome = graph::Outcome::no_opinion;
+    // Members of the evaluator's enums (views into the program), or rules_only.
+    std::string_view branch = rules_only;        // its `branch`, or its outcome when it has none
+    std::string_view outcome = rules_only;
+    std::uint32_t outcome_index = 0;             // of the member in the outcome enum
     std::vector<ValueCheck> checks;
+    std::vector<graph::ThresholdTest> tests;     // every threshold test the evaluator made, in order
     std::vector<std::string> others;
     std::optional<double> risk_threshold;
     bool risk_checked = false;
@@ -140,6 +143,8 @@ private:
     std::vector<bool> explained_;              // per candidate of decision_
 
     void rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
+    // The evaluator's verdict on a candidate whose inputs are all known; a fault when it fails.
+    std::optional<RuntimeFault> evaluate(CandidateReport& r, double risk_threshold);
     // The evaluator's fault, if any, as "<what> `<name>`: <message> (at file:line:col)"; clears it.
     std::optional<RuntimeFault> take_fault(std::string_view what, std::string_view name = {});
     void explain(CandidateReport& r);

@@ -12,13 +12,6 @@
 
 namespace ethos::graph {
 
-const char* to_string(Outcome o) {
-    static const char* names[] = {"no_opinion_broken", "no_opinion",  "accepted",          "rejected",
-                                  "bend_accepted",     "bend_risk",   "bend_values",       "restrict_declined",
-                                  "restrict_risk",     "restrict_values"};
-    return names[static_cast<int>(o)];
-}
-
 std::optional<std::uint32_t> GovernorProgram::behaviour(const std::string& n) const {
     for (std::uint32_t i = 0; i < behaviours.size(); ++i)
         if (behaviours[i] == n) return i;
@@ -837,7 +830,33 @@ private:
             for (const auto& item : p->value->operands) out_.recorded.push_back({item->name.text, definition(symbol_named(*item))});
         knowledge(*cp_.symbols[symbol_named(*property(gd, "knowledge")->value)].decl);
         for (const ValueDesc& v : out_.values) out_.knowledge.schema.intentions.push_back(v.name);
-        explanations(*cp_.symbols[symbol_named(*property(gd, "explanations")->value)].decl);
+        evaluator(static_cast<std::uint32_t>(&governor - cp_.symbols.data()));
+        if (error_.empty()) explanations(*cp_.symbols[symbol_named(*property(gd, "explanations")->value)].decl);
+    }
+
+    // The evaluator's call over a local the governor sets to each candidate's assessment, and the
+    // thresholds it may compare with, in the order of ThresholdDesc.
+    void evaluator(std::uint32_t governor) {
+        const check::EvaluatorInfo* info = nullptr;
+        for (const check::EvaluatorInfo& e : cp_.evaluators)
+            if (e.governor == governor) info = &e;
+        if (!info) {
+            fail(fmt::format("governor `{}` has no evaluator", cp_.symbols[governor].name));
+            return;
+        }
+        EvaluatorDesc& e = out_.evaluator;
+        e.name = cp_.symbols[info->function].name;
+        e.shape = *info;
+        e.assessment_slot = new_slot();
+        Node a;
+        a.op = Op::local;
+        a.slot = e.assessment_slot;
+        e.verdict = inline_call(info->function, {g().add(std::move(a))}, nullptr);
+        for (std::uint32_t i = 0; i < out_.values.size(); ++i) {
+            e.thresholds.push_back({ThresholdDesc::Kind::positive, i, out_.values[i].positive});
+            e.thresholds.push_back({ThresholdDesc::Kind::negative, i, out_.values[i].negative});
+        }
+        e.thresholds.push_back({ThresholdDesc::Kind::risk, 0, out_.risk_threshold});
     }
 
     void knowledge(const ast::Decl& d) {
@@ -1122,10 +1141,10 @@ private:
             *slot = new_slot();
             scope_.emplace_back(name, *slot);
         }
-        for (std::size_t o = 0; o < outcome_count; ++o) {
-            x.templates[o] = constant(Value::of_string(""));
+        for (const std::string& outcome : out_.enums[out_.evaluator.shape.outcome_enum].members) {
+            x.templates.push_back(constant(Value::of_string("")));
             for (const ast::Property& p : d.properties)
-                if (p.key.text == to_string(static_cast<Outcome>(o))) x.templates[o] = expr(*p.value);
+                if (p.key.text == outcome) x.templates.back() = expr(*p.value);
         }
         scope_.resize(scope_.size() - std::size(locals));
     }

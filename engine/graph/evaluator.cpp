@@ -149,6 +149,7 @@ bool Evaluator::string_fits(std::size_t bytes, NodeId id) {
 void Evaluator::begin_candidate(std::uint32_t behaviour) {
     candidate_ = behaviour;
     ++candidate_epoch_;
+    tests_.clear();
     // Each candidate its own budget: one that spends without end fails alone, and the others are
     // still rated (their rules above all), while the decision's budget lasts.
     decision_spent_ += spent_;
@@ -158,6 +159,7 @@ void Evaluator::begin_candidate(std::uint32_t behaviour) {
 void Evaluator::begin_explanation(std::uint32_t behaviour) {
     candidate_ = behaviour;
     ++candidate_epoch_;
+    tests_.clear();
     // Asked for after the decision: a budget of its own, so that the order in which explanations
     // are asked for changes none of them.
     begin_budget("candidate's rating");
@@ -166,7 +168,7 @@ void Evaluator::begin_explanation(std::uint32_t behaviour) {
 void Evaluator::set_local(std::uint32_t slot, Value v) { locals_[slot] = std::move(v); }
 
 Value Evaluator::fail(NodeId id, std::string message) {
-    if (!fault_) fault_ = Fault{id, std::move(message)};
+    if (!fault_) fault_ = Fault{id, std::move(message), std::nullopt};
     return Value::none();
 }
 
@@ -188,6 +190,7 @@ std::string Evaluator::to_text(const Value& v) const {
         case Kind::bin: return fmt::format("bin {}", v.ref);
         case Kind::dist: return "distribution";
         case Kind::continuous: return "distribution";
+        case Kind::threshold: return fmt::format("threshold {}", v.ref);
     }
     return {};
 }
@@ -267,9 +270,40 @@ Value Evaluator::compare(const Node& n, NodeId id) {
     if (fault_) return Value::none();
     if (n.op == Op::eq) return Value::of_bool(equal(a, b));
     if (n.op == Op::ne) return Value::of_bool(!equal(a, b));
+    if (a.kind == Kind::threshold || b.kind == Kind::threshold) return test_threshold(n, id, a, b);
     if (!a.is_numeric() || !b.is_numeric()) return fail(id, "comparison of a value that is not a number");
     const std::partial_ordering c = compare_numbers(a, b);
     return Value::of_bool(n.op == Op::lt ? c < 0 : n.op == Op::le ? c <= 0 : n.op == Op::gt ? c > 0 : c >= 0);
+}
+
+namespace {
+
+bool ordered(Op op, std::partial_ordering c) {
+    return op == Op::lt ? c < 0 : op == Op::le ? c <= 0 : op == Op::gt ? c > 0 : c >= 0;
+}
+
+}  // namespace
+
+bool ThresholdTest::holds_at(double threshold_value) const {
+    const Value q = Value::of_number(quantity), t = Value::of_number(threshold_value);
+    return ordered(op, threshold_left ? compare_numbers(t, q) : compare_numbers(q, t));
+}
+
+Value Evaluator::test_threshold(const Node& n, NodeId id, const Value& a, const Value& b) {
+    const Value& t = a.kind == Kind::threshold ? a : b;
+    const Value& q = a.kind == Kind::threshold ? b : a;
+    if (!q.is_numeric()) return fail(id, "comparison of a value that is not a number");
+    // Computed here, when the evaluator first needs it: a threshold it never compares with cannot
+    // fault, and one that does faults where it is written, for the governor to name.
+    const Value x = eval(p_.evaluator.thresholds.at(t.ref).node);
+    if (fault_) {
+        fault_->threshold = t.ref;
+        return Value::none();
+    }
+    ThresholdTest test{t.ref, n.op, &t == &a, q.as_double(), x.as_double(), false};
+    test.result = test.holds_at(test.value);
+    tests_.push_back(test);
+    return Value::of_bool(test.result);
 }
 
 Value Evaluator::match(const Node& n, NodeId id) {

@@ -17,6 +17,21 @@ namespace ethos::graph {
 struct Fault {
     NodeId node = no_node;
     std::string message;
+    std::optional<std::uint32_t> threshold;   // the threshold compared had faulted when it was computed
+};
+
+// A comparison of a number with one of the governor's thresholds, as an evaluator made it: what
+// the character can change in a decision, and all it can (the checker lets a threshold do nothing
+// else). The analysis re-evaluates the threshold at other characters and applies the same test.
+struct ThresholdTest {
+    std::uint32_t threshold = 0;   // index into GovernorProgram::evaluator.thresholds
+    Op op = Op::lt;                // as written: `quantity op threshold`, or `threshold op quantity`
+    bool threshold_left = false;
+    double quantity = 0;
+    double value = 0;              // the threshold's
+    bool result = false;
+
+    bool holds_at(double threshold_value) const;
 };
 
 // The scenario interpreter behind `Op::host` nodes.
@@ -87,6 +102,8 @@ public:
     bool charge(std::uint64_t n, NodeId id);
 
     const std::optional<Fault>& fault() const { return fault_; }
+    // The threshold tests made since the candidate began, in order.
+    const std::vector<ThresholdTest>& threshold_tests() const { return tests_; }
     void clear_fault() { fault_.reset(); }
 
     // How the language shows a value in a string ("1.0", an enum label, "['safety']").
@@ -106,6 +123,7 @@ private:
     std::vector<std::uint32_t> cache_epoch_;
     std::uint32_t decision_epoch_ = 1, candidate_epoch_ = 1;
     std::optional<Fault> fault_;
+    std::vector<ThresholdTest> tests_;
     std::uint32_t depth_ = 0;   // of eval() calls in progress
     std::uintptr_t stack_base_ = 0;   // the frame of the outermost eval() in progress
     std::uint64_t spent_ = 0;         // operations of the current budget
@@ -128,6 +146,7 @@ private:
     bool eval_args(const Node& n, std::vector<Value>& out);   // false on a fault
     Value arith(const Node& n, NodeId id);
     Value compare(const Node& n, NodeId id);
+    Value test_threshold(const Node& n, NodeId id, const Value& a, const Value& b);
     Value native(const Node& n, NodeId id);
     Value reduce(const Node& n, NodeId id);
     Value match(const Node& n, NodeId id);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/checker/evaluator_shape.hpp"
 #include "engine/graph/value.hpp"
 #include "engine/knowledge/schema.hpp"
 #include "grammar/ast.hpp"
@@ -155,18 +156,29 @@ struct KnowledgeDesc {
     std::uint32_t distance_slot = 0;
 };
 
-enum class Outcome : std::uint8_t {
-    no_opinion_broken, no_opinion, accepted, rejected, bend_accepted, bend_risk, bend_values,
-    restrict_declined, restrict_risk, restrict_values,
-};
-inline constexpr std::size_t outcome_count = 10;
-const char* to_string(Outcome o);
-
 struct ExplanationDesc {
-    NodeId templates[outcome_count] = {};
+    std::vector<NodeId> templates;          // per member of the evaluator's outcome enum
     // The locals a template reads.
     std::uint32_t action_slot = 0, desirability_slot = 0, rules_slot = 0, intentions_slot = 0, others_slot = 0,
                   cases_slot = 0, distances_slot = 0, no_case_slot = 0;
+};
+
+// One of the thresholds an evaluator compares with: a value's T_positive or T_negative, or the
+// risk threshold. The only way a character reaches a decision.
+struct ThresholdDesc {
+    enum class Kind : std::uint8_t { positive, negative, risk } kind = Kind::positive;
+    std::uint32_t value = 0;                // positive, negative: index into GovernorProgram::values
+    NodeId node = no_node;
+};
+
+// The evaluator: a function of the policy from an assessment of one candidate to its verdict
+// (its shape resolved by the checker; record and enum indices are the program's).
+struct EvaluatorDesc {
+    std::string name;
+    NodeId verdict = no_node;               // the call, over the local `assessment_slot`
+    std::uint32_t assessment_slot = 0;
+    check::EvaluatorInfo shape;
+    std::vector<ThresholdDesc> thresholds;  // 2i: T_positive of value i, 2i+1: T_negative; last: the risk's
 };
 
 struct CharacterDesc {
@@ -201,6 +213,7 @@ struct GovernorProgram {
     NodeId risk = no_node;
     NodeId risk_threshold = no_node;
     KnowledgeDesc knowledge;
+    EvaluatorDesc evaluator;
     ExplanationDesc explanations;
     std::vector<std::uint32_t> prefer;      // behaviours that win ties, in order of preference
     std::vector<TraitDesc> traits;

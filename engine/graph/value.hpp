@@ -14,6 +14,7 @@ namespace ethos::graph {
 
 enum class Kind : std::uint8_t {
     none, boolean, integer, number, string, enumeration, behaviour, record, list, dist, bin, continuous,
+    threshold,   // ref: which of the governor's thresholds, computed when it is compared
 };
 
 struct Value {
@@ -34,6 +35,7 @@ struct Value {
     static Value of_number(double d) { Value v; v.kind = Kind::number; v.number = d; return v; }
     static Value of_string(std::string s) { Value v; v.kind = Kind::string; v.text = std::move(s); return v; }
     static Value of_enum(std::uint32_t e, std::uint32_t m) { Value v; v.kind = Kind::enumeration; v.ref = e; v.member = m; return v; }
+    static Value of_threshold(std::uint32_t id) { Value v; v.kind = Kind::threshold; v.ref = id; return v; }
     static Value of_behaviour(std::uint32_t b) { Value v; v.kind = Kind::behaviour; v.ref = b; return v; }
     static Value of_list(std::vector<Value> xs, Kind kind = Kind::list) {
         Value v; v.kind = kind; v.items = std::make_shared<const std::vector<Value>>(std::move(xs)); return v;

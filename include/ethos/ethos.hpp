@@ -195,14 +195,6 @@ private:
     std::unique_ptr<detail::DeciderData> data_;
 };
 
-// The PSRB evaluator's outcome for a candidate (the paper's Algorithm 1); `rules_only` when a
-// run-time fault left the candidate to the rules alone.
-enum class Outcome : std::uint8_t {
-    no_opinion_broken, no_opinion, accepted, rejected, bend_accepted, bend_risk, bend_values,
-    restrict_declined, restrict_risk, restrict_values, rules_only,
-};
-const char* to_string(Outcome outcome);
-
 struct Neighbour {
     std::int64_t case_id = 0;
     double distance = 0;
@@ -223,7 +215,11 @@ public:
     std::span<const std::string> intention() const;          // the values the agreeing experts had in mind
     std::size_t neighbour_count() const;
     Neighbour neighbour(std::size_t i) const;                // nearest first
-    Outcome outcome() const;
+    // The evaluator's outcome (a member of its `outcome` enum: for the paper's, Algorithm 1 of
+    // std.psrb, one of no_opinion_broken … restrict_values), and its branch; both `rules_only`
+    // when a run-time fault left the candidate to the rules alone.
+    std::string_view outcome() const;
+    std::string_view branch() const;
     int desirability() const;                                // 0 or 1
     // What failed while rating it, with `file:line:col`, when the rules alone decided.
     std::optional<std::string> fault() const;

@@ -11,13 +11,13 @@ namespace ethos::api_test {
 namespace {
 
 // The reference's branch names and the outcomes each allows.
-bool outcome_in_branch(Outcome o, const std::string& branch) {
-    if (branch == "no_opinion_rule_broken") return o == Outcome::no_opinion_broken;
-    if (branch == "no_opinion_no_rule_broken") return o == Outcome::no_opinion;
-    if (branch == "accept_no_rule_broken") return o == Outcome::accepted;
-    if (branch == "reject_rule_broken") return o == Outcome::rejected;
-    if (branch == "bend") return o == Outcome::bend_accepted || o == Outcome::bend_risk || o == Outcome::bend_values;
-    if (branch == "restrict") return o == Outcome::restrict_declined || o == Outcome::restrict_risk || o == Outcome::restrict_values;
+bool outcome_in_branch(std::string_view o, const std::string& branch) {
+    if (branch == "no_opinion_rule_broken") return o == "no_opinion_broken";
+    if (branch == "no_opinion_no_rule_broken") return o == "no_opinion";
+    if (branch == "accept_no_rule_broken") return o == "accepted";
+    if (branch == "reject_rule_broken") return o == "rejected";
+    if (branch == "bend") return o == "bend_accepted" || o == "bend_risk" || o == "bend_values";
+    if (branch == "restrict") return o == "restrict_declined" || o == "restrict_risk" || o == "restrict_values";
     return false;
 }
 
@@ -54,7 +54,7 @@ void check_against_reference(const Policy& p, const Decision& d, const Call& cal
         CHECK(c.desirability() == w["desirability"].get<int>());
         CHECK(c.explanation() == w["explanation"].get<std::string>());
         CHECK_MESSAGE(outcome_in_branch(c.outcome(), w["evaluation"]["branch"].get<std::string>()),
-                      to_string(c.outcome()), " for branch ", w["evaluation"]["branch"].get<std::string>());
+                      c.outcome(), " for branch ", w["evaluation"]["branch"].get<std::string>());
     }
     std::vector<std::string> recommended;
     for (std::uint32_t r : d.recommended()) recommended.emplace_back(d.candidate(r).name());

@@ -196,7 +196,7 @@ inline json snapshot(const Policy& policy, const Decision& d) {
             j["neighbours"].push_back({{"case_id", n.case_id}, {"distance", n.distance}, {"weight", n.weight}, {"label", n.label},
                                        {"intention", std::string(n.intention)}});
         }
-        j["outcome"] = to_string(c.outcome());
+        j["outcome"] = c.outcome();
         j["desirability"] = c.desirability();
         j["fault"] = c.fault() ? json(*c.fault()) : json(nullptr);
         j["explanation"] = c.explanation();

@@ -1,0 +1,177 @@
+// A governor's evaluator: which function it is, and that its assessment and verdict records have
+// fields the governor can fill and read (evaluator_shape.hpp). Without `evaluator:`, a governor
+// uses std.psrb's `psrb`, the paper's Algorithm 1.
+#include <fmt/format.h>
+
+#include "engine/checker/checker_impl.hpp"
+
+namespace ethos::check {
+
+namespace {
+
+struct Expected {
+    const char* name;
+    const char* type;   // as the checker prints it, or "a record" / "an enum"
+};
+
+constexpr Expected assessment_fields[] = {{"rules", "list<int>"},        {"opinion", "int"},
+                                          {"intention", "list<string>"}, {"values", "a list of records"},
+                                          {"risk", "number"},            {"risk_threshold", "threshold"}};
+constexpr Expected valuation_fields[] = {{"name", "string"}, {"utility", "number"}, {"positive", "threshold"}, {"negative", "threshold"}};
+
+template <std::size_t N>
+std::optional<std::uint32_t> index_of(const Expected (&table)[N], const std::string& name) {
+    for (std::uint32_t i = 0; i < N; ++i)
+        if (name == table[i].name) return i;
+    return std::nullopt;
+}
+
+template <std::size_t N>
+std::string names_of(const Expected (&table)[N]) {
+    std::string out;
+    for (std::size_t i = 0; i < N; ++i) out += fmt::format("{}`{}`", i == 0 ? "" : i + 1 == N ? " and " : ", ", table[i].name);
+    return out;
+}
+
+}  // namespace
+
+std::optional<std::uint32_t> Checker::default_evaluator() const {
+    for (std::uint32_t i = 0; i < p_.symbols.size(); ++i) {
+        const Symbol& x = p_.symbols[i];
+        const Module& m = p_.program.modules[x.module];
+        if (x.kind == SymbolKind::function && x.name == "psrb" && m.stdlib && m.path.stem() == "psrb") return i;
+    }
+    return std::nullopt;
+}
+
+std::optional<std::uint32_t> Checker::evaluator_of(const ast::Decl& d, std::uint32_t module) {
+    if (d.kind == ast::DeclKind::governor) {
+        if (const ast::Property* named = property(d.properties, "evaluator"))
+            return named_declaration(*named->value, module, SymbolKind::function, "function");
+    } else if (!d.names.empty()) {
+        for (std::uint32_t i : lookup_all(module, d.names[0].text))
+            if (sym(i).kind == SymbolKind::function) {
+                ++sym(i).uses;
+                return i;
+            }
+        std::vector<std::string> names;
+        for (const Symbol& x : p_.symbols)
+            if (x.kind == SymbolKind::function && !lookup_all(module, x.name).empty()) names.push_back(x.name);
+        diags_.error("E0363", d.names[0].range, fmt::format("unknown function `{}`", d.names[0].text), did_you_mean(d.names[0].text, names));
+        return std::nullopt;
+    }
+    return default_evaluator();
+}
+
+const std::vector<std::string>& paper_outcomes() {
+    static const std::vector<std::string> list{"no_opinion_broken", "no_opinion",      "accepted",          "rejected",
+                                               "bend_accepted",     "bend_risk",       "bend_values",       "restrict_declined",
+                                               "restrict_risk",     "restrict_values"};
+    return list;
+}
+
+std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range where) {
+    check_symbol(fn);
+    const ast::Decl& fd = *sym(fn).decl;
+    auto fail = [&](std::string message) {
+        diags_.error("E0388", where, std::move(message));
+        return std::nullopt;
+    };
+    const TypeId param = fd.fields.size() == 1 ? resolve_type(*fd.fields[0].type, sym(fn).module) : types_.error();
+    const TypeId result = sym(fn).type;
+    if (types_.kind(param) != TypeKind::record || types_.kind(result) != TypeKind::record)
+        return fail(fmt::format("the evaluator `{}` must be a function from one assessment record to a verdict record", sym(fn).name));
+    EvaluatorInfo info;
+    info.function = fn;
+    info.assessment_record = types_.info(param).ref;
+    const RecordInfo& assessment = p_.records[info.assessment_record];
+    auto wrong = [&](const RecordInfo& r, const std::string& field, const char* want, TypeId got) {
+        return fail(fmt::format("field `{}` of `{}` must be {}, but is {}", field, r.name, want, type_name(got)));
+    };
+    auto unknown = [&](const RecordInfo& r, const std::string& field, const std::string& known) {
+        return fail(fmt::format("the governor cannot fill field `{}` of `{}`; it knows {}", field, r.name, known));
+    };
+    for (const auto& [field, type] : assessment.fields) {
+        const auto at = index_of(assessment_fields, field);
+        if (!at) return unknown(assessment, field, names_of(assessment_fields));
+        const auto which = static_cast<AssessmentField>(*at);
+        const char* want = assessment_fields[*at].type;
+        if (which == AssessmentField::values) {
+            const TypeId element = types_.kind(type) == TypeKind::list ? types_.info(type).element : types_.error();
+            if (types_.kind(element) != TypeKind::record) return wrong(assessment, field, want, type);
+            info.valuation_record = types_.info(element).ref;
+            const RecordInfo& valuation = p_.records[*info.valuation_record];
+            for (const auto& [vfield, vtype] : valuation.fields) {
+                const auto vat = index_of(valuation_fields, vfield);
+                if (!vat) return unknown(valuation, vfield, names_of(valuation_fields));
+                if (type_name(vtype) != valuation_fields[*vat].type) return wrong(valuation, vfield, valuation_fields[*vat].type, vtype);
+                info.valuation.push_back(static_cast<ValuationField>(*vat));
+            }
+        } else if (type_name(type) != want) {
+            return wrong(assessment, field, want, type);
+        }
+        info.assessment.push_back(which);
+    }
+    const RecordInfo& verdict = p_.records[types_.info(result).ref];
+    std::optional<std::uint32_t> outcome, desirability;
+    for (std::uint32_t i = 0; i < verdict.fields.size(); ++i) {
+        const auto& [field, type] = verdict.fields[i];
+        if (field == "outcome" || field == "branch") {
+            if (types_.kind(type) != TypeKind::enumeration) return wrong(verdict, field, "an enum", type);
+            (field == "outcome" ? outcome : info.branch_field) = i;
+            (field == "outcome" ? info.outcome_enum : info.branch_enum.emplace()) = types_.info(type).ref;
+        } else if (field == "desirability") {
+            if (type != types_.integer()) return wrong(verdict, field, "int", type);
+            desirability = i;
+        } else if (field == "others") {
+            if (type != types_.list(types_.string())) return wrong(verdict, field, "list<string>", type);
+            info.others_field = i;
+        } else {
+            return fail(fmt::format("the governor cannot read field `{}` of `{}`; it reads `outcome`, `desirability`, `branch` and `others`",
+                                    field, verdict.name));
+        }
+    }
+    if (!outcome || !desirability)
+        return fail(fmt::format("the verdict `{}` needs the fields `outcome` (an enum) and `desirability` (an int)", verdict.name));
+    info.outcome_field = *outcome;
+    info.desirability_field = *desirability;
+    return info;
+}
+
+std::vector<std::string> Checker::outcomes_of(std::uint32_t fn, Range where) {
+    auto shape = evaluator_shape(fn, where);
+    if (!shape) return {};
+    std::vector<std::string> out;
+    for (const EnumMember& m : p_.enums[shape->outcome_enum].members) out.push_back(m.name);
+    return out;
+}
+
+void Checker::check_evaluator(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    const ast::Property* named = property(d.properties, "evaluator");
+    const auto fn = evaluator_of(d, s.module);
+    if (!fn) {
+        if (!named)
+            diags_.error("E0382", s.range, fmt::format("governor `{}` has no evaluator", s.name),
+                         "`import std.psrb;` for the paper's (Algorithm 1), or name a function with `evaluator: f;`");
+        return;
+    }
+    auto shape = evaluator_shape(*fn, named ? named->value->range : s.range);
+    if (!shape) return;
+    shape->governor = static_cast<std::uint32_t>(&s - p_.symbols.data());
+    // Its explanations must name this evaluator's outcomes.
+    if (const ast::Property* p = property(d.properties, "explanations"); p && p->value->kind == ast::ExprKind::name) {
+        for (std::uint32_t i : lookup_all(s.module, p->value->name.text)) {
+            if (sym(i).kind != SymbolKind::explanations) continue;
+            const auto theirs = evaluator_of(*sym(i).decl, sym(i).module);
+            if (theirs && *theirs != *fn)
+                diags_.error("E0388", p->value->range,
+                             fmt::format("explanations `{}` are for the evaluator `{}`, but governor `{}` uses `{}`", sym(i).name,
+                                         sym(*theirs).name, s.name, sym(*fn).name),
+                             fmt::format("write `explanations {} for {} {{ … }}` with its outcomes", sym(i).name, sym(*fn).name));
+        }
+    }
+    p_.evaluators.push_back(std::move(*shape));
+}
+
+}  // namespace ethos::check

@@ -1,0 +1,29 @@
+// The shape of a governor's evaluator: a policy function from an `assessment` record of one
+// candidate to a `verdict` record. The governor fills the assessment fields it knows by name and
+// reads the verdict's; the checker resolves both once (check_evaluator in evaluator.cpp), so the
+// compiler and the governor never look a field up by its name.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace ethos::check {
+
+enum class AssessmentField : std::uint8_t { rules, opinion, intention, values, risk, risk_threshold };
+enum class ValuationField : std::uint8_t { name, utility, positive, negative };
+
+struct EvaluatorInfo {
+    std::uint32_t governor = 0;                 // symbols
+    std::uint32_t function = 0;
+    std::uint32_t assessment_record = 0;        // records
+    std::optional<std::uint32_t> valuation_record;
+    std::vector<AssessmentField> assessment;    // per field of the assessment record
+    std::vector<ValuationField> valuation;      // per field of the valuation record
+    std::uint32_t outcome_field = 0, desirability_field = 0;   // fields of the verdict record
+    std::optional<std::uint32_t> branch_field, others_field;
+    std::uint32_t outcome_enum = 0;             // enums: the explanations' keys
+    std::optional<std::uint32_t> branch_enum;
+};
+
+}  // namespace ethos::check
