@@ -95,6 +95,7 @@ public:
             case Kind::bin: out_ += fmt::format("bin {}", v.ref); return;
             case Kind::dist:
             case Kind::continuous: out_ += "distribution"; return;
+            case Kind::threshold: out_ += fmt::format("threshold {}", v.ref); return;
         }
     }
 
