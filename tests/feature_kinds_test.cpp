@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/temp_dir.hpp"
 #include "engine/knowledge/case_base.hpp"
 #include "engine/knowledge/feature_kinds.hpp"
 #include "engine/knowledge/retrieval.hpp"
@@ -22,27 +23,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Folder {
-public:
-    explicit Folder(const std::string& name) {
-        std::random_device rd;
-        path_ = fs::temp_directory_path() / fmt::format("ethos-feature-kinds-{}-{:08x}", name, rd());
-        fs::create_directories(path_);
-    }
-    ~Folder() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    Folder(const Folder&) = delete;
-    Folder& operator=(const Folder&) = delete;
-
-    std::string write(const std::string& name, const std::string& text) const {
-        std::ofstream(path_ / name, std::ios::binary) << text;
-        return (path_ / name).string();
-    }
-
-private:
-    fs::path path_;
+// Writes return paths; a case file is opened by its name.
+struct Folder : test::TempDir {
+    explicit Folder(const std::string& name) : TempDir("feature-kinds-" + name) {}
+    std::string write(const std::string& name, const std::string& text) const { return TempDir::write(name, text).string(); }
 };
 
 // The rows docs/language.md shows, as the registry gives them.

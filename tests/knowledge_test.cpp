@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/temp_dir.hpp"
 #include "engine/knowledge/case_base.hpp"
 #include "engine/knowledge/retrieval.hpp"
 
@@ -138,32 +139,7 @@ bool same_value_for_test(const Value& a, const Value& b) {
     return a.tag == b.tag && a.number == b.number && a.text == b.text;
 }
 
-// A directory of its own under the system's temporary directory, removed afterwards.
-class TempDir {
-public:
-    explicit TempDir(const std::string& name) {
-        std::random_device rd;
-        path_ = fs::temp_directory_path() / fmt::format("ethos-knowledge-{}-{:08x}", name, rd());
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    fs::path write(const std::string& name, const std::string& text) const {
-        const fs::path p = path_ / name;
-        std::ofstream out(p, std::ios::binary);
-        out << text;
-        return p;
-    }
-    const fs::path& path() const { return path_; }
-
-private:
-    fs::path path_;
-};
+using test::TempDir;
 
 }  // namespace
 
@@ -492,7 +468,7 @@ TEST_CASE("knowledge: kd-tree and brute-force timing on the reference case base"
 // -----------------------------------------------------------------------------------------------
 
 TEST_CASE("knowledge: brute force and kd-tree give identical Opinions on random case bases") {
-    TempDir tmp("property");
+    TempDir tmp("knowledge-property");
     std::mt19937_64 rng(20240611);
     const auto uniform = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
     const auto chance = [&](double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; };
@@ -631,7 +607,7 @@ const char* const header = "case_id,a,x,label,intention\n";
 }  // namespace
 
 TEST_CASE("knowledge: bad files - a missing file, a directory, an unknown extension, a file over 64 MiB") {
-    TempDir tmp("files");
+    TempDir tmp("knowledge-files");
     const fs::path missing = tmp.path() / "nope.csv";
     CHECK(error_of(missing) == missing.string() + ": cannot read the case base: no such file");
     const fs::path dir = tmp.path() / "dir.json";
@@ -645,7 +621,7 @@ TEST_CASE("knowledge: bad files - a missing file, a directory, an unknown extens
 }
 
 TEST_CASE("knowledge: bad files - more than max_cases cases") {
-    TempDir tmp("limit");
+    TempDir tmp("knowledge-limit");
     Schema s;
     // Moved in, not assigned from a literal: assigning a one-character literal makes g++ 12 at -O3 report a false
     // -Wrestrict in std::string::_M_replace (GCC bug 105329).
@@ -663,7 +639,7 @@ TEST_CASE("knowledge: bad files - more than max_cases cases") {
 }
 
 TEST_CASE("knowledge: bad files - an empty file, and a file without cases") {
-    TempDir tmp("empty");
+    TempDir tmp("knowledge-empty");
     for (const char* name : {"e.csv", "e.json"}) {
         const fs::path p = tmp.write(name, "");
         CHECK(error_of(p) == p.string() + ":1:1: the case base file is empty");
@@ -677,7 +653,7 @@ TEST_CASE("knowledge: bad files - an empty file, and a file without cases") {
 }
 
 TEST_CASE("knowledge: bad files - a wrong column count") {
-    TempDir tmp("count");
+    TempDir tmp("knowledge-count");
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1.5,1,w\n2,u,1.5,1\n");
     CHECK(error_of(p) == p.string() + ":3:10: expected 5 fields as in the header, found 4");
     const fs::path q = tmp.write("d.csv", std::string(header) + "1,u,1.5,1,w,extra,more\n");
@@ -685,7 +661,7 @@ TEST_CASE("knowledge: bad files - a wrong column count") {
 }
 
 TEST_CASE("knowledge: bad files - a column the schema needs is missing") {
-    TempDir tmp("missing");
+    TempDir tmp("knowledge-missing");
     const fs::path p = tmp.write("c.csv", "case_id,a,label,intention\n1,u,1,w\n");
     CHECK(error_of(p) == p.string() + ":1: field 'x': the column is missing");
     const fs::path j = tmp.write("c.json", "[\n  {\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"},\n"
@@ -694,7 +670,7 @@ TEST_CASE("knowledge: bad files - a column the schema needs is missing") {
 }
 
 TEST_CASE("knowledge: bad files - a column the schema does not declare, or one given twice") {
-    TempDir tmp("undeclared");
+    TempDir tmp("knowledge-undeclared");
     const fs::path p = tmp.write("c.csv", "case_id,a,x,y,label,intention\n1,u,1,2,1,w\n");
     CHECK(error_of(p) == p.string() + ":1:13: field 'y': the column is not declared by the schema");
     const fs::path j = tmp.write("c.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\",\n"
@@ -707,7 +683,7 @@ TEST_CASE("knowledge: bad files - a column the schema does not declare, or one g
 }
 
 TEST_CASE("knowledge: bad files - a non-numeric value in a numeric feature") {
-    TempDir tmp("nonnumeric");
+    TempDir tmp("knowledge-nonnumeric");
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1.5,1,w\n2,u,high,1,w\n");
     CHECK(error_of(p) == p.string() + ":3:5: field 'x': expected a number, not \"high\"");
     const fs::path j = tmp.write("c.json", "[\n  {\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"},\n"
@@ -720,7 +696,7 @@ TEST_CASE("knowledge: bad files - a non-numeric value in a numeric feature") {
 }
 
 TEST_CASE("knowledge: bad files - NaN and infinity") {
-    TempDir tmp("nonfinite");
+    TempDir tmp("knowledge-nonfinite");
     const fs::path nan = tmp.write("n.csv", std::string(header) + "1,u,nan,1,w\n");
     CHECK(error_of(nan) == nan.string() + ":2:5: field 'x': the value is not finite: nan");
     const fs::path inf = tmp.write("i.csv", std::string(header) + "1,u,-inf,1,w\n");
@@ -737,7 +713,7 @@ TEST_CASE("knowledge: bad files - NaN and infinity") {
 }
 
 TEST_CASE("knowledge: bad files - a duplicate case id, or one that is not an integer") {
-    TempDir tmp("ids");
+    TempDir tmp("knowledge-ids");
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1,1,w\n2,u,1,1,w\n1,u,1,0,w\n");
     CHECK(error_of(p) == p.string() + ":4:1: field 'case_id': duplicate case id 1 (first on line 2)");
     const fs::path j = tmp.write("c.json", "[\n{\"case_id\": 7, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"},\n"
@@ -751,7 +727,7 @@ TEST_CASE("knowledge: bad files - a duplicate case id, or one that is not an int
 }
 
 TEST_CASE("knowledge: bad files - a label other than 0/1") {
-    TempDir tmp("labels");
+    TempDir tmp("knowledge-labels");
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1,2,w\n");
     CHECK(error_of(p) == p.string() + ":2:7: field 'label': the label must be 0 or 1, not \"2\"");
     const fs::path e = tmp.write("e.csv", std::string(header) + "1,u,1,,w\n");
@@ -765,7 +741,7 @@ TEST_CASE("knowledge: bad files - a label other than 0/1") {
 }
 
 TEST_CASE("knowledge: bad files - an empty intention") {
-    TempDir tmp("intentions");
+    TempDir tmp("knowledge-intentions");
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1,1,w\n2,u,1,1,\n");
     CHECK(error_of(p) == p.string() + ":3:9: field 'intention': the intention is empty");
     const fs::path q = tmp.write("q.csv", std::string(header) + "1,u,1,1,\"\"\n");
@@ -779,7 +755,7 @@ TEST_CASE("knowledge: bad files - an empty intention") {
 }
 
 TEST_CASE("knowledge: bad files - an intention that is not one of the governor's values") {
-    TempDir tmp("intention_names");
+    TempDir tmp("knowledge-intention_names");
     Schema s = small_schema();
     s.intentions = {"autonomy", "wellbeing"};
     const fs::path p = tmp.write("c.csv", std::string(header) + "1,u,1,1,autonomy\n2,u,1,0,wellbeeing\n");
@@ -792,7 +768,7 @@ TEST_CASE("knowledge: bad files - an intention that is not one of the governor's
 }
 
 TEST_CASE("knowledge: bad files - malformed JSON and CSV") {
-    TempDir tmp("syntax");
+    TempDir tmp("knowledge-syntax");
     const fs::path j = tmp.write("s.json", "[\n  {\"case_id\": 1, \"a\": \"u\",\n   \"x\": tru, \"label\": 1}\n]\n");
     const std::string e = error_of(j);
     CHECK_MESSAGE(e.rfind(j.string() + ":3:12: invalid JSON: syntax error while parsing value", 0) == 0, e);
@@ -816,7 +792,7 @@ TEST_CASE("knowledge: bad files - malformed JSON and CSV") {
 // -----------------------------------------------------------------------------------------------
 
 TEST_CASE("knowledge: CSV quoting, CRLF, empty cells and the order of categories") {
-    TempDir tmp("csv");
+    TempDir tmp("knowledge-csv");
     const fs::path p = tmp.write("c.csv",
                                  "case_id,a,x,label,intention\r\n"
                                  "1,\"b, \"\"quoted\"\"\",2,1,\"multi\nline\"\r\n"
@@ -855,7 +831,7 @@ TEST_CASE("knowledge: CSV quoting, CRLF, empty cells and the order of categories
 }
 
 TEST_CASE("knowledge: pinned encoders override the fit") {
-    TempDir tmp("pinned");
+    TempDir tmp("knowledge-pinned");
     Schema s = small_schema();
     s.features[1].transform = Transform::yeo_johnson;
     s.features[1].pinned = std::array<double, 3>{1.0, 2.0, 4.0};
@@ -893,7 +869,7 @@ TEST_CASE("knowledge: the reference case base as CSV gives the same case base an
         }
         csv += "\n";
     }
-    TempDir tmp("refcsv");
+    TempDir tmp("knowledge-refcsv");
     const CaseBase from_csv = load_or_fail(tmp.write("case_base.csv", csv), schema);
     REQUIRE(from_csv.cases.size() == from_json.cases.size());
     for (std::size_t f = 0; f < schema.features.size(); ++f) {
