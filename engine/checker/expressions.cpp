@@ -80,7 +80,8 @@ private:
         if (bad(t) || threshold_ok) return t;
         if (!t_.is_numeric(t)) {
             error("E0371", e.range, fmt::format("{} must be a number, but this is {}", what, name_of(t)),
-                  t_.is_optional(t) && t_.is_numeric(t_.strip_optional(t))
+                  t_.kind(t) == TypeKind::threshold ? "a threshold can only be compared with a number, e.g. `v.utility >= v.positive`"
+                  : t_.is_optional(t) && t_.is_numeric(t_.strip_optional(t))
                       ? "it may be `none`: supply a default with `?? 0`"
                       : std::string());
             return t_.error();
@@ -1024,7 +1025,9 @@ private:
         for (const ast::StringPart& p : e.parts) {
             if (!p.expr) continue;
             const TypeId t = sub(*p.expr);
-            if (t == t_.unit() || t_.kind(t) == TypeKind::dist || t_.kind(t) == TypeKind::continuous || t_.kind(t) == TypeKind::agent)
+            // A threshold shows nothing a reader could use: its value is what its tests report.
+            if (t == t_.unit() || t_.kind(t) == TypeKind::dist || t_.kind(t) == TypeKind::continuous || t_.kind(t) == TypeKind::agent ||
+                t_.kind(t) == TypeKind::threshold)
                 error("E0416", p.expr->range, fmt::format("{} cannot be shown in a string", with_article(name_of(t))));
         }
         return t_.string();

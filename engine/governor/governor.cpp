@@ -237,7 +237,11 @@ std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_
     r.outcome = program.enums[outcome.ref].members[outcome.member];
     r.branch = shape.branch_field ? std::string_view(program.enums[v[*shape.branch_field].ref].members[v[*shape.branch_field].member])
                                   : r.outcome;
-    r.desirability = static_cast<int>(v[shape.desirability_field].integer);
+    const std::int64_t desirability = v[shape.desirability_field].integer;
+    if (desirability != 0 && desirability != 1)
+        return gov_->fault_at(ev.verdict, fmt::format("the evaluator `{}` gave a desirability of {}; a desirability is 0 or 1",
+                                                       ev.name, desirability));
+    r.desirability = static_cast<int>(desirability);
     if (shape.others_field)
         for (const Value& o : *v[*shape.others_field].items) r.others.push_back(o.text);
     // What the evaluator compared, as the reports show it: the value checks, then the risk's.
