@@ -42,6 +42,9 @@ add_library(ethos_engine OBJECT
   checker/statements.cpp
   checker/expansion.cpp
   graph/compiler.cpp
+  graph/compile_expressions.cpp
+  graph/compile_governor.cpp
+  graph/compile_world.cpp
   graph/evaluator.cpp
   graph/format.cpp
   governor/governor.cpp
