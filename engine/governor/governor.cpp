@@ -178,7 +178,7 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
     }
 }
 
-std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_threshold) {
+Value Workspace::assessment(const CandidateReport& r) const {
     const graph::GovernorProgram& program = gov_->program_;
     const graph::EvaluatorDesc& ev = program.evaluator;
     const check::EvaluatorInfo& shape = ev.shape;
@@ -221,7 +221,14 @@ std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_
     }
     Value assessment = Value::of_list(std::move(fields), Kind::record);
     assessment.ref = shape.assessment_record;
-    eval_->set_local(ev.assessment_slot, std::move(assessment));
+    return assessment;
+}
+
+std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_threshold) {
+    const graph::GovernorProgram& program = gov_->program_;
+    const graph::EvaluatorDesc& ev = program.evaluator;
+    const check::EvaluatorInfo& shape = ev.shape;
+    eval_->set_local(ev.assessment_slot, assessment(r));
     const Value verdict = eval_->eval(ev.verdict);
     if (const auto& f = eval_->fault()) {
         if (f->threshold) {

@@ -145,6 +145,8 @@ private:
     void rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
     // The evaluator's verdict on a candidate whose inputs are all known; a fault when it fails.
     std::optional<RuntimeFault> evaluate(CandidateReport& r, double risk_threshold);
+    // What the evaluator is told of a rated candidate: its assessment record.
+    graph::Value assessment(const CandidateReport& r) const;
     // The evaluator's fault, if any, as "<what> `<name>`: <message> (at file:line:col)"; clears it.
     std::optional<RuntimeFault> take_fault(std::string_view what, std::string_view name = {});
     void explain(CandidateReport& r);
