@@ -38,7 +38,11 @@ add_library(ethos_engine OBJECT
   checker/loader.cpp
   checker/checker.cpp
   checker/evaluator.cpp
+  checker/type_resolution.cpp
+  checker/declarations.cpp
   checker/expressions.cpp
+  checker/expression_names.cpp
+  checker/expression_calls.cpp
   checker/statements.cpp
   checker/expansion.cpp
   graph/compiler.cpp

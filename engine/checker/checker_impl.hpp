@@ -1,5 +1,7 @@
-// The checker's working state, shared by its parts: declarations (checker.cpp), expressions and
-// built-in functions (expressions.cpp) and the scenario half (statements.cpp).
+// The checker's working state, shared by its parts: the driver, symbols and the cycle guard (checker.cpp), types
+// and constant folding (type_resolution.cpp), the governor half's declarations (declarations.cpp), expressions
+// (expressions.cpp, expression_names.cpp, expression_calls.cpp, with ExprChecker in expressions_impl.hpp), the
+// scenario half (statements.cpp), the evaluator's shape (evaluator.cpp) and the graph's size (expansion.cpp).
 #pragma once
 
 #include <functional>
@@ -65,7 +67,7 @@ public:
 
     void run();
 
-    // ------------------------------------------------ expressions (expressions.cpp)
+    // ------------------------------------------------ expressions (expressions.cpp, type_resolution.cpp)
     TypeId expr(const ast::Expr& e, Context& cx);
     TypeId expect_type(const ast::Expr& e, Context& cx, TypeId want, const char* what);
     std::optional<double> constant_number(const ast::Expr& e, std::uint32_t module);
@@ -117,7 +119,7 @@ private:
     std::size_t expression_depth_ = 0;      // Checker::expr calls in progress
     std::size_t reached_ = 0;               // the deepest nesting in the symbol being checked, uses included
 
-    // checker.cpp
+    // checker.cpp, type_resolution.cpp (declare_types) and declarations.cpp (check_value … check_governor)
     void collect();
     void compute_visibility();
     void declare_types();

@@ -1,0 +1,372 @@
+// The governor half's declarations: values, rules, traits, characters, knowledge, explanations, governors; properties.
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "engine/checker/checker_impl.hpp"
+#include "engine/knowledge/feature_kinds.hpp"
+
+namespace ethos::check {
+
+// ---------------------------------------------------------------- properties
+
+const ast::Property* Checker::property(const std::vector<ast::Property>& props, const char* key) const {
+    for (const ast::Property& p : props)
+        if (p.key.text == key) return &p;
+    return nullptr;
+}
+
+void Checker::check_keys(const std::vector<ast::Property>& props, const std::vector<std::string>& allowed,
+                         const std::vector<std::string>& required, const std::string& what, Range decl_name) {
+    std::map<std::string, Range> seen;
+    std::set<std::string> meant;  // required keys a misspelt property probably meant
+    for (const ast::Property& p : props) {
+        if (std::find(allowed.begin(), allowed.end(), p.key.text) == allowed.end()) {
+            std::string list;
+            for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+            std::string help = did_you_mean(p.key.text, allowed);
+            for (const auto& a : allowed)
+                if (!help.empty() && help == did_you_mean(p.key.text, {a})) meant.insert(a);
+            diags_.error("E0320", p.key.range, fmt::format("{} has no property `{}`", what, p.key.text),
+                         help.empty() ? "the properties are: " + list : help);
+        } else if (auto [it, fresh] = seen.emplace(p.key.text, p.key.range); !fresh) {
+            auto& d = diags_.error("E0321", p.key.range, fmt::format("property `{}` is given twice", p.key.text));
+            d.notes.push_back({it->second, "first given here"});
+        }
+    }
+    std::vector<std::string> missing;
+    for (const std::string& r : required)
+        if (!seen.contains(r) && !meant.contains(r)) missing.push_back("`" + r + "`");
+    if (missing.size() == 1)
+        diags_.error("E0322", decl_name, fmt::format("{} needs the property {}", what, missing[0]));
+    else if (!missing.empty())
+        diags_.error("E0322", decl_name, fmt::format("{} needs the properties {}", what, fmt::join(missing, ", ")));
+}
+
+// ---------------------------------------------------------------- declarations
+
+namespace {
+Context governor_context(std::uint32_t module) {
+    Context cx;
+    cx.where = Where::governor;
+    cx.module = module;
+    cx.candidate = true;
+    cx.traits = true;
+    return cx;
+}
+}  // namespace
+
+void Checker::check_value(Symbol& s) {
+    const auto& props = s.decl->properties;
+    check_keys(props, {"trait", "utility", "text"}, {"trait", "utility"}, fmt::format("value `{}`", s.name), s.range);
+    if (const ast::Property* t = property(props, "trait")) {
+        const bool is_name = t->value->kind == ast::ExprKind::name;
+        const ast::Decl* traits = traits_symbol_ ? sym(*traits_symbol_).decl : nullptr;
+        bool found = false;
+        std::vector<std::string> names;
+        if (traits)
+            for (const ast::Field& f : traits->fields) {
+                names.push_back(f.name.text);
+                found |= is_name && f.name.text == t->value->name.text;
+            }
+        if (!is_name)
+            diags_.error("E0341", t->value->range, "`trait` names one of the character's traits");
+        else if (!traits)
+            diags_.error("E0342", t->value->range, "no `traits` block is declared in this program");
+        else if (!found)
+            diags_.error("E0343", t->value->range, fmt::format("there is no trait named `{}`", t->value->name.text),
+                         did_you_mean(t->value->name.text, names));
+    }
+    if (const ast::Property* u = property(props, "utility")) {
+        Context cx = governor_context(s.module);
+        expect_type(*u->value, cx, types_.number(), "a utility");
+    }
+    if (const ast::Property* t = property(props, "text")) {
+        Context cx;
+        cx.module = s.module;
+        expect_type(*t->value, cx, types_.string(), "a value's text");
+    }
+}
+
+void Checker::check_rule(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    if (auto [it, fresh] = rule_ids_.emplace(d.rule_id, symbol_of(d)); !fresh) {
+        auto& diag = diags_.error("E0344", d.name.range, fmt::format("two rules have the id {}", d.rule_id),
+                                  "rule ids identify rules in explanations and must be unique");
+        diag.notes.push_back({sym(it->second).range, "the other rule"});
+    }
+    if (d.value) {
+        Context cx = governor_context(s.module);
+        expect_type(*d.value, cx, types_.boolean(), "a rule's condition");
+    }
+    for (const ast::Name& n : d.names) {
+        auto found = lookup_all(s.module, n.text);
+        auto it = std::find_if(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::behaviour; });
+        if (it == found.end()) {
+            std::vector<std::string> behaviours;
+            for (const Symbol& b : p_.symbols)
+                if (b.kind == SymbolKind::behaviour) behaviours.push_back(b.name);
+            diags_.error("E0345", n.range, fmt::format("`{}` is not a behaviour", n.text), did_you_mean(n.text, behaviours));
+        } else {
+            ++sym(*it).uses;
+        }
+    }
+}
+
+void Checker::check_traits(Symbol& s) {
+    std::map<std::string, Range> seen;
+    for (const ast::Field& f : s.decl->fields) {
+        if (auto [it, fresh] = seen.emplace(f.name.text, f.name.range); !fresh) {
+            auto& d = diags_.error("E0302", f.name.range, fmt::format("trait `{}` is declared twice", f.name.text));
+            d.notes.push_back({it->second, "first declared here"});
+        }
+        const TypeId t = resolve_type(*f.type, s.module);
+        if (!types_.is_numeric(t))
+            diags_.error("E0346", f.type->range, fmt::format("trait `{}` must be a number or an int, not {}", f.name.text, type_name(t)));
+        else if (!f.type->lo)
+            diags_.error("E0347", f.type->range, fmt::format("trait `{}` needs a range, e.g. `number in [0, 10]`", f.name.text),
+                         "`tune` searches character space within these ranges");
+    }
+}
+
+// A property that names a declaration of one kind: its symbol, or nothing after reporting.
+std::optional<std::uint32_t> Checker::named_declaration(const ast::Expr& e, std::uint32_t module, SymbolKind kind, const char* noun) {
+    if (e.kind != ast::ExprKind::name) {
+        diags_.error("E0362", e.range, fmt::format("expected the name of a {}", noun));
+        return std::nullopt;
+    }
+    auto found = lookup_all(module, e.name.text);
+    for (std::uint32_t i : found)
+        if (sym(i).kind == kind) {
+            ++sym(i).uses;
+            p_.bindings[&e] = Binding{Binding::Kind::symbol, i, 0};
+            return i;
+        }
+    std::vector<std::string> names;
+    for (const Symbol& x : p_.symbols)
+        if (x.kind == kind && !lookup_all(module, x.name).empty()) names.push_back(x.name);
+    diags_.error("E0363", e.range,
+                 found.empty() ? fmt::format("unknown {} `{}`", noun, e.name.text)
+                               : fmt::format("`{}` is {}, not a {}", e.name.text, with_article(sym(found[0]).kind), noun),
+                 did_you_mean(e.name.text, names));
+    return std::nullopt;
+}
+
+void Checker::check_character(Symbol& s) {
+    if (!traits_symbol_) {
+        diags_.error("E0342", s.range, fmt::format("character `{}` needs a `traits` block in the program", s.name));
+        return;
+    }
+    const ast::Decl& traits = *sym(*traits_symbol_).decl;
+    std::vector<std::string> names;
+    for (const ast::Field& f : traits.fields) names.push_back(f.name.text);
+    std::map<std::string, Range> given;
+    for (const ast::Property& p : s.decl->properties) {
+        auto it = std::find_if(traits.fields.begin(), traits.fields.end(), [&](const ast::Field& f) { return f.name.text == p.key.text; });
+        if (it == traits.fields.end()) {
+            diags_.error("E0343", p.key.range, fmt::format("there is no trait named `{}`", p.key.text), did_you_mean(p.key.text, names));
+            continue;
+        }
+        if (auto [g, fresh] = given.emplace(p.key.text, p.key.range); !fresh) {
+            auto& d = diags_.error("E0321", p.key.range, fmt::format("trait `{}` is given twice", p.key.text));
+            d.notes.push_back({g->second, "first given here"});
+            continue;
+        }
+        Context cx;
+        cx.module = s.module;
+        const TypeId t = expect_type(*p.value, cx, types_.number(), "a trait value");
+        if (types_.kind(t) == TypeKind::error) continue;
+        if (!constant_number(*p.value, s.module))
+            diags_.error("E0348", p.value->range, "a character's trait values must be constant numbers");
+        else
+            check_range_literal(*it->type, *p.value, s.module, fmt::format("trait `{}` =", p.key.text).c_str());
+    }
+    for (const ast::Field& f : traits.fields)
+        if (!given.contains(f.name.text))
+            diags_.error("E0349", s.range, fmt::format("character `{}` gives no value for trait `{}`", s.name, f.name.text));
+}
+
+namespace {
+// Whether a feature's query of type kind `k` is one its kind's entry accepts.
+bool accepts(const kb::QueryTypes& t, TypeKind k) {
+    switch (k) {
+    case TypeKind::number: return t.any || t.number;
+    case TypeKind::integer: return t.any || t.integer;
+    case TypeKind::boolean: return t.any || t.boolean;
+    case TypeKind::string: return t.any || t.string;
+    case TypeKind::enumeration: return t.any || t.enumeration;
+    case TypeKind::behaviour: return t.any || t.behaviour;
+    default: return t.any;
+    }
+}
+}  // namespace
+
+// A numeric feature's transform: a known one, with its named parameters, pinned all or none.
+void Checker::check_transform(const ast::Feature& f, std::uint32_t module) {
+    const std::string& t = f.transform->text;
+    const std::optional<kb::Transform> transform = kb::transform_named(t);
+    if (!transform) {
+        const std::string hint = did_you_mean(t, kb::transform_names());
+        diags_.error("E0354", f.transform->range, fmt::format("unknown transform `{}`", t),
+                     hint.empty() ? "the transforms are " + kb::listed(kb::transform_names()) : hint);
+        return;
+    }
+    const kb::TransformEntry& entry = kb::entry(*transform);
+    const std::vector<std::string> params(entry.params.begin(), entry.params.begin() + static_cast<std::ptrdiff_t>(entry.param_count));
+    std::set<std::string> given;
+    for (const ast::Arg& a : f.transform_args) {
+        if (!a.label || std::find(params.begin(), params.end(), a.label->text) == params.end()) {
+            diags_.error("E0355", a.value->range,
+                         params.empty() ? fmt::format("`{}` takes no parameters", t)
+                                        : fmt::format("`{}` takes named parameters: {}", t, fmt::join(params, ", ")));
+            continue;
+        }
+        given.insert(a.label->text);
+        if (!constant_number(*a.value, module))
+            diags_.error("E0356", a.value->range, fmt::format("`{}` must be a constant number", a.label->text));
+    }
+    if (!given.empty() && given.size() != params.size())
+        diags_.error("E0357", f.transform->range, fmt::format("a pinned `{}` needs all of: {}", t, fmt::join(params, ", ")));
+}
+
+void Checker::check_knowledge(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    const std::string what = fmt::format("knowledge base `{}`", s.name);
+    check_keys(d.properties, {"source", "id", "label", "intention", "k", "weight", "accept_ties", "partition", "pandas_floats"},
+               {"source", "label", "intention", "k", "weight"}, what, s.range);
+    Context plain;
+    plain.module = s.module;
+    for (const char* key : {"source", "id", "label", "intention", "partition"})
+        if (const ast::Property* p = property(d.properties, key)) {
+            expect_type(*p->value, plain, types_.string(), fmt::format("`{}`", key).c_str());
+            if (p->value->kind == ast::ExprKind::string && p->value->parts.size() > 1)
+                diags_.error("E0350", p->value->range, fmt::format("`{}` must be a plain string", key));
+        }
+    if (const ast::Property* k = property(d.properties, "k")) {
+        expect_type(*k->value, plain, types_.integer(), "`k`");
+        if (auto v = constant_number(*k->value, s.module); !v || *v < 1 || *v > 1000)
+            diags_.error("E0351", k->value->range, "`k` must be a constant integer from 1 to 1000");
+    }
+    if (const ast::Property* w = property(d.properties, "weight")) {
+        Context cx;
+        cx.where = Where::weight;
+        cx.module = s.module;
+        locals_.push_back({"distance", types_.number(), w->key.range, true, false});
+        expect_type(*w->value, cx, types_.number(), "a neighbour's weight");
+        locals_.pop_back();
+    }
+    if (const ast::Property* t = property(d.properties, "accept_ties")) expect_type(*t->value, plain, types_.boolean(), "`accept_ties`");
+    if (const ast::Property* t = property(d.properties, "pandas_floats")) expect_type(*t->value, plain, types_.boolean(), "`pandas_floats`");
+    std::map<std::string, Range> seen;
+    for (const ast::Feature& f : d.features) {
+        if (auto [it, fresh] = seen.emplace(f.name.text, f.name.range); !fresh) {
+            auto& diag = diags_.error("E0302", f.name.range, fmt::format("feature `{}` is declared twice", f.name.text));
+            diag.notes.push_back({it->second, "first declared here"});
+        }
+        const std::optional<kb::Kind> kind = kb::kind_named(f.kind.text);
+        if (!kind) {
+            const std::string hint = did_you_mean(f.kind.text, kb::kind_names());
+            diags_.error("E0352", f.kind.range, fmt::format("unknown feature kind `{}`", f.kind.text),
+                         hint.empty() ? "the kinds are " + kb::listed(kb::kind_names()) : hint);
+            continue;
+        }
+        const kb::KindEntry& entry = kb::entry(*kind);
+        if (f.transform && !entry.transforms)
+            diags_.error("E0353", f.transform->range, fmt::format("only {} features have a transform; `{}` is {}",
+                                                                  kb::kinds_with_transforms(), f.name.text, entry.name));
+        if (f.transform && entry.transforms) check_transform(f, s.module);
+        Context cx = governor_context(s.module);
+        const TypeId q = types_.strip_optional(expr(*f.query, cx));
+        if (types_.kind(q) != TypeKind::error && !accepts(entry.query, types_.kind(q)))
+            diags_.error(std::string(entry.query_code), f.query->range,
+                         fmt::format("a {} feature's query must be {}, not {}", entry.name, entry.query_wants, type_name(q)));
+    }
+    if (const ast::Property* part = property(d.properties, "partition"))
+        if (part->value->kind == ast::ExprKind::string && part->value->parts.size() == 1) {
+            const std::string& name = part->value->parts[0].text;
+            if (!seen.contains(name)) {
+                std::vector<std::string> names;
+                for (const auto& [n, r] : seen) names.push_back(n);
+                diags_.error("E0360", part->value->range, fmt::format("`partition` names no feature of `{}`: \"{}\"", s.name, name),
+                             did_you_mean(name, names));
+            }
+        }
+    if (d.features.empty()) diags_.error("E0361", s.range, fmt::format("{} declares no features", what));
+}
+
+void Checker::check_explanations(Symbol& s) {
+    const auto fn = evaluator_of(*s.decl, s.module);
+    if (fn || s.decl->names.empty()) {
+        const std::vector<std::string> outcomes = fn ? outcomes_of(*fn, s.decl->names.empty() ? s.range : s.decl->names[0].range) : paper_outcomes();
+        check_keys(s.decl->properties, outcomes, outcomes, fmt::format("explanations `{}`", s.name), s.range);
+    }
+    for (const ast::Property& p : s.decl->properties) {
+        Context cx;
+        cx.where = Where::explanation;
+        cx.module = s.module;
+        const std::size_t base = locals_.size();
+        const TypeId strings = types_.list(types_.string());
+        locals_.push_back({"action", types_.string(), p.key.range, true, false});
+        locals_.push_back({"desirability", types_.integer(), p.key.range, true, false});
+        locals_.push_back({"rules", types_.list(types_.integer()), p.key.range, true, false});
+        locals_.push_back({"intentions", strings, p.key.range, true, false});
+        locals_.push_back({"others", strings, p.key.range, true, false});
+        locals_.push_back({"cases", types_.list(types_.integer()), p.key.range, true, false});
+        locals_.push_back({"distances", types_.list(types_.number()), p.key.range, true, false});
+        locals_.push_back({"no_case", types_.string(), p.key.range, true, false});
+        expect_type(*p.value, cx, types_.string(), "an explanation");
+        locals_.resize(base);
+    }
+}
+
+void Checker::check_governor(Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    const std::string what = fmt::format("governor `{}`", s.name);
+    const std::vector<std::string> keys{"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold",
+                                        "knowledge", "explanations", "prefer", "trace", "evaluator"};
+    check_keys(d.properties, keys, {"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold", "knowledge", "explanations"},
+               what, s.range);
+    auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) { return named_declaration(e, s.module, kind, noun); };
+    auto list_of = [&](const ast::Property& p, SymbolKind kind, const char* noun) {
+        if (p.value->kind != ast::ExprKind::list) {
+            diags_.error("E0364", p.value->range, fmt::format("`{}` is a list of {}s, e.g. `[a, b]`", p.key.text, noun));
+            return;
+        }
+        std::set<std::string> seen;
+        for (const auto& item : p.value->operands) {
+            if (names_a(*item, kind, noun) && !seen.insert(item->name.text).second)
+                diags_.error("E0365", item->range, fmt::format("`{}` is listed twice", item->name.text));
+        }
+    };
+    if (const ast::Property* p = property(d.properties, "values")) list_of(*p, SymbolKind::value, "value");
+    if (const ast::Property* p = property(d.properties, "prefer")) list_of(*p, SymbolKind::behaviour, "behaviour");
+    if (const ast::Property* p = property(d.properties, "trace")) list_of(*p, SymbolKind::definition, "definition");
+    if (const ast::Property* p = property(d.properties, "knowledge")) names_a(*p->value, SymbolKind::knowledge, "knowledge base");
+    if (const ast::Property* p = property(d.properties, "explanations")) names_a(*p->value, SymbolKind::explanations, "set of explanations");
+    for (const char* key : {"positive_threshold", "negative_threshold"}) {
+        const ast::Property* p = property(d.properties, key);
+        if (!p) continue;
+        if (auto f = names_a(*p->value, SymbolKind::function, "function")) {
+            check_symbol(*f);
+            const ast::Decl& fd = *sym(*f).decl;
+            const bool ok = fd.fields.size() == 1 && types_.is_numeric(resolve_type(*fd.fields[0].type, sym(*f).module)) &&
+                            types_.is_numeric(sym(*f).type);
+            if (!ok)
+                diags_.error("E0366", p->value->range,
+                             fmt::format("`{}` must be a function from a trait to a threshold: fn(number) -> number", key));
+        }
+    }
+    if (const ast::Property* p = property(d.properties, "risk")) {
+        Context cx = governor_context(s.module);
+        expect_type(*p->value, cx, types_.number(), "the risk");
+    }
+    if (const ast::Property* p = property(d.properties, "risk_threshold")) {
+        Context cx = governor_context(s.module);
+        cx.candidate = false;
+        expect_type(*p->value, cx, types_.number(), "the risk threshold");
+        if (cx.used_blackboard)
+            diags_.error("E0367", p->value->range, "the risk threshold depends only on the character, not on the blackboard");
+    }
+    check_evaluator(s);
+}
+
+}  // namespace ethos::check
