@@ -61,6 +61,7 @@ TEST_CASE("feature kinds: every kind and transform has a unique name and a line 
         CHECK((k.query.any || !k.query_code.empty()));   // a query of the wrong type has a diagnostic
         CHECK((k.query.any || !k.query_wants.empty()));
         CHECK(k.doc.find('|') == std::string_view::npos);   // it sits in a Markdown table
+        CHECK((k.coding == Coding::own) == (k.code != nullptr));   // an own-coded kind codes its values
     }
     std::set<std::string_view> transform_seen;
     for (const TransformEntry& t : transforms) {

@@ -280,15 +280,15 @@ constexpr bool in_enum_order(const Entries& entries) {
 }
 static_assert(in_enum_order(kinds) && in_enum_order(transforms), "each entry sits at its enumerator's index");
 
-// Retrieval's value-difference tables are indexed by category codes; `own` coding needs `code`.
+// Retrieval's value-difference tables are indexed by category codes. (That an `own`-coded kind
+// has a `code` is checked by tests/feature_kinds_test.cpp: under the sanitizers g++ 12 cannot
+// compare a function's address with null in a constant expression.)
 constexpr bool codings_fit() {
-    for (const KindEntry& k : kinds) {
+    for (const KindEntry& k : kinds)
         if (k.metric == Metric::value_difference && k.coding != Coding::categories) return false;
-        if ((k.coding == Coding::own) != (k.code != nullptr)) return false;
-    }
     return true;
 }
-static_assert(codings_fit(), "a value-difference kind is coded by categories; an own-coded kind has a `code`");
+static_assert(codings_fit(), "a value-difference kind is coded by categories");
 }  // namespace kinds_detail
 
 // ---------------------------------------------------------------------------------------------
