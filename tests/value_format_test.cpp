@@ -23,7 +23,13 @@ graph::GovernorProgram program() {
     return p;
 }
 
-std::string bracketed(std::string_view s) { return "<" + std::string(s) + ">"; }
+// Appended, not `"<" + temporary`: g++ 12 at -O3 reports a false -Wrestrict there.
+std::string bracketed(std::string_view s) {
+    std::string out = "<";
+    out += s;
+    out += '>';
+    return out;
+}
 
 }  // namespace
 
