@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "engine/governor/governor.hpp"
-#include "engine/graph/world.hpp"
+#include "engine/scenario/program.hpp"
 #include "engine/scenario/interpreter.hpp"
 #include "ethos/ethos.hpp"
 #include "ethos/scenarios.hpp"
@@ -31,7 +31,7 @@ struct PolicyData {
     std::vector<std::uint32_t> first_leaf;         // per input
     std::string digest;                            // Policy::digest
 
-    const graph::GovernorProgram& program() const { return governor->program(); }
+    const governor::Program& program() const { return governor->program(); }
 };
 
 enum class LeafState : std::uint8_t { unset, set, refused };
@@ -60,7 +60,7 @@ struct Access {
     static DeciderData& data(Decider& d) { return *d.data_; }
     static const governor::Decision& decision(const Decision& d);
     static governor::Workspace& workspace(Decider& d) { return d.data_->workspace; }
-    static const graph::GovernorProgram& program(const Decision& d) { return d.owner_->policy->program(); }
+    static const governor::Program& program(const Decision& d) { return d.owner_->policy->program(); }
     static const std::shared_ptr<const ScenariosData>& data(const Scenarios& s);
     static RunnerData& data(Runner& r);
 };
@@ -71,9 +71,9 @@ namespace ethos::detail {
 // Numbers the blackboard's leaves of a policy just built.
 void finish_policy(PolicyData& data);
 // What a handle designates: its type, its path ("reminder.state") and that type as written.
-const graph::InputType& type_at(const graph::GovernorProgram& p, const Input& at);
-std::string path_of(const graph::GovernorProgram& p, const Input& at);
-std::string type_text(const graph::GovernorProgram& p, const graph::InputType& t);
+const graph::InputType& type_at(const governor::Program& p, const Input& at);
+std::string path_of(const governor::Program& p, const Input& at);
+std::string type_text(const governor::Program& p, const graph::InputType& t);
 }  // namespace ethos::detail
 
 namespace ethos::detail {
@@ -81,7 +81,7 @@ namespace ethos::detail {
 struct ScenariosData {
     std::optional<Policy> policy;                  // its PolicyData owns the sources and the governor
     std::shared_ptr<const PolicyData> policy_data;
-    graph::RunProgram run;                         // everything but the governor program, which the governor holds
+    scenario::RunProgram run;                         // everything but the governor program, which the governor holds
     std::unique_ptr<SourceSet> sources;            // when there is no governor
 };
 

@@ -113,7 +113,7 @@ Result<Value> in_range(const InputType& t, Value v) {
     return v;
 }
 
-Error expected(const InputType& t, const graph::GovernorProgram& p, std::string_view got) {
+Error expected(const InputType& t, const governor::Program& p, std::string_view got) {
     std::string what = kind_text(t);
     if (t.kind == InputType::Kind::enumeration) what = fmt::format("a {}", p.enums[t.ref].name);
     if (t.kind == InputType::Kind::record) what = fmt::format("a {} (set its fields)", p.records[t.ref].name);

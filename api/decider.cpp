@@ -21,7 +21,7 @@ const Policy& Decider::policy() const { return data_->handle; }
 
 Status Decider::decide(const Blackboard& blackboard, std::span<const Behaviour> candidates, const Character& character) {
     const detail::BlackboardData& bb = detail::Access::data(blackboard);
-    const graph::GovernorProgram& p = data_->policy->program();
+    const governor::Program& p = data_->policy->program();
     if (bb.policy != data_->policy) return Error{"the blackboard was made for another policy"};
     if (Status s = blackboard.complete(); !s) return s;
     if (candidates.empty()) return Error{"candidates: expected at least one behaviour, in the robot's order"};

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/graph/compiler.hpp"
+#include "engine/compiler/compiler.hpp"
 
 namespace ethos::pipeline {
 
@@ -12,7 +12,7 @@ namespace {
 // is an error of checking (E0389), whether or not a governor uses it, rather than a fault of every
 // decision that reaches it.
 void fold_constants(const check::CheckedProgram& program, const SourceSet& sources, Diagnostics& diags) {
-    for (const graph::ConstantFault& f : graph::fold_constants(program, sources)) {
+    for (const compiler::ConstantFault& f : compiler::fold_constants(program, sources)) {
         Diagnostic& d = diags.error("E0389", f.where, fmt::format("constant `{}` cannot be computed: {}", f.constant, f.message),
                                     "a constant is computed once, when the program is compiled: as it is, every decision "
                                     "that used it would fail");
@@ -59,9 +59,9 @@ Problem compile_problem(const std::string& file, const std::string& message) {
 Problem plain_problem(const std::string& text) { return Problem{Severity::error, "", {}, text, "", {}, text + "\n"}; }
 
 Result<std::string> graph_text(const check::CheckedProgram& program, const SourceSet& sources) {
-    auto g = graph::compile_governor(program, sources);
+    auto g = compiler::compile_governor(program, sources);
     if (!g) return g.error();
-    return graph::dump_graph(g.value(), sources);
+    return compiler::dump_graph(g.value(), sources);
 }
 
 std::vector<Problem> compile_problems(const Checked& checked) {
@@ -71,14 +71,14 @@ std::vector<Problem> compile_problems(const Checked& checked) {
         const std::string root = checked.sources->file(program.program.modules[0].file).path();
         for (const check::Symbol& s : program.symbols) {
             if (s.kind != check::SymbolKind::governor) continue;
-            auto compiled = graph::compile_governor(program, *checked.sources, s.name);
+            auto compiled = compiler::compile_governor(program, *checked.sources, s.name);
             if (!compiled) out.push_back(compile_problem(root, compiled.error().message));
         }
     }
     return out;
 }
 
-std::unique_ptr<governor::Governor> build_governor(graph::GovernorProgram program, const SourceSet& sources,
+std::unique_ptr<governor::Governor> build_governor(governor::Program program, const SourceSet& sources,
                                                            const GovernorOptions& options) {
     return std::make_unique<governor::Governor>(std::move(program), options.case_base, options.method, &sources);
 }

@@ -13,7 +13,7 @@
 
 #include "engine/checker/program.hpp"
 #include "engine/governor/governor.hpp"
-#include "engine/graph/world.hpp"
+#include "engine/scenario/program.hpp"
 #include "ethos/result.hpp"
 #include "grammar/diagnostic.hpp"
 
@@ -74,7 +74,7 @@ struct GovernorOptions {
 };
 
 // A checked program's governor, compiled, with its case base loaded and indexed.
-std::unique_ptr<governor::Governor> build_governor(graph::GovernorProgram program, const SourceSet& sources,
+std::unique_ptr<governor::Governor> build_governor(governor::Program program, const SourceSet& sources,
                                                            const GovernorOptions& options);
 
 }  // namespace ethos::pipeline

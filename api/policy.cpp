@@ -7,7 +7,7 @@
 
 #include "api/access.hpp"
 #include "api/pipeline.hpp"
-#include "engine/graph/compiler.hpp"
+#include "engine/compiler/compiler.hpp"
 #include "grammar/digest.hpp"
 
 namespace ethos {
@@ -17,7 +17,7 @@ using graph::InputType;
 
 namespace detail {
 
-std::string type_text(const graph::GovernorProgram& p, const InputType& t) {
+std::string type_text(const governor::Program& p, const InputType& t) {
     std::string s;
     switch (t.kind) {
         case InputType::Kind::number: s = "number"; break;
@@ -32,13 +32,13 @@ std::string type_text(const graph::GovernorProgram& p, const InputType& t) {
     return t.optional ? s + "?" : s;
 }
 
-const InputType& type_at(const graph::GovernorProgram& p, const Input& at) {
+const InputType& type_at(const governor::Program& p, const Input& at) {
     const InputType* t = &p.inputs.at(at.input).type;
     for (std::uint8_t i = 0; i < at.depth; ++i) t = &t->parts.at(at.path[i]);
     return *t;
 }
 
-std::string path_of(const graph::GovernorProgram& p, const Input& at) {
+std::string path_of(const governor::Program& p, const Input& at) {
     std::string out = p.inputs.at(at.input).name;
     const InputType* t = &p.inputs[at.input].type;
     for (std::uint8_t i = 0; i < at.depth; ++i) {
@@ -55,7 +55,7 @@ namespace {
 using detail::type_text;
 
 // Numbers each scalar slot of an input (records are opened, lists are one slot).
-void add_leaves(const graph::GovernorProgram& p, const InputType& t, const std::string& path, std::vector<detail::Leaf>& out) {
+void add_leaves(const governor::Program& p, const InputType& t, const std::string& path, std::vector<detail::Leaf>& out) {
     if (t.kind == InputType::Kind::record) {
         const graph::RecordDesc& r = p.records[t.ref];
         for (std::size_t i = 0; i < r.fields.size(); ++i) add_leaves(p, t.parts[i], path + "." + r.fields[i], out);
@@ -64,7 +64,7 @@ void add_leaves(const graph::GovernorProgram& p, const InputType& t, const std::
     out.push_back({path, type_text(p, t)});
 }
 
-std::uint32_t leaf_count(const graph::GovernorProgram& p, const InputType& t) {
+std::uint32_t leaf_count(const governor::Program& p, const InputType& t) {
     if (t.kind != InputType::Kind::record) return 1;
     std::uint32_t n = 0;
     for (const InputType& part : t.parts) n += leaf_count(p, part);
@@ -93,7 +93,7 @@ Loaded<Policy> finish(pipeline::Checked checked, const std::string& root, const 
     Loaded<Policy> out;
     out.problems = pipeline::problems(checked.diags, *checked.sources, &out.unlisted);
     if (!checked.ok()) return out;
-    auto compiled = graph::compile_governor(checked.programs.front(), *checked.sources, options.governor);
+    auto compiled = compiler::compile_governor(checked.programs.front(), *checked.sources, options.governor);
     if (!compiled) {
         out.problems.push_back(pipeline::compile_problem(root, compiled.error().message));
         return out;
@@ -118,7 +118,7 @@ Loaded<Policy> finish(pipeline::Checked checked, const std::string& root, const 
 namespace detail {
 
 void finish_policy(PolicyData& data) {
-    const graph::GovernorProgram& p = data.program();
+    const governor::Program& p = data.program();
     Sha256 digest;
     for (std::size_t i = 0; i < data.sources->size(); ++i) {
         const SourceFile& f = data.sources->file(static_cast<std::uint32_t>(i));
@@ -167,7 +167,7 @@ Loaded<Policy> Policy::load(std::vector<Source> sources, const LoadOptions& opti
 const std::string& Policy::name() const { return data_->program().name; }
 
 Result<Input> Policy::input(std::string_view path) const {
-    const graph::GovernorProgram& p = data_->program();
+    const governor::Program& p = data_->program();
     const std::string_view head = path.substr(0, path.find('.'));
     const auto it = std::find_if(p.inputs.begin(), p.inputs.end(), [&](const graph::InputDesc& in) { return in.name == head; });
     if (it == p.inputs.end()) {
@@ -208,7 +208,7 @@ Result<Input> Policy::input(std::string_view path) const {
 }
 
 Result<Member> Policy::member(const Input& input, std::string_view name) const {
-    const graph::GovernorProgram& p = data_->program();
+    const governor::Program& p = data_->program();
     if (input.policy != data_.get()) return Error{"the input handle was resolved by another policy"};
     if (input.enumeration == Input::none || input.enumeration >= p.enums.size())
         return Error{fmt::format("`{}` is {}, not an enumeration", detail::path_of(p, input), with_article(type_text(p, detail::type_at(p, input))))};
@@ -219,14 +219,14 @@ Result<Member> Policy::member(const Input& input, std::string_view name) const {
 }
 
 Result<Behaviour> Policy::behaviour(std::string_view name) const {
-    const graph::GovernorProgram& p = data_->program();
+    const governor::Program& p = data_->program();
     if (auto b = p.behaviour(std::string(name))) return Behaviour{*b};
     return Error{fmt::format("the policy has no behaviour `{}`; its behaviours are {}", name, fmt::join(p.behaviours, ", "))};
 }
 
 Result<Character> Policy::character(std::string_view name) const {
-    const graph::GovernorProgram& p = data_->program();
-    if (const graph::CharacterDesc* c = p.character(std::string(name))) return Character{c->name, c->traits};
+    const governor::Program& p = data_->program();
+    if (const governor::CharacterDesc* c = p.character(std::string(name))) return Character{c->name, c->traits};
     std::vector<std::string> names;
     for (const auto& c : p.characters) names.push_back(c.name);
     return Error{names.empty() ? fmt::format("there is no character `{}`: the policy declares none", name)
@@ -234,7 +234,7 @@ Result<Character> Policy::character(std::string_view name) const {
 }
 
 Result<Character> Policy::character(std::span<const double> traits) const {
-    const graph::GovernorProgram& p = data_->program();
+    const governor::Program& p = data_->program();
     if (traits.size() != p.traits.size())
         return Error{fmt::format("a character of this policy has {} traits ({}), not {}", p.traits.size(), fmt::join(this->traits(), ", "),
                                  traits.size())};

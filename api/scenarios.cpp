@@ -5,7 +5,7 @@
 
 #include "api/access.hpp"
 #include "api/pipeline.hpp"
-#include "engine/graph/compiler.hpp"
+#include "engine/compiler/compiler.hpp"
 #include "render/run_text.hpp"
 
 namespace ethos {
@@ -42,7 +42,7 @@ Loaded<Scenarios> Scenarios::load(const std::filesystem::path& file, const Scena
         out.value = Scenarios(std::move(data));
         return out;
     }
-    auto compiled = graph::compile_run(program, *checked.sources);
+    auto compiled = compiler::compile_run(program, *checked.sources);
     if (!compiled) {
         out.problems.push_back(pipeline::compile_problem(file.string(), compiled.error().message));
         return out;
@@ -70,14 +70,14 @@ const Policy& Scenarios::policy() const { return *data_->policy; }
 
 std::vector<std::string> Scenarios::scenarios() const {
     std::vector<std::string> out;
-    for (const graph::ScenarioDesc& s : data_->run.scenarios)
+    for (const scenario::ScenarioDesc& s : data_->run.scenarios)
         if (s.range.file == 0) out.push_back(s.name);
     return out;
 }
 
 std::vector<std::string> Scenarios::tables() const {
     std::vector<std::string> out;
-    for (const graph::TableDesc& t : data_->run.tables)
+    for (const scenario::TableDesc& t : data_->run.tables)
         if (t.range.file == 0) out.push_back(t.name);
     return out;
 }
@@ -88,8 +88,8 @@ Runner::Runner(Runner&&) noexcept = default;
 Runner& Runner::operator=(Runner&&) noexcept = default;
 
 Result<std::string> Runner::timeline(std::string_view name, std::optional<std::string_view> character) {
-    const graph::RunProgram& run = data_->scenarios->run;
-    const auto it = std::find_if(run.scenarios.begin(), run.scenarios.end(), [&](const graph::ScenarioDesc& s) { return s.name == name; });
+    const scenario::RunProgram& run = data_->scenarios->run;
+    const auto it = std::find_if(run.scenarios.begin(), run.scenarios.end(), [&](const scenario::ScenarioDesc& s) { return s.name == name; });
     if (it == run.scenarios.end()) return Error{fmt::format("there is no scenario `{}`", name)};
     auto setup = data_->interpreter.setup(static_cast<std::uint32_t>(it - run.scenarios.begin()),
                                           character ? std::optional<std::string>(std::string(*character)) : std::nullopt);

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     }
     Runner runner(*loaded.value);
     scenario::Interpreter& interpreter = detail::Access::data(runner).interpreter;
-    const graph::TableDesc& t = detail::Access::data(*loaded.value)->run.tables[0];
+    const scenario::TableDesc& t = detail::Access::data(*loaded.value)->run.tables[0];
     std::vector<scenario::Setup> setups;
     for (std::uint32_t s : t.scenarios)
         for (const std::string& c : t.characters) setups.push_back(interpreter.setup(s, c).value());

@@ -24,8 +24,8 @@ int main(int argc, char** argv) {
     Runner runner(*loaded.value);
     governor::Workspace& gov = detail::Access::data(runner).workspace;
     scenario::Interpreter& interpreter = detail::Access::data(runner).interpreter;
-    const graph::RunProgram& run = detail::Access::data(*loaded.value)->run;
-    const graph::TableDesc& t = run.tables[0];
+    const scenario::RunProgram& run = detail::Access::data(*loaded.value)->run;
+    const scenario::TableDesc& t = run.tables[0];
     std::vector<double> times;
     std::size_t runs = 0, cells = 0, leaves = 0;
     for (int r = 0; r < rounds; ++r) {

@@ -11,7 +11,7 @@ namespace ethos::cli {
 namespace {
 
 // `--fix TRAIT=VALUE`: pins the trait to a value in its range.
-bool apply_fix(analysis::Box& space, const graph::GovernorProgram& p, const std::string& text) {
+bool apply_fix(analysis::Box& space, const governor::Program& p, const std::string& text) {
     const auto eq = text.find('=');
     if (eq == std::string::npos) {
         fmt::print(stderr, "--fix {}: error: expected TRAIT=VALUE\n", text);
@@ -60,7 +60,7 @@ std::unique_ptr<Analysis> open_analysis(const Common& common, const AnalysisFlag
     a->session = open_session(common, {o.file, o.policy, o.kb}, exit);
     if (!a->session) return nullptr;
     exit = bad_input;
-    const graph::RunProgram& run = a->session->run;
+    const scenario::RunProgram& run = a->session->run;
     if (run.scenarios.empty()) {
         fmt::print(stderr, "{}: error: the program declares no scenario to analyse\n", o.file);
         return nullptr;
@@ -83,11 +83,11 @@ std::unique_ptr<Analysis> open_analysis(const Common& common, const AnalysisFlag
         if (!apply_fix(a->space, a->program(), fix)) return nullptr;
     }
     if (!o.catalogue.empty()) {
-        for (const graph::CatalogueDesc& c : run.catalogues)
+        for (const scenario::CatalogueDesc& c : run.catalogues)
             if (c.name == o.catalogue) a->catalogue = &c;
         if (!a->catalogue) {
             std::vector<std::string> names;
-            for (const graph::CatalogueDesc& c : run.catalogues) names.push_back(c.name);
+            for (const scenario::CatalogueDesc& c : run.catalogues) names.push_back(c.name);
             fmt::print(stderr, "--catalogue {}: error: the program has no such catalogue; it has {}\n", o.catalogue,
                        names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")));
             return nullptr;
@@ -102,7 +102,7 @@ std::unique_ptr<Analysis> open_analysis(const Common& common, const AnalysisFlag
 }
 
 std::optional<std::uint32_t> scenario_named(const Analysis& a, const std::string& name, const std::string& flag) {
-    const graph::RunProgram& run = a.session->run;
+    const scenario::RunProgram& run = a.session->run;
     std::vector<std::string> names;
     for (std::uint32_t i = 0; i < run.scenarios.size(); ++i) {
         if (run.scenarios[i].name == name) return i;

@@ -20,10 +20,10 @@ struct Analysis {
     std::unique_ptr<Session> session;
     std::unique_ptr<analysis::Explorer> explorer;
     analysis::Box space;                               // the traits' ranges, fixed traits pinned
-    const graph::CatalogueDesc* catalogue = nullptr;   // null when the program has none
+    const scenario::CatalogueDesc* catalogue = nullptr;   // null when the program has none
     std::map<std::uint32_t, analysis::Exploration> explored;
 
-    const graph::GovernorProgram& program() const { return session->governor->program(); }
+    const governor::Program& program() const { return session->governor->program(); }
     // The exploration of `scenario` over `space`, done once; null after an error on stderr.
     const analysis::Exploration* exploration(std::uint32_t scenario);
 };

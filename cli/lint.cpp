@@ -36,7 +36,7 @@ int run_lint(const Common& common, const LintOptions& o) {
     int exit = ok;
     auto a = open_analysis(common, o.analysis, exit);
     if (!a) return exit;
-    const graph::RunProgram& run = a->session->run;
+    const scenario::RunProgram& run = a->session->run;
     const kb::CaseBase* cases = a->session->governor->governor().case_base();
     const analysis::LintRun linted = analysis::lint_program(*a->explorer, run, a->program(), cases, a->space, options);
     if (linted.failed) {

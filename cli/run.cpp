@@ -67,7 +67,7 @@ int run_run(const Common& common, const RunOptions& o) {
     }
     scenario::Trace trace = interpreter.run(setup.value());
     trace.policy = o.policy.empty() ? trace.policy : o.policy;
-    const graph::GovernorProgram& program = session->governor->program();
+    const governor::Program& program = session->governor->program();
     if (o.format == "json")
         fmt::print("{}\n", render::run_json(trace, program, &session->sources()).dump(2));
     else

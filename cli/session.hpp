@@ -24,7 +24,7 @@ struct Session {
     explicit Session(Scenarios s);
 
     Scenarios scenarios;
-    const graph::RunProgram& run;
+    const scenario::RunProgram& run;
     // This thread's runner, and its governor workspace and interpreter; null only with
     // `skip_if_idle` for a file that declares nothing to run.
     std::optional<Runner> runner;

@@ -40,7 +40,7 @@ std::optional<double> number(const std::string& s) {
     return x;
 }
 
-std::string trait_names(const graph::GovernorProgram& p) {
+std::string trait_names(const governor::Program& p) {
     std::vector<std::string> names;
     for (const graph::TraitDesc& t : p.traits) names.push_back(t.name);
     return fmt::format("{}", fmt::join(names, ", "));
@@ -55,7 +55,7 @@ std::optional<analysis::Slice> parse_slice(const Analysis& a, const analysis::Gr
         return std::nullopt;
     }
     const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
-    const graph::GovernorProgram& p = a.program();
+    const governor::Program& p = a.program();
     std::uint32_t t = 0;
     while (t < p.traits.size() && p.traits[t].name != name) ++t;
     if (t == p.traits.size()) {
@@ -79,7 +79,7 @@ std::optional<analysis::Slice> parse_slice(const Analysis& a, const analysis::Gr
 
 // The scenarios of `--scenario` (each once), else those of the tables, else all.
 std::optional<std::vector<std::uint32_t>> chosen_scenarios(const Analysis& a, const std::vector<std::string>& names) {
-    const graph::RunProgram& run = a.session->run;
+    const scenario::RunProgram& run = a.session->run;
     std::vector<std::uint32_t> scenarios;
     const auto add = [&](std::uint32_t s) {
         if (std::find(scenarios.begin(), scenarios.end(), s) == scenarios.end()) scenarios.push_back(s);
@@ -90,7 +90,7 @@ std::optional<std::vector<std::uint32_t>> chosen_scenarios(const Analysis& a, co
         add(*s);
     }
     if (names.empty()) {
-        for (const graph::TableDesc& t : run.tables)
+        for (const scenario::TableDesc& t : run.tables)
             for (std::uint32_t s : t.scenarios) add(s);
         if (run.tables.empty())
             for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) add(s);
@@ -101,13 +101,13 @@ std::optional<std::vector<std::uint32_t>> chosen_scenarios(const Analysis& a, co
 // One heat map per scenario and map into `dir`; how many, or nothing when one cannot be written.
 std::optional<std::size_t> write_heat_maps(const Analysis& a, const analysis::Grid& grid, const std::vector<std::uint32_t>& scenarios,
                                            const std::vector<analysis::HeatMapCells>& maps, const std::string& dir) {
-    const graph::RunProgram& run = a.session->run;
+    const scenario::RunProgram& run = a.session->run;
     std::vector<std::string> traits;
     for (const graph::TraitDesc& t : a.program().traits) traits.push_back(t.name);
     std::size_t files = 0;
     for (std::size_t s = 0; s < scenarios.size(); ++s)
         for (const analysis::HeatMapCells& m : maps) {
-            const graph::ScenarioDesc& scenario = run.scenarios[scenarios[s]];
+            const scenario::ScenarioDesc& scenario = run.scenarios[scenarios[s]];
             const render::HeatMap view{scenario.name, scenario.doc, a.catalogue->name, &a.catalogue->info, traits, &grid, m.frame, m.cells[s]};
             const std::string name = render::heat_map_file(scenario.name, traits, grid, m.frame.slice);
             if (!write_file((std::filesystem::path(dir) / name).string(), render::atlas_svg(view), "--svg")) return std::nullopt;
@@ -176,8 +176,8 @@ int run_sweep(const Common& common, const SweepOptions& o) {
     int exit = ok;
     auto a = open_analysis(common, o.analysis, exit);
     if (!a) return exit;
-    const graph::GovernorProgram& program = a->program();
-    const graph::RunProgram& run = a->session->run;
+    const governor::Program& program = a->program();
+    const scenario::RunProgram& run = a->session->run;
     auto made = analysis::make_grid(program.traits, a->space, *step);
     if (!made) {
         fmt::print(stderr, "--step {}: error: {}\n", o.step, made.error().message);

@@ -36,7 +36,7 @@ int run_table(const Common& common, const TableOptions& o) {
             return bad_input;
         }
     }
-    const graph::GovernorProgram& program = session->governor->program();
+    const governor::Program& program = session->governor->program();
     bool drawn = true;   // false once a drawing could not be written (write_file said why)
     scenario::RunSink draw;
     if (!o.svg_dir.empty())

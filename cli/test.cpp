@@ -78,10 +78,10 @@ int run_test(const Common& common, const TestOptions& o) {
         auto session = open_session(common, {file, o.policy, o.kb, true}, exit);
         if (!session) return exit;
         if (!session->governor) continue;   // a world or a catalogue: nothing to run
-        const graph::GovernorProgram& program = session->governor->program();
+        const governor::Program& program = session->governor->program();
         scenario::Interpreter& interpreter = *session->interpreter;
         for (std::uint32_t s : root_scenarios(*session)) {
-            const graph::ScenarioDesc& sc = session->run.scenarios[s];
+            const scenario::ScenarioDesc& sc = session->run.scenarios[s];
             auto setup = interpreter.setup(s);
             if (!setup) {
                 verdict(sc.name, false, setup.error().message);
@@ -109,7 +109,7 @@ int run_test(const Common& common, const TestOptions& o) {
             verdict(sc.name, passed, why);
         }
         for (std::uint32_t t = 0; t < session->run.tables.size(); ++t) {
-            const graph::TableDesc& table = session->run.tables[t];
+            const scenario::TableDesc& table = session->run.tables[t];
             if (table.range.file != 0) continue;   // only the tables the file itself declares
             const fs::path dir = fs::path(o.golden_dir) / table.name;
             auto report = scenario::compute_table(session->run, program, *session->interpreter, t,

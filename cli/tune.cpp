@@ -73,7 +73,7 @@ std::optional<analysis::Want> parse_want(const Analysis& a, const std::string& t
     auto scenario = scenario_named(a, name, flag);
     if (!scenario) return std::nullopt;
     w.scenario = *scenario;
-    const graph::GovernorProgram& p = a.program();
+    const governor::Program& p = a.program();
     if (step) {
         w.step = *step;
         for (std::uint32_t b = 0; b < p.behaviours.size(); ++b)

@@ -45,10 +45,10 @@ add_library(ethos_engine OBJECT
   checker/expression_calls.cpp
   checker/statements.cpp
   checker/expansion.cpp
-  graph/compiler.cpp
-  graph/compile_expressions.cpp
-  graph/compile_governor.cpp
-  graph/compile_world.cpp
+  compiler/compiler.cpp
+  compiler/compile_expressions.cpp
+  compiler/compile_governor.cpp
+  compiler/compile_world.cpp
   graph/evaluator.cpp
   graph/format.cpp
   governor/governor.cpp

@@ -214,7 +214,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     auto read = read_request(*policy.value, request);
     if (!read) return 0;
     const detail::BlackboardData& held = detail::Access::data(read->blackboard);
-    const graph::GovernorProgram& program = detail::Access::data(*policy.value)->program();
+    const governor::Program& program = detail::Access::data(*policy.value)->program();
     std::string problems;
     for (std::size_t i = 0; i < specs.size(); ++i) {
         const Spec& s = specs[i];

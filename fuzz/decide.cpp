@@ -48,7 +48,7 @@ Facility& facility() {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     Facility& f = facility();
     // The program's types, for building a request of the right shape.
-    const graph::GovernorProgram& program = detail::Access::data(f.policy)->program();
+    const governor::Program& program = detail::Access::data(f.policy)->program();
     const std::string_view text(reinterpret_cast<const char*>(data), size);
     const std::size_t first = text.find_first_not_of(" \t\r\n");
     json request_json;

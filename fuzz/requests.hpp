@@ -36,7 +36,7 @@ inline std::int64_t integer(FuzzedDataProvider& in) {
     }
 }
 
-inline json value(FuzzedDataProvider& in, const graph::InputType& t, const graph::GovernorProgram& p, int depth) {
+inline json value(FuzzedDataProvider& in, const graph::InputType& t, const governor::Program& p, int depth) {
     using Kind = graph::InputType::Kind;
     if (t.optional && in.ConsumeIntegralInRange(0, 3) == 0) return nullptr;
     switch (t.kind) {
@@ -72,7 +72,7 @@ inline json value(FuzzedDataProvider& in, const graph::InputType& t, const graph
     return nullptr;
 }
 
-inline json structured_request(FuzzedDataProvider& in, const graph::GovernorProgram& p) {
+inline json structured_request(FuzzedDataProvider& in, const governor::Program& p) {
     json r = json::object();
     if (in.ConsumeBool() && !p.characters.empty()) {
         r["character"] = p.characters[in.ConsumeIntegralInRange<std::size_t>(0, p.characters.size() - 1)].name;
@@ -98,7 +98,7 @@ inline json structured_request(FuzzedDataProvider& in, const graph::GovernorProg
 // Why `v` is not a value of the declared type `t` (its kind, its [lo, hi] compared exactly — an int
 // against a double bound without rounding the int — an enum member or behaviour that exists, a
 // record with every field, a list of such elements); empty when it is one.
-inline std::string outside_declared(const graph::InputType& t, const graph::Value& v, const graph::GovernorProgram& p,
+inline std::string outside_declared(const graph::InputType& t, const graph::Value& v, const governor::Program& p,
                                     const std::string& path) {
     using Kind = graph::InputType::Kind;
     using VK = graph::Kind;
@@ -146,7 +146,7 @@ inline std::string outside_declared(const graph::InputType& t, const graph::Valu
 }
 
 // The same for every input of an accepted blackboard.
-inline std::string outside_declared(const Blackboard& blackboard, const graph::GovernorProgram& p) {
+inline std::string outside_declared(const Blackboard& blackboard, const governor::Program& p) {
     const detail::BlackboardData& held = detail::Access::data(blackboard);
     if (held.values.size() != p.inputs.size()) return "the blackboard does not hold one value per input";
     for (std::size_t i = 0; i < p.inputs.size(); ++i)

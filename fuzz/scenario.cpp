@@ -34,8 +34,8 @@ struct Session {
 
     explicit Session(Scenarios s) : scenarios(std::move(s)), data(*detail::Access::data(scenarios)) {}
 
-    const graph::RunProgram& run() const { return data.run; }
-    const graph::GovernorProgram& program() const { return data.policy_data->program(); }
+    const scenario::RunProgram& run() const { return data.run; }
+    const governor::Program& program() const { return data.policy_data->program(); }
     const SourceSet* sources() const { return data.policy_data->sources.get(); }
 };
 

@@ -79,7 +79,7 @@ std::string flipped(const std::string& row) {
     return out;
 }
 
-const graph::CatalogueDesc* catalogue_of(const graph::RunProgram& run) {
+const scenario::CatalogueDesc* catalogue_of(const scenario::RunProgram& run) {
     if (run.catalogues.size() == 1) return &run.catalogues[0];
     if (run.tables.size() == 1) return &run.catalogues[run.tables[0].catalogue];
     return nullptr;
@@ -116,9 +116,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         session = own.get();
         setup += "own case base; ";
     }
-    const graph::RunProgram& run = session->run;
-    const graph::GovernorProgram& program = session->governor->program();
-    const graph::CatalogueDesc* catalogue = catalogue_of(run);
+    const scenario::RunProgram& run = session->run;
+    const governor::Program& program = session->governor->program();
+    const scenario::CatalogueDesc* catalogue = catalogue_of(run);
     if (!catalogue || run.scenarios.empty()) fuzz::finding("table1.scenario has no catalogue or no scenario");
     const std::uint32_t scenario = in.ConsumeIntegralInRange<std::uint32_t>(0, static_cast<std::uint32_t>(run.scenarios.size() - 1));
 

@@ -9,7 +9,7 @@ namespace ethos::render {
 
 using nlohmann::ordered_json;
 
-ordered_json value_json(const graph::Value& v, const graph::GovernorProgram& p) {
+ordered_json value_json(const graph::Value& v, const governor::Program& p) {
     using graph::Kind;
     switch (v.kind) {
         case Kind::none: return nullptr;
@@ -45,7 +45,7 @@ using graph::python_repr;
 
 }  // namespace
 
-ordered_json decision_json(const governor::Decision& d, const graph::GovernorProgram& p) {
+ordered_json decision_json(const governor::Decision& d, const governor::Program& p) {
     ordered_json out;
     ordered_json candidates = ordered_json::array();
     for (const governor::CandidateReport& c : d.candidates) {
@@ -98,7 +98,7 @@ ordered_json decision_json(const governor::Decision& d, const graph::GovernorPro
     return out;
 }
 
-std::string decision_text(const governor::Decision& d, const graph::GovernorProgram& p) {
+std::string decision_text(const governor::Decision& d, const governor::Program& p) {
     std::vector<std::string> rec;
     for (std::uint32_t i : d.recommended) rec.push_back(p.behaviours[d.candidates[i].behaviour]);
     const char* why = d.tie_break == "single"      ? "the only recommendation"

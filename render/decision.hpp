@@ -9,9 +9,9 @@
 
 namespace ethos::render {
 
-std::string decision_text(const governor::Decision& d, const graph::GovernorProgram& p);
+std::string decision_text(const governor::Decision& d, const governor::Program& p);
 // A value as JSON: enums by label, behaviours by name, records and lists as arrays.
-nlohmann::ordered_json value_json(const graph::Value& v, const graph::GovernorProgram& p);
-nlohmann::ordered_json decision_json(const governor::Decision& d, const graph::GovernorProgram& p);
+nlohmann::ordered_json value_json(const graph::Value& v, const governor::Program& p);
+nlohmann::ordered_json decision_json(const governor::Decision& d, const governor::Program& p);
 
 }  // namespace ethos::render

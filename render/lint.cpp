@@ -28,18 +28,18 @@ Placed at(const LintView& v, Range r, const char* code) {
     return {v.sources.file(r.file).path(), lc.line, lc.column, code, {}, ordered_json::object()};
 }
 
-std::string scenarios_text(const graph::RunProgram& run) {
+std::string scenarios_text(const scenario::RunProgram& run) {
     std::vector<std::string> names;
-    for (const graph::ScenarioDesc& s : run.scenarios) names.push_back(fmt::format("`{}`", s.name));
+    for (const scenario::ScenarioDesc& s : run.scenarios) names.push_back(fmt::format("`{}`", s.name));
     return names.size() == 1 ? "scenario " + names[0] : fmt::format("scenarios {}", fmt::join(names, ", "));
 }
 
-std::string site_text(const analysis::Site& s, const graph::RunProgram& run) {
+std::string site_text(const analysis::Site& s, const scenario::RunProgram& run) {
     return fmt::format("step {} of `{}`", s.step, run.scenarios[s.scenario].name);
 }
 
 Placed rule_finding(const LintView& v, const analysis::RuleNeverFires& f) {
-    const graph::RuleDesc& rule = v.program.rules[f.rule];
+    const governor::RuleDesc& rule = v.program.rules[f.rule];
     Placed p = at(v, rule.range, "L001");
     if (!f.first_hold)
         p.message = fmt::format("rule {} never fires: its condition holds at no decision of the {}, for any character", rule.id,
@@ -114,7 +114,7 @@ std::pair<std::string, std::string> behaviours_text(const LintView& v, const ana
 }
 
 Placed breakpoint_finding(const LintView& v, const analysis::NearBreakpoint& f) {
-    const graph::CharacterDesc& ch = v.program.characters[f.character];
+    const governor::CharacterDesc& ch = v.program.characters[f.character];
     const graph::TraitDesc& trait = v.program.traits[f.trait];
     Placed p = at(v, ch.range, "L005");
     const double x = ch.traits[f.trait];

@@ -14,8 +14,8 @@ namespace ethos::render {
 struct LintView {
     const std::vector<analysis::Finding>& findings;
     const std::vector<analysis::Constraint>& constraints;
-    const graph::RunProgram& run;
-    const graph::GovernorProgram& program;
+    const scenario::RunProgram& run;
+    const governor::Program& program;
     const kb::CaseBase* cases;                  // may be null when there are no case findings
     const catalogue::CatalogueInfo* catalogue;      // for naming behaviour ids; may be null
     const SourceSet& sources;

@@ -49,7 +49,7 @@ std::string bound_text(const analysis::Bound& b, bool upper, std::uint32_t trait
     return fmt::format("{} {} {}", t.name, upper ? (closed ? "≤" : "<") : (closed ? "≥" : ">"), text);
 }
 
-std::string bound_reason(const Constraint& c, bool upper, const graph::RunProgram& run, const graph::GovernorProgram& program) {
+std::string bound_reason(const Constraint& c, bool upper, const scenario::RunProgram& run, const governor::Program& program) {
     // The box lies on the low side of the breakpoint when this is its upper bound.
     const bool passes = upper ? c.passes_low : !c.passes_low;
     const std::string& scenario = run.scenarios[c.scenario].name;
@@ -58,7 +58,7 @@ std::string bound_reason(const Constraint& c, bool upper, const graph::RunProgra
     if (c.kind == Constraint::Kind::risk)
         return fmt::format("at step {} of {}, `{}` (the {}) has risk {}, which {} the risk threshold", c.step, scenario, candidate, what,
                            number_text(c.quantity), passes ? "is within" : "exceeds");
-    const graph::ValueDesc& v = program.values[c.value];
+    const governor::ValueDesc& v = program.values[c.value];
     return fmt::format("at step {} of {}, `{}` (the {}) has {} utility {}, which {} the {} threshold of `{}`", c.step, scenario, candidate,
                        what, v.name, number_text(c.quantity), passes ? "passes" : "fails", c.positive ? "positive" : "negative",
                        program.traits[v.trait].name);

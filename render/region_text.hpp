@@ -25,8 +25,8 @@ std::string point_text(const std::vector<double>& point, const std::vector<graph
 
 // Why a box has this bound: `wellbeing < 4: at step 26 of case1, …`. `upper`: the box's upper
 // bound (the box lies on the low side of the constraint's breakpoint).
-std::string bound_reason(const analysis::Constraint& c, bool upper, const graph::RunProgram& run,
-                         const graph::GovernorProgram& program);
+std::string bound_reason(const analysis::Constraint& c, bool upper, const scenario::RunProgram& run,
+                         const governor::Program& program);
 
 // `wellbeing < 4` or `wellbeing ≥ 4.93`.
 std::string bound_text(const analysis::Bound& b, bool upper, std::uint32_t trait, const std::vector<graph::TraitDesc>& traits);

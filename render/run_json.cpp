@@ -7,7 +7,7 @@ namespace ethos::render {
 
 using nlohmann::ordered_json;
 
-ordered_json run_json(const scenario::Trace& t, const graph::GovernorProgram& p, const SourceSet* sources) {
+ordered_json run_json(const scenario::Trace& t, const governor::Program& p, const SourceSet* sources) {
     ordered_json out;
     out["schema"] = "ethos-trace/1";
     out["run"] = {{"scenario", t.scenario}, {"description", t.description}, {"world", t.world}, {"policy", t.policy},

@@ -9,6 +9,6 @@
 
 namespace ethos::render {
 
-nlohmann::ordered_json run_json(const scenario::Trace& trace, const graph::GovernorProgram& p, const SourceSet* sources = nullptr);
+nlohmann::ordered_json run_json(const scenario::Trace& trace, const governor::Program& p, const SourceSet* sources = nullptr);
 
 }  // namespace ethos::render

@@ -59,7 +59,7 @@ std::string said_label(const std::vector<std::string>& texts) {
     return shorten(fmt::format("{}", fmt::join(parts, " / ")), label_chars);
 }
 
-std::string behaviour_name(const graph::GovernorProgram& p, std::uint32_t b) {
+std::string behaviour_name(const governor::Program& p, std::uint32_t b) {
     return b < p.behaviours.size() ? p.behaviours[b] : fmt::format("#{}", b);
 }
 
@@ -96,7 +96,7 @@ struct Svg {
 
 }  // namespace
 
-std::string run_svg(const scenario::Trace& t, const graph::GovernorProgram& p) {
+std::string run_svg(const scenario::Trace& t, const governor::Program& p) {
     const RunTimeline tl = run_timeline(t);
 
     Cells cells;

@@ -13,6 +13,6 @@ namespace ethos::render {
 
 // A standalone SVG document (with its XML declaration). Well-formed XML whatever the trace's
 // strings hold; integer coordinates only, so the output is the same on every machine.
-std::string run_svg(const scenario::Trace& trace, const graph::GovernorProgram& program);
+std::string run_svg(const scenario::Trace& trace, const governor::Program& program);
 
 }  // namespace ethos::render

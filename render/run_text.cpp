@@ -162,13 +162,13 @@ std::string agent_label(const scenario::Trace& t, std::uint32_t agent) {
     return fmt::format("agent {}", agent);
 }
 
-std::string behaviour_code(const graph::GovernorProgram& p, std::uint32_t behaviour) {
+std::string behaviour_code(const governor::Program& p, std::uint32_t behaviour) {
     if (behaviour < p.short_codes.size() && !p.short_codes[behaviour].empty()) return one_line(p.short_codes[behaviour]);
     if (behaviour < p.behaviours.size()) return one_line(p.behaviours[behaviour]);
     return fmt::format("#{}", behaviour);
 }
 
-std::string value_text(const graph::Value& v, const graph::GovernorProgram& p) { return graph::display_text(v, p, one_line); }
+std::string value_text(const graph::Value& v, const governor::Program& p) { return graph::display_text(v, p, one_line); }
 
 std::string trait_text(double x) {
     if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 1e15) return fmt::format("{}", static_cast<std::int64_t>(x));
@@ -214,7 +214,7 @@ RunTimeline run_timeline(const scenario::Trace& t) {
 
 // ------------------------------------------------------------------ the text
 
-std::string run_text(const scenario::Trace& t, const graph::GovernorProgram& p) {
+std::string run_text(const scenario::Trace& t, const governor::Program& p) {
     std::string out;
 
     // Header: one field a line, the values aligned.

@@ -19,7 +19,7 @@ namespace ethos::render {
 // The run as a header, a timeline table (one row per step in which a message was sent or a
 // decision taken), the explanations of every decision, the notes and the fault. Deterministic;
 // ASCII except for the trace's own strings.
-std::string run_text(const scenario::Trace& trace, const graph::GovernorProgram& program);
+std::string run_text(const scenario::Trace& trace, const governor::Program& program);
 
 // ------------------------------------------------------------------ shared with run_svg
 
@@ -41,9 +41,9 @@ RunTimeline run_timeline(const scenario::Trace& trace);
 // The agent's label: its declared name when no other agent has it, else its id, else "agent N".
 std::string agent_label(const scenario::Trace& trace, std::uint32_t agent);
 // The behaviour's short code, or its name when it has none.
-std::string behaviour_code(const graph::GovernorProgram& program, std::uint32_t behaviour);
+std::string behaviour_code(const governor::Program& program, std::uint32_t behaviour);
 // A value as the language shows it, but a string in single quotes, on one line (graph::display_text).
-std::string value_text(const graph::Value& v, const graph::GovernorProgram& program);
+std::string value_text(const graph::Value& v, const governor::Program& program);
 // A trait value: `4` when integral, else the shortest round-trip form (`4.5`).
 std::string trait_text(double x);
 // "arw (wellbeing 4, autonomy 7, risk_propensity 5)"; "custom (...)"; the bare name without traits.

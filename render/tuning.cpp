@@ -12,7 +12,7 @@ using nlohmann::ordered_json;
 
 namespace {
 
-std::string outcome_name(const analysis::Want& w, const std::optional<std::int64_t>& id, const graph::GovernorProgram& p) {
+std::string outcome_name(const analysis::Want& w, const std::optional<std::int64_t>& id, const governor::Program& p) {
     if (!id) return w.behaviour || w.pattern ? "no behaviour of the catalogue" : fmt::format("no decision at step {}", w.step);
     if (w.behaviour || w.pattern) return fmt::format("behaviour {}", *id);
     return fmt::format("`{}` at step {}", p.behaviours[static_cast<std::size_t>(*id)], w.step);

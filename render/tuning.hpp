@@ -14,8 +14,8 @@ struct TuningView {
     const analysis::TuneAnswer& answer;
     const std::vector<analysis::Want>& wants;
     const std::vector<analysis::Constraint>& constraints;
-    const graph::RunProgram& run;
-    const graph::GovernorProgram& program;
+    const scenario::RunProgram& run;
+    const governor::Program& program;
     const catalogue::CatalogueInfo* catalogue;   // for naming behaviour ids; may be null
 };
 

@@ -243,8 +243,8 @@ TEST_CASE(
         CAPTURE(file);
         auto loaded = load_run(file);
         REQUIRE_MESSAGE(loaded->problems.empty(), loaded->problems);
-        const graph::RunProgram& run = *loaded->run;
-        const graph::GovernorProgram& program = loaded->governor->program();
+        const scenario::RunProgram& run = *loaded->run;
+        const governor::Program& program = loaded->governor->program();
         scenario::Interpreter& interpreter = *loaded->interpreter;
         analysis::Explorer explorer(run, *loaded->governor, interpreter);
         const catalogue::CatalogueInfo& catalogue = run.catalogues.at(0).info;
@@ -429,8 +429,8 @@ TEST_CASE("sweep: the CSV is byte-identical across runs and --jobs, and its shar
 TEST_CASE("sweep: the engine's sweep gives the same blocks, counts and heat-map cells on one thread and two, exact or naive") {
     auto loaded = load_run(source_dir() / "scenarios" / "table1.scenario");
     REQUIRE_MESSAGE(loaded->problems.empty(), loaded->problems);
-    const graph::RunProgram& run = *loaded->run;
-    const graph::GovernorProgram& program = loaded->governor->program();
+    const scenario::RunProgram& run = *loaded->run;
+    const governor::Program& program = loaded->governor->program();
     Runner second(*loaded->scenarios);
     analysis::Explorer explorer(run, *loaded->governor, *loaded->interpreter);
     const Grid g = grid_of(program.traits, 2.5);
@@ -502,8 +502,8 @@ TEST_CASE("sweep: the engine's sweep gives the same blocks, counts and heat-map 
 
 TEST_CASE("sweep: a naive sweep without interpreters, or an exact one without its explorations, is refused") {
     const Grid g = grid_of(two, 5);
-    const graph::RunProgram run;
-    const graph::GovernorProgram program;
+    const scenario::RunProgram run;
+    const governor::Program program;
     const catalogue::CatalogueInfo catalogue;
     analysis::SweepOptions o;
     o.grid = &g;

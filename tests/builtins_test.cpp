@@ -27,7 +27,7 @@ using graph::Value;
 struct LoneCall final : builtins::Call {
     explicit LoneCall(const std::vector<Value>& args, std::string_view text = {}) : Call(args, text) {}
     std::string fault;
-    graph::GovernorProgram empty;
+    governor::Program empty;
     builtins::BinsCache cache;
 
     Value fail(std::string message) override {
@@ -40,7 +40,7 @@ struct LoneCall final : builtins::Call {
         return v.kind == Kind::integer ? std::to_string(v.integer) : graph::python_repr(v.number);
     }
     std::string pylist(const Value&) const override { return "[]"; }
-    const graph::GovernorProgram& program() const override { return empty; }
+    const governor::Program& program() const override { return empty; }
     builtins::BinsCache& bins_cache() override { return cache; }
 };
 

@@ -96,7 +96,7 @@ TEST_CASE("limits: expressions nest at most 1000 deep, counted through the defin
 // The evaluator's own bound, for graphs built by other means than the compiler: a fault, not a
 // stack overflow.
 TEST_CASE("limits: evaluation deeper than the evaluator's bound is a fault") {
-    graph::GovernorProgram p;
+    graph::Program p;
     graph::Node zero;
     zero.constant = graph::Value::of_number(0.0);
     p.graph.add(zero);

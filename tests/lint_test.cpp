@@ -35,7 +35,7 @@ struct Linted {
     std::vector<analysis::Finding> findings;
     analysis::LintOptions options;
 
-    const graph::GovernorProgram& program() const { return loaded->governor->program(); }
+    const governor::Program& program() const { return loaded->governor->program(); }
 
     scenario::Trace run(std::uint32_t scenario, const std::vector<double>& character) {
         return interpreter->run(interpreter->setup_for(scenario, character, "probe"));
@@ -70,7 +70,7 @@ Linted lint(const std::filesystem::path& scenario, const std::optional<std::file
     return l;
 }
 
-std::vector<std::vector<double>> random_characters(const graph::GovernorProgram& p, int n) {
+std::vector<std::vector<double>> random_characters(const governor::Program& p, int n) {
     Lcg lcg;
     std::vector<std::vector<double>> out;
     for (int i = 0; i < n; ++i) {
@@ -87,7 +87,7 @@ std::filesystem::path lint_dir() { return source_dir() / "tests" / "lint"; }
 // the margin, show the two timelines it names.
 void confirm_breakpoints(Linted& l) {
     for (const analysis::NearBreakpoint& f : l.all<analysis::NearBreakpoint>()) {
-        const graph::CharacterDesc& ch = l.program().characters[f.character];
+        const governor::CharacterDesc& ch = l.program().characters[f.character];
         CAPTURE(ch.name);
         CAPTURE(l.program().traits[f.trait].name);
         std::vector<double> across = ch.traits;
@@ -154,7 +154,7 @@ TEST_CASE("lint: no paper character sits within the default margin of a breakpoi
     CHECK(near.all<analysis::NearBreakpoint>().empty());
     // Sampled: moving any trait of any character by up to the margin keeps every timeline.
     for (std::uint32_t s = 0; s < near.loaded->run->scenarios.size(); ++s)
-        for (const graph::CharacterDesc& ch : near.program().characters) {
+        for (const governor::CharacterDesc& ch : near.program().characters) {
             const auto home = catalogue::timeline_text(scenario::timeline_of(near.run(s, ch.traits), near.program()));
             for (std::size_t t = 0; t < ch.traits.size(); ++t)
                 for (double dx : {-0.05, -0.02, 0.02, 0.05}) {

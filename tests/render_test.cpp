@@ -17,8 +17,8 @@ namespace {
 using graph::Value;
 using scenario::Trace;
 
-graph::GovernorProgram program() {
-    graph::GovernorProgram p;
+governor::Program program() {
+    governor::Program p;
     p.name = "medication";
     p.behaviours = {"remind_medication", "snooze", "acknowledge", "followup", "record", "record_and_call_careworker"};
     p.short_codes = {"REM", "SNZ", "ACK", "FUP", "REC", "CALL"};
@@ -203,7 +203,7 @@ TEST_CASE("render: hostile strings are escaped") {
     t.decisions[3].decision.candidates[1].explanation = hostile;
     t.notes[0].text = hostile;
     t.fault = scenario::RunFault{hostile, {}, false, 11};
-    graph::GovernorProgram p = program();
+    governor::Program p = program();
     p.short_codes[3] = "<F&>";
     p.behaviours[4] = hostile;
 

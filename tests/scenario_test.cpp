@@ -120,10 +120,10 @@ TEST_CASE("run: the same inputs give byte-identical traces") {
 TEST_CASE("table: every scenario of Table 1 with every character, in order, each run handed on, and a sink that says stop stops it") {
     auto loaded = load_run(source_dir() / "scenarios" / "table1.scenario");
     REQUIRE_MESSAGE(loaded->problems.empty(), loaded->problems);
-    const graph::RunProgram& run = *loaded->run;
-    const graph::GovernorProgram& program = loaded->governor->program();
+    const scenario::RunProgram& run = *loaded->run;
+    const governor::Program& program = loaded->governor->program();
     REQUIRE(run.tables.size() == 1);
-    const graph::TableDesc& table = run.tables[0];
+    const scenario::TableDesc& table = run.tables[0];
     std::vector<std::string> seen;
     auto report = scenario::compute_table(run, program, *loaded->interpreter, 0,
                                           [&](const std::string& s, const std::string& c, const scenario::Trace&) {

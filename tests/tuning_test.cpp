@@ -10,7 +10,7 @@
 #include "engine/analysis/trait_use.hpp"
 #include "engine/analysis/tune.hpp"
 #include "engine/checker/program.hpp"
-#include "engine/graph/compiler.hpp"
+#include "engine/compiler/compiler.hpp"
 #include "engine/scenario/timeline.hpp"
 #include "golden.hpp"
 #include "support/loaded_run.hpp"
@@ -84,7 +84,7 @@ Explored explorer_for(const std::filesystem::path& file) {
     return e;
 }
 
-std::uint32_t scenario_index(const graph::RunProgram& run, const std::string& name) {
+std::uint32_t scenario_index(const scenario::RunProgram& run, const std::string& name) {
     for (std::uint32_t i = 0; i < run.scenarios.size(); ++i)
         if (run.scenarios[i].name == name) return i;
     FAIL("no scenario " << name);
@@ -220,7 +220,7 @@ TEST_CASE("tune: each paper character's column of Table 1 gives a region that ho
         for (int n = 0; n < 6; ++n) wants.emplace_back("case" + std::to_string(n + 1), col.behaviours[n]);
         const analysis::TuneAnswer a = t.tune(wants);
         REQUIRE(!a.region.empty());
-        const graph::CharacterDesc* c = program.character(col.character);
+        const governor::CharacterDesc* c = program.character(col.character);
         REQUIRE(c);
         CHECK(std::any_of(a.region.begin(), a.region.end(), [&](const Box& b) { return b.contains(c->traits); }));
         // The representative and the middle of every box really give the column.

@@ -16,8 +16,8 @@ namespace {
 
 using graph::Value;
 
-graph::GovernorProgram program() {
-    graph::GovernorProgram p;
+graph::Program program() {
+    graph::Program p;
     p.behaviours = {"remind", "snooze"};
     p.enums.push_back({"Command", {"snooze", "acknowledge"}, {"SNOOZE", "ACKNOWLEDGE"}, {1, 2}});
     return p;
@@ -53,7 +53,7 @@ TEST_CASE("value format: python_repr of doubles") {
 }
 
 TEST_CASE("value format: the language's text of scalars") {
-    const graph::GovernorProgram p = program();
+    const graph::Program p = program();
     CHECK(graph::language_text(Value::none(), p) == "none");
     CHECK(graph::language_text(Value::of_bool(true), p) == "true");
     CHECK(graph::language_text(Value::of_bool(false), p) == "false");
@@ -72,7 +72,7 @@ TEST_CASE("value format: the language's text of scalars") {
 }
 
 TEST_CASE("value format: lists quote their strings, records do not") {
-    const graph::GovernorProgram p = program();
+    const graph::Program p = program();
     const Value record = Value::of_list({Value::of_string("a"), Value::of_int(1), Value::of_list({Value::of_string("b")})},
                                         graph::Kind::record);
     const Value list = Value::of_list({Value::of_string("safety"), Value::of_number(2.0), record, Value::of_enum(0, 0)});
@@ -83,7 +83,7 @@ TEST_CASE("value format: lists quote their strings, records do not") {
 }
 
 TEST_CASE("value format: a reader sees every string quoted and cleaned, and unknown names by number") {
-    const graph::GovernorProgram p = program();
+    const graph::Program p = program();
     const Value record = Value::of_list({Value::of_string("a"), Value::of_behaviour(0)}, graph::Kind::record);
     CHECK(graph::display_text(Value::of_string("x"), p, bracketed) == "'<x>'");
     CHECK(graph::display_text(record, p, bracketed) == "('<a>', <remind>)");

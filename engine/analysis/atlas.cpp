@@ -184,7 +184,7 @@ std::optional<Error> Painter::paint(Span span, std::span<Behaviour> out) const {
 }
 
 void run_each(const Grid& grid, Span span, std::uint32_t scenario, scenario::Interpreter& interpreter,
-              const graph::GovernorProgram& program, const catalogue::CatalogueInfo& catalogue, std::span<Behaviour> out) {
+              const governor::Program& program, const catalogue::CatalogueInfo& catalogue, std::span<Behaviour> out) {
     for (std::size_t i = 0; i < span.size(); ++i) {
         const scenario::Trace trace =
             interpreter.run(interpreter.setup_for(scenario, grid.point(span.begin + i), "custom"));

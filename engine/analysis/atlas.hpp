@@ -26,7 +26,7 @@ inline constexpr double max_grid_characters = 1e12;
 // stand for, 0.3 rather than 0.30000000000000004) up to hi, hi always the last;
 // a fixed trait (a one-point interval of the space) has its one value.
 struct Grid {
-    std::vector<std::vector<double>> values;  // aligned with GovernorProgram::traits, ascending
+    std::vector<std::vector<double>> values;  // aligned with governor::Program::traits, ascending
     double step = 0;
 
     std::size_t size() const;  // the characters: the product of the values' counts
@@ -89,7 +89,7 @@ private:
 
 // The naive way: runs `scenario` for each character of `span` (out[i] for span.begin + i).
 void run_each(const Grid& grid, Span span, std::uint32_t scenario, scenario::Interpreter& interpreter,
-              const graph::GovernorProgram& program, const catalogue::CatalogueInfo& catalogue, std::span<Behaviour> out);
+              const governor::Program& program, const catalogue::CatalogueInfo& catalogue, std::span<Behaviour> out);
 
 // Fills scenario `s`'s behaviours of the characters `span` into `out` on worker thread `worker`.
 using Filler = std::function<std::optional<Error>(std::size_t s, Span span, std::span<Behaviour> out, unsigned worker)>;

@@ -34,16 +34,16 @@ struct Comparison {
 }  // namespace
 
 struct Explorer::Impl {
-    const graph::RunProgram& run;
+    const scenario::RunProgram& run;
     governor::Workspace& gov;
     scenario::Interpreter& interp;
-    const graph::GovernorProgram& program;
+    const governor::Program& program;
     graph::Evaluator probe;                       // evaluates thresholds at chosen trait values
     std::optional<ShapeError> shape;
     std::unordered_map<NodeId, std::optional<std::uint32_t>> threshold_trait;   // the one trait a threshold reads
     std::vector<Constraint> constraints;
 
-    Impl(const graph::RunProgram& r, governor::Workspace& g, scenario::Interpreter& i)
+    Impl(const scenario::RunProgram& r, governor::Workspace& g, scenario::Interpreter& i)
         : run(r), gov(g), interp(i), program(g.program()), probe(g.program()), shape(check_tunable(g.program())) {}
 
     std::optional<std::uint32_t> trait_of(NodeId node) {
@@ -69,11 +69,11 @@ struct Explorer::Impl {
             base.candidate = r.behaviour;
             base.bend = r.branch == "bend";
             for (const graph::ThresholdTest& test : r.tests) {
-                const graph::ThresholdDesc& t = program.evaluator.thresholds[test.threshold];
-                Comparison cmp{base, t.node, test};
-                cmp.c.kind = t.kind == graph::ThresholdDesc::Kind::risk ? Constraint::Kind::risk : Constraint::Kind::value;
+                const governor::ThresholdDesc& t = program.evaluator.thresholds[test.threshold];
+                Comparison cmp{base, program.thresholds[test.threshold], test};
+                cmp.c.kind = t.kind == governor::ThresholdDesc::Kind::risk ? Constraint::Kind::risk : Constraint::Kind::value;
                 cmp.c.value = t.value;
-                cmp.c.positive = t.kind == graph::ThresholdDesc::Kind::positive;
+                cmp.c.positive = t.kind == governor::ThresholdDesc::Kind::positive;
                 cmp.c.quantity = test.quantity;
                 out.push_back(cmp);
             }
@@ -254,7 +254,7 @@ struct Explorer::Impl {
     }
 };
 
-Explorer::Explorer(const graph::RunProgram& run, governor::Workspace& governor, scenario::Interpreter& interpreter)
+Explorer::Explorer(const scenario::RunProgram& run, governor::Workspace& governor, scenario::Interpreter& interpreter)
     : impl_(std::make_unique<Impl>(run, governor, interpreter)) {}
 
 Explorer::~Explorer() = default;

@@ -17,7 +17,7 @@
 #include "engine/analysis/trait_use.hpp"
 #include "engine/catalogue/catalogue.hpp"
 #include "engine/governor/governor.hpp"
-#include "engine/graph/world.hpp"
+#include "engine/scenario/program.hpp"
 #include "ethos/result.hpp"
 #include "engine/scenario/interpreter.hpp"
 
@@ -29,7 +29,7 @@ struct Constraint {
     std::uint32_t scenario = 0;
     std::int64_t step = 0;
     std::uint32_t candidate = 0;     // behaviour
-    std::uint32_t value = 0;         // kind value: index into GovernorProgram::values
+    std::uint32_t value = 0;         // kind value: index into governor::Program::values
     bool positive = false;           // kind value: against T_positive (else T_negative)
     bool bend = false;               // the comparison of a bend (else of a restriction)
     double quantity = 0;             // the utility, or the risk
@@ -58,7 +58,7 @@ using CellObserver = std::function<void(std::uint32_t scenario, const scenario::
 class Explorer {
 public:
     // `governor` and `interpreter` are used for the runs and must be built from `run`.
-    Explorer(const graph::RunProgram& run, governor::Workspace& governor, scenario::Interpreter& interpreter);
+    Explorer(const scenario::RunProgram& run, governor::Workspace& governor, scenario::Interpreter& interpreter);
     ~Explorer();
 
     // The policy's shape, checked once: fails when traits reach the decision other than through

@@ -201,7 +201,7 @@ std::vector<Finding> lint(const LintInput& in, const LintOptions& options) {
     return out;
 }
 
-LintRun lint_program(Explorer& explorer, const graph::RunProgram& run, const graph::GovernorProgram& program,
+LintRun lint_program(Explorer& explorer, const scenario::RunProgram& run, const governor::Program& program,
                      const kb::CaseBase* cases, const Box& space, const LintOptions& options) {
     LintRun out{{}, RecommendationLog(program.behaviours.size()), {}, std::nullopt};
     for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) {

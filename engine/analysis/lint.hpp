@@ -35,7 +35,7 @@ struct Site {
 
 // L001: no candidate breaks the rule at any decision of any run.
 struct RuleNeverFires {
-    std::uint32_t rule = 0;                  // index into GovernorProgram::rules
+    std::uint32_t rule = 0;                  // index into governor::Program::rules
     std::size_t holds = 0;                   // decision points where its condition held for a candidate
     std::optional<Site> first_hold;
 };
@@ -84,8 +84,8 @@ struct RecommendationLog {
 };
 
 struct LintInput {
-    const graph::RunProgram& run;                 // its scenarios
-    const graph::GovernorProgram& program;
+    const scenario::RunProgram& run;                 // its scenarios
+    const governor::Program& program;
     const kb::CaseBase* cases = nullptr;          // null: no case base loaded
     const std::vector<Exploration>& explorations; // one per scenario explored, over `space`
     const RecommendationLog& log;
@@ -106,7 +106,7 @@ struct LintRun {
     std::optional<std::pair<std::uint32_t, Error>> failed;
 };
 
-LintRun lint_program(Explorer& explorer, const graph::RunProgram& run, const graph::GovernorProgram& program,
+LintRun lint_program(Explorer& explorer, const scenario::RunProgram& run, const governor::Program& program,
                      const kb::CaseBase* cases, const Box& space, const LintOptions& options);
 
 }  // namespace ethos::analysis

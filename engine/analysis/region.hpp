@@ -24,7 +24,7 @@ struct Interval {
 };
 
 struct Box {
-    std::vector<Interval> traits;   // aligned with GovernorProgram::traits
+    std::vector<Interval> traits;   // aligned with governor::Program::traits
     bool contains(const std::vector<double>& point) const;
 };
 

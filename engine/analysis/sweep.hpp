@@ -20,8 +20,8 @@ inline constexpr std::size_t sweep_block = std::size_t{1} << 16;
 struct SweepOptions {
     const Grid* grid = nullptr;
     Span span;                                      // the characters swept: the grid, or a shard of it
-    const graph::RunProgram* run = nullptr;         // names the scenarios in errors
-    const graph::GovernorProgram* program = nullptr;
+    const scenario::RunProgram* run = nullptr;         // names the scenarios in errors
+    const governor::Program* program = nullptr;
     const catalogue::CatalogueInfo* catalogue = nullptr;
     std::vector<std::uint32_t> scenarios;           // distinct, in the order of the results
     unsigned jobs = 1;                              // threads

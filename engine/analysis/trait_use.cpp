@@ -157,7 +157,7 @@ private:
     }
 };
 
-std::string trait_names(const graph::GovernorProgram& p, std::uint64_t traits) {
+std::string trait_names(const governor::Program& p, std::uint64_t traits) {
     std::string out;
     for (std::size_t t = 0; t < p.traits.size() && t < 64; ++t)
         if (traits >> t & 1) out += (out.empty() ? "" : ", ") + p.traits[t].name;
@@ -187,7 +187,7 @@ TraitUse trait_use(const graph::Graph& graph, graph::NodeId node) {
     return {u.traits, u.dir != Dir::mixed};
 }
 
-std::optional<ShapeError> check_tunable(const graph::GovernorProgram& p) {
+std::optional<ShapeError> check_tunable(const governor::Program& p) {
     auto at = [&](NodeId node, std::string message) {
         ShapeError e{std::move(message), {}, false};
         if (auto r = place(p.graph, node)) {
@@ -205,15 +205,15 @@ std::optional<ShapeError> check_tunable(const graph::GovernorProgram& p) {
                                     "decision only through the thresholds",
                                     what, trait_names(p, u.traits)));
     };
-    for (const graph::RuleDesc& r : p.rules)
+    for (const governor::RuleDesc& r : p.rules)
         if (auto e = trait_free(r.when, fmt::format("rule {}", r.id))) {
             if (!e->located) e->where = r.range, e->located = true;
             return e;
         }
-    for (const graph::ValueDesc& v : p.values)
+    for (const governor::ValueDesc& v : p.values)
         if (auto e = trait_free(v.utility, fmt::format("the utility of `{}`", v.name))) return e;
     if (auto e = trait_free(p.risk, "the risk")) return e;
-    for (const graph::RecordedDesc& r : p.recorded)
+    for (const governor::RecordedDesc& r : p.recorded)
         if (auto e = trait_free(r.node, fmt::format("the traced value `{}`", r.name))) return e;
     for (std::size_t i = 0; i < p.knowledge.queries.size(); ++i)
         if (auto e = trait_free(p.knowledge.queries[i], fmt::format("the knowledge-base feature `{}`", p.knowledge.schema.features[i].name)))
@@ -230,7 +230,7 @@ std::optional<ShapeError> check_tunable(const graph::GovernorProgram& p) {
                                         what, trait_names(p, u.traits)));
         return std::nullopt;
     };
-    for (const graph::ValueDesc& v : p.values) {
+    for (const governor::ValueDesc& v : p.values) {
         if (auto e = threshold(v.positive, fmt::format("the positive threshold of `{}`", v.name))) return e;
         if (auto e = threshold(v.negative, fmt::format("the negative threshold of `{}`", v.name))) return e;
     }

@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "engine/graph/graph.hpp"
+#include "engine/governor/program.hpp"
 
 namespace ethos::analysis {
 
@@ -29,6 +29,6 @@ struct ShapeError {
 
 // Nothing when every rule, utility, risk, traced value and knowledge-base query is free of traits
 // and every threshold is a monotone function of at most one trait; else what breaks that.
-std::optional<ShapeError> check_tunable(const graph::GovernorProgram& program);
+std::optional<ShapeError> check_tunable(const governor::Program& program);
 
 }  // namespace ethos::analysis

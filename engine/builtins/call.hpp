@@ -38,7 +38,7 @@ public:
     virtual bool string_fits(std::size_t bytes) = 0;
     virtual std::string to_text(const graph::Value& v) const = 0;
     virtual std::string pylist(const graph::Value& list) const = 0;
-    virtual const graph::GovernorProgram& program() const = 0;
+    virtual const graph::Program& program() const = 0;
     virtual BinsCache& bins_cache() = 0;
 
 protected:

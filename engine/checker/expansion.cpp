@@ -1,5 +1,5 @@
 // How large a program's evaluation graph will be. The compiler inlines a function's body at every
-// call (graph/compiler.cpp), so a chain of functions each calling the previous one twice doubles
+// call (compiler/compiler.cpp), so a chain of functions each calling the previous one twice doubles
 // the graph at every link: sixty links check in a blink and would never compile. The size of every
 // function with its calls expanded is computed here once (memoised, so the count itself stays
 // linear), and a program past max_graph_nodes is refused when it is checked (E0334), at the

@@ -10,7 +10,7 @@ namespace ethos::governor {
 using graph::Kind;
 using graph::Value;
 
-Governor::Governor(graph::GovernorProgram program, const std::optional<std::string>& kb_path, kb::Method method,
+Governor::Governor(Program program, const std::optional<std::string>& kb_path, kb::Method method,
                    const SourceSet* sources)
     : program_(std::move(program)), sources_(sources) {
     kb_path_ = kb_path.value_or(program_.knowledge.source);
@@ -52,7 +52,7 @@ std::optional<RuntimeFault> Workspace::take_fault(std::string_view what, std::st
 
 std::string Governor::no_case_text(const kb::Opinion& op) const {
     if (op.opinion != -1 || op.no_case.empty()) return "";
-    const graph::KnowledgeDesc& k = program_.knowledge;
+    const governor::KnowledgeDesc& k = program_.knowledge;
     const std::string decl = sources_ ? fmt::format(" at {}", sources_->position(k.range)) : "";
     return fmt::format("in {}, {}; knowledge `{}`{}", kb_path_, op.no_case, k.name, decl);
 }
@@ -60,7 +60,7 @@ std::string Governor::no_case_text(const kb::Opinion& op) const {
 namespace {
 
 // What the knowledge base compares: enum members by label, behaviours by name, numbers as numbers.
-kb::Value to_query(const Value& v, const graph::GovernorProgram& p) {
+kb::Value to_query(const Value& v, const Program& p) {
     switch (v.kind) {
         case Kind::none: return kb::Value::missing();
         case Kind::boolean: return kb::Value::of(std::string(v.boolean ? "true" : "false"));
@@ -83,13 +83,13 @@ Value strings(const std::vector<std::string>& xs) {
 
 void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold,
                      const std::optional<RuntimeFault>& decision_fault) {
-    const graph::GovernorProgram& program = gov_->program_;
+    const Program& program = gov_->program_;
     r = CandidateReport{};
     r.behaviour = behaviour;
     eval_->begin_candidate(behaviour);
     // Rules first: they decide even when everything else fails.
     std::optional<RuntimeFault> fault = decision_fault;
-    for (const graph::RuleDesc& rule : program.rules) {
+    for (const governor::RuleDesc& rule : program.rules) {
         bool when = true;
         if (rule.when != graph::no_node) {
             const Value v = eval_->eval(rule.when);
@@ -116,13 +116,13 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         }
         return v.as_double();
     };
-    for (const graph::ValueDesc& v : program.values) {
+    for (const governor::ValueDesc& v : program.values) {
         bool faulted = false;
         r.utilities.push_back(number(v.utility, "the utility of", v.name, faulted));
         r.utility_faulted.push_back(faulted);
     }
     r.risk = number(program.risk, "the risk", {}, r.risk_faulted);
-    for (const graph::RecordedDesc& rec : program.recorded) {
+    for (const governor::RecordedDesc& rec : program.recorded) {
         Value v = eval_->eval(rec.node);
         if (auto f = take_fault("the traced value", rec.name)) {
             if (!fault) fault = f;
@@ -179,8 +179,8 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
 }
 
 Value Workspace::assessment(const CandidateReport& r) const {
-    const graph::GovernorProgram& program = gov_->program_;
-    const graph::EvaluatorDesc& ev = program.evaluator;
+    const Program& program = gov_->program_;
+    const governor::EvaluatorDesc& ev = program.evaluator;
     const check::EvaluatorInfo& shape = ev.shape;
     std::vector<Value> fields;
     fields.reserve(shape.assessment.size());
@@ -225,15 +225,15 @@ Value Workspace::assessment(const CandidateReport& r) const {
 }
 
 std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_threshold) {
-    const graph::GovernorProgram& program = gov_->program_;
-    const graph::EvaluatorDesc& ev = program.evaluator;
+    const Program& program = gov_->program_;
+    const governor::EvaluatorDesc& ev = program.evaluator;
     const check::EvaluatorInfo& shape = ev.shape;
     eval_->set_local(ev.assessment_slot, assessment(r));
     const Value verdict = eval_->eval(ev.verdict);
     if (const auto& f = eval_->fault()) {
         if (f->threshold) {
-            const graph::ThresholdDesc& t = ev.thresholds[*f->threshold];
-            if (t.kind == graph::ThresholdDesc::Kind::risk) return take_fault("the risk threshold");
+            const governor::ThresholdDesc& t = ev.thresholds[*f->threshold];
+            if (t.kind == governor::ThresholdDesc::Kind::risk) return take_fault("the risk threshold");
             return take_fault("the threshold of", program.values[t.value].name);
         }
         return take_fault("the evaluator", ev.name);
@@ -254,12 +254,12 @@ std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_
     // What the evaluator compared, as the reports show it: the value checks, then the risk's.
     r.tests = eval_->threshold_tests();
     for (const graph::ThresholdTest& t : r.tests) {
-        const graph::ThresholdDesc& d = ev.thresholds[t.threshold];
-        if (d.kind == graph::ThresholdDesc::Kind::risk) {
+        const governor::ThresholdDesc& d = ev.thresholds[t.threshold];
+        if (d.kind == governor::ThresholdDesc::Kind::risk) {
             r.risk_checked = true;
             continue;
         }
-        r.checks.push_back({program.values[d.value].name, t.quantity, d.kind == graph::ThresholdDesc::Kind::positive, t.value, t.result});
+        r.checks.push_back({program.values[d.value].name, t.quantity, d.kind == governor::ThresholdDesc::Kind::positive, t.value, t.result});
     }
     // The risk threshold is reported with the tests, when the evaluator is given it.
     const auto& given = shape.assessment;
@@ -269,7 +269,7 @@ std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_
 }
 
 void Workspace::explain(CandidateReport& r) {
-    const graph::GovernorProgram& program = gov_->program_;
+    const Program& program = gov_->program_;
     const std::string& action = program.behaviours[r.behaviour];
     if (r.fault) {
         r.explanation = fmt::format("Action {} desirability: {} from the rules alone{}. PSRB was not applied: {}.", action,
@@ -278,7 +278,7 @@ void Workspace::explain(CandidateReport& r) {
                                     r.fault->text());
         return;
     }
-    const graph::ExplanationDesc& x = program.explanations;
+    const governor::ExplanationDesc& x = program.explanations;
     std::vector<Value> rules, cases, distances;
     for (auto id : r.rules_broken) rules.push_back(Value::of_int(id));
     for (const auto& n : r.kb.neighbours) {
@@ -317,7 +317,7 @@ const std::string& Workspace::explain(std::size_t i) {
 
 const Decision& Workspace::decide(const std::vector<Value>& blackboard, const std::vector<std::uint32_t>& candidates,
                                   const std::vector<double>& traits, Explain explain_when) {
-    const graph::GovernorProgram& program = gov_->program_;
+    const Program& program = gov_->program_;
     Decision& d = decision_;
     if (&blackboard != &blackboard_) blackboard_ = blackboard;
     if (&traits != &traits_) traits_ = traits;

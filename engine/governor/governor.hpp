@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "engine/graph/evaluator.hpp"
-#include "engine/graph/graph.hpp"
+#include "engine/governor/program.hpp"
 #include "engine/knowledge/retrieval.hpp"
 
 namespace ethos::governor {
@@ -42,7 +42,7 @@ struct RuntimeFault {
 struct CandidateReport {
     std::uint32_t behaviour = 0;
     std::vector<std::int64_t> rules_broken;
-    std::vector<double> utilities;               // aligned with GovernorProgram::values
+    std::vector<double> utilities;               // aligned with governor::Program::values
     double risk = 0;
     // Which of them faulted (and hold 0, which is not a value): a text must not show them as one.
     std::vector<bool> utility_faulted;
@@ -84,13 +84,13 @@ public:
     // base that cannot be loaded does not stop the governor: every decision then comes from the
     // rules alone and says why; `knowledge_error()` tells.
     // `sources` (which must outlive the governor) lets fault explanations name `file:line:col`.
-    Governor(graph::GovernorProgram program, const std::optional<std::string>& kb_path, kb::Method method,
+    Governor(Program program, const std::optional<std::string>& kb_path, kb::Method method,
              const SourceSet* sources = nullptr);
     ~Governor();
     Governor(const Governor&) = delete;
     Governor& operator=(const Governor&) = delete;
 
-    const graph::GovernorProgram& program() const { return program_; }
+    const Program& program() const { return program_; }
     const std::optional<std::string>& knowledge_error() const { return kb_error_; }
     // The loaded case base; null after a knowledge error.
     const kb::CaseBase* case_base() const { return case_base_.get(); }
@@ -98,7 +98,7 @@ public:
 
 private:
     friend class Workspace;
-    graph::GovernorProgram program_;
+    Program program_;
     const SourceSet* sources_ = nullptr;
     std::unique_ptr<kb::CaseBase> case_base_;
     std::unique_ptr<kb::Retriever> retriever_;
@@ -120,7 +120,7 @@ public:
     Workspace& operator=(Workspace&&) noexcept;
 
     const Governor& governor() const { return *gov_; }
-    const graph::GovernorProgram& program() const { return gov_->program(); }
+    const Program& program() const { return gov_->program(); }
 
     // `candidates` are behaviour indices, in the order the robot proposes them; `traits` are the
     // character's values aligned with program().traits. At least one candidate. The decision is

@@ -45,7 +45,7 @@ std::optional<std::string> outside(const graph::InputType& t, double value, std:
                        t.hi ? fmt::format("{}", *t.hi) : "inf");
 }
 
-std::optional<std::string> outside_declared(const graph::GovernorProgram& p, const graph::InputType& t, const Value& v,
+std::optional<std::string> outside_declared(const Program& p, const graph::InputType& t, const Value& v,
                                             const std::string& path) {
     using Kind = InputType::Kind;
     switch (t.kind) {
@@ -72,7 +72,7 @@ namespace {
 
 class Decoder {
 public:
-    explicit Decoder(const graph::GovernorProgram& p) : p_(p) {}
+    explicit Decoder(const Program& p) : p_(p) {}
 
     Result<Value> value(const json& j, const InputType& t, const std::string& path) const {
         if (j.is_null()) {
@@ -156,13 +156,13 @@ public:
     }
 
 private:
-    const graph::GovernorProgram& p_;
+    const Program& p_;
 };
 
 }  // namespace
 
-Result<std::vector<double>> character_traits(const graph::GovernorProgram& program, const std::string& name) {
-    if (const graph::CharacterDesc* c = program.character(name)) return c->traits;
+Result<std::vector<double>> character_traits(const Program& program, const std::string& name) {
+    if (const governor::CharacterDesc* c = program.character(name)) return c->traits;
     std::vector<std::string> names;
     for (const auto& c : program.characters) names.push_back(c.name);
     return Error{names.empty() ? fmt::format("there is no character `{}`: the policy declares none", name)
@@ -175,7 +175,7 @@ namespace {
 // what Decoder::value accepts.
 class SchemaWriter {
 public:
-    SchemaWriter(const graph::GovernorProgram& p, nlohmann::ordered_json& defs) : p_(p), defs_(defs) {}
+    SchemaWriter(const Program& p, nlohmann::ordered_json& defs) : p_(p), defs_(defs) {}
 
     nlohmann::ordered_json type(const InputType& t) {
         nlohmann::ordered_json s = plain(t);
@@ -184,7 +184,7 @@ public:
     }
 
 private:
-    const graph::GovernorProgram& p_;
+    const Program& p_;
     nlohmann::ordered_json& defs_;
 
     nlohmann::ordered_json plain(const InputType& t) {
@@ -239,7 +239,7 @@ private:
 
 }  // namespace
 
-nlohmann::ordered_json request_schema(const graph::GovernorProgram& program) {
+nlohmann::ordered_json request_schema(const Program& program) {
     using ojson = nlohmann::ordered_json;
     ojson defs = ojson::object();
     SchemaWriter writer(program, defs);
@@ -253,7 +253,7 @@ nlohmann::ordered_json request_schema(const graph::GovernorProgram& program) {
     ojson by_traits = {{"description", "a character given by its trait values"}, {"type", "object"}, {"properties", traits},
                        {"required", trait_names}, {"additionalProperties", false}};
     std::vector<std::string> characters;
-    for (const graph::CharacterDesc& c : program.characters) characters.push_back(c.name);
+    for (const governor::CharacterDesc& c : program.characters) characters.push_back(c.name);
     ojson character = by_traits;
     if (!characters.empty())
         character = {{"anyOf", ojson::array({{{"description", "a character of the policy, by name"}, {"enum", characters}}, by_traits})}};
@@ -288,7 +288,7 @@ nlohmann::ordered_json request_schema(const graph::GovernorProgram& program) {
     return schema;
 }
 
-Result<Request> decode_request(const graph::GovernorProgram& program, const json& j, const std::string& character_override) {
+Result<Request> decode_request(const Program& program, const json& j, const std::string& character_override) {
     if (!j.is_object()) return Error{"expected a JSON object with \"character\", \"candidates\" and \"blackboard\""};
     for (const auto& [key, unused] : j.items())
         if (key != "character" && key != "candidates" && key != "blackboard")

@@ -12,25 +12,25 @@
 #include <string>
 #include <vector>
 
-#include "engine/graph/graph.hpp"
+#include "engine/governor/program.hpp"
 #include "ethos/result.hpp"
 
 namespace ethos::governor {
 
 struct Request {
-    std::vector<graph::Value> blackboard;   // aligned with GovernorProgram::inputs
+    std::vector<graph::Value> blackboard;   // aligned with governor::Program::inputs
     std::vector<std::uint32_t> candidates;  // behaviour indices
-    std::vector<double> traits;             // aligned with GovernorProgram::traits
+    std::vector<double> traits;             // aligned with governor::Program::traits
     std::string character;                  // its name, or "custom"
 };
 
-Result<Request> decode_request(const graph::GovernorProgram& program, const nlohmann::json& json,
+Result<Request> decode_request(const Program& program, const nlohmann::json& json,
                                const std::string& character_override);
 
 // The JSON Schema (2020-12) of what decode_request accepts for this program: the inputs with
 // their types and declared ranges, enums as their members' names or labels, records as objects
 // with every field, optionals as null, behaviours by name, characters by name or by traits.
-nlohmann::ordered_json request_schema(const graph::GovernorProgram& program);
+nlohmann::ordered_json request_schema(const Program& program);
 
 // Why `value` is outside the declared range of `t` ("99 is outside its range [0, 23]"), or none.
 // `integer` is the value as written, when it is an integer.
@@ -39,10 +39,10 @@ std::optional<std::string> outside(const graph::InputType& t, double value, std:
 // Why a value made at run time (a world's `decide(...)`) is outside what `t` declares — a number
 // outside its range, at any depth of records and lists — as "blackboard.hour: 24 is outside its
 // range [0, 23]", or none. Its type is the checker's business; only ranges are looked at here.
-std::optional<std::string> outside_declared(const graph::GovernorProgram& p, const graph::InputType& t, const graph::Value& v,
+std::optional<std::string> outside_declared(const Program& p, const graph::InputType& t, const graph::Value& v,
                                             const std::string& path);
 
 // A character by name, or an Error listing the ones the policy has.
-Result<std::vector<double>> character_traits(const graph::GovernorProgram& program, const std::string& name);
+Result<std::vector<double>> character_traits(const Program& program, const std::string& name);
 
 }  // namespace ethos::governor

@@ -63,9 +63,9 @@ std::string not_finite(double x) {
 
 }  // namespace
 
-Evaluator::Evaluator(const GovernorProgram& program) : Evaluator(program, program.graph) {}
+Evaluator::Evaluator(const Program& program) : Evaluator(program, program.graph) {}
 
-Evaluator::Evaluator(const GovernorProgram& program, const Graph& graph) : p_(program), g_(graph) {
+Evaluator::Evaluator(const Program& program, const Graph& graph) : p_(program), g_(graph) {
     locals_.resize(g_.local_slots);
     cache_.resize(g_.cache_slots);
     cache_epoch_.assign(g_.cache_slots, 0);
@@ -218,7 +218,7 @@ Value Evaluator::test_threshold(const Node& n, NodeId id, const Value& a, const 
     if (!q.is_numeric()) return fail(id, "comparison of a value that is not a number");
     // Computed here, when the evaluator first needs it: a threshold it never compares with cannot
     // fault, and one that does faults where it is written, for the governor to name.
-    const Value x = eval(p_.evaluator.thresholds.at(t.ref).node);
+    const Value x = eval(p_.thresholds.at(t.ref));
     if (fault_) {
         fault_->threshold = t.ref;
         return Value::none();
@@ -332,7 +332,7 @@ public:
     bool string_fits(std::size_t bytes) override { return ev_.string_fits(bytes, id_); }
     std::string to_text(const Value& v) const override { return ev_.to_text(v); }
     std::string pylist(const Value& list) const override { return ev_.pylist(list); }
-    const GovernorProgram& program() const override { return ev_.p_; }
+    const Program& program() const override { return ev_.p_; }
     builtins::BinsCache& bins_cache() override { return ev_.bins_cache_; }
 
 private:

@@ -25,7 +25,7 @@ struct Fault {
 // the character can change in a decision, and all it can (the checker lets a threshold do nothing
 // else). The analysis re-evaluates the threshold at other characters and applies the same test.
 struct ThresholdTest {
-    std::uint32_t threshold = 0;   // index into GovernorProgram::evaluator.thresholds
+    std::uint32_t threshold = 0;   // index into Program::thresholds
     Op op = Op::lt;                // as written: `quantity op threshold`, or `threshold op quantity`
     bool threshold_left = false;
     double quantity = 0;
@@ -46,9 +46,9 @@ protected:
 
 class Evaluator {
 public:
-    explicit Evaluator(const GovernorProgram& program);
+    explicit Evaluator(const Program& program);
     // Evaluates another graph (a world's) with the program's types, behaviours and enums.
-    Evaluator(const GovernorProgram& program, const Graph& graph);
+    Evaluator(const Program& program, const Graph& graph);
 
     // For a world's graph: the state that `Op::state` reads and the host that runs `Op::host`.
     void attach_world(const std::vector<Value>* state, Host* host) {
@@ -112,7 +112,7 @@ public:
     std::string pylist(const Value& list) const { return python_list(list, p_); }
 
 private:
-    const GovernorProgram& p_;
+    const Program& p_;
     const Graph& g_;
     const std::vector<Value>* inputs_ = nullptr;
     const std::vector<double>* traits_ = nullptr;

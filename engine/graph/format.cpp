@@ -65,7 +65,7 @@ struct Style {
 
 class Printer {
 public:
-    Printer(const GovernorProgram& p, Style style) : p_(p), style_(style) {}
+    Printer(const Program& p, Style style) : p_(p), style_(style) {}
 
     void value(const Value& v, bool in_list) {
         switch (v.kind) {
@@ -102,7 +102,7 @@ public:
     std::string take() { return std::move(out_); }
 
 private:
-    const GovernorProgram& p_;
+    const Program& p_;
     Style style_;
     std::string out_;
 
@@ -119,7 +119,7 @@ private:
     }
 };
 
-std::string print(const Value& v, const GovernorProgram& p, Style style) {
+std::string print(const Value& v, const Program& p, Style style) {
     Printer printer(p, style);
     printer.value(v, false);
     return printer.take();
@@ -127,11 +127,11 @@ std::string print(const Value& v, const GovernorProgram& p, Style style) {
 
 }  // namespace
 
-std::string language_text(const Value& v, const GovernorProgram& program) { return print(v, program, {}); }
+std::string language_text(const Value& v, const Program& program) { return print(v, program, {}); }
 
-std::string python_list(const Value& list, const GovernorProgram& program) { return language_text(list, program); }
+std::string python_list(const Value& list, const Program& program) { return language_text(list, program); }
 
-std::string display_text(const Value& v, const GovernorProgram& program, TextCleaner clean) {
+std::string display_text(const Value& v, const Program& program, TextCleaner clean) {
     return print(v, program, {true, clean});
 }
 

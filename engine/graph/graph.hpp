@@ -10,9 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/checker/evaluator_shape.hpp"
 #include "engine/graph/value.hpp"
-#include "engine/knowledge/schema.hpp"
 #include "grammar/ast.hpp"
 
 namespace ethos::graph {
@@ -89,7 +87,7 @@ struct Graph {
     }
 };
 
-// ---------------------------------------------------------------- the compiled governor
+// ---------------------------------------------------------------- what a graph reads
 
 struct EnumDesc {
     std::string name;
@@ -119,82 +117,16 @@ struct InputDesc {
     std::string doc;                        // its declared description
 };
 
-struct RuleDesc {
-    std::int64_t id = 0;
-    std::string text;
-    NodeId when = no_node;                  // no_node: always
-    bool require = false;                   // require: broken by every behaviour not listed
-    std::vector<bool> listed;               // per behaviour
-    Range range;
-};
-
-struct ValueDesc {
-    std::string name;
-    std::uint32_t trait = 0;
-    NodeId utility = no_node;
-    NodeId positive = no_node;              // T_positive of this value's trait
-    NodeId negative = no_node;              // T_negative
-};
-
-struct FeatureQuery {
-    NodeId query = no_node;
-};
-
-struct KnowledgeDesc {
-    std::string name;
-    std::string source;                     // resolved against the policy file's folder
-    kb::Schema schema;
-    Range range;                            // the declaration, for findings about the case base
-    std::vector<NodeId> queries;            // aligned with schema.features
-    NodeId weight = no_node;                // over the local `distance`
-    std::uint32_t distance_slot = 0;
-};
-
-struct ExplanationDesc {
-    std::vector<NodeId> templates;          // per member of the evaluator's outcome enum
-    // The locals a template reads.
-    std::uint32_t action_slot = 0, desirability_slot = 0, rules_slot = 0, intentions_slot = 0, others_slot = 0,
-                  cases_slot = 0, distances_slot = 0, no_case_slot = 0;
-};
-
-// One of the thresholds an evaluator compares with: a value's T_positive or T_negative, or the
-// risk threshold. The only way a character reaches a decision.
-struct ThresholdDesc {
-    enum class Kind : std::uint8_t { positive, negative, risk } kind = Kind::positive;
-    std::uint32_t value = 0;                // positive, negative: index into GovernorProgram::values
-    NodeId node = no_node;
-};
-
-// The evaluator: a function of the policy from an assessment of one candidate to its verdict
-// (its shape resolved by the checker; record and enum indices are the program's).
-struct EvaluatorDesc {
-    std::string name;
-    NodeId verdict = no_node;               // the call, over the local `assessment_slot`
-    std::uint32_t assessment_slot = 0;
-    check::EvaluatorInfo shape;
-    std::vector<ThresholdDesc> thresholds;  // 2i: T_positive of value i, 2i+1: T_negative; last: the risk's
-};
-
-struct CharacterDesc {
-    std::string name;
-    std::string text;
-    std::vector<double> traits;             // aligned with GovernorProgram::traits
-    Range range;                            // the declaration
-};
-
+// What a graph reads and the types its values have: the program an Evaluator runs. The governor's
+// program (engine/governor/program.hpp) and the scenario half's (engine/scenario/program.hpp)
+// extend it with what they do with the values.
 struct TraitDesc {
     std::string name;
     double lo = 0, hi = 0;
     bool integer = false;                   // declared `int in [lo, hi]`
 };
 
-struct RecordedDesc {
-    std::string name;
-    NodeId node = no_node;
-};
-
-struct GovernorProgram {
-    std::string name;
+struct Program {
     Graph graph;
     std::vector<EnumDesc> enums;
     std::vector<RecordDesc> records;
@@ -202,20 +134,16 @@ struct GovernorProgram {
     std::vector<std::string> short_codes;
     std::vector<Range> behaviour_ranges;    // the declarations
     std::vector<InputDesc> inputs;
-    std::vector<RuleDesc> rules;            // ascending id
-    std::vector<ValueDesc> values;          // in the governor's check order
-    NodeId risk = no_node;
-    NodeId risk_threshold = no_node;
-    KnowledgeDesc knowledge;
-    EvaluatorDesc evaluator;
-    ExplanationDesc explanations;
-    std::vector<std::uint32_t> prefer;      // behaviours that win ties, in order of preference
     std::vector<TraitDesc> traits;
-    std::vector<CharacterDesc> characters;
-    std::vector<RecordedDesc> recorded;     // per-candidate definitions the trace shows
+    // The numbers a `threshold` value stands for, evaluated only when compared (Kind::threshold,
+    // Evaluator::test_threshold); what each one means is the governor's (EvaluatorDesc::thresholds).
+    std::vector<NodeId> thresholds;
 
-    std::optional<std::uint32_t> behaviour(const std::string& name) const;
-    const CharacterDesc* character(const std::string& name) const;
+    std::optional<std::uint32_t> behaviour(const std::string& n) const {
+        for (std::uint32_t i = 0; i < behaviours.size(); ++i)
+            if (behaviours[i] == n) return i;
+        return std::nullopt;
+    }
 };
 
 }  // namespace ethos::graph

@@ -11,7 +11,7 @@ namespace ethos::scenario {
 using graph::HostFn;
 using graph::Kind;
 using graph::NodeId;
-using graph::Stmt;
+using scenario::Stmt;
 using graph::Value;
 
 namespace {
@@ -29,13 +29,13 @@ Value with_field(const Value& root, const std::vector<std::uint32_t>& path, std:
 }  // namespace
 
 struct Interpreter::Impl final : graph::Host {
-    const graph::RunProgram& run;
+    const scenario::RunProgram& run;
     governor::Workspace& gov;
-    const graph::GovernorProgram& program;
+    const governor::Program& program;
     graph::Evaluator eval;
 
     // The run in progress.
-    const graph::WorldProgram* world = nullptr;
+    const scenario::WorldProgram* world = nullptr;
     const Setup* setup = nullptr;
     Trace* trace = nullptr;
     std::vector<Value> state;
@@ -45,7 +45,7 @@ struct Interpreter::Impl final : graph::Host {
     std::int64_t step = 0;
     bool stopped = false;
 
-    Impl(const graph::RunProgram& r, governor::Workspace& g)
+    Impl(const scenario::RunProgram& r, governor::Workspace& g)
         : run(r), gov(g), program(g.program()), eval(g.program(), r.graph) {
         eval.attach_world(&state, this);
         static const std::vector<Value> no_inputs;
@@ -270,7 +270,7 @@ struct Interpreter::Impl final : graph::Host {
     void start(const Setup& s, Trace& t) {
         setup = &s;
         trace = &t;
-        const graph::ScenarioDesc& sc = run.scenarios[s.scenario];
+        const scenario::ScenarioDesc& sc = run.scenarios[s.scenario];
         world = &run.worlds[sc.world];
         stopped = false;
         step = 0;
@@ -286,7 +286,7 @@ struct Interpreter::Impl final : graph::Host {
         for (std::size_t p = 0; p < world->params.size(); ++p) state[p] = s.params[p];
         for (std::uint32_t a = 0; a < world->agents.size(); ++a) {
             agent = a;
-            const graph::AgentProgram& ap = world->agents[a];
+            const scenario::AgentProgram& ap = world->agents[a];
             for (std::size_t v = 0; v < ap.inits.size(); ++v) {
                 auto init = value(ap.inits[v]);
                 if (!init) return;
@@ -297,8 +297,8 @@ struct Interpreter::Impl final : graph::Host {
     }
 
     void describe(const Setup& s, Trace& t) const {
-        const graph::ScenarioDesc& sc = run.scenarios[s.scenario];
-        const graph::WorldProgram& w = run.worlds[sc.world];
+        const scenario::ScenarioDesc& sc = run.scenarios[s.scenario];
+        const scenario::WorldProgram& w = run.worlds[sc.world];
         t.scenario = sc.name;
         t.description = sc.doc;
         t.world = w.name;
@@ -308,11 +308,11 @@ struct Interpreter::Impl final : graph::Host {
         for (std::size_t i = 0; i < program.traits.size(); ++i) t.traits.emplace_back(program.traits[i].name, s.traits[i]);
         for (std::size_t i = 0; i < w.params.size(); ++i) t.params.emplace_back(w.params[i].name, s.params[i]);
         t.step_limit = s.steps;
-        for (const graph::AgentProgram& a : w.agents) t.agents.push_back({a.name, a.id, a.sink});
+        for (const scenario::AgentProgram& a : w.agents) t.agents.push_back({a.name, a.id, a.sink});
     }
 
     void finish(Trace& t) const {
-        for (const graph::AgentProgram& a : world->agents) {
+        for (const scenario::AgentProgram& a : world->agents) {
             std::vector<VarState> vars;
             for (std::size_t v = 0; v < a.vars.size(); ++v) vars.push_back({a.vars[v], state[a.first_slot + v]});
             t.final_state.push_back(std::move(vars));
@@ -320,32 +320,32 @@ struct Interpreter::Impl final : graph::Host {
     }
 };
 
-Interpreter::Interpreter(const graph::RunProgram& run, governor::Workspace& governor)
+Interpreter::Interpreter(const scenario::RunProgram& run, governor::Workspace& governor)
     : impl_(std::make_unique<Impl>(run, governor)) {}
 
 Interpreter::~Interpreter() = default;
 
 Result<Setup> Interpreter::setup(std::uint32_t scenario, const std::optional<std::string>& character) const {
-    const graph::GovernorProgram& program = impl_->program;
-    const graph::ScenarioDesc& sc = impl_->run.scenarios[scenario];
+    const governor::Program& program = impl_->program;
+    const scenario::ScenarioDesc& sc = impl_->run.scenarios[scenario];
     const std::string name = character.value_or(sc.character);
     if (name.empty()) {
         if (program.characters.empty()) return Error{fmt::format("scenario `{}` names no character and the policy has none", sc.name)};
         return Error{fmt::format("scenario `{}` names no character; choose one of the policy's with --character", sc.name)};
     }
-    const graph::CharacterDesc* c = program.character(name);
+    const governor::CharacterDesc* c = program.character(name);
     if (!c) {
         std::string names;
-        for (const graph::CharacterDesc& x : program.characters) names += (names.empty() ? "" : ", ") + x.name;
+        for (const governor::CharacterDesc& x : program.characters) names += (names.empty() ? "" : ", ") + x.name;
         return Error{fmt::format("the policy has no character `{}`; it has {}", name, names.empty() ? "none" : names)};
     }
     return setup_for(scenario, c->traits, name);
 }
 
 Setup Interpreter::setup_for(std::uint32_t scenario, std::vector<double> traits, std::string label) const {
-    const graph::RunProgram& run = impl_->run;
-    const graph::ScenarioDesc& sc = run.scenarios[scenario];
-    const graph::WorldProgram& w = run.worlds[sc.world];
+    const scenario::RunProgram& run = impl_->run;
+    const scenario::ScenarioDesc& sc = run.scenarios[scenario];
+    const scenario::WorldProgram& w = run.worlds[sc.world];
     Setup s;
     s.scenario = scenario;
     s.character = std::move(label);
@@ -354,7 +354,7 @@ Setup Interpreter::setup_for(std::uint32_t scenario, std::vector<double> traits,
     const std::vector<Value> no_inputs;
     const std::vector<double> no_traits;
     eval.begin_decision(no_inputs, no_traits);
-    for (const graph::ParamDesc& p : w.params) s.params.push_back(eval.eval(p.default_value));
+    for (const scenario::ParamDesc& p : w.params) s.params.push_back(eval.eval(p.default_value));
     for (const auto& [p, node] : sc.param_sets) s.params[p] = eval.eval(node);
     for (const auto& [t, node] : sc.trait_sets) s.traits[t] = eval.eval(node).as_double();
     s.steps = sc.steps.value_or(w.steps);
@@ -372,7 +372,7 @@ Trace Interpreter::run(const Setup& setup) {
         m.eval.begin_budget("step", "run", setup.max_operations, m.run_spent);
         m.sent_this_step = m.noted_this_step = 0;
         for (std::uint32_t a = 0; a < m.world->agents.size() && !m.stopped; ++a) {
-            const graph::AgentProgram& ap = m.world->agents[a];
+            const scenario::AgentProgram& ap = m.world->agents[a];
             if (!ap.on_step) continue;
             m.agent = a;
             m.proposed.clear();
@@ -387,16 +387,16 @@ Trace Interpreter::run(const Setup& setup) {
 
 std::vector<ExpectationResult> Interpreter::expectations(const Setup& setup, const Trace& trace) {
     Impl& m = *impl_;
-    const graph::ScenarioDesc& sc = m.run.scenarios[setup.scenario];
+    const scenario::ScenarioDesc& sc = m.run.scenarios[setup.scenario];
     // The agents' variables as the run left them.
     m.state.assign(m.run.worlds[sc.world].state_slots, Value::none());
     for (std::size_t p = 0; p < setup.params.size(); ++p) m.state[p] = setup.params[p];
-    const graph::WorldProgram& w = m.run.worlds[sc.world];
+    const scenario::WorldProgram& w = m.run.worlds[sc.world];
     for (std::size_t a = 0; a < w.agents.size() && a < trace.final_state.size(); ++a)
         for (std::size_t v = 0; v < trace.final_state[a].size(); ++v) m.state[w.agents[a].first_slot + v] = trace.final_state[a][v].value;
     m.finished = &trace;
     std::vector<ExpectationResult> out;
-    for (const graph::ExpectDesc& x : sc.expects) {
+    for (const scenario::ExpectDesc& x : sc.expects) {
         ExpectationResult r;
         r.text = x.text;
         r.range = x.range;

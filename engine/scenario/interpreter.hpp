@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "engine/governor/governor.hpp"
-#include "engine/graph/world.hpp"
+#include "engine/scenario/program.hpp"
 #include "engine/scenario/trace.hpp"
 
 namespace ethos::scenario {
@@ -41,7 +41,7 @@ class Interpreter {
 public:
     // `governor` must decide with the governor built from `run.governor` (its program gives the
     // types and behaviours); it is the interpreter's own while it runs.
-    Interpreter(const graph::RunProgram& run, governor::Workspace& governor);
+    Interpreter(const scenario::RunProgram& run, governor::Workspace& governor);
     ~Interpreter();
 
     // The scenario's own settings: its character (or `character` when given), its `set`s, its

@@ -37,7 +37,7 @@ std::optional<double> parse_number(const std::string& s) {
     return v;
 }
 
-std::string type_name(const InputType& t, const graph::GovernorProgram& p) {
+std::string type_name(const InputType& t, const governor::Program& p) {
     std::string base;
     switch (t.kind) {
         case InputType::Kind::number: base = "a number"; break;
@@ -52,7 +52,7 @@ std::string type_name(const InputType& t, const graph::GovernorProgram& p) {
     return t.optional ? base + " or none" : base;
 }
 
-Result<Value> parse_value(const std::string& text, const InputType& t, const graph::GovernorProgram& p) {
+Result<Value> parse_value(const std::string& text, const InputType& t, const governor::Program& p) {
     if (t.optional && text == "none") return Value::none();
     auto wrong = [&]() -> Result<Value> { return Error{fmt::format("expected {}, not `{}`", type_name(t, p), text)}; };
     switch (t.kind) {
@@ -108,15 +108,15 @@ std::string number_text(double x) { return graph::python_repr(x); }
 
 }  // namespace
 
-Result<bool> apply_set(const graph::RunProgram& run, const graph::GovernorProgram& p, Setup& setup, const std::string& assignment) {
+Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program& p, Setup& setup, const std::string& assignment) {
     const std::size_t eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
         return Error{fmt::format("--set {}: expected NAME=VALUE, e.g. --set missed_doses=2", assignment)};
     const std::string name = trim(std::string_view(assignment).substr(0, eq));
     const std::string text = trim(std::string_view(assignment).substr(eq + 1));
-    const graph::WorldProgram& w = run.worlds[run.scenarios[setup.scenario].world];
+    const scenario::WorldProgram& w = run.worlds[run.scenarios[setup.scenario].world];
     for (std::size_t i = 0; i < w.params.size(); ++i) {
-        const graph::ParamDesc& param = w.params[i];
+        const scenario::ParamDesc& param = w.params[i];
         if (param.name != name) continue;
         auto v = parse_value(text, param.type, p);
         if (!v) return Error{fmt::format("--set {}: param `{}` {}", assignment, name, v.error().message)};
@@ -143,7 +143,7 @@ Result<bool> apply_set(const graph::RunProgram& run, const graph::GovernorProgra
         return true;
     }
     std::vector<std::string> names;
-    for (const graph::ParamDesc& param : w.params) names.push_back(param.name);
+    for (const scenario::ParamDesc& param : w.params) names.push_back(param.name);
     std::vector<std::string> traits;
     for (const graph::TraitDesc& t : p.traits) traits.push_back(t.name);
     return Error{fmt::format("--set {}: `{}` is neither a param of world `{}` ({}) nor a trait ({})", assignment, name, w.name,

@@ -4,14 +4,14 @@
 
 #include <string>
 
-#include "engine/graph/world.hpp"
+#include "engine/scenario/program.hpp"
 #include "ethos/result.hpp"
 #include "engine/scenario/interpreter.hpp"
 
 namespace ethos::scenario {
 
 // Applies one `NAME=VALUE` to the setup. Errors name the flag and say what was expected.
-Result<bool> apply_set(const graph::RunProgram& run, const graph::GovernorProgram& program, Setup& setup,
+Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program& program, Setup& setup,
                        const std::string& assignment);
 
 // `--steps N`: from 1 to the checker's limit of a million.

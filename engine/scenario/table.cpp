@@ -4,10 +4,10 @@
 
 namespace ethos::scenario {
 
-Result<TableReport> compute_table(const graph::RunProgram& run, const graph::GovernorProgram& program,
+Result<TableReport> compute_table(const scenario::RunProgram& run, const governor::Program& program,
                                   Interpreter& interpreter, std::uint32_t table, const RunSink& on_run) {
-    const graph::TableDesc& t = run.tables[table];
-    const graph::CatalogueDesc& catalogue = run.catalogues[t.catalogue];
+    const scenario::TableDesc& t = run.tables[table];
+    const scenario::CatalogueDesc& catalogue = run.catalogues[t.catalogue];
     TableReport out;
     out.title = t.doc.empty() ? t.name : t.doc;
     out.characters = t.characters;

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "engine/graph/world.hpp"
+#include "engine/scenario/program.hpp"
 #include "engine/scenario/interpreter.hpp"
 #include "engine/scenario/trace.hpp"
 #include "ethos/result.hpp"
@@ -40,7 +40,7 @@ using RunSink = std::function<bool(const std::string& scenario, const std::strin
 // Runs every cell of `run.tables[table]` on `interpreter`, in order: scenario by scenario, each with
 // the characters in order. Fails when a character cannot be set up (the interpreter's message), or
 // when `on_run` stops it ("stopped by the caller").
-Result<TableReport> compute_table(const graph::RunProgram& run, const graph::GovernorProgram& program,
+Result<TableReport> compute_table(const scenario::RunProgram& run, const governor::Program& program,
                                   Interpreter& interpreter, std::uint32_t table, const RunSink& on_run = {});
 
 }  // namespace ethos::scenario

@@ -2,7 +2,7 @@
 
 namespace ethos::scenario {
 
-std::vector<catalogue::TimelineEntry> timeline_of(const Trace& trace, const graph::GovernorProgram& program) {
+std::vector<catalogue::TimelineEntry> timeline_of(const Trace& trace, const governor::Program& program) {
     std::vector<catalogue::TimelineEntry> out;
     for (const DecisionRecord& d : trace.decisions) {
         catalogue::TimelineEntry e;

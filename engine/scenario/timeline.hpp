@@ -12,10 +12,10 @@
 
 namespace ethos::scenario {
 
-std::vector<catalogue::TimelineEntry> timeline_of(const Trace& trace, const graph::GovernorProgram& program);
+std::vector<catalogue::TimelineEntry> timeline_of(const Trace& trace, const governor::Program& program);
 
 // `2 REM; 3 SNZ; 10 FUP {FUP:0,REC:0,CALL:0}`.
-inline std::string timeline_text(const Trace& trace, const graph::GovernorProgram& program) {
+inline std::string timeline_text(const Trace& trace, const governor::Program& program) {
     return catalogue::timeline_text(timeline_of(trace, program));
 }
 

@@ -35,7 +35,7 @@ struct Note {
 struct DecisionRecord {
     std::int64_t step = 0;
     std::uint32_t agent = 0;                                   // who asked
-    std::vector<graph::Value> blackboard;                      // aligned with GovernorProgram::inputs
+    std::vector<graph::Value> blackboard;                      // aligned with governor::Program::inputs
     governor::Decision decision;                               // candidates in proposal order
 };
 

@@ -17,7 +17,7 @@ struct LoadedRun {
     std::optional<Scenarios> scenarios;
     std::optional<Runner> runner;
     // The scenarios' program, and the runner's workspace and interpreter; null when loading failed.
-    const graph::RunProgram* run = nullptr;
+    const scenario::RunProgram* run = nullptr;
     governor::Workspace* governor = nullptr;
     scenario::Interpreter* interpreter = nullptr;
     std::string problems;   // diagnostics and load errors, empty when all went well

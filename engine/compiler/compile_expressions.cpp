@@ -1,6 +1,6 @@
 // Lowering expressions: nodes (folded when constant), the types of inputs, names, calls of
 // functions and built-ins, reductions, matches and lets.
-#include "engine/graph/compiler_impl.hpp"
+#include "engine/compiler/compiler_impl.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include "engine/graph/evaluator.hpp"
 #include "engine/numerics/rounding.hpp"
 
-namespace ethos::graph::detail {
+namespace ethos::compiler::detail {
 
 NodeId Compiler::constant(Value v, const ast::Expr* origin) {
     Node n;
@@ -528,4 +528,4 @@ NodeId Compiler::lower_list(const ast::Expr& e) {
     return add(std::move(n));
 }
 
-}  // namespace ethos::graph::detail
+}  // namespace ethos::compiler::detail

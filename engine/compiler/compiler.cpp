@@ -1,7 +1,7 @@
 // Lowering the governor half to the evaluation graph. The checker has already resolved every name
 // (CheckedProgram::bindings), so this pass only builds nodes: it never looks a name up by text.
-#include "engine/graph/compiler.hpp"
-#include "engine/graph/compiler_impl.hpp"
+#include "engine/compiler/compiler.hpp"
+#include "engine/compiler/compiler_impl.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -12,23 +12,11 @@
 #include "engine/graph/evaluator.hpp"
 #include "engine/numerics/rounding.hpp"
 
-namespace ethos::graph {
-
-std::optional<std::uint32_t> GovernorProgram::behaviour(const std::string& n) const {
-    for (std::uint32_t i = 0; i < behaviours.size(); ++i)
-        if (behaviours[i] == n) return i;
-    return std::nullopt;
-}
-
-const CharacterDesc* GovernorProgram::character(const std::string& n) const {
-    for (const CharacterDesc& c : characters)
-        if (c.name == n) return &c;
-    return nullptr;
-}
+namespace ethos::compiler {
 
 namespace detail {
 
-Result<GovernorProgram> Compiler::run(const std::optional<std::string>& name) {
+Result<governor::Program> Compiler::run(const std::optional<std::string>& name) {
     const check::Symbol* governor = nullptr;
     std::vector<std::string> names;
     for (const check::Symbol& s : cp_.symbols) {
@@ -90,7 +78,7 @@ std::vector<ConstantFault> Compiler::fold_constants() {
 
 using detail::Compiler;
 
-Result<GovernorProgram> compile_governor(const check::CheckedProgram& program, const SourceSet& sources,
+Result<governor::Program> compile_governor(const check::CheckedProgram& program, const SourceSet& sources,
                                          const std::optional<std::string>& name) {
     return Compiler(program, sources).run(name);
 }
@@ -104,7 +92,7 @@ Result<RunProgram> compile_run(const check::CheckedProgram& program, const Sourc
     return Compiler(program, sources).run_all(name);
 }
 
-std::string dump_graph(const GovernorProgram& program, const SourceSet& sources) {
+std::string dump_graph(const governor::Program& program, const SourceSet& sources) {
     static const char* ops[] = {"constant", "input", "candidate", "trait", "local", "shared", "neg", "not", "add", "sub",
                                 "mul",      "div",   "mod",       "eq",    "ne",    "lt",     "le",  "gt",  "ge",  "and",
                                 "or",       "coalesce", "cond",   "let",   "match", "field",  "bin_field", "index", "list",
@@ -142,4 +130,4 @@ std::string dump_graph(const GovernorProgram& program, const SourceSet& sources)
     return out;
 }
 
-}  // namespace ethos::graph
+}  // namespace ethos::compiler

@@ -1,6 +1,6 @@
 // Lowering the scenario half: worlds (their state, host calls and statements), scenarios,
 // catalogues and tables.
-#include "engine/graph/compiler_impl.hpp"
+#include "engine/compiler/compiler_impl.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include "engine/graph/evaluator.hpp"
 #include "engine/numerics/rounding.hpp"
 
-namespace ethos::graph::detail {
+namespace ethos::compiler::detail {
 
 NodeId Compiler::state(std::uint32_t slot, const ast::Expr* origin) {
     Node n;
@@ -286,4 +286,4 @@ void Compiler::tables(RunProgram& out) {
     }
 }
 
-}  // namespace ethos::graph::detail
+}  // namespace ethos::compiler::detail

@@ -10,9 +10,14 @@
 #include <vector>
 
 #include "engine/catalogue/catalogue.hpp"
+#include "engine/governor/program.hpp"
 #include "engine/graph/graph.hpp"
 
-namespace ethos::graph {
+namespace ethos::scenario {
+
+using graph::InputType;
+using graph::no_node;
+using graph::NodeId;
 
 struct Stmt {
     enum class Kind : std::uint8_t { eval, let, assign, if_, for_, propose };
@@ -94,8 +99,8 @@ struct TableDesc {
 
 // One governor with everything that runs it.
 struct RunProgram {
-    GovernorProgram governor;                // moved into the governor::Governor that runs it
-    Graph graph;                             // the worlds' and scenarios' expressions
+    governor::Program governor;              // moved into the governor::Governor that runs it
+    graph::Graph graph;                      // the worlds' and scenarios' expressions
     std::vector<Block> blocks;
     std::vector<WorldProgram> worlds;
     std::vector<ScenarioDesc> scenarios;
@@ -104,4 +109,4 @@ struct RunProgram {
 
 };
 
-}  // namespace ethos::graph
+}  // namespace ethos::scenario

@@ -1,6 +1,6 @@
 // Lowering a governor: its values and thresholds, rules, risk, knowledge base, evaluator and
 // explanations, from the checked declarations.
-#include "engine/graph/compiler_impl.hpp"
+#include "engine/compiler/compiler_impl.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include "engine/graph/evaluator.hpp"
 #include "engine/numerics/rounding.hpp"
 
-namespace ethos::graph::detail {
+namespace ethos::compiler::detail {
 
 const ast::Property* Compiler::property(const ast::Decl& d, const char* key) const {
     for (const ast::Property& p : d.properties)
@@ -127,11 +127,15 @@ void Compiler::evaluator(std::uint32_t governor) {
     a.op = Op::local;
     a.slot = e.assessment_slot;
     e.verdict = inline_call(info->function, {g().add(std::move(a))}, nullptr);
+    const auto threshold = [&](ThresholdDesc::Kind kind, std::uint32_t value, NodeId node) {
+        e.thresholds.push_back({kind, value});
+        out_.thresholds.push_back(node);
+    };
     for (std::uint32_t i = 0; i < out_.values.size(); ++i) {
-        e.thresholds.push_back({ThresholdDesc::Kind::positive, i, out_.values[i].positive});
-        e.thresholds.push_back({ThresholdDesc::Kind::negative, i, out_.values[i].negative});
+        threshold(ThresholdDesc::Kind::positive, i, out_.values[i].positive);
+        threshold(ThresholdDesc::Kind::negative, i, out_.values[i].negative);
     }
-    e.thresholds.push_back({ThresholdDesc::Kind::risk, 0, out_.risk_threshold});
+    threshold(ThresholdDesc::Kind::risk, 0, out_.risk_threshold);
 }
 
 void Compiler::knowledge(const ast::Decl& d) {
@@ -199,4 +203,4 @@ void Compiler::explanations(const ast::Decl& d) {
     scope_.resize(scope_.size() - std::size(locals));
 }
 
-}  // namespace ethos::graph::detail
+}  // namespace ethos::compiler::detail

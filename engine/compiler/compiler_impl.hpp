@@ -1,6 +1,6 @@
 // The compiler's working state, shared by its parts: the driver (compiler.cpp), nodes, types and
 // expressions (compile_expressions.cpp), the governor's declarations (compile_governor.cpp) and the
-// scenario half (compile_world.cpp). Internal to engine/graph.
+// scenario half (compile_world.cpp). Internal to engine/compiler.
 #pragma once
 
 #include <map>
@@ -8,9 +8,48 @@
 #include <string>
 #include <vector>
 
-#include "engine/graph/compiler.hpp"
+#include "engine/compiler/compiler.hpp"
+#include "engine/graph/evaluator.hpp"
 
-namespace ethos::graph::detail {
+namespace ethos::compiler {
+
+// The compiler writes graphs, the governor's program and the scenario half's: their vocabulary
+// is its own.
+using graph::Arm;
+using graph::EnumDesc;
+using graph::Evaluator;
+using graph::Graph;
+using graph::HostFn;
+using graph::InputType;
+using graph::Kind;
+using graph::no_node;
+using graph::Node;
+using graph::NodeId;
+using graph::Op;
+using graph::Pattern;
+using graph::RecordDesc;
+using graph::Reducer;
+using graph::Value;
+using governor::CharacterDesc;
+using governor::EvaluatorDesc;
+using governor::ExplanationDesc;
+using governor::KnowledgeDesc;
+using governor::RecordedDesc;
+using governor::RuleDesc;
+using governor::ThresholdDesc;
+using governor::ValueDesc;
+using scenario::AgentProgram;
+using scenario::Block;
+using scenario::CatalogueDesc;
+using scenario::ExpectDesc;
+using scenario::ParamDesc;
+using scenario::RunProgram;
+using scenario::ScenarioDesc;
+using scenario::Stmt;
+using scenario::TableDesc;
+using scenario::WorldProgram;
+
+namespace detail {
 
 using check::Binding;
 using check::SymbolKind;
@@ -19,7 +58,7 @@ class Compiler {
 public:
     Compiler(const check::CheckedProgram& cp, const SourceSet& sources) : cp_(cp), sources_(sources) {}
 
-    Result<GovernorProgram> run(const std::optional<std::string>& name);
+    Result<governor::Program> run(const std::optional<std::string>& name);
 
     // The governor, then every world, scenario, catalogue and table of the program.
     Result<RunProgram> run_all(const std::optional<std::string>& name);
@@ -30,7 +69,7 @@ public:
 private:
     const check::CheckedProgram& cp_;
     const SourceSet& sources_;
-    GovernorProgram out_;
+    governor::Program out_;
     std::string error_;
     std::vector<ConstantFault>* faults_ = nullptr;   // where fold_constants collects, instead of failing
     std::map<std::uint32_t, NodeId> defs_;         // symbol → its node (shared, or constant)
@@ -163,4 +202,5 @@ private:
     void explanations(const ast::Decl& d);
 };
 
-}  // namespace ethos::graph::detail
+}  // namespace detail
+}  // namespace ethos::compiler

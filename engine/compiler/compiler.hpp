@@ -1,4 +1,5 @@
-// Checked program → evaluation graph: the governor half of one `governor` declaration.
+// Checked program → evaluation graphs: one `governor` declaration lowered to the governor's
+// program, and the scenario half (worlds, scenarios, catalogues, tables) to the interpreter's.
 #pragma once
 
 #include <optional>
@@ -6,20 +7,20 @@
 #include <vector>
 
 #include "engine/checker/program.hpp"
-#include "engine/graph/graph.hpp"
-#include "engine/graph/world.hpp"
+#include "engine/governor/program.hpp"
+#include "engine/scenario/program.hpp"
 #include "ethos/result.hpp"
 
-namespace ethos::graph {
+namespace ethos::compiler {
 
 // Compiles the governor named `name` (or the program's only governor). The program must have
 // passed the checker without errors.
-Result<GovernorProgram> compile_governor(const check::CheckedProgram& program, const SourceSet& sources,
-                                         const std::optional<std::string>& name = std::nullopt);
+Result<governor::Program> compile_governor(const check::CheckedProgram& program, const SourceSet& sources,
+                                           const std::optional<std::string>& name = std::nullopt);
 
 // The governor and the scenario half: worlds, scenarios, catalogues and tables.
-Result<RunProgram> compile_run(const check::CheckedProgram& program, const SourceSet& sources,
-                               const std::optional<std::string>& name = std::nullopt);
+Result<scenario::RunProgram> compile_run(const check::CheckedProgram& program, const SourceSet& sources,
+                                         const std::optional<std::string>& name = std::nullopt);
 
 // A constant whose folding faults (1/0, log(-1), an overflow): where it faults (the expression,
 // or the constant when the fault has no place of its own), the constant's own place, and why.
@@ -36,6 +37,6 @@ struct ConstantFault {
 std::vector<ConstantFault> fold_constants(const check::CheckedProgram& program, const SourceSet& sources);
 
 // `ethos dump --stage graph`: one line per node.
-std::string dump_graph(const GovernorProgram& program, const SourceSet& sources);
+std::string dump_graph(const governor::Program& program, const SourceSet& sources);
 
-}  // namespace ethos::graph
+}  // namespace ethos::compiler

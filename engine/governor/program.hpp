@@ -1,0 +1,105 @@
+// The governor's program: the evaluation graph of one `governor` declaration with what the
+// governor does with it — the rules, the stakeholder values and their thresholds, the knowledge
+// base, the evaluator and its explanations, the characters. The compiler (engine/compiler/)
+// writes it; the governor (governor.hpp) runs it, and the analyses read it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/checker/evaluator_shape.hpp"
+#include "engine/graph/graph.hpp"
+#include "engine/knowledge/schema.hpp"
+
+namespace ethos::governor {
+
+using graph::no_node;
+using graph::NodeId;
+
+struct RuleDesc {
+    std::int64_t id = 0;
+    std::string text;
+    NodeId when = no_node;                  // no_node: always
+    bool require = false;                   // require: broken by every behaviour not listed
+    std::vector<bool> listed;               // per behaviour
+    Range range;
+};
+
+struct ValueDesc {
+    std::string name;
+    std::uint32_t trait = 0;
+    NodeId utility = no_node;
+    NodeId positive = no_node;              // T_positive of this value's trait
+    NodeId negative = no_node;              // T_negative
+};
+
+struct KnowledgeDesc {
+    std::string name;
+    std::string source;                     // resolved against the policy file's folder
+    kb::Schema schema;
+    Range range;                            // the declaration, for findings about the case base
+    std::vector<NodeId> queries;            // aligned with schema.features
+    NodeId weight = no_node;                // over the local `distance`
+    std::uint32_t distance_slot = 0;
+};
+
+struct ExplanationDesc {
+    std::vector<NodeId> templates;          // per member of the evaluator's outcome enum
+    // The locals a template reads.
+    std::uint32_t action_slot = 0, desirability_slot = 0, rules_slot = 0, intentions_slot = 0, others_slot = 0,
+                  cases_slot = 0, distances_slot = 0, no_case_slot = 0;
+};
+
+// One of the thresholds an evaluator compares with: a value's T_positive or T_negative, or the
+// risk threshold. The only way a character reaches a decision.
+// Its number is graph::Program::thresholds at the same index.
+struct ThresholdDesc {
+    enum class Kind : std::uint8_t { positive, negative, risk } kind = Kind::positive;
+    std::uint32_t value = 0;                // positive, negative: index into Program::values
+};
+
+// The evaluator: a function of the policy from an assessment of one candidate to its verdict
+// (its shape resolved by the checker; record and enum indices are the program's).
+struct EvaluatorDesc {
+    std::string name;
+    NodeId verdict = no_node;               // the call, over the local `assessment_slot`
+    std::uint32_t assessment_slot = 0;
+    check::EvaluatorInfo shape;
+    std::vector<ThresholdDesc> thresholds;  // 2i: T_positive of value i, 2i+1: T_negative; last: the risk's
+};
+
+struct CharacterDesc {
+    std::string name;
+    std::string text;
+    std::vector<double> traits;             // aligned with graph::Program::traits
+    Range range;                            // the declaration
+};
+
+struct RecordedDesc {
+    std::string name;
+    NodeId node = no_node;
+};
+
+// One `governor` compiled: the graph and its types, and what the governor does with them.
+struct Program : graph::Program {
+    std::string name;
+    std::vector<RuleDesc> rules;            // ascending id
+    std::vector<ValueDesc> values;          // in the governor's check order
+    NodeId risk = no_node;
+    NodeId risk_threshold = no_node;
+    KnowledgeDesc knowledge;
+    EvaluatorDesc evaluator;
+    ExplanationDesc explanations;
+    std::vector<std::uint32_t> prefer;      // behaviours that win ties, in order of preference
+    std::vector<CharacterDesc> characters;
+    std::vector<RecordedDesc> recorded;     // per-candidate definitions the trace shows
+
+    const CharacterDesc* character(const std::string& n) const {
+        for (const CharacterDesc& c : characters)
+            if (c.name == n) return &c;
+        return nullptr;
+    }
+};
+
+}  // namespace ethos::governor
