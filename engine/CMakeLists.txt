@@ -38,6 +38,7 @@ add_library(ethos_engine OBJECT
   checker/loader.cpp
   checker/checker.cpp
   checker/evaluator.cpp
+  checker/describe.cpp
   checker/type_resolution.cpp
   checker/declarations.cpp
   checker/expressions.cpp

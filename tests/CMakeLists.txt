@@ -8,6 +8,7 @@ add_executable(ethos_tests
   format_test.cpp
   value_format_test.cpp
   checker_test.cpp
+  descriptors_test.cpp
   governor_test.cpp
   branches_test.cpp
   knowledge_test.cpp

@@ -373,6 +373,7 @@ void Checker::run() {
         check_symbol(i);
     }
     if (!diags_.has_errors()) check_expansion();   // it follows the bindings, complete only without errors
+    if (!diags_.has_errors()) describe();
     report_unused();
 }
 

@@ -1,7 +1,8 @@
 // The checker's working state, shared by its parts: the driver, symbols and the cycle guard (checker.cpp), types
 // and constant folding (type_resolution.cpp), the governor half's declarations (declarations.cpp), expressions
 // (expressions.cpp, expression_names.cpp, expression_calls.cpp, with ExprChecker in expressions_impl.hpp), the
-// scenario half (statements.cpp), the evaluator's shape (evaluator.cpp) and the graph's size (expansion.cpp).
+// scenario half (statements.cpp), the evaluator's shape (evaluator.cpp), the graph's size (expansion.cpp) and the
+// descriptors the compiler reads (describe.cpp).
 #pragma once
 
 #include <functional>
@@ -92,6 +93,9 @@ public:
     // ------------------------------------------------ the graph's size (expansion.cpp)
     void check_expansion();
 
+    // ------------------------------------------------ descriptors (describe.cpp)
+    void describe();   // fills traits, characters, rules and governors; only without errors
+
 private:
     friend class ExprChecker;
     struct Heaviest {
@@ -134,10 +138,17 @@ private:
     void check_explanations(Symbol& s);
     void check_governor(Symbol& s);
     // evaluator.cpp
+    std::vector<EvaluatorInfo> evaluators_;   // one per governor whose evaluator checked
     void check_evaluator(Symbol& governor);
     std::optional<std::uint32_t> default_evaluator() const;   // std.psrb's `psrb`, when loaded
     // The evaluator a governor or an explanations set (`for f`) names, or the default.
     std::optional<std::uint32_t> evaluator_of(const ast::Decl& d, std::uint32_t module);
+    // describe.cpp
+    std::uint32_t bound_symbol(const ast::Expr& e) const;   // the declaration a checked name names
+    std::optional<std::string> constant_text(const ast::Expr& e, std::uint32_t module, int depth = 0);
+    std::optional<bool> constant_flag(const ast::Expr& e, std::uint32_t module, int depth = 0);
+    GovernorInfo describe_governor(std::uint32_t symbol);
+    KnowledgeInfo describe_knowledge(std::uint32_t symbol);
     std::optional<EvaluatorInfo> evaluator_shape(std::uint32_t fn, Range where);
     std::vector<std::string> outcomes_of(std::uint32_t fn, Range where);   // its outcome enum's members
     void report_unused();

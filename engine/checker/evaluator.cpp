@@ -171,7 +171,7 @@ void Checker::check_evaluator(Symbol& s) {
                              fmt::format("write `explanations {} for {} {{ … }}` with its outcomes", sym(i).name, sym(*fn).name));
         }
     }
-    p_.evaluators.push_back(std::move(*shape));
+    evaluators_.push_back(std::move(*shape));
 }
 
 }  // namespace ethos::check

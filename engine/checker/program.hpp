@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "engine/catalogue/catalogue.hpp"
-#include "engine/checker/evaluator_shape.hpp"
+#include "engine/checker/descriptors.hpp"
 #include "engine/checker/types.hpp"
 #include "grammar/ast.hpp"
 #include "grammar/diagnostic.hpp"
@@ -151,8 +151,11 @@ struct CheckedProgram {
     // call) to the symbol of the catalogue they match against.
     std::vector<CatalogueInfo> catalogues;
     std::vector<TableInfo> tables;
-    // Each governor's evaluator, resolved.
-    std::vector<EvaluatorInfo> evaluators;
+    // The governor half resolved (descriptors.hpp); filled only when the program has no errors.
+    std::vector<TraitInfo> traits;           // the `traits` block's fields, in order
+    std::vector<CharacterInfo> characters;   // in symbol order
+    std::vector<RuleInfo> rules;             // ascending id
+    std::vector<GovernorInfo> governors;     // in symbol order
 
     // The catalogue declared by a symbol, if it was checked.
     const CatalogueInfo* catalogue(std::uint32_t symbol) const {

@@ -12,6 +12,18 @@
 
 namespace ethos::compiler::detail {
 
+double Compiler::constant_number(const ast::Expr& e) {
+    auto saved = std::move(scope_);
+    scope_.clear();
+    const NodeId n = expr(e);
+    scope_ = std::move(saved);
+    if (!is_constant(n) || !g().nodes[n].constant.is_numeric()) {
+        fail("internal: a constant number was expected");
+        return 0;
+    }
+    return g().nodes[n].constant.as_double();
+}
+
 NodeId Compiler::state(std::uint32_t slot, const ast::Expr* origin) {
     Node n;
     n.op = Op::state;

@@ -35,9 +35,14 @@ Result<governor::Program> Compiler::run(const std::optional<std::string>& name) 
             if (s.kind == SymbolKind::governor) placed.push_back(fmt::format("`{}` at {}", s.name, sources_.position(s.range)));
         return Error{fmt::format("the program has several governors ({}); choose one with --governor", fmt::join(placed, ", "))};
     }
+    const auto symbol = static_cast<std::uint32_t>(governor - cp_.symbols.data());
+    const check::GovernorInfo* info = nullptr;
+    for (const check::GovernorInfo& g : cp_.governors)
+        if (g.symbol == symbol) info = &g;
+    if (!info) return Error{fmt::format("internal: governor `{}` was not checked", governor->name)};
     out_.name = governor->name;
     describe_types();
-    assemble(*governor);
+    assemble(*info);
     if (!error_.empty()) return Error{error_};
     // The graph outlives the AST: keep source ranges, not pointers into the tree.
     for (Node& n : out_.graph.nodes) n.origin = nullptr;

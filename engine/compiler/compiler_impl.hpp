@@ -166,19 +166,17 @@ private:
 
     // ------------------------------------------------ the governor
 
-    const ast::Property* property(const ast::Decl& d, const char* key) const;
-
     std::uint32_t symbol_named(const ast::Expr& e) const { return cp_.bindings.at(&e).a; }
 
-    std::optional<std::uint32_t> find_symbol(SymbolKind kind, const std::string& name) const;
+    // A constant number the checker has checked (a world's or a scenario's steps).
     double constant_number(const ast::Expr& e);
-    std::string string_property(const ast::Decl& d, const char* key, std::string fallback);
-    void assemble(const check::Symbol& governor);
+    // From the checker's descriptor: traits, characters, rules, then the governor's own parts.
+    void assemble(const check::GovernorInfo& governor);
 
     // The evaluator's call over a local the governor sets to each candidate's assessment, and the
     // thresholds it may compare with, in the order of ThresholdDesc.
-    void evaluator(std::uint32_t governor);
-    void knowledge(const ast::Decl& d);
+    void evaluator(const check::EvaluatorInfo& info);
+    void knowledge(const check::KnowledgeInfo& info);
 
     // ------------------------------------------------ the scenario half
 
@@ -199,7 +197,7 @@ private:
 
     void catalogues(RunProgram& out);
     void tables(RunProgram& out);
-    void explanations(const ast::Decl& d);
+    void explanations(const std::vector<const ast::Expr*>& templates);
 };
 
 }  // namespace detail

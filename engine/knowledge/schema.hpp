@@ -1,5 +1,5 @@
-// What the policy's `knowledge` block says about a case base, in engine terms. The compiler
-// builds a Schema from the checked program; this module knows nothing of the language.
+// What the policy's `knowledge` block says about a case base, in engine terms. The checker
+// builds a Schema (check::KnowledgeInfo); this module knows nothing of the language.
 #pragma once
 
 #include <array>

@@ -1,0 +1,67 @@
+// What the checker resolved of the governor half, once: each declaration's properties typed,
+// defaulted and turned into symbol indices, numbers folded, a knowledge base's schema built. The
+// compiler lowers the expressions these point at; it never looks a property up by its key nor
+// repeats a default. Filled only for a program without errors (describe.cpp).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/checker/evaluator_shape.hpp"
+#include "engine/knowledge/schema.hpp"
+#include "grammar/ast.hpp"
+
+namespace ethos::check {
+
+// A field of the `traits` block: a dimension of character space.
+struct TraitInfo {
+    std::string name;
+    double lo = 0, hi = 0;
+    bool integer = false;                     // declared `int in [lo, hi]`
+};
+
+struct CharacterInfo {
+    std::uint32_t symbol = 0;
+    std::vector<double> traits;               // aligned with CheckedProgram::traits
+};
+
+struct RuleInfo {
+    std::uint32_t symbol = 0;
+    std::int64_t id = 0;
+    bool require = false;                     // broken by every behaviour not listed
+    std::vector<std::uint32_t> listed;        // behaviour symbols
+    const ast::Expr* when = nullptr;          // null: always
+};
+
+struct ValueInfo {
+    std::uint32_t symbol = 0;
+    std::uint32_t trait = 0;                  // index into CheckedProgram::traits
+    const ast::Expr* utility = nullptr;
+};
+
+struct KnowledgeInfo {
+    std::uint32_t symbol = 0;
+    std::string source;                       // as written, relative to the declaring file's folder
+    kb::Schema schema;                        // columns, k, ties, partition, features: defaults applied
+    std::vector<const ast::Expr*> queries;    // aligned with schema.features
+    const ast::Expr* weight = nullptr;        // over the local `distance`
+};
+
+struct GovernorInfo {
+    std::uint32_t symbol = 0;
+    std::vector<ValueInfo> values;            // in the governor's check order
+    std::uint32_t positive_threshold = 0;     // fn symbols: a trait → T_positive, T_negative
+    std::uint32_t negative_threshold = 0;
+    const ast::Expr* risk = nullptr;
+    const ast::Expr* risk_threshold = nullptr;
+    KnowledgeInfo knowledge;
+    EvaluatorInfo evaluator;
+    std::uint32_t explanations = 0;           // symbol of its explanations set
+    std::vector<const ast::Expr*> templates;  // per member of the evaluator's outcome enum; null: none given
+    std::vector<std::uint32_t> prefer;        // behaviour symbols, in order of preference
+    std::vector<std::uint32_t> trace;         // definition symbols
+};
+
+}  // namespace ethos::check
