@@ -25,6 +25,16 @@ struct Name {
     Range range;
 };
 
+// Expressions, patterns and types carry an id, dense per kind, so that what the checker learns
+// about a node is kept in tables indexed by it (and survives the tree being copied or moved).
+// A parse numbers its nodes from `next` and advances it; the modules of one program share one
+// numbering, so ids are unique across the program.
+struct NodeCounts {
+    std::uint32_t exprs = 0;
+    std::uint32_t patterns = 0;
+    std::uint32_t types = 0;
+};
+
 // ---------------------------------------------------------------- types
 
 enum class TypeKind { number, integer, boolean, string, dist, bin, behaviour, list, named };
@@ -32,6 +42,7 @@ enum class TypeKind { number, integer, boolean, string, dist, bin, behaviour, li
 struct Type {
     TypeKind kind = TypeKind::number;
     Range range;
+    std::uint32_t id = 0;       // see NodeCounts
     bool optional = false;      // `T?`
     Name name;                  // named
     TypePtr element;            // list<element>
@@ -70,6 +81,7 @@ enum class PatternKind { wildcard, none, literal, path };
 struct Pattern {
     PatternKind kind = PatternKind::wildcard;
     Range range;
+    std::uint32_t id = 0;     // see NodeCounts
     ExprPtr literal;          // literal
     std::vector<Name> path;   // `Enum.member` or `behaviour`
 };
@@ -83,6 +95,7 @@ struct Arm {
 struct Expr {
     ExprKind kind = ExprKind::none;
     Range range;
+    std::uint32_t id = 0;            // see NodeCounts
     std::uint32_t height = 1;        // 1 + the height of the tallest sub-expression; bounded by the parser
     std::string op;                  // operator text for unary/binary: "-", "not", "+", "==", "??", "and", …
     std::int64_t int_value = 0;      // integer

@@ -85,7 +85,7 @@ struct comment_action<g::comment> {
 
 class Builder {
 public:
-    Builder(std::uint32_t file, Diagnostics& diags) : file_(file), diags_(diags) {}
+    Builder(std::uint32_t file, Diagnostics& diags, ast::NodeCounts& next) : file_(file), diags_(diags), next_(next) {}
 
     Range range(const Node& n) const {
         return {file_, static_cast<std::uint32_t>(n.m_begin.byte), static_cast<std::uint32_t>(n.m_end.byte)};
@@ -109,6 +109,7 @@ public:
 private:
     std::uint32_t file_;
     Diagnostics& diags_;
+    ast::NodeCounts& next_;   // the next id of each kind of node
 
     static const Node& at(const Node& n, std::size_t i) { return *n.children.at(i); }
 
@@ -166,6 +167,7 @@ private:
 
     ast::ExprPtr literal(const Node& n) {
         auto e = std::make_unique<ast::Expr>();
+        e->id = next_.exprs++;
         e->range = range(n);
         if (n.is_type<g::integer_lit>()) {
             e->kind = ast::ExprKind::integer;
@@ -198,6 +200,7 @@ private:
 
     ast::ExprPtr make(ast::ExprKind kind, Range r) {
         auto e = std::make_unique<ast::Expr>();
+        e->id = next_.exprs++;
         e->kind = kind;
         e->range = r;
         return e;
@@ -230,6 +233,7 @@ private:
 
     ast::Pattern pattern(const Node& n) {
         ast::Pattern p;
+        p.id = next_.patterns++;
         p.range = range(n);
         const Node& c = at(n, 0);
         if (c.is_type<g::pattern_path>()) {
@@ -375,6 +379,7 @@ private:
 
     ast::TypePtr type(const Node& n) {
         auto t = std::make_unique<ast::Type>();
+        t->id = next_.types++;
         t->range = range(n);
         const Node& base = at(n, 0);
         t->optional = find<g::type_optional>(n) != nullptr;
@@ -740,6 +745,11 @@ bool validate_encoding(const SourceSet& sources, std::uint32_t file, Diagnostics
 }
 
 std::optional<ast::Module> parse_module(const SourceSet& sources, std::uint32_t file, Diagnostics& diags) {
+    ast::NodeCounts ids;
+    return parse_module(sources, file, diags, ids);
+}
+
+std::optional<ast::Module> parse_module(const SourceSet& sources, std::uint32_t file, Diagnostics& diags, ast::NodeCounts& ids) {
     if (!validate_encoding(sources, file, diags)) return std::nullopt;
     const SourceFile& src = sources.file(file);
     pegtl::memory_input in(src.text().data(), src.text().size(), src.path());
@@ -762,7 +772,7 @@ std::optional<ast::Module> parse_module(const SourceSet& sources, std::uint32_t 
         return std::nullopt;
     }
     const std::size_t before = diags.error_count();
-    Builder builder(file, diags);
+    Builder builder(file, diags, ids);
     ast::Module m = builder.module(*root);
     for (const auto& [begin, end] : comments.spans) m.comments.push_back({Range{file, begin, end}});
     if (diags.error_count() != before) return std::nullopt;

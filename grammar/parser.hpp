@@ -14,6 +14,9 @@ inline constexpr std::size_t max_file_bytes = 4u << 20;
 // Parses one file already added to `sources`. Returns the module, or nothing after reporting
 // the syntax error (the grammar stops at the first one) to `diags`.
 std::optional<ast::Module> parse_module(const SourceSet& sources, std::uint32_t file, Diagnostics& diags);
+// …numbering its nodes from `ids`, which it advances (ast::NodeCounts): the loader passes one
+// counter to every module of a program.
+std::optional<ast::Module> parse_module(const SourceSet& sources, std::uint32_t file, Diagnostics& diags, ast::NodeCounts& ids);
 
 // Checks the raw bytes before parsing: size, NUL bytes and UTF-8 validity.
 bool validate_encoding(const SourceSet& sources, std::uint32_t file, Diagnostics& diags);

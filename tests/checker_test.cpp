@@ -1,6 +1,7 @@
 // The checker on whole programs: the shipped files pass, and what it learns is right.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <climits>
 #include <fstream>
@@ -307,24 +308,36 @@ TEST_CASE("catalogue: the paper's behaviours are checked into the program, and e
                                              "15 ACK; 18 REC {FUP:0,REC:1,CALL:0}")) == 7);
 }
 
-TEST_CASE("catalogue: `behaviour_id()` is bound to the catalogue the scenario sees") {
-    const auto p = check_whole(source_dir() / "scenarios" / "case1.scenario");
-    CHECK_MESSAGE(p->diagnostics.empty(), p->diagnostics);
-    std::size_t calls = 0;
-    for (const auto& m : p->checked.program.modules)
+namespace {
+
+// The `behaviour_id(…)` calls on the left of the scenarios' `expect … == …`.
+std::vector<const ast::Expr*> behaviour_id_calls(const check::CheckedProgram& checked) {
+    std::vector<const ast::Expr*> calls;
+    for (const auto& m : checked.program.modules)
         for (const auto& d : m.ast.decls)
             for (const auto& item : d.items) {
                 if (item.kind != ast::ScenarioItemKind::expect || item.value->kind != ast::ExprKind::binary) continue;
                 const ast::Expr& call = *item.value->operands[0];
-                if (call.kind != ast::ExprKind::call || call.operands[0]->name.text != "behaviour_id") continue;
-                auto b = p->checked.bindings.find(&call);
-                REQUIRE(b != p->checked.bindings.end());
-                CHECK(b->second.kind == check::Binding::Kind::symbol);
-                CHECK(p->checked.symbols[b->second.a].name == "paper_behaviours");
-                CHECK(p->checked.catalogue(b->second.a) != nullptr);
-                CHECK(p->checked.type_name(p->checked.expr_types.at(&call)) == "int?");
-                ++calls;
+                if (call.kind == ast::ExprKind::call && call.operands[0]->name.text == "behaviour_id") calls.push_back(&call);
             }
+    return calls;
+}
+
+}  // namespace
+
+TEST_CASE("catalogue: `behaviour_id()` is bound to the catalogue the scenario sees") {
+    const auto p = check_whole(source_dir() / "scenarios" / "case1.scenario");
+    CHECK_MESSAGE(p->diagnostics.empty(), p->diagnostics);
+    std::size_t calls = 0;
+    for (const ast::Expr* call : behaviour_id_calls(p->checked)) {
+        const check::Binding* b = p->checked.binding(*call);
+        REQUIRE(b != nullptr);
+        CHECK(b->kind == check::Binding::Kind::symbol);
+        CHECK(p->checked.symbols[b->a].name == "paper_behaviours");
+        CHECK(p->checked.catalogue(b->a) != nullptr);
+        CHECK(p->checked.type_name(p->checked.type_of(*call)) == "int?");
+        ++calls;
+    }
     CHECK(calls == 1);
 
     // With a name, and through an alias.
@@ -335,8 +348,8 @@ TEST_CASE("catalogue: `behaviour_id()` is bound to the catalogue the scenario se
                                                         "scenario s { world w; expect behaviour_id(second) == 2; }\n");
     CHECK_MESSAGE(named->diagnostics.empty(), named->diagnostics);
     bool bound = false;
-    for (const auto& [expr, b] : named->checked.bindings)
-        if (expr->kind == ast::ExprKind::call) bound = named->checked.symbols[b.a].name == "second";
+    for (const ast::Expr* call : behaviour_id_calls(named->checked))
+        if (const check::Binding* b = named->checked.binding(*call)) bound = named->checked.symbols[b->a].name == "second";
     CHECK(bound);
     check_text("_lib.scenario", tiny_domain + "catalogue runs { 1: \"2 W\"; }\n");
     const auto aliased = check_text("aliased.scenario", "import \"_lib.scenario\" as lib;\n"
@@ -409,6 +422,138 @@ TEST_CASE("catalogue and table: never reported as unused, even in a complete pro
                                                        "table t { catalogue: runs; scenarios: [s]; characters: [x]; }\n");
     CHECK(p->diagnostics.find("W0001") == std::string::npos);
     CHECK(p->diagnostics.find("E0461") != std::string::npos);  // `x` is no character of `s`
+}
+
+}  // namespace ethos::test
+
+// ---------------------------------------------------------------- node ids
+
+namespace ethos::test {
+namespace {
+
+// Deep copies: the same nodes (ids included) at other addresses.
+ast::ExprPtr copy(const ast::Expr& e);
+
+ast::ExprPtr copy(const ast::ExprPtr& e) { return e ? copy(*e) : nullptr; }
+
+ast::Pattern copy(const ast::Pattern& p) {
+    ast::Pattern out;
+    out.kind = p.kind;
+    out.range = p.range;
+    out.id = p.id;
+    out.literal = copy(p.literal);
+    out.path = p.path;
+    return out;
+}
+
+ast::ExprPtr copy(const ast::Expr& e) {
+    auto out = std::make_unique<ast::Expr>();
+    out->kind = e.kind;
+    out->range = e.range;
+    out->id = e.id;
+    out->height = e.height;
+    out->op = e.op;
+    out->int_value = e.int_value;
+    out->number_value = e.number_value;
+    out->bool_value = e.bool_value;
+    out->spelling = e.spelling;
+    for (const ast::StringPart& part : e.parts) out->parts.push_back({part.text, copy(part.expr)});
+    out->name = e.name;
+    for (const ast::ExprPtr& operand : e.operands) out->operands.push_back(copy(operand));
+    out->where = copy(e.where);
+    for (const ast::Arg& a : e.args) out->args.push_back({a.label, copy(a.value)});
+    for (const ast::Arm& arm : e.arms) {
+        ast::Arm c;
+        for (const ast::Pattern& p : arm.patterns) c.patterns.push_back(copy(p));
+        c.value = copy(arm.value);
+        c.range = arm.range;
+        out->arms.push_back(std::move(c));
+    }
+    return out;
+}
+
+ast::Type copy(const ast::Type& t) {
+    ast::Type out;
+    out.kind = t.kind;
+    out.range = t.range;
+    out.id = t.id;
+    out.optional = t.optional;
+    out.name = t.name;
+    if (t.element) out.element = std::make_unique<ast::Type>(copy(*t.element));
+    out.lo = copy(t.lo);
+    out.hi = copy(t.hi);
+    return out;
+}
+
+bool same(const check::Binding* a, const check::Binding* b) {
+    if (!a || !b) return a == b;
+    return a->kind == b->kind && a->a == b->a && a->b == b->b;
+}
+
+// Walks an original tree and its copy side by side: every node must read the same from the
+// checked program; `ids` collects the expressions' ids; `bound` counts the bound nodes.
+void compare(const check::CheckedProgram& cp, const ast::Expr& original, const ast::Expr& copied,
+             std::vector<std::uint32_t>& ids, std::size_t& bound) {
+    REQUIRE(&original != &copied);
+    ids.push_back(original.id);
+    CHECK(copied.id == original.id);
+    CHECK(cp.type_of(copied) == cp.type_of(original));
+    CHECK(same(cp.binding(copied), cp.binding(original)));
+    if (cp.binding(original)) ++bound;
+    for (std::size_t i = 0; i < original.operands.size(); ++i)
+        if (original.operands[i]) compare(cp, *original.operands[i], *copied.operands[i], ids, bound);
+    for (std::size_t i = 0; i < original.args.size(); ++i) compare(cp, *original.args[i].value, *copied.args[i].value, ids, bound);
+    for (std::size_t i = 0; i < original.arms.size(); ++i) {
+        for (std::size_t j = 0; j < original.arms[i].patterns.size(); ++j) {
+            const ast::Pattern& p = original.arms[i].patterns[j];
+            CHECK(same(cp.binding(copied.arms[i].patterns[j]), cp.binding(p)));
+            if (cp.binding(p)) ++bound;
+        }
+        compare(cp, *original.arms[i].value, *copied.arms[i].value, ids, bound);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("checked program: what it learnt is found from a copy of the tree, by ids unique across modules") {
+    check_text("_ids_lib.policy", "enum Level { low \"low\", high \"high\" }\n"
+                                  "fn doubled(x: number) -> number = x * 2.0;\n");
+    const auto p = check_text("ids.policy", "import \"_ids_lib.policy\";\n" + tiny_domain +
+                                                "input dose: number in [0, 9];\n"
+                                                "input count: int in [1, 5];\n"
+                                                "input level: Level;\n"
+                                                "def score: number = doubled(dose) + match level { Level.low => 1.0, Level.high => 2.0 };\n"
+                                                "rule 1 \"act only when it scores\" { when score > 3.0 and count > 1; forbid act; }\n");
+    CHECK_MESSAGE(p->diags.error_count() == 0, p->diagnostics);
+    const check::CheckedProgram& cp = p->checked;
+    REQUIRE(cp.program.modules.size() >= 2);
+
+    std::vector<std::uint32_t> ids;
+    std::size_t values = 0, bound = 0, ranged = 0;
+    for (const check::Module& m : cp.program.modules)
+        for (const ast::Decl& d : m.ast.decls) {
+            if (d.value) {
+                const ast::ExprPtr copied = copy(*d.value);
+                compare(cp, *d.value, *copied, ids, bound);
+                CHECK(cp.type_of(*copied) != cp.types.error());
+                ++values;
+            }
+            if (d.type && cp.bounds(*d.type)) {
+                const ast::Type copied = copy(*d.type);
+                REQUIRE(cp.bounds(copied) != nullptr);
+                CHECK(*cp.bounds(copied) == *cp.bounds(*d.type));
+                CHECK((cp.int_bounds(copied) == nullptr) == (cp.int_bounds(*d.type) == nullptr));
+                if (const auto* exact = cp.int_bounds(copied)) CHECK(*exact == std::pair<std::int64_t, std::int64_t>{1, 5});
+                ++ranged;
+            }
+        }
+    CHECK(values >= 3);   // the fn in the imported module, the def and the rule's `when`
+    CHECK(ranged == 2);
+    CHECK(bound >= 5);    // dose, doubled, level, the two enum members, score, count…
+    // One numbering for the whole program: no expression of either module shares an id.
+    std::sort(ids.begin(), ids.end());
+    CHECK(std::adjacent_find(ids.begin(), ids.end()) == ids.end());
+    CHECK(ids.back() < cp.program.nodes.exprs);
 }
 
 }  // namespace ethos::test

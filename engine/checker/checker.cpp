@@ -32,6 +32,15 @@ const char* to_string(SymbolKind kind) {
     return "?";
 }
 
+void CheckedProgram::size_node_tables() {
+    const ast::NodeCounts& n = program.nodes;
+    expr_types_.assign(n.exprs, types.error());
+    bindings_.assign(n.exprs, std::nullopt);
+    pattern_bindings_.assign(n.patterns, std::nullopt);
+    type_bounds_.assign(n.types, std::nullopt);
+    int_bounds_.assign(n.types, std::nullopt);
+}
+
 std::string CheckedProgram::type_name(TypeId t) const {
     const TypeInfo& i = types.info(t);
     switch (i.kind) {
@@ -379,6 +388,7 @@ void Checker::run() {
 CheckedProgram check_program(Program program, const SourceSet& sources, const CheckOptions& options, Diagnostics& diags) {
     CheckedProgram out;
     out.program = std::move(program);
+    out.size_node_tables();
     Checker(out, sources, options, diags).run();
     return out;
 }

@@ -138,7 +138,7 @@ std::optional<std::uint32_t> Checker::named_declaration(const ast::Expr& e, std:
     for (std::uint32_t i : found)
         if (sym(i).kind == kind) {
             ++sym(i).uses;
-            p_.bindings[&e] = Binding{Binding::Kind::symbol, i, 0};
+            p_.bind(e, Binding{Binding::Kind::symbol, i, 0});
             return i;
         }
     std::vector<std::string> names;

@@ -23,9 +23,9 @@ std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) { return std::min
 std::uint64_t Checker::expanded_size(const ast::Expr& e, Heaviest& heaviest) {
     std::uint64_t n = 1;
     if (e.kind == ast::ExprKind::call) {   // the checker binds a call of a fn to the fn
-        const auto b = p_.bindings.find(&e);
-        if (b != p_.bindings.end() && b->second.kind == Binding::Kind::symbol && sym(b->second.a).kind == SymbolKind::function) {
-            const std::uint32_t fn = b->second.a;
+        const Binding* b = p_.binding(e);
+        if (b && b->kind == Binding::Kind::symbol && sym(b->a).kind == SymbolKind::function) {
+            const std::uint32_t fn = b->a;
             const std::uint64_t size = function_size(fn);
             if (size > heaviest.size) heaviest = {fn, size};
             n = saturating_add(n, size);

@@ -219,16 +219,13 @@ TypeId ExprChecker::alias_member(Symbol& s, const ast::Expr& e) {
     ++s.uses;
     const std::uint32_t saved = cx_.module;
     cx_.module = s.decl ? c_.out().program.modules[saved].imports.empty() ? saved : alias_module(s) : saved;
-    ast::Expr probe;
+    ast::Expr probe;   // the member as a plain name, in the aliased module; what it binds is e's
     probe.kind = ast::ExprKind::name;
+    probe.id = e.id;
     probe.name = e.name;
     probe.range = e.range;
     const TypeId t = name(probe);
     cx_.module = saved;
-    if (auto it = c_.out().bindings.find(&probe); it != c_.out().bindings.end()) {
-        c_.out().bindings[&e] = it->second;
-        c_.out().bindings.erase(it);
-    }
     return t;
 }
 

@@ -208,7 +208,7 @@ void ExprChecker::pattern_path(const ast::Pattern& p, TypeId base, std::set<std:
             return;
         }
         const auto member = static_cast<std::uint32_t>(std::find(names.begin(), names.end(), p.path[1].text) - names.begin());
-        c_.out().pattern_bindings[&p] = Binding{Binding::Kind::enum_member, t_.info(base).ref, member};
+        c_.out().bind(p, Binding{Binding::Kind::enum_member, t_.info(base).ref, member});
         if (!covered.insert(p.path[1].text).second)
             c_.diags().warning("W0003", p.range, fmt::format("`{}` is matched twice; this arm is never used", p.path[1].text));
         return;
@@ -224,7 +224,7 @@ void ExprChecker::pattern_path(const ast::Pattern& p, TypeId base, std::set<std:
             return;
         }
         ++c_.sym(*it).uses;
-        c_.out().pattern_bindings[&p] = Binding{Binding::Kind::symbol, *it, 0};
+        c_.out().bind(p, Binding{Binding::Kind::symbol, *it, 0});
         if (!covered.insert(p.path[0].text).second)
             c_.diags().warning("W0003", p.range, fmt::format("`{}` is matched twice; this arm is never used", p.path[0].text));
         return;

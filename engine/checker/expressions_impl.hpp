@@ -28,7 +28,7 @@ public:
 
     TypeId run(const ast::Expr& e) {
         const TypeId t = check(e);
-        c_.out().expr_types[&e] = t;
+        c_.out().set_type(e, t);
         return t;
     }
 
@@ -40,7 +40,7 @@ private:
     TypeId sub(const ast::Expr& e) { return c_.expr(e, cx_); }
 
     void bind(const ast::Expr& e, Binding::Kind kind, std::uint32_t a = 0, std::uint32_t b = 0) {
-        c_.out().bindings[&e] = Binding{kind, a, b};
+        c_.out().bind(e, Binding{kind, a, b});
     }
 
     Diagnostic& error(const char* code, Range r, std::string msg, std::string help = {}) {

@@ -100,7 +100,7 @@ private:
     std::optional<std::uint32_t> load(const std::string& display, std::string text, bool stdlib) {
         bytes_ += text.size();
         const std::uint32_t file = sources_.add(display, std::move(text));
-        auto parsed = parse_module(sources_, file, diags_);
+        auto parsed = parse_module(sources_, file, diags_, program_.nodes);   // ids unique across the program
         if (!parsed) return std::nullopt;
         const auto index = static_cast<std::uint32_t>(program_.modules.size());
         Module m;

@@ -41,6 +41,7 @@ struct Module {
 
 struct Program {
     std::vector<Module> modules;      // modules[0] is the root
+    ast::NodeCounts nodes;            // how many expressions, patterns and types, numbered across the modules
 };
 
 struct LoadOptions {
@@ -139,15 +140,7 @@ struct CheckedProgram {
     std::vector<RecordInfo> records;
     std::vector<AgentInfo> agents;
     std::map<std::uint32_t, std::vector<TypeId>> world_params;   // world symbol → its params' types
-    std::map<const ast::Expr*, TypeId> expr_types;
-    std::map<const ast::Expr*, Binding> bindings;   // names, enum members, traits, called declarations
-    std::map<const ast::Pattern*, Binding> pattern_bindings;  // enum members and behaviours in match arms
-    // The range of every `number in [lo, hi]` or `int in [lo, hi]` type written in the program.
-    std::map<const ast::Type*, std::pair<double, double>> type_bounds;
-    // …and of every `int in [lo, hi]`, exactly: the ints as written (a bound beyond 2^53 does not
-    // round), or the ints inside a bound that is a number.
-    std::map<const ast::Type*, std::pair<std::int64_t, std::int64_t>> int_bounds;
-    // Catalogues and tables, in symbol order. `behaviour_id()` calls are bound (in `bindings`, on the
+    // Catalogues and tables, in symbol order. `behaviour_id()` calls are bound (binding(), on the
     // call) to the symbol of the catalogue they match against.
     std::vector<CatalogueInfo> catalogues;
     std::vector<TableInfo> tables;
@@ -162,6 +155,48 @@ struct CheckedProgram {
     }
 
     std::string type_name(TypeId t) const;
+
+    // ------------------------------------------------ what was learnt about each node, by its id
+
+    // An expression's type; the error type for one the checker never reached.
+    TypeId type_of(const ast::Expr& e) const { return e.id < expr_types_.size() ? expr_types_[e.id] : types.error(); }
+    // What a name, field or call means (names, enum members, traits, called declarations); null
+    // when it is a local or was not resolved.
+    const Binding* binding(const ast::Expr& e) const { return found(bindings_, e.id); }
+    // What a match arm's path names: an enum member or a behaviour.
+    const Binding* binding(const ast::Pattern& p) const { return found(pattern_bindings_, p.id); }
+    // The range of a `number in [lo, hi]` or `int in [lo, hi]` type written in the program…
+    const std::pair<double, double>* bounds(const ast::Type& t) const { return found(type_bounds_, t.id); }
+    // …and of an `int in [lo, hi]`, exactly: the ints as written (a bound beyond 2^53 does not
+    // round), or the ints inside a bound that is a number.
+    const std::pair<std::int64_t, std::int64_t>* int_bounds(const ast::Type& t) const { return found(int_bounds_, t.id); }
+
+    // The checker's writers. The tables are sized from the program's counts; a node numbered
+    // beyond them (none the loader makes) grows its table.
+    void size_node_tables();
+    void set_type(const ast::Expr& e, TypeId t) { slot(expr_types_, e.id, types.error()) = t; }
+    void bind(const ast::Expr& e, Binding b) { slot(bindings_, e.id) = b; }
+    void bind(const ast::Pattern& p, Binding b) { slot(pattern_bindings_, p.id) = b; }
+    void set_bounds(const ast::Type& t, std::pair<double, double> b) { slot(type_bounds_, t.id) = b; }
+    void set_int_bounds(const ast::Type& t, std::pair<std::int64_t, std::int64_t> b) { slot(int_bounds_, t.id) = b; }
+
+private:
+    // Indexed by node id (ast::NodeCounts), not by address: the tree may be copied or moved.
+    std::vector<TypeId> expr_types_;
+    std::vector<std::optional<Binding>> bindings_;
+    std::vector<std::optional<Binding>> pattern_bindings_;
+    std::vector<std::optional<std::pair<double, double>>> type_bounds_;
+    std::vector<std::optional<std::pair<std::int64_t, std::int64_t>>> int_bounds_;
+
+    template <typename T>
+    static const T* found(const std::vector<std::optional<T>>& table, std::uint32_t id) {
+        return id < table.size() && table[id] ? &*table[id] : nullptr;
+    }
+    template <typename T>
+    static T& slot(std::vector<T>& table, std::uint32_t id, T blank = T{}) {
+        if (id >= table.size()) table.resize(std::size_t{id} + 1, blank);
+        return table[id];
+    }
 };
 
 struct CheckOptions {

@@ -128,9 +128,9 @@ TypeId Checker::resolve_type(const ast::Type& t, std::uint32_t module) {
         else if (*lo > *hi)
             diags_.error("E0312", t.range, fmt::format("empty range: {} is greater than {}", format_expr(*t.lo), format_expr(*t.hi)));
         else {
-            p_.type_bounds[&t] = {*lo, *hi};
+            p_.set_bounds(t, {*lo, *hi});
             if (t.kind == ast::TypeKind::integer)
-                p_.int_bounds[&t] = {int_bound(*t.lo, *lo, module, false), int_bound(*t.hi, *hi, module, true)};
+                p_.set_int_bounds(t, {int_bound(*t.lo, *lo, module, false), int_bound(*t.hi, *hi, module, true)});
         }
     }
     return t.optional ? types_.optional(base) : base;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
+#include <stdexcept>
 
 #include "engine/builtins/registry.hpp"
 #include "engine/graph/evaluator.hpp"
@@ -112,14 +113,14 @@ InputType Compiler::input_type(check::TypeId t, const ast::Type* declared) const
         return out;
     }
     if (declared)
-        if (auto b = cp_.type_bounds.find(declared); b != cp_.type_bounds.end()) {
-            out.lo = b->second.first;
-            out.hi = b->second.second;
+        if (const auto* b = cp_.bounds(*declared)) {
+            out.lo = b->first;
+            out.hi = b->second;
         }
     if (declared)
-        if (auto b = cp_.int_bounds.find(declared); b != cp_.int_bounds.end()) {
-            out.int_lo = b->second.first;
-            out.int_hi = b->second.second;
+        if (const auto* b = cp_.int_bounds(*declared)) {
+            out.int_lo = b->first;
+            out.int_hi = b->second;
         }
     const check::TypeInfo& i = types.info(t);
     switch (i.kind) {
@@ -156,15 +157,14 @@ const ast::Decl* Compiler::record_decl(std::uint32_t record) const {
     return nullptr;
 }
 
-const Binding* Compiler::binding(const ast::Expr& e) const {
-    auto it = cp_.bindings.find(&e);
-    return it == cp_.bindings.end() ? nullptr : &it->second;
+const Binding* Compiler::binding(const ast::Expr& e) const { return cp_.binding(e); }
+
+const Binding& Compiler::bound(const Binding* b) {
+    if (!b) throw std::out_of_range("internal: the checker left a name unbound");   // as the map's at() did
+    return *b;
 }
 
-check::TypeId Compiler::type_of(const ast::Expr& e) const {
-    auto it = cp_.expr_types.find(&e);
-    return it == cp_.expr_types.end() ? cp_.types.error() : it->second;
-}
+check::TypeId Compiler::type_of(const ast::Expr& e) const { return cp_.type_of(e); }
 
 NodeId Compiler::local(const std::string& name, const ast::Expr* origin) {
     for (auto it = scope_.rbegin(); it != scope_.rend(); ++it)
@@ -363,7 +363,7 @@ Pattern Compiler::pattern(const ast::Pattern& p) {
         }
         case ast::PatternKind::path: {
             out.kind = Pattern::Kind::value;
-            const Binding& b = cp_.pattern_bindings.at(&p);
+            const Binding& b = bound(cp_.binding(p));
             out.value = b.kind == Binding::Kind::enum_member ? Value::of_enum(b.a, b.b) : Value::of_behaviour(behaviours_.at(b.a));
             break;
         }

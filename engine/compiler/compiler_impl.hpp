@@ -107,6 +107,8 @@ private:
     // ------------------------------------------------ expressions
 
     const Binding* binding(const ast::Expr& e) const;
+    // A binding the checker always makes in a program without errors: missing, it is a bug.
+    static const Binding& bound(const Binding* b);
     check::TypeId type_of(const ast::Expr& e) const;
     NodeId local(const std::string& name, const ast::Expr* origin);
     NodeId symbol(std::uint32_t index, const ast::Expr* origin);
@@ -168,7 +170,7 @@ private:
 
     const ast::Property* property(const ast::Decl& d, const char* key) const;
 
-    std::uint32_t symbol_named(const ast::Expr& e) const { return cp_.bindings.at(&e).a; }
+    std::uint32_t symbol_named(const ast::Expr& e) const { return bound(cp_.binding(e)).a; }
 
     std::optional<std::uint32_t> find_symbol(SymbolKind kind, const std::string& name) const;
     double constant_number(const ast::Expr& e);
