@@ -193,29 +193,54 @@ TypeId ExprChecker::numbers(const builtins::Builtin& b, const ast::Expr& e) {
 // The built-ins whose typing is their own (builtins::Typing other than numbers_*).
 TypeId ExprChecker::own_rule(const builtins::Builtin& b, const ast::Expr& e) {
     using builtins::Typing;
+    switch (b.typing) {
+        case Typing::rounding: return rounding_call(b, e);
+        case Typing::enum_code:
+        case Typing::enum_text: return enum_call(b, e);
+        case Typing::length:
+        case Typing::membership:
+        case Typing::first_element:
+        case Typing::list_text:
+        case Typing::joined: return list_call(b, e);
+        case Typing::distribution: return distribution_call(b, e);
+        case Typing::discretise: return discretise_call(b, e);
+        default: return t_.error();   // Typing::interpolation: no call names it
+    }
+}
+
+// round(x, digits, mode): the mode is one of rounding_modes(), by name.
+TypeId ExprChecker::rounding_call(const builtins::Builtin& b, const ast::Expr& e) {
+    const auto& args = e.args;
+    if (!positional(e, 3, std::string(b.name))) return t_.number();
+    numeric(*args[0].value, "the value to round");
+    want(*args[1].value, t_.integer(), "the number of digits");
+    const ast::Expr& mode = *args[2].value;
+    if (mode.kind != ast::ExprKind::name ||
+        std::find(rounding_modes().begin(), rounding_modes().end(), mode.name.text) == rounding_modes().end()) {
+        const std::string help = mode.kind == ast::ExprKind::name ? did_you_mean(mode.name.text, rounding_modes()) : "";
+        error("E0404", mode.range, "expected a rounding mode",
+              help.empty() ? fmt::format("the modes are {}", fmt::join(rounding_modes(), ", ")) : help);
+    }
+    return t_.number();
+}
+
+// code(e), label(e), name(b): an enum value (or, but for `code`, a behaviour).
+TypeId ExprChecker::enum_call(const builtins::Builtin& b, const ast::Expr& e) {
     const std::string f(b.name);
     const auto& args = e.args;
-    if (b.typing == Typing::rounding) {
-        if (!positional(e, 3, f)) return t_.number();
-        numeric(*args[0].value, "the value to round");
-        want(*args[1].value, t_.integer(), "the number of digits");
-        const ast::Expr& mode = *args[2].value;
-        if (mode.kind != ast::ExprKind::name ||
-            std::find(rounding_modes().begin(), rounding_modes().end(), mode.name.text) == rounding_modes().end()) {
-            const std::string help = mode.kind == ast::ExprKind::name ? did_you_mean(mode.name.text, rounding_modes()) : "";
-            error("E0404", mode.range, "expected a rounding mode",
-                  help.empty() ? fmt::format("the modes are {}", fmt::join(rounding_modes(), ", ")) : help);
-        }
-        return t_.number();
-    }
-    if (b.typing == Typing::enum_code || b.typing == Typing::enum_text) {
-        if (!positional(e, 1, f)) return t_.error();
-        const TypeId t = t_.strip_optional(sub(*args[0].value));
-        const bool ok = t_.kind(t) == TypeKind::enumeration || (f != "code" && t_.kind(t) == TypeKind::behaviour);
-        if (!bad(t) && !ok)
-            error("E0405", args[0].value->range, fmt::format("`{}` takes an enum value{}, not {}", f, f == "code" ? "" : " or a behaviour", name_of(t)));
-        return f == "code" ? t_.integer() : t_.string();
-    }
+    if (!positional(e, 1, f)) return t_.error();
+    const TypeId t = t_.strip_optional(sub(*args[0].value));
+    const bool ok = t_.kind(t) == TypeKind::enumeration || (f != "code" && t_.kind(t) == TypeKind::behaviour);
+    if (!bad(t) && !ok)
+        error("E0405", args[0].value->range, fmt::format("`{}` takes an enum value{}, not {}", f, f == "code" ? "" : " or a behaviour", name_of(t)));
+    return f == "code" ? t_.integer() : t_.string();
+}
+
+// len, contains, first, pylist and join: a list first (len: or a string).
+TypeId ExprChecker::list_call(const builtins::Builtin& b, const ast::Expr& e) {
+    using builtins::Typing;
+    const std::string f(b.name);
+    const auto& args = e.args;
     if (b.typing == Typing::length) {
         if (!positional(e, 1, f)) return t_.integer();
         const TypeId t = sub(*args[0].value);
@@ -243,52 +268,50 @@ TypeId ExprChecker::own_rule(const builtins::Builtin& b, const ast::Expr& e) {
         }
         return t_.optional(t_.info(l).element);
     }
-    if (b.typing == Typing::list_text) {
-        if (!positional(e, 1, f)) return t_.string();
-        const TypeId l = sub(*args[0].value);
-        if (!bad(l) && t_.kind(l) != TypeKind::list)
-            error("E0405", args[0].value->range, fmt::format("`pylist` takes a list, not {}", name_of(l)));
-        return t_.string();
-    }
-    if (b.typing == Typing::joined) {
-        if (!positional(e, 2, f)) return t_.string();
-        const TypeId l = sub(*args[0].value);
-        if (!bad(l) && t_.kind(l) != TypeKind::list)
-            error("E0405", args[0].value->range, fmt::format("`join` takes a list, not {}", name_of(l)));
-        want(*args[1].value, t_.string(), "the separator");
-        return t_.string();
-    }
+    if (!positional(e, b.typing == Typing::joined ? 2 : 1, f)) return t_.string();
+    const TypeId l = sub(*args[0].value);
+    if (!bad(l) && t_.kind(l) != TypeKind::list)
+        error("E0405", args[0].value->range, fmt::format("`{}` takes a list, not {}", b.typing == Typing::joined ? "join" : "pylist", name_of(l)));
+    if (b.typing == Typing::joined) want(*args[1].value, t_.string(), "the separator");
+    return t_.string();
+}
+
+std::vector<std::string> ExprChecker::param_names(const builtins::Builtin& b) {
     std::vector<std::string> params;
     for (std::size_t i = 0; i < b.param_count(); ++i) params.emplace_back(b.params[i].name);
-    if (b.typing == Typing::distribution) {
-        auto got = named(e, f, params, b.required);
-        for (std::size_t i = 0; i < got.size(); ++i)
-            if (got[i]) numeric(*got[i], std::string(b.params[i].what).c_str());
-        return t_.continuous();
-    }
-    if (b.typing == Typing::discretise) {
-        auto got = named(e, f, params, b.required);
-        if (got[0]) want(*got[0], t_.continuous(), "the distribution to discretise");
-        for (std::size_t i = 1; i < 4; ++i)
-            if (got[i]) {
-                numeric(*got[i], "a bin bound");
-                if (!c_.constant_number(*got[i], cx_.module))
-                    error("E0406", got[i]->range, "the bins of a distribution must have constant bounds and width");
-            }
-        if (got[1] && got[2] && got[3]) {
-            auto lo = c_.constant_number(*got[1], cx_.module), hi = c_.constant_number(*got[2], cx_.module),
-                 w = c_.constant_number(*got[3], cx_.module);
-            if (lo && hi && w) {
-                if (!(*hi > *lo)) error("E0407", got[2]->range, "`to` must be greater than `from`");
-                else if (!(*w > 0)) error("E0407", got[3]->range, "`width` must be positive");
-                else if ((*hi - *lo) / *w > 100000) error("E0407", got[3]->range, "a distribution may have at most 100000 bins");
-            }
+    return params;
+}
+
+// A continuous distribution's constructor: every parameter a number.
+TypeId ExprChecker::distribution_call(const builtins::Builtin& b, const ast::Expr& e) {
+    auto got = named(e, std::string(b.name), param_names(b), b.required);
+    for (std::size_t i = 0; i < got.size(); ++i)
+        if (got[i]) numeric(*got[i], std::string(b.params[i].what).c_str());
+    return t_.continuous();
+}
+
+// discretise(d, from, to, width, by): constant bins, of which there are not too many.
+TypeId ExprChecker::discretise_call(const builtins::Builtin& b, const ast::Expr& e) {
+    auto got = named(e, std::string(b.name), param_names(b), b.required);
+    if (got[0]) want(*got[0], t_.continuous(), "the distribution to discretise");
+    for (std::size_t i = 1; i < 4; ++i)
+        if (got[i]) {
+            numeric(*got[i], "a bin bound");
+            if (!c_.constant_number(*got[i], cx_.module))
+                error("E0406", got[i]->range, "the bins of a distribution must have constant bounds and width");
         }
-        if (got[4] && (got[4]->kind != ast::ExprKind::name || !one_of(got[4]->name.text, {"mass", "density"})))
-            error("E0408", got[4]->range, "`by` is `mass` (a CDF difference) or `density` (density × width)");
-        return t_.dist();
+    if (got[1] && got[2] && got[3]) {
+        auto lo = c_.constant_number(*got[1], cx_.module), hi = c_.constant_number(*got[2], cx_.module),
+             w = c_.constant_number(*got[3], cx_.module);
+        if (lo && hi && w) {
+            if (!(*hi > *lo)) error("E0407", got[2]->range, "`to` must be greater than `from`");
+            else if (!(*w > 0)) error("E0407", got[3]->range, "`width` must be positive");
+            else if ((*hi - *lo) / *w > 100000) error("E0407", got[3]->range, "a distribution may have at most 100000 bins");
+        }
     }
-    return t_.error();   // Typing::interpolation: no call names it
+    if (got[4] && (got[4]->kind != ast::ExprKind::name || !one_of(got[4]->name.text, {"mass", "density"})))
+        error("E0408", got[4]->range, "`by` is `mass` (a CDF difference) or `density` (density × width)");
+    return t_.dist();
 }
 
 TypeId ExprChecker::scenario_builtin(const std::string& f, const ast::Expr& e) {

@@ -90,6 +90,12 @@ private:
     TypeId builtin(const std::string& f, const ast::Expr& e);
     TypeId numbers(const builtins::Builtin& b, const ast::Expr& e);
     TypeId own_rule(const builtins::Builtin& b, const ast::Expr& e);
+    TypeId rounding_call(const builtins::Builtin& b, const ast::Expr& e);
+    TypeId enum_call(const builtins::Builtin& b, const ast::Expr& e);
+    TypeId list_call(const builtins::Builtin& b, const ast::Expr& e);
+    static std::vector<std::string> param_names(const builtins::Builtin& b);
+    TypeId distribution_call(const builtins::Builtin& b, const ast::Expr& e);
+    TypeId discretise_call(const builtins::Builtin& b, const ast::Expr& e);
     TypeId scenario_builtin(const std::string& f, const ast::Expr& e);
     TypeId behaviour_id(const ast::Expr& e);
     TypeId decide(const ast::Expr& e);
