@@ -82,10 +82,28 @@ public:
 
     // ------------------------------------------------ statements (statements.cpp)
     void world(Symbol& s);
+    std::map<std::string, Range> world_params(const Symbol& s, std::uint32_t world_index);
+    void world_steps(const Symbol& s);
+    std::vector<std::uint32_t> world_agents(const Symbol& s, std::uint32_t world_index, const std::map<std::string, Range>& params);
+    AgentInfo agent_info(const ast::Agent& a, std::uint32_t module, std::uint32_t world_index);
+    void agent_bodies(const Symbol& s, const ast::Agent& a, std::uint32_t world_index, std::uint32_t agent);
+    void handler_event(const ast::Handler& h, std::uint32_t module);
     std::optional<std::uint32_t> named_declaration(const ast::Expr& e, std::uint32_t module, SymbolKind kind, const char* noun);
     void scenario(Symbol& s);
+    struct ScenarioHead {
+        std::optional<std::uint32_t> world;    // the world's symbol
+        std::optional<std::uint32_t> policy;   // the module of its `policy "…"`
+        bool world_given = false;              // `world …;` was written, found or not
+    };
+    ScenarioHead scenario_head(const Symbol& s);
+    void scenario_character(const ast::ScenarioItem& item, std::uint32_t where, bool in_policy);
+    void scenario_set(const ast::ScenarioItem& item, std::uint32_t world_sym, Context& cx);
     void catalogue(Symbol& s);
     void table(Symbol& s);
+    const std::vector<ast::ExprPtr>* table_list(const ast::Property& p, const char* example, const std::string& what);
+    std::vector<std::uint32_t> table_scenarios(const std::vector<ast::ExprPtr>& items, std::uint32_t module);
+    std::vector<std::string> table_characters(const std::vector<ast::ExprPtr>& items, const std::vector<std::uint32_t>& scenarios);
+    void table_character(const ast::Expr& item, const std::vector<std::uint32_t>& scenarios);
 
     void check_reserved_and_codes();   // E0368, E0369, E0387
 

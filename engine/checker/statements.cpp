@@ -143,6 +143,16 @@ private:
 void Checker::world(Symbol& s) {
     const ast::Decl& d = *s.decl;
     const std::uint32_t world_index = symbol_of(d);
+    const std::map<std::string, Range> params = world_params(s, world_index);
+    world_steps(s);
+    // Agents first, so that handlers can name any of them.
+    const std::vector<std::uint32_t> indices = world_agents(s, world_index, params);
+    for (std::size_t ai = 0; ai < d.agents.size(); ++ai) agent_bodies(s, d.agents[ai], world_index, indices[ai]);
+}
+
+// The world's params, by name: their types (in world_params) and defaults.
+std::map<std::string, Range> Checker::world_params(const Symbol& s, std::uint32_t world_index) {
+    const ast::Decl& d = *s.decl;
     Context constant;
     constant.module = s.module;
     std::map<std::string, Range> params;
@@ -157,18 +167,28 @@ void Checker::world(Symbol& s) {
         expect_type(*d.param_defaults[i], constant, t, fmt::format("the default of `{}`", p.name.text).c_str());
         check_range_literal(*p.type, *d.param_defaults[i], s.module, "the default");
     }
+    return params;
+}
+
+void Checker::world_steps(const Symbol& s) {
+    const ast::Decl& d = *s.decl;
     if (!d.steps) {
         diags_.error("E0430", s.range, fmt::format("world `{}` needs a step limit, e.g. `steps 29;`", s.name));
-    } else {
-        expect_type(*d.steps, constant, types_.integer(), "the step limit");
-        auto n = constant_number(*d.steps, s.module);
-        if (!n || *n < 1 || *n > max_steps)
-            diags_.error("E0431", d.steps->range, fmt::format("the step limit must be a constant from 1 to {}", max_steps));
+        return;
     }
-    // Agents first, so that handlers can name any of them.
+    Context constant;
+    constant.module = s.module;
+    expect_type(*d.steps, constant, types_.integer(), "the step limit");
+    auto n = constant_number(*d.steps, s.module);
+    if (!n || *n < 1 || *n > max_steps)
+        diags_.error("E0431", d.steps->range, fmt::format("the step limit must be a constant from 1 to {}", max_steps));
+}
+
+// Declares the world's agents (in CheckedProgram::agents); returns their indices there.
+std::vector<std::uint32_t> Checker::world_agents(const Symbol& s, std::uint32_t world_index, const std::map<std::string, Range>& params) {
     std::map<std::string, Range> names, ids;
     std::vector<std::uint32_t> indices;
-    for (const ast::Agent& a : d.agents) {
+    for (const ast::Agent& a : s.decl->agents) {
         if (auto [it, fresh] = names.emplace(a.name.text, a.name.range); !fresh) {
             auto& diag = diags_.error("E0302", a.name.range, fmt::format("agent `{}` is declared twice", a.name.text));
             diag.notes.push_back({it->second, "first declared here"});
@@ -179,75 +199,112 @@ void Checker::world(Symbol& s) {
             auto& diag = diags_.error("E0432", a.id_range, fmt::format("two agents have the id \"{}\"", a.id));
             diag.notes.push_back({it->second, "first used here"});
         }
-        AgentInfo info{a.name.text, a.id, world_index, types_.unit(), a.sink, {}};
-        if (a.receives) {
-            info.receives = resolve_type(*a.receives, s.module);
-            const TypeInfo& ri = types_.info(info.receives);
-            bool ok = ri.kind == TypeKind::string || ri.kind == TypeKind::error;
-            if (ri.kind == TypeKind::record)
-                for (const auto& [fname, ftype] : p_.records[ri.ref].fields) ok |= fname == "text" && ftype == types_.string();
-            if (!ok)
-                diags_.error("E0433", a.receives->range,
-                             fmt::format("messages must be a string or a record with a `text: string` field, not {}", type_name(info.receives)),
-                             "the text is what the message history records");
-        }
-        for (const ast::Var& v : a.vars) {
-            auto dup = std::find_if(info.vars.begin(), info.vars.end(), [&](const AgentVar& x) { return x.name == v.name.text; });
-            if (dup != info.vars.end())
-                diags_.error("E0302", v.name.range, fmt::format("agent `{}` declares `{}` twice", a.name.text, v.name.text));
-            info.vars.push_back({v.name.text, resolve_type(*v.type, s.module)});
-        }
         indices.push_back(static_cast<std::uint32_t>(p_.agents.size()));
-        p_.agents.push_back(std::move(info));
+        p_.agents.push_back(agent_info(a, s.module, world_index));
     }
-    for (std::size_t ai = 0; ai < d.agents.size(); ++ai) {
-        const ast::Agent& a = d.agents[ai];
-        for (std::size_t vi = 0; vi < a.vars.size(); ++vi) {
-            Context cx;
-            cx.where = Where::world;
-            cx.module = s.module;
-            cx.world = world_index;
-            expect_type(*a.vars[vi].init, cx, p_.agents[indices[ai]].vars[vi].type,
-                        fmt::format("the initial value of `{}`", a.vars[vi].name.text).c_str());
-            check_range_literal(*a.vars[vi].type, *a.vars[vi].init, s.module, "the initial value");
+    return indices;
+}
+
+// An agent's messages and variables, typed.
+AgentInfo Checker::agent_info(const ast::Agent& a, std::uint32_t module, std::uint32_t world_index) {
+    AgentInfo info{a.name.text, a.id, world_index, types_.unit(), a.sink, {}};
+    if (a.receives) {
+        info.receives = resolve_type(*a.receives, module);
+        const TypeInfo& ri = types_.info(info.receives);
+        bool ok = ri.kind == TypeKind::string || ri.kind == TypeKind::error;
+        if (ri.kind == TypeKind::record)
+            for (const auto& [fname, ftype] : p_.records[ri.ref].fields) ok |= fname == "text" && ftype == types_.string();
+        if (!ok)
+            diags_.error("E0433", a.receives->range,
+                         fmt::format("messages must be a string or a record with a `text: string` field, not {}", type_name(info.receives)),
+                         "the text is what the message history records");
+    }
+    for (const ast::Var& v : a.vars) {
+        auto dup = std::find_if(info.vars.begin(), info.vars.end(), [&](const AgentVar& x) { return x.name == v.name.text; });
+        if (dup != info.vars.end())
+            diags_.error("E0302", v.name.range, fmt::format("agent `{}` declares `{}` twice", a.name.text, v.name.text));
+        info.vars.push_back({v.name.text, resolve_type(*v.type, module)});
+    }
+    return info;
+}
+
+// An agent's initial values and handlers, once every agent of the world is declared.
+void Checker::agent_bodies(const Symbol& s, const ast::Agent& a, std::uint32_t world_index, std::uint32_t agent) {
+    for (std::size_t vi = 0; vi < a.vars.size(); ++vi) {
+        Context cx;
+        cx.where = Where::world;
+        cx.module = s.module;
+        cx.world = world_index;
+        expect_type(*a.vars[vi].init, cx, p_.agents[agent].vars[vi].type,
+                    fmt::format("the initial value of `{}`", a.vars[vi].name.text).c_str());
+        check_range_literal(*a.vars[vi].type, *a.vars[vi].init, s.module, "the initial value");
+    }
+    std::map<std::string, Range> events;
+    for (const ast::Handler& h : a.handlers) {
+        if (auto [it, fresh] = events.emplace(h.event.text, h.event.range); !fresh) {
+            auto& diag = diags_.error("E0434", h.event.range, fmt::format("agent `{}` handles `{}` twice", a.name.text, h.event.text));
+            diag.notes.push_back({it->second, "first handled here"});
         }
-        std::map<std::string, Range> events;
-        for (const ast::Handler& h : a.handlers) {
-            if (auto [it, fresh] = events.emplace(h.event.text, h.event.range); !fresh) {
-                auto& diag = diags_.error("E0434", h.event.range, fmt::format("agent `{}` handles `{}` twice", a.name.text, h.event.text));
-                diag.notes.push_back({it->second, "first handled here"});
+        if (h.event.text != "step") handler_event(h, s.module);
+        Context cx;
+        cx.where = Where::statement;
+        cx.module = s.module;
+        cx.world = world_index;
+        cx.agent = agent;
+        StmtChecker(*this, cx).block(h.body);
+    }
+}
+
+// `on <behaviour>` names a behaviour.
+void Checker::handler_event(const ast::Handler& h, std::uint32_t module) {
+    auto found = lookup_all(module, h.event.text);
+    const bool behaviour = std::any_of(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::behaviour; });
+    if (behaviour) return;
+    std::vector<std::string> options{"step"};
+    for (const Symbol& b : p_.symbols)
+        if (b.kind == SymbolKind::behaviour) options.push_back(b.name);
+    diags_.error("E0435", h.event.range,
+                 fmt::format("`on {}`: there is no behaviour named `{}` (a handler is `on step` or `on <behaviour>`)", h.event.text,
+                             h.event.text),
+                 did_you_mean(h.event.text, options));
+}
+
+void Checker::scenario(Symbol& s) {
+    const ScenarioHead head = scenario_head(s);
+    if (!head.world) {
+        if (!head.world_given) diags_.error("E0442", s.range, fmt::format("scenario `{}` needs `world <name>;`", s.name));
+        return;
+    }
+    for (const ast::ScenarioItem& item : s.decl->items) {
+        Context cx;
+        cx.module = s.module;
+        switch (item.kind) {
+            case ast::ScenarioItemKind::character: scenario_character(item, head.policy.value_or(s.module), head.policy.has_value()); break;
+            case ast::ScenarioItemKind::set: scenario_set(item, *head.world, cx); break;
+            case ast::ScenarioItemKind::steps: {
+                expect_type(*item.value, cx, types_.integer(), "the step limit");
+                auto n = constant_number(*item.value, s.module);
+                if (!n || *n < 1 || *n > max_steps)
+                    diags_.error("E0431", item.value->range, fmt::format("the step limit must be a constant from 1 to {}", max_steps));
+                break;
             }
-            if (h.event.text != "step") {
-                auto found = lookup_all(s.module, h.event.text);
-                const bool behaviour =
-                    std::any_of(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::behaviour; });
-                if (!behaviour) {
-                    std::vector<std::string> options{"step"};
-                    for (const Symbol& b : p_.symbols)
-                        if (b.kind == SymbolKind::behaviour) options.push_back(b.name);
-                    diags_.error("E0435", h.event.range,
-                                 fmt::format("`on {}`: there is no behaviour named `{}` (a handler is `on step` or `on <behaviour>`)",
-                                             h.event.text, h.event.text),
-                                 did_you_mean(h.event.text, options));
-                }
+            case ast::ScenarioItemKind::expect: {
+                cx.where = Where::expectation;
+                cx.world = *head.world;
+                expect_type(*item.value, cx, types_.boolean(), "an expectation");
+                break;
             }
-            Context cx;
-            cx.where = Where::statement;
-            cx.module = s.module;
-            cx.world = world_index;
-            cx.agent = indices[ai];
-            StmtChecker(*this, cx).block(h.body);
+            default: break;
         }
     }
 }
 
-void Checker::scenario(Symbol& s) {
-    const ast::Decl& d = *s.decl;
+// A scenario's items given at most once, and the world and the policy module they name.
+Checker::ScenarioHead Checker::scenario_head(const Symbol& s) {
     const Module& module = p_.program.modules[s.module];
-    std::optional<std::uint32_t> world_sym;
-    std::optional<std::uint32_t> policy_module;
+    ScenarioHead head;
     std::map<int, Range> seen;
-    for (const ast::ScenarioItem& item : d.items) {
+    for (const ast::ScenarioItem& item : s.decl->items) {
         const int kind = static_cast<int>(item.kind);
         if (item.kind != ast::ScenarioItemKind::set && item.kind != ast::ScenarioItemKind::expect) {
             if (auto [it, fresh] = seen.emplace(kind, item.range); !fresh) {
@@ -266,83 +323,58 @@ void Checker::scenario(Symbol& s) {
                     if (w.kind == SymbolKind::world) worlds.push_back(w.name);
                 diags_.error("E0441", item.name.range, fmt::format("unknown world `{}`", item.name.text), did_you_mean(item.name.text, worlds));
             } else {
-                world_sym = *it;
+                head.world = *it;
                 ++sym(*it).uses;
                 check_symbol(*it);
             }
         } else if (item.kind == ast::ScenarioItemKind::policy) {
-            if (auto it = module.policies.find(&item); it != module.policies.end()) policy_module = it->second;
+            if (auto it = module.policies.find(&item); it != module.policies.end()) head.policy = it->second;
         }
     }
-    if (!world_sym) {
-        if (!seen.contains(static_cast<int>(ast::ScenarioItemKind::world)))
-            diags_.error("E0442", s.range, fmt::format("scenario `{}` needs `world <name>;`", s.name));
+    head.world_given = seen.contains(static_cast<int>(ast::ScenarioItemKind::world));
+    return head;
+}
+
+// `character x;`, looked up in the scenario's policy (`where`) when it names one.
+void Checker::scenario_character(const ast::ScenarioItem& item, std::uint32_t where, bool in_policy) {
+    auto found = lookup_all(where, item.name.text);
+    auto it = std::find_if(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::character; });
+    if (it != found.end()) {
+        ++sym(*it).uses;
         return;
     }
-    const ast::Decl& w = *sym(*world_sym).decl;
-    for (const ast::ScenarioItem& item : d.items) {
-        Context cx;
-        cx.module = s.module;
-        switch (item.kind) {
-            case ast::ScenarioItemKind::character: {
-                const std::uint32_t where = policy_module.value_or(s.module);
-                auto found = lookup_all(where, item.name.text);
-                auto it = std::find_if(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::character; });
-                if (it == found.end()) {
-                    std::vector<std::string> names;
-                    for (const Symbol& c : p_.symbols)
-                        if (c.kind == SymbolKind::character && !lookup_all(where, c.name).empty()) names.push_back(c.name);
-                    diags_.error("E0443", item.name.range,
-                                 fmt::format("unknown character `{}`{}", item.name.text, policy_module ? " in the scenario's policy" : ""),
-                                 did_you_mean(item.name.text, names));
-                } else {
-                    ++sym(*it).uses;
-                }
-                break;
-            }
-            case ast::ScenarioItemKind::set: {
-                auto p = std::find_if(w.params.begin(), w.params.end(), [&](const ast::Param& x) { return x.name.text == item.name.text; });
-                if (p != w.params.end()) {
-                    const TypeId t = resolve_type(*p->type, sym(*world_sym).module);
-                    expect_type(*item.value, cx, t, fmt::format("`{}`", item.name.text).c_str());
-                    check_range_literal(*p->type, *item.value, sym(*world_sym).module, fmt::format("`{}` =", item.name.text).c_str());
-                    break;
-                }
-                const ast::Field* trait = nullptr;
-                std::vector<std::string> names;
-                for (const ast::Param& x : w.params) names.push_back(x.name.text);
-                if (traits_symbol_)
-                    for (const ast::Field& f : sym(*traits_symbol_).decl->fields) {
-                        names.push_back(f.name.text);
-                        if (f.name.text == item.name.text) trait = &f;
-                    }
-                if (!trait) {
-                    diags_.error("E0444", item.name.range,
-                                 fmt::format("`{}` is neither a param of world `{}` nor a trait", item.name.text, w.name.text),
-                                 did_you_mean(item.name.text, names));
-                    break;
-                }
-                expect_type(*item.value, cx, types_.number(), fmt::format("trait `{}`", item.name.text).c_str());
-                check_range_literal(*trait->type, *item.value, sym(*traits_symbol_).module,
-                                    fmt::format("trait `{}` =", item.name.text).c_str());
-                break;
-            }
-            case ast::ScenarioItemKind::steps: {
-                expect_type(*item.value, cx, types_.integer(), "the step limit");
-                auto n = constant_number(*item.value, s.module);
-                if (!n || *n < 1 || *n > max_steps)
-                    diags_.error("E0431", item.value->range, fmt::format("the step limit must be a constant from 1 to {}", max_steps));
-                break;
-            }
-            case ast::ScenarioItemKind::expect: {
-                cx.where = Where::expectation;
-                cx.world = *world_sym;
-                expect_type(*item.value, cx, types_.boolean(), "an expectation");
-                break;
-            }
-            default: break;
-        }
+    std::vector<std::string> names;
+    for (const Symbol& c : p_.symbols)
+        if (c.kind == SymbolKind::character && !lookup_all(where, c.name).empty()) names.push_back(c.name);
+    diags_.error("E0443", item.name.range, fmt::format("unknown character `{}`{}", item.name.text, in_policy ? " in the scenario's policy" : ""),
+                 did_you_mean(item.name.text, names));
+}
+
+// `set x = v;`: a param of the world, or else a trait.
+void Checker::scenario_set(const ast::ScenarioItem& item, std::uint32_t world_sym, Context& cx) {
+    const ast::Decl& w = *sym(world_sym).decl;
+    auto p = std::find_if(w.params.begin(), w.params.end(), [&](const ast::Param& x) { return x.name.text == item.name.text; });
+    if (p != w.params.end()) {
+        const TypeId t = resolve_type(*p->type, sym(world_sym).module);
+        expect_type(*item.value, cx, t, fmt::format("`{}`", item.name.text).c_str());
+        check_range_literal(*p->type, *item.value, sym(world_sym).module, fmt::format("`{}` =", item.name.text).c_str());
+        return;
     }
+    const ast::Field* trait = nullptr;
+    std::vector<std::string> names;
+    for (const ast::Param& x : w.params) names.push_back(x.name.text);
+    if (traits_symbol_)
+        for (const ast::Field& f : sym(*traits_symbol_).decl->fields) {
+            names.push_back(f.name.text);
+            if (f.name.text == item.name.text) trait = &f;
+        }
+    if (!trait) {
+        diags_.error("E0444", item.name.range, fmt::format("`{}` is neither a param of world `{}` nor a trait", item.name.text, w.name.text),
+                     did_you_mean(item.name.text, names));
+        return;
+    }
+    expect_type(*item.value, cx, types_.number(), fmt::format("trait `{}`", item.name.text).c_str());
+    check_range_literal(*trait->type, *item.value, sym(*traits_symbol_).module, fmt::format("trait `{}` =", item.name.text).c_str());
 }
 
 namespace {
@@ -443,91 +475,105 @@ void Checker::table(Symbol& s) {
     check_keys(d.properties, {"catalogue", "scenarios", "characters"}, {"catalogue", "scenarios", "characters"}, what, s.range);
     TableInfo info;
     info.symbol = symbol_of(d);
-    auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) { return named_declaration(e, s.module, kind, noun); };
-    // A non-empty list; its items, or nothing after reporting.
-    auto list_of = [&](const ast::Property& p, const char* example) -> const std::vector<ast::ExprPtr>* {
-        if (p.value->kind != ast::ExprKind::list) {
-            diags_.error("E0364", p.value->range, fmt::format("`{}` is a list, e.g. `{}`", p.key.text, example));
-            return nullptr;
-        }
-        if (p.value->operands.empty()) {
-            diags_.error("E0460", p.value->range, fmt::format("{} lists no {}", what, p.key.text), "a table needs a row and a column");
-            return nullptr;
-        }
-        return &p.value->operands;
-    };
     std::optional<std::uint32_t> catalogue;
-    if (const ast::Property* p = property(d.properties, "catalogue")) catalogue = names_a(*p->value, SymbolKind::catalogue, "catalogue");
+    if (const ast::Property* p = property(d.properties, "catalogue"))
+        catalogue = named_declaration(*p->value, s.module, SymbolKind::catalogue, "catalogue");
     if (const ast::Property* p = property(d.properties, "scenarios"))
-        if (const auto* items = list_of(*p, "[case1, case2]")) {
-            std::map<std::string, Range> seen;
-            for (const auto& item : *items) {
-                auto sc = names_a(*item, SymbolKind::scenario, "scenario");
-                if (!sc) continue;
-                if (auto [it, fresh] = seen.emplace(item->name.text, item->range); !fresh) {
-                    auto& diag = diags_.error("E0365", item->range, fmt::format("`{}` is listed twice", item->name.text));
-                    diag.notes.push_back({it->second, "first listed here"});
-                    continue;
-                }
-                info.scenarios.push_back(*sc);
-            }
-        }
+        if (const auto* items = table_list(*p, "[case1, case2]", what)) info.scenarios = table_scenarios(*items, s.module);
     if (const ast::Property* p = property(d.properties, "characters"))
-        if (const auto* items = list_of(*p, "[a, b]")) {
-            std::map<std::string, Range> seen;
-            for (const auto& item : *items) {
-                if (item->kind != ast::ExprKind::name) {
-                    diags_.error("E0362", item->range, "expected the name of a character");
-                    continue;
-                }
-                const std::string& name = item->name.text;
-                if (auto [it, fresh] = seen.emplace(name, item->range); !fresh) {
-                    auto& diag = diags_.error("E0365", item->range, fmt::format("`{}` is listed twice", name));
-                    diag.notes.push_back({it->second, "first listed here"});
-                    continue;
-                }
-                // Each scenario looks its characters up in its policy, as `character x;` does.
-                std::vector<std::string> missing, names;
-                std::vector<Note> notes;
-                for (std::uint32_t sc : info.scenarios) {
-                    const Symbol& scenario = sym(sc);
-                    const Module& module = p_.program.modules[scenario.module];
-                    std::uint32_t where = scenario.module;
-                    Range policy = scenario.range;
-                    for (const ast::ScenarioItem& si : scenario.decl->items)
-                        if (si.kind == ast::ScenarioItemKind::policy)
-                            if (auto it = module.policies.find(&si); it != module.policies.end()) {
-                                where = it->second;
-                                policy = si.range;
-                            }
-                    auto found = lookup_all(where, name);
-                    auto c = std::find_if(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::character; });
-                    if (c != found.end()) {
-                        ++sym(*c).uses;
-                        continue;
-                    }
-                    missing.push_back("`" + scenario.name + "`");
-                    notes.push_back({policy, fmt::format("scenario `{}` takes its characters from here", scenario.name)});
-                    for (const Symbol& x : p_.symbols)
-                        if (x.kind == SymbolKind::character && !lookup_all(where, x.name).empty() &&
-                            std::find(names.begin(), names.end(), x.name) == names.end())
-                            names.push_back(x.name);
-                }
-                if (!missing.empty()) {
-                    auto& diag = diags_.error("E0461", item->range,
-                                              missing.size() == 1
-                                                  ? fmt::format("there is no character `{}` for scenario {}", name, missing[0])
-                                                  : fmt::format("there is no character `{}` for scenarios {}", name, fmt::join(missing, ", ")),
-                                              did_you_mean(name, names));
-                    diag.notes = std::move(notes);
-                }
-                info.characters.push_back(name);
-            }
-        }
+        if (const auto* items = table_list(*p, "[a, b]", what)) info.characters = table_characters(*items, info.scenarios);
     if (catalogue) {
         info.catalogue = *catalogue;
         p_.tables.push_back(std::move(info));
     }
+}
+
+// A table's non-empty list; its items, or nothing after reporting.
+const std::vector<ast::ExprPtr>* Checker::table_list(const ast::Property& p, const char* example, const std::string& what) {
+    if (p.value->kind != ast::ExprKind::list) {
+        diags_.error("E0364", p.value->range, fmt::format("`{}` is a list, e.g. `{}`", p.key.text, example));
+        return nullptr;
+    }
+    if (p.value->operands.empty()) {
+        diags_.error("E0460", p.value->range, fmt::format("{} lists no {}", what, p.key.text), "a table needs a row and a column");
+        return nullptr;
+    }
+    return &p.value->operands;
+}
+
+// The table's rows: scenarios, each once.
+std::vector<std::uint32_t> Checker::table_scenarios(const std::vector<ast::ExprPtr>& items, std::uint32_t module) {
+    std::vector<std::uint32_t> scenarios;
+    std::map<std::string, Range> seen;
+    for (const auto& item : items) {
+        auto sc = named_declaration(*item, module, SymbolKind::scenario, "scenario");
+        if (!sc) continue;
+        if (auto [it, fresh] = seen.emplace(item->name.text, item->range); !fresh) {
+            auto& diag = diags_.error("E0365", item->range, fmt::format("`{}` is listed twice", item->name.text));
+            diag.notes.push_back({it->second, "first listed here"});
+            continue;
+        }
+        scenarios.push_back(*sc);
+    }
+    return scenarios;
+}
+
+// The table's columns: characters by name, each once (each row's scenario checks them).
+std::vector<std::string> Checker::table_characters(const std::vector<ast::ExprPtr>& items, const std::vector<std::uint32_t>& scenarios) {
+    std::vector<std::string> characters;
+    std::map<std::string, Range> seen;
+    for (const auto& item : items) {
+        if (item->kind != ast::ExprKind::name) {
+            diags_.error("E0362", item->range, "expected the name of a character");
+            continue;
+        }
+        const std::string& name = item->name.text;
+        if (auto [it, fresh] = seen.emplace(name, item->range); !fresh) {
+            auto& diag = diags_.error("E0365", item->range, fmt::format("`{}` is listed twice", name));
+            diag.notes.push_back({it->second, "first listed here"});
+            continue;
+        }
+        table_character(*item, scenarios);
+        characters.push_back(name);
+    }
+    return characters;
+}
+
+// Each scenario looks its characters up in its policy, as `character x;` does.
+void Checker::table_character(const ast::Expr& item, const std::vector<std::uint32_t>& scenarios) {
+    const std::string& name = item.name.text;
+    std::vector<std::string> missing, names;
+    std::vector<Note> notes;
+    for (std::uint32_t sc : scenarios) {
+        const Symbol& scenario = sym(sc);
+        const Module& module = p_.program.modules[scenario.module];
+        std::uint32_t where = scenario.module;
+        Range policy = scenario.range;
+        for (const ast::ScenarioItem& si : scenario.decl->items)
+            if (si.kind == ast::ScenarioItemKind::policy)
+                if (auto it = module.policies.find(&si); it != module.policies.end()) {
+                    where = it->second;
+                    policy = si.range;
+                }
+        auto found = lookup_all(where, name);
+        auto c = std::find_if(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::character; });
+        if (c != found.end()) {
+            ++sym(*c).uses;
+            continue;
+        }
+        missing.push_back("`" + scenario.name + "`");
+        notes.push_back({policy, fmt::format("scenario `{}` takes its characters from here", scenario.name)});
+        for (const Symbol& x : p_.symbols)
+            if (x.kind == SymbolKind::character && !lookup_all(where, x.name).empty() &&
+                std::find(names.begin(), names.end(), x.name) == names.end())
+                names.push_back(x.name);
+    }
+    if (missing.empty()) return;
+    auto& diag = diags_.error("E0461", item.range,
+                              missing.size() == 1 ? fmt::format("there is no character `{}` for scenario {}", name, missing[0])
+                                                  : fmt::format("there is no character `{}` for scenarios {}", name, fmt::join(missing, ", ")),
+                              did_you_mean(name, names));
+    diag.notes = std::move(notes);
 }
 
 }  // namespace ethos::check
