@@ -8,7 +8,7 @@
 
 namespace ethos::check {
 
-std::uint32_t Checker::bound_symbol(const ast::Expr& e) const { return p_.bindings.at(&e).a; }
+std::uint32_t Checker::bound_symbol(const ast::Expr& e) const { return p_.binding(e)->a; }
 
 std::optional<std::string> Checker::constant_text(const ast::Expr& e, std::uint32_t module, int depth) {
     if (depth > 64) return std::nullopt;  // a constant defined through itself; the cycle is reported elsewhere

@@ -28,7 +28,7 @@ public:
 
     TypeId run(const ast::Expr& e) {
         const TypeId t = check(e);
-        c_.out().expr_types[&e] = t;
+        c_.out().set_type(e, t);
         return t;
     }
 
@@ -40,7 +40,7 @@ private:
     TypeId sub(const ast::Expr& e) { return c_.expr(e, cx_); }
 
     void bind(const ast::Expr& e, Binding::Kind kind, std::uint32_t a = 0, std::uint32_t b = 0) {
-        c_.out().bindings[&e] = Binding{kind, a, b};
+        c_.out().bind(e, Binding{kind, a, b});
     }
 
     Diagnostic& error(const char* code, Range r, std::string msg, std::string help = {}) {
@@ -90,6 +90,12 @@ private:
     TypeId builtin(const std::string& f, const ast::Expr& e);
     TypeId numbers(const builtins::Builtin& b, const ast::Expr& e);
     TypeId own_rule(const builtins::Builtin& b, const ast::Expr& e);
+    TypeId rounding_call(const builtins::Builtin& b, const ast::Expr& e);
+    TypeId enum_call(const builtins::Builtin& b, const ast::Expr& e);
+    TypeId list_call(const builtins::Builtin& b, const ast::Expr& e);
+    static std::vector<std::string> param_names(const builtins::Builtin& b);
+    TypeId distribution_call(const builtins::Builtin& b, const ast::Expr& e);
+    TypeId discretise_call(const builtins::Builtin& b, const ast::Expr& e);
     TypeId scenario_builtin(const std::string& f, const ast::Expr& e);
     TypeId behaviour_id(const ast::Expr& e);
     TypeId decide(const ast::Expr& e);
