@@ -31,6 +31,9 @@ add_library(ethos_engine OBJECT
   knowledge/feature_kinds.cpp
   knowledge/fit.cpp
   knowledge/case_base.cpp
+  knowledge/case_base_csv.cpp
+  knowledge/case_base_json.cpp
+  knowledge/case_builder.cpp
   knowledge/retrieval.cpp
   builtins/registry.cpp
   builtins/docs.cpp
