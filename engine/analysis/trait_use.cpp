@@ -50,13 +50,7 @@ public:
                 auto it = locals_.find(n.slot);
                 return it == locals_.end() ? Use{} : it->second;
             }
-            case Op::shared: {
-                auto it = shared_.find(id);
-                if (it != shared_.end()) return it->second;
-                const Use u = walk(n.a);
-                shared_.emplace(id, u);
-                return u;
-            }
+            case Op::shared: return walk_shared(n, id);
             case Op::neg: {
                 Use u = walk(n.a);
                 u.dir = flip(u.dir);
@@ -69,77 +63,21 @@ public:
                 return combine(walk(n.a), b);
             }
             case Op::mul:
-            case Op::div: {
-                const Use a = walk(n.a), b = walk(n.b);
-                if (!a.traits && !b.traits) return {};
-                // Scaling by a constant keeps (or, negative, reverses) the order; dividing a
-                // constant by a trait-dependent value is left opaque.
-                if (b.traits == 0 && constant(n.b)) {
-                    const double k = *constant(n.b);
-                    if (k == 0) return n.op == Op::mul ? Use{} : opaque(a.traits);
-                    return {a.traits, k > 0 ? a.dir : flip(a.dir)};
-                }
-                if (n.op == Op::mul && a.traits == 0 && constant(n.a)) {
-                    const double k = *constant(n.a);
-                    if (k == 0) return {};
-                    return {b.traits, k > 0 ? b.dir : flip(b.dir)};
-                }
-                return opaque(a.traits | b.traits);
-            }
+            case Op::div: return walk_scaling(n);
             case Op::cond: {
                 const Use c = walk(n.a);
                 const Use u = combine(walk(n.b), walk(n.c));
                 return c.traits ? opaque(c.traits | u.traits) : u;
             }
-            case Op::let: {
-                const Use bound = walk(n.a);
-                auto saved = locals_.find(n.slot) == locals_.end() ? std::optional<Use>{} : std::optional<Use>{locals_[n.slot]};
-                locals_[n.slot] = bound;
-                const Use body = walk(n.b);
-                if (saved) locals_[n.slot] = *saved; else locals_.erase(n.slot);
-                return body;
-            }
+            case Op::let: return walk_let(n);
             case Op::match: {
                 const Use subject = walk(n.a);
                 Use u;
                 for (std::uint32_t i = n.b; i < n.b + n.c; ++i) u = combine(u, walk(g_.arms[i].value));
                 return subject.traits ? opaque(subject.traits | u.traits) : u;
             }
-            case Op::native: {
-                std::uint64_t all = 0;
-                std::vector<Use> args;
-                for (NodeId a : n.args) {
-                    args.push_back(walk(a));
-                    all |= args.back().traits;
-                }
-                if (!all) return {};
-                switch (builtins::at(n.b).monotone) {
-                    case builtins::Monotone::in_first: return args[0];
-                    // round(x, digits, mode): increasing in x for fixed digits
-                    case builtins::Monotone::in_first_when_rest_trait_free: {
-                        for (std::size_t i = 1; i < args.size(); ++i)
-                            if (args[i].traits) return opaque(all);
-                        return args[0];
-                    }
-                    case builtins::Monotone::in_every: {   // min, max
-                        Use u;
-                        for (const Use& a : args) u = combine(u, a);
-                        return u;
-                    }
-                    case builtins::Monotone::opaque: return opaque(all);
-                }
-                return opaque(all);
-            }
-            default: {
-                // Everything else (comparisons, records, lists, reductions, host calls) is
-                // opaque when a trait reaches it. Only some operations keep node ids in b.
-                const bool b_is_node = n.op == Op::mod || n.op == Op::eq || n.op == Op::ne || n.op == Op::lt ||
-                                       n.op == Op::le || n.op == Op::gt || n.op == Op::ge || n.op == Op::and_ ||
-                                       n.op == Op::or_ || n.op == Op::coalesce || n.op == Op::index;
-                std::uint64_t all = (n.op == Op::host ? 0 : walk(n.a).traits) | (b_is_node ? walk(n.b).traits : 0);
-                for (NodeId a : n.args) all |= walk(a).traits;
-                return opaque(all);
-            }
+            case Op::native: return walk_native(n);
+            default: return walk_opaque(n);
         }
     }
 
@@ -154,6 +92,81 @@ private:
         const graph::Node& n = g_.nodes[id];
         if (n.op != Op::constant || !n.constant.is_numeric()) return std::nullopt;
         return n.constant.as_double();
+    }
+
+    // A definition is walked once; its uses share the result.
+    Use walk_shared(const graph::Node& n, NodeId id) {
+        auto it = shared_.find(id);
+        if (it != shared_.end()) return it->second;
+        const Use u = walk(n.a);
+        shared_.emplace(id, u);
+        return u;
+    }
+
+    Use walk_scaling(const graph::Node& n) {   // mul or div
+        const Use a = walk(n.a), b = walk(n.b);
+        if (!a.traits && !b.traits) return {};
+        // Scaling by a constant keeps (or, negative, reverses) the order; dividing a
+        // constant by a trait-dependent value is left opaque.
+        if (b.traits == 0 && constant(n.b)) {
+            const double k = *constant(n.b);
+            if (k == 0) return n.op == Op::mul ? Use{} : opaque(a.traits);
+            return {a.traits, k > 0 ? a.dir : flip(a.dir)};
+        }
+        if (n.op == Op::mul && a.traits == 0 && constant(n.a)) {
+            const double k = *constant(n.a);
+            if (k == 0) return {};
+            return {b.traits, k > 0 ? b.dir : flip(b.dir)};
+        }
+        return opaque(a.traits | b.traits);
+    }
+
+    // The body, with the bound local's use in scope (and an outer binding of its slot restored after).
+    Use walk_let(const graph::Node& n) {
+        const Use bound = walk(n.a);
+        auto saved = locals_.find(n.slot) == locals_.end() ? std::optional<Use>{} : std::optional<Use>{locals_[n.slot]};
+        locals_[n.slot] = bound;
+        const Use body = walk(n.b);
+        if (saved) locals_[n.slot] = *saved; else locals_.erase(n.slot);
+        return body;
+    }
+
+    // A built-in call: as monotone as the built-in says it is in its arguments.
+    Use walk_native(const graph::Node& n) {
+        std::uint64_t all = 0;
+        std::vector<Use> args;
+        for (NodeId a : n.args) {
+            args.push_back(walk(a));
+            all |= args.back().traits;
+        }
+        if (!all) return {};
+        switch (builtins::at(n.b).monotone) {
+            case builtins::Monotone::in_first: return args[0];
+            // round(x, digits, mode): increasing in x for fixed digits
+            case builtins::Monotone::in_first_when_rest_trait_free: {
+                for (std::size_t i = 1; i < args.size(); ++i)
+                    if (args[i].traits) return opaque(all);
+                return args[0];
+            }
+            case builtins::Monotone::in_every: {   // min, max
+                Use u;
+                for (const Use& a : args) u = combine(u, a);
+                return u;
+            }
+            case builtins::Monotone::opaque: return opaque(all);
+        }
+        return opaque(all);
+    }
+
+    // Everything else (comparisons, records, lists, reductions, host calls) is
+    // opaque when a trait reaches it. Only some operations keep node ids in b.
+    Use walk_opaque(const graph::Node& n) {
+        const bool b_is_node = n.op == Op::mod || n.op == Op::eq || n.op == Op::ne || n.op == Op::lt ||
+                               n.op == Op::le || n.op == Op::gt || n.op == Op::ge || n.op == Op::and_ ||
+                               n.op == Op::or_ || n.op == Op::coalesce || n.op == Op::index;
+        std::uint64_t all = (n.op == Op::host ? 0 : walk(n.a).traits) | (b_is_node ? walk(n.b).traits : 0);
+        for (NodeId a : n.args) all |= walk(a).traits;
+        return opaque(all);
     }
 };
 
