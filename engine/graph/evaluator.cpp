@@ -379,6 +379,55 @@ Value Evaluator::too_deep(NodeId id) {
                                         : fmt::format("the evaluation nests too deep for the stack ({} MiB)", max_stack_bytes >> 20));
 }
 
+// The rarer operations, out of eval_node: each its own frame, so that the frame every level of a
+// deep evaluation pays for stays small (see the header).
+Value Evaluator::negate(const Node& n, NodeId id) {
+    const Value a = eval(n.a);
+    if (fault_) return Value::none();
+    if (a.kind == Kind::integer) {
+        if (a.integer == INT64_MIN) return fail(id, "integer overflow: -(-9223372036854775808) does not fit in an int");
+        return Value::of_int(-a.integer);
+    }
+    return Value::of_number(-a.number);
+}
+
+Value Evaluator::bin_field(const Node& n) {
+    const Value b = eval(n.a);
+    if (fault_) return Value::none();
+    if (b.kind == Kind::none) return Value::none();
+    const num::Bins& bins = *b.bins;
+    switch (n.b) {
+        case 0: return Value::of_int(b.ref);
+        case 1: return Value::of_number(bins.lo[b.ref]);
+        case 2: return Value::of_number(bins.hi[b.ref]);
+        case 3: return Value::of_number(bins.mid[b.ref]);
+        default: return Value::of_number(bins.mass[b.ref]);
+    }
+}
+
+Value Evaluator::index(const Node& n, NodeId id) {
+    const Value l = eval(n.a);
+    const Value i = eval(n.b);
+    if (fault_) return Value::none();
+    if (i.integer < 0 || static_cast<std::size_t>(i.integer) >= l.items->size())
+        return fail(id, fmt::format("index {} is out of range for a list of {}", i.integer, l.items->size()));
+    return (*l.items)[static_cast<std::size_t>(i.integer)];
+}
+
+Value Evaluator::aggregate(const Node& n) {   // a list or a record
+    std::vector<Value> items;
+    if (!eval_args(n, items)) return Value::none();
+    Value v = Value::of_list(std::move(items), n.op == Op::list ? Kind::list : Kind::record);
+    if (n.op == Op::record) v.ref = n.b;   // which record type, for its field names
+    return v;
+}
+
+Value Evaluator::host(const Node& n, NodeId id) {
+    std::vector<Value> args;
+    if (!eval_args(n, args)) return Value::none();
+    return host_->call(static_cast<HostFn>(n.b), std::move(args), id);
+}
+
 Value Evaluator::eval_node(NodeId id) {
     const Node& n = g_.nodes[id];
     switch (n.op) {
@@ -396,15 +445,7 @@ Value Evaluator::eval_node(NodeId id) {
             cache_epoch_[n.slot] = epoch;
             return v;
         }
-        case Op::neg: {
-            const Value a = eval(n.a);
-            if (fault_) return Value::none();
-            if (a.kind == Kind::integer) {
-                if (a.integer == INT64_MIN) return fail(id, "integer overflow: -(-9223372036854775808) does not fit in an int");
-                return Value::of_int(-a.integer);
-            }
-            return Value::of_number(-a.number);
-        }
+        case Op::neg: return negate(n, id);
         case Op::not_: {
             const Value a = eval(n.a);
             return fault_ ? Value::none() : Value::of_bool(!a.boolean);
@@ -455,43 +496,14 @@ Value Evaluator::eval_node(NodeId id) {
             if (r.kind == Kind::none) return Value::none();  // a field of an optional record is optional
             return (*r.items)[n.b];
         }
-        case Op::bin_field: {
-            const Value b = eval(n.a);
-            if (fault_) return Value::none();
-            if (b.kind == Kind::none) return Value::none();
-            const num::Bins& bins = *b.bins;
-            switch (n.b) {
-                case 0: return Value::of_int(b.ref);
-                case 1: return Value::of_number(bins.lo[b.ref]);
-                case 2: return Value::of_number(bins.hi[b.ref]);
-                case 3: return Value::of_number(bins.mid[b.ref]);
-                default: return Value::of_number(bins.mass[b.ref]);
-            }
-        }
-        case Op::index: {
-            const Value l = eval(n.a);
-            const Value i = eval(n.b);
-            if (fault_) return Value::none();
-            if (i.integer < 0 || static_cast<std::size_t>(i.integer) >= l.items->size())
-                return fail(id, fmt::format("index {} is out of range for a list of {}", i.integer, l.items->size()));
-            return (*l.items)[static_cast<std::size_t>(i.integer)];
-        }
+        case Op::bin_field: return bin_field(n);
+        case Op::index: return index(n, id);
         case Op::list:
-        case Op::record: {
-            std::vector<Value> items;
-            if (!eval_args(n, items)) return Value::none();
-            Value v = Value::of_list(std::move(items), n.op == Op::list ? Kind::list : Kind::record);
-            if (n.op == Op::record) v.ref = n.b;   // which record type, for its field names
-            return v;
-        }
+        case Op::record: return aggregate(n);
         case Op::native: return native(n, id);
         case Op::reduce: return reduce(n, id);
         case Op::state: return (*state_)[n.slot];
-        case Op::host: {
-            std::vector<Value> args;
-            if (!eval_args(n, args)) return Value::none();
-            return host_->call(static_cast<HostFn>(n.b), std::move(args), id);
-        }
+        case Op::host: return host(n, id);
     }
     return fail(id, "unknown node");
 }

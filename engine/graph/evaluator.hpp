@@ -139,6 +139,9 @@ private:
     class NativeCall;   // a built-in's view of this evaluator (builtins::Call)
 
     Value fail(NodeId id, std::string message);
+    // The common operations are evaluated in eval_node itself; the rarer or bulkier ones in
+    // functions of their own that are never inlined into it, as eval_node's frame is paid for at
+    // every level of a nested evaluation (max_depth, max_stack_bytes).
     Value eval_node(NodeId id);
     [[gnu::noinline]] Value too_deep(NodeId id);
     [[gnu::noinline]] Value over_budget(NodeId id);
@@ -148,9 +151,14 @@ private:
     Value arith(const Node& n, NodeId id);
     Value compare(const Node& n, NodeId id);
     Value test_threshold(const Node& n, NodeId id, const Value& a, const Value& b);
-    Value native(const Node& n, NodeId id);
-    Value reduce(const Node& n, NodeId id);
-    Value match(const Node& n, NodeId id);
+    [[gnu::noinline]] Value negate(const Node& n, NodeId id);
+    [[gnu::noinline]] Value bin_field(const Node& n);
+    [[gnu::noinline]] Value index(const Node& n, NodeId id);
+    [[gnu::noinline]] Value aggregate(const Node& n);   // a list or a record
+    [[gnu::noinline]] Value host(const Node& n, NodeId id);
+    [[gnu::noinline]] Value native(const Node& n, NodeId id);
+    [[gnu::noinline]] Value reduce(const Node& n, NodeId id);
+    [[gnu::noinline]] Value match(const Node& n, NodeId id);
 };
 
 }  // namespace ethos::graph
