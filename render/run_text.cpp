@@ -214,28 +214,50 @@ RunTimeline run_timeline(const scenario::Trace& t) {
 
 // ------------------------------------------------------------------ the text
 
-std::string run_text(const scenario::Trace& t, const governor::Program& p) {
-    std::string out;
+namespace {
 
-    // Header: one field a line, the values aligned.
+// The description's lines, cleaned, without the blank ones at its end.
+std::vector<std::string> description_lines(const std::string& description) {
+    std::vector<std::string> lines;
+    std::string line;
+    for (char c : clean(description, true) + "\n") {
+        if (c != '\n') {
+            line += c;
+            continue;
+        }
+        rstrip(line);
+        lines.push_back(line);
+        line.clear();
+    }
+    while (!lines.empty() && lines.back().empty()) lines.pop_back();
+    return lines;
+}
+
+// Each agent's name, with its id and whether it is a sink.
+std::string agents_text(const std::vector<scenario::AgentDesc>& agents) {
+    std::vector<std::string> out;
+    for (const scenario::AgentDesc& a : agents) {
+        std::string s = one_line(a.name);
+        if (!a.id.empty() || a.sink) {
+            std::vector<std::string> extra;
+            if (!a.id.empty()) extra.push_back(one_line(a.id));
+            if (a.sink) extra.emplace_back("sink");
+            s += fmt::format(" ({})", fmt::join(extra, ", "));
+        }
+        out.push_back(s);
+    }
+    return fmt::format("{}", fmt::join(out, ", "));
+}
+
+// Header: one field a line, the values aligned.
+std::string header_text(const scenario::Trace& t, const governor::Program& p) {
     std::vector<std::pair<std::string, std::vector<std::string>>> fields;
     const auto field = [&](const char* key, const std::string& value) {
         if (!value.empty()) fields.push_back({key, {value}});
     };
     field("scenario", one_line(t.scenario));
     if (!t.description.empty()) {
-        std::vector<std::string> lines;
-        std::string line;
-        for (char c : clean(t.description, true) + "\n") {
-            if (c != '\n') {
-                line += c;
-                continue;
-            }
-            rstrip(line);
-            lines.push_back(line);
-            line.clear();
-        }
-        while (!lines.empty() && lines.back().empty()) lines.pop_back();
+        std::vector<std::string> lines = description_lines(t.description);
         if (!lines.empty()) fields.push_back({"description", lines});
     }
     field("world", one_line(t.world));
@@ -248,103 +270,106 @@ std::string run_text(const scenario::Trace& t, const governor::Program& p) {
         fields.push_back({"params", params});
     }
     field("steps", fmt::format("{} run, limit {}", t.steps_run, t.step_limit));
-    if (!t.agents.empty()) {
-        std::vector<std::string> agents;
-        for (const scenario::AgentDesc& a : t.agents) {
-            std::string s = one_line(a.name);
-            if (!a.id.empty() || a.sink) {
-                std::vector<std::string> extra;
-                if (!a.id.empty()) extra.push_back(one_line(a.id));
-                if (a.sink) extra.emplace_back("sink");
-                s += fmt::format(" ({})", fmt::join(extra, ", "));
-            }
-            agents.push_back(s);
-        }
-        field("agents", fmt::format("{}", fmt::join(agents, ", ")));
-    }
+    if (!t.agents.empty()) field("agents", agents_text(t.agents));
     std::size_t key_width = 0;
     for (const auto& f : fields) key_width = std::max(key_width, f.first.size());
+    std::string out;
     for (const auto& f : fields)
         for (std::size_t i = 0; i < f.second.size(); ++i) {
             std::string line = pad(i ? std::string() : f.first, key_width + 2) + f.second[i];
             rstrip(line);
             out += line + "\n";
         }
+    return out;
+}
 
-    // The timeline: step, one column per lane, the recommendations of every deciding agent.
-    const RunTimeline tl = run_timeline(t);
-    out += "\nTimeline\n";
-    if (tl.steps.empty()) {
-        out += "(no message sent and no decision taken)\n";
-    } else {
-        std::vector<std::string> headers{"step"};
-        std::vector<bool> right{true};
-        for (const TimelineLane& l : tl.lanes) {
-            headers.push_back(l.label);
+// One step of the timeline: what each lane's agent executed (or else said), then what the
+// governor recommended to each deciding agent.
+std::vector<std::string> timeline_row(const scenario::Trace& t, const governor::Program& p, const RunTimeline& tl,
+                                      std::int64_t step) {
+    std::vector<std::string> row{std::to_string(step)};
+    std::vector<std::string> recommended;
+    for (const TimelineLane& l : tl.lanes) {
+        std::vector<std::string> executed, rec;
+        for (const scenario::DecisionRecord& d : t.decisions) {
+            if (d.step != step || d.agent != l.agent) continue;
+            const governor::CandidateReport* e = executed_of(d.decision);
+            executed.push_back(e ? behaviour_code(p, e->behaviour) : std::string("?"));
+            std::vector<std::string> codes;
+            for (std::uint32_t i : d.decision.recommended)
+                if (i < d.decision.candidates.size()) codes.push_back(behaviour_code(p, d.decision.candidates[i].behaviour));
+            rec.push_back(fmt::format("{}", fmt::join(codes, ", ")));
+        }
+        if (!executed.empty()) {
+            row.push_back(fmt::format("{}", fmt::join(executed, ", ")));
+        } else {
+            std::vector<std::string> said;
+            for (const scenario::Message& m : t.messages)
+                if (m.step == step && m.from == l.agent) said.push_back(shorten(one_line(m.text), 24));
+            row.push_back(fmt::format("{}", fmt::join(said, " / ")));
+        }
+        if (l.decides) recommended.push_back(fmt::format("{}", fmt::join(rec, " / ")));
+    }
+    row.insert(row.end(), recommended.begin(), recommended.end());
+    return row;
+}
+
+// The timeline: step, one column per lane, the recommendations of every deciding agent.
+std::string timeline_text(const scenario::Trace& t, const governor::Program& p, const RunTimeline& tl) {
+    if (tl.steps.empty()) return "(no message sent and no decision taken)\n";
+    std::vector<std::string> headers{"step"};
+    std::vector<bool> right{true};
+    for (const TimelineLane& l : tl.lanes) {
+        headers.push_back(l.label);
+        right.push_back(false);
+    }
+    for (const TimelineLane& l : tl.lanes)
+        if (l.decides) {
+            headers.push_back(tl.deciders > 1 ? fmt::format("recommended ({})", l.label) : std::string("recommended"));
             right.push_back(false);
         }
-        for (const TimelineLane& l : tl.lanes)
-            if (l.decides) {
-                headers.push_back(tl.deciders > 1 ? fmt::format("recommended ({})", l.label) : std::string("recommended"));
-                right.push_back(false);
-            }
-        std::vector<std::vector<std::string>> rows;
-        for (std::int64_t step : tl.steps) {
-            std::vector<std::string> row{std::to_string(step)};
-            std::vector<std::string> recommended;
-            for (const TimelineLane& l : tl.lanes) {
-                std::vector<std::string> executed, rec;
-                for (const scenario::DecisionRecord& d : t.decisions) {
-                    if (d.step != step || d.agent != l.agent) continue;
-                    const governor::CandidateReport* e = executed_of(d.decision);
-                    executed.push_back(e ? behaviour_code(p, e->behaviour) : std::string("?"));
-                    std::vector<std::string> codes;
-                    for (std::uint32_t i : d.decision.recommended)
-                        if (i < d.decision.candidates.size()) codes.push_back(behaviour_code(p, d.decision.candidates[i].behaviour));
-                    rec.push_back(fmt::format("{}", fmt::join(codes, ", ")));
-                }
-                if (!executed.empty()) {
-                    row.push_back(fmt::format("{}", fmt::join(executed, ", ")));
-                } else {
-                    std::vector<std::string> said;
-                    for (const scenario::Message& m : t.messages)
-                        if (m.step == step && m.from == l.agent) said.push_back(shorten(one_line(m.text), 24));
-                    row.push_back(fmt::format("{}", fmt::join(said, " / ")));
-                }
-                if (l.decides) recommended.push_back(fmt::format("{}", fmt::join(rec, " / ")));
-            }
-            row.insert(row.end(), recommended.begin(), recommended.end());
-            rows.push_back(row);
-        }
-        out += table(headers, right, rows);
-    }
+    std::vector<std::vector<std::string>> rows;
+    for (std::int64_t step : tl.steps) rows.push_back(timeline_row(t, p, tl, step));
+    return table(headers, right, rows);
+}
 
-    // The explanations, one block per decision.
+// One decision's block: what was executed and why, then every candidate with its explanation.
+std::string explanation_text(const scenario::Trace& t, const governor::Program& p, const RunTimeline& tl,
+                             const scenario::DecisionRecord& d) {
+    const governor::CandidateReport* e = executed_of(d.decision);
+    std::string out = fmt::format("step {}{}: {} executed ({})\n", d.step,
+                                  tl.deciders > 1 ? ", " + agent_label(t, d.agent) : std::string(),
+                                  e ? behaviour_code(p, e->behaviour) : std::string("?"), one_line(d.decision.tie_break));
+    std::size_t code_w = 0, d_w = 0, rules_w = 0;
+    for (const governor::CandidateReport& c : d.decision.candidates) {
+        code_w = std::max(code_w, text_width(behaviour_code(p, c.behaviour)));
+        d_w = std::max(d_w, std::to_string(c.desirability).size());
+        rules_w = std::max(rules_w, number_list(c.rules_broken).size());
+    }
+    for (const governor::CandidateReport& c : d.decision.candidates) {
+        std::string line = fmt::format("  {}  D={}  broken: {}  ", pad(behaviour_code(p, c.behaviour), code_w),
+                                       pad(std::to_string(c.desirability), d_w), pad(number_list(c.rules_broken), rules_w));
+        const std::size_t indent = text_width(line);
+        line += indented(clean(c.explanation, true), indent);
+        rstrip(line);
+        out += line + "\n";
+    }
+    return out;
+}
+
+}  // namespace
+
+std::string run_text(const scenario::Trace& t, const governor::Program& p) {
+    std::string out = header_text(t, p);
+    const RunTimeline tl = run_timeline(t);
+    out += "\nTimeline\n";
+    out += timeline_text(t, p, tl);
     out += "\nExplanations\n";
     if (t.decisions.empty()) out += "(no decision taken)\n";
     for (std::size_t k = 0; k < t.decisions.size(); ++k) {
-        const scenario::DecisionRecord& d = t.decisions[k];
-        const governor::CandidateReport* e = executed_of(d.decision);
         if (k) out += "\n";
-        out += fmt::format("step {}{}: {} executed ({})\n", d.step,
-                           tl.deciders > 1 ? ", " + agent_label(t, d.agent) : std::string(),
-                           e ? behaviour_code(p, e->behaviour) : std::string("?"), one_line(d.decision.tie_break));
-        std::size_t code_w = 0, d_w = 0, rules_w = 0;
-        for (const governor::CandidateReport& c : d.decision.candidates) {
-            code_w = std::max(code_w, text_width(behaviour_code(p, c.behaviour)));
-            d_w = std::max(d_w, std::to_string(c.desirability).size());
-            rules_w = std::max(rules_w, number_list(c.rules_broken).size());
-        }
-        for (const governor::CandidateReport& c : d.decision.candidates) {
-            std::string line = fmt::format("  {}  D={}  broken: {}  ", pad(behaviour_code(p, c.behaviour), code_w),
-                                           pad(std::to_string(c.desirability), d_w), pad(number_list(c.rules_broken), rules_w));
-            const std::size_t indent = text_width(line);
-            line += indented(clean(c.explanation, true), indent);
-            rstrip(line);
-            out += line + "\n";
-        }
+        out += explanation_text(t, p, tl, t.decisions[k]);
     }
-
     if (!t.notes.empty()) {
         out += "\nNotes\n";
         for (const scenario::Note& n : t.notes)
