@@ -1,8 +1,9 @@
 // `ethos sweep [FILE] --step S`: the behaviour atlas. For every character of a grid over character
 // space, the behaviour it shows in each scenario, as CSV and as heat maps. Exact by default: each
 // scenario is explored once and the grid painted from the leaves; `--naive` runs every character.
-// The sweep itself (threads, blocks, counts) is the engine's (engine/analysis/sweep.hpp); here are
-// its flags, its files and what it prints. The CSV is written block by block, as the sweep goes.
+// The sweep itself (threads and their interpreters, blocks, counts) is the engine's
+// (engine/analysis/sweep.hpp); here are its flags, its files and what it prints. The CSV is
+// written block by block, as the sweep goes.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <unistd.h>
@@ -142,61 +143,139 @@ private:
     Clock::time_point start_, last_;
 };
 
-}  // namespace
+// The flags that need no program: a typo should not wait for a load.
+struct Numbers {
+    double step = 0;
+    unsigned jobs = 1;
+    std::uint64_t shard = 1, shards = 1;
+};
 
-int run_sweep(const Common& common, const SweepOptions& o) {
-    // The flags that need no program first: a typo should not wait for a load.
+std::optional<Numbers> parse_numbers(const SweepOptions& o) {
     if (o.step.empty()) {
         fmt::print(stderr, "ethos sweep: error: give the grid's step with --step S, e.g. --step 0.1\n");
-        return bad_input;
+        return std::nullopt;
     }
+    Numbers out;
     const auto step = number(o.step);
     if (!step || !(*step > 0)) {
         fmt::print(stderr, "--step {}: error: expected a number greater than 0\n", o.step);
-        return bad_input;
+        return std::nullopt;
     }
+    out.step = *step;
     const auto jobs = whole(o.jobs);
     if (!jobs || *jobs < 1 || *jobs > max_jobs) {
         fmt::print(stderr, "--jobs {}: error: expected a number of threads from 1 to {}\n", o.jobs, max_jobs);
-        return bad_input;
+        return std::nullopt;
     }
-    std::uint64_t shard = 1, shards = 1;
+    out.jobs = static_cast<unsigned>(*jobs);
     if (!o.shard.empty()) {
         const auto slash = o.shard.find('/');
         const auto i = slash == std::string::npos ? std::nullopt : whole(o.shard.substr(0, slash));
         const auto n = slash == std::string::npos ? std::nullopt : whole(o.shard.substr(slash + 1));
         if (!i || !n || *i < 1 || *i > *n) {
             fmt::print(stderr, "--shard {}: error: expected i/n with 1 <= i <= n, e.g. --shard 2/4\n", o.shard);
-            return bad_input;
+            return std::nullopt;
         }
-        shard = *i;
-        shards = *n;
+        out.shard = *i;
+        out.shards = *n;
     }
+    return out;
+}
 
+// Each `--slice` once, in order; the default slices without any.
+std::optional<std::vector<analysis::Slice>> parse_slices(const Analysis& a, const analysis::Grid& grid,
+                                                         const std::vector<std::string>& texts) {
+    std::vector<analysis::Slice> slices;
+    for (const std::string& text : texts) {
+        const auto slice = parse_slice(a, grid, text);
+        if (!slice) return std::nullopt;
+        if (std::find(slices.begin(), slices.end(), *slice) == slices.end()) slices.push_back(*slice);
+    }
+    if (slices.empty()) slices = analysis::default_slices(grid);
+    return slices;
+}
+
+// The part of the grid to sweep; nothing when the shard cannot be had, or a heat map needs more.
+std::optional<analysis::Span> span_of(const analysis::Grid& grid, const Numbers& n, const SweepOptions& o) {
+    if (n.shards > grid.size()) {   // some shards would be empty: an exit 0 with nothing in it misleads
+        fmt::print(stderr, "--shard {}: error: the grid has {} characters; it cannot be cut into {} parts\n", o.shard, grid.size(), n.shards);
+        return std::nullopt;
+    }
+    const analysis::Span span = analysis::shard(grid.size(), n.shard, n.shards);
+    if (!o.svg_dir.empty() && span.size() != grid.size()) {
+        fmt::print(stderr, "--svg {}: error: a heat map needs the whole grid; sweep without --shard to draw them\n",
+                   o.svg_dir);
+        return std::nullopt;
+    }
+    return span;
+}
+
+// The outputs are opened before the sweep, which can be long; the folder first, as the CSV may go
+// into it. False, said on stderr, when one cannot be.
+bool open_outputs(const SweepOptions& o, std::ofstream& csv_file) {
+    if (!o.svg_dir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(o.svg_dir, ec);
+        if (!std::filesystem::is_directory(o.svg_dir, ec)) {
+            fmt::print(stderr, "--svg {}: error: cannot create the folder\n", o.svg_dir);
+            return false;
+        }
+    }
+    if (!o.csv.empty()) {
+        csv_file.open(o.csv, std::ios::binary);
+        if (!csv_file) {
+            fmt::print(stderr, "--csv {}: error: cannot write the file\n", o.csv);
+            return false;
+        }
+    }
+    return true;
+}
+
+// Exact: one exploration per scenario, looked up. Naive: the session's interpreter, and the engine
+// makes one more per extra thread over the session's governor.
+std::optional<analysis::SweepOptions> engine_options(Analysis& a, const analysis::Grid& grid, analysis::Span span,
+                                                     const std::vector<std::uint32_t>& scenarios, unsigned jobs, bool naive) {
+    analysis::SweepOptions sweep;
+    sweep.grid = &grid;
+    sweep.span = span;
+    sweep.run = &a.session->run;
+    sweep.program = &a.program();
+    sweep.catalogue = &a.catalogue->info;
+    sweep.scenarios = scenarios;
+    sweep.jobs = jobs;
+    sweep.naive = naive;
+    if (!naive) {
+        for (std::uint32_t s : scenarios) {
+            const analysis::Exploration* ex = a.exploration(s);
+            if (!ex) return std::nullopt;
+            sweep.explorations.push_back(ex);
+        }
+    } else {
+        sweep.interpreters.push_back(a.session->interpreter);
+        sweep.governor = &a.session->governor->governor();
+    }
+    return sweep;
+}
+
+}  // namespace
+
+int run_sweep(const Common& common, const SweepOptions& o) {
+    const auto numbers = parse_numbers(o);
+    if (!numbers) return bad_input;
     int exit = ok;
     auto a = open_analysis(common, o.analysis, exit);
     if (!a) return exit;
-    const governor::Program& program = a->program();
-    const scenario::RunProgram& run = a->session->run;
-    auto made = analysis::make_grid(program.traits, a->space, *step);
+    auto made = analysis::make_grid(a->program().traits, a->space, numbers->step);
     if (!made) {
         fmt::print(stderr, "--step {}: error: {}\n", o.step, made.error().message);
         return bad_input;
     }
     const analysis::Grid grid = std::move(made).value();
-
     const auto chosen = chosen_scenarios(*a, o.scenarios);
     if (!chosen) return bad_input;
     const std::vector<std::uint32_t>& scenarios = *chosen;
-
-    std::vector<analysis::Slice> slices;
-    for (const std::string& text : o.slices) {
-        const auto slice = parse_slice(*a, grid, text);
-        if (!slice) return bad_input;
-        if (std::find(slices.begin(), slices.end(), *slice) == slices.end()) slices.push_back(*slice);
-    }
-    if (slices.empty()) slices = analysis::default_slices(grid);
-
+    const auto slices = parse_slices(*a, grid, o.slices);
+    if (!slices) return bad_input;
     if (!a->catalogue) {
         fmt::print(
             stderr,
@@ -204,36 +283,9 @@ int run_sweep(const Common& common, const SweepOptions& o) {
             o.analysis.file);
         return bad_input;
     }
-    const catalogue::CatalogueInfo& catalogue = a->catalogue->info;
-    if (shards > grid.size()) {   // some shards would be empty: an exit 0 with nothing in it misleads
-        fmt::print(stderr, "--shard {}: error: the grid has {} characters; it cannot be cut into {} parts\n", o.shard, grid.size(), shards);
-        return bad_input;
-    }
-    const analysis::Span span = analysis::shard(grid.size(), shard, shards);
-    if (!o.svg_dir.empty() && span.size() != grid.size()) {
-        fmt::print(stderr, "--svg {}: error: a heat map needs the whole grid; sweep without --shard to draw them\n",
-                   o.svg_dir);
-        return bad_input;
-    }
-
-    // The outputs are opened before the sweep, which can be long; the folder first, as the CSV may go
-    // into it.
-    if (!o.svg_dir.empty()) {
-        std::error_code ec;
-        std::filesystem::create_directories(o.svg_dir, ec);
-        if (!std::filesystem::is_directory(o.svg_dir, ec)) {
-            fmt::print(stderr, "--svg {}: error: cannot create the folder\n", o.svg_dir);
-            return bad_input;
-        }
-    }
+    const auto span = span_of(grid, *numbers, o);
     std::ofstream csv_file;
-    if (!o.csv.empty()) {
-        csv_file.open(o.csv, std::ios::binary);
-        if (!csv_file) {
-            fmt::print(stderr, "--csv {}: error: cannot write the file\n", o.csv);
-            return bad_input;
-        }
-    }
+    if (!span || !open_outputs(o, csv_file)) return bad_input;
     const bool csv_to_stdout = o.csv.empty() && o.svg_dir.empty();
     const auto emit = [&](const std::string& text) {
         if (csv_to_stdout)
@@ -241,43 +293,17 @@ int run_sweep(const Common& common, const SweepOptions& o) {
         else if (!o.csv.empty())
             csv_file.write(text.data(), static_cast<std::streamsize>(text.size()));
     };
-
     std::vector<std::string> trait_names_list, scenario_names;
-    for (const graph::TraitDesc& t : program.traits) trait_names_list.push_back(t.name);
-    for (std::uint32_t s : scenarios) scenario_names.push_back(run.scenarios[s].name);
+    for (const graph::TraitDesc& t : a->program().traits) trait_names_list.push_back(t.name);
+    for (std::uint32_t s : scenarios) scenario_names.push_back(a->session->run.scenarios[s].name);
 
-    // Exact: one exploration per scenario, looked up. Naive: one interpreter per thread, over the
-    // one governor and run program, which are shared, read-only.
-    analysis::SweepOptions sweep;
-    sweep.grid = &grid;
-    sweep.span = span;
-    sweep.run = &run;
-    sweep.program = &program;
-    sweep.catalogue = &catalogue;
-    sweep.scenarios = scenarios;
-    sweep.jobs = static_cast<unsigned>(*jobs);
-    sweep.naive = o.naive;
-    std::vector<Runner> runners;   // one per extra thread, on the session's one Scenarios
-    if (!o.naive) {
-        for (std::uint32_t s : scenarios) {
-            const analysis::Exploration* ex = a->exploration(s);
-            if (!ex) return bad_input;
-            sweep.explorations.push_back(ex);
-        }
-    } else {
-        sweep.interpreters.push_back(a->session->interpreter);
-        runners.reserve(*jobs);
-        for (unsigned w = 1; w < *jobs; ++w) {
-            runners.emplace_back(a->session->scenarios);
-            sweep.interpreters.push_back(&detail::Access::data(runners.back()).interpreter);
-        }
-    }
-    if (!o.svg_dir.empty()) sweep.maps = slices;
-
-    if (shard == 1) emit(render::atlas_csv_header(trait_names_list, scenario_names));
-    ProgressBar bar(span.size() * scenarios.size());
+    auto sweep = engine_options(*a, grid, *span, scenarios, numbers->jobs, o.naive);
+    if (!sweep) return bad_input;
+    if (!o.svg_dir.empty()) sweep->maps = *slices;
+    if (numbers->shard == 1) emit(render::atlas_csv_header(trait_names_list, scenario_names));
+    ProgressBar bar(span->size() * scenarios.size());
     auto swept = analysis::sweep(
-        sweep, [&](analysis::Span part, const std::vector<analysis::Behaviour>& marks) { emit(render::atlas_csv_rows(grid, part, scenarios.size(), marks)); },
+        *sweep, [&](analysis::Span part, const std::vector<analysis::Behaviour>& marks) { emit(render::atlas_csv_rows(grid, part, scenarios.size(), marks)); },
         [&](std::size_t done) { bar.update(done); });
     if (!swept) {
         fmt::print(stderr, "ethos sweep: internal error: {}\n", swept.error().message);
@@ -299,7 +325,7 @@ int run_sweep(const Common& common, const SweepOptions& o) {
         wrote.push_back(fmt::format("{} heat map{} into {}", *files, *files == 1 ? "" : "s", o.svg_dir));
     }
     if (csv_to_stdout) return ok;
-    render::SweepSummary summary{trait_names_list,   &grid,          span,           shard, shards, o.naive, swept->runs,
+    render::SweepSummary summary{trait_names_list, &grid,       *span, numbers->shard, numbers->shards, o.naive, swept->runs,
                                  a->catalogue->name, scenario_names, swept->counts, wrote};
     fmt::print("{}", render::sweep_summary(summary));
     return ok;

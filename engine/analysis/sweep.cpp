@@ -1,6 +1,10 @@
 #include "engine/analysis/sweep.hpp"
 
 #include <algorithm>
+#include <deque>
+
+#include "engine/governor/governor.hpp"
+#include "engine/scenario/interpreter.hpp"
 
 namespace ethos::analysis {
 
@@ -41,6 +45,24 @@ void keep_cells(Span part, std::size_t scenarios, const std::vector<Behaviour>& 
                     m.cells[s][c] = marks[s * part.size() + (m.characters[c] - part.begin)];
 }
 
+// A naive sweep's interpreters beyond the caller's, each on a governor workspace of its own. Kept
+// in deques, which never move what they hold: each interpreter points at its workspace.
+struct ExtraWorkers {
+    std::deque<governor::Workspace> workspaces;
+    std::deque<scenario::Interpreter> interpreters;
+};
+
+// The caller's interpreters, then (given the governor) new ones until there is one per job.
+std::vector<scenario::Interpreter*> naive_interpreters(const SweepOptions& o, unsigned jobs, ExtraWorkers& extra) {
+    std::vector<scenario::Interpreter*> out = o.interpreters;
+    if (o.governor)
+        while (out.size() < jobs) {
+            governor::Workspace& workspace = extra.workspaces.emplace_back(*o.governor);
+            out.push_back(&extra.interpreters.emplace_back(*o.run, workspace));
+        }
+    return out;
+}
+
 }  // namespace
 
 Result<SweepResult> sweep(const SweepOptions& o, const BlockSink& on_block, const Progress& progress) {
@@ -48,9 +70,12 @@ Result<SweepResult> sweep(const SweepOptions& o, const BlockSink& on_block, cons
     const std::size_t scenarios = o.scenarios.size();
     // A thread per interpreter at most: each runs on its own.
     unsigned jobs = std::max(o.jobs, 1u);
+    ExtraWorkers extra;
+    std::vector<scenario::Interpreter*> interpreters;
     if (naive) {
         if (o.interpreters.empty()) return Error{"a naive sweep needs an interpreter for each thread"};
-        jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, o.interpreters.size()));
+        interpreters = naive_interpreters(o, jobs, extra);
+        jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, interpreters.size()));
     } else if (o.explorations.size() != scenarios) {
         return Error{"an exact sweep needs one exploration of each scenario"};
     }
@@ -67,7 +92,7 @@ Result<SweepResult> sweep(const SweepOptions& o, const BlockSink& on_block, cons
     }
     const Filler filler = [&](std::size_t s, Span part, std::span<Behaviour> marks, unsigned worker) -> std::optional<Error> {
         if (naive) {
-            run_each(*o.grid, part, o.scenarios[s], *o.interpreters[worker], *o.program, *o.catalogue, marks);
+            run_each(*o.grid, part, o.scenarios[s], *interpreters[worker], *o.program, *o.catalogue, marks);
             return std::nullopt;
         }
         if (auto error = painters[s].paint(part, marks)) return Error{o.run->scenarios[o.scenarios[s]].name + ": " + error->message};

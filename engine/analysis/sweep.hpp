@@ -29,8 +29,11 @@ struct SweepOptions {
     // up. Naive: every character is run, on `interpreters[w]` for worker w.
     bool naive = false;
     std::vector<const Exploration*> explorations;   // exact only
-    // Naive only: at least `jobs` interpreters, each over the same governor and run program.
+    // Naive only: at least one interpreter, each over the same governor and run program; the
+    // sweep runs on as many threads as there are, up to `jobs`…
     std::vector<scenario::Interpreter*> interpreters;
+    // …and, given the governor they decide with, makes the ones missing for `jobs` threads itself.
+    const governor::Governor* governor = nullptr;
     std::vector<Slice> maps;                        // heat maps whose cells to keep
     std::size_t block = sweep_block;                // characters per block handed on
 };
