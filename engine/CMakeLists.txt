@@ -27,6 +27,7 @@ target_link_libraries(ethos_catalogue PUBLIC ethos_grammar)
 
 add_library(ethos_engine OBJECT
   "${CMAKE_CURRENT_BINARY_DIR}/stdlib_embedded.cpp"
+  compat/python.cpp
   knowledge/cell.cpp
   knowledge/feature_kinds.cpp
   knowledge/fit.cpp

@@ -19,8 +19,8 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "engine/compat/python.hpp"
 #include "engine/knowledge/cell.hpp"
-#include "engine/knowledge/fit.hpp"
 #include "grammar/digest.hpp"
 #include "grammar/read_file.hpp"
 #include "grammar/utf8.hpp"
@@ -406,7 +406,7 @@ public:
     bool number_float(number_float_t v, const string_t& literal) override {
         double x = v;
         if (pandas_floats_) {
-            if (const auto quirk = detail::pandas_imprecise_double(literal)) x = *quirk;
+            if (const auto quirk = compat::python::pandas_imprecise_double(literal)) x = *quirk;
         }
         return value(Cell{Cell::Tag::number, 0, 0, x, literal, {}});
     }

@@ -5,7 +5,6 @@
 #include <cstddef>
 #include <optional>
 #include <span>
-#include <string_view>
 #include <vector>
 
 namespace ethos::kb::detail {
@@ -29,10 +28,5 @@ struct Standardisation {
 // missing rows already set to 0.0 (they contribute 0 to every sum, as nansum does) and `count`
 // the number of non-missing rows.
 Standardisation fit_standardisation(std::span<const double> transformed_column, std::size_t count);
-
-// pandas `read_json(precise_float=False)` (ujson) reading a JSON number literal: I + F·10⁻ⁿ in
-// doubles with at most 15 fraction digits, the sign applied last, an exponent as pow(10, e)
-// (SPEC §7.2). Empty if `literal` is not a JSON number.
-std::optional<double> pandas_imprecise_double(std::string_view literal);
 
 }  // namespace ethos::kb::detail
