@@ -3,13 +3,18 @@
 #include <fmt/format.h>
 
 #include "engine/checker/expressions_impl.hpp"
+#include "engine/numerics/rounding.hpp"
 
 namespace ethos::check {
 namespace {
 
+// The rounding modes' names, from numerics' one table of them.
 const std::vector<std::string>& rounding_modes() {
-    static const std::vector<std::string> modes{"half_even", "half_even_scaled", "half_up", "half_away", "toward_zero",
-                                                "floor", "ceil"};
+    static const std::vector<std::string> modes = [] {
+        std::vector<std::string> out;
+        for (const num::RoundingName& r : num::rounding_names()) out.emplace_back(r.name);
+        return out;
+    }();
     return modes;
 }
 

@@ -130,8 +130,8 @@ double numpy_round(double x, int digits) {
 
 }  // namespace
 
-std::optional<Rounding> rounding_from_name(std::string_view name) {
-    static constexpr std::array<std::pair<std::string_view, Rounding>, 7> names = {{
+std::span<const RoundingName> rounding_names() {
+    static constexpr RoundingName names[] = {
         {"half_even", Rounding::half_even},
         {"half_even_scaled", Rounding::half_even_scaled},
         {"half_up", Rounding::half_up},
@@ -139,8 +139,12 @@ std::optional<Rounding> rounding_from_name(std::string_view name) {
         {"toward_zero", Rounding::toward_zero},
         {"floor", Rounding::floor},
         {"ceil", Rounding::ceil},
-    }};
-    for (const auto& [n, r] : names)
+    };
+    return names;
+}
+
+std::optional<Rounding> rounding_from_name(std::string_view name) {
+    for (const auto& [n, r] : rounding_names())
         if (n == name) return r;
     return std::nullopt;
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string_view>
 
 namespace ethos::num {
@@ -18,6 +19,14 @@ enum class Rounding {
     ceil,
 };
 
+struct RoundingName {
+    std::string_view name;   // as a policy writes it: `round(x, 2, half_even)`
+    Rounding mode;
+};
+
+// Every mode by its name, in the order the documentation lists them: the one table that both the
+// checker (which names may be written) and the evaluator (what each means) read.
+std::span<const RoundingName> rounding_names();
 std::optional<Rounding> rounding_from_name(std::string_view name);
 
 // x rounded to `digits` decimal places (digits may be negative: tens, hundreds, …). The result is
