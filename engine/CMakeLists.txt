@@ -1,8 +1,9 @@
 # The engine: the checker (modules, names, types), the compiler and evaluator, the knowledge base,
 # the governor, the interpreter and the analyses.
 
-# The standard library is compiled in: each stdlib/*.policy becomes a raw string literal.
-file(GLOB ETHOS_STDLIB_FILES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/stdlib/*.policy")
+# The standard library is compiled in: each stdlib/**/*.policy becomes a raw string literal, named
+# by its path in stdlib/ (compat/python.policy is `std.compat.python`).
+file(GLOB_RECURSE ETHOS_STDLIB_FILES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/stdlib/*.policy")
 list(SORT ETHOS_STDLIB_FILES)
 set(ETHOS_STDLIB_DEFINITIONS "")
 set(ETHOS_STDLIB_TABLE "")
@@ -12,7 +13,7 @@ foreach(file IN LISTS ETHOS_STDLIB_FILES)
   if(text MATCHES "\\)ethos_stdlib\"")
     message(FATAL_ERROR "${file} contains the delimiter of its embedding")
   endif()
-  get_filename_component(name "${file}" NAME)
+  file(RELATIVE_PATH name "${PROJECT_SOURCE_DIR}/stdlib" "${file}")
   string(APPEND ETHOS_STDLIB_DEFINITIONS "constexpr char text${index}[] = R\"ethos_stdlib(${text})ethos_stdlib\";\n")
   string(APPEND ETHOS_STDLIB_TABLE "    {\"${name}\", {text${index}, sizeof text${index} - 1}},\n")
   math(EXPR index "${index} + 1")

@@ -28,6 +28,35 @@ std::optional<std::string> read_source(const fs::path& path, std::string& why, b
     return std::move(text).value();
 }
 
+// `std.compat.python` for the standard library's file compat/python.policy.
+std::string std_module_name(const fs::path& relative) {
+    // Appended piece by piece: `operator+` on temporaries makes g++ 12 at -O3 report a false -Wrestrict.
+    std::string out = "std";
+    for (const fs::path& part : relative.parent_path()) {
+        out += '.';
+        out += part.string();
+    }
+    out += '.';
+    out += relative.stem().string();
+    return out;
+}
+
+// The modules beside a missing one (`std.compat.x` → those of std.compat), or, when its package
+// has none, those at the top of the library: what a reader most likely meant.
+std::vector<std::string> siblings(const std::vector<std::string>& modules, const std::string& missing) {
+    const auto in_package = [&](const std::string& package) {
+        std::vector<std::string> out;
+        for (const std::string& m : modules)
+            if (m.starts_with(package) && (package.empty() || m.find('.', package.size()) == std::string::npos)) out.push_back(m);
+        std::sort(out.begin(), out.end());
+        return out;
+    };
+    std::vector<std::string> out = in_package(missing.substr(0, missing.rfind('.') + 1));
+    if (out.empty()) out = in_package("std.");
+    if (out.empty()) out = in_package("");   // a library of packages only
+    return out;
+}
+
 class Loader {
 public:
     Loader(SourceSet& sources, const LoadOptions& options, Diagnostics& diags)
@@ -191,26 +220,25 @@ private:
             }
             name += ".policy";
             stdlib = true;
-            std::vector<std::string> available;
+            std::vector<std::string> modules;   // every standard module, when this one is not among them
             if (options_.stdlib_dir) {
                 target = *options_.stdlib_dir / name;
                 std::error_code ec;
-                if (fs::is_regular_file(target, ec)) {
-                    available.clear();
-                } else {
-                    for (const auto& entry : fs::directory_iterator(*options_.stdlib_dir, ec))
-                        if (entry.path().extension() == ".policy") available.push_back("std." + entry.path().stem().string());
+                if (!fs::is_regular_file(target, ec)) {
+                    for (auto it = fs::recursive_directory_iterator(*options_.stdlib_dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+                        if (it->path().extension() == ".policy")
+                            modules.push_back(std_module_name(it->path().lexically_relative(*options_.stdlib_dir)));
                     target.clear();
                 }
             } else {
                 target = std::string(builtin_stdlib_prefix) + name;
                 if (!builtin_module(name)) {
-                    for (const BuiltinModule& m : builtin_stdlib()) available.push_back("std." + fs::path(m.name).stem().string());
+                    for (const BuiltinModule& m : builtin_stdlib()) modules.push_back(std_module_name(m.name));
                     target.clear();
                 }
             }
+            const std::vector<std::string> available = siblings(modules, shown);
             if (target.empty()) {
-                std::sort(available.begin(), available.end());
                 diags_.error("E0206", where, fmt::format("there is no standard module `{}`", shown),
                              available.empty() ? fmt::format("the standard library folder {} holds no module", options_.stdlib_dir->string())
                                                : fmt::format("the standard modules are {}", fmt::join(available, ", ")));

@@ -1,4 +1,4 @@
-// The standard library, built into the engine: the sources of stdlib/*.policy, embedded when
+// The standard library, built into the engine: the sources of stdlib/**/*.policy, embedded when
 // ethos is built (stdlib_embedded.cpp.in), so that nothing is looked up in a source tree at run
 // time. A folder can replace them (LoadOptions::stdlib_dir).
 #pragma once
@@ -10,7 +10,7 @@
 namespace ethos::check {
 
 struct BuiltinModule {
-    std::string_view name;   // "psrb.policy" for `std.psrb`
+    std::string_view name;   // "psrb.policy" for `std.psrb`, "compat/python.policy" for `std.compat.python`
     std::string_view text;
 };
 
