@@ -47,6 +47,7 @@ add_library(ethos_engine OBJECT
   checker/expression_calls.cpp
   checker/statements.cpp
   checker/expansion.cpp
+  checker/opt_in.cpp
   compiler/compiler.cpp
   compiler/compile_expressions.cpp
   compiler/compile_governor.cpp

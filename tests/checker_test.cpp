@@ -57,6 +57,13 @@ TEST_CASE("checker: definitions are known to depend on the candidate, the blackb
     CHECK(c.dump.find("const limit: int  @") != std::string::npos);
 }
 
+TEST_CASE("checker: `import std.compat.python;` makes `pylist` and `pandas_floats` legal") {
+    const Checked c = check_file(source_dir() / "tests" / "checker" / "python_compat.policy");
+    CHECK_MESSAGE(c.errors == 0, c.diagnostics);
+    CHECK(c.diagnostics.find("E0470") == std::string::npos);
+    CHECK(c.diagnostics.find("E0471") == std::string::npos);
+}
+
 TEST_CASE("checker: `dump --stage checked` and `dump --stage ast` print the stages") {
     const auto dir = source_dir() / "tests" / "checker";
     const Run checked = run_ethos(dir, "dump --stage checked dependencies.policy");

@@ -33,6 +33,11 @@ std::string reference_section() {
         if (!b.callable) continue;
         out += "- ";
         out += overloads(b.signature);
+        if (!b.module.empty()) {
+            out += " (with `import ";
+            out += b.module;
+            out += ";`)";
+        }
         out += ": ";
         out += b.doc;
         out += ".\n";

@@ -80,6 +80,9 @@ struct Builtin {
     std::string_view signature;        // as the documentation shows it, overloads separated by " | "
     std::string_view doc;              // one line: what it gives, and when it is a fault
     bool callable = true;              // false: an operation of the language that has no name to call
+    // The standard module a caller must import for the name to be in scope ("std.compat.python");
+    // empty: always in scope.
+    std::string_view module = {};
 
     std::size_t param_count() const {
         std::size_t n = 0;

@@ -167,6 +167,10 @@ public:
                     const std::vector<std::string>& required, const std::string& what, Range decl_name);
     const ast::Property* property(const std::vector<ast::Property>& props, const char* key) const;
     std::uint32_t symbol_of(const ast::Decl& d) const { return symbol_of_decl_.at(&d); }
+    // Opt-ins (opt_in.cpp): whether `module` itself imports the standard module `dotted`
+    // ("std.compat.python"); if not, `code` at `where` with the import as help.
+    bool imports_std(std::uint32_t module, std::string_view dotted) const;
+    bool require_import(std::uint32_t module, std::string_view std_module, const char* code, Range where, std::string message);
 };
 
 // "an input", "a definition", "a knowledge base".

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "engine/checker/checker_impl.hpp"
+#include "engine/compat/python.hpp"
 #include "engine/knowledge/feature_kinds.hpp"
 
 namespace ethos::check {
@@ -255,7 +256,12 @@ void Checker::check_knowledge(Symbol& s) {
         locals_.pop_back();
     }
     if (const ast::Property* t = property(d.properties, "accept_ties")) expect_type(*t->value, plain, types_.boolean(), "`accept_ties`");
-    if (const ast::Property* t = property(d.properties, "pandas_floats")) expect_type(*t->value, plain, types_.boolean(), "`pandas_floats`");
+    if (const ast::Property* t = property(d.properties, "pandas_floats")) {
+        expect_type(*t->value, plain, types_.boolean(), "`pandas_floats`");
+        require_import(s.module, compat::python::module, "E0471", t->key.range,
+                       fmt::format("`pandas_floats` (pandas' reading of decimals) belongs to the standard module `{}`, which this file does not import",
+                                   compat::python::module));
+    }
     std::map<std::string, Range> seen;
     for (const ast::Feature& f : d.features) {
         if (auto [it, fresh] = seen.emplace(f.name.text, f.name.range); !fresh) {

@@ -156,6 +156,9 @@ TypeId ExprChecker::builtin(const std::string& f, const ast::Expr& e) {
     const auto index = builtins::find(f);
     if (!index) return scenario_builtin(f, e);
     const builtins::Builtin& b = builtins::at(*index);
+    if (!b.module.empty())
+        c_.require_import(cx_.module, b.module, "E0470", e.operands[0]->range,
+                          fmt::format("`{}` belongs to the standard module `{}`, which this file does not import", f, b.module));
     switch (b.typing) {
         case builtins::Typing::numbers_to_number:
         case builtins::Typing::numbers_to_int:
