@@ -3,13 +3,18 @@
 #include <fmt/format.h>
 
 #include "engine/checker/expressions_impl.hpp"
+#include "engine/numerics/rounding.hpp"
 
 namespace ethos::check {
 namespace {
 
+// The rounding modes' names, from numerics' one table of them.
 const std::vector<std::string>& rounding_modes() {
-    static const std::vector<std::string> modes{"half_even", "half_even_scaled", "half_up", "half_away", "toward_zero",
-                                                "floor", "ceil"};
+    static const std::vector<std::string> modes = [] {
+        std::vector<std::string> out;
+        for (const num::RoundingName& r : num::rounding_names()) out.emplace_back(r.name);
+        return out;
+    }();
     return modes;
 }
 
@@ -151,6 +156,9 @@ TypeId ExprChecker::builtin(const std::string& f, const ast::Expr& e) {
     const auto index = builtins::find(f);
     if (!index) return scenario_builtin(f, e);
     const builtins::Builtin& b = builtins::at(*index);
+    if (!b.module.empty())
+        c_.require_import(cx_.module, b.module, "E0470", e.operands[0]->range,
+                          fmt::format("`{}` belongs to the standard module `{}`, which this file does not import", f, b.module));
     switch (b.typing) {
         case builtins::Typing::numbers_to_number:
         case builtins::Typing::numbers_to_int:

@@ -6,8 +6,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "engine/compat/python.hpp"
 #include "engine/knowledge/case_base_impl.hpp"
-#include "engine/knowledge/fit.hpp"
 
 namespace ethos::kb::loading {
 
@@ -106,7 +106,7 @@ public:
     bool number_float(number_float_t v, const string_t& literal) override {
         double x = v;
         if (pandas_floats_) {
-            if (const auto quirk = detail::pandas_imprecise_double(literal)) x = *quirk;
+            if (const auto quirk = compat::python::pandas_imprecise_double(literal)) x = *quirk;
         }
         return value(Cell{Cell::Tag::number, 0, 0, x, literal, {}});
     }
