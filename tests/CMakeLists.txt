@@ -9,6 +9,7 @@ add_executable(ethos_tests
   value_format_test.cpp
   checker_test.cpp
   descriptors_test.cpp
+  layers_test.cpp
   governor_test.cpp
   branches_test.cpp
   knowledge_test.cpp
