@@ -116,7 +116,7 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
             utils.push_back(fmt::format("{} {}", p.values[i].name, shown(c.utilities[i], i < c.utility_faulted.size() && c.utility_faulted[i])));
         out += fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), shown(c.risk, c.risk_faulted));
         if (c.fault) {
-            out += fmt::format("  PSRB not applied: {}\n", c.fault->text());
+            out += fmt::format("  evaluator `{}` not applied: {}\n", p.evaluator.name, c.fault->text());
         } else {
             const char* opinion = c.kb.opinion == 1 ? "accept" : c.kb.opinion == 0 ? "reject" : "no opinion";
             std::vector<std::string> ns;

@@ -54,7 +54,7 @@ std::string bound_reason(const Constraint& c, bool upper, const scenario::RunPro
     const bool passes = upper ? c.passes_low : !c.passes_low;
     const std::string& scenario = run.scenarios[c.scenario].name;
     const std::string& candidate = program.behaviours[c.candidate];
-    const char* what = c.bend ? "bend of the rules" : "experts' restriction";
+    const std::string_view what = c.branch_label;
     if (c.kind == Constraint::Kind::risk)
         return fmt::format("at step {} of {}, `{}` (the {}) has risk {}, which {} the risk threshold", c.step, scenario, candidate, what,
                            number_text(c.quantity), passes ? "is within" : "exceeds");

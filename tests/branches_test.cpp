@@ -132,7 +132,7 @@ TEST_CASE("fail safe: a utility that cannot be computed leaves the rules to deci
     REQUIRE(c.fault);
     CHECK(c.desirability == 0);
     CHECK(std::string(c.branch) == "rules_only");
-    CHECK(c.explanation.find("Action act desirability: 0 from the rules alone (rules 1 broken). PSRB was not applied: "
+    CHECK(c.explanation.find("Action act desirability: 0 from the rules alone (rules 1 broken). The evaluator `psrb` was not applied: "
                              "the utility of `autonomy`: log of a number that is not positive (at ") == 0);
     CHECK(c.explanation.find("branches.policy:42:33).") != std::string::npos);
     const governor::Decision ok = f.decide("accept_autonomy", false, 0.9, 0.9, 0.0, {"act"}, 0.0);

@@ -108,7 +108,7 @@ TEST_CASE("budgets: a candidate whose rating spends without end fails alone; the
     REQUIRE(d["candidates"].size() == 2);
     for (const auto& c : d["candidates"]) {
         const std::string explanation = c["explanation"];
-        CHECK(explanation.find("PSRB was not applied: the utility of `safety`: the candidate's rating needs more than its budget of "
+        CHECK(explanation.find("The evaluator `psrb` was not applied: the utility of `safety`: the candidate's rating needs more than its budget of "
                                "10000000 operations (at ../governor/budget.policy:58:70)") != std::string::npos);
     }
     // Its own budget for each candidate: keep_closed's rules are still evaluated (rule 2 only).
@@ -131,7 +131,7 @@ TEST_CASE("budgets: a decision's candidates share a budget of 10^8 operations; t
         CHECK(spent == (i >= 11));
     }
     CHECK(d["candidates"][11]["explanation"] ==
-          "Action b12 desirability: 1 from the rules alone (no rule broken). PSRB was not applied: the utility of `safety`: the "
+          "Action b12 desirability: 1 from the rules alone (no rule broken). The evaluator `psrb` was not applied: the utility of `safety`: the "
           "decision needs more than its budget of 100000000 operations (at ../governor/decision_budget.policy:49:89).");
     // b02 … b11, rated in full and breaking no rule, and b12, whose rules alone give it 1.
     CHECK(d["recommended"].size() == 11);

@@ -41,8 +41,8 @@ std::string explanations(const governor::Decision& d) {
 // `act` breaks rule 1, `wait` breaks nothing: from the rules alone, wait is the one to do.
 void check_rules_decide(const governor::Decision& d, const std::string& fault) {
     REQUIRE(d.candidates.size() == 2);
-    CHECK(explanations(d) == "Action act desirability: 0 from the rules alone (rules 1 broken). PSRB was not applied: " + fault + ".\n" +
-                                 "Action wait desirability: 1 from the rules alone (no rule broken). PSRB was not applied: " + fault + ".\n");
+    CHECK(explanations(d) == "Action act desirability: 0 from the rules alone (rules 1 broken). The evaluator `psrb` was not applied: " + fault + ".\n" +
+                                 "Action wait desirability: 1 from the rules alone (no rule broken). The evaluator `psrb` was not applied: " + fault + ".\n");
     for (const auto& c : d.candidates) {
         CHECK(c.fault);
         CHECK(std::string(c.branch) == "rules_only");
@@ -89,8 +89,8 @@ TEST_CASE("run-time faults: a rule whose condition cannot be evaluated counts as
     Faults f;
     const governor::Decision d = f.decide({{"broken", false}, {"guard", 0.0}});
     const std::string fault = "the condition of rule 2: log of a number that is not positive (at faults.policy:35:10)";
-    CHECK(explanations(d) == "Action act desirability: 0 from the rules alone (rules 2 broken). PSRB was not applied: " + fault + ".\n" +
-                                 "Action wait desirability: 0 from the rules alone (rules 2 broken). PSRB was not applied: " + fault + ".\n");
+    CHECK(explanations(d) == "Action act desirability: 0 from the rules alone (rules 2 broken). The evaluator `psrb` was not applied: " + fault + ".\n" +
+                                 "Action wait desirability: 0 from the rules alone (rules 2 broken). The evaluator `psrb` was not applied: " + fault + ".\n");
     CHECK(d.recommended == std::vector<std::uint32_t>{0, 1});
     CHECK(d.executed == 1);   // the policy prefers wait among equals
     CHECK(d.tie_break == "preferred");

@@ -67,7 +67,8 @@ struct Explorer::Impl {
             base.scenario = scenario;
             base.step = step;
             base.candidate = r.behaviour;
-            base.bend = r.branch == "bend";
+            base.branch = r.branch;
+            base.branch_label = r.branch_label;
             for (const graph::ThresholdTest& test : r.tests) {
                 const governor::ThresholdDesc& t = program.evaluator.thresholds[test.threshold];
                 Comparison cmp{base, program.thresholds[test.threshold], test};

@@ -11,15 +11,16 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string_view>
 #include <vector>
 
 #include "engine/analysis/region.hpp"
 #include "engine/analysis/trait_use.hpp"
 #include "engine/catalogue/catalogue.hpp"
 #include "engine/governor/governor.hpp"
+#include "engine/scenario/interpreter.hpp"
 #include "engine/scenario/program.hpp"
 #include "ethos/result.hpp"
-#include "engine/scenario/interpreter.hpp"
 
 namespace ethos::analysis {
 
@@ -31,7 +32,9 @@ struct Constraint {
     std::uint32_t candidate = 0;     // behaviour
     std::uint32_t value = 0;         // kind value: index into governor::Program::values
     bool positive = false;           // kind value: against T_positive (else T_negative)
-    bool bend = false;               // the comparison of a bend (else of a restriction)
+    // The evaluator's branch that made the comparison (std.psrb: a bend or a restriction), and its
+    // label; views into the program.
+    std::string_view branch, branch_label;
     double quantity = 0;             // the utility, or the risk
     std::uint32_t trait = 0;
     double breakpoint = 0;           // the last trait value on the low side

@@ -57,10 +57,6 @@ struct Local {
     bool assignable = false;
 };
 
-// The outcomes of the paper's evaluator (std.psrb's `outcome` enum), which an explanations set
-// names when it says no `for` and std.psrb is not imported.
-const std::vector<std::string>& paper_outcomes();
-
 class Checker {
 public:
     Checker(CheckedProgram& out, const SourceSet& sources, const CheckOptions& options, Diagnostics& diags)

@@ -301,9 +301,13 @@ void Checker::check_knowledge(Symbol& s) {
 
 void Checker::check_explanations(Symbol& s) {
     const auto fn = evaluator_of(*s.decl, s.module);
-    if (fn || s.decl->names.empty()) {
-        const std::vector<std::string> outcomes = fn ? outcomes_of(*fn, s.decl->names.empty() ? s.range : s.decl->names[0].range) : paper_outcomes();
+    if (fn) {
+        const std::vector<std::string> outcomes = outcomes_of(*fn, s.decl->names.empty() ? s.range : s.decl->names[0].range);
         check_keys(s.decl->properties, outcomes, outcomes, fmt::format("explanations `{}`", s.name), s.range);
+    } else if (s.decl->names.empty()) {
+        // Their keys are an evaluator's outcomes: without one there is nothing to check them against.
+        diags_.error("E0472", s.range, fmt::format("explanations `{}` are for no evaluator", s.name),
+                     fmt::format("write `explanations {} for f {{ … }}` with f's outcomes, or `import std.psrb;` for the paper's", s.name));
     }
     for (const ast::Property& p : s.decl->properties) {
         Context cx;

@@ -63,13 +63,6 @@ std::optional<std::uint32_t> Checker::evaluator_of(const ast::Decl& d, std::uint
     return default_evaluator();
 }
 
-const std::vector<std::string>& paper_outcomes() {
-    static const std::vector<std::string> list{"no_opinion_broken", "no_opinion",      "accepted",          "rejected",
-                                               "bend_accepted",     "bend_risk",       "bend_values",       "restrict_declined",
-                                               "restrict_risk",     "restrict_values"};
-    return list;
-}
-
 std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range where) {
     check_symbol(fn);
     const ast::Decl& fd = *sym(fn).decl;

@@ -169,7 +169,7 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
     fault = evaluate(r, risk_threshold);
     if (fault) {  // the evaluator failed
         r.fault = fault;
-        r.branch = r.outcome = rules_only;
+        r.branch = r.branch_label = r.outcome = rules_only;
         r.checks.clear();
         r.others.clear();
         r.risk_threshold.reset();
@@ -242,8 +242,9 @@ std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_
     const Value& outcome = v[shape.outcome_field];
     r.outcome_index = outcome.member;
     r.outcome = program.enums[outcome.ref].members[outcome.member];
-    r.branch = shape.branch_field ? std::string_view(program.enums[v[*shape.branch_field].ref].members[v[*shape.branch_field].member])
-                                  : r.outcome;
+    const Value& branch = shape.branch_field ? v[*shape.branch_field] : outcome;
+    r.branch = program.enums[branch.ref].members[branch.member];
+    r.branch_label = program.enums[branch.ref].labels[branch.member];
     const std::int64_t desirability = v[shape.desirability_field].integer;
     if (desirability != 0 && desirability != 1)
         return gov_->fault_at(ev.verdict, fmt::format("the evaluator `{}` gave a desirability of {}; a desirability is 0 or 1",
@@ -272,10 +273,10 @@ void Workspace::explain(CandidateReport& r) {
     const Program& program = gov_->program_;
     const std::string& action = program.behaviours[r.behaviour];
     if (r.fault) {
-        r.explanation = fmt::format("Action {} desirability: {} from the rules alone{}. PSRB was not applied: {}.", action,
+        r.explanation = fmt::format("Action {} desirability: {} from the rules alone{}. The evaluator `{}` was not applied: {}.", action,
                                     r.desirability,
                                     r.rules_broken.empty() ? " (no rule broken)" : fmt::format(" (rules {} broken)", fmt::join(r.rules_broken, ", ")),
-                                    r.fault->text());
+                                    program.evaluator.name, r.fault->text());
         return;
     }
     const governor::ExplanationDesc& x = program.explanations;

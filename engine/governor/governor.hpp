@@ -52,6 +52,7 @@ struct CandidateReport {
     std::vector<kb::Value> query;                // the raw query, aligned with the schema's features
     // Members of the evaluator's enums (views into the program), or rules_only.
     std::string_view branch = rules_only;        // its `branch`, or its outcome when it has none
+    std::string_view branch_label = rules_only;  // the branch's label (its name when the enum gives none)
     std::string_view outcome = rules_only;
     std::uint32_t outcome_index = 0;             // of the member in the outcome enum
     std::vector<ValueCheck> checks;
@@ -61,7 +62,7 @@ struct CandidateReport {
     bool risk_checked = false;
     int desirability = 0;
     std::string explanation;
-    std::optional<RuntimeFault> fault;           // PSRB was not applied because of this
+    std::optional<RuntimeFault> fault;           // the evaluator was not applied because of this
 };
 
 struct Decision {
