@@ -54,12 +54,12 @@ std::string bound_reason(const Constraint& c, bool upper, const scenario::RunPro
     const bool passes = upper ? c.passes_low : !c.passes_low;
     const std::string& scenario = run.scenarios[c.scenario].name;
     const std::string& candidate = program.behaviours[c.candidate];
-    const std::string_view what = c.branch_label;
+    const std::string what = c.branch_label.empty() ? std::string() : fmt::format(" (the {})", c.branch_label);
     if (c.kind == Constraint::Kind::risk)
-        return fmt::format("at step {} of {}, `{}` (the {}) has risk {}, which {} the risk threshold", c.step, scenario, candidate, what,
+        return fmt::format("at step {} of {}, `{}`{} has risk {}, which {} the risk threshold", c.step, scenario, candidate, what,
                            number_text(c.quantity), passes ? "is within" : "exceeds");
     const governor::ValueDesc& v = program.values[c.value];
-    return fmt::format("at step {} of {}, `{}` (the {}) has {} utility {}, which {} the {} threshold of `{}`", c.step, scenario, candidate,
+    return fmt::format("at step {} of {}, `{}`{} has {} utility {}, which {} the {} threshold of `{}`", c.step, scenario, candidate,
                        what, v.name, number_text(c.quantity), passes ? "passes" : "fails", c.positive ? "positive" : "negative",
                        program.traits[v.trait].name);
 }

@@ -126,7 +126,10 @@ ordered_json bound_json(const analysis::Bound& b, bool upper, const TuningView& 
     r["scenario"] = v.run.scenarios[c.scenario].name;
     r["step"] = c.step;
     r["candidate"] = v.program.behaviours[c.candidate];
-    r["branch"] = c.branch;
+    if (c.branch.empty())
+        r["branch"] = nullptr;
+    else
+        r["branch"] = c.branch;
     r["check"] = c.kind == Constraint::Kind::risk ? "risk" : (c.positive ? "positive" : "negative");
     if (c.kind == Constraint::Kind::value) r["value"] = v.program.values[c.value].name;
     r[c.kind == Constraint::Kind::risk ? "risk" : "utility"] = c.quantity;

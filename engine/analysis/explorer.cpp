@@ -67,8 +67,10 @@ struct Explorer::Impl {
             base.scenario = scenario;
             base.step = step;
             base.candidate = r.behaviour;
-            base.branch = r.branch;
-            base.branch_label = r.branch_label;
+            if (program.evaluator.shape.branch_field) {   // else the outcome stands for the branch, and says nothing of the test
+                base.branch = r.branch;
+                base.branch_label = r.branch_label;
+            }
             for (const graph::ThresholdTest& test : r.tests) {
                 const governor::ThresholdDesc& t = program.evaluator.thresholds[test.threshold];
                 Comparison cmp{base, program.thresholds[test.threshold], test};

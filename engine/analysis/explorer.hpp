@@ -33,7 +33,7 @@ struct Constraint {
     std::uint32_t value = 0;         // kind value: index into governor::Program::values
     bool positive = false;           // kind value: against T_positive (else T_negative)
     // The evaluator's branch that made the comparison (std.psrb: a bend or a restriction), and its
-    // label; views into the program.
+    // label; views into the program, empty when the evaluator's verdict names no branch.
     std::string_view branch, branch_label;
     double quantity = 0;             // the utility, or the risk
     std::uint32_t trait = 0;
