@@ -9,7 +9,6 @@
 #include <fstream>
 #include <map>
 #include <optional>
-#include <regex>
 #include <string>
 
 #include "golden.hpp"
@@ -35,6 +34,20 @@ bool allowed_pair(const std::string& from, const std::string& to) {
     return (from == "engine/graph" && to == "engine/builtins") || (from == "engine/builtins" && to == "engine/graph");
 }
 
+// The quoted header of an `#include "…"` line, or nothing. (Not std::regex: g++ 12 at -O3 under
+// the sanitizers warns inside it.)
+std::optional<std::string> included(const std::string& line) {
+    std::size_t i = line.find_first_not_of(" \t");
+    if (i == std::string::npos || line[i] != '#') return std::nullopt;
+    i = line.find_first_not_of(" \t", i + 1);
+    if (i == std::string::npos || line.compare(i, 7, "include") != 0) return std::nullopt;
+    const std::size_t open = line.find_first_not_of(" \t", i + 7);
+    if (open == std::string::npos || line[open] != '"') return std::nullopt;
+    const std::size_t close = line.find('"', open + 1);
+    if (close == std::string::npos) return std::nullopt;
+    return line.substr(open + 1, close - open - 1);
+}
+
 // The module a path inside the tree belongs to: its first folder, or `engine/x`.
 std::optional<std::string> module_of(const std::string& path) {
     const auto slash = path.find('/');
@@ -52,7 +65,6 @@ std::optional<std::string> module_of(const std::string& path) {
 
 TEST_CASE("layers: no module includes a header of a module after it") {
     namespace fs = std::filesystem;
-    const std::regex include(R"re(^\s*#\s*include\s*"([^"]+)")re");
     std::size_t files = 0, includes = 0;
     std::string problems;
     for (const auto& [module, rank] : ranks()) {
@@ -67,14 +79,14 @@ TEST_CASE("layers: no module includes a header of a module after it") {
             std::ifstream in(entry.path());
             std::string line;
             for (int n = 1; std::getline(in, line); ++n) {
-                std::smatch m;
-                if (!std::regex_search(line, m, include)) continue;
-                const auto target = module_of(m[1].str());
+                const auto header = included(line);
+                if (!header) continue;
+                const auto target = module_of(*header);
                 if (!target || !ranks().contains(*target)) continue;   // the public headers (ethos/), a sibling file
                 ++includes;
                 const int to = ranks().at(*target);
                 if (*target == module || to < rank || allowed_pair(module, *target)) continue;
-                problems += fmt::format("{}:{}: {} includes {} ({} is not below {})\n", rel, n, module, m[1].str(), *target, module);
+                problems += fmt::format("{}:{}: {} includes {} ({} is not below {})\n", rel, n, module, *header, *target, module);
             }
         }
     }
