@@ -3,6 +3,9 @@
 // every required property is present and every name is bound.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
+
 #include "engine/checker/checker_impl.hpp"
 #include "engine/knowledge/feature_kinds.hpp"
 

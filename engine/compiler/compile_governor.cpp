@@ -1,10 +1,8 @@
 // Lowering a governor: its values and thresholds, rules, risk, knowledge base, evaluator and
-// explanations, from the checked declarations.
+// explanations, from the checker's descriptor of it (check::GovernorInfo).
 #include "engine/compiler/compiler_impl.hpp"
 
 #include <filesystem>
-#include <fmt/format.h>
-
 
 namespace ethos::compiler::detail {
 
