@@ -67,7 +67,9 @@ TEST_CASE("layers: no module includes a header of a module after it") {
     namespace fs = std::filesystem;
     std::size_t files = 0, includes = 0;
     std::string problems;
-    for (const auto& [module, rank] : ranks()) {
+    for (const auto& ranked : ranks()) {
+        const std::string& module = ranked.first;   // not a structured binding: clang 14 cannot use one in doctest's checks
+        const int rank = ranked.second;
         const fs::path dir = test::source_dir() / module;
         REQUIRE_MESSAGE(fs::is_directory(dir), module);
         for (const auto& entry : fs::recursive_directory_iterator(dir)) {
