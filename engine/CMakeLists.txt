@@ -57,6 +57,7 @@ add_library(ethos_engine OBJECT
   compiler/compile_governor.cpp
   compiler/compile_world.cpp
   graph/evaluator.cpp
+  graph/kernel.cpp
   graph/format.cpp
   governor/governor.cpp
   governor/request.cpp

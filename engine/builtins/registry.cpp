@@ -190,17 +190,17 @@ Value discretise_of(Call& c) {
 // ------------------------------------------------ the table
 
 constexpr Builtin table[] = {
-    {.name = "abs", .params = {{"x", "the argument of `abs`"}}, .typing = Typing::numbers_keep_kind, .evaluate = abs_of,
+    {.name = "abs", .params = {{"x", "the argument of `abs`"}}, .typing = Typing::numbers_keep_kind, .evaluate = abs_of, .scalar = [](double x) { return std::fabs(x); },
      .signature = "abs(x: int) -> int | abs(x: number) -> number",
      .doc = "the absolute value; of the smallest int, a fault (it has no positive int)"},
-    {.name = "exp", .params = {{"x", "the argument of `exp`"}}, .typing = Typing::numbers_to_number, .evaluate = exp_of,
+    {.name = "exp", .params = {{"x", "the argument of `exp`"}}, .typing = Typing::numbers_to_number, .evaluate = exp_of, .scalar = [](double x) { return std::exp(x); },
      .monotone = Monotone::in_first, .signature = "exp(x: number) -> number", .doc = "e to the power x; a fault when that is not a finite number"},
-    {.name = "log", .params = {{"x", "the argument of `log`"}}, .typing = Typing::numbers_to_number, .evaluate = log_of,
+    {.name = "log", .params = {{"x", "the argument of `log`"}}, .typing = Typing::numbers_to_number, .evaluate = log_of, .scalar = [](double x) { return std::log(x); },
      .monotone = Monotone::in_first, .signature = "log(x: number) -> number", .doc = "the natural logarithm; a fault when x <= 0"},
-    {.name = "log1p", .params = {{"x", "the argument of `log1p`"}}, .typing = Typing::numbers_to_number, .evaluate = log1p_of,
+    {.name = "log1p", .params = {{"x", "the argument of `log1p`"}}, .typing = Typing::numbers_to_number, .evaluate = log1p_of, .scalar = [](double x) { return std::log1p(x); },
      .monotone = Monotone::in_first, .signature = "log1p(x: number) -> number",
      .doc = "log(1 + x), accurate for small x; a fault when x <= -1"},
-    {.name = "sqrt", .params = {{"x", "the argument of `sqrt`"}}, .typing = Typing::numbers_to_number, .evaluate = sqrt_of,
+    {.name = "sqrt", .params = {{"x", "the argument of `sqrt`"}}, .typing = Typing::numbers_to_number, .evaluate = sqrt_of, .scalar = [](double x) { return std::sqrt(x); },
      .monotone = Monotone::in_first, .signature = "sqrt(x: number) -> number", .doc = "the square root; a fault when x < 0"},
     {.name = "pow", .params = {{"base", "the base of `pow`"}, {"exponent", "the exponent of `pow`"}}, .typing = Typing::numbers_to_number,
      .evaluate = pow_of, .signature = "pow(base: number, exponent: number) -> number",

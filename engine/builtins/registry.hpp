@@ -76,6 +76,10 @@ struct Builtin {
     std::uint8_t required = 0;         // Arity::named: how many of the first parameters must be given
     Typing typing = Typing::numbers_to_number;
     Evaluate evaluate = nullptr;
+    // The built-in on one number as a plain function, when `evaluate` is exactly it wherever its
+    // result is a finite number: a reduction over a distribution may then run it in a loop of
+    // doubles (graph/kernel.hpp), which leaves any other result to `evaluate` and its fault.
+    double (*scalar)(double) = nullptr;
     Monotone monotone = Monotone::opaque;
     std::string_view signature;        // as the documentation shows it, overloads separated by " | "
     std::string_view doc;              // one line: what it gives, and when it is a fault

@@ -10,6 +10,7 @@
 
 #include "engine/builtins/registry.hpp"
 #include "engine/graph/evaluator.hpp"
+#include "engine/graph/kernel.hpp"
 #include "engine/numerics/rounding.hpp"
 
 namespace ethos::compiler {
@@ -46,6 +47,7 @@ Result<governor::Program> Compiler::run(const std::optional<std::string>& name) 
     if (!error_.empty()) return Error{error_};
     // The graph outlives the AST: keep source ranges, not pointers into the tree.
     for (Node& n : out_.graph.nodes) n.origin = nullptr;
+    graph::compile_kernels(out_.graph);
     return std::move(out_);
 }
 
@@ -65,6 +67,7 @@ Result<RunProgram> Compiler::run_all(const std::optional<std::string>& name) {
     tables(out);
     if (!error_.empty()) return Error{error_};
     for (Node& n : out.graph.nodes) n.origin = nullptr;
+    graph::compile_kernels(out.graph);
     out.governor = std::move(out_);
     return out;
 }

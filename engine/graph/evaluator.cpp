@@ -7,6 +7,7 @@
 
 #include "engine/builtins/call.hpp"
 #include "engine/builtins/registry.hpp"
+#include "engine/graph/kernel.hpp"
 
 namespace ethos::graph {
 
@@ -247,6 +248,9 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
     const Value source = eval(n.a);
     if (fault_) return Value::none();
     const auto reducer = static_cast<Reducer>(n.b);
+    if (n.c != no_node && source.kind == Kind::dist) {
+        if (std::optional<Value> v = reduce_by_kernel(n, reducer, source)) return *v;
+    }
     const NodeId body = n.args[0], where = n.args[1];
     std::size_t count = 0;
     if (source.kind == Kind::dist) count = source.bins->mass.size();
@@ -315,6 +319,56 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
         default:
             if (!any_seen) return source.kind == Kind::list ? Value::none() : fail(id, "the reduction has no element");
             return best_element;
+    }
+}
+
+std::optional<Value> Evaluator::reduce_by_kernel(const Node& n, Reducer reducer, const Value& source) {
+    const Kernel& k = g_.kernels[n.c];
+    // Where the walk could run out of budget or depth inside the reduction, it is the walk's to say.
+    if (depth_ + k.height >= max_depth || spent_ + k.cost * source.bins->mass.size() > limit_) return std::nullopt;
+    KernelResult r;
+    if (k.pure) {   // a function of the bins alone: computed once per distribution
+        const KernelMemo::Key key{n.c, source.bins.get()};
+        auto it = kernel_memo_.results.find(key);
+        if (it == kernel_memo_.results.end()) {
+            r = run_kernel(k, reducer, *source.bins, nullptr);
+            if (!r.ok) return std::nullopt;
+            if (kernel_memo_.results.size() >= KernelMemo::limit) kernel_memo_.results.clear();
+            it = kernel_memo_.results.emplace(key, KernelMemo::Entry{source.bins, r}).first;
+        }
+        r = it->second.result;
+    } else {
+        std::array<double, 16> invariants{};
+        if (k.invariants.size() > invariants.size()) return std::nullopt;
+        for (std::size_t i = 0; i < k.invariants.size(); ++i) {
+            const Node& leaf = g_.nodes[k.invariants[i]];
+            if (leaf.op == Op::trait) {
+                invariants[i] = (*traits_)[leaf.a];
+                continue;
+            }
+            const Value& v = leaf.op == Op::input ? (*inputs_)[leaf.a] : locals_[leaf.slot];
+            if (v.kind == Kind::number) invariants[i] = v.number;
+            else if (v.kind == Kind::integer && std::abs(v.integer) < (std::int64_t{1} << 53)) invariants[i] = static_cast<double>(v.integer);
+            else return std::nullopt;
+        }
+        r = run_kernel(k, reducer, *source.bins, invariants.data());
+        if (!r.ok) return std::nullopt;
+    }
+    spent_ += r.cost;
+    switch (reducer) {
+        case Reducer::count: return Value::of_int(static_cast<std::int64_t>(r.number));
+        case Reducer::any:
+        case Reducer::all: return Value::of_bool(r.number != 0);
+        case Reducer::sum: return r.empty ? Value::of_int(0) : Value::of_number(r.number);
+        case Reducer::max:
+        case Reducer::min: return Value::of_number(r.number);
+        default: {
+            Value bin;
+            bin.kind = Kind::bin;
+            bin.bins = source.bins;
+            bin.ref = r.element;
+            return bin;
+        }
     }
 }
 

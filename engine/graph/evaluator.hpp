@@ -136,6 +136,18 @@ private:
     // The discretised distributions kept by the built-in discretise (builtins::BinsCache).
     std::map<std::array<double, 9>, std::shared_ptr<const num::Bins>> bins_cache_;
 
+    // The results of pure kernels (kernel.hpp) by kernel and distribution; each entry keeps its
+    // distribution alive, so that an address is never reused for another while it is a key.
+    struct KernelMemo {
+        using Key = std::pair<std::uint32_t, const num::Bins*>;
+        struct Entry {
+            std::shared_ptr<const num::Bins> bins;
+            KernelResult result;
+        };
+        static constexpr std::size_t limit = 4096;
+        std::map<Key, Entry> results;
+    } kernel_memo_;
+
     class NativeCall;   // a built-in's view of this evaluator (builtins::Call)
 
     Value fail(NodeId id, std::string message);
@@ -158,6 +170,8 @@ private:
     [[gnu::noinline]] Value host(const Node& n, NodeId id);
     [[gnu::noinline]] Value native(const Node& n, NodeId id);
     [[gnu::noinline]] Value reduce(const Node& n, NodeId id);
+    // The reduction by its kernel, or nothing when the walk must do it (kernel.hpp).
+    std::optional<Value> reduce_by_kernel(const Node& n, Reducer reducer, const Value& source);
     [[gnu::noinline]] Value match(const Node& n, NodeId id);
 };
 

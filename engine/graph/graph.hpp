@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/graph/kernel.hpp"
 #include "engine/graph/value.hpp"
 #include "grammar/ast.hpp"
 
@@ -38,7 +39,8 @@ enum class Op : std::uint8_t {
     list,        // args
     record,      // args in field order; b = record index
     native,      // b = the built-in's index in builtins::all() (engine/builtins/registry.hpp); args
-    reduce,      // b = Reducer; a = source; args = {body, where or no_node}; slot = the element variable
+    reduce,      // b = Reducer; a = source; args = {body, where or no_node}; slot = the element variable;
+                 // c = its kernel (Graph::kernels) or no_node
     state,       // the world: slot = a param or an agent's variable
     host,        // b = HostFn; args; a = catalogue index for behaviour_id. Run by the interpreter
 };
@@ -76,6 +78,7 @@ struct Graph {
     std::vector<Arm> arms;
     std::uint32_t local_slots = 0;
     std::uint32_t cache_slots = 0;
+    std::vector<Kernel> kernels;         // of the reductions that have one (Node::c), kernel.hpp
 
     NodeId add(Node n) {
         if (n.origin) {
