@@ -29,6 +29,7 @@ add_executable(ethos_tests
   integers_test.cpp
   budgets_test.cpp
   builtins_test.cpp
+  kernel_test.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_internals doctest::doctest)
