@@ -75,6 +75,10 @@ add_library(ethos_internals INTERFACE)
 target_link_libraries(ethos_internals INTERFACE ethos_library ethos_build_tree taocpp::pegtl fmt::fmt
                       nlohmann_json::nlohmann_json Boost::headers nanoflann::nanoflann)
 
+# The hand-written yardstick of the medication governor, for the benches and its own test.
+if(ETHOS_BUILD_BENCHES OR ETHOS_BUILD_TESTS)
+  add_subdirectory(bench/baseline)
+endif()
 if(ETHOS_BUILD_CLI)
   add_subdirectory(server)
   add_subdirectory(cli)

@@ -29,9 +29,10 @@ add_executable(ethos_tests
   integers_test.cpp
   budgets_test.cpp
   builtins_test.cpp
+  baseline_test.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)
-target_link_libraries(ethos_tests PRIVATE ethos_internals doctest::doctest)
+target_link_libraries(ethos_tests PRIVATE ethos_internals ethos_medication_baseline doctest::doctest)
 target_compile_definitions(ethos_tests PRIVATE
   ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ETHOS_BINARY="$<TARGET_FILE:ethos>")
