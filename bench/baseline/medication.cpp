@@ -88,8 +88,9 @@ struct Context {
 };
 
 // §7.5 steps 4–8 on one partition: distances in KB column order, a stable top-K, weights, votes.
-void retrieve(const Partition& p, const Context& q, bool with_reminder, bool with_instruction, double au, double w, double prob,
-              Rated& r) noexcept {
+// The query's shape is a template parameter so that the distance loop has no branch.
+template <bool with_reminder, bool with_instruction>
+void retrieve(const Partition& p, const Context& q, double au, double w, double prob, Rated& r) noexcept {
     const std::size_t n = p.size;
     if (n == 0) {
         r.opinion = -1;
@@ -98,7 +99,7 @@ void retrieve(const Partition& p, const Context& q, bool with_reminder, bool wit
     double dist[detail::kMaxCases];
     const double* tod = p.vdm_time_of_day[q.time_code].data();
     const double* resp = p.vdm_response[q.response_code].data();
-    if (with_reminder) {
+    if constexpr (with_reminder) {
         const double* mn = p.vdm_med_name[q.name_code].data();
         const double* mt = p.vdm_med_type[q.type_code].data();
         const double* st = p.vdm_state[q.state_code].data();
@@ -111,7 +112,7 @@ void retrieve(const Partition& p, const Context& q, bool with_reminder, bool wit
             d += std::fabs(p.since[j] - q.since);
             d += std::fabs(p.followups[j] - q.followups);
             d += std::fabs(p.snoozes[j] - q.snoozes);
-            if (with_instruction) d += resp[j];
+            if constexpr (with_instruction) d += resp[j];
             d += tod[j];
             d += std::fabs(p.autonomy[j] - au);
             d += std::fabs(p.wellbeing[j] - w);
@@ -156,6 +157,9 @@ void retrieve(const Partition& p, const Context& q, bool with_reminder, bool wit
         if (p.acceptability[top[i]] == r.opinion) intention |= p.intention[top[i]];
     r.intention = intention;
 }
+
+using Retrieve = void (*)(const Partition&, const Context&, double, double, double, Rated&) noexcept;
+constexpr Retrieve retrieve_by_shape[4] = {&retrieve<false, false>, &retrieve<false, true>, &retrieve<true, false>, &retrieve<true, true>};
 
 void check(Rated& r, Value v, ThresholdKind kind, double utility, double threshold, int& d) noexcept {
     ValueCheck& c = r.checks[r.check_count++];
@@ -248,8 +252,9 @@ void Medication::decide(const Blackboard& bb, std::span<const Action> candidates
         q.snoozes = t.snoozes_encoded[static_cast<std::size_t>(r.snoozes)];
     }
     const auto& outcome_rows = t.outcome_of[t.impact_of[impact_index] - 1u];
-    // numpy's round(2) of the risk threshold (§6): rint on the scaled double.
-    const double risk_threshold = std::nearbyint(((std::exp(ch.risk_propensity / 4.17) - 1) / 10) * 100) / 100;
+    // The characters' integer propensities are cached; any other value is computed the same way.
+    const double rp = ch.risk_propensity;
+    const double risk_threshold = rp >= 0 && rp <= 10 && rp == std::floor(rp) ? t.risk_threshold[static_cast<std::size_t>(rp)] : detail::risk_threshold(rp);
 
     int best = 0;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
@@ -266,7 +271,7 @@ void Medication::decide(const Blackboard& bb, std::span<const Action> candidates
         r.risk = o.risk;
         r.risk_bin = o.risk_bin;
         const Partition& p = t.partitions[static_cast<std::size_t>(a)][with_reminder][with_instruction];
-        retrieve(p, q, with_reminder, with_instruction, r.autonomy, r.wellbeing, r.wellbeing_probability, r);
+        retrieve_by_shape[2 * with_reminder + with_instruction](p, q, r.autonomy, r.wellbeing, r.wellbeing_probability, r);
         evaluate(ch, risk_threshold, r);
         best = std::max(best, r.desirability);
     }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -147,7 +148,13 @@ struct Tables {
     std::array<std::uint8_t, 2> response_code{};
     std::array<std::uint8_t, 1> time_of_day_code{};
     std::array<double, kMaxCount + 1> missed_encoded{}, since_encoded{}, followups_encoded{}, snoozes_encoded{};
+    std::array<double, 11> risk_threshold{};  // by the integer risk propensities 0..10
 };
+
+// numpy's round(2) of the risk threshold (§6): rint on the scaled double.
+inline double risk_threshold(double risk_propensity) noexcept {
+    return std::nearbyint(((std::exp(risk_propensity / 4.17) - 1) / 10) * 100) / 100;
+}
 
 }  // namespace detail
 

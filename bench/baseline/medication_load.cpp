@@ -288,6 +288,8 @@ std::optional<Medication> Medication::load(const std::filesystem::path& case_bas
         t->snoozes_encoded[i] = (*snoozes)(x);
     }
 
+    for (std::size_t c = 0; c <= 10; ++c) t->risk_threshold[c] = detail::risk_threshold(static_cast<double>(c));
+
     // Partitions (§7.5 steps 2–3): the subset and its VDM for each query shape.
     for (std::size_t a = 0; a < kActions; ++a) {
         const std::string_view action = name(static_cast<Action>(a));
