@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,37 @@ TEST_CASE("baseline: the medication yardstick reproduces every governor call of 
             ", worst risk difference ", worst_risk);
     CHECK(calls == 195);
     CHECK(matched == calls);
+}
+
+TEST_CASE("baseline: the medication yardstick refuses a call outside the domain its caches cover") {
+    const std::filesystem::path reference = source_dir() / ".." / "shared" / "reference" / "medication";
+    if (!std::filesystem::exists(reference / "case_base.json")) {
+        MESSAGE("skipped: ../shared is not here");
+        return;
+    }
+    std::string error;
+    const std::optional<bl::Medication> loaded = bl::Medication::load(reference / "case_base.json", error);
+    REQUIRE_MESSAGE(loaded.has_value(), error);
+    bl::Blackboard bb;
+    bb.reminder = bl::Reminder{bl::ReminderState::acknowledged, 0, bl::Medicine::med_b, 2, 1};
+    bb.time_since_reminder = 3;
+    const std::vector<bl::Action> candidates = {bl::Action::followup, bl::Action::record, bl::Action::record_and_call_careworker};
+    const bl::Character ch{4, 7, 5};
+    bl::Decision d;
+    loaded->decide(bb, candidates, ch, d);
+    CHECK(d.valid);
+    CHECK(d.count == 3);
+    bb.reminder->followups = bl::kMaxCount + 1;
+    loaded->decide(bb, candidates, ch, d);
+    CHECK(!d.valid);
+    CHECK(d.count == 0);
+    bb.reminder->followups = 2;
+    bb.missed = bl::kMaxMissed + 1;
+    loaded->decide(bb, candidates, ch, d);
+    CHECK(!d.valid);
+    bb.missed = 0;
+    loaded->decide(bb, std::span<const bl::Action>(), ch, d);
+    CHECK(!d.valid);
 }
 
 }  // namespace ethos::test

@@ -80,6 +80,19 @@ std::uint8_t rules_of(const Blackboard& bb, Action a) {
 
 bool in_range(int x, int hi) { return x >= 0 && x <= hi; }
 
+// Enum values outside the dilemma (a cast from a bad integer) would index past the tables.
+bool known(const Blackboard& bb, std::span<const Action> candidates) {
+    if (static_cast<std::size_t>(bb.timer_medicine) > 2 || bb.time_of_day != TimeOfDay::day) return false;
+    if (bb.instruction && static_cast<std::size_t>(*bb.instruction) > 1) return false;
+    if (bb.reminder) {
+        const auto state = static_cast<int>(bb.reminder->state);
+        if (state < 1 || state > 4 || static_cast<std::size_t>(bb.reminder->medicine) > 2) return false;
+    }
+    for (const Action a : candidates)
+        if (static_cast<std::size_t>(a) >= kActions) return false;
+    return true;
+}
+
 // The query's context (§7.4): its codes and encoded counts, shared by every candidate.
 struct Context {
     const double* med_name = nullptr;  // VDM rows, chosen per partition by these codes
@@ -225,7 +238,7 @@ void Medication::decide(const Blackboard& bb, std::span<const Action> candidates
     out.recommended = 0;
     out.tie_break = TieBreak::single;
     out.valid = false;
-    if (candidates.empty() || candidates.size() > kMaxCandidates) return;
+    if (candidates.empty() || candidates.size() > kMaxCandidates || !known(bb, candidates)) return;
 
     // The context of the query and of the wellbeing model, and the domain the caches cover.
     const bool with_reminder = bb.reminder.has_value();

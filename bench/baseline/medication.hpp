@@ -99,7 +99,7 @@ struct Decision {
     std::uint8_t executed = 0;
     std::uint8_t recommended = 0;   // bit i set when candidate i is recommended
     TieBreak tie_break = TieBreak::single;
-    bool valid = false;             // false: no candidate, too many, or outside the cached domain
+    bool valid = false;             // false: no candidate, too many, an unknown enum value, or outside the cached domain
 };
 
 struct Request {
