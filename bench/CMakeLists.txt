@@ -1,4 +1,12 @@
 # Benchmarks: built with the project, run by hand (never part of ctest; these machines are noisy).
+# docs/performance.md says what each measures and how to read it.
+find_package(benchmark REQUIRED)
+# ethos against the hand-specialised baseline, side by side (Google Benchmark), with the counting
+# allocator that makes "no allocation per decision" a number.
+add_executable(decision_bench decision_bench.cpp support/counting_allocator.cpp)
+target_link_libraries(decision_bench PRIVATE ethos_internals ethos_medication_baseline benchmark::benchmark)
+target_include_directories(decision_bench PRIVATE "${PROJECT_SOURCE_DIR}")
+target_compile_definitions(decision_bench PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(governor_bench governor_bench.cpp)
 target_link_libraries(governor_bench PRIVATE ethos_internals)
 target_compile_definitions(governor_bench PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -25,8 +25,8 @@ struct Standardisation {
 };
 
 // sklearn's StandardScaler fitted on YJ(column, λ): `column` is every case in file order with
-// missing rows already set to 0.0 (they contribute 0 to every sum, as nansum does) and `count`
-// the number of non-missing rows.
+// missing rows as NaN (nansum skips them in every sum; a 0.0 there would shift the centred sums)
+// and `count` the number of non-missing rows.
 Standardisation fit_standardisation(std::span<const double> transformed_column, std::size_t count);
 
 }  // namespace ethos::kb::detail
