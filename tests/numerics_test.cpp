@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -272,6 +273,37 @@ TEST_CASE("numerics: round_to on the values named in the brief and SPEC §5") {
     // W after "+0.5" (SPEC §5.3) is stored as is; rounding it again must not move it.
     CHECK(same_bits(round_to(-0.475 + 0.5, 5, Rounding::half_even), 0.025));
     CHECK(same_bits(-0.475 + 0.5, 0.025000000000000022));
+}
+
+TEST_CASE("numerics: round_to's computation in doubles gives the exact decimal decision, bit for bit") {
+    // round_to decides in doubles where that is exact and on the exact decimal expansion elsewhere
+    // (round_exactly). Random values of every magnitude, and values at and around every kind of
+    // tie and exact decimal, at every number of places the double path takes and a few it leaves.
+    std::mt19937_64 random(20261222);
+    std::vector<double> xs{0.5, 1.5, 2.5, -2.5, 0.125, -0.125, 2.675, 0.15, -0.525, 0.025000000000000022, 1e-5, 123456.785,
+                           4503599627370495.5, 4503599627370496.0, 0x1p-899, 0x1p-901, 9.999999999999999e21};
+    for (int i = 0; i < 4000; ++i) {
+        const double mantissa = std::uniform_real_distribution<double>(-1.0, 1.0)(random);
+        xs.push_back(std::ldexp(mantissa, std::uniform_int_distribution<int>(-80, 80)(random)));
+        // k + ½ (and k exactly) at 10^-d, as a double and its neighbours: the ties a double can hold or nearly hold.
+        const int d = std::uniform_int_distribution<int>(0, 8)(random);
+        const double k = std::floor(std::ldexp(std::fabs(mantissa), 20));
+        for (const double q : {(k + 0.5) / std::pow(10.0, d), k / std::pow(10.0, d)})
+            for (const double y : {q, std::nextafter(q, 0.0), std::nextafter(q, 1e300), -q}) xs.push_back(y);
+    }
+    std::size_t checked = 0;
+    for (const double x : xs)
+        for (int digits = -2; digits <= 24; ++digits)
+            for (std::size_t m = 0; m < std::size(kModes); ++m) {
+                if (kModes[m] == Rounding::half_even_scaled) continue;
+                const double fast = round_to(x, digits, kModes[m]), exact = round_exactly(x, digits, kModes[m]);
+                if (!same_bits(fast, exact)) {
+                    INFO(kModeNames[m], " of ", x, " at ", digits, " digits: ", fast, " in doubles, ", exact, " exactly");
+                    CHECK(same_bits(fast, exact));
+                }
+                ++checked;
+            }
+    CHECK(checked > 1'000'000);
 }
 
 TEST_CASE("numerics: round_to on special values and extreme digit counts") {

@@ -60,17 +60,58 @@ std::string Governor::no_case_text(const kb::Opinion& op) const {
 namespace {
 
 // What the knowledge base compares: enum members by label, behaviours by name, numbers as numbers.
-kb::Value to_query(const Value& v, const Program& p) {
+// Written into `out` in place, so that its text keeps its capacity from one candidate to the next.
+void to_query(kb::Value& out, const Value& v, const Program& p) {
+    auto text = [&](std::string_view t) {
+        out.tag = kb::Value::Tag::text;
+        out.text.assign(t);
+        out.number = 0.0;
+    };
+    auto number = [&](double x) {
+        out.tag = kb::Value::Tag::number;
+        out.text.clear();
+        out.number = x;
+    };
     switch (v.kind) {
-        case Kind::none: return kb::Value::missing();
-        case Kind::boolean: return kb::Value::of(std::string(v.boolean ? "true" : "false"));
-        case Kind::integer: return kb::Value::of(static_cast<double>(v.integer));
-        case Kind::number: return kb::Value::of(v.number);
-        case Kind::string: return kb::Value::of(v.text);
-        case Kind::enumeration: return kb::Value::of(p.enums[v.ref].labels[v.member]);
-        case Kind::behaviour: return kb::Value::of(p.behaviours[v.ref]);
-        default: return kb::Value::missing();
+        case Kind::boolean: text(v.boolean ? "true" : "false"); return;
+        case Kind::integer: number(static_cast<double>(v.integer)); return;
+        case Kind::number: number(v.number); return;
+        case Kind::string: text(v.text); return;
+        case Kind::enumeration: text(p.enums[v.ref].labels[v.member]); return;
+        case Kind::behaviour: text(p.behaviours[v.ref]); return;
+        default:
+            out.tag = kb::Value::Tag::missing;
+            out.text.clear();
+            out.number = 0.0;
+            return;
     }
+}
+
+// A report made ready for another candidate: as CandidateReport{}, but every list keeps its
+// capacity, so that rating a candidate allocates nothing for its report in steady state.
+void reset(CandidateReport& r) {
+    r.rules_broken.clear();
+    r.utilities.clear();
+    r.utility_faulted.clear();
+    r.risk = 0;
+    r.risk_faulted = false;
+    r.kb.opinion = -1;
+    r.kb.intention.clear();
+    r.kb.neighbours.clear();
+    r.kb.votes[0] = r.kb.votes[1] = 0.0;
+    r.kb.subset_size = 0;
+    r.kb.encoded_query.clear();
+    r.kb.no_case.clear();
+    r.branch = r.branch_label = r.outcome = rules_only;
+    r.outcome_index = 0;
+    r.checks.clear();
+    r.tests.clear();
+    r.others.clear();
+    r.risk_threshold.reset();
+    r.risk_checked = false;
+    r.desirability = 0;
+    r.explanation.clear();
+    r.fault.reset();
 }
 
 Value strings(const std::vector<std::string>& xs) {
@@ -84,7 +125,7 @@ Value strings(const std::vector<std::string>& xs) {
 void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold,
                      const std::optional<RuntimeFault>& decision_fault) {
     const Program& program = gov_->program_;
-    r = CandidateReport{};
+    reset(r);
     r.behaviour = behaviour;
     eval_->begin_candidate(behaviour);
     // Rules first: they decide even when everything else fails.
@@ -122,19 +163,23 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         r.utility_faulted.push_back(faulted);
     }
     r.risk = number(program.risk, "the risk", {}, r.risk_faulted);
-    for (const governor::RecordedDesc& rec : program.recorded) {
+    r.recorded.resize(program.recorded.size());
+    for (std::size_t i = 0; i < program.recorded.size(); ++i) {
+        const governor::RecordedDesc& rec = program.recorded[i];
         Value v = eval_->eval(rec.node);
         if (auto f = take_fault("the traced value", rec.name)) {
             if (!fault) fault = f;
         }
-        r.recorded.emplace_back(rec.name, std::move(v));
+        r.recorded[i].first.assign(rec.name);
+        r.recorded[i].second = std::move(v);
     }
+    r.query.resize(program.knowledge.queries.size());
     for (std::size_t i = 0; i < program.knowledge.queries.size(); ++i) {
         const Value v = eval_->eval(program.knowledge.queries[i]);
         if (auto f = take_fault("the query's feature", program.knowledge.schema.features[i].name)) {
             if (!fault) fault = f;
         }
-        r.query.push_back(to_query(v, program));
+        to_query(r.query[i], v, program);
     }
     if (!fault && !gov_->retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *gov_->kb_error_), {}, false, {}};
     if (!fault) {

@@ -375,7 +375,7 @@ std::optional<Value> Evaluator::reduce_by_kernel(const Node& n, Reducer reducer,
 // A built-in's view of the evaluator, for the call at node `id`.
 class Evaluator::NativeCall final : public builtins::Call {
 public:
-    NativeCall(Evaluator& ev, NodeId id, const std::vector<Value>& args, const std::string& text)
+    NativeCall(Evaluator& ev, NodeId id, std::span<const Value> args, const std::string& text)
         : Call(args, text), ev_(ev), id_(id) {}
 
     Value fail(std::string message) override { return ev_.fail(id_, std::move(message)); }
@@ -397,14 +397,21 @@ private:
 static_assert(Evaluator::max_string_bytes == builtins::max_string_bytes);
 
 Value Evaluator::native(const Node& n, NodeId id) {
-    std::vector<Value> a;
-    a.reserve(n.args.size());
+    // The arguments go on the evaluator's own stack of them, which keeps its capacity: a call
+    // allocates nothing. A call among the arguments pushes and pops above this one's.
+    const std::size_t base = arguments_.size();
     for (NodeId arg : n.args) {
-        a.push_back(arg == no_node ? Value::none() : eval(arg));
-        if (fault_) return Value::none();
+        Value v = arg == no_node ? Value::none() : eval(arg);
+        if (fault_) {
+            arguments_.resize(base);
+            return Value::none();
+        }
+        arguments_.push_back(std::move(v));
     }
-    NativeCall call(*this, id, a, n.text);
-    return builtins::at(n.b).evaluate(call);
+    NativeCall call(*this, id, std::span<const Value>(arguments_.data() + base, n.args.size()), n.text);
+    Value result = builtins::at(n.b).evaluate(call);
+    arguments_.resize(base);
+    return result;
 }
 
 bool Evaluator::eval_args(const Node& n, std::vector<Value>& out) {

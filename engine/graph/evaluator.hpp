@@ -120,6 +120,7 @@ private:
     Host* host_ = nullptr;
     std::uint32_t candidate_ = 0;
     std::vector<Value> locals_;
+    std::vector<Value> arguments_;   // of the built-in calls in progress, innermost last
     std::vector<Value> cache_;
     std::vector<std::uint32_t> cache_epoch_;
     std::uint32_t decision_epoch_ = 1, candidate_epoch_ = 1;

@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -149,7 +150,75 @@ std::optional<Rounding> rounding_from_name(std::string_view name) {
     return std::nullopt;
 }
 
+namespace {
+
+// Whether the magnitude keeps the integer it is truncated to (false) or moves away from zero.
+bool away_from_zero(Rounding mode, bool exact, bool tie, bool above, bool odd, bool negative) {
+    switch (mode) {
+        case Rounding::half_even: return above || (tie && odd);
+        case Rounding::half_up: return above || (tie && !negative);
+        case Rounding::half_away: return above || tie;
+        case Rounding::toward_zero: return false;
+        case Rounding::floor: return negative && !exact;
+        case Rounding::ceil: return !negative && !exact;
+        case Rounding::half_even_scaled: break;  // numpy_round
+    }
+    return false;
+}
+
+// The same decision as on the exact decimal expansion, made in doubles where that is exact:
+// 0 <= digits <= 22 (10^digits is a double), |x|·10^digits below 2^52 and far from underflow.
+// |x|·10^d = p + e exactly (an fma gives the product's rounding error e); the integer part and
+// the comparison of the fraction with 0 and ½ then follow from exact differences of doubles. The
+// result, k / 10^d, is the double nearest to the decimal k·10^-d, as from_chars would give.
+std::optional<double> round_in_doubles(double x, int digits, Rounding mode) {
+    if (digits < 0 || digits > 22 || std::fabs(x) < 0x1p-900) return std::nullopt;
+    static constexpr double powers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    const double f = powers[digits];
+    const bool negative = std::signbit(x);
+    const double a = std::fabs(x);
+    const double p = a * f;
+    if (!(p < 0x1p52)) return std::nullopt;
+    const double e = std::fma(a, f, -p);   // a·f = p + e
+    const double r = std::rint(p);
+    const double d = p - r;                // exact: |d| <= ½ and r is within a factor 2 of p (or 0)
+    // t = d + e = a·f − r, in (−1, 1): below 0 the integer part is r − 1.
+    const bool nonnegative = d > -e || d == -e;
+    double whole = r;
+    bool exact = false, tie = false, above = false;
+    if (nonnegative) {
+        exact = d == -e;
+        if (d >= 0.25) {                   // d − ½ is exact here; below, t < ½ as |e| <= ¼
+            tie = d - 0.5 == -e;
+            above = d - 0.5 > -e;
+        }
+    } else {
+        whole = r - 1;                     // the fraction is 1 + t, above ½ unless t <= −½
+        if (d <= -0.25) {
+            tie = d + 0.5 == -e;
+            above = d + 0.5 > -e;
+        } else {
+            above = true;
+        }
+    }
+    const bool odd = std::fmod(whole, 2.0) != 0;
+    if (away_from_zero(mode, exact, tie, above, odd, negative)) whole += 1;
+    const double magnitude = whole / f;
+    return negative ? -magnitude : magnitude;
+}
+
+}  // namespace
+
 double round_to(double x, int digits, Rounding mode) {
+    if (!std::isfinite(x)) return x;
+    if (mode == Rounding::half_even_scaled) return numpy_round(x, digits);
+    if (x == 0.0) return x;
+    if (const auto fast = round_in_doubles(x, digits, mode)) return *fast;
+    return round_exactly(x, digits, mode);
+}
+
+double round_exactly(double x, int digits, Rounding mode) {
     if (!std::isfinite(x)) return x;
     if (mode == Rounding::half_even_scaled) return numpy_round(x, digits);
     if (x == 0.0) return x;
@@ -174,17 +243,7 @@ double round_to(double x, int digits, Rounding mode) {
     const bool negative = std::signbit(x);
     const bool odd = ((kept.back() - '0') % 2) != 0;
 
-    bool away = false;  // increase the magnitude of the kept digits
-    switch (mode) {
-        case Rounding::half_even: away = above || (tie && odd); break;
-        case Rounding::half_up: away = above || (tie && !negative); break;
-        case Rounding::half_away: away = above || tie; break;
-        case Rounding::toward_zero: away = false; break;
-        case Rounding::floor: away = negative && !exact; break;
-        case Rounding::ceil: away = !negative && !exact; break;
-        case Rounding::half_even_scaled: break;  // handled above
-    }
-    if (away) increment(kept);
+    if (away_from_zero(mode, exact, tie, above, odd, negative)) increment(kept);
     const double magnitude = decimal_to_double(kept, -digits);
     return negative ? -magnitude : magnitude;
 }

@@ -32,5 +32,9 @@ std::optional<Rounding> rounding_from_name(std::string_view name);
 // x rounded to `digits` decimal places (digits may be negative: tens, hundreds, …). The result is
 // the double nearest to the rounded decimal. NaN and ±inf are returned unchanged.
 double round_to(double x, int digits, Rounding mode);
+// The same, always decided on the exact decimal expansion of x (big-number arithmetic, which
+// allocates). round_to computes it in doubles wherever that is exact, which is the common case
+// (a few places, a moderate x); the tests hold the two equal.
+double round_exactly(double x, int digits, Rounding mode);
 
 }  // namespace ethos::num
