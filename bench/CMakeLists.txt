@@ -5,7 +5,6 @@ find_package(benchmark REQUIRED)
 # allocator that makes "no allocation per decision" a number.
 add_executable(decision_bench decision_bench.cpp support/counting_allocator.cpp)
 target_link_libraries(decision_bench PRIVATE ethos_internals ethos_medication_baseline benchmark::benchmark)
-target_include_directories(decision_bench PRIVATE "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(decision_bench PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(governor_bench governor_bench.cpp)
 target_link_libraries(governor_bench PRIVATE ethos_internals)

@@ -26,12 +26,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/access.hpp"
 #include "bench/baseline/medication.hpp"
 #include "bench/support/counting_allocator.hpp"
+#include "bench/support/table1.hpp"
 #include "ethos/ethos.hpp"
 #include "ethos/json.hpp"
-#include "ethos/scenarios.hpp"
 #include "tests/support/reference_trace.hpp"
 
 namespace {
@@ -147,24 +146,14 @@ void ethos_load(benchmark::State& state) {
 // The paper's experiment: the 24 runs of Table 1 (6 scenarios × 4 characters, 29 steps each)
 // with the shipped facility policy, compiled once.
 void ethos_table1_runs(benchmark::State& state) {
-    using namespace ethos;
-    const Loaded<Scenarios> loaded = Scenarios::load(root / "scenarios" / "table1.scenario");
-    if (!loaded || detail::Access::data(*loaded.value)->run.tables.empty()) {
+    ethos::bench::Table1 table(ETHOS_SOURCE_DIR);
+    if (table.setups.empty()) {
         state.SkipWithError("the shipped Table 1 does not load");
         return;
     }
-    Runner runner(*loaded.value);
-    scenario::Interpreter& interpreter = detail::Access::data(runner).interpreter;
-    const scenario::TableDesc& t = detail::Access::data(*loaded.value)->run.tables[0];
-    std::vector<scenario::Setup> setups;
-    for (std::uint32_t s : t.scenarios)
-        for (const std::string& c : t.characters) setups.push_back(interpreter.setup(s, c).value());
     std::size_t decisions = 0;
-    for (auto _ : state) {
-        decisions = 0;
-        for (const scenario::Setup& s : setups) decisions += interpreter.run(s).decisions.size();
-    }
-    state.counters["runs"] = static_cast<double>(setups.size());
+    for (auto _ : state) decisions = table.run();
+    state.counters["runs"] = static_cast<double>(table.setups.size());
     state.counters["decisions"] = static_cast<double>(decisions);
 }
 
