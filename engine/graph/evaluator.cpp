@@ -230,8 +230,31 @@ Value Evaluator::test_threshold(const Node& n, NodeId id, const Value& a, const 
     return Value::of_bool(test.result);
 }
 
+const Value* Evaluator::peek(NodeId id) {
+    if (fault_) return nullptr;
+    const Node& n = g_.nodes[id];
+    const Value* v = nullptr;
+    switch (n.op) {
+        case Op::constant: v = &n.constant; break;
+        case Op::input: v = &(*inputs_)[n.a]; break;
+        case Op::local: v = &locals_[n.slot]; break;
+        case Op::state: v = &(*state_)[n.slot]; break;
+        case Op::shared:
+            if (cache_epoch_[n.slot] == (n.per_candidate ? candidate_epoch_ : decision_epoch_)) v = &cache_[n.slot];
+            break;
+        default: break;
+    }
+    // What eval() would check and charge for this node, which needs no evaluation below it.
+    if (!v || depth_ >= max_depth || spent_ + 1 > limit_) return nullptr;
+    ++spent_;
+    return v;
+}
+
 Value Evaluator::match(const Node& n, NodeId id) {
-    const Value subject = eval(n.a);
+    Value copied;
+    const Value* stored = peek(n.a);   // read in place: the arms only compare with it
+    if (!stored) copied = eval(n.a);
+    const Value& subject = stored ? *stored : copied;
     if (fault_) return Value::none();
     for (std::uint32_t i = n.b; i < n.b + n.c; ++i) {
         const Arm& arm = g_.arms[i];
@@ -552,6 +575,10 @@ Value Evaluator::eval_node(NodeId id) {
         }
         case Op::match: return match(n, id);
         case Op::field: {
+            if (const Value* stored = peek(n.a)) {   // a record kept by an input, a def or a local: not copied
+                if (stored->kind == Kind::none) return Value::none();
+                return (*stored->items)[n.b];
+            }
             const Value r = eval(n.a);
             if (fault_) return Value::none();
             if (r.kind == Kind::none) return Value::none();  // a field of an optional record is optional

@@ -156,6 +156,10 @@ private:
     // functions of their own that are never inlined into it, as eval_node's frame is paid for at
     // every level of a nested evaluation (max_depth, max_stack_bytes).
     Value eval_node(NodeId id);
+    // The value of `id` where it is already kept (a constant, an input, a local, the world's state,
+    // a def computed in this decision or candidate), charged as eval() charges it; null when it
+    // must be evaluated (or eval() would fault). Read it at once: a later evaluation may rebind a local.
+    const Value* peek(NodeId id);
     [[gnu::noinline]] Value too_deep(NodeId id);
     [[gnu::noinline]] Value over_budget(NodeId id);
     // Whether a string of `bytes` may be made: within max_string_bytes, and paid for (else a fault).
