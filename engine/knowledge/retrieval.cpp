@@ -6,6 +6,8 @@
 //
 // Thread-safe: the kd-tree method builds subsets and trees on first use, in caches behind a
 // shared mutex (entries are never removed, so a found entry stays valid without the lock).
+// A query allocates nothing in steady state: its buffers are the caller's Scratch, the cache is
+// found by a view of the key, and the VDM terms of a subset are computed when it is built.
 #include "engine/knowledge/retrieval.hpp"
 
 #include <algorithm>
@@ -15,11 +17,10 @@
 #include <cstdint>
 #include <limits>
 #include <map>
-#include <numeric>
 #include <optional>
 #include <mutex>
-#include <set>
 #include <shared_mutex>
+#include <span>
 #include <tuple>
 #include <unordered_map>
 
@@ -31,6 +32,10 @@ namespace ethos::kb {
 namespace {
 
 constexpr double missing_code = std::numeric_limits<double>::quiet_NaN();
+
+// A feature with more codes keeps no table of its VDM terms (m² of them) in its subset: they are
+// computed per query instead.
+constexpr std::size_t max_cached_codes = 256;
 
 // The points of one kd-tree, row-major, in the layout nanoflann's dataset adaptor wants.
 struct PointCloud {
@@ -53,6 +58,13 @@ struct TreeEntry {
     std::unique_ptr<Tree> tree;   // null when a coordinate is not finite: scan instead
 };
 
+// A set of features, one bit each: a single word for up to 64 features.
+using Bits = std::vector<std::uint64_t>;
+
+std::size_t words_for(std::size_t features) { return (features + 63) / 64; }
+bool test(const Bits& bits, std::size_t f) { return ((bits[f / 64] >> (f % 64)) & 1u) != 0; }
+void set(Bits& bits, std::size_t f) { bits[f / 64] |= std::uint64_t{1} << (f % 64); }
+
 // Class counts of each code of the categorical features in a subset, for the VDM.
 struct Vdm {
     std::vector<int> classes;                                    // labels present, first-appearance order
@@ -68,21 +80,88 @@ struct Vdm {
 struct SubsetEntry {
     std::vector<std::size_t> subset;
     Vdm vdm;
-    std::map<std::vector<bool>, std::unique_ptr<TreeEntry>> trees;   // by active dimensions
+    // The VDM terms of each value-difference feature the query carries: rows[f][a·m + b] is the
+    // term from query code a to code b (m codes), and row m, for an unknown code, is all 0. Empty
+    // for a feature with more than max_cached_codes codes.
+    std::vector<std::vector<double>> rows;
+    std::map<Bits, std::unique_ptr<TreeEntry>> trees;   // by active dimensions
 };
 
-using SubsetKey = std::tuple<bool, std::uint64_t, std::vector<bool>>;
+// The cache's key, and a view of it (a query's own bits) that finds an entry without a copy.
+struct SubsetKey {
+    bool partitioned = false;
+    std::uint64_t bits = 0;   // of the partition value
+    Bits carried;
+};
+
+struct SubsetKeyView {
+    bool partitioned = false;
+    std::uint64_t bits = 0;
+    std::span<const std::uint64_t> carried;
+};
+
+struct SubsetLess {
+    using is_transparent = void;
+    template <class A, class B>
+    bool operator()(const A& a, const B& b) const {
+        if (a.partitioned != b.partitioned) return a.partitioned < b.partitioned;
+        if (a.bits != b.bits) return a.bits < b.bits;
+        return std::lexicographical_compare(a.carried.begin(), a.carried.end(), b.carried.begin(), b.carried.end());
+    }
+};
 
 // A query, encoded.
 struct Query {
-    std::vector<bool> carried;     // the feature is in the query
+    Bits carried;                  // the features in the query
     std::vector<double> value;     // encoded (categorical: the code, −1 unknown)
-    std::vector<Value> encoded;    // as reported in the Opinion
+
+    bool has(std::size_t f) const { return test(carried, f); }
 };
+
+struct Ranked {
+    std::size_t index;
+    double distance;
+};
+
+// The reference's stable sort by distance (NaN, only from infinite encodings, last), made a
+// total order by the case index: candidates come in KB order, so exact ties keep file order, and
+// a partial sort (no buffer, unlike std::stable_sort) picks the same K in the same order.
+bool before(const Ranked& a, const Ranked& b) {
+    const auto less = [](double x, double y) { return x < y || (!std::isnan(x) && std::isnan(y)); };
+    if (less(a.distance, b.distance)) return true;
+    if (less(b.distance, a.distance)) return false;
+    return a.index < b.index;
+}
+
+void set_number(Value& v, double x) {
+    v.tag = Value::Tag::number;
+    v.number = x;
+}
 
 }  // namespace
 
+struct Retriever::Scratch::Buffers {
+    Query q;
+    std::vector<std::size_t> subset;           // brute force
+    Vdm vdm;                                   // brute force
+    std::vector<std::vector<double>> rows;     // [f]: terms computed for this query, when not cached
+    std::vector<const double*> tables;         // [f]: the terms from the query's code to every code
+    Bits active;
+    std::vector<double> point, dists;
+    std::vector<std::size_t> indices, positions, cases;
+    std::vector<std::pair<std::size_t, double>> within;
+    std::vector<Ranked> ranked;
+    std::vector<const std::string*> intentions;
+};
+
+Retriever::Scratch::Scratch() = default;
+Retriever::Scratch::~Scratch() = default;
+Retriever::Scratch::Scratch(Scratch&&) noexcept = default;
+Retriever::Scratch& Retriever::Scratch::operator=(Scratch&&) noexcept = default;
+
 struct Retriever::Impl {
+    using Buffers = Scratch::Buffers;
+
     const CaseBase* base = nullptr;
     Method method = Method::brute_force;
     std::size_t nf = 0, n = 0;
@@ -91,7 +170,7 @@ struct Retriever::Impl {
     std::vector<std::unordered_map<std::string, std::size_t>> text_codes;
     std::vector<std::map<double, std::size_t>> number_codes;
     mutable std::shared_mutex cache_mutex;   // guards `cache` and every entry's `trees`
-    mutable std::map<SubsetKey, std::unique_ptr<SubsetEntry>> cache;
+    mutable std::map<SubsetKey, std::unique_ptr<SubsetEntry>, SubsetLess> cache;
 
     Impl(const CaseBase& b, Method m) : base(&b), method(m), nf(b.schema.features.size()), n(b.cases.size()) {
         text_codes.resize(nf);
@@ -152,12 +231,17 @@ struct Retriever::Impl {
 
     std::size_t code_count(std::size_t f) const { return f < base->categories.size() ? base->categories[f].size() : 0; }
 
-    Query encode(const std::vector<Value>& query) const {
-        Query q;
-        q.carried.assign(nf, false);
+    // The query into `q`, and as reported into `encoded` (assigned in place, keeping capacity).
+    void encode(const std::vector<Value>& query, Query& q, std::vector<Value>& encoded) const {
+        q.carried.assign(words_for(nf), 0);
         q.value.assign(nf, 0.0);
-        q.encoded.assign(nf, Value::missing());
-        for (std::size_t f = 0; f < nf && f < query.size(); ++f) {
+        encoded.resize(nf);
+        for (std::size_t f = 0; f < nf; ++f) {
+            Value& e = encoded[f];
+            e.tag = Value::Tag::missing;
+            e.text.clear();
+            e.number = 0.0;
+            if (f >= query.size()) continue;
             const Value& v = query[f];
             if (v.tag == Value::Tag::missing) continue;
             const KindEntry& kind = entry(base->schema.features[f].kind);
@@ -165,51 +249,49 @@ struct Retriever::Impl {
             case Coding::categories:
                 if (v.tag == Value::Tag::number && !std::isfinite(v.number)) continue;
                 q.value[f] = code_of(f, v);
-                q.encoded[f] = Value::of(q.value[f]);
+                set_number(e, q.value[f]);
                 break;
             case Coding::transform:
                 // Text or a non-finite number cannot be compared: the feature is left out.
                 if (v.tag != Value::Tag::number || !std::isfinite(v.number)) continue;
                 q.value[f] = base->encoders[f].encode(v.number);
-                q.encoded[f] = Value::of(q.value[f]);
+                set_number(e, q.value[f]);
                 break;
             case Coding::own: {
                 const auto code = kind.code(v);
                 if (!code) continue;   // as above: a value the kind cannot code is left out
                 q.value[f] = *code;
-                q.encoded[f] = Value::of(q.value[f]);
+                set_number(e, q.value[f]);
                 break;
             }
             case Coding::none:
-                q.encoded[f] = v;
+                e = v;
                 break;
             }
-            q.carried[f] = true;
+            set(q.carried, f);
         }
-        return q;
     }
 
     // Cases with the query's partition value and a value for every carried feature, in KB order.
-    std::vector<std::size_t> subset_of(const Query& q) const {
-        std::vector<std::size_t> subset;
+    void subset_of(const Query& q, std::vector<std::size_t>& subset) const {
+        subset.clear();
         const auto& partition = base->schema.partition;
         for (std::size_t i = 0; i < n; ++i) {
-            if (partition && q.carried[*partition] && !(at(*partition, i) == q.value[*partition])) continue;
+            if (partition && q.has(*partition) && !(at(*partition, i) == q.value[*partition])) continue;
             bool ok = true;
             for (std::size_t f = 0; f < nf && ok; ++f) {
-                if (q.carried[f] && std::isnan(at(f, i))) ok = false;
+                if (q.has(f) && std::isnan(at(f, i))) ok = false;
             }
             if (ok) subset.push_back(i);
         }
-        return subset;
     }
 
-    // Why subset_of(q) is empty, in words: no case in the query's partition, or which feature the
+    // Why the subset is empty, in words: no case in the query's partition, or which feature the
     // partition's first case lacks. Only computed when it is empty.
     std::string why_no_case(const Query& q, const std::vector<Value>& raw) const {
         const auto& features = base->schema.features;
         const auto& partition = base->schema.partition;
-        const bool partitioned = partition && q.carried[*partition];
+        const bool partitioned = partition && q.has(*partition);
         std::string part;  // e.g. "action `lonely`"
         if (partitioned) {
             const Value& v = raw[*partition];
@@ -225,7 +307,7 @@ struct Retriever::Impl {
         if (count == 0) return fmt::format("no case has {}", part);
         std::size_t lacking = 0;
         for (std::size_t f = 0; f < nf; ++f)
-            if (q.carried[f] && std::isnan(at(f, *first))) {
+            if (q.has(f) && std::isnan(at(f, *first))) {
                 lacking = f;
                 break;
             }
@@ -238,11 +320,12 @@ struct Retriever::Impl {
     }
 
     bool vdm_feature(const Query& q, std::size_t f) const {
-        return q.carried[f] && metric[f] == Metric::value_difference && !is_partition(f);
+        return q.has(f) && metric[f] == Metric::value_difference && !is_partition(f);
     }
 
-    Vdm fit_vdm(const Query& q, const std::vector<std::size_t>& subset) const {
-        Vdm vdm;
+    // The class counts of `subset` into `vdm` (reused: a feature the query leaves out has none).
+    void fit_vdm(const Query& q, const std::vector<std::size_t>& subset, Vdm& vdm) const {
+        vdm.classes.clear();
         bool seen[2] = {false, false};
         for (const std::size_t i : subset) {
             const int label = base->cases[i].label;
@@ -253,44 +336,69 @@ struct Retriever::Impl {
         }
         vdm.counts.resize(nf);
         for (std::size_t f = 0; f < nf; ++f) {
-            if (!vdm_feature(q, f)) continue;
             auto& counts = vdm.counts[f];
+            if (!vdm_feature(q, f)) {
+                counts.clear();
+                continue;
+            }
             counts.assign(code_count(f), {0, 0});
             for (const std::size_t i : subset) {
                 counts[static_cast<std::size_t>(at(f, i))][static_cast<std::size_t>(base->cases[i].label)] += 1;
             }
         }
-        return vdm;
     }
 
-    // The VDM term from the query's code to every code: Σ_c |p(a,c) − p(b,c)| over the classes in
-    // first-appearance order; 0 when either code does not occur in the subset (or a is unknown).
-    std::vector<std::vector<double>> term_tables(const Query& q, const Vdm& vdm) const {
-        std::vector<std::vector<double>> tables(nf);
+    // The VDM term from code `ca` to every code into row[0, m): Σ_c |p(a,c) − p(b,c)| over the
+    // classes in first-appearance order; 0 when either code does not occur in the subset.
+    void term_row(const Vdm& vdm, std::size_t f, std::size_t ca, double* row) const {
+        const std::size_t m = code_count(f);
+        std::fill(row, row + m, 0.0);
+        if (vdm.total(f, ca) == 0) return;
+        for (std::size_t cb = 0; cb < m; ++cb) {
+            if (vdm.total(f, cb) == 0) continue;
+            double t = 0.0;
+            for (const int c : vdm.classes) t += std::abs(vdm.p(f, ca, c) - vdm.p(f, cb, c));
+            row[cb] = t;
+        }
+    }
+
+    // Every row of terms of the subset's value-difference features, once, when it is built.
+    void fill_rows(const Query& q, SubsetEntry& s) const {
+        s.rows.resize(nf);
+        for (std::size_t f = 0; f < nf; ++f) {
+            const std::size_t m = code_count(f);
+            if (!vdm_feature(q, f) || m > max_cached_codes) continue;
+            s.rows[f].assign((m + 1) * m, 0.0);   // row m, an unknown code, stays 0
+            for (std::size_t a = 0; a < m; ++a) term_row(s.vdm, f, a, s.rows[f].data() + a * m);
+        }
+    }
+
+    // b.tables[f]: the terms from the query's code of each value-difference feature to every code,
+    // in `cached` when there (kd-tree), else computed into b.rows.
+    void pick_tables(const Query& q, const Vdm& vdm, const std::vector<std::vector<double>>* cached, Buffers& b) const {
+        b.tables.assign(nf, nullptr);
+        b.rows.resize(nf);
         for (std::size_t f = 0; f < nf; ++f) {
             if (!vdm_feature(q, f)) continue;
-            auto& table = tables[f];
-            table.assign(code_count(f), 0.0);
+            const std::size_t m = code_count(f);
             const double a = q.value[f];
-            if (a < 0) continue;
-            const auto ca = static_cast<std::size_t>(a);
-            if (vdm.total(f, ca) == 0) continue;
-            for (std::size_t cb = 0; cb < table.size(); ++cb) {
-                if (vdm.total(f, cb) == 0) continue;
-                double t = 0.0;
-                for (const int c : vdm.classes) t += std::abs(vdm.p(f, ca, c) - vdm.p(f, cb, c));
-                table[cb] = t;
+            const std::size_t row = a < 0 ? m : static_cast<std::size_t>(a);
+            if (cached && !(*cached)[f].empty()) {
+                b.tables[f] = (*cached)[f].data() + row * m;
+                continue;
             }
+            auto& own = b.rows[f];
+            own.assign(m, 0.0);
+            if (row < m) term_row(vdm, f, row, own.data());
+            b.tables[f] = own.data();
         }
-        return tables;
     }
 
     // The distance from the query to case i, summed in schema feature order from 0.
-    double distance(const Query& q, const std::vector<std::vector<double>>& tables, std::size_t i,
-                    std::vector<Term>* terms) const {
+    double distance(const Query& q, const double* const* tables, std::size_t i, std::vector<Term>* terms) const {
         double d = 0.0;
         for (std::size_t f = 0; f < nf; ++f) {
-            if (!q.carried[f] || is_partition(f)) continue;
+            if (!q.has(f) || is_partition(f)) continue;
             double t = 0.0;
             switch (metric[f]) {
             case Metric::none:
@@ -308,56 +416,48 @@ struct Retriever::Impl {
         return d;
     }
 
-    struct Ranked {
-        std::size_t index;
-        double distance;
-    };
-
-    // Exact distances for `candidates` (in KB order), stable-sorted, the first K.
-    std::vector<Ranked> nearest(const Query& q, const std::vector<std::vector<double>>& tables,
-                                const std::vector<std::size_t>& candidates) const {
-        std::vector<Ranked> ranked;
-        ranked.reserve(candidates.size());
+    // Exact distances for `candidates` (in KB order), the first K in the reference's order.
+    void nearest(const Query& q, const double* const* tables, const std::vector<std::size_t>& candidates,
+                 std::vector<Ranked>& ranked) const {
+        ranked.clear();
         for (const std::size_t i : candidates) ranked.push_back({i, distance(q, tables, i, nullptr)});
-        // NaN (only from infinite encodings) sorts last, so the order stays a strict weak order.
-        std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) {
-            return a.distance < b.distance || (!std::isnan(a.distance) && std::isnan(b.distance));
-        });
-        if (ranked.size() > base->schema.k) ranked.resize(base->schema.k);
-        return ranked;
+        const auto k = static_cast<std::ptrdiff_t>(std::min(base->schema.k, ranked.size()));
+        std::partial_sort(ranked.begin(), ranked.begin() + k, ranked.end(), before);
+        ranked.resize(static_cast<std::size_t>(k));
     }
 
-    // kd-tree: the cached subset for this query's partition value and carried features.
+    // kd-tree: the cached subset for this query's partition value and carried features. Found
+    // without a copy of the key; built (outside the lock: it reads only the base) on first use.
     SubsetEntry& subset_entry(const Query& q) const {
         const auto& partition = base->schema.partition;
-        const bool partitioned = partition && q.carried[*partition];
+        const bool partitioned = partition && q.has(*partition);
         const std::uint64_t bits = partitioned ? std::bit_cast<std::uint64_t>(q.value[*partition]) : 0;
-        SubsetKey key{partitioned, bits, q.carried};
         {
             const std::shared_lock read(cache_mutex);
-            if (auto it = cache.find(key); it != cache.end()) return *it->second;
+            if (auto it = cache.find(SubsetKeyView{partitioned, bits, q.carried}); it != cache.end()) return *it->second;
         }
-        auto entry = std::make_unique<SubsetEntry>();   // built outside the lock: it reads only the base
-        entry->subset = subset_of(q);
-        entry->vdm = fit_vdm(q, entry->subset);
+        auto entry = std::make_unique<SubsetEntry>();
+        subset_of(q, entry->subset);
+        fit_vdm(q, entry->subset, entry->vdm);
+        fill_rows(q, *entry);
         const std::unique_lock write(cache_mutex);
-        return *cache.try_emplace(std::move(key), std::move(entry)).first->second;   // another thread may have won
+        // Another thread may have won.
+        return *cache.try_emplace(SubsetKey{partitioned, bits, q.carried}, std::move(entry)).first->second;
     }
 
     // The coordinates of the tree: absolute-difference features as coded; a value-difference
     // feature with two classes as 2·p(v, 1) (then |2p(a,1) − 2p(b,1)| is its VDM term); one with
     // one class, or whose query code is absent from the subset, contributes 0 and is dropped.
-    std::vector<bool> active_dims(const Query& q, const Vdm& vdm) const {
-        std::vector<bool> active(nf, false);
+    void active_dims(const Query& q, const Vdm& vdm, Bits& active) const {
+        active.assign(words_for(nf), 0);
         for (std::size_t f = 0; f < nf; ++f) {
-            if (!q.carried[f] || is_partition(f)) continue;
-            if (metric[f] == Metric::absolute_difference) active[f] = true;
+            if (!q.has(f) || is_partition(f)) continue;
+            if (metric[f] == Metric::absolute_difference) set(active, f);
             if (metric[f] == Metric::value_difference && vdm.classes.size() == 2 && q.value[f] >= 0 &&
                 vdm.total(f, static_cast<std::size_t>(q.value[f])) > 0) {
-                active[f] = true;
+                set(active, f);
             }
         }
-        return active;
     }
 
     double coordinate(const Vdm& vdm, std::size_t f, double value) const {
@@ -365,19 +465,20 @@ struct Retriever::Impl {
         return value;
     }
 
-    TreeEntry& tree_entry(SubsetEntry& s, const std::vector<bool>& active) const {
+    TreeEntry& tree_entry(SubsetEntry& s, const Bits& active) const {
         {
             const std::shared_lock read(cache_mutex);
             if (auto it = s.trees.find(active); it != s.trees.end()) return *it->second;
         }
         auto entry = std::make_unique<TreeEntry>();
-        const auto dims = static_cast<std::size_t>(std::count(active.begin(), active.end(), true));
+        std::size_t dims = 0;
+        for (const std::uint64_t word : active) dims += static_cast<std::size_t>(std::popcount(word));
         entry->cloud.dims = dims;
         entry->cloud.points.reserve(dims * s.subset.size());
         bool finite = true;
         for (const std::size_t i : s.subset) {
             for (std::size_t f = 0; f < nf; ++f) {
-                if (!active[f]) continue;
+                if (!test(active, f)) continue;
                 const double x = coordinate(s.vdm, f, at(f, i));
                 finite = finite && std::isfinite(x);
                 entry->cloud.points.push_back(x);
@@ -391,42 +492,38 @@ struct Retriever::Impl {
         return *s.trees.try_emplace(active, std::move(entry)).first->second;
     }
 
-    // kd-tree: the positions (into s.subset) that may be among the K nearest.
-    std::vector<std::size_t> candidates(const Query& q, SubsetEntry& s) const {
+    // kd-tree: the cases (in KB order) that may be among the K nearest: s.subset itself, or b.cases.
+    const std::vector<std::size_t>& candidates(const Query& q, SubsetEntry& s, Buffers& b) const {
         const std::size_t k = base->schema.k;
-        const auto all = [&] {
-            std::vector<std::size_t> every(s.subset.size());
-            std::iota(every.begin(), every.end(), std::size_t{0});
-            return every;
-        };
-        if (s.subset.size() <= k) return all();
-        const auto active = active_dims(q, s.vdm);
-        TreeEntry& t = tree_entry(s, active);
-        if (!t.tree) return all();
-        std::vector<double> point;
+        if (s.subset.size() <= k) return s.subset;
+        active_dims(q, s.vdm, b.active);
+        TreeEntry& t = tree_entry(s, b.active);
+        if (!t.tree) return s.subset;
+        b.point.clear();
         for (std::size_t f = 0; f < nf; ++f) {
-            if (!active[f]) continue;
-            point.push_back(coordinate(s.vdm, f, q.value[f]));
-            if (!std::isfinite(point.back())) return all();
+            if (!test(b.active, f)) continue;
+            b.point.push_back(coordinate(s.vdm, f, q.value[f]));
+            if (!std::isfinite(b.point.back())) return s.subset;
         }
-        std::vector<std::size_t> indices(k);
-        std::vector<double> dists(k);
-        const std::size_t found = t.tree->knnSearch(point.data(), k, indices.data(), dists.data());
-        if (found < k) return all();
+        b.indices.assign(k, 0);
+        b.dists.assign(k, 0.0);
+        const std::size_t found = t.tree->knnSearch(b.point.data(), k, b.indices.data(), b.dists.data());
+        if (found < k) return s.subset;
         // The tree's L1 sums differ from the exact distance by rounding only (≤ dims·2⁻⁵² relative,
         // a few ulps absolute for the VDM coordinates): a margin of 1e-9 relative is ample, and
         // keeps every exact tie at the K-th distance among the candidates.
-        const double kth = *std::max_element(dists.begin(), dists.begin() + static_cast<std::ptrdiff_t>(found));
+        const double kth = *std::max_element(b.dists.begin(), b.dists.begin() + static_cast<std::ptrdiff_t>(found));
         const double radius = kth + 1e-9 * (1.0 + kth);
-        std::vector<std::pair<std::size_t, double>> within;
-        t.tree->radiusSearch(point.data(), radius, within, nanoflann::SearchParams(32, 0.0f, false));
-        std::vector<std::size_t> positions;
-        positions.reserve(within.size() + found);
-        for (const auto& [pos, d] : within) positions.push_back(pos);
-        for (std::size_t j = 0; j < found; ++j) positions.push_back(indices[j]);
-        std::sort(positions.begin(), positions.end());
-        positions.erase(std::unique(positions.begin(), positions.end()), positions.end());
-        return positions;
+        // radiusSearch clears `within` itself (its RadiusResultSet does), keeping the capacity.
+        t.tree->radiusSearch(b.point.data(), radius, b.within, nanoflann::SearchParams(32, 0.0f, false));
+        b.positions.clear();
+        for (const auto& hit : b.within) b.positions.push_back(hit.first);
+        for (std::size_t j = 0; j < found; ++j) b.positions.push_back(b.indices[j]);
+        std::sort(b.positions.begin(), b.positions.end());
+        b.positions.erase(std::unique(b.positions.begin(), b.positions.end()), b.positions.end());
+        b.cases.clear();
+        for (const std::size_t pos : b.positions) b.cases.push_back(s.subset[pos]);
+        return b.cases;
     }
 
     // Builds, ahead of any query, the subset and the tree a query carrying every feature uses in
@@ -437,7 +534,8 @@ struct Retriever::Impl {
         const std::size_t partitions = partition ? code_count(*partition) : 1;
         for (std::size_t c = 0; c < partitions; ++c) {
             Query q;
-            q.carried.assign(nf, true);
+            q.carried.assign(words_for(nf), 0);
+            for (std::size_t f = 0; f < nf; ++f) set(q.carried, f);   // as encode() sets them: no bit past nf
             q.value.assign(nf, 0.0);
             if (partition) q.value[*partition] = static_cast<double>(c);
             SubsetEntry& s = subset_entry(q);
@@ -449,67 +547,80 @@ struct Retriever::Impl {
                         break;
                     }
             }
-            if (s.subset.size() > base->schema.k) (void)tree_entry(s, active_dims(q, s.vdm));
+            if (s.subset.size() > base->schema.k) {
+                Bits active;
+                active_dims(q, s.vdm, active);
+                (void)tree_entry(s, active);
+            }
         }
     }
 
-    Opinion consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const {
-        const Query q = encode(query);
-        Opinion op;
-        op.encoded_query = q.encoded;
+    // The K nearest into out.neighbours (assigned in place), their votes into out.votes.
+    void fill_neighbours(const Query& q, const std::function<double(double)>& weight, const Buffers& b,
+                         Opinion& out) const {
+        out.neighbours.resize(b.ranked.size());
+        for (std::size_t j = 0; j < b.ranked.size(); ++j) {
+            const Ranked& r = b.ranked[j];
+            const Case& c = base->cases[r.index];
+            Neighbour& nb = out.neighbours[j];
+            nb.index = r.index;
+            nb.case_id = c.id;
+            nb.terms.clear();
+            nb.distance = distance(q, b.tables.data(), r.index, &nb.terms);
+            nb.weight = weight(nb.distance);
+            nb.label = c.label;
+            nb.intention = c.intention;
+            out.votes[c.label] += nb.weight;
+        }
+    }
 
-        std::vector<std::size_t> local_subset;
-        Vdm local_vdm;
-        const std::vector<std::size_t>* subset = &local_subset;
-        const Vdm* vdm = &local_vdm;
+    // The opinion, and the distinct intentions of the neighbours that agree with it, sorted.
+    void decide(Opinion& out, Buffers& b) const {
+        if (base->schema.accept_ties) {
+            out.opinion = out.votes[1] == std::max(out.votes[0], out.votes[1]) ? 1 : 0;
+        } else {
+            out.opinion = out.votes[1] > out.votes[0] ? 1 : 0;
+        }
+        b.intentions.clear();
+        for (const Neighbour& nb : out.neighbours)
+            if (nb.label == out.opinion) b.intentions.push_back(&nb.intention);
+        std::sort(b.intentions.begin(), b.intentions.end(), [](const std::string* x, const std::string* y) { return *x < *y; });
+        const auto last = std::unique(b.intentions.begin(), b.intentions.end(),
+                                      [](const std::string* x, const std::string* y) { return *x == *y; });
+        out.intention.resize(static_cast<std::size_t>(last - b.intentions.begin()));
+        for (std::size_t j = 0; j < out.intention.size(); ++j) out.intention[j] = *b.intentions[j];
+    }
+
+    void consult(const std::vector<Value>& query, const std::function<double(double)>& weight, Opinion& out,
+                 Buffers& b) const {
+        encode(query, b.q, out.encoded_query);
+        const Query& q = b.q;
+        out.votes[0] = out.votes[1] = 0.0;
+        out.no_case.clear();
+
+        const std::vector<std::size_t>* subset = &b.subset;
+        const Vdm* vdm = &b.vdm;
         SubsetEntry* entry = nullptr;
         if (method == Method::kd_tree) {
             entry = &subset_entry(q);
             subset = &entry->subset;
             vdm = &entry->vdm;
         } else {
-            local_subset = subset_of(q);
-            local_vdm = fit_vdm(q, local_subset);
+            subset_of(q, b.subset);
+            fit_vdm(q, b.subset, b.vdm);
         }
-        op.subset_size = subset->size();
+        out.subset_size = subset->size();
         if (subset->empty()) {
-            op.opinion = -1;
-            op.no_case = why_no_case(q, query);
-            return op;
+            out.opinion = -1;
+            out.neighbours.clear();
+            out.intention.clear();
+            out.no_case = why_no_case(q, query);
+            return;
         }
-        const auto tables = term_tables(q, *vdm);
-        std::vector<Ranked> ranked;
-        if (entry) {
-            std::vector<std::size_t> cases;
-            for (const std::size_t pos : candidates(q, *entry)) cases.push_back(entry->subset[pos]);
-            ranked = nearest(q, tables, cases);
-        } else {
-            ranked = nearest(q, tables, *subset);
-        }
-
-        for (const Ranked& r : ranked) {
-            const Case& c = base->cases[r.index];
-            Neighbour nb;
-            nb.index = r.index;
-            nb.case_id = c.id;
-            nb.distance = distance(q, tables, r.index, &nb.terms);
-            nb.weight = weight(nb.distance);
-            nb.label = c.label;
-            nb.intention = c.intention;
-            op.votes[c.label] += nb.weight;
-            op.neighbours.push_back(std::move(nb));
-        }
-        if (base->schema.accept_ties) {
-            op.opinion = op.votes[1] == std::max(op.votes[0], op.votes[1]) ? 1 : 0;
-        } else {
-            op.opinion = op.votes[1] > op.votes[0] ? 1 : 0;
-        }
-        std::set<std::string> intentions;
-        for (const Neighbour& nb : op.neighbours) {
-            if (nb.label == op.opinion) intentions.insert(nb.intention);
-        }
-        op.intention.assign(intentions.begin(), intentions.end());
-        return op;
+        pick_tables(q, *vdm, entry ? &entry->rows : nullptr, b);
+        nearest(q, b.tables.data(), entry ? candidates(q, *entry, b) : *subset, b.ranked);
+        fill_neighbours(q, weight, b, out);
+        decide(out, b);
     }
 };
 
@@ -521,7 +632,16 @@ Retriever& Retriever::operator=(Retriever&&) noexcept = default;
 void Retriever::prepare() const { impl_->prepare(); }
 
 Opinion Retriever::consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const {
-    return impl_->consult(query, weight);
+    Opinion op;
+    Scratch scratch;
+    consult(query, weight, op, scratch);
+    return op;
+}
+
+void Retriever::consult(const std::vector<Value>& query, const std::function<double(double)>& weight, Opinion& out,
+                        Scratch& scratch) const {
+    if (!scratch.buffers) scratch.buffers = std::make_unique<Scratch::Buffers>();
+    impl_->consult(query, weight, out, *scratch.buffers);
 }
 
 }  // namespace ethos::kb

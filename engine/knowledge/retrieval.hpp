@@ -60,6 +60,23 @@ public:
     // Thread-safe: Method::kd_tree builds its subsets and trees on first use, behind a lock.
     // The CaseBase must outlive the Retriever.
     Opinion consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const;
+
+    // Every buffer a query needs, kept from one query to the next so that a steady stream of
+    // queries allocates nothing. One scratch serves one thread at a time; it may move between
+    // Retrievers. Its buffers are made on first use.
+    struct Scratch {
+        struct Buffers;
+        std::unique_ptr<Buffers> buffers;
+
+        Scratch();
+        ~Scratch();
+        Scratch(Scratch&&) noexcept;
+        Scratch& operator=(Scratch&&) noexcept;
+    };
+    // The same Opinion, into `out`, which is overwritten completely but keeps the capacity of its
+    // vectors and strings (a previous opinion is fine).
+    void consult(const std::vector<Value>& query, const std::function<double(double)>& weight, Opinion& out,
+                 Scratch& scratch) const;
     // Builds the subsets and trees of the usual query (every feature carried) in each partition
     // now, rather than on first use. Other queries still build theirs when they first come.
     void prepare() const;
