@@ -894,4 +894,66 @@ TEST_CASE("knowledge: the reference case base as CSV gives the same case base an
     }
 }
 
+
+// -----------------------------------------------------------------------------------------------
+// The scratch overload: one scratch and one output reused across queries give the same Opinions
+// -----------------------------------------------------------------------------------------------
+
+TEST_CASE("knowledge: consult into a reused scratch and output gives the value-returning Opinion") {
+    TempDir tmp("knowledge-scratch");
+    Schema schema;
+    schema.features.push_back(Feature{"p", Kind::categorical, Transform::raw, std::nullopt});
+    schema.features.push_back(Feature{"a", Kind::categorical, Transform::raw, std::nullopt});
+    schema.features.push_back(Feature{"x", Kind::numeric, Transform::minmax, std::nullopt});
+    schema.features.push_back(Feature{"note", Kind::ignored, Transform::raw, std::nullopt});
+    schema.id_column = "case_id";
+    schema.label_column = "label";
+    schema.intention_column = "intention";
+    schema.partition = 0;
+    schema.k = 3;
+    // Partition `big` has more than K cases (the kd-tree searches), `two` fewer than K, and the
+    // one case of `lone` has no x.
+    const fs::path file = tmp.write("kb.csv",
+                                    "case_id,p,a,x,note,label,intention\n"
+                                    "1,big,u,0.5,n1,1,remind\n2,big,v,1.5,n2,0,wait\n3,big,u,2.0,n3,1,alert\n"
+                                    "4,big,w,0.1,a rather long note that does not fit in a short string,0,wait\n"
+                                    "5,big,v,3.0,n5,1,remind\n6,big,u,0.5,n6,0,alert\n7,big,w,2.5,n7,1,remind\n"
+                                    "8,big,v,1.0,n8,1,nothing\n9,two,u,1.0,n9,0,wait\n10,two,v,2.0,n10,1,remind\n"
+                                    "11,lone,u,,n11,1,alert\n");
+    const CaseBase kb = load_or_fail(file, schema);
+    const auto t = [](const char* s) { return Value::of(std::string(s)); };
+    const std::vector<std::vector<Value>> queries = {
+        {t("big"), t("u"), Value::of(0.7), t("n1")},
+        {t("big"), t("v"), Value::missing(), t("n2")},                // a missing feature
+        {t("nowhere"), t("u"), Value::of(1.0), t("n1")},              // no case in the partition
+        {t("big"), t("w"), Value::of(2.2), t("a note long enough to need the heap, as text")},
+        {t("two"), t("u"), Value::of(1.5), Value::of(3.0)},           // after a larger opinion
+        {t("lone"), t("u"), Value::of(1.0), t("n1")},                 // the one case lacks x
+        {t("big"), t("unseen"), Value::of(9.0), Value::missing()},    // an unknown category
+        {Value::missing(), t("v"), Value::of(1.2), t("n3")},          // no partition
+        {t("big"), t("u"), Value::of(0.7)},                           // a shorter query
+        {t("two"), Value::missing(), Value::missing(), Value::missing()},
+        {t("big"), t("u"), Value::of(0.7), t("n1")},
+    };
+    for (const Method method : {Method::brute_force, Method::kd_tree}) {
+        INFO("method: ", method == Method::kd_tree ? "kd_tree" : "brute_force");
+        const Retriever retriever(kb, method);
+        Retriever::Scratch scratch;
+        Opinion out;
+        for (int round = 0; round < 2; ++round) {
+            for (std::size_t q = 0; q < queries.size(); ++q) {
+                INFO("round ", round, ", query ", q);
+                retriever.consult(queries[q], paper_weight, out, scratch);
+                check_same(out, retriever.consult(queries[q], paper_weight));
+                CHECK(out.no_case == retriever.consult(queries[q], paper_weight).no_case);
+            }
+        }
+        // The queries above reach every kind of answer.
+        CHECK(retriever.consult(queries[2], paper_weight).opinion == -1);
+        CHECK(retriever.consult(queries[5], paper_weight).opinion == -1);
+        CHECK(retriever.consult(queries[0], paper_weight).neighbours.size() == 3);
+        CHECK(retriever.consult(queries[4], paper_weight).neighbours.size() == 2);
+    }
+}
+
 }  // namespace ethos::kb
