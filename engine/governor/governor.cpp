@@ -150,7 +150,7 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
                                                             graph::python_repr(d), graph::python_repr(x)));
             return x;
         };
-        r.kb = gov_->retriever_->consult(r.query, weight);
+        gov_->retriever_->consult(r.query, std::cref(weight), r.kb, kb_scratch_);   // cref: no std::function allocation
         if (auto f = take_fault("the weight of a neighbour")) fault = f;
         if (!fault && bad_weight) fault = bad_weight;
     }

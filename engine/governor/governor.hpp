@@ -142,6 +142,7 @@ private:
     std::vector<double> traits_;
     Decision decision_;
     std::vector<bool> explained_;              // per candidate of decision_
+    kb::Retriever::Scratch kb_scratch_;        // the knowledge base's buffers, reused by every query
 
     void rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
     // The evaluator's verdict on a candidate whose inputs are all known; a fault when it fails.
