@@ -566,6 +566,7 @@ struct Retriever::Impl {
             nb.index = r.index;
             nb.case_id = c.id;
             nb.terms.clear();
+            nb.terms.reserve(nf);   // a new neighbour: one allocation, not one per doubling
             nb.distance = distance(q, b.tables.data(), r.index, &nb.terms);
             nb.weight = weight(nb.distance);
             nb.label = c.label;
