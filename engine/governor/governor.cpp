@@ -88,20 +88,15 @@ void to_query(kb::Value& out, const Value& v, const Program& p) {
 }
 
 // A report made ready for another candidate: as CandidateReport{}, but every list keeps its
-// capacity, so that rating a candidate allocates nothing for its report in steady state.
+// capacity, so that rating a candidate allocates nothing for its report in steady state. The
+// opinion is left to the knowledge base, which overwrites all of it in place (or to
+// no_opinion, when the candidate never reaches it).
 void reset(CandidateReport& r) {
     r.rules_broken.clear();
     r.utilities.clear();
     r.utility_faulted.clear();
     r.risk = 0;
     r.risk_faulted = false;
-    r.kb.opinion = -1;
-    r.kb.intention.clear();
-    r.kb.neighbours.clear();
-    r.kb.votes[0] = r.kb.votes[1] = 0.0;
-    r.kb.subset_size = 0;
-    r.kb.encoded_query.clear();
-    r.kb.no_case.clear();
     r.branch = r.branch_label = r.outcome = rules_only;
     r.outcome_index = 0;
     r.checks.clear();
@@ -118,6 +113,17 @@ Value strings(const std::vector<std::string>& xs) {
     std::vector<Value> out;
     for (const auto& x : xs) out.push_back(Value::of_string(x));
     return Value::of_list(std::move(out));
+}
+
+// The opinion of a candidate that made no query: as kb::Opinion{}.
+void no_opinion(kb::Opinion& op) {
+    op.opinion = -1;
+    op.intention.clear();
+    op.neighbours.clear();
+    op.votes[0] = op.votes[1] = 0.0;
+    op.subset_size = 0;
+    op.encoded_query.clear();
+    op.no_case.clear();
 }
 
 }  // namespace
@@ -182,6 +188,7 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         to_query(r.query[i], v, program);
     }
     if (!fault && !gov_->retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *gov_->kb_error_), {}, false, {}};
+    if (fault) no_opinion(r.kb);
     if (!fault) {
         const auto& k = program.knowledge;
         std::optional<RuntimeFault> bad_weight;  // a vote must not be negative, NaN or infinite
