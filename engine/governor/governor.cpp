@@ -128,15 +128,8 @@ void no_opinion(kb::Opinion& op) {
 
 }  // namespace
 
-void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold,
-                     const std::optional<RuntimeFault>& decision_fault) {
-    const Program& program = gov_->program_;
-    reset(r);
-    r.behaviour = behaviour;
-    eval_->begin_candidate(behaviour);
-    // Rules first: they decide even when everything else fails.
-    std::optional<RuntimeFault> fault = decision_fault;
-    for (const governor::RuleDesc& rule : program.rules) {
+void Workspace::check_rules(CandidateReport& r, std::uint32_t behaviour, std::optional<RuntimeFault>& fault) {
+    for (const governor::RuleDesc& rule : gov_->program_.rules) {
         bool when = true;
         if (rule.when != graph::no_node) {
             const Value v = eval_->eval(rule.when);
@@ -152,6 +145,40 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         const bool listed = rule.listed[behaviour];
         if (when && (rule.require ? !listed : listed)) r.rules_broken.push_back(rule.id);
     }
+}
+
+void Workspace::consult(CandidateReport& r, std::optional<RuntimeFault>& fault) {
+    const Program& program = gov_->program_;
+    if (!fault && !gov_->retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *gov_->kb_error_), {}, false, {}};
+    if (fault) no_opinion(r.kb);
+    if (!fault) {
+        const auto& k = program.knowledge;
+        std::optional<RuntimeFault> bad_weight;  // a vote must not be negative, NaN or infinite
+        auto weight = [&](double d) {
+            eval_->set_local(k.distance_slot, Value::of_number(d));
+            const Value w = eval_->eval(k.weight);
+            if (eval_->fault()) return 0.0;
+            const double x = w.as_double();
+            if (!bad_weight && !(std::isfinite(x) && x >= 0.0))
+                bad_weight = gov_->fault_at(k.weight, fmt::format("the weight of a case at distance {} is {}; a weight must be a finite number of at least 0",
+                                                            graph::python_repr(d), graph::python_repr(x)));
+            return x;
+        };
+        gov_->retriever_->consult(r.query, std::cref(weight), r.kb, kb_scratch_);   // cref: no std::function allocation
+        if (auto f = take_fault("the weight of a neighbour")) fault = f;
+        if (!fault && bad_weight) fault = bad_weight;
+    }
+}
+
+void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold,
+                     const std::optional<RuntimeFault>& decision_fault) {
+    const Program& program = gov_->program_;
+    reset(r);
+    r.behaviour = behaviour;
+    eval_->begin_candidate(behaviour);
+    // Rules first: they decide even when everything else fails.
+    std::optional<RuntimeFault> fault = decision_fault;
+    check_rules(r, behaviour, fault);
     const bool broken = !r.rules_broken.empty();
     auto number = [&](graph::NodeId node, const char* what, std::string_view name, bool& faulted) {
         const Value v = eval_->eval(node);
@@ -187,25 +214,7 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         }
         to_query(r.query[i], v, program);
     }
-    if (!fault && !gov_->retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *gov_->kb_error_), {}, false, {}};
-    if (fault) no_opinion(r.kb);
-    if (!fault) {
-        const auto& k = program.knowledge;
-        std::optional<RuntimeFault> bad_weight;  // a vote must not be negative, NaN or infinite
-        auto weight = [&](double d) {
-            eval_->set_local(k.distance_slot, Value::of_number(d));
-            const Value w = eval_->eval(k.weight);
-            if (eval_->fault()) return 0.0;
-            const double x = w.as_double();
-            if (!bad_weight && !(std::isfinite(x) && x >= 0.0))
-                bad_weight = gov_->fault_at(k.weight, fmt::format("the weight of a case at distance {} is {}; a weight must be a finite number of at least 0",
-                                                            graph::python_repr(d), graph::python_repr(x)));
-            return x;
-        };
-        gov_->retriever_->consult(r.query, std::cref(weight), r.kb, kb_scratch_);   // cref: no std::function allocation
-        if (auto f = take_fault("the weight of a neighbour")) fault = f;
-        if (!fault && bad_weight) fault = bad_weight;
-    }
+    consult(r, fault);
     // The evaluator refuses non-finite arithmetic; this also catches a non-finite constant or input.
     for (std::size_t i = 0; i < r.utilities.size() && !fault; ++i)
         if (!std::isfinite(r.utilities[i]))

@@ -145,6 +145,10 @@ private:
     kb::Retriever::Scratch kb_scratch_;        // the knowledge base's buffers, reused by every query
 
     void rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
+    // The rules the candidate breaks (a rule that cannot be evaluated counts as broken).
+    void check_rules(CandidateReport& r, std::uint32_t behaviour, std::optional<RuntimeFault>& fault);
+    // The knowledge base's opinion of the candidate's query, unless a fault came first.
+    void consult(CandidateReport& r, std::optional<RuntimeFault>& fault);
     // The evaluator's verdict on a candidate whose inputs are all known; a fault when it fails.
     std::optional<RuntimeFault> evaluate(CandidateReport& r, double risk_threshold);
     // What the evaluator is told of a rated candidate: its assessment record.
