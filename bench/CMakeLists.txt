@@ -6,6 +6,11 @@ find_package(benchmark REQUIRED)
 add_executable(decision_bench decision_bench.cpp support/counting_allocator.cpp)
 target_link_libraries(decision_bench PRIVATE ethos_internals ethos_medication_baseline benchmark::benchmark)
 target_compile_definitions(decision_bench PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# A sanitizer's runtime owns operator new (clang's links its own in statically): there the bench
+# counts nothing, and says so.
+if(NOT ETHOS_SANITIZE STREQUAL "OFF")
+  target_compile_definitions(decision_bench PRIVATE ETHOS_BENCH_NO_COUNTING)
+endif()
 add_executable(governor_bench governor_bench.cpp)
 target_link_libraries(governor_bench PRIVATE ethos_internals)
 target_compile_definitions(governor_bench PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -181,6 +181,10 @@ public:
         if (!time_.count("ethos_decision") || !time_.count("baseline_decision")) return;
         const double e = time_["ethos_decision"], b = time_["baseline_decision"];
         std::printf("\none decision (median of the repetitions, ns): ethos %.0f, baseline %.0f, ratio %.2f\n", e, b, e / b);
+        if (!ethos::bench::counting_allocations()) {
+            std::printf("heap allocations: not counted in a sanitizer build\n");
+            return;
+        }
         std::printf("heap allocations per decision in steady state: ethos %.2f, baseline %.2f\n", allocations_["ethos_decision"],
                     allocations_["baseline_decision"]);
     }

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <new>
 
+#ifndef ETHOS_BENCH_NO_COUNTING
+
 namespace {
 
 // The one piece of global mutable state of a bench binary: what it exists to measure.
@@ -41,6 +43,18 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::f
 
 namespace ethos::bench {
 
+bool counting_allocations() { return true; }
 std::uint64_t allocations() { return allocated.load(std::memory_order_relaxed); }
 
 }  // namespace ethos::bench
+
+#else
+
+namespace ethos::bench {
+
+bool counting_allocations() { return false; }
+std::uint64_t allocations() { return 0; }
+
+}  // namespace ethos::bench
+
+#endif
