@@ -30,6 +30,7 @@ add_executable(ethos_tests
   budgets_test.cpp
   builtins_test.cpp
   kernel_test.cpp
+  list_pool_test.cpp
   baseline_test.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)

@@ -109,11 +109,6 @@ void reset(CandidateReport& r) {
     r.fault.reset();
 }
 
-Value strings(const std::vector<std::string>& xs) {
-    std::vector<Value> out;
-    for (const auto& x : xs) out.push_back(Value::of_string(x));
-    return Value::of_list(std::move(out));
-}
 
 // The opinion of a candidate that made no query: as kb::Opinion{}.
 void no_opinion(kb::Opinion& op) {
@@ -127,6 +122,26 @@ void no_opinion(kb::Opinion& op) {
 }
 
 }  // namespace
+
+// A list of the evaluator's (graph::ListPool): `each` appends to it.
+template <class Each>
+Value Workspace::list(Each each, Kind kind, std::uint32_t ref) {
+    graph::ListPool::Items items = eval_->new_items();
+    each(*items);
+    return Value::of_items(std::move(items), kind, ref);
+}
+
+Value Workspace::integers(const std::vector<std::int64_t>& xs) {
+    return list([&](std::vector<Value>& out) {
+        for (auto x : xs) out.push_back(Value::of_int(x));
+    });
+}
+
+Value Workspace::strings(const std::vector<std::string>& xs) {
+    return list([&](std::vector<Value>& out) {
+        for (const auto& x : xs) out.push_back(Value::of_string(x));
+    });
+}
 
 void Workspace::check_rules(CandidateReport& r, std::uint32_t behaviour, std::optional<RuntimeFault>& fault) {
     for (const governor::RuleDesc& rule : gov_->program_.rules) {
@@ -239,50 +254,40 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
     }
 }
 
-Value Workspace::assessment(const CandidateReport& r) const {
+Value Workspace::assessment(const CandidateReport& r) {
     const Program& program = gov_->program_;
     const governor::EvaluatorDesc& ev = program.evaluator;
     const check::EvaluatorInfo& shape = ev.shape;
-    std::vector<Value> fields;
-    fields.reserve(shape.assessment.size());
-    for (check::AssessmentField f : shape.assessment) {
-        switch (f) {
-            case check::AssessmentField::rules: {
-                std::vector<Value> ids;
-                for (auto id : r.rules_broken) ids.push_back(Value::of_int(id));
-                fields.push_back(Value::of_list(std::move(ids)));
-                break;
-            }
-            case check::AssessmentField::opinion: fields.push_back(Value::of_int(r.kb.opinion)); break;
-            case check::AssessmentField::intention: fields.push_back(strings(r.kb.intention)); break;
-            case check::AssessmentField::values: {
-                std::vector<Value> values;
-                for (std::uint32_t i = 0; i < program.values.size(); ++i) {
-                    std::vector<Value> v;
-                    for (check::ValuationField vf : shape.valuation) {
-                        switch (vf) {
-                            case check::ValuationField::name: v.push_back(Value::of_string(program.values[i].name)); break;
-                            case check::ValuationField::utility: v.push_back(Value::of_number(r.utilities[i])); break;
-                            case check::ValuationField::positive: v.push_back(Value::of_threshold(2 * i)); break;
-                            case check::ValuationField::negative: v.push_back(Value::of_threshold(2 * i + 1)); break;
-                        }
-                    }
-                    Value record = Value::of_list(std::move(v), Kind::record);
-                    record.ref = *shape.valuation_record;
-                    values.push_back(std::move(record));
+    auto valuation = [&](std::uint32_t i) {
+        return list([&](std::vector<Value>& v) {
+            for (check::ValuationField vf : shape.valuation) {
+                switch (vf) {
+                    case check::ValuationField::name: v.push_back(Value::of_string(program.values[i].name)); break;
+                    case check::ValuationField::utility: v.push_back(Value::of_number(r.utilities[i])); break;
+                    case check::ValuationField::positive: v.push_back(Value::of_threshold(2 * i)); break;
+                    case check::ValuationField::negative: v.push_back(Value::of_threshold(2 * i + 1)); break;
                 }
-                fields.push_back(Value::of_list(std::move(values)));
-                break;
             }
-            case check::AssessmentField::risk: fields.push_back(Value::of_number(r.risk)); break;
-            case check::AssessmentField::risk_threshold:
-                fields.push_back(Value::of_threshold(static_cast<std::uint32_t>(ev.thresholds.size() - 1)));
-                break;
+        }, Kind::record, *shape.valuation_record);
+    };
+    return list([&](std::vector<Value>& fields) {
+        for (check::AssessmentField f : shape.assessment) {
+            switch (f) {
+                case check::AssessmentField::rules: fields.push_back(integers(r.rules_broken)); break;
+                case check::AssessmentField::opinion: fields.push_back(Value::of_int(r.kb.opinion)); break;
+                case check::AssessmentField::intention: fields.push_back(strings(r.kb.intention)); break;
+                case check::AssessmentField::values:
+                    fields.push_back(list([&](std::vector<Value>& values) {
+                        for (std::uint32_t i = 0; i < program.values.size(); ++i) values.push_back(valuation(i));
+                    }));
+                    break;
+                case check::AssessmentField::risk: fields.push_back(Value::of_number(r.risk)); break;
+                case check::AssessmentField::risk_threshold:
+                    fields.push_back(Value::of_threshold(static_cast<std::uint32_t>(ev.thresholds.size() - 1)));
+                    break;
+            }
         }
-    }
-    Value assessment = Value::of_list(std::move(fields), Kind::record);
-    assessment.ref = shape.assessment_record;
-    return assessment;
+    }, Kind::record, shape.assessment_record);
 }
 
 std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_threshold) {
@@ -341,19 +346,17 @@ void Workspace::explain(CandidateReport& r) {
         return;
     }
     const governor::ExplanationDesc& x = program.explanations;
-    std::vector<Value> rules, cases, distances;
-    for (auto id : r.rules_broken) rules.push_back(Value::of_int(id));
-    for (const auto& n : r.kb.neighbours) {
-        cases.push_back(Value::of_int(n.case_id));
-        distances.push_back(Value::of_number(n.distance));
-    }
     eval_->set_local(x.action_slot, Value::of_string(action));
     eval_->set_local(x.desirability_slot, Value::of_int(r.desirability));
-    eval_->set_local(x.rules_slot, Value::of_list(std::move(rules)));
+    eval_->set_local(x.rules_slot, integers(r.rules_broken));
     eval_->set_local(x.intentions_slot, strings(r.kb.intention));
     eval_->set_local(x.others_slot, strings(r.others));
-    eval_->set_local(x.cases_slot, Value::of_list(std::move(cases)));
-    eval_->set_local(x.distances_slot, Value::of_list(std::move(distances)));
+    eval_->set_local(x.cases_slot, list([&](std::vector<Value>& out) {
+        for (const auto& n : r.kb.neighbours) out.push_back(Value::of_int(n.case_id));
+    }));
+    eval_->set_local(x.distances_slot, list([&](std::vector<Value>& out) {
+        for (const auto& n : r.kb.neighbours) out.push_back(Value::of_number(n.distance));
+    }));
     eval_->set_local(x.no_case_slot, Value::of_string(gov_->no_case_text(r.kb)));
     const Value text = eval_->eval(x.templates[r.outcome_index]);
     if (auto f = take_fault("the template", r.outcome)) {
@@ -383,7 +386,20 @@ const Decision& Workspace::decide(const std::vector<Value>& blackboard, const st
     Decision& d = decision_;
     if (&blackboard != &blackboard_) blackboard_ = blackboard;
     if (&traits != &traits_) traits_ = traits;
-    d.candidates.resize(candidates.size());
+    // Reports beyond this decision's candidates are set aside, not destroyed, so that their
+    // capacity serves a later decision with more candidates.
+    while (d.candidates.size() > candidates.size()) {
+        spare_.push_back(std::move(d.candidates.back()));
+        d.candidates.pop_back();
+    }
+    while (d.candidates.size() < candidates.size()) {
+        if (spare_.empty()) {
+            d.candidates.emplace_back();
+            continue;
+        }
+        d.candidates.push_back(std::move(spare_.back()));
+        spare_.pop_back();
+    }
     d.recommended.clear();
     explained_.assign(candidates.size(), false);
     eval_->begin_decision(blackboard_, traits_);

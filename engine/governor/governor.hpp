@@ -143,6 +143,7 @@ private:
     Decision decision_;
     std::vector<bool> explained_;              // per candidate of decision_
     kb::Retriever::Scratch kb_scratch_;        // the knowledge base's buffers, reused by every query
+    std::vector<CandidateReport> spare_;       // reports of earlier, larger decisions, for their capacity
 
     void rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
     // The rules the candidate breaks (a rule that cannot be evaluated counts as broken).
@@ -152,7 +153,12 @@ private:
     // The evaluator's verdict on a candidate whose inputs are all known; a fault when it fails.
     std::optional<RuntimeFault> evaluate(CandidateReport& r, double risk_threshold);
     // What the evaluator is told of a rated candidate: its assessment record.
-    graph::Value assessment(const CandidateReport& r) const;
+    graph::Value assessment(const CandidateReport& r);
+    // Lists built by the governor, from the evaluator's pool (graph::ListPool).
+    template <class Each>
+    graph::Value list(Each each, graph::Kind kind = graph::Kind::list, std::uint32_t ref = 0);
+    graph::Value integers(const std::vector<std::int64_t>& xs);
+    graph::Value strings(const std::vector<std::string>& xs);
     // The evaluator's fault, if any, as "<what> `<name>`: <message> (at file:line:col)"; clears it.
     std::optional<RuntimeFault> take_fault(std::string_view what, std::string_view name = {});
     void explain(CandidateReport& r);

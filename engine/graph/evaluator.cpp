@@ -291,7 +291,7 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
     Value best, best_element;
     std::int64_t counted = 0;
     bool all = true, any = false;
-    std::vector<Value> mapped;
+    ListPool::Items mapped = reducer == Reducer::map ? new_items() : nullptr;
     Value total = Value::of_int(0);
     for (std::size_t i = 0; i < count; ++i) {
         Value x = element(i);
@@ -307,7 +307,7 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
             case Reducer::count: counted += v.boolean ? 1 : 0; break;
             case Reducer::any: any = any || v.boolean; break;
             case Reducer::all: all = all && v.boolean; break;
-            case Reducer::map: mapped.push_back(std::move(v)); break;
+            case Reducer::map: mapped->push_back(std::move(v)); break;
             case Reducer::sum:
                 if (total.kind == Kind::integer && v.kind == Kind::integer) {
                     if (__builtin_add_overflow(total.integer, v.integer, &total.integer)) return fail(id, "integer overflow in the sum");
@@ -331,7 +331,7 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
         case Reducer::count: return Value::of_int(counted);
         case Reducer::any: return Value::of_bool(any);
         case Reducer::all: return Value::of_bool(all);
-        case Reducer::map: return Value::of_list(std::move(mapped));
+        case Reducer::map: return Value::of_items(std::move(mapped));
         case Reducer::sum:
             if (total.kind == Kind::number && !std::isfinite(total.number)) return fail(id, fmt::format("the sum is {}", python_repr(total.number)));
             return total;
@@ -499,11 +499,10 @@ Value Evaluator::index(const Node& n, NodeId id) {
 }
 
 Value Evaluator::aggregate(const Node& n) {   // a list or a record
-    std::vector<Value> items;
-    if (!eval_args(n, items)) return Value::none();
-    Value v = Value::of_list(std::move(items), n.op == Op::list ? Kind::list : Kind::record);
-    if (n.op == Op::record) v.ref = n.b;   // which record type, for its field names
-    return v;
+    ListPool::Items items = new_items();
+    if (!eval_args(n, *items)) return Value::none();
+    // A record's b is its type, for its field names.
+    return Value::of_items(std::move(items), n.op == Op::list ? Kind::list : Kind::record, n.op == Op::record ? n.b : 0);
 }
 
 Value Evaluator::host(const Node& n, NodeId id) {

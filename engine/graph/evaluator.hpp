@@ -12,6 +12,7 @@
 
 #include "engine/graph/format.hpp"
 #include "engine/graph/graph.hpp"
+#include "engine/graph/list_pool.hpp"
 
 namespace ethos::graph {
 
@@ -67,6 +68,9 @@ public:
 
     Value eval(NodeId id);
     void set_local(std::uint32_t slot, Value v);
+    // An empty element vector for a list or record the caller builds (Value::of_items), from this
+    // evaluator's pool (list_pool.hpp): steady-state evaluation allocates none.
+    ListPool::Items new_items() { return lists_.take(); }
 
     // Definitions used by definitions make tall graphs, and evaluation recurses along them: deeper
     // than this, or more stack than this (frames are several times larger under the sanitizers),
@@ -121,6 +125,7 @@ private:
     std::uint32_t candidate_ = 0;
     std::vector<Value> locals_;
     std::vector<Value> arguments_;   // of the built-in calls in progress, innermost last
+    ListPool lists_;
     std::vector<Value> cache_;
     std::vector<std::uint32_t> cache_epoch_;
     std::uint32_t decision_epoch_ = 1, candidate_epoch_ = 1;

@@ -40,6 +40,10 @@ struct Value {
     static Value of_list(std::vector<Value> xs, Kind kind = Kind::list) {
         Value v; v.kind = kind; v.items = std::make_shared<const std::vector<Value>>(std::move(xs)); return v;
     }
+    // Elements already shared (an evaluator's ListPool entry, once filled): no copy, no allocation.
+    static Value of_items(std::shared_ptr<const std::vector<Value>> xs, Kind kind = Kind::list, std::uint32_t ref = 0) {
+        Value v; v.kind = kind; v.ref = ref; v.items = std::move(xs); return v;
+    }
     static Value of_dist(num::Bins b) { Value v; v.kind = Kind::dist; v.bins = std::make_shared<const num::Bins>(std::move(b)); return v; }
 
     bool is_numeric() const { return kind == Kind::integer || kind == Kind::number; }

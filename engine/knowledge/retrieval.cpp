@@ -53,6 +53,16 @@ struct PointCloud {
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L1_Adaptor<double, PointCloud, double, std::size_t>,
                                                  PointCloud, -1, std::size_t>;
 
+// nanoflann's findNeighbors, its per-dimension distances in `dists`, which the caller keeps: its own
+// (nanoflann 1.4.3) are a vector made at every search, a query's only allocations. Exact search.
+template <class ResultSet>
+void find_neighbours(const Tree& tree, ResultSet& result, const double* point, std::vector<double>& dists) {
+    if (tree.size(tree) == 0 || !tree.root_node) return;
+    dists.assign(tree.dim, 0.0);
+    const double distsq = tree.computeInitialDistances(tree, point, dists);
+    tree.searchLevel(result, point, tree.root_node, distsq, dists, 1.0f);
+}
+
 struct TreeEntry {
     PointCloud cloud;
     std::unique_ptr<Tree> tree;   // null when a coordinate is not finite: scan instead
@@ -148,6 +158,7 @@ struct Retriever::Scratch::Buffers {
     std::vector<const double*> tables;         // [f]: the terms from the query's code to every code
     Bits active;
     std::vector<double> point, dists;
+    std::vector<double> box;                   // a kd-tree search's distances per dimension
     std::vector<std::size_t> indices, positions, cases;
     std::vector<std::pair<std::size_t, double>> within;
     std::vector<Ranked> ranked;
@@ -507,15 +518,19 @@ struct Retriever::Impl {
         }
         b.indices.assign(k, 0);
         b.dists.assign(k, 0.0);
-        const std::size_t found = t.tree->knnSearch(b.point.data(), k, b.indices.data(), b.dists.data());
+        nanoflann::KNNResultSet<double, std::size_t> nearest(k);   // as knnSearch does
+        nearest.init(b.indices.data(), b.dists.data());
+        find_neighbours(*t.tree, nearest, b.point.data(), b.box);
+        const std::size_t found = nearest.size();
         if (found < k) return s.subset;
         // The tree's L1 sums differ from the exact distance by rounding only (≤ dims·2⁻⁵² relative,
         // a few ulps absolute for the VDM coordinates): a margin of 1e-9 relative is ample, and
         // keeps every exact tie at the K-th distance among the candidates.
         const double kth = *std::max_element(b.dists.begin(), b.dists.begin() + static_cast<std::ptrdiff_t>(found));
         const double radius = kth + 1e-9 * (1.0 + kth);
-        // radiusSearch clears `within` itself (its RadiusResultSet does), keeping the capacity.
-        t.tree->radiusSearch(b.point.data(), radius, b.within, nanoflann::SearchParams(32, 0.0f, false));
+        // As radiusSearch, unsorted: the result set clears `within`, keeping its capacity.
+        nanoflann::RadiusResultSet<double, std::size_t> within(radius, b.within);
+        find_neighbours(*t.tree, within, b.point.data(), b.box);
         b.positions.clear();
         for (const auto& hit : b.within) b.positions.push_back(hit.first);
         for (std::size_t j = 0; j < found; ++j) b.positions.push_back(b.indices[j]);
