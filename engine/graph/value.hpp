@@ -29,6 +29,36 @@ struct Value {
     std::shared_ptr<const num::Bins> bins;             // dist and bin
     num::Continuous continuous;
 
+    Value() = default;
+    // A copy or a move touches its string only when it has one: most values are numbers, and
+    // copying or moving even an empty std::string costs a call (libstdc++ copies the terminator
+    // of its local buffer with memcpy).
+    Value(const Value& o)
+        : kind(o.kind), boolean(o.boolean), integer(o.integer), number(o.number), ref(o.ref), member(o.member),
+          text(o.text.empty() ? std::string() : o.text), items(o.items), bins(o.bins), continuous(o.continuous) {}
+    Value(Value&& o) noexcept
+        : kind(o.kind), boolean(o.boolean), integer(o.integer), number(o.number), ref(o.ref), member(o.member),
+          text(o.text.empty() ? std::string() : std::move(o.text)), items(std::move(o.items)), bins(std::move(o.bins)),
+          continuous(o.continuous) {}
+    Value& operator=(const Value& o) {
+        if (this != &o) *this = Value(o);
+        return *this;
+    }
+    Value& operator=(Value&& o) noexcept {
+        kind = o.kind;
+        boolean = o.boolean;
+        integer = o.integer;
+        number = o.number;
+        ref = o.ref;
+        member = o.member;
+        if (!o.text.empty() || !text.empty()) text = std::move(o.text);
+        items = std::move(o.items);
+        bins = std::move(o.bins);
+        continuous = o.continuous;
+        return *this;
+    }
+    ~Value() = default;
+
     static Value none() { return {}; }
     static Value of_bool(bool b) { Value v; v.kind = Kind::boolean; v.boolean = b; return v; }
     static Value of_int(std::int64_t i) { Value v; v.kind = Kind::integer; v.integer = i; return v; }
