@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <set>
+
 #include "engine/compiler/compiler.hpp"
+#include "engine/knowledge/case_base.hpp"
 
 namespace ethos::pipeline {
 
@@ -66,13 +69,22 @@ Result<std::string> graph_text(const check::CheckedProgram& program, const Sourc
 
 std::vector<Problem> compile_problems(const Checked& checked) {
     std::vector<Problem> out;
+    std::set<std::string> loaded_bases;
     for (const check::CheckedProgram& program : checked.programs) {
         if (program.program.modules.empty()) continue;
         const std::string root = checked.sources->file(program.program.modules[0].file).path();
         for (const check::Symbol& s : program.symbols) {
             if (s.kind != check::SymbolKind::governor) continue;
             auto compiled = compiler::compile_governor(program, *checked.sources, s.name);
-            if (!compiled) out.push_back(compile_problem(root, compiled.error().message));
+            if (!compiled) {
+                out.push_back(compile_problem(root, compiled.error().message));
+                continue;
+            }
+            // Its case base is part of the policy: a cell that `run` would refuse, or that no
+            // query could ever match, is found by `check`.
+            const governor::KnowledgeDesc& k = compiled.value().knowledge;
+            if (!loaded_bases.insert(k.source).second) continue;
+            if (auto loaded = kb::load_case_base(k.source, k.schema); !loaded) out.push_back(plain_problem(loaded.error().message));
         }
     }
     return out;

@@ -64,7 +64,9 @@ Problem plain_problem(const std::string& text);
 Result<std::string> graph_text(const check::CheckedProgram& program, const SourceSet& sources);
 
 // What compiling each governor of the checked programs finds that checking cannot: a constant
-// whose folding faults (`ethos check` reports them with the diagnostics).
+// whose folding faults, and what is wrong with the case base it names (a cell that cannot be
+// read, a categorical value no query can give). `ethos check` reports them with the diagnostics;
+// a case base named by several programs is reported once.
 std::vector<Problem> compile_problems(const Checked& checked);
 
 struct GovernorOptions {

@@ -20,6 +20,25 @@ using nlohmann::json;
 
 }  // namespace
 
+TEST_CASE("governor: a categorical feature's domain is what its query can give the knowledge base") {
+    auto loaded = load_governor(source_dir() / "policies" / "facility.policy");
+    REQUIRE_MESSAGE(loaded->governor, loaded->problems);
+    const kb::Schema& schema = loaded->governor->program().knowledge.schema;
+    auto domain = [&](const std::string& feature) -> std::optional<std::vector<std::string>> {
+        for (const kb::Feature& f : schema.features)
+            if (f.name == feature) return f.domain;
+        FAIL("no feature ", feature);
+        return std::nullopt;
+    };
+    using Texts = std::vector<std::string>;
+    CHECK(domain("med_name") == Texts{"med_a", "med_b", "med_c"});                  // an optional enum: its labels
+    CHECK(domain("med_type") == Texts{"painkiller", "supplement", "Insulin"});      // labels, not member names
+    CHECK(domain("user_response") == Texts{"SNOOZE", "ACKNOWLEDGE"});
+    CHECK(domain("action") == Texts{"remind_medication", "snooze", "acknowledge", "followup", "record", "record_and_call_careworker"});   // the behaviours
+    CHECK_FALSE(domain("state"));        // `code(...)`: an int, compared as a number
+    CHECK_FALSE(domain("med_impact"));   // numeric
+}
+
 TEST_CASE("governor: the reference policy reproduces every governor call of the 24 reference traces") {
     if (!std::filesystem::exists(traces_dir())) {
         MESSAGE("skipped: ../shared/reference/medication/traces is not here");

@@ -767,6 +767,27 @@ TEST_CASE("knowledge: bad files - an intention that is not one of the governor's
     CHECK(error_of(p) == "(loaded)");   // a schema without values accepts any intention
 }
 
+TEST_CASE("knowledge: bad files - a categorical value the query can never give, CSV and JSON") {
+    TempDir tmp("knowledge-domain");
+    Schema s = small_schema();
+    s.features[0].domain = std::vector<std::string>{"record", "record_and_call_careworker", "wait"};
+    const fs::path p = tmp.write("c.csv", std::string(header) + "1,wait,1,1,x\n2,record_and_call_carewoker,1,0,x\n3,,1,0,x\n");
+    CHECK(error_of(p, s) == p.string() + ":3:3: field 'a': `record_and_call_carewoker` is not a value the query can give "
+                                         "(did you mean `record_and_call_careworker`?); it gives one of record, record_and_call_careworker, wait");
+    // Nothing near enough: no guess, only what the query gives.
+    const fs::path far = tmp.write("far.csv", std::string(header) + "1,med_bb,1,1,x\n");
+    CHECK(error_of(far, s) == far.string() + ":2:3: field 'a': `med_bb` is not a value the query can give; it gives one of record, record_and_call_careworker, wait");
+    // A number never equals the text a query gives.
+    const fs::path j = tmp.write("c.json", "[{\"case_id\": 1, \"a\": \"wait\", \"x\": 1, \"label\": 1, \"intention\": \"i\"},\n"
+                                           " {\"case_id\": 2, \"a\": 2, \"x\": 1, \"label\": 1, \"intention\": \"i\"}]");
+    CHECK(error_of(j, s) == j.string() + ":2:22: field 'a': the number 2 is not a value the query can give; it gives one of record, record_and_call_careworker, wait");
+    // Empty and null cells are missing, not values; every value given is in the domain: loaded.
+    const fs::path ok = tmp.write("ok.json", "[{\"case_id\": 1, \"a\": null, \"x\": 1, \"label\": 1, \"intention\": \"i\"},"
+                                             " {\"case_id\": 2, \"a\": \"record\", \"x\": 1, \"label\": 1, \"intention\": \"i\"}]");
+    CHECK(error_of(ok, s) == "(loaded)");
+    CHECK(error_of(p) == "(loaded)");   // a schema without a domain takes any text
+}
+
 TEST_CASE("knowledge: bad files - malformed JSON and CSV") {
     TempDir tmp("knowledge-syntax");
     const fs::path j = tmp.write("s.json", "[\n  {\"case_id\": 1, \"a\": \"u\",\n   \"x\": tru, \"label\": 1}\n]\n");

@@ -163,6 +163,7 @@ private:
     std::optional<bool> constant_flag(const ast::Expr& e, std::uint32_t module, int depth = 0);
     GovernorInfo describe_governor(std::uint32_t symbol);
     KnowledgeInfo describe_knowledge(std::uint32_t symbol);
+    std::optional<std::vector<std::string>> query_domain(TypeId t) const;
     std::optional<EvaluatorInfo> evaluator_shape(std::uint32_t fn, Range where);
     std::vector<std::string> outcomes_of(std::uint32_t fn, Range where);   // its outcome enum's members
     void report_unused();

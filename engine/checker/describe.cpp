@@ -105,6 +105,24 @@ GovernorInfo Checker::describe_governor(std::uint32_t symbol) {
     return g;
 }
 
+// The texts a query of type `t` gives the knowledge base (the governor's to_query): an enum
+// member's label, a behaviour's name, true or false; nothing when the type allows any text.
+std::optional<std::vector<std::string>> Checker::query_domain(TypeId t) const {
+    const TypeInfo& info = p_.types.info(p_.types.strip_optional(t));
+    std::vector<std::string> out;
+    switch (info.kind) {
+        case TypeKind::enumeration:
+            for (const EnumMember& m : p_.enums[info.ref].members) out.push_back(m.label);
+            return out;
+        case TypeKind::behaviour:
+            for (const Symbol& s : p_.symbols)
+                if (s.kind == SymbolKind::behaviour) out.push_back(s.name);
+            return out;
+        case TypeKind::boolean: return std::vector<std::string>{"false", "true"};
+        default: return std::nullopt;
+    }
+}
+
 KnowledgeInfo Checker::describe_knowledge(std::uint32_t symbol) {
     const Symbol& s = sym(symbol);
     const ast::Decl& d = *s.decl;
@@ -151,6 +169,7 @@ KnowledgeInfo Checker::describe_knowledge(std::uint32_t symbol) {
                 feature.pinned = pinned;
             }
         }
+        if (kb::entry(feature.kind).coding == kb::Coding::categories) feature.domain = query_domain(p_.type_of(*f.query));
         if (feature.name == partition) k.schema.partition = k.schema.features.size();
         k.schema.features.push_back(feature);
         k.queries.push_back(f.query.get());

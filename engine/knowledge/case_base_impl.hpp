@@ -61,6 +61,7 @@ private:
     std::optional<Error> id(const Cell& c, Pos line, std::int64_t& out);
     std::optional<Error> label(const Cell& c, Pos line, int& out) const;
     std::optional<Error> intention(Cell& c, Pos line, std::string& out) const;
+    std::optional<Error> in_domain(const std::vector<std::string>& domain, const Value& v, Pos line, const std::string& field) const;
     std::vector<Value> categories(const CaseBase& base, std::size_t f) const;
     Result<Encoder> fit(const CaseBase& base, std::size_t f) const;
 

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "engine/knowledge/case_base_impl.hpp"
+#include "grammar/suggest.hpp"
 
 namespace ethos::kb::loading {
 
@@ -106,7 +107,19 @@ std::optional<Error> CaseBuilder::feature(std::size_t f, Cell& c, Pos line, Valu
     if (!read) return error(line, feature.name, read.error().message);
     v = std::move(read.value().value);
     if (read.value().text) text_column_[f] = true;
+    if (feature.domain && v.tag != Value::Tag::missing) return in_domain(*feature.domain, v, line, feature.name);
     return std::nullopt;
+}
+
+// A categorical value no query can give would never be matched: the case would silently never be
+// retrieved, a typo changing decisions. Refused where it is written, with the nearest value.
+std::optional<Error> CaseBuilder::in_domain(const std::vector<std::string>& domain, const Value& v, Pos line,
+                                            const std::string& field) const {
+    if (v.tag == Value::Tag::text && std::find(domain.begin(), domain.end(), v.text) != domain.end()) return std::nullopt;
+    const std::string given = v.tag == Value::Tag::text ? fmt::format("`{}`", v.text) : fmt::format("the number {}", v.number);
+    const std::string hint = v.tag == Value::Tag::text ? did_you_mean(v.text, domain) : "";
+    return error(line, field, fmt::format("{} is not a value the query can give{}; it gives one of {}", given,
+                                          hint.empty() ? "" : " (" + hint + ")", fmt::join(domain, ", ")));
 }
 
 std::optional<Error> CaseBuilder::id(const Cell& c, Pos line, std::int64_t& out) {

@@ -19,6 +19,10 @@ struct Feature {
     // The transform's parameters in its entry's order (yeo_johnson: lambda, mean, scale; minmax:
     // min, max), the rest unused. Absent: fitted on the cases.
     std::optional<std::array<double, 3>> pinned;
+    // The texts a query can give a categorical feature, when the policy's type says (an enum's
+    // labels, the behaviours' names, true and false): a case-file text outside it could never be
+    // matched, and is refused with its position. Absent: any text (the query is a string).
+    std::optional<std::vector<std::string>> domain;
 };
 
 struct Schema {
