@@ -1,4 +1,5 @@
-# Benchmarks: built with the project, run by hand (never part of ctest; these machines are noisy).
+# Benchmarks: built with the project, run by hand (no timing is part of ctest; these machines are
+# noisy). decision_bench --allocations, a count, is: tests/CMakeLists.txt.
 # docs/performance.md says what each measures and how to read it.
 find_package(benchmark REQUIRED)
 # ethos against the hand-specialised baseline, side by side (Google Benchmark), with the counting

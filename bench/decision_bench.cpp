@@ -9,6 +9,7 @@
 //
 //   build/bench/decision_bench [--benchmark_repetitions=N] [--benchmark_format=json] ...
 //   build/bench/decision_bench --instructions=ethos|baseline [ROUNDS]   (for tools/bench-instructions)
+//   build/bench/decision_bench --allocations [ROUNDS]   (exit 1 when a decision allocates; ctest)
 //
 // docs/performance.md says how to read it.
 #include <benchmark/benchmark.h>
@@ -217,6 +218,25 @@ int main(int argc, char** argv) {
         std::printf("%s: %d rounds of %zu decisions, checksum %llu\n", side.c_str(), rounds, w.requests.size(),
                     static_cast<unsigned long long>(checksum));
         return 0;
+    }
+    if (argc >= 2 && std::strcmp(argv[1], "--allocations") == 0) {
+        // Not a timing: a count, the same on every run, so ctest may hold it at 0.
+        const int rounds = argc >= 3 ? std::max(1, std::atoi(argv[2])) : 3;
+        if (!ethos::bench::counting_allocations()) {
+            std::printf("decision_bench: allocations are not counted under a sanitizer: skipped\n");
+            return 77;
+        }
+        Workload& w = workload();
+        if (!w.error.empty()) {
+            std::printf("decision_bench: %s: skipped\n", w.error.c_str());
+            return 77;
+        }
+        const std::uint64_t before = ethos::bench::allocations();
+        (void)replay(w, true, rounds);
+        const std::uint64_t made = ethos::bench::allocations() - before;
+        std::printf("ethos: %llu heap allocations in %d rounds of %zu decisions, in steady state\n",
+                    static_cast<unsigned long long>(made), rounds, w.requests.size());
+        return made == 0 ? 0 : 1;
     }
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

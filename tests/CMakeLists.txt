@@ -47,6 +47,15 @@ add_test(NAME "scenarios: expectations and golden outputs of the shipped scenari
          COMMAND ethos test
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# No heap allocation per decision in steady state: a count, not a timing (bench/decision_bench).
+# Skipped without ../shared (the replayed calls) and under a sanitizer (which owns operator new).
+if(TARGET decision_bench)
+  add_test(NAME "bench: a decision allocates nothing in steady state (the 195 reference calls, replayed)"
+           COMMAND decision_bench --allocations 3)
+  set_tests_properties("bench: a decision allocates nothing in steady state (the 195 reference calls, replayed)"
+                       PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # The public API (include/ethos/) as an embedder uses it: only the installed headers, linked to
 # ethos_api. Reference traces are read from ../shared/reference/medication (skipped when absent).
 add_executable(ethos_api_tests
