@@ -52,6 +52,7 @@ add_library(ethos_engine OBJECT
   checker/statements.cpp
   checker/expansion.cpp
   checker/opt_in.cpp
+  checker/stdlib_names.cpp
   compiler/compiler.cpp
   compiler/compile_expressions.cpp
   compiler/compile_governor.cpp

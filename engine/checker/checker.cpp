@@ -2,6 +2,7 @@
 // reserved names and short codes, unused declarations, the dump of a checked program.
 #include <algorithm>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "engine/checker/checker_impl.hpp"
 
@@ -65,11 +66,18 @@ std::string CheckedProgram::type_name(TypeId t) const {
     return "?";
 }
 
-// Optimal string alignment distance: insertions, deletions, substitutions and transpositions of
-// neighbours (`wiat` is one edit from `wait`).
 std::string with_article(std::string_view word) {
     const bool vowel = !word.empty() && std::string_view("aeiou").find(word[0]) != std::string_view::npos;
     return (vowel ? "an " : "a ") + std::string(word);
+}
+
+std::string not_a_behaviour_help(const std::string& name, const std::vector<std::string>& behaviours) {
+    if (behaviours.empty()) return "the program declares no behaviour";
+    constexpr std::size_t listed = 20;   // a long list is cut: the nearest spelling matters more
+    std::string all = fmt::format("{}", fmt::join(behaviours.begin(), behaviours.begin() + static_cast<std::ptrdiff_t>(std::min(listed, behaviours.size())), ", "));
+    if (behaviours.size() > listed) all += fmt::format(" and {} more", behaviours.size() - listed);
+    const std::string nearest = did_you_mean(name, behaviours);
+    return nearest.empty() ? "the behaviours are " + all : nearest + " the behaviours are " + all;
 }
 
 std::string with_article(SymbolKind kind) {

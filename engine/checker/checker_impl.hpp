@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/checker/program.hpp"
+#include "engine/checker/stdlib.hpp"
 #include "grammar/suggest.hpp"
 
 namespace ethos::check {
@@ -202,5 +203,7 @@ public:
 // "an input", "a definition", "a knowledge base".
 std::string with_article(SymbolKind kind);
 std::string with_article(std::string_view word);  // "a record", "an int"
+// The help of a name that is not a behaviour: the nearest spelling, and the behaviours there are.
+std::string not_a_behaviour_help(const std::string& name, const std::vector<std::string>& behaviours);
 
 }  // namespace ethos::check

@@ -106,7 +106,7 @@ void Checker::check_rule(Symbol& s) {
             std::vector<std::string> behaviours;
             for (const Symbol& b : p_.symbols)
                 if (b.kind == SymbolKind::behaviour) behaviours.push_back(b.name);
-            diags_.error("E0345", n.range, fmt::format("`{}` is not a behaviour", n.text), did_you_mean(n.text, behaviours));
+            diags_.error("E0345", n.range, fmt::format("`{}` is not a behaviour", n.text), not_a_behaviour_help(n.text, behaviours));
         } else {
             ++sym(*it).uses;
         }
@@ -148,7 +148,7 @@ std::optional<std::uint32_t> Checker::named_declaration(const ast::Expr& e, std:
     diags_.error("E0363", e.range,
                  found.empty() ? fmt::format("unknown {} `{}`", noun, e.name.text)
                                : fmt::format("`{}` is {}, not a {}", e.name.text, with_article(sym(found[0]).kind), noun),
-                 did_you_mean(e.name.text, names));
+                 found.empty() ? unknown_name_help(e.name.text, names) : did_you_mean(e.name.text, names));
     return std::nullopt;
 }
 

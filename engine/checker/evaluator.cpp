@@ -57,7 +57,7 @@ std::optional<std::uint32_t> Checker::evaluator_of(const ast::Decl& d, std::uint
         std::vector<std::string> names;
         for (const Symbol& x : p_.symbols)
             if (x.kind == SymbolKind::function && !lookup_all(module, x.name).empty()) names.push_back(x.name);
-        diags_.error("E0363", d.names[0].range, fmt::format("unknown function `{}`", d.names[0].text), did_you_mean(d.names[0].text, names));
+        diags_.error("E0363", d.names[0].range, fmt::format("unknown function `{}`", d.names[0].text), unknown_name_help(d.names[0].text, names));
         return std::nullopt;
     }
     return default_evaluator();

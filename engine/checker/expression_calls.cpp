@@ -117,7 +117,7 @@ TypeId ExprChecker::call(const ast::Expr& e) {
     }
     error("E0402", callee.range,
           found.empty() ? fmt::format("unknown function `{}`", f) : fmt::format("`{}` is {}, not a function", f, with_article(c_.sym(found.front()).kind)),
-          did_you_mean(f, names));
+          found.empty() ? check::unknown_name_help(f, names) : did_you_mean(f, names));
     for (const ast::Arg& a : e.args) sub(*a.value);
     return t_.error();
 }

@@ -78,7 +78,7 @@ TypeId ExprChecker::name(const ast::Expr& e) {
 }
 
 // What an unknown name probably meant: an enum member written without its enum, a name of a
-// module imported `as` an alias, or a near spelling.
+// module imported `as` an alias, a name of a standard module not imported, or a near spelling.
 std::string ExprChecker::unknown_name_help(const std::string& n) {
     for (const Symbol& s : c_.out().symbols)
         if (s.kind == SymbolKind::enumeration && !c_.lookup_all(cx_.module, s.name).empty())
@@ -92,7 +92,7 @@ std::string ExprChecker::unknown_name_help(const std::string& n) {
     std::vector<std::string> names = c_.visible_names(cx_.module);
     for (const Local& l : c_.locals()) names.push_back(l.name);
     if (cx_.candidate) names.push_back("candidate");
-    return did_you_mean(n, names);
+    return check::unknown_name_help(n, names);   // a name of the standard library without its import, or a near spelling
 }
 
 // Params, the current agent's variables and agents, in the scenario half.

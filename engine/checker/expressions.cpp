@@ -220,7 +220,7 @@ void ExprChecker::pattern_path(const ast::Pattern& p, TypeId base, std::set<std:
             std::vector<std::string> names;
             for (const Symbol& s : c_.out().symbols)
                 if (s.kind == SymbolKind::behaviour) names.push_back(s.name);
-            error("E0345", p.range, fmt::format("`{}` is not a behaviour", p.path[0].text), did_you_mean(p.path[0].text, names));
+            error("E0345", p.range, fmt::format("`{}` is not a behaviour", p.path[0].text), not_a_behaviour_help(p.path[0].text, names));
             return;
         }
         ++c_.sym(*it).uses;
