@@ -67,8 +67,8 @@ Result<std::string> graph_text(const check::CheckedProgram& program, const Sourc
     return compiler::dump_graph(g.value(), sources);
 }
 
-std::vector<Problem> compile_problems(const Checked& checked) {
-    std::vector<Problem> out;
+CompileCheck compile_check(const Checked& checked) {
+    CompileCheck out;
     std::set<std::string> loaded_bases;
     for (const check::CheckedProgram& program : checked.programs) {
         if (program.program.modules.empty()) continue;
@@ -77,14 +77,19 @@ std::vector<Problem> compile_problems(const Checked& checked) {
             if (s.kind != check::SymbolKind::governor) continue;
             auto compiled = compiler::compile_governor(program, *checked.sources, s.name);
             if (!compiled) {
-                out.push_back(compile_problem(root, compiled.error().message));
+                out.problems.push_back(compile_problem(root, compiled.error().message));
                 continue;
             }
             // Its case base is part of the policy: a cell that `run` would refuse, or that no
             // query could ever match, is found by `check`.
             const governor::KnowledgeDesc& k = compiled.value().knowledge;
             if (!loaded_bases.insert(k.source).second) continue;
-            if (auto loaded = kb::load_case_base(k.source, k.schema); !loaded) out.push_back(plain_problem(loaded.error().message));
+            auto loaded = kb::load_case_base(k.source, k.schema);
+            if (!loaded) {
+                out.problems.push_back(plain_problem(loaded.error().message));
+                continue;
+            }
+            out.case_bases.push_back({k.source, loaded.value().cases.size()});
         }
     }
     return out;

@@ -66,8 +66,16 @@ Result<std::string> graph_text(const check::CheckedProgram& program, const Sourc
 // What compiling each governor of the checked programs finds that checking cannot: a constant
 // whose folding faults, and what is wrong with the case base it names (a cell that cannot be
 // read, a categorical value no query can give). `ethos check` reports them with the diagnostics;
-// a case base named by several programs is reported once.
-std::vector<Problem> compile_problems(const Checked& checked);
+// a case base named by several programs is loaded and reported once.
+struct CaseBaseChecked {
+    std::string path;
+    std::size_t cases = 0;
+};
+struct CompileCheck {
+    std::vector<Problem> problems;
+    std::vector<CaseBaseChecked> case_bases;   // those that loaded, in the order first named
+};
+CompileCheck compile_check(const Checked& checked);
 
 struct GovernorOptions {
     std::optional<std::string> name;             // the governor, when there are several

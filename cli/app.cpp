@@ -35,6 +35,8 @@ int run_app(int argc, char** argv) {
     auto* check = app.add_subcommand("check", "Parse and check policy and scenario files with their imports");
     check->add_option("FILE", files, "Files to check (default: the project's policy, table and scenarios)");
     check->add_flag("--deny-warnings", deny_warnings, "Treat warnings as errors");
+    bool check_quiet = false;
+    check->add_flag("-q,--quiet", check_quiet, "Print nothing when there is no problem");
     add_error_format(check);
 
     bool fmt_check = false, fmt_write = false;
@@ -211,7 +213,7 @@ int run_app(int argc, char** argv) {
             if (auto found = default_file(*projects, command, key)) file = *found;
         return !file.empty();
     };
-    if (check->parsed()) return check_defaults(*projects, files) ? run_check(common, files, deny_warnings) : bad_input;
+    if (check->parsed()) return check_defaults(*projects, files) ? run_check(common, files, deny_warnings, check_quiet) : bad_input;
     if (decide->parsed()) return need(decide_options.policy, "decide", "policy") ? run_decide(common, decide_options) : bad_input;
     if (schema->parsed()) return need(schema_options.policy, "schema", "policy") ? run_schema(common, schema_options) : bad_input;
     if (serve->parsed()) {

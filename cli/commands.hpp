@@ -16,7 +16,7 @@ struct Common {
     std::vector<std::filesystem::path> import_path;    // the project's, then the shipped share/ethos
 };
 
-int run_check(const Common& common, const std::vector<std::string>& files, bool deny_warnings);
+int run_check(const Common& common, const std::vector<std::string>& files, bool deny_warnings, bool quiet);
 int run_fmt(const Common& common, const std::vector<std::string>& files, bool check, bool write);
 int run_dump(const Common& common, const std::string& stage, const std::string& file);
 
