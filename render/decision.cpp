@@ -104,8 +104,12 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
     const char* why = d.tie_break == "single"      ? "the only recommendation"
                       : d.tie_break == "preferred" ? "preferred among the recommended"
                                                    : "the first recommended";
-    std::string out = fmt::format("decision: {} ({}; recommended: {})\n", p.behaviours[d.candidates[d.executed].behaviour],
-                                  why, fmt::join(rec, ", "));
+    std::string out = governor::any_acceptable(d)
+                          ? fmt::format("decision: {} ({}; recommended: {})\n", p.behaviours[d.candidates[d.executed].behaviour], why,
+                                        fmt::join(rec, ", "))
+                          : fmt::format("decision: {} (no candidate is acceptable; the fallback: {})\n",
+                                        p.behaviours[d.candidates[d.executed].behaviour],
+                                        d.tie_break == "preferred" ? "the preferred behaviour" : "the first candidate");
     for (const governor::CandidateReport& c : d.candidates) {
         out += fmt::format("\n{}: desirability {}\n", p.behaviours[c.behaviour], c.desirability);
         out += c.rules_broken.empty() ? "  rules: none broken\n" : fmt::format("  rules broken: {}\n", fmt::join(c.rules_broken, ", "));

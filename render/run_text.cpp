@@ -295,6 +295,10 @@ std::vector<std::string> timeline_row(const scenario::Trace& t, const governor::
             if (d.step != step || d.agent != l.agent) continue;
             const governor::CandidateReport* e = executed_of(d.decision);
             executed.push_back(e ? behaviour_code(p, e->behaviour) : std::string("?"));
+            if (!governor::any_acceptable(d.decision)) {   // all "recommended" at 0 would read as advice
+                rec.push_back(fmt::format("none acceptable; {} by fallback", e ? behaviour_code(p, e->behaviour) : std::string("?")));
+                continue;
+            }
             std::vector<std::string> codes;
             for (std::uint32_t i : d.decision.recommended)
                 if (i < d.decision.candidates.size()) codes.push_back(behaviour_code(p, d.decision.candidates[i].behaviour));
@@ -337,9 +341,11 @@ std::string timeline_text(const scenario::Trace& t, const governor::Program& p, 
 std::string explanation_text(const scenario::Trace& t, const governor::Program& p, const RunTimeline& tl,
                              const scenario::DecisionRecord& d) {
     const governor::CandidateReport* e = executed_of(d.decision);
-    std::string out = fmt::format("step {}{}: {} executed ({})\n", d.step,
+    std::string out = fmt::format("step {}{}: {} executed ({}{})\n", d.step,
                                   tl.deciders > 1 ? ", " + agent_label(t, d.agent) : std::string(),
-                                  e ? behaviour_code(p, e->behaviour) : std::string("?"), one_line(d.decision.tie_break));
+                                  e ? behaviour_code(p, e->behaviour) : std::string("?"),
+                                  governor::any_acceptable(d.decision) ? "" : "no candidate is acceptable; the fallback: ",
+                                  one_line(d.decision.tie_break));
     std::size_t code_w = 0, d_w = 0, rules_w = 0;
     for (const governor::CandidateReport& c : d.decision.candidates) {
         code_w = std::max(code_w, text_width(behaviour_code(p, c.behaviour)));

@@ -72,6 +72,14 @@ struct Decision {
     std::string tie_break;                       // single | preferred | first_recommended
 };
 
+// Whether any candidate is acceptable (a desirability above 0). When none is, every candidate is
+// "recommended" at 0 and the executed one is only the tie-break's fallback: reports say so.
+inline bool any_acceptable(const Decision& d) {
+    for (const CandidateReport& c : d.candidates)
+        if (c.desirability > 0) return true;
+    return false;
+}
+
 // What a decision renders of its candidates' explanations: all of them as it rates them (a
 // scenario's trace shows them), or none until asked (Workspace::explain).
 enum class Explain { all, on_request };

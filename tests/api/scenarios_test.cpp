@@ -44,7 +44,7 @@ TEST_CASE("api: the timeline's lines for case1 with arw") {
     const std::string text = must(runner.timeline("case1"));
     for (const char* line : {"scenario     case1\n", "governor     facility_governor\n",
                              "character    arw (wellbeing 4, autonomy 7, risk_propensity 5)\n",
-                             "  10               FUP    FUP, REC, CALL\n", "  26               REC    REC\n"})
+                             "  10               FUP    none acceptable; FUP by fallback\n", "  26               REC    REC\n"})
         CHECK_MESSAGE(text.find(line) != std::string::npos, "missing: ", line);
 }
 
