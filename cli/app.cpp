@@ -112,6 +112,8 @@ int run_app(int argc, char** argv) {
     test_cmd->add_option("--policy", test_options.policy, "A policy file instead of the scenarios'");
     test_cmd->add_option("--kb", test_options.kb, "A case file instead of the policy's");
     test_cmd->add_flag("--update", test_options.update, "Rewrite the golden files with the current outputs");
+    test_cmd->add_option("-k", test_options.select, "Only the tests whose name (as PASS and FAIL print it) contains this text");
+    test_cmd->add_option("--junit", test_options.junit, "Also write the results as a JUnit XML report to this file");
     add_error_format(test_cmd);
 
     auto add_analysis = [&](CLI::App* sub, AnalysisFlags& flags) {
@@ -230,6 +232,18 @@ int run_app(int argc, char** argv) {
     if (sweep_cmd->parsed()) return need(sweep_options.analysis.file, "sweep", "table") ? run_sweep(common, sweep_options) : bad_input;
     if (lint_cmd->parsed()) return need(lint_options.analysis.file, "lint", "table") ? run_lint(common, lint_options) : bad_input;
     if (test_cmd->parsed()) {
+        // What the user typed, before the project's defaults fill in the rest: hints repeat it.
+        auto quoted = [](const std::string& a) {   // as a POSIX shell reads it back
+            const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./:=,@%+-") == std::string::npos;
+            if (plain) return a;
+            std::string out = "'";
+            for (const char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+            return out + "'";
+        };
+        for (const std::string& p : test_options.paths) test_options.typed += " " + quoted(p);
+        for (const auto& [flag, value] : {std::pair{"--golden-dir", &test_options.golden_dir}, std::pair{"--policy", &test_options.policy},
+                                          std::pair{"--kb", &test_options.kb}, std::pair{"-k", &test_options.select}})
+            if (!value->empty()) test_options.typed += fmt::format(" {} {}", flag, quoted(*value));
         if (!test_defaults(*projects, test_options)) return bad_input;
         return run_test(common, test_options);
     }

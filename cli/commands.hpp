@@ -81,6 +81,9 @@ struct TestOptions {
     std::string policy;
     std::string kb;
     bool update = false;             // rewrite the goldens instead of comparing
+    std::string select;              // -k: only the tests whose name contains it
+    std::string junit;               // --junit: where to write a JUnit XML report
+    std::string typed;               // the paths, --golden-dir, --policy, --kb and -k as typed: what a hint repeats
 };
 
 int run_test(const Common& common, const TestOptions& options);

@@ -28,6 +28,47 @@ struct Tally {
     std::size_t passed = 0, failed = 0, updated = 0;
 };
 
+struct Outcome {
+    std::string name, file;
+    bool passed = false;
+    std::string why;
+};
+
+std::string xml_escaped(std::string_view text) {
+    std::string out;
+    for (const char c : text) {
+        switch (c) {
+            case '&': out += "&amp;"; break;
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '"': out += "&quot;"; break;
+            default:
+                // XML 1.0 has no other control characters than tab, newline and return.
+                if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') out += "?";
+                else out += c;
+        }
+    }
+    return out;
+}
+
+// The results as JUnit XML (one testsuite, a testcase per PASS or FAIL line, classname the
+// file), which CI systems read.
+std::string junit_xml(const std::vector<Outcome>& outcomes, const Tally& tally) {
+    std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    out += fmt::format("<testsuites tests=\"{0}\" failures=\"{1}\">\n  <testsuite name=\"ethos test\" tests=\"{0}\" failures=\"{1}\">\n",
+                       outcomes.size(), tally.failed);
+    for (const Outcome& o : outcomes) {
+        out += fmt::format("    <testcase classname=\"{}\" name=\"{}\"", xml_escaped(o.file), xml_escaped(o.name));
+        if (o.passed) {
+            out += "/>\n";
+            continue;
+        }
+        const std::string first = o.why.substr(0, o.why.find('\n'));
+        out += fmt::format(">\n      <failure message=\"{}\">{}</failure>\n    </testcase>\n", xml_escaped(first), xml_escaped(o.why));
+    }
+    return out + "  </testsuite>\n</testsuites>\n";
+}
+
 // A golden file's text; none when there is none to read (it is then written, or reported missing).
 std::optional<std::string> read_text(const fs::path& p) {
     auto text = read_file(p, 64u << 20);
@@ -35,8 +76,9 @@ std::optional<std::string> read_text(const fs::path& p) {
     return std::move(text).value();
 }
 
-// Compares `actual` with the golden file, or rewrites it. Returns whether it passed.
-bool golden(const fs::path& path, const std::string& actual, bool update, Tally& tally, std::string& why) {
+// Compares `actual` with the golden file, or rewrites it. Returns whether it passed. `rerun` is
+// the command that writes it, as the user typed theirs.
+bool golden(const fs::path& path, const std::string& actual, bool update, const std::string& rerun, Tally& tally, std::string& why) {
     const std::optional<std::string> expected = read_text(path);
     if (update) {
         if (expected == actual) return true;
@@ -50,7 +92,7 @@ bool golden(const fs::path& path, const std::string& actual, bool update, Tally&
         return true;
     }
     if (!expected) {
-        why = fmt::format("there is no golden file {}; run `ethos test --update` to write it", path.string());
+        why = fmt::format("there is no golden file {}; run `{}` to write it", path.string(), rerun);
         return false;
     }
     why = unified_diff(*expected, actual, path.string(), "actual output");
@@ -63,17 +105,27 @@ int run_test(const Common& common, const TestOptions& o) {
     bool bad = false;
     const std::vector<std::string> files = scenario_files(o.paths, bad);
     if (bad) return bad_input;
+    if (std::error_code ec; fs::exists(o.golden_dir, ec) && !fs::is_directory(o.golden_dir, ec)) {
+        fmt::print(stderr, "ethos test: error: --golden-dir {}: not a directory\n", o.golden_dir);
+        return bad_input;
+    }
+    const std::string rerun = "ethos test --update" + o.typed;
     Tally tally;
+    std::vector<Outcome> outcomes;
+    std::string file;   // of the tests being run
+    auto selected = [&](const std::string& name) { return o.select.empty() || name.find(o.select) != std::string::npos; };
     auto verdict = [&](const std::string& name, bool passed, const std::string& why) {
+        outcomes.push_back({name, file, passed, why});
         if (passed) {
             ++tally.passed;
-            fmt::print("PASS {}\n", name);
+            fmt::print("PASS {} ({})\n", name, file);
         } else {
             ++tally.failed;
-            fmt::print("FAIL {}\n{}", name, why.ends_with('\n') || why.empty() ? why : why + "\n");
+            fmt::print("FAIL {} ({})\n{}", name, file, why.ends_with('\n') || why.empty() ? why : why + "\n");
         }
     };
-    for (const std::string& file : files) {
+    for (const std::string& f : files) {
+        file = f;
         int exit = ok;
         auto session = open_session(common, {file, o.policy, o.kb, true}, exit);
         if (!session) return exit;
@@ -82,6 +134,7 @@ int run_test(const Common& common, const TestOptions& o) {
         scenario::Interpreter& interpreter = *session->interpreter;
         for (std::uint32_t s : root_scenarios(*session)) {
             const scenario::ScenarioDesc& sc = session->run.scenarios[s];
+            if (!selected(sc.name)) continue;
             auto setup = interpreter.setup(s);
             if (!setup) {
                 verdict(sc.name, false, setup.error().message);
@@ -102,7 +155,7 @@ int run_test(const Common& common, const TestOptions& o) {
                                    r.detail.empty() ? "" : ": " + r.detail);
             }
             std::string diff;
-            if (!golden(fs::path(o.golden_dir) / (sc.name + ".txt"), render::run_text(trace, program), o.update, tally, diff)) {
+            if (!golden(fs::path(o.golden_dir) / (sc.name + ".txt"), render::run_text(trace, program), o.update, rerun, tally, diff)) {
                 passed = false;
                 why += diff;
             }
@@ -115,20 +168,29 @@ int run_test(const Common& common, const TestOptions& o) {
             auto report = scenario::compute_table(session->run, program, *session->interpreter, t,
                                                   [&](const std::string& scenario, const std::string& character,
                                                       const scenario::Trace& trace) {
+                const std::string name = fmt::format("{}/{}-{}", table.name, scenario, character);
+                if (!selected(name)) return true;
                 std::string why;
                 const bool passed = golden(dir / fmt::format("{}-{}.txt", scenario, character), render::run_text(trace, program),
-                                           o.update, tally, why);
-                verdict(fmt::format("{}/{}-{}", table.name, scenario, character), passed, why);
+                                           o.update, rerun, tally, why);
+                verdict(name, passed, why);
                 return true;
             });
             if (!report) {
                 fmt::print(stderr, "table {}: error: {}\n", table.name, report.error().message);
                 return bad_input;
             }
+            if (!selected(table.name)) continue;
             std::string why;
-            const bool passed = golden(fs::path(o.golden_dir) / (table.name + ".txt"), render::table_text(report.value()), o.update, tally, why);
+            const bool passed = golden(fs::path(o.golden_dir) / (table.name + ".txt"), render::table_text(report.value()), o.update, rerun,
+                                       tally, why);
             verdict(table.name, passed, why);
         }
+    }
+    if (!o.junit.empty() && !write_file(o.junit, junit_xml(outcomes, tally), "--junit")) return bad_input;
+    if (outcomes.empty() && !o.select.empty()) {
+        fmt::print(stderr, "ethos test: error: no test's name contains `{}` (-k)\n", o.select);
+        return bad_input;
     }
     if (o.update) fmt::print("ethos test: {} passed, {} failed; {} golden files written\n", tally.passed, tally.failed, tally.updated);
     else fmt::print("ethos test: {} passed, {} failed\n", tally.passed, tally.failed);

@@ -14,6 +14,7 @@
 #include "engine/scenario/timeline.hpp"
 #include "golden.hpp"
 #include "support/loaded_run.hpp"
+#include "support/temp_dir.hpp"
 #include "render/run_json.hpp"
 
 namespace ethos::test {
@@ -161,4 +162,38 @@ TEST_CASE("table: every scenario of Table 1 with every character, in order, each
     CHECK(runs == 2);
 }
 
+}  // namespace ethos::test
+
+namespace ethos::test {
+namespace {
+
+TEST_CASE("scenario: `ethos test --junit` writes every PASS and FAIL as a JUnit testcase, failures with their reason") {
+    TempDir tmp("junit");
+    const std::string xml = (tmp.path() / "report.xml").string();
+    // door_night passes against tests/run/golden and fails where there is no golden file.
+    const Run pass = run_ethos(source_dir() / "tests" / "run", "test door_night.scenario --golden-dir golden --junit '" + xml + "'");
+    CHECK(pass.exit_code == 0);
+    CHECK(read_file(xml) ==
+          "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+          "<testsuites tests=\"1\" failures=\"0\">\n"
+          "  <testsuite name=\"ethos test\" tests=\"1\" failures=\"0\">\n"
+          "    <testcase classname=\"door_night.scenario\" name=\"door_night\"/>\n"
+          "  </testsuite>\n"
+          "</testsuites>\n");
+    const Run fail = run_ethos(source_dir() / "tests" / "run", "test door_night.scenario --golden-dir '<nowhere>' --junit '" + xml + "'");
+    CHECK(fail.exit_code == 1);
+    CHECK(read_file(xml) ==
+          "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+          "<testsuites tests=\"1\" failures=\"1\">\n"
+          "  <testsuite name=\"ethos test\" tests=\"1\" failures=\"1\">\n"
+          "    <testcase classname=\"door_night.scenario\" name=\"door_night\">\n"
+          "      <failure message=\"there is no golden file &lt;nowhere&gt;/door_night.txt; run `ethos test --update "
+          "door_night.scenario --golden-dir '&lt;nowhere&gt;'` to write it\">there is no golden file &lt;nowhere&gt;/door_night.txt; "
+          "run `ethos test --update door_night.scenario --golden-dir '&lt;nowhere&gt;'` to write it</failure>\n"
+          "    </testcase>\n"
+          "  </testsuite>\n"
+          "</testsuites>\n");
+}
+
+}  // namespace
 }  // namespace ethos::test
