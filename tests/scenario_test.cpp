@@ -6,6 +6,7 @@
 // timeline, so Table 1 comes out as in the paper.
 #include <doctest/doctest.h>
 
+#include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -171,28 +172,21 @@ TEST_CASE("scenario: `ethos test --junit` writes every PASS and FAIL as a JUnit 
     TempDir tmp("junit");
     const std::string xml = (tmp.path() / "report.xml").string();
     // door_night passes against tests/run/golden and fails where there is no golden file.
+    // The document around its testcases, with its counts.
+    auto report = [](int failures, const std::string& testcases) {
+        return fmt::format("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"1\" failures=\"{0}\">\n"
+                           "  <testsuite name=\"ethos test\" tests=\"1\" failures=\"{0}\">\n{1}  </testsuite>\n</testsuites>\n",
+                           failures, testcases);
+    };
     const Run pass = run_ethos(source_dir() / "tests" / "run", "test door_night.scenario --golden-dir golden --junit '" + xml + "'");
     CHECK(pass.exit_code == 0);
-    CHECK(read_file(xml) ==
-          "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-          "<testsuites tests=\"1\" failures=\"0\">\n"
-          "  <testsuite name=\"ethos test\" tests=\"1\" failures=\"0\">\n"
-          "    <testcase classname=\"door_night.scenario\" name=\"door_night\"/>\n"
-          "  </testsuite>\n"
-          "</testsuites>\n");
+    CHECK(read_file(xml) == report(0, "    <testcase classname=\"door_night.scenario\" name=\"door_night\"/>\n"));
     const Run fail = run_ethos(source_dir() / "tests" / "run", "test door_night.scenario --golden-dir '<nowhere>' --junit '" + xml + "'");
     CHECK(fail.exit_code == 1);
-    CHECK(read_file(xml) ==
-          "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-          "<testsuites tests=\"1\" failures=\"1\">\n"
-          "  <testsuite name=\"ethos test\" tests=\"1\" failures=\"1\">\n"
-          "    <testcase classname=\"door_night.scenario\" name=\"door_night\">\n"
-          "      <failure message=\"there is no golden file &lt;nowhere&gt;/door_night.txt; run `ethos test --update "
-          "door_night.scenario --golden-dir '&lt;nowhere&gt;'` to write it\">there is no golden file &lt;nowhere&gt;/door_night.txt; "
-          "run `ethos test --update door_night.scenario --golden-dir '&lt;nowhere&gt;'` to write it</failure>\n"
-          "    </testcase>\n"
-          "  </testsuite>\n"
-          "</testsuites>\n");
+    const std::string why = "there is no golden file &lt;nowhere&gt;/door_night.txt; run `ethos test --update door_night.scenario "
+                            "--golden-dir '&lt;nowhere&gt;'` to write it";
+    CHECK(read_file(xml) == report(1, "    <testcase classname=\"door_night.scenario\" name=\"door_night\">\n      <failure message=\"" + why +
+                                          "\">" + why + "</failure>\n    </testcase>\n"));
 }
 
 }  // namespace
