@@ -22,11 +22,16 @@ ordered_json value_json(const graph::Value& v, const governor::Program& p) {
         case Kind::behaviour: return p.behaviours[v.ref];
         case Kind::dist: return v.bins->mass;
         case Kind::bin: return v.ref;
-        case Kind::list:
-        case Kind::record: {
+        case Kind::list: {
             ordered_json a = ordered_json::array();
             for (const auto& x : *v.items) a.push_back(value_json(x, p));
             return a;
+        }
+        case Kind::record: {   // by field name, as a decide request writes it: a blackboard goes back unchanged
+            ordered_json o = ordered_json::object();
+            const std::vector<std::string>& fields = p.records[v.ref].fields;
+            for (std::size_t i = 0; i < v.items->size() && i < fields.size(); ++i) o[fields[i]] = value_json((*v.items)[i], p);
+            return o;
         }
         case Kind::continuous: return "distribution";
     }

@@ -168,6 +168,28 @@ TEST_CASE("table: every scenario of Table 1 with every character, in order, each
 namespace ethos::test {
 namespace {
 
+TEST_CASE("scenario: every blackboard `run --format json` writes goes back to `decide` unchanged, with the same decision") {
+    TempDir tmp("blackboards");
+    const Run run = run_ethos(source_dir(), "run scenarios/case1.scenario --format json");
+    REQUIRE(run.exit_code == 0);
+    const nlohmann::json trace = nlohmann::json::parse(run.output);
+    std::size_t with_record = 0;
+    for (const nlohmann::json& d : trace["decisions"]) {
+        INFO("step ", d["step"].get<int>());
+        nlohmann::json request = {{"candidates", nlohmann::json::array()}, {"blackboard", d["blackboard"]}};
+        for (const nlohmann::json& c : d["candidates"]) request["candidates"].push_back(c["action"]);
+        if (d["blackboard"]["reminder"].is_object()) ++with_record;   // a record, by field name
+        const std::string path = tmp.write("request.json", request.dump()).string();
+        const Run decided = run_ethos(source_dir(), "decide policies/facility.policy --character arw --format json --input '" + path + "'");
+        REQUIRE_MESSAGE(decided.exit_code == 0, decided.output);
+        const nlohmann::json answer = nlohmann::json::parse(decided.output);
+        CHECK(answer["executed"] == d["executed"]);
+        CHECK(answer["recommended"] == d["recommended"]);
+        CHECK(answer["tie_break"] == d["tie_break"]);
+    }
+    CHECK(with_record > 5);
+}
+
 TEST_CASE("scenario: `ethos test --junit` writes every PASS and FAIL as a JUnit testcase, failures with their reason") {
     TempDir tmp("junit");
     const std::string xml = (tmp.path() / "report.xml").string();
