@@ -1,5 +1,6 @@
 // `ethos table [FILE]`: runs every scenario of a `table` with every one of its characters and
 // prints the behaviour id of each run, as the paper's Table 1; optionally draws every timeline.
+#include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -8,6 +9,9 @@
 #include "cli/session.hpp"
 #include "engine/scenario/table.hpp"
 #include "render/run_svg.hpp"
+#include "grammar/read_file.hpp"
+#include "engine/scenario/settings.hpp"
+#include "render/table_data.hpp"
 #include "render/table_text.hpp"
 
 namespace ethos::cli {
@@ -44,13 +48,48 @@ int run_table(const Common& common, const TableOptions& o) {
             const std::string path = (std::filesystem::path(o.svg_dir) / fmt::format("{}-{}.svg", scenario, character)).string();
             return drawn = write_file(path, render::run_svg(trace, program), "--svg");
         };
-    auto report = scenario::compute_table(session->run, program, *session->interpreter, *table, draw);
+    // Read first: a bad baseline is found before the runs, not after.
+    std::optional<scenario::TableReport> baseline;
+    if (!o.baseline.empty()) {
+        auto text = read_file(o.baseline, 64u << 20);
+        auto read = text ? render::read_table_json(text.value(), o.baseline) : Result<scenario::TableReport>(text.error());
+        if (!read) {
+            fmt::print(stderr, "--baseline: error: {}\n", read.error().message);
+            return bad_input;
+        }
+        baseline = std::move(read).value();
+    }
+    scenario::TableRuns runs;
+    for (std::size_t from = 0; !o.characters.empty() && from <= o.characters.size();) {
+        const std::size_t comma = std::min(o.characters.find(',', from), o.characters.size());
+        runs.characters.push_back(o.characters.substr(from, comma - from));
+        from = comma + 1;
+    }
+    if (!o.sets.empty())
+        runs.adjust = [&](scenario::Setup& setup) -> Result<bool> {
+            for (const std::string& assignment : o.sets)
+                if (auto applied = scenario::apply_set(session->run, program, setup, assignment); !applied) return applied.error();
+            return true;
+        };
+    auto report = scenario::compute_table(session->run, program, *session->interpreter, *table, draw, runs);
     if (!report) {
         if (drawn) fmt::print(stderr, "table {}: error: {}\n", session->run.tables[*table].name, report.error().message);
         return bad_input;
     }
-    fmt::print("{}", render::table_text(report.value()));
-    return ok;
+    if (o.format == "json") fmt::print("{}\n", render::table_json(report.value()).dump(2));
+    else if (o.format == "csv") fmt::print("{}", render::table_csv(report.value()));
+    else fmt::print("{}", render::table_text(report.value()));
+    if (!baseline) return ok;
+    const std::vector<scenario::CellChange> changes = scenario::changed_cells(*baseline, report.value());
+    auto shown = [](const std::optional<std::int64_t>& id) { return id ? std::to_string(*id) : std::string("?"); };
+    // On stderr: stdout stays the table, in its format (written out first, so that the order of
+    // the two is the same wherever they go).
+    std::fflush(stdout);
+    if (changes.empty()) fmt::print(stderr, "no cell changed against {}\n", o.baseline);
+    else fmt::print(stderr, "{} changed against {}:\n", changes.size() == 1 ? "1 cell" : fmt::format("{} cells", changes.size()), o.baseline);
+    for (const scenario::CellChange& c : changes)
+        fmt::print(stderr, "  {} with {}: {} -> {}\n", c.scenario, c.character, shown(c.before), shown(c.now));
+    return changes.empty() ? ok : failed;
 }
 
 }  // namespace ethos::cli

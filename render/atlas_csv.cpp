@@ -5,17 +5,12 @@
 
 namespace ethos::render {
 
-namespace {
-
-// A name as one CSV field: quoted when it holds a comma, a quote or a line break.
-std::string field(const std::string& s) {
+std::string csv_field(const std::string& s) {
     if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
     std::string out = "\"";
     for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
     return out + "\"";
 }
-
-}  // namespace
 
 std::string behaviour_text(const analysis::Behaviour& b) {
     switch (b.kind) {
@@ -31,8 +26,8 @@ std::string behaviour_text(const analysis::Behaviour& b) {
 
 std::string atlas_csv_header(const std::vector<std::string>& traits, const std::vector<std::string>& scenarios) {
     std::vector<std::string> names;
-    for (const std::string& t : traits) names.push_back(field(t));
-    for (const std::string& s : scenarios) names.push_back(field(s));
+    for (const std::string& t : traits) names.push_back(csv_field(t));
+    for (const std::string& s : scenarios) names.push_back(csv_field(s));
     return fmt::format("{}\n", fmt::join(names, ","));
 }
 

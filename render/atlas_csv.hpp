@@ -14,6 +14,9 @@ namespace ethos::render {
 // `2`, `?` or `!`.
 std::string behaviour_text(const analysis::Behaviour& b);
 
+// A text as one CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break.
+std::string csv_field(const std::string& s);
+
 std::string atlas_csv_header(const std::vector<std::string>& traits, const std::vector<std::string>& scenarios);
 
 // The rows of the characters `span`; `marks` as analysis::fill gives them, scenario by scenario.

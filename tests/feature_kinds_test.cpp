@@ -128,9 +128,9 @@ namespace {
 
 Schema boolean_schema() {
     Schema s;
-    s.features.push_back(Feature{"asked", Kind::boolean, Transform::raw, std::nullopt});
-    s.features.push_back(Feature{"x", Kind::numeric, Transform::raw, std::nullopt});
-    s.features.push_back(Feature{"night", Kind::boolean, Transform::raw, std::nullopt});
+    s.features.push_back(Feature{"asked", Kind::boolean, Transform::raw, std::nullopt, std::nullopt});
+    s.features.push_back(Feature{"x", Kind::numeric, Transform::raw, std::nullopt, std::nullopt});
+    s.features.push_back(Feature{"night", Kind::boolean, Transform::raw, std::nullopt, std::nullopt});
     s.label_column = "label";
     s.intention_column = "intention";
     return s;

@@ -52,7 +52,7 @@ double paper_weight(double d) { return d < 0.1 ? 10.0 : 1.0 / d; }
 Schema reference_schema(bool pandas_floats = true) {
     Schema s;
     const auto add = [&](const char* name, Kind kind, Transform t = Transform::raw) {
-        s.features.push_back(Feature{name, kind, t, std::nullopt});
+        s.features.push_back(Feature{name, kind, t, std::nullopt, std::nullopt});
     };
     add("took_meds", Kind::ignored);
     add("med_name", Kind::categorical);
@@ -486,7 +486,7 @@ TEST_CASE("knowledge: brute force and kd-tree give identical Opinions on random 
             int levels;
         };
         std::vector<Column> columns;
-        schema.features.push_back(Feature{"part", Kind::categorical, Transform::raw, std::nullopt});
+        schema.features.push_back(Feature{"part", Kind::categorical, Transform::raw, std::nullopt, std::nullopt});
         columns.push_back({Column::Type::text, uniform(1, 3)});
         schema.partition = 0;
         const int nf = uniform(1, 7);
@@ -494,20 +494,20 @@ TEST_CASE("knowledge: brute force and kd-tree give identical Opinions on random 
             const int pick = uniform(0, 5);
             const std::string name = fmt::format("f{}", f);
             if (pick == 0) {
-                schema.features.push_back(Feature{name, Kind::categorical, Transform::raw, std::nullopt});
+                schema.features.push_back(Feature{name, Kind::categorical, Transform::raw, std::nullopt, std::nullopt});
                 columns.push_back({Column::Type::text, uniform(1, 5)});
             } else if (pick == 1) {
-                schema.features.push_back(Feature{name, Kind::categorical, Transform::raw, std::nullopt});
+                schema.features.push_back(Feature{name, Kind::categorical, Transform::raw, std::nullopt, std::nullopt});
                 columns.push_back({Column::Type::code, uniform(1, 4)});
             } else if (pick == 2 || pick == 3) {
                 const Transform t = pick == 2 ? Transform::yeo_johnson : (chance(0.5) ? Transform::minmax : Transform::raw);
-                schema.features.push_back(Feature{name, Kind::numeric, t, std::nullopt});
+                schema.features.push_back(Feature{name, Kind::numeric, t, std::nullopt, std::nullopt});
                 columns.push_back({Column::Type::small_int, uniform(1, 6)});
             } else if (pick == 4) {
-                schema.features.push_back(Feature{name, Kind::numeric, chance(0.5) ? Transform::minmax : Transform::raw, std::nullopt});
+                schema.features.push_back(Feature{name, Kind::numeric, chance(0.5) ? Transform::minmax : Transform::raw, std::nullopt, std::nullopt});
                 columns.push_back({Column::Type::real, 0});
             } else {
-                schema.features.push_back(Feature{name, Kind::ignored, Transform::raw, std::nullopt});
+                schema.features.push_back(Feature{name, Kind::ignored, Transform::raw, std::nullopt, std::nullopt});
                 columns.push_back({Column::Type::ignored, 2});
             }
         }
@@ -589,8 +589,8 @@ namespace {
 
 Schema small_schema() {
     Schema s;
-    s.features.push_back(Feature{"a", Kind::categorical, Transform::raw, std::nullopt});
-    s.features.push_back(Feature{"x", Kind::numeric, Transform::raw, std::nullopt});
+    s.features.push_back(Feature{"a", Kind::categorical, Transform::raw, std::nullopt, std::nullopt});
+    s.features.push_back(Feature{"x", Kind::numeric, Transform::raw, std::nullopt, std::nullopt});
     s.id_column = "case_id";
     s.label_column = "label";
     s.intention_column = "intention";
@@ -923,10 +923,10 @@ TEST_CASE("knowledge: the reference case base as CSV gives the same case base an
 TEST_CASE("knowledge: consult into a reused scratch and output gives the value-returning Opinion") {
     TempDir tmp("knowledge-scratch");
     Schema schema;
-    schema.features.push_back(Feature{"p", Kind::categorical, Transform::raw, std::nullopt});
-    schema.features.push_back(Feature{"a", Kind::categorical, Transform::raw, std::nullopt});
-    schema.features.push_back(Feature{"x", Kind::numeric, Transform::minmax, std::nullopt});
-    schema.features.push_back(Feature{"note", Kind::ignored, Transform::raw, std::nullopt});
+    schema.features.push_back(Feature{"p", Kind::categorical, Transform::raw, std::nullopt, std::nullopt});
+    schema.features.push_back(Feature{"a", Kind::categorical, Transform::raw, std::nullopt, std::nullopt});
+    schema.features.push_back(Feature{"x", Kind::numeric, Transform::minmax, std::nullopt, std::nullopt});
+    schema.features.push_back(Feature{"note", Kind::ignored, Transform::raw, std::nullopt, std::nullopt});
     schema.id_column = "case_id";
     schema.label_column = "label";
     schema.intention_column = "intention";

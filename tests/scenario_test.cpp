@@ -6,6 +6,7 @@
 // timeline, so Table 1 comes out as in the paper.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,7 @@
 #include "support/loaded_run.hpp"
 #include "support/temp_dir.hpp"
 #include "render/run_json.hpp"
+#include "render/table_data.hpp"
 
 namespace ethos::test {
 namespace {
@@ -209,6 +211,38 @@ TEST_CASE("scenario: `ethos test --junit` writes every PASS and FAIL as a JUnit 
                             "--golden-dir '&lt;nowhere&gt;'` to write it";
     CHECK(read_file(xml) == report(1, "    <testcase classname=\"door_night.scenario\" name=\"door_night\">\n      <failure message=\"" + why +
                                           "\">" + why + "</failure>\n    </testcase>\n"));
+}
+
+}  // namespace
+}  // namespace ethos::test
+
+namespace ethos::test {
+namespace {
+
+TEST_CASE("scenario: a table written as JSON reads back as the same table, and only changed behaviours are changes") {
+    const Run run = run_ethos(source_dir(), "table scenarios/table1.scenario --format json");
+    REQUIRE(run.exit_code == 0);
+    auto read = render::read_table_json(run.output, "table.json");
+    REQUIRE_MESSAGE(read.ok(), (read.ok() ? "" : read.error().message));
+    const scenario::TableReport& t = read.value();
+    CHECK(render::table_json(t).dump(2) + "\n" == run.output);   // every field survives the round trip
+    CHECK(t.characters == std::vector<std::string>{"a", "ar", "arw", "wr"});
+    CHECK(scenario::changed_cells(t, t).empty());
+    scenario::TableReport later = t;
+    later.rows[3].cells[1].id = std::nullopt;   // case4 with ar: 7 -> no behaviour
+    later.rows[0].cells[0].timeline = "another timeline, the same behaviour";
+    const std::vector<scenario::CellChange> changes = scenario::changed_cells(t, later);
+    REQUIRE(changes.size() == 1);
+    CHECK(changes[0].scenario == "case4");
+    CHECK(changes[0].character == "ar");
+    CHECK(changes[0].before == 7);
+    CHECK_FALSE(changes[0].now);
+    // Characters are matched by name, in any order; one the baseline lacks (`zz`, in arw's column) is not compared.
+    later.characters = {"wr", "zz", "ar", "a"};
+    for (scenario::TableReport::Row& row : later.rows) std::reverse(row.cells.begin(), row.cells.end());
+    const std::vector<scenario::CellChange> reordered = scenario::changed_cells(t, later);
+    REQUIRE(reordered.size() == 1);
+    CHECK(reordered[0].character == "ar");
 }
 
 }  // namespace

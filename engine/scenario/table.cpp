@@ -5,19 +5,21 @@
 namespace ethos::scenario {
 
 Result<TableReport> compute_table(const scenario::RunProgram& run, const governor::Program& program,
-                                  Interpreter& interpreter, std::uint32_t table, const RunSink& on_run) {
+                                  Interpreter& interpreter, std::uint32_t table, const RunSink& on_run, const TableRuns& runs) {
     const scenario::TableDesc& t = run.tables[table];
     const scenario::CatalogueDesc& catalogue = run.catalogues[t.catalogue];
     TableReport out;
     out.title = t.doc.empty() ? t.name : t.doc;
-    out.characters = t.characters;
+    out.characters = runs.characters.empty() ? t.characters : runs.characters;
     for (std::uint32_t s : t.scenarios) {
         TableReport::Row row;
         row.scenario = run.scenarios[s].name;
         row.description = run.scenarios[s].doc;
-        for (const std::string& character : t.characters) {
+        for (const std::string& character : out.characters) {
             auto setup = interpreter.setup(s, character);
             if (!setup) return setup.error();
+            if (runs.adjust)
+                if (auto adjusted = runs.adjust(setup.value()); !adjusted) return adjusted.error();
             const Trace trace = interpreter.run(setup.value());
             TableReport::Cell cell;
             cell.id = catalogue::match_catalogue(catalogue.info, timeline_of(trace, program));
@@ -30,6 +32,19 @@ Result<TableReport> compute_table(const scenario::RunProgram& run, const governo
     }
     for (const catalogue::CatalogueEntry& e : catalogue.info.entries) out.legend.emplace_back(e.id, e.doc);
     out.catalogue = catalogue.name;
+    return out;
+}
+
+std::vector<CellChange> changed_cells(const TableReport& before, const TableReport& now) {
+    std::vector<CellChange> out;
+    for (const TableReport::Row& row : now.rows)
+        for (const TableReport::Row& old : before.rows) {
+            if (old.scenario != row.scenario) continue;
+            for (std::size_t c = 0; c < now.characters.size() && c < row.cells.size(); ++c)
+                for (std::size_t o = 0; o < before.characters.size() && o < old.cells.size(); ++o)
+                    if (before.characters[o] == now.characters[c] && old.cells[o].id != row.cells[c].id)
+                        out.push_back({row.scenario, now.characters[c], old.cells[o].id, row.cells[c].id});
+        }
     return out;
 }
 

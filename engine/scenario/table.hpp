@@ -37,10 +37,27 @@ struct TableReport {
 // file; false stops the table.
 using RunSink = std::function<bool(const std::string& scenario, const std::string& character, const Trace& trace)>;
 
+// What a caller may change in a table's runs (`ethos table --characters`, `--set`): other
+// characters of the policy than the table's, and a change to every run's setup after its
+// character is set, which may refuse with its message.
+struct TableRuns {
+    std::vector<std::string> characters;             // empty: the table's own
+    std::function<Result<bool>(Setup&)> adjust;
+};
+
 // Runs every cell of `run.tables[table]` on `interpreter`, in order: scenario by scenario, each with
-// the characters in order. Fails when a character cannot be set up (the interpreter's message), or
-// when `on_run` stops it ("stopped by the caller").
+// the characters in order. Fails when a character cannot be set up (the interpreter's message), when
+// `runs.adjust` refuses, or when `on_run` stops it ("stopped by the caller").
 Result<TableReport> compute_table(const scenario::RunProgram& run, const governor::Program& program,
-                                  Interpreter& interpreter, std::uint32_t table, const RunSink& on_run = {});
+                                  Interpreter& interpreter, std::uint32_t table, const RunSink& on_run = {},
+                                  const TableRuns& runs = {});
+
+// The cells of `now` whose behaviour differs from `before`'s (by scenario and character; cells of
+// only one of them are not compared), in `now`'s order.
+struct CellChange {
+    std::string scenario, character;
+    std::optional<std::int64_t> before, now;   // none: no behaviour of the catalogue matched
+};
+std::vector<CellChange> changed_cells(const TableReport& before, const TableReport& now);
 
 }  // namespace ethos::scenario
