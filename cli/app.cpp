@@ -37,6 +37,8 @@ int run_app(int argc, char** argv) {
     check->add_flag("--deny-warnings", deny_warnings, "Treat warnings as errors");
     bool check_quiet = false;
     check->add_flag("-q,--quiet", check_quiet, "Print nothing when there is no problem");
+    std::string check_policy;
+    check->add_option("--policy", check_policy, "A policy file instead of the scenarios' own");
     add_error_format(check);
 
     bool fmt_check = false, fmt_write = false;
@@ -220,7 +222,7 @@ int run_app(int argc, char** argv) {
             if (auto found = default_file(*projects, command, key)) file = *found;
         return !file.empty();
     };
-    if (check->parsed()) return check_defaults(*projects, files) ? run_check(common, files, deny_warnings, check_quiet) : bad_input;
+    if (check->parsed()) return check_defaults(*projects, files) ? run_check(common, files, {deny_warnings, check_quiet, check_policy}) : bad_input;
     if (decide->parsed()) return need(decide_options.policy, "decide", "policy") ? run_decide(common, decide_options) : bad_input;
     if (schema->parsed()) return need(schema_options.policy, "schema", "policy") ? run_schema(common, schema_options) : bad_input;
     if (serve->parsed()) {

@@ -37,11 +37,12 @@ std::string checked_summary(const pipeline::Checked& checked, const pipeline::Co
 
 }  // namespace
 
-int run_check(const Common& common, const std::vector<std::string>& files, bool deny_warnings, bool quiet) {
+int run_check(const Common& common, const std::vector<std::string>& files, const CheckOptions& o) {
     pipeline::Files input;
     input.roots = files;
     input.stdlib = common.stdlib_dir;
     input.import_path = common.import_path;
+    if (!o.policy.empty()) input.policy_override = o.policy;
     const pipeline::Checked checked = pipeline::check(input);
     auto [errors, warnings] = report(common, checked.diags, *checked.sources);
     // A program that checks is compiled too, for what only its folding finds (a constant that
@@ -51,13 +52,13 @@ int run_check(const Common& common, const std::vector<std::string>& files, bool 
         compiled = pipeline::compile_check(checked);
         errors += report(common, compiled.problems, 0).first;
     }
-    if (common.error_format != "text") return errors == 0 && (warnings == 0 || !deny_warnings) ? ok : bad_input;
+    if (common.error_format != "text") return errors == 0 && (warnings == 0 || !o.deny_warnings) ? ok : bad_input;
     if (errors + warnings > 0)
         fmt::print(stderr, "ethos: {} and {} checking {}\n", plural(errors, "error"), plural(warnings, "warning"),
                    plural(files.size(), "file"));
-    else if (!quiet)
+    else if (!o.quiet)
         fmt::print("{}\n", checked_summary(checked, compiled, files.size()));
-    return errors == 0 && (warnings == 0 || !deny_warnings) ? ok : bad_input;
+    return errors == 0 && (warnings == 0 || !o.deny_warnings) ? ok : bad_input;
 }
 
 }  // namespace ethos::cli

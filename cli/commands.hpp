@@ -16,7 +16,13 @@ struct Common {
     std::vector<std::filesystem::path> import_path;    // the project's, then the shipped share/ethos
 };
 
-int run_check(const Common& common, const std::vector<std::string>& files, bool deny_warnings, bool quiet);
+struct CheckOptions {
+    bool deny_warnings = false;
+    bool quiet = false;              // nothing on stdout when there is no problem
+    std::string policy;              // replaces every scenario's policy
+};
+
+int run_check(const Common& common, const std::vector<std::string>& files, const CheckOptions& options);
 int run_fmt(const Common& common, const std::vector<std::string>& files, bool check, bool write);
 int run_dump(const Common& common, const std::string& stage, const std::string& file);
 
