@@ -106,7 +106,8 @@ int run_app(int argc, char** argv) {
     table_cmd->add_option("--kb", table_options.kb, "A case file instead of the policy's");
     table_cmd->add_option("--svg", table_options.svg_dir, "Also draw every run's timeline into this folder");
     table_cmd->add_option("--format", table_options.format, "text, csv or json")->check(CLI::IsMember({"text", "csv", "json"}));
-    table_cmd->add_option("--characters", table_options.characters, "A,B: these characters of the policy instead of the table's");
+    table_cmd->add_option("--characters", table_options.characters, "A,B: these characters of the policy instead of the table's")
+        ->delimiter(',');
     table_cmd->add_option("--set", table_options.sets, "NAME=VALUE: a param of the world or a trait, in every run");
     table_cmd->add_option("--baseline", table_options.baseline,
                           "An earlier table written with --format json: also print the cells that changed (exit 1 when any did)");

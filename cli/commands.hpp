@@ -78,7 +78,7 @@ struct TableOptions {
     std::string kb;
     std::string svg_dir;           // also draw every run's timeline into this folder
     std::string format = "text";   // text, csv or json
-    std::string characters;        // a,b: these characters of the policy instead of the table's
+    std::vector<std::string> characters;   // these characters of the policy instead of the table's
     std::vector<std::string> sets; // NAME=VALUE, applied to every run
     std::string baseline;          // an earlier `--format json` table: print the cells that changed
 };

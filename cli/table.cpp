@@ -60,11 +60,7 @@ int run_table(const Common& common, const TableOptions& o) {
         baseline = std::move(read).value();
     }
     scenario::TableRuns runs;
-    for (std::size_t from = 0; !o.characters.empty() && from <= o.characters.size();) {
-        const std::size_t comma = std::min(o.characters.find(',', from), o.characters.size());
-        runs.characters.push_back(o.characters.substr(from, comma - from));
-        from = comma + 1;
-    }
+    runs.characters = o.characters;
     if (!o.sets.empty())
         runs.adjust = [&](scenario::Setup& setup) -> Result<bool> {
             for (const std::string& assignment : o.sets)
