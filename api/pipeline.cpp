@@ -32,6 +32,16 @@ Checked check(const Files& files) {
     load.policy_override = files.policy_override;
     load.import_path = files.import_path;
     if (!files.memory.empty()) load.files = &files.memory;
+    // Said once, naming the flag, rather than at every scenario's `policy` line.
+    if (files.policy_override && files.memory.empty()) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(*files.policy_override, ec)) {
+            const std::string shown = files.policy_override->string();
+            out.diags.file_error("E0200", "--policy " + shown,
+                                 fmt::format("cannot read `{}`: {}", shown, std::filesystem::exists(*files.policy_override, ec) ? "not a regular file" : "no such file"));
+            return out;
+        }
+    }
     for (const std::string& root : files.roots) {
         check::Program program = check::load_program(*out.sources, root, load, out.diags);
         if (program.modules.empty()) continue;

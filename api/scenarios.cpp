@@ -22,13 +22,6 @@ Loaded<Scenarios> Scenarios::load(const std::filesystem::path& file, const Scena
     files.import_path = options.import_path;
     files.policy_override = options.policy;
     files.warn_unused = false;
-    if (options.policy) {
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(*options.policy, ec)) {
-            out.problems.push_back(pipeline::compile_problem("--policy " + options.policy->string(), "no such file"));
-            return out;
-        }
-    }
     pipeline::Checked checked = pipeline::check(files);
     out.problems = pipeline::problems(checked.diags, *checked.sources, &out.unlisted);
     if (!checked.ok()) return out;

@@ -91,6 +91,7 @@ public:
     struct ScenarioHead {
         std::optional<std::uint32_t> world;    // the world's symbol
         std::optional<std::uint32_t> policy;   // the module of its `policy "…"`
+        bool policy_unread = false;            // it names one that could not be read: its characters are unknown
         bool world_given = false;              // `world …;` was written, found or not
     };
     ScenarioHead scenario_head(const Symbol& s);
@@ -98,6 +99,7 @@ public:
     void scenario_set(const ast::ScenarioItem& item, std::uint32_t world_sym, Context& cx);
     void catalogue(Symbol& s);
     void table(Symbol& s);
+    bool table_policy(const Symbol& s, const ast::Property& p);
     const std::vector<ast::ExprPtr>* table_list(const ast::Property& p, const char* example, const std::string& what);
     std::vector<std::uint32_t> table_scenarios(const std::vector<ast::ExprPtr>& items, std::uint32_t module);
     std::vector<std::string> table_characters(const std::vector<ast::ExprPtr>& items, const std::vector<std::uint32_t>& scenarios);
@@ -133,6 +135,11 @@ private:
     std::map<const ast::Decl*, std::uint32_t> symbol_of_decl_;
     std::optional<std::uint32_t> traits_symbol_;
     std::map<std::int64_t, std::uint32_t> rule_ids_;
+    struct TablePolicy {
+        std::string text;
+        Range range;
+    };
+    std::optional<TablePolicy> table_policy_;   // the first table's `policy` (E0462)
     bool too_deep_reported_ = false;
     void too_deep(Range where);             // E0333, once
     std::size_t expression_depth_ = 0;      // Checker::expr calls in progress

@@ -80,6 +80,9 @@ private:
     Program program_;
     std::vector<std::uint32_t> stack_;  // modules being loaded, for cycle detection
     std::size_t bytes_ = 0;             // of every file read so far (max_program_bytes)
+    // The root file's table names a policy (`policy: "…"`): it replaces every scenario's, as
+    // --policy does. Unset: none does; set to none: it could not be read (already reported).
+    std::optional<std::optional<std::uint32_t>> table_policy_;
 
     // A file given in memory is found by its name before the disk is asked.
     std::optional<std::string> read(const fs::path& path, std::string& why, bool regular_only) const {
@@ -140,8 +143,10 @@ private:
         program_.modules.push_back(std::move(m));
         stack_.push_back(index);
         // Decls live inside the module's vector, which no longer moves: pointers to them are stable.
-        const ast::Module& ast = program_.modules[index].ast;
-        for (const ast::Decl& d : ast.decls) {
+        if (index == 0 && !options_.policy_override) link_table_policy(program_.modules[index].ast.decls);
+        // Fetched after: loading the table's policy may have moved the module (not its decls).
+        const std::vector<ast::Decl>& decls = program_.modules[index].ast.decls;
+        for (const ast::Decl& d : decls) {
             if (d.kind == ast::DeclKind::import) link_import(index, d);
             if (d.kind == ast::DeclKind::scenario)
                 for (const ast::ScenarioItem& item : d.items)
@@ -251,10 +256,30 @@ private:
             program_.modules[from].imports.push_back({*m, &d});
     }
 
+    // The first table of the root file that names a policy; the checker reports any other that
+    // names a different one.
+    void link_table_policy(const std::vector<ast::Decl>& decls) {
+        for (const ast::Decl& d : decls) {
+            if (d.kind != ast::DeclKind::table) continue;
+            for (const ast::Property& p : d.properties) {
+                if (p.key.text != "policy" || p.value->kind != ast::ExprKind::string || p.value->parts.size() != 1 ||
+                    p.value->parts.front().expr)
+                    continue;   // not a plain string: the checker says so
+                const std::string& text = p.value->parts.front().text;
+                table_policy_ = resolve(0, locate(0, text), p.value->range, false, "policy", !fs::path(text).is_absolute());
+                program_.table_policy = p.value->range;
+                return;
+            }
+        }
+    }
+
     void link_policy(std::uint32_t from, const ast::ScenarioItem& item) {
-        const fs::path target = options_.policy_override ? *options_.policy_override : locate(from, item.text);
-        if (auto m = resolve(from, target, item.name.range, false, "policy", !options_.policy_override))
-            program_.modules[from].policies[&item] = *m;
+        std::optional<std::uint32_t> m;
+        if (table_policy_) m = *table_policy_;
+        else m = resolve(from, options_.policy_override ? *options_.policy_override : locate(from, item.text), item.name.range,
+                         false, "policy", !options_.policy_override);
+        if (m) program_.modules[from].policies[&item] = *m;
+        else program_.modules[from].unread_policies.insert(&item);
     }
 };
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,11 +38,13 @@ struct Module {
     ast::Module ast;
     std::vector<Import> imports;      // unaliased and aliased, in source order
     std::map<const ast::ScenarioItem*, std::uint32_t> policies;  // a scenario's `policy "…"` → its module
+    std::set<const ast::ScenarioItem*> unread_policies;  // … or none: it could not be read (reported once)
 };
 
 struct Program {
     std::vector<Module> modules;      // modules[0] is the root
     ast::NodeCounts nodes;            // how many expressions, patterns and types, numbered across the modules
+    std::optional<Range> table_policy;   // the root's table `policy: "…"` that every scenario runs with
 };
 
 struct LoadOptions {

@@ -279,7 +279,9 @@ void Checker::scenario(Symbol& s) {
         Context cx;
         cx.module = s.module;
         switch (item.kind) {
-            case ast::ScenarioItemKind::character: scenario_character(item, head.policy.value_or(s.module), head.policy.has_value()); break;
+            case ast::ScenarioItemKind::character:
+                if (!head.policy_unread) scenario_character(item, head.policy.value_or(s.module), head.policy.has_value());
+                break;
             case ast::ScenarioItemKind::set: scenario_set(item, *head.world, cx); break;
             case ast::ScenarioItemKind::steps: {
                 expect_type(*item.value, cx, types_.integer(), "the step limit");
@@ -329,6 +331,7 @@ Checker::ScenarioHead Checker::scenario_head(const Symbol& s) {
             }
         } else if (item.kind == ast::ScenarioItemKind::policy) {
             if (auto it = module.policies.find(&item); it != module.policies.end()) head.policy = it->second;
+            head.policy_unread |= module.unread_policies.contains(&item);
         }
     }
     head.world_given = seen.contains(static_cast<int>(ast::ScenarioItemKind::world));
@@ -472,7 +475,9 @@ void Checker::catalogue(Symbol& s) {
 void Checker::table(Symbol& s) {
     const ast::Decl& d = *s.decl;
     const std::string what = fmt::format("table `{}`", s.name);
-    check_keys(d.properties, {"catalogue", "scenarios", "characters"}, {"catalogue", "scenarios", "characters"}, what, s.range);
+    check_keys(d.properties, {"catalogue", "scenarios", "characters", "policy"}, {"catalogue", "scenarios", "characters"}, what, s.range);
+    // Through an import its scenarios did not run with its policy: their characters are not checked.
+    if (const ast::Property* p = property(d.properties, "policy"); p && !table_policy(s, *p)) return;
     TableInfo info;
     info.symbol = symbol_of(d);
     std::optional<std::uint32_t> catalogue;
@@ -486,6 +491,34 @@ void Checker::table(Symbol& s) {
         info.catalogue = *catalogue;
         p_.tables.push_back(std::move(info));
     }
+}
+
+// A table's `policy "…"`: the loader ran the root file's scenarios with it (one program, one
+// policy), so it must be a plain string, in the file that is run, and the same for every table.
+// False when the table is in an imported file.
+bool Checker::table_policy(const Symbol& s, const ast::Property& p) {
+    Context plain;
+    plain.module = s.module;
+    expect_type(*p.value, plain, types_.string(), "`policy`");
+    if (p.value->kind != ast::ExprKind::string) return true;
+    if (p.value->parts.size() != 1 || p.value->parts.front().expr) {
+        diags_.error("E0350", p.value->range, "`policy` must be a plain string");
+        return true;
+    }
+    if (s.module != 0) {
+        diags_.error("E0462", p.value->range, "a table's `policy` is used only when its own file is run",
+                     fmt::format("run {} itself, or give the policy with --policy", sources_.file(s.range.file).path()));
+        return false;
+    }
+    const std::string& text = p.value->parts.front().text;
+    if (!table_policy_) table_policy_ = TablePolicy{text, p.value->range};
+    else if (table_policy_->text != text) {
+        auto& diag = diags_.error("E0462", p.value->range,
+                                  fmt::format("this table names the policy \"{}\", another table of the file \"{}\"", text, table_policy_->text),
+                                  "the scenarios of one file run with one policy: name the same, or put the tables in files of their own");
+        diag.notes.push_back({table_policy_->range, "the other policy is named here"});
+    }
+    return true;
 }
 
 // A table's non-empty list; its items, or nothing after reporting.
@@ -549,12 +582,16 @@ void Checker::table_character(const ast::Expr& item, const std::vector<std::uint
         const Module& module = p_.program.modules[scenario.module];
         std::uint32_t where = scenario.module;
         Range policy = scenario.range;
+        bool unread = false;   // its policy could not be read: what it declares is unknown
         for (const ast::ScenarioItem& si : scenario.decl->items)
-            if (si.kind == ast::ScenarioItemKind::policy)
+            if (si.kind == ast::ScenarioItemKind::policy) {
+                unread |= module.unread_policies.contains(&si);
                 if (auto it = module.policies.find(&si); it != module.policies.end()) {
                     where = it->second;
-                    policy = si.range;
+                    policy = p_.program.table_policy.value_or(si.range);
                 }
+            }
+        if (unread) continue;
         auto found = lookup_all(where, name);
         auto c = std::find_if(found.begin(), found.end(), [&](std::uint32_t i) { return sym(i).kind == SymbolKind::character; });
         if (c != found.end()) {
