@@ -79,6 +79,7 @@ target_link_libraries(ethos_internals INTERFACE ethos_library ethos_build_tree t
 if(ETHOS_BUILD_BENCHES OR ETHOS_BUILD_TESTS)
   add_subdirectory(bench/baseline)
 endif()
+include(cmake/share.cmake)
 if(ETHOS_BUILD_CLI)
   add_subdirectory(server)
   add_subdirectory(cli)

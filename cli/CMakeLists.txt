@@ -2,7 +2,7 @@ find_package(CLI11 REQUIRED CONFIG)
 # The command line's parsing and subcommands (run_app, cli/app.hpp) are a library of their own, so
 # that the fuzz target of the command line (fuzz/cli.cpp) calls the same code; the binary is
 # main() (main.cpp) over it.
-add_library(ethos_cli STATIC app.cpp project.cpp check.cpp fmt.cpp dump.cpp decide.cpp schema.cpp session.cpp run.cpp table.cpp test.cpp diff.cpp analysis.cpp tune.cpp sweep.cpp lint.cpp serve.cpp)
+add_library(ethos_cli STATIC app.cpp project.cpp check.cpp fmt.cpp dump.cpp decide.cpp schema.cpp session.cpp run.cpp table.cpp test.cpp init.cpp diff.cpp analysis.cpp tune.cpp sweep.cpp lint.cpp serve.cpp)
 target_link_libraries(ethos_cli PUBLIC ethos_internals ethos_server CLI11::CLI11)
 # The shipped example (share/ethos) is found from the binary's own place, never by an absolute path.
 file(RELATIVE_PATH ethos_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/ethos)

@@ -41,6 +41,12 @@ int run_app(int argc, char** argv) {
     check->add_option("--policy", check_policy, "A policy file instead of the scenarios' own");
     add_error_format(check);
 
+    InitOptions init_options;
+    auto* init = app.add_subcommand("init", "Write a care home's own project: a policy, characters, case base, table and goldens to start from");
+    init->add_option("DIR", init_options.dir, "A new or empty folder")->required();
+    init->add_option("--name", init_options.name, "The project's name (default: the folder's name)");
+    add_error_format(init);
+
     bool fmt_check = false, fmt_write = false;
     auto* fmt_cmd = app.add_subcommand("fmt", "Print files in the canonical layout");
     fmt_cmd->add_option("FILE", files, "Files to format")->required();
@@ -122,6 +128,7 @@ int run_app(int argc, char** argv) {
     test_cmd->add_flag("--update", test_options.update, "Rewrite the golden files with the current outputs");
     test_cmd->add_option("-k", test_options.select, "Only the tests whose name (as PASS and FAIL print it) contains this text");
     test_cmd->add_option("--junit", test_options.junit, "Also write the results as a JUnit XML report to this file");
+    test_cmd->add_flag("-q,--quiet", test_options.quiet, "Print only the failures and the tally");
     add_error_format(test_cmd);
 
     auto add_analysis = [&](CLI::App* sub, AnalysisFlags& flags) {
@@ -211,6 +218,8 @@ int run_app(int argc, char** argv) {
                         return bad_input;
                     }
     if (fmt_cmd->parsed()) return run_fmt(common, files, fmt_check, fmt_write);
+    // The new project's, not the one around the current folder.
+    if (init->parsed()) return run_init(common, init_options);
 
     // Every other command reads programs: the project gives their import path and the defaults.
     int exit = ok;

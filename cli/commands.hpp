@@ -94,9 +94,17 @@ struct TestOptions {
     std::string select;              // -k: only the tests whose name contains it
     std::string junit;               // --junit: where to write a JUnit XML report
     std::string typed;               // the paths, --golden-dir, --policy, --kb and -k as typed: what a hint repeats
+    bool quiet = false;              // -q: no PASS lines, only failures and the tally
 };
 
 int run_test(const Common& common, const TestOptions& options);
+
+struct InitOptions {
+    std::string dir;                 // a new or empty folder
+    std::string name;                // --name; empty: the folder's name
+};
+
+int run_init(const Common& common, const InitOptions& options);
 
 struct AnalysisFlags {
     std::string file;                // the scenarios (default: the project's `table`)

@@ -15,13 +15,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// share/ethos, found from the binary's own place: an installed tree can move as a whole.
-fs::path shipped_dir() {
+}  // namespace
+
+// share/ethos, found from the binary's own place: an installed tree can move as a whole. In the
+// build tree the binary is build/ethos and its data build/share/ethos (cmake/share.cmake).
+fs::path shipped_data_dir() {
     std::error_code ec;
     const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
     if (ec) return {};
-    return (exe.parent_path() / ETHOS_DATA_FROM_BIN).lexically_normal();
+    const fs::path installed = (exe.parent_path() / ETHOS_DATA_FROM_BIN).lexically_normal();
+    if (fs::is_directory(installed, ec)) return installed;
+    const fs::path built = exe.parent_path() / "share" / "ethos";
+    return fs::is_directory(built, ec) ? built : installed;
 }
+
+namespace {
 
 std::optional<Project> load(const Common& common, const fs::path& manifest, int& exit) {
     Loaded<Project> loaded = Project::load(shown(manifest));
@@ -44,7 +52,7 @@ std::vector<fs::path> Projects::import_path() const {
 std::optional<Projects> find_projects(const Common& common, int& exit) {
     exit = ok;
     Projects out;
-    out.shipped_dir = shipped_dir();
+    out.shipped_dir = shipped_data_dir();
     std::error_code ec;
     if (auto manifest = Project::locate(fs::current_path(ec))) {
         out.here = load(common, *manifest, exit);

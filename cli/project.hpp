@@ -23,6 +23,10 @@ struct Projects {
     std::vector<std::filesystem::path> import_path() const;
 };
 
+// share/ethos beside the binary (installed: ../share/ethos; the build tree: share/ethos), which
+// may not exist.
+std::filesystem::path shipped_data_dir();
+
 // Finds both; on a project file with errors prints them and gives none (`exit` says why).
 std::optional<Projects> find_projects(const Common& common, int& exit);
 

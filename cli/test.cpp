@@ -118,7 +118,7 @@ int run_test(const Common& common, const TestOptions& o) {
         outcomes.push_back({name, file, passed, why});
         if (passed) {
             ++tally.passed;
-            fmt::print("PASS {} ({})\n", name, file);
+            if (!o.quiet) fmt::print("PASS {} ({})\n", name, file);
         } else {
             ++tally.failed;
             fmt::print("FAIL {} ({})\n{}", name, file, why.ends_with('\n') || why.empty() ? why : why + "\n");

@@ -5,7 +5,8 @@
 #   bin/ethos                                        the command line
 #   share/ethos/                                     the shipped project: ethos.toml, the standard
 #                                                    library, the medication domain, the facility
-#                                                    policy, its case base, scenarios and goldens
+#                                                    policy, its case base, scenarios and goldens,
+#                                                    and the template of `ethos init` (share.cmake)
 # Everything is relative to the prefix: an installed tree can be moved as a whole.
 include(CMakePackageConfigHelpers)
 
@@ -32,6 +33,7 @@ install(FILES ${PROJECT_BINARY_DIR}/ethos.pc DESTINATION ${ETHOS_PKGCONFIG_DIR})
 if(ETHOS_BUILD_CLI)
   install(TARGETS ethos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
-install(FILES ethos.toml DESTINATION ${ETHOS_DATA_DIR})
-install(DIRECTORY stdlib policies scenarios DESTINATION ${ETHOS_DATA_DIR})
-install(DIRECTORY tests/golden DESTINATION ${ETHOS_DATA_DIR}/tests)
+# The lists are cmake/share.cmake's, which the build tree's share/ethos links to.
+install(FILES ${ETHOS_SHARE_FILES} DESTINATION ${ETHOS_DATA_DIR})
+install(DIRECTORY ${ETHOS_SHARE_DIRS} DESTINATION ${ETHOS_DATA_DIR})
+install(DIRECTORY ${ETHOS_SHARE_GOLDEN} DESTINATION ${ETHOS_DATA_DIR}/tests)

@@ -101,6 +101,10 @@ add_test(NAME "serve: concurrent clients on TCP and a Unix socket, malformed lin
 if(ETHOS_SANITIZE STREQUAL "OFF" AND NOT ETHOS_FUZZ)
   add_test(NAME "install: find_package and pkg-config builds of the example, a relocatable CLI that opens nothing of the tree"
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/installed.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  # A care home's project from `ethos init` to a changed, re-tested table (tests/facility/facility.sh),
+  # traced with strace, under which LeakSanitizer cannot run.
+  add_test(NAME "facility: ethos init, then a new character, rule and case through check, table, test --update, tune, lint, sweep and fmt, writing only in the project"
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/facility/facility.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 endif()
 
 # `ethos schema` says exactly what `ethos decide` accepts: validated with Debian's python3-jsonschema

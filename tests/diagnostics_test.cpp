@@ -54,16 +54,18 @@ TEST_CASE("projects: bad project files, missing defaults and the import path giv
 }
 
 TEST_CASE("projects: outside any project, with no shipped example beside the binary, a command without FILE says where it looked") {
-    // The build tree's binary has no share/ethos beside it; a fresh folder under /tmp has no project.
+    // A copy of the binary has no share/ethos beside it; a fresh folder under /tmp has no project.
     const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ethos-no-project-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
+    std::filesystem::create_directories(dir / "bin");
+    const std::filesystem::path binary = dir / "bin" / "ethos";
+    std::filesystem::copy_file(ethos_binary(), binary);
     const std::vector<std::pair<std::string, std::string>> commands = {
         {"table", "FILE"}, {"tune", "FILE"}, {"lint", "FILE"}, {"sweep --step 5", "FILE"}, {"check", "FILE"},
         {"test", "PATH"}, {"decide --input x.json", "POLICY"}};
     for (const auto& entry : commands) {
         const std::string& command = entry.first;   // not a structured binding: clang 14 cannot capture one in INFO
         const std::string& what = entry.second;
-        const Run run = run_ethos(dir, command);
+        const Run run = run_binary(binary, dir, command);
         INFO(command, ": ", run.output);
         CHECK(run.exit_code == 2);
         const std::string name = command.substr(0, command.find(' '));

@@ -11,8 +11,12 @@ namespace ethos::test {
 
 std::filesystem::path source_dir() { return ETHOS_SOURCE_DIR; }
 
-Run run_ethos(const std::filesystem::path& dir, const std::string& args) {
-    const std::string command = "cd '" + dir.string() + "' && '" ETHOS_BINARY "' " + args + " 2>&1";
+std::filesystem::path ethos_binary() { return ETHOS_BINARY; }
+
+Run run_ethos(const std::filesystem::path& dir, const std::string& args) { return run_binary(ethos_binary(), dir, args); }
+
+Run run_binary(const std::filesystem::path& binary, const std::filesystem::path& dir, const std::string& args) {
+    const std::string command = "cd '" + dir.string() + "' && '" + binary.string() + "' " + args + " 2>&1";
     Run run;
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe) return run;
@@ -21,6 +25,9 @@ Run run_ethos(const std::filesystem::path& dir, const std::string& args) {
     while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.output.append(buffer.data(), n);
     const int status = pclose(pipe);
     run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const std::string share = (binary.parent_path() / "share" / "ethos").string();
+    for (std::size_t at = run.output.find(share); at != std::string::npos; at = run.output.find(share, at))
+        run.output.replace(at, share.size(), "<share/ethos>");
     return run;
 }
 

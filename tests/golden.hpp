@@ -12,8 +12,13 @@ struct Run {
     int exit_code = -1;
 };
 
-// Runs `ethos ARGS` in directory `dir` through the shell.
+// Runs `ethos ARGS` in directory `dir` through the shell. The build tree's share/ethos, which
+// the import path ends with, is written `<share/ethos>` in the output: goldens hold no path of the
+// machine (tools/update-goldens writes them the same way).
 Run run_ethos(const std::filesystem::path& dir, const std::string& args);
+// The same with another ethos binary (a copy of the built one, moved away from its share/ethos).
+Run run_binary(const std::filesystem::path& binary, const std::filesystem::path& dir, const std::string& args);
+std::filesystem::path ethos_binary();
 
 std::string read_file(const std::filesystem::path& path);
 

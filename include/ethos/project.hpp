@@ -36,6 +36,11 @@ struct Project {
     // Reads and checks an ethos.toml. Every problem names file:line:col (E0800–E0804).
     static Loaded<Project> load(const std::filesystem::path& manifest);
 
+    // Writes a new project into `dir` (missing or empty) from a template folder: each of its files,
+    // `{{name}}` replaced by `name` (empty: the folder's name), then loads it. Never overwrites a
+    // file (E0805). `ethos init` uses the shipped share/ethos/templates/facility.
+    static Loaded<Project> create(const std::filesystem::path& dir, const std::filesystem::path& template_dir, std::string name = {});
+
     // The ethos.toml in `start` or its nearest ancestor that has one, or none.
     static std::optional<std::filesystem::path> locate(const std::filesystem::path& start);
 

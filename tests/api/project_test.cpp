@@ -2,6 +2,13 @@
 // inside the project, and its import path reaches Policy::load.
 #include "ethos/project.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <iterator>
+
 #include "support.hpp"
 
 namespace ethos::api_test {
@@ -64,6 +71,100 @@ TEST_CASE("api: imports not beside their file are found along the project's impo
     // Found and checked: what remains is that a lone enum and input make no governor.
     REQUIRE(with.problems.size() == 1);
     CHECK(with.problems.front().message == "the program declares no governor");
+}
+
+}  // namespace ethos::api_test
+
+namespace ethos::api_test {
+
+namespace {
+
+// A fresh folder under the system's temporary one, removed at the end of the test.
+struct TempDir {
+    fs::path path;
+    explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / (name + "-" + std::to_string(::getpid()))) {
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~TempDir() { fs::remove_all(path); }
+};
+
+std::string file_text(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+const fs::path facility_template = root / "templates" / "facility";
+
+}  // namespace
+
+TEST_CASE("api: Project::create writes every file of the template, named, and loads the new project") {
+    TempDir tmp("ethos-create");
+    const fs::path dir = tmp.path / "st-anne";
+    Loaded<Project> made = Project::create(dir, facility_template);
+    REQUIRE_MESSAGE(made, made.text());
+    CHECK(made.value->name == "st-anne");
+    CHECK(made.value->root == dir);
+    CHECK(made.value->policy == dir / "facility.policy");
+    CHECK(made.value->table == dir / "table.scenario");
+    CHECK(made.value->golden == dir / "golden");
+    // Every template file, the case base's link followed into a file of its own.
+    for (const char* f : {"ethos.toml", "README.md", "facility.policy", "characters.policy", "table.scenario", "behaviours.scenario",
+                          "scenarios/takes_medicine.scenario"})
+        CHECK_MESSAGE(file_text(dir / f) != "", f);
+    CHECK_FALSE(fs::is_symlink(dir / "cases.csv"));
+    CHECK(file_text(dir / "cases.csv") == file_text(root / "policies" / "cases" / "medication.csv"));
+    CHECK(file_text(dir / "README.md").starts_with("# st-anne\n"));
+    CHECK(file_text(dir / "ethos.toml").find("{{name}}") == std::string::npos);
+}
+
+TEST_CASE("api: Project::create escapes the name for TOML and takes an empty folder") {
+    TempDir tmp("ethos-create-name");
+    Loaded<Project> made = Project::create(tmp.path, facility_template, "St \"Anne\" \\ Co");
+    REQUIRE_MESSAGE(made, made.text());
+    CHECK(made.value->name == "St \"Anne\" \\ Co");
+    CHECK(file_text(tmp.path / "ethos.toml").find("name = \"St \\\"Anne\\\" \\\\ Co\"\n") != std::string::npos);
+}
+
+TEST_CASE("api: Project::create never writes into a folder that holds anything, nor from a missing template") {
+    TempDir tmp("ethos-create-refused");
+    std::ofstream(tmp.path / "notes.txt") << "ours\n";
+    Loaded<Project> refused = Project::create(tmp.path, facility_template);
+    CHECK_FALSE(refused);
+    REQUIRE(refused.problems.size() == 1);
+    CHECK(refused.problems[0].code == "E0805");
+    CHECK(refused.text() == tmp.path.string() +
+                                ": error[E0805]: this folder exists and is not empty: a new project is written only into a new or "
+                                "empty folder\n  help: choose another folder; nothing was written\n");
+    CHECK(file_text(tmp.path / "notes.txt") == "ours\n");
+    CHECK(std::distance(fs::directory_iterator(tmp.path), fs::directory_iterator()) == 1);
+
+    Loaded<Project> no_template = Project::create(tmp.path / "new", tmp.path / "nowhere");
+    CHECK_FALSE(no_template);
+    CHECK(no_template.text() == (tmp.path / "nowhere").string() + ": error[E0805]: there is no project template here\n");
+    CHECK_FALSE(fs::exists(tmp.path / "new"));
+
+    Loaded<Project> bad_name = Project::create(tmp.path / "new", facility_template, "a\nb");
+    CHECK_FALSE(bad_name);
+    CHECK(bad_name.problems.at(0).message == "the project needs a name without control characters");
+}
+
+}  // namespace ethos::api_test
+
+namespace ethos::api_test {
+
+TEST_CASE("api: the template's catalogue starts as the paper's, entry for entry") {
+    // Copied because its import differs (the domain by name); this keeps the two from drifting.
+    auto entries = [](const fs::path& p) {
+        std::ifstream in(p);
+        std::string all;
+        for (std::string line; std::getline(in, line);)
+            if (line.size() > 4 && line.starts_with("    ") && std::isdigit(static_cast<unsigned char>(line[4]))) all += line + "\n";
+        return all;
+    };
+    const std::string paper = entries(root / "scenarios" / "behaviours.scenario");
+    CHECK(std::count(paper.begin(), paper.end(), '\n') == 7);
+    CHECK(entries(root / "templates" / "facility" / "behaviours.scenario") == paper);
 }
 
 }  // namespace ethos::api_test

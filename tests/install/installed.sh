@@ -23,7 +23,7 @@ prefix="$work/prefix"
 for f in bin/ethos include/ethos/ethos.hpp include/ethos/project.hpp share/ethos/ethos.toml \
          share/ethos/policies/facility.policy share/ethos/policies/cases/medication.csv \
          share/ethos/scenarios/table1.scenario share/ethos/stdlib/psrb.policy share/ethos/stdlib/compat/python.policy \
-         share/ethos/tests/golden/table1.txt; do
+         share/ethos/tests/golden/table1.txt share/ethos/templates/facility/ethos.toml share/ethos/templates/facility/cases.csv; do
   [ -e "$prefix/$f" ] || fail "the install has no $f"
 done
 libdir=$(dirname "$(find "$prefix" -name libethos.a | head -n 1)")
