@@ -95,6 +95,10 @@ struct TestOptions {
     std::string junit;               // --junit: where to write a JUnit XML report
     std::string typed;               // the paths, --golden-dir, --policy, --kb and -k as typed: what a hint repeats
     bool quiet = false;              // -q: no PASS lines, only failures and the tally
+    // Goldens are keyed by their file's path from here: the project's root for the project's
+    // golden folder, else (--golden-dir, empty) the current folder. scenarios/case1.scenario's
+    // `case1` is GOLDEN/scenarios/case1/case1.txt.
+    std::filesystem::path key_base;
 };
 
 int run_test(const Common& common, const TestOptions& options);

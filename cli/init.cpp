@@ -33,6 +33,7 @@ int run_init(const Common& common, const InitOptions& o) {
     for (const fs::path& p : project.scenarios) test.paths.push_back(shown(p));
     if (project.golden) test.golden_dir = shown(*project.golden);
     test.update = true;
+    test.key_base = project.root;
     test.quiet = true;
     Common in_project = common;
     in_project.import_path.clear();

@@ -169,6 +169,7 @@ bool test_defaults(const Projects& projects, TestOptions& o) {
         return false;
     }
     o.golden_dir = shown(*p->golden);
+    o.key_base = p->root;   // the project's goldens are keyed from its root, wherever `test` runs
     return true;
 }
 

@@ -99,6 +99,21 @@ bool golden(const fs::path& path, const std::string& actual, bool update, const 
     return why.empty();
 }
 
+// Where a file's goldens live under the golden folder: its path from `base` (else from the
+// current folder, else from the root) without its extension. Two files never share a folder.
+fs::path golden_key(const std::string& file, const fs::path& base) {
+    std::error_code ec;
+    const fs::path absolute = fs::absolute(file, ec).lexically_normal();
+    auto from = [&](const fs::path& dir) -> std::optional<fs::path> {
+        if (dir.empty()) return std::nullopt;
+        const fs::path rel = absolute.lexically_relative(dir.lexically_normal());
+        if (rel.empty() || *rel.begin() == "..") return std::nullopt;
+        return rel;
+    };
+    fs::path key = from(base).value_or(from(fs::current_path(ec)).value_or(absolute.relative_path()));
+    return key.replace_extension();
+}
+
 }  // namespace
 
 int run_test(const Common& common, const TestOptions& o) {
@@ -126,6 +141,7 @@ int run_test(const Common& common, const TestOptions& o) {
     };
     for (const std::string& f : files) {
         file = f;
+        const fs::path goldens = fs::path(o.golden_dir) / golden_key(f, o.key_base);
         int exit = ok;
         auto session = open_session(common, {file, o.policy, o.kb, true}, exit);
         if (!session) return exit;
@@ -155,7 +171,7 @@ int run_test(const Common& common, const TestOptions& o) {
                                    r.detail.empty() ? "" : ": " + r.detail);
             }
             std::string diff;
-            if (!golden(fs::path(o.golden_dir) / (sc.name + ".txt"), render::run_text(trace, program), o.update, rerun, tally, diff)) {
+            if (!golden(goldens / (sc.name + ".txt"), render::run_text(trace, program), o.update, rerun, tally, diff)) {
                 passed = false;
                 why += diff;
             }
@@ -164,7 +180,7 @@ int run_test(const Common& common, const TestOptions& o) {
         for (std::uint32_t t = 0; t < session->run.tables.size(); ++t) {
             const scenario::TableDesc& table = session->run.tables[t];
             if (table.range.file != 0) continue;   // only the tables the file itself declares
-            const fs::path dir = fs::path(o.golden_dir) / table.name;
+            const fs::path dir = goldens / table.name;
             auto report = scenario::compute_table(session->run, program, *session->interpreter, t,
                                                   [&](const std::string& scenario, const std::string& character,
                                                       const scenario::Trace& trace) {
@@ -182,7 +198,7 @@ int run_test(const Common& common, const TestOptions& o) {
             }
             if (!selected(table.name)) continue;
             std::string why;
-            const bool passed = golden(fs::path(o.golden_dir) / (table.name + ".txt"), render::table_text(report.value()), o.update, rerun,
+            const bool passed = golden(goldens / (table.name + ".txt"), render::table_text(report.value()), o.update, rerun,
                                        tally, why);
             verdict(table.name, passed, why);
         }

@@ -207,7 +207,7 @@ TEST_CASE("scenario: `ethos test --junit` writes every PASS and FAIL as a JUnit 
     CHECK(read_file(xml) == report(0, "    <testcase classname=\"door_night.scenario\" name=\"door_night\"/>\n"));
     const Run fail = run_ethos(source_dir() / "tests" / "run", "test door_night.scenario --golden-dir '<nowhere>' --junit '" + xml + "'");
     CHECK(fail.exit_code == 1);
-    const std::string why = "there is no golden file &lt;nowhere&gt;/door_night.txt; run `ethos test --update door_night.scenario "
+    const std::string why = "there is no golden file &lt;nowhere&gt;/door_night/door_night.txt; run `ethos test --update door_night.scenario "
                             "--golden-dir '&lt;nowhere&gt;'` to write it";
     CHECK(read_file(xml) == report(1, "    <testcase classname=\"door_night.scenario\" name=\"door_night\">\n      <failure message=\"" + why +
                                           "\">" + why + "</failure>\n    </testcase>\n"));
@@ -246,4 +246,34 @@ TEST_CASE("scenario: a table written as JSON reads back as the same table, and o
 }
 
 }  // namespace
+}  // namespace ethos::test
+
+namespace ethos::test {
+
+TEST_CASE("scenario: goldens are keyed by the scenario file's path: two `twin`s in two folders keep two goldens") {
+    TempDir tmp("twins");
+    const std::string run = (source_dir() / "tests" / "run").string();
+    for (const char* folder : {"early", "late"}) {
+        std::filesystem::create_directories(tmp.path() / folder);
+        std::ofstream(tmp.path() / folder / "twin.scenario")
+            << "import \"" << run << "/door_world.scenario\";\nimport \"" << run << "/../decide/door.policy\";\n\n"
+            << "scenario twin \"the same name in two folders\" {\n    world doorstep;\n    policy \"" << run
+            << "/../decide/door.policy\";\n    character careful;\n    set hour = " << (folder == std::string("early") ? 8 : 22) << ";\n}\n";
+    }
+    const Run update = run_ethos(tmp.path(), "test early late --golden-dir g --update");
+    CHECK_MESSAGE(update.exit_code == 0, update.output);
+    CHECK(update.output ==
+          "PASS twin (early/twin.scenario)\nPASS twin (late/twin.scenario)\nethos test: 2 passed, 0 failed; 2 golden files written\n");
+    const std::string early = read_file(tmp.path() / "g" / "early" / "twin" / "twin.txt");
+    const std::string late = read_file(tmp.path() / "g" / "late" / "twin" / "twin.txt");
+    CHECK(early.find("hour = 8") != std::string::npos);
+    CHECK(late.find("hour = 22") != std::string::npos);
+    // Each is compared with its own: spoiling one golden fails only its scenario.
+    std::ofstream(tmp.path() / "g" / "late" / "twin" / "twin.txt") << early;
+    const Run test = run_ethos(tmp.path(), "test early late --golden-dir g -q");
+    CHECK(test.exit_code == 1);
+    CHECK(test.output.starts_with("FAIL twin (late/twin.scenario)\n--- g/late/twin/twin.txt\n+++ actual output\n"));
+    CHECK(test.output.ends_with("ethos test: 1 passed, 1 failed\n"));
+}
+
 }  // namespace ethos::test

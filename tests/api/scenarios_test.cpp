@@ -25,14 +25,14 @@ TEST_CASE("api: scenarios/case1.scenario runs to its golden timeline") {
     CHECK(s.policy().characters() == std::vector<std::string>{"a", "ar", "arw", "wr"});
 
     Runner runner(s);
-    const std::string golden = read_text(source_dir() / "tests" / "golden" / "case1.txt");
+    const std::string golden = read_text(source_dir() / "tests" / "golden" / "scenarios" / "case1" / "case1.txt");
     CHECK(must(runner.timeline("case1")) == golden);
     // Again with the same runner: a run starts from the scenario, not from the last run.
     CHECK(must(runner.timeline("case1")) == golden);
-    // With Table 1's characters: tests/golden/table1/case1-<character>.txt.
+    // With Table 1's characters: tests/golden/scenarios/table1/table1/case1-<character>.txt.
     for (const char* c : {"a", "ar", "arw", "wr"}) {
         INFO("character ", c);
-        CHECK(must(runner.timeline("case1", c)) == read_text(source_dir() / "tests" / "golden" / "table1" / ("case1-" + std::string(c) + ".txt")));
+        CHECK(must(runner.timeline("case1", c)) == read_text(source_dir() / "tests" / "golden" / "scenarios" / "table1" / "table1" / ("case1-" + std::string(c) + ".txt")));
     }
     CHECK(error_of(runner.timeline("case9")) == "there is no scenario `case9`");
     CHECK_FALSE(runner.timeline("case1", "nobody").ok());
@@ -50,7 +50,7 @@ TEST_CASE("api: the timeline's lines for case1 with arw") {
 
 TEST_CASE("api: two threads, each with its own Runner, share one Scenarios") {
     const Scenarios s = load_scenarios(source_dir() / "scenarios" / "case4.scenario");
-    const std::string golden = read_text(source_dir() / "tests" / "golden" / "case4.txt");
+    const std::string golden = read_text(source_dir() / "tests" / "golden" / "scenarios" / "case4" / "case4.txt");
     std::string got[2];
     {
         std::thread a([&] {

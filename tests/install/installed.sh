@@ -23,7 +23,7 @@ prefix="$work/prefix"
 for f in bin/ethos include/ethos/ethos.hpp include/ethos/project.hpp share/ethos/ethos.toml \
          share/ethos/policies/facility.policy share/ethos/policies/cases/medication.csv \
          share/ethos/scenarios/table1.scenario share/ethos/stdlib/psrb.policy share/ethos/stdlib/compat/python.policy \
-         share/ethos/tests/golden/table1.txt share/ethos/templates/facility/ethos.toml share/ethos/templates/facility/cases.csv; do
+         share/ethos/tests/golden/scenarios/table1/table1.txt share/ethos/templates/facility/ethos.toml share/ethos/templates/facility/cases.csv; do
   [ -e "$prefix/$f" ] || fail "the install has no $f"
 done
 libdir=$(dirname "$(find "$prefix" -name libethos.a | head -n 1)")
@@ -69,7 +69,7 @@ step "ethos table outside any project: the shipped example, Table 1"
 mkdir "$work/elsewhere"
 cd "$work/elsewhere"
 traced "$work/table.strace" "$ethos" table > "$work/table.txt"
-diff -u "$source_dir/tests/golden/table1.txt" "$work/table.txt" || fail "ethos table printed another Table 1"
+diff -u "$source_dir/tests/golden/scenarios/table1/table1.txt" "$work/table.txt" || fail "ethos table printed another Table 1"
 
 step "ethos test --update refuses to rewrite the shipped example"
 if "$ethos" test --update > /dev/null 2> "$work/update.err"; then fail "ethos test --update wrote into the install"; fi
