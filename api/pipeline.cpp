@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <set>
 
 #include "engine/compiler/compiler.hpp"
@@ -69,6 +70,30 @@ Problem compile_problem(const std::string& file, const std::string& message) {
     return Problem{Severity::error, "", Place{file}, message, "", {}, fmt::format("{}: error: {}\n", file, message)};
 }
 
+Problem case_base_problem(const std::string& source, const std::string& text) {
+    // The knowledge module writes `SOURCE:LINE:COL: message` (a cell) or `SOURCE: message`.
+    Place at{source};
+    std::string message = text;
+    if (text.starts_with(source + ": ")) {
+        message = text.substr(source.size() + 2);
+    } else if (text.starts_with(source + ":")) {
+        std::size_t i = source.size() + 1;
+        auto number = [&](std::uint32_t& out) {
+            const std::size_t from = i;
+            std::uint64_t n = 0;
+            while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])) && n < 1u << 30) n = n * 10 + static_cast<unsigned>(text[i++] - '0');
+            out = static_cast<std::uint32_t>(n);
+            return i > from && i < text.size() && text[i] == ':';
+        };
+        if (number(at.line) && (++i, number(at.column)) && text.compare(i, 2, ": ") == 0) message = text.substr(i + 2);
+        else at.line = at.column = 0;
+    }
+    const std::string where = at.line ? fmt::format("{}:{}:{}", source, at.line, at.column) : source;
+    at.end_line = at.line;
+    at.end_column = at.column;
+    return Problem{Severity::error, "E0920", at, message, "", {}, fmt::format("{}: error[E0920]: {}\n", where, message)};
+}
+
 Problem plain_problem(const std::string& text) { return Problem{Severity::error, "", {}, text, "", {}, text + "\n"}; }
 
 Result<std::string> graph_text(const check::CheckedProgram& program, const SourceSet& sources) {
@@ -96,7 +121,7 @@ CompileCheck compile_check(const Checked& checked) {
             if (!loaded_bases.insert(k.source).second) continue;
             auto loaded = kb::load_case_base(k.source, k.schema);
             if (!loaded) {
-                out.problems.push_back(plain_problem(loaded.error().message));
+                out.problems.push_back(case_base_problem(k.source, loaded.error().message));
                 continue;
             }
             out.case_bases.push_back({k.source, loaded.value().cases.size()});

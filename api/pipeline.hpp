@@ -59,6 +59,9 @@ std::vector<Problem> problems(const Diagnostics& diags, const SourceSet& sources
 Problem compile_problem(const std::string& file, const std::string& message);
 // A problem whose message is its whole text (a case file's, which names its own place).
 Problem plain_problem(const std::string& text);
+// A case file that cannot be read or does not fit its policy (E0920), placed from the knowledge
+// module's `SOURCE:LINE:COL: message`.
+Problem case_base_problem(const std::string& source, const std::string& text);
 
 // `dump --stage graph`: the program's governor compiled, one line per node.
 Result<std::string> graph_text(const check::CheckedProgram& program, const SourceSet& sources);

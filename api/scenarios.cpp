@@ -48,7 +48,7 @@ Loaded<Scenarios> Scenarios::load(const std::filesystem::path& file, const Scena
     policy->governor = pipeline::build_governor(std::move(data->run.governor), *policy->sources, g);
     data->run.governor = {};
     if (const auto& why = policy->governor->knowledge_error()) {
-        out.problems.push_back(pipeline::plain_problem(*why));
+        out.problems.push_back(pipeline::case_base_problem(policy->governor->case_file(), *why));
         return out;
     }
     detail::finish_policy(*policy);

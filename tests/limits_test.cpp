@@ -200,7 +200,7 @@ TEST_CASE("limits: a FIFO given as a blackboard, a case base, a project file or 
     std::filesystem::rename(fifo, dir / "pipe.csv");
     const Run cases = run_ethos(dir, "decide '" + policy + "' --input '" + (source_dir() / "tests/decide/stranger_at_night.json").string() +
                                          "' --kb pipe.csv");
-    CHECK(cases.output == "pipe.csv: cannot read the case base: it is not a regular file\n");
+    CHECK(cases.output == "pipe.csv: error[E0920]: cannot read the case base: it is not a regular file\n");
     CHECK(cases.exit_code == 2);
     std::filesystem::rename(dir / "pipe.csv", dir / "ethos.toml");
     const Run project = run_ethos(dir, "table");

@@ -101,6 +101,7 @@ public:
 
     const Program& program() const { return program_; }
     const std::optional<std::string>& knowledge_error() const { return kb_error_; }
+    const std::string& case_file() const { return kb_path_; }   // the one read (--kb or the policy's)
     // The loaded case base; null after a knowledge error.
     const kb::CaseBase* case_base() const { return case_base_.get(); }
     const SourceSet* sources() const { return sources_; }

@@ -65,14 +65,18 @@ TEST_CASE("api: a case base that cannot be read is a load problem, or with requi
     const Loaded<Policy> strict = Policy::load(source_dir() / "policies" / "facility.policy", o);
     REQUIRE_FALSE(strict.ok());
     REQUIRE(strict.problems.size() == 1);
-    CHECK(strict.problems[0].code.empty());
-    CHECK_MESSAGE(strict.problems[0].message.find(missing.string()) != std::string::npos, strict.problems[0].message);
+    // Placed at the case file (E0920), as every problem of a case base is.
+    CHECK(strict.problems[0].code == "E0920");
+    CHECK(strict.problems[0].at.file == missing.string());
+    CHECK(strict.problems[0].at.line == 0);
+    CHECK(strict.problems[0].message == "cannot read the case base: no such file");
+    CHECK(strict.problems[0].text == missing.string() + ": error[E0920]: cannot read the case base: no such file\n");
 
     o.require_knowledge = false;
     const Loaded<Policy> lax = Policy::load(source_dir() / "policies" / "facility.policy", o);
     REQUIRE_MESSAGE(lax.ok(), lax.text());
     REQUIRE(lax.value->knowledge_error());
-    CHECK(*lax.value->knowledge_error() == strict.problems[0].message);
+    CHECK(*lax.value->knowledge_error() == missing.string() + ": " + strict.problems[0].message);
 
     // It still decides: with no knowledge base every candidate has no opinion.
     const Policy& p = *lax.value;
