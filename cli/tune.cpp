@@ -124,7 +124,8 @@ int run_tune(const Common& common, const TuneOptions& o) {
         if (!ex) return bad_input;
         explorations.push_back(ex);
     }
-    const analysis::TuneAnswer answer = analysis::tune(explorations, wants, a->catalogue ? &a->catalogue->info : nullptr, a->program().traits);
+    const analysis::TuneAnswer answer = analysis::tune(explorations, wants, a->catalogue ? &a->catalogue->info : nullptr, a->program().traits,
+                                                       *a->explorer);
     const render::TuningView view{answer, wants, a->explorer->constraints(), a->session->run, a->program(),
                                   a->catalogue ? &a->catalogue->info : nullptr};
     if (o.format == "json")

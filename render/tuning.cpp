@@ -1,5 +1,6 @@
 #include "render/tuning.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 #include "render/region_text.hpp"
@@ -20,15 +21,32 @@ std::string outcome_name(const analysis::Want& w, const std::optional<std::int64
 
 std::string plural(std::size_t n, const char* one, const char* many) { return fmt::format("{} {}", n, n == 1 ? one : many); }
 
+// A bound where both sides run alike, where tune asked: the box of `boxes` that goes on past it.
+std::string goes_on(const Box& box, std::uint32_t t, bool upper, const std::vector<Box>& boxes, const TuningView& v) {
+    const auto& traits = v.program.traits;
+    const std::vector<double> at = analysis::probe_point(box, v.answer.representative, traits);
+    std::vector<double> past = at;
+    const double x = upper ? box.traits[t].hi.value : box.traits[t].lo.value;
+    past[t] = upper ? analysis::next_up(x, traits[t].integer) : analysis::next_down(x, traits[t].integer);
+    std::string where;
+    for (std::size_t u = 0; u < traits.size(); ++u)
+        if (u != t) where += fmt::format("{}{} {}", where.empty() ? "" : ", ", traits[u].name, number_text(at[u]));
+    const auto next = std::find_if(boxes.begin(), boxes.end(), [&](const Box& b) { return b.contains(past); });
+    const std::string which = next == boxes.end() ? std::string("the region") : fmt::format("box {}", next - boxes.begin() + 1);
+    return fmt::format("{} goes on past it (at {} the characters on both sides run alike)", which, where);
+}
+
 // The bounds of `box` that the runs set (not the declared ranges), each with its reason.
-std::vector<std::string> reasons(const Box& box, const TuningView& v) {
+std::vector<std::string> reasons(const Box& box, const std::vector<Box>& boxes, const TuningView& v) {
     std::vector<std::string> out;
     for (std::uint32_t t = 0; t < box.traits.size(); ++t)
         for (bool upper : {false, true}) {
             const analysis::Bound& b = upper ? box.traits[t].hi : box.traits[t].lo;
             if (b.why == analysis::no_reason) continue;
-            const Constraint& c = v.constraints[static_cast<std::size_t>(b.why)];
-            out.push_back(fmt::format("{}: {}", bound_text(b, upper, t, v.program.traits), bound_reason(c, upper, v.run, v.program)));
+            const std::string why = b.why == analysis::no_difference
+                                        ? goes_on(box, t, upper, boxes, v)
+                                        : bound_reason(v.constraints[static_cast<std::size_t>(b.why)], upper, v.run, v.program);
+            out.push_back(fmt::format("{}: {}", bound_text(b, upper, t, v.program.traits), why));
         }
     return out;
 }
@@ -37,7 +55,7 @@ void boxes_text(std::string& out, const std::vector<Box>& boxes, const TuningVie
     for (std::size_t i = 0; i < boxes.size(); ++i) {
         out += fmt::format("{}{}. {}\n", indent, i + 1, box_text(boxes[i], v.program.traits));
         if (with_reasons)
-            for (const std::string& r : reasons(boxes[i], v)) out += fmt::format("{}     {}\n", indent, r);
+            for (const std::string& r : reasons(boxes[i], boxes, v)) out += fmt::format("{}     {}\n", indent, r);
     }
 }
 
@@ -90,9 +108,9 @@ std::string tuning_text(const TuningView& v) {
                 const std::string& low_want = s.left_is_low ? wants_list(v.wants, c.left) : v.wants[c.right].text;
                 const std::string& high_want = s.left_is_low ? v.wants[c.right].text : wants_list(v.wants, c.left);
                 auto why = [&](const analysis::Bound& b, bool upper) {
-                    return b.why == analysis::no_reason
-                               ? std::string("the trait's range")
-                               : bound_reason(v.constraints[static_cast<std::size_t>(b.why)], upper, v.run, v.program);
+                    if (b.why == analysis::no_reason) return std::string("the trait's range");
+                    if (b.why == analysis::no_difference) return std::string("a bound between two boxes of the region");
+                    return bound_reason(v.constraints[static_cast<std::size_t>(b.why)], upper, v.run, v.program);
                 };
                 out += fmt::format("  {} needs {}: {}\n", low_want, bound_text(low, true, s.trait, v.program.traits), why(low, true));
                 out += fmt::format("  {} needs {}: {}\n", high_want, bound_text(high, false, s.trait, v.program.traits), why(high, false));
@@ -117,8 +135,9 @@ namespace {
 ordered_json bound_json(const analysis::Bound& b, bool upper, const TuningView& v) {
     ordered_json j;
     j["value"] = b.value;
-    if (b.why == analysis::no_reason) {
+    if (b.why < 0) {
         j["reason"] = nullptr;
+        if (b.why == analysis::no_difference) j["goes_on"] = true;   // another box of the same set goes on past it
         return j;
     }
     const Constraint& c = v.constraints[static_cast<std::size_t>(b.why)];

@@ -13,6 +13,7 @@
 #include "engine/compiler/compiler.hpp"
 #include "engine/scenario/timeline.hpp"
 #include "golden.hpp"
+#include "render/tuning.hpp"
 #include "support/loaded_run.hpp"
 
 namespace ethos::test {
@@ -172,7 +173,7 @@ struct Tuning {
             wants.push_back(w);
         }
         if (wants_out) *wants_out = wants;
-        return analysis::tune(explorations, wants, catalogue, program.traits);
+        return analysis::tune(explorations, wants, catalogue, program.traits, *e.explorer);
     }
 
     std::optional<std::int64_t> behaviour_at(const std::string& scenario, const std::vector<double>& traits) {
@@ -258,7 +259,7 @@ TEST_CASE("tune: a timeline wanted is the same want as the catalogue behaviour i
         by_timeline.behaviour.reset();
         for (const catalogue::CatalogueEntry& e : t.catalogue->entries)
             if (e.id == id) by_timeline.pattern = e.pattern;
-        const analysis::TuneAnswer b = analysis::tune({&t.explored.at(by_timeline.scenario)}, {by_timeline}, t.catalogue, program.traits);
+        const analysis::TuneAnswer b = analysis::tune({&t.explored.at(by_timeline.scenario)}, {by_timeline}, t.catalogue, program.traits, *t.e.explorer);
         REQUIRE(a.region.size() == b.region.size());
         for (std::size_t i = 0; i < a.region.size(); ++i)
             for (std::size_t tr = 0; tr < program.traits.size(); ++tr) {
@@ -279,6 +280,172 @@ TEST_CASE("tune: wants that conflict name the bounds that separate them") {
     CHECK(a.conflict->left == std::vector<std::size_t>{0});
     CHECK(a.conflict->right == 1);
     CHECK(!a.conflict->separations.empty());
+}
+
+namespace {
+
+// A threshold test of a run, where the run makes it.
+struct MadeTest {
+    std::int64_t step = 0;
+    std::uint32_t candidate = 0;   // behaviour
+    graph::ThresholdTest test;
+};
+
+// The earliest threshold test (by step, then candidate, then the evaluator's order) whose outcome
+// differs between two runs and that decides: its candidate's desirability differs too. As `a`
+// made it; none when the runs decide alike.
+std::optional<MadeTest> earliest_difference(const scenario::Trace& a, const scenario::Trace& b) {
+    for (std::size_t i = 0; i < a.decisions.size() && i < b.decisions.size(); ++i) {
+        const governor::Decision& x = a.decisions[i].decision;
+        const governor::Decision& y = b.decisions[i].decision;
+        REQUIRE(a.decisions[i].step == b.decisions[i].step);
+        REQUIRE(x.candidates.size() == y.candidates.size());
+        for (std::size_t c = 0; c < x.candidates.size(); ++c) {
+            if (x.candidates[c].desirability == y.candidates[c].desirability) continue;
+            const auto& xs = x.candidates[c].tests;
+            const auto& ys = y.candidates[c].tests;
+            for (std::size_t k = 0; k < xs.size() && k < ys.size(); ++k)
+                if (xs[k].threshold != ys[k].threshold || xs[k].result != ys[k].result)
+                    return MadeTest{a.decisions[i].step, x.candidates[c].behaviour, xs[k]};
+            FAIL("a desirability differs, but no test of its candidate");
+        }
+    }
+    return std::nullopt;
+}
+
+struct ReasonCheck {
+    Tuning& t;
+    const analysis::TuneAnswer& answer;
+    const std::vector<analysis::Want>& wants;
+    std::size_t bounds = 0;   // checked against a comparison
+    std::size_t alike = 0;    // checked to part runs that decide alike
+
+    std::optional<MadeTest> across(std::uint32_t scenario, const std::vector<double>& inside, const std::vector<double>& outside) {
+        const scenario::Trace in = t.e.interpreter->run(t.e.interpreter->setup_for(scenario, inside, "inside"));
+        const scenario::Trace out = t.e.interpreter->run(t.e.interpreter->setup_for(scenario, outside, "outside"));
+        return earliest_difference(in, out);
+    }
+
+    // Each bound a run set names the earliest test that differs and decides between the
+    // characters a hair inside and a hair outside it, the other traits at the representative (at
+    // the box's middle where the box does not hold it); the runs of the two are re-run here. A
+    // bound that names none parts runs that decide alike, and another box of its set goes on.
+    void check(const std::vector<Box>& boxes, std::optional<std::uint32_t> scenario) {
+        const auto& program = t.e.loaded->governor->program();
+        const auto& constraints = t.e.explorer->constraints();
+        for (const Box& box : boxes) {
+            std::vector<double> at = analysis::simple_point(box, program.traits);
+            for (std::size_t tr = 0; tr < at.size() && !answer.representative.empty(); ++tr)
+                if (box.traits[tr].contains(answer.representative[tr])) at[tr] = answer.representative[tr];
+            for (std::uint32_t tr = 0; tr < program.traits.size(); ++tr)
+                for (bool upper : {false, true}) {
+                    const analysis::Bound& bound = upper ? box.traits[tr].hi : box.traits[tr].lo;
+                    if (bound.why == analysis::no_reason) continue;
+                    CAPTURE(tr);
+                    CAPTURE(upper);
+                    CAPTURE(bound.value);
+                    const double epsilon = 1e-9;
+                    std::vector<double> inside = at, outside = at;
+                    inside[tr] = upper ? bound.value - epsilon : bound.value + epsilon;
+                    outside[tr] = upper ? bound.value + epsilon : bound.value - epsilon;
+                    if (bound.why == analysis::no_difference) {
+                        for (const analysis::Want& w : wants)
+                            if (!scenario || w.scenario == *scenario) CHECK(!across(w.scenario, inside, outside));
+                        CHECK(std::any_of(boxes.begin(), boxes.end(), [&](const Box& b) { return b.contains(outside); }));
+                        ++alike;
+                        continue;
+                    }
+                    const analysis::Constraint& c = constraints.at(static_cast<std::size_t>(bound.why));
+                    if (scenario) CHECK(c.scenario == *scenario);
+                    const std::optional<MadeTest> first = across(c.scenario, inside, outside);
+                    REQUIRE(first);
+                    CHECK(c.step == first->step);
+                    CHECK(program.behaviours[c.candidate] == program.behaviours[first->candidate]);
+                    const governor::ThresholdDesc& desc = program.evaluator.thresholds[first->test.threshold];
+                    CHECK((c.kind == analysis::Constraint::Kind::risk) == (desc.kind == governor::ThresholdDesc::Kind::risk));
+                    if (desc.kind != governor::ThresholdDesc::Kind::risk) {
+                        CHECK(c.value == desc.value);
+                        CHECK(c.positive == (desc.kind == governor::ThresholdDesc::Kind::positive));
+                    }
+                    CHECK(c.quantity == first->test.quantity);
+                    CHECK(c.trait == tr);
+                    // The text says whether the test passes on the box's side.
+                    CHECK((upper ? c.passes_low : !c.passes_low) == first->test.result);
+                    ++bounds;
+                }
+        }
+    }
+
+    void check_all() {
+        check(answer.region, std::nullopt);
+        for (std::size_t i = 0; i < wants.size(); ++i) {
+            CAPTURE(wants[i].text);
+            check(answer.wants[i].region, wants[i].scenario);
+            for (const analysis::Outcome& o : answer.wants[i].outcomes) check(o.region, wants[i].scenario);
+            for (const analysis::Departure& d : answer.wants[i].departures) check(d.region, wants[i].scenario);
+        }
+    }
+};
+
+}  // namespace
+
+TEST_CASE("tune: every bound's reason is the earliest comparison that differs on its two sides and decides") {
+    Tuning t;
+    const auto& program = t.e.loaded->governor->program();
+    const std::vector<std::vector<std::pair<std::string, int>>> asked{
+        {{"case4", 7}}, {{"case1", 2}}, {{"case4", 1}}, {{"case2", 4}}, {{"case2", 2}, {"case1", 6}}, {{"case1", 3}, {"case1", 2}},
+        {{"case1", 2}, {"case2", 4}, {"case3", 6}, {"case4", 1}, {"case5", 6}, {"case6", 6}}};
+    std::size_t bounds = 0, alike = 0;
+    for (const auto& given : asked) {
+        std::vector<analysis::Want> wants;
+        const analysis::TuneAnswer a = t.tune(given, &wants);
+        CAPTURE(wants.front().text);
+        ReasonCheck check{t, a, wants};
+        check.check_all();
+        bounds += check.bounds;
+        alike += check.alike;
+    }
+    // `case1@26=record`: an action at a step.
+    analysis::Want record;
+    record.scenario = scenario_index(*t.e.loaded->run, "case1");
+    record.step = 26;
+    record.action = static_cast<std::uint32_t>(std::find(program.behaviours.begin(), program.behaviours.end(), "record") - program.behaviours.begin());
+    record.text = "case1@26=record";
+    const std::vector<analysis::Want> wants{record};
+    const analysis::TuneAnswer a = analysis::tune({&t.explored.at(record.scenario)}, wants, t.catalogue, program.traits, *t.e.explorer);
+    REQUIRE(!a.region.empty());
+    ReasonCheck check{t, a, wants};
+    check.check_all();
+    bounds += check.bounds;
+    alike += check.alike;
+    CHECK(bounds > 50);
+    MESSAGE(bounds, " bounds with a reason, ", alike, " between boxes of one set");
+
+    // The issue's two cases, by name: the bend of `record` decides at step 18 of case 4, and at
+    // step 26 of case 1; step 10 only cut the space there first.
+    const analysis::TuneAnswer seven = t.tune({{"case4", 7}});
+    REQUIRE(seven.region.size() == 1);
+    const analysis::Bound& low_risk = seven.region[0].traits[2].lo;
+    REQUIRE(low_risk.why != analysis::no_reason);
+    CHECK(t.e.explorer->constraints()[static_cast<std::size_t>(low_risk.why)].step == 18);
+    CHECK(program.behaviours[t.e.explorer->constraints()[static_cast<std::size_t>(low_risk.why)].candidate] == "record");
+    for (const Box& b : a.wants[0].region)
+        for (const analysis::Interval& i : b.traits)
+            for (const analysis::Bound* bound : {&i.lo, &i.hi})
+                if (bound->why != analysis::no_reason) CHECK(t.e.explorer->constraints()[static_cast<std::size_t>(bound->why)].step == 26);
+}
+
+TEST_CASE("tune: a conflict's bound that only parts two boxes of a region says so") {
+    Tuning t;
+    std::vector<analysis::Want> wants;
+    analysis::TuneAnswer a = t.tune({{"case1", 3}, {"case1", 2}}, &wants);
+    REQUIRE(a.conflict);
+    REQUIRE(!a.conflict->separations.empty());
+    a.conflict->separations.resize(1);
+    a.conflict->separations[0].left.why = analysis::no_difference;
+    const render::TuningView view{a, wants, t.e.explorer->constraints(), *t.e.loaded->run, t.e.loaded->governor->program(), t.catalogue};
+    const std::string text = render::tuning_text(view);
+    CHECK_MESSAGE(text.find("\n  case1=3 needs wellbeing ≥ 8.25: a bound between two boxes of the region\n") != std::string::npos, text);
 }
 
 namespace {

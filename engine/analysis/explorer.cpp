@@ -29,6 +29,7 @@ struct Comparison {
     Constraint c;
     NodeId node = graph::no_node;
     graph::ThresholdTest test;
+    std::size_t at = 0;   // the candidate's index in the decision
 };
 
 }  // namespace
@@ -62,7 +63,8 @@ struct Explorer::Impl {
     // the cells until that holds).
     std::vector<Comparison> comparisons(std::uint32_t scenario, std::int64_t step, const governor::Decision& decision) {
         std::vector<Comparison> out;
-        for (const governor::CandidateReport& r : decision.candidates) {
+        for (std::size_t at = 0; at < decision.candidates.size(); ++at) {
+            const governor::CandidateReport& r = decision.candidates[at];
             Constraint base;
             base.scenario = scenario;
             base.step = step;
@@ -73,7 +75,7 @@ struct Explorer::Impl {
             }
             for (const graph::ThresholdTest& test : r.tests) {
                 const governor::ThresholdDesc& t = program.evaluator.thresholds[test.threshold];
-                Comparison cmp{base, program.thresholds[test.threshold], test};
+                Comparison cmp{base, program.thresholds[test.threshold], test, at};
                 cmp.c.kind = t.kind == governor::ThresholdDesc::Kind::risk ? Constraint::Kind::risk : Constraint::Kind::value;
                 cmp.c.value = t.value;
                 cmp.c.positive = t.kind == governor::ThresholdDesc::Kind::positive;
@@ -202,6 +204,39 @@ struct Explorer::Impl {
         }
     }
 
+    std::int32_t first_difference(std::uint32_t scenario, const std::vector<double>& inside, const std::vector<double>& outside) {
+        std::uint32_t trait = 0;
+        while (trait + 1 < inside.size() && inside[trait] == outside[trait]) ++trait;
+        const scenario::Trace a = interp.run(interp.setup_for(scenario, inside, "custom"));
+        const scenario::Trace b = interp.run(interp.setup_for(scenario, outside, "custom"));
+        auto reason = [&](const Comparison& x, const Comparison& y) {
+            Constraint c = x.c;
+            c.trait = trait;
+            const bool inside_low = inside[trait] < outside[trait];
+            c.breakpoint = inside_low ? inside[trait] : outside[trait];
+            c.passes_low = inside_low ? x.test.result : y.test.result;
+            constraints.push_back(c);
+            return static_cast<std::int32_t>(constraints.size() - 1);
+        };
+        // Up to the first verdict that differs the runs are one run: the same steps, blackboards
+        // and candidates, each candidate making its tests in the same order until one differs.
+        // A test that differs for a candidate whose verdict does not (the value already failed
+        // another check) decides nothing; the first that differs where the verdict does decides.
+        for (std::size_t i = 0; i < a.decisions.size() && i < b.decisions.size(); ++i) {
+            const governor::Decision& da = a.decisions[i].decision;
+            const governor::Decision& db = b.decisions[i].decision;
+            if (a.decisions[i].step != b.decisions[i].step || da.candidates.size() != db.candidates.size()) break;
+            const std::vector<Comparison> ca = comparisons(scenario, a.decisions[i].step, da);
+            const std::vector<Comparison> cb = comparisons(scenario, b.decisions[i].step, db);
+            for (std::size_t k = 0; k < ca.size() && k < cb.size(); ++k) {
+                if (same_test(ca[k], cb[k]) && ca[k].test.result == cb[k].test.result) continue;
+                if (da.candidates[ca[k].at].desirability != db.candidates[ca[k].at].desirability) return reason(ca[k], cb[k]);
+            }
+            if (ca.size() != cb.size() || outcome_key(da) != outcome_key(db)) break;
+        }
+        return no_difference;
+    }
+
     Result<Exploration> explore(std::uint32_t scenario, const Box& requested, const CellObserver& observe, std::size_t max_cells) {
         if (shape) return Error{shape->message};
         Exploration ex;
@@ -266,6 +301,10 @@ std::optional<ShapeError> Explorer::shape_error() const { return impl_->shape; }
 
 Result<Exploration> Explorer::explore(std::uint32_t scenario, const Box& space, const CellObserver& observe, std::size_t max_cells) {
     return impl_->explore(scenario, space, observe, max_cells);
+}
+
+std::int32_t Explorer::first_difference(std::uint32_t scenario, const std::vector<double>& inside, const std::vector<double>& outside) {
+    return impl_->first_difference(scenario, inside, outside);
 }
 
 const std::vector<Constraint>& Explorer::constraints() const { return impl_->constraints; }

@@ -76,6 +76,17 @@ public:
                                 std::size_t max_cells = default_max_cells);
     static constexpr std::size_t default_max_cells = 2'000'000;
 
+    // Why the characters `inside` and `outside`, which differ in one trait only, run apart in
+    // `scenario`: the earliest threshold comparison of their runs (by step, then candidate, then
+    // the evaluator's order) whose outcome differs between them and that decides, its candidate's
+    // desirability differing too (a test that differs after another check already failed decides
+    // nothing). As an index into constraints(); no_difference when no desirability differs (the
+    // two runs decide alike). A leaf's bound
+    // names the comparison that first cut the space there, which may be one that changes nothing
+    // for the characters at that bound (a risk the evaluator never tests for them): `tune` gives
+    // its bounds their reasons with this instead.
+    std::int32_t first_difference(std::uint32_t scenario, const std::vector<double>& inside, const std::vector<double>& outside);
+
     // Every constraint a box bound refers to, across all explorations.
     const std::vector<Constraint>& constraints() const;
 

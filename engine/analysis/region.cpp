@@ -54,9 +54,9 @@ std::optional<Box> intersect(const Box& a, const Box& b) {
         const Interval& x = a.traits[t];
         const Interval& y = b.traits[t];
         Interval i{x.lo.value >= y.lo.value ? x.lo : y.lo, x.hi.value <= y.hi.value ? x.hi : y.hi};
-        // Keep the reason from `a` when both agree on a bound.
-        if (x.lo.value == y.lo.value) i.lo = x.lo.why != no_reason ? x.lo : y.lo;
-        if (x.hi.value == y.hi.value) i.hi = x.hi.why != no_reason ? x.hi : y.hi;
+        // Keep the comparison from `a` when both agree on a bound, else any from `b`.
+        if (x.lo.value == y.lo.value) i.lo = x.lo.why >= 0 || y.lo.why < 0 ? x.lo : y.lo;
+        if (x.hi.value == y.hi.value) i.hi = x.hi.why >= 0 || y.hi.why < 0 ? x.hi : y.hi;
         if (i.lo.value > i.hi.value) return std::nullopt;
         out.traits.push_back(i);
     }

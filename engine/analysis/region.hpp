@@ -12,6 +12,9 @@
 namespace ethos::analysis {
 
 inline constexpr std::int32_t no_reason = -1;   // the trait's declared range, or a fixed trait
+// Set by tune only: where it asked, the characters on the two sides of the bound decide alike, so
+// the box ends there but the set of boxes it belongs to goes on past it.
+inline constexpr std::int32_t no_difference = -2;
 
 struct Bound {
     double value = 0;

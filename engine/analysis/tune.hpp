@@ -71,8 +71,21 @@ struct TuneAnswer {
     std::optional<Conflict> conflict;        // when every want is possible alone but not together
 };
 
-// `explorations[i]` must be the exploration of `wants[i].scenario` (the same one may repeat).
+// `explorations[i]` must be the exploration of `wants[i].scenario` (the same one may repeat), made
+// by `explorer`. Every bound of the answer that is not a trait's range names the earliest
+// comparison that differs between the characters on its two sides and decides
+// (Explorer::first_difference); those characters are the representative, where the box holds it, with the bound's trait
+// at the bound and just past it (the box's middle in the traits where it does not hold it, or
+// when there is no representative). A box of a want's region, outcome or departure is asked in the
+// want's scenario; a box of the region in the scenario of the first want that the character past
+// the bound misses (of the first whose run differs there, when it misses none). A bound where
+// the two sides decide alike in every scenario asked is no_difference: another box of the same
+// set goes on past it.
 TuneAnswer tune(const std::vector<const Exploration*>& explorations, const std::vector<Want>& wants,
-                const catalogue::CatalogueInfo* catalogue, const std::vector<graph::TraitDesc>& traits);
+                const catalogue::CatalogueInfo* catalogue, const std::vector<graph::TraitDesc>& traits, Explorer& explorer);
+
+// The character on the inside of a bound of `box` that tune asks about: `representative` where
+// the box holds it, else the box's middle (analysis::simple_point), trait by trait.
+std::vector<double> probe_point(const Box& box, const std::vector<double>& representative, const std::vector<graph::TraitDesc>& traits);
 
 }  // namespace ethos::analysis
