@@ -31,4 +31,20 @@ std::string bound_reason(const analysis::Constraint& c, bool upper, const scenar
 // `wellbeing < 4` or `wellbeing ≥ 4.93`.
 std::string bound_text(const analysis::Bound& b, bool upper, std::uint32_t trait, const std::vector<graph::TraitDesc>& traits);
 
+// How `tune` shows a bound: with at most 6 significant digits. A bound that needs no more, or
+// whose neighbour just outside needs no more (shown open: `[0, 3)`), is shown exactly; any other
+// is rounded to 6 towards the inside of its box and marked: `≈4.51113`, so that every character
+// of the box as shown is in the box. `upper`: the box's upper bound.
+struct ShownBound {
+    std::string text;
+    bool closed = true;
+};
+ShownBound shown_bound(double value, bool upper, bool integer);
+
+// As interval_text, box_text and bound_text, with the bounds as shown_bound shows them. An
+// interval too thin for 6 digits to leave anything inside it is shown exactly.
+std::string readable_interval_text(const analysis::Interval& i, bool integer);
+std::string readable_box_text(const analysis::Box& box, const std::vector<graph::TraitDesc>& traits);
+std::string readable_bound_text(const analysis::Bound& b, bool upper, std::uint32_t trait, const std::vector<graph::TraitDesc>& traits);
+
 }  // namespace ethos::render

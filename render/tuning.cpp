@@ -46,14 +46,14 @@ std::vector<std::string> reasons(const Box& box, const std::vector<Box>& boxes, 
             const std::string why = b.why == analysis::no_difference
                                         ? goes_on(box, t, upper, boxes, v)
                                         : bound_reason(v.constraints[static_cast<std::size_t>(b.why)], upper, v.run, v.program);
-            out.push_back(fmt::format("{}: {}", bound_text(b, upper, t, v.program.traits), why));
+            out.push_back(fmt::format("{}: {}", readable_bound_text(b, upper, t, v.program.traits), why));
         }
     return out;
 }
 
 void boxes_text(std::string& out, const std::vector<Box>& boxes, const TuningView& v, const char* indent, bool with_reasons) {
     for (std::size_t i = 0; i < boxes.size(); ++i) {
-        out += fmt::format("{}{}. {}\n", indent, i + 1, box_text(boxes[i], v.program.traits));
+        out += fmt::format("{}{}. {}\n", indent, i + 1, readable_box_text(boxes[i], v.program.traits));
         if (with_reasons)
             for (const std::string& r : reasons(boxes[i], boxes, v)) out += fmt::format("{}     {}\n", indent, r);
     }
@@ -112,8 +112,8 @@ std::string tuning_text(const TuningView& v) {
                     if (b.why == analysis::no_difference) return std::string("a bound between two boxes of the region");
                     return bound_reason(v.constraints[static_cast<std::size_t>(b.why)], upper, v.run, v.program);
                 };
-                out += fmt::format("  {} needs {}: {}\n", low_want, bound_text(low, true, s.trait, v.program.traits), why(low, true));
-                out += fmt::format("  {} needs {}: {}\n", high_want, bound_text(high, false, s.trait, v.program.traits), why(high, false));
+                out += fmt::format("  {} needs {}: {}\n", low_want, readable_bound_text(low, true, s.trait, v.program.traits), why(low, true));
+                out += fmt::format("  {} needs {}: {}\n", high_want, readable_bound_text(high, false, s.trait, v.program.traits), why(high, false));
             }
         }
     }

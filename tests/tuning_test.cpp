@@ -13,6 +13,7 @@
 #include "engine/compiler/compiler.hpp"
 #include "engine/scenario/timeline.hpp"
 #include "golden.hpp"
+#include "render/region_text.hpp"
 #include "render/tuning.hpp"
 #include "support/loaded_run.hpp"
 
@@ -446,6 +447,39 @@ TEST_CASE("tune: a conflict's bound that only parts two boxes of a region says s
     const render::TuningView view{a, wants, t.e.explorer->constraints(), *t.e.loaded->run, t.e.loaded->governor->program(), t.catalogue};
     const std::string text = render::tuning_text(view);
     CHECK_MESSAGE(text.find("\n  case1=3 needs wellbeing ≥ 8.25: a bound between two boxes of the region\n") != std::string::npos, text);
+}
+
+TEST_CASE("tune: bounds are shown with at most 6 significant digits, rounded towards the inside of the box, ≈ when not exact") {
+    const std::vector<graph::TraitDesc> traits{{"wellbeing", 0, 10, false}, {"autonomy", 0, 10, false}, {"risk_propensity", 0, 10, false}};
+    auto shown = [](double x, bool upper) {
+        const render::ShownBound b = render::shown_bound(x, upper, false);
+        return b.text + (b.closed ? "" : " (open)");
+    };
+    CHECK(shown(4.75, true) == "4.75");
+    CHECK(shown(10, true) == "10");
+    CHECK(shown(2.08823295059508, false) == "≈2.08824");                 // up: a lower bound
+    CHECK(shown(analysis::next_down(2.08823295059508, false), true) == "≈2.08823");   // down: an upper bound
+    CHECK(shown(4.511127560366709, false) == "≈4.51113");
+    CHECK(shown(4.511127560366708, true) == "≈4.51112");
+    CHECK(shown(2.2500000000000004, true) == "≈2.25");                    // not `2.25`: that is a different double
+    CHECK(shown(analysis::next_down(3, false), true) == "3 (open)");      // below 3: exactly `< 3`
+    CHECK(shown(analysis::next_up(8.25, false), false) == "8.25 (open)");
+    CHECK(shown(-0.1234567, true) == "≈-0.123457");
+    CHECK(shown(-0.1234567, false) == "≈-0.123456");
+    CHECK(shown(9.9999996, false) == "≈10");
+    CHECK(shown(123456789.5, true) == "≈123456000");
+    analysis::Box box = analysis::whole_space(traits);
+    box.traits[0].hi = {analysis::next_down(8.25, false), 0};
+    box.traits[1].lo = {3.0000000000000013, 0};
+    box.traits[2].lo = {4.511127560366709, 0};
+    CHECK(render::readable_box_text(box, traits) == "wellbeing [0, 8.25), autonomy [≈3.00001, 10], risk_propensity [≈4.51113, 10]");
+    CHECK(render::readable_bound_text(box.traits[0].hi, true, 0, traits) == "wellbeing < 8.25");
+    CHECK(render::readable_bound_text(box.traits[2].lo, false, 2, traits) == "risk_propensity ≥ ≈4.51113");
+    // Too thin for 6 digits to leave a character inside: exact.
+    box.traits[2] = {{4.511127560366709, 0}, {4.51112756036671, 0}};
+    CHECK(render::readable_interval_text(box.traits[2], false) == "[4.511127560366709, 4.51112756036671]");
+    box.traits[2] = {{4, 0}, {4, 0}};
+    CHECK(render::readable_interval_text(box.traits[2], false) == "4");
 }
 
 namespace {
