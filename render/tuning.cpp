@@ -65,6 +65,36 @@ std::string wants_list(const std::vector<analysis::Want>& wants, const std::vect
     return out;
 }
 
+// A policy string holding `text` as it is (no interpolation).
+std::string policy_string(const std::string& text) {
+    std::string out = "\"";
+    for (char c : text) {
+        if (c == '\n' || c == '\t') {
+            out += c == '\n' ? "\\n" : "\\t";
+            continue;
+        }
+        if (c == '"' || c == '\\' || c == '{' || c == '}') out += '\\';
+        out += c;
+    }
+    return out + "\"";
+}
+
+// The representative, to paste: a character declaration and the flags of `ethos run`. Its
+// numbers are written to read back as the same doubles, which lie in the region.
+std::string character_text(const TuningView& v) {
+    std::vector<std::size_t> all;
+    for (std::size_t i = 0; i < v.wants.size(); ++i) all.push_back(i);
+    std::string out = "\nThe character in the region, for a policy file and for `ethos run`:\n";
+    out += fmt::format("character tuned {} {{\n", policy_string("gives " + wants_list(v.wants, all)));
+    std::string flags;
+    for (std::size_t t = 0; t < v.program.traits.size(); ++t) {
+        const std::string x = number_text(v.answer.representative[t]);
+        out += fmt::format("  {}: {};\n", v.program.traits[t].name, x);
+        flags += fmt::format("{}--set {}={}", flags.empty() ? "" : " ", v.program.traits[t].name, x);
+    }
+    return out + "}\n" + flags + "\n";
+}
+
 }  // namespace
 
 std::string tuning_text(const TuningView& v) {
@@ -127,6 +157,7 @@ std::string tuning_text(const TuningView& v) {
         out += fmt::format("  {}: {}\n", v.wants[i].text, plural(w.region.size(), "box", "boxes"));
         boxes_text(out, w.region, v, "    ", true);
     }
+    if (!a.representative.empty()) out += character_text(v);
     return out;
 }
 
