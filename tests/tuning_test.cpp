@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <cstdint>
+#include <fmt/format.h>
 
 #include "engine/analysis/explorer.hpp"
 #include "engine/analysis/trait_use.hpp"
@@ -480,6 +481,34 @@ TEST_CASE("tune: bounds are shown with at most 6 significant digits, rounded tow
     CHECK(render::readable_interval_text(box.traits[2], false) == "[4.511127560366709, 4.51112756036671]");
     box.traits[2] = {{4, 0}, {4, 0}};
     CHECK(render::readable_interval_text(box.traits[2], false) == "4");
+}
+
+TEST_CASE("tune: the character the answer ends with pastes into a policy as the representative, and the --set line gives it too") {
+    Tuning t;
+    std::vector<analysis::Want> wants;
+    const analysis::TuneAnswer a = t.tune({{"case1", 2}, {"case4", 1}}, &wants);
+    REQUIRE(!a.region.empty());
+    wants[0].text = "case1=2 {FUP:0} \"quoted\" \\";   // a want's text the description must escape
+    const auto& program = t.e.loaded->governor->program();
+    const render::TuningView view{a, wants, t.e.explorer->constraints(), *t.e.loaded->run, program, t.catalogue};
+    const std::string text = render::tuning_text(view);
+    const std::size_t at = text.find("\ncharacter tuned ");
+    REQUIRE(at != std::string::npos);
+    const std::size_t end = text.find("\n}\n", at);
+    REQUIRE(end != std::string::npos);
+    const std::string block = text.substr(at + 1, end + 3 - (at + 1));
+    std::string flags;
+    for (std::size_t tr = 0; tr < program.traits.size(); ++tr)
+        flags += fmt::format("{}--set {}={}", tr ? " " : "", program.traits[tr].name, render::number_text(a.representative[tr]));
+    CHECK(text.substr(end + 3) == flags + "\n");
+    // Pasted at the end of the facility's policy, it is a character of it, with the traits found.
+    const std::filesystem::path facility = source_dir() / "policies" / "facility.policy";
+    const Loaded<Policy> pasted = Policy::load(std::vector<Source>{{facility.string(), read_file(facility) + "\n" + block}});
+    REQUIRE_MESSAGE(pasted.ok(), pasted.text());
+    const Result<Character> c = pasted.value->character("tuned");
+    REQUIRE(c.ok());
+    CHECK(c.value().traits == a.representative);
+    CHECK(std::any_of(a.region.begin(), a.region.end(), [&](const Box& b) { return b.contains(c.value().traits); }));
 }
 
 namespace {
