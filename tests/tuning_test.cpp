@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <cstdint>
+#include <fmt/format.h>
 
 #include "engine/analysis/explorer.hpp"
 #include "engine/analysis/trait_use.hpp"
@@ -13,6 +14,8 @@
 #include "engine/compiler/compiler.hpp"
 #include "engine/scenario/timeline.hpp"
 #include "golden.hpp"
+#include "render/region_text.hpp"
+#include "render/tuning.hpp"
 #include "support/loaded_run.hpp"
 
 namespace ethos::test {
@@ -172,7 +175,7 @@ struct Tuning {
             wants.push_back(w);
         }
         if (wants_out) *wants_out = wants;
-        return analysis::tune(explorations, wants, catalogue, program.traits);
+        return analysis::tune(explorations, wants, catalogue, program.traits, *e.explorer);
     }
 
     std::optional<std::int64_t> behaviour_at(const std::string& scenario, const std::vector<double>& traits) {
@@ -258,7 +261,7 @@ TEST_CASE("tune: a timeline wanted is the same want as the catalogue behaviour i
         by_timeline.behaviour.reset();
         for (const catalogue::CatalogueEntry& e : t.catalogue->entries)
             if (e.id == id) by_timeline.pattern = e.pattern;
-        const analysis::TuneAnswer b = analysis::tune({&t.explored.at(by_timeline.scenario)}, {by_timeline}, t.catalogue, program.traits);
+        const analysis::TuneAnswer b = analysis::tune({&t.explored.at(by_timeline.scenario)}, {by_timeline}, t.catalogue, program.traits, *t.e.explorer);
         REQUIRE(a.region.size() == b.region.size());
         for (std::size_t i = 0; i < a.region.size(); ++i)
             for (std::size_t tr = 0; tr < program.traits.size(); ++tr) {
@@ -279,6 +282,233 @@ TEST_CASE("tune: wants that conflict name the bounds that separate them") {
     CHECK(a.conflict->left == std::vector<std::size_t>{0});
     CHECK(a.conflict->right == 1);
     CHECK(!a.conflict->separations.empty());
+}
+
+namespace {
+
+// A threshold test of a run, where the run makes it.
+struct MadeTest {
+    std::int64_t step = 0;
+    std::uint32_t candidate = 0;   // behaviour
+    graph::ThresholdTest test;
+};
+
+// The earliest threshold test (by step, then candidate, then the evaluator's order) whose outcome
+// differs between two runs and that decides: its candidate's desirability differs too. As `a`
+// made it; none when the runs decide alike.
+std::optional<MadeTest> earliest_difference(const scenario::Trace& a, const scenario::Trace& b) {
+    for (std::size_t i = 0; i < a.decisions.size() && i < b.decisions.size(); ++i) {
+        const governor::Decision& x = a.decisions[i].decision;
+        const governor::Decision& y = b.decisions[i].decision;
+        REQUIRE(a.decisions[i].step == b.decisions[i].step);
+        REQUIRE(x.candidates.size() == y.candidates.size());
+        for (std::size_t c = 0; c < x.candidates.size(); ++c) {
+            if (x.candidates[c].desirability == y.candidates[c].desirability) continue;
+            const auto& xs = x.candidates[c].tests;
+            const auto& ys = y.candidates[c].tests;
+            for (std::size_t k = 0; k < xs.size() && k < ys.size(); ++k)
+                if (xs[k].threshold != ys[k].threshold || xs[k].result != ys[k].result)
+                    return MadeTest{a.decisions[i].step, x.candidates[c].behaviour, xs[k]};
+            FAIL("a desirability differs, but no test of its candidate");
+        }
+    }
+    return std::nullopt;
+}
+
+struct ReasonCheck {
+    Tuning& t;
+    const analysis::TuneAnswer& answer;
+    const std::vector<analysis::Want>& wants;
+    std::size_t bounds = 0;   // checked against a comparison
+    std::size_t alike = 0;    // checked to part runs that decide alike
+
+    std::optional<MadeTest> across(std::uint32_t scenario, const std::vector<double>& inside, const std::vector<double>& outside) {
+        const scenario::Trace in = t.e.interpreter->run(t.e.interpreter->setup_for(scenario, inside, "inside"));
+        const scenario::Trace out = t.e.interpreter->run(t.e.interpreter->setup_for(scenario, outside, "outside"));
+        return earliest_difference(in, out);
+    }
+
+    // Each bound a run set names the earliest test that differs and decides between the
+    // characters a hair inside and a hair outside it, the other traits at the representative (at
+    // the box's middle where the box does not hold it); the runs of the two are re-run here. A
+    // bound that names none parts runs that decide alike, and another box of its set goes on.
+    void check(const std::vector<Box>& boxes, std::optional<std::uint32_t> scenario) {
+        const auto& program = t.e.loaded->governor->program();
+        const auto& constraints = t.e.explorer->constraints();
+        for (const Box& box : boxes) {
+            std::vector<double> at = analysis::simple_point(box, program.traits);
+            for (std::size_t tr = 0; tr < at.size() && !answer.representative.empty(); ++tr)
+                if (box.traits[tr].contains(answer.representative[tr])) at[tr] = answer.representative[tr];
+            for (std::uint32_t tr = 0; tr < program.traits.size(); ++tr)
+                for (bool upper : {false, true}) {
+                    const analysis::Bound& bound = upper ? box.traits[tr].hi : box.traits[tr].lo;
+                    if (bound.why == analysis::no_reason) continue;
+                    CAPTURE(tr);
+                    CAPTURE(upper);
+                    CAPTURE(bound.value);
+                    const double epsilon = 1e-9;
+                    std::vector<double> inside = at, outside = at;
+                    inside[tr] = upper ? bound.value - epsilon : bound.value + epsilon;
+                    outside[tr] = upper ? bound.value + epsilon : bound.value - epsilon;
+                    if (bound.why == analysis::no_difference) {
+                        for (const analysis::Want& w : wants)
+                            if (!scenario || w.scenario == *scenario) CHECK(!across(w.scenario, inside, outside));
+                        CHECK(std::any_of(boxes.begin(), boxes.end(), [&](const Box& b) { return b.contains(outside); }));
+                        ++alike;
+                        continue;
+                    }
+                    const analysis::Constraint& c = constraints.at(static_cast<std::size_t>(bound.why));
+                    if (scenario) CHECK(c.scenario == *scenario);
+                    const std::optional<MadeTest> first = across(c.scenario, inside, outside);
+                    REQUIRE(first);
+                    CHECK(c.step == first->step);
+                    CHECK(program.behaviours[c.candidate] == program.behaviours[first->candidate]);
+                    const governor::ThresholdDesc& desc = program.evaluator.thresholds[first->test.threshold];
+                    CHECK((c.kind == analysis::Constraint::Kind::risk) == (desc.kind == governor::ThresholdDesc::Kind::risk));
+                    if (desc.kind != governor::ThresholdDesc::Kind::risk) {
+                        CHECK(c.value == desc.value);
+                        CHECK(c.positive == (desc.kind == governor::ThresholdDesc::Kind::positive));
+                    }
+                    CHECK(c.quantity == first->test.quantity);
+                    CHECK(c.trait == tr);
+                    // The text says whether the test passes on the box's side.
+                    CHECK((upper ? c.passes_low : !c.passes_low) == first->test.result);
+                    ++bounds;
+                }
+        }
+    }
+
+    void check_all() {
+        check(answer.region, std::nullopt);
+        for (std::size_t i = 0; i < wants.size(); ++i) {
+            CAPTURE(wants[i].text);
+            check(answer.wants[i].region, wants[i].scenario);
+            for (const analysis::Outcome& o : answer.wants[i].outcomes) check(o.region, wants[i].scenario);
+            for (const analysis::Departure& d : answer.wants[i].departures) check(d.region, wants[i].scenario);
+        }
+    }
+};
+
+}  // namespace
+
+TEST_CASE("tune: every bound's reason is the earliest comparison that differs on its two sides and decides") {
+    Tuning t;
+    const auto& program = t.e.loaded->governor->program();
+    const std::vector<std::vector<std::pair<std::string, int>>> asked{
+        {{"case4", 7}}, {{"case1", 2}}, {{"case4", 1}}, {{"case2", 4}}, {{"case2", 2}, {"case1", 6}}, {{"case1", 3}, {"case1", 2}},
+        {{"case1", 2}, {"case2", 4}, {"case3", 6}, {"case4", 1}, {"case5", 6}, {"case6", 6}}};
+    std::size_t bounds = 0, alike = 0;
+    for (const auto& given : asked) {
+        std::vector<analysis::Want> wants;
+        const analysis::TuneAnswer a = t.tune(given, &wants);
+        CAPTURE(wants.front().text);
+        ReasonCheck check{t, a, wants};
+        check.check_all();
+        bounds += check.bounds;
+        alike += check.alike;
+    }
+    // `case1@26=record`: an action at a step.
+    analysis::Want record;
+    record.scenario = scenario_index(*t.e.loaded->run, "case1");
+    record.step = 26;
+    record.action = static_cast<std::uint32_t>(std::find(program.behaviours.begin(), program.behaviours.end(), "record") - program.behaviours.begin());
+    record.text = "case1@26=record";
+    const std::vector<analysis::Want> wants{record};
+    const analysis::TuneAnswer a = analysis::tune({&t.explored.at(record.scenario)}, wants, t.catalogue, program.traits, *t.e.explorer);
+    REQUIRE(!a.region.empty());
+    ReasonCheck check{t, a, wants};
+    check.check_all();
+    bounds += check.bounds;
+    alike += check.alike;
+    CHECK(bounds > 50);
+    MESSAGE(bounds, " bounds with a reason, ", alike, " between boxes of one set");
+
+    // The issue's two cases, by name: the bend of `record` decides at step 18 of case 4, and at
+    // step 26 of case 1; step 10 only cut the space there first.
+    const analysis::TuneAnswer seven = t.tune({{"case4", 7}});
+    REQUIRE(seven.region.size() == 1);
+    const analysis::Bound& low_risk = seven.region[0].traits[2].lo;
+    REQUIRE(low_risk.why != analysis::no_reason);
+    CHECK(t.e.explorer->constraints()[static_cast<std::size_t>(low_risk.why)].step == 18);
+    CHECK(program.behaviours[t.e.explorer->constraints()[static_cast<std::size_t>(low_risk.why)].candidate] == "record");
+    for (const Box& b : a.wants[0].region)
+        for (const analysis::Interval& i : b.traits)
+            for (const analysis::Bound* bound : {&i.lo, &i.hi})
+                if (bound->why != analysis::no_reason) CHECK(t.e.explorer->constraints()[static_cast<std::size_t>(bound->why)].step == 26);
+}
+
+TEST_CASE("tune: a conflict's bound that only parts two boxes of a region says so") {
+    Tuning t;
+    std::vector<analysis::Want> wants;
+    analysis::TuneAnswer a = t.tune({{"case1", 3}, {"case1", 2}}, &wants);
+    REQUIRE(a.conflict);
+    REQUIRE(!a.conflict->separations.empty());
+    a.conflict->separations.resize(1);
+    a.conflict->separations[0].left.why = analysis::no_difference;
+    const render::TuningView view{a, wants, t.e.explorer->constraints(), *t.e.loaded->run, t.e.loaded->governor->program(), t.catalogue};
+    const std::string text = render::tuning_text(view);
+    CHECK_MESSAGE(text.find("\n  case1=3 needs wellbeing ≥ 8.25: a bound between two boxes of the region\n") != std::string::npos, text);
+}
+
+TEST_CASE("tune: bounds are shown with at most 6 significant digits, rounded towards the inside of the box, ≈ when not exact") {
+    const std::vector<graph::TraitDesc> traits{{"wellbeing", 0, 10, false}, {"autonomy", 0, 10, false}, {"risk_propensity", 0, 10, false}};
+    auto shown = [](double x, bool upper) {
+        const render::ShownBound b = render::shown_bound(x, upper, false);
+        return b.text + (b.closed ? "" : " (open)");
+    };
+    CHECK(shown(4.75, true) == "4.75");
+    CHECK(shown(10, true) == "10");
+    CHECK(shown(2.08823295059508, false) == "≈2.08824");                 // up: a lower bound
+    CHECK(shown(analysis::next_down(2.08823295059508, false), true) == "≈2.08823");   // down: an upper bound
+    CHECK(shown(4.511127560366709, false) == "≈4.51113");
+    CHECK(shown(4.511127560366708, true) == "≈4.51112");
+    CHECK(shown(2.2500000000000004, true) == "≈2.25");                    // not `2.25`: that is a different double
+    CHECK(shown(analysis::next_down(3, false), true) == "3 (open)");      // below 3: exactly `< 3`
+    CHECK(shown(analysis::next_up(8.25, false), false) == "8.25 (open)");
+    CHECK(shown(-0.1234567, true) == "≈-0.123457");
+    CHECK(shown(-0.1234567, false) == "≈-0.123456");
+    CHECK(shown(9.9999996, false) == "≈10");
+    CHECK(shown(123456789.5, true) == "≈123456000");
+    analysis::Box box = analysis::whole_space(traits);
+    box.traits[0].hi = {analysis::next_down(8.25, false), 0};
+    box.traits[1].lo = {3.0000000000000013, 0};
+    box.traits[2].lo = {4.511127560366709, 0};
+    CHECK(render::readable_box_text(box, traits) == "wellbeing [0, 8.25), autonomy [≈3.00001, 10], risk_propensity [≈4.51113, 10]");
+    CHECK(render::readable_bound_text(box.traits[0].hi, true, 0, traits) == "wellbeing < 8.25");
+    CHECK(render::readable_bound_text(box.traits[2].lo, false, 2, traits) == "risk_propensity ≥ ≈4.51113");
+    // Too thin for 6 digits to leave a character inside: exact.
+    box.traits[2] = {{4.511127560366709, 0}, {4.51112756036671, 0}};
+    CHECK(render::readable_interval_text(box.traits[2], false) == "[4.511127560366709, 4.51112756036671]");
+    box.traits[2] = {{4, 0}, {4, 0}};
+    CHECK(render::readable_interval_text(box.traits[2], false) == "4");
+}
+
+TEST_CASE("tune: the character the answer ends with pastes into a policy as the representative, and the --set line gives it too") {
+    Tuning t;
+    std::vector<analysis::Want> wants;
+    const analysis::TuneAnswer a = t.tune({{"case1", 2}, {"case4", 1}}, &wants);
+    REQUIRE(!a.region.empty());
+    wants[0].text = "case1=2 {FUP:0} \"quoted\" \\";   // a want's text the description must escape
+    const auto& program = t.e.loaded->governor->program();
+    const render::TuningView view{a, wants, t.e.explorer->constraints(), *t.e.loaded->run, program, t.catalogue};
+    const std::string text = render::tuning_text(view);
+    const std::size_t at = text.find("\ncharacter tuned ");
+    REQUIRE(at != std::string::npos);
+    const std::size_t end = text.find("\n}\n", at);
+    REQUIRE(end != std::string::npos);
+    const std::string block = text.substr(at + 1, end + 3 - (at + 1));
+    std::string flags;
+    for (std::size_t tr = 0; tr < program.traits.size(); ++tr)
+        flags += fmt::format("{}--set {}={}", tr ? " " : "", program.traits[tr].name, render::number_text(a.representative[tr]));
+    CHECK(text.substr(end + 3) == flags + "\n");
+    // Pasted at the end of the facility's policy, it is a character of it, with the traits found.
+    const std::filesystem::path facility = source_dir() / "policies" / "facility.policy";
+    const Loaded<Policy> pasted = Policy::load(std::vector<Source>{{facility.string(), read_file(facility) + "\n" + block}});
+    REQUIRE_MESSAGE(pasted.ok(), pasted.text());
+    const Result<Character> c = pasted.value->character("tuned");
+    REQUIRE(c.ok());
+    CHECK(c.value().traits == a.representative);
+    CHECK(std::any_of(a.region.begin(), a.region.end(), [&](const Box& b) { return b.contains(c.value().traits); }));
 }
 
 namespace {
