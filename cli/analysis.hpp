@@ -17,6 +17,7 @@ namespace ethos::cli {
 
 
 struct Analysis {
+    Common common;                                     // how errors are printed
     std::unique_ptr<Session> session;
     std::unique_ptr<analysis::Explorer> explorer;
     analysis::Box space;                               // the traits' ranges, fixed traits pinned

@@ -11,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/project.hpp"
+#include "cli/report.hpp"
 
 #ifndef ETHOS_VERSION
 #define ETHOS_VERSION "0.0.0"
@@ -167,6 +168,14 @@ int run_app(int argc, char** argv) {
     sweep_cmd->add_flag("--naive", sweep_options.naive, "Run every scenario for every character instead of exploring each once");
 
     // CLI11 would call an unknown command "a missing subcommand"; name it instead.
+    // The command line's own errors come before CLI11 has read --error-format: it is looked for here.
+    Common early = common;
+    for (int i = 1; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        if (a == "--error-format" && i + 1 < argc && std::string_view(argv[i + 1]) == "json") early.error_format = "json";
+        if (a == "--error-format=json") early.error_format = "json";
+    }
+    const std::string usage = "run `ethos --help` for usage";
     if (argc > 1 && argv[1][0] != '-') {
         const std::string command = argv[1];
         const auto subs = app.get_subcommands([](const CLI::App*) { return true; });
@@ -175,8 +184,7 @@ int run_app(int argc, char** argv) {
             std::string names;   // in the order they were added: "check, fmt, … and sweep"
             for (std::size_t i = 0; i < subs.size(); ++i)
                 names += (i == 0 ? "" : i + 1 == subs.size() ? " and " : ", ") + subs[i]->get_name();
-            fmt::print(stderr, "ethos: error: unknown command `{}`; the commands are {}\n"
-                               "Run `ethos --help` for usage.\n", command, names);
+            report_error(early, code::usage, "ethos", fmt::format("unknown command `{}`; the commands are {}", command, names), usage);
             return bad_input;
         }
         // `--steps --format json`: CLI11 would take `--format` as the steps and then complain about
@@ -187,7 +195,7 @@ int run_app(int argc, char** argv) {
             if (!arg.starts_with("--") || arg.find('=') != std::string_view::npos || !next.starts_with("--")) continue;
             const CLI::Option* opt = sub->get_option_no_throw(std::string(arg));
             if (opt && opt->get_items_expected_min() > 0) {   // not a flag
-                fmt::print(stderr, "ethos: error: {}: expected a value, got the flag `{}`\nRun `ethos --help` for usage.\n", arg, next);
+                report_error(early, code::usage, std::string(arg), fmt::format("expected a value, got the flag `{}`", next), usage);
                 return bad_input;
             }
         }
@@ -204,7 +212,7 @@ int run_app(int argc, char** argv) {
         fmt::print("ethos {}\n", ETHOS_VERSION);
         return ok;
     } catch (const CLI::ParseError& e) {
-        fmt::print(stderr, "ethos: error: {}\nRun `ethos --help` for usage.\n", e.what());
+        report_error(early, code::usage, "ethos", e.what(), usage);
         return bad_input;
     }
     // An empty value (`--steps ''`, `--csv ''`) is a mistake, never "the default".
@@ -213,8 +221,7 @@ int run_app(int argc, char** argv) {
             if (opt->get_items_expected_min() > 0)   // not a flag
                 for (const std::string& value : opt->results())
                     if (value.empty()) {
-                        fmt::print(stderr, "ethos: error: {}: expected a value, got an empty one\nRun `ethos --help` for usage.\n",
-                                   opt->get_name(false, true));
+                        report_error(common, code::usage, opt->get_name(false, true), "expected a value, got an empty one", usage);
                         return bad_input;
                     }
     if (fmt_cmd->parsed()) return run_fmt(common, files, fmt_check, fmt_write);
@@ -229,10 +236,10 @@ int run_app(int argc, char** argv) {
     // A missing FILE (`table`) or POLICY (`policy`) is the project's; false when it has none.
     auto need = [&](std::string& file, const char* command, const char* key) {
         if (file.empty())
-            if (auto found = default_file(*projects, command, key)) file = *found;
+            if (auto found = default_file(common, *projects, command, key)) file = *found;
         return !file.empty();
     };
-    if (check->parsed()) return check_defaults(*projects, files) ? run_check(common, files, {deny_warnings, check_quiet, check_policy}) : bad_input;
+    if (check->parsed()) return check_defaults(common, *projects, files) ? run_check(common, files, {deny_warnings, check_quiet, check_policy}) : bad_input;
     if (decide->parsed()) return need(decide_options.policy, "decide", "policy") ? run_decide(common, decide_options) : bad_input;
     if (schema->parsed()) return need(schema_options.policy, "schema", "policy") ? run_schema(common, schema_options) : bad_input;
     if (serve->parsed()) {
@@ -261,7 +268,7 @@ int run_app(int argc, char** argv) {
         for (const auto& [flag, value] : {std::pair{"--golden-dir", &test_options.golden_dir}, std::pair{"--policy", &test_options.policy},
                                           std::pair{"--kb", &test_options.kb}, std::pair{"-k", &test_options.select}})
             if (!value->empty()) test_options.typed += fmt::format(" {} {}", flag, quoted(*value));
-        if (!test_defaults(*projects, test_options)) return bad_input;
+        if (!test_defaults(common, *projects, test_options)) return bad_input;
         return run_test(common, test_options);
     }
     return run_dump(common, stage, dump_file);

@@ -25,18 +25,18 @@ int run_decide(const Common& common, const DecideOptions& o) {
     constexpr std::size_t max_input_bytes = 4u << 20;
     const auto read = o.input == "-" ? read_stdin(max_input_bytes) : read_file(o.input, max_input_bytes);
     if (!read) {
-        fmt::print(stderr, "{}: error: cannot read the blackboard: {}\n", o.input == "-" ? "<stdin>" : o.input, read.error().message);
+        report_error(common, code::request, o.input == "-" ? "<stdin>" : o.input, fmt::format("cannot read the blackboard: {}", read.error().message));
         return bad_input;
     }
     const std::string& text = read.value();
     const auto request = parse_request(*policy.value, text, o.character);
     if (!request) {
-        fmt::print(stderr, "{}: error: {}\n", o.input, request.error().message);
+        report_error(common, code::request, o.input, request.error().message);
         return bad_input;
     }
     Decider decider(*policy.value);
     if (Status done = decider.decide(request->blackboard, request->candidates, request->character); !done) {
-        fmt::print(stderr, "{}: error: {}\n", o.input, done.error().message);
+        report_error(common, code::request, o.input, done.error().message);
         return bad_input;
     }
     if (o.format == "json")

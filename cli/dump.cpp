@@ -23,7 +23,7 @@ int run_dump(const Common& common, const std::string& stage, const std::string& 
         if (stage == "graph") {
             auto g = pipeline::graph_text(program, sources);
             if (!g) {
-                fmt::print(stderr, "{}: error: {}\n", file, g.error().message);
+                report_error(common, code::nothing, file, g.error().message);
                 return bad_input;
             }
             fmt::print("{}", g.value());

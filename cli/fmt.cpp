@@ -53,7 +53,7 @@ int run_fmt(const Common& common, const std::vector<std::string>& files, bool ch
                 std::ofstream out(path, std::ios::binary | std::ios::trunc);
                 out << formatted;
                 if (!out) {
-                    fmt::print(stderr, "ethos: error: cannot write `{}`\n", path);
+                    report_error(common, code::file, "ethos", fmt::format("cannot write `{}`", path));
                     return bad_input;
                 }
             }

@@ -40,7 +40,7 @@ int run_init(const Common& common, const InitOptions& o) {
     for (const fs::path& dir : project.import_path) in_project.import_path.push_back(shown(dir));
     if (fs::is_directory(shipped, ec)) in_project.import_path.push_back(shipped);
     if (const int exit = run_test(in_project, test); exit != ok) {
-        fmt::print(stderr, "ethos init: error: the new project's tests do not pass; its files are left as written\n");
+        report_error(common, code::tests, "ethos init", "the new project's tests do not pass; its files are left as written");
         return exit;
     }
     fmt::print("next: cd {} && ethos table\n", o.dir);

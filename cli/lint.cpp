@@ -7,6 +7,7 @@
 
 #include "cli/analysis.hpp"
 #include "cli/commands.hpp"
+#include "cli/report.hpp"
 #include "engine/analysis/lint.hpp"
 #include "render/lint.hpp"
 
@@ -15,12 +16,12 @@ namespace ethos::cli {
 namespace {
 
 // A finite number ≥ 0 for `flag`, or the default when the flag was not given.
-bool non_negative(const std::string& flag, const std::string& text, double& out) {
+bool non_negative(const Common& common, const std::string& flag, const std::string& text, double& out) {
     if (text.empty()) return true;
     double x = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
     if (ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(x) || x < 0) {
-        fmt::print(stderr, "{} {}: error: expected a number from 0, found `{}`\n", flag, text, text);
+        report_error(common, code::bad_value, fmt::format("{} {}", flag, text), fmt::format("expected a number from 0, found `{}`", text));
         return false;
     }
     out = x;
@@ -31,7 +32,7 @@ bool non_negative(const std::string& flag, const std::string& text, double& out)
 
 int run_lint(const Common& common, const LintOptions& o) {
     analysis::LintOptions options;
-    if (!non_negative("--distance", o.distance, options.distance) || !non_negative("--margin", o.margin, options.margin))
+    if (!non_negative(common, "--distance", o.distance, options.distance) || !non_negative(common, "--margin", o.margin, options.margin))
         return bad_input;
     int exit = ok;
     auto a = open_analysis(common, o.analysis, exit);
@@ -40,7 +41,7 @@ int run_lint(const Common& common, const LintOptions& o) {
     const kb::CaseBase* cases = a->session->governor->governor().case_base();
     const analysis::LintRun linted = analysis::lint_program(*a->explorer, run, a->program(), cases, a->space, options);
     if (linted.failed) {
-        fmt::print(stderr, "{}: error: {}\n", run.scenarios[linted.failed->first].name, linted.failed->second.message);
+        report_error(common, code::run, run.scenarios[linted.failed->first].name, linted.failed->second.message);
         return bad_input;
     }
     const std::vector<analysis::Finding>& findings = linted.findings;

@@ -68,39 +68,37 @@ std::optional<Projects> find_projects(const Common& common, int& exit) {
 
 namespace {
 
-void no_project(const Projects& projects, const char* command, const char* what) {
+void no_project(const Common& common, const Projects& projects, const char* command, const char* what) {
     std::error_code ec;
-    fmt::print(stderr,
-               "ethos {}: error: no {} given, and no project here: there is no {} in {} or a folder above it, "
-               "and no shipped example at {}\n"
-               "help: give the {}, or run in a project (docs/projects.md)\n",
-               command, what, Project::file_name, fs::current_path(ec).string(), projects.shipped_dir.string(), what);
+    report_error(common, code::no_default, fmt::format("ethos {}", command),
+                 fmt::format("no {} given, and no project here: there is no {} in {} or a folder above it, and no shipped example at {}",
+                             what, Project::file_name, fs::current_path(ec).string(), projects.shipped_dir.string()),
+                 fmt::format("give the {}, or run in a project (docs/projects.md)", what));
 }
 
 }  // namespace
 
-std::optional<std::string> default_file(const Projects& projects, const char* command, const char* key) {
+std::optional<std::string> default_file(const Common& common, const Projects& projects, const char* command, const char* key) {
     const bool policy = std::string_view(key) == "policy";
     const char* what = policy ? "POLICY" : "FILE";
     const Project* p = projects.active();
     if (!p) {
-        no_project(projects, command, what);
+        no_project(common, projects, command, what);
         return std::nullopt;
     }
     const std::optional<fs::path>& file = policy ? p->policy : p->table;
     if (!file) {
-        fmt::print(stderr, "ethos {}: error: no {} given, and the project {} names no `{}`\n", command, what,
-                   shown(p->root / Project::file_name), key);
+        report_error(common, code::no_default, fmt::format("ethos {}", command), fmt::format("no {} given, and the project {} names no `{}`", what, shown(p->root / Project::file_name), key));
         return std::nullopt;
     }
     return shown(*file);
 }
 
-bool check_defaults(const Projects& projects, std::vector<std::string>& files) {
+bool check_defaults(const Common& common, const Projects& projects, std::vector<std::string>& files) {
     if (!files.empty()) return true;
     const Project* p = projects.active();
     if (!p) {
-        no_project(projects, "check", "FILE");
+        no_project(common, projects, "check", "FILE");
         return false;
     }
     auto add = [&](const fs::path& path) {
@@ -112,17 +110,16 @@ bool check_defaults(const Projects& projects, std::vector<std::string>& files) {
     std::vector<std::string> entries;
     for (const fs::path& path : p->scenarios) entries.push_back(shown(path));
     bool bad = false;
-    for (const std::string& file : scenario_files(entries, bad)) add(file);
+    for (const std::string& file : scenario_files(common, entries, bad)) add(file);
     if (bad) return false;
     if (files.empty()) {
-        fmt::print(stderr, "ethos check: error: no FILE given, and the project {} names no `policy`, `table` or `scenarios`\n",
-                   shown(p->root / Project::file_name));
+        report_error(common, code::no_default, "ethos check", fmt::format("no FILE given, and the project {} names no `policy`, `table` or `scenarios`", shown(p->root / Project::file_name)));
         return false;
     }
     return true;
 }
 
-std::vector<std::string> scenario_files(const std::vector<std::string>& paths, bool& bad) {
+std::vector<std::string> scenario_files(const Common& common, const std::vector<std::string>& paths, bool& bad) {
     std::vector<std::string> files;
     for (const std::string& p : paths) {
         std::error_code ec;
@@ -135,37 +132,35 @@ std::vector<std::string> scenario_files(const std::vector<std::string>& paths, b
         } else if (fs::is_regular_file(p, ec)) {
             files.push_back(p);
         } else {
-            fmt::print(stderr, "{}: error: no such file or folder\n", p);
+            report_error(common, code::file, p, "no such file or folder");
             bad = true;
         }
     }
     return files;
 }
 
-bool test_defaults(const Projects& projects, TestOptions& o) {
+bool test_defaults(const Common& common, const Projects& projects, TestOptions& o) {
     const Project* p = projects.active();
     if (o.paths.empty()) {
         if (!p) {
-            no_project(projects, "test", "PATH");
+            no_project(common, projects, "test", "PATH");
             return false;
         }
         if (p->scenarios.empty()) {
-            fmt::print(stderr, "ethos test: error: no PATH given, and the project {} names no `scenarios`\n", shown(p->root / Project::file_name));
+            report_error(common, code::no_default, "ethos test", fmt::format("no PATH given, and the project {} names no `scenarios`", shown(p->root / Project::file_name)));
             return false;
         }
         for (const fs::path& path : p->scenarios) o.paths.push_back(shown(path));
     }
     if (!o.golden_dir.empty()) return true;
     if (!p || !p->golden) {
-        if (!p) no_project(projects, "test", "--golden-dir");
-        else fmt::print(stderr, "ethos test: error: no --golden-dir given, and the project {} names no `golden`\n", shown(p->root / Project::file_name));
+        if (!p) no_project(common, projects, "test", "--golden-dir");
+        else report_error(common, code::no_default, "ethos test", fmt::format("no --golden-dir given, and the project {} names no `golden`", shown(p->root / Project::file_name)));
         return false;
     }
     if (o.update && !projects.here) {
-        fmt::print(stderr,
-                   "ethos test: error: --update would rewrite the golden files of the shipped example in {}\n"
-                   "help: run it in your own project (docs/projects.md), or name the folder to write with --golden-dir\n",
-                   p->golden->string());
+        report_error(common, code::file, "ethos test", fmt::format("--update would rewrite the golden files of the shipped example in {}", p->golden->string()),
+                     "run it in your own project (docs/projects.md), or name the folder to write with --golden-dir");
         return false;
     }
     o.golden_dir = shown(*p->golden);

@@ -32,18 +32,18 @@ std::optional<Projects> find_projects(const Common& common, int& exit);
 
 // What a command uses when it is given no FILE (`table`) or POLICY (`policy`): the active
 // project's, shown relative to the current directory. Without one, says so on stderr.
-std::optional<std::string> default_file(const Projects& projects, const char* command, const char* key);
+std::optional<std::string> default_file(const Common& common, const Projects& projects, const char* command, const char* key);
 
 // `check`'s default: the active project's policy, table and scenario files.
-bool check_defaults(const Projects& projects, std::vector<std::string>& files);
+bool check_defaults(const Common& common, const Projects& projects, std::vector<std::string>& files);
 
 // The scenario files of files and folders (a folder's *.scenario files, sorted, at any depth).
 // A path that is neither is said on stderr and sets `bad`.
-std::vector<std::string> scenario_files(const std::vector<std::string>& paths, bool& bad);
+std::vector<std::string> scenario_files(const Common& common, const std::vector<std::string>& paths, bool& bad);
 
 // `test`'s defaults: the active project's `scenarios` and `golden`. `--update` never rewrites the
 // shipped example's golden files. Says what is missing on stderr and gives false.
-bool test_defaults(const Projects& projects, TestOptions& options);
+bool test_defaults(const Common& common, const Projects& projects, TestOptions& options);
 
 // A path as a person reads it: relative to the current directory when it lies inside it.
 std::string shown(const std::filesystem::path& path);

@@ -48,6 +48,41 @@ inline std::pair<std::size_t, std::size_t> report(const Common& common, const Di
     return report(common, pipeline::problems(diags, sources), unlisted, unlisted_warnings);
 }
 
+// The codes of the command line's own errors (docs/diagnostics.md, "The command line").
+namespace code {
+inline constexpr const char* usage = "E0900";        // the command line itself: a command, a flag, a value
+inline constexpr const char* bad_value = "E0901";    // a flag's value that is malformed or out of range
+inline constexpr const char* no_such = "E0902";      // a flag that names what the program does not have
+inline constexpr const char* no_default = "E0903";   // no FILE, PATH or POLICY, and no project that gives one
+inline constexpr const char* file = "E0904";         // a file or folder that cannot be written, or is not what is needed
+inline constexpr const char* baseline = "E0905";     // a --baseline table that cannot be read
+inline constexpr const char* request = "E0910";      // a decision request (a blackboard) that cannot be read or is invalid
+inline constexpr const char* nothing = "E0912";      // a program with nothing of what the command needs
+inline constexpr const char* run = "E0930";          // a run or a table that stopped
+inline constexpr const char* tests = "E0931";        // ethos test or init: no test selected, or a new project's tests fail
+inline constexpr const char* serve = "E0940";        // ethos serve cannot start (a socket, a policy)
+inline constexpr const char* shape = "E0913";        // a program that tune, sweep and lint cannot analyse exactly
+}  // namespace code
+
+// An error of the command line (a flag, a request, a file it names), printed as
+// `WHERE: error[CODE]: MESSAGE` and its help, or with --error-format json as a problem whose
+// `file` is WHERE. An empty WHERE is `ethos`.
+inline void report_error(const Common& common, const char* error_code, const std::string& where, const std::string& message,
+                         const std::string& help = {}) {
+    const std::string at = where.empty() ? "ethos" : where;
+    Problem p{Severity::error, error_code, Place{at}, message, help, {},
+              fmt::format("{}: error[{}]: {}\n{}", at, error_code, message, help.empty() ? "" : "  help: " + help + "\n")};
+    report(common, {p}, 0);
+}
+
+// The same at a place of the program (a run's fault, an expression the analysis cannot follow),
+// shown with its line as a diagnostic is.
+inline void report_error_at(const Common& common, const char* error_code, const SourceSet& sources, Range where, const std::string& message) {
+    Diagnostics diags;
+    diags.error(error_code, where, message);
+    report(common, diags, sources);
+}
+
 inline std::string plural(std::size_t n, const char* word) { return fmt::format("{} {}{}", n, word, n == 1 ? "" : "s"); }
 
 }  // namespace ethos::cli

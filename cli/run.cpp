@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "cli/commands.hpp"
+#include "cli/report.hpp"
 #include "cli/session.hpp"
 #include "engine/scenario/interpreter.hpp"
 #include "engine/scenario/settings.hpp"
@@ -17,7 +18,7 @@ namespace ethos::cli {
 namespace {
 
 // The scenario `name` of the file, or its only one.
-std::optional<std::uint32_t> pick_scenario(const Session& s, const std::string& file, const std::string& name) {
+std::optional<std::uint32_t> pick_scenario(const Common& common, const Session& s, const std::string& file, const std::string& name) {
     const std::vector<std::uint32_t> mine = root_scenarios(s);
     std::vector<std::string> names;
     for (std::uint32_t i : mine) {
@@ -26,12 +27,11 @@ std::optional<std::uint32_t> pick_scenario(const Session& s, const std::string& 
     }
     if (name.empty() && mine.size() == 1) return mine[0];
     if (mine.empty())
-        fmt::print(stderr, "{}: error: the file declares no scenario\n", file);
+        report_error(common, code::nothing, file, "the file declares no scenario");
     else if (name.empty())
-        fmt::print(stderr, "{}: error: the file declares {} scenarios ({}); choose one with --scenario\n", file, mine.size(),
-                   fmt::join(names, ", "));
+        report_error(common, code::nothing, file, fmt::format("the file declares {} scenarios ({}); choose one with --scenario", mine.size(), fmt::join(names, ", ")));
     else
-        fmt::print(stderr, "--scenario {}: error: the file has no such scenario; it has {}\n", name, fmt::join(names, ", "));
+        report_error(common, code::no_such, fmt::format("--scenario {}", name), fmt::format("the file has no such scenario; it has {}", fmt::join(names, ", ")));
     return std::nullopt;
 }
 
@@ -41,26 +41,25 @@ int run_run(const Common& common, const RunOptions& o) {
     int exit = ok;
     auto session = open_session(common, {o.scenario_file, o.policy, o.kb}, exit);
     if (!session) return exit;
-    auto scenario = pick_scenario(*session, o.scenario_file, o.scenario);
+    auto scenario = pick_scenario(common, *session, o.scenario_file, o.scenario);
     if (!scenario) return bad_input;
     scenario::Interpreter& interpreter = *session->interpreter;
     auto setup = interpreter.setup(*scenario, o.character.empty() ? std::nullopt : std::optional(o.character));
     if (!setup) {
-        fmt::print(stderr, "{}{}: error: {}\n", o.character.empty() ? "" : "--character ", o.character.empty() ? o.scenario_file : o.character,
-                   setup.error().message);
+        report_error(common, code::run, fmt::format("{}{}", o.character.empty() ? "" : "--character ", o.character.empty() ? o.scenario_file : o.character), setup.error().message);
         return bad_input;
     }
     for (const std::string& assignment : o.sets) {
         auto applied = scenario::apply_set(session->run, session->governor->program(), setup.value(), assignment);
         if (!applied) {
-            fmt::print(stderr, "error: {}\n", applied.error().message);
+            report_error(common, code::bad_value, "--set " + assignment, applied.error().message);
             return bad_input;
         }
     }
     if (!o.steps.empty()) {
         auto steps = scenario::parse_steps(o.steps);
         if (!steps) {
-            fmt::print(stderr, "error: {}\n", steps.error().message);
+            report_error(common, code::bad_value, "--steps " + o.steps, steps.error().message);
             return bad_input;
         }
         setup->steps = steps.value();
@@ -72,10 +71,11 @@ int run_run(const Common& common, const RunOptions& o) {
         fmt::print("{}\n", render::run_json(trace, program, &session->sources()).dump(2));
     else
         fmt::print("{}", render::run_text(trace, program));
-    if (!o.svg.empty() && !write_file(o.svg, render::run_svg(trace, program), "--svg")) return bad_input;
+    if (!o.svg.empty() && !write_file(common, o.svg, render::run_svg(trace, program), "--svg")) return bad_input;
     if (trace.fault) {
-        const std::string where = trace.fault->located ? session->sources().position(trace.fault->where) + ": " : "";
-        fmt::print(stderr, "{}error: the run stopped at step {}: {}\n", where, trace.fault->step, trace.fault->message);
+        const std::string message = fmt::format("the run stopped at step {}: {}", trace.fault->step, trace.fault->message);
+        if (trace.fault->located) report_error_at(common, code::run, session->sources(), trace.fault->where, message);
+        else report_error(common, code::run, o.scenario_file, message);
         return bad_input;
     }
     return ok;

@@ -13,8 +13,7 @@ namespace ethos::cli {
 
 int run_serve(const Common& common, const ServeOptions& o) {
     if (o.policies.size() > 1 && (!o.governor.empty() || !o.kb.empty())) {
-        fmt::print(stderr, "ethos serve: error: --{} applies to one policy; {} are given\n", o.governor.empty() ? "kb" : "governor",
-                   o.policies.size());
+        report_error(common, code::usage, "ethos serve", fmt::format("--{} applies to one policy; {} are given", o.governor.empty() ? "kb" : "governor", o.policies.size()));
         return bad_input;
     }
     ServiceOptions options;
@@ -37,7 +36,7 @@ int run_serve(const Common& common, const ServeOptions& o) {
     transport.log = [](std::string_view line) { fmt::print(stderr, "ethos serve: {}\n", line); };
     for (const ServedPolicy& p : service.value->policies()) transport.log(fmt::format("serving {} ({}) from {}", p.name, p.digest, p.file));
     if (Status s = server::serve(*service.value, transport); !s) {
-        fmt::print(stderr, "ethos serve: error: {}\n", s.error().message);
+        report_error(common, code::serve, "ethos serve", s.error().message);
         return bad_input;
     }
     return ok;

@@ -33,12 +33,12 @@ std::unique_ptr<Session> open_session(const Common& common, const SessionOptions
     return std::make_unique<Session>(std::move(*loaded.value));
 }
 
-bool write_file(const std::string& path, const std::string& text, const char* flag) {
+bool write_file(const Common& common, const std::string& path, const std::string& text, const char* flag) {
     std::ofstream out(path, std::ios::binary);
     out << text;
     out.close();
     if (!out) {
-        fmt::print(stderr, "{} {}: error: cannot write the file\n", flag, path);
+        report_error(common, code::file, fmt::format("{} {}", flag, path), "cannot write the file");
         return false;
     }
     return true;

@@ -38,7 +38,7 @@ struct Session {
 std::unique_ptr<Session> open_session(const Common& common, const SessionOptions& options, int& exit);
 
 // Writes an output file; on failure says so on stderr, naming the flag.
-bool write_file(const std::string& path, const std::string& text, const char* flag);
+bool write_file(const Common& common, const std::string& path, const std::string& text, const char* flag);
 
 // The scenarios declared in the file itself (not in its imports), in order.
 std::vector<std::uint32_t> root_scenarios(const Session& s);

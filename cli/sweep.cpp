@@ -16,6 +16,7 @@
 
 #include "cli/analysis.hpp"
 #include "cli/commands.hpp"
+#include "cli/report.hpp"
 #include "engine/analysis/sweep.hpp"
 #include "render/atlas_csv.hpp"
 #include "render/atlas_svg.hpp"
@@ -52,7 +53,7 @@ std::optional<analysis::Slice> parse_slice(const Analysis& a, const analysis::Gr
     const std::string flag = "--slice " + text;
     const auto eq = text.find('=');
     if (eq == std::string::npos) {
-        fmt::print(stderr, "{}: error: expected TRAIT=VALUE\n", flag);
+        report_error(a.common, code::bad_value, flag, "expected TRAIT=VALUE");
         return std::nullopt;
     }
     const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
@@ -60,19 +61,18 @@ std::optional<analysis::Slice> parse_slice(const Analysis& a, const analysis::Gr
     std::uint32_t t = 0;
     while (t < p.traits.size() && p.traits[t].name != name) ++t;
     if (t == p.traits.size()) {
-        fmt::print(stderr, "{}: error: the policy has no trait `{}`; it has {}\n", flag, name, trait_names(p));
+        report_error(a.common, code::no_such, flag, fmt::format("the policy has no trait `{}`; it has {}", name, trait_names(p)));
         return std::nullopt;
     }
     const auto x = number(value);
     if (!x) {
-        fmt::print(stderr, "{}: error: expected a number for trait `{}`, found `{}`\n", flag, name, value);
+        report_error(a.common, code::bad_value, flag, fmt::format("expected a number for trait `{}`, found `{}`", name, value));
         return std::nullopt;
     }
     const auto index = analysis::grid_index(grid, t, *x);
     if (!index) {
         const std::vector<double>& v = grid.values[t];
-        fmt::print(stderr, "{}: error: {} is not on the grid of `{}`: {}\n", flag, value, name,
-                   render::grid_values_text(v, grid.step));
+        report_error(a.common, code::no_such, flag, fmt::format("{} is not on the grid of `{}`: {}", value, name, render::grid_values_text(v, grid.step)));
         return std::nullopt;
     }
     return analysis::Slice{t, *index};
@@ -111,7 +111,7 @@ std::optional<std::size_t> write_heat_maps(const Analysis& a, const analysis::Gr
             const scenario::ScenarioDesc& scenario = run.scenarios[scenarios[s]];
             const render::HeatMap view{scenario.name, scenario.doc, a.catalogue->name, &a.catalogue->info, traits, &grid, m.frame, m.cells[s]};
             const std::string name = render::heat_map_file(scenario.name, traits, grid, m.frame.slice);
-            if (!write_file((std::filesystem::path(dir) / name).string(), render::atlas_svg(view), "--svg")) return std::nullopt;
+            if (!write_file(a.common, (std::filesystem::path(dir) / name).string(), render::atlas_svg(view), "--svg")) return std::nullopt;
             ++files;
         }
     return files;
@@ -150,21 +150,21 @@ struct Numbers {
     std::uint64_t shard = 1, shards = 1;
 };
 
-std::optional<Numbers> parse_numbers(const SweepOptions& o) {
+std::optional<Numbers> parse_numbers(const Common& common, const SweepOptions& o) {
     if (o.step.empty()) {
-        fmt::print(stderr, "ethos sweep: error: give the grid's step with --step S, e.g. --step 0.1\n");
+        report_error(common, code::usage, "ethos sweep", "give the grid's step with --step S, e.g. --step 0.1");
         return std::nullopt;
     }
     Numbers out;
     const auto step = number(o.step);
     if (!step || !(*step > 0)) {
-        fmt::print(stderr, "--step {}: error: expected a number greater than 0\n", o.step);
+        report_error(common, code::bad_value, fmt::format("--step {}", o.step), "expected a number greater than 0");
         return std::nullopt;
     }
     out.step = *step;
     const auto jobs = whole(o.jobs);
     if (!jobs || *jobs < 1 || *jobs > max_jobs) {
-        fmt::print(stderr, "--jobs {}: error: expected a number of threads from 1 to {}\n", o.jobs, max_jobs);
+        report_error(common, code::bad_value, fmt::format("--jobs {}", o.jobs), fmt::format("expected a number of threads from 1 to {}", max_jobs));
         return std::nullopt;
     }
     out.jobs = static_cast<unsigned>(*jobs);
@@ -173,7 +173,7 @@ std::optional<Numbers> parse_numbers(const SweepOptions& o) {
         const auto i = slash == std::string::npos ? std::nullopt : whole(o.shard.substr(0, slash));
         const auto n = slash == std::string::npos ? std::nullopt : whole(o.shard.substr(slash + 1));
         if (!i || !n || *i < 1 || *i > *n) {
-            fmt::print(stderr, "--shard {}: error: expected i/n with 1 <= i <= n, e.g. --shard 2/4\n", o.shard);
+            report_error(common, code::bad_value, fmt::format("--shard {}", o.shard), "expected i/n with 1 <= i <= n, e.g. --shard 2/4");
             return std::nullopt;
         }
         out.shard = *i;
@@ -196,15 +196,14 @@ std::optional<std::vector<analysis::Slice>> parse_slices(const Analysis& a, cons
 }
 
 // The part of the grid to sweep; nothing when the shard cannot be had, or a heat map needs more.
-std::optional<analysis::Span> span_of(const analysis::Grid& grid, const Numbers& n, const SweepOptions& o) {
+std::optional<analysis::Span> span_of(const Common& common, const analysis::Grid& grid, const Numbers& n, const SweepOptions& o) {
     if (n.shards > grid.size()) {   // some shards would be empty: an exit 0 with nothing in it misleads
-        fmt::print(stderr, "--shard {}: error: the grid has {} characters; it cannot be cut into {} parts\n", o.shard, grid.size(), n.shards);
+        report_error(common, code::bad_value, fmt::format("--shard {}", o.shard), fmt::format("the grid has {} characters; it cannot be cut into {} parts", grid.size(), n.shards));
         return std::nullopt;
     }
     const analysis::Span span = analysis::shard(grid.size(), n.shard, n.shards);
     if (!o.svg_dir.empty() && span.size() != grid.size()) {
-        fmt::print(stderr, "--svg {}: error: a heat map needs the whole grid; sweep without --shard to draw them\n",
-                   o.svg_dir);
+        report_error(common, code::bad_value, fmt::format("--svg {}", o.svg_dir), "a heat map needs the whole grid; sweep without --shard to draw them");
         return std::nullopt;
     }
     return span;
@@ -212,19 +211,19 @@ std::optional<analysis::Span> span_of(const analysis::Grid& grid, const Numbers&
 
 // The outputs are opened before the sweep, which can be long; the folder first, as the CSV may go
 // into it. False, said on stderr, when one cannot be.
-bool open_outputs(const SweepOptions& o, std::ofstream& csv_file) {
+bool open_outputs(const Common& common, const SweepOptions& o, std::ofstream& csv_file) {
     if (!o.svg_dir.empty()) {
         std::error_code ec;
         std::filesystem::create_directories(o.svg_dir, ec);
         if (!std::filesystem::is_directory(o.svg_dir, ec)) {
-            fmt::print(stderr, "--svg {}: error: cannot create the folder\n", o.svg_dir);
+            report_error(common, code::file, fmt::format("--svg {}", o.svg_dir), "cannot create the folder");
             return false;
         }
     }
     if (!o.csv.empty()) {
         csv_file.open(o.csv, std::ios::binary);
         if (!csv_file) {
-            fmt::print(stderr, "--csv {}: error: cannot write the file\n", o.csv);
+            report_error(common, code::file, fmt::format("--csv {}", o.csv), "cannot write the file");
             return false;
         }
     }
@@ -260,14 +259,14 @@ std::optional<analysis::SweepOptions> engine_options(Analysis& a, const analysis
 }  // namespace
 
 int run_sweep(const Common& common, const SweepOptions& o) {
-    const auto numbers = parse_numbers(o);
+    const auto numbers = parse_numbers(common, o);
     if (!numbers) return bad_input;
     int exit = ok;
     auto a = open_analysis(common, o.analysis, exit);
     if (!a) return exit;
     auto made = analysis::make_grid(a->program().traits, a->space, numbers->step);
     if (!made) {
-        fmt::print(stderr, "--step {}: error: {}\n", o.step, made.error().message);
+        report_error(common, code::bad_value, fmt::format("--step {}", o.step), made.error().message);
         return bad_input;
     }
     const analysis::Grid grid = std::move(made).value();
@@ -283,9 +282,9 @@ int run_sweep(const Common& common, const SweepOptions& o) {
             o.analysis.file);
         return bad_input;
     }
-    const auto span = span_of(grid, *numbers, o);
+    const auto span = span_of(common, grid, *numbers, o);
     std::ofstream csv_file;
-    if (!span || !open_outputs(o, csv_file)) return bad_input;
+    if (!span || !open_outputs(common, o, csv_file)) return bad_input;
     const bool csv_to_stdout = o.csv.empty() && o.svg_dir.empty();
     const auto emit = [&](const std::string& text) {
         if (csv_to_stdout)
@@ -314,7 +313,7 @@ int run_sweep(const Common& common, const SweepOptions& o) {
     if (!o.csv.empty()) {
         csv_file.close();
         if (!csv_file) {
-            fmt::print(stderr, "--csv {}: error: cannot write the file\n", o.csv);
+            report_error(common, code::file, fmt::format("--csv {}", o.csv), "cannot write the file");
             return bad_input;
         }
         wrote.push_back(o.csv);

@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "cli/commands.hpp"
+#include "cli/report.hpp"
 #include "cli/session.hpp"
 #include "engine/scenario/table.hpp"
 #include "render/run_svg.hpp"
@@ -27,16 +28,16 @@ int run_table(const Common& common, const TableOptions& o) {
         if (o.table.empty() ? !table : session->run.tables[i].name == o.table) table = i;
     }
     if (!table || (o.table.empty() && names.size() > 1)) {
-        if (names.empty()) fmt::print(stderr, "{}: error: the program declares no table\n", o.file);
-        else if (o.table.empty()) fmt::print(stderr, "{}: error: the program declares several tables ({}); choose one with --table\n", o.file, fmt::join(names, ", "));
-        else fmt::print(stderr, "--table {}: error: no such table; the program has {}\n", o.table, fmt::join(names, ", "));
+        if (names.empty()) report_error(common, code::nothing, o.file, "the program declares no table");
+        else if (o.table.empty()) report_error(common, code::nothing, o.file, fmt::format("the program declares several tables ({}); choose one with --table", fmt::join(names, ", ")));
+        else report_error(common, code::no_such, fmt::format("--table {}", o.table), fmt::format("no such table; the program has {}", fmt::join(names, ", ")));
         return bad_input;
     }
     if (!o.svg_dir.empty()) {
         std::error_code ec;
         std::filesystem::create_directories(o.svg_dir, ec);
         if (ec || !std::filesystem::is_directory(o.svg_dir)) {
-            fmt::print(stderr, "--svg {}: error: cannot create the folder\n", o.svg_dir);
+            report_error(common, code::file, fmt::format("--svg {}", o.svg_dir), "cannot create the folder");
             return bad_input;
         }
     }
@@ -46,7 +47,7 @@ int run_table(const Common& common, const TableOptions& o) {
     if (!o.svg_dir.empty())
         draw = [&](const std::string& scenario, const std::string& character, const scenario::Trace& trace) {
             const std::string path = (std::filesystem::path(o.svg_dir) / fmt::format("{}-{}.svg", scenario, character)).string();
-            return drawn = write_file(path, render::run_svg(trace, program), "--svg");
+            return drawn = write_file(common, path, render::run_svg(trace, program), "--svg");
         };
     // Read first: a bad baseline is found before the runs, not after.
     std::optional<scenario::TableReport> baseline;
@@ -54,7 +55,7 @@ int run_table(const Common& common, const TableOptions& o) {
         auto text = read_file(o.baseline, 64u << 20);
         auto read = text ? render::read_table_json(text.value(), o.baseline) : Result<scenario::TableReport>(text.error());
         if (!read) {
-            fmt::print(stderr, "--baseline: error: {}\n", read.error().message);
+            report_error(common, code::baseline, "--baseline", read.error().message);
             return bad_input;
         }
         baseline = std::move(read).value();
@@ -64,12 +65,13 @@ int run_table(const Common& common, const TableOptions& o) {
     if (!o.sets.empty())
         runs.adjust = [&](scenario::Setup& setup) -> Result<bool> {
             for (const std::string& assignment : o.sets)
-                if (auto applied = scenario::apply_set(session->run, program, setup, assignment); !applied) return applied.error();
+                if (auto applied = scenario::apply_set(session->run, program, setup, assignment); !applied)
+                    return Error{fmt::format("--set {}: {}", assignment, applied.error().message)};
             return true;
         };
     auto report = scenario::compute_table(session->run, program, *session->interpreter, *table, draw, runs);
     if (!report) {
-        if (drawn) fmt::print(stderr, "table {}: error: {}\n", session->run.tables[*table].name, report.error().message);
+        if (drawn) report_error(common, code::run, fmt::format("table {}", session->run.tables[*table].name), report.error().message);
         return bad_input;
     }
     if (o.format == "json") fmt::print("{}\n", render::table_json(report.value()).dump(2));

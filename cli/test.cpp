@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/report.hpp"
 #include "cli/diff.hpp"
 #include "cli/project.hpp"
 #include "cli/session.hpp"
@@ -78,13 +79,13 @@ std::optional<std::string> read_text(const fs::path& p) {
 
 // Compares `actual` with the golden file, or rewrites it. Returns whether it passed. `rerun` is
 // the command that writes it, as the user typed theirs.
-bool golden(const fs::path& path, const std::string& actual, bool update, const std::string& rerun, Tally& tally, std::string& why) {
+bool golden(const Common& common, const fs::path& path, const std::string& actual, bool update, const std::string& rerun, Tally& tally, std::string& why) {
     const std::optional<std::string> expected = read_text(path);
     if (update) {
         if (expected == actual) return true;
         std::error_code ec;
         fs::create_directories(path.parent_path(), ec);
-        if (!write_file(path.string(), actual, "--update")) {
+        if (!write_file(common, path.string(), actual, "--update")) {
             why = fmt::format("cannot write {}", path.string());
             return false;
         }
@@ -118,10 +119,10 @@ fs::path golden_key(const std::string& file, const fs::path& base) {
 
 int run_test(const Common& common, const TestOptions& o) {
     bool bad = false;
-    const std::vector<std::string> files = scenario_files(o.paths, bad);
+    const std::vector<std::string> files = scenario_files(common, o.paths, bad);
     if (bad) return bad_input;
     if (std::error_code ec; fs::exists(o.golden_dir, ec) && !fs::is_directory(o.golden_dir, ec)) {
-        fmt::print(stderr, "ethos test: error: --golden-dir {}: not a directory\n", o.golden_dir);
+        report_error(common, code::file, "--golden-dir " + o.golden_dir, "not a directory");
         return bad_input;
     }
     const std::string rerun = "ethos test --update" + o.typed;
@@ -171,7 +172,7 @@ int run_test(const Common& common, const TestOptions& o) {
                                    r.detail.empty() ? "" : ": " + r.detail);
             }
             std::string diff;
-            if (!golden(goldens / (sc.name + ".txt"), render::run_text(trace, program), o.update, rerun, tally, diff)) {
+            if (!golden(common, goldens / (sc.name + ".txt"), render::run_text(trace, program), o.update, rerun, tally, diff)) {
                 passed = false;
                 why += diff;
             }
@@ -187,25 +188,25 @@ int run_test(const Common& common, const TestOptions& o) {
                 const std::string name = fmt::format("{}/{}-{}", table.name, scenario, character);
                 if (!selected(name)) return true;
                 std::string why;
-                const bool passed = golden(dir / fmt::format("{}-{}.txt", scenario, character), render::run_text(trace, program),
+                const bool passed = golden(common, dir / fmt::format("{}-{}.txt", scenario, character), render::run_text(trace, program),
                                            o.update, rerun, tally, why);
                 verdict(name, passed, why);
                 return true;
             });
             if (!report) {
-                fmt::print(stderr, "table {}: error: {}\n", table.name, report.error().message);
+                report_error(common, code::run, fmt::format("table {}", table.name), report.error().message);
                 return bad_input;
             }
             if (!selected(table.name)) continue;
             std::string why;
-            const bool passed = golden(goldens / (table.name + ".txt"), render::table_text(report.value()), o.update, rerun,
+            const bool passed = golden(common, goldens / (table.name + ".txt"), render::table_text(report.value()), o.update, rerun,
                                        tally, why);
             verdict(table.name, passed, why);
         }
     }
-    if (!o.junit.empty() && !write_file(o.junit, junit_xml(outcomes, tally), "--junit")) return bad_input;
+    if (!o.junit.empty() && !write_file(common, o.junit, junit_xml(outcomes, tally), "--junit")) return bad_input;
     if (outcomes.empty() && !o.select.empty()) {
-        fmt::print(stderr, "ethos test: error: no test's name contains `{}` (-k)\n", o.select);
+        report_error(common, code::tests, "ethos test", fmt::format("no test's name contains `{}` (-k)", o.select));
         return bad_input;
     }
     if (o.update) fmt::print("ethos test: {} passed, {} failed; {} golden files written\n", tally.passed, tally.failed, tally.updated);

@@ -8,6 +8,7 @@
 
 #include "cli/analysis.hpp"
 #include "cli/commands.hpp"
+#include "cli/report.hpp"
 #include "engine/analysis/tune.hpp"
 #include "render/tuning.hpp"
 
@@ -26,8 +27,8 @@ std::optional<std::int64_t> integer(const std::string& s) {
 std::optional<analysis::Want> timeline_want(const Analysis& a, analysis::Want w, const std::string& text, const std::string& flag) {
     auto parsed = catalogue::parse_pattern(text);
     if (const auto* e = std::get_if<catalogue::PatternError>(&parsed)) {
-        fmt::print(stderr, "{}: error: expected a behaviour id or a timeline such as `2 REM; 3 SNZ ...` after `=`: at column {} of the "
-                           "timeline, {}\n", flag, e->at.begin + 1, e->message);
+        report_error(a.common, code::bad_value, flag, fmt::format("expected a behaviour id or a timeline such as `2 REM; 3 SNZ ...` after `=`: at column {} of the "
+                           "timeline, {}", e->at.begin + 1, e->message));
         return std::nullopt;
     }
     catalogue::TimelinePattern pattern = std::get<catalogue::ParsedPattern>(std::move(parsed)).pattern;
@@ -39,7 +40,7 @@ std::optional<analysis::Want> timeline_want(const Analysis& a, analysis::Want w,
             for (const auto& [code, d] : *entry.candidates) used.push_back(code);
         for (const std::string& code : used)
             if (!known(code)) {
-                fmt::print(stderr, "{}: error: the policy has no behaviour with the code `{}`; the codes are {}\n", flag, code, fmt::join(codes, ", "));
+                report_error(a.common, code::no_such, flag, fmt::format("the policy has no behaviour with the code `{}`; the codes are {}", code, fmt::join(codes, ", ")));
                 return std::nullopt;
             }
     }
@@ -53,7 +54,7 @@ std::optional<analysis::Want> parse_want(const Analysis& a, const std::string& t
     const std::string flag = "--want " + text;
     const auto eq = text.find('=');
     if (eq == std::string::npos) {
-        fmt::print(stderr, "{}: error: expected SCENARIO=ID, SCENARIO=TIMELINE or SCENARIO@STEP=BEHAVIOUR\n", flag);
+        report_error(a.common, code::bad_value, flag, "expected SCENARIO=ID, SCENARIO=TIMELINE or SCENARIO@STEP=BEHAVIOUR");
         return std::nullopt;
     }
     std::string name = text.substr(0, eq);
@@ -65,7 +66,7 @@ std::optional<analysis::Want> parse_want(const Analysis& a, const std::string& t
     if (at != std::string::npos) {
         step = integer(name.substr(at + 1));
         if (!step || *step < 1) {
-            fmt::print(stderr, "{}: error: expected a step number from 1 after `@`, found `{}`\n", flag, name.substr(at + 1));
+            report_error(a.common, code::bad_value, flag, fmt::format("expected a step number from 1 after `@`, found `{}`", name.substr(at + 1)));
             return std::nullopt;
         }
         name = name.substr(0, at);
@@ -81,13 +82,13 @@ std::optional<analysis::Want> parse_want(const Analysis& a, const std::string& t
                 w.action = b;
                 return w;
             }
-        fmt::print(stderr, "{}: error: the policy has no behaviour `{}`; it has {}\n", flag, what, fmt::join(p.behaviours, ", "));
+        report_error(a.common, code::no_such, flag, fmt::format("the policy has no behaviour `{}`; it has {}", what, fmt::join(p.behaviours, ", ")));
         return std::nullopt;
     }
     const auto id = integer(what);
     if (!id) return timeline_want(a, std::move(w), what, flag);
     if (!a.catalogue) {
-        fmt::print(stderr, "{}: error: the program declares no catalogue of behaviours (or several: choose one with --catalogue)\n", flag);
+        report_error(a.common, code::nothing, flag, "the program declares no catalogue of behaviours (or several: choose one with --catalogue)");
         return std::nullopt;
     }
     std::vector<std::int64_t> ids;
@@ -98,7 +99,7 @@ std::optional<analysis::Want> parse_want(const Analysis& a, const std::string& t
         }
         ids.push_back(e.id);
     }
-    fmt::print(stderr, "{}: error: catalogue `{}` has no behaviour {}; it has {}\n", flag, a.catalogue->name, *id, fmt::join(ids, ", "));
+    report_error(a.common, code::no_such, flag, fmt::format("catalogue `{}` has no behaviour {}; it has {}", a.catalogue->name, *id, fmt::join(ids, ", ")));
     return std::nullopt;
 }
 
@@ -109,7 +110,7 @@ int run_tune(const Common& common, const TuneOptions& o) {
     auto a = open_analysis(common, o.analysis, exit);
     if (!a) return exit;
     if (o.wants.empty()) {
-        fmt::print(stderr, "ethos tune: error: give at least one --want SCENARIO=ID\n");
+        report_error(common, code::usage, "ethos tune", "give at least one --want SCENARIO=ID");
         return bad_input;
     }
     std::vector<analysis::Want> wants;

@@ -22,7 +22,7 @@ std::string error_line(const Run& run) {
     while (at < run.output.size()) {
         const std::size_t end = run.output.find('\n', at);
         const std::string line = run.output.substr(at, end == std::string::npos ? std::string::npos : end - at);
-        if (line.find("error:") != std::string::npos) return line;
+        if (line.find(": error[") != std::string::npos) return line;
         if (end == std::string::npos) break;
         at = end + 1;
     }
@@ -40,7 +40,7 @@ TEST_CASE("budgets: a string may grow to 1 MiB and no further") {
     const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario doubling --steps 20");
     CHECK(over.exit_code == 2);
     CHECK(error_line(over) ==
-          "budgets_world.scenario:17:13: error: the run stopped at step 20: a string of 2097152 bytes; the limit is 1048576 bytes (1 MiB)");
+          "budgets_world.scenario:17:13: error[E0930]: the run stopped at step 20: a string of 2097152 bytes; the limit is 1048576 bytes (1 MiB)");
 }
 
 TEST_CASE("budgets: a step may write 10000 notes, and not one more") {
@@ -50,7 +50,7 @@ TEST_CASE("budgets: a step may write 10000 notes, and not one more") {
     const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario notes --set extra=true");
     CHECK(over.exit_code == 2);
     // (stderr's line may follow a note that stdout has begun)
-    CHECK(over.output.find("budgets_world.scenario:26:11: error: the run stopped at step 1: more than 10000 notes written in one step\n") !=
+    CHECK(over.output.find("budgets_world.scenario:26:11: error[E0930]: the run stopped at step 1: more than 10000 notes written in one step\n") !=
           std::string::npos);
 }
 
@@ -60,7 +60,7 @@ TEST_CASE("budgets: a mailbox may hold 10000 unread messages, and not one more")
     CHECK(error_line(at) == "");
     const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario unread --steps 3");
     CHECK(over.exit_code == 2);
-    CHECK(over.output.find("budgets_world.scenario:58:15: error: the run stopped at step 3: the mailbox of `listener` already holds "
+    CHECK(over.output.find("budgets_world.scenario:58:15: error[E0930]: the run stopped at step 3: the mailbox of `listener` already holds "
                            "10000 unread messages, the limit\n") != std::string::npos);
 }
 
@@ -73,7 +73,7 @@ TEST_CASE("budgets: a run may keep 64 MiB of notes and messages, and not one byt
     CHECK(trace["records"][63].get<std::string>().size() == std::size_t{1} << 20);
     const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario kept --steps 20 --set extra=true");
     CHECK(over.exit_code == 2);
-    CHECK(over.output.find("budgets_world.scenario:77:13: error: the run stopped at step 20: the notes and messages of the run would "
+    CHECK(over.output.find("budgets_world.scenario:77:13: error[E0930]: the run stopped at step 20: the notes and messages of the run would "
                            "pass 64 MiB, the limit\n") != std::string::npos);
 }
 
@@ -84,7 +84,7 @@ TEST_CASE("budgets: a decision may have 10000 candidates proposed, and not one m
     CHECK(trace["decisions"][0]["candidates"].size() == 10000);
     const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario proposals --set extra=true");
     CHECK(over.exit_code == 2);
-    CHECK(error_line(over) == "budgets_world.scenario:46:19: error: the run stopped at step 1: more than 10000 behaviours proposed for one decision");
+    CHECK(error_line(over) == "budgets_world.scenario:46:19: error[E0930]: the run stopped at step 1: more than 10000 behaviours proposed for one decision");
 }
 
 TEST_CASE("budgets: a step of 10^4 iterations runs; one of 10^8 stops at the budget of 10^7 operations") {
@@ -94,7 +94,7 @@ TEST_CASE("budgets: a step of 10^4 iterations runs; one of 10^8 stops at the bud
     const Run over = run_ethos(run_dir(), "run budgets_world.scenario --scenario loops");
     CHECK(over.exit_code == 2);
     CHECK(error_line(over) ==
-          "budgets_world.scenario:33:25: error: the run stopped at step 1: the step needs more than its budget of 10000000 operations");
+          "budgets_world.scenario:33:25: error[E0930]: the run stopped at step 1: the step needs more than its budget of 10000000 operations");
 }
 
 TEST_CASE("budgets: a candidate whose rating spends without end fails alone; the rules decide and say why") {

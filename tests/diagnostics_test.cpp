@@ -69,9 +69,9 @@ TEST_CASE("projects: outside any project, with no shipped example beside the bin
         INFO(command, ": ", run.output);
         CHECK(run.exit_code == 2);
         const std::string name = command.substr(0, command.find(' '));
-        CHECK(run.output.starts_with("ethos " + name + ": error: no " + what + " given, and no project here: there is no ethos.toml in " + dir.string() +
+        CHECK(run.output.starts_with("ethos " + name + ": error[E0903]: no " + what + " given, and no project here: there is no ethos.toml in " + dir.string() +
                                      " or a folder above it, and no shipped example at "));
-        CHECK(run.output.ends_with("help: give the " + what + ", or run in a project (docs/projects.md)\n"));
+        CHECK(run.output.ends_with("  help: give the " + what + ", or run in a project (docs/projects.md)\n"));
     }
     std::filesystem::remove_all(dir);
 }

@@ -155,7 +155,7 @@ TEST_CASE("limits: a blackboard file may be 4 MiB and not a byte more") {
     CHECK(at.output.find("decision: ") == 0);
     const Run over = run_ethos(dir.path, "decide '" + policy + "' --input over.json");
     CHECK(over.exit_code == 2);
-    CHECK(over.output == "over.json: error: cannot read the blackboard: it is 4194305 bytes; the limit is 4194304 bytes (4 MiB)\n");
+    CHECK(over.output == "over.json: error[E0910]: cannot read the blackboard: it is 4194305 bytes; the limit is 4194304 bytes (4 MiB)\n");
 }
 
 TEST_CASE("limits: a program may have at most 256 files") {
@@ -195,7 +195,7 @@ TEST_CASE("limits: a FIFO given as a blackboard, a case base, a project file or 
     REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
     const std::string policy = (source_dir() / "tests" / "decide" / "door.policy").string();
     const Run input = run_ethos(dir, "decide '" + policy + "' --input pipe.json");
-    CHECK(input.output == "pipe.json: error: cannot read the blackboard: it is not a regular file\n");
+    CHECK(input.output == "pipe.json: error[E0910]: cannot read the blackboard: it is not a regular file\n");
     CHECK(input.exit_code == 2);
     std::filesystem::rename(fifo, dir / "pipe.csv");
     const Run cases = run_ethos(dir, "decide '" + policy + "' --input '" + (source_dir() / "tests/decide/stranger_at_night.json").string() +

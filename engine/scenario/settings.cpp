@@ -111,7 +111,7 @@ std::string number_text(double x) { return graph::python_repr(x); }
 Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program& p, Setup& setup, const std::string& assignment) {
     const std::size_t eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
-        return Error{fmt::format("--set {}: expected NAME=VALUE, e.g. --set missed_doses=2", assignment)};
+        return Error{"expected NAME=VALUE, e.g. --set missed_doses=2"};
     const std::string name = trim(std::string_view(assignment).substr(0, eq));
     const std::string text = trim(std::string_view(assignment).substr(eq + 1));
     const scenario::WorldProgram& w = run.worlds[run.scenarios[setup.scenario].world];
@@ -119,12 +119,12 @@ Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program&
         const scenario::ParamDesc& param = w.params[i];
         if (param.name != name) continue;
         auto v = parse_value(text, param.type, p);
-        if (!v) return Error{fmt::format("--set {}: param `{}` {}", assignment, name, v.error().message)};
+        if (!v) return Error{fmt::format("param `{}` {}", name, v.error().message)};
         const auto integer = v->kind == graph::Kind::integer ? std::optional(v->integer) : std::nullopt;
         if (v->is_numeric() && governor::outside(param.type, v->as_double(), integer)) {
             const InputType& t = param.type;
             const bool exact = t.int_lo && t.int_hi;   // an int's range, as written
-            return Error{fmt::format("--set {}: param `{}` must be in [{}, {}]", assignment, name,
+            return Error{fmt::format("param `{}` must be in [{}, {}]", name,
                                      exact ? std::to_string(*t.int_lo) : number_text(t.lo.value_or(-INFINITY)),
                                      exact ? std::to_string(*t.int_hi) : number_text(t.hi.value_or(INFINITY)))};
         }
@@ -135,9 +135,9 @@ Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program&
         const graph::TraitDesc& trait = p.traits[i];
         if (trait.name != name) continue;
         auto v = parse_number(text);
-        if (!v) return Error{fmt::format("--set {}: trait `{}` expected a number, not `{}`", assignment, name, text)};
+        if (!v) return Error{fmt::format("trait `{}` expected a number, not `{}`", name, text)};
         if (*v < trait.lo || *v > trait.hi)
-            return Error{fmt::format("--set {}: trait `{}` must be in [{}, {}]", assignment, name, number_text(trait.lo), number_text(trait.hi))};
+            return Error{fmt::format("trait `{}` must be in [{}, {}]", name, number_text(trait.lo), number_text(trait.hi))};
         setup.traits[i] = *v;
         setup.character += fmt::format(" with {}={}", name, text);
         return true;
@@ -146,7 +146,7 @@ Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program&
     for (const scenario::ParamDesc& param : w.params) names.push_back(param.name);
     std::vector<std::string> traits;
     for (const graph::TraitDesc& t : p.traits) traits.push_back(t.name);
-    return Error{fmt::format("--set {}: `{}` is neither a param of world `{}` ({}) nor a trait ({})", assignment, name, w.name,
+    return Error{fmt::format("`{}` is neither a param of world `{}` ({}) nor a trait ({})", name, w.name,
                              names.empty() ? "it has none" : fmt::format("{}", fmt::join(names, ", ")),
                              traits.empty() ? "there are none" : fmt::format("{}", fmt::join(traits, ", ")))};
 }
@@ -154,7 +154,7 @@ Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program&
 Result<std::int64_t> parse_steps(const std::string& text) {
     auto v = parse_int(trim(text));
     if (!v || *v < 1 || *v > max_steps)
-        return Error{fmt::format("--steps {}: expected a whole number of steps from 1 to {}", text, max_steps)};
+        return Error{fmt::format("expected a whole number of steps from 1 to {}", max_steps)};
     return *v;
 }
 
