@@ -48,11 +48,15 @@ int run_app(int argc, char** argv) {
     init->add_option("--name", init_options.name, "The project's name (default: the folder's name)");
     add_error_format(init);
 
-    bool fmt_check = false, fmt_write = false;
+    bool fmt_check = false, fmt_write = false, fmt_diff = false, fmt_list = false;
     auto* fmt_cmd = app.add_subcommand("fmt", "Print files in the canonical layout");
     fmt_cmd->add_option("FILE", files, "Files to format")->required();
     auto* check_flag = fmt_cmd->add_flag("--check", fmt_check, "Exit 1 if a file is not formatted; change nothing");
-    fmt_cmd->add_flag("--write", fmt_write, "Rewrite files in place")->excludes(check_flag);
+    auto* write_flag = fmt_cmd->add_flag("--write", fmt_write, "Rewrite files in place")->excludes(check_flag);
+    auto* diff_flag = fmt_cmd->add_flag("--diff", fmt_diff, "Print a unified diff of each file the layout changes; exit 1 if any")
+                          ->excludes(check_flag)->excludes(write_flag);
+    fmt_cmd->add_flag("--list", fmt_list, "Print the names of the files the layout changes; exit 1 if any")
+        ->excludes(check_flag)->excludes(write_flag)->excludes(diff_flag);
     add_error_format(fmt_cmd);
 
     std::string stage;
@@ -224,7 +228,9 @@ int run_app(int argc, char** argv) {
                         report_error(common, code::usage, opt->get_name(false, true), "expected a value, got an empty one", usage);
                         return bad_input;
                     }
-    if (fmt_cmd->parsed()) return run_fmt(common, files, fmt_check, fmt_write);
+    if (fmt_cmd->parsed())
+        return run_fmt(common, files, fmt_check ? FmtMode::check : fmt_write ? FmtMode::write : fmt_diff ? FmtMode::diff
+                                                  : fmt_list ? FmtMode::list : FmtMode::print);
     // The new project's, not the one around the current folder.
     if (init->parsed()) return run_init(common, init_options);
 

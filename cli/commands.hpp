@@ -23,7 +23,9 @@ struct CheckOptions {
 };
 
 int run_check(const Common& common, const std::vector<std::string>& files, const CheckOptions& options);
-int run_fmt(const Common& common, const std::vector<std::string>& files, bool check, bool write);
+// `ethos fmt`: print the canonical layout, or check, write, diff or list the files it changes.
+enum class FmtMode { print, check, write, diff, list };
+int run_fmt(const Common& common, const std::vector<std::string>& files, FmtMode mode);
 int run_dump(const Common& common, const std::string& stage, const std::string& file);
 
 struct DecideOptions {

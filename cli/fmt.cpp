@@ -1,9 +1,10 @@
-// `ethos fmt [--check|--write] FILE…`: the canonical layout. The result is parsed again and must
-// give the same tree as the original, or nothing is written.
+// `ethos fmt [--check|--write|--diff|--list] FILE…`: the canonical layout. The result is parsed
+// again and must give the same tree as the original, or nothing is written.
 #include <fstream>
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/diff.hpp"
 #include "cli/report.hpp"
 #include "grammar/formatter.hpp"
 #include "grammar/parser.hpp"
@@ -24,7 +25,7 @@ bool read(const std::string& path, std::string& text, Diagnostics& diags) {
 
 }  // namespace
 
-int run_fmt(const Common& common, const std::vector<std::string>& files, bool check, bool write) {
+int run_fmt(const Common& common, const std::vector<std::string>& files, FmtMode mode) {
     SourceSet sources;
     Diagnostics diags;
     int status = ok;
@@ -43,12 +44,17 @@ int run_fmt(const Common& common, const std::vector<std::string>& files, bool ch
             fmt::print(stderr, "ethos: internal error: formatting `{}` would change its meaning; nothing was written\n", path);
             return internal;
         }
-        if (check) {
-            if (formatted != text) {
-                fmt::print(stderr, "{}: not formatted (run `ethos fmt --write {}`)\n", path, path);
-                status = failed;
-            }
-        } else if (write) {
+        const bool changes = formatted != text;
+        if (mode == FmtMode::check && changes) {
+            fmt::print(stderr, "{}: not formatted (run `ethos fmt --write {}`)\n", path, path);
+            status = failed;
+        } else if (mode == FmtMode::diff && changes) {
+            fmt::print("{}", unified_diff(text, formatted, path, path + " (formatted)"));
+            status = failed;
+        } else if (mode == FmtMode::list && changes) {
+            fmt::print("{}\n", path);
+            status = failed;
+        } else if (mode == FmtMode::write) {
             if (formatted != text) {
                 std::ofstream out(path, std::ios::binary | std::ios::trunc);
                 out << formatted;
@@ -57,7 +63,7 @@ int run_fmt(const Common& common, const std::vector<std::string>& files, bool ch
                     return bad_input;
                 }
             }
-        } else {
+        } else if (mode == FmtMode::print) {
             fmt::print("{}", formatted);
         }
     }
