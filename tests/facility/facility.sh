@@ -137,6 +137,13 @@ step "tune, lint, sweep and fmt in the project"
 ethos_in "$facility" tune tune --want case4=7
 expect_exit tune 0
 [ "$(head -n 1 "$out/tune.out")" = "The characters that give case4=7: 1 box" ] || fail "tune: $(head -n 1 "$out/tune.out")"
+# The answer ends with a character to paste: pasted, it shows behaviour 7 in case 4.
+{ echo; sed -n '/^character tuned /,/^}$/p' "$out/tune.out"; } >> "$facility/characters.policy"
+grep -q '^character tuned "gives case4=7" {$' "$facility/characters.policy" || fail "tune printed no character to paste"
+sed -i 's/characters: \[a, ar, arw, wr, house, bold\];/characters: [a, ar, arw, wr, house, bold, tuned];/' "$facility/table.scenario"
+ethos_in "$facility" table4 table --format csv
+expect_exit table4 0
+[ "$(sed -n 's/^case4,[^,]*,[^,]*,\(.*\)$/\1/p' "$out/table4.out" | awk -F, '{print $NF}')" = "7" ] || { cat "$out/table4.out" >&2; fail "the pasted character does not give 7 in case4"; }
 # Findings exit 1: the new character sits on a breakpoint, and rule 2 never decides anything here.
 ethos_in "$facility" lint lint
 expect_exit lint 1
