@@ -42,6 +42,7 @@ add_library(ethos_engine OBJECT
   checker/types.cpp
   checker/loader.cpp
   checker/checker.cpp
+  checker/allows.cpp
   checker/evaluator.cpp
   checker/describe.cpp
   checker/type_resolution.cpp

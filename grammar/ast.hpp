@@ -196,7 +196,7 @@ struct Agent {
 
 enum class DeclKind {
     import, enum_, record, input, const_, def, fn, behaviour, value, rule,
-    traits, character, knowledge, explanations, governor, world, scenario, catalogue, table,
+    traits, character, knowledge, explanations, governor, world, scenario, catalogue, table, allow,
 };
 
 enum class RuleMode { forbid, require };
@@ -225,7 +225,7 @@ struct CatalogueItem {
 struct Decl {
     DeclKind kind = DeclKind::def;
     Range range;
-    Name name;                       // every declaration but import and traits; rule: its id as text
+    Name name;                       // every declaration but import and traits; rule: its id as text; allow: the code
     // import
     std::string import_path;         // a "relative/file.policy", or empty when import_std is set
     std::vector<Name> import_std;    // std.psrb
@@ -255,6 +255,11 @@ struct Decl {
     std::vector<ScenarioItem> items;
     // catalogue
     std::vector<CatalogueItem> entries;
+    // allow (`allow L001 rule 2 "why";`): `name` is the finding's code
+    Name subject_kind;                    // rule | behaviour | knowledge | character, as written
+    Name subject;                         // the rule's id as written, or the declaration's name
+    std::optional<std::int64_t> subject_id;   // the subject when it is an integer (a rule id)
+    std::optional<std::string> reason;    // none: not written
 };
 
 struct Comment {

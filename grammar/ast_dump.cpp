@@ -178,7 +178,7 @@ public:
     std::string decl(const Decl& d) const {
         static const char* kinds[] = {"import", "enum", "record", "input", "const", "def", "fn", "behaviour", "value",
                                       "rule", "traits", "character", "knowledge", "explanations", "governor", "world",
-                                      "scenario", "catalogue", "table"};
+                                      "scenario", "catalogue", "table", "allow"};
         // A rule's id is a number: `rule 09` and `rule 9` are the same rule (the formatter writes 9).
         const std::string name = d.kind == DeclKind::rule ? std::to_string(d.rule_id) : d.name.text;
         std::string s = fmt::format("({}{} {}", kinds[static_cast<int>(d.kind)], at(d.range), name);

@@ -83,9 +83,13 @@ template <> inline constexpr const char* error_message<entry_colon> = "expected 
 template <> inline constexpr const char* error_message<entry_pattern> =
     "expected the entry's pattern, a string such as \"2 REM; 3 SNZ\"";
 template <> inline constexpr const char* error_message<integer_lit> = "expected an integer";
+template <> inline constexpr const char* error_message<allow_code> = "expected the code of a lint finding, such as L001";
+template <> inline constexpr const char* error_message<allow_kind> =
+    "expected what the finding is about: rule, behaviour, knowledge or character";
+template <> inline constexpr const char* error_message<allow_target> = "expected the rule's id or the declaration's name";
 template <> inline constexpr const char* error_message<file_end> =
     "expected a declaration (import, enum, record, input, const, def, fn, behaviour, value, rule, traits, "
-    "character, knowledge, explanations, governor, world, scenario, catalogue or table)";
+    "character, knowledge, explanations, governor, world, scenario, catalogue, table or allow)";
 
 struct errors {
     // Messages only replace the text of must<> failures; no rule raises on its own.

@@ -621,6 +621,13 @@ private:
                 if (!d.doc.empty()) out_ += "\"" + escape(d.doc) + "\" ";
                 braces(d.range, level, [&] { simple_list_body(d, level); });
                 break;
+            case DeclKind::allow:
+                // A rule id as a number, like the rule's own (`rule 09` is rule 9).
+                out_ += "allow " + d.name.text + " " + d.subject_kind.text + " " +
+                        (d.subject_id ? std::to_string(*d.subject_id) : d.subject.text);
+                if (d.reason) out_ += " \"" + escape(*d.reason) + "\"";
+                out_ += ";";
+                break;
         }
     }
 

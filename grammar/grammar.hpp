@@ -121,6 +121,7 @@ struct kw_set : TAO_PEGTL_KEYWORD("set") {};
 struct kw_expect : TAO_PEGTL_KEYWORD("expect") {};
 struct kw_catalogue : TAO_PEGTL_KEYWORD("catalogue") {};
 struct kw_table : TAO_PEGTL_KEYWORD("table") {};
+struct kw_allow : TAO_PEGTL_KEYWORD("allow") {};
 struct kw_where : TAO_PEGTL_KEYWORD("where") {};
 struct kw_number : TAO_PEGTL_KEYWORD("number") {};
 struct kw_int : TAO_PEGTL_KEYWORD("int") {};
@@ -369,9 +370,17 @@ struct catalogue_decl : if_must<kw_catalogue, ws, name, ws, opt<doc_string, ws>,
                                 body_close> {};
 struct table_decl : if_must<kw_table, ws, name, ws, opt<doc_string, ws>, body_open, ws, star<property, ws>, body_close> {};
 
+// A lint finding accepted where a facility has reviewed it: `allow L001 rule 2 "why";`. The code,
+// what it is about (a word and a rule id or name) and the reason; the checker checks all three.
+struct allow_code : identifier {};
+struct allow_kind : identifier {};
+struct allow_target : sor<integer_lit, identifier> {};
+struct allow_reason : string_lit {};
+struct allow_decl : if_must<kw_allow, ws, allow_code, ws, allow_kind, ws, allow_target, ws, opt<allow_reason, ws>, decl_end> {};
+
 struct declaration : sor<import_decl, enum_decl, record_decl, input_decl, const_decl, def_decl, fn_decl, behaviour_decl,
                          value_decl, rule_decl, traits_decl, character_decl, knowledge_decl, explanations_decl,
-                         governor_decl, world_decl, scenario_decl, catalogue_decl, table_decl> {};
+                         governor_decl, world_decl, scenario_decl, catalogue_decl, table_decl, allow_decl> {};
 struct file_end : eof {};
 struct file : seq<opt<bom>, ws, star<declaration, ws>, must<file_end>> {};
 

@@ -62,7 +62,8 @@ using selector = pegtl::parse_tree::selector<
         g::knowledge_decl, g::explanations_for, g::explanations_decl, g::governor_decl, g::world_decl, g::param_decl, g::steps_item,
         g::agent_decl, g::receives, g::var_decl, g::handler, g::handler_event, g::sink_decl, g::scenario_decl,
         g::scen_world, g::scen_policy, g::scen_character, g::scen_set, g::scen_steps, g::scen_expect,
-        g::catalogue_decl, g::catalogue_entry, g::entry_id, g::entry_pattern, g::pattern_text, g::table_decl>>;
+        g::catalogue_decl, g::catalogue_entry, g::entry_id, g::entry_pattern, g::pattern_text, g::table_decl,
+        g::allow_decl, g::allow_code, g::allow_kind, g::allow_reason>>;
 
 // Comments are recorded by offset: backtracking can match the same comment more than once.
 struct CommentLog {
@@ -640,6 +641,18 @@ private:
             d.name = name(at(n, 0));
             if (const Node* doc = find<g::doc_string>(n)) d.doc = string_text(*doc);
             d.properties = properties(n, 1);
+        } else if (n.is_type<g::allow_decl>()) {
+            d.kind = ast::DeclKind::allow;
+            d.name = name(at(n, 0));
+            d.subject_kind = name(at(n, 1));
+            const Node& target = at(n, 2);
+            d.subject = {target.string(), range(target)};
+            if (target.is_type<g::integer_lit>()) {
+                d.subject_id = literal(target)->int_value;
+            } else {
+                d.subject = name(target);
+            }
+            if (const Node* reason = find<g::allow_reason>(n)) d.reason = string_text(*reason);
         } else {  // scenario
             d.kind = ast::DeclKind::scenario;
             d.name = name(at(n, 0));

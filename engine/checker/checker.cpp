@@ -105,6 +105,7 @@ void Checker::collect() {
             s.name = d.name.text;
             s.range = d.name.range;
             switch (d.kind) {
+                case ast::DeclKind::allow: continue;   // names nothing (allows.cpp)
                 case ast::DeclKind::import:
                     if (!d.alias) continue;
                     s.kind = SymbolKind::alias;
@@ -389,6 +390,7 @@ void Checker::run() {
             continue;
         check_symbol(i);
     }
+    check_allows();
     if (!diags_.has_errors()) check_expansion();   // it follows the bindings, complete only without errors
     if (!diags_.has_errors()) describe();
     report_unused();

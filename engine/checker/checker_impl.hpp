@@ -107,6 +107,9 @@ public:
 
     void check_reserved_and_codes();   // E0368, E0369, E0387
 
+    // ------------------------------------------------ `allow` of lint findings (allows.cpp)
+    void check_allows();   // E0480–E0483; fills CheckedProgram::allows
+
     // ------------------------------------------------ the graph's size (expansion.cpp)
     void check_expansion();
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/checker/evaluator_shape.hpp"
+#include "engine/checker/lint_codes.hpp"
 #include "engine/knowledge/schema.hpp"
 #include "grammar/ast.hpp"
 
