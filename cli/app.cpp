@@ -153,6 +153,8 @@ int run_app(int argc, char** argv) {
     lint_cmd->add_option("--distance", lint_options.distance, "L003: a query with no case this near is a coverage hole (default 0.5)");
     lint_cmd->add_option("--margin", lint_options.margin, "L005: a character this near a breakpoint sits on it (default 0.05)");
     lint_cmd->add_option("--format", lint_options.format, "text or json")->check(CLI::IsMember({"text", "json"}));
+    lint_cmd->add_option("--allow", lint_options.allow, "CODE: accept every finding of this code (repeatable)");
+    lint_cmd->add_option("--deny", lint_options.deny, "CODE: findings of this code are errors, even where the policy allows them (repeatable)");
 
     SweepOptions sweep_options;
     auto* sweep_cmd = app.add_subcommand("sweep", "The behaviour atlas: the behaviour of every character of a grid in each scenario, as CSV and heat maps");

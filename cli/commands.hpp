@@ -145,6 +145,8 @@ struct LintOptions {
     std::string distance;            // L003's limit; empty: the default
     std::string margin;              // L005's margin; empty: the default
     std::string format = "text";     // text | json
+    std::vector<std::string> allow;  // codes whose findings are accepted
+    std::vector<std::string> deny;   // codes whose findings are errors, even where allowed
 };
 
 int run_lint(const Common& common, const LintOptions& options);

@@ -1,13 +1,17 @@
 // `ethos lint [FILE]`: explores every scenario of the program over all characters and reports
 // what the policy never does, the holes and contradictions of its case base, and the characters
-// a hair from another behaviour. Exit 0 without findings, 1 with some.
+// a hair from another behaviour. Exit 0 when every finding is allowed (or there is none), 1 otherwise.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli/analysis.hpp"
 #include "cli/commands.hpp"
 #include "engine/analysis/lint.hpp"
+#include "engine/checker/lint_codes.hpp"
+#include "grammar/suggest.hpp"
 #include "render/lint.hpp"
 
 namespace ethos::cli {
@@ -27,11 +31,28 @@ bool non_negative(const std::string& flag, const std::string& text, double& out)
     return true;
 }
 
+// `--allow CODE` / `--deny CODE`: each a code of lint's.
+bool known_codes(const std::string& flag, const std::vector<std::string>& given, std::vector<std::string>& out) {
+    std::vector<std::string> codes;
+    for (const check::LintCode& c : check::lint_codes) codes.emplace_back(c.code);
+    for (const std::string& code : given) {
+        if (std::find(codes.begin(), codes.end(), code) == codes.end()) {
+            const std::string hint = did_you_mean(code, codes);
+            fmt::print(stderr, "{} {}: error: `{}` is not the code of a lint finding; {}\n", flag, code, code,
+                       hint.empty() ? fmt::format("the codes are {}", fmt::join(codes, ", ")) : hint);
+            return false;
+        }
+        out.push_back(code);
+    }
+    return true;
+}
+
 }  // namespace
 
 int run_lint(const Common& common, const LintOptions& o) {
     analysis::LintOptions options;
-    if (!non_negative("--distance", o.distance, options.distance) || !non_negative("--margin", o.margin, options.margin))
+    if (!non_negative("--distance", o.distance, options.distance) || !non_negative("--margin", o.margin, options.margin) ||
+        !known_codes("--allow", o.allow, options.allow) || !known_codes("--deny", o.deny, options.deny))
         return bad_input;
     int exit = ok;
     auto a = open_analysis(common, o.analysis, exit);
@@ -44,13 +65,16 @@ int run_lint(const Common& common, const LintOptions& o) {
         return bad_input;
     }
     const std::vector<analysis::Finding>& findings = linted.findings;
-    const render::LintView view{findings, a->explorer->constraints(), run, a->program(), cases,
+    const render::LintView view{findings, linted.judgements, a->explorer->constraints(), run, a->program(), cases,
                                 a->catalogue ? &a->catalogue->info : nullptr, a->session->sources(), options};
     if (o.format == "json")
         fmt::print("{}\n", render::lint_json(view).dump(2));
     else
         fmt::print("{}", render::lint_text(view));
-    return findings.empty() ? ok : failed;
+    // Allowed findings pass; a warning or an error fails.
+    const bool pass = std::all_of(linted.judgements.begin(), linted.judgements.end(),
+                                  [](const analysis::Judgement& j) { return j.verdict == analysis::Verdict::allowed; });
+    return pass ? ok : failed;
 }
 
 }  // namespace ethos::cli

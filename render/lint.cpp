@@ -19,6 +19,7 @@ struct Placed {
     std::string code;
     std::string message;
     ordered_json data;
+    analysis::Judgement judgement{};
 };
 
 std::string plural(std::size_t n, const char* one, const char* many) { return fmt::format("{} {}", n, n == 1 ? one : many); }
@@ -137,9 +138,33 @@ Placed breakpoint_finding(const LintView& v, const analysis::NearBreakpoint& f) 
     return p;
 }
 
+// An allow as written: `allow L001 rule 2`.
+std::string allow_text(const check::AllowInfo& a) {
+    return fmt::format("allow {} {} {}", a.code, check::subject_word(a.subject), a.name);
+}
+
+Placed allow_finding(const LintView& v, const analysis::AllowWithoutReason& f) {
+    const check::AllowInfo& a = v.program.allows[f.allow];
+    Placed p = at(v, a.range, "L006");
+    p.message = fmt::format("`{}` gives no reason: say why the finding is accepted, for whoever reviews the policy next", allow_text(a));
+    p.data = {{"allow", allow_text(a)}};
+    return p;
+}
+
+Placed stale_finding(const LintView& v, const analysis::StaleAllow& f) {
+    const check::AllowInfo& a = v.program.allows[f.allow];
+    Placed p = at(v, a.range, "L007");
+    p.message = fmt::format("`{}` allows nothing: lint finds no {} on {} {} in the {}; remove it", allow_text(a), a.code,
+                            check::subject_word(a.subject), a.subject == check::LintSubject::rule ? a.name : "`" + a.name + "`",
+                            scenarios_text(v.run));
+    p.data = {{"allow", allow_text(a)}};
+    return p;
+}
+
 std::vector<Placed> placed(const LintView& v) {
     std::vector<Placed> out;
-    for (const analysis::Finding& f : v.findings)
+    for (std::size_t i = 0; i < v.findings.size(); ++i) {
+        const analysis::Finding& f = v.findings[i];
         out.push_back(std::visit(
             [&](const auto& x) {
                 using T = std::decay_t<decltype(x)>;
@@ -147,9 +172,13 @@ std::vector<Placed> placed(const LintView& v) {
                 else if constexpr (std::is_same_v<T, analysis::NeverRecommended>) return behaviour_finding(v, x);
                 else if constexpr (std::is_same_v<T, analysis::CoverageHole>) return hole_finding(v, x);
                 else if constexpr (std::is_same_v<T, analysis::ContradictoryCases>) return cases_finding(v, x);
-                else return breakpoint_finding(v, x);
+                else if constexpr (std::is_same_v<T, analysis::NearBreakpoint>) return breakpoint_finding(v, x);
+                else if constexpr (std::is_same_v<T, analysis::AllowWithoutReason>) return allow_finding(v, x);
+                else return stale_finding(v, x);
             },
             f));
+        out.back().judgement = v.judgements[i];
+    }
     // Stable: findings at one place keep the engine's order (scenario, step, candidate).
     std::stable_sort(out.begin(), out.end(), [](const Placed& a, const Placed& b) {
         return std::tie(a.file, a.line, a.column, a.code) < std::tie(b.file, b.line, b.column, b.code);
@@ -161,12 +190,23 @@ std::vector<Placed> placed(const LintView& v) {
 
 std::string lint_text(const LintView& v) {
     std::string out;
-    const std::vector<Placed> all = placed(v);
-    for (const Placed& p : all)
-        out += p.column ? fmt::format("{}:{}:{}: warning[{}]: {}\n", p.file, p.line, p.column, p.code, p.message)
-                        : fmt::format("{}:{}: warning[{}]: {}\n", p.file, p.line, p.code, p.message);
-    if (!all.empty()) out += plural(all.size(), "warning\n", "warnings\n");
-    return out;
+    std::size_t errors = 0, warnings = 0, allowed = 0;
+    for (const Placed& p : placed(v)) {
+        if (p.judgement.verdict == analysis::Verdict::allowed) {
+            ++allowed;
+            continue;
+        }
+        const bool error = p.judgement.verdict == analysis::Verdict::denied;
+        ++(error ? errors : warnings);
+        const std::string where = p.column ? fmt::format("{}:{}:{}", p.file, p.line, p.column) : fmt::format("{}:{}", p.file, p.line);
+        out += fmt::format("{}: {}[{}]: {}\n", where, error ? "error" : "warning", p.code, p.message);
+    }
+    if (errors + warnings + allowed == 0) return out;
+    std::vector<std::string> counts;
+    if (errors) counts.push_back(plural(errors, "error", "errors"));
+    if (warnings || !errors) counts.push_back(plural(warnings, "warning", "warnings"));
+    if (allowed) counts.push_back(fmt::format("{} allowed", allowed));
+    return out + fmt::format("{}\n", fmt::join(counts, ", "));
 }
 
 ordered_json lint_json(const LintView& v) {
@@ -178,6 +218,13 @@ ordered_json lint_json(const LintView& v) {
         j["line"] = p.line;
         j["column"] = p.column ? ordered_json(p.column) : ordered_json(nullptr);
         j["message"] = p.message;
+        j["level"] = p.judgement.verdict == analysis::Verdict::denied    ? "error"
+                     : p.judgement.verdict == analysis::Verdict::allowed ? "allowed"
+                                                                          : "warning";
+        j["allowed"] = p.judgement.verdict == analysis::Verdict::allowed;
+        // The policy's reason, even when `--deny` overrides its allow; null without one.
+        const auto& reason = p.judgement.allow ? v.program.allows[*p.judgement.allow].reason : std::nullopt;
+        j["reason"] = reason ? ordered_json(*reason) : ordered_json(nullptr);
         j["data"] = p.data;
         findings.push_back(j);
     }

@@ -13,6 +13,7 @@ namespace ethos::render {
 
 struct LintView {
     const std::vector<analysis::Finding>& findings;
+    const std::vector<analysis::Judgement>& judgements;   // aligned with findings
     const std::vector<analysis::Constraint>& constraints;
     const scenario::RunProgram& run;
     const governor::Program& program;
@@ -22,7 +23,9 @@ struct LintView {
     const analysis::LintOptions& options;
 };
 
-// One line per finding, then `N warnings`; nothing at all without findings.
+// One line per finding not allowed (`warning[L00n]`, or `error[L00n]` when denied), then the
+// counts (`1 error, 2 warnings, 21 allowed`); nothing at all without findings. JSON keeps the
+// allowed findings, marked.
 std::string lint_text(const LintView& v);
 nlohmann::ordered_json lint_json(const LintView& v);
 

@@ -33,6 +33,7 @@ struct Linted {
     std::unique_ptr<analysis::Explorer> explorer;
     std::vector<analysis::Exploration> explorations;
     std::vector<analysis::Finding> findings;
+    std::vector<analysis::Judgement> judgements;
     analysis::LintOptions options;
 
     const governor::Program& program() const { return loaded->governor->program(); }
@@ -67,6 +68,8 @@ Linted lint(const std::filesystem::path& scenario, const std::optional<std::file
     CHECK(linted.explorations.size() == l.loaded->run->scenarios.size());
     l.explorations = std::move(linted.explorations);
     l.findings = std::move(linted.findings);
+    l.judgements = std::move(linted.judgements);
+    REQUIRE(l.judgements.size() == l.findings.size());
     return l;
 }
 
@@ -119,6 +122,32 @@ TEST_CASE("lint: the rules it says never fire are broken in no sampled run; the 
         for (const scenario::DecisionRecord& d : l.run(0, c).decisions)
             for (const governor::CandidateReport& r : d.decision.candidates) broken.insert(r.rules_broken.begin(), r.rules_broken.end());
     CHECK(broken == std::set<std::int64_t>{1, 2});
+}
+
+// Issue 18: allows in the policy and on the command line, and --deny over both.
+TEST_CASE("lint: an allow accepts its finding, --deny overrides it, and an allow of nothing is stale") {
+    Linted l = lint(lint_dir() / "ward.scenario", lint_dir() / "allowed.policy");
+    REQUIRE(l.findings.size() == 2);
+    for (std::size_t i = 0; i < 2; ++i) {
+        CHECK(l.judgements[i].verdict == analysis::Verdict::allowed);
+        REQUIRE(l.judgements[i].allow);
+        CHECK(l.program().allows[*l.judgements[i].allow].name == std::to_string(l.program().rules[std::get<analysis::RuleNeverFires>(l.findings[i]).rule].id));
+    }
+    analysis::LintOptions deny;
+    deny.deny = {"L001"};
+    for (const analysis::Judgement& j : analysis::judge(l.program(), l.findings, deny)) {
+        CHECK(j.verdict == analysis::Verdict::denied);
+        CHECK(j.allow.has_value());
+    }
+    Linted stale = lint(lint_dir() / "ward.scenario", lint_dir() / "stale_allow.policy");
+    REQUIRE(stale.all<analysis::StaleAllow>().size() == 2);   // without --kb hole.csv, no L003 either
+    CHECK(stale.all<analysis::AllowWithoutReason>().empty());
+    analysis::LintOptions allow;
+    allow.allow = {"L007"};
+    for (const analysis::Judgement& j : analysis::judge(stale.program(), stale.findings, allow)) {
+        CHECK(j.verdict == analysis::Verdict::allowed);
+        CHECK(!j.allow.has_value());
+    }
 }
 
 TEST_CASE("lint: the behaviour it says is never recommended is recommended for no sampled character") {

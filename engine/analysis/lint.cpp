@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <tuple>
+#include <type_traits>
 
 #include "engine/graph/evaluator.hpp"
 
@@ -177,7 +178,35 @@ void near_breakpoints(const LintInput& in, double margin, std::vector<Finding>& 
     }
 }
 
+// The policy's allow of a finding: the same code, on the same subject.
+std::optional<std::uint32_t> allow_of(const governor::Program& p, const Finding& f) {
+    const std::string subject = std::visit(
+        [&](const auto& x) -> std::string {
+            using T = std::decay_t<decltype(x)>;
+            if constexpr (std::is_same_v<T, RuleNeverFires>) return std::to_string(p.rules[x.rule].id);
+            else if constexpr (std::is_same_v<T, NeverRecommended>) return p.behaviours[x.behaviour];
+            else if constexpr (std::is_same_v<T, CoverageHole> || std::is_same_v<T, ContradictoryCases>) return p.knowledge.name;
+            else if constexpr (std::is_same_v<T, NearBreakpoint>) return p.characters[x.character].name;
+            else return {};   // about an allow: only `--allow` accepts it
+        },
+        f);
+    const std::string_view code = code_of(f);
+    for (std::uint32_t a = 0; a < p.allows.size(); ++a)
+        if (p.allows[a].code == code && p.allows[a].name == subject && !subject.empty()) return a;
+    return std::nullopt;
+}
+
+bool listed(const std::vector<std::string>& codes, std::string_view code) {
+    return std::find(codes.begin(), codes.end(), code) != codes.end();
+}
+
 }  // namespace
+
+std::string_view code_of(const Finding& f) {
+    static constexpr std::array<std::string_view, std::variant_size_v<Finding>> codes{"L001", "L002", "L003", "L004",
+                                                                                     "L005", "L006", "L007"};
+    return codes[f.index()];
+}
 
 RecommendationLog::RecommendationLog(std::size_t behaviours) : proposed(behaviours), recommended(behaviours, false) {}
 
@@ -198,12 +227,32 @@ std::vector<Finding> lint(const LintInput& in, const LintOptions& options) {
     coverage_holes(in, options.distance, out);
     contradictory_cases(in, out);
     near_breakpoints(in, options.margin, out);
+    const auto& allows = in.program.allows;
+    std::vector<bool> used(allows.size(), false);
+    for (const Finding& f : out)
+        if (const auto a = allow_of(in.program, f)) used[*a] = true;
+    for (std::uint32_t a = 0; a < allows.size(); ++a)
+        if (!allows[a].reason || allows[a].reason->empty()) out.emplace_back(AllowWithoutReason{a});
+    for (std::uint32_t a = 0; a < allows.size(); ++a)
+        if (!used[a]) out.emplace_back(StaleAllow{a});
+    return out;
+}
+
+std::vector<Judgement> judge(const governor::Program& program, const std::vector<Finding>& findings, const LintOptions& options) {
+    std::vector<Judgement> out;
+    for (const Finding& f : findings) {
+        Judgement j{Verdict::warning, allow_of(program, f)};
+        const std::string_view code = code_of(f);
+        if (listed(options.deny, code)) j.verdict = Verdict::denied;
+        else if (j.allow || listed(options.allow, code)) j.verdict = Verdict::allowed;
+        out.push_back(j);
+    }
     return out;
 }
 
 LintRun lint_program(Explorer& explorer, const scenario::RunProgram& run, const governor::Program& program,
                      const kb::CaseBase* cases, const Box& space, const LintOptions& options) {
-    LintRun out{{}, RecommendationLog(program.behaviours.size()), {}, std::nullopt};
+    LintRun out{{}, RecommendationLog(program.behaviours.size()), {}, {}, std::nullopt};
     for (std::uint32_t s = 0; s < run.scenarios.size(); ++s) {
         auto ex = explorer.explore(s, space, [&](std::uint32_t scenario, const scenario::DecisionRecord& at, const governor::Decision& cell) {
             out.log.record(scenario, at, cell);
@@ -215,6 +264,7 @@ LintRun lint_program(Explorer& explorer, const scenario::RunProgram& run, const 
         out.explorations.push_back(std::move(ex).value());
     }
     out.findings = lint({run, program, cases, out.explorations, out.log, space}, options);
+    out.judgements = judge(program, out.findings, options);
     return out;
 }
 

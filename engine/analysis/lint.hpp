@@ -7,6 +7,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -24,6 +26,9 @@ struct LintOptions {
     double distance = 0.5;
     // L005: how close to a breakpoint, in trait units, a character sits a hair from it.
     double margin = 0.05;
+    // `--allow CODE` and `--deny CODE`: every finding of these codes is allowed, or an error even
+    // where the policy allows it. Known codes (check::lint_codes); deny wins over allow.
+    std::vector<std::string> allow, deny;
 };
 
 // A decision point: the step of a scenario's runs.
@@ -71,7 +76,30 @@ struct NearBreakpoint {
     std::vector<catalogue::TimelineEntry> here, there;   // the character's timeline, and across
 };
 
-using Finding = std::variant<RuleNeverFires, NeverRecommended, CoverageHole, ContradictoryCases, NearBreakpoint>;
+// L006: an `allow` without a reason, or with an empty one.
+struct AllowWithoutReason {
+    std::uint32_t allow = 0;                 // index into governor::Program::allows
+};
+
+// L007: an `allow` that matches no finding (stale once the policy or its cases changed).
+struct StaleAllow {
+    std::uint32_t allow = 0;
+};
+
+using Finding = std::variant<RuleNeverFires, NeverRecommended, CoverageHole, ContradictoryCases, NearBreakpoint,
+                             AllowWithoutReason, StaleAllow>;
+
+// The finding's code, L001…
+std::string_view code_of(const Finding& f);
+
+// What becomes of a finding: a warning, accepted (by an `allow` of the policy or `--allow`), or an
+// error (`--deny`, which overrides both).
+enum class Verdict { warning, allowed, denied };
+
+struct Judgement {
+    Verdict verdict = Verdict::warning;
+    std::optional<std::uint32_t> allow;      // the policy's allow that matches it (governor::Program::allows)
+};
 
 // Which behaviours the cells of the explorations proposed and recommended: feed it every cell
 // (Explorer::explore's CellObserver) before linting.
@@ -94,7 +122,11 @@ struct LintInput {
 
 // Every finding, by code, each code in a fixed order (rule, behaviour, scenario and step, case
 // file line, character).
+// Then one L006 per allow without a reason, and one L007 per allow that matches none of them.
 std::vector<Finding> lint(const LintInput& in, const LintOptions& options);
+
+// Each finding's verdict, in order.
+std::vector<Judgement> judge(const governor::Program& program, const std::vector<Finding>& findings, const LintOptions& options);
 
 // What `ethos lint` computes: every scenario of `run` explored over `space` (each rated cell
 // logged), then linted. When a scenario cannot be explored, `failed` names it with the explorer's
@@ -103,6 +135,7 @@ struct LintRun {
     std::vector<Exploration> explorations;       // one per scenario, in order
     RecommendationLog log;
     std::vector<Finding> findings;
+    std::vector<Judgement> judgements;           // aligned with findings
     std::optional<std::pair<std::uint32_t, Error>> failed;
 };
 

@@ -42,6 +42,7 @@ void Compiler::assemble(const check::GovernorInfo& gov) {
     out_.risk_threshold = expr(*gov.risk_threshold);
     for (std::uint32_t b : gov.prefer) out_.prefer.push_back(behaviours_.at(b));
     for (std::uint32_t d : gov.trace) out_.recorded.push_back({cp_.symbols[d].name, definition(d)});
+    out_.allows = cp_.allows;
     knowledge(gov.knowledge);
     evaluator(gov.evaluator);
     explanations(gov.templates);

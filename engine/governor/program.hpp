@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/checker/evaluator_shape.hpp"
+#include "engine/checker/lint_codes.hpp"
 #include "engine/graph/graph.hpp"
 #include "engine/knowledge/schema.hpp"
 
@@ -94,6 +95,7 @@ struct Program : graph::Program {
     std::vector<std::uint32_t> prefer;      // behaviours that win ties, in order of preference
     std::vector<CharacterDesc> characters;
     std::vector<RecordedDesc> recorded;     // per-candidate definitions the trace shows
+    std::vector<check::AllowInfo> allows;   // lint findings the program accepts (`ethos lint` applies them)
 
     const CharacterDesc* character(const std::string& n) const {
         for (const CharacterDesc& c : characters)
