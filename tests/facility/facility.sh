@@ -151,6 +151,18 @@ grep -q '^characters.policy:15:1: warning\[L005\]: character `bold` sits within 
   || fail "lint did not find the new character on a breakpoint"
 grep -q '^facility.policy:16:1: warning\[L001\]: rule 2 never fires' "$out/lint.out" || fail "lint did not find rule 2"
 [ "$(tail -n 1 "$out/lint.out")" = "44 warnings" ] || fail "lint: $(tail -n 1 "$out/lint.out")"
+# The home accepts the rule-2 finding, with its reason; the case base's holes it does not.
+cat >> "$facility/facility.policy" <<'POLICY'
+
+allow L001 rule 2 "an acknowledgement always comes with acknowledge as the only candidate in these cases";
+POLICY
+ethos_in "$facility" lint_allowed lint
+expect_exit lint_allowed 1
+[ "$(tail -n 1 "$out/lint_allowed.out")" = "43 warnings, 1 allowed" ] || fail "lint: $(tail -n 1 "$out/lint_allowed.out")"
+grep -q 'warning\[L001\]' "$out/lint_allowed.out" && fail "the allowed finding is still a warning"
+ethos_in "$facility" lint_denied lint --deny L001
+expect_exit lint_denied 1
+grep -q '^facility.policy:16:1: error\[L001\]: rule 2 never fires' "$out/lint_denied.out" || fail "--deny L001 did not make it an error"
 ethos_in "$facility" sweep sweep --step 5
 expect_exit sweep 0
 ethos_in "$facility" fmt fmt --check facility.policy characters.policy table.scenario behaviours.scenario scenarios/takes_medicine.scenario
