@@ -192,7 +192,10 @@ TEST_CASE("lint: no paper character sits within the default margin of a breakpoi
                     CHECK(catalogue::timeline_text(scenario::timeline_of(near.run(s, p), near.program())) == home);
                 }
         }
-    Linted wide = lint(scenarios, std::nullopt, {.distance = 100, .margin = 1});
+    analysis::LintOptions wide_options;
+    wide_options.distance = 100;
+    wide_options.margin = 1;
+    Linted wide = lint(scenarios, std::nullopt, wide_options);
     CHECK(wide.all<analysis::NearBreakpoint>().size() == 3);
     confirm_breakpoints(wide);
 }
