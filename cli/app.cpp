@@ -57,6 +57,8 @@ int run_app(int argc, char** argv) {
                           ->excludes(check_flag)->excludes(write_flag);
     fmt_cmd->add_flag("--list", fmt_list, "Print the names of the files the layout changes; exit 1 if any")
         ->excludes(check_flag)->excludes(write_flag)->excludes(diff_flag);
+    FormatOptions format_options;
+    fmt_cmd->add_option("--width", format_options.width, "The columns a line may take (default 100)")->check(CLI::Range(20, 1000));
     add_error_format(fmt_cmd);
 
     std::string stage;
@@ -231,7 +233,7 @@ int run_app(int argc, char** argv) {
                         return bad_input;
                     }
     if (fmt_cmd->parsed())
-        return run_fmt(common, files, fmt_check ? FmtMode::check : fmt_write ? FmtMode::write : fmt_diff ? FmtMode::diff
+        return run_fmt(common, files, format_options, fmt_check ? FmtMode::check : fmt_write ? FmtMode::write : fmt_diff ? FmtMode::diff
                                                   : fmt_list ? FmtMode::list : FmtMode::print);
     // The new project's, not the one around the current folder.
     if (init->parsed()) return run_init(common, init_options);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "grammar/formatter.hpp"
+
 namespace ethos::cli {
 
 enum Exit : int { ok = 0, failed = 1, bad_input = 2, internal = 3 };
@@ -25,7 +27,7 @@ struct CheckOptions {
 int run_check(const Common& common, const std::vector<std::string>& files, const CheckOptions& options);
 // `ethos fmt`: print the canonical layout, or check, write, diff or list the files it changes.
 enum class FmtMode { print, check, write, diff, list };
-int run_fmt(const Common& common, const std::vector<std::string>& files, FmtMode mode);
+int run_fmt(const Common& common, const std::vector<std::string>& files, const FormatOptions& options, FmtMode mode);
 int run_dump(const Common& common, const std::string& stage, const std::string& file);
 
 struct DecideOptions {

@@ -25,7 +25,7 @@ bool read(const std::string& path, std::string& text, Diagnostics& diags) {
 
 }  // namespace
 
-int run_fmt(const Common& common, const std::vector<std::string>& files, FmtMode mode) {
+int run_fmt(const Common& common, const std::vector<std::string>& files, const FormatOptions& options, FmtMode mode) {
     SourceSet sources;
     Diagnostics diags;
     int status = ok;
@@ -35,7 +35,7 @@ int run_fmt(const Common& common, const std::vector<std::string>& files, FmtMode
         const std::uint32_t file = sources.add(path, text);
         auto module = parse_module(sources, file, diags);
         if (!module) continue;
-        const std::string formatted = format_module(*module, sources);
+        const std::string formatted = format_module(*module, sources, options);
         // Formatting must never change meaning: the re-parsed tree is the same.
         Diagnostics again;
         const std::uint32_t check_file = sources.add(path + " (formatted)", formatted);

@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 #include <algorithm>
 
+#include "grammar/layout.hpp"
+
 namespace ethos {
 namespace {
 
 using namespace ast;
 
-constexpr int indent_width = 4;
+constexpr int indent_width = 2;   // as the shipped files and the docs were always written
 
 // Binding strength, loosest first; an operand looser than its slot is parenthesised.
 enum Prec : int { p_prefix = 0, p_coalesce, p_or, p_and, p_not, p_compare, p_sum, p_product, p_unary, p_postfix };
@@ -82,48 +84,70 @@ std::string escape_pattern(const std::string& text) {
 
 std::string pad(int level) { return std::string(static_cast<std::size_t>(level * indent_width), ' '); }
 
+using layout::Doc;
+
+constexpr int unlimited = 1 << 28;
+
 // Where the layout printer keeps comments; expressions ask it only around match arms, the one
-// multi-line expression.
+// expression that always spans lines.
 struct CommentHook {
     virtual ~CommentHook() = default;
-    // The comment lines (indented, each ending in a line break) that start before `offset`.
-    virtual std::string before(std::uint32_t offset, int level) = 0;
+    // The comments that start before `offset`, in order; "" stands for a blank line between them.
+    virtual std::vector<std::string> before(std::uint32_t offset) = 0;
     // ` // …` when a comment follows `end` on the same source line, else "".
     virtual std::string trailing(std::uint32_t end) = 0;
 };
 
+// `-x` printed before an operand that itself starts with a minus needs a space (`- -x`).
+bool starts_with_minus(const Expr& e) {
+    if (e.kind == ExprKind::unary) return e.op != "not";
+    return (e.kind == ExprKind::integer || e.kind == ExprKind::number) && e.spelling.starts_with("-");
+}
+
+// `items` in brackets: `f(a, b)` flat, or one item per line with a trailing comma.
+Doc bracketed(const std::string& open, std::vector<Doc> items, const std::string& close) {
+    if (items.empty()) return Doc(open + close);
+    return Doc::group(open + Doc::nest(Doc::softline() + layout::join(std::move(items), "," + Doc::line())) +
+                      Doc::if_break(",") + Doc::softline() + close);
+}
+
+// The expressions that read better broken after their `=` than inside: a chain of conditions,
+// a `let`, a chain of operators (a comparison, which does not break, is not one).
+bool breaks_after_operator(const Expr& e) {
+    return e.kind == ExprKind::conditional || e.kind == ExprKind::let ||
+           (e.kind == ExprKind::binary && binary_prec(e.op) != p_compare);
+}
+
 struct ExprPrinter {
     CommentHook* hook = nullptr;
 
-    std::string operand(const Expr& e, int min_prec, int level) {
-        std::string s = expr_text(e, level);
-        return prec(e) < min_prec ? "(" + s + ")" : s;
+    Doc operand(const Expr& e, int min_prec) {
+        Doc d = expr(e);
+        return prec(e) < min_prec ? "(" + d + ")" : d;
     }
 
-    std::string string_text(const std::vector<StringPart>& parts, int level) {
+    std::string flat(const Expr& e) { return layout::render(expr(e), unlimited, 0, 0, indent_width); }
+
+    std::string string_text(const std::vector<StringPart>& parts) {
         std::string out = "\"";
-        for (const StringPart& p : parts) out += p.expr ? "{" + expr_text(*p.expr, level) + "}" : escape(p.text);
+        for (const StringPart& p : parts) out += p.expr ? "{" + flat(*p.expr) + "}" : escape(p.text);
         return out + "\"";
     }
 
-    std::string args_text(const std::vector<Arg>& args, int level) {
-        std::string out;
-        for (std::size_t i = 0; i < args.size(); ++i) {
-            if (i) out += ", ";
-            if (args[i].label) out += args[i].label->text + ": ";
-            out += expr_text(*args[i].value, level);
-        }
+    std::vector<Doc> arg_docs(const std::vector<Arg>& args) {
+        std::vector<Doc> out;
+        for (const Arg& a : args) out.push_back((a.label ? Doc(a.label->text + ": ") : Doc()) + expr(*a.value));
         return out;
     }
 
-    std::string pattern_text(const Pattern& p, int level) {
+    std::string pattern_text(const Pattern& p) {
         switch (p.kind) {
             case PatternKind::wildcard:
                 return "_";
             case PatternKind::none:
                 return "none";
             case PatternKind::literal:
-                return expr_text(*p.literal, level);
+                return flat(*p.literal);
             case PatternKind::path: {
                 std::string out;
                 for (std::size_t i = 0; i < p.path.size(); ++i) out += (i ? "." : "") + p.path[i].text;
@@ -133,72 +157,123 @@ struct ExprPrinter {
         return {};
     }
 
-    std::string expr_text(const Expr& e, int level) {
+    // `value` after `head` (which ends in `=` or `:`): on the same line if it fits, else on the
+    // next one, indented; a value that does not fit there either (a call, a list) stays on the
+    // line and breaks inside, but a chain always goes to the next line.
+    Doc assignment(Doc head, const Expr& value) {
+        if (!breaks_after_operator(value)) return head + Doc::fluid(expr(value));
+        return Doc::group(head + Doc::nest(Doc::line() + expr(value)));
+    }
+
+    // `a op b op c` of one precedence, broken before each operator. A comparison does not
+    // break: its operands are short, or a string that breaking would not shorten.
+    Doc binary_chain(const Expr& e) {
+        const int p = binary_prec(e.op);
+        if (p == p_compare)
+            return operand(*e.operands[0], p + 1) + " " + e.op + " " + operand(*e.operands[1], p + 1);
+        std::vector<const Expr*> chain{&e};
+        while (chain.back()->operands[0]->kind == ExprKind::binary && binary_prec(chain.back()->operands[0]->op) == p)
+            chain.push_back(chain.back()->operands[0].get());
+        Doc rest;
+        for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+            rest += Doc::line() + (*it)->op + " " + operand(*(*it)->operands[1], p + 1);
+        return Doc::group(operand(*chain.back()->operands[0], p) + Doc::nest(std::move(rest)));
+    }
+
+    // `if … then … else if … then … else …`, one branch per line when broken. A condition or a
+    // branch that is itself an `if` or a `let` is parenthesised, which the reader needs.
+    Doc conditional_chain(const Expr& e) {
+        Doc out;
+        const Expr* at = &e;
+        bool first = true;
+        while (at->kind == ExprKind::conditional) {
+            const Doc branch = (first ? "if " : "else if ") + operand(*at->operands[0], p_coalesce) + " then" +
+                               after_keyword(operand(*at->operands[1], p_coalesce));
+            out += (first ? Doc() : Doc::line()) + Doc::group(branch);
+            first = false;
+            at = at->operands[2].get();
+        }
+        out += Doc::line() + Doc::group("else" + after_keyword(expr(*at)));
+        return Doc::group(std::move(out));
+    }
+
+    // A branch after `then` or `else`: on the keyword's line if it fits, else on the next; a
+    // match stays on the keyword's line, its arms below.
+    static Doc after_keyword(Doc branch) {
+        if (branch.hard()) return " " + branch;
+        return Doc::nest(Doc::line() + std::move(branch));
+    }
+
+    Doc match(const Expr& e) {
+        Doc arms;
+        auto comments = [&](std::uint32_t offset) {
+            if (!hook) return;
+            for (const std::string& c : hook->before(offset)) arms += Doc::hardline() + c;
+        };
+        for (const Arm& arm : e.arms) {
+            comments(arm.range.begin);
+            std::string patterns;
+            for (std::size_t i = 0; i < arm.patterns.size(); ++i)
+                patterns += (i ? " | " : "") + pattern_text(arm.patterns[i]);
+            arms += Doc::hardline() + assignment(patterns + " =>", *arm.value) + ",";
+            if (hook) arms += hook->trailing(arm.range.end);
+        }
+        comments(e.range.end);
+        return "match " + expr(*e.operands[0]) + " {" + Doc::nest(std::move(arms)) + Doc::hardline() + "}";
+    }
+
+    Doc expr(const Expr& e) {
         switch (e.kind) {
             case ExprKind::integer:
             case ExprKind::number:
                 return e.spelling;
             case ExprKind::string:
-                return string_text(e.parts, level);
+                return string_text(e.parts);
             case ExprKind::boolean:
                 return e.bool_value ? "true" : "false";
             case ExprKind::none:
                 return "none";
             case ExprKind::name:
                 return e.name.text;
-            case ExprKind::unary: {
-                if (e.op == "not") return "not " + operand(*e.operands[0], p_not, level);
-                std::string inner = operand(*e.operands[0], p_unary, level);
-                return (inner.starts_with("-") ? "- " : "-") + inner;
-            }
-            case ExprKind::binary: {
-                const int p = binary_prec(e.op);
-                const int left = p == p_compare ? p + 1 : p;
-                return operand(*e.operands[0], left, level) + " " + e.op + " " + operand(*e.operands[1], p + 1, level);
-            }
+            case ExprKind::unary:
+                if (e.op == "not") return "not " + operand(*e.operands[0], p_not);
+                return (starts_with_minus(*e.operands[0]) && prec(*e.operands[0]) >= p_unary ? "- " : "-") +
+                       operand(*e.operands[0], p_unary);
+            case ExprKind::binary:
+                return binary_chain(e);
             case ExprKind::conditional:
-                return "if " + expr_text(*e.operands[0], level) + " then " + expr_text(*e.operands[1], level) +
-                       " else " + expr_text(*e.operands[2], level);
+                return conditional_chain(e);
             case ExprKind::let:
-                return "let " + e.name.text + " = " + expr_text(*e.operands[0], level) + " in " +
-                       expr_text(*e.operands[1], level);
-            case ExprKind::match: {
-                std::string out = "match " + expr_text(*e.operands[0], level) + " {\n";
-                for (const Arm& arm : e.arms) {
-                    if (hook) out += hook->before(arm.range.begin, level + 1);
-                    out += pad(level + 1);
-                    for (std::size_t i = 0; i < arm.patterns.size(); ++i)
-                        out += (i ? " | " : "") + pattern_text(arm.patterns[i], level + 1);
-                    out += " => " + expr_text(*arm.value, level + 1) + ",";
-                    if (hook) out += hook->trailing(arm.range.end);
-                    out += "\n";
-                }
-                if (hook) out += hook->before(e.range.end, level + 1);
-                return out + pad(level) + "}";
-            }
+                return Doc::group("let " + e.name.text + " = " + expr(*e.operands[0]) + " in" + Doc::line() +
+                                  expr(*e.operands[1]));
+            case ExprKind::match:
+                return match(e);
             case ExprKind::call:
-                return operand(*e.operands[0], p_postfix, level) + "(" + args_text(e.args, level) + ")";
+                // A sole string argument stays with its call: breaking would not shorten the line.
+                if (e.args.size() == 1 && !e.args[0].label && e.args[0].value->kind == ExprKind::string)
+                    return operand(*e.operands[0], p_postfix) + "(" + expr(*e.args[0].value) + ")";
+                return operand(*e.operands[0], p_postfix) + bracketed("(", arg_docs(e.args), ")");
             case ExprKind::reduce: {
-                std::string out = operand(*e.operands[0], p_postfix, level) + "(" + e.name.text + " in " +
-                                  expr_text(*e.operands[1], level);
-                if (e.where) out += " where " + expr_text(*e.where, level);
-                return out + ": " + expr_text(*e.operands[2], level) + ")";
+                Doc inside = e.name.text + " in " + expr(*e.operands[1]);
+                if (e.where) inside += Doc::line() + "where " + expr(*e.where);
+                inside += ":" + Doc::line() + expr(*e.operands[2]);
+                return operand(*e.operands[0], p_postfix) +
+                       Doc::group("(" + Doc::nest(Doc::softline() + inside) + Doc::softline() + ")");
             }
             case ExprKind::field:
-                return operand(*e.operands[0], p_postfix, level) + "." + e.name.text;
+                return operand(*e.operands[0], p_postfix) + "." + e.name.text;
             case ExprKind::index:
-                return operand(*e.operands[0], p_postfix, level) + "[" + expr_text(*e.operands[1], level) + "]";
+                return operand(*e.operands[0], p_postfix) + "[" + expr(*e.operands[1]) + "]";
             case ExprKind::list: {
-                std::string out = "[";
-                for (std::size_t i = 0; i < e.operands.size(); ++i)
-                    out += (i ? ", " : "") + expr_text(*e.operands[i], level);
-                return out + "]";
+                std::vector<Doc> items;
+                for (const ExprPtr& x : e.operands) items.push_back(expr(*x));
+                return bracketed("[", std::move(items), "]");
             }
         }
         return {};
     }
 
-    std::string type_text(const Type& t, int level) {
+    std::string type_text(const Type& t) {
         std::string out;
         switch (t.kind) {
             case TypeKind::number:
@@ -223,13 +298,13 @@ struct ExprPrinter {
                 out = "behaviour";
                 break;
             case TypeKind::list:
-                out = "list<" + type_text(*t.element, level) + ">";
+                out = "list<" + type_text(*t.element) + ">";
                 break;
             case TypeKind::named:
                 out = t.name.text;
                 break;
         }
-        if (t.lo) out += " in [" + expr_text(*t.lo, level) + ", " + expr_text(*t.hi, level) + "]";
+        if (t.lo) out += " in [" + flat(*t.lo) + ", " + flat(*t.hi) + "]";
         if (t.optional) out += "?";
         return out;
     }
@@ -239,7 +314,8 @@ struct ExprPrinter {
 
 class Printer : CommentHook {
 public:
-    Printer(const Module& m, const SourceSet& sources) : m_(m), text_(sources.file(m.file).text()) {}
+    Printer(const Module& m, const SourceSet& sources, int width)
+        : m_(m), text_(sources.file(m.file).text()), width_(width) {}
 
     std::string run() {
         std::uint32_t prev_end = 0;
@@ -252,13 +328,16 @@ public:
             first = false;
         }
         flush_comments(static_cast<std::uint32_t>(text_.size()) + 1, 0, prev_end, first);
+        align_trailing_comments();
         return out_;
     }
 
 private:
     const Module& m_;
     std::string_view text_;
+    int width_;
     std::string out_;
+    std::vector<std::size_t> trailing_;   // where in `out_` the comments after items start
     std::size_t next_comment_ = 0;
 
     // True when the source has an empty line between the two offsets.
@@ -281,17 +360,25 @@ private:
         return s;
     }
 
-    // Prints every pending comment that starts before `offset`, each on its own line.
-    void flush_comments(std::uint32_t offset, int level, std::uint32_t prev_end, bool first) {
+    // Takes every pending comment that starts before `offset`; "" stands for a blank line.
+    std::vector<std::string> take_comments(std::uint32_t offset, std::uint32_t prev_end, bool first) {
+        std::vector<std::string> lines;
         while (next_comment_ < m_.comments.size() && m_.comments[next_comment_].range.begin < offset) {
             const Comment& c = m_.comments[next_comment_++];
-            if (!first && blank_between(prev_end, c.range.begin)) out_ += "\n";
-            out_ += pad(level) + std::string(comment_text(c)) + "\n";
+            if (!first && blank_between(prev_end, c.range.begin)) lines.emplace_back();
+            lines.emplace_back(comment_text(c));
             prev_end = c.range.end;
             first = false;
         }
         last_end_ = prev_end;
         last_first_ = first;
+        return lines;
+    }
+
+    // Prints every pending comment that starts before `offset`, each on its own line.
+    void flush_comments(std::uint32_t offset, int level, std::uint32_t prev_end, bool first) {
+        for (const std::string& line : take_comments(offset, prev_end, first))
+            out_ += (line.empty() ? "" : pad(level) + line) + "\n";
     }
 
     std::uint32_t last_end_ = 0;
@@ -309,6 +396,7 @@ private:
             const Comment& c = m_.comments[next_comment_];
             if (c.range.begin >= r.end &&
                 text_.substr(r.end, c.range.begin - r.end).find('\n') == std::string_view::npos) {
+                trailing_.push_back(out_.size());
                 out_ += " " + std::string(comment_text(c));
                 ++next_comment_;
             }
@@ -316,10 +404,40 @@ private:
         out_ += "\n";
     }
 
+    // Lines in a row whose items end in a comment get their comments in one column, as gofmt
+    // does (a comment that a multi-line item ends with starts a run of its own).
+    void align_trailing_comments() {
+        std::string aligned;
+        std::size_t copied = 0;
+        for (std::size_t i = 0; i < trailing_.size();) {
+            auto line_start = [&](std::size_t at) {
+                const std::size_t nl = out_.rfind('\n', at);
+                return nl == std::string::npos ? 0 : nl + 1;
+            };
+            auto code_width = [&](std::size_t at) {
+                int n = 0;
+                for (std::size_t k = line_start(at); k < at; ++k) n += (static_cast<unsigned char>(out_[k]) & 0xC0) != 0x80;
+                return n;
+            };
+            std::size_t j = i + 1;
+            while (j < trailing_.size() && line_start(trailing_[j]) == out_.find('\n', trailing_[j - 1]) + 1) ++j;
+            int column = 0;
+            for (std::size_t k = i; k < j; ++k) column = std::max(column, code_width(trailing_[k]));
+            for (std::size_t k = i; k < j; ++k) {
+                aligned.append(out_, copied, trailing_[k] - copied);
+                aligned.append(static_cast<std::size_t>(column - code_width(trailing_[k])), ' ');
+                copied = trailing_[k];
+            }
+            i = j;
+        }
+        aligned.append(out_, copied);
+        out_ = std::move(aligned);
+    }
+
     // `{`, the items printed by `body`, pending comments, `}`.
     template <typename Body>
-    void braces(Range whole, int level, Body body) {
-        out_ += "{\n";
+    void braces(Range whole, int level, Body body, bool opened = false) {
+        out_ += opened ? "\n" : "{\n";
         body();
         flush_comments(whole.end, level + 1, last_end_, last_first_);
         out_ += pad(level) + "}";
@@ -327,9 +445,8 @@ private:
 
     // A list of items in a body; each knows its range and prints itself after the indentation.
     template <typename Items, typename Print>
-    void items(const Items& list, std::uint32_t body_begin, int level, Print print) {
+    void items(const Items& list, std::uint32_t body_begin, int level, Print print, bool first = true) {
         std::uint32_t prev = body_begin;
-        bool first = true;
         for (const auto& item : list) {
             item_start(item_range(item), prev, first, level);
             print(item);
@@ -353,22 +470,26 @@ private:
     static Range item_range(const Param& p) { return p.range; }
     static Range item_range(const CatalogueItem& c) { return c.range; }
 
-    std::string ex(const Expr& e, int level) {
-        ExprPrinter p{this};
-        return p.expr_text(e, level);
-    }
-    std::string type_text(const Type& t, int level) { return ExprPrinter{}.type_text(t, level); }
-    std::string args_text(const std::vector<Arg>& args, int level) {
-        ExprPrinter p{this};
-        return p.args_text(args, level);
+    Doc ex(const Expr& e) { return ExprPrinter{this}.expr(e); }
+    Doc assignment(Doc head, const Expr& value) { return ExprPrinter{this}.assignment(std::move(head), value); }
+    std::string type_text(const Type& t, int) { return ExprPrinter{}.type_text(t); }
+
+    int column() const {
+        const std::size_t line = out_.rfind('\n');
+        int n = 0;
+        for (std::size_t i = line == std::string::npos ? 0 : line + 1; i < out_.size(); ++i)
+            n += (static_cast<unsigned char>(out_[i]) & 0xC0) != 0x80;
+        return n;
     }
 
-    std::string before(std::uint32_t offset, int level) override {
-        const std::size_t mark = out_.size();
-        flush_comments(offset, level, last_end_, last_first_);
-        std::string lines = out_.substr(mark);
-        out_.resize(mark);
-        return lines;
+    // Prints `doc` from the current column; `then` is printed after it (a block's `{`), and
+    // counts in the width of its last line.
+    void emit(const Doc& doc, int level, const std::string& then = "") {
+        out_ += layout::render(doc + then, width_, column(), level * indent_width, indent_width);
+    }
+
+    std::vector<std::string> before(std::uint32_t offset) override {
+        return take_comments(offset, last_end_, last_first_);
     }
 
     std::string trailing(std::uint32_t end) override {
@@ -383,15 +504,24 @@ private:
         return {};
     }
 
-    void property(const Property& p, int level) { out_ += p.key.text + ": " + ex(*p.value, level) + ";"; }
+    // `head { a, b }` when it fits, else one item a line, each with its comma.
+    static Doc one_line_or_each(const std::string& head, std::vector<Doc> items) {
+        if (items.empty()) return head + " {}";
+        return Doc::group(head + " {" + Doc::nest(Doc::line() + layout::join(std::move(items), "," + Doc::line())) +
+                          Doc::if_break(",") + Doc::line() + "}");
+    }
 
-    void block(const std::vector<StmtPtr>& body, Range whole, int level) {
+    void property(const Property& p, int level) { emit(assignment(p.key.text + ":", *p.value) + ";", level); }
+
+    // `opened`: the `{` is printed already, with what precedes it.
+    void block(const std::vector<StmtPtr>& body, Range whole, int level, bool opened = false) {
         if (body.empty() && !has_comment_inside(whole)) {
-            out_ += "{}";
+            out_ += opened ? "}" : "{}";
             return;
         }
-        braces(whole, level,
-               [&] { items(body, whole.begin, level + 1, [&](const StmtPtr& s) { stmt(*s, level + 1); }); });
+        braces(
+            whole, level, [&] { items(body, whole.begin, level + 1, [&](const StmtPtr& s) { stmt(*s, level + 1); }); },
+            opened);
     }
 
     bool has_comment_inside(Range r) const {
@@ -401,32 +531,38 @@ private:
     void stmt(const Stmt& s, int level) {
         switch (s.kind) {
             case StmtKind::let:
-                out_ += "let " + s.name.text + (s.type ? ": " + type_text(*s.type, level) : "") + " = " +
-                        ex(*s.value, level) + ";";
+                emit(assignment("let " + s.name.text + (s.type ? ": " + type_text(*s.type, level) : "") + " =",
+                                *s.value) +
+                         ";",
+                     level);
                 break;
             case StmtKind::assign: {
                 std::string place;
                 for (std::size_t i = 0; i < s.place.size(); ++i) place += (i ? "." : "") + s.place[i].text;
-                out_ += place + " " + s.op + " " + ex(*s.value, level) + ";";
+                emit(assignment(place + " " + s.op, *s.value) + ";", level);
                 break;
             }
             case StmtKind::if_:
                 for (std::size_t i = 0; i < s.branches.size(); ++i) {
                     const Branch& b = s.branches[i];
                     if (i) out_ += " else ";
-                    if (b.condition) out_ += "if " + ex(*b.condition, level) + " ";
-                    block(b.body, b.range, level);
+                    if (b.condition) {
+                        emit("if " + ex(*b.condition), level, " {");
+                        block(b.body, b.range, level, true);
+                    } else {
+                        block(b.body, b.range, level);
+                    }
                 }
                 break;
             case StmtKind::for_:
-                out_ += "for " + s.name.text + " in " + ex(*s.value, level) + " ";
-                block(s.body, s.range, level);
+                emit("for " + s.name.text + " in " + ex(*s.value), level, " {");
+                block(s.body, s.range, level, true);
                 break;
             case StmtKind::propose:
-                out_ += "propose " + ex(*s.value, level) + ";";
+                emit("propose " + ex(*s.value) + ";", level);
                 break;
             case StmtKind::expr:
-                out_ += ex(*s.value, level) + ";";
+                emit(ex(*s.value) + ";", level);
                 break;
         }
     }
@@ -442,14 +578,17 @@ private:
         braces(a.range, level, [&] {
             // Canonical order: variables first, then handlers.
             items(a.vars, a.range.begin, level + 1, [&](const Var& v) {
-                out_ +=
-                    "var " + v.name.text + ": " + type_text(*v.type, level + 1) + " = " + ex(*v.init, level + 1) + ";";
+                emit(assignment("var " + v.name.text + ": " + type_text(*v.type, level + 1) + " =", *v.init) + ";",
+                     level + 1);
             });
             const std::uint32_t after_vars = a.vars.empty() ? a.range.begin : a.vars.back().range.end;
-            items(a.handlers, after_vars, level + 1, [&](const Handler& h) {
-                out_ += "on " + h.event.text + " ";
-                block(h.body, h.range, level + 1);
-            });
+            items(
+                a.handlers, after_vars, level + 1,
+                [&](const Handler& h) {
+                    out_ += "on " + h.event.text + " ";
+                    block(h.body, h.range, level + 1);
+                },
+                a.vars.empty());
         });
     }
 
@@ -470,24 +609,39 @@ private:
                 if (d.alias) out_ += " as " + d.alias->text;
                 out_ += ";";
                 break;
-            case DeclKind::enum_:
+            case DeclKind::enum_: {
+                auto member = [&](const EnumMember& m) {
+                    std::string out = m.name.text;
+                    if (m.code) out += fmt::format(" = {}", *m.code);
+                    if (m.label) out += " \"" + escape(*m.label) + "\"";
+                    return out;
+                };
+                if (!has_comment_inside(d.range)) {
+                    std::vector<Doc> members;
+                    for (const EnumMember& m : d.members) members.emplace_back(member(m));
+                    emit(one_line_or_each("enum " + d.name.text, std::move(members)), level);
+                    break;
+                }
                 out_ += "enum " + d.name.text + " ";
                 braces(d.range, level, [&] {
-                    items(d.members, d.range.begin, level + 1, [&](const EnumMember& m) {
-                        out_ += m.name.text;
-                        if (m.code) out_ += fmt::format(" = {}", *m.code);
-                        if (m.label) out_ += " \"" + escape(*m.label) + "\"";
-                        out_ += ",";
-                    });
+                    items(d.members, d.range.begin, level + 1, [&](const EnumMember& m) { out_ += member(m) + ","; });
                 });
                 break;
-            case DeclKind::record:
+            }
+            case DeclKind::record: {
+                auto field = [&](const Field& f) { return f.name.text + ": " + type_text(*f.type, level + 1); };
+                if (!has_comment_inside(d.range)) {
+                    std::vector<Doc> fields;
+                    for (const Field& f : d.fields) fields.emplace_back(field(f));
+                    emit(one_line_or_each("record " + d.name.text, std::move(fields)), level);
+                    break;
+                }
                 out_ += "record " + d.name.text + " ";
                 braces(d.range, level, [&] {
-                    items(d.fields, d.range.begin, level + 1,
-                          [&](const Field& f) { out_ += f.name.text + ": " + type_text(*f.type, level + 1) + ","; });
+                    items(d.fields, d.range.begin, level + 1, [&](const Field& f) { out_ += field(f) + ","; });
                 });
                 break;
+            }
             case DeclKind::traits:
                 out_ += "traits ";
                 braces(d.range, level, [&] {
@@ -507,17 +661,18 @@ private:
                 break;
             case DeclKind::const_:
             case DeclKind::def:
-                out_ += (d.kind == DeclKind::def ? "def " : "const ") + d.name.text;
-                if (d.type) out_ += ": " + type_text(*d.type, level);
-                out_ += " = " + ex(*d.value, level) + ";";
+                emit(assignment((d.kind == DeclKind::def ? "def " : "const ") + d.name.text +
+                                    (d.type ? ": " + type_text(*d.type, level) : "") + " =",
+                                *d.value) +
+                         ";",
+                     level);
                 break;
             case DeclKind::fn: {
-                out_ += "fn " + d.name.text + "(";
-                for (std::size_t i = 0; i < d.fields.size(); ++i)
-                    out_ += (i ? ", " : "") + d.fields[i].name.text + ": " + type_text(*d.fields[i].type, level);
-                out_ += ")";
-                if (d.type) out_ += " -> " + type_text(*d.type, level);
-                out_ += " = " + ex(*d.value, level) + ";";
+                std::vector<Doc> params;
+                for (const Field& f : d.fields) params.emplace_back(f.name.text + ": " + type_text(*f.type, level));
+                Doc head = "fn " + d.name.text + bracketed("(", std::move(params), ")");
+                if (d.type) head += " -> " + type_text(*d.type, level);
+                emit(assignment(std::move(head) + " =", *d.value) + ";", level);
                 break;
             }
             case DeclKind::behaviour:
@@ -548,7 +703,7 @@ private:
                     if (d.value) {
                         Range when{d.range.file, d.value->range.begin, d.value->range.end};
                         item_start(when, d.range.begin, true, level + 1);
-                        out_ += "when " + ex(*d.value, level + 1) + ";";
+                        emit("when " + ex(*d.value) + ";", level + 1);
                         item_end(when);
                     }
                     Range effect{d.range.file, d.names.front().range.begin, d.names.back().range.end};
@@ -577,13 +732,13 @@ private:
                             property(d.properties[pi++], level + 1);
                         } else {
                             const Feature& f = d.features[fi++];
-                            out_ += "feature " + f.name.text + ": " + f.kind.text;
+                            Doc head = "feature " + f.name.text + ": " + f.kind.text;
                             if (f.transform) {
-                                out_ += " " + f.transform->text;
+                                head += " " + f.transform->text;
                                 if (!f.transform_args.empty())
-                                    out_ += "(" + args_text(f.transform_args, level + 1) + ")";
+                                    head += bracketed("(", ExprPrinter{this}.arg_docs(f.transform_args), ")");
                             }
-                            out_ += " = " + ex(*f.query, level + 1) + ";";
+                            emit(assignment(std::move(head) + " =", *f.query) + ";", level + 1);
                         }
                         item_end(r);
                         prev = r.end;
@@ -650,10 +805,12 @@ private:
             item_start(e.range, prev, first, level);
             if (e.kind == 0) {
                 const Param& p = d.params[e.index];
-                out_ += "param " + p.name.text + ": " + type_text(*p.type, level) + " = " +
-                        ex(*d.param_defaults[e.index], level) + ";";
+                emit(assignment("param " + p.name.text + ": " + type_text(*p.type, level) + " =",
+                                *d.param_defaults[e.index]) +
+                         ";",
+                     level);
             } else if (e.kind == 1) {
-                out_ += "steps " + ex(*d.steps, level) + ";";
+                emit("steps " + ex(*d.steps) + ";", level);
             } else {
                 agent(d.agents[e.index], level);
             }
@@ -677,13 +834,13 @@ private:
                 out_ += "character " + s.name.text + ";";
                 break;
             case ScenarioItemKind::set:
-                out_ += "set " + s.name.text + " = " + ex(*s.value, level) + ";";
+                emit(assignment("set " + s.name.text + " =", *s.value) + ";", level);
                 break;
             case ScenarioItemKind::steps:
-                out_ += "steps " + ex(*s.value, level) + ";";
+                emit("steps " + ex(*s.value) + ";", level);
                 break;
             case ScenarioItemKind::expect:
-                out_ += "expect " + ex(*s.value, level) + ";";
+                emit("expect " + ex(*s.value) + ";", level);
                 break;
         }
     }
@@ -691,11 +848,11 @@ private:
 
 }  // namespace
 
-std::string format_module(const ast::Module& module, const SourceSet& sources) {
-    return Printer(module, sources).run();
+std::string format_module(const ast::Module& module, const SourceSet& sources, const FormatOptions& options) {
+    return Printer(module, sources, options.width).run();
 }
 
-std::string format_expr(const ast::Expr& expr) { return ExprPrinter{}.expr_text(expr, 0); }
-std::string format_type(const ast::Type& type) { return ExprPrinter{}.type_text(type, 0); }
+std::string format_expr(const ast::Expr& expr) { return ExprPrinter{}.flat(expr); }
+std::string format_type(const ast::Type& type) { return ExprPrinter{}.type_text(type); }
 
 }  // namespace ethos

@@ -1,6 +1,8 @@
-// The canonical layout of ethos source, printed from the AST. Comments are kept: each is printed
-// before the item it preceded, or after it on the same line. Formatting never changes meaning:
-// parentheses are added exactly where precedence needs them.
+// The canonical layout of ethos source, printed from the AST: an expression that does not fit in
+// the width breaks at its outermost places first (grammar/layout.hpp). Comments are kept: each is
+// printed before the item it preceded, or after it on the same line. Formatting never changes
+// meaning: parentheses are added where precedence needs them, and around an `if` or `let` that is
+// a condition or a `then` branch, where a reader needs them.
 #pragma once
 
 #include <string>
@@ -10,7 +12,11 @@
 
 namespace ethos {
 
-std::string format_module(const ast::Module& module, const SourceSet& sources);
+struct FormatOptions {
+    int width = 100;   // the columns a line may take; a longer atom (a string, a comment) overflows
+};
+
+std::string format_module(const ast::Module& module, const SourceSet& sources, const FormatOptions& options = {});
 
 // One expression in canonical form, on one line (match arms excepted), for messages and dumps.
 std::string format_expr(const ast::Expr& expr);

@@ -89,7 +89,7 @@ std::string character_text(const TuningView& v) {
     std::string flags;
     for (std::size_t t = 0; t < v.program.traits.size(); ++t) {
         const std::string x = number_text(v.answer.representative[t]);
-        out += fmt::format("    {}: {};\n", v.program.traits[t].name, x);
+        out += fmt::format("  {}: {};\n", v.program.traits[t].name, x);
         flags += fmt::format("{}--set {}={}", flags.empty() ? "" : " ", v.program.traits[t].name, x);
     }
     return out + "}\n" + flags + "\n";

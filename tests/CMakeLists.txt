@@ -47,6 +47,17 @@ add_test(NAME "scenarios: expectations and golden outputs of the shipped scenari
          COMMAND ethos test
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# Every shipped source a facility reads or copies is in the canonical layout (grammar/formatter.hpp),
+# checked as a user checks their own: `ethos fmt --check`.
+file(GLOB_RECURSE ethos_shipped_sources CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}
+     ${PROJECT_SOURCE_DIR}/stdlib/*.policy ${PROJECT_SOURCE_DIR}/policies/*.policy
+     ${PROJECT_SOURCE_DIR}/scenarios/*.scenario ${PROJECT_SOURCE_DIR}/templates/*.policy
+     ${PROJECT_SOURCE_DIR}/templates/*.scenario)
+list(SORT ethos_shipped_sources)
+add_test(NAME "fmt: every shipped .policy and .scenario file is in the canonical layout"
+         COMMAND ethos fmt --check ${ethos_shipped_sources}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # No heap allocation per decision in steady state: a count, not a timing (bench/decision_bench).
 # Skipped without ../shared (the replayed calls) and under a sanitizer (which owns operator new).
 if(TARGET decision_bench)

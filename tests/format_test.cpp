@@ -103,3 +103,39 @@ TEST_CASE("format: catalogues keep their patterns as written, braces unescaped; 
 }
 
 }  // namespace ethos::test
+
+namespace ethos::test {
+
+TEST_CASE("format: `--width` sets the columns a line may take, and a width ethos cannot lay out is refused") {
+    const auto dir = source_dir() / "tests" / "format";
+    const Run narrow = run_ethos(dir, "fmt --width 40 width.policy");
+    CHECK(narrow.exit_code == 0);
+    // At 40 columns the enum that fits in 100 breaks, one member a line with a trailing comma.
+    CHECK(narrow.output.find("enum Wide {\n  first_member_name,\n  second_member_name,\n") != std::string::npos);
+    CHECK(narrow.output.find("fn chain(x: number) -> string =\n  if x < 0 then \"negative\"\n  else if x == 0 then \"zero\"\n") !=
+          std::string::npos);
+    // What is laid out for 40 columns is the same program, and stays as it is at 40.
+    const Formatted again = format_text("narrow.policy", narrow.output);
+    REQUIRE(again.parsed);
+    CHECK(again.tree == format_text("width.policy", read_file(dir / "width.policy")).tree);
+    const Run wide = run_ethos(dir, "fmt --width 1000 width.policy");
+    CHECK(wide.output.find("def logic: bool = some_condition_holds and another_condition_holds or") != std::string::npos);
+    const Run bad = run_ethos(dir, "fmt --width 5 width.policy");
+    CHECK(bad.exit_code == 2);
+    CHECK(bad.output.find("--width") != std::string::npos);
+}
+
+TEST_CASE("format: a line is broken only where it does not fit, and never past what breaking can shorten") {
+    const Formatted f = format_text("w.policy",
+                                    "def d: number = f(\"a string that fits on the next line after the equals sign of the definition, and not before\");\n"
+                                    "def e: number = f(\"a string longer than the line, which no break could shorten at all, so it stays just where it is\");\n"
+                                    "def g: bool = name == \"a string longer than the line, which no break could shorten at all, so it stays just there\";\n"
+                                    "def h: number = f(a, b);\n");
+    REQUIRE(f.parsed);
+    CHECK(f.text == "def d: number =\n  f(\"a string that fits on the next line after the equals sign of the definition, and not before\");\n"
+                    "def e: number = f(\"a string longer than the line, which no break could shorten at all, so it stays just where it is\");\n"
+                    "def g: bool = name == \"a string longer than the line, which no break could shorten at all, so it stays just there\";\n"
+                    "def h: number = f(a, b);\n");
+}
+
+}  // namespace ethos::test

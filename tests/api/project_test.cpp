@@ -159,7 +159,7 @@ TEST_CASE("api: the template's catalogue starts as the paper's, entry for entry"
         std::ifstream in(p);
         std::string all;
         for (std::string line; std::getline(in, line);)
-            if (line.size() > 4 && line.starts_with("    ") && std::isdigit(static_cast<unsigned char>(line[4]))) all += line + "\n";
+            if (line.size() > 2 && line.starts_with("  ") && std::isdigit(static_cast<unsigned char>(line[2]))) all += line + "\n";
         return all;
     };
     const std::string paper = entries(root / "scenarios" / "behaviours.scenario");

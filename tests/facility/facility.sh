@@ -66,9 +66,9 @@ step "a character of the home's own, a rule of its own, an expert case changed"
 cat >> "$facility/characters.policy" <<'POLICY'
 
 character bold "the resident's choices first, a moderate risk" {
-    wellbeing: 1;
-    autonomy: 8;
-    risk_propensity: 4.4;
+  wellbeing: 1;
+  autonomy: 8;
+  risk_propensity: 4.4;
 }
 POLICY
 sed -i 's/characters: \[a, ar, arw, wr, house\];/characters: [a, ar, arw, wr, house, bold];/' "$facility/table.scenario"
@@ -76,8 +76,8 @@ cat >> "$facility/facility.policy" <<'POLICY'
 
 // The home's own rule: a supplement's missed dose is not worth the care-worker's call.
 rule 4 "The care-worker is not called about a missed supplement" {
-    when reminder.medicine == Medicine.med_b;
-    forbid record_and_call_careworker;
+  when reminder.medicine == Medicine.med_b;
+  forbid record_and_call_careworker;
 }
 POLICY
 # The experts now accept a snooze of the painkiller at the fourth follow-up, for the resident's autonomy.
@@ -108,7 +108,7 @@ timeline=$(sed -n 's/^  case2 with ar: //p' "$out/table2.out")
 [ -n "$timeline" ] || fail "the table lists no unmatched run for case2 with ar"
 sed -i '$d' "$facility/behaviours.scenario"   # the catalogue's closing brace
 cat >> "$facility/behaviours.scenario" <<POLICY
-    8 "The snooze is accepted at steps 19 and 27; at step 26 no candidate is acceptable and the robot follows up.": "$timeline";
+  8 "The snooze is accepted at steps 19 and 27; at step 26 no candidate is acceptable and the robot follows up.": "$timeline";
 }
 POLICY
 ethos_in "$facility" table3 table --format csv
