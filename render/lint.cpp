@@ -99,6 +99,34 @@ Placed cases_finding(const LintView& v, const analysis::ContradictoryCases& f) {
     return p;
 }
 
+Placed unqueried_finding(const LintView& v, const analysis::UnqueriedValue& f) {
+    const auto& schema = v.cases->schema;
+    const kb::Case& first = v.cases->cases[f.cases.front()];
+    Placed p{v.cases->path, first.line, 0, "L008", {}, ordered_json::object()};
+    const std::string& feature = schema.features[f.feature].name;
+    const bool text = f.value.tag == kb::Value::Tag::text;
+    const std::string value = text ? f.value.text : number_text(f.value.number);
+    std::vector<std::int64_t> ids;
+    for (std::size_t i : f.cases) ids.push_back(v.cases->cases[i].id);
+    std::string others;
+    if (ids.size() > 1) {
+        const std::size_t shown = std::min<std::size_t>(ids.size() - 1, 5);
+        others = fmt::format(", and {} more ({}{})", ids.size() - 1,
+                             fmt::join(ids.begin() + 1, ids.begin() + 1 + static_cast<std::ptrdiff_t>(shown), ", "),
+                             ids.size() - 1 > shown ? ", …" : "");
+    }
+    const char* them = ids.size() == 1 ? "it" : "them";
+    const bool partition = schema.partition && *schema.partition == f.feature;
+    const std::string effect =
+        partition ? fmt::format("compares only cases of the query's `{}`, so it never retrieves {}", feature, them)
+                  : fmt::format("counts the feature against {} at every decision", them);
+    p.message = fmt::format("no query of the {} has `{}` for `{}`, for any character, but case {} does{}: knowledge `{}` {}",
+                            scenarios_text(v.run), value, feature, ids.front(), others, v.program.knowledge.name, effect);
+    p.data = {{"feature", feature}, {"cases", ids}, {"partition", partition}};
+    p.data["value"] = text ? ordered_json(f.value.text) : ordered_json(f.value.number);
+    return p;
+}
+
 // `behaviour 7` when the catalogue names the timeline, else the timeline itself; both timelines
 // when the catalogue gives them one name.
 std::pair<std::string, std::string> behaviours_text(const LintView& v, const analysis::NearBreakpoint& f) {
@@ -174,6 +202,7 @@ std::vector<Placed> placed(const LintView& v) {
                 else if constexpr (std::is_same_v<T, analysis::ContradictoryCases>) return cases_finding(v, x);
                 else if constexpr (std::is_same_v<T, analysis::NearBreakpoint>) return breakpoint_finding(v, x);
                 else if constexpr (std::is_same_v<T, analysis::AllowWithoutReason>) return allow_finding(v, x);
+                else if constexpr (std::is_same_v<T, analysis::UnqueriedValue>) return unqueried_finding(v, x);
                 else return stale_finding(v, x);
             },
             f));

@@ -225,3 +225,32 @@ TEST_CASE("lint: with the reference policy and its case base, only the misspelt 
 }
 
 }  // namespace ethos::test
+
+namespace ethos::test {
+
+TEST_CASE("lint: the case values it says no query has are in no query of a sampled run, and in the cases it names") {
+    Linted l = lint(lint_dir() / "quiet.scenario", std::nullopt);
+    const auto unqueried = l.all<analysis::UnqueriedValue>();
+    REQUIRE(unqueried.size() == 2);   // action `call` (the partition) and asked `true`
+    const kb::CaseBase& base = *l.loaded->governor->governor().case_base();
+    std::set<std::pair<std::size_t, std::string>> queried;
+    for (const auto& character : random_characters(l.program(), 40))
+        for (const scenario::DecisionRecord& d : l.run(0, character).decisions)
+            for (const governor::CandidateReport& c : d.decision.candidates)
+                for (std::size_t f = 0; f < c.query.size(); ++f)
+                    if (c.query[f].tag == kb::Value::Tag::text) queried.emplace(f, c.query[f].text);
+    CHECK(queried.contains({2, "wait"}));   // the sample does query: a value it has is not reported
+    for (const analysis::UnqueriedValue& u : unqueried) {
+        CAPTURE(base.schema.features[u.feature].name);
+        CHECK(!queried.contains({u.feature, u.value.text}));
+        REQUIRE(!u.cases.empty());
+        for (std::size_t i = 0; i < base.cases.size(); ++i) {
+            const bool has = base.cases[i].features[u.feature].text == u.value.text;
+            CHECK(has == (std::find(u.cases.begin(), u.cases.end(), i) != u.cases.end()));
+        }
+    }
+    // The ward's own rounds query every value its cases have.
+    CHECK(lint(lint_dir() / "ward.scenario", std::nullopt).all<analysis::UnqueriedValue>().empty());
+}
+
+}  // namespace ethos::test

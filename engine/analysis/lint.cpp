@@ -129,6 +129,34 @@ void contradictory_cases(const LintInput& in, std::vector<Finding>& out) {
     }
 }
 
+// Per categorical feature, the values some case has and no query of any run has, each with its
+// cases, in the order of their first case.
+void unqueried_values(const LintInput& in, std::vector<Finding>& out) {
+    if (!in.cases) return;
+    const auto& features = in.cases->schema.features;
+    using Key = std::tuple<kb::Value::Tag, std::string, double>;
+    auto key = [](const kb::Value& v) { return Key{v.tag, v.text, v.tag == kb::Value::Tag::number ? v.number : 0.0}; };
+    std::vector<std::set<Key>> queried(features.size());
+    each_decision(in.explorations, [&](std::uint32_t, const Leaf&, const scenario::DecisionRecord& d) {
+        for (const governor::CandidateReport& c : d.decision.candidates)
+            for (std::size_t f = 0; f < c.query.size() && f < features.size(); ++f)
+                if (c.query[f].tag != kb::Value::Tag::missing) queried[f].insert(key(c.query[f]));
+    });
+    for (std::size_t f = 0; f < features.size(); ++f) {
+        if (features[f].kind != kb::Kind::categorical) continue;
+        std::map<Key, std::size_t> found;   // value → its finding in `out`
+        for (std::size_t i = 0; i < in.cases->cases.size(); ++i) {
+            const kb::Value& v = in.cases->cases[i].features[f];
+            if (v.tag == kb::Value::Tag::missing || (v.tag == kb::Value::Tag::text && v.text == kb::null_category) ||
+                queried[f].contains(key(v)))
+                continue;
+            const auto [it, fresh] = found.try_emplace(key(v), out.size());
+            if (fresh) out.emplace_back(UnqueriedValue{f, v, {}});
+            std::get<UnqueriedValue>(out[it->second]).cases.push_back(i);
+        }
+    }
+}
+
 // The characters a hair from another behaviour: along each trait (the others kept), the nearest
 // point within the margin, below and above, whose leaf has another timeline.
 void near_breakpoints(const LintInput& in, double margin, std::vector<Finding>& out) {
@@ -185,7 +213,9 @@ std::optional<std::uint32_t> allow_of(const governor::Program& p, const Finding&
             using T = std::decay_t<decltype(x)>;
             if constexpr (std::is_same_v<T, RuleNeverFires>) return std::to_string(p.rules[x.rule].id);
             else if constexpr (std::is_same_v<T, NeverRecommended>) return p.behaviours[x.behaviour];
-            else if constexpr (std::is_same_v<T, CoverageHole> || std::is_same_v<T, ContradictoryCases>) return p.knowledge.name;
+            else if constexpr (std::is_same_v<T, CoverageHole> || std::is_same_v<T, ContradictoryCases> ||
+                               std::is_same_v<T, UnqueriedValue>)
+                return p.knowledge.name;
             else if constexpr (std::is_same_v<T, NearBreakpoint>) return p.characters[x.character].name;
             else return {};   // about an allow: only `--allow` accepts it
         },
@@ -204,7 +234,7 @@ bool listed(const std::vector<std::string>& codes, std::string_view code) {
 
 std::string_view code_of(const Finding& f) {
     static constexpr std::array<std::string_view, std::variant_size_v<Finding>> codes{"L001", "L002", "L003", "L004",
-                                                                                     "L005", "L006", "L007"};
+                                                                                     "L005", "L006", "L007", "L008"};
     return codes[f.index()];
 }
 
@@ -226,6 +256,7 @@ std::vector<Finding> lint(const LintInput& in, const LintOptions& options) {
     never_recommended(in, out);
     coverage_holes(in, options.distance, out);
     contradictory_cases(in, out);
+    unqueried_values(in, out);
     near_breakpoints(in, options.margin, out);
     const auto& allows = in.program.allows;
     std::vector<bool> used(allows.size(), false);

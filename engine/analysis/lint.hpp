@@ -76,6 +76,16 @@ struct NearBreakpoint {
     std::vector<catalogue::TimelineEntry> here, there;   // the character's timeline, and across
 };
 
+// L008: a categorical feature's value that cases have and no query of the scenarios has, for any
+// character: the feature counts against those cases at every decision (and a partition's never
+// lets them be compared). Valid, since the query's type can give it (a value outside that type is
+// an error when the case base loads); but these cases are not what the scenarios exercise.
+struct UnqueriedValue {
+    std::size_t feature = 0;                 // index into Schema::features
+    kb::Value value;
+    std::vector<std::size_t> cases;          // indices into CaseBase::cases, in file order
+};
+
 // L006: an `allow` without a reason, or with an empty one.
 struct AllowWithoutReason {
     std::uint32_t allow = 0;                 // index into governor::Program::allows
@@ -87,7 +97,7 @@ struct StaleAllow {
 };
 
 using Finding = std::variant<RuleNeverFires, NeverRecommended, CoverageHole, ContradictoryCases, NearBreakpoint,
-                             AllowWithoutReason, StaleAllow>;
+                             AllowWithoutReason, StaleAllow, UnqueriedValue>;
 
 // The finding's code, L001…
 std::string_view code_of(const Finding& f);

@@ -27,6 +27,7 @@ inline constexpr LintCode lint_codes[] = {
     {"L005", LintSubject::character},   // a character on a breakpoint
     {"L006", LintSubject::allow},       // an allow without a reason
     {"L007", LintSubject::allow},       // an allow that matches no finding
+    {"L008", LintSubject::knowledge},   // a case value no query of the scenarios has
 };
 
 inline std::optional<LintSubject> lint_subject(std::string_view code) {

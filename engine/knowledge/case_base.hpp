@@ -14,6 +14,9 @@
 namespace ethos::kb {
 
 inline constexpr std::size_t max_cases = 1'000'000;
+// The category of a null text cell of a categorical feature (see load_case_base). A query's none
+// omits the feature, so a case's `None` stands for "no value", not a value a query gives.
+inline constexpr const char* null_category = "None";
 
 struct Case {
     std::int64_t id = 0;

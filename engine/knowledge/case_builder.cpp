@@ -36,8 +36,6 @@ bool same_value(const Value& a, const Value& b) {
     return a.text == b.text;
 }
 
-constexpr const char* null_category = "None";
-
 }  // namespace
 
 std::optional<Error> CaseBuilder::add(Row& row) {
