@@ -19,6 +19,19 @@ struct Item {
     const Doc* doc;
 };
 
+// A nest or a concatenation, taken apart onto `stack` (its first part on top); false for the
+// other kinds, which the printer and `fits` treat each their own way.
+bool unfold(const Item& it, std::vector<Item>& stack, int step) {
+    const auto& children = it.doc->children();
+    if (it.doc->kind() == Doc::Kind::nest) {
+        stack.push_back({it.indent + step, it.mode, &children.front()});
+        return true;
+    }
+    if (it.doc->kind() != Doc::Kind::concat) return false;
+    for (auto c = children.rbegin(); c != children.rend(); ++c) stack.push_back({it.indent, it.mode, &*c});
+    return true;
+}
+
 // Whether `next`, printed flat, and what follows it up to the next line break fit in `width`
 // columns. What follows is `rest`, the printer's stack (its top at the back), in its own modes.
 bool fits(Item next, const std::vector<Item>& rest, int width, int step) {
@@ -31,6 +44,7 @@ bool fits(Item next, const std::vector<Item>& rest, int width, int step) {
         }
         const Item it = todo.back();
         todo.pop_back();
+        if (unfold(it, todo, step)) continue;
         switch (it.doc->kind()) {
             case Doc::Kind::text:
                 width -= it.doc->width();
@@ -47,20 +61,16 @@ bool fits(Item next, const std::vector<Item>& rest, int width, int step) {
             case Doc::Kind::if_break:
                 if (it.mode == Mode::broken) width -= it.doc->width();
                 break;
-            case Doc::Kind::nest:
-                todo.push_back({it.indent + step, it.mode, &it.doc->children().front()});
-                break;
             case Doc::Kind::group:
                 todo.push_back({it.indent, it.doc->hard() ? Mode::broken : it.mode, &it.doc->children().front()});
                 break;
+            case Doc::Kind::nest:
+            case Doc::Kind::concat:
+                break;   // unfolded above
             case Doc::Kind::fluid:
                 if (it.mode == Mode::broken) return true;
                 width -= 1;
                 todo.push_back({it.indent, it.mode, &it.doc->children().front()});
-                break;
-            case Doc::Kind::concat:
-                for (auto c = it.doc->children().rbegin(); c != it.doc->children().rend(); ++c)
-                    todo.push_back({it.indent, it.mode, &*c});
                 break;
         }
     }
@@ -147,6 +157,7 @@ std::string render(const Doc& doc, int width, int column, int indent, int indent
     while (!stack.empty()) {
         const Item it = stack.back();
         stack.pop_back();
+        if (unfold(it, stack, indent_step)) continue;
         switch (it.doc->kind()) {
             case Doc::Kind::text:
                 write(*it.doc);
@@ -164,9 +175,6 @@ std::string render(const Doc& doc, int width, int column, int indent, int indent
             case Doc::Kind::if_break:
                 if (it.mode == Mode::broken) write(*it.doc);
                 break;
-            case Doc::Kind::nest:
-                stack.push_back({it.indent + indent_step, it.mode, &it.doc->children().front()});
-                break;
             case Doc::Kind::group: {
                 const Item flat{it.indent, Mode::flat, &it.doc->children().front()};
                 const bool flat_fits =
@@ -174,6 +182,9 @@ std::string render(const Doc& doc, int width, int column, int indent, int indent
                 stack.push_back(flat_fits ? flat : Item{it.indent, Mode::broken, flat.doc});
                 break;
             }
+            case Doc::Kind::nest:
+            case Doc::Kind::concat:
+                break;   // unfolded above
             case Doc::Kind::fluid: {
                 const Doc& child = it.doc->children().front();
                 const int below = it.indent + indent_step;
@@ -190,10 +201,6 @@ std::string render(const Doc& doc, int width, int column, int indent, int indent
                 }
                 break;
             }
-            case Doc::Kind::concat:
-                for (auto c = it.doc->children().rbegin(); c != it.doc->children().rend(); ++c)
-                    stack.push_back({it.indent, it.mode, &*c});
-                break;
         }
     }
     return out;
