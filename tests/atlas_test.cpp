@@ -33,7 +33,7 @@ const std::vector<graph::TraitDesc> two = traits_of({{"x", 0, 10, false}, {"y", 
 
 Grid grid_of(const std::vector<graph::TraitDesc>& traits, double step) {
     auto g = analysis::make_grid(traits, analysis::whole_space(traits), step);
-    REQUIRE_MESSAGE(g, g.error().message);
+    REQUIRE_MESSAGE(g, error_of(g));
     return g.value();
 }
 
@@ -61,7 +61,7 @@ std::vector<Behaviour> paint_all(const Grid& g, const analysis::Exploration& ex,
     const analysis::Painter painter(g, ex, catalogue, traits);
     std::vector<Behaviour> out(g.size());
     auto error = painter.paint({0, g.size()}, out);
-    REQUIRE_MESSAGE(!error, error->message);
+    REQUIRE_MESSAGE(!error, (error ? error->message : std::string()));
     return out;
 }
 
@@ -154,7 +154,7 @@ TEST_CASE("atlas: a slice value is found on the grid within a hair, and only the
 }
 
 TEST_CASE(
-    "atlas: the painter gives every grid character its leaf's behaviour; a trait the scenario pins takes its pin") {
+    "atlas: the painter gives every grid character its leaf's behaviour, and a trait the scenario pins takes its pin") {
     const catalogue::CatalogueInfo none;  // no entries: a run without a fault matches nothing
     const Grid g = grid_of(two, 2.5);
     analysis::Exploration ex;
@@ -255,7 +255,7 @@ TEST_CASE(
         for (std::uint32_t s : scenarios) {
             CAPTURE(run.scenarios[s].name);
             auto ex = explorer.explore(s, analysis::whole_space(program.traits));
-            REQUIRE_MESSAGE(ex, ex.error().message);
+            REQUIRE_MESSAGE(ex, error_of(ex));
             const std::vector<Behaviour> exact = paint_all(g, ex.value(), catalogue, program.traits);
             std::vector<Behaviour> naive(g.size());
             analysis::run_each(g, {0, g.size()}, s, interpreter, program, catalogue, naive);
@@ -439,7 +439,7 @@ TEST_CASE("sweep: the engine's sweep gives the same blocks, counts and heat-map 
     std::vector<analysis::Exploration> explored;
     for (std::uint32_t s : scenarios) {
         auto ex = explorer.explore(s, analysis::whole_space(program.traits));
-        REQUIRE_MESSAGE(ex, ex.error().message);
+        REQUIRE_MESSAGE(ex, error_of(ex));
         explored.push_back(std::move(ex).value());
     }
 
@@ -467,7 +467,7 @@ TEST_CASE("sweep: the engine's sweep gives the same blocks, counts and heat-map 
         auto r = analysis::sweep(
             o, [&](Span, const std::vector<Behaviour>& marks) { out.blocks.insert(out.blocks.end(), marks.begin(), marks.end()); },
             [&](std::size_t done) { out.last_progress = done; });
-        REQUIRE_MESSAGE(r, r.error().message);
+        REQUIRE_MESSAGE(r, error_of(r));
         out.result = std::move(r).value();
         return out;
     };

@@ -97,7 +97,7 @@ TEST_CASE("PSRB: each branch of Algorithm 1 gives its desirability and explanati
     }
 }
 
-TEST_CASE("PSRB: a bend checks every value and lists the others; risk is checked only after the values pass") {
+TEST_CASE("PSRB: a bend checks every value and lists the others, and risk is checked only after the values pass") {
     Fixture f;
     const governor::CandidateReport c = f.decide("accept_autonomy", true, 0.4, -0.4, 0.9).candidates[0];
     REQUIRE(c.checks.size() == 2);
@@ -114,7 +114,7 @@ TEST_CASE("PSRB: a bend checks every value and lists the others; risk is checked
     CHECK(c.risk_threshold == 0.23);
 }
 
-TEST_CASE("PSRB: every candidate with the top desirability is recommended; ties go to the first") {
+TEST_CASE("PSRB: every candidate with the top desirability is recommended, and ties go to the first") {
     Fixture f;
     const governor::Decision d = f.decide("accept_autonomy", false, 0, 0, 0, {"lonely", "act"});
     REQUIRE(d.recommended.size() == 2);

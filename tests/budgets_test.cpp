@@ -87,7 +87,7 @@ TEST_CASE("budgets: a decision may have 10000 candidates proposed, and not one m
     CHECK(error_line(over) == "budgets_world.scenario:46:19: error[E0930]: the run stopped at step 1: more than 10000 behaviours proposed for one decision");
 }
 
-TEST_CASE("budgets: a step of 10^4 iterations runs; one of 10^8 stops at the budget of 10^7 operations") {
+TEST_CASE("budgets: a step of 10^4 iterations runs, and one of 10^8 stops at the budget of 10^7 operations") {
     static_assert(graph::Evaluator::max_operations == 10'000'000);
     const Run at = run_ethos(run_dir(), "run budgets_world.scenario --scenario notes");   // 10^4 iterations, 10^4 notes
     CHECK(at.exit_code == 0);
@@ -97,11 +97,11 @@ TEST_CASE("budgets: a step of 10^4 iterations runs; one of 10^8 stops at the bud
           "budgets_world.scenario:33:25: error[E0930]: the run stopped at step 1: the step needs more than its budget of 10000000 operations");
 }
 
-TEST_CASE("budgets: a candidate whose rating spends without end fails alone; the rules decide and say why") {
+TEST_CASE("budgets: a candidate whose rating spends without end fails alone, and the rules decide and say why") {
     const std::filesystem::path dir = source_dir() / "tests" / "decide";
     const Run light = run_ethos(dir, "decide ../governor/budget.policy --input stranger_at_night.json --format json");
     CHECK(light.exit_code == 2);   // stranger_at_night.json has no `heavy`: the policy is door's plus one input
-    CHECK(error_line(light) == "stranger_at_night.json: error: blackboard: missing input `heavy`");
+    CHECK(error_line(light) == "stranger_at_night.json: error[E0910]: blackboard: missing input `heavy`");
     const Run heavy = run_ethos(dir, "decide ../governor/budget.policy --input budget_heavy.json --format json");
     REQUIRE(heavy.exit_code == 0);
     const auto d = nlohmann::json::parse(heavy.output);
@@ -115,7 +115,7 @@ TEST_CASE("budgets: a candidate whose rating spends without end fails alone; the
     CHECK(d["candidates"][1]["rules_broken"] == nlohmann::json::array({2}));
 }
 
-TEST_CASE("budgets: a decision's candidates share a budget of 10^8 operations; those rated after it is spent fail safe") {
+TEST_CASE("budgets: a decision's candidates share a budget of 10^8 operations, and those rated after it is spent fail safe") {
     static_assert(graph::Evaluator::max_decision_operations == 100'000'000);
     // Twenty candidates of some 9 million operations each: eleven are rated, and from the twelfth
     // on the rest fault, each decided by its rules and saying why.
@@ -132,12 +132,12 @@ TEST_CASE("budgets: a decision's candidates share a budget of 10^8 operations; t
     }
     CHECK(d["candidates"][11]["explanation"] ==
           "Action b12 desirability: 1 from the rules alone (no rule broken). The evaluator `psrb` was not applied: the utility of `safety`: the "
-          "decision needs more than its budget of 100000000 operations (at ../governor/decision_budget.policy:49:89).");
+          "decision needs more than its budget of 100000000 operations (at ../governor/decision_budget.policy:49:57).");
     // b02 … b11, rated in full and breaking no rule, and b12, whose rules alone give it 1.
     CHECK(d["recommended"].size() == 11);
 }
 
-TEST_CASE("budgets: a run's steps and decisions share its budget; a run that needs more stops at the step that passes it") {
+TEST_CASE("budgets: a run's steps and decisions share its budget, and a run that needs more stops at the step that passes it") {
     static_assert(scenario::max_run_operations == 10'000'000'000);
     auto l = load_run(run_dir() / "budgets_world.scenario");
     REQUIRE_MESSAGE(l->interpreter, l->problems);

@@ -72,7 +72,7 @@ TEST_CASE("checker: definitions are known to depend on the candidate, the blackb
     CHECK(c.dump.find("const limit: int  @") != std::string::npos);
 }
 
-TEST_CASE("checker: `import std.compat.python;` makes `pylist` and `pandas_floats` legal") {
+TEST_CASE("checker: `import std.compat.python` makes `pylist` and `pandas_floats` legal") {
     const Checked c = check_file(source_dir() / "tests" / "checker" / "python_compat.policy");
     CHECK_MESSAGE(c.errors == 0, c.diagnostics);
     CHECK(c.diagnostics.find("E0470") == std::string::npos);
@@ -413,7 +413,7 @@ TEST_CASE("table: the paper's Table 1 names the catalogue, six scenarios and fou
           std::string::npos);
 }
 
-TEST_CASE("table: characters are looked up in each scenario's policy; wrong kinds and empty lists are errors") {
+TEST_CASE("table: characters are looked up in each scenario's policy, and wrong kinds and empty lists are errors") {
     check_text("_policy.policy", tiny_domain + "traits { care: number in [0, 10]; }\ncharacter kind { care: 9; }\n");
     const std::string head = "catalogue runs { 1: \"2 W\"; }\nworld w { steps 3; }\n"
                              "scenario s { world w; policy \"_policy.policy\"; }\nscenario u { world w; }\n";

@@ -14,7 +14,7 @@ TEST_CASE("digest: SHA-256 of the FIPS 180-4 examples") {
     CHECK(sha256_hex(std::string(1000000, 'a')) == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
-TEST_CASE("digest: bytes added in pieces give the digest of the whole; framed pieces cannot run together") {
+TEST_CASE("digest: bytes added in pieces give the digest of the whole, and framed pieces cannot run together") {
     const std::string text(200, 'x');
     ethos::Sha256 pieces;
     for (std::size_t i = 0; i < text.size(); i += 7) pieces.add(std::string_view(text).substr(i, 7));

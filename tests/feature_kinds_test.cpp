@@ -157,7 +157,7 @@ TEST_CASE("feature kinds: boolean features in CSV and JSON give the Hamming dist
 {"case_id": 4, "asked": true, "x": 0.5, "night": null, "label": 0, "intention": "d"}])");
     for (const std::string& path : {csv, json}) {
         auto loaded = load_case_base(path, boolean_schema());
-        REQUIRE_MESSAGE(loaded.ok(), loaded.error().message);
+        REQUIRE_MESSAGE(loaded.ok(), test::error_of(loaded));
         const CaseBase& base = loaded.value();
         CHECK(base.cases[0].features[0].text == "true");
         CHECK(base.cases[1].features[0].text == "false");
@@ -205,7 +205,7 @@ TEST_CASE("feature kinds: brute force and kd-tree agree on random case bases wit
         text += fmt::format("{},{},{},{},{},i{}\n", i, spelled(six(rng)), six(rng) * 0.25, spelled(six(rng)), coin(rng), six(rng));
     }
     auto loaded = load_case_base(tmp.write("r.csv", text), boolean_schema());
-    REQUIRE_MESSAGE(loaded.ok(), loaded.error().message);
+    REQUIRE_MESSAGE(loaded.ok(), test::error_of(loaded));
     const Retriever brute(loaded.value(), Method::brute_force), tree(loaded.value(), Method::kd_tree);
     for (int q = 0; q < 200; ++q) {
         const auto maybe = [&] { return six(rng) == 0 ? Value::missing() : b(coin(rng) == 1); };

@@ -87,13 +87,13 @@ TEST_CASE("format: `ethos fmt --check` fails on an unformatted file and `fmt` pr
     CHECK(print.output == read_file(dir / "layout.policy.fmt.golden"));
 }
 
-TEST_CASE("format: catalogues keep their patterns as written, braces unescaped; tables are laid out like a governor") {
+TEST_CASE("format: catalogues keep their patterns as written, braces unescaped, and tables are laid out like a governor") {
     const Formatted f = format_text("c.scenario",
                                     "catalogue   c \"runs\"{ 1 \"w\" :\"2 W \\{W:1,A:0\\};3 A ...\" ;// one\n"
                                     "-2:\"\";}\ntable t{catalogue:c;scenarios:[s];characters:[a,b];}\n");
     REQUIRE(f.parsed);
-    CHECK(f.text == "catalogue c \"runs\" {\n    1 \"w\": \"2 W {W:1,A:0};3 A ...\"; // one\n    -2: \"\";\n}\n"
-                    "table t {\n    catalogue: c;\n    scenarios: [s];\n    characters: [a, b];\n}\n");
+    CHECK(f.text == "catalogue c \"runs\" {\n  1 \"w\": \"2 W {W:1,A:0};3 A ...\"; // one\n  -2: \"\";\n}\n"
+                    "table t {\n  catalogue: c;\n  scenarios: [s];\n  characters: [a, b];\n}\n");
     CHECK(f.tree.find("(entry 1 \"w\" \"2 W {W:1,A:0};3 A ...\")") != std::string::npos);
     CHECK(f.tree.find("(entry -2 \"\")") != std::string::npos);
     const Formatted again = format_text("again.scenario", f.text);

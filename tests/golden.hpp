@@ -28,6 +28,13 @@ std::vector<std::filesystem::path> files_with(const std::filesystem::path& dir, 
 // A line diff of two texts, for failure messages.
 std::string line_diff(const std::string& expected, const std::string& actual);
 
+// A result's error message, or "" when it holds a value. doctest builds a *_MESSAGE's message even
+// when the check passes (`-s` prints it), so the message must not ask a value for its error.
+template <typename R>
+std::string error_of(const R& r) {
+    return r.ok() ? std::string() : r.error().message;
+}
+
 std::filesystem::path source_dir();
 
 // The reference traces, when ../shared is present.

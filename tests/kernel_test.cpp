@@ -107,7 +107,7 @@ TEST_CASE("kernels: a fault inside a reduction is the walk's, at the walk's plac
     }
 }
 
-TEST_CASE("kernels: the facility's reductions over its wellbeing distribution are kernels; those over lists are not") {
+TEST_CASE("kernels: the facility's reductions over its wellbeing distribution are kernels, and those over lists are not") {
     const auto g = load_governor(ETHOS_SOURCE_DIR "/policies/facility.policy");
     REQUIRE_MESSAGE(g->governor, g->problems);
     const graph::Graph& graph = g->governor->program().graph;

@@ -111,7 +111,7 @@ TEST_CASE("lint: the ward policy plants nothing, and lint finds nothing") {
     CHECK(l.findings.empty());
 }
 
-TEST_CASE("lint: the rules it says never fire are broken in no sampled run; the others are") {
+TEST_CASE("lint: the rules it says never fire are broken in no sampled run, and the others are") {
     Linted l = lint(lint_dir() / "ward.scenario", lint_dir() / "unreachable_rules.policy");
     std::set<std::int64_t> never;
     for (const analysis::RuleNeverFires& f : l.all<analysis::RuleNeverFires>()) never.insert(l.program().rules[f.rule].id);
@@ -177,7 +177,7 @@ TEST_CASE("lint: characters on and near a breakpoint, confirmed by running both 
     confirm_breakpoints(l);
 }
 
-TEST_CASE("lint: no paper character sits within the default margin of a breakpoint; within 1, each finding replays") {
+TEST_CASE("lint: no paper character sits within the default margin of a breakpoint, and within 1, each finding replays") {
     const auto scenarios = source_dir() / "scenarios" / "table1.scenario";
     Linted near = lint(scenarios, std::nullopt);
     CHECK(near.all<analysis::NearBreakpoint>().empty());

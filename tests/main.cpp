@@ -1,2 +1,2 @@
-#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
-#include <doctest/doctest.h>
+// The engine's test suite: doctest's main, failing on a filter that matches nothing.
+#include "tests/support/doctest_main.hpp"

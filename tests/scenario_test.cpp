@@ -45,7 +45,7 @@ json run_case(int scenario, const char* character, const std::optional<std::file
     REQUIRE_MESSAGE(l->problems.empty(), l->problems);
     scenario::Interpreter& interpreter = *l->interpreter;
     auto setup = interpreter.setup(0, std::string(character));
-    REQUIRE_MESSAGE(setup, setup.error().message);
+    REQUIRE_MESSAGE(setup, error_of(setup));
     const scenario::Trace trace = interpreter.run(setup.value());
     REQUIRE(!trace.fault);
     for (const auto& e : interpreter.expectations(setup.value(), trace))
@@ -134,7 +134,7 @@ TEST_CASE("table: every scenario of Table 1 with every character, in order, each
                                               seen.push_back(s + "/" + c);
                                               return true;
                                           });
-    REQUIRE_MESSAGE(report, report.error().message);
+    REQUIRE_MESSAGE(report, error_of(report));
     CHECK(report->characters == table.characters);
     REQUIRE(report->rows.size() == table.scenarios.size());
     CHECK(seen.size() == table.scenarios.size() * table.characters.size());

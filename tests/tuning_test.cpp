@@ -102,7 +102,7 @@ TEST_CASE("explorer: every character's run is the run of the one leaf that holds
         Explored e = explorer_for(source_dir() / "scenarios" / ("case" + std::to_string(n) + ".scenario"));
         const auto& program = e.loaded->governor->program();
         auto ex = e.explorer->explore(0, analysis::whole_space(program.traits));
-        REQUIRE_MESSAGE(ex, ex.error().message);
+        REQUIRE_MESSAGE(ex, error_of(ex));
         // Cases 3, 5 and 6 give behaviour 6 for every character; the others split.
         CHECK(ex->leaves.size() >= (n == 3 || n == 5 || n == 6 ? 1u : 2u));
         const auto points = probe_points(ex.value(), program.traits, 40);
@@ -168,7 +168,7 @@ struct Tuning {
             w.text = name + "=" + std::to_string(id);
             if (!explored.count(w.scenario)) {
                 auto ex = e.explorer->explore(w.scenario, analysis::whole_space(program.traits));
-                REQUIRE_MESSAGE(ex, ex.error().message);
+                REQUIRE_MESSAGE(ex, error_of(ex));
                 explored.emplace(w.scenario, std::move(ex).value());
             }
             explorations.push_back(&explored.at(w.scenario));

@@ -146,7 +146,7 @@ TEST_CASE("api: the Blackboard refuses values of the wrong type, and remembers i
     CHECK(error_of(bb.set(h.missed, numbers)) == "blackboard.missed: expected an int, got a list of numbers");
 }
 
-TEST_CASE("api: clear() is only for optional inputs; a record is created by its first field") {
+TEST_CASE("api: clear() is only for optional inputs, and a record is created by its first field") {
     const Policy& p = reference_policy();
     const Handles h(p);
     Blackboard bb(p);

@@ -1,3 +1,2 @@
-// The public API's test suite (include/ethos/): doctest's own main.
-#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
-#include <doctest/doctest.h>
+// The public API's test suite (include/ethos/): doctest's main, failing on a filter that matches nothing.
+#include "tests/support/doctest_main.hpp"

@@ -74,7 +74,7 @@ TEST_CASE("api: two threads, each with its own Runner, share one Scenarios") {
     CHECK(got[1] == golden);
 }
 
-TEST_CASE("api: a scenario file that is missing is an E0200; a world file loads idle only when allowed") {
+TEST_CASE("api: a scenario file that is missing is an E0200, and a world file loads idle only when allowed") {
     const Loaded<Scenarios> missing = Scenarios::load(source_dir() / "scenarios" / "no_such.scenario");
     REQUIRE_FALSE(missing.ok());
     REQUIRE(missing.problems.size() == 1);

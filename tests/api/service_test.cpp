@@ -166,7 +166,7 @@ TEST_CASE("serve: a decide request's problems name their JSON path under params"
     CHECK(message("") == "params: expected an object with \"character\", \"candidates\" and \"blackboard\" (and \"policy\" when several are served)");
 }
 
-TEST_CASE("serve: notifications get no answer; a batch is answered in order, without its notifications") {
+TEST_CASE("serve: notifications get no answer, and a batch is answered in order, without its notifications") {
     const Service service = start({door()});
     Session session(service);
     CHECK(session.answer(R"j({"jsonrpc": "2.0", "method": "ping"})j").empty());
