@@ -150,8 +150,9 @@ Placed breakpoint_finding(const LintView& v, const analysis::NearBreakpoint& f) 
     const double other = f.above ? analysis::next_up(f.breakpoint, trait.integer) : f.breakpoint;
     const bool on = other == (f.above ? analysis::next_up(x, trait.integer) : analysis::next_down(x, trait.integer));
     // The other side: above the breakpoint, or at it and below.
-    const std::string across = f.above ? bound_text({other, f.why}, false, f.trait, v.program.traits)
-                                       : bound_text({f.breakpoint, f.why}, true, f.trait, v.program.traits);
+    // Shown as tune shows bounds (at most 6 significant digits, rounded inside); exact in the data.
+    const std::string across = f.above ? readable_bound_text({other, f.why}, false, f.trait, v.program.traits)
+                                       : readable_bound_text({f.breakpoint, f.why}, true, f.trait, v.program.traits);
     const auto [here, there] = behaviours_text(v, f);
     const std::string& scenario = v.run.scenarios[f.scenario].name;
     p.message = fmt::format("character `{}` sits {} a breakpoint of `{}`: {} {} gives {}, {} gives {}", ch.name,
