@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <optional>
 
 #include "grammar/layout.hpp"
 
@@ -87,6 +88,9 @@ std::string pad(int level) { return std::string(static_cast<std::size_t>(level *
 using layout::Doc;
 
 constexpr int unlimited = 1 << 28;
+// A call hugs its last argument only when the arguments before it take at most this many columns:
+// past that, the hugged argument's items would start far from the line's beginning.
+constexpr std::size_t max_hugging_columns = 40;
 
 // Where the layout printer keeps comments; expressions ask it only around match arms, the one
 // expression that always spans lines.
@@ -105,10 +109,12 @@ bool starts_with_minus(const Expr& e) {
 }
 
 // `items` in brackets: `f(a, b)` flat, or one item per line with a trailing comma.
-Doc bracketed(const std::string& open, std::vector<Doc> items, const std::string& close) {
+// `broken`: one item a line whether or not they fit (the last argument a call hugs).
+Doc bracketed(const std::string& open, std::vector<Doc> items, const std::string& close, bool broken = false) {
     if (items.empty()) return Doc(open + close);
-    return Doc::group(open + Doc::nest(Doc::softline() + layout::join(std::move(items), "," + Doc::line())) +
-                      Doc::if_break(",") + Doc::softline() + close);
+    Doc inside = open + Doc::nest(Doc::softline() + layout::join(std::move(items), "," + Doc::line())) +
+                 Doc::if_break(",") + Doc::softline() + close;
+    return broken ? Doc::broken_group(std::move(inside)) : Doc::group(std::move(inside));
 }
 
 // The expressions that read better broken after their `=` than inside: a chain of conditions,
@@ -132,6 +138,56 @@ struct ExprPrinter {
         std::string out = "\"";
         for (const StringPart& p : parts) out += p.expr ? "{" + flat(*p.expr) + "}" : escape(p.text);
         return out + "\"";
+    }
+
+    // A call or a list as its opening (`f(`, `[`), items and closing, so that it can be laid out
+    // both ways; none for anything else.
+    struct Bracketed {
+        Doc head;
+        std::string open, close;
+        std::vector<Doc> items;
+    };
+    std::optional<Bracketed> bracketed_parts(const Expr& e) {
+        if (e.kind == ExprKind::list && !e.operands.empty()) {
+            Bracketed b{Doc(), "[", "]", {}};
+            for (const ExprPtr& x : e.operands) b.items.push_back(expr(*x));
+            return b;
+        }
+        if (e.kind == ExprKind::call && !e.args.empty() && !sole_string(e))
+            return Bracketed{operand(*e.operands[0], p_postfix), "(", ")", arg_docs(e.args)};
+        return std::nullopt;
+    }
+
+    // A sole string argument stays with its call: breaking would not shorten the line.
+    static bool sole_string(const Expr& call) {
+        return call.args.size() == 1 && !call.args[0].label && call.args[0].value->kind == ExprKind::string;
+    }
+
+    // `f(a, b)`, else, when the last argument is a call or a list and the others are short,
+    // `f(a, g(` with g's arguments one a line (Prettier's hug of the last argument), else one
+    // argument a line.
+    Doc call(const Expr& e) {
+        Doc callee = operand(*e.operands[0], p_postfix);
+        if (sole_string(e)) return callee + "(" + expr(*e.args[0].value) + ")";
+        if (e.args.empty()) return callee + "()";
+        std::vector<Doc> args;
+        for (std::size_t i = 0; i + 1 < e.args.size(); ++i)
+            args.push_back((e.args[i].label ? Doc(e.args[i].label->text + ": ") : Doc()) + expr(*e.args[i].value));
+        const Arg& last = e.args.back();
+        const Doc label = last.label ? Doc(last.label->text + ": ") : Doc();
+        std::size_t before = 0;   // the columns of the arguments before the last, flat
+        for (const Doc& a : args) before += layout::render(a, unlimited, 0, 0, indent_width).size() + 2;
+        std::optional<Bracketed> inner = before <= max_hugging_columns ? bracketed_parts(*last.value) : std::nullopt;
+        if (!inner) {
+            args.push_back(label + expr(*last.value));
+            return callee + bracketed("(", std::move(args), ")");
+        }
+        Doc hugged = callee + "(";
+        for (const Doc& a : args) hugged += a + ", ";
+        hugged += label + inner->head + bracketed(inner->open, inner->items, inner->close, true) + ")";
+        args.push_back(label + inner->head + bracketed(inner->open, std::move(inner->items), inner->close));
+        const Doc broken = callee + bracketed("(", std::move(args), ")");
+        return Doc::choice({broken, std::move(hugged), broken});
     }
 
     std::vector<Doc> arg_docs(const std::vector<Arg>& args) {
@@ -249,10 +305,7 @@ struct ExprPrinter {
             case ExprKind::match:
                 return match(e);
             case ExprKind::call:
-                // A sole string argument stays with its call: breaking would not shorten the line.
-                if (e.args.size() == 1 && !e.args[0].label && e.args[0].value->kind == ExprKind::string)
-                    return operand(*e.operands[0], p_postfix) + "(" + expr(*e.args[0].value) + ")";
-                return operand(*e.operands[0], p_postfix) + bracketed("(", arg_docs(e.args), ")");
+                return call(e);
             case ExprKind::reduce: {
                 Doc inside = e.name.text + " in " + expr(*e.operands[1]);
                 if (e.where) inside += Doc::line() + "where " + expr(*e.where);

@@ -62,7 +62,12 @@ bool fits(Item next, const std::vector<Item>& rest, int width, int step) {
                 if (it.mode == Mode::broken) width -= it.doc->width();
                 break;
             case Doc::Kind::group:
-                todo.push_back({it.indent, it.doc->hard() ? Mode::broken : it.mode, &it.doc->children().front()});
+                todo.push_back({it.indent, it.doc->hard() || it.doc->always_broken() ? Mode::broken : it.mode,
+                                &it.doc->children().front()});
+                break;
+            case Doc::Kind::choice:   // flat: the flat one; broken: the most broken, as it would print
+                todo.push_back({it.indent, it.mode,
+                                it.mode == Mode::flat ? &it.doc->children().front() : &it.doc->children().back()});
                 break;
             case Doc::Kind::nest:
             case Doc::Kind::concat:
@@ -101,6 +106,19 @@ Doc Doc::group(Doc child) {
     Doc d(Kind::group);
     d.hard_ = child.hard_;
     d.children_.push_back(std::move(child));
+    return d;
+}
+
+Doc Doc::broken_group(Doc child) {
+    Doc d = group(std::move(child));
+    d.always_broken_ = true;
+    return d;
+}
+
+Doc Doc::choice(std::vector<Doc> alternatives) {
+    Doc d(Kind::choice);
+    d.hard_ = alternatives.front().hard_;
+    d.children_ = std::move(alternatives);
     return d;
 }
 
@@ -177,9 +195,26 @@ std::string render(const Doc& doc, int width, int column, int indent, int indent
                 break;
             case Doc::Kind::group: {
                 const Item flat{it.indent, Mode::flat, &it.doc->children().front()};
-                const bool flat_fits =
-                    it.mode == Mode::flat || (!it.doc->hard() && fits(flat, stack, width - col, indent_step));
+                const bool flat_fits = it.mode == Mode::flat || (!it.doc->hard() && !it.doc->always_broken() &&
+                                                                 fits(flat, stack, width - col, indent_step));
                 stack.push_back(flat_fits ? flat : Item{it.indent, Mode::broken, flat.doc});
+                break;
+            }
+            case Doc::Kind::choice: {
+                const auto& alternatives = it.doc->children();
+                if (it.mode == Mode::flat) {
+                    stack.push_back({it.indent, Mode::flat, &alternatives.front()});
+                    break;
+                }
+                Item chosen{it.indent, Mode::broken, &alternatives.back()};
+                for (std::size_t i = 0; i + 1 < alternatives.size(); ++i) {
+                    const Item candidate{it.indent, i == 0 ? Mode::flat : Mode::broken, &alternatives[i]};
+                    if ((i > 0 || !alternatives[i].hard()) && fits(candidate, stack, width - col, indent_step)) {
+                        chosen = candidate;
+                        break;
+                    }
+                }
+                stack.push_back(chosen);
                 break;
             }
             case Doc::Kind::nest:

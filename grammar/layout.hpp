@@ -22,6 +22,8 @@ public:
         group,     // its child, flat if it fits, else broken
         fluid,     // ` child` flat if it fits; else the child flat on the next line, indented, if
                    // it fits there; else ` child` with the child's own groups broken
+        choice,    // the first of its children that fits (the first flat, the others broken, up
+                   // to their first line break); else the last, broken
         concat,
     };
 
@@ -36,6 +38,9 @@ public:
     static Doc nest(Doc child);
     static Doc group(Doc child);
     static Doc fluid(Doc child);
+    // A group that always breaks, without breaking the groups around it (as a hard line would).
+    static Doc broken_group(Doc child);
+    static Doc choice(std::vector<Doc> alternatives);
 
     Doc& operator+=(Doc next);
     friend Doc operator+(Doc a, Doc b) { return std::move(a += std::move(b)); }
@@ -47,6 +52,8 @@ public:
     int width() const { return width_; }
     // True when a hard line break is inside, so the doc can never be printed flat.
     bool hard() const { return hard_; }
+    // A group that breaks whether or not it fits (broken_group).
+    bool always_broken() const { return always_broken_; }
 
 private:
     explicit Doc(Kind kind);
@@ -55,6 +62,7 @@ private:
     std::string text_;
     int width_ = 0;
     bool hard_ = false;
+    bool always_broken_ = false;
     std::vector<Doc> children_;
 };
 
