@@ -186,8 +186,8 @@ struct ExprPrinter {
         for (const Doc& a : args) hugged += a + ", ";
         hugged += label + inner->head + bracketed(inner->open, inner->items, inner->close, true) + ")";
         args.push_back(label + inner->head + bracketed(inner->open, std::move(inner->items), inner->close));
-        const Doc broken = callee + bracketed("(", std::move(args), ")");
-        return Doc::choice({broken, std::move(hugged), broken});
+        Doc broken = callee + bracketed("(", std::move(args), ")");
+        return Doc::choice({std::move(broken), std::move(hugged)});
     }
 
     std::vector<Doc> arg_docs(const std::vector<Arg>& args) {
@@ -525,7 +525,7 @@ private:
 
     Doc ex(const Expr& e) { return ExprPrinter{this}.expr(e); }
     Doc assignment(Doc head, const Expr& value) { return ExprPrinter{this}.assignment(std::move(head), value); }
-    std::string type_text(const Type& t, int) { return ExprPrinter{}.type_text(t); }
+    std::string type_text(const Type& t) { return ExprPrinter{}.type_text(t); }
 
     int column() const {
         const std::size_t line = out_.rfind('\n');
@@ -584,7 +584,7 @@ private:
     void stmt(const Stmt& s, int level) {
         switch (s.kind) {
             case StmtKind::let:
-                emit(assignment("let " + s.name.text + (s.type ? ": " + type_text(*s.type, level) : "") + " =",
+                emit(assignment("let " + s.name.text + (s.type ? ": " + type_text(*s.type) : "") + " =",
                                 *s.value) +
                          ";",
                      level);
@@ -622,7 +622,7 @@ private:
 
     void agent(const Agent& a, int level) {
         out_ += (a.sink ? "sink " : "agent ") + a.name.text + " \"" + escape(a.id) + "\"";
-        if (a.receives) out_ += " receives " + type_text(*a.receives, level);
+        if (a.receives) out_ += " receives " + type_text(*a.receives);
         if (a.sink) {
             out_ += ";";
             return;
@@ -631,7 +631,7 @@ private:
         braces(a.range, level, [&] {
             // Canonical order: variables first, then handlers.
             items(a.vars, a.range.begin, level + 1, [&](const Var& v) {
-                emit(assignment("var " + v.name.text + ": " + type_text(*v.type, level + 1) + " =", *v.init) + ";",
+                emit(assignment("var " + v.name.text + ": " + type_text(*v.type) + " =", *v.init) + ";",
                      level + 1);
             });
             const std::uint32_t after_vars = a.vars.empty() ? a.range.begin : a.vars.back().range.end;
@@ -682,7 +682,7 @@ private:
                 break;
             }
             case DeclKind::record: {
-                auto field = [&](const Field& f) { return f.name.text + ": " + type_text(*f.type, level + 1); };
+                auto field = [&](const Field& f) { return f.name.text + ": " + type_text(*f.type); };
                 if (!has_comment_inside(d.range)) {
                     std::vector<Doc> fields;
                     for (const Field& f : d.fields) fields.emplace_back(field(f));
@@ -700,7 +700,7 @@ private:
                 braces(d.range, level, [&] {
                     std::size_t i = 0;
                     items(d.fields, d.range.begin, level + 1, [&](const Field& f) {
-                        out_ += f.name.text + ": " + type_text(*f.type, level + 1);
+                        out_ += f.name.text + ": " + type_text(*f.type);
                         if (!d.field_docs[i].empty()) out_ += " \"" + escape(d.field_docs[i]) + "\"";
                         out_ += ";";
                         ++i;
@@ -708,23 +708,23 @@ private:
                 });
                 break;
             case DeclKind::input:
-                out_ += "input " + d.name.text + ": " + type_text(*d.type, level);
+                out_ += "input " + d.name.text + ": " + type_text(*d.type);
                 if (!d.doc.empty()) out_ += " \"" + escape(d.doc) + "\"";
                 out_ += ";";
                 break;
             case DeclKind::const_:
             case DeclKind::def:
                 emit(assignment((d.kind == DeclKind::def ? "def " : "const ") + d.name.text +
-                                    (d.type ? ": " + type_text(*d.type, level) : "") + " =",
+                                    (d.type ? ": " + type_text(*d.type) : "") + " =",
                                 *d.value) +
                          ";",
                      level);
                 break;
             case DeclKind::fn: {
                 std::vector<Doc> params;
-                for (const Field& f : d.fields) params.emplace_back(f.name.text + ": " + type_text(*f.type, level));
+                for (const Field& f : d.fields) params.emplace_back(f.name.text + ": " + type_text(*f.type));
                 Doc head = "fn " + d.name.text + bracketed("(", std::move(params), ")");
-                if (d.type) head += " -> " + type_text(*d.type, level);
+                if (d.type) head += " -> " + type_text(*d.type);
                 emit(assignment(std::move(head) + " =", *d.value) + ";", level);
                 break;
             }
@@ -858,7 +858,7 @@ private:
             item_start(e.range, prev, first, level);
             if (e.kind == 0) {
                 const Param& p = d.params[e.index];
-                emit(assignment("param " + p.name.text + ": " + type_text(*p.type, level) + " =",
+                emit(assignment("param " + p.name.text + ": " + type_text(*p.type) + " =",
                                 *d.param_defaults[e.index]) +
                          ";",
                      level);

@@ -65,9 +65,8 @@ bool fits(Item next, const std::vector<Item>& rest, int width, int step) {
                 todo.push_back({it.indent, it.doc->hard() || it.doc->always_broken() ? Mode::broken : it.mode,
                                 &it.doc->children().front()});
                 break;
-            case Doc::Kind::choice:   // flat: the flat one; broken: the most broken, as it would print
-                todo.push_back({it.indent, it.mode,
-                                it.mode == Mode::flat ? &it.doc->children().front() : &it.doc->children().back()});
+            case Doc::Kind::choice:   // flat or broken, its first alternative is what it falls back to
+                todo.push_back({it.indent, it.mode, &it.doc->children().front()});
                 break;
             case Doc::Kind::nest:
             case Doc::Kind::concat:
@@ -95,19 +94,16 @@ Doc Doc::if_break(std::string text) {
     return d;
 }
 
-Doc Doc::nest(Doc child) {
-    Doc d(Kind::nest);
+Doc Doc::wrap(Kind kind, Doc child) {
+    Doc d(kind);
     d.hard_ = child.hard_;
     d.children_.push_back(std::move(child));
     return d;
 }
 
-Doc Doc::group(Doc child) {
-    Doc d(Kind::group);
-    d.hard_ = child.hard_;
-    d.children_.push_back(std::move(child));
-    return d;
-}
+Doc Doc::nest(Doc child) { return wrap(Kind::nest, std::move(child)); }
+Doc Doc::group(Doc child) { return wrap(Kind::group, std::move(child)); }
+Doc Doc::fluid(Doc child) { return wrap(Kind::fluid, std::move(child)); }
 
 Doc Doc::broken_group(Doc child) {
     Doc d = group(std::move(child));
@@ -119,13 +115,6 @@ Doc Doc::choice(std::vector<Doc> alternatives) {
     Doc d(Kind::choice);
     d.hard_ = alternatives.front().hard_;
     d.children_ = std::move(alternatives);
-    return d;
-}
-
-Doc Doc::fluid(Doc child) {
-    Doc d(Kind::fluid);
-    d.hard_ = child.hard_;
-    d.children_.push_back(std::move(child));
     return d;
 }
 
@@ -206,12 +195,17 @@ std::string render(const Doc& doc, int width, int column, int indent, int indent
                     stack.push_back({it.indent, Mode::flat, &alternatives.front()});
                     break;
                 }
-                Item chosen{it.indent, Mode::broken, &alternatives.back()};
-                for (std::size_t i = 0; i + 1 < alternatives.size(); ++i) {
-                    const Item candidate{it.indent, i == 0 ? Mode::flat : Mode::broken, &alternatives[i]};
-                    if ((i > 0 || !alternatives[i].hard()) && fits(candidate, stack, width - col, indent_step)) {
-                        chosen = candidate;
-                        break;
+                Item chosen{it.indent, Mode::broken, &alternatives.front()};
+                const Item flat{it.indent, Mode::flat, &alternatives.front()};
+                if (!alternatives.front().hard() && fits(flat, stack, width - col, indent_step)) {
+                    chosen = flat;
+                } else {
+                    for (std::size_t i = 1; i < alternatives.size(); ++i) {
+                        const Item candidate{it.indent, Mode::broken, &alternatives[i]};
+                        if (fits(candidate, stack, width - col, indent_step)) {
+                            chosen = candidate;
+                            break;
+                        }
                     }
                 }
                 stack.push_back(chosen);

@@ -22,8 +22,8 @@ public:
         group,     // its child, flat if it fits, else broken
         fluid,     // ` child` flat if it fits; else the child flat on the next line, indented, if
                    // it fits there; else ` child` with the child's own groups broken
-        choice,    // the first of its children that fits (the first flat, the others broken, up
-                   // to their first line break); else the last, broken
+        choice,    // its first child flat if it fits; else the first of the others that fits
+                   // up to its first line break; else the first, broken
         concat,
     };
 
@@ -57,6 +57,7 @@ public:
 
 private:
     explicit Doc(Kind kind);
+    static Doc wrap(Kind kind, Doc child);   // a nest, group or fluid around `child`
 
     Kind kind_;
     std::string text_;

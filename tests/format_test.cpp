@@ -132,17 +132,23 @@ TEST_CASE("format: a line is broken only where it does not fit, and never past w
                                     "def g: bool = name == \"a string longer than the line, which no break could shorten at all, so it stays just there\";\n"
                                     "def h: number = f(a, b);\n");
     REQUIRE(f.parsed);
-    // A call hugs its last argument when the arguments before it are short.
+    CHECK(f.text == "def d: number =\n  f(\"a string that fits on the next line after the equals sign of the definition, and not before\");\n"
+                    "def e: number = f(\"a string longer than the line, which no break could shorten at all, so it stays just where it is\");\n"
+                    "def g: bool = name == \"a string longer than the line, which no break could shorten at all, so it stays just there\";\n"
+                    "def h: number = f(a, b);\n");
+}
+
+}  // namespace ethos::test
+
+namespace ethos::test {
+
+TEST_CASE("format: a call hugs its last argument, a call or a list, only when the arguments before it are short") {
     const Formatted hug = format_text("h.policy",
                                       "def h: number = send(to, note(code: 1, text: \"a text that is long enough to take the line past its width, even on the next line\"));\n"
                                       "def n: number = send(a_first_argument_that_is_long_enough, a_second_argument_that_is_long_enough, note(code: 1, text: t));\n");
     REQUIRE(hug.parsed);
     CHECK(hug.text == "def h: number = send(to, note(\n  code: 1,\n  text: \"a text that is long enough to take the line past its width, even on the next line\",\n));\n"
                       "def n: number = send(\n  a_first_argument_that_is_long_enough,\n  a_second_argument_that_is_long_enough,\n  note(code: 1, text: t),\n);\n");
-    CHECK(f.text == "def d: number =\n  f(\"a string that fits on the next line after the equals sign of the definition, and not before\");\n"
-                    "def e: number = f(\"a string longer than the line, which no break could shorten at all, so it stays just where it is\");\n"
-                    "def g: bool = name == \"a string longer than the line, which no break could shorten at all, so it stays just there\";\n"
-                    "def h: number = f(a, b);\n");
 }
 
 }  // namespace ethos::test
