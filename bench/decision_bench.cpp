@@ -32,6 +32,7 @@
 #include "bench/support/table1.hpp"
 #include "ethos/ethos.hpp"
 #include "ethos/json.hpp"
+#include "tests/support/reference.hpp"
 #include "tests/support/reference_trace.hpp"
 
 namespace {
@@ -40,7 +41,7 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 const fs::path root = ETHOS_SOURCE_DIR;
-const fs::path traces = root / ".." / "shared" / "reference" / "medication" / "traces";
+const fs::path traces = ethos::test::medication_traces();   // $ETHOS_REFERENCE, or ../shared/reference
 
 std::string read(const fs::path& p) {
     std::ifstream in(p);
@@ -71,12 +72,13 @@ struct Workload {
 
     Workload() {
         if (!fs::exists(traces)) {
-            error = "../shared is not here: nothing to replay";
+            error = "the reference's traces are not in " + traces.string() + " (set ETHOS_REFERENCE): nothing to replay";
             return;
         }
         ethos::LoadOptions options;
         options.retrieval = ethos::Retrieval::kd_tree;
-        ethos::Loaded<ethos::Policy> loaded = ethos::Policy::load(root / "policies" / "reference.policy", options);
+        options.case_base = ethos::test::medication_case_base();
+        ethos::Loaded<ethos::Policy> loaded = ethos::Policy::load(ethos::test::reference_policy_file(), options);
         if (!loaded) {
             error = loaded.text();
             return;
@@ -88,7 +90,7 @@ struct Workload {
             baseline_requests.push_back(ethos::baseline::request_of(call["trace"], call["decision"]));
             candidates += requests.back().candidates.size();
         }
-        baseline = ethos::baseline::Medication::load(root / ".." / "shared" / "reference" / "medication" / "case_base.json", error);
+        baseline = ethos::baseline::Medication::load(ethos::test::medication_case_base(), error);
         // One pass each: the caches a steady state has (trees, distributions, memos) are built.
         for (std::size_t i = 0; i < requests.size(); ++i) {
             decide_ethos(i);
@@ -138,7 +140,9 @@ void baseline_decision(benchmark::State& s) { decision<false>(s); }
 // pays once at start-up (and at each reload).
 void ethos_load(benchmark::State& state) {
     for (auto _ : state) {
-        ethos::Loaded<ethos::Policy> p = ethos::Policy::load(root / "policies" / "reference.policy");
+        ethos::LoadOptions options;
+        options.case_base = ethos::test::medication_case_base();
+        ethos::Loaded<ethos::Policy> p = ethos::Policy::load(ethos::test::reference_policy_file(), options);
         if (!p) state.SkipWithError("the reference policy does not load");
         benchmark::DoNotOptimize(p.value);
     }

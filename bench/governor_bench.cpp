@@ -1,5 +1,5 @@
 // How long one governor decision takes: every governor call of the 24 reference runs, replayed
-// through policies/reference.policy with the reference case base, many times, through the public
+// through tests/reference/reference.policy with the reference case base, many times, through the public
 // API as a robot stack embeds it (one Decider; explanations are rendered on request, so not here).
 // With THREADS > 1, that many threads decide at once, each with its own Decider on the one shared
 // Policy: on a quiet machine with as many cores, the median should not move (no contention). Prints the median
@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "ethos/ethos.hpp"
+#include "tests/support/reference.hpp"
 #include "ethos/json.hpp"
 #include "tests/support/reference_trace.hpp"
 
@@ -36,16 +37,16 @@ int main(int argc, char** argv) {
     using namespace ethos;
     const int rounds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 50;
     const int threads = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
-    const std::filesystem::path root = ETHOS_SOURCE_DIR;
-    const auto traces = root / ".." / "shared" / "reference" / "medication" / "traces";
+    const auto traces = test::medication_traces();   // $ETHOS_REFERENCE, or ../shared/reference
     if (!std::filesystem::exists(traces)) {
-        std::puts("governor_bench: ../shared is not here; nothing to measure");
-        return 0;
+        std::printf("governor_bench: the reference's traces are not in %s (set ETHOS_REFERENCE); nothing to measure\n", traces.c_str());
+        return 77;
     }
     for (Retrieval method : {Retrieval::brute_force, Retrieval::kd_tree}) {
         LoadOptions options;
         options.retrieval = method;
-        const Loaded<Policy> policy = Policy::load(root / "policies" / "reference.policy", options);
+        options.case_base = test::medication_case_base();
+        const Loaded<Policy> policy = Policy::load(test::reference_policy_file(), options);
         if (!policy) {
             std::fputs(policy.text().c_str(), stderr);
             return 2;

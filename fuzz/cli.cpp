@@ -39,7 +39,7 @@ constexpr const char* commands[] = {"check", "fmt",  "dump", "decide", "schema",
 
 // Relative to the scratch folder, which holds copies of the shipped files under their own paths.
 constexpr const char* files[] = {
-    "policies/facility.policy", "policies/reference.policy", "policies/characters.policy", "policies/medication/domain.policy",
+    "policies/facility.policy", "policies/medication/utilities.policy", "policies/characters.policy", "policies/medication/domain.policy",
     "policies/medication/rules.policy", "policies/cases/medication.csv", "scenarios/case1.scenario", "scenarios/case4.scenario",
     "scenarios/table1.scenario", "scenarios/behaviours.scenario", "scenarios/medication_world.scenario", "scenarios",
     "tests/decide/door.policy", "tests/decide/door_cases.csv", "tests/decide/bad_cases.csv", "tests/decide/hour_out_of_range.json",

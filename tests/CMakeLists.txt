@@ -39,7 +39,28 @@ target_compile_definitions(ethos_tests PRIVATE
   ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ETHOS_BINARY="$<TARGET_FILE:ethos>")
 add_dependencies(ethos_tests ethos)
-doctest_discover_tests(ethos_tests)
+# A test case that skips (tests/support/skip.hpp) exits 77: ctest reports it as skipped.
+doctest_discover_tests(ethos_tests PROPERTIES SKIP_RETURN_CODE 77)
+
+# The rules of the suites' main (tests/support/doctest_main.hpp), each shown to fire.
+add_executable(ethos_selftest support/selftest/selftest.cpp)
+target_include_directories(ethos_selftest PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(ethos_selftest PRIVATE doctest::doctest)
+set(ethos_expect ${PROJECT_SOURCE_DIR}/tests/support/selftest/expect.sh)
+add_test(NAME "suite rules: a test case that asserts passes"
+         COMMAND bash ${ethos_expect} 0 "test cases: 1 \\| 1 passed" $<TARGET_FILE:ethos_selftest> "--test-case=selftest: a case that asserts passes")
+add_test(NAME "suite rules: a test case that runs no assertion and does not skip fails"
+         COMMAND bash ${ethos_expect} 1 "\"selftest: a case that asserts nothing\" ran no assertion and did not call skip\\(\\)"
+                 $<TARGET_FILE:ethos_selftest> "--test-case=selftest: a case that asserts nothing")
+add_test(NAME "suite rules: a test case that skips exits 77 with its reason"
+         COMMAND bash ${ethos_expect} 77 "^skipped: the planted reason$" $<TARGET_FILE:ethos_selftest> "--test-case=selftest: a case that skips")
+add_test(NAME "suite rules: a run where one case skips and another passes is a pass"
+         COMMAND bash ${ethos_expect} 0 "skipped: the planted reason" $<TARGET_FILE:ethos_selftest>
+                 "--test-case=selftest: a case that skips,selftest: a case that asserts passes")
+add_test(NAME "suite rules: a failing test case fails"
+         COMMAND bash ${ethos_expect} 1 "CHECK\\( 1 \\+ 1 == 3 \\)" $<TARGET_FILE:ethos_selftest> "--test-case=selftest: a case that fails")
+add_test(NAME "suite rules: a filter that matches nothing fails"
+         COMMAND bash ${ethos_expect} 1 "no test case matches the filter" $<TARGET_FILE:ethos_selftest> "--test-case=selftest: no such case")
 
 # The shipped scenarios and Table 1 against their golden outputs (tests/golden), exactly as a user
 # runs them: `ethos test` with no argument, in the project of ethos.toml.
@@ -68,7 +89,7 @@ if(TARGET decision_bench)
 endif()
 
 # The public API (include/ethos/) as an embedder uses it: only the installed headers, linked to
-# ethos_api. Reference traces are read from ../shared/reference/medication (skipped when absent).
+# ethos_api. Reference traces are read at run time (tests/support/reference.hpp; skipped when absent).
 add_executable(ethos_api_tests
   api/main.cpp
   api/diagnostics_test.cpp
@@ -83,9 +104,8 @@ add_executable(ethos_api_tests
 target_link_libraries(ethos_api_tests PRIVATE ethos::engine doctest::doctest)
 target_include_directories(ethos_api_tests PRIVATE ${PROJECT_SOURCE_DIR})   # for tests/support/ only
 target_compile_definitions(ethos_api_tests PRIVATE
-  ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  ETHOS_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference/medication")
-doctest_discover_tests(ethos_api_tests)
+  ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+doctest_discover_tests(ethos_api_tests PROPERTIES SKIP_RETURN_CODE 77)
 
 if(ETHOS_BUILD_EXAMPLES)
   # What docs/api.md shows an embedder, built and run here so that the page cannot go stale.

@@ -13,6 +13,7 @@
 
 #include "bench/baseline/medication.hpp"
 #include "golden.hpp"
+#include "support/reference.hpp"
 
 namespace ethos::test {
 namespace {
@@ -37,19 +38,15 @@ std::vector<std::string> values_of(std::uint8_t mask) {
 }  // namespace
 
 TEST_CASE("baseline: the medication yardstick reproduces every governor call of the 24 reference traces") {
-    const std::filesystem::path reference = source_dir() / ".." / "shared" / "reference" / "medication";
-    if (!std::filesystem::exists(traces_dir())) {
-        MESSAGE("skipped: ../shared is not here");
-        return;
-    }
+    if (!need_medication_reference()) return;
     std::string error;
-    const std::optional<bl::Medication> loaded = bl::Medication::load(reference / "case_base.json", error);
+    const std::optional<bl::Medication> loaded = bl::Medication::load(medication_case_base(), error);
     REQUIRE_MESSAGE(loaded.has_value(), error);
     const bl::Medication& m = *loaded;
     std::size_t calls = 0, matched = 0, candidates = 0, exact_risks = 0;
     double worst_risk = 0;
     for (int n = 1; n <= 24; ++n) {
-        const json trace = json::parse(read_file(traces_dir() / ("case" + std::to_string(n) + ".json")));
+        const json trace = json::parse(read_file(medication_traces() / ("case" + std::to_string(n) + ".json")));
         for (const json& decision : trace["decisions"]) {
             INFO("case", n, " step ", decision["step"].get<int>());
             ++calls;
@@ -122,13 +119,9 @@ TEST_CASE("baseline: the medication yardstick reproduces every governor call of 
 }
 
 TEST_CASE("baseline: the medication yardstick refuses a call outside the domain its caches cover") {
-    const std::filesystem::path reference = source_dir() / ".." / "shared" / "reference" / "medication";
-    if (!std::filesystem::exists(reference / "case_base.json")) {
-        MESSAGE("skipped: ../shared is not here");
-        return;
-    }
+    if (!need_medication_reference()) return;
     std::string error;
-    const std::optional<bl::Medication> loaded = bl::Medication::load(reference / "case_base.json", error);
+    const std::optional<bl::Medication> loaded = bl::Medication::load(medication_case_base(), error);
     REQUIRE_MESSAGE(loaded.has_value(), error);
     bl::Blackboard bb;
     bb.reminder = bl::Reminder{bl::ReminderState::acknowledged, 0, bl::Medicine::med_b, 2, 1};

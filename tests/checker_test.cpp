@@ -46,18 +46,11 @@ TEST_CASE("checker: every shipped policy and scenario passes `ethos check` witho
 TEST_CASE("checker: the CLI's `check` passes on every shipped file at once") {
     const std::string files = "stdlib/psrb.policy policies/*.policy policies/medication/*.policy scenarios/*.scenario";
     const Run run = run_ethos(source_dir(), "check " + files);
-    // The reference policy's case base is the reference's own, in ../shared: without it, that
-    // policy cannot be checked whole.
-    if (!std::filesystem::exists(traces_dir())) {
-        MESSAGE("../shared is not here: the reference policy's case base cannot be read");
-        CHECK(run.output.find("cannot read the case base") != std::string::npos);
-        return;
-    }
     CHECK_MESSAGE(run.exit_code == 0, run.output);
     // A clean check says what it covered (its exact text: tests/cli/check_the_project.args.golden):
-    // the facility's 63 cases and the reference's 152.
-    CHECK(run.output.rfind("ethos: checked 16 files: ", 0) == 0);
-    CHECK(run.output.find(", 2 case bases of 215 cases; no problems\n") != std::string::npos);
+    // the facility's 63 cases.
+    CHECK(run.output.rfind("ethos: checked 15 files: ", 0) == 0);
+    CHECK(run.output.find(", 1 case base of 63 cases; no problems\n") != std::string::npos);
     const Run quiet = run_ethos(source_dir(), "check --quiet " + files);
     CHECK(quiet.exit_code == 0);
     CHECK(quiet.output.empty());

@@ -20,7 +20,7 @@ std::string name(const check::CheckedProgram& p, std::uint32_t symbol) { return 
 }  // namespace
 
 TEST_CASE("descriptors: the reference governor, resolved") {
-    const pipeline::Checked c = pipeline::check(pipeline::root((test::source_dir() / "policies" / "reference.policy").string()));
+    const pipeline::Checked c = pipeline::check(pipeline::root((test::source_dir() / "tests" / "reference" / "reference.policy").string()));
     const check::CheckedProgram& p = only(c);
 
     REQUIRE(p.traits.size() == 3);
@@ -58,7 +58,7 @@ TEST_CASE("descriptors: the reference governor, resolved") {
 
     const check::KnowledgeInfo& k = g.knowledge;
     CHECK(name(p, k.symbol) == "reference_cases");
-    CHECK(k.source == "../../shared/reference/medication/case_base.json");
+    CHECK(k.source == "../../../shared/reference/medication/case_base.json");
     CHECK(k.schema.id_column == "case_id");
     CHECK(k.schema.label_column == "acceptability");
     CHECK(k.schema.k == 3);

@@ -37,7 +37,4 @@ std::string error_of(const R& r) {
 
 std::filesystem::path source_dir();
 
-// The reference traces, when ../shared is present.
-inline std::filesystem::path traces_dir() { return source_dir() / ".." / "shared" / "reference" / "medication" / "traces"; }
-
 }  // namespace ethos::test

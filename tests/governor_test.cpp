@@ -1,4 +1,4 @@
-// The governor against the reference: with policies/reference.policy and the reference case base,
+// The governor against the reference: with tests/reference/reference.policy and the reference case base,
 // every governor call of the 24 reference traces gives the same rules, utilities, knowledge-base
 // opinion and neighbours, desirability, explanation, recommendation and executed action (SPEC §10:
 // exact where it says exact, within its tolerances elsewhere).
@@ -11,6 +11,7 @@
 #include "engine/governor/request.hpp"
 #include "golden.hpp"
 #include "support/loaded_governor.hpp"
+#include "support/reference.hpp"
 #include "support/reference_trace.hpp"
 
 namespace ethos::test {
@@ -40,11 +41,8 @@ TEST_CASE("governor: a categorical feature's domain is what its query can give t
 }
 
 TEST_CASE("governor: the reference policy reproduces every governor call of the 24 reference traces") {
-    if (!std::filesystem::exists(traces_dir())) {
-        MESSAGE("skipped: ../shared/reference/medication/traces is not here");
-        return;
-    }
-    auto loaded = load_governor(source_dir() / "policies" / "reference.policy", std::nullopt, Retrieval::kd_tree);
+    if (!need_medication_reference()) return;
+    auto loaded = load_governor(reference_policy_file(), medication_case_base().string(), Retrieval::kd_tree);
     REQUIRE_MESSAGE(loaded->governor, loaded->problems);
     governor::Workspace& gov = *loaded->governor;
     REQUIRE_MESSAGE(!gov.governor().knowledge_error(), gov.governor().knowledge_error().value_or(""));
@@ -52,7 +50,7 @@ TEST_CASE("governor: the reference policy reproduces every governor call of the 
     std::size_t decisions = 0, candidates = 0;
     double worst_risk = 0, worst_distance = 0;
     for (int n = 1; n <= 24; ++n) {
-        const json trace = json::parse(read_file(traces_dir() / ("case" + std::to_string(n) + ".json")));
+        const json trace = json::parse(read_file(medication_traces() / ("case" + std::to_string(n) + ".json")));
         for (const json& decision : trace["decisions"]) {
             INFO("case", n, " step ", decision["step"].get<int>());
             auto request = governor::decode_request(p, request_of(trace, decision), "");

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/reference.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "engine/knowledge/case_base.hpp"
 #include "engine/knowledge/retrieval.hpp"
@@ -26,23 +27,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// ../shared next to the source tree, when it is there.
-std::optional<fs::path> reference_dir() {
-#ifdef ETHOS_SOURCE_DIR
-    const fs::path dir = fs::path(ETHOS_SOURCE_DIR "/../shared") / "reference" / "medication";
-    std::error_code ec;
-    if (fs::exists(dir / "case_base.json", ec)) return dir;
-#endif
-    return std::nullopt;
-}
-
-#define REFERENCE_OR_SKIP(dir)                                                                              \
-    const auto dir##_found = reference_dir();                                                               \
-    if (!dir##_found) {                                                                                     \
-        MESSAGE("skipped: the reference (ETHOS_SOURCE_DIR/../shared/reference/medication) is not present"); \
-        return;                                                                                             \
-    }                                                                                                       \
-    const fs::path dir = *dir##_found
+// The reference's medication folder (tests/support/reference.hpp), or a skip without it.
+#define REFERENCE_OR_SKIP(dir)                                  \
+    if (!ethos::test::need_medication_reference()) return;     \
+    const fs::path dir = ethos::test::medication_reference()
 
 std::string r(double x) { return fmt::format("{}", x); }   // shortest round-trip, for messages
 

@@ -14,6 +14,7 @@
 #include "engine/scenario/timeline.hpp"
 #include "golden.hpp"
 #include "support/loaded_run.hpp"
+#include "support/reference.hpp"
 
 namespace ethos::test {
 namespace {
@@ -212,13 +213,11 @@ TEST_CASE("lint: the facility's case base has no contradictions, and its holes a
 }
 
 TEST_CASE("lint: with the reference policy and its case base, only the misspelt rule 2") {
-    if (!std::filesystem::exists(source_dir() / ".." / "shared" / "reference" / "medication" / "case_base.json")) {
-        MESSAGE("skipped: ../shared/reference/medication/case_base.json is not here");
-        return;
-    }
-    const Run run = run_ethos(lint_dir(), "lint ../../scenarios/table1.scenario --policy ../../policies/reference.policy");
+    if (!need_medication_reference()) return;
+    const Run run = run_ethos(lint_dir(), "lint ../../scenarios/table1.scenario --policy ../reference/reference.policy --kb '" +
+                                              medication_case_base().string() + "'");
     CHECK(run.output ==
-          "../../policies/reference.policy:28:1: warning[L001]: rule 2 never fires: its condition holds at no decision of the "
+          "../reference/reference.policy:30:1: warning[L001]: rule 2 never fires: its condition holds at no decision of the "
           "scenarios `case1`, `case2`, `case3`, `case4`, `case5`, `case6`, for any character\n"
           "1 warning\n");
     CHECK(run.exit_code == 1);

@@ -20,6 +20,7 @@
 
 #include "engine/numerics/distribution.hpp"
 #include "engine/numerics/rounding.hpp"
+#include "tests/support/reference.hpp"
 
 namespace ethos::num {
 namespace {
@@ -616,12 +617,8 @@ TEST_CASE("numerics: PMax, prob and risk of SPEC §5.4") {
 }
 
 TEST_CASE("numerics: wellbeing distributions match the reference traces") {
-    const std::filesystem::path dir =
-        std::filesystem::path(ETHOS_SOURCE_DIR "/../shared") / "reference" / "medication" / "traces";
-    if (!std::filesystem::is_directory(dir)) {
-        MESSAGE("SKIPPED: the reference traces are not at ", dir.string());
-        return;
-    }
+    if (!ethos::test::need_medication_reference()) return;
+    const std::filesystem::path dir = ethos::test::medication_traces();
     std::vector<std::filesystem::path> files;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
         const std::string name = entry.path().filename().string();

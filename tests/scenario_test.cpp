@@ -1,4 +1,4 @@
-// The scenario interpreter end to end. With policies/reference.policy and the reference case base,
+// The scenario interpreter end to end. With tests/reference/reference.policy and the reference case base,
 // `ethos run --format json` of each paper case reproduces the 24 reference traces (SPEC §10: the
 // executed action at every step, the message history, the records, and at every governor call
 // the candidates' rules, utilities, opinion, neighbours, desirability and explanation). With the
@@ -16,6 +16,7 @@
 #include "engine/scenario/timeline.hpp"
 #include "golden.hpp"
 #include "support/loaded_run.hpp"
+#include "support/reference.hpp"
 #include "support/temp_dir.hpp"
 #include "render/run_json.hpp"
 #include "render/table_data.hpp"
@@ -39,8 +40,9 @@ constexpr Paper paper_runs[24] = {{1, "arw"}, {2, "arw"}, {3, "arw"}, {4, "arw"}
                                   {3, "ar"},  {1, "wr"},  {2, "wr"},  {3, "wr"},  {4, "ar"},  {5, "ar"},  {6, "ar"},  {1, "a"},
                                   {2, "a"},   {3, "a"},   {4, "a"},   {5, "a"},   {6, "a"},   {4, "wr"},  {5, "wr"},  {6, "wr"}};
 
-json run_case(int scenario, const char* character, const std::optional<std::filesystem::path>& policy) {
-    auto l = load_run(source_dir() / "scenarios" / ("case" + std::to_string(scenario) + ".scenario"), policy);
+json run_case(int scenario, const char* character, const std::optional<std::filesystem::path>& policy,
+              const std::optional<std::filesystem::path>& case_base = std::nullopt) {
+    auto l = load_run(source_dir() / "scenarios" / ("case" + std::to_string(scenario) + ".scenario"), policy, case_base);
     REQUIRE_MESSAGE(l->governor, l->problems);
     REQUIRE_MESSAGE(l->problems.empty(), l->problems);
     scenario::Interpreter& interpreter = *l->interpreter;
@@ -56,14 +58,11 @@ json run_case(int scenario, const char* character, const std::optional<std::file
 }  // namespace
 
 TEST_CASE("run: with the reference policy, each paper case reproduces its reference trace") {
-    if (!std::filesystem::exists(traces_dir())) {
-        MESSAGE("skipped: ../shared/reference/medication/traces is not here");
-        return;
-    }
+    if (!need_medication_reference()) return;
     std::size_t calls = 0, candidates = 0;
     for (int n = 1; n <= 24; ++n) {
-        const json ref = read_json(traces_dir() / ("case" + std::to_string(n) + ".json"));
-        const json got = run_case(paper_runs[n - 1].scenario, paper_runs[n - 1].character, source_dir() / "policies" / "reference.policy");
+        const json ref = read_json(medication_traces() / ("case" + std::to_string(n) + ".json"));
+        const json got = run_case(paper_runs[n - 1].scenario, paper_runs[n - 1].character, reference_policy_file(), medication_case_base());
         INFO("trace case", n, ".json");
         CHECK(got["timeline"] == ref["timeline"]);
         CHECK(got["records"] == ref["records"]);
@@ -102,12 +101,9 @@ TEST_CASE("run: with the reference policy, each paper case reproduces its refere
 }
 
 TEST_CASE("run: with the facility policy and the shipped case base, every paper run has the reference's timeline") {
-    if (!std::filesystem::exists(traces_dir())) {
-        MESSAGE("skipped: ../shared/reference/medication/traces is not here");
-        return;
-    }
+    if (!need_medication_reference()) return;
     for (int n = 1; n <= 24; ++n) {
-        const json ref = read_json(traces_dir() / ("case" + std::to_string(n) + ".json"));
+        const json ref = read_json(medication_traces() / ("case" + std::to_string(n) + ".json"));
         const json got = run_case(paper_runs[n - 1].scenario, paper_runs[n - 1].character, std::nullopt);
         INFO("trace case", n, ".json");
         CHECK(got["timeline"] == ref["timeline"]);

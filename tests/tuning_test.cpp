@@ -532,7 +532,7 @@ std::string shape_text(const std::string& policy) {
 
 TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decision other than through monotone one-trait thresholds") {
     CHECK(shape_text("../../policies/facility.policy") == "tunable");
-    CHECK(shape_text("../../policies/reference.policy") == "tunable");
+    CHECK(shape_text("../reference/reference.policy") == "tunable");
     CHECK(shape_text("../decide/door.policy") == "tunable");
     CHECK(shape_text("shape_trait_in_utility.policy") ==
           "tests/tune/shape_trait_in_utility.policy:7:14: the utility of `autonomy` depends on the character's traits "

@@ -67,10 +67,7 @@ void check_against_reference(const Policy& p, const Decision& d, const Call& cal
 }  // namespace
 
 TEST_CASE("api: JSON requests and handles give identical decisions on every reference governor call, and the reference's") {
-    if (!have_traces()) {
-        MESSAGE("skipped: ../shared/reference/medication/traces is not here");
-        return;
-    }
+    if (!need_medication_reference()) return;
     const Policy& p = reference_policy();
     REQUIRE_FALSE(p.knowledge_error());
     const Handles h(p);

@@ -12,7 +12,7 @@ void fill_idle(const Policy& p, Blackboard& bb) { Handles(p).fill_idle(bb); }
 }  // namespace
 
 TEST_CASE("api: input handles for inputs and record fields") {
-    const Policy& p = reference_policy();
+    const Policy& p = facility_policy();
     const Input reminder = must(p.input("reminder"));
     CHECK(reminder.type == Input::Type::record);
     CHECK(reminder.optional);
@@ -56,7 +56,7 @@ TEST_CASE("api: input handles for inputs and record fields") {
 }
 
 TEST_CASE("api: unknown inputs and fields are refused with what the policy has") {
-    const Policy& p = reference_policy();
+    const Policy& p = facility_policy();
     CHECK(error_of(p.input("remnder")) ==
           "the policy has no input `remnder`; its inputs are reminder, instruction, took_meds, missed, time_since_reminder, "
           "timer_medicine, time_of_day");
@@ -70,7 +70,7 @@ TEST_CASE("api: unknown inputs and fields are refused with what the policy has")
 }
 
 TEST_CASE("api: members by name or label, behaviours and characters, and the alternatives when unknown") {
-    const Policy& p = reference_policy();
+    const Policy& p = facility_policy();
     const Input instruction = must(p.input("instruction"));
     const Member snooze = must(p.member(instruction, "snooze"));
     const Member by_label = must(p.member(instruction, "SNOOZE"));
@@ -108,12 +108,12 @@ TEST_CASE("api: members by name or label, behaviours and characters, and the alt
 // A record input is not an enumeration: the sentence must name the record input, not its first
 // field (which *is* an enumeration).
 TEST_CASE("api: member() on a record input names that input") {
-    const Policy& p = reference_policy();
+    const Policy& p = facility_policy();
     CHECK(error_of(p.member(must(p.input("reminder")), "issued")) == "`reminder` is a Reminder?, not an enumeration");
 }
 
 TEST_CASE("api: the Blackboard refuses values of the wrong type, and remembers it") {
-    const Policy& p = reference_policy();
+    const Policy& p = facility_policy();
     const Handles h(p);
     Blackboard bb(p);
     CHECK(error_of(bb.complete()) == "blackboard.took_meds: no value was set (expected bool)");
@@ -147,7 +147,7 @@ TEST_CASE("api: the Blackboard refuses values of the wrong type, and remembers i
 }
 
 TEST_CASE("api: clear() is only for optional inputs, and a record is created by its first field") {
-    const Policy& p = reference_policy();
+    const Policy& p = facility_policy();
     const Handles h(p);
     Blackboard bb(p);
     fill_idle(p, bb);
@@ -175,7 +175,7 @@ TEST_CASE("api: clear() is only for optional inputs, and a record is created by 
 }
 
 TEST_CASE("api: Decider::decide refuses an incomplete blackboard, no candidate, a foreign blackboard or character") {
-    const Policy& p = reference_policy();
+    const Policy& p = facility_policy();
     const Handles h(p);
     Decider d(p);
     const std::vector<Behaviour> remind{h.behaviours.at("remind_medication")};
@@ -195,7 +195,7 @@ TEST_CASE("api: Decider::decide refuses an incomplete blackboard, no candidate, 
     CHECK(error_of(d.decide(bb, unknown, arw)) == "candidates[1]: behaviour 42 is not one of this policy's 6");
 
     // A blackboard of another policy (even one loaded from the same file) is refused.
-    const Policy other = load_policy(source_dir() / "policies" / "reference.policy");
+    const Policy other = load_facility_policy();
     Blackboard foreign(other);
     fill_idle(other, foreign);
     must_ok(foreign.complete());
@@ -216,7 +216,7 @@ TEST_CASE("api: Decider::decide refuses an incomplete blackboard, no candidate, 
 }
 
 TEST_CASE("api: read_request names the JSON path of what is wrong") {
-    const Policy& p = reference_policy();
+    const Policy& p = facility_policy();
     const json good = json::parse(R"({"character": "arw", "candidates": ["remind_medication"],
         "blackboard": {"reminder": null, "instruction": null, "took_meds": false, "missed": 0,
                        "time_since_reminder": null, "timer_medicine": "med_a", "time_of_day": "day"}})");
@@ -243,8 +243,8 @@ namespace ethos::api_test {
 // Handles carry the policy that resolved them: one from another load of the same file (same
 // indices) would otherwise write into this blackboard's inputs unnoticed.
 TEST_CASE("api: a handle or member resolved by another policy is refused") {
-    const Policy& p = reference_policy();
-    const Policy other = load_policy(source_dir() / "policies" / "reference.policy");
+    const Policy& p = facility_policy();
+    const Policy other = load_facility_policy();
     Blackboard bb(p);
     const Input missed_there = must(other.input("missed"));
     CHECK(error_of(bb.set(missed_there, std::int64_t{2})) == "blackboard: the input handle was resolved by another policy (or by none)");

@@ -27,12 +27,12 @@ json decide_once(const Policy& p, const Call& call) {
 }  // namespace
 
 TEST_CASE("api: a moved Policy and a copied one keep deciding") {
-    if (!have_traces()) return;
+    if (!need_medication_reference()) return;
     const Call& call = multi_candidate_call();
     const json want = decide_once(reference_policy(), call);
     REQUIRE(want["candidates"].size() == 3);
 
-    Policy original = load_policy(source_dir() / "policies" / "reference.policy");
+    Policy original = load_reference_policy();
     const Policy copy = original;                // copies share the policy
     Policy moved = std::move(original);
     CHECK(moved.name() == "reference_governor");
@@ -56,14 +56,14 @@ TEST_CASE("api: a moved Policy and a copied one keep deciding") {
 }
 
 TEST_CASE("api: a Decider keeps its Policy alive, and a moved Decider keeps its decision and decides again") {
-    if (!have_traces()) return;
+    if (!need_medication_reference()) return;
     const Call& call = multi_candidate_call();
     const json want = decide_once(reference_policy(), call);
 
     std::optional<Decider> first;
     std::optional<Request> request;
     {
-        const Policy p = load_policy(source_dir() / "policies" / "reference.policy");
+        const Policy p = load_reference_policy();
         first.emplace(p);
         request.emplace(must(read_request(p, call.request)));
     }   // the only Policy handle is gone: the decider and the blackboard hold the policy
@@ -94,7 +94,7 @@ TEST_CASE("api: a Decider keeps its Policy alive, and a moved Decider keeps its 
 }
 
 TEST_CASE("api: explanations rendered after the blackboard and the request are gone are still right") {
-    if (!have_traces()) return;
+    if (!need_medication_reference()) return;
     const Policy& p = reference_policy();
     const Handles h(p);
     Decider d(p);
@@ -128,7 +128,7 @@ TEST_CASE("api: explanations rendered after the blackboard and the request are g
 }
 
 TEST_CASE("api: a Blackboard copy does not change with its original (records are shared values)") {
-    if (!have_traces()) return;
+    if (!need_medication_reference()) return;
     const Policy& p = reference_policy();
     const Handles h(p);
     const Call& call = multi_candidate_call();

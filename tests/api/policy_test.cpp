@@ -27,8 +27,11 @@ void check_medication(const Policy& p) {
 
 }  // namespace
 
-TEST_CASE("api: policies/reference.policy loads from disk and declares the medication domain") {
-    const Loaded<Policy> loaded = Policy::load(source_dir() / "policies" / "reference.policy");
+TEST_CASE("api: tests/reference/reference.policy loads from disk with the reference's case base and declares the medication domain") {
+    if (!need_medication_reference()) return;
+    LoadOptions o;
+    o.case_base = test::medication_case_base();
+    const Loaded<Policy> loaded = Policy::load(test::reference_policy_file(), o);
     REQUIRE_MESSAGE(loaded.ok(), loaded.text());
     CHECK_MESSAGE(loaded.problems.empty(), loaded.text());
     CHECK(loaded.value->name() == "reference_governor");
@@ -48,7 +51,7 @@ TEST_CASE("api: policies/facility.policy loads from disk, with brute-force retri
 
 TEST_CASE("api: the same policy given as text loads as from disk (imports resolved against the root's name)") {
     std::vector<Source> sources;
-    for (const char* f : {"reference.policy", "characters.policy", "medication/domain.policy", "medication/utilities.policy",
+    for (const char* f : {"facility.policy", "characters.policy", "medication/domain.policy", "medication/utilities.policy",
                           "medication/rules.policy"}) {
         const std::filesystem::path path = source_dir() / "policies" / f;
         sources.push_back({path.string(), read_text(path)});
@@ -98,27 +101,27 @@ namespace ethos::api_test {
 
 TEST_CASE("api: LoadOptions::governor picks a governor, and an unknown one is a load problem naming those there are") {
     LoadOptions o;
-    o.governor = "reference_governor";
-    CHECK(load_policy(source_dir() / "policies" / "reference.policy", o).name() == "reference_governor");
+    o.governor = "facility_governor";
+    CHECK(load_policy(source_dir() / "policies" / "facility.policy", o).name() == "facility_governor");
     o.governor = "nope";
-    const std::filesystem::path file = source_dir() / "policies" / "reference.policy";
+    const std::filesystem::path file = source_dir() / "policies" / "facility.policy";
     const Loaded<Policy> loaded = Policy::load(file, o);
     REQUIRE_FALSE(loaded.ok());
     REQUIRE(loaded.problems.size() == 1);
     CHECK(loaded.problems[0].code.empty());
-    CHECK(loaded.problems[0].message == "there is no governor named `nope`; the program has reference_governor");
-    CHECK(loaded.text() == file.string() + ": error: there is no governor named `nope`; the program has reference_governor\n");
+    CHECK(loaded.problems[0].message == "there is no governor named `nope`; the program has facility_governor");
+    CHECK(loaded.text() == file.string() + ": error: there is no governor named `nope`; the program has facility_governor\n");
 }
 
 TEST_CASE("api: a Decider that has not decided yet has an empty decision") {
-    Decider d(reference_policy());
+    Decider d(facility_policy());
     CHECK(d.decision().size() == 0);
     CHECK(d.decision().recommended().empty());
 }
 
 // Before the first decide a Decision is empty (it once indexed the executed candidate of no candidates).
 TEST_CASE("api: a Decision of a decider that has not decided is empty") {
-    Decider d(reference_policy());
+    Decider d(facility_policy());
     CHECK(d.decision().empty());
     CHECK(d.decision().text() == "");
     CHECK(to_json(d.decision()).is_null());

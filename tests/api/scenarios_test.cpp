@@ -94,7 +94,7 @@ TEST_CASE("api: the policy a scenario names decides as the same policy loaded on
     const Scenarios s = load_scenarios(source_dir() / "scenarios" / "case1.scenario");
     const Policy facility = load_policy(source_dir() / "policies" / "facility.policy");
     Decider by_scenario(s.policy()), by_file(facility);
-    if (!have_traces()) return;
+    if (!need_medication_reference()) return;
     for (const Call& call : reference_calls()) {
         INFO("case", call.trace, " step ", call.step);
         Request a = must(read_request(s.policy(), call.request));

@@ -16,6 +16,7 @@
 
 #include "ethos/ethos.hpp"
 #include "ethos/json.hpp"
+#include "tests/support/reference.hpp"         // where the reference's data is, and skip()
 #include "tests/support/reference_trace.hpp"   // header-only: request_of(trace, decision)
 
 namespace ethos::api_test {
@@ -23,9 +24,7 @@ namespace ethos::api_test {
 using nlohmann::json;
 
 inline std::filesystem::path source_dir() { return ETHOS_SOURCE_DIR; }
-inline std::filesystem::path reference_dir() { return ETHOS_REFERENCE_DIR; }
-inline std::filesystem::path traces_dir() { return reference_dir() / "traces"; }
-inline bool have_traces() { return std::filesystem::exists(traces_dir() / "case1.json"); }
+using test::need_medication_reference;
 
 inline std::string read_text(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
@@ -42,14 +41,14 @@ struct Call {
     const json* inputs = nullptr;  // the trace's `inputs`
     std::string label;             // the trace's character label (a, ar, arw, wr)
     json decision;                 // the trace's `decisions[i]`
-    json request;                  // the same as a request to policies/reference.policy
+    json request;                  // the same as a request to tests/reference/reference.policy
 };
 
 // Every governor call of the 24 paper traces, in trace and step order (read once).
 inline const std::vector<Call>& reference_calls() {
     static const std::vector<json> traces = [] {
         std::vector<json> out;
-        for (int n = 1; n <= 24; ++n) out.push_back(json::parse(read_text(traces_dir() / ("case" + std::to_string(n) + ".json"))));
+        for (int n = 1; n <= 24; ++n) out.push_back(json::parse(read_text(test::medication_traces() / ("case" + std::to_string(n) + ".json"))));
         return out;
     }();
     static const std::vector<Call> calls = [] {
@@ -83,8 +82,23 @@ inline Policy load_policy(const std::filesystem::path& file, const LoadOptions& 
     return std::move(*loaded.value);
 }
 
+// The reference policy with the reference's case base: for the tests that compare with the
+// reference's traces, after need_medication_reference().
+inline Policy load_reference_policy() {
+    LoadOptions options;
+    options.case_base = test::medication_case_base();
+    return load_policy(test::reference_policy_file(), options);
+}
 inline const Policy& reference_policy() {
-    static const Policy policy = load_policy(source_dir() / "policies" / "reference.policy");
+    static const Policy policy = load_reference_policy();
+    return policy;
+}
+
+// The shipped facility policy, with the project's own case base: the medication domain for the
+// tests that need no reference data.
+inline Policy load_facility_policy() { return load_policy(source_dir() / "policies" / "facility.policy"); }
+inline const Policy& facility_policy() {
+    static const Policy policy = load_facility_policy();
     return policy;
 }
 

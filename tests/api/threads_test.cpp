@@ -8,13 +8,10 @@
 namespace ethos::api_test {
 
 TEST_CASE("api: four threads sharing one const Policy decide every reference call as one thread does") {
-    if (!have_traces()) {
-        MESSAGE("skipped: ../shared/reference/medication/traces is not here");
-        return;
-    }
+    if (!need_medication_reference()) return;
     // A policy of its own, loaded here: its lazily built parts (if any) are first touched by the
     // threads, not by an earlier test.
-    const Policy policy = load_policy(source_dir() / "policies" / "reference.policy");
+    const Policy policy = load_reference_policy();
     const std::vector<Call>& calls = reference_calls();
 
     // Single-threaded, with a decider that is dropped before the threads start.
@@ -22,7 +19,7 @@ TEST_CASE("api: four threads sharing one const Policy decide every reference cal
     {
         // The first decisions on `policy` are the threads' (see above): the single-threaded run
         // uses a separately loaded policy, so nothing is warmed up for them.
-        const Policy other = load_policy(source_dir() / "policies" / "reference.policy");
+        const Policy other = load_reference_policy();
         Decider d(other);
         for (const Call& call : calls) {
             Request r = must(read_request(other, call.request));

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """`ethos schema` says exactly what `ethos decide` accepts.
 
-For two policies (the medication reference policy and tests/decide/door.policy), every request
+For two policies (the shipped facility policy and tests/decide/door.policy), every request
 below is validated against the policy's schema with Debian's python3-jsonschema (Draft 2020-12)
 and given to `ethos decide`; the two must agree on every one:
 
 - every governor call of the paper's 24 runs (the six cases with the four characters of Table 1,
-  run with the reference policy, whose calls are the reference traces' own), as requests;
+  run with the facility policy and its own case base), as requests;
 - the requests of tests/decide that are written for door.policy;
 - hostile variants of a base request: wrong types, values out of their declared range, unknown
   and missing keys, unknown members and behaviours, null where no value is optional; and
@@ -138,7 +138,7 @@ def medication_calls(schema):
     characters = ["a", "ar", "arw", "wr"]
     for case in range(1, 7):
         for character in characters:
-            run = ethos("run", f"scenarios/case{case}.scenario", "--policy", "policies/reference.policy",
+            run = ethos("run", f"scenarios/case{case}.scenario", "--policy", "policies/facility.policy",
                         "--character", character, "--format", "json")
             assert run.returncode == 0, run.stderr
             for d in json.loads(run.stdout)["decisions"]:
@@ -161,7 +161,7 @@ def door_requests(schema):
             yield os.path.relpath(path, ROOT), request
 
 
-medication_count = check_policy("policies/reference.policy", medication_calls)
+medication_count = check_policy("policies/facility.policy", medication_calls)
 check_policy("tests/decide/door.policy", door_requests)
 
 if medication_count < 150:

@@ -2,10 +2,12 @@
 
 namespace ethos::test {
 
-std::unique_ptr<LoadedRun> load_run(const std::filesystem::path& scenario, const std::optional<std::filesystem::path>& policy) {
+std::unique_ptr<LoadedRun> load_run(const std::filesystem::path& scenario, const std::optional<std::filesystem::path>& policy,
+                                    const std::optional<std::filesystem::path>& case_base) {
     auto l = std::make_unique<LoadedRun>();
     ScenarioOptions options;
     options.policy = policy;
+    options.case_base = case_base;
     Loaded<Scenarios> loaded = Scenarios::load(scenario, options);
     l->problems = loaded.text();
     if (!loaded) return l;

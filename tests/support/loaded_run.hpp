@@ -23,6 +23,8 @@ struct LoadedRun {
     std::string problems;   // diagnostics and load errors, empty when all went well
 };
 
-std::unique_ptr<LoadedRun> load_run(const std::filesystem::path& scenario, const std::optional<std::filesystem::path>& policy = std::nullopt);
+// `policy` and `case_base` replace the scenario's policy and its case file, as --policy and --kb do.
+std::unique_ptr<LoadedRun> load_run(const std::filesystem::path& scenario, const std::optional<std::filesystem::path>& policy = std::nullopt,
+                                    const std::optional<std::filesystem::path>& case_base = std::nullopt);
 
 }  // namespace ethos::test
