@@ -14,7 +14,6 @@
 // 3 (an internal error), an exception out of run_app, a crash or a hang is a finding. After a
 // command that may have written (`--write`, `--update`, `--svg`, `--csv`), the folder is restored.
 #include <fcntl.h>
-#include <sanitizer/common_interface_defs.h>
 #include <unistd.h>
 
 #include <cstddef>
@@ -82,7 +81,7 @@ Folder& folder() {
         g.err = ::dup(STDERR_FILENO);
         if (g.null < 0 || g.out < 0 || g.err < 0 || ::dup2(g.null, STDIN_FILENO) < 0) fuzz::finding("cannot redirect the standard streams");
         // Sanitizer reports go to the real stderr even while the command's goes to /dev/null.
-        __sanitizer_set_report_fd(reinterpret_cast<void*>(static_cast<std::intptr_t>(g.err)));
+        fuzz::send_sanitizer_reports_to(g.err);
         return g;
     }();
     return f;

@@ -8,6 +8,20 @@
 
 #include <unistd.h>
 
+// A sanitizer's runtime is there under libFuzzer and in a sanitized build's corpus replay
+// (fuzz/replay), not in a plain build's.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define ETHOS_FUZZ_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define ETHOS_FUZZ_SANITIZED 1
+#endif
+#endif
+#ifdef ETHOS_FUZZ_SANITIZED
+#include <sanitizer/common_interface_defs.h>
+#endif
+
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -44,6 +58,14 @@ inline const fs::path& scratch_dir(const char* target) {
     return dir;
 }
 
+// Sends the sanitizers' reports to `fd` (a target that silences stderr keeps them visible); a
+// plain build has none to send.
+inline void send_sanitizer_reports_to([[maybe_unused]] int fd) {
+#ifdef ETHOS_FUZZ_SANITIZED
+    __sanitizer_set_report_fd(reinterpret_cast<void*>(static_cast<std::intptr_t>(fd)));
+#endif
+}
+
 // Writes `bytes` to `path` exactly; aborts if the scratch folder is unusable (not a finding of
 // the engine, but a fuzz run that tests nothing must not look clean).
 inline void write_bytes(const fs::path& path, std::string_view bytes) {
@@ -58,7 +80,9 @@ inline void write_bytes(const fs::path& path, std::string_view bytes) {
 
 // Reports a broken property and stops the run, so that libFuzzer saves the input.
 [[noreturn]] inline void finding(const char* what, std::string_view detail = {}) {
-    std::fprintf(stderr, "\nfuzz finding: %s\n%.*s\n", what, static_cast<int>(detail.size()), detail.data());
+    std::fprintf(stderr, "\nfuzz finding: %s\n", what);
+    std::fwrite(detail.data(), 1, detail.size(), stderr);
+    std::fputc('\n', stderr);
     std::abort();
 }
 
