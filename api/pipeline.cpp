@@ -7,6 +7,7 @@
 
 #include "engine/compiler/compiler.hpp"
 #include "engine/knowledge/case_base.hpp"
+#include "grammar/code_log.hpp"
 
 namespace ethos::pipeline {
 
@@ -91,6 +92,7 @@ Problem case_base_problem(const std::string& source, const std::string& text) {
     const std::string where = at.line ? fmt::format("{}:{}:{}", source, at.line, at.column) : source;
     at.end_line = at.line;
     at.end_column = at.column;
+    log_emitted_code("E0920");
     return Problem{Severity::error, "E0920", at, message, "", {}, fmt::format("{}: error[E0920]: {}\n", where, message)};
 }
 

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "api/pipeline.hpp"
+#include "grammar/code_log.hpp"
 #include "cli/commands.hpp"
 #include "ethos/json.hpp"
 #include "ethos/result.hpp"
@@ -20,6 +21,7 @@ inline std::pair<std::size_t, std::size_t> report(const Common& common, const st
     std::vector<Problem> coded;
     for (const Problem& p : problems) {
         (p.severity == Severity::error ? errors : warnings)++;
+        log_emitted_code(p.code);
         if (!p.code.empty()) coded.push_back(p);
     }
     if (common.error_format == "json" && !coded.empty()) {

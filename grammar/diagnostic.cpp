@@ -5,9 +5,12 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "grammar/code_log.hpp"
+
 namespace ethos {
 
 Diagnostic& Diagnostics::add(Diagnostic d) {
+    log_emitted_code(d.code);
     if (d.severity == Severity::error) ++errors_;
     items_.push_back(std::move(d));
     return items_.back();

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "grammar/code_log.hpp"
 #include "render/region_text.hpp"
 
 namespace ethos::render {
@@ -208,6 +209,7 @@ std::vector<Placed> placed(const LintView& v) {
             },
             f));
         out.back().judgement = v.judgements[i];
+        log_emitted_code(out.back().code);
     }
     // Stable: findings at one place keep the engine's order (scenario, step, candidate).
     std::stable_sort(out.begin(), out.end(), [](const Placed& a, const Placed& b) {

@@ -1,6 +1,11 @@
 find_package(doctest REQUIRED CONFIG)
 include(doctest)
 
+# The codes the suite makes ethos emit are logged here (grammar/code_log.hpp) and checked after
+# every other test by tests/codes/check_codes.py (the end of this file).
+set(ethos_code_log ${PROJECT_BINARY_DIR}/emitted-codes.log)
+set(ethos_suite_properties SKIP_RETURN_CODE 77 FIXTURES_REQUIRED ethos_codes ENVIRONMENT "ETHOS_CODE_LOG=${ethos_code_log}")
+
 add_executable(ethos_tests
   main.cpp
   grammar_test.cpp
@@ -40,7 +45,7 @@ target_compile_definitions(ethos_tests PRIVATE
   ETHOS_BINARY="$<TARGET_FILE:ethos>")
 add_dependencies(ethos_tests ethos)
 # A test case that skips (tests/support/skip.hpp) exits 77: ctest reports it as skipped.
-doctest_discover_tests(ethos_tests PROPERTIES SKIP_RETURN_CODE 77)
+doctest_discover_tests(ethos_tests PROPERTIES ${ethos_suite_properties})
 
 # The rules of the suites' main (tests/support/doctest_main.hpp), each shown to fire.
 add_executable(ethos_selftest support/selftest/selftest.cpp)
@@ -105,7 +110,7 @@ target_link_libraries(ethos_api_tests PRIVATE ethos::engine doctest::doctest)
 target_include_directories(ethos_api_tests PRIVATE ${PROJECT_SOURCE_DIR})   # for tests/support/ only
 target_compile_definitions(ethos_api_tests PRIVATE
   ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-doctest_discover_tests(ethos_api_tests PROPERTIES SKIP_RETURN_CODE 77)
+doctest_discover_tests(ethos_api_tests PROPERTIES ${ethos_suite_properties})
 
 if(ETHOS_BUILD_EXAMPLES)
   # What docs/api.md shows an embedder, built and run here so that the page cannot go stale.
@@ -142,3 +147,34 @@ endif()
 # over every governor call of the paper's 24 runs and hostile variants (tests/schema/validate.py).
 add_test(NAME "schema: the JSON Schema of a policy's request and ethos decide agree on every call of the 24 runs and on hostile requests"
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/schema/validate.py $<TARGET_FILE:ethos> ${PROJECT_SOURCE_DIR})
+
+# Every test above logs the codes it makes ethos emit; the log starts empty, and after the whole
+# suite every code of docs/diagnostics.md must be in it (a partial run, `ctest -R …`, skips that).
+get_property(ethos_plain_tests DIRECTORY PROPERTY TESTS)
+# (Not the install and facility tests: they trace with strace every file ethos opens, a log too.)
+foreach(test ${ethos_plain_tests})
+  if(NOT test MATCHES "^(suite rules|install|facility): ")
+    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED ethos_codes ENVIRONMENT "ETHOS_CODE_LOG=${ethos_code_log}")
+  endif()
+endforeach()
+add_test(NAME "codes: the log of emitted diagnostic codes starts empty" COMMAND ${CMAKE_COMMAND} -E rm -f ${ethos_code_log})
+set_tests_properties("codes: the log of emitted diagnostic codes starts empty" PROPERTIES FIXTURES_SETUP ethos_codes)
+add_test(NAME "codes: the suite emits every code of docs/diagnostics.md, and only those"
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/codes/check_codes.py ${ethos_code_log} ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:ethos_tests> $<TARGET_FILE:ethos_api_tests>)
+set_tests_properties("codes: the suite emits every code of docs/diagnostics.md, and only those"
+                     PROPERTIES FIXTURES_CLEANUP ethos_codes SKIP_RETURN_CODE 77)
+# The check itself, on a planted log and a planted docs/diagnostics.md, with the selftest binary's
+# four cases: it fails on a documented code that nothing emitted, and skips after a partial run.
+set(ethos_codes_planted ${PROJECT_BINARY_DIR}/codes-selftest)
+file(WRITE ${ethos_codes_planted}/docs/diagnostics.md "| code | meaning |\n|---|---|\n| E0100 | emitted |\n| E0101 | never emitted |\n")
+file(WRITE ${ethos_codes_planted}/full.log "E0100\nran:selftest: a case that asserts passes\nran:selftest: a case that asserts nothing\nran:selftest: a case that skips\nran:selftest: a case that fails\n")
+file(WRITE ${ethos_codes_planted}/partial.log "E0100\nE0101\nran:selftest: a case that asserts passes\n")
+add_test(NAME "codes: the check fails on a documented code that no test made ethos emit"
+         COMMAND bash ${ethos_expect} 1 "FAIL E0101 is documented in docs/diagnostics.md, but no test made ethos emit it"
+                 /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/codes/check_codes.py ${ethos_codes_planted}/full.log ${ethos_codes_planted}
+                 $<TARGET_FILE:ethos_selftest>)
+add_test(NAME "codes: the check skips after a partial run of the suite"
+         COMMAND bash ${ethos_expect} 77 "^skipped: a partial run \\(1 of 4 doctest cases ran\\)"
+                 /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/codes/check_codes.py ${ethos_codes_planted}/partial.log ${ethos_codes_planted}
+                 $<TARGET_FILE:ethos_selftest>)

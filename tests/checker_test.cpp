@@ -102,21 +102,8 @@ TEST_CASE("checker: every diagnostic code in the sources is documented in docs/d
     CHECK(codes > 100);
 }
 
-// The converse: a documented code that no test triggers is a message nobody has read.
-TEST_CASE("checker: every code in docs/diagnostics.md is exercised by a test") {
-    const std::string doc = read_file(source_dir() / "docs" / "diagnostics.md");
-    std::string tests;
-    for (const auto& f : files_with(source_dir() / "tests", {".golden", ".cpp"})) tests += read_file(f);
-    std::size_t codes = 0;
-    for (std::size_t i = doc.find("\n| "); i != std::string::npos; i = doc.find("\n| ", i + 1)) {
-        const std::string code = doc.substr(i + 3, doc.find(' ', i + 3) - (i + 3));
-        if (code.size() < 4 || std::string("EWL").find(code[0]) == std::string::npos || !std::isdigit(static_cast<unsigned char>(code[1]))) continue;
-        INFO("code ", code);
-        CHECK(tests.find(code) != std::string::npos);
-        ++codes;
-    }
-    CHECK(codes > 130);
-}
+// The converse, that every documented code is emitted by some test, is checked on the codes the
+// suite makes ethos emit as it runs (tests/codes/check_codes.py).
 
 TEST_CASE("checker: constants fold +, -, *, / and Python's % (a character's trait may be `9 % 4`)") {
     SourceSet sources;

@@ -11,6 +11,7 @@
 #include <doctest/doctest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,6 +44,12 @@ struct TallyListener : doctest::IReporter {
     }
     void test_case_reenter(const doctest::TestCaseData&) override {}
     void test_case_end(const doctest::CurrentTestCaseStats& stats) override {
+        // tests/codes/check_codes.py checks the codes emitted only after a run of every case.
+        if (const char* log = std::getenv("ETHOS_CODE_LOG"); log != nullptr && *log != '\0')
+            if (std::FILE* f = std::fopen(log, "a")) {
+                std::fprintf(f, "ran:%s\n", name.c_str());
+                std::fclose(f);
+            }
         RunTally& t = RunTally::current();
         ++t.ran;
         if (SkipState::current().skipped) ++t.skipped;
