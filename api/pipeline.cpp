@@ -71,7 +71,8 @@ Problem compile_problem(const std::string& file, const std::string& message) {
     return Problem{Severity::error, "", Place{file}, message, "", {}, fmt::format("{}: error: {}\n", file, message)};
 }
 
-Problem case_base_problem(const std::string& source, const std::string& text) {
+Problem case_base_problem(const std::string& source, const std::string& text, const SourceSet* sources, std::optional<Range> named_at) {
+    log_emitted_code("E0920");
     // The knowledge module writes `SOURCE:LINE:COL: message` (a cell) or `SOURCE: message`.
     Place at{source};
     std::string message = text;
@@ -89,11 +90,19 @@ Problem case_base_problem(const std::string& source, const std::string& text) {
         if (number(at.line) && (++i, number(at.column)) && text.compare(i, 2, ": ") == 0) message = text.substr(i + 2);
         else at.line = at.column = 0;
     }
+    if (at.line == 0 && sources != nullptr && named_at)
+        return to_problem(Diagnostic{"E0920", Severity::error, *named_at, {}, fmt::format("{}: {}", source, message), {}, {}}, *sources);
     const std::string where = at.line ? fmt::format("{}:{}:{}", source, at.line, at.column) : source;
     at.end_line = at.line;
     at.end_column = at.column;
-    log_emitted_code("E0920");
     return Problem{Severity::error, "E0920", at, message, "", {}, fmt::format("{}: error[E0920]: {}\n", where, message)};
+}
+
+Problem knowledge_problem(const governor::Governor& governor, const SourceSet& sources) {
+    const governor::KnowledgeDesc& k = governor.program().knowledge;
+    const bool named_by_policy = governor.case_file() == k.source;
+    return case_base_problem(governor.case_file(), governor.knowledge_error().value_or(""), &sources,
+                             named_by_policy ? k.source_range : std::nullopt);
 }
 
 Problem plain_problem(const std::string& text) { return Problem{Severity::error, "", {}, text, "", {}, text + "\n"}; }
@@ -123,7 +132,7 @@ CompileCheck compile_check(const Checked& checked) {
             if (!loaded_bases.insert(k.source).second) continue;
             auto loaded = kb::load_case_base(k.source, k.schema);
             if (!loaded) {
-                out.problems.push_back(case_base_problem(k.source, loaded.error().message));
+                out.problems.push_back(case_base_problem(k.source, loaded.error().message, checked.sources.get(), k.source_range));
                 continue;
             }
             out.case_bases.push_back({k.source, loaded.value().cases.size()});

@@ -60,8 +60,14 @@ Problem compile_problem(const std::string& file, const std::string& message);
 // A problem whose message is its whole text (a case file's, which names its own place).
 Problem plain_problem(const std::string& text);
 // A case file that cannot be read or does not fit its policy (E0920), placed from the knowledge
-// module's `SOURCE:LINE:COL: message`.
-Problem case_base_problem(const std::string& source, const std::string& text);
+// module's `SOURCE:LINE:COL: message`. A problem of the file as a whole (it is missing, too large,
+// not a regular file) is placed at `named_at`, the policy's `source:` that names the file, when
+// given: `facility.policy:47:11: error[E0920]: cases/mini.csv: cannot read the case base: …`.
+Problem case_base_problem(const std::string& source, const std::string& text, const SourceSet* sources = nullptr,
+                          std::optional<Range> named_at = std::nullopt);
+// The same for a governor whose case base could not be read: placed at its policy's `source:`
+// unless another file replaced it (--kb, LoadOptions::case_base).
+Problem knowledge_problem(const governor::Governor& governor, const SourceSet& sources);
 
 // `dump --stage graph`: the program's governor compiled, one line per node.
 Result<std::string> graph_text(const check::CheckedProgram& program, const SourceSet& sources);

@@ -105,7 +105,7 @@ Loaded<Policy> finish(pipeline::Checked checked, const std::string& root, const 
     g.method = options.retrieval == Retrieval::brute_force ? kb::Method::brute_force : kb::Method::kd_tree;
     data->governor = pipeline::build_governor(std::move(compiled).value(), *data->sources, g);
     if (const auto& why = data->governor->knowledge_error(); why && options.require_knowledge) {
-        out.problems.push_back(pipeline::case_base_problem(data->governor->case_file(), *why));
+        out.problems.push_back(pipeline::knowledge_problem(*data->governor, *data->sources));
         return out;
     }
     detail::finish_policy(*data);

@@ -193,7 +193,9 @@ Loaded<Project> Project::load(const fs::path& manifest) {
     const std::string shown = manifest.string();
     auto text = read_file(manifest, max_manifest_bytes);
     if (!text) {
-        out.problems.push_back(pipeline::compile_problem(shown, "cannot read the project file: " + text.error().message));
+        Diagnostics diags;
+        diags.file_error("E0806", shown, "cannot read the project file: " + text.error().message);
+        out.problems = pipeline::problems(diags, SourceSet{});
         return out;
     }
 

@@ -47,8 +47,8 @@ Loaded<Scenarios> Scenarios::load(const std::filesystem::path& file, const Scena
     if (options.case_base) g.case_base = options.case_base->string();
     policy->governor = pipeline::build_governor(std::move(data->run.governor), *policy->sources, g);
     data->run.governor = {};
-    if (const auto& why = policy->governor->knowledge_error()) {
-        out.problems.push_back(pipeline::case_base_problem(policy->governor->case_file(), *why));
+    if (policy->governor->knowledge_error()) {
+        out.problems.push_back(pipeline::knowledge_problem(*policy->governor, *policy->sources));
         return out;
     }
     detail::finish_policy(*policy);

@@ -75,6 +75,8 @@ void Compiler::knowledge(const check::KnowledgeInfo& info) {
     k.range = s.decl->range;
     const std::filesystem::path base = std::filesystem::path(sources_.file(s.decl->range.file).path()).parent_path();
     k.source = (base / info.source).lexically_normal().string();
+    for (const ast::Property& p : s.decl->properties)
+        if (p.key.text == "source" && p.value) k.source_range = p.value->range;
     k.schema = info.schema;
     for (const ast::Expr* q : info.queries) k.queries.push_back(expr(*q));
     if (info.weight) {

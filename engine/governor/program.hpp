@@ -38,6 +38,7 @@ struct ValueDesc {
 struct KnowledgeDesc {
     std::string name;
     std::string source;                     // resolved against the policy file's folder
+    std::optional<Range> source_range;      // the `source:` value that names it
     kb::Schema schema;
     Range range;                            // the declaration, for findings about the case base
     std::vector<NodeId> queries;            // aligned with schema.features
