@@ -29,6 +29,8 @@ foreach(name ${ethos_replay_names})
   endif()
   set(test "fuzz: every input of the kept corpus fuzz/corpus/${name} replays through its target without a finding")
   add_test(NAME ${test} COMMAND fuzz_replay_${name} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${name})
+  # A hang is a finding too (libFuzzer's -timeout): the slowest corpus replays in seconds.
+  set_tests_properties(${test} PROPERTIES TIMEOUT 300)
 endforeach()
 
 add_executable(fuzz_replay_planted planted.cpp replay.cpp)
