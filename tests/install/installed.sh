@@ -71,6 +71,14 @@ cd "$work/elsewhere"
 traced "$work/table.strace" "$ethos" table > "$work/table.txt"
 diff -u "$source_dir/tests/golden/scenarios/table1/table1.txt" "$work/table.txt" || fail "ethos table printed another Table 1"
 
+step "every installed policy and scenario checks where it is installed (the templates are ethos init's)"
+mapfile -t shipped < <(find "$prefix/share/ethos" -path "$prefix/share/ethos/templates" -prune -o \
+                           -type f \( -name '*.policy' -o -name '*.scenario' \) -print | sort)
+[ "${#shipped[@]}" -ge 15 ] || fail "only ${#shipped[@]} policies and scenarios are installed"
+traced "$work/check_all.strace" "$ethos" check "${shipped[@]}" > "$work/check_all.txt" 2>&1 || { cat "$work/check_all.txt" >&2; fail "an installed file does not check"; }
+grep -q "; no problems$" "$work/check_all.txt" || { cat "$work/check_all.txt" >&2; fail "ethos check: $(tail -n 1 "$work/check_all.txt")"; }
+[ ! -e "$prefix/share/ethos/policies/reference.policy" ] || fail "the reference policy, a test of the source tree, is installed"
+
 step "ethos test --update refuses to rewrite the shipped example"
 if "$ethos" test --update > /dev/null 2> "$work/update.err"; then fail "ethos test --update wrote into the install"; fi
 grep -q "would rewrite the golden files of the shipped example" "$work/update.err" || { cat "$work/update.err" >&2; fail "no reason given"; }
