@@ -215,9 +215,21 @@ TypeId Checker::value_type(std::uint32_t index, Range use, Context& cx) {
     return s.type;
 }
 
+// The chain of definitions below the symbol being checked grows by one that it uses.
+void Checker::used_in_chain(std::uint32_t index) {
+    const Symbol& s = sym(index);
+    if (s.chain > chain_) {
+        chain_ = s.chain;
+        deepest_ = index;
+    }
+}
+
 void Checker::check_symbol(std::uint32_t index) {
     Symbol& s = sym(index);
-    if (s.checked) return;
+    if (s.checked) {
+        used_in_chain(index);
+        return;
+    }
     if (auto it = std::find(checking_.begin(), checking_.end(), index); it != checking_.end()) {
         std::string chain;
         for (auto j = it; j != checking_.end(); ++j) chain += sym(*j).name + " → ";
@@ -242,9 +254,17 @@ void Checker::check_symbol(std::uint32_t index) {
         too_deep_reported_ = true;
         s.type = types_.error();
         s.checked = true;
+        s.chain = 1;
+        used_in_chain(index);
         return;
     }
     checking_.push_back(index);
+    // The chain is measured, not the recursion: a chain written in the order it is used (each
+    // definition using the one before it) is checked without recursing and must be refused alike.
+    const std::size_t outer_chain = chain_;
+    const std::optional<std::uint32_t> outer_deepest = deepest_;
+    chain_ = 0;
+    deepest_.reset();
     std::vector<Local> saved;
     saved.swap(locals_);
     const ast::Decl& d = *s.decl;
@@ -278,6 +298,20 @@ void Checker::check_symbol(std::uint32_t index) {
     locals_.swap(saved);
     checking_.pop_back();
     s.checked = true;
+    s.chain = chain_ + 1;
+    s.deepest = deepest_;
+    chain_ = outer_chain;
+    deepest_ = outer_deepest;
+    if (s.chain > max_definition_depth && !too_deep_reported_) {
+        std::string chain = fmt::format("`{}`", s.name);
+        if (s.deepest) chain += fmt::format(" → `{}`", sym(*s.deepest).name);
+        diags_.error("E0332", s.range,
+                     fmt::format("definitions refer to one another more than {} deep here ({} → …)", max_definition_depth, chain),
+                     "compute intermediate results in fewer steps");
+        too_deep_reported_ = true;
+        s.type = types_.error();
+    }
+    used_in_chain(index);
 }
 
 // ---------------------------------------------------------------- declarations
@@ -286,6 +320,7 @@ void Checker::check_decl(Symbol& s) {
     switch (s.kind) {
         case SymbolKind::input: {
             s.type = resolve_type(*s.decl->type, s.module);
+            check_layout(s.type, s.decl->type->range, fmt::format("input `{}`", s.name));
             s.uses_blackboard = true;
             break;
         }

@@ -19,6 +19,9 @@
 namespace ethos::check {
 
 inline constexpr std::size_t max_definition_depth = 200;
+// Records and lists nested in the type of an input or a world's param (E0316), as the parser
+// bounds the nesting of a type it reads (E0101).
+inline constexpr std::size_t max_layout_depth = 96;
 // Expressions inside the definitions they use, counted together: a definition is checked where it
 // is first used, so the checker (and the compiler after it) recurse through all of them at once.
 inline constexpr std::size_t max_expression_depth = 1000;
@@ -147,6 +150,20 @@ private:
     void too_deep(Range where);             // E0333, once
     std::size_t expression_depth_ = 0;      // Checker::expr calls in progress
     std::size_t reached_ = 0;               // the deepest nesting in the symbol being checked, uses included
+    std::size_t chain_ = 0;                 // the longest chain of definitions the symbol being checked uses
+    std::optional<std::uint32_t> deepest_;  // the one that begins it
+    void used_in_chain(std::uint32_t index);
+    // Records that contain themselves through plain fields (E0314).
+    std::set<std::uint32_t> unbuildable_;
+    // What check_layout found of each record: the depth of its tree, or the record it reaches that
+    // contains itself (and that cycle, as text).
+    struct Layout {
+        std::uint8_t state = 0;
+        std::size_t depth = 0;
+        std::uint32_t cycle = 0;
+        std::string path;
+    };
+    std::vector<Layout> layout_;
 
     // checker.cpp, type_resolution.cpp (declare_types) and declarations.cpp (check_value … check_governor)
     void collect();
@@ -182,6 +199,12 @@ private:
 public:
     // Shared helpers.
     TypeId resolve_type(const ast::Type& t, std::uint32_t module);
+    // E0315, E0316: whether a value of `t` has a blackboard's fixed, finite shape (an input's
+    // type, a world's param's); `what` names it ("input `tree`").
+    void check_layout(TypeId t, Range where, const std::string& what);
+    // What a value of a trait must be: an int for an `int in [lo, hi]` trait (2.5 is none of its
+    // values), else a number. Characters and scenarios' `set` of a trait give it.
+    TypeId trait_type(const ast::Field& trait) { return trait.type && trait.type->kind == ast::TypeKind::integer ? types_.integer() : types_.number(); }
     std::optional<std::uint32_t> lookup(std::uint32_t module, const std::string& name, Range where, bool report);
     std::vector<std::uint32_t> lookup_all(std::uint32_t module, const std::string& name) const;
     Symbol& sym(std::uint32_t i) { return p_.symbols[i]; }

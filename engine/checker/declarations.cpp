@@ -174,7 +174,7 @@ void Checker::check_character(Symbol& s) {
         }
         Context cx;
         cx.module = s.module;
-        const TypeId t = expect_type(*p.value, cx, types_.number(), "a trait value");
+        const TypeId t = expect_type(*p.value, cx, trait_type(*it), "a trait value");
         if (types_.kind(t) == TypeKind::error) continue;
         if (!constant_number(*p.value, s.module))
             diags_.error("E0348", p.value->range, "a character's trait values must be constant numbers");

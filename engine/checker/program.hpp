@@ -85,6 +85,10 @@ struct Symbol {
     std::uint32_t uses = 0;
     bool checked = false;
     std::size_t height = 0;             // how deep its body nests, through what it uses (max_expression_depth)
+    // The longest chain of definitions, constants and functions from it through what it uses,
+    // itself included (max_definition_depth), and the one it uses that begins the longest rest.
+    std::size_t chain = 0;
+    std::optional<std::uint32_t> deepest;
 };
 
 struct EnumMember {

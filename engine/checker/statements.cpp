@@ -163,6 +163,7 @@ std::map<std::string, Range> Checker::world_params(const Symbol& s, std::uint32_
             diag.notes.push_back({it->second, "first declared here"});
         }
         const TypeId t = resolve_type(*p.type, s.module);
+        check_layout(t, p.type->range, fmt::format("param `{}`", p.name.text));
         p_.world_params[world_index].push_back(t);
         expect_type(*d.param_defaults[i], constant, t, fmt::format("the default of `{}`", p.name.text).c_str());
         check_range_literal(*p.type, *d.param_defaults[i], s.module, "the default");
@@ -376,7 +377,7 @@ void Checker::scenario_set(const ast::ScenarioItem& item, std::uint32_t world_sy
                      did_you_mean(item.name.text, names));
         return;
     }
-    expect_type(*item.value, cx, types_.number(), fmt::format("trait `{}`", item.name.text).c_str());
+    expect_type(*item.value, cx, trait_type(*trait), fmt::format("trait `{}`", item.name.text).c_str());
     check_range_literal(*trait->type, *item.value, sym(*traits_symbol_).module, fmt::format("trait `{}` =", item.name.text).c_str());
 }
 

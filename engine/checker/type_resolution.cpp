@@ -72,10 +72,99 @@ void Checker::declare_types() {
                 else if (seen.insert(inner).second) todo.push_back(inner);
             }
         }
+        if (cyclic) unbuildable_.insert(s.index);
         if (cyclic)
             diags_.error("E0314", s.range, fmt::format("record `{}` contains itself, so no value of it could be built", s.name),
                          "make the field optional (`T?`) or a list");
     }
+}
+
+// A blackboard lays out the value of an input (or a world's param) as a tree of its type, records
+// and lists opened: a record that contains itself (through a list or an optional field, which the
+// language allows elsewhere) would be an endless tree, and a chain of records thousands long one
+// that every stage after the checker recurses along. Walked without recursing, each record once.
+void Checker::check_layout(TypeId t, Range where, const std::string& what) {
+    enum : std::uint8_t { unvisited, on_stack, done, endless };
+    if (layout_.size() < p_.records.size()) layout_.resize(p_.records.size());
+    // Optionals and lists around a record or a scalar; lists count as levels.
+    const auto unwrap = [&](TypeId x, std::size_t& lists) {
+        for (;;) {
+            if (types_.is_optional(x)) x = types_.info(x).element;
+            else if (types_.kind(x) == TypeKind::list) x = types_.info(x).element, ++lists;
+            else return x;
+        }
+    };
+    struct Frame {
+        std::uint32_t record;
+        std::size_t field = 0, deepest = 0, lists = 0;
+    };
+    std::size_t lists = 0;
+    const TypeId base = unwrap(t, lists);
+    std::size_t total = lists;
+    std::vector<Frame> stack;
+    std::optional<std::uint32_t> cyclic;   // the record it reaches that contains itself
+    const auto enter = [&](std::uint32_t r, std::size_t around) {
+        layout_[r].state = on_stack;
+        stack.push_back({r, 0, 0, around});
+    };
+    if (types_.kind(base) == TypeKind::record) enter(types_.info(base).ref, lists);
+    while (!stack.empty() && !cyclic) {
+        const std::size_t top = stack.size() - 1;
+        const RecordInfo& info = p_.records[stack[top].record];
+        if (stack[top].field == info.fields.size()) {
+            Layout& l = layout_[stack[top].record];
+            l.state = done;
+            l.depth = 1 + stack[top].deepest;
+            const std::size_t reached = stack[top].lists + l.depth;
+            stack.pop_back();
+            if (stack.empty()) total = reached;
+            else stack.back().deepest = std::max(stack.back().deepest, reached), ++stack.back().field;
+            continue;
+        }
+        std::size_t around = 0;
+        const TypeId field = unwrap(info.fields[stack[top].field].second, around);
+        if (types_.kind(field) != TypeKind::record) {
+            stack[top].deepest = std::max(stack[top].deepest, around);
+            ++stack[top].field;
+            continue;
+        }
+        const std::uint32_t r = types_.info(field).ref;
+        if (layout_[r].state == unvisited) {
+            enter(r, around);
+        } else if (layout_[r].state == done) {
+            stack[top].deepest = std::max(stack[top].deepest, around + layout_[r].depth);
+            ++stack[top].field;
+        } else if (layout_[r].state == endless) {
+            cyclic = layout_[r].cycle;
+        } else {   // on the stack: `r` contains itself, through the records on the stack from it up
+            std::string path;
+            for (std::size_t i = 0; i < stack.size(); ++i) {
+                if (path.empty() && stack[i].record != r) continue;
+                path += fmt::format("`{}.{}` → ", p_.records[stack[i].record].name, p_.records[stack[i].record].fields[stack[i].field].first);
+            }
+            layout_[r].path = path + fmt::format("`{}`", p_.records[r].name);
+            cyclic = r;
+        }
+    }
+    if (cyclic) {
+        for (const Frame& f : stack) {
+            layout_[f.record].state = endless;
+            layout_[f.record].cycle = *cyclic;
+        }
+        if (unbuildable_.count(*cyclic)) return;   // E0314 says so where the record is declared
+        auto& d = diags_.error("E0315", where,
+                               fmt::format("{} cannot be laid out on a blackboard: its type `{}` contains itself ({})", what, type_name(t),
+                                           layout_[*cyclic].path),
+                               "a blackboard holds values of a fixed shape: give it a type that does not contain itself");
+        for (const Symbol& s : p_.symbols)
+            if (s.kind == SymbolKind::record && s.index == *cyclic) d.notes.push_back({s.range, fmt::format("`{}` is declared here", s.name)});
+        return;
+    }
+    if (total > max_layout_depth)
+        diags_.error("E0316", where,
+                     fmt::format("{} cannot be laid out on a blackboard: its type `{}` nests records and lists {} levels deep, more than {}", what,
+                                 type_name(t), total, max_layout_depth),
+                     "flatten the records it is made of");
 }
 
 TypeId Checker::resolve_type(const ast::Type& t, std::uint32_t module) {
