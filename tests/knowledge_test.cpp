@@ -724,8 +724,28 @@ TEST_CASE("knowledge: bad files - a label other than 0/1") {
     CHECK(error_of(j) == j.string() + ":1:44: field 'label': the label must be 0 or 1, not \"yes\"");
     const fs::path n = tmp.write("n.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 0.5, \"intention\": \"w\"}]");
     CHECK(error_of(n) == n.string() + ":1:44: field 'label': the label must be 0 or 1, not 0.5");
-    const fs::path ok = tmp.write("ok.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1.0, \"intention\": \"w\"}]");
+    // A label is written as an integer, as a case id is (issue 15): 1.0 is refused by both.
+    const fs::path whole = tmp.write("w.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1.0, \"intention\": \"w\"}]");
+    CHECK(error_of(whole) == whole.string() +
+                                 ":1:44: field 'label': the label must be the integer 0 or 1, not 1.0: a label is written as an integer, as a case id is");
+    const fs::path csv = tmp.write("w.csv", std::string(header) + "1,u,1,0.0,w\n");
+    CHECK(error_of(csv) == csv.string() +
+                               ":2:7: field 'label': the label must be the integer 0 or 1, not \"0.0\": a label is written as an integer, as a case id is");
+    const fs::path ok = tmp.write("ok.json", "[{\"case_id\": 1, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"}]");
     CHECK(error_of(ok) == "(loaded)");
+}
+
+TEST_CASE("knowledge: bad files - a case id past 64 bits is named so") {
+    TempDir tmp("knowledge-id-range");
+    const fs::path csv = tmp.write("c.csv", std::string(header) + "9223372036854775808,u,1,1,w\n");
+    CHECK(error_of(csv) == csv.string() + ":2:1: field 'case_id': the case id \"9223372036854775808\" is outside the 64-bit range of an integer "
+                                          "(-9223372036854775808 to 9223372036854775807)");
+    const fs::path json = tmp.write("c.json", "[{\"case_id\": 18446744073709551615, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"}]");
+    CHECK(error_of(json) == json.string() + ":1:14: field 'case_id': the case id 18446744073709551615 is outside the 64-bit range of an integer "
+                                            "(-9223372036854775808 to 9223372036854775807)");
+    const fs::path beyond = tmp.write("b.json", "[{\"case_id\": -99999999999999999999, \"a\": \"u\", \"x\": 1, \"label\": 1, \"intention\": \"w\"}]");
+    CHECK(error_of(beyond) == beyond.string() + ":1:14: field 'case_id': the case id -99999999999999999999 is outside the 64-bit range of an integer "
+                                                "(-9223372036854775808 to 9223372036854775807)");
 }
 
 TEST_CASE("knowledge: bad files - an empty intention") {

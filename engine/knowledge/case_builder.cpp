@@ -120,19 +120,37 @@ std::optional<Error> CaseBuilder::in_domain(const std::vector<std::string>& doma
                                           hint.empty() ? "" : " (" + hint + ")", fmt::join(domain, ", ")));
 }
 
+namespace {
+
+// A cell written as an integer: a JSON integer, or CSV text that is one whole. `1.0` is not one:
+// an id or a label is written as an integer, and a float that happens to be whole is more likely
+// a column of numbers given there by mistake. Both the id and the label are read by it.
+std::optional<std::int64_t> integer_cell(const Cell& c) {
+    if (c.tag == Cell::Tag::integer) return c.integer;
+    if (c.tag != Cell::Tag::raw) return std::nullopt;
+    std::int64_t i = 0;
+    const auto [ptr, ec] = std::from_chars(c.text.data(), c.text.data() + c.text.size(), i);
+    if (ec == std::errc{} && ptr == c.text.data() + c.text.size()) return i;
+    return std::nullopt;
+}
+
+// Whether the cell is an integer literal that 64 bits cannot hold.
+bool out_of_range(const Cell& c) {
+    if (c.tag == Cell::Tag::unsigned_integer) return true;
+    if (c.tag != Cell::Tag::raw && !(c.tag == Cell::Tag::number && !c.text.empty())) return false;
+    std::string_view digits = c.text;
+    if (digits.starts_with('-')) digits.remove_prefix(1);
+    return !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+}  // namespace
+
 std::optional<Error> CaseBuilder::id(const Cell& c, Pos line, std::int64_t& out) {
     const std::string& name = schema_.id_column;
     if (c.tag == Cell::Tag::null || c.tag == Cell::Tag::absent) return error(line, name, "the case id is missing");
-    std::optional<std::int64_t> value;
-    if (c.tag == Cell::Tag::integer) {
-        value = c.integer;
-    } else if (c.tag == Cell::Tag::raw) {
-        std::int64_t i = 0;
-        const auto [ptr, ec] = std::from_chars(c.text.data(), c.text.data() + c.text.size(), i);
-        if (ec == std::errc{} && ptr == c.text.data() + c.text.size()) value = i;
-    }
-    // `1.0` is refused too: an id is written as an integer, and a float that happens to be whole
-    // is more likely a column of numbers given as the id by mistake.
+    const std::optional<std::int64_t> value = integer_cell(c);
+    if (!value && out_of_range(c))
+        return error(line, name, fmt::format("the case id {} is outside the 64-bit range of an integer ({} to {})", spelled(c), INT64_MIN, INT64_MAX));
     if (!value) return error(line, name, "the case id must be an integer, not " + spelled(c));
     const auto [it, fresh] = id_lines_.emplace(*value, line.line);
     if (!fresh) return error(line, name, fmt::format("duplicate case id {} (first on line {})", *value, it->second));
@@ -141,19 +159,17 @@ std::optional<Error> CaseBuilder::id(const Cell& c, Pos line, std::int64_t& out)
 }
 
 std::optional<Error> CaseBuilder::label(const Cell& c, Pos line, int& out) const {
-    std::optional<double> x;
-    if (c.tag == Cell::Tag::integer) {
-        x = static_cast<double>(c.integer);
-    } else if (c.tag == Cell::Tag::number) {
-        x = c.number;
-    } else if (c.tag == Cell::Tag::raw) {
+    const std::optional<std::int64_t> x = integer_cell(c);
+    if (!x || (*x != 0 && *x != 1)) {
         double y = 0.0;
-        if (parse_double(c.text, y) == Parsed::ok) x = y;
-    }
-    if (!x || (*x != 0.0 && *x != 1.0)) {
+        const bool whole = (c.tag == Cell::Tag::number && (c.number == 0.0 || c.number == 1.0)) ||
+                           (c.tag == Cell::Tag::raw && parse_double(c.text, y) == Parsed::ok && (y == 0.0 || y == 1.0));
+        if (whole)
+            return error(line, schema_.label_column,
+                         "the label must be the integer 0 or 1, not " + spelled(c) + ": a label is written as an integer, as a case id is");
         return error(line, schema_.label_column, "the label must be 0 or 1, not " + spelled(c));
     }
-    out = *x == 1.0 ? 1 : 0;
+    out = static_cast<int>(*x);
     return std::nullopt;
 }
 
