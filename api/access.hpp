@@ -70,8 +70,11 @@ struct Access {
 namespace ethos::detail {
 // Numbers the blackboard's leaves of a policy just built.
 void finish_policy(PolicyData& data);
-// What a handle designates: its type, its path ("reminder.state") and that type as written.
-const graph::InputType& type_at(const governor::Program& p, const Input& at);
+// What a handle designates: its type, once every field of the handle is checked against what
+// the policy itself resolves (a caller may write any of them: Input is a public struct), or an
+// Error naming the field that is wrong. Everything that takes an Input calls it first.
+Result<const graph::InputType*> resolve(const PolicyData& data, const Input& at);
+// Its path ("reminder.state") and a type as written; for a handle that resolve() accepted.
 std::string path_of(const governor::Program& p, const Input& at);
 std::string type_text(const governor::Program& p, const graph::InputType& t);
 }  // namespace ethos::detail

@@ -94,8 +94,11 @@ namespace {
 // Checks the handle against this blackboard's policy and places the value, or refuses it.
 Status place(BlackboardData& d, const Input& at, const std::function<Result<Value>(const InputType&)>& make) {
     const detail::PolicyData& p = *d.policy;
-    if (at.policy != &p) return Error{"blackboard: the input handle was resolved by another policy (or by none)"};
-    const InputType& t = detail::type_at(p.program(), at);
+    // Every field of the handle is checked before any is used: `input`, `path` and `depth` index
+    // the program, `leaf` and `leaves` the blackboard's slots.
+    auto resolved = detail::resolve(p, at);
+    if (!resolved) return Error{"blackboard: " + resolved.error().message};
+    const InputType& t = *resolved.value();
     auto v = make(t);
     if (!v) {
         std::fill_n(d.leaves.begin() + at.leaf, at.leaves, LeafState::refused);
@@ -113,11 +116,32 @@ Result<Value> in_range(const InputType& t, Value v) {
     return v;
 }
 
+// Why `m` is not a member of the enumeration `t` expects (which may be no enumeration), or none.
+// Two modules may declare enumerations of one name: then where each is declared tells them apart.
+std::optional<Error> member_problem(const InputType& t, const detail::PolicyData& d, Member m);
+
 Error expected(const InputType& t, const governor::Program& p, std::string_view got) {
     std::string what = kind_text(t);
     if (t.kind == InputType::Kind::enumeration) what = fmt::format("a {}", p.enums[t.ref].name);
     if (t.kind == InputType::Kind::record) what = fmt::format("a {} (set its fields)", p.records[t.ref].name);
     return Error{fmt::format("expected {}, got {}", what, got)};
+}
+
+std::optional<Error> member_problem(const InputType& t, const detail::PolicyData& d, Member m) {
+    const governor::Program& p = d.program();
+    if (m.policy != &d) return Error{"the member was resolved by another policy (or by none)"};
+    if (m.enumeration >= p.enums.size())
+        return Error{fmt::format("the member handle is corrupt: its `enumeration` is {}, but the policy has {} enumerations", m.enumeration,
+                                 p.enums.size())};
+    const graph::EnumDesc& e = p.enums[m.enumeration];
+    if (m.index >= e.members.size())
+        return Error{fmt::format("the member handle is corrupt: its `index` is {}, but {} has {} members", m.index, e.name, e.members.size())};
+    if (t.kind == InputType::Kind::enumeration && t.ref == m.enumeration) return std::nullopt;
+    if (t.kind == InputType::Kind::enumeration && p.enums[t.ref].name == e.name)
+        return expected(t, p,
+                        fmt::format("`{}`, a member of the other enumeration named {} (declared at {}; this input's is declared at {})",
+                                    e.members[m.index], e.name, d.sources->position(e.range), d.sources->position(p.enums[t.ref].range)));
+    return expected(t, p, fmt::format("`{}`, a member of {}", e.members[m.index], e.name));
 }
 
 }  // namespace
@@ -152,17 +176,14 @@ Status Blackboard::set(const Input& at, std::string_view value) {
     const auto& p = data_->policy->program();
     return place(*data_, at, [&](const InputType& t) -> Result<Value> {
         if (t.kind != InputType::Kind::string) return expected(t, p, fmt::format("the string \"{}\"", value));
+        if (auto why = governor::text_problem(value)) return Error{*why};   // as a request's or a case file's text
         return Value::of_string(std::string(value));
     });
 }
 
 Status Blackboard::set(const Input& at, Member value) {
-    const auto& p = data_->policy->program();
     return place(*data_, at, [&](const InputType& t) -> Result<Value> {
-        if (value.policy != data_->policy.get()) return Error{"the member was resolved by another policy (or by none)"};
-        if (t.kind != InputType::Kind::enumeration || t.ref != value.enumeration || value.index >= p.enums[t.ref].members.size())
-            return expected(t, p, value.enumeration < p.enums.size() ? fmt::format("a member of {}", p.enums[value.enumeration].name)
-                                                                     : std::string("a member of no enumeration of this policy"));
+        if (auto why = member_problem(t, *data_->policy, value)) return *why;
         return Value::of_enum(value.enumeration, value.index);
     });
 }
@@ -215,11 +236,8 @@ Status Blackboard::set(const Input& at, std::span<const std::int64_t> values) {
 }
 
 Status Blackboard::set(const Input& at, std::span<const Member> values) {
-    const auto& p = data_->policy->program();
     return set_list(*data_, at, values, "members", [&](const InputType& e, Member m) -> Result<Value> {
-        if (m.policy != data_->policy.get()) return Error{"the member was resolved by another policy (or by none)"};
-        if (e.kind != InputType::Kind::enumeration || e.ref != m.enumeration || m.index >= p.enums[e.ref].members.size())
-            return expected(e, p, "a member of another enumeration");
+        if (auto why = member_problem(e, *data_->policy, m)) return *why;
         return Value::of_enum(m.enumeration, m.index);
     });
 }

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "api/access.hpp"
+#include "engine/governor/request.hpp"
 #include "render/decision.hpp"
 
 namespace ethos {
@@ -28,6 +29,10 @@ Status Decider::decide(const Blackboard& blackboard, std::span<const Behaviour> 
     if (character.traits.size() != p.traits.size())
         return Error{fmt::format("character `{}`: it has {} traits; this policy's characters have {}", character.name, character.traits.size(),
                                  p.traits.size())};
+    // Character is a public struct: its values are checked here as Policy::character checks them.
+    for (std::size_t i = 0; i < p.traits.size(); ++i)
+        if (auto why = governor::trait_problem(p.traits[i], character.traits[i]))
+            return Error{fmt::format("character `{}`: trait `{}`: {}", character.name, p.traits[i].name, *why)};
     data_->candidates.clear();
     for (std::size_t i = 0; i < candidates.size(); ++i) {
         if (candidates[i].index >= p.behaviours.size())

@@ -8,6 +8,8 @@
 #include "api/access.hpp"
 #include "api/pipeline.hpp"
 #include "engine/compiler/compiler.hpp"
+#include "engine/governor/request.hpp"
+#include "grammar/suggest.hpp"
 #include "grammar/digest.hpp"
 
 namespace ethos {
@@ -30,12 +32,6 @@ std::string type_text(const governor::Program& p, const InputType& t) {
         case InputType::Kind::list: s = "list<" + type_text(p, t.parts[0]) + ">"; break;
     }
     return t.optional ? s + "?" : s;
-}
-
-const InputType& type_at(const governor::Program& p, const Input& at) {
-    const InputType* t = &p.inputs.at(at.input).type;
-    for (std::uint8_t i = 0; i < at.depth; ++i) t = &t->parts.at(at.path[i]);
-    return *t;
 }
 
 std::string path_of(const governor::Program& p, const Input& at) {
@@ -138,6 +134,45 @@ void finish_policy(PolicyData& data) {
 
 }  // namespace detail
 
+namespace detail {
+
+Result<const InputType*> resolve(const PolicyData& data, const Input& at) {
+    if (at.policy != &data) return Error{"the input handle was resolved by another policy (or by none)"};
+    const governor::Program& p = data.program();
+    if (at.input >= p.inputs.size())
+        return Error{fmt::format("the input handle is corrupt: its `input` is {}, but the policy has {} inputs", at.input, p.inputs.size())};
+    const InputType* t = &p.inputs[at.input].type;
+    std::string path = p.inputs[at.input].name;
+    const auto corrupt = [&](const std::string& what) { return Error{fmt::format("the input handle of `{}` is corrupt: {}", path, what)}; };
+    if (at.depth > std::size(at.path))
+        return corrupt(fmt::format("its `depth` is {}, more than the {} levels its `path` holds", at.depth, std::size(at.path)));
+    std::uint32_t leaf = data.first_leaf[at.input];
+    for (std::uint8_t i = 0; i < at.depth; ++i) {
+        const std::uint16_t f = at.path[i];
+        if (t->kind != InputType::Kind::record)
+            return corrupt(fmt::format("its `path[{}]` is {}, but `{}` is {}, which has no fields", i, f, path, with_article(type_text(p, *t))));
+        const graph::RecordDesc& r = p.records[t->ref];
+        if (f >= t->parts.size())
+            return corrupt(fmt::format("its `path[{}]` is {}, but a {} has {} fields", i, f, r.name, t->parts.size()));
+        for (std::uint16_t j = 0; j < f; ++j) leaf += leaf_count(p, t->parts[j]);
+        path += "." + r.fields[f];
+        t = &t->parts[f];
+    }
+    const InputType& scalar = t->kind == InputType::Kind::list ? t->parts[0] : *t;
+    const std::uint32_t enumeration = scalar.kind == InputType::Kind::enumeration ? scalar.ref : Input::none;
+    if (at.leaf != leaf) return corrupt(fmt::format("its `leaf` is {}, not {}", at.leaf, leaf));
+    if (at.leaves != leaf_count(p, *t)) return corrupt(fmt::format("its `leaves` is {}, not {}", at.leaves, leaf_count(p, *t)));
+    if (at.type != public_type(t->kind))
+        return corrupt(fmt::format("its `type` is {}, not {}", static_cast<int>(at.type), static_cast<int>(public_type(t->kind))));
+    if (at.optional != t->optional) return corrupt(fmt::format("its `optional` is {}, not {}", at.optional, t->optional));
+    if (at.enumeration != enumeration)
+        return corrupt(fmt::format("its `enumeration` is {}, not {}", at.enumeration,
+                                   enumeration == Input::none ? std::string("Input::none") : std::to_string(enumeration)));
+    return t;
+}
+
+}  // namespace detail
+
 Policy::Policy(std::shared_ptr<const PolicyData> data) : data_(std::move(data)) {}
 
 Loaded<Policy> Policy::load(const std::filesystem::path& file, const LoadOptions& options) {
@@ -173,7 +208,7 @@ Result<Input> Policy::input(std::string_view path) const {
     if (it == p.inputs.end()) {
         std::vector<std::string> names;
         for (const auto& in : p.inputs) names.push_back(in.name);
-        return Error{fmt::format("the policy has no input `{}`; its inputs are {}", head, fmt::join(names, ", "))};
+        return Error{fmt::format("the policy has no {}; its inputs are {}", named("input", head), fmt::join(names, ", "))};
     }
     Input h;
     h.policy = data_.get();
@@ -186,11 +221,12 @@ Result<Input> Policy::input(std::string_view path) const {
         const std::size_t next = path.find('.', at + 1);
         const std::string_view field = path.substr(at + 1, next == std::string_view::npos ? std::string_view::npos : next - at - 1);
         if (t->kind != InputType::Kind::record)
-            return Error{fmt::format("`{}` is {}, which has no fields (no `{}`)", seen, with_article(type_text(p, *t)), field)};
+            return Error{fmt::format("`{}` is {}, which has no fields (no {})", seen, with_article(type_text(p, *t)),
+                                     field.empty() ? std::string("field with an empty name") : fmt::format("`{}`", field))};
         const graph::RecordDesc& r = p.records[t->ref];
         const auto f = std::find(r.fields.begin(), r.fields.end(), field);
         if (f == r.fields.end())
-            return Error{fmt::format("`{}` is {}, which has no field `{}`; its fields are {}", seen, with_article(r.name), field, fmt::join(r.fields, ", "))};
+            return Error{fmt::format("`{}` is {}, which has no {}; its fields are {}", seen, with_article(r.name), named("field", field), fmt::join(r.fields, ", "))};
         if (h.depth == std::size(h.path)) return Error{fmt::format("`{}`: fields nest deeper than {} levels", path, std::size(h.path))};
         const auto index = static_cast<std::size_t>(f - r.fields.begin());
         for (std::size_t i = 0; i < index; ++i) h.leaf += leaf_count(p, t->parts[i]);
@@ -209,28 +245,27 @@ Result<Input> Policy::input(std::string_view path) const {
 
 Result<Member> Policy::member(const Input& input, std::string_view name) const {
     const governor::Program& p = data_->program();
-    if (input.policy != data_.get()) return Error{"the input handle was resolved by another policy"};
-    if (input.enumeration == Input::none || input.enumeration >= p.enums.size())
-        return Error{fmt::format("`{}` is {}, not an enumeration", detail::path_of(p, input), with_article(type_text(p, detail::type_at(p, input))))};
-    const graph::EnumDesc& e = p.enums.at(input.enumeration);
+    auto t = detail::resolve(*data_, input);
+    if (!t) return t.error();
+    if (input.enumeration == Input::none)
+        return Error{fmt::format("`{}` is {}, not an enumeration", detail::path_of(p, input), with_article(type_text(p, *t.value())))};
+    const graph::EnumDesc& e = p.enums[input.enumeration];
     for (std::uint32_t m = 0; m < e.members.size(); ++m)
         if (e.members[m] == name || e.labels[m] == name) return Member{data_.get(), input.enumeration, m};
-    return Error{fmt::format("{} has no member `{}`; its members are {}", e.name, name, fmt::join(e.members, ", "))};
+    return Error{fmt::format("{} has no {}; its members are {}", e.name, named("member", name), fmt::join(e.members, ", "))};
 }
 
 Result<Behaviour> Policy::behaviour(std::string_view name) const {
     const governor::Program& p = data_->program();
     if (auto b = p.behaviour(std::string(name))) return Behaviour{*b};
-    return Error{fmt::format("the policy has no behaviour `{}`; its behaviours are {}", name, fmt::join(p.behaviours, ", "))};
+    return Error{fmt::format("the policy has no {}; its behaviours are {}", named("behaviour", name), fmt::join(p.behaviours, ", "))};
 }
 
 Result<Character> Policy::character(std::string_view name) const {
     const governor::Program& p = data_->program();
-    if (const governor::CharacterDesc* c = p.character(std::string(name))) return Character{c->name, c->traits};
-    std::vector<std::string> names;
-    for (const auto& c : p.characters) names.push_back(c.name);
-    return Error{names.empty() ? fmt::format("there is no character `{}`: the policy declares none", name)
-                               : fmt::format("there is no character `{}`; the policy has {}", name, fmt::join(names, ", "))};
+    auto traits = governor::character_traits(p, std::string(name));
+    if (!traits) return traits.error();
+    return Character{std::string(name), std::move(traits).value()};
 }
 
 Result<Character> Policy::character(std::span<const double> traits) const {
@@ -238,13 +273,8 @@ Result<Character> Policy::character(std::span<const double> traits) const {
     if (traits.size() != p.traits.size())
         return Error{fmt::format("a character of this policy has {} traits ({}), not {}", p.traits.size(), fmt::join(this->traits(), ", "),
                                  traits.size())};
-    for (std::size_t i = 0; i < traits.size(); ++i) {
-        const graph::TraitDesc& t = p.traits[i];
-        if (!(traits[i] >= t.lo && traits[i] <= t.hi))
-            return Error{fmt::format("trait `{}`: {} is outside its range [{}, {}]", t.name, traits[i], t.lo, t.hi)};
-        if (t.integer && traits[i] != std::floor(traits[i]))
-            return Error{fmt::format("trait `{}`: {} is not a whole number", t.name, traits[i])};
-    }
+    for (std::size_t i = 0; i < traits.size(); ++i)
+        if (auto why = governor::trait_problem(p.traits[i], traits[i])) return Error{fmt::format("trait `{}`: {}", p.traits[i].name, *why)};
     return Character{"custom", std::vector<double>(traits.begin(), traits.end())};
 }
 

@@ -6,6 +6,7 @@
 #include "api/access.hpp"
 #include "api/pipeline.hpp"
 #include "engine/compiler/compiler.hpp"
+#include "grammar/suggest.hpp"
 #include "render/run_text.hpp"
 
 namespace ethos {
@@ -83,7 +84,7 @@ Runner& Runner::operator=(Runner&&) noexcept = default;
 Result<std::string> Runner::timeline(std::string_view name, std::optional<std::string_view> character) {
     const scenario::RunProgram& run = data_->scenarios->run;
     const auto it = std::find_if(run.scenarios.begin(), run.scenarios.end(), [&](const scenario::ScenarioDesc& s) { return s.name == name; });
-    if (it == run.scenarios.end()) return Error{fmt::format("there is no scenario `{}`", name)};
+    if (it == run.scenarios.end()) return Error{fmt::format("there is no {}", named("scenario", name))};
     auto setup = data_->interpreter.setup(static_cast<std::uint32_t>(it - run.scenarios.begin()),
                                           character ? std::optional<std::string>(std::string(*character)) : std::nullopt);
     if (!setup) return setup.error();

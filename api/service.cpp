@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <optional>
 #include <variant>
@@ -171,7 +172,7 @@ public:
         if (method == "stats") return stats();
         std::vector<std::string> names;
         for (std::string_view m : methods) names.emplace_back(m);
-        std::string message = fmt::format("there is no method `{}`; the methods are {}", method, fmt::join(methods, ", "));
+        std::string message = fmt::format("there is no {}; the methods are {}", ethos::named("method", method), fmt::join(methods, ", "));
         if (const std::string hint = did_you_mean(std::string(method), names); !hint.empty()) message += fmt::format(" ({})", hint);
         return Failure{RpcError::method_not_found, std::move(message)};
     }
@@ -198,7 +199,7 @@ private:
         const std::string name = it->get<std::string>();
         for (std::size_t i = 0; i < entries.size(); ++i)
             if (entries[i].policy.name() == name) return i;
-        std::string message = fmt::format("params.policy: this server serves no policy `{}`; it serves {}", name, fmt::join(names, ", "));
+        std::string message = fmt::format("params.policy: this server serves no {}; it serves {}", ethos::named("policy", name), fmt::join(names, ", "));
         if (const std::string hint = did_you_mean(name, names); !hint.empty()) message += fmt::format(" ({})", hint);
         return bad_params(std::move(message));
     }
@@ -303,8 +304,15 @@ std::optional<Failure> malformed(const Json& j) {
             return Failure{RpcError::invalid_request, fmt::format("unknown member \"{}\"; a request has \"jsonrpc\", \"id\", \"method\" and \"params\"", key)};
     const auto version = j.find("jsonrpc");
     if (version == j.end() || *version != "2.0") return Failure{RpcError::invalid_request, "jsonrpc: expected \"2.0\""};
-    if (const auto id = j.find("id"); id != j.end() && !id->is_string() && !id->is_number_integer() && !id->is_null())
+    if (const auto id = j.find("id"); id != j.end() && !id->is_string() && !id->is_number_integer() && !id->is_null()) {
+        // nlohmann reads an integer beyond 64 bits as a double: say so, not that it is no integer.
+        if (id->is_number_float() && std::isfinite(id->get<double>()) && std::trunc(id->get<double>()) == id->get<double>() &&
+            (id->get<double>() >= 18446744073709551616.0 || id->get<double>() <= -9223372036854775808.0))
+            return Failure{RpcError::invalid_request,
+                           fmt::format("id: {} is outside the range of an integer id, {} to {}; send a larger id as a string", id->dump(),
+                                       INT64_MIN, UINT64_MAX)};
         return Failure{RpcError::invalid_request, "id: expected a string, an integer or null"};
+    }
     const auto method = j.find("method");
     if (method == j.end() || !method->is_string()) return Failure{RpcError::invalid_request, "method: expected the method's name, a string"};
     if (const auto params = j.find("params"); params != j.end() && !params->is_object())
@@ -320,6 +328,15 @@ std::optional<Failure> malformed(const Json& j) {
 Service::Service(std::shared_ptr<detail::ServiceData> data) : data_(std::move(data)) {}
 
 Loaded<Service> Service::start(ServiceOptions options) {
+    // A request is parsed, copied and destroyed by nlohmann, which recurse once per level: the
+    // nesting a server allows is bounded (a million levels would take the stack).
+    if (options.max_nesting < 1 || options.max_nesting > detail::max_request_nesting) {
+        Loaded<Service> refused;
+        refused.problems.push_back(pipeline::plain_problem(
+            fmt::format("error: ServiceOptions::max_nesting is {}; it must be from 1 to {}, the deepest request ethos reads",
+                        options.max_nesting, detail::max_request_nesting)));
+        return refused;
+    }
     auto data = std::make_shared<ServiceData>();
     data->options = std::move(options);
     auto loaded = load_all(data->options);

@@ -22,8 +22,8 @@ governor::Program program() {
     p.name = "medication";
     p.behaviours = {"remind_medication", "snooze", "acknowledge", "followup", "record", "record_and_call_careworker"};
     p.short_codes = {"REM", "SNZ", "ACK", "FUP", "REC", "CALL"};
-    p.enums.push_back({"Medicine", {"med_a", "med_b"}, {"med_a", "med_b"}, {1, 2}});
-    p.enums.push_back({"Command", {"snooze", "acknowledge"}, {"SNOOZE", "ACKNOWLEDGE"}, {1, 2}});
+    p.enums.push_back({"Medicine", {"med_a", "med_b"}, {"med_a", "med_b"}, {1, 2}, {}});
+    p.enums.push_back({"Command", {"snooze", "acknowledge"}, {"SNOOZE", "ACKNOWLEDGE"}, {1, 2}, {}});
     return p;
 }
 

@@ -19,7 +19,7 @@ using graph::Value;
 graph::Program program() {
     graph::Program p;
     p.behaviours = {"remind", "snooze"};
-    p.enums.push_back({"Command", {"snooze", "acknowledge"}, {"SNOOZE", "ACKNOWLEDGE"}, {1, 2}});
+    p.enums.push_back({"Command", {"snooze", "acknowledge"}, {"SNOOZE", "ACKNOWLEDGE"}, {1, 2}, {}});
     return p;
 }
 

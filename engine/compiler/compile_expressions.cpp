@@ -73,8 +73,12 @@ void Compiler::fail(const std::string& message) {
 }
 
 void Compiler::describe_types() {
-    for (const check::EnumInfo& e : cp_.enums) {
-        EnumDesc d{e.name, {}, {}, {}};
+    std::vector<Range> declared(cp_.enums.size());
+    for (const check::Symbol& s : cp_.symbols)
+        if (s.kind == SymbolKind::enumeration && s.index < declared.size()) declared[s.index] = s.range;
+    for (std::size_t i = 0; i < cp_.enums.size(); ++i) {
+        const check::EnumInfo& e = cp_.enums[i];
+        EnumDesc d{e.name, {}, {}, {}, declared[i]};
         for (const auto& m : e.members) {
             d.members.push_back(m.name);
             d.labels.push_back(m.label);

@@ -5,6 +5,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "grammar/suggest.hpp"
+#include "grammar/utf8.hpp"
+
 namespace ethos::governor {
 namespace {
 
@@ -17,6 +20,8 @@ using nlohmann::json;
 // is named, not printed.
 std::string shown(const json& j) {
     constexpr std::size_t max_depth = 64, max_bytes = 120;
+    // A json built in C++ may hold what JSON text cannot, which dump() would write as null.
+    if (j.is_number_float() && !std::isfinite(j.get<double>())) return std::isnan(j.get<double>()) ? "NaN" : j.get<double>() > 0 ? "inf" : "-inf";
     std::vector<std::pair<const json*, std::size_t>> todo{{&j, 0}};
     while (!todo.empty()) {
         const auto [v, depth] = todo.back();
@@ -33,6 +38,35 @@ std::string shown(const json& j) {
 }
 
 }  // namespace
+
+std::optional<std::string> text_problem(std::string_view text) {
+    if (const auto bad = check_utf8(text))
+        return fmt::format("expected text in strict UTF-8 without NUL bytes, but the string has {} at byte {}", bad->what, bad->at);
+    return std::nullopt;
+}
+
+std::optional<std::string> integer_problem(double x) {
+    constexpr double two_63 = 9223372036854775808.0, two_53 = 9007199254740992.0;
+    if (!std::isfinite(x)) return fmt::format("expected an integer, got {}", std::isnan(x) ? "NaN" : x > 0 ? "inf" : "-inf");
+    // −2^63 itself is where the numbers just below the int range round to; written as an
+    // integer (-9223372036854775808) it is an int and never comes here.
+    if (x <= -two_63) return fmt::format("{} is too small for an integer (at least {}, the 64-bit minimum)", x, INT64_MIN);
+    if (x >= two_63) return fmt::format("{} is too large for an integer (at most {})", x, INT64_MAX);
+    if (std::trunc(x) != x) return fmt::format("expected an integer, got {}", x);
+    // 2^53 itself is where 2^53 + 1 rounds to: only below it is every such number exact.
+    if (std::fabs(x) >= two_53)
+        return fmt::format("{} is not exact as an integer: a number with a fraction or an exponent holds every integer only below "
+                           "2^53 ({}); write it as an integer",
+                           x, static_cast<std::int64_t>(two_53));
+    return std::nullopt;
+}
+
+std::optional<std::string> trait_problem(const graph::TraitDesc& t, double v) {
+    if (std::isnan(v)) return "expected a number, got NaN";
+    if (!(v >= t.lo && v <= t.hi)) return fmt::format("{} is outside its range [{}, {}]", v, t.lo, t.hi);
+    if (t.integer && v != std::floor(v)) return fmt::format("{} is not a whole number", v);
+    return std::nullopt;
+}
 
 std::optional<std::string> outside(const graph::InputType& t, double value, std::optional<std::int64_t> integer) {
     if (integer && t.int_lo && t.int_hi) {   // an int against an int's range: exactly, not in rounded doubles
@@ -82,15 +116,16 @@ public:
         switch (t.kind) {
             case InputType::Kind::number:
                 if (!j.is_number()) return Error{fmt::format("{}: expected a number, got {}", path, shown(j))};
-                if (!std::isfinite(j.get<double>())) return Error{fmt::format("{}: expected a finite number", path)};
+                if (!std::isfinite(j.get<double>())) return Error{fmt::format("{}: expected a finite number, got {}", path, shown(j))};
                 if (auto why = outside(t, j.get<double>())) return Error{fmt::format("{}: {}", path, *why)};
                 return Value::of_number(j.get<double>());
             case InputType::Kind::integer:
                 // As in JSON Schema, a number with no fractional part is an integer (5.0 is 5).
+                // Past 2^53 (and outside the 64 bits) such a number is refused: nlohmann reads an
+                // integer literal beyond 64 bits as the nearest double, -9223372036854775809 as −2^63.
                 if (j.is_number_float()) {
                     const double x = j.get<double>();
-                    if (!(std::trunc(x) == x && x >= -9223372036854775808.0 && x < 9223372036854775808.0))
-                        return Error{fmt::format("{}: expected an integer, got {}", path, shown(j))};
+                    if (auto why = integer_problem(x)) return Error{fmt::format("{}: {}", path, *why)};
                     const auto v = static_cast<std::int64_t>(x);
                     if (auto why = outside(t, x, v)) return Error{fmt::format("{}: {}", path, *why)};
                     return Value::of_int(v);
@@ -107,6 +142,7 @@ public:
                 return Value::of_bool(j.get<bool>());
             case InputType::Kind::string:
                 if (!j.is_string()) return Error{fmt::format("{}: expected a string, got {}", path, shown(j))};
+                if (auto why = text_problem(j.get_ref<const std::string&>())) return Error{fmt::format("{}: {}", path, *why)};
                 return Value::of_string(j.get<std::string>());
             case InputType::Kind::behaviour: {
                 if (j.is_string())
@@ -129,7 +165,7 @@ public:
                 if (!j.is_object()) return Error{fmt::format("{}: expected a {} object, got {}", path, r.name, shown(j))};
                 for (const auto& [key, unused] : j.items())
                     if (std::find(r.fields.begin(), r.fields.end(), key) == r.fields.end())
-                        return Error{fmt::format("{}: a {} has no field `{}` (its fields are {})", path, r.name, key, fmt::join(r.fields, ", "))};
+                        return Error{fmt::format("{}: a {} has no {} (its fields are {})", path, r.name, named("field", key), fmt::join(r.fields, ", "))};
                 std::vector<Value> fields;
                 for (std::size_t i = 0; i < r.fields.size(); ++i) {
                     if (!j.contains(r.fields[i])) return Error{fmt::format("{}: missing field `{}`", path, r.fields[i])};
@@ -165,8 +201,8 @@ Result<std::vector<double>> character_traits(const Program& program, const std::
     if (const governor::CharacterDesc* c = program.character(name)) return c->traits;
     std::vector<std::string> names;
     for (const auto& c : program.characters) names.push_back(c.name);
-    return Error{names.empty() ? fmt::format("there is no character `{}`: the policy declares none", name)
-                               : fmt::format("there is no character `{}`; the policy has {}", name, fmt::join(names, ", "))};
+    return Error{names.empty() ? fmt::format("there is no {}: the policy declares none", named("character", name))
+                               : fmt::format("there is no {}; the policy has {}", named("character", name), fmt::join(names, ", "))};
 }
 
 namespace {
@@ -309,17 +345,16 @@ Result<Request> decode_request(const Program& program, const json& j, const std:
         r.character = "custom";
         for (const graph::TraitDesc& t : program.traits) {
             const json& c = j["character"];
-            if (!c.contains(t.name) || !c[t.name].is_number())
-                return Error{fmt::format("character: expected a number for trait `{}`", t.name)};
+            if (!c.contains(t.name)) return Error{fmt::format("character: expected a number for trait `{}`", t.name)};
+            if (!c[t.name].is_number()) return Error{fmt::format("character.{}: expected a number, got {}", t.name, shown(c[t.name]))};
             const double v = c[t.name].get<double>();
-            if (!(v >= t.lo && v <= t.hi))
-                return Error{fmt::format("character.{}: {} is outside its range [{}, {}]", t.name, v, t.lo, t.hi)};
+            if (auto why = trait_problem(t, v)) return Error{fmt::format("character.{}: {}", t.name, *why)};
             r.traits.push_back(v);
         }
         for (const auto& item : j["character"].items()) {
             const std::string key = item.key();
             if (std::none_of(program.traits.begin(), program.traits.end(), [&](const auto& t) { return t.name == key; }))
-                return Error{fmt::format("character: there is no trait `{}`", key)};
+                return Error{fmt::format("character: there is no {}", named("trait", key))};
         }
     } else {
         return Error{"character: expected a character's name or an object of trait values"};
@@ -338,7 +373,7 @@ Result<Request> decode_request(const Program& program, const json& j, const std:
     for (const auto& item : bb.items()) {
         const std::string key = item.key();
         if (std::none_of(program.inputs.begin(), program.inputs.end(), [&](const auto& in) { return in.name == key; }))
-            return Error{fmt::format("blackboard: the policy has no input `{}`", key)};
+            return Error{fmt::format("blackboard: the policy has no {}", named("input", key))};
     }
     Decoder decoder(program);
     for (const graph::InputDesc& in : program.inputs) {

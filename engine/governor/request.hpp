@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/governor/program.hpp"
@@ -41,6 +42,19 @@ std::optional<std::string> outside(const graph::InputType& t, double value, std:
 // range [0, 23]", or none. Its type is the checker's business; only ranges are looked at here.
 std::optional<std::string> outside_declared(const Program& p, const graph::InputType& t, const graph::Value& v,
                                             const std::string& path);
+
+// Why a string is not a value of a `string` input: not strict UTF-8, or holding a NUL byte, as a
+// policy file and a case file would not be (grammar/utf8.hpp). None when it is one.
+std::optional<std::string> text_problem(std::string_view text);
+
+// Why a number given for an `int` (a JSON number with a fraction or an exponent, or a double) is
+// not one: not whole, outside the 64 bits of an int, or from ±2^53 on, where a double no longer
+// holds every integer and the one written may have been rounded. None when it is one.
+std::optional<std::string> integer_problem(double x);
+
+// Why `value` is not a value of the trait: not a number, outside its range, or not whole for an
+// int trait. Every character is checked by it: a request's, Policy::character's, Decider::decide's.
+std::optional<std::string> trait_problem(const graph::TraitDesc& trait, double value);
 
 // A character by name, or an Error listing the ones the policy has.
 Result<std::vector<double>> character_traits(const Program& program, const std::string& name);

@@ -97,6 +97,7 @@ struct EnumDesc {
     std::vector<std::string> members;
     std::vector<std::string> labels;
     std::vector<std::int64_t> codes;
+    Range range;                         // its declaration: two modules may declare enums of one name
 };
 
 struct RecordDesc {

@@ -62,12 +62,16 @@ Result<Value> parse_value(const std::string& text, const InputType& t, const gov
         }
         case InputType::Kind::integer: {
             auto v = parse_int(text);
+            if (!v && !text.empty() && text.find_first_not_of("0123456789", text[0] == '-' ? 1 : 0) == std::string::npos && text != "-")
+                return Error{fmt::format("expected an integer of 64 bits, from {} to {}, not `{}`", INT64_MIN, INT64_MAX, text)};
             return v ? Result<Value>(Value::of_int(*v)) : wrong();
         }
         case InputType::Kind::boolean:
             if (text == "true" || text == "false") return Value::of_bool(text == "true");
             return wrong();
-        case InputType::Kind::string: return Value::of_string(text);
+        case InputType::Kind::string:
+            if (auto why = governor::text_problem(text)) return Error{*why};   // as a blackboard's or a request's string
+            return Value::of_string(text);
         case InputType::Kind::enumeration: {
             const graph::EnumDesc& e = p.enums[t.ref];
             // `member` or `Enum.member`.
@@ -138,6 +142,7 @@ Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program&
         if (!v) return Error{fmt::format("trait `{}` expected a number, not `{}`", name, text)};
         if (*v < trait.lo || *v > trait.hi)
             return Error{fmt::format("trait `{}` must be in [{}, {}]", name, number_text(trait.lo), number_text(trait.hi))};
+        if (auto why = governor::trait_problem(trait, *v)) return Error{fmt::format("trait `{}`: {}", name, *why)};   // an int trait: whole
         setup.traits[i] = *v;
         setup.character += fmt::format(" with {}={}", name, text);
         return true;

@@ -40,7 +40,9 @@ struct ServiceOptions {
     std::vector<std::filesystem::path> policies;   // each served under its governor's name
     LoadOptions load;                              // for every policy, at start and at each reload
     std::size_t max_line_bytes = 1u << 20;         // one line (1 MiB) as sent, without its \n
-    std::size_t max_nesting = 512;                 // arrays and objects within one another
+    // Arrays and objects within one another in a line: 1 to 512 (a request is parsed and copied
+    // by recursion, one level at a time); Service::start refuses any other value.
+    std::size_t max_nesting = 512;
 };
 
 struct ServedPolicy {

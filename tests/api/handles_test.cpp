@@ -65,7 +65,7 @@ TEST_CASE("api: unknown inputs and fields are refused with what the policy has")
     CHECK(error_of(p.input("reminder.state.code")) == "`reminder.state` is a ReminderState, which has no fields (no `code`)");
     CHECK(error_of(p.input("took_meds.x")) == "`took_meds` is a bool, which has no fields (no `x`)");
     CHECK(error_of(p.input("")) ==
-          "the policy has no input ``; its inputs are reminder, instruction, took_meds, missed, time_since_reminder, "
+          "the policy has no input with an empty name; its inputs are reminder, instruction, took_meds, missed, time_since_reminder, "
           "timer_medicine, time_of_day");
 }
 
@@ -127,12 +127,12 @@ TEST_CASE("api: the Blackboard refuses values of the wrong type, and remembers i
 
     CHECK(error_of(bb.set(h.missed, 1.5)) == "blackboard.missed: expected an int, got the number 1.5");
     CHECK(error_of(bb.set(h.missed, "two")) == "blackboard.missed: expected an int, got the string \"two\"");
-    CHECK(error_of(bb.set(h.missed, h.commands.at("SNOOZE"))) == "blackboard.missed: expected an int, got a member of Command");
+    CHECK(error_of(bb.set(h.missed, h.commands.at("SNOOZE"))) == "blackboard.missed: expected an int, got `snooze`, a member of Command");
     CHECK(error_of(bb.complete()) == "blackboard.missed: its last value was refused (expected int)");
     must_ok(bb.set(h.missed, 2));
 
     CHECK(error_of(bb.set(h.timer_medicine, h.commands.at("SNOOZE"))) ==
-          "blackboard.timer_medicine: expected a Medicine, got a member of Command");
+          "blackboard.timer_medicine: expected a Medicine, got `snooze`, a member of Command");
     CHECK(error_of(bb.set(h.reminder, 3)) == "blackboard.reminder: expected a Reminder (set its fields), got the integer 3");
     CHECK(error_of(bb.set(h.state, true)) == "blackboard.reminder.state: expected a ReminderState, got true");
     CHECK(error_of(bb.complete()) == "blackboard.reminder.state: its last value was refused (expected ReminderState)");
@@ -252,7 +252,7 @@ TEST_CASE("api: a handle or member resolved by another policy is refused") {
     const Input timer = must(p.input("timer_medicine"));
     const Member med_a_there = must(other.member(must(other.input("timer_medicine")), "med_a"));
     CHECK(error_of(bb.set(timer, med_a_there)) == "blackboard.timer_medicine: the member was resolved by another policy (or by none)");
-    CHECK(error_of(p.member(missed_there, "med_a")) == "the input handle was resolved by another policy");
+    CHECK(error_of(p.member(missed_there, "med_a")) == "the input handle was resolved by another policy (or by none)");
     must_ok(bb.set(timer, must(p.member(timer, "med_a"))));
 }
 
