@@ -12,6 +12,7 @@ add_executable(ethos_tests
   diagnostics_test.cpp
   format_test.cpp
   value_format_test.cpp
+  value_test.cpp
   checker_test.cpp
   descriptors_test.cpp
   layers_test.cpp

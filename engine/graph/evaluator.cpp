@@ -33,7 +33,43 @@ std::partial_ordering compare_numbers(const Value& a, const Value& b) {
     return a.number <=> b.number;
 }
 
-bool equal(const Value& a, const Value& b) {
+// The items only this value holds are taken apart one level at a time: a node's nested items are
+// moved out of it before it is destroyed, so destroying it destroys only flat values. The nodes
+// still to take apart are chained through the first element of each (whose items were moved out
+// to make room), so nothing is allocated; a node another value shares is only let go. The
+// elements are not const objects (only the vector is), so writing them through const_cast is
+// sound, and only ever done to a node this value alone owns.
+void Value::release_items() noexcept {
+    using Items = std::shared_ptr<const std::vector<Value>>;
+    Items node = std::move(items), pending;
+    while (node || pending) {
+        if (!node) {   // the next pending node: unlink it from the chain
+            node = std::move(pending);
+            pending = std::move(const_cast<Value&>(node->front()).items);
+        }
+        if (node.use_count() != 1) {   // shared: another value still holds it, intact
+            node.reset();
+            continue;
+        }
+        auto& xs = const_cast<std::vector<Value>&>(*node);
+        auto nested = std::find_if(xs.begin(), xs.end(), [](const Value& v) { return v.items != nullptr; });
+        if (nested == xs.end()) {   // flat: destroying it recurses no further
+            node.reset();
+            continue;
+        }
+        std::swap(xs.front().items, nested->items);
+        Items child = std::move(xs.front().items);
+        xs.front().items = std::move(pending);   // the chain goes through the slot just emptied
+        pending = std::move(node);
+        node = std::move(child);
+    }
+}
+
+namespace {
+
+// One level of `==`: scalars compared, a list's or a record's elements handed to `inner`.
+template <typename Inner>
+bool equal_level(const Value& a, const Value& b, Inner inner) {
     if (a.is_numeric() && b.is_numeric()) return compare_numbers(a, b) == 0;
     if (a.kind != b.kind) return false;
     switch (a.kind) {
@@ -47,12 +83,39 @@ bool equal(const Value& a, const Value& b) {
         case Kind::list: {
             if (a.items->size() != b.items->size()) return false;
             for (std::size_t i = 0; i < a.items->size(); ++i)
-                if (!equal((*a.items)[i], (*b.items)[i])) return false;
+                if (!inner((*a.items)[i], (*b.items)[i])) return false;
             return true;
         }
         default: return false;  // distributions compare by identity only, and never in the language
     }
 }
+
+// Past this depth the pairs still to compare go on a list instead of the stack: a value a run
+// builds step by step may nest as deep as the run is long. Shallower, nothing is allocated.
+constexpr int max_equal_recursion = 256;
+
+bool equal_deep(const Value& a, const Value& b) {
+    std::vector<std::pair<const Value*, const Value*>> todo{{&a, &b}};
+    while (!todo.empty()) {
+        const auto [x, y] = todo.back();
+        todo.pop_back();
+        if (!equal_level(*x, *y, [&](const Value& p, const Value& q) {
+                todo.emplace_back(&p, &q);
+                return true;
+            }))
+            return false;
+    }
+    return true;
+}
+
+bool equal_at(const Value& a, const Value& b, int depth) {
+    if (depth >= max_equal_recursion) return equal_deep(a, b);
+    return equal_level(a, b, [&](const Value& p, const Value& q) { return equal_at(p, q, depth + 1); });
+}
+
+}  // namespace
+
+bool equal(const Value& a, const Value& b) { return equal_at(a, b, 0); }
 
 namespace {
 

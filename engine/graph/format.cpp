@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 #include <fmt/format.h>
 
 #include "engine/graph/graph.hpp"
@@ -67,7 +68,48 @@ class Printer {
 public:
     Printer(const Program& p, Style style) : p_(p), style_(style) {}
 
-    void value(const Value& v, bool in_list) {
+    // Lists and records are opened on a stack of their own, not by recursion: a value a run
+    // builds step by step may nest as deep as the run is long.
+    void value(const Value& root, bool in_list) {
+        struct Open {
+            const Value* v;
+            std::size_t next;
+            bool list;
+        };
+        std::vector<Open> open;
+        const Value* v = &root;
+        bool list = in_list;
+        for (;;) {
+            if (v && (v->kind == Kind::list || v->kind == Kind::record)) {
+                out_ += v->kind == Kind::list ? "[" : "(";
+                open.push_back({v, 0, v->kind == Kind::list});
+            } else if (v) {
+                scalar(*v, list);
+            }
+            if (open.empty()) return;
+            Open& o = open.back();
+            if (o.next == (o.v->items ? o.v->items->size() : 0)) {
+                out_ += o.list ? "]" : ")";
+                open.pop_back();
+                v = nullptr;
+                continue;
+            }
+            if (o.next) out_ += ", ";
+            v = &(*o.v->items)[o.next++];
+            list = o.list;
+        }
+    }
+
+    std::string take() { return std::move(out_); }
+
+private:
+    const Program& p_;
+    Style style_;
+    std::string out_;
+
+    void name(const std::string& text) { out_ += style_.clean ? style_.clean(text) : text; }
+
+    void scalar(const Value& v, bool in_list) {
         switch (v.kind) {
             case Kind::none: out_ += "none"; return;
             case Kind::boolean: out_ += v.boolean ? "true" : "false"; return;
@@ -90,32 +132,13 @@ public:
                 if (v.ref < p_.behaviours.size()) name(p_.behaviours[v.ref]);
                 else out_ += fmt::format("#{}", v.ref);
                 return;
-            case Kind::list: items(v, "[", "]", true); return;
-            case Kind::record: items(v, "(", ")", false); return;
+            case Kind::list:
+            case Kind::record: return;   // opened by value()
             case Kind::bin: out_ += fmt::format("bin {}", v.ref); return;
             case Kind::dist:
             case Kind::continuous: out_ += "distribution"; return;
             case Kind::threshold: out_ += fmt::format("threshold {}", v.ref); return;
         }
-    }
-
-    std::string take() { return std::move(out_); }
-
-private:
-    const Program& p_;
-    Style style_;
-    std::string out_;
-
-    void name(const std::string& text) { out_ += style_.clean ? style_.clean(text) : text; }
-
-    void items(const Value& v, const char* open, const char* close, bool list) {
-        out_ += open;
-        if (v.items)
-            for (std::size_t i = 0; i < v.items->size(); ++i) {
-                if (i) out_ += ", ";
-                value((*v.items)[i], list);
-            }
-        out_ += close;
     }
 };
 

@@ -57,7 +57,11 @@ struct Value {
         continuous = o.continuous;
         return *this;
     }
-    ~Value() = default;
+    // A value a run builds step by step may nest as deep as its steps (a record that contains
+    // itself, `c = Chain(next: c)`): destroying it must not recurse once per level.
+    ~Value() {
+        if (items) release_items();
+    }
 
     static Value none() { return {}; }
     static Value of_bool(bool b) { Value v; v.kind = Kind::boolean; v.boolean = b; return v; }
@@ -78,6 +82,10 @@ struct Value {
 
     bool is_numeric() const { return kind == Kind::integer || kind == Kind::number; }
     double as_double() const { return kind == Kind::integer ? static_cast<double>(integer) : number; }
+
+private:
+    // Releases `items` without recursion and without allocating (evaluator.cpp).
+    void release_items() noexcept;
 };
 
 // Structural equality, as `==` in the language (an int equals the number of the same value).
