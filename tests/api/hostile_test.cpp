@@ -268,6 +268,19 @@ TEST_CASE("api hostile: an int below or above 64 bits, NaN, or a rounded double 
     CHECK(error_of(read_request(p, built)) == "character.wellbeing: expected a number, got NaN");
 }
 
+// read_request takes a json an embedder built: however deep it nests, nothing recurses along it
+// further than the input's type (at most 96 levels, E0316) or 64 levels of a message.
+TEST_CASE("api hostile: read_request of a json built 300,000 levels deep is refused, not a stack overflow") {
+    const Policy& p = policy();
+    json request = json::parse(R"({"character": "middling", "candidates": ["act"], "blackboard": {"note": null, "moods": [], "count": 1,
+        "level": 0.5, "name": "Ada", "here": "sun", "there": "snow"}})");
+    json deep = json::array();
+    json* at = &deep;
+    for (int i = 0; i < 300000; ++i) at = &at->emplace_back(json::array());
+    request["blackboard"]["moods"] = std::move(deep);
+    CHECK(error_of(read_request(p, request)) == "blackboard.moods[0]: expected a Mood (calm, upset), got a value nested more than 64 levels deep");
+}
+
 TEST_CASE("api hostile: request messages name the whole path, the other enumeration and an empty name") {
     const Policy& p = policy();
     json request = json::parse(R"({"character": "middling", "candidates": ["act"], "blackboard": {"note": null, "moods": [], "count": 1,
