@@ -75,7 +75,9 @@ struct Member {
     std::uint32_t index = 0;
 };
 
-// A blackboard input, or a field inside a record input: `reminder` or `reminder.state`.
+// A blackboard input, or a field inside a record input: `reminder` or `reminder.state`. Every
+// field below is checked against what the policy resolves before it is used: a handle written by
+// hand, or corrupted, is refused with an Error naming the field ("its `leaf` is 99, not 3").
 struct Input {
     static constexpr std::uint32_t none = 0xFFFFFFFF;
     enum class Type : std::uint8_t { number, integer, boolean, string, enumeration, behaviour, record, list };
@@ -152,7 +154,7 @@ public:
     Status set(const Input& at, std::int64_t value);       // int or number
     Status set(const Input& at, int value) { return set(at, static_cast<std::int64_t>(value)); }
     Status set(const Input& at, bool value);
-    Status set(const Input& at, std::string_view value);   // string
+    Status set(const Input& at, std::string_view value);   // string: strict UTF-8, without NUL bytes
     Status set(const Input& at, const char* value) { return set(at, std::string_view(value)); }
     Status set(const Input& at, Member value);
     Status set(const Input& at, Behaviour value);
@@ -184,7 +186,7 @@ public:
 
     // Rates every candidate, in the robot's order, and recommends. Fails (and decides nothing) on
     // an incomplete blackboard or one of another policy, no candidate, or a character of another
-    // policy's shape.
+    // policy's shape or with a trait outside its range (or not whole, for an int trait).
     Status decide(const Blackboard& blackboard, std::span<const Behaviour> candidates, const Character& character);
     // The last decision: the decider's own, reused, valid until the next decide.
     const Decision& decision() const;
