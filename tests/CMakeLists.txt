@@ -12,6 +12,7 @@ add_executable(ethos_tests
   diagnostics_test.cpp
   format_test.cpp
   value_format_test.cpp
+  value_test.cpp
   checker_test.cpp
   descriptors_test.cpp
   layers_test.cpp
@@ -100,6 +101,7 @@ add_executable(ethos_api_tests
   api/diagnostics_test.cpp
   api/policy_test.cpp
   api/handles_test.cpp
+  api/hostile_test.cpp
   api/equivalence_test.cpp
   api/threads_test.cpp
   api/moves_test.cpp
