@@ -33,6 +33,7 @@ Checked check(const Files& files) {
     load.stdlib_dir = files.stdlib;
     load.policy_override = files.policy_override;
     load.import_path = files.import_path;
+    load.root_regular_only = files.roots_regular_only;
     if (!files.memory.empty()) load.files = &files.memory;
     // Said once, naming the flag, rather than at every scenario's `policy` line.
     if (files.policy_override && files.memory.empty()) {

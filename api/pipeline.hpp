@@ -26,6 +26,7 @@ struct Files {
     std::vector<std::filesystem::path> import_path;              // searched for imports not beside their file
     std::vector<std::pair<std::string, std::string>> memory;     // files given as text, by name
     bool warn_unused = true;
+    bool roots_regular_only = false;                             // a root may not be a stream (check::LoadOptions)
     bool parse_only = false;                                     // stop after parsing and linking (`dump --stage ast`)
 };
 

@@ -145,6 +145,7 @@ Loaded<Policy> Policy::load(const std::filesystem::path& file, const LoadOptions
     files.roots = {file.string()};
     files.stdlib = options.stdlib;
     files.import_path = options.import_path;
+    files.roots_regular_only = options.regular_file_only;
     files.warn_unused = false;
     return finish(pipeline::check(files), file.string(), options);
 }

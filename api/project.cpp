@@ -178,9 +178,9 @@ std::optional<fs::path> Project::locate(const fs::path& start) {
     dir = dir.lexically_normal();
     for (;;) {
         const fs::path manifest = dir / file_name;
-        // Anything but a folder by that name is the project's file; one that cannot be read (a FIFO)
-        // is then an error that says so, rather than a project not found.
-        if (fs::exists(manifest, ec) && !fs::is_directory(manifest, ec)) return manifest;
+        // Anything by that name is the project's file: one that cannot be read (a folder, a FIFO,
+        // a link to nothing) is then an error that says so, rather than a project not found.
+        if (fs::exists(fs::symlink_status(manifest, ec))) return manifest;
         if (!dir.has_relative_path()) return std::nullopt;
         dir = dir.parent_path();
     }
@@ -192,8 +192,11 @@ Loaded<Project> Project::load(const fs::path& manifest) {
     Loaded<Project> out;
     const std::string shown = manifest.string();
     auto text = read_file(manifest, max_manifest_bytes);
-    if (!text) {
-        out.problems.push_back(pipeline::compile_problem(shown, "cannot read the project file: " + text.error().message));
+    if (!text) {   // a folder, a FIFO, a link to nothing, too large: said, never passed over
+        SourceSet none;
+        Diagnostics diags;
+        diags.file_error("E0806", shown, "cannot read the project file: " + text.error().message);
+        out.problems = pipeline::problems(diags, none);
         return out;
     }
 

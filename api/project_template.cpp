@@ -4,13 +4,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
 #include <system_error>
 
 #include "api/pipeline.hpp"
 #include "ethos/project.hpp"
 #include "grammar/diagnostic.hpp"
 #include "grammar/read_file.hpp"
+#include "grammar/write_file.hpp"
 
 namespace ethos {
 namespace fs = std::filesystem;
@@ -86,10 +86,7 @@ Loaded<Project> Project::create(const fs::path& dir, const fs::path& template_di
         const fs::path target = dir / f.relative;
         fs::create_directories(target.parent_path(), ec);
         if (ec) return fail(target.parent_path().string(), "cannot create the folder: " + ec.message());
-        std::ofstream stream(target, std::ios::binary | std::ios::trunc);
-        stream.write(f.text.data(), static_cast<std::streamsize>(f.text.size()));
-        stream.close();
-        if (!stream) return fail(target.string(), "cannot write the file");
+        if (Status written = write_file(target, f.text); !written) return fail(target.string(), "cannot write the file: " + written.error().message);
     }
     return load(dir / file_name);
 }

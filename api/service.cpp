@@ -63,8 +63,11 @@ Loaded<std::shared_ptr<const Served>> load_all(const ServiceOptions& options) {
     Loaded<std::shared_ptr<const Served>> out;
     auto served = std::make_shared<Served>();
     if (options.policies.empty()) out.problems.push_back(pipeline::plain_problem("error: no policy to serve"));
+    // Each is read again at every reload: a FIFO or a device there would block the server.
+    LoadOptions load = options.load;
+    load.regular_file_only = true;
     for (const std::filesystem::path& file : options.policies) {
-        Loaded<Policy> policy = Policy::load(file, options.load);
+        Loaded<Policy> policy = Policy::load(file, load);
         for (Problem& p : policy.problems) out.problems.push_back(std::move(p));
         out.unlisted += policy.unlisted;
         if (!policy) continue;

@@ -1,6 +1,5 @@
 // `ethos fmt [--check|--write|--diff|--list] FILE…`: the canonical layout. The result is parsed
 // again and must give the same tree as the original, or nothing is written.
-#include <fstream>
 #include <sstream>
 
 #include "cli/commands.hpp"
@@ -9,6 +8,7 @@
 #include "grammar/formatter.hpp"
 #include "grammar/parser.hpp"
 #include "grammar/read_file.hpp"
+#include "grammar/write_file.hpp"
 
 namespace ethos::cli {
 namespace {
@@ -56,10 +56,8 @@ int run_fmt(const Common& common, const std::vector<std::string>& files, const F
             status = failed;
         } else if (mode == FmtMode::write) {
             if (formatted != text) {
-                std::ofstream out(path, std::ios::binary | std::ios::trunc);
-                out << formatted;
-                if (!out) {
-                    report_error(common, code::file, "ethos", fmt::format("cannot write `{}`", path));
+                if (Status written = write_file(path, formatted); !written) {
+                    report_error(common, code::file, "ethos", fmt::format("cannot write `{}`: {}", path, written.error().message));
                     return bad_input;
                 }
             }

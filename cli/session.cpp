@@ -1,8 +1,7 @@
 #include "cli/session.hpp"
 
-#include <fstream>
-
 #include "cli/report.hpp"
+#include "grammar/write_file.hpp"
 
 namespace ethos::cli {
 
@@ -34,11 +33,8 @@ std::unique_ptr<Session> open_session(const Common& common, const SessionOptions
 }
 
 bool write_file(const Common& common, const std::string& path, const std::string& text, const char* flag) {
-    std::ofstream out(path, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) {
-        report_error(common, code::file, fmt::format("{} {}", flag, path), "cannot write the file");
+    if (Status written = ethos::write_file(path, text); !written) {
+        report_error(common, code::file, fmt::format("{} {}", flag, path), "cannot write the file: " + written.error().message);
         return false;
     }
     return true;

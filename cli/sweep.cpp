@@ -12,12 +12,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "cli/analysis.hpp"
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
 #include "engine/analysis/sweep.hpp"
+#include "grammar/write_file.hpp"
 #include "render/atlas_csv.hpp"
 #include "render/atlas_svg.hpp"
 #include "render/atlas_text.hpp"
@@ -211,7 +211,7 @@ std::optional<analysis::Span> span_of(const Common& common, const analysis::Grid
 
 // The outputs are opened before the sweep, which can be long; the folder first, as the CSV may go
 // into it. False, said on stderr, when one cannot be.
-bool open_outputs(const Common& common, const SweepOptions& o, std::ofstream& csv_file) {
+bool open_outputs(const Common& common, const SweepOptions& o, std::optional<OutputFile>& csv_file) {
     if (!o.svg_dir.empty()) {
         std::error_code ec;
         std::filesystem::create_directories(o.svg_dir, ec);
@@ -221,11 +221,12 @@ bool open_outputs(const Common& common, const SweepOptions& o, std::ofstream& cs
         }
     }
     if (!o.csv.empty()) {
-        csv_file.open(o.csv, std::ios::binary);
-        if (!csv_file) {
-            report_error(common, code::file, fmt::format("--csv {}", o.csv), "cannot write the file");
+        auto opened = OutputFile::open(o.csv);
+        if (!opened) {
+            report_error(common, code::file, fmt::format("--csv {}", o.csv), "cannot write the file: " + opened.error().message);
             return false;
         }
+        csv_file.emplace(std::move(opened).value());
     }
     return true;
 }
@@ -283,14 +284,14 @@ int run_sweep(const Common& common, const SweepOptions& o) {
         return bad_input;
     }
     const auto span = span_of(common, grid, *numbers, o);
-    std::ofstream csv_file;
+    std::optional<OutputFile> csv_file;
     if (!span || !open_outputs(common, o, csv_file)) return bad_input;
     const bool csv_to_stdout = o.csv.empty() && o.svg_dir.empty();
     const auto emit = [&](const std::string& text) {
         if (csv_to_stdout)
             std::fwrite(text.data(), 1, text.size(), stdout);
         else if (!o.csv.empty())
-            csv_file.write(text.data(), static_cast<std::streamsize>(text.size()));
+            (void)csv_file->write(text);   // a failure is kept, and said when the file is closed
     };
     std::vector<std::string> trait_names_list, scenario_names;
     for (const graph::TraitDesc& t : a->program().traits) trait_names_list.push_back(t.name);
@@ -311,9 +312,8 @@ int run_sweep(const Common& common, const SweepOptions& o) {
 
     std::vector<std::string> wrote;
     if (!o.csv.empty()) {
-        csv_file.close();
-        if (!csv_file) {
-            report_error(common, code::file, fmt::format("--csv {}", o.csv), "cannot write the file");
+        if (Status closed = csv_file->close(); !closed) {
+            report_error(common, code::file, fmt::format("--csv {}", o.csv), "cannot write the file: " + closed.error().message);
             return bad_input;
         }
         wrote.push_back(o.csv);

@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 
 struct Tally {
     std::size_t passed = 0, failed = 0, updated = 0;
+    std::size_t unwritable = 0;   // goldens --update could not write (said on stderr): bad input, exit 2
 };
 
 struct Outcome {
@@ -87,6 +88,7 @@ bool golden(const Common& common, const fs::path& path, const std::string& actua
         fs::create_directories(path.parent_path(), ec);
         if (!write_file(common, path.string(), actual, "--update")) {
             why = fmt::format("cannot write {}", path.string());
+            ++tally.unwritable;
             return false;
         }
         ++tally.updated;
@@ -211,7 +213,7 @@ int run_test(const Common& common, const TestOptions& o) {
     }
     if (o.update) fmt::print("ethos test: {} passed, {} failed; {} golden files written\n", tally.passed, tally.failed, tally.updated);
     else fmt::print("ethos test: {} passed, {} failed\n", tally.passed, tally.failed);
-    return tally.failed ? failed : ok;
+    return tally.unwritable ? bad_input : tally.failed ? failed : ok;
 }
 
 }  // namespace ethos::cli

@@ -1,22 +1,19 @@
 #include "grammar/code_log.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <string>
+
+#include "grammar/write_file.hpp"
 
 namespace ethos {
 
 void log_emitted_code(std::string_view code) {
     const char* file = std::getenv("ETHOS_CODE_LOG");
     if (file == nullptr || *file == '\0' || code.empty()) return;
-    const int fd = ::open(file, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) return;
-    // One write of one short line: O_APPEND keeps the lines of concurrent processes whole.
+    // One write of one short line: O_APPEND keeps the lines of concurrent processes whole. A log
+    // that cannot be written (a FIFO no one reads) is not the user's problem: it is left.
     const std::string line = std::string(code) + "\n";
-    [[maybe_unused]] const ssize_t written = ::write(fd, line.data(), line.size());
-    ::close(fd);
+    (void)write_file(file, line, WriteMode::append);
 }
 
 }  // namespace ethos

@@ -132,6 +132,11 @@ set_tests_properties("examples: the Python client of ethos serve decides the pap
 add_test(NAME "serve: concurrent clients on TCP and a Unix socket, malformed lines, disconnects, reloads under load, SIGHUP and SIGTERM"
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/serve/serve_test.py $<TARGET_FILE:ethos> ${PROJECT_SOURCE_DIR})
 
+# Files that are FIFOs, folders or links to nothing where ethos reads or writes one: refused by
+# name and never waited on, while a pipe with its reader stays usable (tests/files/files_test.py).
+add_test(NAME "files: a FIFO no process reads, a folder or a dangling link, where ethos writes or reads a file, is refused at once by name"
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/files/files_test.py $<TARGET_FILE:ethos> ${PROJECT_SOURCE_DIR})
+
 # The installed tree as a user meets it (tests/install/installed.sh). A sanitized library cannot
 # be linked by a plain build of the example, so this runs in the ordinary build only.
 if(ETHOS_SANITIZE STREQUAL "OFF" AND NOT ETHOS_FUZZ)

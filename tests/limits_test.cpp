@@ -204,7 +204,7 @@ TEST_CASE("limits: a FIFO given as a blackboard, a case base, a project file or 
     CHECK(cases.exit_code == 2);
     std::filesystem::rename(dir / "pipe.csv", dir / "ethos.toml");
     const Run project = run_ethos(dir, "table");
-    CHECK(project.output.find("ethos.toml: error: cannot read the project file: it is not a regular file") != std::string::npos);
+    CHECK(project.output.find("ethos.toml: error[E0806]: cannot read the project file: it is not a regular file") != std::string::npos);
     CHECK(project.exit_code == 2);
     std::filesystem::rename(dir / "ethos.toml", dir / "pipe.policy");
     {

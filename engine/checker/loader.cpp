@@ -64,7 +64,7 @@ public:
 
     Program run(const std::string& root_path) {
         std::string why;
-        auto text = read(root_path, why, false);
+        auto text = read(root_path, why, options_.root_regular_only);
         if (!text) {
             diags_.file_error("E0200", root_path, fmt::format("cannot read `{}`: {}", root_path, why));
             return std::move(program_);

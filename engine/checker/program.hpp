@@ -56,6 +56,9 @@ struct LoadOptions {
     std::optional<std::filesystem::path> policy_override = std::nullopt;
     // Folders searched, in order, for an import or a `policy "…"` that is not beside its file.
     std::vector<std::filesystem::path> import_path = {};
+    // The root file must be a regular file, as an import must (a policy `ethos serve` reloads);
+    // otherwise it may be a pipe named on the command line (`ethos check /dev/stdin`).
+    bool root_regular_only = false;
 };
 
 // Reads, parses and links the root file and everything it imports. Problems go to `diags`; the

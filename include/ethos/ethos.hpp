@@ -53,6 +53,10 @@ struct LoadOptions {
     // false, the policy loads and every decision comes from the rules alone, saying why
     // (Policy::knowledge_error).
     bool require_knowledge = true;
+    // The policy's own file must be a regular file, as an import must: a server reads it again at
+    // every reload, where a FIFO or a device would block or never end. False: it may be a stream
+    // (`ethos check /dev/stdin`).
+    bool regular_file_only = false;
 };
 
 // A file given as text. Imports and `policy "…"` items name other sources by relative path,

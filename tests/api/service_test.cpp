@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "ethos/ethos.hpp"
@@ -129,6 +130,23 @@ TEST_CASE("serve: malformed lines are answered with JSON-RPC's error codes and e
     CHECK(json::parse(error_of(std::string(253, ' ') + "{}\r\n"))["error"]["code"] == -32600);
     CHECK(json::parse(error_of(std::string(254, ' ') + "{}\r\n"))["error"]["code"] == -32000);
     CHECK(service.stats().errors == 16);
+}
+
+TEST_CASE("serve: a served policy that is not a regular file is refused, at the start and at a reload, without waiting on it") {
+    Copy copy;
+    const Service service = start({copy.policy()});
+    Session session(service);
+    fs::remove(copy.policy());
+    REQUIRE(::mkfifo(copy.policy().c_str(), 0600) == 0);   // no writer: opening it to read would wait for ever
+    const json failed = json::parse(session.answer(call("reload", "")));
+    CHECK(failed["error"]["code"] == -32002);
+    REQUIRE(failed["error"]["data"]["problems"].size() == 1);
+    CHECK(failed["error"]["data"]["problems"][0]["message"] == "cannot read `" + copy.policy().string() + "`: it is not a regular file");
+    ServiceOptions options;
+    options.policies = {copy.policy()};
+    const Loaded<Service> fifo = Service::start(options);
+    CHECK(!fifo.ok());
+    CHECK(fifo.text() == copy.policy().string() + ": error[E0200]: cannot read `" + copy.policy().string() + "`: it is not a regular file\n");
 }
 
 TEST_CASE("serve: a line nested too deep, or with a key given twice, is refused before it is read") {
