@@ -87,7 +87,7 @@ Loaded<std::shared_ptr<const Served>> load_all(const ServiceOptions& options) {
 
 std::vector<ServedPolicy> describe(const Served& served) {
     std::vector<ServedPolicy> out;
-    for (const Served::Entry& e : served.entries) out.push_back({e.policy.name(), e.policy.digest(), e.file});
+    for (const Served::Entry& e : served.entries) out.push_back({e.policy.name(), e.policy.digest(), e.file, {}});
     return out;
 }
 
@@ -121,6 +121,7 @@ constexpr std::string_view methods[] = {"decide", "schema", "reload", "ping", "s
 // Loads every policy again; swaps them in only when all loaded.
 Loaded<std::vector<ServedPolicy>> reload_all(ServiceData& service) {
     std::lock_guard one_at_a_time(service.reloading);
+    const std::shared_ptr<const Served> before = service.current();
     auto loaded = load_all(service.options);
     Loaded<std::vector<ServedPolicy>> out{std::nullopt, std::move(loaded.problems), loaded.unlisted};
     if (!loaded) {
@@ -133,6 +134,9 @@ Loaded<std::vector<ServedPolicy>> reload_all(ServiceData& service) {
     }
     ++service.reloads;
     out.value = describe(**loaded.value);
+    // The same files in the same order, all or none: entry i is the same file before and after.
+    for (std::size_t i = 0; i < out.value->size() && i < before->entries.size(); ++i)
+        if (const std::string& old = before->entries[i].policy.name(); old != (*out.value)[i].name) (*out.value)[i].renamed_from = old;
     return out;
 }
 
@@ -269,14 +273,21 @@ private:
                                        reloaded.problems.size() + reloaded.unlisted == 1 ? "" : "s"),
                            Json{{"problems", std::move(problems)}}};
         }
-        Json policies = Json::array();
+        Json policies = Json::array(), warnings = Json::array();
         for (const ServedPolicy& p : *reloaded.value) {
             bool changed = true;
             for (const ServedPolicy& old : before)
                 if (old.name == p.name && old.digest == p.digest) changed = false;
-            policies.push_back({{"name", p.name}, {"digest", p.digest}, {"file", p.file}, {"changed", changed}});
+            Json entry{{"name", p.name}, {"digest", p.digest}, {"file", p.file}, {"changed", changed}};
+            if (!p.renamed_from.empty()) {
+                entry["renamed_from"] = p.renamed_from;
+                warnings.push_back(renamed_warning(p));
+            }
+            policies.push_back(std::move(entry));
         }
-        return Json{{"policies", std::move(policies)}};
+        Json out{{"policies", std::move(policies)}};
+        if (!warnings.empty()) out["warnings"] = std::move(warnings);
+        return out;
     }
 
     std::variant<Json, Failure> ping() {
@@ -321,6 +332,11 @@ std::optional<Failure> malformed(const Json& j) {
 // Service
 
 Service::Service(std::shared_ptr<detail::ServiceData> data) : data_(std::move(data)) {}
+
+std::string renamed_warning(const ServedPolicy& p) {
+    return fmt::format("the governor of {} is now `{}`, no longer `{}`: a request that names `{}` is refused from now on", p.file, p.name,
+                       p.renamed_from, p.renamed_from);
+}
 
 Loaded<Service> Service::start(ServiceOptions options) {
     auto data = std::make_shared<ServiceData>();

@@ -12,6 +12,8 @@
 namespace ethos::cli {
 
 int run_serve(const Common& common, const ServeOptions& o) {
+    // Before anything slow: a SIGTERM while the policies load waits for the server, which drains.
+    server::hold_signals();
     if (o.policies.size() > 1 && (!o.governor.empty() || !o.kb.empty())) {
         report_error(common, code::usage, "ethos serve", fmt::format("--{} applies to one policy; {} are given", o.governor.empty() ? "kb" : "governor", o.policies.size()));
         return bad_input;

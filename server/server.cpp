@@ -7,8 +7,10 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include <array>
@@ -33,6 +35,28 @@ using unix_socket = asio::local::stream_protocol;
 namespace {
 
 constexpr std::size_t read_chunk = 64 * 1024;
+
+// The signals that stop or reload the server, blocked or unblocked in the calling thread (and so in
+// the threads it starts from then on).
+void mask_signals(int how) {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int s : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&set, s);
+    pthread_sigmask(how, &set, nullptr);
+}
+
+// A Unix socket's address holds its path in sun_path, 108 bytes with the NUL that ends it: a longer
+// path can be neither listened on nor connected to, whatever its folders. Every endpoint of a path
+// is made here, so that none throws.
+Result<unix_socket::endpoint> unix_endpoint(const std::filesystem::path& path) {
+    constexpr std::size_t most = sizeof(sockaddr_un::sun_path) - 1;
+    const std::string text = path.string();
+    if (text.size() > most)
+        return Error{fmt::format("--socket {}: the path is {} bytes; a Unix socket's path can be at most {} bytes (sun_path holds {} with "
+                                 "its final NUL): choose a shorter path, or a folder nearer the root",
+                                 text, text.size(), most, most + 1)};
+    return unix_socket::endpoint(text);
+}
 constexpr std::size_t lines_per_turn = 16;   // then the strand lets other work in
 
 // The lines of a byte stream, with the limit on a line's length: what every transport shares.
@@ -117,6 +141,8 @@ public:
         signals_.add(SIGINT);
         signals_.add(SIGTERM);
         signals_.add(SIGHUP);
+        // Taken by signals_ from now on: one sent since hold_signals() is delivered now, to it.
+        mask_signals(SIG_UNBLOCK);
         if (::pipe2(wake_, O_CLOEXEC) != 0) return Error{fmt::format("cannot create a pipe: {}", std::strerror(errno))};
         wait_for_signal();
         if (options_.socket)
@@ -137,6 +163,9 @@ public:
         io_.run();
         for (std::thread& t : pool) t.join();
         if (stdio_thread.joinable()) stdio_thread.join();
+        // The last thread: a SIGTERM from now on (a second one, sent during the drain) must not end
+        // the process by its default action once signals_ gives the signals back, on its way out.
+        mask_signals(SIG_BLOCK);
         remove_socket_file();
         options_.log("stopped");
         return {};
@@ -172,7 +201,12 @@ private:
 
     void wait_for_signal() {
         signals_.async_wait([this](const boost::system::error_code& ec, int signal) {
-            if (ec) return;   // cancelled by the drain
+            // Cancelled by the drain; or a signal that arrived before the drain began and is handled
+            // after it (its handler was already queued on the strand, past the drain's cancel): it must
+            // not wait again, or the io_context would have work for ever and the server never exit.
+            // A signal during the drain stays with signals_, unhandled: it neither reloads nor cuts the
+            // drain short.
+            if (ec || draining_) return;
             if (signal == SIGHUP) {
                 reload();
                 wait_for_signal();
@@ -189,7 +223,10 @@ private:
             options_.log(fmt::format("SIGHUP: reload failed; the old policies stay:\n{}", reloaded.text()));
             return;
         }
-        for (const ServedPolicy& p : *reloaded.value) options_.log(fmt::format("SIGHUP: reloaded {} ({}) from {}", p.name, p.digest, p.file));
+        for (const ServedPolicy& p : *reloaded.value) {
+            options_.log(fmt::format("SIGHUP: reloaded {} ({}) from {}", p.name, p.digest, p.file));
+            if (!p.renamed_from.empty()) options_.log(fmt::format("SIGHUP: warning: {}", renamed_warning(p)));
+        }
     }
 
     // On the control strand: no new connection or request; every peer finishes what it holds.
@@ -355,6 +392,8 @@ void Server::accept(Acceptor& acceptor) {
 
 Status Server::open_unix(const std::filesystem::path& path) {
     namespace fs = std::filesystem;
+    const auto endpoint = unix_endpoint(path);
+    if (!endpoint) return Status(endpoint.error());
     std::error_code ec;
     const fs::file_status st = fs::symlink_status(path, ec);
     if (fs::exists(st)) {
@@ -362,14 +401,14 @@ Status Server::open_unix(const std::filesystem::path& path) {
         // A socket left by a server that died is replaced; one that answers is another server's.
         unix_socket::socket probe(io_);
         boost::system::error_code refused;
-        probe.connect(unix_socket::endpoint(path.string()), refused);
+        probe.connect(endpoint.value(), refused);
         if (!refused) return Error{fmt::format("--socket {}: another server is listening on it", path.string())};
         fs::remove(path, ec);
     }
     boost::system::error_code error;
     unix_acceptor_.emplace(control_);
     unix_acceptor_->open(unix_socket(), error);
-    if (!error) unix_acceptor_->bind(unix_socket::endpoint(path.string()), error);
+    if (!error) unix_acceptor_->bind(endpoint.value(), error);
     if (!error) unix_acceptor_->listen(asio::socket_base::max_listen_connections, error);
     if (error) return Error{fmt::format("--socket {}: cannot listen: {}", path.string(), error.message())};
     unix_path_ = path;
@@ -439,6 +478,8 @@ void Server::serve_stdio() {
 }
 
 }  // namespace
+
+void hold_signals() { mask_signals(SIG_BLOCK); }
 
 Status serve(const Service& service, const Options& options) {
     Server server(service, options);

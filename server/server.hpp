@@ -30,4 +30,11 @@ struct Options {
 // then serve returns ok. It fails only when a listener cannot be opened.
 Status serve(const Service& service, const Options& options);
 
+// Blocks SIGTERM, SIGINT and SIGHUP in the calling thread, and so in the threads it starts from
+// then on. Called first thing, before the policies load (which may take seconds), it makes a signal
+// sent before the server is ready wait for serve() instead of ending the process by its default
+// action: serve() takes them once its handlers are in place. serve() leaves them blocked when it
+// returns, so that a second SIGTERM during the drain cannot end the process on its way out.
+void hold_signals();
+
 }  // namespace ethos::server

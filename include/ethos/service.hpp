@@ -47,6 +47,9 @@ struct ServedPolicy {
     std::string name;              // the governor's: what a request's "policy" names
     std::string digest;            // Policy::digest
     std::string file;
+    // From reload(): the governor's name before the reload, when the reload changed it (a request
+    // that names the old one is refused from then on); empty otherwise.
+    std::string renamed_from;
 };
 
 struct ServiceStats {
@@ -58,6 +61,9 @@ struct ServiceStats {
     std::uint64_t reloads = 0;
     std::uint64_t failed_reloads = 0;
 };
+
+// What a reload that renamed a governor says (its answer's "warnings", the server's log).
+std::string renamed_warning(const ServedPolicy& policy);
 
 class Service {
 public:

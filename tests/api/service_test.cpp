@@ -132,6 +132,26 @@ TEST_CASE("serve: malformed lines are answered with JSON-RPC's error codes and e
     CHECK(service.stats().errors == 16);
 }
 
+TEST_CASE("serve: a reload that renames a governor says so, as a warning naming the old name and the new") {
+    Copy copy;
+    const Service service = start({copy.policy()});
+    Session session(service);
+    copy.replace("door.policy", "governor door {", "governor front_door {");
+    const json reloaded = json::parse(session.answer(call("reload", "")));
+    REQUIRE(reloaded["result"]["policies"].size() == 1);
+    CHECK(reloaded["result"]["policies"][0]["name"] == "front_door");
+    CHECK(reloaded["result"]["policies"][0]["renamed_from"] == "door");
+    CHECK(reloaded["result"]["warnings"] ==
+          json::array({"the governor of " + copy.policy().string() + " is now `front_door`, no longer `door`: a request that names `door` is refused from now on"}));
+    CHECK(json::parse(session.answer(call("schema", R"j({"policy": "door"})j")))["error"]["message"] ==
+          "params.policy: this server serves no policy `door`; it serves front_door");
+    // Reloaded again without a change: no warning.
+    const json again = json::parse(session.answer(call("reload", "")));
+    CHECK(!again["result"].contains("warnings"));
+    CHECK(!again["result"]["policies"][0].contains("renamed_from"));
+    CHECK(again["result"]["policies"][0]["changed"] == false);
+}
+
 TEST_CASE("serve: a served policy that is not a regular file is refused, at the start and at a reload, without waiting on it") {
     Copy copy;
     const Service service = start({copy.policy()});

@@ -1056,6 +1056,10 @@ def test_drain_deadline(ctx):
         time.sleep(0.5)   # its answers fill the socket; it reads none
         start = time.monotonic()
         server.proc.send_signal(signal.SIGTERM)
+        # A second SIGTERM during the drain changes nothing: the deadline still holds, then exit 0.
+        check(server.wait_log(lambda l: l == "ethos serve: SIGTERM: draining") is not None, "drain deadline: no `SIGTERM: draining`")
+        time.sleep(1)
+        server.proc.send_signal(signal.SIGTERM)
         code = server.wait(timeout=30)
         took = time.monotonic() - start
         check(code == 0, lambda: f"drain deadline: exit code {code}; stderr:\n{server.stderr()}")
@@ -1273,11 +1277,179 @@ def test_startup(ctx):
         check(code == 0 and not os.path.exists(path), lambda: f"the server on a stale socket: exit {code}, socket file left: {os.path.exists(path)}")
 
 
+def door_copy(ctx, name, cases=None):
+    """A folder of its own with door.policy and its case base (`cases` rows more, made up, to load slowly)."""
+    d = os.path.join(ctx["tmp"], name)
+    os.makedirs(d)
+    for f in ("door.policy", "door_cases.csv"):
+        shutil.copy(os.path.join(ROOT, "tests", "decide", f), d)
+    if cases:
+        with open(os.path.join(d, "door_cases.csv"), "a") as f:
+            for i in range(cases):
+                f.write(f"{1000 + i},known,{i % 24},{'true' if i % 2 else 'false'},keep_closed,{i % 2},safety\n")
+    return d
+
+
+class Stdio:
+    """`ethos serve ARGS` on stdio, its answers read as they come."""
+
+    def __init__(self, args, cwd):
+        self.server = Server(args, cwd=cwd, stdio=True)
+        self.answers = []
+        self.cond = threading.Condition()
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self):
+        for raw in self.server.proc.stdout:
+            with self.cond:
+                self.answers.append(json.loads(raw))
+                self.cond.notify_all()
+
+    def send(self, data):
+        self.server.proc.stdin.write(data)
+        self.server.proc.stdin.flush()
+
+    def answer(self, n, timeout=TIMEOUT):
+        """The n-th answer (from 0), or None when it does not come in time."""
+        deadline = time.monotonic() + timeout
+        with self.cond:
+            while len(self.answers) <= n:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return None
+                self.cond.wait(left)
+            return self.answers[n]
+
+
+def test_lifecycle(ctx):
+    """Signals at every moment of a server's life: before it is ready, a storm of SIGHUPs as stdin
+    ends with decisions in flight, a reload that renames the governor or meets a FIFO."""
+    night = json.load(open(os.path.join(ROOT, "tests/decide/stranger_at_night.json")))
+
+    # 1. SIGHUPs without pause while decisions are answered and stdin ends: the server exits once it
+    # has answered everything (a SIGHUP handled after the drain began must not keep it alive).
+    d = door_copy(ctx, "storm")
+    for round in range(3):
+        server = Stdio(["door.policy"], cwd=d)
+        what = f"SIGHUP storm, round {round + 1}"
+        n = 150
+        stop = threading.Event()
+
+        def storm():
+            while not stop.is_set() and server.server.alive():
+                try:
+                    server.server.proc.send_signal(signal.SIGHUP)
+                except ProcessLookupError:
+                    return
+                time.sleep(0.002)
+
+        hup = threading.Thread(target=storm, daemon=True)
+        hup.start()
+        try:
+            server.send(b"".join(line(rpc("decide", night, i)) for i in range(n)))
+            server.answer(n // 3)
+            try:
+                server.server.proc.stdin.close()   # the end of input, with decisions still queued
+            except OSError:   # it died: the exit code below says how
+                pass
+            code = server.server.wait(timeout=20)
+            check(code == 0, lambda: f"{what}: exit {code} (None: still running 20 s after stdin ended); stderr:\n{short(server.server.stderr(), 2000)}")
+            check([a.get("id") for a in server.answers] == list(range(n)), lambda: f"{what}: {len(server.answers)} of {n} answered, or not in order")
+            counted(len(server.answers))
+        finally:
+            stop.set()
+            hup.join(TIMEOUT)
+            server.server.kill()
+
+    # 2. SIGTERM while the policy loads (a case base of 100 000 rows), before `ready`: the server
+    # starts, drains and exits 0; the signal does not end it by its default action.
+    d = door_copy(ctx, "slow", cases=100000)
+    for sig, name in ((signal.SIGTERM, "SIGTERM"), (signal.SIGHUP, "SIGHUP")):
+        server = Server(["door.policy"], cwd=d, stdio=True, ready=False)
+        try:
+            time.sleep(0.15)
+            early = server.alive() and not any(l.startswith("ethos serve: ready") for l in server.lines())
+            server.proc.send_signal(sig)
+            if sig == signal.SIGHUP:   # a reload, then served as usual
+                check(server.wait_log(lambda l: l.startswith("ethos serve: SIGHUP: reloaded door")) is not None,
+                      lambda: f"SIGHUP before ready: no reload logged; stderr:\n{server.stderr()}")
+                try:
+                    server.proc.stdin.write(line(rpc("ping", id="after")))
+                    server.proc.stdin.close()
+                except OSError:   # it died: the exit code below says how
+                    pass
+            code = server.wait()
+            check(code == 0, lambda: f"{name} before ready: exit {code}{' (' + signal.Signals(-code).name + ')' if code and code < 0 else ''}; "
+                                     f"stderr:\n{server.stderr()}")
+            if sig == signal.SIGTERM:
+                check("ethos serve: SIGTERM: draining" in server.lines() and server.lines()[-1:] == ["ethos serve: stopped"],
+                      lambda: f"SIGTERM before ready: expected `SIGTERM: draining` then `stopped`:\n{server.stderr()}")
+            check(early, f"{name} before ready: the server was ready within 0.15 s; the case base no longer makes it slow to load")
+        finally:
+            server.kill()
+
+    # 3. A reload that renames the governor says so; one that meets a FIFO fails and waits on nothing.
+    d = door_copy(ctx, "rename")
+    policy = os.path.join(d, "door.policy")
+    original = open(policy).read()
+    server = Stdio(["door.policy"], cwd=d)
+    try:
+        with open(policy, "w") as f:
+            f.write(original.replace("governor door {", "governor front_door {"))
+        mark = len(server.server.lines())
+        server.server.proc.send_signal(signal.SIGHUP)
+        warning = "the governor of door.policy is now `front_door`, no longer `door`: a request that names `door` is refused from now on"
+        check(server.server.wait_log(lambda l: l == "ethos serve: SIGHUP: warning: " + warning, mark) is not None,
+              lambda: f"rename by SIGHUP: no warning logged; stderr:\n{server.server.stderr()}")
+        with open(policy, "w") as f:
+            f.write(original)
+        server.send(line(rpc("reload", id="back")))
+        back = server.answer(0) or {}
+        check(same(back.get("result", {}).get("warnings"), ["the governor of door.policy is now `door`, no longer `front_door`: "
+                                                           "a request that names `front_door` is refused from now on"])
+              and back["result"]["policies"][0].get("renamed_from") == "front_door",
+              lambda: f"rename by `reload`: {short(back, 600)}")
+        os.remove(policy)
+        os.mkfifo(policy)   # no writer: a reload that opened it to read would wait for ever
+        server.send(line(rpc("reload", id="fifo")))
+        failed = server.answer(1) or {}
+        problems = ((failed.get("error") or {}).get("data") or {}).get("problems") or [{}]
+        check_error("reload of a FIFO", failed, -32002, "fifo", "reload failed: 1 problem; the old policies stay")
+        check(problems[0].get("message") == "cannot read `door.policy`: it is not a regular file",
+              lambda: f"reload of a FIFO: the problem is {short(problems)}")
+        mark = len(server.server.lines())
+        server.server.proc.send_signal(signal.SIGHUP)
+        at = server.server.wait_log(lambda l: l.startswith("ethos serve: SIGHUP: reload failed; the old policies stay:"), mark)
+        logged = server.server.lines()[at + 1:at + 2] if at is not None else []
+        check(logged == ["door.policy: error[E0200]: cannot read `door.policy`: it is not a regular file"],
+              lambda: f"SIGHUP on a FIFO: stderr:\n{server.server.stderr()}")
+        server.send(line(rpc("ping", id="still")))
+        still = server.answer(2) or {}
+        check(still.get("result", {}).get("policies", [{}])[0].get("name") == "door", lambda: f"ping after a reload of a FIFO: {short(still)}")
+        code = server.server.stop()
+        check(code == 0, lambda: f"SIGTERM after a reload of a FIFO: exit {code}; stderr:\n{server.server.stderr()}")
+    finally:
+        server.server.kill()
+
+
+def test_messages(ctx):
+    """Startup errors: a socket path too long."""
+    tmp = ctx["tmp"]
+    long_path = os.path.join(tmp, "s" * 150 + ".sock")
+    run = ethos("serve", "--socket", long_path, timeout=TIMEOUT * 2)
+    size = len(long_path.encode())
+    want = (f"ethos serve: error[E0940]: --socket {long_path}: the path is {size} bytes; a Unix socket's path can be at most 107 bytes "
+            "(sun_path holds 108 with its final NUL): choose a shorter path, or a folder nearer the root")
+    check(run.returncode == 2 and run.stderr.splitlines()[-1:] == [want],
+          lambda: f"--socket with a path of {size} bytes: exit {run.returncode}, stderr {run.stderr!r}")
+    check(not os.path.exists(long_path), "--socket with a path too long: a file is left")
+
+
 # ---------------------------------------------------------------------------------------------
 
 def main():
     tests = [test_concurrent_clients, test_malformed, test_disconnects, test_reload, test_sigterm, test_drain_deadline, test_stdio, test_max_clients,
-             test_startup, test_deep_nesting]
+             test_startup, test_deep_nesting, test_lifecycle, test_messages]
     with tempfile.TemporaryDirectory(prefix="ethos-serve-test-") as tmp:
         ctx = {"tmp": tmp}
         run = ethos("schema", POLICY)
