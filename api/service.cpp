@@ -16,6 +16,8 @@
 #include "api/strict_json.hpp"
 #include "ethos/json.hpp"
 #include "grammar/suggest.hpp"
+#include "grammar/utf8.hpp"
+#include "grammar/wording.hpp"
 
 namespace ethos {
 
@@ -178,7 +180,7 @@ public:
         if (method == "stats") return stats();
         std::vector<std::string> names;
         for (std::string_view m : methods) names.emplace_back(m);
-        std::string message = fmt::format("there is no method `{}`; the methods are {}", method, fmt::join(methods, ", "));
+        std::string message = fmt::format("there is no method `{}`; the methods are {}", cut_short(method), fmt::join(methods, ", "));
         if (const std::string hint = did_you_mean(std::string(method), names); !hint.empty()) message += fmt::format(" ({})", hint);
         return Failure{RpcError::method_not_found, std::move(message)};
     }
@@ -201,11 +203,11 @@ private:
             if (entries.size() == 1) return std::size_t{0};
             return bad_params(fmt::format("params.policy: this server serves {}; name one", fmt::join(names, ", ")));
         }
-        if (!it->is_string()) return bad_params(fmt::format("params.policy: expected a policy's name ({}), got {}", fmt::join(names, ", "), it->dump()));
+        if (!it->is_string()) return bad_params(fmt::format("params.policy: expected a policy's name ({}), got {}", fmt::join(names, ", "), cut_short(dump(*it))));
         const std::string name = it->get<std::string>();
         for (std::size_t i = 0; i < entries.size(); ++i)
             if (entries[i].policy.name() == name) return i;
-        std::string message = fmt::format("params.policy: this server serves no policy `{}`; it serves {}", name, fmt::join(names, ", "));
+        std::string message = fmt::format("params.policy: this server serves no policy `{}`; it serves {}", cut_short(name), fmt::join(names, ", "));
         if (const std::string hint = did_you_mean(name, names); !hint.empty()) message += fmt::format(" ({})", hint);
         return bad_params(std::move(message));
     }
@@ -248,7 +250,7 @@ private:
         if (!params_.is_null() && !params_.is_object()) return bad_params("params: expected an object, with \"policy\" when several are served");
         if (params_.is_object())
             for (const auto& [key, value] : params_.items())
-                if (key != "policy") return bad_params(fmt::format("params: unknown key \"{}\"; `schema` takes only \"policy\"", key));
+                if (key != "policy") return bad_params(fmt::format("params: unknown key \"{}\"; `schema` takes only \"policy\"", cut_short(key)));
         const auto which = chosen();
         if (const Failure* f = std::get_if<Failure>(&which)) return *f;
         const std::size_t i = std::get<std::size_t>(which);
@@ -269,8 +271,7 @@ private:
         if (!reloaded) {
             Json problems = nlohmann::ordered_json::parse(problems_json(reloaded.problems));
             return Failure{RpcError::reload_failed,
-                           fmt::format("reload failed: {} problem{}; the old policies stay", reloaded.problems.size() + reloaded.unlisted,
-                                       reloaded.problems.size() + reloaded.unlisted == 1 ? "" : "s"),
+                           fmt::format("reload failed: {}; the old policies stay", plural(reloaded.problems.size() + reloaded.unlisted, "problem")),
                            Json{{"problems", std::move(problems)}}};
         }
         Json policies = Json::array(), warnings = Json::array();
@@ -314,7 +315,7 @@ std::optional<Failure> malformed(const Json& j) {
     if (!j.is_object()) return Failure{RpcError::invalid_request, "expected a JSON-RPC 2.0 request: an object with \"jsonrpc\": \"2.0\" and \"method\""};
     for (const auto& [key, value] : j.items())
         if (key != "jsonrpc" && key != "id" && key != "method" && key != "params")
-            return Failure{RpcError::invalid_request, fmt::format("unknown member \"{}\"; a request has \"jsonrpc\", \"id\", \"method\" and \"params\"", key)};
+            return Failure{RpcError::invalid_request, fmt::format("unknown member \"{}\"; a request has \"jsonrpc\", \"id\", \"method\" and \"params\"", cut_short(key))};
     const auto version = j.find("jsonrpc");
     if (version == j.end() || *version != "2.0") return Failure{RpcError::invalid_request, "jsonrpc: expected \"2.0\""};
     if (const auto id = j.find("id"); id != j.end() && !id->is_string() && !id->is_number_integer() && !id->is_null())

@@ -11,10 +11,12 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
 #include "ethos/result.hpp"
+#include "grammar/utf8.hpp"
 
 namespace ethos::detail {
 
@@ -39,6 +41,34 @@ inline bool nested_deeper(std::string_view text, std::size_t limit) {
         }
     }
     return false;
+}
+
+// Where the first number written as `token` stands outside strings: its line and the column of
+// its last byte, as nlohmann counts them for its parse errors. Its parser says where it stopped
+// for every error but a number beyond the double range, which is this token.
+inline std::pair<std::size_t, std::size_t> number_at(std::string_view text, std::string_view token) {
+    const auto in_number = [](char c) { return (c >= '0' && c <= '9') || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-'; };
+    std::size_t line = 1, line_start = 0;
+    bool in_string = false, escaped = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '\n') {
+            ++line;
+            line_start = i + 1;
+        } else if (in_string) {
+            if (escaped) escaped = false;
+            else if (c == '\\') escaped = true;
+            else if (c == '"') in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (in_number(c) && (i == 0 || !in_number(text[i - 1]))) {
+            std::size_t end = i;
+            while (end < text.size() && in_number(text[end])) ++end;
+            if (text.substr(i, end - i) == token) return {line, end - line_start};
+            i = end - 1;
+        }
+    }
+    return {line, text.size() - line_start};   // not found: where the text ends
 }
 
 struct StrictJsonError {
@@ -87,7 +117,7 @@ std::variant<Json, StrictJsonError> parse_strict(std::string_view text, std::siz
                 l.key = parsed.template get<std::string>();
                 if (!l.keys.insert(l.key).second) {
                     const std::string where = path();
-                    duplicate = StrictJsonError{Kind::duplicate_key, fmt::format("{}the key \"{}\" is given twice", where.empty() ? "" : where + ": ", l.key)};
+                    duplicate = StrictJsonError{Kind::duplicate_key, fmt::format("{}the key \"{}\" is given twice", where.empty() ? "" : cut_short(where) + ": ", cut_short(l.key))};
                 }
                 break;
             }
@@ -103,7 +133,15 @@ std::variant<Json, StrictJsonError> parse_strict(std::string_view text, std::siz
         std::string_view what = e.what();
         if (!what.empty() && what.front() == '[')
             if (const auto end = what.find("] "); end != std::string_view::npos) what.remove_prefix(end + 2);
-        return StrictJsonError{Kind::syntax, fmt::format("not valid JSON: {}", what)};
+        // out_of_range.406, "number overflow parsing '1e400'", says what but not where.
+        constexpr std::string_view overflow = "number overflow parsing '";
+        if (e.id == 406 && what.starts_with(overflow) && what.ends_with('\'')) {
+            const std::string_view token = what.substr(overflow.size(), what.size() - overflow.size() - 1);
+            const auto [line, column] = number_at(text, token);
+            return StrictJsonError{Kind::syntax, fmt::format("not valid JSON: parse error at line {}, column {}: number overflow parsing '{}' "
+                                                             "(beyond the range of a double)", line, column, cut_short(token))};
+        }
+        return StrictJsonError{Kind::syntax, fmt::format("not valid JSON: {}", cut_short(what, 4 * max_shown_bytes))};
     }
 }
 

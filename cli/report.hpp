@@ -6,6 +6,7 @@
 
 #include "api/pipeline.hpp"
 #include "grammar/code_log.hpp"
+#include "grammar/wording.hpp"
 #include "cli/commands.hpp"
 #include "ethos/json.hpp"
 #include "ethos/result.hpp"
@@ -85,6 +86,6 @@ inline void report_error_at(const Common& common, const char* error_code, const 
     report(common, diags, sources);
 }
 
-inline std::string plural(std::size_t n, const char* word) { return fmt::format("{} {}{}", n, word, n == 1 ? "" : "s"); }
+using ethos::plural;   // grammar/wording.hpp
 
 }  // namespace ethos::cli

@@ -38,4 +38,17 @@ inline std::optional<Utf8Problem> check_utf8(std::string_view text) {
     return std::nullopt;
 }
 
+// Text that a client or a file gave, as a message shows it: whole up to `max_bytes`, else cut there
+// (never inside a UTF-8 sequence) and ended with "…". A name or a value echoed in an error must not
+// make the error as long as the input (a method name of 100 KB).
+inline constexpr std::size_t max_shown_bytes = 120;
+inline std::string cut_short(std::string_view text, std::size_t max_bytes = max_shown_bytes) {
+    if (text.size() <= max_bytes) return std::string(text);
+    std::size_t cut = max_bytes;
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+    std::string out(text.substr(0, cut));
+    out += "…";
+    return out;
+}
+
 }  // namespace ethos

@@ -26,6 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include "grammar/wording.hpp"
+
 namespace ethos::server {
 
 namespace asio = boost::asio;
@@ -246,7 +248,8 @@ private:
         drain_timer_.expires_after(drain_deadline);
         drain_timer_.async_wait([this](const boost::system::error_code& ec) {
             if (ec) return;   // every client took its answers
-            options_.log(fmt::format("draining: {} clients had not taken their answers after {} s; closed", clients_.load(),
+            const std::size_t late = clients_.load();
+            options_.log(fmt::format("draining: {} had not taken {} answers after {} s; closed", plural(late, "client"), late == 1 ? "its" : "their",
                                      std::chrono::duration_cast<std::chrono::seconds>(drain_deadline).count()));
             std::lock_guard lock(mutex_);
             for (const std::weak_ptr<Peer>& p : peers_)
@@ -372,8 +375,8 @@ void Server::accept(Acceptor& acceptor) {
             if (clients_ >= options_.max_clients) {
                 // Told why, then closed; the line is small enough for the socket's buffer.
                 const std::string line = Service::error_line(RpcError::too_many_clients,
-                                                             fmt::format("the server has {} clients, its limit (--max-clients); try again later",
-                                                                         options_.max_clients)) + "\n";
+                                                             fmt::format("the server has {}, its limit (--max-clients); try again later",
+                                                                         plural(options_.max_clients, "client"))) + "\n";
                 boost::system::error_code ignored;
                 asio::write(socket, asio::buffer(line), ignored);
                 socket.close(ignored);

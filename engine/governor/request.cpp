@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "grammar/utf8.hpp"
+
 namespace ethos::governor {
 namespace {
 
@@ -16,7 +18,7 @@ using nlohmann::json;
 // once per level, so a value nested deeper than 64 levels (a hostile input can nest a million)
 // is named, not printed.
 std::string shown(const json& j) {
-    constexpr std::size_t max_depth = 64, max_bytes = 120;
+    constexpr std::size_t max_depth = 64, max_bytes = max_shown_bytes;
     std::vector<std::pair<const json*, std::size_t>> todo{{&j, 0}};
     while (!todo.empty()) {
         const auto [v, depth] = todo.back();
@@ -25,11 +27,7 @@ std::string shown(const json& j) {
         if (v->is_structured())
             for (const json& child : *v) todo.emplace_back(&child, depth + 1);
     }
-    std::string text = j.dump();
-    if (text.size() <= max_bytes) return text;
-    std::size_t cut = max_bytes;
-    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 sequence
-    return text.substr(0, cut) + "…";
+    return cut_short(j.dump(), max_bytes);
 }
 
 }  // namespace
@@ -129,7 +127,7 @@ public:
                 if (!j.is_object()) return Error{fmt::format("{}: expected a {} object, got {}", path, r.name, shown(j))};
                 for (const auto& [key, unused] : j.items())
                     if (std::find(r.fields.begin(), r.fields.end(), key) == r.fields.end())
-                        return Error{fmt::format("{}: a {} has no field `{}` (its fields are {})", path, r.name, key, fmt::join(r.fields, ", "))};
+                        return Error{fmt::format("{}: a {} has no field `{}` (its fields are {})", path, r.name, cut_short(key), fmt::join(r.fields, ", "))};
                 std::vector<Value> fields;
                 for (std::size_t i = 0; i < r.fields.size(); ++i) {
                     if (!j.contains(r.fields[i])) return Error{fmt::format("{}: missing field `{}`", path, r.fields[i])};
@@ -165,8 +163,8 @@ Result<std::vector<double>> character_traits(const Program& program, const std::
     if (const governor::CharacterDesc* c = program.character(name)) return c->traits;
     std::vector<std::string> names;
     for (const auto& c : program.characters) names.push_back(c.name);
-    return Error{names.empty() ? fmt::format("there is no character `{}`: the policy declares none", name)
-                               : fmt::format("there is no character `{}`; the policy has {}", name, fmt::join(names, ", "))};
+    return Error{names.empty() ? fmt::format("there is no character `{}`: the policy declares none", cut_short(name))
+                               : fmt::format("there is no character `{}`; the policy has {}", cut_short(name), fmt::join(names, ", "))};
 }
 
 namespace {
@@ -292,7 +290,7 @@ Result<Request> decode_request(const Program& program, const json& j, const std:
     if (!j.is_object()) return Error{"expected a JSON object with \"character\", \"candidates\" and \"blackboard\""};
     for (const auto& [key, unused] : j.items())
         if (key != "character" && key != "candidates" && key != "blackboard")
-            return Error{fmt::format("unknown key \"{}\"; expected \"character\", \"candidates\" and \"blackboard\"", key)};
+            return Error{fmt::format("unknown key \"{}\"; expected \"character\", \"candidates\" and \"blackboard\"", cut_short(key))};
     Request r;
     // The character: a name, an object of trait values, or the command line's.
     if (!character_override.empty()) {
@@ -319,7 +317,7 @@ Result<Request> decode_request(const Program& program, const json& j, const std:
         for (const auto& item : j["character"].items()) {
             const std::string key = item.key();
             if (std::none_of(program.traits.begin(), program.traits.end(), [&](const auto& t) { return t.name == key; }))
-                return Error{fmt::format("character: there is no trait `{}`", key)};
+                return Error{fmt::format("character: there is no trait `{}`", cut_short(key))};
         }
     } else {
         return Error{"character: expected a character's name or an object of trait values"};
@@ -338,7 +336,7 @@ Result<Request> decode_request(const Program& program, const json& j, const std:
     for (const auto& item : bb.items()) {
         const std::string key = item.key();
         if (std::none_of(program.inputs.begin(), program.inputs.end(), [&](const auto& in) { return in.name == key; }))
-            return Error{fmt::format("blackboard: the policy has no input `{}`", key)};
+            return Error{fmt::format("blackboard: the policy has no input `{}`", cut_short(key))};
     }
     Decoder decoder(program);
     for (const graph::InputDesc& in : program.inputs) {

@@ -102,7 +102,7 @@ TEST_CASE("serve: malformed lines are answered with JSON-RPC's error codes and e
     CHECK(error_of("{\"jsonrpc\": ") ==
           R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32700,"message":"not valid JSON: parse error at line 1, column 12: syntax error while parsing value - unexpected end of input; expected '[', '{', or a literal"}})j");
     CHECK(error_of("[1e400]") ==
-          R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32700,"message":"not valid JSON: number overflow parsing '1e400'"}})j");
+          R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32700,"message":"not valid JSON: parse error at line 1, column 6: number overflow parsing '1e400' (beyond the range of a double)"}})j");
     CHECK(error_of("42") ==
           R"j({"jsonrpc":"2.0","id":null,"error":{"code":-32600,"message":"expected a JSON-RPC 2.0 request: an object with \"jsonrpc\": \"2.0\" and \"method\""}})j");
     CHECK(error_of(R"j({"id": 3, "method": "ping"})j") ==
@@ -130,6 +130,48 @@ TEST_CASE("serve: malformed lines are answered with JSON-RPC's error codes and e
     CHECK(json::parse(error_of(std::string(253, ' ') + "{}\r\n"))["error"]["code"] == -32600);
     CHECK(json::parse(error_of(std::string(254, ' ') + "{}\r\n"))["error"]["code"] == -32000);
     CHECK(service.stats().errors == 16);
+}
+
+TEST_CASE("serve: a number beyond the double range is placed at its line and column, as every parse error is") {
+    const Service service = start({door()});
+    Session session(service);
+    auto message = [&](const std::string& line) { return json::parse(session.answer(line))["error"]["message"].get<std::string>(); };
+    // The first number so written outside a string is the one the parser stopped at.
+    CHECK(message(R"j({"jsonrpc": "2.0", "id": "1e400", "method": "ping", "params": {"a": 1e400}})j") ==
+          "not valid JSON: parse error at line 1, column 73: number overflow parsing '1e400' (beyond the range of a double)");
+    CHECK(message("[1,\n -2e999]") == "not valid JSON: parse error at line 2, column 7: number overflow parsing '-2e999' (beyond the range of a double)");
+    // An integer of 400 digits is read as a double, beyond its range: the token is shown cut short.
+    CHECK(message("[" + std::string(400, '9') + "]") ==
+          "not valid JSON: parse error at line 1, column 401: number overflow parsing '" + std::string(120, '9') + "…' (beyond the range of a double)");
+}
+
+TEST_CASE("serve: a name or key a client sends is shown cut short after 120 bytes in the error that echoes it") {
+    const Service service = start({door()});
+    Session session(service);
+    auto message = [&](const std::string& line) { return json::parse(session.answer(line))["error"]["message"].get<std::string>(); };
+    const std::string long_name(100000, 'x'), shown = std::string(120, 'x') + "…";
+    CHECK(message(call(long_name, "")) == "there is no method `" + shown + "`; the methods are decide, schema, reload, ping, stats");
+    // Not inside a UTF-8 sequence: 119 bytes of x, then é (two bytes) would pass 120.
+    CHECK(message(call(std::string(119, 'x') + "\u00e9\u00e9", "")) ==
+          "there is no method `" + std::string(119, 'x') + "…`; the methods are decide, schema, reload, ping, stats");
+    CHECK(message(R"j({"jsonrpc": "2.0", "id": 1, "method": "ping", ")j" + long_name + R"j(": 1})j") ==
+          "unknown member \"" + shown + "\"; a request has \"jsonrpc\", \"id\", \"method\" and \"params\"");
+    CHECK(message(call("schema", R"j({")j" + long_name + R"j(": 1})j")) == "params: unknown key \"" + shown + "\"; `schema` takes only \"policy\"");
+    CHECK(message(call("schema", R"j({"policy": ")j" + long_name + R"j("})j")) ==
+          "params.policy: this server serves no policy `" + shown + "`; it serves door");
+    CHECK(message(call("schema", R"j({"policy": [")j" + long_name + R"j("]})j")) ==
+          "params.policy: expected a policy's name (door), got [\"" + std::string(118, 'x') + "…");
+    CHECK(message(R"j({"jsonrpc": "2.0", "id": 1, "method": "ping", ")j" + long_name + R"j(": 1, ")j" + long_name + R"j(": 2})j") ==
+          "the key \"" + shown + "\" is given twice");
+    std::string request = stranger;
+    request.replace(request.find("\"careful\""), 9, '"' + long_name + '"');
+    CHECK(message(call("decide", request)) == "params.character: there is no character `" + shown + "`; the policy has careful, trusting");
+    request = stranger;
+    request.insert(request.find("\"hour\""), '"' + long_name + "\": 1, ");
+    CHECK(message(call("decide", request)) == "params.blackboard: the policy has no input `" + shown + "`");
+    request = stranger;
+    request.insert(request.find("\"candidates\""), '"' + long_name + "\": 1, ");
+    CHECK(message(call("decide", request)) == "params: unknown key \"" + shown + "\"; expected \"character\", \"candidates\" and \"blackboard\"");
 }
 
 TEST_CASE("serve: a reload that renames a governor says so, as a warning naming the old name and the new") {

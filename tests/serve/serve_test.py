@@ -1064,7 +1064,7 @@ def test_drain_deadline(ctx):
         took = time.monotonic() - start
         check(code == 0, lambda: f"drain deadline: exit code {code}; stderr:\n{server.stderr()}")
         check(8 < took < 25, f"drain deadline: the server stopped {took:.1f} s after SIGTERM; expected about 10 s")
-        check(any("clients had not taken their answers after 10 s; closed" in l for l in server.lines()),
+        check("ethos serve: draining: 1 client had not taken its answers after 10 s; closed" in server.lines(),
               lambda: f"drain deadline: no line about the client that did not read:\n{server.stderr()}")
         client.close()
     finally:
@@ -1433,7 +1433,7 @@ def test_lifecycle(ctx):
 
 
 def test_messages(ctx):
-    """Startup errors: a socket path too long."""
+    """Startup errors and the server's wording: a socket path too long, one client, cut-short names."""
     tmp = ctx["tmp"]
     long_path = os.path.join(tmp, "s" * 150 + ".sock")
     run = ethos("serve", "--socket", long_path, timeout=TIMEOUT * 2)
@@ -1443,6 +1443,25 @@ def test_messages(ctx):
     check(run.returncode == 2 and run.stderr.splitlines()[-1:] == [want],
           lambda: f"--socket with a path of {size} bytes: exit {run.returncode}, stderr {run.stderr!r}")
     check(not os.path.exists(long_path), "--socket with a path too long: a file is left")
+
+    server = Server(["--tcp", "0", "--max-clients", "1"])
+    try:
+        one = Client.tcp(server.port)
+        check_ping("max-clients 1: the client", one.call("ping", id=1), ctx["digest"])
+        two = Client.tcp(server.port)
+        check_error("max-clients 1: a second client", json.loads(two.line() or b"{}"), -32001, None,
+                    "the server has 1 client, its limit (--max-clients); try again later")
+        two.close()
+        one.send(rpc("x" * 100000, id="long"))
+        check_error("a method of 100 kB", one.recv(), -32601, "long",
+                    "there is no method `" + "x" * 120 + "…`; the methods are decide, schema, reload, ping, stats")
+        one.raw(b'{"jsonrpc": "2.0", "id": 1, "method": "ping", "params": {"a": 1e400}}\n')
+        check_error("1e400", one.recv(), -32700, None,
+                    "not valid JSON: parse error at line 1, column 67: number overflow parsing '1e400' (beyond the range of a double)")
+        one.close()
+    finally:
+        code = server.stop()
+        check(code == 0, lambda: f"the messages server exits with {code}; stderr:\n{server.stderr()}")
 
 
 # ---------------------------------------------------------------------------------------------
