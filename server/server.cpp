@@ -15,6 +15,7 @@
 
 #include <array>
 #include <chrono>
+#include <climits>
 #include <atomic>
 #include <boost/asio.hpp>
 #include <csignal>
@@ -133,6 +134,8 @@ public:
     ~Server() {
         for (int fd : wake_)
             if (fd >= 0) ::close(fd);
+        for (int fd : give_up_)
+            if (fd >= 0) ::close(fd);
     }
     Server(const Server&) = delete;
     Server& operator=(const Server&) = delete;
@@ -145,7 +148,8 @@ public:
         signals_.add(SIGHUP);
         // Taken by signals_ from now on: one sent since hold_signals() is delivered now, to it.
         mask_signals(SIG_UNBLOCK);
-        if (::pipe2(wake_, O_CLOEXEC) != 0) return Error{fmt::format("cannot create a pipe: {}", std::strerror(errno))};
+        if (::pipe2(wake_, O_CLOEXEC) != 0 || ::pipe2(give_up_, O_CLOEXEC) != 0)
+            return Error{fmt::format("cannot create a pipe: {}", std::strerror(errno))};
         wait_for_signal();
         if (options_.socket)
             if (Status s = open_unix(*options_.socket); !s) return s;
@@ -251,9 +255,13 @@ private:
             const std::size_t late = clients_.load();
             options_.log(fmt::format("draining: {} had not taken {} answers after {} s; closed", plural(late, "client"), late == 1 ? "its" : "their",
                                      std::chrono::duration_cast<std::chrono::seconds>(drain_deadline).count()));
-            std::lock_guard lock(mutex_);
-            for (const std::weak_ptr<Peer>& p : peers_)
-                if (auto peer = p.lock()) peer->abort();
+            {
+                std::lock_guard lock(mutex_);
+                for (const std::weak_ptr<Peer>& p : peers_)
+                    if (auto peer = p.lock()) peer->abort();
+            }
+            const char byte = 1;   // and the stdio thread, which may wait on a stdout that nobody reads
+            [[maybe_unused]] const auto n = ::write(give_up_[1], &byte, 1);
         });
         if (clients_ == 0) drain_timer_.cancel();
     }
@@ -278,6 +286,7 @@ private:
     std::mutex mutex_;                                 // guards peers_
     std::vector<std::weak_ptr<Peer>> peers_;
     int wake_[2] = {-1, -1};                           // wakes the stdio thread for the drain
+    int give_up_[2] = {-1, -1};                        // tells it the drain's deadline has passed
 };
 
 template <typename Socket>
@@ -435,29 +444,47 @@ Status Server::open_tcp(std::uint16_t port) {
 }
 
 // Blocking reads on a thread of its own: stdin may be a file, which epoll cannot watch. poll()
-// on stdin and the wake pipe lets the drain interrupt a read that waits.
+// on stdin and the wake pipe lets the drain interrupt a read that waits. The stdio transport is
+// a client like a socket's: the drain waits for it as long as for them (drain_deadline), and no
+// longer, be it writing to a stdout that nobody reads or reading a stdin that never stops.
 void Server::serve_stdio() {
+    connected();
+    struct Gone {
+        Server& server;
+        ~Gone() { server.disconnected(); }
+    } gone{*this};
     Session session(service_);
     LineBuffer lines(max_line());
     std::string out;
     std::array<char, read_chunk> chunk{};
+    // Written only once poll says stdout takes more, PIPE_BUF bytes at a time (which a pipe that
+    // polls writable takes without blocking): a reader that never reads cannot hold the thread
+    // past the drain's deadline.
     auto flush = [&] {
         std::size_t done = 0;
         while (done < out.size()) {
-            const ssize_t n = ::write(STDOUT_FILENO, out.data() + done, out.size() - done);
-            if (n < 0 && errno == EINTR) continue;
-            if (n <= 0) return false;   // the reader is gone
+            pollfd fds[2] = {{STDOUT_FILENO, POLLOUT, 0}, {give_up_[0], POLLIN, 0}};
+            if (::poll(fds, 2, -1) < 0) {
+                if (errno == EINTR) continue;
+                return false;
+            }
+            if (fds[1].revents) return false;   // the deadline has passed
+            if (fds[0].revents & (POLLERR | POLLHUP | POLLNVAL)) return false;   // the reader is gone
+            const ssize_t n = ::write(STDOUT_FILENO, out.data() + done, std::min<std::size_t>(out.size() - done, PIPE_BUF));
+            if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+            if (n <= 0) return false;
             done += static_cast<std::size_t>(n);
         }
         out.clear();
         return true;
     };
     for (;;) {
-        pollfd fds[2] = {{STDIN_FILENO, POLLIN, 0}, {wake_[0], POLLIN, 0}};
-        if (::poll(fds, 2, -1) < 0) {
+        pollfd fds[3] = {{STDIN_FILENO, POLLIN, 0}, {wake_[0], POLLIN, 0}, {give_up_[0], POLLIN, 0}};
+        if (::poll(fds, 3, -1) < 0) {
             if (errno == EINTR) continue;
             break;
         }
+        if (fds[2].revents) break;   // the drain's deadline has passed
         // Draining: what has arrived on stdin is still answered; then it stops.
         if (fds[1].revents) {
             pollfd in = {STDIN_FILENO, POLLIN, 0};

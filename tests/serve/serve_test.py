@@ -1043,18 +1043,29 @@ def test_sigterm(ctx):
 
 
 def test_drain_deadline(ctx):
-    """A client that never reads its answers holds the drain up for 10 s at most, then is closed."""
+    """A client that never reads its answers holds the drain up for 10 s at most, then is closed; on
+    stdio too, whose stdout nobody reads (both at once, so that the test waits 10 s only once)."""
     requests = ctx["requests"]
     path = os.path.join(ctx["tmp"], "deadline.sock")
     server = Server(["--socket", path])
+    stdio = Server([], stdio=True)
     try:
         client = Client.unix(path)
         client.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
         data = b"".join(line(rpc("decide", requests[i % len(requests)][1], f"d{i}")) for i in range(300))
         sender = threading.Thread(target=lambda: client.sock.sendall(data), daemon=True)
         sender.start()
-        time.sleep(0.5)   # its answers fill the socket; it reads none
+
+        def feed():
+            try:
+                stdio.proc.stdin.write(data)
+                stdio.proc.stdin.flush()
+            except OSError:
+                pass
+        threading.Thread(target=feed, daemon=True).start()
+        time.sleep(0.5)   # their answers fill the socket and the pipe; they read none
         start = time.monotonic()
+        stdio.proc.send_signal(signal.SIGTERM)
         server.proc.send_signal(signal.SIGTERM)
         # A second SIGTERM during the drain changes nothing: the deadline still holds, then exit 0.
         check(server.wait_log(lambda l: l == "ethos serve: SIGTERM: draining") is not None, "drain deadline: no `SIGTERM: draining`")
@@ -1067,8 +1078,15 @@ def test_drain_deadline(ctx):
         check("ethos serve: draining: 1 client had not taken its answers after 10 s; closed" in server.lines(),
               lambda: f"drain deadline: no line about the client that did not read:\n{server.stderr()}")
         client.close()
+        code = stdio.wait(timeout=30)
+        took = time.monotonic() - start
+        check(code == 0 and 8 < took < 25, lambda: f"drain deadline on stdio: exit {code} {took:.1f} s after SIGTERM; expected 0 after about 10 s;"
+                                                   f" stderr:\n{stdio.stderr()}")
+        check(stdio.lines()[-2:] == ["ethos serve: draining: 1 client had not taken its answers after 10 s; closed", "ethos serve: stopped"],
+              lambda: f"drain deadline on stdio: stderr:\n{stdio.stderr()}")
     finally:
         server.kill()
+        stdio.kill()
 
 
 def test_stdio(ctx):
