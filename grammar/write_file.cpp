@@ -53,14 +53,14 @@ Result<OutputFile> OutputFile::open(const std::filesystem::path& path, WriteMode
 }
 
 Status OutputFile::write(std::string_view text) {
-    if (failure_) return Error{*failure_};
+    if (!failure_.empty()) return Error{failure_};
     if (!fd_) return Error{"it is closed"};
     while (!text.empty()) {
         const ssize_t n = ::write(fd_.get(), text.data(), text.size());
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) {
             failure_ = n < 0 && errno == ENOSPC ? "the disk is full" : n < 0 && errno == EPIPE ? "its reader has gone" : "it cannot be written";
-            return Error{*failure_};
+            return Error{failure_};
         }
         text.remove_prefix(static_cast<std::size_t>(n));
     }
@@ -70,7 +70,7 @@ Status OutputFile::write(std::string_view text) {
 Status OutputFile::close() {
     const bool open = static_cast<bool>(fd_);
     const bool closed = fd_.reset();
-    if (failure_) return Error{*failure_};
+    if (!failure_.empty()) return Error{failure_};
     if (!open) return Error{"it is closed"};
     if (!closed) return Error{"it cannot be written"};
     return {};

@@ -6,7 +6,6 @@
 #pragma once
 
 #include <filesystem>
-#include <optional>
 #include <string>
 #include <string_view>
 
@@ -33,7 +32,9 @@ public:
 private:
     explicit OutputFile(UniqueFd fd) : fd_(std::move(fd)) {}
     UniqueFd fd_;
-    std::optional<std::string> failure_;   // the first write's that failed
+    // Why the first write that failed did; empty while none has. (Not an optional: g++ 12 at -O3
+    // warns falsely that a moved std::optional<std::string> may be used uninitialized.)
+    std::string failure_;
 };
 
 // `text` as the whole of `path` (or appended to it), through OutputFile.
