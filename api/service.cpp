@@ -17,6 +17,8 @@
 #include "api/strict_json.hpp"
 #include "ethos/json.hpp"
 #include "grammar/suggest.hpp"
+#include "grammar/utf8.hpp"
+#include "grammar/wording.hpp"
 
 namespace ethos {
 
@@ -64,8 +66,11 @@ Loaded<std::shared_ptr<const Served>> load_all(const ServiceOptions& options) {
     Loaded<std::shared_ptr<const Served>> out;
     auto served = std::make_shared<Served>();
     if (options.policies.empty()) out.problems.push_back(pipeline::plain_problem("error: no policy to serve"));
+    // Each is read again at every reload: a FIFO or a device there would block the server.
+    LoadOptions load = options.load;
+    load.regular_file_only = true;
     for (const std::filesystem::path& file : options.policies) {
-        Loaded<Policy> policy = Policy::load(file, options.load);
+        Loaded<Policy> policy = Policy::load(file, load);
         for (Problem& p : policy.problems) out.problems.push_back(std::move(p));
         out.unlisted += policy.unlisted;
         if (!policy) continue;
@@ -85,7 +90,7 @@ Loaded<std::shared_ptr<const Served>> load_all(const ServiceOptions& options) {
 
 std::vector<ServedPolicy> describe(const Served& served) {
     std::vector<ServedPolicy> out;
-    for (const Served::Entry& e : served.entries) out.push_back({e.policy.name(), e.policy.digest(), e.file});
+    for (const Served::Entry& e : served.entries) out.push_back({e.policy.name(), e.policy.digest(), e.file, {}});
     return out;
 }
 
@@ -119,6 +124,7 @@ constexpr std::string_view methods[] = {"decide", "schema", "reload", "ping", "s
 // Loads every policy again; swaps them in only when all loaded.
 Loaded<std::vector<ServedPolicy>> reload_all(ServiceData& service) {
     std::lock_guard one_at_a_time(service.reloading);
+    const std::shared_ptr<const Served> before = service.current();
     auto loaded = load_all(service.options);
     Loaded<std::vector<ServedPolicy>> out{std::nullopt, std::move(loaded.problems), loaded.unlisted};
     if (!loaded) {
@@ -131,6 +137,9 @@ Loaded<std::vector<ServedPolicy>> reload_all(ServiceData& service) {
     }
     ++service.reloads;
     out.value = describe(**loaded.value);
+    // The same files in the same order, all or none: entry i is the same file before and after.
+    for (std::size_t i = 0; i < out.value->size() && i < before->entries.size(); ++i)
+        if (const std::string& old = before->entries[i].policy.name(); old != (*out.value)[i].name) (*out.value)[i].renamed_from = old;
     return out;
 }
 
@@ -172,7 +181,7 @@ public:
         if (method == "stats") return stats();
         std::vector<std::string> names;
         for (std::string_view m : methods) names.emplace_back(m);
-        std::string message = fmt::format("there is no {}; the methods are {}", ethos::named("method", method), fmt::join(methods, ", "));
+        std::string message = fmt::format("there is no {}; the methods are {}", ethos::named("method", cut_short(method)), fmt::join(methods, ", "));
         if (const std::string hint = did_you_mean(std::string(method), names); !hint.empty()) message += fmt::format(" ({})", hint);
         return Failure{RpcError::method_not_found, std::move(message)};
     }
@@ -195,11 +204,11 @@ private:
             if (entries.size() == 1) return std::size_t{0};
             return bad_params(fmt::format("params.policy: this server serves {}; name one", fmt::join(names, ", ")));
         }
-        if (!it->is_string()) return bad_params(fmt::format("params.policy: expected a policy's name ({}), got {}", fmt::join(names, ", "), it->dump()));
+        if (!it->is_string()) return bad_params(fmt::format("params.policy: expected a policy's name ({}), got {}", fmt::join(names, ", "), cut_short(dump(*it))));
         const std::string name = it->get<std::string>();
         for (std::size_t i = 0; i < entries.size(); ++i)
             if (entries[i].policy.name() == name) return i;
-        std::string message = fmt::format("params.policy: this server serves no {}; it serves {}", ethos::named("policy", name), fmt::join(names, ", "));
+        std::string message = fmt::format("params.policy: this server serves no {}; it serves {}", ethos::named("policy", cut_short(name)), fmt::join(names, ", "));
         if (const std::string hint = did_you_mean(name, names); !hint.empty()) message += fmt::format(" ({})", hint);
         return bad_params(std::move(message));
     }
@@ -242,7 +251,7 @@ private:
         if (!params_.is_null() && !params_.is_object()) return bad_params("params: expected an object, with \"policy\" when several are served");
         if (params_.is_object())
             for (const auto& [key, value] : params_.items())
-                if (key != "policy") return bad_params(fmt::format("params: unknown key \"{}\"; `schema` takes only \"policy\"", key));
+                if (key != "policy") return bad_params(fmt::format("params: unknown key \"{}\"; `schema` takes only \"policy\"", cut_short(key)));
         const auto which = chosen();
         if (const Failure* f = std::get_if<Failure>(&which)) return *f;
         const std::size_t i = std::get<std::size_t>(which);
@@ -263,18 +272,24 @@ private:
         if (!reloaded) {
             Json problems = nlohmann::ordered_json::parse(problems_json(reloaded.problems));
             return Failure{RpcError::reload_failed,
-                           fmt::format("reload failed: {} problem{}; the old policies stay", reloaded.problems.size() + reloaded.unlisted,
-                                       reloaded.problems.size() + reloaded.unlisted == 1 ? "" : "s"),
+                           fmt::format("reload failed: {}; the old policies stay", plural(reloaded.problems.size() + reloaded.unlisted, "problem")),
                            Json{{"problems", std::move(problems)}}};
         }
-        Json policies = Json::array();
+        Json policies = Json::array(), warnings = Json::array();
         for (const ServedPolicy& p : *reloaded.value) {
             bool changed = true;
             for (const ServedPolicy& old : before)
                 if (old.name == p.name && old.digest == p.digest) changed = false;
-            policies.push_back({{"name", p.name}, {"digest", p.digest}, {"file", p.file}, {"changed", changed}});
+            Json entry{{"name", p.name}, {"digest", p.digest}, {"file", p.file}, {"changed", changed}};
+            if (!p.renamed_from.empty()) {
+                entry["renamed_from"] = p.renamed_from;
+                warnings.push_back(renamed_warning(p));
+            }
+            policies.push_back(std::move(entry));
         }
-        return Json{{"policies", std::move(policies)}};
+        Json out{{"policies", std::move(policies)}};
+        if (!warnings.empty()) out["warnings"] = std::move(warnings);
+        return out;
     }
 
     std::variant<Json, Failure> ping() {
@@ -301,7 +316,7 @@ std::optional<Failure> malformed(const Json& j) {
     if (!j.is_object()) return Failure{RpcError::invalid_request, "expected a JSON-RPC 2.0 request: an object with \"jsonrpc\": \"2.0\" and \"method\""};
     for (const auto& [key, value] : j.items())
         if (key != "jsonrpc" && key != "id" && key != "method" && key != "params")
-            return Failure{RpcError::invalid_request, fmt::format("unknown member \"{}\"; a request has \"jsonrpc\", \"id\", \"method\" and \"params\"", key)};
+            return Failure{RpcError::invalid_request, fmt::format("unknown member \"{}\"; a request has \"jsonrpc\", \"id\", \"method\" and \"params\"", cut_short(key))};
     const auto version = j.find("jsonrpc");
     if (version == j.end() || *version != "2.0") return Failure{RpcError::invalid_request, "jsonrpc: expected \"2.0\""};
     if (const auto id = j.find("id"); id != j.end() && !id->is_string() && !id->is_number_integer() && !id->is_null()) {
@@ -326,6 +341,11 @@ std::optional<Failure> malformed(const Json& j) {
 // Service
 
 Service::Service(std::shared_ptr<detail::ServiceData> data) : data_(std::move(data)) {}
+
+std::string renamed_warning(const ServedPolicy& p) {
+    return fmt::format("the governor of {} is now `{}`, no longer `{}`: a request that names `{}` is refused from now on", p.file, p.name,
+                       p.renamed_from, p.renamed_from);
+}
 
 Loaded<Service> Service::start(ServiceOptions options) {
     // A request is parsed, copied and destroyed by nlohmann, which recurse once per level: the

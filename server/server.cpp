@@ -7,12 +7,15 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include <array>
 #include <chrono>
+#include <climits>
 #include <atomic>
 #include <boost/asio.hpp>
 #include <csignal>
@@ -24,6 +27,8 @@
 #include <thread>
 #include <vector>
 
+#include "grammar/wording.hpp"
+
 namespace ethos::server {
 
 namespace asio = boost::asio;
@@ -33,6 +38,28 @@ using unix_socket = asio::local::stream_protocol;
 namespace {
 
 constexpr std::size_t read_chunk = 64 * 1024;
+
+// The signals that stop or reload the server, blocked or unblocked in the calling thread (and so in
+// the threads it starts from then on).
+void mask_signals(int how) {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int s : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&set, s);
+    pthread_sigmask(how, &set, nullptr);
+}
+
+// A Unix socket's address holds its path in sun_path, 108 bytes with the NUL that ends it: a longer
+// path can be neither listened on nor connected to, whatever its folders. Every endpoint of a path
+// is made here, so that none throws.
+Result<unix_socket::endpoint> unix_endpoint(const std::filesystem::path& path) {
+    constexpr std::size_t most = sizeof(sockaddr_un::sun_path) - 1;
+    const std::string text = path.string();
+    if (text.size() > most)
+        return Error{fmt::format("--socket {}: the path is {} bytes; a Unix socket's path can be at most {} bytes (sun_path holds {} with "
+                                 "its final NUL): choose a shorter path, or a folder nearer the root",
+                                 text, text.size(), most, most + 1)};
+    return unix_socket::endpoint(text);
+}
 constexpr std::size_t lines_per_turn = 16;   // then the strand lets other work in
 
 // The lines of a byte stream, with the limit on a line's length: what every transport shares.
@@ -107,6 +134,8 @@ public:
     ~Server() {
         for (int fd : wake_)
             if (fd >= 0) ::close(fd);
+        for (int fd : give_up_)
+            if (fd >= 0) ::close(fd);
     }
     Server(const Server&) = delete;
     Server& operator=(const Server&) = delete;
@@ -117,7 +146,10 @@ public:
         signals_.add(SIGINT);
         signals_.add(SIGTERM);
         signals_.add(SIGHUP);
-        if (::pipe2(wake_, O_CLOEXEC) != 0) return Error{fmt::format("cannot create a pipe: {}", std::strerror(errno))};
+        // Taken by signals_ from now on: one sent since hold_signals() is delivered now, to it.
+        mask_signals(SIG_UNBLOCK);
+        if (::pipe2(wake_, O_CLOEXEC) != 0 || ::pipe2(give_up_, O_CLOEXEC) != 0)
+            return Error{fmt::format("cannot create a pipe: {}", std::strerror(errno))};
         wait_for_signal();
         if (options_.socket)
             if (Status s = open_unix(*options_.socket); !s) return s;
@@ -137,6 +169,9 @@ public:
         io_.run();
         for (std::thread& t : pool) t.join();
         if (stdio_thread.joinable()) stdio_thread.join();
+        // The last thread: a SIGTERM from now on (a second one, sent during the drain) must not end
+        // the process by its default action once signals_ gives the signals back, on its way out.
+        mask_signals(SIG_BLOCK);
         remove_socket_file();
         options_.log("stopped");
         return {};
@@ -172,7 +207,12 @@ private:
 
     void wait_for_signal() {
         signals_.async_wait([this](const boost::system::error_code& ec, int signal) {
-            if (ec) return;   // cancelled by the drain
+            // Cancelled by the drain; or a signal that arrived before the drain began and is handled
+            // after it (its handler was already queued on the strand, past the drain's cancel): it must
+            // not wait again, or the io_context would have work for ever and the server never exit.
+            // A signal during the drain stays with signals_, unhandled: it neither reloads nor cuts the
+            // drain short.
+            if (ec || draining_) return;
             if (signal == SIGHUP) {
                 reload();
                 wait_for_signal();
@@ -189,7 +229,10 @@ private:
             options_.log(fmt::format("SIGHUP: reload failed; the old policies stay:\n{}", reloaded.text()));
             return;
         }
-        for (const ServedPolicy& p : *reloaded.value) options_.log(fmt::format("SIGHUP: reloaded {} ({}) from {}", p.name, p.digest, p.file));
+        for (const ServedPolicy& p : *reloaded.value) {
+            options_.log(fmt::format("SIGHUP: reloaded {} ({}) from {}", p.name, p.digest, p.file));
+            if (!p.renamed_from.empty()) options_.log(fmt::format("SIGHUP: warning: {}", renamed_warning(p)));
+        }
     }
 
     // On the control strand: no new connection or request; every peer finishes what it holds.
@@ -209,11 +252,16 @@ private:
         drain_timer_.expires_after(drain_deadline);
         drain_timer_.async_wait([this](const boost::system::error_code& ec) {
             if (ec) return;   // every client took its answers
-            options_.log(fmt::format("draining: {} clients had not taken their answers after {} s; closed", clients_.load(),
+            const std::size_t late = clients_.load();
+            options_.log(fmt::format("draining: {} had not taken {} answers after {} s; closed", plural(late, "client"), late == 1 ? "its" : "their",
                                      std::chrono::duration_cast<std::chrono::seconds>(drain_deadline).count()));
-            std::lock_guard lock(mutex_);
-            for (const std::weak_ptr<Peer>& p : peers_)
-                if (auto peer = p.lock()) peer->abort();
+            {
+                std::lock_guard lock(mutex_);
+                for (const std::weak_ptr<Peer>& p : peers_)
+                    if (auto peer = p.lock()) peer->abort();
+            }
+            const char byte = 1;   // and the stdio thread, which may wait on a stdout that nobody reads
+            [[maybe_unused]] const auto n = ::write(give_up_[1], &byte, 1);
         });
         if (clients_ == 0) drain_timer_.cancel();
     }
@@ -238,6 +286,7 @@ private:
     std::mutex mutex_;                                 // guards peers_
     std::vector<std::weak_ptr<Peer>> peers_;
     int wake_[2] = {-1, -1};                           // wakes the stdio thread for the drain
+    int give_up_[2] = {-1, -1};                        // tells it the drain's deadline has passed
 };
 
 template <typename Socket>
@@ -335,8 +384,8 @@ void Server::accept(Acceptor& acceptor) {
             if (clients_ >= options_.max_clients) {
                 // Told why, then closed; the line is small enough for the socket's buffer.
                 const std::string line = Service::error_line(RpcError::too_many_clients,
-                                                             fmt::format("the server has {} clients, its limit (--max-clients); try again later",
-                                                                         options_.max_clients)) + "\n";
+                                                             fmt::format("the server has {}, its limit (--max-clients); try again later",
+                                                                         plural(options_.max_clients, "client"))) + "\n";
                 boost::system::error_code ignored;
                 asio::write(socket, asio::buffer(line), ignored);
                 socket.close(ignored);
@@ -355,6 +404,8 @@ void Server::accept(Acceptor& acceptor) {
 
 Status Server::open_unix(const std::filesystem::path& path) {
     namespace fs = std::filesystem;
+    const auto endpoint = unix_endpoint(path);
+    if (!endpoint) return Status(endpoint.error());
     std::error_code ec;
     const fs::file_status st = fs::symlink_status(path, ec);
     if (fs::exists(st)) {
@@ -362,14 +413,14 @@ Status Server::open_unix(const std::filesystem::path& path) {
         // A socket left by a server that died is replaced; one that answers is another server's.
         unix_socket::socket probe(io_);
         boost::system::error_code refused;
-        probe.connect(unix_socket::endpoint(path.string()), refused);
+        probe.connect(endpoint.value(), refused);
         if (!refused) return Error{fmt::format("--socket {}: another server is listening on it", path.string())};
         fs::remove(path, ec);
     }
     boost::system::error_code error;
     unix_acceptor_.emplace(control_);
     unix_acceptor_->open(unix_socket(), error);
-    if (!error) unix_acceptor_->bind(unix_socket::endpoint(path.string()), error);
+    if (!error) unix_acceptor_->bind(endpoint.value(), error);
     if (!error) unix_acceptor_->listen(asio::socket_base::max_listen_connections, error);
     if (error) return Error{fmt::format("--socket {}: cannot listen: {}", path.string(), error.message())};
     unix_path_ = path;
@@ -393,29 +444,47 @@ Status Server::open_tcp(std::uint16_t port) {
 }
 
 // Blocking reads on a thread of its own: stdin may be a file, which epoll cannot watch. poll()
-// on stdin and the wake pipe lets the drain interrupt a read that waits.
+// on stdin and the wake pipe lets the drain interrupt a read that waits. The stdio transport is
+// a client like a socket's: the drain waits for it as long as for them (drain_deadline), and no
+// longer, be it writing to a stdout that nobody reads or reading a stdin that never stops.
 void Server::serve_stdio() {
+    connected();
+    struct Gone {
+        Server& server;
+        ~Gone() { server.disconnected(); }
+    } gone{*this};
     Session session(service_);
     LineBuffer lines(max_line());
     std::string out;
     std::array<char, read_chunk> chunk{};
+    // Written only once poll says stdout takes more, PIPE_BUF bytes at a time (which a pipe that
+    // polls writable takes without blocking): a reader that never reads cannot hold the thread
+    // past the drain's deadline.
     auto flush = [&] {
         std::size_t done = 0;
         while (done < out.size()) {
-            const ssize_t n = ::write(STDOUT_FILENO, out.data() + done, out.size() - done);
-            if (n < 0 && errno == EINTR) continue;
-            if (n <= 0) return false;   // the reader is gone
+            pollfd fds[2] = {{STDOUT_FILENO, POLLOUT, 0}, {give_up_[0], POLLIN, 0}};
+            if (::poll(fds, 2, -1) < 0) {
+                if (errno == EINTR) continue;
+                return false;
+            }
+            if (fds[1].revents) return false;   // the deadline has passed
+            if (fds[0].revents & (POLLERR | POLLHUP | POLLNVAL)) return false;   // the reader is gone
+            const ssize_t n = ::write(STDOUT_FILENO, out.data() + done, std::min<std::size_t>(out.size() - done, PIPE_BUF));
+            if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+            if (n <= 0) return false;
             done += static_cast<std::size_t>(n);
         }
         out.clear();
         return true;
     };
     for (;;) {
-        pollfd fds[2] = {{STDIN_FILENO, POLLIN, 0}, {wake_[0], POLLIN, 0}};
-        if (::poll(fds, 2, -1) < 0) {
+        pollfd fds[3] = {{STDIN_FILENO, POLLIN, 0}, {wake_[0], POLLIN, 0}, {give_up_[0], POLLIN, 0}};
+        if (::poll(fds, 3, -1) < 0) {
             if (errno == EINTR) continue;
             break;
         }
+        if (fds[2].revents) break;   // the drain's deadline has passed
         // Draining: what has arrived on stdin is still answered; then it stops.
         if (fds[1].revents) {
             pollfd in = {STDIN_FILENO, POLLIN, 0};
@@ -439,6 +508,8 @@ void Server::serve_stdio() {
 }
 
 }  // namespace
+
+void hold_signals() { mask_signals(SIG_BLOCK); }
 
 Status serve(const Service& service, const Options& options) {
     Server server(service, options);

@@ -19,7 +19,7 @@ using nlohmann::json;
 // once per level, so a value nested deeper than 64 levels (a hostile input can nest a million)
 // is named, not printed.
 std::string shown(const json& j) {
-    constexpr std::size_t max_depth = 64, max_bytes = 120;
+    constexpr std::size_t max_depth = 64, max_bytes = max_shown_bytes;
     // A json built in C++ may hold what JSON text cannot, which dump() would write as null.
     if (j.is_number_float() && !std::isfinite(j.get<double>())) return std::isnan(j.get<double>()) ? "NaN" : j.get<double>() > 0 ? "inf" : "-inf";
     std::vector<std::pair<const json*, std::size_t>> todo{{&j, 0}};
@@ -30,11 +30,7 @@ std::string shown(const json& j) {
         if (v->is_structured())
             for (const json& child : *v) todo.emplace_back(&child, depth + 1);
     }
-    std::string text = j.dump();
-    if (text.size() <= max_bytes) return text;
-    std::size_t cut = max_bytes;
-    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 sequence
-    return text.substr(0, cut) + "…";
+    return cut_short(j.dump(), max_bytes);
 }
 
 }  // namespace
@@ -165,7 +161,7 @@ public:
                 if (!j.is_object()) return Error{fmt::format("{}: expected a {} object, got {}", path, r.name, shown(j))};
                 for (const auto& [key, unused] : j.items())
                     if (std::find(r.fields.begin(), r.fields.end(), key) == r.fields.end())
-                        return Error{fmt::format("{}: a {} has no {} (its fields are {})", path, r.name, named("field", key), fmt::join(r.fields, ", "))};
+                        return Error{fmt::format("{}: a {} has no {} (its fields are {})", path, r.name, named("field", cut_short(key)), fmt::join(r.fields, ", "))};
                 std::vector<Value> fields;
                 for (std::size_t i = 0; i < r.fields.size(); ++i) {
                     if (!j.contains(r.fields[i])) return Error{fmt::format("{}: missing field `{}`", path, r.fields[i])};
@@ -201,8 +197,8 @@ Result<std::vector<double>> character_traits(const Program& program, const std::
     if (const governor::CharacterDesc* c = program.character(name)) return c->traits;
     std::vector<std::string> names;
     for (const auto& c : program.characters) names.push_back(c.name);
-    return Error{names.empty() ? fmt::format("there is no {}: the policy declares none", named("character", name))
-                               : fmt::format("there is no {}; the policy has {}", named("character", name), fmt::join(names, ", "))};
+    return Error{names.empty() ? fmt::format("there is no {}: the policy declares none", named("character", cut_short(name)))
+                               : fmt::format("there is no {}; the policy has {}", named("character", cut_short(name)), fmt::join(names, ", "))};
 }
 
 namespace {
@@ -328,7 +324,7 @@ Result<Request> decode_request(const Program& program, const json& j, const std:
     if (!j.is_object()) return Error{"expected a JSON object with \"character\", \"candidates\" and \"blackboard\""};
     for (const auto& [key, unused] : j.items())
         if (key != "character" && key != "candidates" && key != "blackboard")
-            return Error{fmt::format("unknown key \"{}\"; expected \"character\", \"candidates\" and \"blackboard\"", key)};
+            return Error{fmt::format("unknown key \"{}\"; expected \"character\", \"candidates\" and \"blackboard\"", cut_short(key))};
     Request r;
     // The character: a name, an object of trait values, or the command line's.
     if (!character_override.empty()) {
@@ -354,7 +350,7 @@ Result<Request> decode_request(const Program& program, const json& j, const std:
         for (const auto& item : j["character"].items()) {
             const std::string key = item.key();
             if (std::none_of(program.traits.begin(), program.traits.end(), [&](const auto& t) { return t.name == key; }))
-                return Error{fmt::format("character: there is no {}", named("trait", key))};
+                return Error{fmt::format("character: there is no {}", named("trait", cut_short(key)))};
         }
     } else {
         return Error{"character: expected a character's name or an object of trait values"};
@@ -373,7 +369,7 @@ Result<Request> decode_request(const Program& program, const json& j, const std:
     for (const auto& item : bb.items()) {
         const std::string key = item.key();
         if (std::none_of(program.inputs.begin(), program.inputs.end(), [&](const auto& in) { return in.name == key; }))
-            return Error{fmt::format("blackboard: the policy has no {}", named("input", key))};
+            return Error{fmt::format("blackboard: the policy has no {}", named("input", cut_short(key)))};
     }
     Decoder decoder(program);
     for (const graph::InputDesc& in : program.inputs) {
