@@ -75,6 +75,20 @@ std::optional<std::string> outside(const graph::InputType& t, double value, std:
                        t.hi ? fmt::format("{}", *t.hi) : "inf");
 }
 
+namespace {
+
+// An integer literal given for a number: against the range exactly (long double holds every int64,
+// uint64 and double), then held as the nearest double. 9223372036854775502 rounds to 2^63, which a
+// range [2^63, …] would otherwise let in.
+std::optional<std::string> outside_exactly(const graph::InputType& t, const json& j) {
+    const long double exact = j.is_number_unsigned() ? static_cast<long double>(j.get<std::uint64_t>())
+                                                     : static_cast<long double>(j.get<std::int64_t>());
+    if ((!t.lo || exact >= static_cast<long double>(*t.lo)) && (!t.hi || exact <= static_cast<long double>(*t.hi))) return std::nullopt;
+    return fmt::format("{} is outside its range [{}, {}]", j.dump(), t.lo ? fmt::format("{}", *t.lo) : "-inf", t.hi ? fmt::format("{}", *t.hi) : "inf");
+}
+
+}  // namespace
+
 std::optional<std::string> outside_declared(const Program& p, const graph::InputType& t, const Value& v,
                                             const std::string& path) {
     using Kind = InputType::Kind;
@@ -113,7 +127,8 @@ public:
             case InputType::Kind::number:
                 if (!j.is_number()) return Error{fmt::format("{}: expected a number, got {}", path, shown(j))};
                 if (!std::isfinite(j.get<double>())) return Error{fmt::format("{}: expected a finite number, got {}", path, shown(j))};
-                if (auto why = outside(t, j.get<double>())) return Error{fmt::format("{}: {}", path, *why)};
+                if (auto why = j.is_number_integer() ? outside_exactly(t, j) : outside(t, j.get<double>()))
+                    return Error{fmt::format("{}: {}", path, *why)};
                 return Value::of_number(j.get<double>());
             case InputType::Kind::integer:
                 // As in JSON Schema, a number with no fractional part is an integer (5.0 is 5).

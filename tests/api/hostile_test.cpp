@@ -268,6 +268,30 @@ TEST_CASE("api hostile: an int below or above 64 bits, NaN, or a rounded double 
     CHECK(error_of(read_request(p, built)) == "character.wellbeing: expected a number, got NaN");
 }
 
+// An integer given for a number is checked against the range exactly, before it is rounded to
+// the nearest double: 9223372036854775502 rounds to 2^63 (found by fuzz/blackboard.cpp).
+TEST_CASE("api hostile: an integer for a number input is checked against its range exactly, not after rounding") {
+    std::string text = root_text;
+    const std::string plain = "input level: number;";
+    REQUIRE(text.find(plain) != std::string::npos);
+    text.replace(text.find(plain), plain.size(), "input level: number in [9223372036854775808.0, 1e19];");
+    LoadOptions options;
+    options.require_knowledge = false;
+    Loaded<Policy> loaded = Policy::load({Source{"hostile.policy", text}, Source{"sky_a.policy", "enum Weather { sun, rain }\ninput here: Weather;\n"},
+                                          Source{"sky_b.policy", "enum Weather { sun, snow }\ninput there: Weather;\n"}},
+                                         options);
+    REQUIRE_MESSAGE(loaded, loaded.text());
+    const Policy& p = *loaded.value;
+    const std::string head = R"({"character": "middling", "candidates": ["act"], "blackboard": {"note": null, "moods": [], "count": 1,
+        "name": "Ada", "here": "sun", "there": "snow", "level": )";
+    const auto with = [&](const std::string& level) { return error_of(parse_request(p, head + level + "}}")); };
+    CHECK(with("9223372036854775502") == "blackboard.level: 9223372036854775502 is outside its range [9.223372036854776e+18, 1e+19]");
+    CHECK(with("-1") == "blackboard.level: -1 is outside its range [9.223372036854776e+18, 1e+19]");
+    CHECK(with("9223372036854775808") == "<ok>");
+    CHECK(with("9223372036854775808.0") == "<ok>");
+    CHECK(with("10000000000000000000") == "<ok>");
+}
+
 // read_request takes a json an embedder built: however deep it nests, nothing recurses along it
 // further than the input's type (at most 96 levels, E0316) or 64 levels of a message.
 TEST_CASE("api hostile: read_request of a json built 300,000 levels deep is refused, not a stack overflow") {
