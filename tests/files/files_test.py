@@ -57,7 +57,8 @@ def fifo(path):
 
 
 def feed(path, text):
-    """Writes `text` into the FIFO `path` once a reader opens it, in the background."""
+    """Writes `text` into the FIFO `path` once a reader opens it, in the background (the command
+    opens it to read without O_NONBLOCK, so the two meet whichever comes first)."""
     def run():
         with open(path, "w") as f:
             f.write(text)
@@ -66,14 +67,26 @@ def feed(path, text):
     return t
 
 
-def drain(path, into):
-    """Reads the FIFO `path` to its end in the background, into the list `into`."""
-    def run():
-        with open(path, "rb") as f:
-            into.append(f.read())
-    t = threading.Thread(target=run, daemon=True)
-    t.start()
-    return t
+class drain:
+    """Reads the FIFO `path` to its end in the background, into the list `into`. Its read end is
+    open before this returns (a reader that only opened it in its thread could come too late for
+    the command, which then rightly finds no reader), and so is a write end of its own, so that the
+    reader sees no end before the command writes; join() closes that one, then waits."""
+
+    def __init__(self, path, into):
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+        self.keep = os.open(path, os.O_WRONLY)
+        os.set_blocking(fd, True)
+
+        def run():
+            with os.fdopen(fd, "rb") as f:
+                into.append(f.read())
+        self.thread = threading.Thread(target=run, daemon=True)
+        self.thread.start()
+
+    def join(self, timeout):
+        os.close(self.keep)
+        self.thread.join(timeout)
 
 
 def main(tmp):

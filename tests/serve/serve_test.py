@@ -1379,9 +1379,10 @@ def test_lifecycle(ctx):
             hup.join(TIMEOUT)
             server.server.kill()
 
-    # 2. SIGTERM while the policy loads (a case base of 100 000 rows), before `ready`: the server
-    # starts, drains and exits 0; the signal does not end it by its default action.
-    d = door_copy(ctx, "slow", cases=100000)
+    # 2. SIGTERM while the policy loads (a case base of 500 000 rows: about 0.7 s on an idle
+    # machine, much more under a sanitizer), before `ready`: the server starts, drains and exits 0;
+    # the signal does not end it by its default action.
+    d = door_copy(ctx, "slow", cases=500000)
     for sig, name in ((signal.SIGTERM, "SIGTERM"), (signal.SIGHUP, "SIGHUP")):
         server = Server(["door.policy"], cwd=d, stdio=True, ready=False)
         try:
