@@ -39,6 +39,64 @@ std::uint32_t offset_of(std::string_view text, toml::source_position at) {
     return static_cast<std::uint32_t>(std::min(offset, text.size()));
 }
 
+// toml++ 3.3.0 (Debian 12) reaches `__builtin_unreachable` (undefined behaviour; UBSan reports it)
+// when it asks whether a character outside ASCII between U+00A1 and U+3400 is whitespace, which it
+// does wherever whitespace may stand: outside strings and comments, where TOML allows no such
+// character anyway, and after a line-ending backslash in a multi-line string, where it is valid.
+// The text is scanned for both before toml++ sees it, so that neither reaches it: the first is
+// the syntax error it is, the second is refused saying why. The offset and the message, or none.
+struct TomlHazard {
+    std::uint32_t offset = 0;
+    std::string message;
+};
+
+std::optional<TomlHazard> toml_hazard(std::string_view t) {
+    const auto non_ascii = [&](std::size_t i) { return i < t.size() && static_cast<unsigned char>(t[i]) >= 0x80; };
+    const auto at = [&](std::size_t i, std::string_view s) { return t.substr(i, s.size()) == s; };
+    const auto blank = [&](std::size_t i) { return i < t.size() && (t[i] == ' ' || t[i] == '\t' || t[i] == '\r' || t[i] == '\n'); };
+    std::size_t i = 0;
+    // The end of a multi-line string that `quotes` opened at i: up to two more quotes are content.
+    const auto close_multi = [&](std::string_view quotes) {
+        i += 3;
+        while (i < t.size() && t[i] == quotes[0]) ++i;
+    };
+    while (i < t.size()) {
+        const char c = t[i];
+        if (c == '#') {
+            while (i < t.size() && t[i] != '\n') ++i;
+        } else if (at(i, "\"\"\"")) {
+            for (i += 3; i < t.size() && !at(i, "\"\"\"");) {
+                if (t[i] == '\\') {   // an escape, or a line-ending backslash: toml++ tests what follows for whitespace
+                    std::size_t j = i + 1;
+                    while (blank(j)) ++j;
+                    if (non_ascii(j))
+                        return TomlHazard{static_cast<std::uint32_t>(j),
+                                          "the project file holds what ethos cannot read: a character outside ASCII right after a backslash "
+                                          "in a multi-line string, or after the whitespace and line breaks that follow one (toml++ 3.3.0 "
+                                          "fails on it); write it as a \\u escape"};
+                    i = j == i + 1 ? i + 2 : j;
+                } else {
+                    ++i;
+                }
+            }
+            if (i < t.size()) close_multi("\"");
+        } else if (at(i, "'''")) {
+            for (i += 3; i < t.size() && !at(i, "'''"); ++i) {}
+            if (i < t.size()) close_multi("'");
+        } else if (c == '"' || c == '\'') {
+            for (++i; i < t.size() && t[i] != c && t[i] != '\n'; ++i)
+                if (c == '"' && t[i] == '\\') ++i;   // an escape: the next character is not the end
+            if (i < t.size() && t[i] == c) ++i;
+        } else if (non_ascii(i)) {
+            return TomlHazard{static_cast<std::uint32_t>(i), "the project file is not valid TOML: a character outside ASCII outside a string or a comment, where TOML "
+                                              "allows none"};
+        } else {
+            ++i;
+        }
+    }
+    return std::nullopt;
+}
+
 // Whether `path` lies under `root`, symbolic links resolved (a golden folder linked out of the
 // project is outside it).
 bool inside(const fs::path& root, const fs::path& path) {
@@ -205,6 +263,14 @@ Loaded<Project> Project::load(const fs::path& manifest) {
     const std::uint32_t file = sources.add(shown, std::move(text).value());
     ManifestReader reader(sources, file, diags);
     const std::string_view view = sources.file(file).text();
+    if (const std::optional<TomlHazard> hazard = toml_hazard(view)) {
+        const unsigned char lead = static_cast<unsigned char>(view[hazard->offset]);
+        const std::uint32_t width = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;
+        diags.error("E0800", Range{file, hazard->offset, std::min<std::uint32_t>(hazard->offset + width, static_cast<std::uint32_t>(view.size()))},
+                    hazard->message);
+        out.problems = pipeline::problems(diags, sources, &out.unlisted);
+        return out;
+    }
     toml::parse_result parsed = toml::parse(view, shown);
     Project project;
     std::error_code ec;
