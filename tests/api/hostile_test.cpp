@@ -62,10 +62,10 @@ governor hostile {
 }
 )";
 
-Policy hostile_policy() {
+Policy hostile_policy(const std::string& text = root_text) {
     LoadOptions options;
     options.require_knowledge = false;   // decisions from the rules alone; no case file is needed
-    Loaded<Policy> loaded = Policy::load({Source{"hostile.policy", root_text}, Source{"sky_a.policy", "enum Weather { sun, rain }\ninput here: Weather;\n"},
+    Loaded<Policy> loaded = Policy::load({Source{"hostile.policy", text}, Source{"sky_a.policy", "enum Weather { sun, rain }\ninput here: Weather;\n"},
                                           Source{"sky_b.policy", "enum Weather { sun, snow }\ninput there: Weather;\n"}},
                                          options);
     REQUIRE_MESSAGE(loaded, loaded.text());
@@ -275,13 +275,7 @@ TEST_CASE("api hostile: an integer for a number input is checked against its ran
     const std::string plain = "input level: number;";
     REQUIRE(text.find(plain) != std::string::npos);
     text.replace(text.find(plain), plain.size(), "input level: number in [9223372036854775808.0, 1e19];");
-    LoadOptions options;
-    options.require_knowledge = false;
-    Loaded<Policy> loaded = Policy::load({Source{"hostile.policy", text}, Source{"sky_a.policy", "enum Weather { sun, rain }\ninput here: Weather;\n"},
-                                          Source{"sky_b.policy", "enum Weather { sun, snow }\ninput there: Weather;\n"}},
-                                         options);
-    REQUIRE_MESSAGE(loaded, loaded.text());
-    const Policy& p = *loaded.value;
+    const Policy p = hostile_policy(text);
     const std::string head = R"({"character": "middling", "candidates": ["act"], "blackboard": {"note": null, "moods": [], "count": 1,
         "name": "Ada", "here": "sun", "there": "snow", "level": )";
     const auto with = [&](const std::string& level) { return error_of(parse_request(p, head + level + "}}")); };
