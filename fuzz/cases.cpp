@@ -5,6 +5,8 @@
 // kd-tree, and the two must give the same opinion, neighbours and votes (retrieval.hpp promises
 // identical Opinions): a difference is a finding.
 #include <cmath>
+#include <fmt/format.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -30,10 +32,10 @@ const kb::Schema& facility_schema() {
 
 bool same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 
+// fmt, not `"literal" + std::string`: g++ 12 at -O3 warns falsely (-Wrestrict) on the latter.
 std::string describe(const kb::Opinion& o) {
-    std::string s = "opinion " + std::to_string(o.opinion) + ", subset " + std::to_string(o.subset_size) + ", votes " +
-                    std::to_string(o.votes[0]) + "/" + std::to_string(o.votes[1]) + ", neighbours";
-    for (const kb::Neighbour& n : o.neighbours) s += " " + std::to_string(n.case_id) + "@" + std::to_string(n.distance);
+    std::string s = fmt::format("opinion {}, subset {}, votes {}/{}, neighbours", o.opinion, o.subset_size, o.votes[0], o.votes[1]);
+    for (const kb::Neighbour& n : o.neighbours) s += fmt::format(" {}@{}", n.case_id, std::to_string(n.distance));
     return s;
 }
 
