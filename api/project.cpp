@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -169,7 +170,7 @@ private:
         }
         const auto* array = node.as_array();
         if (!array) {
-            diags_.error("E0802", range(node.source()), fmt::format("`{}` must be an array of strings", key));
+            diags_.error("E0802", range(node.source()), fmt::format("`{}` must be a string or an array of strings", key));
             return out;
         }
         for (const toml::node& item : *array) {
@@ -245,6 +246,107 @@ std::optional<fs::path> Project::locate(const fs::path& start) {
 }
 
 bool Project::contains(const fs::path& path) const { return inside(root, path); }
+
+DataSearch DataSearch::from_environment() {
+    DataSearch out;
+    if (const char* v = std::getenv("ETHOS_DATA_DIR")) out.ethos_data_dir = v;
+    if (const char* v = std::getenv("XDG_DATA_DIRS")) out.xdg_data_dirs = v;
+    return out;
+}
+
+namespace {
+
+// What makes a folder the shipped data: the shipped project's file and its policies.
+bool holds_data(const fs::path& dir) {
+    std::error_code ec;
+    return fs::is_regular_file(dir / Project::file_name, ec) && fs::is_directory(dir / "policies", ec);
+}
+
+Loaded<fs::path> data_problem(std::string code, std::string where, std::string message, std::string help) {
+    Loaded<fs::path> out;
+    SourceSet none;
+    Diagnostics diags;
+    diags.file_error(std::move(code), std::move(where), std::move(message), std::move(help));
+    out.problems = pipeline::problems(diags, none);
+    return out;
+}
+
+}  // namespace
+
+Loaded<fs::path> find_data_dir(const DataSearch& search) {
+    std::vector<std::string> searched;
+    auto found = [](const fs::path& dir) {
+        Loaded<fs::path> out;
+        std::error_code ec;
+        out.value = fs::absolute(dir, ec).lexically_normal();
+        return out;
+    };
+    for (const fs::path& dir : search.first) {
+        if (holds_data(dir)) return found(dir);
+        searched.push_back(dir.string());
+    }
+    const char* help = "set ETHOS_DATA_DIR to the share/ethos folder of the install, or put the install's share folder in XDG_DATA_DIRS (docs/api.md)";
+    if (search.ethos_data_dir && !search.ethos_data_dir->empty()) {
+        if (holds_data(*search.ethos_data_dir)) return found(*search.ethos_data_dir);
+        std::error_code ec;
+        const char* why = !fs::exists(*search.ethos_data_dir, ec)       ? "there is no such folder"
+                          : !fs::is_directory(*search.ethos_data_dir, ec) ? "it is not a folder"
+                                                                          : "it has no ethos.toml and policies/ folder";
+        return data_problem("E0807", "ETHOS_DATA_DIR",
+                            fmt::format("ETHOS_DATA_DIR is `{}`, which is not ethos's shipped data (share/ethos): {}", *search.ethos_data_dir, why),
+                            "set it to the share/ethos folder of the install, or unset it to search XDG_DATA_DIRS (docs/api.md)");
+    }
+    searched.push_back("ETHOS_DATA_DIR (not set)");
+    const std::string xdg = search.xdg_data_dirs && !search.xdg_data_dirs->empty() ? *search.xdg_data_dirs : "/usr/local/share:/usr/share";
+    std::vector<std::string> skipped;
+    for (std::size_t begin = 0; begin <= xdg.size();) {
+        const std::size_t end = std::min(xdg.find(':', begin), xdg.size());
+        const std::string entry = xdg.substr(begin, end - begin);
+        begin = end + 1;
+        if (entry.empty()) continue;
+        const fs::path dir = fs::path(entry) / "ethos";
+        if (fs::path(entry).is_relative()) {
+            skipped.push_back(entry);
+            continue;
+        }
+        if (holds_data(dir)) return found(dir);
+        searched.push_back(dir.string());
+    }
+    std::string message = fmt::format("cannot find ethos's shipped data (share/ethos); searched {}", fmt::join(searched, ", "));
+    if (!search.xdg_data_dirs || search.xdg_data_dirs->empty()) message += " (XDG_DATA_DIRS is not set: its default)";
+    if (!skipped.empty()) message += fmt::format("; not searched, being relative: {}", fmt::join(skipped, ", "));
+    return data_problem("E0808", "ethos", std::move(message), help);
+}
+
+Loaded<Policy> Project::load_policy(LoadOptions options, const DataSearch& data) const {
+    Loaded<Policy> out;
+    const fs::path manifest = root / file_name;
+    if (!policy) {
+        SourceSet none;
+        Diagnostics diags;
+        diags.file_error("E0809", manifest.string(), "the project names no `policy` to load",
+                         "name the project's policy file in ethos.toml: `policy = \"facility.policy\"` (docs/projects.md)");
+        out.problems = pipeline::problems(diags, none);
+        return out;
+    }
+    Loaded<fs::path> shipped = find_data_dir(data);
+    if (!shipped && !shipped.problems.empty() && shipped.problems.front().code == "E0807") {   // a setting that is wrong is never passed over
+        out.problems = std::move(shipped.problems);
+        return out;
+    }
+    options.import_path = import_path;
+    if (shipped) options.import_path.push_back(*shipped.value);
+    out = Policy::load(*policy, options);
+    if (out || shipped) return out;
+    // Without the shipped data: why, then the imports that would have been found there.
+    std::vector<Problem> problems = std::move(shipped.problems);
+    const bool unread = std::any_of(out.problems.begin(), out.problems.end(), [](const Problem& p) { return p.code == "E0201"; });
+    for (Problem& p : out.problems)
+        if (!unread || p.code == "E0201") problems.push_back(std::move(p));
+    out.problems = std::move(problems);
+    if (unread) out.unlisted = 0;
+    return out;
+}
 
 Loaded<Project> Project::load(const fs::path& manifest) {
     Loaded<Project> out;

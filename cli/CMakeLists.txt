@@ -11,3 +11,13 @@ add_executable(ethos main.cpp)
 target_link_libraries(ethos PRIVATE ethos_cli)
 # The binary lands at build/ethos, where the README and the tests expect it.
 set_target_properties(ethos PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The manual pages, ethos(1) and ethos-COMMAND(1) (cli/manual.hpp): written by the binary from its
+# own definition of the commands, so that they cannot drift from it; installed in share/man/man1.
+target_sources(ethos_cli PRIVATE manual.cpp)
+set(ethos_man_dir ${PROJECT_BINARY_DIR}/share/man/man1)
+add_custom_command(OUTPUT ${ethos_man_dir}/ethos.1
+                   COMMAND ${CMAKE_COMMAND} -E rm -rf ${ethos_man_dir}
+                   COMMAND ethos --write-man-pages ${ethos_man_dir}
+                   DEPENDS ethos COMMENT "Writing the manual pages into share/man/man1" VERBATIM)
+add_custom_target(ethos_man_pages ALL DEPENDS ${ethos_man_dir}/ethos.1)

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.hpp"
+#include "cli/manual.hpp"
 #include "cli/project.hpp"
 #include "cli/report.hpp"
 
@@ -23,6 +24,15 @@ int run_app(int argc, char** argv) {
     CLI::App app{"ethos — an ethical governor for care robots, tuned by character and knowledge base", "ethos"};
     app.set_version_flag("--version", "ethos " ETHOS_VERSION);
     app.require_subcommand(1);
+    // Answered at once, without a command: where the shipped data and the docs are (docs/projects.md),
+    // and, hidden, the manual pages written by the build (cli/manual.hpp).
+    std::optional<Where> where;
+    std::string man_dir;
+    app.add_flag_callback("--data-dir", [&] { where = Where::data; throw CLI::Success(); },
+                          "Print the folder of the shipped data (share/ethos) and exit");
+    app.add_flag_callback("--doc-dir", [&] { where = Where::docs; throw CLI::Success(); },
+                          "Print the folder of the installed documentation (share/doc/ethos) and exit");
+    app.add_option_function<std::string>("--write-man-pages", [&](const std::string& dir) { man_dir = dir; throw CLI::Success(); })->group("");
     Common common;
     // The standard library is built in; ETHOS_STDLIB names a folder that replaces it.
     if (const char* env_stdlib = std::getenv("ETHOS_STDLIB"); env_stdlib && *env_stdlib) common.stdlib_dir = env_stdlib;
@@ -50,7 +60,7 @@ int run_app(int argc, char** argv) {
 
     bool fmt_check = false, fmt_write = false, fmt_diff = false, fmt_list = false;
     auto* fmt_cmd = app.add_subcommand("fmt", "Print files in the canonical layout");
-    fmt_cmd->add_option("FILE", files, "Files to format")->required();
+    fmt_cmd->add_option("FILE", files, "Files to format (default: the project's .policy and .scenario files)");
     auto* check_flag = fmt_cmd->add_flag("--check", fmt_check, "Exit 1 if a file is not formatted; change nothing");
     auto* write_flag = fmt_cmd->add_flag("--write", fmt_write, "Rewrite files in place")->excludes(check_flag);
     auto* diff_flag = fmt_cmd->add_flag("--diff", fmt_diff, "Print a unified diff of each file the layout changes; exit 1 if any")
@@ -218,6 +228,10 @@ int run_app(int argc, char** argv) {
         return ok;
     } catch (const CLI::CallForVersion&) {
         fmt::print("ethos {}\n", ETHOS_VERSION);
+        return ok;
+    } catch (const CLI::Success&) {
+        if (!man_dir.empty()) return write_man_pages(app, man_dir);
+        if (where) return run_where(early, *where);
         return ok;
     } catch (const CLI::ParseError& e) {
         report_error(early, code::usage, "ethos", e.what(), usage);

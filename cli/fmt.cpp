@@ -1,9 +1,11 @@
-// `ethos fmt [--check|--write|--diff|--list] FILE…`: the canonical layout. The result is parsed
-// again and must give the same tree as the original, or nothing is written.
+// `ethos fmt [--check|--write|--diff|--list] [FILE…]`: the canonical layout. The result is parsed
+// again and must give the same tree as the original, or nothing is written. With no FILE, the
+// project's .policy and .scenario files (cli/project.hpp).
 #include <sstream>
 
 #include "cli/commands.hpp"
 #include "cli/diff.hpp"
+#include "cli/project.hpp"
 #include "cli/report.hpp"
 #include "grammar/formatter.hpp"
 #include "grammar/parser.hpp"
@@ -25,7 +27,14 @@ bool read(const std::string& path, std::string& text, Diagnostics& diags) {
 
 }  // namespace
 
-int run_fmt(const Common& common, const std::vector<std::string>& files, const FormatOptions& options, FmtMode mode) {
+int run_fmt(const Common& common, const std::vector<std::string>& given, const FormatOptions& options, FmtMode mode) {
+    std::vector<std::string> files = given;
+    if (files.empty()) {
+        int exit = ok;
+        const std::optional<Projects> projects = find_projects(common, exit);
+        if (!projects) return exit;
+        if (!fmt_defaults(common, *projects, files)) return bad_input;
+    }
     SourceSet sources;
     Diagnostics diags;
     int status = ok;

@@ -15,7 +15,13 @@ namespace ethos::cli {
 namespace fs = std::filesystem;
 
 int run_init(const Common& common, const InitOptions& o) {
-    const fs::path shipped = shipped_data_dir();
+    // The template is in the shipped data: found nowhere, the error names where it was looked for.
+    Loaded<fs::path> data = find_data_dir(data_search());
+    if (!data) {
+        report(common, data);
+        return bad_input;
+    }
+    const fs::path shipped = *data.value;
     Loaded<Project> created = Project::create(o.dir, shipped / "templates" / "facility", o.name);
     report(common, created);
     if (!created) return bad_input;

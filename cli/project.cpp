@@ -13,20 +13,45 @@
 namespace ethos::cli {
 namespace fs = std::filesystem;
 
-namespace {
-
-}  // namespace
-
-// share/ethos, found from the binary's own place: an installed tree can move as a whole. In the
-// build tree the binary is build/ethos and its data build/share/ethos (cmake/share.cmake).
-fs::path shipped_data_dir() {
+// share/ethos, found first from the binary's own place: an installed tree can move as a whole. In
+// the build tree the binary is build/ethos and its data build/share/ethos (cmake/share.cmake).
+// Then the search of the library (ETHOS_DATA_DIR, XDG_DATA_DIRS: find_data_dir).
+DataSearch data_search() {
+    DataSearch search = DataSearch::from_environment();
     std::error_code ec;
     const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (ec) return {};
-    const fs::path installed = (exe.parent_path() / ETHOS_DATA_FROM_BIN).lexically_normal();
-    if (fs::is_directory(installed, ec)) return installed;
-    const fs::path built = exe.parent_path() / "share" / "ethos";
-    return fs::is_directory(built, ec) ? built : installed;
+    if (!ec) search.first = {(exe.parent_path() / ETHOS_DATA_FROM_BIN).lexically_normal(), exe.parent_path() / "share" / "ethos"};
+    return search;
+}
+
+fs::path shipped_data_dir() {
+    const DataSearch search = data_search();
+    Loaded<fs::path> found = find_data_dir(search);
+    if (found) return *found.value;
+    return search.first.empty() ? fs::path() : search.first.front();   // where messages say it was looked for
+}
+
+int run_where(const Common& common, Where what) {
+    Loaded<fs::path> found = find_data_dir(data_search());
+    if (!found) {
+        report(common, found);
+        return bad_input;
+    }
+    if (what == Where::data) {
+        fmt::print("{}\n", found.value->string());
+        return ok;
+    }
+    // share/doc/ethos beside share/ethos (cmake/install.cmake; in the build tree, cmake/share.cmake).
+    const fs::path docs = found.value->parent_path() / "doc" / "ethos";
+    std::error_code ec;
+    if (!fs::is_directory(docs, ec)) {
+        report_error(common, code::file, "ethos --doc-dir",
+                     fmt::format("the documentation is not installed beside the shipped data {}: there is no {}", found.value->string(), docs.string()),
+                     "read it in the docs/ folder of the ethos sources");
+        return bad_input;
+    }
+    fmt::print("{}\n", docs.string());
+    return ok;
 }
 
 namespace {
@@ -114,6 +139,38 @@ bool check_defaults(const Common& common, const Projects& projects, std::vector<
     if (bad) return false;
     if (files.empty()) {
         report_error(common, code::no_default, "ethos check", fmt::format("no FILE given, and the project {} names no `policy`, `table` or `scenarios`", shown(p->root / Project::file_name)));
+        return false;
+    }
+    return true;
+}
+
+bool fmt_defaults(const Common& common, const Projects& projects, std::vector<std::string>& files) {
+    if (!files.empty()) return true;
+    std::error_code ec;
+    if (!projects.here) {   // never the shipped example: --write would rewrite the install
+        report_error(common, code::no_default, "ethos fmt",
+                     fmt::format("no FILE given, and no project here: there is no {} in {} or a folder above it", Project::file_name, fs::current_path(ec).string()),
+                     "give the files, or run in a project (docs/projects.md)");
+        return false;
+    }
+    const Project& p = *projects.here;
+    std::vector<fs::path> found;
+    for (auto it = fs::recursive_directory_iterator(p.root, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+        const fs::path& path = it->path();
+        if (it->is_directory(ec) && (path.filename().string().starts_with(".") || (p.golden && path == *p.golden))) {
+            it.disable_recursion_pending();   // .git and the like, and the goldens
+            continue;
+        }
+        if (it->is_regular_file(ec) && (path.extension() == ".policy" || path.extension() == ".scenario")) found.push_back(path);
+    }
+    if (ec) {
+        report_error(common, code::file, shown(p.root), fmt::format("cannot list the project's files: {}", ec.message()));
+        return false;
+    }
+    std::sort(found.begin(), found.end());
+    for (const fs::path& f : found) files.push_back(shown(f));
+    if (files.empty()) {
+        report_error(common, code::no_default, "ethos fmt", fmt::format("no FILE given, and the project {} has no .policy or .scenario file", shown(p.root / Project::file_name)));
         return false;
     }
     return true;

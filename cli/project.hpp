@@ -23,9 +23,19 @@ struct Projects {
     std::vector<std::filesystem::path> import_path() const;
 };
 
-// share/ethos beside the binary (installed: ../share/ethos; the build tree: share/ethos), which
-// may not exist.
+// Where the CLI looks for the shipped data: share/ethos beside the binary (installed:
+// ../share/ethos; the build tree: share/ethos), then as the library does (ETHOS_DATA_DIR, then
+// XDG_DATA_DIRS: ethos/project.hpp).
+DataSearch data_search();
+// The shipped data found so; when it is found nowhere, ../share/ethos beside the binary, which
+// does not exist.
 std::filesystem::path shipped_data_dir();
+
+// `ethos --data-dir` and `ethos --doc-dir`: the folder of the shipped data, or of the installed
+// documentation (share/doc/ethos beside it), alone on a line; an error (E0807, E0808, E0904) when
+// there is none.
+enum class Where { data, docs };
+int run_where(const Common& common, Where what);
 
 // Finds both; on a project file with errors prints them and gives none (`exit` says why).
 std::optional<Projects> find_projects(const Common& common, int& exit);
@@ -36,6 +46,11 @@ std::optional<std::string> default_file(const Common& common, const Projects& pr
 
 // `check`'s default: the active project's policy, table and scenario files.
 bool check_defaults(const Common& common, const Projects& projects, std::vector<std::string>& files);
+
+// `fmt`'s default: every .policy and .scenario file of the project that contains the current
+// directory (folders starting with `.` and the `golden` folder left out), sorted. Never the
+// shipped example's.
+bool fmt_defaults(const Common& common, const Projects& projects, std::vector<std::string>& files);
 
 // The scenario files of files and folders (a folder's *.scenario files, sorted, at any depth).
 // A path that is neither is said on stderr and sets `bad`.

@@ -3,6 +3,8 @@
 #   lib/cmake/ethos/                                 find_package(ethos CONFIG): ethos::engine
 #   lib/pkgconfig/ethos.pc                           pkg-config --cflags --libs ethos
 #   bin/ethos                                        the command line
+#   share/man/man1/ethos.1, ethos-COMMAND.1          the manual pages (cli/manual.hpp)
+#   share/doc/ethos/*.md                             the documentation (docs/)
 #   share/ethos/                                     the shipped project: ethos.toml, the standard
 #                                                    library, the medication domain, the facility
 #                                                    policy, its case base, scenarios and goldens,
@@ -32,7 +34,10 @@ install(FILES ${PROJECT_BINARY_DIR}/ethos.pc DESTINATION ${ETHOS_PKGCONFIG_DIR})
 
 if(ETHOS_BUILD_CLI)
   install(TARGETS ethos RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY ${PROJECT_BINARY_DIR}/share/man/man1 DESTINATION ${CMAKE_INSTALL_MANDIR})
 endif()
+# Beside share/ethos, where `ethos --doc-dir` finds it (cli/project.cpp).
+install(FILES ${ETHOS_DOC_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/ethos)
 # The lists are cmake/share.cmake's, which the build tree's share/ethos links to.
 install(FILES ${ETHOS_SHARE_FILES} DESTINATION ${ETHOS_DATA_DIR})
 install(DIRECTORY ${ETHOS_SHARE_DIRS} DESTINATION ${ETHOS_DATA_DIR})

@@ -12,3 +12,10 @@ file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share)
 if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/ethos)
   file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/share/ethos SYMBOLIC)
 endif()
+# The documentation, installed in share/doc/ethos beside share/ethos (`ethos --doc-dir`); the build
+# tree's links to docs/. The manual pages are written into share/man/man1 (cli/CMakeLists.txt).
+file(GLOB ETHOS_DOC_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/doc)
+if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/doc/ethos)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/docs ${PROJECT_BINARY_DIR}/share/doc/ethos SYMBOLIC)
+endif()

@@ -150,6 +150,10 @@ if(ETHOS_SANITIZE STREQUAL "OFF" AND NOT ETHOS_FUZZ)
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/facility/facility.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 endif()
 
+# The manual pages the build writes (cli/manual.hpp): one per command, each linted by groff.
+add_test(NAME "man: ethos(1) and a page for each command, every flag of --help on it, none with a groff warning"
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/man_pages.sh ${PROJECT_BINARY_DIR}/share/man/man1 $<TARGET_FILE:ethos>)
+
 # `ethos schema` says exactly what `ethos decide` accepts: validated with Debian's python3-jsonschema
 # over every governor call of the paper's 24 runs and hostile variants (tests/schema/validate.py).
 add_test(NAME "schema: the JSON Schema of a policy's request and ethos decide agree on every call of the 24 runs and on hostile requests"

@@ -1,8 +1,13 @@
 // A robot-side program: one decision of the facility policy, the paper's case 1 at step 19
-// (docs/api.md). `embed POLICY`, e.g. `embed /usr/local/share/ethos/policies/facility.policy`.
+// (docs/api.md). `embed POLICY`, e.g. `embed /usr/local/share/ethos/policies/facility.policy`, or
+// `embed PROJECT`, a folder with an ethos.toml (`ethos init st-anne`; `embed st-anne`): its policy,
+// loaded as the CLI loads it, with the shipped data found at run time (ETHOS_DATA_DIR, then
+// XDG_DATA_DIRS).
 #include <ethos/ethos.hpp>
+#include <ethos/project.hpp>
 
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 template <typename T>
@@ -13,8 +18,16 @@ T need(ethos::Result<T> r) {   // stop on an Error: its message is a whole sente
 void need(ethos::Status s) { if (!s) { std::cerr << s.error().message << '\n'; std::exit(2); } }
 
 int main(int argc, char** argv) {
-    if (argc != 2) { std::cerr << "usage: embed POLICY\n"; return 2; }
-    ethos::Loaded<ethos::Policy> loaded = ethos::Policy::load(argv[1]);
+    if (argc != 2) { std::cerr << "usage: embed POLICY|PROJECT\n"; return 2; }
+    const std::filesystem::path project_file = std::filesystem::path(argv[1]) / ethos::Project::file_name;
+    ethos::Loaded<ethos::Policy> loaded;
+    if (std::filesystem::exists(project_file)) {
+        ethos::Loaded<ethos::Project> project = ethos::Project::load(project_file);
+        if (!project) { std::cerr << project.text(); return 2; }
+        loaded = project.value->load_policy();               // its import path, then the shipped data
+    } else {
+        loaded = ethos::Policy::load(argv[1]);
+    }
     if (!loaded) { std::cerr << loaded.text(); return 2; }   // every problem, as `ethos check` prints it
     const ethos::Policy policy = *loaded.value;              // a copy shares the compiled policy
 

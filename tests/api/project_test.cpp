@@ -108,12 +108,15 @@ TEST_CASE("api: Project::create writes every file of the template, named, and lo
     CHECK(made.value->policy == dir / "facility.policy");
     CHECK(made.value->table == dir / "table.scenario");
     CHECK(made.value->golden == dir / "golden");
-    // Every template file, the case base's link followed into a file of its own.
+    // Every template file.
     for (const char* f : {"ethos.toml", "README.md", "facility.policy", "characters.policy", "table.scenario", "behaviours.scenario",
                           "scenarios/takes_medicine.scenario"})
         CHECK_MESSAGE(file_text(dir / f) != "", f);
-    CHECK_FALSE(fs::is_symlink(dir / "cases.csv"));
-    CHECK(file_text(dir / "cases.csv") == file_text(root / "policies" / "cases" / "medication.csv"));
+    // The shipped case base, then the 22 cases that cover the table's queries (facility.policy).
+    const std::string cases = file_text(dir / "cases.csv"), shipped = file_text(root / "policies" / "cases" / "medication.csv");
+    CHECK(cases.starts_with(shipped));
+    CHECK(std::count(cases.begin(), cases.end(), '\n') == std::count(shipped.begin(), shipped.end(), '\n') + 22);
+    CHECK(cases.ends_with("\n85,0,med_c,Insulin,3,2,2,3,0,1,,day,0,0.975,0.6819,remind_medication,1,wellbeing\n"));
     CHECK(file_text(dir / "README.md").starts_with("# st-anne\n"));
     CHECK(file_text(dir / "ethos.toml").find("{{name}}") == std::string::npos);
 }
@@ -165,6 +168,106 @@ TEST_CASE("api: the template's catalogue starts as the paper's, entry for entry"
     const std::string paper = entries(root / "scenarios" / "behaviours.scenario");
     CHECK(std::count(paper.begin(), paper.end(), '\n') == 7);
     CHECK(entries(root / "templates" / "facility" / "behaviours.scenario") == paper);
+}
+
+// The shipped data (ethos/project.hpp): ETHOS_DATA_DIR, then ethos/ under XDG_DATA_DIRS; the
+// source tree holds it as share/ethos does.
+TEST_CASE("api: find_data_dir searches ETHOS_DATA_DIR, then XDG_DATA_DIRS in order, and names every place it searched") {
+    TempDir tmp("ethos-data-search");
+    fs::create_directories(tmp.path / "share");
+    fs::create_directory_symlink(root, tmp.path / "share" / "ethos");
+    fs::create_directories(tmp.path / "empty" / "ethos");
+
+    DataSearch set;
+    set.ethos_data_dir = root.string();
+    set.xdg_data_dirs = (tmp.path / "share").string();   // never reached
+    Loaded<fs::path> found = find_data_dir(set);
+    REQUIRE_MESSAGE(found, found.text());
+    CHECK(*found.value == root);
+
+    DataSearch xdg;
+    xdg.ethos_data_dir = "";   // empty: as if unset
+    xdg.xdg_data_dirs = "share:" + (tmp.path / "empty").string() + "::" + (tmp.path / "share").string();
+    found = find_data_dir(xdg);
+    REQUIRE_MESSAGE(found, found.text());
+    CHECK(*found.value == tmp.path / "share" / "ethos");
+
+    DataSearch first;   // what the CLI puts first: the folder beside its binary
+    first.first = {tmp.path / "nowhere", root};
+    first.ethos_data_dir = (tmp.path / "empty").string();
+    found = find_data_dir(first);
+    REQUIRE_MESSAGE(found, found.text());
+    CHECK(*found.value == root);
+
+    DataSearch wrong;
+    wrong.ethos_data_dir = (tmp.path / "empty").string();
+    wrong.xdg_data_dirs = (tmp.path / "share").string();   // not searched past a wrong setting
+    found = find_data_dir(wrong);
+    CHECK_FALSE(found);
+    CHECK(found.text() == "ETHOS_DATA_DIR: error[E0807]: ETHOS_DATA_DIR is `" + (tmp.path / "empty").string() +
+                              "`, which is not ethos's shipped data (share/ethos): it has no ethos.toml and policies/ folder\n"
+                              "  help: set it to the share/ethos folder of the install, or unset it to search XDG_DATA_DIRS (docs/api.md)\n");
+    wrong.ethos_data_dir = (tmp.path / "missing").string();
+    CHECK(find_data_dir(wrong).problems.at(0).message.ends_with(": there is no such folder"));
+
+    DataSearch none;
+    none.xdg_data_dirs = "lib:" + (tmp.path / "empty").string();
+    found = find_data_dir(none);
+    CHECK_FALSE(found);
+    CHECK(found.text() == "ethos: error[E0808]: cannot find ethos's shipped data (share/ethos); searched ETHOS_DATA_DIR (not set), " +
+                              (tmp.path / "empty" / "ethos").string() + "; not searched, being relative: lib\n"
+                              "  help: set ETHOS_DATA_DIR to the share/ethos folder of the install, or put the install's share folder in XDG_DATA_DIRS (docs/api.md)\n");
+    none.xdg_data_dirs.reset();   // the XDG default
+    found = find_data_dir(none);
+    if (!fs::exists("/usr/local/share/ethos") && !fs::exists("/usr/share/ethos"))
+        CHECK(found.problems.at(0).message ==
+              "cannot find ethos's shipped data (share/ethos); searched ETHOS_DATA_DIR (not set), /usr/local/share/ethos, /usr/share/ethos "
+              "(XDG_DATA_DIRS is not set: its default)");
+}
+
+TEST_CASE("api: Project::load_policy loads a new project's policy with the shipped data found at run time") {
+    TempDir tmp("ethos-load-policy");
+    REQUIRE(Project::create(tmp.path / "st-anne", facility_template));
+    Loaded<Project> project = Project::load(tmp.path / "st-anne" / "ethos.toml");
+    REQUIRE_MESSAGE(project, project.text());
+
+    DataSearch data;
+    data.ethos_data_dir = root.string();
+    Loaded<Policy> loaded = project.value->load_policy({}, data);
+    REQUIRE_MESSAGE(loaded, loaded.text());
+    CHECK(loaded.value->name() == "house_governor");
+    CHECK(loaded.value->character("house").ok());
+
+    // Found nowhere: why, then only the imports that would have been found there.
+    DataSearch none;
+    none.xdg_data_dirs = (tmp.path / "nowhere").string();
+    loaded = project.value->load_policy({}, none);
+    CHECK_FALSE(loaded);
+    REQUIRE(loaded.problems.size() >= 2);
+    CHECK(loaded.problems[0].code == "E0808");
+    for (std::size_t i = 1; i < loaded.problems.size(); ++i) CHECK(loaded.problems[i].code == "E0201");
+    CHECK(loaded.text().find("policies/medication/domain.policy") != std::string::npos);
+
+    // A project with no policy.
+    fs::create_directories(tmp.path / "bare");
+    std::ofstream(tmp.path / "bare" / "ethos.toml") << "name = \"bare\"\n";
+    project = Project::load(tmp.path / "bare" / "ethos.toml");
+    REQUIRE_MESSAGE(project, project.text());
+    loaded = project.value->load_policy({}, data);
+    CHECK_FALSE(loaded);
+    CHECK(loaded.text() == (tmp.path / "bare" / "ethos.toml").string() + ": error[E0809]: the project names no `policy` to load\n"
+                               "  help: name the project's policy file in ethos.toml: `policy = \"facility.policy\"` (docs/projects.md)\n");
+}
+
+TEST_CASE("api: a single string is accepted where the project file takes an array of strings, as an array of one") {
+    TempDir tmp("ethos-project-strings");
+    fs::create_directories(tmp.path / "scenarios");
+    fs::create_directories(tmp.path / "lib");
+    std::ofstream(tmp.path / "ethos.toml") << "scenarios = \"scenarios\"\nimport_path = \"lib\"\n";
+    Loaded<Project> loaded = Project::load(tmp.path / "ethos.toml");
+    REQUIRE_MESSAGE(loaded, loaded.text());
+    CHECK(loaded.value->scenarios == std::vector<fs::path>{tmp.path / "scenarios"});
+    CHECK(loaded.value->import_path == std::vector<fs::path>{tmp.path / "lib"});
 }
 
 }  // namespace ethos::api_test

@@ -44,7 +44,18 @@ ethos init: wrote the project `st-anne` in st-anne: README.md, behaviours.scenar
 ethos test: 32 passed, 0 failed; 32 golden files written
 next: cd st-anne && ethos table
 TXT
-cmp "$facility/cases.csv" "$work/prefix/share/ethos/policies/cases/medication.csv" || fail "the project's case base is not the shipped one"
+# The shipped case base, then the 22 cases that cover the table's queries (templates/facility/facility.policy).
+cmp <(head -n 64 "$facility/cases.csv") "$work/prefix/share/ethos/policies/cases/medication.csv" || fail "the project's case base does not start as the shipped one"
+[ "$(wc -l < "$facility/cases.csv")" = 86 ] || fail "the project's case base has $(wc -l < "$facility/cases.csv") lines, not 86"
+
+step "the new project passes check, test --junit, lint and fmt --check at once, with no arguments"
+ethos_in "$facility" lint0 lint
+expect_exit lint0 0
+same lint0.out <<'TXT'
+0 warnings, 1 allowed
+TXT
+ethos_in "$facility" fmt0 fmt --check
+expect_exit fmt0 0
 ethos_in "$work/homes" init_again init st-anne
 expect_exit init_again 2
 grep -q "error\[E0805\]: this folder exists and is not empty" "$out/init_again.err" || fail "a second init was not refused"
@@ -53,10 +64,11 @@ step "the new project checks, passes its tests and prints its table"
 ethos_in "$facility" check0 check
 expect_exit check0 0
 same check0.out <<'TXT'
-ethos: checked 3 files: 17 modules with 76 declarations (and 2 modules of the standard library), 1 case base of 63 cases; no problems
+ethos: checked 3 files: 17 modules with 77 declarations (and 2 modules of the standard library), 1 case base of 85 cases; no problems
 TXT
-ethos_in "$facility" test0 test
+ethos_in "$facility" test0 test --junit report.xml
 expect_exit test0 0
+grep -q '<testsuite' "$facility/report.xml" || fail "test --junit wrote no report"
 [ "$(tail -n 1 "$out/test0.out")" = "ethos test: 32 passed, 0 failed" ] || fail "test: $(tail -n 1 "$out/test0.out")"
 ethos_in "$facility" table0 table --format json
 expect_exit table0 0
@@ -144,27 +156,24 @@ sed -i 's/characters: \[a, ar, arw, wr, house, bold\];/characters: [a, ar, arw, 
 ethos_in "$facility" table4 table --format csv
 expect_exit table4 0
 [ "$(sed -n 's/^case4,[^,]*,[^,]*,\(.*\)$/\1/p' "$out/table4.out" | awk -F, '{print $NF}')" = "7" ] || { cat "$out/table4.out" >&2; fail "the pasted character does not give 7 in case4"; }
-# Findings exit 1: the new character sits on a breakpoint, and rule 2 never decides anything here.
+# Findings exit 1: the new character sits on a breakpoint, and the changed runs make queries that
+# no case is near (the template's cases cover only the table as it was); rule 2's finding is the
+# one the template allows, with its reason.
 ethos_in "$facility" lint lint
 expect_exit lint 1
 grep -q '^characters.policy:15:1: warning\[L005\]: character `bold` sits within 0.05 of a breakpoint of `case4`: risk_propensity 4.4 gives' "$out/lint.out" \
   || fail "lint did not find the new character on a breakpoint"
-grep -q '^facility.policy:16:1: warning\[L001\]: rule 2 never fires' "$out/lint.out" || fail "lint did not find rule 2"
-[ "$(tail -n 1 "$out/lint.out")" = "44 warnings" ] || fail "lint: $(tail -n 1 "$out/lint.out")"
-# The home accepts the rule-2 finding, with its reason; the case base's holes it does not.
-cat >> "$facility/facility.policy" <<'POLICY'
-
-allow L001 rule 2 "an acknowledgement always comes with acknowledge as the only candidate in these cases";
-POLICY
-ethos_in "$facility" lint_allowed lint
-expect_exit lint_allowed 1
-[ "$(tail -n 1 "$out/lint_allowed.out")" = "43 warnings, 1 allowed" ] || fail "lint: $(tail -n 1 "$out/lint_allowed.out")"
-grep -q 'warning\[L001\]' "$out/lint_allowed.out" && fail "the allowed finding is still a warning"
+grep -q '^facility.policy:35:1: warning\[L003\]: knowledge `house_cases` has no case within 0.5 of the query for `snooze` at step 27 of `case2`' "$out/lint.out" \
+  || fail "lint did not find the new hole of the case base"
+grep -q 'warning\[L001\]' "$out/lint.out" && fail "the allowed finding is still a warning"
+[ "$(tail -n 1 "$out/lint.out")" = "19 warnings, 1 allowed" ] || fail "lint: $(tail -n 1 "$out/lint.out")"
 ethos_in "$facility" lint_denied lint --deny L001
 expect_exit lint_denied 1
 grep -q '^facility.policy:16:1: error\[L001\]: rule 2 never fires' "$out/lint_denied.out" || fail "--deny L001 did not make it an error"
 ethos_in "$facility" sweep sweep --step 5
 expect_exit sweep 0
-ethos_in "$facility" fmt fmt --check facility.policy characters.policy table.scenario behaviours.scenario scenarios/takes_medicine.scenario
+ethos_in "$facility" fmt fmt --check
 expect_exit fmt 0
+ethos_in "$facility" fmt_files fmt --check facility.policy characters.policy table.scenario behaviours.scenario scenarios/takes_medicine.scenario
+expect_exit fmt_files 0
 echo "ok"
