@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# The installed ethos as a user meets it: `cmake --install` into a temporary prefix, which is then
-# moved (an installed tree is relocatable); the embedding example built against it with only
-# find_package(ethos), and again with only pkg-config; the installed CLI run in folders outside
-# the source tree, traced with strace to show that it opens no path of the source or build tree;
-# and `strings` on the installed binary and library, which must hold no such path either.
+# The installed ethos as a user meets it: `cmake --install` into a temporary prefix; the embedding
+# example built against it with only find_package(ethos); the prefix then moved (an installed tree
+# is relocatable), and the example run, traced, with nothing in its environment but the variable
+# the data search needs, on a project `ethos init` wrote; the example built again with only
+# pkg-config; the installed docs and manual pages, linted; a new project's check, test, lint and
+# fmt --check; the installed CLI run in folders outside the source tree, traced with strace to show
+# that it opens no path of the source or build tree; and `strings` on the installed binary, the
+# library and the example, which must hold no such path, nor the prefix, either.
 #
 #   tests/install/installed.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
@@ -16,9 +19,14 @@ step() { echo "-- $*"; }
 
 expected_decision="snooze: The action snooze breaks no rule. Experts consider this action undesirable in this context (cases 19, 22, 20), but it does not reduce wellbeing by a considerable amount and its outcome is within the accepted risk level, so the PSRB system does not restrict it and the action remains acceptable."
 
-step "install into a prefix, then move the prefix"
-cmake --install "$build_dir" --prefix "$work/staged" > "$work/install.log"
-mv "$work/staged" "$work/prefix"
+step "install into a prefix; build examples/embed with find_package(ethos) against it; move the prefix"
+staged="$work/staged"
+cmake --install "$build_dir" --prefix "$staged" > "$work/install.log"
+cp -r "$source_dir/examples/embed" "$work/embed-src"
+cmake -S "$work/embed-src" -B "$work/embed-build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_PREFIX_PATH="$staged" > "$work/embed-configure.log" || { cat "$work/embed-configure.log" >&2; fail "configure"; }
+cmake --build "$work/embed-build" > "$work/embed-build.log" || { cat "$work/embed-build.log" >&2; fail "build"; }
+mv "$staged" "$work/prefix"
 prefix="$work/prefix"
 for f in bin/ethos include/ethos/ethos.hpp include/ethos/project.hpp share/ethos/ethos.toml \
          share/ethos/policies/facility.policy share/ethos/policies/cases/medication.csv \
@@ -40,22 +48,66 @@ for f in "$prefix/bin/ethos" "$libdir/libethos.a"; do
   fi
 done
 
-step "examples/embed built with find_package(ethos) against the moved prefix"
-cp -r "$source_dir/examples/embed" "$work/embed-src"
-cmake -S "$work/embed-src" -B "$work/embed-build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-      -DCMAKE_PREFIX_PATH="$prefix" > "$work/embed-configure.log" || { cat "$work/embed-configure.log" >&2; fail "configure"; }
-cmake --build "$work/embed-build" > "$work/embed-build.log" || { cat "$work/embed-build.log" >&2; fail "build"; }
+step "the example, built before the prefix moved, decides with the moved prefix's facility policy"
 actual=$("$work/embed-build/embed" "$prefix/share/ethos/policies/facility.policy")
 [ "$actual" = "$expected_decision" ] || fail "the example printed: $actual"
+if strings "$work/embed-build/embed" | grep -F -e "$staged" -e "$source_dir" -e "$build_dir" > "$work/paths"; then
+  head -n 5 "$work/paths" >&2
+  fail "the example holds the install prefix or a path of the tree"
+fi
 
-step "the same program built with pkg-config only"
+step "the same program built with pkg-config only (its Cflags give -std=c++20)"
 flags=$(PKG_CONFIG_PATH="$libdir/pkgconfig" pkg-config --cflags --libs ethos)
+case " $flags " in *" -std=c++20 "*) ;; *) fail "pkg-config --cflags gives no -std=c++20: $flags" ;; esac
 # shellcheck disable=SC2086
-c++ -std=c++20 -O1 -o "$work/embed-pc" "$work/embed-src/embed.cpp" $flags
+c++ -O1 -o "$work/embed-pc" "$work/embed-src/embed.cpp" $flags
 actual=$("$work/embed-pc" "$prefix/share/ethos/policies/facility.policy")
 [ "$actual" = "$expected_decision" ] || fail "the pkg-config build printed: $actual"
 
 ethos="$prefix/bin/ethos"
+
+step "the documentation and the manual pages are installed; every page lints"
+for f in api.md diagnostics.md language.md projects.md tuning.md; do
+  [ -f "$prefix/share/doc/ethos/$f" ] || fail "the install has no share/doc/ethos/$f"
+done
+bash "$source_dir/tests/install/man_pages.sh" "$prefix/share/man/man1" "$ethos" > "$work/man.log" || fail "the installed manual pages"
+
+step "ethos --data-dir and --doc-dir print the moved prefix's folders"
+[ "$("$ethos" --data-dir)" = "$prefix/share/ethos" ] || fail "ethos --data-dir printed $("$ethos" --data-dir)"
+[ "$("$ethos" --doc-dir)" = "$prefix/share/doc/ethos" ] || fail "ethos --doc-dir printed $("$ethos" --doc-dir)"
+
+step "ethos init in an empty folder outside any tree: the new project passes check, test --junit, lint and fmt --check"
+mkdir "$work/home"
+cd "$work/home"
+"$ethos" init st-anne > "$work/init.txt" 2>&1 || { cat "$work/init.txt" >&2; fail "ethos init"; }
+cd st-anne
+"$ethos" check > "$work/project-check.txt" 2>&1 || { cat "$work/project-check.txt" >&2; fail "ethos check in the new project"; }
+"$ethos" test --junit "$work/junit.xml" > "$work/project-test.txt" 2>&1 || { cat "$work/project-test.txt" >&2; fail "ethos test in the new project"; }
+grep -q '<testsuite' "$work/junit.xml" || fail "ethos test --junit wrote no report"
+"$ethos" lint > "$work/project-lint.txt" 2>&1 || { cat "$work/project-lint.txt" >&2; fail "ethos lint in the new project"; }
+"$ethos" fmt --check > "$work/project-fmt.txt" 2>&1 || { cat "$work/project-fmt.txt" >&2; fail "ethos fmt --check in the new project"; }
+
+step "the example, in an environment with only ETHOS_DATA_DIR, then only XDG_DATA_DIRS, loads the project and decides"
+strace_bin=$(command -v strace)
+for setting in "ETHOS_DATA_DIR=$prefix/share/ethos" "XDG_DATA_DIRS=$work/nowhere:$prefix/share"; do
+  env -i "$setting" "$strace_bin" -f -qq -o "$work/embed.strace" -e trace=openat "$work/embed-build/embed" "$work/home/st-anne" \
+      > "$work/embed-project.txt" 2>&1 || { cat "$work/embed-project.txt" >&2; fail "the example with only $setting"; }
+  [ "$(cat "$work/embed-project.txt")" = "$expected_decision" ] || fail "the example with only $setting printed: $(cat "$work/embed-project.txt")"
+  grep -F "\"$prefix/share/ethos/policies/medication/domain.policy\"" "$work/embed.strace" | grep -qv ENOENT \
+    || fail "the example with only $setting did not read the medication domain from the moved prefix"
+  if grep -F -e "$staged" -e "$source_dir" -e "$build_dir" "$work/embed.strace" > "$work/opened"; then
+    head -n 5 "$work/opened" >&2
+    fail "the example with only $setting opened the old prefix or a path of the tree"
+  fi
+done
+if [ -e /usr/local/share/ethos ] || [ -e /usr/share/ethos ]; then
+  echo "(an ethos is installed in /usr/local or /usr: the example without the variables is not tried)"
+else
+  if env -i "$work/embed-build/embed" "$work/home/st-anne" > "$work/embed-nowhere.txt" 2>&1; then fail "the example found the shipped data with no variable set"; fi
+  grep -q "^ethos: error\[E0808\]: cannot find ethos's shipped data (share/ethos); searched ETHOS_DATA_DIR (not set), /usr/local/share/ethos, /usr/share/ethos" "$work/embed-nowhere.txt" \
+  || { cat "$work/embed-nowhere.txt" >&2; fail "the example without the variables did not say where it searched"; }
+fi
+
 traced() {   # traced LOG CMD...: runs CMD under strace; fails if it opened a path of the tree
   local log=$1; shift
   strace -f -qq -o "$log" -e trace=%file "$@"
@@ -89,8 +141,10 @@ cd "$work/copy/scenarios"
 traced "$work/test.strace" "$ethos" test > "$work/test.txt" || { cat "$work/test.txt" >&2; fail "ethos test failed in a faithful copy"; }
 grep -q "passed, 0 failed" "$work/test.txt" || fail "ethos test: $(tail -n 1 "$work/test.txt")"
 grep -F "$work/copy" "$work/test.strace" > /dev/null || fail "ethos test did not read the copy"
-# It may look at its own binary and at whether share/ethos exists (the import path's last folder).
-if grep -F "$prefix/" "$work/test.strace" | grep -v -e "$prefix/bin/ethos\"" -e "$prefix/share/ethos\"" > "$work/opened"; then
+# It may look at its own binary and at whether share/ethos exists (the import path's last folder)
+# and holds the data (its ethos.toml and policies/, looked at, not read: cli/project.cpp).
+if grep -F "$prefix/" "$work/test.strace" | grep -v -e "$prefix/bin/ethos\"" -e "$prefix/share/ethos\"" \
+     | grep -v -E "^[0-9]+ +(newfstatat|statx|stat|lstat)\((AT_FDCWD, )?\"$prefix/share/ethos/(ethos.toml|policies)\"" > "$work/opened"; then
   head -n 5 "$work/opened" >&2
   fail "ethos test in the copy read the installed files"
 fi
