@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string_view>
 #include <vector>
@@ -82,7 +83,7 @@ std::string header(std::string_view name, std::string_view summary) {
     return fmt::format(".TH {} 1 \"\" \"ethos {}\" \"ethos manual\"\n.SH NAME\n{} \\- {}\n", upper(name), ETHOS_VERSION, roff(name), roff(summary));
 }
 
-const char* exit_status =
+constexpr std::string_view exit_status =
     ".SH EXIT STATUS\n"
     ".TP\n0\nSuccess.\n"
     ".TP\n1\nA check, a test or a comparison failed (a file not formatted, a golden that differs, a lint finding).\n"
@@ -130,7 +131,7 @@ std::string command_page(const CLI::App& sub) {
     }
     if (!positionals.empty()) out += ".SH ARGUMENTS\n" + positionals;
     if (!flags.empty()) out += ".SH OPTIONS\n" + flags;
-    return out + exit_status + see_also(page ? page->doc : "");
+    return out + std::string(exit_status) + see_also(page ? page->doc : "");
 }
 
 std::string main_page(const CLI::App& app, const std::vector<const CLI::App*>& subs) {
@@ -166,7 +167,7 @@ std::string main_page(const CLI::App& app, const std::vector<const CLI::App*>& s
            ".TP\n.I share/doc/ethos\n"
            "The documentation: the language, projects, tuning, serving, the C++ API and every diagnostic code "
            "(\\fBethos \\-\\-doc\\-dir\\fR).\n";
-    return out + exit_status + ".SH SEE ALSO\n" + [&] {
+    return out + std::string(exit_status) + ".SH SEE ALSO\n" + [&] {
         std::string list;
         for (std::size_t i = 0; i < subs.size(); ++i)
             list += fmt::format(".BR ethos\\-{} (1){}\n", roff(subs[i]->get_name()), i + 1 < subs.size() ? "," : "");
