@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <vector>
 
 namespace ethos::cli {
@@ -58,7 +59,33 @@ std::vector<Edit> edits(const std::vector<std::string>& a, const std::vector<std
     return out;
 }
 
+std::string counted(std::size_t n, const char* one, const char* many) {
+    return n == 1 ? fmt::format("1 {}", one) : fmt::format("{} {}", n, many);
+}
+
 }  // namespace
+
+std::string table_changes_text(const scenario::TableChanges& c, const std::string& baseline) {
+    std::vector<std::string> parts;
+    auto add = [&](const std::vector<std::string>& names, const char* one, const char* many, const char* what) {
+        if (!names.empty()) parts.push_back(fmt::format("{} {} ({})", counted(names.size(), one, many), what, fmt::join(names, ", ")));
+    };
+    add(c.added_characters, "column", "columns", "added");
+    add(c.removed_characters, "column", "columns", "removed");
+    add(c.added_scenarios, "row", "rows", "added");
+    add(c.removed_scenarios, "row", "rows", "removed");
+    std::string out;
+    if (parts.empty() && c.cells.empty()) out = fmt::format("no cell changed against {}\n", baseline);
+    else if (parts.empty()) out = fmt::format("{} changed against {}:\n", counted(c.cells.size(), "cell", "cells"), baseline);
+    else
+        out = fmt::format("against {}: {}; {}\n", baseline, fmt::join(parts, ", "),
+                          c.cells.empty() ? std::string("no cell of both changed") : counted(c.cells.size(), "cell", "cells") + " of both changed:");
+    auto shown = [](const std::optional<std::int64_t>& id) { return id ? std::to_string(*id) : std::string("?"); };
+    for (const scenario::CellChange& cell : c.cells)
+        out += fmt::format("  {} with {}: {} -> {}\n", cell.scenario, cell.character, shown(cell.before), shown(cell.now));
+    if (c.policy) out += fmt::format("the baseline ran the policy {}, this table {}\n", c.policy->first, c.policy->second);
+    return out;
+}
 
 std::string unified_diff(const std::string& expected, const std::string& actual, const std::string& expected_name,
                          const std::string& actual_name) {

@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "cli/commands.hpp"
+#include "cli/diff.hpp"
 #include "cli/report.hpp"
 #include "cli/session.hpp"
 #include "engine/scenario/table.hpp"
@@ -78,15 +79,11 @@ int run_table(const Common& common, const TableOptions& o) {
     else if (o.format == "csv") fmt::print("{}", render::table_csv(report.value()));
     else fmt::print("{}", render::table_text(report.value()));
     if (!baseline) return ok;
-    const std::vector<scenario::CellChange> changes = scenario::changed_cells(*baseline, report.value());
-    auto shown = [](const std::optional<std::int64_t>& id) { return id ? std::to_string(*id) : std::string("?"); };
+    const scenario::TableChanges changes = scenario::compare_tables(*baseline, report.value());
     // On stderr: stdout stays the table, in its format (written out first, so that the order of
     // the two is the same wherever they go).
     std::fflush(stdout);
-    if (changes.empty()) fmt::print(stderr, "no cell changed against {}\n", o.baseline);
-    else fmt::print(stderr, "{} changed against {}:\n", changes.size() == 1 ? "1 cell" : fmt::format("{} cells", changes.size()), o.baseline);
-    for (const scenario::CellChange& c : changes)
-        fmt::print(stderr, "  {} with {}: {} -> {}\n", c.scenario, c.character, shown(c.before), shown(c.now));
+    fmt::print(stderr, "{}", table_changes_text(changes, o.baseline));
     return changes.empty() ? ok : failed;
 }
 

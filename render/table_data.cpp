@@ -63,6 +63,7 @@ ordered_json table_json(const scenario::TableReport& r) {
     ordered_json out;
     out["schema"] = table_schema;
     out["title"] = r.title;
+    if (!r.policy.empty()) out["policy"] = r.policy;
     out["catalogue"] = r.catalogue;
     out["characters"] = r.characters;
     ordered_json rows = ordered_json::array();
@@ -102,6 +103,7 @@ Result<scenario::TableReport> read_table_json(std::string_view source_text, cons
     scenario::TableReport r;
     r.title = in.text(in.member(j, "title", "title"), "title");
     r.catalogue = in.text(in.member(j, "catalogue", "catalogue"), "catalogue");
+    if (j.contains("policy")) r.policy = in.text(&j["policy"], "policy");   // absent from tables written before it was kept
     const json& characters = in.array(in.member(j, "characters", "characters"), "characters");
     for (std::size_t i = 0; i < characters.size(); ++i) r.characters.push_back(in.text(&characters[i], fmt::format("characters[{}]", i)));
     const json& rows = in.array(in.member(j, "rows", "rows"), "rows");

@@ -21,7 +21,9 @@ std::string table_text(const scenario::TableReport& r) {
     }
     std::vector<std::size_t> widths;
     for (const std::string& c : r.characters) widths.push_back(std::max<std::size_t>(c.size(), 2));
-    std::string out = r.title + "\n\n";
+    std::string out = r.title + "\n";
+    if (!r.policy.empty()) out += fmt::format("policy {}\n", r.policy);
+    out += "\n";
     std::string header = pad("scenario", name_w) + "  " + pad("description", desc_w);
     for (std::size_t i = 0; i < r.characters.size(); ++i) header += "  " + pad(r.characters[i], widths[i]);
     while (header.ends_with(' ')) header.pop_back();

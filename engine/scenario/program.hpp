@@ -73,7 +73,10 @@ struct ScenarioDesc {
     std::string name;
     std::string doc;
     std::uint32_t world = 0;
-    std::string policy;                      // as written in the scenario
+    // The policy file it runs with, as loaded (its `policy "…"`, the table's `policy:`, or --policy):
+    // the compiler gives the text as written; the API (api/scenarios.cpp) replaces it by the file
+    // found, from the root of the project that holds it.
+    std::string policy;
     std::string character;                   // empty: none named
     std::vector<std::pair<std::uint32_t, NodeId>> param_sets;  // param → value
     std::vector<std::pair<std::uint32_t, NodeId>> trait_sets;  // trait → value

@@ -1,5 +1,7 @@
 #include "engine/scenario/table.hpp"
 
+#include <algorithm>
+
 #include "engine/scenario/timeline.hpp"
 
 namespace ethos::scenario {
@@ -11,6 +13,7 @@ Result<TableReport> compute_table(const scenario::RunProgram& run, const governo
     TableReport out;
     out.title = t.doc.empty() ? t.name : t.doc;
     out.characters = runs.characters.empty() ? t.characters : runs.characters;
+    if (!t.scenarios.empty()) out.policy = run.scenarios[t.scenarios.front()].policy;
     for (std::uint32_t s : t.scenarios) {
         TableReport::Row row;
         row.scenario = run.scenarios[s].name;
@@ -45,6 +48,27 @@ std::vector<CellChange> changed_cells(const TableReport& before, const TableRepo
                     if (before.characters[o] == now.characters[c] && old.cells[o].id != row.cells[c].id)
                         out.push_back({row.scenario, now.characters[c], old.cells[o].id, row.cells[c].id});
         }
+    return out;
+}
+
+TableChanges compare_tables(const TableReport& before, const TableReport& now) {
+    TableChanges out;
+    auto only = [](const std::vector<std::string>& in, const std::vector<std::string>& other) {
+        std::vector<std::string> found;
+        for (const std::string& x : in)
+            if (std::find(other.begin(), other.end(), x) == other.end()) found.push_back(x);
+        return found;
+    };
+    out.added_characters = only(now.characters, before.characters);
+    out.removed_characters = only(before.characters, now.characters);
+    std::vector<std::string> rows_before, rows_now;
+    for (const TableReport::Row& r : before.rows) rows_before.push_back(r.scenario);
+    for (const TableReport::Row& r : now.rows) rows_now.push_back(r.scenario);
+    out.added_scenarios = only(rows_now, rows_before);
+    out.removed_scenarios = only(rows_before, rows_now);
+    out.cells = changed_cells(before, now);
+    // A baseline written before tables named their policy names none: nothing to compare.
+    if (!before.policy.empty() && before.policy != now.policy) out.policy = std::pair{before.policy, now.policy};
     return out;
 }
 

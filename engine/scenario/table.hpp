@@ -28,6 +28,7 @@ struct TableReport {
         std::vector<Cell> cells;           // aligned with `characters`
     };
     std::string title, catalogue;
+    std::string policy;                    // the policy file its runs ran with (ScenarioDesc::policy)
     std::vector<std::string> characters;
     std::vector<Row> rows;
     std::vector<std::pair<std::int64_t, std::string>> legend;   // the catalogue's ids and docs
@@ -59,5 +60,20 @@ struct CellChange {
     std::optional<std::int64_t> before, now;   // none: no behaviour of the catalogue matched
 };
 std::vector<CellChange> changed_cells(const TableReport& before, const TableReport& now);
+
+// Everything that differs between two tables: the columns (characters) and rows (scenarios) of
+// only one of them, in the order of the table that has them, and the cells of both that changed;
+// and the policy, when the two name different ones.
+struct TableChanges {
+    std::vector<std::string> added_characters, removed_characters;
+    std::vector<std::string> added_scenarios, removed_scenarios;
+    std::vector<CellChange> cells;
+    std::optional<std::pair<std::string, std::string>> policy;   // before, now
+    bool empty() const {
+        return added_characters.empty() && removed_characters.empty() && added_scenarios.empty() && removed_scenarios.empty() &&
+               cells.empty() && !policy;
+    }
+};
+TableChanges compare_tables(const TableReport& before, const TableReport& now);
 
 }  // namespace ethos::scenario

@@ -57,7 +57,7 @@ struct Trace {
     std::string scenario;             // the scenario's name (or the world's when run bare)
     std::string description;          // the scenario's doc string
     std::string world;
-    std::string policy;               // the policy file, as given
+    std::string policy;               // the policy file that ran, from its project's root (ScenarioDesc::policy)
     std::string governor;             // the governor's name
     std::string character;            // the character's name, or "custom" after --set of a trait
     std::vector<std::pair<std::string, double>> traits;        // in declaration order
