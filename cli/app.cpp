@@ -100,7 +100,7 @@ int run_app(int argc, char** argv) {
 
     RunOptions run_options;
     auto* run_cmd = app.add_subcommand("run", "Run a scenario: the timeline, the explanations, optionally an SVG");
-    run_cmd->add_option("SCENARIO", run_options.scenario_file, "The scenario file")->required();
+    run_cmd->add_option("SCENARIO", run_options.scenario_file, "A scenario file, or a scenario's name (looked for in the project, then the shipped data)")->required();
     run_cmd->add_option("--scenario", run_options.scenario, "The scenario to run when the file declares several");
     run_cmd->add_option("--policy", run_options.policy, "A policy file instead of the scenario's");
     run_cmd->add_option("--character", run_options.character, "A character of the policy instead of the scenario's");
@@ -260,7 +260,11 @@ int run_app(int argc, char** argv) {
         }
         return run_serve(common, serve_options);
     }
-    if (run_cmd->parsed()) return run_run(common, run_options);
+    if (run_cmd->parsed()) {
+        run_options.project = projects->here;
+        run_options.shipped_dir = projects->shipped_dir;
+        return run_run(common, run_options);
+    }
     if (table_cmd->parsed()) return need(table_options.file, "table", "table") ? run_table(common, table_options) : bad_input;
     if (tune_cmd->parsed()) return need(tune_options.analysis.file, "tune", "table") ? run_tune(common, tune_options) : bad_input;
     if (sweep_cmd->parsed()) return need(sweep_options.analysis.file, "sweep", "table") ? run_sweep(common, sweep_options) : bad_input;

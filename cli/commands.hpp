@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ethos/project.hpp"
 #include "grammar/formatter.hpp"
 
 namespace ethos::cli {
@@ -62,7 +63,7 @@ struct ServeOptions {
 int run_serve(const Common& common, const ServeOptions& options);
 
 struct RunOptions {
-    std::string scenario_file;
+    std::string scenario_file;     // a scenario file, or a scenario's name (ethos::find_scenario)
     std::string scenario;          // when the file declares several
     std::string policy;            // replaces the scenario's policy
     std::string character;         // replaces the scenario's character
@@ -71,6 +72,8 @@ struct RunOptions {
     std::string steps;             // replaces the step limit
     std::string format = "text";   // text | json
     std::string svg;               // also draw the timeline into this file
+    std::optional<Project> project;              // the project worked in: where a name or path is looked for
+    std::filesystem::path shipped_dir;           // the shipped data, looked in last
 };
 
 int run_run(const Common& common, const RunOptions& options);

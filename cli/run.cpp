@@ -4,40 +4,77 @@
 #include <fmt/ranges.h>
 #include <fstream>
 
+#include <filesystem>
+#include <system_error>
+
 #include "cli/commands.hpp"
+#include "cli/project.hpp"
 #include "cli/report.hpp"
 #include "cli/session.hpp"
 #include "engine/scenario/interpreter.hpp"
 #include "engine/scenario/settings.hpp"
 #include "render/run_json.hpp"
 #include "render/run_svg.hpp"
+#include "grammar/suggest.hpp"
 #include "render/run_text.hpp"
 
 namespace ethos::cli {
 
+namespace fs = std::filesystem;
+
 namespace {
 
-// The scenario `name` of the file, or its only one.
+// The scenario `name` of the program (the file's own, or one it imports, which then runs as the
+// file runs it: with a table's `policy:`), or the file's only one.
 std::optional<std::uint32_t> pick_scenario(const Common& common, const Session& s, const std::string& file, const std::string& name) {
     const std::vector<std::uint32_t> mine = root_scenarios(s);
-    std::vector<std::string> names;
+    std::vector<std::string> names, imported;
     for (std::uint32_t i : mine) {
         names.push_back(s.run.scenarios[i].name);
         if (!name.empty() && s.run.scenarios[i].name == name) return i;
     }
+    for (std::uint32_t i = 0; i < s.run.scenarios.size(); ++i) {
+        if (s.run.scenarios[i].range.file == 0) continue;
+        imported.push_back(s.run.scenarios[i].name);
+        if (!name.empty() && s.run.scenarios[i].name == name) return i;
+    }
     if (name.empty() && mine.size() == 1) return mine[0];
-    if (mine.empty())
-        report_error(common, code::nothing, file, "the file declares no scenario");
+    const std::string imports = imported.empty() ? "" : fmt::format("; it imports {}", fmt::join(imported, ", "));
+    if (mine.empty() && imported.empty())
+        report_error(common, code::nothing, file, "the file declares no scenario and imports none");
+    else if (name.empty() && mine.empty())
+        report_error(common, code::nothing, file, fmt::format("the file declares no scenario of its own{}", imports), "choose one with --scenario");
     else if (name.empty())
         report_error(common, code::nothing, file, fmt::format("the file declares {} scenarios ({}); choose one with --scenario", mine.size(), fmt::join(names, ", ")));
-    else
-        report_error(common, code::no_such, fmt::format("--scenario {}", name), fmt::format("the file has no such scenario; it has {}", fmt::join(names, ", ")));
+    else {
+        std::vector<std::string> all = names;
+        all.insert(all.end(), imported.begin(), imported.end());
+        report_error(common, code::no_such, fmt::format("--scenario {}", name),
+                     fmt::format("the file has no such scenario; it declares {}{}", names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")), imports),
+                     did_you_mean(name, all));
+    }
     return std::nullopt;
 }
 
 }  // namespace
 
-int run_run(const Common& common, const RunOptions& o) {
+int run_run(const Common& common, const RunOptions& given) {
+    RunOptions o = given;
+    std::error_code ec;
+    ScenarioSearch search{fs::current_path(ec), o.project, std::nullopt};
+    if (!o.shipped_dir.empty() && fs::is_directory(o.shipped_dir, ec)) search.shipped = o.shipped_dir;
+    const Loaded<FoundScenario> found = find_scenario(o.scenario_file, search);
+    report(common, found);
+    if (!found) return bad_input;
+    if (!found.value->scenario.empty()) {
+        if (!o.scenario.empty() && o.scenario != found.value->scenario) {
+            report_error(common, code::usage, "--scenario " + o.scenario,
+                         fmt::format("`{}` names a scenario already; give a file with --scenario, or the name alone", o.scenario_file));
+            return bad_input;
+        }
+        o.scenario = found.value->scenario;
+    }
+    o.scenario_file = shown(found.value->file);
     int exit = ok;
     auto session = open_session(common, {o.scenario_file, o.policy, o.kb}, exit);
     if (!session) return exit;
@@ -65,7 +102,6 @@ int run_run(const Common& common, const RunOptions& o) {
         setup->steps = steps.value();
     }
     scenario::Trace trace = interpreter.run(setup.value());
-    trace.policy = o.policy.empty() ? trace.policy : o.policy;
     const governor::Program& program = session->governor->program();
     if (o.format == "json")
         fmt::print("{}\n", render::run_json(trace, program, &session->sources()).dump(2));

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ethos/ethos.hpp"
+#include "ethos/project.hpp"
 
 namespace ethos {
 
@@ -46,6 +47,29 @@ private:
     explicit Scenarios(std::shared_ptr<const detail::ScenariosData> data);
     std::shared_ptr<const detail::ScenariosData> data_;
 };
+
+// Where a scenario named on the command line (`ethos run case1`, `ethos run scenarios/case1.scenario`)
+// is looked for, as imports are (docs/facility.md, "Running a case by name").
+struct ScenarioSearch {
+    std::filesystem::path current;                   // the current folder
+    std::optional<Project> project;                  // the project worked in, if any: its files, then its import path
+    std::optional<std::filesystem::path> shipped;    // the shipped data (share/ethos), itself a project
+};
+
+struct FoundScenario {
+    std::filesystem::path file;   // the file to load: as given when it is in the current folder
+    std::string scenario;         // the scenario to run in it; empty: as --scenario says, or the file's only one
+};
+
+// A path (it holds a `/` or ends in `.scenario`, or names a file of the current folder) is looked
+// for in the current folder, the project's root, each folder of its import path, then the shipped
+// data: the first that is a file. A name is a scenario's declared name, looked for in the project
+// (the files of its `table` and `scenarios` that declare it; else the scenarios its table imports,
+// which then run as the table runs them, with its policy), then in each folder of its import path,
+// then in the shipped data the same way: the first place where one file has it. A name that two
+// files of one place declare is ambiguous (E0915); one found nowhere is E0914, a path found
+// nowhere E0916, each with a did-you-mean and the places searched.
+Loaded<FoundScenario> find_scenario(const std::string& what, const ScenarioSearch& search);
 
 class Runner {
 public:
