@@ -103,6 +103,24 @@ std::optional<analysis::Want> parse_want(const Analysis& a, const std::string& t
     return std::nullopt;
 }
 
+// A word as a shell reads it back: as it is when it holds nothing the shell treats specially, else
+// in single quotes.
+std::string shell_word(const std::string& s) {
+    constexpr std::string_view plain = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./-=:,+@%";
+    if (!s.empty() && s.find_first_not_of(plain) == std::string::npos) return s;
+    std::string out = "'";
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+// `ethos run` of the same program: the file analysed, with the policy and case base it was given.
+std::string rerun(const AnalysisFlags& f) {
+    std::string out = "ethos run " + shell_word(f.file);
+    if (!f.policy.empty()) out += " --policy " + shell_word(f.policy);
+    if (!f.kb.empty()) out += " --kb " + shell_word(f.kb);
+    return out;
+}
+
 }  // namespace
 
 int run_tune(const Common& common, const TuneOptions& o) {
@@ -128,7 +146,7 @@ int run_tune(const Common& common, const TuneOptions& o) {
     const analysis::TuneAnswer answer = analysis::tune(explorations, wants, a->catalogue ? &a->catalogue->info : nullptr, a->program().traits,
                                                        *a->explorer);
     const render::TuningView view{answer, wants, a->explorer->constraints(), a->session->run, a->program(),
-                                  a->catalogue ? &a->catalogue->info : nullptr};
+                                  a->catalogue ? &a->catalogue->info : nullptr, rerun(o.analysis)};
     if (o.format == "json")
         fmt::print("{}\n", render::tuning_json(view).dump(2));
     else

@@ -79,23 +79,40 @@ std::string policy_string(const std::string& text) {
     return out + "\"";
 }
 
-// The representative, to paste: a character declaration and the flags of `ethos run`. Its
+std::string set_flags(const TuningView& v) {
+    std::string flags;
+    for (std::size_t t = 0; t < v.program.traits.size(); ++t)
+        flags += fmt::format("{}--set {}={}", flags.empty() ? "" : " ", v.program.traits[t].name, number_text(v.answer.representative[t]));
+    return flags;
+}
+
+// The representative, to paste: a character declaration and the commands of `ethos run`. Its
 // numbers are written to read back as the same doubles, which lie in the region.
 std::string character_text(const TuningView& v) {
     std::vector<std::size_t> all;
     for (std::size_t i = 0; i < v.wants.size(); ++i) all.push_back(i);
     std::string out = "\nThe character in the region, for a policy file and for `ethos run`:\n";
     out += fmt::format("character tuned {} {{\n", policy_string("gives " + wants_list(v.wants, all)));
-    std::string flags;
-    for (std::size_t t = 0; t < v.program.traits.size(); ++t) {
-        const std::string x = number_text(v.answer.representative[t]);
-        out += fmt::format("  {}: {};\n", v.program.traits[t].name, x);
-        flags += fmt::format("{}--set {}={}", flags.empty() ? "" : " ", v.program.traits[t].name, x);
-    }
-    return out + "}\n" + flags + "\n";
+    for (std::size_t t = 0; t < v.program.traits.size(); ++t)
+        out += fmt::format("  {}: {};\n", v.program.traits[t].name, number_text(v.answer.representative[t]));
+    out += "}\n";
+    const std::vector<std::string> commands = rerun_commands(v);
+    if (commands.empty()) return out + set_flags(v) + "\n";
+    for (const std::string& c : commands) out += c + "\n";
+    return out;
 }
 
 }  // namespace
+
+std::vector<std::string> rerun_commands(const TuningView& v) {
+    std::vector<std::string> out;
+    if (v.rerun.empty() || v.answer.representative.empty()) return out;
+    std::vector<std::uint32_t> scenarios;
+    for (const analysis::Want& w : v.wants)
+        if (std::find(scenarios.begin(), scenarios.end(), w.scenario) == scenarios.end()) scenarios.push_back(w.scenario);
+    for (std::uint32_t s : scenarios) out.push_back(fmt::format("{} --scenario {} {}", v.rerun, v.run.scenarios[s].name, set_flags(v)));
+    return out;
+}
 
 std::string tuning_text(const TuningView& v) {
     const analysis::TuneAnswer& a = v.answer;
@@ -212,6 +229,7 @@ ordered_json tuning_json(const TuningView& v) {
         ordered_json rep = ordered_json::object();
         for (std::size_t t = 0; t < v.program.traits.size(); ++t) rep[v.program.traits[t].name] = a.representative[t];
         out["representative"] = rep;
+        if (!v.rerun.empty()) out["commands"] = rerun_commands(v);
     } else {
         out["representative"] = nullptr;
     }

@@ -17,7 +17,14 @@ struct TuningView {
     const scenario::RunProgram& run;
     const governor::Program& program;
     const catalogue::CatalogueInfo* catalogue;   // for naming behaviour ids; may be null
+    // `ethos run FILE` with the flags that load the same program (--policy, --kb), which the answer
+    // completes into a command per wanted scenario; empty: it gives the `--set` flags alone.
+    std::string rerun;
 };
+
+// The commands that run the representative in each scenario wanted, in the order first wanted:
+// `rerun --scenario NAME --set TRAIT=VALUE …` (empty without a representative or a `rerun`).
+std::vector<std::string> rerun_commands(const TuningView& v);
 
 std::string tuning_text(const TuningView& v);
 nlohmann::ordered_json tuning_json(const TuningView& v);

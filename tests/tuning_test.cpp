@@ -445,7 +445,7 @@ TEST_CASE("tune: a conflict's bound that only parts two boxes of a region says s
     REQUIRE(!a.conflict->separations.empty());
     a.conflict->separations.resize(1);
     a.conflict->separations[0].left.why = analysis::no_difference;
-    const render::TuningView view{a, wants, t.e.explorer->constraints(), *t.e.loaded->run, t.e.loaded->governor->program(), t.catalogue};
+    const render::TuningView view{a, wants, t.e.explorer->constraints(), *t.e.loaded->run, t.e.loaded->governor->program(), t.catalogue, {}};
     const std::string text = render::tuning_text(view);
     CHECK_MESSAGE(text.find("\n  case1=3 needs wellbeing ≥ 8.25: a bound between two boxes of the region\n") != std::string::npos, text);
 }
@@ -483,14 +483,14 @@ TEST_CASE("tune: bounds are shown with at most 6 significant digits, rounded tow
     CHECK(render::readable_interval_text(box.traits[2], false) == "4");
 }
 
-TEST_CASE("tune: the character the answer ends with pastes into a policy as the representative, and the --set line gives it too") {
+TEST_CASE("tune: the character the answer ends with pastes into a policy as the representative, and the commands that end it run it") {
     Tuning t;
     std::vector<analysis::Want> wants;
     const analysis::TuneAnswer a = t.tune({{"case1", 2}, {"case4", 1}}, &wants);
     REQUIRE(!a.region.empty());
     wants[0].text = "case1=2 {FUP:0} \"quoted\" \\";   // a want's text the description must escape
     const auto& program = t.e.loaded->governor->program();
-    const render::TuningView view{a, wants, t.e.explorer->constraints(), *t.e.loaded->run, program, t.catalogue};
+    const render::TuningView view{a, wants, t.e.explorer->constraints(), *t.e.loaded->run, program, t.catalogue, "ethos run scenarios/table1.scenario"};
     const std::string text = render::tuning_text(view);
     const std::size_t at = text.find("\ncharacter tuned ");
     REQUIRE(at != std::string::npos);
@@ -500,7 +500,13 @@ TEST_CASE("tune: the character the answer ends with pastes into a policy as the 
     std::string flags;
     for (std::size_t tr = 0; tr < program.traits.size(); ++tr)
         flags += fmt::format("{}--set {}={}", tr ? " " : "", program.traits[tr].name, render::number_text(a.representative[tr]));
-    CHECK(text.substr(end + 3) == flags + "\n");
+    // One command per scenario wanted, whole: the file, the scenario and the traits.
+    CHECK(text.substr(end + 3) == "ethos run scenarios/table1.scenario --scenario case1 " + flags + "\nethos run scenarios/table1.scenario --scenario case4 " + flags + "\n");
+    CHECK(render::tuning_json(view)["commands"].get<std::vector<std::string>>() ==
+          std::vector<std::string>{"ethos run scenarios/table1.scenario --scenario case1 " + flags, "ethos run scenarios/table1.scenario --scenario case4 " + flags});
+    // Without a command to complete, the flags alone.
+    const render::TuningView bare{a, wants, t.e.explorer->constraints(), *t.e.loaded->run, program, t.catalogue, {}};
+    CHECK(render::tuning_text(bare).ends_with("}\n" + flags + "\n"));
     // Pasted at the end of the facility's policy, it is a character of it, with the traits found.
     const std::filesystem::path facility = source_dir() / "policies" / "facility.policy";
     const Loaded<Policy> pasted = Policy::load(std::vector<Source>{{facility.string(), read_file(facility) + "\n" + block}});
