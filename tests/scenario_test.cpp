@@ -273,3 +273,142 @@ TEST_CASE("scenario: goldens are keyed by the scenario file's path: two `twin`s 
 }
 
 }  // namespace ethos::test
+
+namespace ethos::test {
+namespace {
+
+// What `ethos init` writes, once for the tests below (each works in a copy of its own).
+const std::filesystem::path& fresh_project() {
+    static const TempDir dir("fresh-project");
+    static const bool made = [] {
+        const Run init = run_ethos(dir.path(), "init st-anne");
+        REQUIRE_MESSAGE(init.exit_code == 0, init.output);
+        return true;
+    }();
+    (void)made;
+    static const std::filesystem::path home = dir.path() / "st-anne";
+    return home;
+}
+
+std::string line_with(const std::string& text, const std::string& start) {
+    const std::size_t at = text.find("\n" + start);
+    if (at == std::string::npos) return {};
+    return text.substr(at + 1, text.find('\n', at + 1) - at - 1);
+}
+
+}  // namespace
+
+TEST_CASE("names: a project's table, its runs and their goldens name the project's policy, also with --policy") {
+    const std::filesystem::path& home = fresh_project();
+    const Run table = run_ethos(home, "table");
+    CHECK(table.exit_code == 0);
+    CHECK(table.output.starts_with("The cases of the medication dilemma with the home's characters\npolicy facility.policy\n\n"));
+    const Run json = run_ethos(home, "table --format json");
+    CHECK(nlohmann::json::parse(json.output)["policy"] == "facility.policy");
+    // The goldens `ethos init` wrote: the table's and every run's.
+    CHECK(read_file(home / "golden" / "table" / "house.txt").starts_with("The cases of the medication dilemma with the home's characters\npolicy facility.policy\n"));
+    CHECK(line_with(read_file(home / "golden" / "table" / "house" / "case1-arw.txt"), "policy ") == "policy       facility.policy");
+    // Drawn: the SVG's header says it too.
+    const Run drawn = run_ethos(home, "table --svg drawn");
+    CHECK(drawn.exit_code == 0);
+    CHECK(read_file(home / "drawn" / "case1-arw.svg").find(", policy facility.policy, ") != std::string::npos);
+    std::filesystem::remove_all(home / "drawn");
+    // Another policy of the home's, given with --policy: the one named. From a subfolder, still
+    // from the project's root.
+    std::filesystem::create_directories(home / "trial");
+    std::filesystem::copy_file(home / "facility.policy", home / "trial" / "strict.policy");
+    std::filesystem::copy_file(home / "characters.policy", home / "trial" / "characters.policy");
+    std::filesystem::copy_file(home / "cases.csv", home / "trial" / "cases.csv");
+    const Run other = run_ethos(home / "trial", "table --policy strict.policy");
+    CHECK_MESSAGE(other.exit_code == 0, other.output);
+    CHECK(other.output.starts_with("The cases of the medication dilemma with the home's characters\npolicy trial/strict.policy\n\n"));
+    const Run run = run_ethos(home / "trial", "run case1 --policy strict.policy");
+    CHECK(line_with(run.output, "policy ") == "policy       trial/strict.policy");
+    std::filesystem::remove_all(home / "trial");
+}
+
+TEST_CASE("names: in a fresh project a shipped case runs by name (as the table runs it), by the table and --scenario, and by its path") {
+    const std::filesystem::path& home = fresh_project();
+    // By name: found through the table, which imports it, and run as the table runs it: with the
+    // home's policy, exactly the table's golden of that cell.
+    const Run by_name = run_ethos(home, "run case1 --character house");
+    CHECK(by_name.exit_code == 0);
+    CHECK(by_name.output == read_file(home / "golden" / "table" / "house" / "case1-house.txt"));
+    const Run by_table = run_ethos(home, "run table.scenario --scenario case1 --character house");
+    CHECK(by_table.output == by_name.output);
+    // By the path the table imports: the shipped file, with the policy it names (the shipped one).
+    const Run by_path = run_ethos(home, "run scenarios/case1.scenario --character arw");
+    CHECK(by_path.exit_code == 0);
+    CHECK(line_with(by_path.output, "policy ") == "policy       policies/facility.policy");
+    // A scenario of the project's own, by name.
+    const Run own = run_ethos(home, "run takes_medicine");
+    CHECK(own.exit_code == 0);
+    CHECK(own.output == read_file(home / "golden" / "scenarios" / "takes_medicine" / "takes_medicine.txt"));
+}
+
+TEST_CASE("names: a scenario name or file found nowhere, or declared twice, is an error with a did-you-mean and the places searched") {
+    const std::filesystem::path& home = fresh_project();
+    const Run unknown = run_ethos(home, "run case9");
+    CHECK(unknown.exit_code == 2);
+    CHECK(unknown.output == "case9: error[E0914]: no scenario is named `case9`\n  help: did you mean `case1`? Searched the project `st-anne` in the current "
+                            "folder; the shipped data in <share/ethos>\n");
+    const Run below = run_ethos(home / "scenarios", "run case9");
+    CHECK(below.output == "case9: error[E0914]: no scenario is named `case9`\n  help: did you mean `case1`? Searched the project `st-anne` in ..; "
+                          "the shipped data in <share/ethos>\n");
+    const Run no_file = run_ethos(home, "run scenarios/case7.scenario");
+    CHECK(no_file.exit_code == 2);
+    CHECK(no_file.output == "scenarios/case7.scenario: error[E0916]: no such scenario file\n  help: did you mean `scenarios/case1.scenario`? Searched "
+                            "the current folder; the shipped data in <share/ethos>\n");
+    std::filesystem::copy_file(home / "scenarios" / "takes_medicine.scenario", home / "scenarios" / "again.scenario");
+    const Run twice = run_ethos(home, "run takes_medicine");
+    CHECK(twice.exit_code == 2);
+    CHECK(twice.output == "takes_medicine: error[E0915]: 2 files of the project `st-anne` in the current folder declare a scenario `takes_medicine`: "
+                          "scenarios/again.scenario, scenarios/takes_medicine.scenario\n"
+                          "  help: name the file: ethos run scenarios/again.scenario --scenario takes_medicine\n");
+    std::filesystem::remove(home / "scenarios" / "again.scenario");
+    const Run both = run_ethos(home, "run case1 --scenario case2");
+    CHECK(both.exit_code == 2);
+    CHECK(both.output == "--scenario case2: error[E0900]: `case1` names a scenario already; give a file with --scenario, or the name alone\n");
+    const Run typo = run_ethos(home, "run table.scenario --scenario cas1");
+    CHECK(typo.exit_code == 2);
+    CHECK(typo.output == "--scenario cas1: error[E0902]: the file has no such scenario; it declares none; it imports case1, case2, case3, case4, case5, case6\n"
+                         "  help: did you mean `case1`?\n");
+}
+
+TEST_CASE("names: table --baseline names the columns and rows added or removed, and a policy that changed") {
+    TempDir tmp("baseline");
+    const Run now = run_ethos(source_dir(), "table scenarios/table1.scenario --format json");
+    REQUIRE(now.exit_code == 0);
+    nlohmann::ordered_json before = nlohmann::ordered_json::parse(now.output);
+    // The baseline lacks wr's column, has a row case7 the table lacks, lacks case6, and had 1 in case1 with a.
+    before["characters"].erase(3);
+    for (auto& row : before["rows"]) row["cells"].erase(3);
+    before["rows"].erase(5);
+    nlohmann::ordered_json extra = before["rows"][0];
+    extra["scenario"] = "case7";
+    before["rows"].push_back(extra);
+    before["rows"][0]["cells"][0]["behaviour"] = 2;
+    before["policy"] = "old.policy";
+    tmp.write("before.json", before.dump(2));
+    const std::string base = (tmp.path() / "before.json").string();
+    const Run changed = run_ethos(source_dir(), "table scenarios/table1.scenario --format csv --baseline " + base);
+    CHECK(changed.exit_code == 1);
+    CHECK(changed.output.ends_with(fmt::format("against {}: 1 column added (wr), 1 row added (case6), 1 row removed (case7); 1 cell of both changed:\n"
+                                               "  case1 with a: 2 -> 1\n"
+                                               "the baseline ran the policy old.policy, this table policies/facility.policy\n",
+                                               base)));
+    // Only a column removed: said, though no cell of both changed.
+    nlohmann::ordered_json wider = nlohmann::ordered_json::parse(now.output);
+    wider["characters"].push_back("zz");
+    for (auto& row : wider["rows"]) row["cells"].push_back(row["cells"][0]);
+    tmp.write("wider.json", wider.dump(2));
+    const Run narrower = run_ethos(tmp.path(), "table " + (source_dir() / "scenarios" / "table1.scenario").string() + " --format csv --baseline wider.json");
+    CHECK(narrower.exit_code == 1);
+    CHECK(narrower.output.ends_with("against wider.json: 1 column removed (zz); no cell of both changed\n"));
+    tmp.write("same.json", now.output);
+    const Run same = run_ethos(tmp.path(), "table " + (source_dir() / "scenarios" / "table1.scenario").string() + " --format csv --baseline same.json");
+    CHECK(same.exit_code == 0);
+    CHECK(same.output.ends_with("no cell changed against same.json\n"));
+}
+
+}  // namespace ethos::test
