@@ -89,7 +89,7 @@ expect_exit check1 0
 ethos_in "$facility" table1 table --format json --baseline before.json
 expect_exit table1 1
 same table1.err <<'TXT'
-10 cells changed against before.json:
+against before.json: 1 column added (bold); 10 cells of both changed:
   case1 with a: 1 -> ?
   case2 with a: 4 -> 1
   case2 with ar: 5 -> ?
@@ -141,6 +141,18 @@ expect_exit tune 0
 { echo; sed -n '/^character tuned /,/^}$/p' "$out/tune.out"; } >> "$facility/characters.policy"
 grep -q '^character tuned "gives case4=7" {$' "$facility/characters.policy" || fail "tune printed no character to paste"
 sed -i 's/characters: \[a, ar, arw, wr, house, bold\];/characters: [a, ar, arw, wr, house, bold, tuned];/' "$facility/table.scenario"
+# It ends with the whole command that runs the character found, which runs as printed, with the
+# project's policy; pasted, the character runs by the case's name alike.
+rerun=$(grep '^ethos run ' "$out/tune.out")
+[[ "$rerun" == "ethos run table.scenario --scenario case4 --set wellbeing="* ]] || fail "tune printed no command to run: $rerun"
+read -r -a words <<< "${rerun#ethos }"
+ethos_in "$facility" rerun "${words[@]}"
+expect_exit rerun 0
+grep -q '^policy       facility.policy$' "$out/rerun.out" || fail "the run names another policy than the project's"
+grep -q '^  18               REC    REC$' "$out/rerun.out" || fail "the tuned run does not record at step 18"
+ethos_in "$facility" by_name run case4 --character tuned
+expect_exit by_name 0
+grep -q '^  18               REC    REC$' "$out/by_name.out" || fail "case4 by name with the pasted character does not record at step 18"
 ethos_in "$facility" table4 table --format csv
 expect_exit table4 0
 [ "$(sed -n 's/^case4,[^,]*,[^,]*,\(.*\)$/\1/p' "$out/table4.out" | awk -F, '{print $NF}')" = "7" ] || { cat "$out/table4.out" >&2; fail "the pasted character does not give 7 in case4"; }
