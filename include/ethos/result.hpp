@@ -1,8 +1,15 @@
 // Errors as values: a small result type for a call that may fail, and the problems (errors and
 // warnings, each with its place) that loading a policy reports. Nothing here throws.
+//
+// Asking a Result for what it does not hold — value() (or ->) of an error, error() of a value,
+// Status::error() of a success — is a bug of the calling program, not a failure to handle: it is
+// checked in every build, and it prints `ethos: Result::value() called on an error: MESSAGE` on
+// stderr and calls std::abort(). Test ok() (or the Result as a bool) first.
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <string>
 #include <utility>
@@ -10,6 +17,20 @@
 #include <vector>
 
 namespace ethos {
+
+namespace detail {
+// The end of a program that broke a Result's contract (above): said on stderr, then abort.
+[[noreturn]] inline void result_misuse(const char* what, const std::string* message) {
+    std::fputs("ethos: ", stderr);
+    std::fputs(what, stderr);
+    if (message) {
+        std::fputs(": ", stderr);
+        std::fputs(message->c_str(), stderr);
+    }
+    std::fputs("\n", stderr);
+    std::abort();
+}
+}  // namespace detail
 
 // One failure, as a whole sentence naming the file, line, flag or JSON path where one is known.
 struct Error {
@@ -25,15 +46,30 @@ public:
 
     bool ok() const { return v_.index() == 0; }
     explicit operator bool() const { return ok(); }
-    T& value() & { return std::get<0>(v_); }
-    const T& value() const& { return std::get<0>(v_); }
-    T&& value() && { return std::get<0>(std::move(v_)); }
-    const Error& error() const { return std::get<1>(v_); }
-    T* operator->() { return &value(); }
-    const T* operator->() const { return &value(); }
+    // The value; only when ok() (else the program stops, above).
+    T& value() & { return *expect_value(); }
+    const T& value() const& { return *expect_value(); }
+    T&& value() && { return std::move(*expect_value()); }
+    // The error; only when !ok().
+    const Error& error() const {
+        const Error* e = std::get_if<1>(&v_);
+        if (!e) detail::result_misuse("Result::error() called on a value", nullptr);
+        return *e;
+    }
+    T* operator->() { return expect_value(); }
+    const T* operator->() const { return expect_value(); }
 
 private:
     std::variant<T, Error> v_;
+
+    T* expect_value() {
+        if (T* v = std::get_if<0>(&v_)) return v;
+        detail::result_misuse("Result::value() called on an error", &std::get_if<1>(&v_)->message);
+    }
+    const T* expect_value() const {
+        if (const T* v = std::get_if<0>(&v_)) return v;
+        detail::result_misuse("Result::value() called on an error", &std::get_if<1>(&v_)->message);
+    }
 };
 
 // Success, or an Error.
@@ -44,7 +80,11 @@ public:
 
     bool ok() const { return !error_; }
     explicit operator bool() const { return ok(); }
-    const Error& error() const { return *error_; }
+    // The error; only when !ok() (else the program stops, above).
+    const Error& error() const {
+        if (!error_) detail::result_misuse("Status::error() called on a success", nullptr);
+        return *error_;
+    }
 
 private:
     std::optional<Error> error_;
