@@ -62,6 +62,7 @@ add_library(ethos_engine OBJECT
   graph/kernel.cpp
   graph/format.cpp
   governor/governor.cpp
+  governor/coverage.cpp
   governor/request.cpp
   scenario/interpreter.cpp
   scenario/timeline.cpp

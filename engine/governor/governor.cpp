@@ -31,6 +31,11 @@ Workspace::~Workspace() = default;
 Workspace::Workspace(Workspace&&) noexcept = default;
 Workspace& Workspace::operator=(Workspace&&) noexcept = default;
 
+void Workspace::set_coverage(CoverageSink* sink) {
+    coverage_ = sink;
+    eval_->set_branch_sink(sink);
+}
+
 RuntimeFault Governor::fault_at(graph::NodeId node, std::string message) const {
     if (!message.empty() && message.back() == '.') message.pop_back();  // "(at …)" ends the sentence
     RuntimeFault out{std::move(message), {}, false, {}};
@@ -144,6 +149,7 @@ Value Workspace::strings(const std::vector<std::string>& xs) {
 }
 
 void Workspace::check_rules(CandidateReport& r, std::uint32_t behaviour, std::optional<RuntimeFault>& fault) {
+    const std::size_t broken_before = r.rules_broken.size();
     for (const governor::RuleDesc& rule : gov_->program_.rules) {
         bool when = true;
         if (rule.when != graph::no_node) {
@@ -160,6 +166,12 @@ void Workspace::check_rules(CandidateReport& r, std::uint32_t behaviour, std::op
         const bool listed = rule.listed[behaviour];
         if (when && (rule.require ? !listed : listed)) r.rules_broken.push_back(rule.id);
     }
+    if (coverage_)   // rules are in ascending id, and so is what was broken
+        for (std::size_t i = 0, k = broken_before; i < gov_->program_.rules.size() && k < r.rules_broken.size(); ++i)
+            if (gov_->program_.rules[i].id == r.rules_broken[k]) {
+                coverage_->rule_fired(i);
+                ++k;
+            }
 }
 
 void Workspace::consult(CandidateReport& r, std::optional<RuntimeFault>& fault) {
@@ -182,6 +194,8 @@ void Workspace::consult(CandidateReport& r, std::optional<RuntimeFault>& fault) 
         gov_->retriever_->consult(r.query, std::cref(weight), r.kb, kb_scratch_);   // cref: no std::function allocation
         if (auto f = take_fault("the weight of a neighbour")) fault = f;
         if (!fault && bad_weight) fault = bad_weight;
+        if (coverage_)
+            for (const kb::Neighbour& n : r.kb.neighbours) coverage_->case_retrieved(n.index);
     }
 }
 

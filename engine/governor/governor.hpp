@@ -80,6 +80,18 @@ inline bool any_acceptable(const Decision& d) {
     return false;
 }
 
+// Told what a workspace's decisions reach, for a coverage report (engine/governor/coverage.hpp):
+// the branches of the governor's code (graph::BranchSink), each rule broken (its index in
+// Program::rules) and each case retrieved as a neighbour (its index in CaseBase::cases).
+class CoverageSink : public graph::BranchSink {
+public:
+    virtual void rule_fired(std::size_t rule) = 0;
+    virtual void case_retrieved(std::size_t index) = 0;
+
+protected:
+    ~CoverageSink() = default;
+};
+
 // What a decision renders of its candidates' explanations: all of them as it rates them (a
 // scenario's trace shows them), or none until asked (Workspace::explain).
 enum class Explain { all, on_request };
@@ -143,6 +155,8 @@ public:
     std::uint64_t operations() const;
     // The explanation of candidate `i` of the last decision, rendered now if it was not yet.
     const std::string& explain(std::size_t i);
+    // Where what the decisions reach is told (none: nowhere, the default); it must outlive its use.
+    void set_coverage(CoverageSink* sink);
 
 private:
     const Governor* gov_;
@@ -153,6 +167,7 @@ private:
     std::vector<bool> explained_;              // per candidate of decision_
     kb::Retriever::Scratch kb_scratch_;        // the knowledge base's buffers, reused by every query
     std::vector<CandidateReport> spare_;       // reports of earlier, larger decisions, for their capacity
+    CoverageSink* coverage_ = nullptr;
 
     void rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
     // The rules the candidate breaks (a rule that cannot be evaluated counts as broken).

@@ -324,7 +324,9 @@ Value Evaluator::match(const Node& n, NodeId id) {
         for (const Pattern& p : arm.patterns) {
             const bool hit = p.kind == Pattern::Kind::wildcard || (p.kind == Pattern::Kind::none && subject.kind == Kind::none) ||
                              (p.kind == Pattern::Kind::value && subject.kind != Kind::none && equal(subject, p.value));
-            if (hit) return eval(arm.value);
+            if (!hit) continue;
+            if (branches_) branches_->branch(id, i - n.b);
+            return eval(arm.value);
         }
     }
     return fail(id, "no arm of the match applies");
@@ -627,6 +629,7 @@ Value Evaluator::eval_node(NodeId id) {
         case Op::cond: {
             const Value c = eval(n.a);
             if (fault_) return Value::none();
+            if (branches_) branches_->branch(id, c.boolean ? 0 : 1);
             return eval(c.boolean ? n.b : n.c);
         }
         case Op::let: {

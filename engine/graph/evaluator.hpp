@@ -36,6 +36,17 @@ struct ThresholdTest {
     bool holds_at(double threshold_value) const;
 };
 
+// Told of every branch an evaluation takes, for a coverage report (`ethos test --coverage`): an
+// `if` (a `cond` node: arm 0 its then, 1 its else) or a `match` (the arm's index). Optional: an
+// evaluator without one pays a test of a null pointer per branch.
+class BranchSink {
+public:
+    virtual void branch(NodeId node, std::uint32_t arm) = 0;
+
+protected:
+    ~BranchSink() = default;
+};
+
 // The scenario interpreter behind `Op::host` nodes.
 class Host {
 public:
@@ -56,6 +67,9 @@ public:
         state_ = state;
         host_ = host;
     }
+    // Where the branches taken are told (none: nowhere); the sink must outlive its use.
+    void set_branch_sink(BranchSink* sink) { branches_ = sink; }
+
     // A fault raised by the host for the node it was called from.
     Value fail_at(NodeId id, std::string message) { return fail(id, std::move(message)); }
 
@@ -122,6 +136,7 @@ private:
     const std::vector<double>* traits_ = nullptr;
     const std::vector<Value>* state_ = nullptr;
     Host* host_ = nullptr;
+    BranchSink* branches_ = nullptr;
     std::uint32_t candidate_ = 0;
     std::vector<Value> locals_;
     std::vector<Value> arguments_;   // of the built-in calls in progress, innermost last
