@@ -136,6 +136,14 @@ int run_app(int argc, char** argv) {
     test_cmd->add_option("-k", test_options.select, "Only the tests whose name (as PASS and FAIL print it) contains this text");
     test_cmd->add_option("--junit", test_options.junit, "Also write the results as a JUnit XML report to this file");
     test_cmd->add_flag("-q,--quiet", test_options.quiet, "Print only the failures and the tally");
+    auto* prune_flag = test_cmd->add_flag("--prune", test_options.prune, "Remove the golden files that no test uses (docs/testing.md)");
+    test_cmd->add_flag("--coverage", test_options.coverage, "Report the rules, cases and branches of the policies that no test reached");
+    test_cmd->add_option("--coverage-json", test_options.coverage_json, "Also write the coverage report as JSON to this file");
+    auto* record_option = test_cmd->add_option("--record", test_options.record,
+                                               "Print a decision test file of a decision log's lines (LOG, or LOG:LINE for one) and run nothing");
+    for (const char* other : {"PATH", "--golden-dir", "--policy", "--kb", "--update", "-k", "--junit", "--coverage", "--coverage-json"})
+        record_option->excludes(test_cmd->get_option(other));
+    record_option->excludes(prune_flag);
     add_error_format(test_cmd);
 
     auto add_analysis = [&](CLI::App* sub, AnalysisFlags& flags) {
@@ -278,6 +286,9 @@ int run_app(int argc, char** argv) {
         for (const auto& [flag, value] : {std::pair{"--golden-dir", &test_options.golden_dir}, std::pair{"--policy", &test_options.policy},
                                           std::pair{"--kb", &test_options.kb}, std::pair{"-k", &test_options.select}})
             if (!value->empty()) test_options.typed += fmt::format(" {} {}", flag, quoted(*value));
+        if (!test_options.record.empty()) return run_test(common, test_options);   // reads a log, runs nothing
+        test_options.project_paths = test_options.paths.empty();
+        if (const Project* p = projects->active(); p && p->policy) test_options.project_policy = shown(*p->policy);
         if (!test_defaults(common, *projects, test_options)) return bad_input;
         return run_test(common, test_options);
     }

@@ -99,6 +99,12 @@ struct TestOptions {
     std::string junit;               // --junit: where to write a JUnit XML report
     std::string typed;               // the paths, --golden-dir, --policy, --kb and -k as typed: what a hint repeats
     bool quiet = false;              // -q: no PASS lines, only failures and the tally
+    bool prune = false;              // remove the golden files no test uses
+    bool coverage = false;           // report what the suite never reached (rules, cases, branches)
+    std::string coverage_json;       // --coverage-json: the same report as JSON, to this file
+    std::string record;              // LOG[:LINE]: print a decision test file of a decision log's lines
+    bool project_paths = false;      // the paths are the project's `scenarios`: the whole golden folder is the suite's
+    std::string project_policy;      // the active project's policy: a decision test file's when it names none
     // Goldens are keyed by their file's path from here: the project's root for the project's
     // golden folder, else (--golden-dir, empty) the current folder. scenarios/case1.scenario's
     // `case1` is GOLDEN/scenarios/case1/case1.txt.

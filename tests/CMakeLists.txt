@@ -38,6 +38,7 @@ add_executable(ethos_tests
   kernel_test.cpp
   list_pool_test.cpp
   baseline_test.cpp
+  test_command_test.cpp
   support/loaded_governor.cpp
   support/loaded_run.cpp)
 target_link_libraries(ethos_tests PRIVATE ethos_internals ethos_medication_baseline doctest::doctest)
