@@ -287,6 +287,12 @@ int run_app(int argc, char** argv) {
                                           std::pair{"--kb", &test_options.kb}, std::pair{"-k", &test_options.select}})
             if (!value->empty()) test_options.typed += fmt::format(" {} {}", flag, quoted(*value));
         if (!test_options.record.empty()) return run_test(common, test_options);   // reads a log, runs nothing
+        if (test_options.prune && test_options.golden_dir.empty() && !projects->here && projects->shipped && projects->shipped->golden) {
+            report_error(common, code::file, "ethos test",
+                         fmt::format("--prune would remove golden files of the shipped example in {}", projects->shipped->golden->string()),
+                         "run it in your own project (docs/projects.md), or name the folder with --golden-dir");
+            return bad_input;
+        }
         test_options.project_paths = test_options.paths.empty();
         if (const Project* p = projects->active(); p && p->policy) test_options.project_policy = shown(*p->policy);
         if (!test_defaults(common, *projects, test_options)) return bad_input;

@@ -100,6 +100,12 @@ TEST_CASE("test: in a project, the whole golden folder is judged: a removed scen
     CHECK_FALSE(fs::exists(tmp.path() / "g/s/late"));   // the folder it left empty
     CHECK(fs::exists(tmp.path() / "g/s/early/early.txt"));
     CHECK(run_ethos(tmp.path(), "test -q").output == "ethos test: 1 passed, 0 failed\n");
+    // Outside any project the suite is the shipped example's, whose goldens --prune never touches.
+    TempDir outside("orphans-outside");
+    const Run shipped = run_ethos(outside.path(), "test --prune");
+    CHECK(shipped.exit_code == 2);
+    CHECK(shipped.output == "ethos test: error[E0904]: --prune would remove golden files of the shipped example in <share/ethos>/tests/golden\n"
+                            "  help: run it in your own project (docs/projects.md), or name the folder with --golden-dir\n");
 }
 
 // A decision-log line as `ethos serve --decision-log` writes it (docs/serve.md), by hand: the door
