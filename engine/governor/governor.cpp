@@ -119,6 +119,8 @@ void no_opinion(kb::Opinion& op) {
     op.subset_size = 0;
     op.encoded_query.clear();
     op.no_case.clear();
+    op.partition_size = 0;
+    op.unfamiliar.clear();
 }
 
 }  // namespace

@@ -148,6 +148,16 @@ void set_number(Value& v, double x) {
     v.number = x;
 }
 
+// What one partition's cases hold (all the cases, for a query without the partition's value):
+// what a query is compared with to tell unfamiliar ground (Unfamiliar).
+struct Ground {
+    std::size_t cases = 0;
+    std::vector<double> low, high;                 // [feature]: numeric features' raw values; NaN when none
+    std::vector<std::vector<double>> codes;        // [feature]: the codes held, ascending (categories, own)
+    std::vector<std::vector<Value>> held;          // [feature]: their values, in the same order
+    std::optional<double> far;                     // the largest nearest-other-case distance
+};
+
 }  // namespace
 
 struct Retriever::Scratch::Buffers {
@@ -182,6 +192,9 @@ struct Retriever::Impl {
     std::vector<std::map<double, std::size_t>> number_codes;
     mutable std::shared_mutex cache_mutex;   // guards `cache` and every entry's `trees`
     mutable std::map<SubsetKey, std::unique_ptr<SubsetEntry>, SubsetLess> cache;
+    // What each partition holds, by the bits of its code, and what all the cases hold; made once.
+    std::map<std::uint64_t, Ground> grounds;
+    Ground whole;
 
     Impl(const CaseBase& b, Method m) : base(&b), method(m), nf(b.schema.features.size()), n(b.cases.size()) {
         text_codes.resize(nf);
@@ -221,6 +234,7 @@ struct Retriever::Impl {
                 }
             }
         }
+        build_grounds();
     }
 
     double at(std::size_t f, std::size_t i) const { return enc[f * n + i]; }
@@ -570,6 +584,143 @@ struct Retriever::Impl {
         }
     }
 
+    // The partition's cases into `g` (ranges, values held), then its far-case threshold.
+    void fill_ground(Ground& g, const std::vector<std::size_t>& members, bool across) const {
+        g.cases = members.size();
+        g.low.assign(nf, missing_code);
+        g.high.assign(nf, missing_code);
+        g.codes.assign(nf, {});
+        g.held.assign(nf, {});
+        for (std::size_t f = 0; f < nf; ++f) {
+            const Coding coding = entry(base->schema.features[f].kind).coding;
+            if (coding == Coding::none || is_partition(f)) continue;
+            for (const std::size_t i : members) {
+                const double e = at(f, i);
+                if (std::isnan(e)) continue;
+                if (coding == Coding::transform) {
+                    const double x = base->cases[i].features[f].number;
+                    if (std::isnan(g.low[f]) || x < g.low[f]) g.low[f] = x;
+                    if (std::isnan(g.high[f]) || x > g.high[f]) g.high[f] = x;
+                    continue;
+                }
+                auto& codes = g.codes[f];
+                const auto at_code = std::lower_bound(codes.begin(), codes.end(), e);
+                if (at_code != codes.end() && *at_code == e) continue;
+                g.held[f].insert(g.held[f].begin() + (at_code - codes.begin()), base->cases[i].features[f]);
+                codes.insert(at_code, e);
+            }
+        }
+        g.far = far_of(members, across);
+    }
+
+    // The largest distance of a member to its nearest other member, each measured as a query
+    // carrying the member's own features is (its subset of the members, its value-difference
+    // tables); none with fewer than two members or more than max_far_partition.
+    std::optional<double> far_of(const std::vector<std::size_t>& members, bool across) const {
+        if (members.size() < 2 || members.size() > max_far_partition) return std::nullopt;
+        Buffers b;
+        std::vector<Value> raw, encoded;
+        std::optional<double> far;
+        for (const std::size_t i : members) {
+            raw = base->cases[i].features;
+            encode(raw, b.q, encoded);
+            // Measured across partitions, as a query without the partition's value is.
+            if (across && base->schema.partition) {
+                const std::size_t f = *base->schema.partition;
+                b.q.carried[f / 64] &= ~(std::uint64_t{1} << (f % 64));
+            }
+            // As subset_of, among the members only (which share the partition value, or are all).
+            b.subset.clear();
+            for (const std::size_t j : members) {
+                bool ok = true;
+                for (std::size_t f = 0; f < nf && ok; ++f) ok = !(b.q.has(f) && std::isnan(at(f, j)));
+                if (ok) b.subset.push_back(j);
+            }
+            fit_vdm(b.q, b.subset, b.vdm);
+            pick_tables(b.q, b.vdm, nullptr, b);
+            std::optional<double> nearest;
+            for (const std::size_t j : b.subset) {
+                if (j == i) continue;
+                const double d = distance(b.q, b.tables.data(), j, nullptr);
+                if (!std::isnan(d) && (!nearest || d < *nearest)) nearest = d;
+            }
+            if (nearest && (!far || *nearest > *far)) far = nearest;
+        }
+        return far;
+    }
+
+    void build_grounds() {
+        std::vector<std::size_t> all(n);
+        for (std::size_t i = 0; i < n; ++i) all[i] = i;
+        const auto& partition = base->schema.partition;
+        if (partition) {
+            std::map<std::uint64_t, std::vector<std::size_t>> members;
+            for (std::size_t i = 0; i < n; ++i) {
+                const double e = at(*partition, i);
+                if (!std::isnan(e)) members[std::bit_cast<std::uint64_t>(e)].push_back(i);
+            }
+            for (const auto& [bits, cases] : members) fill_ground(grounds[bits], cases, false);
+        }
+        fill_ground(whole, all, true);
+    }
+
+    const Ground* ground_of(const Query& q) const {
+        const auto& partition = base->schema.partition;
+        if (!(partition && q.has(*partition))) return &whole;
+        const auto it = grounds.find(std::bit_cast<std::uint64_t>(q.value[*partition]));
+        return it == grounds.end() ? nullptr : &it->second;
+    }
+
+    // The flags of a query (Unfamiliar) into out.unfamiliar, assigned in place; after the
+    // neighbours are found, for a far case.
+    void assess(const Query& q, const std::vector<Value>& query, Opinion& out) const {
+        std::size_t count = 0;
+        const auto next = [&]() -> Unfamiliar& {
+            if (out.unfamiliar.size() <= count) out.unfamiliar.resize(count + 1);
+            Unfamiliar& u = out.unfamiliar[count++];
+            u.held = nullptr;
+            u.low = u.high = u.distance = u.threshold = 0.0;
+            u.case_id = 0;
+            u.feature = 0;
+            return u;
+        };
+        const Ground* g = ground_of(q);
+        out.partition_size = g ? g->cases : 0;
+        if (g != nullptr && g->cases > 0) {
+            for (std::size_t f = 0; f < nf; ++f) {
+                if (!q.has(f) || is_partition(f)) continue;
+                const Coding coding = entry(base->schema.features[f].kind).coding;
+                bool outside = false, unseen = false;
+                if (coding == Coding::transform) {
+                    const double x = query[f].number;
+                    outside = !std::isnan(g->low[f]) && (x < g->low[f] || x > g->high[f]);
+                } else if (coding == Coding::categories || coding == Coding::own) {
+                    const auto& codes = g->codes[f];
+                    unseen = !codes.empty() && !std::binary_search(codes.begin(), codes.end(), q.value[f]);
+                }
+                if (!outside && !unseen) continue;
+                Unfamiliar& u = next();
+                u.kind = outside ? Unfamiliar::Kind::outside_range : Unfamiliar::Kind::unseen_value;
+                u.feature = f;
+                u.value = query[f];
+                if (outside) {
+                    u.low = g->low[f];
+                    u.high = g->high[f];
+                } else {
+                    u.held = &g->held[f];
+                }
+            }
+            if (g->far && !out.neighbours.empty() && out.neighbours.front().distance > *g->far) {
+                Unfamiliar& u = next();
+                u.kind = Unfamiliar::Kind::far_case;
+                u.case_id = out.neighbours.front().case_id;
+                u.distance = out.neighbours.front().distance;
+                u.threshold = *g->far;
+            }
+        }
+        out.unfamiliar.resize(count);
+    }
+
     // The K nearest into out.neighbours (assigned in place), their votes into out.votes.
     void fill_neighbours(const Query& q, const std::function<double(double)>& weight, const Buffers& b,
                          Opinion& out) const {
@@ -631,12 +782,14 @@ struct Retriever::Impl {
             out.neighbours.clear();
             out.intention.clear();
             out.no_case = why_no_case(q, query);
+            assess(q, query, out);
             return;
         }
         pick_tables(q, *vdm, entry ? &entry->rows : nullptr, b);
         nearest(q, b.tables.data(), entry ? candidates(q, *entry, b) : *subset, b.ranked);
         fill_neighbours(q, weight, b, out);
         decide(out, b);
+        assess(q, query, out);
     }
 };
 
@@ -646,6 +799,12 @@ Retriever::Retriever(Retriever&&) noexcept = default;
 Retriever& Retriever::operator=(Retriever&&) noexcept = default;
 
 void Retriever::prepare() const { impl_->prepare(); }
+
+std::optional<double> Retriever::far_threshold(std::optional<double> partition) const {
+    if (!partition) return impl_->whole.far;
+    const auto it = impl_->grounds.find(std::bit_cast<std::uint64_t>(*partition));
+    return it == impl_->grounds.end() ? std::nullopt : it->second.far;
+}
 
 Opinion Retriever::consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const {
     Opinion op;

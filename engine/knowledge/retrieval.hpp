@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,31 @@ struct Neighbour {
     std::vector<Term> terms;    // in summation order
 };
 
+// A sign that a query lies outside what the case base holds, in the partition the query uses (the
+// cases with its partition value; all of them when it gives none): a numeric value outside the
+// range of the cases' values of that feature; a value of a categorical or boolean feature that no
+// case of the partition has (the value-difference metric puts an unseen category at distance 0
+// from every case, so no distance shows it); or a nearest case farther than the partition's own
+// cases are from theirs: each case's distance to its nearest other case of the partition, as a
+// query carrying the case's features would measure it, computed once when the Retriever is made;
+// the largest of them is the threshold (`far`). A flag is a report only: nothing reads it to decide.
+struct Unfamiliar {
+    enum class Kind : std::uint8_t { outside_range, unseen_value, far_case };
+    Kind kind = Kind::outside_range;
+    std::size_t feature = 0;                  // outside_range, unseen_value: index into Schema::features
+    Value value;                              // outside_range, unseen_value: the query's value, as given
+    double low = 0.0, high = 0.0;             // outside_range: the smallest and largest value of the partition's cases
+    // unseen_value: the values the partition's cases have, in category order (the Retriever's; it
+    // must outlive the flag).
+    const std::vector<Value>* held = nullptr;
+    std::int64_t case_id = 0;                 // far_case: the nearest case
+    double distance = 0.0, threshold = 0.0;   // far_case: its distance, and the partition's largest nearest distance
+};
+
+// The partitions checked for far cases: one of more cases than this has no threshold (its
+// leave-one-out distances cost the square of its size), so a far case there is never flagged.
+inline constexpr std::size_t max_far_partition = 4096;
+
 struct Opinion {
     int opinion = -1;                       // 1 accept, 0 reject, -1 no eligible case
     std::vector<std::string> intention;     // of the neighbours that agree with the opinion, sorted
@@ -40,6 +66,8 @@ struct Opinion {
     std::vector<Value> encoded_query;       // the code as a number (categorical: -1 unknown; numeric: encoded);
                                             // ignored: the value as given
     std::string no_case;                    // when no case is eligible: why, e.g. "no case has action `LONE`"
+    std::size_t partition_size = 0;         // the cases of the query's partition (all, when it gives none)
+    std::vector<Unfamiliar> unfamiliar;     // in schema feature order, then a far case; empty on familiar ground
 };
 
 enum class Method { brute_force, kd_tree };
@@ -80,6 +108,11 @@ public:
     // Builds the subsets and trees of the usual query (every feature carried) in each partition
     // now, rather than on first use. Other queries still build theirs when they first come.
     void prepare() const;
+
+    // The partition's far-case threshold (the largest distance of a case to its nearest other case
+    // of the partition), for the query's partition value (`partition`, coded; none: every case);
+    // none when the partition has fewer than two cases or more than max_far_partition.
+    std::optional<double> far_threshold(std::optional<double> partition) const;
 
 private:
     struct Impl;
