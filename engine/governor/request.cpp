@@ -1,5 +1,6 @@
 #include "engine/governor/request.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fmt/format.h>
@@ -326,13 +327,21 @@ nlohmann::ordered_json request_schema(const Program& program) {
         {"properties",
          {{"character", character},
           {"candidates", {{"description", "the candidate behaviours, in the robot's order"}, {"type", "array"}, {"minItems", 1},
-                          {"items", {{"enum", program.behaviours}}}}},
+                          {"uniqueItems", true}, {"items", {{"enum", program.behaviours}}}}},
           {"blackboard", {{"type", "object"}, {"properties", inputs}, {"required", input_names}, {"additionalProperties", false}}}}},
         {"required", {"character", "candidates", "blackboard"}},
         {"additionalProperties", false},
     };
     if (!defs.empty()) schema["$defs"] = std::move(defs);
     return schema;
+}
+
+std::optional<std::string> repeated_candidate(const Program& program, const std::vector<std::uint32_t>& before, std::uint32_t behaviour) {
+    const auto it = std::find(before.begin(), before.end(), behaviour);
+    if (it == before.end()) return std::nullopt;
+    const std::string name = behaviour < program.behaviours.size() ? program.behaviours[behaviour] : fmt::format("#{}", behaviour);
+    return fmt::format("candidates[{}]: `{}` is already candidates[{}]; a behaviour is a candidate only once", before.size(), name,
+                       it - before.begin());
 }
 
 Result<Request> decode_request(const Program& program, const json& j, const std::string& character_override) {
@@ -377,6 +386,7 @@ Result<Request> decode_request(const Program& program, const json& j, const std:
         std::optional<std::uint32_t> b = c.is_string() ? program.behaviour(c.get<std::string>()) : std::nullopt;
         if (!b)
             return Error{fmt::format("candidates[{}]: expected a behaviour ({}), got {}", i, fmt::join(program.behaviours, ", "), shown(c))};
+        if (auto why = repeated_candidate(program, r.candidates, *b)) return Error{*why};
         r.candidates.push_back(*b);
     }
     if (!j.contains("blackboard") || !j["blackboard"].is_object()) return Error{"blackboard: expected an object with the inputs"};

@@ -28,6 +28,10 @@ struct Request {
 Result<Request> decode_request(const Program& program, const nlohmann::json& json,
                                const std::string& character_override);
 
+// Why `behaviour`, proposed after the candidates `before`, cannot be one: it is one of them
+// ("candidates[1]: `snooze` is already candidates[0]; …"). None when it is new.
+std::optional<std::string> repeated_candidate(const Program& program, const std::vector<std::uint32_t>& before, std::uint32_t behaviour);
+
 // The JSON Schema (2020-12) of what decode_request accepts for this program: the inputs with
 // their types and declared ranges, enums as their members' names or labels, records as objects
 // with every field, optionals as null, behaviours by name, characters by name or by traits.
