@@ -37,6 +37,7 @@ Status Decider::decide(const Blackboard& blackboard, std::span<const Behaviour> 
     for (std::size_t i = 0; i < candidates.size(); ++i) {
         if (candidates[i].index >= p.behaviours.size())
             return Error{fmt::format("candidates[{}]: behaviour {} is not one of this policy's {}", i, candidates[i].index, p.behaviours.size())};
+        if (auto why = governor::repeated_candidate(p, data_->candidates, candidates[i].index)) return Error{*why};
         data_->candidates.push_back(candidates[i].index);
     }
     data_->workspace.decide(bb.values, data_->candidates, character.traits, governor::Explain::on_request);
@@ -67,6 +68,12 @@ std::optional<Behaviour> Decision::executed_behaviour() const {
 }
 std::string_view Decision::tie_break() const { return owner_->workspace.decision().tie_break; }
 
+bool Decision::unfamiliar() const {
+    for (const governor::CandidateReport& c : owner_->workspace.decision().candidates)
+        if (!c.kb.unfamiliar.empty()) return true;
+    return false;
+}
+
 std::string Decision::text() const {
     if (empty()) return "";
     for (std::size_t i = 0; i < size(); ++i) owner_->workspace.explain(i);
@@ -84,6 +91,34 @@ std::size_t Candidate::neighbour_count() const { return report(*d_, i_).kb.neigh
 Neighbour Candidate::neighbour(std::size_t j) const {
     const kb::Neighbour& n = report(*d_, i_).kb.neighbours.at(j);
     return Neighbour{n.case_id, n.distance, n.weight, n.label, n.intention};
+}
+std::vector<Unfamiliar> Candidate::unfamiliar() const {
+    const governor::CandidateReport& r = report(*d_, i_);
+    const governor::Program& p = d_->owner_->policy->program();
+    std::vector<Unfamiliar> out;
+    auto text = [](const kb::Value& v) {
+        if (v.tag == kb::Value::Tag::number) return render::human_number(v.number);
+        return v.tag == kb::Value::Tag::text ? v.text : std::string("none");
+    };
+    for (const kb::Unfamiliar& u : r.kb.unfamiliar) {
+        Unfamiliar f;
+        f.kind = static_cast<Unfamiliar::Kind>(u.kind);
+        if (u.kind != kb::Unfamiliar::Kind::far_case) {
+            f.feature = p.knowledge.schema.features[u.feature].name;
+            f.value = text(u.value);
+        }
+        f.low = u.low;
+        f.high = u.high;
+        if (u.held)
+            for (const kb::Value& v : *u.held) f.held.push_back(text(v));
+        f.case_id = u.case_id;
+        f.distance = u.distance;
+        f.threshold = u.threshold;
+        f.cases = r.kb.partition_size;
+        f.message = render::unfamiliar_text(u, r, p);
+        out.push_back(std::move(f));
+    }
+    return out;
 }
 std::string_view Candidate::outcome() const { return report(*d_, i_).outcome; }
 std::string_view Candidate::branch() const { return report(*d_, i_).branch; }

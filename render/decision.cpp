@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <cmath>
+
 #include "engine/graph/format.hpp"
 
 namespace ethos::render {
@@ -48,7 +50,70 @@ ordered_json kb_value(const kb::Value& v) {
 
 using graph::python_repr;
 
+// Two numbers a text compares ("utility 0.1 < T_positive 0.1" would read wrong): as a person
+// reads them, unless that shows different numbers alike, then with every digit.
+std::pair<std::string, std::string> compared(double a, double b) {
+    std::string x = human_number(a), y = human_number(b);
+    if (x == y && a != b) return {python_repr(a), python_repr(b)};
+    return {std::move(x), std::move(y)};
+}
+
+std::string kb_value_text(const kb::Value& v) {
+    if (v.tag == kb::Value::Tag::number) return human_number(v.number);
+    if (v.tag == kb::Value::Tag::text) return v.text;
+    return "none";
+}
+
+// "the 6 cases with action `snooze`", or "the 14 cases" when the query gives no partition value.
+std::string partition_phrase(const governor::CandidateReport& c, const governor::Program& p) {
+    const kb::Schema& schema = p.knowledge.schema;
+    std::string with;
+    if (schema.partition && *schema.partition < c.query.size() && c.query[*schema.partition].tag != kb::Value::Tag::missing)
+        with = fmt::format(" with {} `{}`", schema.features[*schema.partition].name, kb_value_text(c.query[*schema.partition]));
+    const std::size_t n = c.kb.partition_size;
+    if (n == 1) return "the one case" + with;
+    return fmt::format("the {} cases{}", n, with);
+}
+
 }  // namespace
+
+std::string human_number(double x) {
+    if (std::isnan(x)) return "nan";
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    if (x == 0.0) return "0";
+    std::string s = fmt::format("{:.6g}", x);
+    if (s == "-0") return "0";
+    return s;
+}
+
+std::string_view unfamiliar_kind(kb::Unfamiliar::Kind kind) {
+    switch (kind) {
+        case kb::Unfamiliar::Kind::outside_range: return "outside_range";
+        case kb::Unfamiliar::Kind::unseen_value: return "unseen_value";
+        case kb::Unfamiliar::Kind::far_case: return "far_case";
+    }
+    return "far_case";
+}
+
+std::string unfamiliar_text(const kb::Unfamiliar& u, const governor::CandidateReport& c, const governor::Program& p) {
+    const std::string cases = partition_phrase(c, p);
+    switch (u.kind) {
+        case kb::Unfamiliar::Kind::outside_range:
+            return fmt::format("`{}` is {}, outside [{}, {}], the range of {}", p.knowledge.schema.features[u.feature].name,
+                               kb_value_text(u.value), human_number(u.low), human_number(u.high), cases);
+        case kb::Unfamiliar::Kind::unseen_value: {
+            std::vector<std::string> held;
+            if (u.held)
+                for (const kb::Value& v : *u.held) held.push_back(kb_value_text(v));
+            return fmt::format("`{}` is `{}`, which none of {} has (they have {}); it is at distance 0 from every case",
+                               p.knowledge.schema.features[u.feature].name, kb_value_text(u.value), cases, fmt::join(held, ", "));
+        }
+        case kb::Unfamiliar::Kind::far_case:
+            return fmt::format("the nearest case, case {}, is at distance {}, farther than any of {} is from its nearest other case ({})",
+                               u.case_id, compared(u.distance, u.threshold).first, cases, compared(u.distance, u.threshold).second);
+    }
+    return "";
+}
 
 ordered_json decision_json(const governor::Decision& d, const governor::Program& p) {
     ordered_json out;
@@ -76,6 +141,34 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
                 ns.push_back({{"case_id", n.case_id}, {"distance", n.distance}, {"weight", n.weight},
                               {"acceptability", n.label}, {"intention", n.intention}});
             k["neighbours"] = ns;
+            // Only on unfamiliar ground, so that a decision on familiar ground reads as before.
+            if (!c.kb.unfamiliar.empty()) {
+                ordered_json flags = ordered_json::array();
+                for (const kb::Unfamiliar& u : c.kb.unfamiliar) {
+                    ordered_json f;
+                    f["kind"] = std::string(unfamiliar_kind(u.kind));
+                    if (u.kind == kb::Unfamiliar::Kind::far_case) {
+                        f["case_id"] = u.case_id;
+                        f["distance"] = u.distance;
+                        f["threshold"] = u.threshold;
+                    } else {
+                        f["feature"] = p.knowledge.schema.features[u.feature].name;
+                        f["value"] = kb_value(u.value);
+                        if (u.kind == kb::Unfamiliar::Kind::outside_range) {
+                            f["range"] = {u.low, u.high};
+                        } else {
+                            ordered_json held = ordered_json::array();
+                            if (u.held)
+                                for (const kb::Value& v : *u.held) held.push_back(kb_value(v));
+                            f["held"] = held;
+                        }
+                    }
+                    f["cases"] = c.kb.partition_size;
+                    f["message"] = unfamiliar_text(u, c, p);
+                    flags.push_back(f);
+                }
+                k["unfamiliar"] = flags;
+            }
         }
         j["kb"] = k;
         j["desirability"] = c.desirability;
@@ -120,7 +213,7 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
         out += c.rules_broken.empty() ? "  rules: none broken\n" : fmt::format("  rules broken: {}\n", fmt::join(c.rules_broken, ", "));
         std::vector<std::string> utils;
         // A value that faulted has none: "not computed", never the 0.0 it holds.
-        auto shown = [&](double x, bool faulted) { return faulted ? std::string("not computed") : python_repr(x); };
+        auto shown = [&](double x, bool faulted) { return faulted ? std::string("not computed") : human_number(x); };
         for (std::size_t i = 0; i < p.values.size(); ++i)
             utils.push_back(fmt::format("{} {}", p.values[i].name, shown(c.utilities[i], i < c.utility_faulted.size() && c.utility_faulted[i])));
         out += fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), shown(c.risk, c.risk_faulted));
@@ -130,17 +223,21 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
             const char* opinion = c.kb.opinion == 1 ? "accept" : c.kb.opinion == 0 ? "reject" : "no opinion";
             std::vector<std::string> ns;
             for (const kb::Neighbour& n : c.kb.neighbours)
-                ns.push_back(fmt::format("case {} (distance {}, weight {}, {})", n.case_id, python_repr(n.distance), python_repr(n.weight),
+                ns.push_back(fmt::format("case {} (distance {}, weight {}, {})", n.case_id, human_number(n.distance), human_number(n.weight),
                                          n.label == 1 ? "accepted" : "rejected"));
             out += fmt::format("  knowledge base: {}{}\n", opinion,
                                c.kb.intention.empty() ? std::string() : fmt::format(" for {}", fmt::join(c.kb.intention, ", ")));
             if (!ns.empty()) out += fmt::format("  nearest cases: {}\n", fmt::join(ns, "; "));
-            for (const governor::ValueCheck& v : c.checks)
-                out += fmt::format("  {} {} {} {} {}: {}\n", v.value, python_repr(v.utility), v.passed ? ">=" : "<",
-                                   v.positive ? "T_positive" : "T_negative", python_repr(v.threshold), v.passed ? "passed" : "failed");
-            if (c.risk_checked)
-                out += fmt::format("  risk {} {} threshold {}\n", python_repr(c.risk), c.risk > *c.risk_threshold ? ">" : "<=",
-                                   python_repr(*c.risk_threshold));
+            for (const kb::Unfamiliar& u : c.kb.unfamiliar) out += fmt::format("  unfamiliar ground: {}\n", unfamiliar_text(u, c, p));
+            for (const governor::ValueCheck& v : c.checks) {
+                const auto [utility, threshold] = compared(v.utility, v.threshold);
+                out += fmt::format("  {} {} {} {} {}: {}\n", v.value, utility, v.passed ? ">=" : "<",
+                                   v.positive ? "T_positive" : "T_negative", threshold, v.passed ? "passed" : "failed");
+            }
+            if (c.risk_checked) {
+                const auto [risk, threshold] = compared(c.risk, *c.risk_threshold);
+                out += fmt::format("  risk {} {} threshold {}\n", risk, c.risk > *c.risk_threshold ? ">" : "<=", threshold);
+            }
         }
         out += fmt::format("  explanation: {}\n", c.explanation);
     }

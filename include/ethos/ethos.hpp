@@ -209,6 +209,26 @@ struct Neighbour {
     std::string_view intention;
 };
 
+// A sign that a candidate's decision rests on unfamiliar ground (docs/api.md): an input outside
+// what the case base holds in the partition the candidate's query uses, or a nearest case farther
+// than that partition's own cases are from theirs. A report only: it never changes a decision.
+struct Unfamiliar {
+    enum class Kind : std::uint8_t {
+        outside_range,   // a numeric feature's value outside [low, high], the range of the partition's cases
+        unseen_value,    // a categorical (or boolean) feature's value that no case of the partition has: `held` have
+        far_case,        // the nearest case (case_id) at `distance`, above `threshold`
+    };
+    Kind kind = Kind::outside_range;
+    std::string feature;             // outside_range, unseen_value
+    std::string value;               // the query's value, as text
+    double low = 0, high = 0;        // outside_range
+    std::vector<std::string> held;   // unseen_value
+    std::int64_t case_id = 0;        // far_case
+    double distance = 0, threshold = 0;   // far_case: threshold, the largest distance of a case of the partition to its nearest other
+    std::size_t cases = 0;           // the cases of the partition
+    std::string message;             // the sentence `ethos decide` prints
+};
+
 // One candidate of a Decision; a view into it, valid as long as the Decision is.
 class Candidate {
 public:
@@ -221,6 +241,8 @@ public:
     std::span<const std::string> intention() const;          // the values the agreeing experts had in mind
     std::size_t neighbour_count() const;
     Neighbour neighbour(std::size_t i) const;                // nearest first
+    // The signs that its expert opinion rests on unfamiliar ground; empty when it does not.
+    std::vector<Unfamiliar> unfamiliar() const;
     // The evaluator's outcome (a member of its `outcome` enum: for the paper's, Algorithm 1 of
     // std.psrb, one of no_opinion_broken … restrict_values), and its branch; both `rules_only`
     // when a run-time fault left the candidate to the rules alone.
@@ -250,6 +272,8 @@ public:
     std::size_t executed() const;                            // the index the robot should execute
     std::optional<Behaviour> executed_behaviour() const;     // none only when empty
     std::string_view tie_break() const;                      // single | preferred | first_recommended
+    // Whether some candidate's expert opinion rests on unfamiliar ground (Candidate::unfamiliar).
+    bool unfamiliar() const;
     // Every candidate's explanation, and what is recommended, as `ethos decide` prints it.
     std::string text() const;
 
