@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 
 #include "engine/graph/format.hpp"
+#include "render/decision.hpp"
 
 namespace ethos::render {
 namespace {
@@ -172,7 +174,9 @@ std::string value_text(const graph::Value& v, const governor::Program& p) { retu
 
 std::string trait_text(double x) {
     if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 1e15) return fmt::format("{}", static_cast<std::int64_t>(x));
-    return graph::python_repr(x);
+    // As a person reads it (decision.hpp), when that is still the character's exact value.
+    const std::string shown = human_number(x);
+    return std::strtod(shown.c_str(), nullptr) == x ? shown : graph::python_repr(x);
 }
 
 std::string character_text(const scenario::Trace& t) {
