@@ -20,6 +20,11 @@
 #include "tests/support/temp_dir.hpp"
 #include "engine/knowledge/case_base.hpp"
 #include "engine/knowledge/retrieval.hpp"
+#include "ethos/ethos.hpp"
+#include "ethos/json.hpp"
+#include "ethos/service.hpp"
+#include "tests/support/loaded_governor.hpp"
+#include "tests/support/reference_trace.hpp"
 
 namespace ethos::kb {
 namespace {
@@ -104,6 +109,24 @@ void check_same(const Opinion& a, const Opinion& b) {
         CHECK(a.encoded_query[f].tag == b.encoded_query[f].tag);
         CHECK(a.encoded_query[f].number == b.encoded_query[f].number);
         CHECK(a.encoded_query[f].text == b.encoded_query[f].text);
+    }
+    CHECK(a.partition_size == b.partition_size);
+    REQUIRE(a.unfamiliar.size() == b.unfamiliar.size());
+    for (std::size_t u = 0; u < a.unfamiliar.size(); ++u) {
+        CHECK(a.unfamiliar[u].kind == b.unfamiliar[u].kind);
+        CHECK(a.unfamiliar[u].feature == b.unfamiliar[u].feature);
+        CHECK(a.unfamiliar[u].low == b.unfamiliar[u].low);
+        CHECK(a.unfamiliar[u].high == b.unfamiliar[u].high);
+        REQUIRE((a.unfamiliar[u].held == nullptr) == (b.unfamiliar[u].held == nullptr));   // each retriever's own
+        if (a.unfamiliar[u].held) {
+            REQUIRE(a.unfamiliar[u].held->size() == b.unfamiliar[u].held->size());
+            for (std::size_t h = 0; h < a.unfamiliar[u].held->size(); ++h) {
+                CHECK((*a.unfamiliar[u].held)[h].text == (*b.unfamiliar[u].held)[h].text);
+                CHECK((*a.unfamiliar[u].held)[h].number == (*b.unfamiliar[u].held)[h].number);
+            }
+        }
+        CHECK(a.unfamiliar[u].distance == b.unfamiliar[u].distance);
+        CHECK(a.unfamiliar[u].threshold == b.unfamiliar[u].threshold);
     }
     REQUIRE(a.neighbours.size() == b.neighbours.size());
     for (std::size_t j = 0; j < a.neighbours.size(); ++j) {
@@ -983,6 +1006,217 @@ TEST_CASE("knowledge: consult into a reused scratch and output gives the value-r
         CHECK(retriever.consult(queries[0], paper_weight).neighbours.size() == 3);
         CHECK(retriever.consult(queries[4], paper_weight).neighbours.size() == 2);
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Unfamiliar ground, on the tiny case base of tests/governor/ground.policy (its comment computes
+// what each partition holds by hand), through the public API: the flags, their sentences, JSON.
+// ---------------------------------------------------------------------------------------------
+
+struct Ground {
+    std::optional<ethos::Policy> policy;
+    std::optional<ethos::Decider> decider;
+
+    explicit Ground(Method method) {
+        ethos::LoadOptions options;
+        options.retrieval = method == Method::kd_tree ? ethos::Retrieval::kd_tree : ethos::Retrieval::brute_force;
+        auto loaded = ethos::Policy::load(fs::path(ETHOS_SOURCE_DIR) / "tests" / "governor" / "ground.policy", options);
+        REQUIRE_MESSAGE(loaded.ok(), loaded.text());
+        policy = *loaded.value;
+        decider.emplace(*policy);
+    }
+
+    const ethos::Decision& decide(const std::string& request) {
+        auto r = ethos::parse_request(*policy, request);
+        REQUIRE_MESSAGE(r.ok(), (r.ok() ? std::string() : r.error().message));
+        const ethos::Status s = decider->decide(r->blackboard, r->candidates, r->character);
+        REQUIRE_MESSAGE(s.ok(), (s.ok() ? std::string() : s.error().message));
+        return decider->decision();
+    }
+};
+
+std::string ground_request(const std::string& candidates, const std::string& x, const std::string& y, const std::string& kind) {
+    return fmt::format(R"({{"character": "plain_character", "candidates": [{}], "blackboard": {{"x": {}, "y": {}, "kind": "{}"}}}})",
+                       candidates, x, y, kind);
+}
+
+std::string line_of(const std::string& text, const std::string& start) {
+    const auto at = text.find(start);
+    if (at == std::string::npos) return "";
+    return text.substr(at, text.find('\n', at) - at);
+}
+
+TEST_CASE("knowledge: unfamiliar ground - a numeric value outside its partition's range, by hand") {
+    for (const Method method : {Method::brute_force, Method::kd_tree}) {
+        Ground g(method);
+        // x = -1 with action go: go's cases have x in [1, 4]; the nearest, case 1, is at
+        // |-1 - 1| + 0 + 0 = 2, within go's threshold 4, so that is the only flag.
+        const ethos::Decision& d = g.decide(ground_request(R"("go")", "-1", "1", "small"));
+        CHECK(d.unfamiliar());
+        const std::vector<ethos::Unfamiliar> flags = d.candidate(0).unfamiliar();
+        REQUIRE(flags.size() == 1);
+        CHECK(flags[0].kind == ethos::Unfamiliar::Kind::outside_range);
+        CHECK(flags[0].feature == "x");
+        CHECK(flags[0].value == "-1");
+        CHECK(flags[0].low == 1.0);
+        CHECK(flags[0].high == 4.0);
+        CHECK(flags[0].cases == 3);
+        CHECK(flags[0].message == "`x` is -1, outside [1, 4], the range of the 3 cases with action `go`");
+        CHECK(d.candidate(0).neighbour(0).case_id == 1);
+        CHECK(d.candidate(0).neighbour(0).distance == 2.0);
+        CHECK(line_of(d.text(), "  unfamiliar") == "  unfamiliar ground: " + flags[0].message);
+        const nlohmann::ordered_json j = ethos::to_json(d);
+        CHECK(j["candidates"][0]["kb"]["unfamiliar"].dump() ==
+              R"([{"kind":"outside_range","feature":"x","value":-1.0,"range":[1.0,4.0],"cases":3,"message":"`x` is -1, outside [1, 4], the range of the 3 cases with action `go`"}])");
+    }
+}
+
+TEST_CASE("knowledge: unfamiliar ground - a category the partition lacks, though the case base has it, by hand") {
+    for (const Method method : {Method::brute_force, Method::kd_tree}) {
+        Ground g(method);
+        // kind small with action stay: only go's cases are small; stay's are all big. The
+        // value-difference metric puts small at distance 0 from every case of stay, so case 5 at
+        // (1, 1) is at distance 0: no distance could have told.
+        const ethos::Decision& d = g.decide(ground_request(R"("stay")", "1", "1", "small"));
+        const std::vector<ethos::Unfamiliar> flags = d.candidate(0).unfamiliar();
+        REQUIRE(flags.size() == 1);
+        CHECK(flags[0].kind == ethos::Unfamiliar::Kind::unseen_value);
+        CHECK(flags[0].feature == "kind");
+        CHECK(flags[0].value == "small");
+        CHECK(flags[0].held == std::vector<std::string>{"big"});
+        CHECK(flags[0].cases == 4);
+        CHECK(flags[0].message ==
+              "`kind` is `small`, which none of the 4 cases with action `stay` has (they have big); it is at distance 0 from every case");
+        CHECK(d.candidate(0).neighbour(0).case_id == 5);
+        CHECK(d.candidate(0).neighbour(0).distance == 0.0);
+        CHECK(line_of(d.text(), "  unfamiliar") == "  unfamiliar ground: " + flags[0].message);
+        CHECK(ethos::to_json(d)["candidates"][0]["kb"]["unfamiliar"].dump() ==
+              R"([{"kind":"unseen_value","feature":"kind","value":"small","held":["big"],"cases":4,"message":")" + flags[0].message + R"("}])");
+        // A value of the enum that no case at all has is flagged alike, with go's values.
+        const ethos::Decision& odd = g.decide(ground_request(R"("go")", "2", "1", "odd"));
+        REQUIRE(odd.candidate(0).unfamiliar().size() == 1);
+        CHECK(odd.candidate(0).unfamiliar()[0].message ==
+              "`kind` is `odd`, which none of the 3 cases with action `go` has (they have big, small); it is at distance 0 from every case");
+    }
+}
+
+TEST_CASE("knowledge: unfamiliar ground - a nearest case farther than the partition's own, by hand") {
+    for (const Method method : {Method::brute_force, Method::kd_tree}) {
+        Ground g(method);
+        // (0, 3) with action stay lies inside stay's ranges (x and y in [0, 3]), but every case of
+        // the diagonal is at distance 3 from it, and stay's cases are 2 from their nearest others.
+        const ethos::Decision& d = g.decide(ground_request(R"("stay")", "0", "3", "big"));
+        const std::vector<ethos::Unfamiliar> flags = d.candidate(0).unfamiliar();
+        REQUIRE(flags.size() == 1);
+        CHECK(flags[0].kind == ethos::Unfamiliar::Kind::far_case);
+        CHECK(flags[0].case_id == 4);
+        CHECK(flags[0].distance == 3.0);
+        CHECK(flags[0].threshold == 2.0);
+        CHECK(flags[0].message ==
+              "the nearest case, case 4, is at distance 3, farther than any of the 4 cases with action `stay` is from its nearest other case (2)");
+        CHECK(line_of(d.text(), "  unfamiliar") == "  unfamiliar ground: " + flags[0].message);
+        CHECK(ethos::to_json(d)["candidates"][0]["kb"]["unfamiliar"].dump() ==
+              R"([{"kind":"far_case","case_id":4,"distance":3.0,"threshold":2.0,"cases":4,"message":")" + flags[0].message + R"("}])");
+        // At exactly the threshold it is not far: (1, 3) is 2 from cases 5, 6 and 7.
+        const ethos::Decision& near = g.decide(ground_request(R"("stay")", "1", "3", "big"));
+        CHECK(near.candidate(0).unfamiliar().empty());
+        CHECK_FALSE(near.unfamiliar());
+        CHECK(line_of(near.text(), "  unfamiliar").empty());
+        CHECK_FALSE(ethos::to_json(near)["candidates"][0]["kb"].contains("unfamiliar"));
+        // (-3, 3) with both candidates: outside go's x and y, and far from go's cases (case 1 at
+        // 4 + 2 + VDM(big, small) = 8 > 4); outside stay's x, and far (every case at 6 > 2).
+        const ethos::Decision& both = g.decide(ground_request(R"("go", "stay")", "-3", "3", "big"));
+        const std::vector<ethos::Unfamiliar> go = both.candidate(0).unfamiliar();
+        REQUIRE(go.size() == 3);
+        CHECK(go[0].message == "`x` is -3, outside [1, 4], the range of the 3 cases with action `go`");
+        CHECK(go[1].message == "`y` is 3, outside [1, 1], the range of the 3 cases with action `go`");
+        CHECK(go[2].message ==
+              "the nearest case, case 1, is at distance 8, farther than any of the 3 cases with action `go` is from its nearest other case (4)");
+        const std::vector<ethos::Unfamiliar> stay = both.candidate(1).unfamiliar();
+        REQUIRE(stay.size() == 2);
+        CHECK(stay[0].message == "`x` is -3, outside [0, 3], the range of the 4 cases with action `stay`");
+        CHECK(stay[1].message ==
+              "the nearest case, case 4, is at distance 6, farther than any of the 4 cases with action `stay` is from its nearest other case (2)");
+    }
+}
+
+TEST_CASE("knowledge: duplicate candidates are an error of the request, and of Decider::decide") {
+    Ground g(Method::brute_force);
+    auto r = ethos::parse_request(*g.policy, ground_request(R"("go", "stay", "go")", "1", "1", "big"));
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().message == "candidates[2]: `go` is already candidates[0]; a behaviour is a candidate only once");
+    auto fine = ethos::parse_request(*g.policy, ground_request(R"("go")", "1", "1", "big"));
+    REQUIRE(fine.ok());
+    const ethos::Behaviour go = fine->candidates[0];
+    const std::vector<ethos::Behaviour> twice{go, go};
+    const ethos::Status s = g.decider->decide(fine->blackboard, twice, fine->character);
+    REQUIRE_FALSE(s.ok());
+    CHECK(s.error().message == "candidates[1]: `go` is already candidates[0]; a behaviour is a candidate only once");
+}
+
+TEST_CASE("knowledge: ethos serve's session refuses duplicate candidates and answers the flags of unfamiliar ground") {
+    ethos::ServiceOptions options;
+    options.policies = {fs::path(ETHOS_SOURCE_DIR) / "tests" / "governor" / "ground.policy"};
+    auto service = ethos::Service::start(options);
+    REQUIRE_MESSAGE(service.ok(), service.text());
+    ethos::Session session(*service.value);
+    const auto ask = [&](const std::string& candidates, const std::string& x) {
+        return json::parse(session.answer(fmt::format(
+            R"({{"jsonrpc": "2.0", "id": 7, "method": "decide", "params": {{"character": "plain_character", "candidates": [{}], "blackboard": {{"x": {}, "y": 1, "kind": "small"}}}}}})",
+            candidates, x)));
+    };
+    const json twice = ask(R"("go", "go")", "1");
+    CHECK(twice["id"] == 7);
+    CHECK(twice["error"]["message"] == "params.candidates[1]: `go` is already candidates[0]; a behaviour is a candidate only once");
+    const json flagged = ask(R"("go")", "-1");
+    CHECK(flagged["result"]["decision"]["candidates"][0]["kb"]["unfamiliar"][0]["message"] ==
+          "`x` is -1, outside [1, 4], the range of the 3 cases with action `go`");
+}
+
+// The flags over the 195 governor calls of the reference traces (tests/reference/reference.policy,
+// the reference's case base): how often the reference's own decisions rest on unfamiliar ground.
+TEST_CASE("knowledge: the flags of unfamiliar ground over the 195 reference governor calls") {
+    if (!ethos::test::need_medication_reference()) return;
+    auto loaded = ethos::test::load_governor(ethos::test::reference_policy_file(), ethos::test::medication_case_base().string(),
+                                             ethos::Retrieval::kd_tree);
+    REQUIRE_MESSAGE(loaded->governor, loaded->problems);
+    const auto& p = loaded->governor->program();
+    std::size_t calls = 0, candidates = 0, flagged_calls = 0, flagged_candidates = 0;
+    std::map<std::string, std::size_t> by_kind, by_feature;
+    for (int n = 1; n <= 24; ++n) {
+        std::ifstream in(ethos::test::medication_traces() / ("case" + std::to_string(n) + ".json"));
+        const json trace = json::parse(in);
+        for (const json& call : trace["decisions"]) {
+            const governor::Decision d = loaded->decide(ethos::test::request_of(trace, call));
+            ++calls;
+            bool any = false;
+            for (const governor::CandidateReport& c : d.candidates) {
+                ++candidates;
+                if (!c.kb.unfamiliar.empty()) ++flagged_candidates;
+                for (const Unfamiliar& u : c.kb.unfamiliar) {
+                    any = true;
+                    const char* kind = u.kind == Unfamiliar::Kind::outside_range  ? "outside_range"
+                                       : u.kind == Unfamiliar::Kind::unseen_value ? "unseen_value"
+                                                                                  : "far_case";
+                    ++by_kind[kind];
+                    if (u.kind != Unfamiliar::Kind::far_case) ++by_feature[p.knowledge.schema.features[u.feature].name];
+                }
+            }
+            flagged_calls += any;
+        }
+    }
+    std::string kinds, features;
+    for (const auto& [k, v] : by_kind) kinds += fmt::format(" {} {}", k, v);
+    for (const auto& [k, v] : by_feature) features += fmt::format(" {} {}", k, v);
+    MESSAGE(calls, " calls, ", candidates, " candidates; flagged: ", flagged_calls, " calls, ", flagged_candidates, " candidates;", kinds,
+            ";", features);
+    CHECK(calls == 195);
+    // Counted once by hand-checked code (this test's first run), kept so that a change shows.
+    CHECK(candidates == 301);
+    CHECK(flagged_calls == 80);
+    CHECK(flagged_candidates == 99);
+    CHECK(by_kind == std::map<std::string, std::size_t>{{"outside_range", 122}});
+    CHECK(by_feature == std::map<std::string, std::size_t>{{"stakeholder_autonomy", 53}, {"stakeholder_wellbeing", 49}, {"wellbeing_probability", 20}});
 }
 
 }  // namespace ethos::kb
