@@ -99,6 +99,9 @@ std::string unfamiliar_text(const kb::Unfamiliar& u, const governor::CandidateRe
     const std::string cases = partition_phrase(c, p);
     switch (u.kind) {
         case kb::Unfamiliar::Kind::outside_range:
+            if (u.low == u.high)   // not "outside [1, 1]"
+                return fmt::format("`{}` is {}, where {}{} has {}", p.knowledge.schema.features[u.feature].name, kb_value_text(u.value),
+                                   c.kb.partition_size == 1 ? "" : "each of ", cases, human_number(u.low));
             return fmt::format("`{}` is {}, outside [{}, {}], the range of {}", p.knowledge.schema.features[u.feature].name,
                                kb_value_text(u.value), human_number(u.low), human_number(u.high), cases);
         case kb::Unfamiliar::Kind::unseen_value: {

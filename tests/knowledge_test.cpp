@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -23,6 +24,7 @@
 #include "ethos/ethos.hpp"
 #include "ethos/json.hpp"
 #include "ethos/service.hpp"
+#include "render/decision.hpp"
 #include "tests/support/loaded_governor.hpp"
 #include "tests/support/reference_trace.hpp"
 
@@ -1129,7 +1131,7 @@ TEST_CASE("knowledge: unfamiliar ground - a nearest case farther than the partit
         const std::vector<ethos::Unfamiliar> go = both.candidate(0).unfamiliar();
         REQUIRE(go.size() == 3);
         CHECK(go[0].message == "`x` is -3, outside [1, 4], the range of the 3 cases with action `go`");
-        CHECK(go[1].message == "`y` is 3, outside [1, 1], the range of the 3 cases with action `go`");
+        CHECK(go[1].message == "`y` is 3, where each of the 3 cases with action `go` has 1");
         CHECK(go[2].message ==
               "the nearest case, case 1, is at distance 8, farther than any of the 3 cases with action `go` is from its nearest other case (4)");
         const std::vector<ethos::Unfamiliar> stay = both.candidate(1).unfamiliar();
@@ -1138,6 +1140,21 @@ TEST_CASE("knowledge: unfamiliar ground - a nearest case farther than the partit
         CHECK(stay[1].message ==
               "the nearest case, case 4, is at distance 6, farther than any of the 4 cases with action `stay` is from its nearest other case (2)");
     }
+}
+
+TEST_CASE("knowledge: the numbers of a decision's text, as a person reads them (render::human_number)") {
+    CHECK(render::human_number(0.004130000000000009) == "0.00413");
+    CHECK(render::human_number(-0.0) == "0");
+    CHECK(render::human_number(0.0) == "0");
+    CHECK(render::human_number(-1e-300) == "-1e-300");
+    CHECK(render::human_number(1.3333333333333335) == "1.33333");
+    CHECK(render::human_number(0.7499999999999999) == "0.75");
+    CHECK(render::human_number(10.0) == "10");
+    CHECK(render::human_number(-7.6) == "-7.6");
+    CHECK(render::human_number(2.5e-7) == "2.5e-07");
+    CHECK(render::human_number(1234567.0) == "1.23457e+06");
+    CHECK(render::human_number(std::numeric_limits<double>::quiet_NaN()) == "nan");
+    CHECK(render::human_number(-std::numeric_limits<double>::infinity()) == "-inf");
 }
 
 TEST_CASE("knowledge: duplicate candidates are an error of the request, and of Decider::decide") {
