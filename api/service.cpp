@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <mutex>
 #include <optional>
 #include <variant>
@@ -121,14 +122,22 @@ Json response(const Json& id, const Failure& f) { return Json{{"jsonrpc", "2.0"}
 constexpr std::string_view methods[] = {"decide", "schema", "reload", "ping", "stats"};
 
 
-// Loads every policy again; swaps them in only when all loaded.
-Loaded<std::vector<ServedPolicy>> reload_all(ServiceData& service) {
+// Loads every policy again; swaps them in only when all loaded. Tells on_reload what it did,
+// `how` and for which client it was asked.
+Loaded<std::vector<ServedPolicy>> reload_all(ServiceData& service, std::string_view how, std::string_view client) {
     std::lock_guard one_at_a_time(service.reloading);
     const std::shared_ptr<const Served> before = service.current();
     auto loaded = load_all(service.options);
     Loaded<std::vector<ServedPolicy>> out{std::nullopt, std::move(loaded.problems), loaded.unlisted};
+    auto tell = [&] {
+        if (!service.options.on_reload) return;
+        ReloadReport report{std::string(how), std::string(client), describe(*before), out ? *out.value : describe(*before), out.ok(), out.problems,
+                            out.unlisted};
+        service.options.on_reload(report);
+    };
     if (!loaded) {
         ++service.failed_reloads;
+        tell();
         return out;
     }
     {
@@ -140,6 +149,7 @@ Loaded<std::vector<ServedPolicy>> reload_all(ServiceData& service) {
     // The same files in the same order, all or none: entry i is the same file before and after.
     for (std::size_t i = 0; i < out.value->size() && i < before->entries.size(); ++i)
         if (const std::string& old = before->entries[i].policy.name(); old != (*out.value)[i].name) (*out.value)[i].renamed_from = old;
+    tell();
     return out;
 }
 
@@ -168,10 +178,38 @@ struct detail::SessionData {
 
 namespace {
 
+// A member of a JSON object, or null when it has none (or is no object).
+const Json& member(const Json& j, std::string_view key) {
+    static const Json none = nullptr;
+    if (!j.is_object()) return none;
+    const auto it = j.find(key);
+    return it == j.end() ? none : *it;
+}
+
+// `"detail": "compact"`: the decision without its explanations — per candidate its action, its
+// outcome (desirability and branch) and the rules it breaks; every other member of the decision
+// as it is (docs/serve.md).
+Json compact(const Json& decision) {
+    if (!decision.is_object()) return decision;
+    Json out = Json::object();
+    for (const auto& [key, value] : decision.items()) {
+        if (key != "candidates" || !value.is_array()) {
+            out[key] = value;
+            continue;
+        }
+        Json candidates = Json::array();
+        for (const Json& c : value)
+            candidates.push_back(Json{{"action", member(c, "action")}, {"desirability", member(c, "desirability")},
+                                      {"branch", member(member(c, "evaluation"), "branch")}, {"rules_broken", member(c, "rules_broken")}});
+        out[key] = std::move(candidates);
+    }
+    return out;
+}
+
 class Request {
 public:
-    Request(ServiceData& service, detail::SessionData& deciders, const Json& params)
-        : service_(service), deciders_(deciders), params_(params), served_(service.current()) {}
+    Request(ServiceData& service, detail::SessionData& deciders, const Json& params, std::string_view client)
+        : service_(service), deciders_(deciders), params_(params), client_(client), served_(service.current()) {}
 
     std::variant<Json, Failure> run(std::string_view method) {
         if (method == "decide") return decide();
@@ -224,17 +262,38 @@ private:
         const auto which = chosen();
         if (const Failure* f = std::get_if<Failure>(&which)) return *f;
         const std::size_t i = std::get<std::size_t>(which);
-        nlohmann::json request = params_;   // read_request's own format: without "policy"
-        request.erase("policy");
+        // read_request's own format: without "policy", and "detail", which says how much of the
+        // decision to give back, not what to decide.
+        Json asked = params_;
+        asked.erase("policy");
+        bool brief = false;
+        if (const auto detail = asked.find("detail"); detail != asked.end()) {
+            if (*detail != "full" && *detail != "compact")
+                return bad_params(fmt::format("params.detail: expected \"full\" (the default) or \"compact\", got {}", cut_short(dump(*detail))));
+            brief = *detail == "compact";
+            asked.erase(detail);
+        }
+        const nlohmann::json request = asked;
         const Policy& policy = served_->entries[i].policy;
         auto decoded = read_request(policy, request);
         if (!decoded) return bad_params(in_params(decoded.error().message));
         Decider& decider = deciders_.at(served_, i);
         if (Status done = decider.decide(decoded->blackboard, decoded->candidates, decoded->character); !done)
             return bad_params(in_params(done.error().message));
+        Json decision = to_json(decider.decision());
+        // The decision log's line (docs/serve.md §6): written before the answer is given, so that
+        // every decision a client has is in the log.
+        if (service_.options.on_decision) {
+            const Json line{{"time", log_time()}, {"client", client_}, {"governor", policy.name()}, {"digest", policy.digest()},
+                            {"request", asked}, {"executed", member(decision, "executed")}, {"recommended", member(decision, "recommended")},
+                            {"decision", decision}};
+            if (Status logged = service_.options.on_decision(dump(line)); !logged)
+                return Failure{RpcError::decision_log_failed,
+                               fmt::format("the decision was made but could not be logged, and so is not given: {}", logged.error().message)};
+        }
         ++service_.decisions;
         Json out = named(i);
-        out["decision"] = to_json(decider.decision());
+        out["decision"] = brief ? compact(decision) : std::move(decision);
         return out;
     }
 
@@ -268,7 +327,7 @@ private:
     std::variant<Json, Failure> reload() {
         if (auto f = no_params("reload")) return *f;
         const std::vector<ServedPolicy> before = describe(*served_);
-        auto reloaded = reload_all(service_);
+        auto reloaded = reload_all(service_, "method", client_);
         if (!reloaded) {
             Json problems = nlohmann::ordered_json::parse(problems_json(reloaded.problems));
             return Failure{RpcError::reload_failed,
@@ -308,6 +367,7 @@ private:
     ServiceData& service_;
     detail::SessionData& deciders_;
     const Json& params_;
+    std::string_view client_;
     std::shared_ptr<const Served> served_;   // held until answered: a reload does not pull it away
 };
 
@@ -342,6 +402,16 @@ std::optional<Failure> malformed(const Json& j) {
 
 Service::Service(std::shared_ptr<detail::ServiceData> data) : data_(std::move(data)) {}
 
+std::string log_time(std::chrono::system_clock::time_point t) {
+    const auto ms = std::chrono::floor<std::chrono::milliseconds>(t.time_since_epoch()).count();
+    const auto seconds = std::chrono::floor<std::chrono::seconds>(std::chrono::milliseconds(ms)).count();
+    const std::time_t s = static_cast<std::time_t>(seconds);
+    std::tm utc{};
+    gmtime_r(&s, &utc);
+    return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", utc.tm_year + 1900, utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min,
+                       utc.tm_sec, ms - seconds * 1000);
+}
+
 std::string renamed_warning(const ServedPolicy& p) {
     return fmt::format("the governor of {} is now `{}`, no longer `{}`: a request that names `{}` is refused from now on", p.file, p.name,
                        p.renamed_from, p.renamed_from);
@@ -367,7 +437,7 @@ Loaded<Service> Service::start(ServiceOptions options) {
     return out;
 }
 
-Loaded<std::vector<ServedPolicy>> Service::reload() const { return reload_all(*data_); }
+Loaded<std::vector<ServedPolicy>> Service::reload(std::string_view how) const { return reload_all(*data_, how, {}); }
 std::vector<ServedPolicy> Service::policies() const { return describe(*data_->current()); }
 ServiceStats Service::stats() const { return stats_of(*data_); }
 const ServiceOptions& Service::options() const { return data_->options; }
@@ -379,7 +449,10 @@ std::string Service::error_line(RpcError code, std::string_view message) {
 // ---------------------------------------------------------------------------------------------
 // Session
 
-Session::Session(Service service) : service_(std::move(service)), deciders_(std::make_unique<detail::SessionData>()) { ++service_.data_->clients; }
+Session::Session(Service service, std::string client)
+    : service_(std::move(service)), deciders_(std::make_unique<detail::SessionData>()), client_(std::move(client)) {
+    ++service_.data_->clients;
+}
 Session::~Session() { --service_.data_->clients; }
 
 std::string Session::too_long() {
@@ -394,7 +467,7 @@ std::string Session::too_long() {
 namespace {
 
 // One request of a line (or of a batch): its answer, or nothing for a notification.
-std::optional<Json> answer_one(ServiceData& service, detail::SessionData& deciders, const Json& j) {
+std::optional<Json> answer_one(ServiceData& service, detail::SessionData& deciders, const Json& j, std::string_view client) {
     ++service.requests;
     const bool notification = !j.is_object() || !j.contains("id");
     const Json id = j.is_object() && j.contains("id") && (j["id"].is_string() || j["id"].is_number_integer()) ? j["id"] : Json(nullptr);
@@ -405,7 +478,7 @@ std::optional<Json> answer_one(ServiceData& service, detail::SessionData& decide
         static const Json no_params = nullptr;
         const auto params = j.find("params");
         try {
-            outcome = Request(service, deciders, params == j.end() ? no_params : *params).run(j["method"].get<std::string>());
+            outcome = Request(service, deciders, params == j.end() ? no_params : *params, client).run(j["method"].get<std::string>());
         } catch (const std::bad_alloc&) {
             throw;
         } catch (const std::exception& e) {   // a bug: answered, and the server goes on
@@ -424,6 +497,20 @@ std::optional<Json> answer_one(ServiceData& service, detail::SessionData& decide
 
 }  // namespace
 
+namespace {
+
+// The id of a request refused for a key given twice somewhere inside it: its own when it has
+// one, at the top, that is not itself the key given twice (the line nests no deeper than allowed,
+// or it would not have been read so far).
+Json readable_id(std::string_view line, std::string_view why) {
+    if (why.starts_with("the key \"id\" is given twice")) return nullptr;   // which one was meant is unknowable
+    const Json j = Json::parse(line, nullptr, false);
+    const Json& id = member(j, "id");
+    return id.is_string() || id.is_number_integer() ? id : Json(nullptr);
+}
+
+}  // namespace
+
 std::string Session::answer(std::string_view line) {
     ServiceData& service = *service_.data_;
     if (!line.empty() && line.back() == '\n') line.remove_suffix(1);
@@ -431,25 +518,28 @@ std::string Session::answer(std::string_view line) {
     if (line.size() > service.options.max_line_bytes) return too_long();
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.remove_suffix(1);
     if (line.find_first_not_of(" \t") == std::string_view::npos) return "";
-    auto refuse = [&](RpcError code, std::string message) {
+    auto refuse = [&](RpcError code, std::string message, const Json& id = nullptr) {
         ++service.requests;
         ++service.errors;
-        return dump(response(nullptr, Failure{code, std::move(message)}));
+        return dump(response(id, Failure{code, std::move(message)}));
     };
     // nlohmann's parser and its copies recurse: a line of 50,000 `[` must not take the stack; and a
     // key given twice is refused, not silently the last one.
     auto parsed = detail::parse_strict<Json>(line, service.options.max_nesting);
-    if (auto* why = std::get_if<detail::StrictJsonError>(&parsed))
-        return refuse(why->kind == detail::StrictJsonError::Kind::syntax ? RpcError::parse_error : RpcError::invalid_request, why->message);
+    if (auto* why = std::get_if<detail::StrictJsonError>(&parsed)) {
+        using Kind = detail::StrictJsonError::Kind;
+        return refuse(why->kind == Kind::syntax ? RpcError::parse_error : RpcError::invalid_request, why->message,
+                      why->kind == Kind::duplicate_key ? readable_id(line, why->message) : Json(nullptr));
+    }
     const Json j = std::move(std::get<Json>(parsed));
     if (!j.is_array()) {
-        auto one = answer_one(service, *deciders_, j);
+        auto one = answer_one(service, *deciders_, j, client_);
         return one ? dump(*one) : "";
     }
     if (j.empty()) return refuse(RpcError::invalid_request, "an empty batch: expected at least one request");
     Json answers = Json::array();
     for (const Json& request : j)
-        if (auto one = answer_one(service, *deciders_, request)) answers.push_back(std::move(*one));
+        if (auto one = answer_one(service, *deciders_, request, client_)) answers.push_back(std::move(*one));
     return answers.empty() ? "" : dump(answers);
 }
 

@@ -9,7 +9,9 @@
 #pragma once
 
 #include <cstdint>
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -34,7 +36,10 @@ enum class RpcError : int {
     line_too_long = -32000,      // longer than ServiceOptions::max_line_bytes
     too_many_clients = -32001,   // the transport's limit on clients
     reload_failed = -32002,      // the old policies stay; data.problems says why
+    decision_log_failed = -32003,   // the decision was made, but not logged: it is not given
 };
+
+struct ReloadReport;
 
 struct ServiceOptions {
     std::vector<std::filesystem::path> policies;   // each served under its governor's name
@@ -43,6 +48,13 @@ struct ServiceOptions {
     // Arrays and objects within one another in a line: 1 to 512 (a request is parsed and copied
     // by recursion, one level at a time); Service::start refuses any other value.
     std::size_t max_nesting = 512;
+    // Called after every reload, the `reload` method's and Service::reload()'s, one reload at a
+    // time, from the thread that reloaded (docs/serve.md: the server logs it).
+    std::function<void(const ReloadReport&)> on_reload;
+    // Called for every decision a `decide` answers, from any thread at once, with its
+    // decision-log line (docs/serve.md §6; JSON without its \n), before the answer is given. An
+    // error makes the answer −32003 with its message: a decision that cannot be logged is not given.
+    std::function<Status(std::string_view line)> on_decision;
 };
 
 struct ServedPolicy {
@@ -52,6 +64,18 @@ struct ServedPolicy {
     // From reload(): the governor's name before the reload, when the reload changed it (a request
     // that names the old one is refused from then on); empty otherwise.
     std::string renamed_from;
+};
+
+// What a reload did, for a server's log (ServiceOptions::on_reload): how it was asked for, the
+// policies before and after (entry i is the same file in both), and how it ended.
+struct ReloadReport {
+    std::string how;                   // "method" (a client's `reload`), or what Service::reload was given
+    std::string client;                // the method's: its Session's client
+    std::vector<ServedPolicy> before;
+    std::vector<ServedPolicy> after;   // as before when it failed: the old policies stay
+    bool ok = false;
+    std::vector<Problem> problems;     // why it failed (and any warnings)
+    std::size_t unlisted = 0;          // problems beyond those listed
 };
 
 struct ServiceStats {
@@ -67,6 +91,9 @@ struct ServiceStats {
 // What a reload that renamed a governor says (its answer's "warnings", the server's log).
 std::string renamed_warning(const ServedPolicy& policy);
 
+// A time as the server's logs write it: UTC, RFC 3339 with milliseconds, "2026-12-24T18:40:00.123Z".
+std::string log_time(std::chrono::system_clock::time_point t = std::chrono::system_clock::now());
+
 class Service {
 public:
     // Loads every policy; their governors' names must differ.
@@ -74,7 +101,8 @@ public:
 
     // Loads every policy again from its file, all or none: when any fails to load, nothing
     // changes and the problems say why. Requests in flight finish on the policies they began with.
-    Loaded<std::vector<ServedPolicy>> reload() const;
+    // `how` is what on_reload is told asked for it ("SIGHUP").
+    Loaded<std::vector<ServedPolicy>> reload(std::string_view how = "reload()") const;
     std::vector<ServedPolicy> policies() const;
     ServiceStats stats() const;
     const ServiceOptions& options() const;
@@ -90,7 +118,8 @@ private:
 
 class Session {
 public:
-    explicit Session(Service service);
+    // `client` names the client in the decision log: "stdio", "unix#3", "tcp:127.0.0.1:50312".
+    explicit Session(Service service, std::string client = "api");
     ~Session();
     Session(const Session&) = delete;
     Session& operator=(const Session&) = delete;
@@ -105,6 +134,7 @@ public:
 private:
     Service service_;
     std::unique_ptr<detail::SessionData> deciders_;
+    std::string client_;
 };
 
 }  // namespace ethos

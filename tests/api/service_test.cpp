@@ -312,3 +312,62 @@ TEST_CASE("serve: reload is all or none, and a session decides on the policy of 
     CHECK(stats.failed_reloads == 1);
     CHECK(stats.clients == 1);
 }
+
+TEST_CASE("serve: on_reload hears every reload, the method's and reload()'s; on_decision gets each decision's log line first") {
+    Copy copy;
+    ServiceOptions options;
+    options.policies = {copy.policy()};
+    std::vector<ReloadReport> reloads;
+    std::vector<std::string> lines;
+    bool refuse = false;
+    options.on_reload = [&](const ReloadReport& r) { reloads.push_back(r); };
+    options.on_decision = [&](std::string_view line) -> Status {
+        if (refuse) return Error{"the disk is full"};
+        lines.emplace_back(line);
+        return {};
+    };
+    Loaded<Service> started = Service::start(options);
+    REQUIRE_MESSAGE(started.ok(), started.text());
+    const Service& service = *started.value;
+    Session session(service, "unix#7");
+    const std::string digest = service.policies()[0].digest;
+
+    const json decided = json::parse(session.answer(call("decide", stranger.substr(0, stranger.size() - 1) + R"j(, "detail": "compact"})j", "5")));
+    REQUIRE(lines.size() == 1);
+    const json line = json::parse(lines[0]);
+    std::vector<std::string> keys;
+    for (const auto& [key, value] : nlohmann::ordered_json::parse(lines[0]).items()) keys.push_back(key);
+    CHECK(keys == std::vector<std::string>{"time", "client", "governor", "digest", "request", "executed", "recommended", "decision"});
+    CHECK(line["client"] == "unix#7");
+    CHECK(line["governor"] == "door");
+    CHECK(line["digest"] == digest);
+    CHECK(line["request"] == json::parse(stranger));   // without "detail"
+    CHECK(line["executed"] == decided["result"]["decision"]["executed"]);
+    CHECK(line["decision"]["candidates"][0].contains("explanation"));                // the full decision, always
+    CHECK(!decided["result"]["decision"]["candidates"][0].contains("explanation"));  // the compact answer
+    CHECK(line["time"].get<std::string>().size() == 24);
+
+    refuse = true;
+    CHECK(session.answer(call("decide", stranger, "6")) ==
+          R"j({"jsonrpc":"2.0","id":6,"error":{"code":-32003,"message":"the decision was made but could not be logged, and so is not given: the disk is full"}})j");
+    CHECK(lines.size() == 1);
+
+    copy.replace("door.policy", "governor door {", "governor front_door {");
+    (void)session.answer(call("reload", ""));
+    REQUIRE(reloads.size() == 1);
+    CHECK(reloads[0].how == "method");
+    CHECK(reloads[0].client == "unix#7");
+    CHECK(reloads[0].ok);
+    CHECK(reloads[0].before[0].name == "door");
+    CHECK(reloads[0].after[0].name == "front_door");
+    CHECK(reloads[0].after[0].renamed_from == "door");
+    copy.replace("door.policy", "governor front_door {", "governor front_door { broken");
+    CHECK(!service.reload("SIGHUP").ok());
+    REQUIRE(reloads.size() == 2);
+    CHECK(reloads[1].how == "SIGHUP");
+    CHECK(reloads[1].client.empty());
+    CHECK(!reloads[1].ok);
+    CHECK(!reloads[1].problems.empty());
+    CHECK(reloads[1].after[0].digest == reloads[0].after[0].digest);   // the old policy stays
+    CHECK(log_time(std::chrono::system_clock::time_point(std::chrono::milliseconds(1798137600123))) == "2026-12-24T18:40:00.123Z");
+}
