@@ -369,7 +369,7 @@ int main(int argc, char** argv) {
         while (std::fgets(buf, sizeof buf, f)) {
             std::string l = buf;
             if (!l.empty() && l.back() == '\n') l.pop_back();
-            if (l.rfind("ethos serve: ", 0) == 0) l.erase(0, 13);
+            if (const auto at = l.find(" ethos serve: "); at != std::string::npos) l.erase(0, at + 14);   // after its time (docs/serve.md §7)
             std::lock_guard lock(log.m);
             log.lines.push_back(l);
             log.cv.notify_all();

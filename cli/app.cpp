@@ -96,6 +96,13 @@ int run_app(int argc, char** argv) {
     serve->add_option("--max-clients", serve_options.max_clients, "Clients connected at once (default 64)")->check(CLI::Range(1, 65536));
     serve->add_option("--max-line-bytes", serve_options.max_line_bytes, "The longest request line (default 1048576)")
         ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 30));
+    serve->add_option("--socket-mode", serve_options.socket_mode, "The --socket file's mode, in octal (default: 0777 less the umask)");
+    serve->add_option("--socket-group", serve_options.socket_group, "The --socket file's group, by name or number");
+    serve->add_option("--decision-log", serve_options.decision_log, "Append a JSON line for every decision answered to this file");
+    serve->add_option("--decision-log-max-bytes", serve_options.decision_log_max_bytes, "Rotate the decision log past this size (default 16777216)")
+        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 50));
+    serve->add_option("--decision-log-keep", serve_options.decision_log_keep, "Rotated decision logs kept, FILE.1 to FILE.K (default 8)")
+        ->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
     add_error_format(serve);
 
     RunOptions run_options;

@@ -1,6 +1,7 @@
 // The subcommands of `ethos`. Each returns the process exit code.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -57,6 +58,11 @@ struct ServeOptions {
     std::size_t threads = 0;              // 0: one per core
     std::size_t max_clients = 64;
     std::size_t max_line_bytes = 1u << 20;
+    std::string socket_mode;              // octal, e.g. 0660
+    std::string socket_group;             // a group's name or number
+    std::string decision_log;             // a file of JSON lines, one per decision
+    std::optional<std::uint64_t> decision_log_max_bytes;
+    std::optional<std::size_t> decision_log_keep;
 };
 
 int run_serve(const Common& common, const ServeOptions& options);

@@ -64,6 +64,10 @@ inline constexpr const char* nothing = "E0912";      // a program with nothing o
 inline constexpr const char* run = "E0930";          // a run or a table that stopped
 inline constexpr const char* tests = "E0931";        // ethos test or init: no test selected, or a new project's tests fail
 inline constexpr const char* serve = "E0940";        // ethos serve cannot start (a socket, a policy)
+inline constexpr const char* decision_log = "E0941"; // serve --decision-log cannot be opened, or its flags are misused
+inline constexpr const char* decision_log_write = "E0942";   // serve's decision log cannot be written or rotated
+inline constexpr const char* socket_mode = "E0943";  // serve --socket-mode: not an octal mode, or not applicable
+inline constexpr const char* socket_group = "E0944"; // serve --socket-group: no such group, or not applicable
 inline constexpr const char* shape = "E0913";        // a program that tune, sweep and lint cannot analyse exactly
 }  // namespace code
 

@@ -6,6 +6,7 @@
 #include "server/server.hpp"
 
 #include <fcntl.h>
+#include <grp.h>
 #include <poll.h>
 #include <pthread.h>
 #include <sys/socket.h>
@@ -187,6 +188,7 @@ public:
         peers_.push_back(peer);
     }
     void connected() { ++clients_; }
+    std::size_t next_unix_client() { return ++unix_clients_; }
     void disconnected() {
         if (--clients_ == 0 && draining_) asio::post(control_, [this] { drain_timer_.cancel(); });
     }
@@ -223,17 +225,8 @@ private:
         });
     }
 
-    void reload() {
-        auto reloaded = service_.reload();
-        if (!reloaded) {
-            options_.log(fmt::format("SIGHUP: reload failed; the old policies stay:\n{}", reloaded.text()));
-            return;
-        }
-        for (const ServedPolicy& p : *reloaded.value) {
-            options_.log(fmt::format("SIGHUP: reloaded {} ({}) from {}", p.name, p.digest, p.file));
-            if (!p.renamed_from.empty()) options_.log(fmt::format("SIGHUP: warning: {}", renamed_warning(p)));
-        }
-    }
+    // Logged by the service's on_reload, as the method's reloads are.
+    void reload() { [[maybe_unused]] const auto reloaded = service_.reload("SIGHUP"); }
 
     // On the control strand: no new connection or request; every peer finishes what it holds.
     void begin_drain() {
@@ -283,6 +276,7 @@ private:
     std::optional<std::filesystem::path> unix_path_;   // created here, removed at the end
     std::atomic<bool> draining_{false};
     std::atomic<std::size_t> clients_{0};
+    std::atomic<std::size_t> unix_clients_{0};         // connections to the Unix socket so far: unix#1, unix#2, …
     std::mutex mutex_;                                 // guards peers_
     std::vector<std::weak_ptr<Peer>> peers_;
     int wake_[2] = {-1, -1};                           // wakes the stdio thread for the drain
@@ -292,8 +286,8 @@ private:
 template <typename Socket>
 class Connection : public Peer, public std::enable_shared_from_this<Connection<Socket>> {
 public:
-    Connection(Server& server, Socket socket)
-        : server_(server), socket_(std::move(socket)), session_(server.service()), lines_(server.max_line()) {
+    Connection(Server& server, Socket socket, std::string client)
+        : server_(server), socket_(std::move(socket)), session_(server.service(), std::move(client)), lines_(server.max_line()) {
         server_.connected();
     }
     ~Connection() override { server_.disconnected(); }
@@ -375,6 +369,15 @@ private:
     bool closing_ = false;
 };
 
+// What the decision log calls a client: `unix#3` (the third connection to the socket), or
+// `tcp:127.0.0.1:50312` (its address and port).
+std::string client_name(Server& server, const unix_socket::socket&) { return fmt::format("unix#{}", server.next_unix_client()); }
+std::string client_name(Server&, const tcp::socket& socket) {
+    boost::system::error_code ec;
+    const tcp::endpoint peer = socket.remote_endpoint(ec);
+    return ec ? std::string("tcp") : fmt::format("tcp:{}:{}", peer.address().to_string(), peer.port());
+}
+
 template <typename Acceptor>
 void Server::accept(Acceptor& acceptor) {
     using Socket = typename Acceptor::protocol_type::socket;
@@ -390,7 +393,7 @@ void Server::accept(Acceptor& acceptor) {
                 asio::write(socket, asio::buffer(line), ignored);
                 socket.close(ignored);
             } else {
-                auto connection = std::make_shared<Connection<Socket>>(*this, std::move(socket));
+                auto connection = std::make_shared<Connection<Socket>>(*this, std::move(socket), client_name(*this, socket));
                 enrol(connection);
                 connection->start();
             }
@@ -420,10 +423,35 @@ Status Server::open_unix(const std::filesystem::path& path) {
     boost::system::error_code error;
     unix_acceptor_.emplace(control_);
     unix_acceptor_->open(unix_socket(), error);
+    // bind() creates the file with 0777 less the umask. The umask is the process's, but only this
+    // thread runs yet (the pool and the stdio thread start after the listeners). The file is
+    // created with the mode asked, or, when it is to change group, with the owner's part of it
+    // only, then given to the group, then its mode: it never has more permissions than asked.
+    const mode_t umask_was = ::umask(0777);
+    const mode_t mode = options_.socket_mode.value_or(0777 & ~umask_was);
+    const mode_t first = options_.socket_group ? (mode & 0700) : mode;
+    ::umask(0777 & ~first);
     if (!error) unix_acceptor_->bind(endpoint.value(), error);
-    if (!error) unix_acceptor_->listen(asio::socket_base::max_listen_connections, error);
+    ::umask(umask_was);
     if (error) return Error{fmt::format("--socket {}: cannot listen: {}", path.string(), error.message())};
     unix_path_ = path;
+    if (options_.socket_group) {
+        if (::chown(path.c_str(), static_cast<uid_t>(-1), *options_.socket_group) != 0) {
+            const int e = errno;
+            remove_socket_file();
+            return Error{fmt::format("--socket-group {}: cannot give {} to the group: {}", options_.socket_group_name, path.string(), std::strerror(e))};
+        }
+        if (first != mode && ::chmod(path.c_str(), mode) != 0) {
+            const int e = errno;
+            remove_socket_file();
+            return Error{fmt::format("--socket-mode {:04o}: cannot set the mode of {}: {}", mode, path.string(), std::strerror(e))};
+        }
+    }
+    unix_acceptor_->listen(asio::socket_base::max_listen_connections, error);
+    if (error) {
+        remove_socket_file();
+        return Error{fmt::format("--socket {}: cannot listen: {}", path.string(), error.message())};
+    }
     options_.log(fmt::format("listening on unix:{}", path.string()));
     accept(*unix_acceptor_);
     return {};
@@ -453,7 +481,7 @@ void Server::serve_stdio() {
         Server& server;
         ~Gone() { server.disconnected(); }
     } gone{*this};
-    Session session(service_);
+    Session session(service_, "stdio");
     LineBuffer lines(max_line());
     std::string out;
     std::array<char, read_chunk> chunk{};
@@ -510,6 +538,32 @@ void Server::serve_stdio() {
 }  // namespace
 
 void hold_signals() { mask_signals(SIG_BLOCK); }
+
+std::vector<std::string> reload_lines(const ReloadReport& r) {
+    std::vector<std::string> out;
+    const std::string how = r.client.empty() ? r.how : fmt::format("{} from {}", r.how, r.client);
+    for (std::size_t i = 0; i < r.after.size(); ++i) {
+        const ServedPolicy& now = r.after[i];
+        const std::string old = i < r.before.size() ? r.before[i].digest : std::string("none");
+        out.push_back(r.ok ? fmt::format("reload by {}: ok: {} {} -> {} ({})", how, now.name, old, now.digest, now.file)
+                           : fmt::format("reload by {}: failed: {} {} stays ({})", how, now.name, now.digest, now.file));
+    }
+    for (const ServedPolicy& p : r.after)
+        if (!p.renamed_from.empty()) out.push_back(fmt::format("reload by {}: warning: {}", how, renamed_warning(p)));
+    if (!r.ok) {
+        std::string text;
+        for (const Problem& p : r.problems) text += p.text;
+        if (r.unlisted > 0) text += fmt::format("{} more not shown\n", plural(r.unlisted, "problem"));
+        std::size_t begin = 0;
+        while (begin < text.size()) {
+            std::size_t end = text.find('\n', begin);
+            if (end == std::string::npos) end = text.size();
+            out.push_back("  " + text.substr(begin, end - begin));
+            begin = end + 1;
+        }
+    }
+    return out;
+}
 
 Status serve(const Service& service, const Options& options) {
     Server server(service, options);

@@ -3,11 +3,15 @@
 // Built on Boost.Asio and the public API only; the protocol itself is ethos::Service's.
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "ethos/result.hpp"
 #include "ethos/service.hpp"
@@ -16,11 +20,17 @@ namespace ethos::server {
 
 struct Options {
     std::optional<std::filesystem::path> socket;   // a Unix-domain socket to create
+    // The socket file's mode (without it: 0777 less the umask) and group (without it: the
+    // process's), set as it is created: it never exists with more permissions than these.
+    std::optional<mode_t> socket_mode;
+    std::optional<gid_t> socket_group;
+    std::string socket_group_name;                 // for the messages: as --socket-group gave it
     std::optional<std::uint16_t> tcp_port;         // on 127.0.0.1; 0 picks a free port
     // Clients connected at once; one more is answered with too_many_clients and closed.
     std::size_t max_clients = 64;
     std::size_t threads = 0;                       // 0: one per core
-    // One line to stderr per event (listening, reloads, draining): who is served and how.
+    // One line to stderr per event (listening, draining): who is served and how. The reloads are
+    // the Service's to tell (ServiceOptions::on_reload, reload_lines).
     std::function<void(std::string_view)> log = [](std::string_view) {};
 };
 
@@ -29,6 +39,11 @@ struct Options {
 // drain: no new connection or request is taken, every request already received is answered,
 // then serve returns ok. It fails only when a listener cannot be opened.
 Status serve(const Service& service, const Options& options);
+
+// What the log says of a reload (docs/serve.md §7): a line per policy, `reload by SIGHUP: ok:
+// NAME OLD -> NEW (FILE)` or `reload by method from unix#2: failed: NAME OLD stays (FILE)`, then
+// the warnings, and the problems of a failed one, each line of them indented by two spaces.
+std::vector<std::string> reload_lines(const ReloadReport& report);
 
 // Blocks SIGTERM, SIGINT and SIGHUP in the calling thread, and so in the threads it starts from
 // then on. Called first thing, before the policies load (which may take seconds), it makes a signal
