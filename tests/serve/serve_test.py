@@ -28,9 +28,11 @@ does; the answer each must get is `ethos decide POLICY --input F --format json` 
 
     serve_test.py ETHOS SOURCE_DIR
 """
+import calendar
 import collections
 import concurrent.futures
 import copy
+import grp
 import json
 import os
 import random
@@ -39,6 +41,7 @@ import select
 import shutil
 import signal
 import socket
+import stat
 import struct
 import subprocess
 import sys
@@ -113,15 +116,35 @@ def key_of(request):
 # ---------------------------------------------------------------------------------------------
 # The server and its clients
 
-class Server:
-    """`ethos serve ARGS` in `cwd`; its stderr is collected line by line."""
+# A line of the server's log (docs/serve.md §7): `TIME ethos serve: MESSAGE`, TIME in UTC with milliseconds.
+LOG_LINE = re.compile(r"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z) (ethos serve: .*)")
 
-    def __init__(self, args, cwd=ROOT, stdio=False, ready=True):
+
+def log_seconds(stamp):
+    """The time of a log line or a decision-log line, in seconds since the epoch."""
+    return calendar.timegm(time.strptime(stamp[:19], "%Y-%m-%dT%H:%M:%S")) + int(stamp[20:23]) / 1000
+
+
+def untimed(stderr):
+    """The lines of a server's stderr, each without the time a log line begins with."""
+    out = []
+    for l in stderr.splitlines():
+        m = LOG_LINE.fullmatch(l)
+        out.append(m.group(2) if m else l)
+    return out
+
+
+class Server:
+    """`ethos serve ARGS` in `cwd`; its stderr is collected line by line: `log` without the lines' times
+    (checked as they come: every line the server logs has one, near now), `times` the times."""
+
+    def __init__(self, args, cwd=ROOT, stdio=False, ready=True, umask=-1):
         self.args = args
         self.proc = subprocess.Popen([ETHOS, "serve", *args], cwd=cwd, stdin=subprocess.PIPE if stdio else subprocess.DEVNULL,
-                                     stdout=subprocess.PIPE if stdio else subprocess.DEVNULL, stderr=subprocess.PIPE)
+                                     stdout=subprocess.PIPE if stdio else subprocess.DEVNULL, stderr=subprocess.PIPE, umask=umask)
         _servers.append(self)
         self.log = []
+        self.times = []
         self.cond = threading.Condition()
         self.eof = False
         threading.Thread(target=self._read_stderr, daemon=True).start()
@@ -136,8 +159,16 @@ class Server:
 
     def _read_stderr(self):
         for raw in self.proc.stderr:
+            text = raw.decode(errors="replace").rstrip("\n")
+            m = LOG_LINE.fullmatch(text)
+            # A diagnostic that stops the start is printed without a time, as every command prints one.
+            check(m is not None or not text.startswith("ethos serve: ") or text.startswith("ethos serve: error["),
+                  lambda: f"`ethos serve {' '.join(self.args)}`: a log line without its time: {text!r}")
+            if m:
+                check(abs(log_seconds(m.group(1)) - time.time()) < 60, lambda: f"a log line's time is not now ({time.time():.3f}): {text!r}")
             with self.cond:
-                self.log.append(raw.decode(errors="replace").rstrip("\n"))
+                self.log.append(m.group(2) if m else text)
+                self.times.append(m.group(1) if m else None)
                 self.cond.notify_all()
         with self.cond:
             self.eof = True
@@ -637,6 +668,15 @@ def test_malformed(ctx):
         check_error("an invalid request without id", c.recv(), -32600, None, "jsonrpc: expected \"2.0\"")
         c.raw(b'{"jsonrpc":"2.0","id":1.5,"method":"ping"}\n')
         check_error("a fractional id", c.recv(), -32600, None, "id: expected a string, an integer or null")
+        # A key given twice is refused, with the request's id when it can be read: anywhere but in `id` itself.
+        c.raw(b'{"jsonrpc":"2.0","id":31,"method":"decide","params":{"character":"arw","character":"arw"}}\n')
+        check_error("a key given twice in params", c.recv(), -32600, 31, 'params: the key "character" is given twice')
+        c.raw(b'{"jsonrpc":"2.0","method":"decide","params":{"blackboard":{"missed":0,"missed":1}},"id":"after"}\n')
+        check_error("a key given twice in params, the id after them", c.recv(), -32600, "after", 'params.blackboard: the key "missed" is given twice')
+        c.raw(b'{"jsonrpc":"2.0","id":"m","method":"ping","method":"ping"}\n')
+        check_error("the method given twice", c.recv(), -32600, "m", 'the key "method" is given twice')
+        c.raw(b'{"jsonrpc":"2.0","id":32,"method":"ping","id":33}\n')
+        check_error("the id given twice", c.recv(), -32600, None, 'the key "id" is given twice')
         c.raw(b'{"jsonrpc":"2.0","id":20,"method":"ping","extra":1}\n')
         check_error("an unknown member", c.recv(), -32600, 20, "unknown member \"extra\"; a request has \"jsonrpc\", \"id\", \"method\" and \"params\"")
         c.raw(b'{"jsonrpc":"2.0","id":21,"method":7}\n')
@@ -918,9 +958,10 @@ def test_reload(ctx):
         load.set(None, begin=True)
         write(characters, original_characters)
         server.proc.send_signal(signal.SIGHUP)
-        logged = server.wait_log(lambda l: l == f"ethos serve: SIGHUP: reloaded {GOVERNOR} ({digest_a}) from {POLICY}", mark)
-        check(logged is not None, lambda: f"SIGHUP: no `SIGHUP: reloaded {GOVERNOR} ({digest_a}) from {POLICY}` line (the "
-                                          f"original bytes again, the original digest); stderr:\n{server.stderr()}")
+        want_line = f"ethos serve: reload by SIGHUP: ok: {GOVERNOR} {digest_b} -> {digest_a} ({POLICY})"
+        logged = server.wait_log(lambda l: l == want_line, mark)
+        check(logged is not None, lambda: f"SIGHUP: no `{want_line}` line (the original bytes again, the original digest); "
+                                          f"stderr:\n{server.stderr()}")
         load.set(digest_a)
         check_ping("ping after SIGHUP", control.call("ping", id="ping-hup"), digest_a)
         base = load.count(digest_a)
@@ -949,11 +990,14 @@ def test_reload(ctx):
         write(characters, mistyped)
         mark = len(server.lines())
         server.proc.send_signal(signal.SIGHUP)
-        logged = server.wait_log(lambda l: l.startswith("ethos serve: SIGHUP: reload failed"), mark)
-        check(logged is not None, lambda: f"SIGHUP with a type error: no `SIGHUP: reload failed` line; stderr:\n{server.stderr()}")
+        want_line = f"ethos serve: reload by SIGHUP: failed: {GOVERNOR} {digest_a} stays ({POLICY})"
+        logged = server.wait_log(lambda l: l == want_line, mark)
+        check(logged is not None, lambda: f"SIGHUP with a type error: no `{want_line}` line; stderr:\n{server.stderr()}")
         if logged is not None:
-            tail = "\n".join(server.lines()[logged:])
-            check(where in tail, lambda: f"SIGHUP with a type error: the log does not name {where}: {short(tail, 800)}")
+            problem = server.wait_log(lambda l: l.startswith("ethos serve:   " + where), logged)
+            check(problem == logged + 1 and server.times[problem] == server.times[logged],
+                  lambda: f"SIGHUP with a type error: the next log line, with the same time, is not `ethos serve:   {where}…`: "
+                          f"{short(chr(10).join(server.lines()[logged:]), 800)}")
         check_ping("ping after a failed SIGHUP", control.call("ping", id="ping-hup-failed"), digest_a)
         base = load.count(digest_a)
         check(load.wait_count(digest_a, base + 2 * len(requests)), "too few answers after the failed SIGHUP")
@@ -964,6 +1008,26 @@ def test_reload(ctx):
         answer = control.call("reload", id="reload-same")
         want = {"policies": [{"name": GOVERNOR, "digest": digest_a, "file": POLICY, "changed": False}]}
         check(same(answer.get("result"), want), lambda: f"reload of the same files: expected {short(want)}, got {short(answer)}")
+
+        # Every reload is in the log, in order, each with its time: the method's (by the first client of
+        # the socket, `control`) as well as SIGHUP's, each with its digests before and after.
+        method = "reload by method from unix#1"
+        want_log = [f"ethos serve: {method}: ok: {GOVERNOR} {digest_a} -> {digest_b} ({POLICY})",
+                    f"ethos serve: reload by SIGHUP: ok: {GOVERNOR} {digest_b} -> {digest_a} ({POLICY})",
+                    f"ethos serve: {method}: failed: {GOVERNOR} {digest_a} stays ({POLICY})",
+                    f"ethos serve: reload by SIGHUP: failed: {GOVERNOR} {digest_a} stays ({POLICY})",
+                    f"ethos serve: {method}: ok: {GOVERNOR} {digest_a} -> {digest_a} ({POLICY})"]
+        server.wait_log(lambda l: l == want_log[-1])   # written before the answer, but read here by another thread
+        with server.cond:
+            lines, times = list(server.log), list(server.times)
+        at = [i for i, l in enumerate(lines) if l.startswith("ethos serve: reload by ") and ": warning: " not in l]
+        check([lines[i] for i in at] == want_log, lambda: f"the reloads logged:\n" + "\n".join(lines[i] for i in at) +
+              "\nexpected:\n" + "\n".join(want_log))
+        stamps = [log_seconds(times[i]) for i in at if times[i]]
+        check(len(stamps) == len(at) and stamps == sorted(stamps), lambda: f"the reloads' times: {[times[i] for i in at]}")
+        after = lines[at[2] + 1] if len(at) > 2 and at[2] + 1 < len(lines) else ""
+        check(after.startswith(f"ethos serve:   {POLICY}:{broken_line}:") and "error[E0100]: expected an expression" in after,
+              lambda: f"the failed method reload's problem is not logged after it, indented: {after!r}")
         load.stop()
         stats = control.call("stats", id="stats").get("result", {})
         check(stats.get("reloads") == 3 and stats.get("failed_reloads") == 2,
@@ -1116,7 +1180,7 @@ def test_stdio(ctx):
     if answers:
         check_ping("stdio: the last line without newline", answers[-1], digest)
     counted(len(answers))
-    err = run.stderr.decode(errors="replace").splitlines()
+    err = untimed(run.stderr.decode(errors="replace"))
     check("ethos serve: ready: one request per line on stdin, answers on stdout" in err and err[-1:] == ["ethos serve: stopped"],
           lambda: f"stdio: unexpected stderr:\n{run.stderr.decode(errors='replace')}")
 
@@ -1311,7 +1375,7 @@ def door_copy(ctx, name, cases=None):
 class Stdio:
     """`ethos serve ARGS` on stdio, its answers read as they come."""
 
-    def __init__(self, args, cwd):
+    def __init__(self, args, cwd=ROOT):
         self.server = Server(args, cwd=cwd, stdio=True)
         self.answers = []
         self.cond = threading.Condition()
@@ -1390,7 +1454,7 @@ def test_lifecycle(ctx):
             early = server.alive() and not any(l.startswith("ethos serve: ready") for l in server.lines())
             server.proc.send_signal(sig)
             if sig == signal.SIGHUP:   # a reload, then served as usual
-                check(server.wait_log(lambda l: l.startswith("ethos serve: SIGHUP: reloaded door")) is not None,
+                check(server.wait_log(lambda l: l.startswith("ethos serve: reload by SIGHUP: ok: door ")) is not None,
                       lambda: f"SIGHUP before ready: no reload logged; stderr:\n{server.stderr()}")
                 try:
                     server.proc.stdin.write(line(rpc("ping", id="after")))
@@ -1418,7 +1482,7 @@ def test_lifecycle(ctx):
         mark = len(server.server.lines())
         server.server.proc.send_signal(signal.SIGHUP)
         warning = "the governor of door.policy is now `front_door`, no longer `door`: a request that names `door` is refused from now on"
-        check(server.server.wait_log(lambda l: l == "ethos serve: SIGHUP: warning: " + warning, mark) is not None,
+        check(server.server.wait_log(lambda l: l == "ethos serve: reload by SIGHUP: warning: " + warning, mark) is not None,
               lambda: f"rename by SIGHUP: no warning logged; stderr:\n{server.server.stderr()}")
         with open(policy, "w") as f:
             f.write(original)
@@ -1438,9 +1502,9 @@ def test_lifecycle(ctx):
               lambda: f"reload of a FIFO: the problem is {short(problems)}")
         mark = len(server.server.lines())
         server.server.proc.send_signal(signal.SIGHUP)
-        at = server.server.wait_log(lambda l: l.startswith("ethos serve: SIGHUP: reload failed; the old policies stay:"), mark)
+        at = server.server.wait_log(lambda l: re.fullmatch(r"ethos serve: reload by SIGHUP: failed: door sha256:[0-9a-f]{64} stays \(door\.policy\)", l), mark)
         logged = server.server.lines()[at + 1:at + 2] if at is not None else []
-        check(logged == ["door.policy: error[E0200]: cannot read `door.policy`: it is not a regular file"],
+        check(logged == ["ethos serve:   door.policy: error[E0200]: cannot read `door.policy`: it is not a regular file"],
               lambda: f"SIGHUP on a FIFO: stderr:\n{server.server.stderr()}")
         server.send(line(rpc("ping", id="still")))
         still = server.answer(2) or {}
@@ -1484,10 +1548,237 @@ def test_messages(ctx):
 
 
 # ---------------------------------------------------------------------------------------------
+# The audit trail: the decision log, compact answers, the socket's mode and group (docs/serve.md §2, §4, §6)
+
+LOG_KEYS = ["time", "client", "governor", "digest", "request", "executed", "recommended", "decision"]
+TIME = re.compile(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z")
+
+
+def decision_log_files(path):
+    """The decision log and its rotated files, oldest first: FILE.K … FILE.1, FILE."""
+    folder, base = os.path.split(path)
+    rotated = sorted(int(f[len(base) + 1:]) for f in os.listdir(folder) if re.fullmatch(re.escape(base) + r"\.[1-9]\d*", f))
+    return [f"{path}.{k}" for k in reversed(rotated)] + ([path] if os.path.exists(path) else [])
+
+
+def compact_of(decision):
+    """What `"detail": "compact"` must give for a full decision (docs/serve.md §2)."""
+    return {k: [{"action": c["action"], "desirability": c["desirability"], "branch": c["evaluation"]["branch"], "rules_broken": c["rules_broken"]}
+                for c in v] if k == "candidates" else v for k, v in decision.items()}
+
+
+def test_decision_log(ctx):
+    """N decide requests in flight on four clients at SIGTERM, a decision log rotated every two lines: the
+    log's files hold exactly N lines, each whole and valid, each the request and decision it answered."""
+    digest, requests, expected = ctx["digest"], ctx["requests"], ctx["expected"]
+    folder = os.path.join(ctx["tmp"], "decision-log")
+    os.makedirs(folder)
+    log = os.path.join(folder, "decisions.jsonl")
+    path = os.path.join(ctx["tmp"], "decision-log.sock")
+    max_bytes = 12000   # a line is 2 to 8 KB: one to five a file
+    started_at = time.time()
+    server = Server(["--socket", path, "--tcp", "0", "--decision-log", log, "--decision-log-max-bytes", str(max_bytes),
+                     "--decision-log-keep", "1000"], umask=0o022)
+    what = "decision log"
+    try:
+        check("ethos serve: logging decisions to " + log in server.lines(), lambda: f"{what}: no `logging decisions to` line:\n{server.stderr()}")
+        check(os.path.exists(log) and stat.S_IMODE(os.stat(log).st_mode) == 0o600, lambda: f"{what}: {log} is not created with mode 0600")
+        clients = [Client.unix(path), Client.unix(path), Client.tcp(server.port), Client.tcp(server.port)]
+        names = ["unix#1", "unix#2"] + [f"tcp:127.0.0.1:{c.sock.getsockname()[1]}" for c in clients[2:]]
+        per = 15
+        sent = []   # per client: (id, params sent, params logged)
+        for k in range(len(clients)):
+            items = []
+            for i in range(per):
+                params = copy.deepcopy(requests[(k * per + i) % len(requests)][1])
+                logged = copy.deepcopy(params)
+                if i % 3 == 1:
+                    params["detail"] = "compact"
+                items.append((f"c{k}-{i}", params, logged))
+            sent.append(items)
+        answers = [[] for _ in clients]
+        first = [threading.Event() for _ in clients]
+
+        def read(k):
+            try:
+                while True:
+                    l = clients[k].line()
+                    if l is None:
+                        return
+                    answers[k].append(json.loads(l))
+                    first[k].set()
+            except Exception as e:   # noqa: BLE001
+                answers[k].append({"reader": repr(e)})
+                first[k].set()
+
+        readers = [threading.Thread(target=read, args=(k,), daemon=True) for k in range(len(clients))]
+        for r in readers:
+            r.start()
+        for k, c in enumerate(clients):
+            c.raw(b"".join(line(rpc("decide", params, id)) for id, params, _ in sent[k]))
+        for k, e in enumerate(first):
+            check(e.wait(TIMEOUT), f"{what}: no first answer on client {k}")
+        server.proc.send_signal(signal.SIGTERM)   # most requests still in flight
+        for r in readers:
+            r.join(TIMEOUT * 2)
+        code = server.wait()
+        check(code == 0, lambda: f"{what}: exit code {code}; stderr:\n{server.stderr()}")
+        n = sum(len(items) for items in sent)
+        for k, items in enumerate(sent):
+            got = [a.get("id") for a in answers[k]]
+            check(got == [id for id, _, _ in items], lambda: f"{what}: client {k} got the answers {got}")
+            for (id, params, logged), a in zip(items, answers[k]):
+                want = compact_of(expected[key_of(logged)]) if params.get("detail") == "compact" else expected[key_of(logged)]
+                check(same((a.get("result") or {}).get("decision"), want), lambda: f"{what}: {id}: {short(a, 500)}")
+        counted(n)
+
+        files = decision_log_files(log)
+        check(len(files) >= n // 5, lambda: f"{what}: {len(files)} files for {n} lines of 2 to 8 KB rotated at {max_bytes} bytes: {files}")
+        lines, sizes = [], []
+        for f in files:
+            data = open(f, "rb").read()
+            check(stat.S_IMODE(os.stat(f).st_mode) == 0o600, lambda: f"{what}: {f} has mode {oct(stat.S_IMODE(os.stat(f).st_mode))}")
+            check(len(data) <= max_bytes, lambda: f"{what}: {f} has {len(data)} bytes, past --decision-log-max-bytes {max_bytes}")
+            check(data.endswith(b"\n"), lambda: f"{what}: {f} ends inside a line: {short(data[-200:].decode(errors='replace'))}")
+            lines += [(f, l) for l in data.split(b"\n")[:-1]]
+            sizes.append((f, len(data), data.find(b"\n") + 1))
+        # Rotated between lines, and only when the next line would not fit.
+        for (f, size, _), (_, _, next_line) in zip(sizes, sizes[1:]):
+            check(size + next_line > max_bytes, lambda: f"{what}: {f} was rotated at {size} bytes, although the next line, "
+                                                        f"{next_line} bytes, fitted in {max_bytes}")
+        check(len(lines) == n, lambda: f"{what}: {len(lines)} lines in the decision log's {len(files)} files for {n} decisions answered")
+        wanted = collections.Counter((name, key_of(logged)) for name, items in zip(names, sent) for _, _, logged in items)
+        seen = collections.Counter()
+        for f, raw in lines:
+            try:
+                entry = json.loads(raw)
+            except ValueError:
+                check(False, f"{what}: a line of {f} is not JSON: {short(raw.decode(errors='replace'))}")
+                continue
+            request = entry.get("request")
+            check(list(entry) == LOG_KEYS, lambda: f"{what}: a line's keys are {list(entry)}, expected {LOG_KEYS}")
+            stamp = entry.get("time", "")
+            check(TIME.fullmatch(stamp) is not None and started_at - 1 <= log_seconds(stamp) <= time.time() + 1,
+                  lambda: f"{what}: the time {stamp!r} is not when the test ran")
+            check(entry.get("governor") == GOVERNOR and entry.get("digest") == digest, lambda: f"{what}: {short(entry)}")
+            decision = expected.get(key_of(request)) if isinstance(request, dict) else None
+            check(decision is not None and same(entry.get("decision"), decision) and entry.get("executed") == decision["executed"]
+                  and same(entry.get("recommended"), decision["recommended"]),
+                  lambda: f"{what}: the line is not the full decision of its request, as `ethos decide` gives it: {short(entry, 600)}")
+            seen[(entry.get("client"), key_of(request))] += 1
+        check(seen == wanted, lambda: f"{what}: the lines' clients and requests differ from those sent: {short(str(seen - wanted))} "
+                                      f"more, {short(str(wanted - seen))} fewer")
+        # `ethos decide --input` takes a logged request as it is, and decides the same.
+        if lines:
+            entry = json.loads(lines[0][1])
+            request_file = os.path.join(folder, "request.json")
+            with open(request_file, "w") as f:
+                json.dump(entry["request"], f)
+            run = ethos("decide", POLICY, "--input", request_file, "--format", "json")
+            check(run.returncode == 0 and same(json.loads(run.stdout or "null"), entry["decision"]),
+                  lambda: f"{what}: `ethos decide --input` of a logged request: exit {run.returncode}, {short(run.stdout)} {run.stderr}")
+        for c in clients:
+            c.close()
+    finally:
+        server.kill()
+
+
+def test_compact(ctx):
+    """`"detail": "compact"`: per candidate its action, outcome and rules broken, no explanations; "full" is the default."""
+    digest, requests, expected = ctx["digest"], ctx["requests"], ctx["expected"]
+    server = Server(["--tcp", "0"])
+    try:
+        c = Client.tcp(server.port)
+        sizes = []
+        for label, r in requests:
+            a = c.call("decide", dict(r, detail="compact"), id=label)
+            want = {"jsonrpc": "2.0", "id": label, "result": {"policy": GOVERNOR, "digest": digest, "decision": compact_of(expected[key_of(r)])}}
+            decision = (a.get("result") or {}).get("decision") or {}
+            ok = (same(a, want) and list(a["result"]) == ["policy", "digest", "decision"]
+                  and list(decision) == list(expected[key_of(r)])
+                  and all(list(x) == ["action", "desirability", "branch", "rules_broken"] for x in decision["candidates"]))
+            check(ok, lambda: f"compact {label}: expected {short(want, 600)}, got {short(a, 600)}")
+            full = c.call("decide", dict(r, detail="full"), id=label)
+            check(same(full.get("result", {}).get("decision"), expected[key_of(r)]), lambda: f"detail full {label}: {short(full)}")
+            sizes.append((len(json.dumps(a, separators=(",", ":"))), len(json.dumps(full, separators=(",", ":")))))
+        counted(2 * len(requests))
+        compact_bytes = max(s for s, _ in sizes)
+        check(compact_bytes < 1000 and all(s * 3 < f for s, f in sizes),
+              lambda: f"compact answers are not small: at most {compact_bytes} bytes; (compact, full) {sizes[:5]}")
+        r = requests[0][1]
+        check_error("detail terse", c.call("decide", dict(r, detail="terse"), id="terse"), -32602, "terse",
+                    'params.detail: expected "full" (the default) or "compact", got "terse"')
+        check_error("detail 3", c.call("decide", dict(r, detail=3), id="three"), -32602, "three",
+                    'params.detail: expected "full" (the default) or "compact", got 3')
+        c.close()
+    finally:
+        code = server.stop()
+        check(code == 0, lambda: f"the compact server exits with {code}; stderr:\n{server.stderr()}")
+
+
+def test_audit_flags(ctx):
+    """--socket-mode and --socket-group as asked whatever the umask; their errors; the decision log's errors."""
+    tmp = ctx["tmp"]
+    other = next((g for g in grp.getgrall() if g.gr_gid != os.getgid()), None)
+    path = os.path.join(tmp, "mode.sock")
+    cases = [(["--socket-mode", "0660"] + (["--socket-group", other.gr_name] if other else []), 0o077, 0o660, other.gr_gid if other else os.getgid()),
+             (["--socket-mode", "0600"] + (["--socket-group", str(other.gr_gid)] if other else []), 0o000, 0o600, other.gr_gid if other else os.getgid()),
+             (["--socket-mode", "0666"], 0o022, 0o666, os.getgid()),
+             ([], 0o022, 0o755, os.getgid())]
+    for args, umask, mode, gid in cases:
+        what = f"--socket {' '.join(args)} with umask {umask:03o}"
+        server = Server(["--socket", path, *args], umask=umask)
+        try:
+            st = os.stat(path)
+            check(stat.S_ISSOCK(st.st_mode) and stat.S_IMODE(st.st_mode) == mode and st.st_gid == gid,
+                  lambda: f"{what}: mode {oct(stat.S_IMODE(st.st_mode))} group {st.st_gid}, expected {oct(mode)} group {gid}")
+            c = Client.unix(path)
+            check_ping(what, c.call("ping", id=1), ctx["digest"])
+            c.close()
+        finally:
+            code = server.stop()
+            check(code == 0 and not os.path.exists(path), lambda: f"{what}: exit {code}; stderr:\n{server.stderr()}")
+
+    fifo = os.path.join(tmp, "decisions.fifo")
+    os.mkfifo(fifo)
+    for args, want in [
+            (["--socket", path, "--socket-mode", "0999"], "error[E0943]: --socket-mode 0999: expected an octal mode from 0 to 0777, such as 0660"),
+            (["--socket", path, "--socket-mode", "1777"], "error[E0943]: --socket-mode 1777: expected an octal mode from 0 to 0777, such as 0660"),
+            (["--tcp", "0", "--socket-mode", "0600"], "error[E0943]: --socket-mode applies to --socket, which is not given"),
+            (["--socket", path, "--socket-group", "no-such-group-of-ethos"], "error[E0944]: --socket-group no-such-group-of-ethos: there is no such group"),
+            (["--tcp", "0", "--socket-group", "0"], "error[E0944]: --socket-group applies to --socket, which is not given"),
+            (["--decision-log", os.path.join(tmp, "no-folder", "d.jsonl")],
+             f"error[E0941]: --decision-log {os.path.join(tmp, 'no-folder', 'd.jsonl')}: cannot open it for appending: No such file or directory"),
+            (["--decision-log", tmp], f"error[E0941]: --decision-log {tmp}: cannot open it for appending: Is a directory"),
+            (["--decision-log", fifo], f"error[E0941]: --decision-log {fifo}: it is a FIFO that no process reads; the decision log must be a file"),
+            (["--decision-log-keep", "3"], "error[E0941]: --decision-log-keep applies to --decision-log, which is not given")]:
+        run = ethos("serve", *args, timeout=TIMEOUT)
+        check(run.returncode == 2 and run.stderr.splitlines()[-1:] == ["ethos serve: " + want] and not os.path.exists(path),
+              lambda: f"ethos serve {' '.join(args)}: exit {run.returncode}, stderr {run.stderr!r}; expected `ethos serve: {want}`")
+
+    # A decision log that cannot be written: the decision is not given, and the log says why.
+    server = Stdio(["--decision-log", "/dev/full"])
+    try:
+        request = ctx["requests"][0][1]
+        server.send(line(rpc("decide", request, "full-disk")) + line(rpc("stats", id="stats")))
+        check_error("a decision log on a full disk", server.answer(0) or {}, -32003, "full-disk",
+                    "the decision was made but could not be logged, and so is not given: --decision-log /dev/full: cannot write: No space left on device")
+        stats = (server.answer(1) or {}).get("result", {})
+        check(stats.get("decisions") == 0 and stats.get("errors") == 1, lambda: f"a decision log on a full disk: stats {short(stats)}")
+        want = "ethos serve: error[E0942]: --decision-log /dev/full: cannot write: No space left on device; the decision is not given (-32003)"
+        check(server.server.wait_log(lambda l: l == want) is not None, lambda: f"a decision log on a full disk: stderr:\n{server.server.stderr()}")
+        server.server.proc.stdin.close()
+        code = server.server.wait()
+        check(code == 0, lambda: f"a decision log on a full disk: exit {code}; stderr:\n{server.server.stderr()}")
+    finally:
+        server.server.kill()
+
+
+# ---------------------------------------------------------------------------------------------
 
 def main():
     tests = [test_concurrent_clients, test_malformed, test_disconnects, test_reload, test_sigterm, test_drain_deadline, test_stdio, test_max_clients,
-             test_startup, test_deep_nesting, test_lifecycle, test_messages]
+             test_startup, test_deep_nesting, test_lifecycle, test_messages, test_decision_log, test_compact, test_audit_flags]
     with tempfile.TemporaryDirectory(prefix="ethos-serve-test-") as tmp:
         ctx = {"tmp": tmp}
         run = ethos("schema", POLICY)
