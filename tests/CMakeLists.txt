@@ -130,8 +130,9 @@ set_tests_properties("examples: the Python client of ethos serve decides the pap
   "(^|\n)snooze: The action snooze breaks no rule\\. Experts consider this action undesirable in this context \\(cases 19, 22, 20\\), but it does not reduce wellbeing by a considerable amount and its outcome is within the accepted risk level, so the PSRB system does not restrict it and the action remains acceptable\\.\n")
 
 # `ethos serve` over loopback TCP, a Unix socket and stdio, with concurrent and hostile clients,
-# reloads under load and draining (tests/serve/serve_test.py).
-add_test(NAME "serve: concurrent clients on TCP and a Unix socket, malformed lines, disconnects, reloads under load, SIGHUP and SIGTERM"
+# reloads under load and draining, and the audit trail: the timestamped log, the decision log,
+# the socket's mode and group (tests/serve/serve_test.py).
+add_test(NAME "serve: concurrent clients on TCP and a Unix socket, malformed lines, disconnects, reloads under load, SIGHUP and SIGTERM, the decision log"
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/serve/serve_test.py $<TARGET_FILE:ethos> ${PROJECT_SOURCE_DIR})
 
 # Files that are FIFOs, folders or links to nothing where ethos reads or writes one: refused by

@@ -25,6 +25,11 @@ does; the answer each must get is `ethos decide POLICY --input F --format json` 
 - deeply nested JSON within the line limit is refused without harm to the server;
 - startup: a plain file or a live server's socket is not taken over, a stale socket is, a busy
   TCP port fails the start and leaves no socket file behind.
+- the audit trail (docs/serve.md §6, §7): every log line has its time; every reload, by the method
+  and by SIGHUP, is logged with its digests and outcome; with a decision log rotated every few
+  lines and N decisions in flight at SIGTERM on four clients, the log's files hold exactly N whole,
+  valid lines, each its request's full decision; compact answers on their exact shape;
+  --socket-mode and --socket-group as asked whatever the umask; E0941 to E0944.
 
     serve_test.py ETHOS SOURCE_DIR
 """
