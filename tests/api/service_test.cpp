@@ -313,7 +313,7 @@ TEST_CASE("serve: reload is all or none, and a session decides on the policy of 
     CHECK(stats.clients == 1);
 }
 
-TEST_CASE("serve: on_reload hears every reload, the method's and reload()'s; on_decision gets each decision's log line first") {
+TEST_CASE("serve: on_reload hears every reload, the method's and reload()'s, and on_decision gets each decision's log line before its answer") {
     Copy copy;
     ServiceOptions options;
     options.policies = {copy.policy()};
@@ -336,7 +336,8 @@ TEST_CASE("serve: on_reload hears every reload, the method's and reload()'s; on_
     REQUIRE(lines.size() == 1);
     const json line = json::parse(lines[0]);
     std::vector<std::string> keys;
-    for (const auto& [key, value] : nlohmann::ordered_json::parse(lines[0]).items()) keys.push_back(key);
+    const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(lines[0]);   // the keys in the line's order
+    for (const auto& [key, value] : ordered.items()) keys.push_back(key);
     CHECK(keys == std::vector<std::string>{"time", "client", "governor", "digest", "request", "executed", "recommended", "decision"});
     CHECK(line["client"] == "unix#7");
     CHECK(line["governor"] == "door");
