@@ -137,8 +137,8 @@ int run_serve(const Common& common, const ServeOptions& o) {
     transport.threads = o.threads;
     transport.max_clients = o.max_clients;
     transport.log = log_line;
-    for (const ServedPolicy& p : service.value->policies()) transport.log(fmt::format("serving {} ({}) from {}", p.name, p.digest, p.file));
-    if (decisions) transport.log(fmt::format("logging decisions to {}", o.decision_log));
+    for (const ServedPolicy& p : service.value->policies()) transport.banner.push_back(fmt::format("serving {} ({}) from {}", p.name, p.digest, p.file));
+    if (decisions) transport.banner.push_back(fmt::format("logging decisions to {}", o.decision_log));
     if (Status s = server::serve(*service.value, transport); !s) {
         const std::string& m = s.error().message;
         const char* c = m.starts_with("--socket-mode") ? code::socket_mode : m.starts_with("--socket-group") ? code::socket_group : code::serve;

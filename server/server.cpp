@@ -159,6 +159,8 @@ public:
                 remove_socket_file();
                 return s;
             }
+        for (const std::string& l : options_.banner) options_.log(l);
+        for (const std::string& l : listening_) options_.log(l);
         const bool stdio = !options_.socket && !options_.tcp_port;
         std::thread stdio_thread;
         if (stdio) stdio_thread = std::thread([this] { serve_stdio(); });
@@ -274,6 +276,7 @@ private:
     std::optional<unix_socket::acceptor> unix_acceptor_;
     std::optional<tcp::acceptor> tcp_acceptor_;
     std::optional<std::filesystem::path> unix_path_;   // created here, removed at the end
+    std::vector<std::string> listening_;               // logged once every listener is open
     std::atomic<bool> draining_{false};
     std::atomic<std::size_t> clients_{0};
     std::atomic<std::size_t> unix_clients_{0};         // connections to the Unix socket so far: unix#1, unix#2, …
@@ -452,7 +455,7 @@ Status Server::open_unix(const std::filesystem::path& path) {
         remove_socket_file();
         return Error{fmt::format("--socket {}: cannot listen: {}", path.string(), error.message())};
     }
-    options_.log(fmt::format("listening on unix:{}", path.string()));
+    listening_.push_back(fmt::format("listening on unix:{}", path.string()));
     accept(*unix_acceptor_);
     return {};
 }
@@ -466,7 +469,7 @@ Status Server::open_tcp(std::uint16_t port) {
     if (!error) tcp_acceptor_->bind(at, error);
     if (!error) tcp_acceptor_->listen(asio::socket_base::max_listen_connections, error);
     if (error) return Error{fmt::format("--tcp {}: cannot listen on 127.0.0.1:{}: {}", port, port, error.message())};
-    options_.log(fmt::format("listening on tcp:127.0.0.1:{}", tcp_acceptor_->local_endpoint().port()));
+    listening_.push_back(fmt::format("listening on tcp:127.0.0.1:{}", tcp_acceptor_->local_endpoint().port()));
     accept(*tcp_acceptor_);
     return {};
 }

@@ -32,6 +32,9 @@ struct Options {
     // One line to stderr per event (listening, draining): who is served and how. The reloads are
     // the Service's to tell (ServiceOptions::on_reload, reload_lines).
     std::function<void(std::string_view)> log = [](std::string_view) {};
+    // Logged once the listeners are open, before `listening on …` and `ready` (what is served):
+    // a start that fails prints only why.
+    std::vector<std::string> banner;
 };
 
 // With neither a socket nor a port, serves stdin and stdout until stdin ends. Otherwise serves
