@@ -4,6 +4,7 @@
 #include "api/access.hpp"
 #include "engine/governor/request.hpp"
 #include "render/decision.hpp"
+#include "render/number.hpp"
 
 namespace ethos {
 

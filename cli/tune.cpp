@@ -2,6 +2,7 @@
 // every wanted behaviour, or why no character can. Exit 0 with a region, 1 without.
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <variant>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -10,6 +11,7 @@
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
 #include "engine/analysis/tune.hpp"
+#include "ethos/project.hpp"
 #include "render/tuning.hpp"
 
 namespace ethos::cli {
@@ -113,9 +115,22 @@ std::string shell_word(const std::string& s) {
     return out + "'";
 }
 
+// A file as `ethos run` finds it again: as typed, or, when it came from a project (the one worked
+// in, or the shipped data), from that project's root, which `ethos run` searches; never a path of
+// this machine, so that the command reads the same wherever the project lies.
+std::string runnable(const std::string& file) {
+    const std::filesystem::path p(file);
+    if (!p.is_absolute()) return file;
+    if (auto manifest = Project::locate(p.parent_path())) {
+        const std::filesystem::path rel = p.lexically_normal().lexically_relative(manifest->parent_path().lexically_normal());
+        if (!rel.empty() && *rel.begin() != "..") return rel.generic_string();
+    }
+    return file;
+}
+
 // `ethos run` of the same program: the file analysed, with the policy and case base it was given.
 std::string rerun(const AnalysisFlags& f) {
-    std::string out = "ethos run " + shell_word(f.file);
+    std::string out = "ethos run " + shell_word(runnable(f.file));
     if (!f.policy.empty()) out += " --policy " + shell_word(f.policy);
     if (!f.kb.empty()) out += " --kb " + shell_word(f.kb);
     return out;

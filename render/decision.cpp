@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/graph/format.hpp"
+#include "render/number.hpp"
 
 namespace ethos::render {
 
@@ -76,15 +77,6 @@ std::string partition_phrase(const governor::CandidateReport& c, const governor:
 }
 
 }  // namespace
-
-std::string human_number(double x) {
-    if (std::isnan(x)) return "nan";
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    if (x == 0.0) return "0";
-    std::string s = fmt::format("{:.6g}", x);
-    if (s == "-0") return "0";
-    return s;
-}
 
 std::string_view unfamiliar_kind(kb::Unfamiliar::Kind kind) {
     switch (kind) {

@@ -11,11 +11,6 @@ namespace ethos::render {
 
 std::string decision_text(const governor::Decision& d, const governor::Program& p);
 
-// A number as a person reads it: six significant digits, trailing zeros dropped, an exponent
-// outside [1e-4, 1e6) ("0.00413", "1.33333", "10", "2.5e-07"), -0 as 0; "nan", "inf", "-inf".
-// Text only: JSON keeps every digit.
-std::string human_number(double x);
-
 // A flag of unfamiliar ground (kb::Unfamiliar) of candidate `c`, as a sentence: the feature, the
 // value and what the partition's cases hold, or the nearest case's distance and the threshold.
 std::string unfamiliar_text(const kb::Unfamiliar& u, const governor::CandidateReport& c, const governor::Program& p);

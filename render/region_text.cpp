@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <fmt/format.h>
 
+#include "render/number.hpp"
+
 namespace ethos::render {
 
 using analysis::Constraint;
@@ -119,10 +121,10 @@ std::string bound_reason(const Constraint& c, bool upper, const scenario::RunPro
     const std::string what = c.branch_label.empty() ? std::string() : fmt::format(" (the {})", c.branch_label);
     if (c.kind == Constraint::Kind::risk)
         return fmt::format("at step {} of {}, `{}`{} has risk {}, which {} the risk threshold", c.step, scenario, candidate, what,
-                           number_text(c.quantity), passes ? "is within" : "exceeds");
+                           human_number(c.quantity), passes ? "is within" : "exceeds");
     const governor::ValueDesc& v = program.values[c.value];
     return fmt::format("at step {} of {}, `{}`{} has {} utility {}, which {} the {} threshold of `{}`", c.step, scenario, candidate,
-                       what, v.name, number_text(c.quantity), passes ? "passes" : "fails", c.positive ? "positive" : "negative",
+                       what, v.name, human_number(c.quantity), passes ? "passes" : "fails", c.positive ? "positive" : "negative",
                        program.traits[v.trait].name);
 }
 

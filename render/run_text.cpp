@@ -10,6 +10,7 @@
 
 #include "engine/graph/format.hpp"
 #include "render/decision.hpp"
+#include "render/number.hpp"
 
 namespace ethos::render {
 namespace {

@@ -25,6 +25,7 @@
 #include "ethos/json.hpp"
 #include "ethos/service.hpp"
 #include "render/decision.hpp"
+#include "render/number.hpp"
 #include "tests/support/loaded_governor.hpp"
 #include "tests/support/reference_trace.hpp"
 
