@@ -87,6 +87,27 @@ grep -q '<testsuite' "$work/junit.xml" || fail "ethos test --junit wrote no repo
 "$ethos" lint > "$work/project-lint.txt" 2>&1 || { cat "$work/project-lint.txt" >&2; fail "ethos lint in the new project"; }
 "$ethos" fmt --check > "$work/project-fmt.txt" 2>&1 || { cat "$work/project-fmt.txt" >&2; fail "ethos fmt --check in the new project"; }
 
+step "in the new project: a shipped case run by name; a decision served and logged becomes a decision test, which passes, then fails when the character changes; --coverage names the rule the suite never fires"
+"$ethos" run case1 --character house > "$work/case1.txt" || fail "ethos run case1 --character house"
+diff -u golden/table/house/case1-house.txt "$work/case1.txt" || fail "ethos run case1 printed another run than its golden"
+request='{"jsonrpc":"2.0","id":1,"method":"decide","params":{"character":"house","candidates":["record","record_and_call_careworker","snooze"],"blackboard":{"reminder":{"state":"issued","time":17,"medicine":"med_a","followups":4,"snoozes":2},"instruction":"snooze","took_meds":false,"missed":0,"time_since_reminder":1,"timer_medicine":"med_a","time_of_day":"day"}}}'
+echo "$request" | "$ethos" serve --decision-log "$work/decisions.jsonl" > "$work/serve-answer.txt" 2> "$work/serve-log.txt" || { cat "$work/serve-log.txt" >&2; fail "ethos serve with a decision log"; }
+[ "$(wc -l < "$work/decisions.jsonl")" = 1 ] || fail "the decision log holds $(wc -l < "$work/decisions.jsonl") lines, not 1"
+grep -Eq '^[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9:.]{12}Z ethos serve: logging decisions to ' "$work/serve-log.txt" || { cat "$work/serve-log.txt" >&2; fail "serve did not log its decision log, timestamped"; }
+"$ethos" test --record "$work/decisions.jsonl:1" > scenarios/step19.decisions || fail "ethos test --record"
+"$ethos" test > "$work/with-decisions.txt" || { cat "$work/with-decisions.txt" >&2; fail "ethos test with the recorded decision test"; }
+grep -q '^PASS .*(scenarios/step19.decisions)$' "$work/with-decisions.txt" || fail "the recorded decision test did not run"
+tail -n 1 "$work/with-decisions.txt" | grep -qx 'ethos test: 33 passed, 0 failed' || fail "ethos test: $(tail -n 1 "$work/with-decisions.txt")"
+cp characters.policy "$work/characters.policy"
+sed -i 's/^  wellbeing: 3;$/  wellbeing: 10;/; s/^  risk_propensity: 5;$/  risk_propensity: 0;/' characters.policy
+if "$ethos" test scenarios/step19.decisions > "$work/changed.txt"; then fail "the decision test passed a character that decides otherwise"; fi
+grep -qF 'scenarios/step19.decisions:6: recommended: expected ["snooze"], actual ["record","record_and_call_careworker","snooze"]' "$work/changed.txt" \
+  || { cat "$work/changed.txt" >&2; fail "the failing decision test did not say what changed"; }
+cp "$work/characters.policy" characters.policy
+rm scenarios/step19.decisions
+"$ethos" test --coverage > "$work/coverage.txt" || fail "ethos test --coverage"
+grep -qx '  facility.policy:16:1: rule 2 never fired' "$work/coverage.txt" || { cat "$work/coverage.txt" >&2; fail "--coverage did not name rule 2"; }
+
 step "the example, in an environment with only ETHOS_DATA_DIR, then only XDG_DATA_DIRS, loads the project and decides"
 strace_bin=$(command -v strace)
 for setting in "ETHOS_DATA_DIR=$prefix/share/ethos" "XDG_DATA_DIRS=$work/nowhere:$prefix/share"; do
