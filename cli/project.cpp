@@ -176,15 +176,21 @@ bool fmt_defaults(const Common& common, const Projects& projects, std::vector<st
     return true;
 }
 
+std::vector<std::string> files_under(const std::string& dir, std::string_view extension) {
+    std::vector<std::string> found;
+    std::error_code ec;
+    for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir, ec))
+        if (e.is_regular_file() && e.path().extension() == extension) found.push_back(e.path().string());
+    std::sort(found.begin(), found.end());
+    return found;
+}
+
 std::vector<std::string> scenario_files(const Common& common, const std::vector<std::string>& paths, bool& bad) {
     std::vector<std::string> files;
     for (const std::string& p : paths) {
         std::error_code ec;
         if (fs::is_directory(p, ec)) {
-            std::vector<std::string> found;
-            for (const fs::directory_entry& e : fs::recursive_directory_iterator(p, ec))
-                if (e.is_regular_file() && e.path().extension() == ".scenario") found.push_back(e.path().string());
-            std::sort(found.begin(), found.end());
+            const std::vector<std::string> found = files_under(p, ".scenario");
             files.insert(files.end(), found.begin(), found.end());
         } else if (fs::is_regular_file(p, ec)) {
             files.push_back(p);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "cli/commands.hpp"
 #include "ethos/project.hpp"
@@ -54,6 +55,8 @@ bool fmt_defaults(const Common& common, const Projects& projects, std::vector<st
 
 // The scenario files of files and folders (a folder's *.scenario files, sorted, at any depth).
 // A path that is neither is said on stderr and sets `bad`.
+// The files of `dir` with `extension` (".scenario"), at any depth, sorted.
+std::vector<std::string> files_under(const std::string& dir, std::string_view extension);
 std::vector<std::string> scenario_files(const Common& common, const std::vector<std::string>& paths, bool& bad);
 
 // `test`'s defaults: the active project's `scenarios` and `golden`. `--update` never rewrites the

@@ -151,10 +151,7 @@ std::vector<std::string> decision_files(const std::vector<std::string>& paths) {
     for (const std::string& p : paths) {
         std::error_code ec;
         if (fs::is_directory(p, ec)) {
-            std::vector<std::string> found;
-            for (const fs::directory_entry& e : fs::recursive_directory_iterator(p, ec))
-                if (e.is_regular_file() && e.path().extension() == decision_tests::extension) found.push_back(e.path().string());
-            std::sort(found.begin(), found.end());
+            const std::vector<std::string> found = files_under(p, decision_tests::extension);
             out.insert(out.end(), found.begin(), found.end());
         } else if (fs::path(p).extension() == decision_tests::extension) {
             out.push_back(p);
