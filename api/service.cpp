@@ -187,8 +187,8 @@ const Json& member(const Json& j, std::string_view key) {
 }
 
 // `"detail": "compact"`: the decision without its explanations — per candidate its action, its
-// outcome (desirability and branch) and the rules it breaks; every other member of the decision
-// as it is (docs/serve.md).
+// outcome (desirability and branch), the rules it breaks and its flags of unfamiliar ground, if
+// any; every other member of the decision as it is (docs/serve.md).
 Json compact(const Json& decision) {
     if (!decision.is_object()) return decision;
     Json out = Json::object();
@@ -198,9 +198,14 @@ Json compact(const Json& decision) {
             continue;
         }
         Json candidates = Json::array();
-        for (const Json& c : value)
-            candidates.push_back(Json{{"action", member(c, "action")}, {"desirability", member(c, "desirability")},
-                                      {"branch", member(member(c, "evaluation"), "branch")}, {"rules_broken", member(c, "rules_broken")}});
+        for (const Json& c : value) {
+            Json brief{{"action", member(c, "action")}, {"desirability", member(c, "desirability")},
+                       {"branch", member(member(c, "evaluation"), "branch")}, {"rules_broken", member(c, "rules_broken")}};
+            // A robot that acts on compact answers must still learn that an opinion rests on
+            // unfamiliar ground (docs/api.md §10); the key is there only when there are flags.
+            if (const Json& flags = member(member(c, "kb"), "unfamiliar"); !flags.is_null()) brief["unfamiliar"] = flags;
+            candidates.push_back(std::move(brief));
+        }
         out[key] = std::move(candidates);
     }
     return out;

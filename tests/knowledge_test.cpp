@@ -1189,6 +1189,18 @@ TEST_CASE("knowledge: ethos serve's session refuses duplicate candidates and ans
     const json flagged = ask(R"("go")", "-1");
     CHECK(flagged["result"]["decision"]["candidates"][0]["kb"]["unfamiliar"][0]["message"] ==
           "`x` is -1, outside [1, 4], the range of the 3 cases with action `go`");
+    // A compact answer keeps the flags, after the rules broken; a familiar one has no such key.
+    const auto ask_compact = [&](const std::string& x) {
+        return json::parse(session.answer(fmt::format(
+            R"({{"jsonrpc": "2.0", "id": 8, "method": "decide", "params": {{"detail": "compact", "character": "plain_character", "candidates": ["go"], "blackboard": {{"x": {}, "y": 1, "kind": "small"}}}}}})",
+            x)));
+    };
+    const json brief = ask_compact("-1")["result"]["decision"]["candidates"][0];
+    std::vector<std::string> keys;
+    for (const auto& [key, value] : brief.items()) keys.push_back(key);
+    CHECK(keys == std::vector<std::string>{"action", "branch", "desirability", "rules_broken", "unfamiliar"});   // json sorts its keys
+    CHECK(brief["unfamiliar"] == flagged["result"]["decision"]["candidates"][0]["kb"]["unfamiliar"]);
+    CHECK_FALSE(ask_compact("2")["result"]["decision"]["candidates"][0].contains("unfamiliar"));
 }
 
 // The flags over the 195 governor calls of the reference traces (tests/reference/reference.policy,

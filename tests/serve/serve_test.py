@@ -1568,8 +1568,12 @@ def decision_log_files(path):
 
 def compact_of(decision):
     """What `"detail": "compact"` must give for a full decision (docs/serve.md §2)."""
-    return {k: [{"action": c["action"], "desirability": c["desirability"], "branch": c["evaluation"]["branch"], "rules_broken": c["rules_broken"]}
-                for c in v] if k == "candidates" else v for k, v in decision.items()}
+    def brief(c):
+        out = {"action": c["action"], "desirability": c["desirability"], "branch": c["evaluation"]["branch"], "rules_broken": c["rules_broken"]}
+        if "unfamiliar" in c.get("kb", {}):
+            out["unfamiliar"] = c["kb"]["unfamiliar"]
+        return out
+    return {k: [brief(c) for c in v] if k == "candidates" else v for k, v in decision.items()}
 
 
 def test_decision_log(ctx):
@@ -1701,7 +1705,8 @@ def test_compact(ctx):
             decision = (a.get("result") or {}).get("decision") or {}
             ok = (same(a, want) and list(a["result"]) == ["policy", "digest", "decision"]
                   and list(decision) == list(expected[key_of(r)])
-                  and all(list(x) == ["action", "desirability", "branch", "rules_broken"] for x in decision["candidates"]))
+                  and all(list(x) == ["action", "desirability", "branch", "rules_broken"] + (["unfamiliar"] if "unfamiliar" in x else [])
+                          for x in decision["candidates"]))
             check(ok, lambda: f"compact {label}: expected {short(want, 600)}, got {short(a, 600)}")
             full = c.call("decide", dict(r, detail="full"), id=label)
             check(same(full.get("result", {}).get("decision"), expected[key_of(r)]), lambda: f"detail full {label}: {short(full)}")
