@@ -202,8 +202,17 @@ Json compact(const Json& decision) {
             Json brief{{"action", member(c, "action")}, {"desirability", member(c, "desirability")},
                        {"branch", member(member(c, "evaluation"), "branch")}, {"rules_broken", member(c, "rules_broken")}};
             // A robot that acts on compact answers must still learn that an opinion rests on
-            // unfamiliar ground (docs/api.md §10); the key is there only when there are flags.
-            if (const Json& flags = member(member(c, "kb"), "unfamiliar"); !flags.is_null()) brief["unfamiliar"] = flags;
+            // unfamiliar ground (docs/api.md §10): each flag's kind and feature, only when there
+            // are flags; what the case base holds, and the message, are in the full decision.
+            if (const Json& flags = member(member(c, "kb"), "unfamiliar"); flags.is_array()) {
+                Json kinds = Json::array();
+                for (const Json& f : flags) {
+                    Json k{{"kind", member(f, "kind")}};
+                    if (const Json& feature = member(f, "feature"); !feature.is_null()) k["feature"] = feature;
+                    kinds.push_back(std::move(k));
+                }
+                brief["unfamiliar"] = std::move(kinds);
+            }
             candidates.push_back(std::move(brief));
         }
         out[key] = std::move(candidates);

@@ -1199,7 +1199,7 @@ TEST_CASE("knowledge: ethos serve's session refuses duplicate candidates and ans
     std::vector<std::string> keys;
     for (const auto& [key, value] : brief.items()) keys.push_back(key);
     CHECK(keys == std::vector<std::string>{"action", "branch", "desirability", "rules_broken", "unfamiliar"});   // json sorts its keys
-    CHECK(brief["unfamiliar"] == flagged["result"]["decision"]["candidates"][0]["kb"]["unfamiliar"]);
+    CHECK(brief["unfamiliar"] == json::parse(R"([{"kind": "outside_range", "feature": "x"}])"));
     CHECK_FALSE(ask_compact("2")["result"]["decision"]["candidates"][0].contains("unfamiliar"));
 }
 

@@ -1455,7 +1455,9 @@ def test_lifecycle(ctx):
     for sig, name in ((signal.SIGTERM, "SIGTERM"), (signal.SIGHUP, "SIGHUP")):
         server = Server(["door.policy"], cwd=d, stdio=True, ready=False)
         try:
-            time.sleep(0.15)
+            # A signal that comes before the server has its handlers ends it by its default action,
+            # as it would any process; on a loaded machine that can take longer than a fixed sleep.
+            check(catches(server.proc.pid, (sig,)), lambda: f"{name} before ready: the server never caught {name}; stderr:\n{server.stderr()}")
             early = server.alive() and not any(l.startswith("ethos serve: ready") for l in server.lines())
             server.proc.send_signal(sig)
             if sig == signal.SIGHUP:   # a reload, then served as usual
@@ -1566,12 +1568,29 @@ def decision_log_files(path):
     return [f"{path}.{k}" for k in reversed(rotated)] + ([path] if os.path.exists(path) else [])
 
 
+def catches(pid, signals, timeout=TIMEOUT):
+    """Whether process `pid` comes to block or catch each of `signals` (SigBlk, SigCgt of its /proc
+    status) within `timeout`: from then on a signal is held or handled, never its default action."""
+    want = sum(1 << (int(sig) - 1) for sig in signals)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            with open(f"/proc/{pid}/status") as f:
+                masks = {k: int(v, 16) for k, v in (l.split(":") for l in f if l.startswith(("SigBlk:", "SigCgt:")))}
+        except (OSError, ValueError):
+            return False
+        if (masks.get("SigBlk", 0) | masks.get("SigCgt", 0)) & want == want:
+            return True
+        time.sleep(0.005)
+    return False
+
+
 def compact_of(decision):
     """What `"detail": "compact"` must give for a full decision (docs/serve.md §2)."""
     def brief(c):
         out = {"action": c["action"], "desirability": c["desirability"], "branch": c["evaluation"]["branch"], "rules_broken": c["rules_broken"]}
         if "unfamiliar" in c.get("kb", {}):
-            out["unfamiliar"] = c["kb"]["unfamiliar"]
+            out["unfamiliar"] = [{k: f[k] for k in ("kind", "feature") if k in f} for f in c["kb"]["unfamiliar"]]
         return out
     return {k: [brief(c) for c in v] if k == "candidates" else v for k, v in decision.items()}
 
