@@ -1,8 +1,10 @@
 #include "api/decision_tests.hpp"
 
+#include <charconv>
 #include <fmt/format.h>
 #include <map>
-#include <regex>
+#include <optional>
+#include <string_view>
 
 #include "api/strict_json.hpp"
 #include "ethos/json.hpp"
@@ -115,10 +117,18 @@ std::string where(const std::string& path, At at) { return fmt::format("{}:{}:{}
 
 // "line 3, column 5" out of nlohmann's message, when it says so.
 std::optional<At> said_at(const std::string& message) {
-    static const std::regex at(R"(at line (\d+), column (\d+))");
-    std::smatch m;
-    if (!std::regex_search(message, m, at)) return std::nullopt;
-    return At{static_cast<std::uint32_t>(std::stoul(m[1])), static_cast<std::uint32_t>(std::stoul(m[2]))};
+    constexpr std::string_view line_word = "at line ", column_word = ", column ";
+    const std::size_t l = message.find(line_word);
+    if (l == std::string::npos) return std::nullopt;
+    const char* p = message.data() + l + line_word.size();
+    const char* end = message.data() + message.size();
+    At at{};
+    auto [after_line, e1] = std::from_chars(p, end, at.line);
+    if (e1 != std::errc() || std::string_view(after_line, static_cast<std::size_t>(end - after_line)).substr(0, column_word.size()) != column_word)
+        return std::nullopt;
+    auto [after_column, e2] = std::from_chars(after_line + column_word.size(), end, at.column);
+    if (e2 != std::errc()) return std::nullopt;
+    return at;
 }
 
 std::string shown(const Json& v) { return v.dump(); }
