@@ -19,8 +19,10 @@ set(ethos_replay_names ${ETHOS_FUZZ_ENGINE_TARGETS})
 if(TARGET ethos_cli)
   list(APPEND ethos_replay_names ${ETHOS_FUZZ_CLI_TARGETS})
 endif()
+# The driver is compiled once and linked into every target.
+add_library(ethos_replay_driver OBJECT replay.cpp)
 foreach(name ${ethos_replay_names})
-  add_executable(fuzz_replay_${name} ../${name}.cpp replay.cpp)
+  add_executable(fuzz_replay_${name} ../${name}.cpp $<TARGET_OBJECTS:ethos_replay_driver>)
   target_link_libraries(fuzz_replay_${name} PRIVATE ethos_internals)
   target_include_directories(fuzz_replay_${name} SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include)
   target_compile_definitions(fuzz_replay_${name} PRIVATE ETHOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -33,7 +35,7 @@ foreach(name ${ethos_replay_names})
   set_tests_properties(${test} PROPERTIES TIMEOUT 300)
 endforeach()
 
-add_executable(fuzz_replay_planted planted.cpp replay.cpp)
+add_executable(fuzz_replay_planted planted.cpp $<TARGET_OBJECTS:ethos_replay_driver>)
 set(ethos_expect ${PROJECT_SOURCE_DIR}/tests/support/selftest/expect.sh)
 add_test(NAME "fuzz: the replay fails on a planted crashing input and names it"
          COMMAND bash ${ethos_expect} 134 "replaying [^ ]*/planted/crash"
