@@ -2,6 +2,7 @@
 // name unique, the section of docs/language.md written from it, and the built-ins' results and
 // faults, evaluated alone and through a policy.
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -42,6 +43,16 @@ struct LoneCall final : builtins::Call {
     std::string pylist(const Value&) const override { return "[]"; }
     const governor::Program& program() const override { return empty; }
     builtins::BinsCache& bins_cache() override { return cache; }
+    std::uint64_t budget = 1000;   // the operations a made list may cost
+    graph::ListPool pool;
+    graph::ListPool::Items new_list(std::size_t elements) override {
+        if (elements > budget) {
+            fail(fmt::format("a list of {} elements is over the budget", elements));
+            return nullptr;
+        }
+        budget -= elements;
+        return pool.take();
+    }
 };
 
 // Evaluates built-in `name` on `args`; `fault` gets what it faulted with.
@@ -232,6 +243,59 @@ TEST_CASE("builtins: clamp through a policy, its results traced and its fault th
     if (const auto at = text.find(dir); at != std::string::npos) text.erase(at, dir.size());
     CHECK(text == "the utility of `autonomy`: `clamp` needs lo <= hi, but lo is 3 and hi is 1 (at clamp.policy:8:17)");
     CHECK(wrong.executed == 1);   // the rules alone: act breaks rule 1, so wait
+}
+
+}  // namespace ethos::test
+
+namespace ethos::test {
+namespace {
+
+std::vector<std::string> texts(const Value& list) {
+    std::vector<std::string> out;
+    for (const Value& x : *list.items) out.push_back(x.text);
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("builtins: split is Python's str.split by a separator, empty pieces kept") {
+    const auto s = [](std::string v) { return Value::of_string(std::move(v)); };
+    CHECK(texts(evaluate("split", {s("hall/kitchen/bedroom"), s("/")})) == std::vector<std::string>{"hall", "kitchen", "bedroom"});
+    CHECK(texts(evaluate("split", {s("/a//b/"), s("/")})) == std::vector<std::string>{"", "a", "", "b", ""});
+    CHECK(texts(evaluate("split", {s(""), s(",")})) == std::vector<std::string>{""});
+    CHECK(texts(evaluate("split", {s("a::b:c"), s("::")})) == std::vector<std::string>{"a", "b:c"});
+    CHECK(texts(evaluate("split", {s("aaa"), s("aa")})) == std::vector<std::string>{"", "a"});
+    std::string fault;
+    evaluate("split", {s("a,b"), s("")}, &fault);
+    CHECK(fault == "`split` by an empty separator");
+}
+
+TEST_CASE("builtins: starts_with and ends_with compare bytes") {
+    const auto s = [](std::string v) { return Value::of_string(std::move(v)); };
+    CHECK(evaluate("starts_with", {s("room_12"), s("room_")}).boolean);
+    CHECK_FALSE(evaluate("starts_with", {s("room"), s("room_")}).boolean);
+    CHECK(evaluate("starts_with", {s("x"), s("")}).boolean);
+    CHECK(evaluate("ends_with", {s("room_12"), s("_12")}).boolean);
+    CHECK_FALSE(evaluate("ends_with", {s("room_12"), s("_1")}).boolean);
+    CHECK_FALSE(evaluate("ends_with", {s("Room"), s("room")}).boolean);
+}
+
+TEST_CASE("builtins: range counts from 0 and append adds at the end, both paid for per element") {
+    const Value r = evaluate("range", {Value::of_int(4)});
+    REQUIRE(r.items);
+    REQUIRE(r.items->size() == 4);
+    CHECK((*r.items)[0].integer == 0);
+    CHECK((*r.items)[3].integer == 3);
+    CHECK(evaluate("range", {Value::of_int(0)}).items->empty());
+    const Value a = evaluate("append", {r, Value::of_int(9)});
+    REQUIRE(a.items->size() == 5);
+    CHECK((*a.items)[4].integer == 9);
+    CHECK(r.items->size() == 4);   // a value: the list appended to is unchanged
+    std::string fault;
+    evaluate("range", {Value::of_int(-1)}, &fault);
+    CHECK(fault == "`range` of a negative count (-1)");
+    evaluate("range", {Value::of_int(1001)}, &fault);
+    CHECK(fault == "a list of 1001 elements is over the budget");
 }
 
 }  // namespace ethos::test

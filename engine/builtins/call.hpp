@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "engine/graph/graph.hpp"
+#include "engine/graph/list_pool.hpp"
 
 namespace ethos::builtins {
 
@@ -22,6 +23,8 @@ using BinsCache = std::map<BinsKey, std::shared_ptr<const num::Bins>>;
 inline constexpr std::size_t bins_cache_limit = 4096;
 // The longest string an evaluation may make (Evaluator::max_string_bytes).
 inline constexpr std::size_t max_string_bytes = std::size_t{1} << 20;
+// …and what making one costs: an operation per this many bytes (Evaluator::string_bytes_per_operation).
+inline constexpr std::size_t string_bytes_per_operation = 16;
 
 class Call {
 public:
@@ -40,6 +43,10 @@ public:
     virtual std::string pylist(const graph::Value& list) const = 0;
     virtual const graph::Program& program() const = 0;
     virtual BinsCache& bins_cache() = 0;
+    // An empty element vector for a list the built-in makes (Value::of_items), once `elements`
+    // of them are paid for from the evaluation's budget (one operation each); null, with a fault,
+    // when the budget cannot pay.
+    virtual graph::ListPool::Items new_list(std::size_t elements) = 0;
 
 protected:
     ~Call() = default;

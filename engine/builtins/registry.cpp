@@ -145,6 +145,48 @@ Value join_of(Call& c) {
     return text(c, std::move(out));
 }
 
+// ------------------------------------------------ lists and strings a world builds
+
+Value append_of(Call& c) {
+    const auto& items = *c.args[0].items;
+    graph::ListPool::Items out = c.new_list(items.size() + 1);
+    if (!out) return Value::none();
+    out->assign(items.begin(), items.end());
+    out->push_back(c.args[1]);
+    return Value::of_items(std::move(out));
+}
+
+Value range_of(Call& c) {
+    const std::int64_t n = c.args[0].integer;
+    if (n < 0) return c.fail(fmt::format("`range` of a negative count ({})", n));
+    graph::ListPool::Items out = c.new_list(static_cast<std::uint64_t>(n));
+    if (!out) return Value::none();
+    out->reserve(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i) out->push_back(Value::of_int(i));
+    return Value::of_items(std::move(out));
+}
+
+Value starts_with_of(Call& c) { return Value::of_bool(std::string_view(c.args[0].text).starts_with(c.args[1].text)); }
+Value ends_with_of(Call& c) { return Value::of_bool(std::string_view(c.args[0].text).ends_with(c.args[1].text)); }
+
+// As Python's str.split(sep): the pieces between the separators, empty ones kept.
+Value split_of(Call& c) {
+    const std::string_view s = c.args[0].text, sep = c.args[1].text;
+    if (sep.empty()) return c.fail("`split` by an empty separator");
+    std::size_t pieces = 1;
+    for (std::size_t at = s.find(sep); at != std::string_view::npos; at = s.find(sep, at + sep.size())) ++pieces;
+    graph::ListPool::Items out = c.new_list(pieces + s.size() / string_bytes_per_operation);
+    if (!out) return Value::none();
+    out->reserve(pieces);
+    std::size_t from = 0;
+    for (std::size_t at = s.find(sep); at != std::string_view::npos; at = s.find(sep, from)) {
+        out->push_back(Value::of_string(std::string(s.substr(from, at - from))));
+        from = at + sep.size();
+    }
+    out->push_back(Value::of_string(std::string(s.substr(from))));
+    return Value::of_items(std::move(out));
+}
+
 Value interpolate(Call& c) {
     std::string out;
     for (const Value& part : c.args) {
@@ -238,6 +280,17 @@ constexpr Builtin table[] = {
      .doc = "the list rendered as Python prints it, `['wellbeing']`", .module = compat::python::module},
     {.name = "join", .params = {{"list"}, {"separator", "the separator"}}, .typing = Typing::joined, .evaluate = join_of,
      .signature = "join(list: list<T>, separator: string) -> string", .doc = "the elements shown as text, with the separator between them"},
+    {.name = "append", .params = {{"list"}, {"x"}}, .typing = Typing::appended, .evaluate = append_of,
+     .signature = "append(list: list<T>, x: T) -> list<T>", .doc = "the list with x added at its end (the list itself is a value and does not change)"},
+    {.name = "range", .params = {{"n", "the count of `range`"}}, .typing = Typing::int_range, .evaluate = range_of,
+     .signature = "range(n: int) -> list<int>", .doc = "the ints 0, 1, …, n - 1; a fault when n < 0, and one operation of the budget per element"},
+    {.name = "starts_with", .params = {{"s"}, {"prefix"}}, .typing = Typing::string_test, .evaluate = starts_with_of,
+     .signature = "starts_with(s: string, prefix: string) -> bool", .doc = "whether s begins with prefix, byte for byte"},
+    {.name = "ends_with", .params = {{"s"}, {"suffix"}}, .typing = Typing::string_test, .evaluate = ends_with_of,
+     .signature = "ends_with(s: string, suffix: string) -> bool", .doc = "whether s ends with suffix, byte for byte"},
+    {.name = "split", .params = {{"s"}, {"separator"}}, .typing = Typing::string_split, .evaluate = split_of,
+     .signature = "split(s: string, separator: string) -> list<string>",
+     .doc = "the pieces of s between the separators, empty ones kept, as Python's `s.split(separator)`; a fault for an empty separator"},
     {.name = "gamma", .params = {{"shape", "`shape`"}, {"scale", "`scale`"}, {"loc", "`loc`", false, 0.0}}, .arity = Arity::named,
      .required = 2, .typing = Typing::distribution, .evaluate = continuous<num::Family::gamma>,
      .signature = "gamma(shape: number, scale: number, loc: number = 0) -> distribution",

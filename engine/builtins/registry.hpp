@@ -47,6 +47,10 @@ enum class Typing : std::uint8_t {
     first_element,        // first(list) -> T?
     list_text,            // pylist(list)
     joined,               // join(list, separator)
+    appended,             // append(list, x) -> list
+    int_range,            // range(n) -> list<int>
+    string_test,          // starts_with(s, prefix), ends_with(s, suffix) -> bool
+    string_split,         // split(s, separator) -> list<string>
     distribution,         // gamma, normal, beta
     discretise,           // discretise(d, from:, to:, width:, by:)
     interpolation,        // a string with `{…}` parts; not called by name

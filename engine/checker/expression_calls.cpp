@@ -210,6 +210,10 @@ TypeId ExprChecker::own_rule(const builtins::Builtin& b, const ast::Expr& e) {
         case Typing::first_element:
         case Typing::list_text:
         case Typing::joined: return list_call(b, e);
+        case Typing::appended:
+        case Typing::int_range:
+        case Typing::string_test:
+        case Typing::string_split: return sequence_call(b, e);
         case Typing::distribution: return distribution_call(b, e);
         case Typing::discretise: return discretise_call(b, e);
         default: return t_.error();   // Typing::interpolation: no call names it
@@ -282,6 +286,46 @@ TypeId ExprChecker::list_call(const builtins::Builtin& b, const ast::Expr& e) {
         error("E0405", args[0].value->range, fmt::format("`{}` takes a list, not {}", b.typing == Typing::joined ? "join" : "pylist", name_of(l)));
     if (b.typing == Typing::joined) want(*args[1].value, t_.string(), "the separator");
     return t_.string();
+}
+
+// The list type that holds the elements of `list` and `element` too: `[]` takes the element's
+// type, an int joins a list of numbers, `none` makes the elements optional.
+TypeId ExprChecker::list_with(TypeId list, TypeId element, Range r, const char* what) {
+    const TypeId held = t_.info(list).element;
+    if (t_.kind(held) == TypeKind::none) return t_.list(element);
+    if (t_.kind(element) == TypeKind::none && t_.is_optional(held)) return list;
+    return t_.list(join_or_report(held, element, r, what));
+}
+
+// append, range, starts_with, ends_with, split: what a world builds its lists and reads its strings with.
+TypeId ExprChecker::sequence_call(const builtins::Builtin& b, const ast::Expr& e) {
+    using builtins::Typing;
+    const std::string f(b.name);
+    const auto& args = e.args;
+    switch (b.typing) {
+        case Typing::appended: {
+            if (!positional(e, 2, f)) return t_.error();
+            const TypeId l = sub(*args[0].value);
+            const TypeId x = sub(*args[1].value);
+            if (bad(l)) return l;
+            if (t_.kind(l) != TypeKind::list) {
+                error("E0405", args[0].value->range, fmt::format("`append` takes a list, not {}", name_of(l)));
+                return t_.error();
+            }
+            return bad(x) ? l : list_with(l, x, args[1].value->range, "list's elements and the appended value");
+        }
+        case Typing::int_range:
+            if (positional(e, 1, f)) want(*args[0].value, t_.integer(), "the count of `range`");
+            return t_.list(t_.integer());
+        case Typing::string_test:
+        case Typing::string_split:
+            if (positional(e, 2, f)) {
+                want(*args[0].value, t_.string(), fmt::format("the first argument of `{}`", f).c_str());
+                want(*args[1].value, t_.string(), fmt::format("the {} of `{}`", b.params[1].name, f).c_str());
+            }
+            return b.typing == Typing::string_test ? t_.boolean() : t_.list(t_.string());
+        default: return t_.error();
+    }
 }
 
 std::vector<std::string> ExprChecker::param_names(const builtins::Builtin& b) {

@@ -89,6 +89,17 @@ TypeId ExprChecker::binary(const ast::Expr& e) {
             want(r, t_.string(), "the right operand of `+` on strings");
             return t_.string();
         }
+        if (t_.kind(a) == TypeKind::list) {
+            const TypeId b = sub(r);
+            if (bad(b)) return b;
+            if (t_.kind(b) != TypeKind::list) {
+                error("E0371", r.range, fmt::format("the right operand of `+` on lists must be a list, but this is {}", name_of(b)),
+                      "to add one element, write `append(list, x)`");
+                return t_.error();
+            }
+            return t_.kind(t_.info(b).element) == TypeKind::none ? a
+                                                                 : list_with(a, t_.info(b).element, e.range, "elements of the two lists");
+        }
         if (bad(a)) {
             sub(r);
             return a;

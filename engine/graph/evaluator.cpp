@@ -206,6 +206,14 @@ Value Evaluator::arith(const Node& n, NodeId id) {
         if (!string_fits(a.text.size() + b.text.size(), id)) return Value::none();
         return Value::of_string(a.text + b.text);
     }
+    if (n.op == Op::add && a.kind == Kind::list) {
+        if (!charge(std::min<std::uint64_t>(a.items->size() + b.items->size(), max_operations + 1), id)) return Value::none();
+        ListPool::Items items = new_items();
+        items->reserve(a.items->size() + b.items->size());
+        items->insert(items->end(), a.items->begin(), a.items->end());
+        items->insert(items->end(), b.items->begin(), b.items->end());
+        return Value::of_items(std::move(items));
+    }
     if (!a.is_numeric() || !b.is_numeric()) return fail(id, "arithmetic on a value that is not a number");
     if (a.kind == Kind::integer && b.kind == Kind::integer && n.op != Op::div) {
         std::int64_t r = 0;
@@ -476,6 +484,11 @@ public:
     std::string pylist(const Value& list) const override { return ev_.pylist(list); }
     const Program& program() const override { return ev_.p_; }
     builtins::BinsCache& bins_cache() override { return ev_.bins_cache_; }
+    ListPool::Items new_list(std::size_t elements) override {
+        // More elements than a whole budget's operations can never be paid for: charge just past it.
+        if (!ev_.charge(std::min<std::uint64_t>(elements, max_operations + 1), id_)) return nullptr;
+        return ev_.new_items();
+    }
 
 private:
     Evaluator& ev_;
@@ -483,6 +496,7 @@ private:
 };
 
 static_assert(Evaluator::max_string_bytes == builtins::max_string_bytes);
+static_assert(Evaluator::string_bytes_per_operation == builtins::string_bytes_per_operation);
 
 Value Evaluator::native(const Node& n, NodeId id) {
     // The arguments go on the evaluator's own stack of them, which keeps its capacity: a call
