@@ -212,13 +212,13 @@ AgentInfo Checker::agent_info(const ast::Agent& a, std::uint32_t module, std::ui
     if (a.receives) {
         info.receives = resolve_type(*a.receives, module);
         const TypeInfo& ri = types_.info(info.receives);
-        bool ok = ri.kind == TypeKind::string || ri.kind == TypeKind::error;
+        bool ok = ri.kind == TypeKind::string || ri.kind == TypeKind::enumeration || ri.kind == TypeKind::error;
         if (ri.kind == TypeKind::record)
             for (const auto& [fname, ftype] : p_.records[ri.ref].fields) ok |= fname == "text" && ftype == types_.string();
         if (!ok)
             diags_.error("E0433", a.receives->range,
-                         fmt::format("messages must be a string or a record with a `text: string` field, not {}", type_name(info.receives)),
-                         "the text is what the message history records");
+                         fmt::format("messages must be a string, an enum or a record with a `text: string` field, not {}", type_name(info.receives)),
+                         "the text is what the message history records (an enum member's is its label)");
     }
     for (const ast::Var& v : a.vars) {
         auto dup = std::find_if(info.vars.begin(), info.vars.end(), [&](const AgentVar& x) { return x.name == v.name.text; });

@@ -168,6 +168,7 @@ struct Interpreter::Impl final : graph::Host {
 
     std::string message_text(const Value& m) const {
         if (m.kind == Kind::string) return m.text;
+        if (m.kind == Kind::enumeration) return program.enums[m.ref].labels[m.member];
         const graph::RecordDesc& r = program.records[m.ref];
         for (std::size_t i = 0; i < r.fields.size(); ++i)
             if (r.fields[i] == "text") return (*m.items)[i].text;
