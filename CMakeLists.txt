@@ -24,6 +24,10 @@ option(ETHOS_INSTALL "Generate the install rules (cmake/install.cmake)" ${PROJEC
 # never fails on a warning that a newer compiler invents.
 option(ETHOS_WERROR "Treat compiler warnings as errors" OFF)
 option(ETHOS_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; see tools/fuzz)" OFF)
+# Options for the code that does not ship (the tests, the benches and their baseline, the fuzz
+# replays), after the build type's: CI's sanitizer build gives -O1 there, where the suite's own
+# code costs most of the compile time, and keeps -O3 for the library and the command line.
+set(ETHOS_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options (a ;-list) for the tests, benches and fuzz replays")
 
 find_package(pegtl 3.2.7 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)

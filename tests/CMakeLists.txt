@@ -1,4 +1,5 @@
 find_package(doctest REQUIRED CONFIG)
+add_compile_options(${ETHOS_TEST_COMPILE_OPTIONS})   # CMakeLists.txt
 include(doctest)
 
 # The codes the suite makes ethos emit are logged here (grammar/code_log.hpp) and checked after

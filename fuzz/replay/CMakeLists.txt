@@ -3,6 +3,7 @@
 # with or without sanitizers), and one ctest test per target that replays fuzz/corpus/<name>/.
 # A crash fails the test, naming its input; planted.cpp shows that it does.
 include(${PROJECT_SOURCE_DIR}/fuzz/targets.cmake)
+add_compile_options(${ETHOS_TEST_COMPILE_OPTIONS})   # CMakeLists.txt
 
 # The targets that read their choices with FuzzedDataProvider take it from Debian's
 # libclang-rt-14-dev (tools/install-deps), a header of its own. Only that header is put on the
