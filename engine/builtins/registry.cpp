@@ -187,6 +187,9 @@ Value split_of(Call& c) {
     return Value::of_items(std::move(out));
 }
 
+// A lookup that must not fall through stops the evaluation here, with the policy's own words.
+Value fail_of(Call& c) { return c.fail(c.args[0].text); }
+
 Value interpolate(Call& c) {
     std::string out;
     for (const Value& part : c.args) {
@@ -291,6 +294,9 @@ constexpr Builtin table[] = {
     {.name = "split", .params = {{"s"}, {"separator"}}, .typing = Typing::string_split, .evaluate = split_of,
      .signature = "split(s: string, separator: string) -> list<string>",
      .doc = "the pieces of s between the separators, empty ones kept, as Python's `s.split(separator)`; a fault for an empty separator"},
+    {.name = "fail", .params = {{"message", "the message of `fail`"}}, .typing = Typing::failure, .evaluate = fail_of,
+     .signature = "fail(message: string) -> T",
+     .doc = "never yields: a fault with the message, at the call (a `match` arm or an `if` branch that must not be reached); it fits any type"},
     {.name = "gamma", .params = {{"shape", "`shape`"}, {"scale", "`scale`"}, {"loc", "`loc`", false, 0.0}}, .arity = Arity::named,
      .required = 2, .typing = Typing::distribution, .evaluate = continuous<num::Family::gamma>,
      .signature = "gamma(shape: number, scale: number, loc: number = 0) -> distribution",

@@ -51,6 +51,7 @@ enum class Typing : std::uint8_t {
     int_range,            // range(n) -> list<int>
     string_test,          // starts_with(s, prefix), ends_with(s, suffix) -> bool
     string_split,         // split(s, separator) -> list<string>
+    failure,              // fail(message): never yields
     distribution,         // gamma, normal, beta
     discretise,           // discretise(d, from:, to:, width:, by:)
     interpolation,        // a string with `{…}` parts; not called by name

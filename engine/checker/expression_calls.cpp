@@ -214,6 +214,9 @@ TypeId ExprChecker::own_rule(const builtins::Builtin& b, const ast::Expr& e) {
         case Typing::int_range:
         case Typing::string_test:
         case Typing::string_split: return sequence_call(b, e);
+        case Typing::failure:
+            if (positional(e, 1, std::string(b.name))) want(*e.args[0].value, t_.string(), "the message of `fail`");
+            return t_.never();
         case Typing::distribution: return distribution_call(b, e);
         case Typing::discretise: return discretise_call(b, e);
         default: return t_.error();   // Typing::interpolation: no call names it

@@ -46,6 +46,9 @@ public:
     TypeKind kind(TypeId t) const { return types_[t].kind; }
 
     TypeId error() const { return 0; }
+    // The type of an expression that never yields a value (`fail(…)`): the error type itself, which
+    // fits every type, joins to the other branch's and is never reported, as a bottom type must.
+    TypeId never() const { return error(); }
     TypeId unit() const { return 1; }
     TypeId number() const { return 2; }
     TypeId integer() const { return 3; }
