@@ -76,7 +76,8 @@ add_library(ethos_engine OBJECT
   analysis/sweep.cpp
   analysis/lint.cpp
   numerics/rounding.cpp
-  numerics/distribution.cpp)
+  numerics/distribution.cpp
+  numerics/python_random.cpp)
 target_link_libraries(ethos_engine PUBLIC ethos_grammar ethos_catalogue)
 target_link_libraries(ethos_engine PUBLIC Boost::headers)  # Boost.Math: the distributions
 target_link_libraries(ethos_engine PUBLIC nanoflann::nanoflann nlohmann_json::nlohmann_json)  # kd-trees for the case base

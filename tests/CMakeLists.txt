@@ -192,3 +192,14 @@ add_test(NAME "codes: the check skips after a partial run of the suite"
          COMMAND bash ${ethos_expect} 77 "^skipped: a partial run \\(1 of 4 doctest cases ran\\)"
                  /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/codes/check_codes.py ${ethos_codes_planted}/partial.log ${ethos_codes_planted}
                  $<TARGET_FILE:ethos_selftest>)
+
+# CPython's random.Random reproduced (engine/numerics/python_random.hpp): 110 seeds of draws
+# compared with Debian's python3 (tests/random/python_random.py); skipped, never passed, without it.
+add_executable(python_random_driver random/driver.cpp)
+target_link_libraries(python_random_driver PRIVATE ethos_engine)
+target_include_directories(python_random_driver PRIVATE ${PROJECT_SOURCE_DIR})
+add_test(NAME "random: random, randrange, choice, getrandbits and shuffle draw what python3's random.Random draws, for 110 seeds"
+         COMMAND sh ${PROJECT_SOURCE_DIR}/tests/random/python_random.sh $<TARGET_FILE:python_random_driver>)
+set_tests_properties("random: random, randrange, choice, getrandbits and shuffle draw what python3's random.Random draws, for 110 seeds"
+                     PROPERTIES SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "^ok: 110 seeds")
+target_sources(ethos_tests PRIVATE random/python_random_test.cpp)
