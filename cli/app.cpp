@@ -124,6 +124,7 @@ int run_app(int argc, char** argv) {
     run_cmd->add_option("--kb", run_options.kb, "A case file instead of the policy's");
     run_cmd->add_option("--set", run_options.sets, "NAME=VALUE: a param of the world or a trait of the character");
     run_cmd->add_option("--steps", run_options.steps, "The number of steps instead of the scenario's");
+    run_cmd->add_option("--seed", run_options.seed, "The seed of random(), randrange, choice and shuffle (an integer of any size); wins over the scenario's `seed`");
     run_cmd->add_option("--format", run_options.format, "text or json")->check(CLI::IsMember({"text", "json"}));
     run_cmd->add_option("--svg", run_options.svg, "Also draw the timeline into this SVG file");
     add_error_format(run_cmd);

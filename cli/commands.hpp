@@ -76,6 +76,7 @@ struct RunOptions {
     std::string kb;                // replaces the policy's case file
     std::vector<std::string> sets; // NAME=VALUE: a param or a trait
     std::string steps;             // replaces the step limit
+    std::string seed;              // replaces the scenario's seed of its random draws
     std::string format = "text";   // text | json
     std::string svg;               // also draw the timeline into this file
     std::optional<Project> project;              // the project worked in: where a name or path is looked for

@@ -101,6 +101,14 @@ int run_run(const Common& common, const RunOptions& given) {
         }
         setup->steps = steps.value();
     }
+    if (!o.seed.empty()) {
+        auto seed = scenario::parse_seed(o.seed);
+        if (!seed) {
+            report_error(common, code::bad_value, "--seed " + o.seed, seed.error().message);
+            return bad_input;
+        }
+        setup->seed = seed.value();
+    }
     scenario::Trace trace = interpreter.run(setup.value());
     const governor::Program& program = session->governor->program();
     if (o.format == "json")

@@ -201,13 +201,13 @@ enum class DeclKind {
 
 enum class RuleMode { forbid, require };
 
-enum class ScenarioItemKind { world, policy, character, set, steps, expect };
+enum class ScenarioItemKind { world, policy, character, set, steps, expect, seed };
 
 struct ScenarioItem {
     ScenarioItemKind kind = ScenarioItemKind::expect;
     Name name;        // world / character / set target
     std::string text; // policy path
-    ExprPtr value;    // set / steps / expect
+    ExprPtr value;    // set / steps / expect / seed
     Range range;
 };
 

@@ -239,7 +239,7 @@ public:
             s += fmt::format("\n  (entry{} {}{} {:?})", at(e.range), e.id, e.doc.empty() ? "" : fmt::format(" {:?}", e.doc),
                              e.pattern);
         for (const auto& item : d.items) {
-            static const char* names[] = {"world", "policy", "character", "set", "steps", "expect"};
+            static const char* names[] = {"world", "policy", "character", "set", "steps", "expect", "seed"};
             s += fmt::format("\n  ({}{} {}", names[static_cast<int>(item.kind)], at(item.range),
                              item.kind == ScenarioItemKind::policy ? fmt::format("{:?}", item.text) : item.name.text);
             if (item.value) {

@@ -895,6 +895,9 @@ private:
             case ScenarioItemKind::expect:
                 emit("expect " + ex(*s.value) + ";", level);
                 break;
+            case ScenarioItemKind::seed:
+                emit("seed " + ex(*s.value) + ";", level);
+                break;
         }
     }
 };

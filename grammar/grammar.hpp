@@ -110,6 +110,7 @@ struct kw_governor : TAO_PEGTL_KEYWORD("governor") {};
 struct kw_world : TAO_PEGTL_KEYWORD("world") {};
 struct kw_param : TAO_PEGTL_KEYWORD("param") {};
 struct kw_steps : TAO_PEGTL_KEYWORD("steps") {};
+struct kw_seed : TAO_PEGTL_KEYWORD("seed") {};
 struct kw_agent : TAO_PEGTL_KEYWORD("agent") {};
 struct kw_sink : TAO_PEGTL_KEYWORD("sink") {};
 struct kw_receives : TAO_PEGTL_KEYWORD("receives") {};
@@ -354,7 +355,8 @@ struct scen_character : if_must<kw_character, ws, name, ws, semi> {};
 struct scen_set : if_must<kw_set, ws, name, ws, equals, ws, expr, ws, semi> {};
 struct scen_steps : if_must<kw_steps, ws, expr, ws, semi> {};
 struct scen_expect : if_must<kw_expect, ws, expr, ws, semi> {};
-struct scenario_item : sor<scen_world, scen_policy, scen_character, scen_set, scen_steps, scen_expect> {};
+struct scen_seed : if_must<kw_seed, ws, expr, ws, semi> {};   // the seed of the run's random draws
+struct scenario_item : sor<scen_world, scen_policy, scen_character, scen_set, scen_steps, scen_expect, scen_seed> {};
 struct scenario_decl : if_must<kw_scenario, ws, name, ws, opt<doc_string, ws>, body_open, ws, star<scenario_item, ws>,
                                body_close> {};
 

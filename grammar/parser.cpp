@@ -61,7 +61,7 @@ using selector = pegtl::parse_tree::selector<
         g::traits_decl, g::trait_item, g::character_decl, g::feature_decl, g::feature_kind, g::feature_transform,
         g::knowledge_decl, g::explanations_for, g::explanations_decl, g::governor_decl, g::world_decl, g::param_decl, g::steps_item,
         g::agent_decl, g::receives, g::var_decl, g::handler, g::handler_event, g::sink_decl, g::scenario_decl,
-        g::scen_world, g::scen_policy, g::scen_character, g::scen_set, g::scen_steps, g::scen_expect,
+        g::scen_world, g::scen_policy, g::scen_character, g::scen_set, g::scen_steps, g::scen_expect, g::scen_seed,
         g::catalogue_decl, g::catalogue_entry, g::entry_id, g::entry_pattern, g::pattern_text, g::table_decl,
         g::allow_decl, g::allow_code, g::allow_kind, g::allow_reason>>;
 
@@ -678,6 +678,9 @@ private:
                     item.value = expr(at(c, 1));
                 } else if (c.is_type<g::scen_steps>()) {
                     item.kind = ast::ScenarioItemKind::steps;
+                    item.value = expr(at(c, 0));
+                } else if (c.is_type<g::scen_seed>()) {
+                    item.kind = ast::ScenarioItemKind::seed;
                     item.value = expr(at(c, 0));
                 } else {
                     item.kind = ast::ScenarioItemKind::expect;

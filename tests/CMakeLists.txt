@@ -198,8 +198,9 @@ add_test(NAME "codes: the check skips after a partial run of the suite"
 add_executable(python_random_driver random/driver.cpp)
 target_link_libraries(python_random_driver PRIVATE ethos_engine)
 target_include_directories(python_random_driver PRIVATE ${PROJECT_SOURCE_DIR})
-add_test(NAME "random: random, randrange, choice, getrandbits and shuffle draw what python3's random.Random draws, for 110 seeds"
-         COMMAND sh ${PROJECT_SOURCE_DIR}/tests/random/python_random.sh $<TARGET_FILE:python_random_driver>)
-set_tests_properties("random: random, randrange, choice, getrandbits and shuffle draw what python3's random.Random draws, for 110 seeds"
-                     PROPERTIES SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "^ok: 110 seeds")
+add_test(NAME "random: random, randrange, choice, getrandbits and shuffle draw what python3's random.Random draws, for 110 seeds and through ethos run"
+         COMMAND sh ${PROJECT_SOURCE_DIR}/tests/random/python_random.sh $<TARGET_FILE:python_random_driver>
+                 $<TARGET_FILE:ethos> ${PROJECT_SOURCE_DIR}/tests/random/draws.scenario)
+set_tests_properties("random: random, randrange, choice, getrandbits and shuffle draw what python3's random.Random draws, for 110 seeds and through ethos run"
+                     PROPERTIES SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "^ok: 110 seeds.*draws.scenario replayed")
 target_sources(ethos_tests PRIVATE random/python_random_test.cpp)

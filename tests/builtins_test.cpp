@@ -14,6 +14,7 @@
 #include "engine/builtins/call.hpp"
 #include "engine/builtins/registry.hpp"
 #include "engine/graph/evaluator.hpp"
+#include "engine/numerics/python_random.hpp"
 #include "golden.hpp"
 #include "support/loaded_governor.hpp"
 
@@ -42,6 +43,8 @@ struct LoneCall final : builtins::Call {
     std::string pylist(const Value&) const override { return "[]"; }
     const governor::Program& program() const override { return empty; }
     builtins::BinsCache& bins_cache() override { return cache; }
+    num::PythonRandom* generator = nullptr;   // none: a draw faults
+    num::PythonRandom* random() override { return generator; }
 };
 
 // Evaluates built-in `name` on `args`; `fault` gets what it faulted with.
@@ -76,7 +79,7 @@ TEST_CASE("builtins: every entry has a unique name, its parameters, an evaluatio
         }
         REQUIRE(builtins::find(b.name));
         CHECK(&builtins::at(*builtins::find(b.name)) == &b);
-        CHECK(b.param_count() >= 1);
+        CHECK((b.param_count() >= 1 || b.draws));   // random() alone takes nothing
         for (std::size_t i = b.param_count(); i < builtins::max_params; ++i) CHECK(b.params[i].name.empty());
         // Each overload of the signature names the function and its parameters, in order.
         std::string_view rest = b.signature;
@@ -232,6 +235,41 @@ TEST_CASE("builtins: clamp through a policy, its results traced and its fault th
     if (const auto at = text.find(dir); at != std::string::npos) text.erase(at, dir.size());
     CHECK(text == "the utility of `autonomy`: `clamp` needs lo <= hi, but lo is 3 and hi is 1 (at clamp.policy:8:17)");
     CHECK(wrong.executed == 1);   // the rules alone: act breaks rule 1, so wait
+}
+
+// The draws follow CPython: with python3, r = random.Random(2026); r.random(), r.randrange(10**12),
+// r.randrange(-10, 10, 3), r.choice(['a', 'b', 'c']), then r.shuffle([1, 2, 3, 4, 5]).
+TEST_CASE("builtins: random, randrange, choice and shuffle draw from the run's generator as python3 does, and fault without one") {
+    num::PythonRandom rng = num::PythonRandom::from_int(2026);
+    const auto draw = [&](std::string_view name, std::vector<Value> args, std::string* fault = nullptr) {
+        const auto index = builtins::find(name);
+        REQUIRE(index);
+        CHECK(builtins::at(*index).draws);
+        LoneCall call(args);
+        call.generator = &rng;
+        Value v = builtins::at(*index).evaluate(call);
+        if (fault) *fault = call.fault;
+        else CHECK_MESSAGE(call.fault.empty(), call.fault);
+        return v;
+    };
+    CHECK(draw("random", {}).number == 0x1.e7ea40a393788p-4);
+    CHECK(draw("randrange", {Value::of_int(1'000'000'000'000)}).integer == 710867865659);
+    CHECK(draw("randrange", {Value::of_int(-10), Value::of_int(10), Value::of_int(3)}).integer == 8);
+    CHECK(draw("choice", {Value::of_list({Value::of_string("a"), Value::of_string("b"), Value::of_string("c")})}).text == "a");
+    const Value shuffled = draw("shuffle", {Value::of_list({Value::of_int(1), Value::of_int(2), Value::of_int(3), Value::of_int(4), Value::of_int(5)})});
+    std::vector<std::int64_t> order;
+    for (const Value& x : *shuffled.items) order.push_back(x.integer);
+    CHECK(order == std::vector<std::int64_t>{1, 5, 3, 4, 2});
+
+    std::string fault;
+    draw("randrange", {Value::of_int(5), Value::of_int(5)}, &fault);
+    CHECK(fault == "`randrange(5, 5)` is an empty range: it holds no int to draw");
+    draw("randrange", {Value::of_int(0), Value::of_int(9), Value::of_int(0)}, &fault);
+    CHECK(fault == "`randrange(0, 9, 0)` has a step of 0");
+    draw("choice", {Value::of_list({})}, &fault);
+    CHECK(fault == "`choice` of an empty list: there is nothing to choose from");
+    evaluate("random", {}, &fault);   // no generator: a run without a seed
+    CHECK(fault == "`random` draws from the run's random generator, but this run has no seed: give the scenario `seed <int>;` or run with `--seed <int>`");
 }
 
 }  // namespace ethos::test

@@ -13,6 +13,10 @@
 
 #include "engine/graph/graph.hpp"
 
+namespace ethos::num {
+class PythonRandom;
+}
+
 namespace ethos::builtins {
 
 // discretise is pure and costly (one CDF per bin edge) while its arguments repeat from one
@@ -40,6 +44,9 @@ public:
     virtual std::string pylist(const graph::Value& list) const = 0;
     virtual const graph::Program& program() const = 0;
     virtual BinsCache& bins_cache() = 0;
+    // The generator of the run being evaluated (a world's, seeded by its scenario or --seed), or
+    // null where there is none: a run without a seed, and every evaluation outside a running world.
+    virtual num::PythonRandom* random() = 0;
 
 protected:
     ~Call() = default;

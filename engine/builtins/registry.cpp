@@ -9,6 +9,7 @@
 
 #include "engine/builtins/call.hpp"
 #include "engine/compat/python.hpp"
+#include "engine/numerics/python_random.hpp"
 #include "engine/numerics/rounding.hpp"
 
 namespace ethos::builtins {
@@ -187,6 +188,53 @@ Value discretise_of(Call& c) {
     return v;
 }
 
+// ------------------------------------------------ random draws (CPython's random module)
+
+// The run's generator, or null after a fault saying why there is none.
+num::PythonRandom* generator(Call& c, std::string_view name) {
+    num::PythonRandom* r = c.random();
+    if (!r)
+        c.fail(fmt::format("`{}` draws from the run's random generator, but this run has no seed: give the scenario "
+                           "`seed <int>;` or run with `--seed <int>`", name));
+    return r;
+}
+
+Value random_of(Call& c) {
+    num::PythonRandom* r = generator(c, "random");
+    return r ? Value::of_number(r->random()) : Value::none();
+}
+
+Value randrange_of(Call& c) {
+    num::PythonRandom* r = generator(c, "randrange");
+    if (!r) return Value::none();
+    const std::size_t n = c.args.size();
+    const auto d = n == 1 ? r->randrange(c.args[0].integer)
+                          : r->randrange(c.args[0].integer, c.args[1].integer, n == 3 ? c.args[2].integer : 1);
+    std::string call = "randrange(";
+    for (std::size_t i = 0; i < n; ++i) call += (i ? ", " : "") + std::to_string(c.args[i].integer);
+    call += ')';
+    if (d.error == num::PythonRandom::RangeError::zero_step) return c.fail(fmt::format("`{}` has a step of 0", call));
+    if (d.error == num::PythonRandom::RangeError::empty)
+        return c.fail(fmt::format("`{}` is an empty range: it holds no int to draw", call));
+    return Value::of_int(d.value);
+}
+
+Value choice_of(Call& c) {
+    num::PythonRandom* r = generator(c, "choice");
+    if (!r) return Value::none();
+    const auto& items = *c.args[0].items;
+    if (items.empty()) return c.fail("`choice` of an empty list: there is nothing to choose from");
+    return items[static_cast<std::size_t>(r->randbelow(items.size()))];
+}
+
+Value shuffle_of(Call& c) {
+    num::PythonRandom* r = generator(c, "shuffle");
+    if (!r) return Value::none();
+    std::vector<Value> items = *c.args[0].items;
+    r->shuffle(items);
+    return Value::of_list(std::move(items), c.args[0].kind);
+}
+
 // ------------------------------------------------ the table
 
 constexpr Builtin table[] = {
@@ -262,6 +310,18 @@ constexpr Builtin table[] = {
      .typing = Typing::numbers_keep_kind, .evaluate = clamp_of, .monotone = Monotone::in_every,
      .signature = "clamp(x: int, lo: int, hi: int) -> int | clamp(x: number, lo: number, hi: number) -> number",
      .doc = "lo when x is below it, hi when x is above it, else x, compared exactly; a fault when lo > hi or an argument is nan"},
+    {.name = "random", .typing = Typing::numbers_to_number, .evaluate = random_of, .signature = "random() -> number",
+     .doc = "the run's next draw in [0, 1), as Python's `random.random()` (world half only; needs a seed)", .draws = true},
+    {.name = "randrange", .params = {{"start", "an argument of `randrange`"}, {"stop", "an argument of `randrange`"}, {"step", "the step of `randrange`"}},
+     .typing = Typing::random_range, .evaluate = randrange_of,
+     .signature = "randrange(stop: int) -> int | randrange(start: int, stop: int, step: int = 1) -> int",
+     .doc = "a uniform draw from range(stop) or range(start, stop, step), as Python's `random.randrange`; a fault when the range is empty or the step 0",
+     .draws = true},
+    {.name = "choice", .params = {{"list"}}, .typing = Typing::list_choice, .evaluate = choice_of, .signature = "choice(list: list<T>) -> T",
+     .doc = "a uniform draw of one element, as Python's `random.choice`; a fault when the list is empty", .draws = true},
+    {.name = "shuffle", .params = {{"list"}}, .typing = Typing::list_shuffle, .evaluate = shuffle_of,
+     .signature = "shuffle(list: list<T>) -> list<T>",
+     .doc = "the list in the order Python's `random.shuffle` leaves it (a new list: values are immutable)", .draws = true},
 };
 
 }  // namespace

@@ -50,6 +50,9 @@ enum class Typing : std::uint8_t {
     distribution,         // gamma, normal, beta
     discretise,           // discretise(d, from:, to:, width:, by:)
     interpolation,        // a string with `{…}` parts; not called by name
+    random_range,         // randrange(stop) or randrange(start, stop[, step]): ints -> int
+    list_choice,          // choice(list<T>) -> T
+    list_shuffle,         // shuffle(list<T>) -> list<T>
 };
 
 // What the trait analysis (analysis/trait_use.cpp) may assume when a trait reaches an argument.
@@ -87,6 +90,9 @@ struct Builtin {
     // The standard module a caller must import for the name to be in scope ("std.compat.python");
     // empty: always in scope.
     std::string_view module = {};
+    // Draws from the run's random generator (Call::random): never folded, and callable only in a
+    // world's handlers and initial values, never where the governor could reach it (a `fn`).
+    bool draws = false;
 
     std::size_t param_count() const {
         std::size_t n = 0;

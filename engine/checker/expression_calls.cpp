@@ -159,6 +159,7 @@ TypeId ExprChecker::builtin(const std::string& f, const ast::Expr& e) {
     if (!b.module.empty())
         c_.require_import(cx_.module, b.module, "E0470", e.operands[0]->range,
                           fmt::format("`{}` belongs to the standard module `{}`, which this file does not import", f, b.module));
+    if (b.draws) where_drawn(b, e);
     switch (b.typing) {
         case builtins::Typing::numbers_to_number:
         case builtins::Typing::numbers_to_int:
@@ -212,6 +213,9 @@ TypeId ExprChecker::own_rule(const builtins::Builtin& b, const ast::Expr& e) {
         case Typing::joined: return list_call(b, e);
         case Typing::distribution: return distribution_call(b, e);
         case Typing::discretise: return discretise_call(b, e);
+        case Typing::random_range:
+        case Typing::list_choice:
+        case Typing::list_shuffle: return random_call(b, e);
         default: return t_.error();   // Typing::interpolation: no call names it
     }
 }
@@ -282,6 +286,63 @@ TypeId ExprChecker::list_call(const builtins::Builtin& b, const ast::Expr& e) {
         error("E0405", args[0].value->range, fmt::format("`{}` takes a list, not {}", b.typing == Typing::joined ? "join" : "pylist", name_of(l)));
     if (b.typing == Typing::joined) want(*args[1].value, t_.string(), "the separator");
     return t_.string();
+}
+
+// A draw from the run's generator is made by the world as it runs: in a handler or an agent's
+// initial value. The governor half may not draw (a decision stays a function of its inputs until
+// a seeded tie-break is designed), nor may a `fn`, which the governor could call.
+void ExprChecker::where_drawn(const builtins::Builtin& b, const ast::Expr& e) {
+    if (cx_.where == Where::statement || cx_.where == Where::world) return;
+    const std::string f(b.name);
+    switch (cx_.where) {
+        case Where::governor:
+        case Where::weight:
+        case Where::explanation:
+            error("E0510", e.range, fmt::format("`{}` draws from the run's random generator, which the governor half may not use", f),
+                  "a decision is a function of its inputs: draw in the world and give the result to `decide` on the blackboard");
+            break;
+        case Where::function:
+            error("E0510", e.range, fmt::format("`{}` draws from the run's random generator, which a `fn` may not use", f),
+                  "a `fn` can be called by the governor, whose decisions are functions of their inputs: draw in the world's handler and pass the value to the `fn`");
+            break;
+        default:
+            error("E0510", e.range, fmt::format("`{}` draws from the run's random generator, which exists only while a world runs", f),
+                  "draw in an agent's handler (`on step`, `on <behaviour>`) or an agent's initial value");
+            break;
+    }
+}
+
+// randrange(stop) or randrange(start, stop[, step]): ints; choice(list<T>) -> T; shuffle(list<T>) -> list<T>.
+TypeId ExprChecker::random_call(const builtins::Builtin& b, const ast::Expr& e) {
+    using builtins::Typing;
+    const std::string f(b.name);
+    const auto& args = e.args;
+    if (b.typing == Typing::random_range) {
+        for (const ast::Arg& a : args)
+            if (a.label) {
+                error("E0395", a.label->range, "`randrange` takes no named arguments", "write randrange(stop) or randrange(start, stop, step)");
+                return t_.integer();
+            }
+        if (args.empty() || args.size() > 3) {
+            error("E0396", e.range, fmt::format("`randrange` takes 1 to 3 arguments, but {} {} given", args.size(), args.size() == 1 ? "was" : "were"),
+                  "write randrange(stop) or randrange(start, stop, step)");
+            for (const ast::Arg& a : args) sub(*a.value);
+            return t_.integer();
+        }
+        static constexpr const char* what[3][3] = {{"the stop of `randrange`"},
+                                                   {"the start of `randrange`", "the stop of `randrange`"},
+                                                   {"the start of `randrange`", "the stop of `randrange`", "the step of `randrange`"}};
+        for (std::size_t i = 0; i < args.size(); ++i) want(*args[i].value, t_.integer(), what[args.size() - 1][i]);
+        return t_.integer();
+    }
+    if (!positional(e, 1, f)) return t_.error();
+    const TypeId l = sub(*args[0].value);
+    if (bad(l)) return l;
+    if (t_.kind(l) != TypeKind::list) {
+        error("E0405", args[0].value->range, fmt::format("`{}` takes a list, not {}", f, name_of(l)));
+        return t_.error();
+    }
+    return b.typing == Typing::list_choice ? t_.info(l).element : l;
 }
 
 std::vector<std::string> ExprChecker::param_names(const builtins::Builtin& b) {

@@ -93,6 +93,8 @@ private:
     TypeId rounding_call(const builtins::Builtin& b, const ast::Expr& e);
     TypeId enum_call(const builtins::Builtin& b, const ast::Expr& e);
     TypeId list_call(const builtins::Builtin& b, const ast::Expr& e);
+    TypeId random_call(const builtins::Builtin& b, const ast::Expr& e);
+    void where_drawn(const builtins::Builtin& b, const ast::Expr& e);
     static std::vector<std::string> param_names(const builtins::Builtin& b);
     TypeId distribution_call(const builtins::Builtin& b, const ast::Expr& e);
     TypeId discretise_call(const builtins::Builtin& b, const ast::Expr& e);

@@ -291,6 +291,13 @@ void Checker::scenario(Symbol& s) {
                     diags_.error("E0431", item.value->range, fmt::format("the step limit must be a constant from 1 to {}", max_steps));
                 break;
             }
+            case ast::ScenarioItemKind::seed: {
+                expect_type(*item.value, cx, types_.integer(), "the seed");
+                if (!constant_number(*item.value, s.module))
+                    diags_.error("E0511", item.value->range, "the seed must be a constant int",
+                                 "write an integer, e.g. `seed 42;`, or give one of any size with `ethos run --seed`");
+                break;
+            }
             case ast::ScenarioItemKind::expect: {
                 cx.where = Where::expectation;
                 cx.world = *head.world;
@@ -311,7 +318,7 @@ Checker::ScenarioHead Checker::scenario_head(const Symbol& s) {
         const int kind = static_cast<int>(item.kind);
         if (item.kind != ast::ScenarioItemKind::set && item.kind != ast::ScenarioItemKind::expect) {
             if (auto [it, fresh] = seen.emplace(kind, item.range); !fresh) {
-                static constexpr const char* words[] = {"world", "policy", "character", "set", "steps", "expect"};
+                static constexpr const char* words[] = {"world", "policy", "character", "set", "steps", "expect", "seed"};
                 auto& diag = diags_.error("E0440", item.range, fmt::format("`{}` is given twice in this scenario", words[kind]));
                 diag.notes.push_back({it->second, "first given here"});
                 continue;

@@ -33,7 +33,10 @@ NodeId Compiler::add(Node n) {
         case Op::index:
             foldable = is_constant(n.a) && is_constant(n.b);
             break;
-        case Op::list: case Op::record: case Op::native:
+        case Op::native:
+            if (builtins::at(n.b).draws) break;   // a draw is made when it runs, never at compile time
+            [[fallthrough]];
+        case Op::list: case Op::record:
             foldable = std::all_of(n.args.begin(), n.args.end(), [&](NodeId x) { return is_constant(x); });
             break;
         default: break;

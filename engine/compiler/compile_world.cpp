@@ -244,6 +244,7 @@ void Compiler::lower_scenario(RunProgram& out, std::uint32_t symbol) {
             case ast::ScenarioItemKind::policy: sc.policy = item.text; break;
             case ast::ScenarioItemKind::character: sc.character = item.name.text; break;
             case ast::ScenarioItemKind::steps: sc.steps = static_cast<std::int64_t>(constant_number(*item.value)); break;
+            case ast::ScenarioItemKind::seed: sc.seed = expr(*item.value); break;
             case ast::ScenarioItemKind::set: {
                 bool found = false;
                 for (std::uint32_t p = 0; p < w.params.size(); ++p)

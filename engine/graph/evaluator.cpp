@@ -476,6 +476,7 @@ public:
     std::string pylist(const Value& list) const override { return ev_.pylist(list); }
     const Program& program() const override { return ev_.p_; }
     builtins::BinsCache& bins_cache() override { return ev_.bins_cache_; }
+    num::PythonRandom* random() override { return ev_.random_; }
 
 private:
     Evaluator& ev_;

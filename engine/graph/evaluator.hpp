@@ -14,6 +14,10 @@
 #include "engine/graph/graph.hpp"
 #include "engine/graph/list_pool.hpp"
 
+namespace ethos::num {
+class PythonRandom;
+}
+
 namespace ethos::graph {
 
 struct Fault {
@@ -67,6 +71,9 @@ public:
         state_ = state;
         host_ = host;
     }
+    // The generator a built-in that draws uses (builtins::Call::random); none: such a call faults.
+    // The run that owns it attaches it; it must outlive its use.
+    void attach_random(num::PythonRandom* random) { random_ = random; }
     // Where the branches taken are told (none: nowhere); the sink must outlive its use.
     void set_branch_sink(BranchSink* sink) { branches_ = sink; }
 
@@ -136,6 +143,7 @@ private:
     const std::vector<double>* traits_ = nullptr;
     const std::vector<Value>* state_ = nullptr;
     Host* host_ = nullptr;
+    num::PythonRandom* random_ = nullptr;
     BranchSink* branches_ = nullptr;
     std::uint32_t candidate_ = 0;
     std::vector<Value> locals_;

@@ -4,6 +4,7 @@
 
 #include "engine/governor/request.hpp"
 #include "engine/graph/evaluator.hpp"
+#include "engine/numerics/python_random.hpp"
 #include "engine/scenario/timeline.hpp"
 
 namespace ethos::scenario {
@@ -33,6 +34,8 @@ struct Interpreter::Impl final : graph::Host {
     governor::Workspace& gov;
     const governor::Program& program;
     graph::Evaluator eval;
+    // The run's random generator (CPython's), reseeded at the start of each run that has a seed.
+    std::optional<num::PythonRandom> random;
 
     // The run in progress.
     const scenario::WorldProgram* world = nullptr;
@@ -282,6 +285,9 @@ struct Interpreter::Impl final : graph::Host {
         // A run starts clean, whatever stopped the one before (the interpreter is reused from run
         // to run), and the agents' initial values are its first work, on a budget within its own.
         eval.clear_fault();
+        random.reset();
+        if (auto key = num::seed_key(s.seed); key && !s.seed.empty()) random.emplace(*key);
+        eval.attach_random(random ? &*random : nullptr);
         eval.begin_budget("step", "run", s.max_operations, 0);
         for (std::size_t p = 0; p < world->params.size(); ++p) state[p] = s.params[p];
         for (std::uint32_t a = 0; a < world->agents.size(); ++a) {
@@ -358,6 +364,7 @@ Setup Interpreter::setup_for(std::uint32_t scenario, std::vector<double> traits,
     for (const auto& [p, node] : sc.param_sets) s.params[p] = eval.eval(node);
     for (const auto& [t, node] : sc.trait_sets) s.traits[t] = eval.eval(node).as_double();
     s.steps = sc.steps.value_or(w.steps);
+    if (sc.seed != graph::no_node) s.seed = std::to_string(eval.eval(sc.seed).integer);
     return s;
 }
 

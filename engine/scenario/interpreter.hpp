@@ -1,7 +1,8 @@
 // The scenario interpreter: steps a world's agents in declared order, once per step, up to the
 // step limit; keeps their mailboxes and the message history; asks the governor at every
 // `decide` with the candidates in the order they were proposed; runs the handler of the executed
-// behaviour; and records it all in a Trace. Deterministic: no clock, no randomness, no hashing.
+// behaviour; and records it all in a Trace. Deterministic: no clock, no hashing, and the random
+// draws of the world come from the run's own generator, seeded by Setup::seed.
 #pragma once
 
 #include <optional>
@@ -27,6 +28,9 @@ struct Setup {
     std::vector<double> traits;
     std::vector<graph::Value> params;
     std::int64_t steps = 0;
+    // The seed of the run's random generator as decimal text (the scenario's `seed`, or --seed);
+    // empty: none, and a draw is a fault.
+    std::string seed;
     std::uint64_t max_operations = max_run_operations;   // an embedder (or a test) may ask for less
 };
 

@@ -81,6 +81,7 @@ struct ScenarioDesc {
     std::vector<std::pair<std::uint32_t, NodeId>> param_sets;  // param → value
     std::vector<std::pair<std::uint32_t, NodeId>> trait_sets;  // trait → value
     std::optional<std::int64_t> steps;
+    NodeId seed = no_node;                   // its `seed` (an int constant), if any
     std::vector<ExpectDesc> expects;
     Range range;
 };

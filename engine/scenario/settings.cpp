@@ -7,6 +7,7 @@
 
 #include "engine/governor/request.hpp"
 #include "engine/graph/format.hpp"
+#include "engine/numerics/python_random.hpp"
 
 namespace ethos::scenario {
 
@@ -161,6 +162,13 @@ Result<std::int64_t> parse_steps(const std::string& text) {
     if (!v || *v < 1 || *v > max_steps)
         return Error{fmt::format("expected a whole number of steps from 1 to {}", max_steps)};
     return *v;
+}
+
+Result<std::string> parse_seed(const std::string& text) {
+    const std::string t(trim(text));
+    if (!num::seed_key(t))
+        return Error{fmt::format("expected an integer seed (decimal digits, optionally after `-`, at most {} of them)", num::max_seed_digits)};
+    return t;
 }
 
 }  // namespace ethos::scenario

@@ -17,4 +17,7 @@ Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program&
 // `--steps N`: from 1 to the checker's limit of a million.
 Result<std::int64_t> parse_steps(const std::string& text);
 
+// `--seed N`: an integer of any size (up to num::max_seed_digits digits), as decimal text.
+Result<std::string> parse_seed(const std::string& text);
+
 }  // namespace ethos::scenario

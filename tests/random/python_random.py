@@ -4,9 +4,13 @@ For 110 seeds (0, negative, >= 2^32 and >= 2^64 among them), the draws tests/ran
 prints are made here with `random` and compared line by line: random() (as x * 2^53, exactly),
 randrange over n > 2^32 not a power of two, over small n, with steps either way and over a width
 above 2^63, choice among 13, getrandbits, a shuffle of 1,200 elements, and the words after it.
-Usage: python_random.py DRIVER
+Then, given ETHOS and tests/random/draws.scenario, the scenario's notes of its draws through the
+built-ins (shuffle, choice, randrange, random) are compared with the same draws made here, for its
+own `seed 2026` and for seeds given by --seed (0, negative, above 2^64).
+Usage: python_random.py DRIVER [ETHOS DRAWS_SCENARIO]
 """
 import random
+import re
 import subprocess
 import sys
 
@@ -66,8 +70,37 @@ def main():
             at = next((i for i, (a, b) in enumerate(zip(gw, ww)) if a != b), min(len(gw), len(ww)))
             print(f"FAIL: seed {seed}, `{ww[0]}` differs at draw {at}: ethos {gw[at:at + 3]}, python {ww[at:at + 3]}")
             return 1
-    print(f"ok: {len(all_seeds)} seeds, {len(want_lines)} lines identical to python {sys.version.split()[0]}")
+    replayed = ""
+    if len(sys.argv) > 3:
+        for seed in [None, 0, -7, 2**64 + 1, 10**30]:
+            failure = replay(sys.argv[2], sys.argv[3], seed)
+            if failure:
+                print(f"FAIL: {failure}")
+                return 1
+        replayed = "; draws.scenario replayed for 5 seeds"
+    print(f"ok: {len(all_seeds)} seeds, {len(want_lines)} lines identical to python {sys.version.split()[0]}{replayed}")
     return 0
+
+
+NOTE = re.compile(r"step (\d+): (\w+) at (\d+), p = ([^,]+), stepped (-?\d+), order \[([^\]]*)\]")
+
+
+def replay(ethos, scenario, seed):
+    """The notes of `ethos run draws.scenario` against python's draws; a failure's text, or None."""
+    args = [ethos, "run", scenario, "--scenario", "seeded"] + ([] if seed is None else ["--seed", str(seed)])
+    out = subprocess.run(args, capture_output=True, text=True).stdout
+    notes = NOTE.findall(out)
+    r = random.Random(2026 if seed is None else seed)
+    order = [1, 2, 3, 4, 5]
+    r.shuffle(order)
+    want = []
+    for step in range(1, 5):
+        who, hour, p, stepped = r.choice(["known", "stranger"]), r.randrange(24), r.random(), r.randrange(-10, 10, 3)
+        want.append((str(step), who, str(hour), p, str(stepped), ", ".join(map(str, order))))
+    got = [(s, w, h, float(p), st, o) for (s, w, h, p, st, o) in notes]
+    if got != want:
+        return f"draws.scenario with seed {seed}: ethos noted {got}, python drew {want}"
+    return None
 
 
 if __name__ == "__main__":
