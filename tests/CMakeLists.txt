@@ -195,8 +195,8 @@ add_test(NAME "codes: the check skips after a partial run of the suite"
 
 # CPython's random.Random reproduced (engine/numerics/python_random.hpp): 110 seeds of draws
 # compared with Debian's python3 (tests/random/python_random.py); skipped, never passed, without it.
-add_executable(python_random_driver random/driver.cpp)
-target_link_libraries(python_random_driver PRIVATE ethos_engine)
+# The driver needs only the generator, compiled in: nothing else of the engine is linked.
+add_executable(python_random_driver random/driver.cpp ${PROJECT_SOURCE_DIR}/engine/numerics/python_random.cpp)
 target_include_directories(python_random_driver PRIVATE ${PROJECT_SOURCE_DIR})
 add_test(NAME "random: random, randrange, choice, getrandbits and shuffle draw what python3's random.Random draws, for 110 seeds and through ethos run"
          COMMAND sh ${PROJECT_SOURCE_DIR}/tests/random/python_random.sh $<TARGET_FILE:python_random_driver>
