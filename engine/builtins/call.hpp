@@ -14,6 +14,10 @@
 #include "engine/graph/graph.hpp"
 #include "engine/graph/list_pool.hpp"
 
+namespace ethos::num {
+class PythonRandom;
+}
+
 namespace ethos::builtins {
 
 // discretise is pure and costly (one CDF per bin edge) while its arguments repeat from one
@@ -47,6 +51,9 @@ public:
     // of them are paid for from the evaluation's budget (one operation each); null, with a fault,
     // when the budget cannot pay.
     virtual graph::ListPool::Items new_list(std::size_t elements) = 0;
+    // The generator of the run being evaluated (a world's, seeded by its scenario or --seed), or
+    // null where there is none: a run without a seed, and every evaluation outside a running world.
+    virtual num::PythonRandom* random() = 0;
 
 protected:
     ~Call() = default;

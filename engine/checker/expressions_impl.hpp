@@ -95,6 +95,8 @@ private:
     TypeId list_call(const builtins::Builtin& b, const ast::Expr& e);
     TypeId sequence_call(const builtins::Builtin& b, const ast::Expr& e);
     TypeId list_with(TypeId list, TypeId element, Range r, const char* what);
+    TypeId random_call(const builtins::Builtin& b, const ast::Expr& e);
+    void where_drawn(const builtins::Builtin& b, const ast::Expr& e);
     static std::vector<std::string> param_names(const builtins::Builtin& b);
     TypeId distribution_call(const builtins::Builtin& b, const ast::Expr& e);
     TypeId discretise_call(const builtins::Builtin& b, const ast::Expr& e);

@@ -489,6 +489,7 @@ public:
         if (!ev_.charge(std::min<std::uint64_t>(elements, max_operations + 1), id_)) return nullptr;
         return ev_.new_items();
     }
+    num::PythonRandom* random() override { return ev_.random_; }
 
 private:
     Evaluator& ev_;
