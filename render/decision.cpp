@@ -170,6 +170,12 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
         j["explanation"] = c.explanation;
         ordered_json e;
         e["branch"] = c.branch;
+        // The fields the governor's `assess:` filled; only for a governor that has it.
+        if (!c.assessed.empty()) {
+            ordered_json assessed = ordered_json::object();
+            for (const auto& [name, v] : c.assessed) assessed[name] = value_json(v, p);
+            e["assessed"] = assessed;
+        }
         ordered_json checks = ordered_json::array();
         for (const governor::ValueCheck& v : c.checks)
             checks.push_back({{"value", v.value}, {"utility", v.utility}, {"threshold_kind", v.positive ? "T_pos" : "T_neg"},
@@ -212,6 +218,11 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
         for (std::size_t i = 0; i < p.values.size(); ++i)
             utils.push_back(fmt::format("{} {}", p.values[i].name, shown(c.utilities[i], i < c.utility_faulted.size() && c.utility_faulted[i])));
         out += fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), shown(c.risk, c.risk_faulted));
+        if (!c.assessed.empty()) {
+            std::vector<std::string> assessed;
+            for (const auto& [name, v] : c.assessed) assessed.push_back(fmt::format("{} {}", name, value_json(v, p).dump()));
+            out += fmt::format("  assessed: {}\n", fmt::join(assessed, ", "));
+        }
         if (c.fault) {
             out += fmt::format("  evaluator `{}` not applied: {}\n", p.evaluator.name, c.fault->text());
         } else {

@@ -192,7 +192,14 @@ private:
     GovernorInfo describe_governor(std::uint32_t symbol);
     KnowledgeInfo describe_knowledge(std::uint32_t symbol);
     std::optional<std::vector<std::string>> query_domain(TypeId t) const;
-    std::optional<EvaluatorInfo> evaluator_shape(std::uint32_t fn, Range where);
+    // `assess`: the governor's `assess:` property (null: none), its expressions checked in the
+    // governor's `module`. `lenient`: fields the governor does not know are taken as assessed ones
+    // (for an explanations set, which has no governor).
+    std::optional<EvaluatorInfo> evaluator_shape(std::uint32_t fn, Range where, const ast::Property* assess = nullptr,
+                                                 bool lenient = false, std::uint32_t module = 0);
+    // The governor's `assess: R(field: e, …)`: its labelled arguments, checked against the
+    // assessment record `R` (E0530–E0533); null when it is not of that form.
+    const std::vector<ast::Arg>* assess_arguments(const ast::Property& assess, const RecordInfo& assessment);
     std::vector<std::string> outcomes_of(std::uint32_t fn, Range where);   // its outcome enum's members
     void report_unused();
 

@@ -332,7 +332,7 @@ void Checker::check_governor(Symbol& s) {
     const ast::Decl& d = *s.decl;
     const std::string what = fmt::format("governor `{}`", s.name);
     const std::vector<std::string> keys{"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold",
-                                        "knowledge", "explanations", "prefer", "trace", "evaluator"};
+                                        "knowledge", "explanations", "prefer", "trace", "evaluator", "assess"};
     check_keys(d.properties, keys, {"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold", "knowledge", "explanations"},
                what, s.range);
     auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) { return named_declaration(e, s.module, kind, noun); };

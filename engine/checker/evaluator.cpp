@@ -3,6 +3,9 @@
 // uses std.psrb's `psrb`, the paper's Algorithm 1.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <map>
+
 #include "engine/checker/checker_impl.hpp"
 
 namespace ethos::check {
@@ -63,11 +66,54 @@ std::optional<std::uint32_t> Checker::evaluator_of(const ast::Decl& d, std::uint
     return default_evaluator();
 }
 
-std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range where) {
+const std::vector<ast::Arg>* Checker::assess_arguments(const ast::Property& assess, const RecordInfo& assessment) {
+    const ast::Expr& e = *assess.value;
+    const bool call = e.kind == ast::ExprKind::call && !e.operands.empty() && e.operands[0]->kind == ast::ExprKind::name;
+    if (!call || e.operands[0]->name.text != assessment.name) {
+        diags_.error("E0530", e.range,
+                     fmt::format("`assess` gives the evaluator's assessment record `{}` its fields, e.g. `{}(field: expression, …)`",
+                                 assessment.name, assessment.name),
+                     call ? fmt::format("the evaluator's assessment is `{}`, not `{}`", assessment.name, e.operands[0]->name.text)
+                          : std::string("name the record and label each field"));
+        return nullptr;
+    }
+    std::vector<std::string> fields;
+    for (const auto& [name, type] : assessment.fields) fields.push_back(name);
+    std::map<std::string, Range> seen;
+    bool ok = true;
+    for (const ast::Arg& a : e.args) {
+        if (!a.label) {
+            diags_.error("E0530", a.value->range, "each field `assess` gives is labelled with its name, e.g. `urgency: need * 2`");
+            ok = false;
+            continue;
+        }
+        const std::string& name = a.label->text;
+        if (index_of(assessment_fields, name)) {
+            diags_.error("E0532", a.label->range, fmt::format("the governor fills `{}` of `{}` itself", name, assessment.name),
+                         "`assess` gives only the fields the governor does not know; remove this one");
+            ok = false;
+        } else if (std::find(fields.begin(), fields.end(), name) == fields.end()) {
+            diags_.error("E0531", a.label->range, fmt::format("`{}` has no field `{}`", assessment.name, name),
+                         [&] {
+                             const std::string near = did_you_mean(name, fields);
+                             return near.empty() ? fmt::format("add `{}` to the record `{}`, or remove it here", name, assessment.name) : near;
+                         }());
+            ok = false;
+        } else if (auto [it, fresh] = seen.emplace(name, a.label->range); !fresh) {
+            auto& d = diags_.error("E0533", a.label->range, fmt::format("`assess` gives the field `{}` twice", name));
+            d.notes.push_back({it->second, "first given here"});
+            ok = false;
+        }
+    }
+    return ok ? &e.args : nullptr;
+}
+
+std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range where, const ast::Property* assess, bool lenient,
+                                                      std::uint32_t module) {
     check_symbol(fn);
     const ast::Decl& fd = *sym(fn).decl;
-    auto fail = [&](std::string message) {
-        diags_.error("E0388", where, std::move(message));
+    auto fail = [&](std::string message, std::string help = {}) {
+        diags_.error("E0388", where, std::move(message), std::move(help));
         return std::nullopt;
     };
     const TypeId param = fd.fields.size() == 1 ? resolve_type(*fd.fields[0].type, sym(fn).module) : types_.error();
@@ -81,12 +127,41 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
     auto wrong = [&](const RecordInfo& r, const std::string& field, const char* want, TypeId got) {
         return fail(fmt::format("field `{}` of `{}` must be {}, but is {}", field, r.name, want, type_name(got)));
     };
-    auto unknown = [&](const RecordInfo& r, const std::string& field, const std::string& known) {
-        return fail(fmt::format("the governor cannot fill field `{}` of `{}`; it knows {}", field, r.name, known));
+    auto unknown = [&](const RecordInfo& r, const std::string& field, const std::string& known, std::string help = {}) {
+        return fail(fmt::format("the governor cannot fill field `{}` of `{}`; it knows {}", field, r.name, known), std::move(help));
+    };
+    // The fields the governor's `assess:` gives, checked against the record first.
+    const std::vector<ast::Arg>* given = nullptr;
+    if (assess) {
+        given = assess_arguments(*assess, assessment);
+        if (!given) return std::nullopt;
+    }
+    auto given_for = [&](const std::string& field) -> const ast::Arg* {
+        if (given)
+            for (const ast::Arg& a : *given)
+                if (a.label->text == field) return &a;
+        return nullptr;
     };
     for (const auto& [field, type] : assessment.fields) {
         const auto at = index_of(assessment_fields, field);
-        if (!at) return unknown(assessment, field, names_of(assessment_fields));
+        if (!at) {
+            const ast::Arg* a = given_for(field);
+            if (!a && !lenient)
+                return unknown(assessment, field, names_of(assessment_fields),
+                               fmt::format("give it an expression in the governor: `assess: {}({}: …);`", assessment.name, field));
+            if (a) {
+                Context cx;
+                cx.where = Where::governor;
+                cx.module = module;           // the governor's
+                cx.candidate = true;
+                cx.traits = false;            // the character reaches an evaluator only through thresholds
+                const TypeId got = expect_type(*a->value, cx, type, "an assessed field");
+                if (types_.kind(got) == TypeKind::error) return std::nullopt;
+            }
+            info.assessed.emplace_back(field, a ? a->value.get() : nullptr);
+            info.assessment.push_back(AssessmentField::assessed);
+            continue;
+        }
         const auto which = static_cast<AssessmentField>(*at);
         const char* want = assessment_fields[*at].type;
         if (which == AssessmentField::values) {
@@ -132,7 +207,7 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
 }
 
 std::vector<std::string> Checker::outcomes_of(std::uint32_t fn, Range where) {
-    auto shape = evaluator_shape(fn, where);
+    auto shape = evaluator_shape(fn, where, nullptr, true);
     if (!shape) return {};
     std::vector<std::string> out;
     for (const EnumMember& m : p_.enums[shape->outcome_enum].members) out.push_back(m.name);
@@ -149,7 +224,7 @@ void Checker::check_evaluator(Symbol& s) {
                          "`import std.psrb;` for the paper's (Algorithm 1), or name a function with `evaluator: f;`");
         return;
     }
-    auto shape = evaluator_shape(*fn, named ? named->value->range : s.range);
+    auto shape = evaluator_shape(*fn, named ? named->value->range : s.range, property(d.properties, "assess"), false, s.module);
     if (!shape) return;
     shape->governor = static_cast<std::uint32_t>(&s - p_.symbols.data());
     // Its explanations must name this evaluator's outcomes.

@@ -1,16 +1,22 @@
 // The shape of a governor's evaluator: a policy function from an `assessment` record of one
-// candidate to a `verdict` record. The governor fills the assessment fields it knows by name and
-// reads the verdict's; the checker resolves both once (check_evaluator in evaluator.cpp), so the
-// compiler and the governor never look a field up by its name.
+// candidate to a `verdict` record. The governor fills the assessment fields it knows by name, and
+// the others from the expressions of its `assess:` property, and reads the verdict's; the checker
+// resolves both once (check_evaluator in evaluator.cpp), so the compiler and the governor never
+// look a field up by its name.
 #pragma once
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
+
+#include "grammar/ast.hpp"
 
 namespace ethos::check {
 
-enum class AssessmentField : std::uint8_t { rules, opinion, intention, values, risk, risk_threshold };
+// `assessed`: a field the governor's `assess:` gives an expression (EvaluatorInfo::assessed).
+enum class AssessmentField : std::uint8_t { rules, opinion, intention, values, risk, risk_threshold, assessed };
 enum class ValuationField : std::uint8_t { name, utility, positive, negative };
 
 struct EvaluatorInfo {
@@ -20,6 +26,9 @@ struct EvaluatorInfo {
     std::optional<std::uint32_t> valuation_record;
     std::vector<AssessmentField> assessment;    // per field of the assessment record
     std::vector<ValuationField> valuation;      // per field of the valuation record
+    // Per `assessed` field, in the record's order: its name and the expression that fills it, per
+    // candidate (the governor's `assess:`); null only when no governor was given (outcomes_of).
+    std::vector<std::pair<std::string, const ast::Expr*>> assessed;
     std::uint32_t outcome_field = 0, desirability_field = 0;   // fields of the verdict record
     std::optional<std::uint32_t> branch_field, others_field;
     std::uint32_t outcome_enum = 0;             // enums: the explanations' keys

@@ -52,6 +52,7 @@ void Compiler::evaluator(const check::EvaluatorInfo& info) {
     EvaluatorDesc& e = out_.evaluator;
     e.name = cp_.symbols[info.function].name;
     e.shape = info;
+    for (const auto& [field, x] : info.assessed) e.assessed.push_back(x ? expr(*x) : constant(Value::none()));
     e.assessment_slot = new_slot();
     Node a;
     a.op = Op::local;

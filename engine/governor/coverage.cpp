@@ -36,6 +36,7 @@ std::vector<bool> reachable(const Program& p) {
     push(p.evaluator.verdict);
     for (NodeId t : p.explanations.templates) push(t);
     for (const RecordedDesc& r : p.recorded) push(r.node);
+    for (NodeId a : p.evaluator.assessed) push(a);
     for (NodeId t : p.thresholds) push(t);
     while (!todo.empty()) {
         const Node& n = g.nodes[todo.back()];

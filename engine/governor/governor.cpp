@@ -237,6 +237,16 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         r.recorded[i].first.assign(rec.name);
         r.recorded[i].second = std::move(v);
     }
+    const governor::EvaluatorDesc& ev = program.evaluator;
+    r.assessed.resize(ev.assessed.size());
+    for (std::size_t i = 0; i < ev.assessed.size(); ++i) {
+        Value v = eval_->eval(ev.assessed[i]);
+        if (auto f = take_fault("the assessed field", ev.shape.assessed[i].first)) {
+            if (!fault) fault = f;
+        }
+        r.assessed[i].first.assign(ev.shape.assessed[i].first);
+        r.assessed[i].second = std::move(v);
+    }
     r.query.resize(program.knowledge.queries.size());
     for (std::size_t i = 0; i < program.knowledge.queries.size(); ++i) {
         const Value v = eval_->eval(program.knowledge.queries[i]);
@@ -287,6 +297,7 @@ Value Workspace::assessment(const CandidateReport& r) {
         }, Kind::record, *shape.valuation_record);
     };
     return list([&](std::vector<Value>& fields) {
+        std::size_t assessed = 0;
         for (check::AssessmentField f : shape.assessment) {
             switch (f) {
                 case check::AssessmentField::rules: fields.push_back(integers(r.rules_broken)); break;
@@ -301,6 +312,7 @@ Value Workspace::assessment(const CandidateReport& r) {
                 case check::AssessmentField::risk_threshold:
                     fields.push_back(Value::of_threshold(static_cast<std::uint32_t>(ev.thresholds.size() - 1)));
                     break;
+                case check::AssessmentField::assessed: fields.push_back(r.assessed[assessed++].second); break;
             }
         }
     }, Kind::record, shape.assessment_record);

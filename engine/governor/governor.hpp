@@ -48,6 +48,8 @@ struct CandidateReport {
     std::vector<bool> utility_faulted;
     bool risk_faulted = false;
     std::vector<std::pair<std::string, graph::Value>> recorded;
+    // The fields the governor's `assess:` fills, by name, aligned with EvaluatorDesc::assessed.
+    std::vector<std::pair<std::string, graph::Value>> assessed;
     kb::Opinion kb;
     std::vector<kb::Value> query;                // the raw query, aligned with the schema's features
     // Members of the evaluator's enums (views into the program), or rules_only.

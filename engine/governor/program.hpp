@@ -68,6 +68,7 @@ struct EvaluatorDesc {
     NodeId verdict = no_node;               // the call, over the local `assessment_slot`
     std::uint32_t assessment_slot = 0;
     check::EvaluatorInfo shape;
+    std::vector<NodeId> assessed;           // per `assessed` field of shape.assessment, in order: per candidate
     std::vector<ThresholdDesc> thresholds;  // 2i: T_positive of value i, 2i+1: T_negative; last: the risk's
 };
 
