@@ -52,7 +52,11 @@ void Compiler::evaluator(const check::EvaluatorInfo& info) {
     EvaluatorDesc& e = out_.evaluator;
     e.name = cp_.symbols[info.function].name;
     e.shape = info;
-    for (const auto& [field, x] : info.assessed) e.assessed.push_back(x ? expr(*x) : constant(Value::none()));
+    // The assessed fields' expressions become nodes; the program keeps their names, not the AST's pointers.
+    for (auto& [field, x] : e.shape.assessed) {
+        e.assessed.push_back(x ? expr(*x) : constant(Value::none()));
+        x = nullptr;
+    }
     e.assessment_slot = new_slot();
     Node a;
     a.op = Op::local;
