@@ -129,6 +129,7 @@ CompileCheck compile_check(const Checked& checked) {
             }
             // Its case base is part of the policy: a cell that `run` would refuse, or that no
             // query could ever match, is found by `check`.
+            if (!compiled.value().has_knowledge) continue;
             const governor::KnowledgeDesc& k = compiled.value().knowledge;
             if (!loaded_bases.insert(k.source).second) continue;
             auto loaded = kb::load_case_base(k.source, k.schema);

@@ -120,7 +120,7 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
         j["is_breaking_rule"] = !c.rules_broken.empty();
         for (std::size_t i = 0; i < p.values.size(); ++i) j[p.values[i].name] = c.utilities[i];
         for (const auto& [name, v] : c.recorded) j[name] = value_json(v, p);
-        j["risk"] = c.risk;
+        j["risk"] = p.risk != graph::no_node ? ordered_json(c.risk) : ordered_json(nullptr);   // null: a governor without risk
         ordered_json k;
         ordered_json query = ordered_json::object();
         for (std::size_t i = 0; i < c.query.size(); ++i)
@@ -188,6 +188,7 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
     out["recommended"] = rec;
     out["executed"] = p.behaviours[d.candidates[d.executed].behaviour];
     out["tie_break"] = d.tie_break;
+    if (d.rules_only) out["mode"] = {{"rules_only", *d.rules_only}, {"explanation", d.mode}};
     return out;
 }
 
@@ -203,6 +204,7 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
                           : fmt::format("decision: {} (no candidate is acceptable; the fallback: {})\n",
                                         p.behaviours[d.candidates[d.executed].behaviour],
                                         d.tie_break == "preferred" ? "the preferred behaviour" : "the first candidate");
+    if (d.rules_only) out += fmt::format("mode: {}\n", d.mode);
     for (const governor::CandidateReport& c : d.candidates) {
         out += fmt::format("\n{}: desirability {}\n", p.behaviours[c.behaviour], c.desirability);
         out += c.rules_broken.empty() ? "  rules: none broken\n" : fmt::format("  rules broken: {}\n", fmt::join(c.rules_broken, ", "));
@@ -211,15 +213,19 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
         auto shown = [&](double x, bool faulted) { return faulted ? std::string("not computed") : human_number(x); };
         for (std::size_t i = 0; i < p.values.size(); ++i)
             utils.push_back(fmt::format("{} {}", p.values[i].name, shown(c.utilities[i], i < c.utility_faulted.size() && c.utility_faulted[i])));
-        out += fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), shown(c.risk, c.risk_faulted));
+        out += p.risk != graph::no_node ? fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), shown(c.risk, c.risk_faulted))
+                                         : fmt::format("  utilities: {}; no risk\n", fmt::join(utils, ", "));
         if (c.fault) {
             out += fmt::format("  evaluator `{}` not applied: {}\n", p.evaluator.name, c.fault->text());
+        } else if (c.by_mode) {
+            out += "  knowledge base and evaluator: not consulted (the mode `rules_only`)\n";
         } else {
             const char* opinion = c.kb.opinion == 1 ? "accept" : c.kb.opinion == 0 ? "reject" : "no opinion";
             std::vector<std::string> ns;
             for (const kb::Neighbour& n : c.kb.neighbours)
                 ns.push_back(fmt::format("case {} (distance {}, weight {}, {})", n.case_id, human_number(n.distance), human_number(n.weight),
                                          n.label == 1 ? "accepted" : "rejected"));
+            if (!p.has_knowledge) opinion = "none (the governor has no knowledge base)";
             out += fmt::format("  knowledge base: {}{}\n", opinion,
                                c.kb.intention.empty() ? std::string() : fmt::format(" for {}", fmt::join(c.kb.intention, ", ")));
             if (!ns.empty()) out += fmt::format("  nearest cases: {}\n", fmt::join(ns, "; "));

@@ -226,6 +226,9 @@ std::optional<ShapeError> check_tunable(const governor::Program& p) {
     for (const governor::ValueDesc& v : p.values)
         if (auto e = trait_free(v.utility, fmt::format("the utility of `{}`", v.name))) return e;
     if (auto e = trait_free(p.risk, "the risk")) return e;
+    // The mode switches the whole governor: a character-dependent one would reach the decision
+    // without a threshold test, so the analyses refuse it rather than miss the switch.
+    if (auto e = trait_free(p.rules_only, "the governor's mode `rules_only`")) return e;
     for (const governor::RecordedDesc& r : p.recorded)
         if (auto e = trait_free(r.node, fmt::format("the traced value `{}`", r.name))) return e;
     for (std::size_t i = 0; i < p.knowledge.queries.size(); ++i)
@@ -233,6 +236,7 @@ std::optional<ShapeError> check_tunable(const governor::Program& p) {
             return e;
     if (auto e = trait_free(p.knowledge.weight, "the knowledge base's weight")) return e;
     auto threshold = [&](NodeId node, const std::string& what) -> std::optional<ShapeError> {
+        if (node == graph::no_node) return std::nullopt;   // a governor without risk has no risk threshold
         const TraitUse u = trait_use(p.graph, node);
         if (std::popcount(u.traits) > 1)
             return at(node, fmt::format("{} depends on several traits ({}); the tuning analysis needs each threshold to depend on one",

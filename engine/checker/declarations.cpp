@@ -332,9 +332,18 @@ void Checker::check_governor(Symbol& s) {
     const ast::Decl& d = *s.decl;
     const std::string what = fmt::format("governor `{}`", s.name);
     const std::vector<std::string> keys{"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold",
-                                        "knowledge", "explanations", "prefer", "trace", "evaluator"};
-    check_keys(d.properties, keys, {"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold", "knowledge", "explanations"},
-               what, s.range);
+                                        "knowledge", "explanations", "prefer", "trace", "evaluator", "rules_only"};
+    // `risk` and `risk_threshold` come together or not at all; `knowledge` is optional (a governor
+    // without one has no expert opinion: its evaluator is told "none", opinion -1).
+    check_keys(d.properties, keys, {"values", "positive_threshold", "negative_threshold", "explanations"}, what, s.range);
+    const ast::Property* risk = property(d.properties, "risk");
+    const ast::Property* risk_threshold = property(d.properties, "risk_threshold");
+    if ((risk == nullptr) != (risk_threshold == nullptr)) {
+        const ast::Property& given = risk ? *risk : *risk_threshold;
+        diags_.error("E0550", given.key.range,
+                     fmt::format("{} gives `{}` without `{}`", what, given.key.text, risk ? "risk_threshold" : "risk"),
+                     "a risk is weighed against its threshold: give both, or neither for a governor without risk");
+    }
     auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) { return named_declaration(e, s.module, kind, noun); };
     auto list_of = [&](const ast::Property& p, SymbolKind kind, const char* noun) {
         if (p.value->kind != ast::ExprKind::list) {
@@ -376,7 +385,28 @@ void Checker::check_governor(Symbol& s) {
         if (cx.used_blackboard)
             diags_.error("E0367", p->value->range, "the risk threshold depends only on the character, not on the blackboard");
     }
+    // The mode: once per decision, over the blackboard (and the character), never a candidate's.
+    if (const ast::Property* p = property(d.properties, "rules_only")) {
+        Context cx = governor_context(s.module);
+        cx.candidate = false;
+        expect_type(*p->value, cx, types_.boolean(), "the governor's mode `rules_only`");
+    }
+    const std::size_t shapes = evaluators_.size();
     check_evaluator(s);
+    // A governor without risk has none to give: its evaluator must not ask for one.
+    if (!risk && !risk_threshold && evaluators_.size() > shapes) {
+        const EvaluatorInfo& e = evaluators_.back();
+        for (AssessmentField f : e.assessment)
+            if (f == AssessmentField::risk || f == AssessmentField::risk_threshold) {
+                const char* field = f == AssessmentField::risk ? "risk" : "risk_threshold";
+                const ast::Property* named = property(d.properties, "evaluator");
+                diags_.error("E0551", named ? named->value->range : s.range,
+                             fmt::format("the evaluator `{}` reads the assessment's `{}`, but {} has no risk", sym(e.function).name,
+                                         field, what),
+                             "give the governor `risk:` and `risk_threshold:`, or name an evaluator whose assessment has neither field");
+                break;
+            }
+    }
 }
 
 }  // namespace ethos::check

@@ -74,6 +74,10 @@ void Checker::describe() {
 GovernorInfo Checker::describe_governor(std::uint32_t symbol) {
     const ast::Decl& d = *sym(symbol).decl;
     const auto value_of = [&](const char* key) { return property(d.properties, key)->value.get(); };
+    const auto optional_value = [&](const char* key) -> const ast::Expr* {
+        const ast::Property* p = property(d.properties, key);
+        return p ? p->value.get() : nullptr;
+    };
     GovernorInfo g;
     g.symbol = symbol;
     for (const auto& item : value_of("values")->operands) {
@@ -87,10 +91,14 @@ GovernorInfo Checker::describe_governor(std::uint32_t symbol) {
     }
     g.positive_threshold = bound_symbol(*value_of("positive_threshold"));
     g.negative_threshold = bound_symbol(*value_of("negative_threshold"));
-    g.risk = value_of("risk");
-    g.risk_threshold = value_of("risk_threshold");
-    g.knowledge = describe_knowledge(bound_symbol(*value_of("knowledge")));
-    for (const ValueInfo& v : g.values) g.knowledge.schema.intentions.push_back(sym(v.symbol).name);
+    g.risk = optional_value("risk");
+    g.risk_threshold = optional_value("risk_threshold");
+    g.rules_only = optional_value("rules_only");
+    if (const ast::Expr* k = optional_value("knowledge")) {
+        g.has_knowledge = true;
+        g.knowledge = describe_knowledge(bound_symbol(*k));
+        for (const ValueInfo& v : g.values) g.knowledge.schema.intentions.push_back(sym(v.symbol).name);
+    }
     for (EvaluatorInfo& e : evaluators_)
         if (e.governor == symbol) g.evaluator = e;
     g.explanations = bound_symbol(*value_of("explanations"));

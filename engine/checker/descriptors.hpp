@@ -55,9 +55,11 @@ struct GovernorInfo {
     std::vector<ValueInfo> values;            // in the governor's check order
     std::uint32_t positive_threshold = 0;     // fn symbols: a trait → T_positive, T_negative
     std::uint32_t negative_threshold = 0;
-    const ast::Expr* risk = nullptr;
+    const ast::Expr* risk = nullptr;             // both null: a governor without risk
     const ast::Expr* risk_threshold = nullptr;
-    KnowledgeInfo knowledge;
+    const ast::Expr* rules_only = nullptr;       // the mode: when true, the rules alone decide; null: never
+    bool has_knowledge = false;                  // false: no `knowledge:`, so no expert opinion
+    KnowledgeInfo knowledge;                     // when has_knowledge
     EvaluatorInfo evaluator;
     std::uint32_t explanations = 0;           // symbol of its explanations set
     std::vector<const ast::Expr*> templates;  // per member of the evaluator's outcome enum; null: none given

@@ -38,12 +38,17 @@ void Compiler::assemble(const check::GovernorInfo& gov) {
         v.negative = inline_call(gov.negative_threshold, {trait_node}, nullptr);
         out_.values.push_back(std::move(v));
     }
-    out_.risk = expr(*gov.risk);
-    out_.risk_threshold = expr(*gov.risk_threshold);
+    if (gov.risk) out_.risk = expr(*gov.risk);
+    if (gov.risk_threshold) out_.risk_threshold = expr(*gov.risk_threshold);
     for (std::uint32_t b : gov.prefer) out_.prefer.push_back(behaviours_.at(b));
     for (std::uint32_t d : gov.trace) out_.recorded.push_back({cp_.symbols[d].name, definition(d)});
     out_.allows = cp_.allows;
-    knowledge(gov.knowledge);
+    if (gov.rules_only) {
+        out_.rules_only = expr(*gov.rules_only);
+        out_.rules_only_range = gov.rules_only->range;
+    }
+    out_.has_knowledge = gov.has_knowledge;
+    if (gov.has_knowledge) knowledge(gov.knowledge);
     evaluator(gov.evaluator);
     explanations(gov.templates);
 }
@@ -65,7 +70,7 @@ void Compiler::evaluator(const check::EvaluatorInfo& info) {
         threshold(ThresholdDesc::Kind::positive, i, out_.values[i].positive);
         threshold(ThresholdDesc::Kind::negative, i, out_.values[i].negative);
     }
-    threshold(ThresholdDesc::Kind::risk, 0, out_.risk_threshold);
+    if (out_.risk_threshold != no_node) threshold(ThresholdDesc::Kind::risk, 0, out_.risk_threshold);
 }
 
 void Compiler::knowledge(const check::KnowledgeInfo& info) {

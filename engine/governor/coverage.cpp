@@ -31,6 +31,7 @@ std::vector<bool> reachable(const Program& p) {
     }
     push(p.risk);
     push(p.risk_threshold);
+    push(p.rules_only);
     for (NodeId q : p.knowledge.queries) push(q);
     push(p.knowledge.weight);
     push(p.evaluator.verdict);

@@ -13,6 +13,15 @@ using graph::Value;
 Governor::Governor(Program program, const std::optional<std::string>& kb_path, kb::Method method,
                    const SourceSet* sources)
     : program_(std::move(program)), sources_(sources) {
+    if (!program_.has_knowledge) {
+        // No case base to load: every candidate has no expert opinion. A case file given for it
+        // would be read by nothing, so it is an error, not ignored.
+        if (kb_path) {
+            kb_path_ = *kb_path;
+            kb_error_ = fmt::format("governor `{}` has no knowledge base, so there is nothing to read from {}", program_.name, *kb_path);
+        }
+        return;
+    }
     kb_path_ = kb_path.value_or(program_.knowledge.source);
     auto loaded = kb::load_case_base(kb_path_, program_.knowledge.schema);
     if (loaded) {
@@ -55,8 +64,13 @@ std::optional<RuntimeFault> Workspace::take_fault(std::string_view what, std::st
     return out;
 }
 
+std::string Governor::mode_at() const {
+    return sources_ ? fmt::format(" (at {})", sources_->position(program_.rules_only_range)) : std::string();
+}
+
 std::string Governor::no_case_text(const kb::Opinion& op) const {
     if (op.opinion != -1 || op.no_case.empty()) return "";
+    if (!program_.has_knowledge) return fmt::format("governor `{}` has no knowledge base", program_.name);
     const governor::KnowledgeDesc& k = program_.knowledge;
     const std::string decl = sources_ ? fmt::format(" at {}", sources_->position(k.range)) : "";
     return fmt::format("in {}, {}; knowledge `{}`{}", kb_path_, op.no_case, k.name, decl);
@@ -112,6 +126,7 @@ void reset(CandidateReport& r) {
     r.desirability = 0;
     r.explanation.clear();
     r.fault.reset();
+    r.by_mode = false;
 }
 
 
@@ -178,6 +193,11 @@ void Workspace::check_rules(CandidateReport& r, std::uint32_t behaviour, std::op
 
 void Workspace::consult(CandidateReport& r, std::optional<RuntimeFault>& fault) {
     const Program& program = gov_->program_;
+    if (!program.has_knowledge) {   // no expert opinion, and nothing failed
+        no_opinion(r.kb);
+        r.kb.no_case = "the governor has no knowledge base";
+        return;
+    }
     if (!fault && !gov_->retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *gov_->kb_error_), {}, false, {}};
     if (fault) no_opinion(r.kb);
     if (!fault) {
@@ -202,7 +222,7 @@ void Workspace::consult(CandidateReport& r, std::optional<RuntimeFault>& fault) 
 }
 
 void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold,
-                     const std::optional<RuntimeFault>& decision_fault) {
+                     const std::optional<RuntimeFault>& decision_fault, bool mode_holds) {
     const Program& program = gov_->program_;
     reset(r);
     r.behaviour = behaviour;
@@ -226,7 +246,8 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         r.utilities.push_back(number(v.utility, "the utility of", v.name, faulted));
         r.utility_faulted.push_back(faulted);
     }
-    r.risk = number(program.risk, "the risk", {}, r.risk_faulted);
+    r.risk_faulted = false;
+    if (program.risk != graph::no_node) r.risk = number(program.risk, "the risk", {}, r.risk_faulted);
     r.recorded.resize(program.recorded.size());
     for (std::size_t i = 0; i < program.recorded.size(); ++i) {
         const governor::RecordedDesc& rec = program.recorded[i];
@@ -237,15 +258,23 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         r.recorded[i].first.assign(rec.name);
         r.recorded[i].second = std::move(v);
     }
-    r.query.resize(program.knowledge.queries.size());
-    for (std::size_t i = 0; i < program.knowledge.queries.size(); ++i) {
+    // In the mode `rules_only`, the knowledge base is not queried at all: no query, no neighbours,
+    // no flags of unfamiliar ground.
+    const std::size_t queried = mode_holds ? 0 : program.knowledge.queries.size();
+    r.query.resize(queried);
+    for (std::size_t i = 0; i < queried; ++i) {
         const Value v = eval_->eval(program.knowledge.queries[i]);
         if (auto f = take_fault("the query's feature", program.knowledge.schema.features[i].name)) {
             if (!fault) fault = f;
         }
         to_query(r.query[i], v, program);
     }
-    consult(r, fault);
+    if (mode_holds) {
+        no_opinion(r.kb);
+        r.kb.no_case = "the knowledge base was not consulted: the governor's mode `rules_only` holds";
+    } else {
+        consult(r, fault);
+    }
     // The evaluator refuses non-finite arithmetic; this also catches a non-finite constant or input.
     for (std::size_t i = 0; i < r.utilities.size() && !fault; ++i)
         if (!std::isfinite(r.utilities[i]))
@@ -255,6 +284,11 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         fault = gov_->fault_at(program.risk, fmt::format("the risk is {}", graph::python_repr(r.risk)));
     if (fault) {
         r.fault = fault;
+        r.desirability = broken ? 0 : 1;
+        return;
+    }
+    if (mode_holds) {   // the mode: the rules alone decide, as they do when a fault leaves nothing else
+        r.by_mode = true;
         r.desirability = broken ? 0 : 1;
         return;
     }
@@ -361,6 +395,14 @@ void Workspace::explain(CandidateReport& r) {
                                     program.evaluator.name, r.fault->text());
         return;
     }
+    if (r.by_mode) {
+        r.explanation = fmt::format("Action {} desirability: {} from the rules alone{}: the governor's mode `rules_only` holds{}, so neither "
+                                    "the knowledge base nor the evaluator `{}` was consulted.",
+                                    action, r.desirability,
+                                    r.rules_broken.empty() ? " (no rule broken)" : fmt::format(" (rules {} broken)", fmt::join(r.rules_broken, ", ")),
+                                    gov_->mode_at(), program.evaluator.name);
+        return;
+    }
     const governor::ExplanationDesc& x = program.explanations;
     eval_->set_local(x.action_slot, Value::of_string(action));
     eval_->set_local(x.desirability_slot, Value::of_int(r.desirability));
@@ -419,10 +461,26 @@ const Decision& Workspace::decide(const std::vector<Value>& blackboard, const st
     d.recommended.clear();
     explained_.assign(candidates.size(), false);
     eval_->begin_decision(blackboard_, traits_);
-    const Value threshold = eval_->eval(program.risk_threshold);
-    const std::optional<RuntimeFault> decision_fault = take_fault("the risk threshold");
+    const Value threshold = program.risk_threshold != graph::no_node ? eval_->eval(program.risk_threshold) : Value::of_number(0.0);
+    std::optional<RuntimeFault> decision_fault = take_fault("the risk threshold");
+    // The mode, once per decision. One that cannot be evaluated leaves every candidate to the rules
+    // alone with the fault said, the safe side, as a failing risk threshold does.
+    bool mode_holds = false;
+    d.rules_only.reset();
+    d.mode.clear();
+    if (program.rules_only != graph::no_node) {
+        const Value held = eval_->eval(program.rules_only);
+        if (auto f = take_fault("the governor's mode `rules_only`")) {
+            if (!decision_fault) decision_fault = f;
+        } else {
+            mode_holds = held.boolean;
+            d.rules_only = mode_holds;
+            d.mode = mode_holds ? fmt::format("the rules alone decide: `rules_only` holds{}", gov_->mode_at())
+                                : fmt::format("the evaluator `{}` decides: `rules_only` does not hold{}", program.evaluator.name, gov_->mode_at());
+        }
+    }
     for (std::size_t i = 0; i < candidates.size(); ++i) {
-        rate(d.candidates[i], candidates[i], threshold.as_double(), decision_fault);
+        rate(d.candidates[i], candidates[i], threshold.as_double(), decision_fault, mode_holds);
         if (explain_when == Explain::all) {
             explain(d.candidates[i]);
             explained_[i] = true;

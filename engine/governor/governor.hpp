@@ -63,6 +63,7 @@ struct CandidateReport {
     int desirability = 0;
     std::string explanation;
     std::optional<RuntimeFault> fault;           // the evaluator was not applied because of this
+    bool by_mode = false;                        // the governor's mode `rules_only` held: the rules alone decided
 };
 
 struct Decision {
@@ -70,6 +71,10 @@ struct Decision {
     std::vector<std::uint32_t> recommended;      // indices into candidates
     std::uint32_t executed = 0;                  // index into candidates
     std::string tie_break;                       // single | preferred | first_recommended
+    // The governor's mode, when it declares `rules_only`: whether it held, and why, as the decision
+    // states it ("the rules alone decide: `rules_only` holds (at f:3:15)").
+    std::optional<bool> rules_only;
+    std::string mode;
 };
 
 // Whether any candidate is acceptable (a desirability above 0). When none is, every candidate is
@@ -129,6 +134,7 @@ private:
 
     RuntimeFault fault_at(graph::NodeId node, std::string message) const;  // with `file:line:col` when known
     std::string no_case_text(const kb::Opinion& op) const;              // the `no_case` of an explanation
+    std::string mode_at() const;                                         // " (at file:line:col)" of `rules_only`, when known
 };
 
 // The per-thread half: the evaluator's caches and the decision it fills, reused from one decision
@@ -169,7 +175,8 @@ private:
     std::vector<CandidateReport> spare_;       // reports of earlier, larger decisions, for their capacity
     CoverageSink* coverage_ = nullptr;
 
-    void rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault);
+    void rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault,
+              bool mode_holds);
     // The rules the candidate breaks (a rule that cannot be evaluated counts as broken).
     void check_rules(CandidateReport& r, std::uint32_t behaviour, std::optional<RuntimeFault>& fault);
     // The knowledge base's opinion of the candidate's query, unless a fault came first.

@@ -88,9 +88,12 @@ struct Program : graph::Program {
     std::string name;
     std::vector<RuleDesc> rules;            // ascending id
     std::vector<ValueDesc> values;          // in the governor's check order
-    NodeId risk = no_node;
+    NodeId risk = no_node;                  // both no_node: a governor without risk
     NodeId risk_threshold = no_node;
-    KnowledgeDesc knowledge;
+    NodeId rules_only = no_node;            // the mode: when it holds, the rules alone decide (no_node: never)
+    Range rules_only_range;                 // its expression, for the decision's explanation
+    bool has_knowledge = false;             // false: no knowledge base, so no candidate has an expert opinion
+    KnowledgeDesc knowledge;                // when has_knowledge
     EvaluatorDesc evaluator;
     ExplanationDesc explanations;
     std::vector<std::uint32_t> prefer;      // behaviours that win ties, in order of preference
