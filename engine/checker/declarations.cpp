@@ -338,10 +338,15 @@ void Checker::check_governor(Symbol& s) {
     check_keys(d.properties, keys, {"values", "positive_threshold", "negative_threshold", "explanations"}, what, s.range);
     const ast::Property* risk = property(d.properties, "risk");
     const ast::Property* risk_threshold = property(d.properties, "risk_threshold");
-    if ((risk == nullptr) != (risk_threshold == nullptr)) {
+    // Not when a misspelt key probably meant the missing one: E0320 already says so.
+    const char* missing = risk ? "risk_threshold" : "risk";
+    const bool misspelt = std::any_of(d.properties.begin(), d.properties.end(), [&](const ast::Property& p) {
+        return std::find(keys.begin(), keys.end(), p.key.text) == keys.end() && !did_you_mean(p.key.text, {missing}).empty();
+    });
+    if ((risk == nullptr) != (risk_threshold == nullptr) && !misspelt) {
         const ast::Property& given = risk ? *risk : *risk_threshold;
         diags_.error("E0550", given.key.range,
-                     fmt::format("{} gives `{}` without `{}`", what, given.key.text, risk ? "risk_threshold" : "risk"),
+                     fmt::format("{} gives `{}` without `{}`", what, given.key.text, missing),
                      "a risk is weighed against its threshold: give both, or neither for a governor without risk");
     }
     auto names_a = [&](const ast::Expr& e, SymbolKind kind, const char* noun) { return named_declaration(e, s.module, kind, noun); };
