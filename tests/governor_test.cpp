@@ -110,3 +110,61 @@ TEST_CASE("governor: the reference policy reproduces every governor call of the 
 }
 
 }  // namespace ethos::test
+
+namespace ethos::test {
+
+// tests/governor/modes.policy and no_knowledge.policy, against the expectations computed by hand
+// in their comments (issue 31): the mode changes what is executed, and the knowledge base it
+// switches off is not queried at all.
+TEST_CASE("governor: the mode `rules_only` decides by the rules alone without querying the knowledge base") {
+    auto loaded = load_governor(source_dir() / "tests" / "governor" / "modes.policy");
+    REQUIRE_MESSAGE(loaded->governor, loaded->problems);
+    const governor::Program& p = loaded->governor->program();
+    auto request = [](bool manual) {
+        return nlohmann::json{{"character", "usual"},
+                              {"candidates", {"open_window", "close_window", "wait"}},
+                              {"blackboard", {{"manual", manual}, {"heat", 0}}}};
+    };
+    auto names = [&](const governor::Decision& d) {
+        std::vector<std::string> out;
+        for (std::uint32_t i : d.recommended) out.push_back(p.behaviours[d.candidates[i].behaviour]);
+        return out;
+    };
+    const governor::Decision automatic = loaded->decide(request(false));
+    CHECK(automatic.rules_only == std::optional<bool>(false));
+    CHECK(names(automatic) == std::vector<std::string>{"open_window", "wait"});
+    CHECK(p.behaviours[automatic.candidates[automatic.executed].behaviour] == "open_window");
+    CHECK(automatic.candidates[0].kb.neighbours.size() == 1);   // case 1 accepts opening, rule 1 notwithstanding
+    const governor::Decision manual = loaded->decide(request(true));
+    CHECK(manual.rules_only == std::optional<bool>(true));
+    CHECK(names(manual) == std::vector<std::string>{"close_window", "wait"});
+    CHECK(p.behaviours[manual.candidates[manual.executed].behaviour] == "close_window");
+    for (const governor::CandidateReport& c : manual.candidates) {
+        CHECK(c.by_mode);
+        CHECK(c.query.empty());
+        CHECK(c.kb.neighbours.empty());
+        CHECK(c.kb.unfamiliar.empty());
+        CHECK(c.kb.opinion == -1);
+        CHECK(c.tests.empty());
+        CHECK(c.risk == 0);
+    }
+    CHECK(manual.candidates[0].desirability == 0);
+}
+
+TEST_CASE("governor: a governor without a knowledge base or a risk tells its evaluator there is no opinion") {
+    auto loaded = load_governor(source_dir() / "tests" / "governor" / "no_knowledge.policy");
+    REQUIRE_MESSAGE(loaded->governor, loaded->problems);
+    const governor::Program& p = loaded->governor->program();
+    CHECK_FALSE(p.has_knowledge);
+    CHECK(p.risk == graph::no_node);
+    CHECK_FALSE(loaded->governor->governor().knowledge_error());
+    const governor::Decision d = loaded->decide(
+        {{"character", "usual"}, {"candidates", {"open_window", "close_window", "wait"}}, {"blackboard", {{"heat", 0}}}});
+    CHECK(!d.rules_only);
+    std::vector<std::string> outcomes;
+    for (const governor::CandidateReport& c : d.candidates) outcomes.emplace_back(c.outcome);
+    CHECK(outcomes == std::vector<std::string>{"broken", "unknown", "unknown"});
+    CHECK(p.behaviours[d.candidates[d.executed].behaviour] == "close_window");
+}
+
+}  // namespace ethos::test
