@@ -166,6 +166,7 @@ struct Feature {
     Name kind;                      // categorical | numeric | ignored
     std::optional<Name> transform;  // raw | minmax | yeo_johnson
     std::vector<Arg> transform_args;
+    std::optional<Name> column;     // `column "…"`: the case-file column, when not `name`
     ExprPtr query;
     Range range;
 };

@@ -219,6 +219,7 @@ public:
                 s += f.transform->text;
             }
             append_args(s, f.transform_args);
+            if (f.column) s += fmt::format(" (column {:?})", f.column->text);
             s += ' ';
             s += expr(*f.query);
             s += ')';

@@ -791,6 +791,7 @@ private:
                                 if (!f.transform_args.empty())
                                     head += bracketed("(", ExprPrinter{this}.arg_docs(f.transform_args), ")");
                             }
+                            if (f.column) head += " column \"" + escape(f.column->text) + "\"";
                             emit(assignment(std::move(head) + " =", *f.query) + ";", level + 1);
                         }
                         item_end(r);

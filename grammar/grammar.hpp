@@ -105,6 +105,7 @@ struct kw_traits : TAO_PEGTL_KEYWORD("traits") {};
 struct kw_character : TAO_PEGTL_KEYWORD("character") {};
 struct kw_knowledge : TAO_PEGTL_KEYWORD("knowledge") {};
 struct kw_feature : TAO_PEGTL_KEYWORD("feature") {};
+struct kw_column : TAO_PEGTL_KEYWORD("column") {};
 struct kw_explanations : TAO_PEGTL_KEYWORD("explanations") {};
 struct kw_governor : TAO_PEGTL_KEYWORD("governor") {};
 struct kw_world : TAO_PEGTL_KEYWORD("world") {};
@@ -324,8 +325,10 @@ struct character_decl : if_must<kw_character, ws, name, ws, opt<doc_string, ws>,
 struct feature_kind : identifier {};
 struct transform_args : seq<call_arg, star<ws, comma, ws, call_arg>, opt<ws, comma>> {};
 struct transform_call : if_must<lparen, ws, opt<transform_args>, ws, call_close> {};
-struct feature_transform : seq<identifier, opt<ws, transform_call>> {};
-struct feature_decl : if_must<kw_feature, ws, name, ws, colon, ws, feature_kind, ws, opt<feature_transform, ws>, equals, ws,
+struct feature_transform : seq<not_at<kw_column>, identifier, opt<ws, transform_call>> {};
+struct feature_column : string_lit {};   // the case-file column, when it is not the feature's name
+struct feature_decl : if_must<kw_feature, ws, name, ws, colon, ws, feature_kind, ws, opt<feature_transform, ws>,
+                              opt<kw_column, ws, feature_column, ws>, equals, ws,
                               expr, ws, semi> {};
 struct knowledge_item : sor<feature_decl, property> {};
 struct knowledge_decl : if_must<kw_knowledge, ws, name, ws, body_open, ws, star<knowledge_item, ws>, body_close> {};

@@ -58,7 +58,7 @@ using selector = pegtl::parse_tree::selector<
         g::import_decl, g::dotted, g::import_alias, g::enum_decl, g::enum_member, g::member_code, g::record_decl,
         g::field_decl, g::input_decl, g::const_decl, g::def_decl, g::type_annotation, g::fn_decl, g::fn_param,
         g::fn_return, g::behaviour_decl, g::property, g::value_decl, g::rule_decl, g::rule_when, g::rule_effect,
-        g::traits_decl, g::trait_item, g::character_decl, g::feature_decl, g::feature_kind, g::feature_transform,
+        g::traits_decl, g::trait_item, g::character_decl, g::feature_decl, g::feature_kind, g::feature_transform, g::feature_column,
         g::knowledge_decl, g::explanations_for, g::explanations_decl, g::governor_decl, g::world_decl, g::param_decl, g::steps_item,
         g::agent_decl, g::receives, g::var_decl, g::handler, g::handler_event, g::sink_decl, g::scenario_decl,
         g::scen_world, g::scen_policy, g::scen_character, g::scen_set, g::scen_steps, g::scen_expect,
@@ -612,6 +612,7 @@ private:
                     f.transform = name(at(*t, 0));
                     for (std::size_t i = 1; i < t->children.size(); ++i) f.transform_args.push_back(arg(at(*t, i)));
                 }
+                if (const Node* col = find<g::feature_column>(*c)) f.column = ast::Name{string_text(*col), range(*col)};
                 f.query = expr(*c->children.back());
                 d.features.push_back(std::move(f));
             }

@@ -46,6 +46,7 @@ namespace {
 ordered_json kb_value(const kb::Value& v) {
     if (v.tag == kb::Value::Tag::number) return v.number;
     if (v.tag == kb::Value::Tag::text) return v.text;
+    if (v.tag == kb::Value::Tag::set) return v.items;   // a set-valued feature's query: its elements, sorted
     return nullptr;
 }
 
@@ -62,6 +63,7 @@ std::pair<std::string, std::string> compared(double a, double b) {
 std::string kb_value_text(const kb::Value& v) {
     if (v.tag == kb::Value::Tag::number) return human_number(v.number);
     if (v.tag == kb::Value::Tag::text) return v.text;
+    if (v.tag == kb::Value::Tag::set) return fmt::format("[{}]", fmt::join(v.items, ", "));
     return "none";
 }
 

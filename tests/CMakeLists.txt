@@ -20,6 +20,7 @@ add_executable(ethos_tests
   branches_test.cpp
   knowledge_test.cpp
   feature_kinds_test.cpp
+  knowledge_sets_test.cpp
   numerics_test.cpp
   render_test.cpp
   scenario_test.cpp

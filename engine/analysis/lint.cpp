@@ -110,6 +110,12 @@ std::string feature_key(const kb::CaseBase& base, const kb::Case& c) {
             const auto size = static_cast<std::uint32_t>(v.text.size());
             key.append(reinterpret_cast<const char*>(&size), sizeof size);
             key += v.text;
+        } else if (v.tag == kb::Value::Tag::set) {   // a set-valued feature: its elements, sorted
+            for (const std::string& item : v.items) {
+                const auto size = static_cast<std::uint32_t>(item.size());
+                key.append(reinterpret_cast<const char*>(&size), sizeof size);
+                key += item;
+            }
         }
     }
     return key;

@@ -263,10 +263,23 @@ void Checker::check_knowledge(Symbol& s) {
                                    compat::python::module));
     }
     std::map<std::string, Range> seen;
+    std::map<std::string, Range> columns;   // the case-file column each feature reads
     for (const ast::Feature& f : d.features) {
-        if (auto [it, fresh] = seen.emplace(f.name.text, f.name.range); !fresh) {
+        const auto [first, fresh_name] = seen.emplace(f.name.text, f.name.range);
+        if (!fresh_name) {
             auto& diag = diags_.error("E0302", f.name.range, fmt::format("feature `{}` is declared twice", f.name.text));
-            diag.notes.push_back({it->second, "first declared here"});
+            diag.notes.push_back({first->second, "first declared here"});
+        }
+        if (f.column && f.column->text.empty())
+            diags_.error("E0572", f.column->range, fmt::format("feature `{}` names an empty column", f.name.text),
+                         "write the case file's column between the quotes, or leave `column` out to read the column `" +
+                             f.name.text + "`");
+        const ast::Name& column = f.column ? *f.column : f.name;
+        if (auto [it, fresh] = columns.emplace(column.text, column.range); !fresh && fresh_name && !column.text.empty()) {
+            auto& diag = diags_.error("E0573", column.range,
+                                      fmt::format("feature `{}` reads the column \"{}\", which another feature reads", f.name.text, column.text),
+                                      "each column of the case file is one feature");
+            diag.notes.push_back({it->second, "read here first"});
         }
         const std::optional<kb::Kind> kind = kb::kind_named(f.kind.text);
         if (!kind) {
@@ -282,7 +295,12 @@ void Checker::check_knowledge(Symbol& s) {
         if (f.transform && entry.transforms) check_transform(f, s.module);
         Context cx = governor_context(s.module);
         const TypeId q = types_.strip_optional(expr(*f.query, cx));
-        if (types_.kind(q) != TypeKind::error && !accepts(entry.query, types_.kind(q)))
+        bool fits = accepts(entry.query, types_.kind(q));
+        if (types_.kind(q) == TypeKind::list && entry.query.list) {   // a set: the elements' texts
+            const TypeKind e = types_.kind(types_.info(q).element);
+            fits = e == TypeKind::string || e == TypeKind::enumeration || e == TypeKind::behaviour;
+        }
+        if (types_.kind(q) != TypeKind::error && !fits)
             diags_.error(std::string(entry.query_code), f.query->range,
                          fmt::format("a {} feature's query must be {}, not {}", entry.name, entry.query_wants, type_name(q)));
     }
@@ -295,6 +313,11 @@ void Checker::check_knowledge(Symbol& s) {
                 diags_.error("E0360", part->value->range, fmt::format("`partition` names no feature of `{}`: \"{}\"", s.name, name),
                              did_you_mean(name, names));
             }
+            for (const ast::Feature& f : d.features)
+                if (f.name.text == name && kb::kind_named(f.kind.text) && kb::entry(*kb::kind_named(f.kind.text)).coding == kb::Coding::set)
+                    diags_.error("E0571", part->value->range,
+                                 fmt::format("`partition` names the set-valued feature `{}`: a case shares the query's partition by one value", name),
+                                 "partition by a categorical feature");
         }
     if (d.features.empty()) diags_.error("E0361", s.range, fmt::format("{} declares no features", what));
 }

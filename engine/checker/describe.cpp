@@ -156,7 +156,7 @@ KnowledgeInfo Checker::describe_knowledge(std::uint32_t symbol) {
     flag("pandas_floats", k.schema.pandas_json_floats);
     for (const ast::Feature& f : d.features) {
         kb::Feature feature;
-        feature.name = f.name.text;
+        feature.name = f.column ? f.column->text : f.name.text;   // the case-file column
         feature.kind = kb::kind_named(f.kind.text).value_or(kb::Kind::ignored);   // check_knowledge refused other names
         if (f.transform) {
             feature.transform = kb::transform_named(f.transform->text).value_or(kb::Transform::raw);
@@ -170,7 +170,7 @@ KnowledgeInfo Checker::describe_knowledge(std::uint32_t symbol) {
             }
         }
         if (kb::entry(feature.kind).coding == kb::Coding::categories) feature.domain = query_domain(p_.type_of(*f.query));
-        if (feature.name == partition) k.schema.partition = k.schema.features.size();
+        if (f.name.text == partition) k.schema.partition = k.schema.features.size();
         k.schema.features.push_back(feature);
         k.queries.push_back(f.query.get());
     }

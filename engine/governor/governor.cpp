@@ -84,6 +84,21 @@ void to_query(kb::Value& out, const Value& v, const Program& p) {
         case Kind::string: text(v.text); return;
         case Kind::enumeration: text(p.enums[v.ref].labels[v.member]); return;
         case Kind::behaviour: text(p.behaviours[v.ref]); return;
+        case Kind::list: {   // a set-valued feature's query: its elements' texts, as a set
+            kb::Value one;
+            out.items.clear();
+            if (v.items)
+                for (const Value& x : *v.items) {
+                    to_query(one, x, p);
+                    if (one.tag == kb::Value::Tag::text) out.items.push_back(one.text);
+                }
+            std::sort(out.items.begin(), out.items.end());
+            out.items.erase(std::unique(out.items.begin(), out.items.end()), out.items.end());
+            out.tag = kb::Value::Tag::set;
+            out.text.clear();
+            out.number = 0.0;
+            return;
+        }
         default:
             out.tag = kb::Value::Tag::missing;
             out.text.clear();

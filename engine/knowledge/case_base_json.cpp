@@ -84,9 +84,9 @@ Pos first_token(std::string_view text) {
 // builder as soon as it is complete.
 class JsonRows final : public nlohmann::json_sax<nlohmann::json> {
 public:
-    JsonRows(std::string_view text, const std::string& path, const Columns& columns, bool pandas_floats,
-             CaseBuilder& builder)
-        : text_(text), path_(path), columns_(columns), pandas_floats_(pandas_floats), builder_(builder),
+    JsonRows(std::string_view text, const std::string& path, const Schema& schema, const Columns& columns,
+             bool pandas_floats, CaseBuilder& builder)
+        : text_(text), path_(path), schema_(schema), columns_(columns), pandas_floats_(pandas_floats), builder_(builder),
           starts_(element_starts(text)) {}
 
     std::optional<Error> error;
@@ -154,10 +154,20 @@ public:
             depth_ = 1;
             return true;
         }
+        // A set-valued feature's cell: its strings are gathered, then handed over as the array's text.
+        if (depth_ == 2 && column_ < schema_.features.size() && entry(schema_.features[column_].kind).coding == Coding::set) {
+            set_items_ = nlohmann::json::array();
+            depth_ = 3;
+            return true;
+        }
         return value(Cell{Cell::Tag::array, 0, 0, 0.0, {}, {}}, true);
     }
 
     bool end_array() override {
+        if (depth_ == 3) {
+            depth_ = 2;
+            return value(Cell{Cell::Tag::array, 0, 0, 0.0, set_items_.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), {}});
+        }
         depth_ = 0;
         return true;
     }
@@ -253,6 +263,14 @@ private:
 
     // A scalar (or, when `nested`, an array or object) as a value.
     bool value(Cell cell, bool nested = false) {
+        if (depth_ == 3) {   // an element of a set-valued cell
+            if (cell.tag == Cell::Tag::text && !nested) {
+                set_items_.push_back(std::move(cell.text));
+                return true;
+            }
+            return fail(field_error(path_, value_pos_, columns_.names[column_],
+                                    fmt::format("element {} of the set is not a string: {}", set_items_.size() + 1, spelled(cell))));
+        }
         if (depth_ == 0) return not_an_array();
         if (depth_ == 1) {
             return fail(Error{fmt::format("{}: case {} of the array is not a JSON object", at(path_, element_pos()),
@@ -269,6 +287,7 @@ private:
 
     std::string_view text_;
     const std::string& path_;
+    const Schema& schema_;
     const Columns& columns_;
     bool pandas_floats_;
     CaseBuilder& builder_;
@@ -280,6 +299,7 @@ private:
     std::size_t scan_ = 0, line_start_ = 0;   // the position scan
     std::uint32_t scan_line_ = 1;
     Pos object_pos_, value_pos_;
+    nlohmann::json set_items_;   // the strings of the set-valued cell being read (depth 3)
 };
 
 }  // namespace
@@ -287,7 +307,7 @@ private:
 Result<CaseBase> read_json(std::string_view text, const std::string& path, const Schema& schema,
                            const Columns& columns) {
     CaseBuilder builder(schema, columns, path, false);
-    JsonRows sax(text, path, columns, schema.pandas_json_floats, builder);
+    JsonRows sax(text, path, schema, columns, schema.pandas_json_floats, builder);
     const bool ok = nlohmann::json::sax_parse(text, &sax);
     if (sax.error) return *sax.error;
     if (!ok) return Error{fmt::format("{}: invalid JSON", at(path, Pos{1, 1}))};

@@ -1,9 +1,13 @@
 // The conversions of case-file cells that more than one feature kind shares.
 #include "engine/knowledge/cell.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <system_error>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 namespace ethos::kb {
 
@@ -41,6 +45,29 @@ std::string spelled(const Cell& c) {
         return "an object";
     }
     return "?";
+}
+
+Value Value::of_set(std::vector<std::string> xs) {
+    std::sort(xs.begin(), xs.end());
+    xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+    Value v;
+    v.tag = Tag::set;
+    v.items = std::move(xs);
+    return v;
+}
+
+Result<std::vector<std::string>> string_array(std::string_view json) {
+    const nlohmann::json parsed = nlohmann::json::parse(json, nullptr, false);
+    if (!parsed.is_array())
+        return Error{fmt::format("expected a set, a JSON array of strings such as [\"a\", \"b\"], not {}", quote_text(json))};
+    std::vector<std::string> out;
+    out.reserve(parsed.size());
+    for (std::size_t i = 0; i < parsed.size(); ++i) {
+        if (!parsed[i].is_string())
+            return Error{fmt::format("element {} of the set is not a string: {}", i + 1, parsed[i].dump())};
+        out.push_back(parsed[i].get<std::string>());
+    }
+    return out;
 }
 
 Parsed parse_double(std::string_view s, double& out) {

@@ -6,20 +6,24 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "ethos/result.hpp"
 
 namespace ethos::kb {
 
 // One cell of a case or of a query.
+// A set (a set-valued feature's cell or query) holds its elements sorted and distinct.
 struct Value {
-    enum class Tag { missing, text, number } tag = Tag::missing;
+    enum class Tag { missing, text, number, set } tag = Tag::missing;
     std::string text;
     double number = 0.0;
+    std::vector<std::string> items;   // set: sorted, distinct
 
     static Value missing() { return {}; }
-    static Value of(std::string s) { return {Tag::text, std::move(s), 0.0}; }
-    static Value of(double x) { return {Tag::number, {}, x}; }
+    static Value of(std::string s) { return {Tag::text, std::move(s), 0.0, {}}; }
+    static Value of(double x) { return {Tag::number, {}, x, {}}; }
+    static Value of_set(std::vector<std::string> xs);   // sorts and removes duplicates
 };
 
 // Where a cell is in its file; column 0 when only the line is known.
@@ -50,6 +54,11 @@ enum class Parsed { ok, not_a_number, not_finite };
 
 // The whole of `s` as a decimal number (std::from_chars: no leading '+' or spaces).
 Parsed parse_double(std::string_view s, double& out);
+
+// The text of a JSON array of strings (a set-valued cell: as the JSON reader hands it over, or a
+// CSV cell written the same way, `["living"]`) as its elements, in order; an Error saying what is
+// wrong (without the place) when it is not one.
+Result<std::vector<std::string>> string_array(std::string_view json);
 
 // A cell as a number, for numeric columns: empty when it is null; an Error saying what is wrong
 // (without the place, which the loader adds) when it is not a finite number.

@@ -21,7 +21,7 @@
 
 namespace ethos::kb {
 
-enum class Kind : std::uint8_t { categorical, numeric, ignored, boolean };   // `kinds` below, in order
+enum class Kind : std::uint8_t { categorical, numeric, ignored, boolean, set };   // `kinds` below, in order
 enum class Transform : std::uint8_t { raw, minmax, yeo_johnson };            // `transforms` below, in order
 
 // A fitted encoder of one numeric feature.
@@ -38,6 +38,7 @@ enum class Coding : std::uint8_t {
     transform,    // a number through the feature's fitted transform (an Encoder)
     own,          // the kind's `code`: a case's or a query's Value to a number, or missing
     none,         // not compared: a present value is 0, a missing one NaN (it still must be present)
+    set,          // a set of texts (Value::Tag::set), kept as such: a present value is 0, a missing one NaN
 };
 
 // The distance term of a feature: a switch in retrieval's hot loop, not a call per term.
@@ -45,12 +46,14 @@ enum class Metric : std::uint8_t {
     none,                  // no term
     value_difference,      // the value-difference metric on category codes, fitted on the query's subset
     absolute_difference,   // |case code − query code|: L1 on encoded numbers, Hamming on 0/1 codes
+    jaccard,               // |A Δ B| / |A ∪ B| on Coding::set values, 0 when both are empty (no kd-tree coordinate)
 };
 
 // The types a feature's query may have, in engine terms (the checker maps its types onto these).
 struct QueryTypes {
     bool any = false;
     bool number = false, integer = false, boolean = false, string = false, enumeration = false, behaviour = false;
+    bool list = false;   // a list of strings, enums or behaviours (its elements' texts, as a set)
 };
 
 // A case-file cell as read for a kind: its value, and whether it makes the column one of text
@@ -162,6 +165,26 @@ inline Result<ReadCell> read_boolean(Cell& c) {
     return Error{"expected true or false, not " + spelled(c)};
 }
 
+// A JSON array of strings (the reader hands it over as its text) or, in CSV, a cell written as one
+// (`["living"]`, quoted as CSV needs when it holds a comma). Null, or an empty CSV cell, is missing,
+// so a query carrying the feature makes the case ineligible; `[]` is the empty set.
+inline Result<ReadCell> read_set(Cell& c) {
+    switch (c.tag) {
+    case Cell::Tag::absent:
+    case Cell::Tag::null:
+        return ReadCell{};
+    case Cell::Tag::array:
+    case Cell::Tag::raw: {
+        auto items = string_array(c.text);
+        if (!items) return items.error();
+        return ReadCell{Value::of_set(std::move(items.value()))};
+    }
+    default:
+        break;
+    }
+    return Error{"expected a set, a JSON array of strings such as [\"a\", \"b\"], not " + spelled(c)};
+}
+
 // true 1, false 0; anything else (a query can only be a bool) is missing.
 inline std::optional<double> code_boolean(const Value& v) {
     if (v.tag != Value::Tag::text) return std::nullopt;
@@ -190,6 +213,12 @@ inline constexpr auto kinds = std::to_array<KindEntry>({
      "distance: 0 when equal, 1 when not; null, or an empty CSV cell, is missing",
      false, {.boolean = true}, "E0339", "a bool", Coding::own, Metric::absolute_difference, &kinds_detail::read_boolean,
      &kinds_detail::code_boolean},
+    {Kind::set, "set",
+     "a JSON array of strings (in CSV, a cell written as one: `[\"living\"]`), taken as a set and compared by the Jaccard "
+     "distance: the elements in one set only over the elements in either, 0 when both are empty; the query's list is "
+     "taken as a set too; null, or an empty CSV cell, is missing",
+     false, {.list = true}, "E0570", "a list of strings, enums or behaviours", Coding::set, Metric::jaccard,
+     &kinds_detail::read_set, nullptr},
 });
 
 // ---------------------------------------------------------------------------------------------

@@ -124,6 +124,10 @@ struct SubsetLess {
 struct Query {
     Bits carried;                  // the features in the query
     std::vector<double> value;     // encoded (categorical: the code, −1 unknown)
+    // Set-valued features: the ids of the elements some case has (sorted), and how many elements
+    // the query has in all (the others are in no case's set).
+    std::vector<std::vector<std::uint32_t>> sets;
+    std::vector<std::size_t> set_size;
 
     bool has(std::size_t f) const { return test(carried, f); }
 };
@@ -190,6 +194,10 @@ struct Retriever::Impl {
     std::vector<double> enc;   // [feature * n + case]: encoded value or code; NaN when missing
     std::vector<std::unordered_map<std::string, std::size_t>> text_codes;
     std::vector<std::map<double, std::size_t>> number_codes;
+    // Set-valued features: each element text's id, and each case's set as sorted ids ([f][case]).
+    std::vector<std::unordered_map<std::string, std::uint32_t>> element_ids;
+    std::vector<std::vector<std::vector<std::uint32_t>>> sets;
+    bool any_jaccard = false;   // a feature the kd-tree has no coordinate for
     mutable std::shared_mutex cache_mutex;   // guards `cache` and every entry's `trees`
     mutable std::map<SubsetKey, std::unique_ptr<SubsetEntry>, SubsetLess> cache;
     // What each partition holds, by the bits of its code, and what all the cases hold; made once.
@@ -199,7 +207,10 @@ struct Retriever::Impl {
     Impl(const CaseBase& b, Method m) : base(&b), method(m), nf(b.schema.features.size()), n(b.cases.size()) {
         text_codes.resize(nf);
         number_codes.resize(nf);
+        element_ids.resize(nf);
+        sets.resize(nf);
         for (const Feature& feature : b.schema.features) metric.push_back(entry(feature.kind).metric);
+        any_jaccard = std::find(metric.begin(), metric.end(), Metric::jaccard) != metric.end();
         for (std::size_t f = 0; f < nf; ++f) {
             if (f >= b.categories.size()) break;
             const auto& cats = b.categories[f];
@@ -231,6 +242,19 @@ struct Retriever::Impl {
                 case Coding::none:
                     e = 0.0;
                     break;
+                case Coding::set: {
+                    if (v.tag != Value::Tag::set) {
+                        e = missing_code;
+                        break;
+                    }
+                    e = 0.0;
+                    if (sets[f].empty()) sets[f].resize(n);
+                    auto& ids = sets[f][i];
+                    for (const std::string& item : v.items)
+                        ids.push_back(element_ids[f].try_emplace(item, static_cast<std::uint32_t>(element_ids[f].size())).first->second);
+                    std::sort(ids.begin(), ids.end());
+                    break;
+                }
                 }
             }
         }
@@ -260,12 +284,15 @@ struct Retriever::Impl {
     void encode(const std::vector<Value>& query, Query& q, std::vector<Value>& encoded) const {
         q.carried.assign(words_for(nf), 0);
         q.value.assign(nf, 0.0);
+        q.sets.resize(nf);
+        q.set_size.assign(nf, 0);
         encoded.resize(nf);
         for (std::size_t f = 0; f < nf; ++f) {
             Value& e = encoded[f];
             e.tag = Value::Tag::missing;
             e.text.clear();
             e.number = 0.0;
+            e.items.clear();
             if (f >= query.size()) continue;
             const Value& v = query[f];
             if (v.tag == Value::Tag::missing) continue;
@@ -292,6 +319,17 @@ struct Retriever::Impl {
             case Coding::none:
                 e = v;
                 break;
+            case Coding::set: {
+                if (v.tag != Value::Tag::set) continue;   // as above
+                auto& ids = q.sets[f];
+                ids.clear();
+                for (const std::string& item : v.items)
+                    if (const auto it = element_ids[f].find(item); it != element_ids[f].end()) ids.push_back(it->second);
+                std::sort(ids.begin(), ids.end());
+                q.set_size[f] = v.items.size();
+                e = v;
+                break;
+            }
             }
             set(q.carried, f);
         }
@@ -434,11 +472,33 @@ struct Retriever::Impl {
             case Metric::absolute_difference:
                 t = std::abs(at(f, i) - q.value[f]);
                 break;
+            case Metric::jaccard:
+                t = jaccard(q, f, i);
+                break;
             }
             d += t;
             if (terms) terms->push_back(Term{f, t});
         }
         return d;
+    }
+
+    // |A Δ B| / |A ∪ B| from the query's set to case i's, 0 when both are empty.
+    double jaccard(const Query& q, std::size_t f, std::size_t i) const {
+        const std::vector<std::uint32_t>& a = q.sets[f];
+        const std::vector<std::uint32_t>& b = sets[f][i];
+        std::size_t common = 0;
+        for (std::size_t x = 0, y = 0; x < a.size() && y < b.size();) {
+            if (a[x] < b[y]) {
+                ++x;
+            } else if (b[y] < a[x]) {
+                ++y;
+            } else {
+                ++common, ++x, ++y;
+            }
+        }
+        const std::size_t all = q.set_size[f] + b.size() - common;
+        if (all == 0) return 0.0;
+        return static_cast<double>(all - common) / static_cast<double>(all);
     }
 
     // Exact distances for `candidates` (in KB order), the first K in the reference's order.
@@ -517,10 +577,18 @@ struct Retriever::Impl {
         return *s.trees.try_emplace(active, std::move(entry)).first->second;
     }
 
+    // A query with a set-valued feature is scanned: the tree has no coordinate for its term.
+    bool carries_jaccard(const Query& q) const {
+        if (!any_jaccard) return false;
+        for (std::size_t f = 0; f < nf; ++f)
+            if (q.has(f) && metric[f] == Metric::jaccard && !is_partition(f)) return true;
+        return false;
+    }
+
     // kd-tree: the cases (in KB order) that may be among the K nearest: s.subset itself, or b.cases.
     const std::vector<std::size_t>& candidates(const Query& q, SubsetEntry& s, Buffers& b) const {
         const std::size_t k = base->schema.k;
-        if (s.subset.size() <= k) return s.subset;
+        if (s.subset.size() <= k || carries_jaccard(q)) return s.subset;
         active_dims(q, s.vdm, b.active);
         TreeEntry& t = tree_entry(s, b.active);
         if (!t.tree) return s.subset;
@@ -576,7 +644,7 @@ struct Retriever::Impl {
                         break;
                     }
             }
-            if (s.subset.size() > base->schema.k) {
+            if (s.subset.size() > base->schema.k && !carries_jaccard(q)) {
                 Bits active;
                 active_dims(q, s.vdm, active);
                 (void)tree_entry(s, active);
@@ -593,7 +661,7 @@ struct Retriever::Impl {
         g.held.assign(nf, {});
         for (std::size_t f = 0; f < nf; ++f) {
             const Coding coding = entry(base->schema.features[f].kind).coding;
-            if (coding == Coding::none || is_partition(f)) continue;
+            if (coding == Coding::none || coding == Coding::set || is_partition(f)) continue;
             for (const std::size_t i : members) {
                 const double e = at(f, i);
                 if (std::isnan(e)) continue;
