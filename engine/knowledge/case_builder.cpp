@@ -99,7 +99,9 @@ Result<CaseBase> CaseBuilder::finish(std::uint32_t empty_line) {
 
 std::optional<Error> CaseBuilder::feature(std::size_t f, Cell& c, Pos line, Value& v) {
     const Feature& feature = schema_.features[f];
-    const bool nested = c.tag == Cell::Tag::array || c.tag == Cell::Tag::object;
+    // An array only reaches a set-valued feature (the JSON reader refuses it elsewhere), as its text.
+    const bool set_cell = c.tag == Cell::Tag::array && entry(feature.kind).coding == Coding::set;
+    const bool nested = (c.tag == Cell::Tag::array || c.tag == Cell::Tag::object) && !set_cell;
     if (nested) return error(line, feature.name, "expected a number, a string or null, not " + spelled(c));
     auto read = entry(feature.kind).read(c);
     if (!read) return error(line, feature.name, read.error().message);
