@@ -39,6 +39,7 @@ add_library(ethos_engine OBJECT
   knowledge/retrieval.cpp
   builtins/registry.cpp
   builtins/docs.cpp
+  reductions/registry.cpp
   checker/types.cpp
   checker/loader.cpp
   checker/checker.cpp

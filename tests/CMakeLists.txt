@@ -35,6 +35,7 @@ add_executable(ethos_tests
   integers_test.cpp
   budgets_test.cpp
   builtins_test.cpp
+  reductions_test.cpp
   kernel_test.cpp
   list_pool_test.cpp
   baseline_test.cpp

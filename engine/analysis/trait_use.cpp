@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "engine/builtins/registry.hpp"
+#include "engine/reductions/registry.hpp"
 
 namespace ethos::analysis {
 
@@ -77,6 +78,7 @@ public:
                 return subject.traits ? opaque(subject.traits | u.traits) : u;
             }
             case Op::native: return walk_native(n);
+            case Op::reduce: return walk_reduce(n);
             default: return walk_opaque(n);
         }
     }
@@ -158,7 +160,20 @@ private:
         return opaque(all);
     }
 
-    // Everything else (comparisons, records, lists, reductions, host calls) is
+    // A reduction: as monotone in its body as the reduction says it is, while the source and the
+    // filter are trait-free (the body is walked with the element's local trait-free: it is one
+    // element of a trait-free source).
+    Use walk_reduce(const graph::Node& n) {
+        const Use source = walk(n.a);
+        const Use where = walk(n.args[1]);
+        const Use body = walk(n.args[0]);
+        const std::uint64_t all = source.traits | where.traits | body.traits;
+        if (!all) return {};
+        if (reductions::at(n.b).monotone == reductions::Monotone::in_body && !source.traits && !where.traits) return body;
+        return opaque(all);
+    }
+
+    // Everything else (comparisons, records, lists, host calls) is
     // opaque when a trait reaches it. Only some operations keep node ids in b.
     Use walk_opaque(const graph::Node& n) {
         const bool b_is_node = n.op == Op::mod || n.op == Op::eq || n.op == Op::ne || n.op == Op::lt ||

@@ -111,7 +111,7 @@ TypeId ExprChecker::call(const ast::Expr& e) {
     for (const Symbol& s : c_.out().symbols)
         if ((s.kind == SymbolKind::function || s.kind == SymbolKind::record) && !c_.lookup_all(cx_.module, s.name).empty())
             names.push_back(s.name);
-    if (std::find(reducers().begin(), reducers().end(), f) != reducers().end()) {
+    if (reductions::find(f)) {
         error("E0401", e.range, fmt::format("`{}` is a reduction: write `{}(x in list: expression)`", f, f));
         return t_.error();
     }

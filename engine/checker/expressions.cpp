@@ -239,11 +239,13 @@ void ExprChecker::pattern_path(const ast::Pattern& p, TypeId base, std::set<std:
 TypeId ExprChecker::reduce(const ast::Expr& e) {
     const ast::Expr& callee = *e.operands[0];
     const std::string f = callee.kind == ast::ExprKind::name ? callee.name.text : std::string();
-    if (std::find(reducers().begin(), reducers().end(), f) == reducers().end()) {
+    const std::optional<std::uint32_t> index = f.empty() ? std::nullopt : reductions::find(f);
+    if (!index) {
         error("E0414", callee.range, fmt::format("`{}` is not a reduction", f.empty() ? format_expr(callee) : f),
-              fmt::format("the reductions are {}", fmt::join(reducers(), ", ")));
+              fmt::format("the reductions are {}", reductions::names()));
         return t_.error();
     }
+    const reductions::Reduction& reduction = reductions::at(*index);
     const TypeId source = sub(*e.operands[1]);
     TypeId element = t_.error();
     bool over_list = false;
@@ -257,19 +259,21 @@ TypeId ExprChecker::reduce(const ast::Expr& e) {
     }
     c_.locals().push_back({e.name.text, element, e.name.range, false, false});
     if (e.where) want(*e.where, t_.boolean(), "a reduction's `where`");
+    const std::string what = fmt::format("the body of `{}`", f);
     TypeId body = t_.error();
+    switch (reduction.body) {
+        case reductions::Body::boolean: body = want(*e.operands[2], t_.boolean(), what.c_str()); break;
+        case reductions::Body::numeric: body = numeric(*e.operands[2], what.c_str()); break;
+        case reductions::Body::any: body = sub(*e.operands[2]); break;
+    }
     TypeId result = t_.error();
-    if (one_of(f, {"count", "any", "all"})) {
-        want(*e.operands[2], t_.boolean(), fmt::format("the body of `{}`", f).c_str());
-        result = f == "count" ? t_.integer() : t_.boolean();
-    } else if (f == "map") {
-        body = sub(*e.operands[2]);
-        result = t_.list(body);
-    } else {
-        body = numeric(*e.operands[2], fmt::format("the body of `{}`", f).c_str());
-        if (f == "sum") result = body;
-        else if (f == "max" || f == "min") result = over_list ? t_.optional(body) : body;
-        else result = over_list ? t_.optional(element) : element;  // argmax / argmin
+    switch (reduction.result) {
+        case reductions::Result::integer: result = t_.integer(); break;
+        case reductions::Result::boolean: result = t_.boolean(); break;
+        case reductions::Result::body: result = body; break;
+        case reductions::Result::body_or_none: result = over_list ? t_.optional(body) : body; break;
+        case reductions::Result::element_or_none: result = over_list ? t_.optional(element) : element; break;
+        case reductions::Result::list_of_body: result = t_.list(body); break;
     }
     if (!c_.locals().back().used && !e.name.text.starts_with("_"))
         c_.diags().warning("W0002", e.name.range, fmt::format("`{}` is never used", e.name.text));

@@ -9,17 +9,13 @@
 
 #include "engine/builtins/registry.hpp"
 #include "engine/checker/checker_impl.hpp"
+#include "engine/reductions/registry.hpp"
 
 namespace ethos::check {
 
 // Helpers that more than one part of the expression checker uses.
 inline bool one_of(const std::string& s, std::initializer_list<const char*> xs) {
     return std::any_of(xs.begin(), xs.end(), [&](const char* x) { return s == x; });
-}
-
-inline const std::vector<std::string>& reducers() {
-    static const std::vector<std::string> names{"sum", "max", "min", "argmax", "argmin", "count", "any", "all", "map"};
-    return names;
 }
 
 class ExprChecker {

@@ -10,6 +10,7 @@
 #include "engine/builtins/registry.hpp"
 #include "engine/graph/evaluator.hpp"
 #include "engine/numerics/rounding.hpp"
+#include "engine/reductions/registry.hpp"
 
 namespace ethos::compiler::detail {
 
@@ -336,14 +337,10 @@ NodeId Compiler::builtin_call(std::uint32_t index, const ast::Expr& e) {
 }
 
 NodeId Compiler::reduce(const ast::Expr& e) {
-    static const std::map<std::string, Reducer> reducers{
-        {"sum", Reducer::sum},     {"max", Reducer::max},     {"min", Reducer::min},
-        {"argmax", Reducer::argmax}, {"argmin", Reducer::argmin}, {"count", Reducer::count},
-        {"any", Reducer::any},     {"all", Reducer::all},     {"map", Reducer::map}};
     Node n;
     n.op = Op::reduce;
     n.origin = &e;
-    n.b = static_cast<NodeId>(reducers.at(e.operands[0]->name.text));
+    n.b = *reductions::find(e.operands[0]->name.text);   // the checker named only reductions of the table
     n.a = expr(*e.operands[1]);
     n.slot = new_slot();
     scope_.emplace_back(e.name.text, n.slot);

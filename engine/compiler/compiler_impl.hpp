@@ -28,7 +28,6 @@ using graph::NodeId;
 using graph::Op;
 using graph::Pattern;
 using graph::RecordDesc;
-using graph::Reducer;
 using graph::Value;
 using governor::CharacterDesc;
 using governor::EvaluatorDesc;

@@ -8,6 +8,7 @@
 #include "engine/builtins/call.hpp"
 #include "engine/builtins/registry.hpp"
 #include "engine/graph/kernel.hpp"
+#include "engine/reductions/registry.hpp"
 
 namespace ethos::graph {
 
@@ -335,9 +336,9 @@ Value Evaluator::match(const Node& n, NodeId id) {
 Value Evaluator::reduce(const Node& n, NodeId id) {
     const Value source = eval(n.a);
     if (fault_) return Value::none();
-    const auto reducer = static_cast<Reducer>(n.b);
+    const reductions::Reduction& reduction = reductions::at(n.b);
     if (n.c != no_node && source.kind == Kind::dist) {
-        if (std::optional<Value> v = reduce_by_kernel(n, reducer, source)) return *v;
+        if (std::optional<Value> v = reduce_by_kernel(n, source)) return *v;
     }
     const NodeId body = n.args[0], where = n.args[1];
     std::size_t count = 0;
@@ -352,12 +353,8 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
         bin.ref = static_cast<std::uint32_t>(i);
         return bin;
     };
-    bool any_seen = false;
-    Value best, best_element;
-    std::int64_t counted = 0;
-    bool all = true, any = false;
-    ListPool::Items mapped = reducer == Reducer::map ? new_items() : nullptr;
-    Value total = Value::of_int(0);
+    reductions::State state;
+    reduction.start(state, lists_);
     for (std::size_t i = 0; i < count; ++i) {
         Value x = element(i);
         set_local(n.slot, x);
@@ -368,63 +365,30 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
         }
         Value v = eval(body);
         if (fault_) return Value::none();
-        switch (reducer) {
-            case Reducer::count: counted += v.boolean ? 1 : 0; break;
-            case Reducer::any: any = any || v.boolean; break;
-            case Reducer::all: all = all && v.boolean; break;
-            case Reducer::map: mapped->push_back(std::move(v)); break;
-            case Reducer::sum:
-                if (total.kind == Kind::integer && v.kind == Kind::integer) {
-                    if (__builtin_add_overflow(total.integer, v.integer, &total.integer)) return fail(id, "integer overflow in the sum");
-                } else {
-                    total = Value::of_number(total.as_double() + v.as_double());
-                }
-                break;
-            default: {
-                if (v.kind == Kind::number && std::isnan(v.number)) return fail(id, "the reduction met a NaN");
-                const bool more = reducer == Reducer::max || reducer == Reducer::argmax;
-                const bool better = !any_seen || (more ? compare_numbers(v, best) > 0 : compare_numbers(v, best) < 0);
-                if (better) {  // the first of equal keys wins, like numpy's argmax
-                    best = v;
-                    best_element = x;
-                    any_seen = true;
-                }
-            }
-        }
+        if (const char* fault = reduction.step(state, std::move(v), x)) return fail(id, fault);
     }
-    switch (reducer) {
-        case Reducer::count: return Value::of_int(counted);
-        case Reducer::any: return Value::of_bool(any);
-        case Reducer::all: return Value::of_bool(all);
-        case Reducer::map: return Value::of_items(std::move(mapped));
-        case Reducer::sum:
-            if (total.kind == Kind::number && !std::isfinite(total.number)) return fail(id, fmt::format("the sum is {}", python_repr(total.number)));
-            return total;
-        case Reducer::max:
-        case Reducer::min:
-            if (!any_seen) return source.kind == Kind::list ? Value::none() : fail(id, "the reduction has no element");
-            return best;
-        default:
-            if (!any_seen) return source.kind == Kind::list ? Value::none() : fail(id, "the reduction has no element");
-            return best_element;
-    }
+    std::string fault;
+    Value result = reduction.finish(state, source.kind == Kind::list, fault);
+    if (!fault.empty()) return fail(id, std::move(fault));
+    return result;
 }
 
-std::optional<Value> Evaluator::reduce_by_kernel(const Node& n, Reducer reducer, const Value& source) {
+std::optional<Value> Evaluator::reduce_by_kernel(const Node& n, const Value& source) {
     const Kernel& k = g_.kernels[n.c];
+    const std::uint32_t r = n.b;
     // Where the walk could run out of budget or depth inside the reduction, it is the walk's to say.
     if (depth_ + k.height >= max_depth || spent_ + k.cost * source.bins->mass.size() > limit_) return std::nullopt;
-    KernelResult r;
+    KernelResult result;
     if (k.pure) {   // a function of the bins alone: computed once per distribution
         const KernelMemo::Key key{n.c, source.bins.get()};
         auto it = kernel_memo_.results.find(key);
         if (it == kernel_memo_.results.end()) {
-            r = run_kernel(k, reducer, *source.bins, nullptr);
-            if (!r.ok) return std::nullopt;
+            result = run_kernel(k, r, *source.bins, nullptr);
+            if (!result.ok) return std::nullopt;
             if (kernel_memo_.results.size() >= KernelMemo::limit) kernel_memo_.results.clear();
-            it = kernel_memo_.results.emplace(key, KernelMemo::Entry{source.bins, r}).first;
+            it = kernel_memo_.results.emplace(key, KernelMemo::Entry{source.bins, result}).first;
         }
-        r = it->second.result;
+        result = it->second.result;
     } else {
         std::array<double, 16> invariants{};
         if (k.invariants.size() > invariants.size()) return std::nullopt;
@@ -439,25 +403,12 @@ std::optional<Value> Evaluator::reduce_by_kernel(const Node& n, Reducer reducer,
             else if (v.kind == Kind::integer && std::abs(v.integer) < (std::int64_t{1} << 53)) invariants[i] = static_cast<double>(v.integer);
             else return std::nullopt;
         }
-        r = run_kernel(k, reducer, *source.bins, invariants.data());
-        if (!r.ok) return std::nullopt;
+        result = run_kernel(k, r, *source.bins, invariants.data());
+        if (!result.ok) return std::nullopt;
     }
-    spent_ += r.cost;
-    switch (reducer) {
-        case Reducer::count: return Value::of_int(static_cast<std::int64_t>(r.number));
-        case Reducer::any:
-        case Reducer::all: return Value::of_bool(r.number != 0);
-        case Reducer::sum: return r.empty ? Value::of_int(0) : Value::of_number(r.number);
-        case Reducer::max:
-        case Reducer::min: return Value::of_number(r.number);
-        default: {
-            Value bin;
-            bin.kind = Kind::bin;
-            bin.bins = source.bins;
-            bin.ref = r.element;
-            return bin;
-        }
-    }
+    std::optional<Value> v = reductions::at(r).kernel_finish(result.state, source);
+    if (v) spent_ += result.cost;   // else the walk runs and spends it
+    return v;
 }
 
 // A built-in's view of the evaluator, for the call at node `id`.

@@ -39,7 +39,7 @@ enum class Op : std::uint8_t {
     list,        // args
     record,      // args in field order; b = record index
     native,      // b = the built-in's index in builtins::all() (engine/builtins/registry.hpp); args
-    reduce,      // b = Reducer; a = source; args = {body, where or no_node}; slot = the element variable;
+    reduce,      // b = the reduction's index in reductions::all() (engine/reductions/registry.hpp); a = source; args = {body, where or no_node}; slot = the element variable;
                  // c = its kernel (Graph::kernels) or no_node
     state,       // the world: slot = a param or an agent's variable
     host,        // b = HostFn; args; a = catalogue index for behaviour_id. Run by the interpreter
@@ -47,8 +47,6 @@ enum class Op : std::uint8_t {
 
 // What only the scenario interpreter can do: its mailboxes, the governor, the finished run.
 enum class HostFn : std::uint8_t { step, receive, send, note, decide, executed, recommended, timeline, behaviour_id };
-
-enum class Reducer : std::uint8_t { sum, max, min, argmax, argmin, count, any, all, map };
 
 struct Pattern {
     enum class Kind : std::uint8_t { wildcard, none, value } kind = Kind::wildcard;

@@ -207,14 +207,14 @@ bool run_ops(const std::vector<KernelOp>& ops, const num::Bins& bins, std::size_
 std::optional<Kernel> compile_kernel(const Graph& graph, NodeId id) {
     const Node& n = graph.nodes[id];
     if (n.op != Op::reduce || n.args.size() != 2) return std::nullopt;
-    const auto reducer = static_cast<Reducer>(n.b);
-    if (reducer == Reducer::map) return std::nullopt;
+    const reductions::Reduction& reduction = reductions::at(n.b);
+    if (!reduction.kernel()) return std::nullopt;
     KernelCompiler c(graph, n.slot);
     Kernel k;
     std::uint32_t hw = 0, hb = 0;
     if (n.args[1] != no_node && c.emit(n.args[1], k.where, hw) != Static::boolean) return std::nullopt;
     const auto body = c.emit(n.args[0], k.body, hb);
-    const bool logical = reducer == Reducer::count || reducer == Reducer::any || reducer == Reducer::all;
+    const bool logical = reduction.body == reductions::Body::boolean;
     if (!body || (logical ? *body != Static::boolean : *body != Static::number)) return std::nullopt;
     k.height = std::max(hw, hb);
     if (k.height >= 60) return std::nullopt;   // the stack of run_ops holds any tree below this
@@ -234,14 +234,11 @@ void compile_kernels(Graph& graph) {
     }
 }
 
-KernelResult run_kernel(const Kernel& k, Reducer r, const num::Bins& bins, const double* invariants) {
+KernelResult run_kernel(const Kernel& k, std::uint32_t r, const num::Bins& bins, const double* invariants) {
     KernelResult out;
+    const reductions::Reduction& reduction = reductions::at(r);
+    out.state.acc = reduction.kernel_start;
     const std::size_t count = bins.mass.size();
-    bool seen = false;
-    double best = 0, total = 0;
-    std::uint32_t best_at = 0;
-    std::uint64_t counted = 0;
-    bool any = false, all = true, summed = false;
     for (std::size_t i = 0; i < count; ++i) {
         double keep = 1, v = 0;
         if (!k.where.empty()) {
@@ -249,38 +246,7 @@ KernelResult run_kernel(const Kernel& k, Reducer r, const num::Bins& bins, const
             if (keep == 0) continue;
         }
         if (!run_ops(k.body, bins, i, invariants, v, out.cost)) return out;
-        switch (r) {
-            case Reducer::count: counted += v != 0; break;
-            case Reducer::any: any = any || v != 0; break;
-            case Reducer::all: all = all && v != 0; break;
-            case Reducer::sum:
-                total = total + v;
-                summed = true;
-                if (!std::isfinite(total)) return out;
-                break;
-            default: {
-                if (std::isnan(v)) return out;   // the walk's fault: the reduction met a NaN
-                const bool more = r == Reducer::max || r == Reducer::argmax;
-                if (!seen || (more ? v > best : v < best)) {   // the first of equal keys wins
-                    best = v;
-                    best_at = static_cast<std::uint32_t>(i);
-                    seen = true;
-                }
-            }
-        }
-    }
-    switch (r) {
-        case Reducer::count: out.number = static_cast<double>(counted); break;
-        case Reducer::any: out.number = any; break;
-        case Reducer::all: out.number = all; break;
-        case Reducer::sum:
-            out.number = total;
-            out.empty = !summed;
-            break;
-        default:
-            if (!seen) return out;   // the walk's fault: the reduction has no element
-            out.number = best;
-            out.element = best_at;
+        if (!reduction.kernel_step(out.state, v, static_cast<std::uint32_t>(i))) return out;
     }
     out.ok = true;
     return out;

@@ -16,11 +16,11 @@
 #include <vector>
 
 #include "engine/numerics/distribution.hpp"
+#include "engine/reductions/registry.hpp"
 
 namespace ethos::graph {
 
 struct Graph;                           // graph.hpp, which holds the kernels
-enum class Reducer : std::uint8_t;
 
 struct KernelOp {
     enum class Code : std::uint8_t {
@@ -57,14 +57,12 @@ void compile_kernels(Graph& graph);
 // The outcome of running a kernel over some bins.
 struct KernelResult {
     bool ok = false;           // false: run the walk instead
-    double number = 0;         // sum, max, min: the value; count: the count; any, all: 0 or 1
-    std::uint32_t element = 0; // argmax, argmin: the bin
-    bool empty = false;        // sum: no element passed the filter (the walk's sum is then the int 0)
+    reductions::KernelState state;   // what the reduction's kernel_finish reads
     std::uint64_t cost = 0;    // the operations the walk would have spent in the body and filter
 };
 
-// Runs `k` as reducer `r` over `bins`, with the invariants' values (numbers; an int within
-// ±2^53). Never faults.
-KernelResult run_kernel(const Kernel& k, Reducer r, const num::Bins& bins, const double* invariants);
+// Runs `k` as reduction `r` (its index in reductions::all()) over `bins`, with the invariants'
+// values (numbers; an int within ±2^53). Never faults.
+KernelResult run_kernel(const Kernel& k, std::uint32_t r, const num::Bins& bins, const double* invariants);
 
 }  // namespace ethos::graph
