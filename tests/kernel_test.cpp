@@ -49,7 +49,7 @@ TEST_CASE("kernels: each reduction over a distribution gives the walk's value, o
     REQUIRE_MESSAGE(g->governor, g->problems);
     const governor::Program& fast = g->governor->program();
     const governor::Program slow = walk_only(fast);
-    REQUIRE(fast.recorded.size() == 16);
+    REQUIRE(fast.recorded.size() == 18);
     for (const governor::RecordedDesc& rec : fast.recorded) {
         const graph::Node* r = reduction_of(fast, rec.node);
         REQUIRE_MESSAGE(r, rec.name);

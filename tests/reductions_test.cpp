@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "engine/analysis/trait_use.hpp"
 #include "engine/reductions/registry.hpp"
@@ -49,6 +50,35 @@ TEST_CASE("reductions: every entry is whole, found by its name, and a kernel's f
     }
     CHECK_FALSE(reductions::find("len"));
     CHECK(reductions::names().starts_with("sum, max, min, argmax, argmin, count, any, all, map"));
+}
+
+TEST_CASE("reductions: product multiplies in ints while every value is one, gives 1 of nothing, and faults on overflow") {
+    const reductions::Reduction& product = reductions::at(*reductions::find("product"));
+    graph::ListPool pool;
+    auto run = [&](std::vector<graph::Value> bodies, std::string& fault) {
+        reductions::State s;
+        product.start(s, pool);
+        for (graph::Value& v : bodies)
+            if (const char* f = product.step(s, std::move(v), graph::Value::none())) {
+                fault = f;
+                return graph::Value::none();
+            }
+        return product.finish(s, true, fault);
+    };
+    std::string fault;
+    const graph::Value none = run({}, fault);
+    CHECK((none.kind == graph::Kind::integer && none.integer == 1));
+    const graph::Value ints = run({graph::Value::of_int(3), graph::Value::of_int(-4), graph::Value::of_int(5)}, fault);
+    CHECK((ints.kind == graph::Kind::integer && ints.integer == -60));
+    const graph::Value mixed = run({graph::Value::of_int(3), graph::Value::of_number(0.5)}, fault);
+    CHECK((mixed.kind == graph::Kind::number && mixed.number == 1.5));
+    CHECK(fault.empty());
+    (void)run({graph::Value::of_int(std::int64_t{1} << 62), graph::Value::of_int(4)}, fault);
+    CHECK(fault == "integer overflow in the product");
+    fault.clear();
+    (void)run({graph::Value::of_number(1e200), graph::Value::of_number(1e200)}, fault);
+    CHECK(fault == "the product is inf");
+    CHECK(product.monotone == reductions::Monotone::opaque);   // a negative factor reverses the order
 }
 
 namespace {

@@ -55,28 +55,41 @@ const char* step_map(State& s, Value&& v, const Value&) {
 }
 Value finish_map(State& s, bool, std::string&) { return Value::of_items(std::move(s.items)); }
 
-// ------------------------------------------------ sum: a numeric body, int arithmetic while every value is an int
+// ------------------------------------------------ sum, product: a numeric body, int arithmetic while every value is an int
 
-void start_sum(State& s, graph::ListPool&) { s.acc = Value::of_int(0); }
-const char* step_sum(State& s, Value&& v, const Value&) {
+template <std::int64_t unit>
+void start_fold(State& s, graph::ListPool&) {
+    s.acc = Value::of_int(unit);
+}
+// unit 0: the sum; unit 1: the product.
+template <std::int64_t unit>
+const char* step_fold(State& s, Value&& v, const Value&) {
     if (s.acc.kind == Kind::integer && v.kind == Kind::integer) {
-        if (__builtin_add_overflow(s.acc.integer, v.integer, &s.acc.integer)) return "integer overflow in the sum";
+        if (unit == 0 ? __builtin_add_overflow(s.acc.integer, v.integer, &s.acc.integer)
+                      : __builtin_mul_overflow(s.acc.integer, v.integer, &s.acc.integer))
+            return unit == 0 ? "integer overflow in the sum" : "integer overflow in the product";
     } else {
-        s.acc = Value::of_number(s.acc.as_double() + v.as_double());
+        s.acc = Value::of_number(unit == 0 ? s.acc.as_double() + v.as_double() : s.acc.as_double() * v.as_double());
     }
     return nullptr;
 }
-Value finish_sum(State& s, bool, std::string& fault) {
-    if (s.acc.kind == Kind::number && !std::isfinite(s.acc.number)) fault = fmt::format("the sum is {}", graph::python_repr(s.acc.number));
+template <std::int64_t unit>
+Value finish_fold(State& s, bool, std::string& fault) {
+    if (s.acc.kind == Kind::number && !std::isfinite(s.acc.number))
+        fault = fmt::format("the {} is {}", unit == 0 ? "sum" : "product", graph::python_repr(s.acc.number));
     return std::move(s.acc);
 }
-bool kernel_sum(KernelState& k, double v, std::uint32_t) {
-    k.acc = k.acc + v;
+template <std::int64_t unit>
+bool kernel_fold(KernelState& k, double v, std::uint32_t) {
+    k.acc = unit == 0 ? k.acc + v : k.acc * v;
     k.seen = true;
     return std::isfinite(k.acc);   // else the walk's fault
 }
-// No bin passed the filter: the walk's sum is the int 0.
-std::optional<Value> kernel_sum_result(const KernelState& k, const Value&) { return k.seen ? Value::of_number(k.acc) : Value::of_int(0); }
+// No bin passed the filter: the walk's result is the int it started from (0 or 1).
+template <std::int64_t unit>
+std::optional<Value> kernel_fold_result(const KernelState& k, const Value&) {
+    return k.seen ? Value::of_number(k.acc) : Value::of_int(unit);
+}
 
 // ------------------------------------------------ max, min, argmax, argmin: a numeric key
 
@@ -127,8 +140,8 @@ std::optional<Value> kernel_best_result(const KernelState& k, const Value& sourc
 // ------------------------------------------------ the table
 
 constexpr Reduction table[] = {
-    {.name = "sum", .body = Body::numeric, .result = Result::body, .start = start_sum, .step = step_sum, .finish = finish_sum,
-     .kernel_start = 0, .kernel_step = kernel_sum, .kernel_finish = kernel_sum_result, .monotone = Monotone::in_body,
+    {.name = "sum", .body = Body::numeric, .result = Result::body, .start = start_fold<0>, .step = step_fold<0>, .finish = finish_fold<0>,
+     .kernel_start = 0, .kernel_step = kernel_fold<0>, .kernel_finish = kernel_fold_result<0>, .monotone = Monotone::in_body,
      .signature = "sum(x in s: int) -> int | sum(x in s: number) -> number",
      .doc = "the sum of the bodies, 0 when there is none; a fault when an int sum overflows or a number sum is not finite"},
     {.name = "max", .body = Body::numeric, .result = Result::body_or_none, .start = start_best, .step = step_best<true>, .finish = finish_best<true>,
@@ -158,6 +171,10 @@ constexpr Reduction table[] = {
      .signature = "all(x in s: bool) -> bool", .doc = "whether every element has a true body (true when there is none)"},
     {.name = "map", .body = Body::any, .result = Result::list_of_body, .start = start_map, .step = step_map, .finish = finish_map,
      .signature = "map(x in s: T) -> list<T>", .doc = "the bodies, in order"},
+    {.name = "product", .body = Body::numeric, .result = Result::body, .start = start_fold<1>, .step = step_fold<1>,
+     .finish = finish_fold<1>, .kernel_start = 1, .kernel_step = kernel_fold<1>, .kernel_finish = kernel_fold_result<1>,
+     .signature = "product(x in s: int) -> int | product(x in s: number) -> number",
+     .doc = "the product of the bodies, 1 when there is none; a fault when an int product overflows or a number product is not finite"},
 };
 
 }  // namespace
