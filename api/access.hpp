@@ -17,8 +17,8 @@ namespace ethos::detail {
 
 // A scalar slot of the blackboard: an input, or a field (at any depth) of a record input.
 struct Leaf {
-    std::string path;                   // "reminder.state"
-    std::string expected;               // its type as written ("int?", "ReminderState"), for errors
+    std::string path;                   // "door.state"
+    std::string expected;               // its type as written ("int?", "DoorState"), for errors
 };
 
 struct ScenariosData;
@@ -74,7 +74,7 @@ void finish_policy(PolicyData& data);
 // the policy itself resolves (a caller may write any of them: Input is a public struct), or an
 // Error naming the field that is wrong. Everything that takes an Input calls it first.
 Result<const graph::InputType*> resolve(const PolicyData& data, const Input& at);
-// Its path ("reminder.state") and a type as written; for a handle that resolve() accepted.
+// Its path ("door.state") and a type as written; for a handle that resolve() accepted.
 std::string path_of(const governor::Program& p, const Input& at);
 std::string type_text(const governor::Program& p, const graph::InputType& t);
 }  // namespace ethos::detail

@@ -3,7 +3,7 @@
 //
 //   {"policy": "../policies/facility.policy",     (optional: the project's policy, or --policy)
 //    "governor": "facility",                      (optional: when the policy has several)
-//    "tests": [{"name": "…", "request": {…}, "expect": {"executed": "snooze", "/candidates/0/evaluation/branch": "bend"}}]}
+//    "tests": [{"name": "…", "request": {…}, "expect": {"executed": "open_door", "/candidates/0/evaluation/branch": "bend"}}]}
 //
 // A request is what `ethos decide --input` reads (its "policy" key, which `ethos serve` reads, is
 // dropped); an expectation names `executed` or `recommended`, or any field of the decision as

@@ -29,7 +29,7 @@ struct Page {
 // A command without a row here still gets its page, from its one-line help alone.
 constexpr Page pages[] = {
     {"check", "Parses and checks each FILE with everything it imports, and the case base of each policy against the policy, and prints every problem with its code, file, line and column. With no FILE it checks the project's policy, table and scenarios.", "language.md"},
-    {"init", "Writes a care home's own project into DIR, a new or empty folder: an ethos.toml, a policy with the home's characters and case base, a table of the paper's six cases, a scenario of its own, and the golden files of its tests, so that check, test, lint and fmt --check pass in it at once. The medication domain and the paper's scenarios are not copied: they are found by name in the shipped data.", "projects.md"},
+    {"init", "Writes a care home's own project into DIR, a new or empty folder: an ethos.toml, a policy with the home's characters and case base, a table of the paper's six cases, a scenario of its own, and the golden files of its tests, so that check, test, lint and fmt --check pass in it at once. The paper's dilemma and its scenarios are not copied: they are found by name in the shipped data.", "projects.md"},
     {"fmt", "Prints each FILE in the canonical layout, or checks (--check), rewrites (--write), diffs (--diff) or lists (--list) them. With no FILE it works on every .policy and .scenario file of the project that contains the current folder, its golden folder left out. Formatting never changes meaning: the result is parsed again and must give the same tree.", "language.md"},
     {"dump", "Prints the program of FILE after one stage of the pipeline: the syntax tree, the checked program, or the evaluation graph. A tool for those who work on ethos or debug a policy.", "architecture.md"},
     {"decide", "Asks the policy's governor for one decision: the character, the candidate behaviours and what the robot knows (the blackboard) are read as JSON, and the decision is printed with every candidate's rules broken, utilities, expert opinion and explanation, as text or JSON.", "api.md"},
@@ -162,7 +162,7 @@ std::string main_page(const CLI::App& app, const std::vector<const CLI::App*>& s
            ".TP\n.I ethos.toml\n"
            "A project's file, in the current folder or one above it: its policy, scenarios, table, golden files and import path.\n"
            ".TP\n.I share/ethos\n"
-           "The shipped data: the standard library, the medication domain, the facility policy and its case base, "
+           "The shipped data: the standard library, the paper's dilemma, the facility policy and its case base, "
            "the paper's scenarios and their golden files, and the template of \\fBethos init\\fR (\\fBethos \\-\\-data\\-dir\\fR).\n"
            ".TP\n.I share/doc/ethos\n"
            "The documentation: the language, projects, tuning, serving, the C++ API and every diagnostic code "

@@ -29,7 +29,7 @@ std::string atlas_svg(const HeatMap& map);
 // step (`0.3` for 0.30000000000000004 on a 0.1 grid), exact when the step is 0.
 std::string grid_text(double x, double step);
 
-// `case1-risk_propensity-5.svg`; `case1.svg` for a map without a slice.
+// `case1-boldness-5.svg`; `case1.svg` for a map without a slice.
 std::string heat_map_file(const std::string& scenario, const std::vector<std::string>& traits,
                           const analysis::Grid& grid, const analysis::Slice& slice);
 

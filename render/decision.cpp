@@ -65,7 +65,7 @@ std::string kb_value_text(const kb::Value& v) {
     return "none";
 }
 
-// "the 6 cases with action `snooze`", or "the 14 cases" when the query gives no partition value.
+// "the 6 cases with action `open_door`", or "the 14 cases" when the query gives no partition value.
 std::string partition_phrase(const governor::CandidateReport& c, const governor::Program& p) {
     const kb::Schema& schema = p.knowledge.schema;
     std::string with;

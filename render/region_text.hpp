@@ -16,19 +16,19 @@ std::string number_text(double x);
 // (the set is the same: a trait is a double).
 std::string interval_text(const analysis::Interval& i, bool integer);
 
-// `wellbeing [0, 4), autonomy [0, 10], risk_propensity [4.93, 10]`; a one-point interval is
-// written `wellbeing 4`.
+// `caution [0, 4), safety [0, 10], boldness [4.93, 10]`; a one-point interval is
+// written `caution 4`.
 std::string box_text(const analysis::Box& box, const std::vector<graph::TraitDesc>& traits);
 
-// The point as `wellbeing 2, autonomy 8, risk_propensity 6`.
+// The point as `caution 2, safety 8, boldness 6`.
 std::string point_text(const std::vector<double>& point, const std::vector<graph::TraitDesc>& traits);
 
-// Why a box has this bound: `wellbeing < 4: at step 26 of case1, …`. `upper`: the box's upper
+// Why a box has this bound: `caution < 4: at step 26 of case1, …`. `upper`: the box's upper
 // bound (the box lies on the low side of the constraint's breakpoint).
 std::string bound_reason(const analysis::Constraint& c, bool upper, const scenario::RunProgram& run,
                          const governor::Program& program);
 
-// `wellbeing < 4` or `wellbeing ≥ 4.93`.
+// `caution < 4` or `caution ≥ 4.93`.
 std::string bound_text(const analysis::Bound& b, bool upper, std::uint32_t trait, const std::vector<graph::TraitDesc>& traits);
 
 // How `tune` shows a bound: with at most 6 significant digits. A bound that needs no more, or

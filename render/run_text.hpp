@@ -46,7 +46,7 @@ std::string behaviour_code(const governor::Program& program, std::uint32_t behav
 std::string value_text(const graph::Value& v, const governor::Program& program);
 // A trait value: `4` when integral, else the shortest round-trip form (`4.5`).
 std::string trait_text(double x);
-// "arw (wellbeing 4, autonomy 7, risk_propensity 5)"; "custom (...)"; the bare name without traits.
+// "careful (caution 4, safety 7, boldness 5)"; "custom (...)"; the bare name without traits.
 std::string character_text(const scenario::Trace& trace);
 
 // Text helpers, all UTF-8 aware: control characters become spaces, invalid bytes become '?'.

@@ -16,6 +16,7 @@ add_executable(ethos_tests
   checker_test.cpp
   descriptors_test.cpp
   layers_test.cpp
+  vocabulary_test.cpp
   governor_test.cpp
   branches_test.cpp
   knowledge_test.cpp

@@ -235,7 +235,7 @@ constexpr Builtin table[] = {
     {.name = "is_nan", .params = {{"x", "the argument of `is_nan`"}}, .typing = Typing::numbers_to_bool, .evaluate = is_nan_of,
      .signature = "is_nan(x: number) -> bool", .doc = "whether x is not a number (nan)"},
     {.name = "pylist", .params = {{"list"}}, .typing = Typing::list_text, .evaluate = pylist_of, .signature = "pylist(list: list<T>) -> string",
-     .doc = "the list rendered as Python prints it, `['wellbeing']`", .module = compat::python::module},
+     .doc = "the list rendered as Python prints it, `['safety']`", .module = compat::python::module},
     {.name = "join", .params = {{"list"}, {"separator", "the separator"}}, .typing = Typing::joined, .evaluate = join_of,
      .signature = "join(list: list<T>, separator: string) -> string", .doc = "the elements shown as text, with the separator between them"},
     {.name = "gamma", .params = {{"shape", "`shape`"}, {"scale", "`scale`"}, {"loc", "`loc`", false, 0.0}}, .arity = Arity::named,

@@ -31,7 +31,7 @@ struct ValueCheck {
 };
 
 struct RuntimeFault {
-    std::string message;        // what failed, e.g. "the utility of `autonomy`: the result is inf"
+    std::string message;        // what failed, e.g. "the utility of `safety`: the result is inf"
     Range where;                // the expression that failed; file 0 offset 0 when none
     bool located = false;
     std::string at;             // `where` as file:line:col, when located and the sources are known

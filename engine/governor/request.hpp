@@ -1,7 +1,7 @@
 // One decision asked from outside, as JSON: the character, the candidates in the robot's order,
 // and a value for every blackboard input of the policy.
 //
-//   {"character": "arw" | {"wellbeing": 4, …}, "candidates": ["followup", …], "blackboard": {…}}
+//   {"character": "careful" | {"caution": 4, …}, "candidates": ["open_door", …], "blackboard": {…}}
 //
 // Enum values are written as a member's name or label, behaviours by name, records as objects
 // with every field, optionals as null. Every mismatch is an Error naming the JSON path.
@@ -29,7 +29,7 @@ Result<Request> decode_request(const Program& program, const nlohmann::json& jso
                                const std::string& character_override);
 
 // Why `behaviour`, proposed after the candidates `before`, cannot be one: it is one of them
-// ("candidates[1]: `snooze` is already candidates[0]; …"). None when it is new.
+// ("candidates[1]: `open_door` is already candidates[0]; …"). None when it is new.
 std::optional<std::string> repeated_candidate(const Program& program, const std::vector<std::uint32_t>& before, std::uint32_t behaviour);
 
 // The JSON Schema (2020-12) of what decode_request accepts for this program: the inputs with

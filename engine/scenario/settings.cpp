@@ -115,7 +115,7 @@ std::string number_text(double x) { return graph::python_repr(x); }
 Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program& p, Setup& setup, const std::string& assignment) {
     const std::size_t eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
-        return Error{"expected NAME=VALUE, e.g. --set missed_doses=2"};
+        return Error{"expected NAME=VALUE, e.g. --set hour=22"};
     const std::string name = trim(std::string_view(assignment).substr(0, eq));
     const std::string text = trim(std::string_view(assignment).substr(eq + 1));
     const scenario::WorldProgram& w = run.worlds[run.scenarios[setup.scenario].world];
