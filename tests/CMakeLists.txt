@@ -17,6 +17,7 @@ add_executable(ethos_tests
   checker_test.cpp
   descriptors_test.cpp
   layers_test.cpp
+  vocabulary_test.cpp
   governor_test.cpp
   branches_test.cpp
   knowledge_test.cpp
@@ -37,6 +38,7 @@ add_executable(ethos_tests
   integers_test.cpp
   budgets_test.cpp
   builtins_test.cpp
+  reductions_test.cpp
   kernel_test.cpp
   list_pool_test.cpp
   baseline_test.cpp
