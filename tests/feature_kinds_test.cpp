@@ -90,7 +90,7 @@ TEST_CASE("feature kinds: docs/language.md lists the kinds and transforms exactl
 }
 
 TEST_CASE("feature kinds: the names as the checker's messages list them") {
-    CHECK(listed(kind_names()) == "categorical, numeric, ignored and boolean");
+    CHECK(listed(kind_names()) == "categorical, numeric, ignored, boolean and set");
     CHECK(listed(transform_names()) == "raw, minmax and yeo_johnson");
     CHECK(kinds_with_transforms() == "numeric");
     CHECK(pinnable_transforms() == "minmax and yeo_johnson");

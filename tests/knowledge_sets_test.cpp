@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <initializer_list>
 #include <fstream>
 #include <map>
 #include <set>
@@ -60,7 +61,7 @@ std::vector<double> distances(const Opinion& op) {
 // Case 4's rooms are null (ineligible when the query carries them), case 3's the empty set.
 const char* const small_csv = "case_id,rooms,x,label,intention\n"
                               "1,\"[\"\"a\"\",\"\"b\"\"]\",0,1,i1\n"
-                              "2,[\"b\"],0,0,i2\n"
+                              "2,\"[\"\"b\"\"]\",0,0,i2\n"
                               "3,[],0,1,i3\n"
                               "4,,0,0,i4\n"
                               "5,\"[\"\"c\"\",\"\"d\"\",\"\"e\"\", \"\"c\"\"]\",1,0,i5\n";
@@ -239,9 +240,9 @@ TEST_CASE("knowledge sets: the tele-presence case base, with its set feature, ra
     alone[12] = flag(false);
     alone[13] = alone[14] = alone[19] = Value::missing();
     for (const Method method : {Method::brute_force, Method::kd_tree}) {
-        INFO(method == Method::kd_tree ? "kd-tree" : "brute force");
+        INFO((method == Method::kd_tree ? "kd-tree" : "brute force"));
         const Retriever retriever(base, method);
-        for (const auto* query : {&seeing_someone, &no_caller, &alone}) {
+        for (const std::vector<Value>* query : std::initializer_list<const std::vector<Value>*>{&seeing_someone, &no_caller, &alone}) {
             const Opinion op = retriever.consult(*query, [](double d) { return d < 0.2 ? 5.0 : 1.0 / d; });
             // Eligible: action `stay`, and a value for every numeric and set feature the query carries.
             std::size_t eligible = 0;

@@ -161,7 +161,7 @@ TEST_CASE("layers: every top-level and engine/ folder with C++ sources has a ran
     CHECK_MESSAGE(problems.empty(), problems);
 }
 
-TEST_CASE("layers: a new folder with sources and no rank fails, named; one without sources, a build folder, an outside one do not") {
+TEST_CASE("layers: a new folder with sources and no rank fails, named, but not one without sources, a build folder or an outside one") {
     const test::TempDir tree("layers");
     namespace fs = std::filesystem;
     for (const char* dir : {"grammar", "engine/graph", "engine/planner", "robots/arm", "docs", "build-asan", "tests", ".cache"})
