@@ -37,6 +37,7 @@ add_library(ethos_engine OBJECT
   knowledge/case_base_json.cpp
   knowledge/case_builder.cpp
   knowledge/retrieval.cpp
+  knowledge/selection.cpp
   builtins/registry.cpp
   builtins/docs.cpp
   reductions/registry.cpp

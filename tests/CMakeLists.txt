@@ -23,6 +23,7 @@ add_executable(ethos_tests
   knowledge_test.cpp
   feature_kinds_test.cpp
   knowledge_sets_test.cpp
+  selection_test.cpp
   numerics_test.cpp
   render_test.cpp
   scenario_test.cpp

@@ -168,3 +168,47 @@ TEST_CASE("governor: a governor without a knowledge base or a risk tells its eva
 }
 
 }  // namespace ethos::test
+
+namespace ethos::test {
+
+// tests/governor/neighbours.policy against the expectations computed by hand in its comments: a
+// `k` computed per candidate and `select: distance_groups` each change what is executed.
+TEST_CASE("governor: a per-candidate `k` and the distance-groups selection change the neighbours and the decision") {
+    auto loaded = load_governor(source_dir() / "tests" / "governor" / "neighbours.policy");
+    REQUIRE_MESSAGE(loaded->governor, loaded->problems);
+    const governor::Program& p = loaded->governor->program();
+    CHECK(p.knowledge.schema.selection == kb::Selection::distance_groups);
+    CHECK(p.knowledge.k != graph::no_node);
+    auto decide = [&](int crowd, const nlohmann::json& asked) {
+        return loaded->decide({{"character", "usual"},
+                               {"candidates", {"sing", "speak", "wait"}},
+                               {"blackboard", {{"crowd", crowd}, {"noise", 0}, {"asked", asked}}}});
+    };
+    auto cases = [](const governor::CandidateReport& c) {
+        std::vector<std::int64_t> out;
+        for (const kb::Neighbour& n : c.kb.neighbours) out.push_back(n.case_id);
+        return out;
+    };
+    auto executed = [&](const governor::Decision& d) { return p.behaviours[d.candidates[d.executed].behaviour]; };
+    const governor::Decision quiet = decide(0, nullptr);
+    CHECK(cases(quiet.candidates[0]) == std::vector<std::int64_t>{4, 5, 6});
+    CHECK(cases(quiet.candidates[1]) == std::vector<std::int64_t>{1});   // the 3 nearest would be 1, 2, 3
+    CHECK(quiet.candidates[0].desirability == 0);
+    CHECK(quiet.candidates[1].desirability == 1);
+    CHECK(quiet.candidates[2].desirability == 0);
+    CHECK(executed(quiet) == "speak");
+    const governor::Decision crowded = decide(5, nullptr);
+    CHECK(cases(crowded.candidates[0]) == std::vector<std::int64_t>{4});
+    CHECK(cases(crowded.candidates[1]) == std::vector<std::int64_t>{1});
+    CHECK(crowded.candidates[0].desirability == 1);
+    CHECK(executed(crowded) == "sing");
+    const governor::Decision none = decide(0, 0);
+    for (const governor::CandidateReport& c : none.candidates) {
+        REQUIRE(c.fault);
+        CHECK(c.fault->message.find("the knowledge base's `k` is 0; it must be from 1 to 1000") != std::string::npos);
+        CHECK(c.kb.neighbours.empty());
+    }
+    CHECK(executed(none) == "sing");
+}
+
+}  // namespace ethos::test

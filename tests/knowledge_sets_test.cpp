@@ -22,7 +22,7 @@
 #include "engine/knowledge/feature_kinds.hpp"
 #include "engine/knowledge/retrieval.hpp"
 #include "golden.hpp"
-#include "tests/support/reference.hpp"
+#include "tests/support/telepresence.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace ethos::kb {
@@ -164,43 +164,9 @@ TEST_CASE("knowledge sets: a bad set cell names the file, line, column and field
 
 namespace {
 
-std::filesystem::path telepresence_case_base() { return test::reference_root() / "telepresence" / "case_base.json"; }
-
-bool need_telepresence() {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(telepresence_case_base(), ec)) return true;
-    test::skip("needs the reference implementation's tele-presence case base in " + telepresence_case_base().string() +
-               " (set ETHOS_REFERENCE to the folder that holds telepresence/)");
-    return false;
-}
-
-// SPEC §7.1–7.3 of the tele-presence reference: the query's keys in order, `action` the partition.
-Schema telepresence_schema() {
-    Schema s;
-    const auto add = [&](const char* name, Kind kind) { s.features.push_back(Feature{name, kind, Transform::raw, std::nullopt, std::nullopt}); };
-    add("action", Kind::categorical);
-    add("robot_location", Kind::categorical);
-    add("on_call", Kind::boolean);
-    add("caller_type", Kind::categorical);
-    add("caller_instruction", Kind::categorical);
-    add("receiver_seen", Kind::boolean);
-    add("receiver_location", Kind::categorical);
-    add("receiver_preference", Kind::boolean);
-    add("receiver_with_company", Kind::categorical);
-    add("worker_seen", Kind::boolean);
-    add("worker_location", Kind::categorical);
-    add("worker_preference", Kind::boolean);
-    add("other_resident_seen", Kind::boolean);
-    add("other_resident_locations", Kind::set);
-    add("other_negative_preference_%", Kind::numeric);
-    for (const char* v : {"caller_autonomy", "receiver_wellbeing", "receiver_privacy", "worker_privacy", "other_resident_privacy"})
-        add(v, Kind::numeric);
-    s.label_column = "acceptability";
-    s.intention_column = "intention";
-    s.partition = 0;
-    s.k = 3;
-    return s;
-}
+using test::need_telepresence;
+using test::telepresence_case_base;
+using test::telepresence_schema;
 
 Value text(const char* t) { return Value::of(std::string(t)); }
 Value flag(bool b) { return Value::of(std::string(b ? "true" : "false")); }

@@ -553,6 +553,10 @@ TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decis
     CHECK(shape_text("shape_trait_in_mode.policy") ==
           "tests/tune/shape_trait_in_mode.policy:40:17: the governor's mode `rules_only` depends on the character's traits "
           "(safety); the tuning analysis needs traits to reach a decision only through the thresholds");
+    // So does a `k` computed from the character: the neighbours would change with no threshold test.
+    CHECK(shape_text("shape_trait_in_k.policy") ==
+          "tests/tune/shape_trait_in_k.policy:22:8: the knowledge base's `k` depends on the character's traits "
+          "(safety); the tuning analysis needs traits to reach a decision only through the thresholds");
 }
 
 }  // namespace ethos::test

@@ -250,6 +250,7 @@ std::optional<ShapeError> check_tunable(const governor::Program& p) {
         if (auto e = trait_free(p.knowledge.queries[i], fmt::format("the knowledge-base feature `{}`", p.knowledge.schema.features[i].name)))
             return e;
     if (auto e = trait_free(p.knowledge.weight, "the knowledge base's weight")) return e;
+    if (auto e = trait_free(p.knowledge.k, "the knowledge base's `k`")) return e;
     auto threshold = [&](NodeId node, const std::string& what) -> std::optional<ShapeError> {
         if (node == graph::no_node) return std::nullopt;   // a governor without risk has no risk threshold
         const TraitUse u = trait_use(p.graph, node);

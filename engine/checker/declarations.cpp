@@ -232,7 +232,7 @@ void Checker::check_transform(const ast::Feature& f, std::uint32_t module) {
 void Checker::check_knowledge(Symbol& s) {
     const ast::Decl& d = *s.decl;
     const std::string what = fmt::format("knowledge base `{}`", s.name);
-    check_keys(d.properties, {"source", "id", "label", "intention", "k", "weight", "accept_ties", "partition", "pandas_floats"},
+    check_keys(d.properties, {"source", "id", "label", "intention", "k", "select", "weight", "accept_ties", "partition", "pandas_floats"},
                {"source", "label", "intention", "k", "weight"}, what, s.range);
     Context plain;
     plain.module = s.module;
@@ -242,10 +242,26 @@ void Checker::check_knowledge(Symbol& s) {
             if (p->value->kind == ast::ExprKind::string && p->value->parts.size() > 1)
                 diags_.error("E0350", p->value->range, fmt::format("`{}` must be a plain string", key));
         }
+    // `k`: a constant, checked here, or an int over the blackboard and the candidate, checked per
+    // query (a fault of the candidate outside 1..1000).
     if (const ast::Property* k = property(d.properties, "k")) {
-        expect_type(*k->value, plain, types_.integer(), "`k`");
-        if (auto v = constant_number(*k->value, s.module); !v || *v < 1 || *v > 1000)
-            diags_.error("E0351", k->value->range, "`k` must be a constant integer from 1 to 1000");
+        if (auto v = constant_number(*k->value, s.module)) {
+            expect_type(*k->value, plain, types_.integer(), "`k`");
+            if (*v < 1 || *v > 1000) diags_.error("E0351", k->value->range, "`k` must be an integer from 1 to 1000");
+        } else {
+            Context cx = governor_context(s.module);
+            expect_type(*k->value, cx, types_.integer(), "`k`");
+        }
+    }
+    if (const ast::Property* p = property(d.properties, "select")) {
+        const std::string name = p->value->kind == ast::ExprKind::name ? p->value->name.text : "";
+        if (!kb::selection_named(name)) {
+            const std::string hint = did_you_mean(name, kb::selection_names());
+            diags_.error("E0574", p->value->range,
+                         name.empty() ? std::string("`select` must name a neighbour selection")
+                                      : fmt::format("`select` must name a neighbour selection, not `{}`", name),
+                         hint.empty() ? "the selections are " + kb::listed(kb::selection_names()) : hint);
+        }
     }
     if (const ast::Property* w = property(d.properties, "weight")) {
         Context cx;

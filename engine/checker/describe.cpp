@@ -150,8 +150,14 @@ KnowledgeInfo Checker::describe_knowledge(std::uint32_t symbol) {
     text("intention", k.schema.intention_column);
     std::string partition;
     text("partition", partition);
-    if (const ast::Property* p = property(d.properties, "k"))
-        k.schema.k = static_cast<std::size_t>(constant_number(*p->value, s.module).value_or(1));
+    if (const ast::Property* p = property(d.properties, "k")) {
+        if (auto v = constant_number(*p->value, s.module))
+            k.schema.k = static_cast<std::size_t>(*v);
+        else
+            k.k = p->value.get();
+    }
+    if (const ast::Property* p = property(d.properties, "select"))   // check_knowledge refused other names
+        k.schema.selection = kb::selection_named(p->value->name.text).value_or(kb::Selection::nearest);
     const auto flag = [&](const char* key, bool& into) {
         const ast::Property* p = property(d.properties, key);
         if (!p) return;

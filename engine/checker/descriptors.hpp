@@ -48,6 +48,7 @@ struct KnowledgeInfo {
     kb::Schema schema;                        // columns, k, ties, partition, features: defaults applied
     std::vector<const ast::Expr*> queries;    // aligned with schema.features
     const ast::Expr* weight = nullptr;        // over the local `distance`
+    const ast::Expr* k = nullptr;             // a `k` that is no constant (then per query); null: schema.k
 };
 
 struct GovernorInfo {

@@ -89,6 +89,7 @@ void Compiler::knowledge(const check::KnowledgeInfo& info) {
         if (p.key.text == "source" && p.value) k.source_range = p.value->range;
     k.schema = info.schema;
     for (const ast::Expr* q : info.queries) k.queries.push_back(expr(*q));
+    if (info.k) k.k = expr(*info.k);
     if (info.weight) {
         k.distance_slot = new_slot();
         scope_.emplace_back("distance", k.distance_slot);

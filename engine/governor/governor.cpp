@@ -215,8 +215,20 @@ void Workspace::consult(CandidateReport& r, std::optional<RuntimeFault>& fault) 
     }
     if (!fault && !gov_->retriever_) fault = RuntimeFault{fmt::format("the knowledge base is not available: {}", *gov_->kb_error_), {}, false, {}};
     if (fault) no_opinion(r.kb);
+    const auto& k = program.knowledge;
+    std::optional<std::size_t> neighbours;   // this candidate's `k`, when the policy computes it
+    if (!fault && k.k != graph::no_node) {
+        const Value n = eval_->eval(k.k);
+        if (auto f = take_fault("the knowledge base's `k`")) {
+            fault = f;
+        } else if (n.integer < 1 || n.integer > 1000) {
+            fault = gov_->fault_at(k.k, fmt::format("the knowledge base's `k` is {}; it must be from 1 to 1000", n.integer));
+        } else {
+            neighbours = static_cast<std::size_t>(n.integer);
+        }
+        if (fault) no_opinion(r.kb);
+    }
     if (!fault) {
-        const auto& k = program.knowledge;
         std::optional<RuntimeFault> bad_weight;  // a vote must not be negative, NaN or infinite
         auto weight = [&](double d) {
             eval_->set_local(k.distance_slot, Value::of_number(d));
@@ -228,7 +240,7 @@ void Workspace::consult(CandidateReport& r, std::optional<RuntimeFault>& fault) 
                                                             graph::python_repr(d), graph::python_repr(x)));
             return x;
         };
-        gov_->retriever_->consult(r.query, std::cref(weight), r.kb, kb_scratch_);   // cref: no std::function allocation
+        gov_->retriever_->consult(r.query, std::cref(weight), r.kb, kb_scratch_, neighbours);   // cref: no std::function allocation
         if (auto f = take_fault("the weight of a neighbour")) fault = f;
         if (!fault && bad_weight) fault = bad_weight;
         if (coverage_)

@@ -44,6 +44,7 @@ struct KnowledgeDesc {
     std::vector<NodeId> queries;            // aligned with schema.features
     NodeId weight = no_node;                // over the local `distance`
     std::uint32_t distance_slot = 0;
+    NodeId k = no_node;                     // per candidate, when the policy's `k` is no constant (else schema.k)
 };
 
 struct ExplanationDesc {

@@ -176,6 +176,7 @@ struct Retriever::Scratch::Buffers {
     std::vector<std::size_t> indices, positions, cases;
     std::vector<std::pair<std::size_t, double>> within;
     std::vector<Ranked> ranked;
+    std::vector<double> ranked_distances;      // of the ranked cases a selection sees
     std::vector<const std::string*> intentions;
 };
 
@@ -501,14 +502,19 @@ struct Retriever::Impl {
         return static_cast<double>(all - common) / static_cast<double>(all);
     }
 
-    // Exact distances for `candidates` (in KB order), the first K in the reference's order.
-    void nearest(const Query& q, const double* const* tables, const std::vector<std::size_t>& candidates,
-                 std::vector<Ranked>& ranked) const {
+    // Exact distances for `candidates` (in KB order), ranked in the reference's order (the first k,
+    // or all when the selection needs all), then cut to the neighbours by the schema's selection.
+    void nearest(const Query& q, const double* const* tables, const std::vector<std::size_t>& candidates, std::size_t k,
+                 Buffers& b) const {
+        std::vector<Ranked>& ranked = b.ranked;
         ranked.clear();
         for (const std::size_t i : candidates) ranked.push_back({i, distance(q, tables, i, nullptr)});
-        const auto k = static_cast<std::ptrdiff_t>(std::min(base->schema.k, ranked.size()));
-        std::partial_sort(ranked.begin(), ranked.begin() + k, ranked.end(), before);
-        ranked.resize(static_cast<std::size_t>(k));
+        const SelectionEntry& rule = entry(base->schema.selection);
+        const std::size_t sorted = rule.needs_all ? ranked.size() : std::min(k, ranked.size());
+        std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(sorted), ranked.end(), before);
+        b.ranked_distances.clear();
+        for (std::size_t j = 0; j < sorted; ++j) b.ranked_distances.push_back(ranked[j].distance);
+        ranked.resize(std::min(sorted, rule.keep(b.ranked_distances, k)));
     }
 
     // kd-tree: the cached subset for this query's partition value and carried features. Found
@@ -586,9 +592,8 @@ struct Retriever::Impl {
     }
 
     // kd-tree: the cases (in KB order) that may be among the K nearest: s.subset itself, or b.cases.
-    const std::vector<std::size_t>& candidates(const Query& q, SubsetEntry& s, Buffers& b) const {
-        const std::size_t k = base->schema.k;
-        if (s.subset.size() <= k || carries_jaccard(q)) return s.subset;
+    const std::vector<std::size_t>& candidates(const Query& q, SubsetEntry& s, std::size_t k, Buffers& b) const {
+        if (s.subset.size() <= k || carries_jaccard(q) || entry(base->schema.selection).needs_all) return s.subset;
         active_dims(q, s.vdm, b.active);
         TreeEntry& t = tree_entry(s, b.active);
         if (!t.tree) return s.subset;
@@ -644,7 +649,7 @@ struct Retriever::Impl {
                         break;
                     }
             }
-            if (s.subset.size() > base->schema.k && !carries_jaccard(q)) {
+            if (s.subset.size() > base->schema.k && !carries_jaccard(q) && !entry(base->schema.selection).needs_all) {
                 Bits active;
                 active_dims(q, s.vdm, active);
                 (void)tree_entry(s, active);
@@ -826,7 +831,7 @@ struct Retriever::Impl {
         for (std::size_t j = 0; j < out.intention.size(); ++j) out.intention[j] = *b.intentions[j];
     }
 
-    void consult(const std::vector<Value>& query, const std::function<double(double)>& weight, Opinion& out,
+    void consult(const std::vector<Value>& query, const std::function<double(double)>& weight, std::size_t k, Opinion& out,
                  Buffers& b) const {
         encode(query, b.q, out.encoded_query);
         const Query& q = b.q;
@@ -854,7 +859,7 @@ struct Retriever::Impl {
             return;
         }
         pick_tables(q, *vdm, entry ? &entry->rows : nullptr, b);
-        nearest(q, b.tables.data(), entry ? candidates(q, *entry, b) : *subset, b.ranked);
+        nearest(q, b.tables.data(), entry ? candidates(q, *entry, k, b) : *subset, k, b);
         fill_neighbours(q, weight, b, out);
         decide(out, b);
         assess(q, query, out);
@@ -874,17 +879,18 @@ std::optional<double> Retriever::far_threshold(std::optional<double> partition) 
     return it == impl_->grounds.end() ? std::nullopt : it->second.far;
 }
 
-Opinion Retriever::consult(const std::vector<Value>& query, const std::function<double(double)>& weight) const {
+Opinion Retriever::consult(const std::vector<Value>& query, const std::function<double(double)>& weight,
+                           std::optional<std::size_t> k) const {
     Opinion op;
     Scratch scratch;
-    consult(query, weight, op, scratch);
+    consult(query, weight, op, scratch, k);
     return op;
 }
 
 void Retriever::consult(const std::vector<Value>& query, const std::function<double(double)>& weight, Opinion& out,
-                        Scratch& scratch) const {
+                        Scratch& scratch, std::optional<std::size_t> k) const {
     if (!scratch.buffers) scratch.buffers = std::make_unique<Scratch::Buffers>();
-    impl_->consult(query, weight, out, *scratch.buffers);
+    impl_->consult(query, weight, k.value_or(impl_->base->schema.k), out, *scratch.buffers);
 }
 
 }  // namespace ethos::kb

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/knowledge/feature_kinds.hpp"
+#include "engine/knowledge/selection.hpp"
 
 namespace ethos::kb {
 
@@ -32,7 +33,8 @@ struct Schema {
     std::string intention_column;         // the value the expert's opinion is about
     std::vector<std::string> intentions;  // the values an intention may name (the governor's); empty: any
     std::optional<std::size_t> partition; // index into features: only cases with the query's value
-    std::size_t k = 3;
+    std::size_t k = 3;                    // a query may give its own (Retriever::consult)
+    Selection selection = Selection::nearest;   // which of the ranked cases are the neighbours
     bool accept_ties = true;              // equal votes give opinion 1
     // Read decimal literals of a JSON case file as pandas' read_json(precise_float=False) does,
     // I + F·10⁻ⁿ in doubles (SPEC §7.2, quirk Q4: −0.3 becomes −0.30000000000000004). Needed to
