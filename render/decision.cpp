@@ -183,6 +183,21 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
             checks.push_back({{"value", v.value}, {"utility", v.utility}, {"threshold_kind", v.positive ? "T_pos" : "T_neg"},
                               {"threshold", v.threshold}, {"passed", v.passed}});
         e["value_checks"] = checks;
+        // The tests of the assessment's trait-threshold fields, and of two thresholds (trait
+        // against trait); only for an evaluator that can make them.
+        if (!p.evaluator.shape.trait_thresholds.empty() || !p.threshold_pairs.empty()) {
+            auto side = [](const std::string& name, double value) {
+                return name.empty() ? ordered_json{{"number", value}} : ordered_json{{"threshold", name}, {"value", value}};
+            };
+            ordered_json tests = ordered_json::array();
+            for (const governor::TraitTest& t : c.trait_tests)
+                tests.push_back({{"kind", !t.left.empty() && !t.right.empty() ? "trait_vs_trait" : "threshold"},
+                                 {"left", side(t.left, t.left_value)},
+                                 {"op", t.op},
+                                 {"right", side(t.right, t.right_value)},
+                                 {"holds", t.holds}});
+            e["threshold_tests"] = tests;
+        }
         e["risk_threshold"] = c.risk_threshold ? ordered_json(*c.risk_threshold) : ordered_json(nullptr);
         e["risk_checked"] = c.risk_checked;
         if (c.fault)
@@ -251,6 +266,13 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
             if (c.risk_checked) {
                 const auto [risk, threshold] = compared(c.risk, *c.risk_threshold);
                 out += fmt::format("  risk {} {} threshold {}\n", risk, c.risk > *c.risk_threshold ? ">" : "<=", threshold);
+            }
+            for (const governor::TraitTest& t : c.trait_tests) {
+                auto side = [](const std::string& name, double value) {
+                    return name.empty() ? human_number(value) : fmt::format("{} {}", name, human_number(value));
+                };
+                out += fmt::format("  {}: {} {} {}: {}\n", !t.left.empty() && !t.right.empty() ? "trait-vs-trait test" : "threshold test",
+                                   side(t.left, t.left_value), t.op, side(t.right, t.right_value), t.holds ? "holds" : "fails");
             }
         }
         out += fmt::format("  explanation: {}\n", c.explanation);

@@ -122,6 +122,10 @@ std::string bound_reason(const Constraint& c, bool upper, const scenario::RunPro
     if (c.kind == Constraint::Kind::risk)
         return fmt::format("at step {} of {}, `{}`{} has risk {}, which {} the risk threshold", c.step, scenario, candidate, what,
                            human_number(c.quantity), passes ? "is within" : "exceeds");
+    if (c.kind == Constraint::Kind::assessed)
+        return fmt::format("at step {} of {}, `{}`{} compares {} with the threshold `{}`, which {}", c.step, scenario, candidate, what,
+                           human_number(c.quantity), program.evaluator.shape.trait_thresholds[c.value].first,
+                           passes ? "passes" : "fails");
     const governor::ValueDesc& v = program.values[c.value];
     return fmt::format("at step {} of {}, `{}`{} has {} utility {}, which {} the {} threshold of `{}`", c.step, scenario, candidate,
                        what, v.name, human_number(c.quantity), passes ? "passes" : "fails", c.positive ? "positive" : "negative",

@@ -197,9 +197,10 @@ ordered_json bound_json(const analysis::Bound& b, bool upper, const TuningView& 
         r["branch"] = nullptr;
     else
         r["branch"] = c.branch;
-    r["check"] = c.kind == Constraint::Kind::risk ? "risk" : (c.positive ? "positive" : "negative");
+    r["check"] = c.kind == Constraint::Kind::risk ? "risk" : c.kind == Constraint::Kind::assessed ? "threshold" : (c.positive ? "positive" : "negative");
     if (c.kind == Constraint::Kind::value) r["value"] = v.program.values[c.value].name;
-    r[c.kind == Constraint::Kind::risk ? "risk" : "utility"] = c.quantity;
+    if (c.kind == Constraint::Kind::assessed) r["threshold"] = v.program.evaluator.shape.trait_thresholds[c.value].first;
+    r[c.kind == Constraint::Kind::risk ? "risk" : c.kind == Constraint::Kind::assessed ? "number" : "utility"] = c.quantity;
     r["passes"] = upper ? c.passes_low : !c.passes_low;
     r["text"] = bound_reason(c, upper, v.run, v.program);
     j["reason"] = r;

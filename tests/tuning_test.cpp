@@ -4,6 +4,7 @@
 // the paper characters' regions, and the policies whose shape the analysis must refuse.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <fmt/format.h>
 
@@ -113,6 +114,38 @@ TEST_CASE("explorer: every character's run is the run of the one leaf that holds
             const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(0, point, "probe"));
             CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
         }
+    }
+}
+
+TEST_CASE("explorer: a threshold field of the assessment is cut along its trait exactly, on both sides of every breakpoint") {
+    // tests/governor/character.policy's `patience: t_wait(traits.patience)`: at dryness 3 the
+    // robot mists up to patience 4 and waits above it.
+    Explored e = explorer_for(source_dir() / "tests" / "run" / "greenhouse.scenario");
+    const auto& program = e.loaded->governor->program();
+    auto ex = e.explorer->explore(scenario_index(*e.loaded->run, "dry"), analysis::whole_space(program.traits));
+    REQUIRE_MESSAGE(ex, error_of(ex));
+    CHECK(ex->leaves.size() == 2);
+    bool cut = false;
+    for (const analysis::Constraint& c : e.explorer->constraints())
+        if (c.kind == analysis::Constraint::Kind::assessed) {
+            CHECK(program.evaluator.shape.trait_thresholds[c.value].first == "patience");
+            CHECK(c.breakpoint == 4.0);
+            cut = true;
+        }
+    CHECK(cut);
+    const auto points = probe_points(ex.value(), program.traits, 20);
+    for (const auto& point : points) {
+        CAPTURE(point);
+        const auto holders = leaves_at(ex.value(), point);
+        REQUIRE(holders.size() == 1);
+        const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(scenario_index(*e.loaded->run, "dry"), point, "probe"));
+        CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
+    }
+    // Either side of the bound, as `ethos decide` would run it.
+    for (const auto& [patience, executed] : {std::pair{4.0, "mist"}, std::pair{std::nextafter(4.0, 5.0), "wait"}}) {
+        CAPTURE(patience);
+        const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(scenario_index(*e.loaded->run, "dry"), {patience, 5.0}, "probe"));
+        CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)).find(executed == std::string("mist") ? " M " : " W ") != std::string::npos);
     }
 }
 
@@ -553,6 +586,15 @@ TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decis
     CHECK(shape_text("shape_trait_in_mode.policy") ==
           "tests/tune/shape_trait_in_mode.policy:40:17: the governor's mode `rules_only` depends on the character's traits "
           "(safety); the tuning analysis needs traits to reach a decision only through the thresholds");
+    // The assessment's threshold fields: one trait each, like the built-in thresholds; and no
+    // comparison of two thresholds, whose boundary is not axis-aligned.
+    CHECK(shape_text("../governor/character.policy") == "tunable");
+    CHECK(shape_text("shape_trait_threshold_two_traits.policy") ==
+          "tests/tune/shape_trait_threshold_two_traits.policy:35:27: the threshold field `caution` depends on several traits "
+          "(safety, autonomy); the tuning analysis needs each threshold to depend on one");
+    CHECK(shape_text("shape_trait_vs_trait.policy") ==
+          "tests/tune/shape_trait_vs_trait.policy:20:13: the evaluator compares two thresholds (trait against trait); the tuning "
+          "analysis needs each threshold test to compare one trait's threshold with a number (such a boundary is not axis-aligned)");
 }
 
 }  // namespace ethos::test

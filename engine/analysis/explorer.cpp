@@ -76,7 +76,9 @@ struct Explorer::Impl {
             for (const graph::ThresholdTest& test : r.tests) {
                 const governor::ThresholdDesc& t = program.evaluator.thresholds[test.threshold];
                 Comparison cmp{base, program.thresholds[test.threshold], test, at};
-                cmp.c.kind = t.kind == governor::ThresholdDesc::Kind::risk ? Constraint::Kind::risk : Constraint::Kind::value;
+                cmp.c.kind = t.kind == governor::ThresholdDesc::Kind::risk       ? Constraint::Kind::risk
+                             : t.kind == governor::ThresholdDesc::Kind::assessed ? Constraint::Kind::assessed
+                                                                                  : Constraint::Kind::value;
                 cmp.c.value = t.value;
                 cmp.c.positive = t.kind == governor::ThresholdDesc::Kind::positive;
                 cmp.c.quantity = test.quantity;

@@ -26,7 +26,8 @@ namespace ethos::analysis {
 
 // One threshold comparison of one candidate at one decision: the reason a bound is where it is.
 struct Constraint {
-    enum class Kind : std::uint8_t { value, risk } kind = Kind::value;
+    // assessed: a trait-threshold field of the assessment (`value` indexes EvaluatorInfo::trait_thresholds)
+    enum class Kind : std::uint8_t { value, risk, assessed } kind = Kind::value;
     std::uint32_t scenario = 0;
     std::int64_t step = 0;
     std::uint32_t candidate = 0;     // behaviour
@@ -35,7 +36,7 @@ struct Constraint {
     // The evaluator's branch that made the comparison (std.psrb: a bend or a restriction), and its
     // label; views into the program, empty when the evaluator's verdict names no branch.
     std::string_view branch, branch_label;
-    double quantity = 0;             // the utility, or the risk
+    double quantity = 0;             // the utility, or the risk, or the number compared with the field
     std::uint32_t trait = 0;
     double breakpoint = 0;           // the last trait value on the low side
     bool passes_low = false;         // the check passes for trait values up to the breakpoint

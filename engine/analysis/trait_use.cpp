@@ -266,7 +266,18 @@ std::optional<ShapeError> check_tunable(const governor::Program& p) {
         if (auto e = threshold(v.positive, fmt::format("the positive threshold of `{}`", v.name))) return e;
         if (auto e = threshold(v.negative, fmt::format("the negative threshold of `{}`", v.name))) return e;
     }
-    return threshold(p.risk_threshold, "the risk threshold");
+    if (auto e = threshold(p.risk_threshold, "the risk threshold")) return e;
+    // The assessment's trait-threshold fields, as the built-in thresholds.
+    const governor::EvaluatorDesc& ev = p.evaluator;
+    for (std::uint32_t i = ev.first_trait_threshold; i < ev.thresholds.size() && i < p.thresholds.size(); ++i)
+        if (auto e = threshold(p.thresholds[i], fmt::format("the threshold field `{}`", ev.threshold_name(i, p.values)))) return e;
+    // A comparison of two thresholds moves with two traits at once: its boundary is not a cut
+    // along one trait, which is all the analysis makes.
+    if (!p.threshold_pairs.empty())
+        return ShapeError{"the evaluator compares two thresholds (trait against trait); the tuning analysis needs each threshold "
+                          "test to compare one trait's threshold with a number (such a boundary is not axis-aligned)",
+                          p.threshold_pairs.front(), true};
+    return std::nullopt;
 }
 
 }  // namespace ethos::analysis

@@ -19,8 +19,14 @@ struct Expected {
 
 constexpr Expected assessment_fields[] = {{"rules", "list<int>"},        {"opinion", "int"},
                                           {"intention", "list<string>"}, {"values", "a list of records"},
-                                          {"risk", "number"},            {"risk_threshold", "threshold"}};
+                                          {"risk", "number"},            {"risk_threshold", "threshold"},
+                                          {"neighbours", "a list of records"}};
 constexpr Expected valuation_fields[] = {{"name", "string"}, {"utility", "number"}, {"positive", "threshold"}, {"negative", "threshold"}};
+constexpr Expected neighbour_fields[] = {{"id", "int"}, {"label", "int"}, {"intention", "list<string>"}, {"distance", "number"}, {"weight", "number"}};
+// The known fields' kinds, by their index in assessment_fields.
+constexpr AssessmentField known_fields[] = {AssessmentField::rules, AssessmentField::opinion, AssessmentField::intention,
+                                            AssessmentField::values, AssessmentField::risk, AssessmentField::risk_threshold,
+                                            AssessmentField::neighbours};
 
 template <std::size_t N>
 std::optional<std::uint32_t> index_of(const Expected (&table)[N], const std::string& name) {
@@ -149,20 +155,38 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
             if (!a && !lenient)
                 return unknown(assessment, field, names_of(assessment_fields),
                                fmt::format("give it an expression in the governor: `assess: {}({}: …);`", assessment.name, field));
+            // A `threshold` field is the character as the evaluator may see it: a number computed
+            // from the traits, compared only as a threshold test.
+            const bool threshold = types_.kind(type) == TypeKind::threshold;
             if (a) {
                 Context cx;
                 cx.where = Where::governor;
                 cx.module = module;           // the governor's
                 cx.candidate = true;
-                cx.traits = false;            // the character reaches an evaluator only through thresholds
-                const TypeId got = expect_type(*a->value, cx, type, "an assessed field");
+                cx.traits = true;             // refused below unless the field is a threshold
+                const TypeId got = expect_type(*a->value, cx, threshold ? types_.number() : type,
+                                               threshold ? "a threshold field" : "an assessed field");
                 if (types_.kind(got) == TypeKind::error) return std::nullopt;
+                if (cx.used_traits && !threshold) {
+                    diags_.error("E0620", a->value->range,
+                                 fmt::format("the assessed field `{}` of `{}` reads the character's traits, but is {}", field,
+                                             assessment.name, type_name(type)),
+                                 fmt::format("the character reaches an evaluator only through thresholds: give it type threshold "
+                                             "(`{}: threshold` in the record `{}`), and compare it with a number",
+                                             field, assessment.name));
+                    return std::nullopt;
+                }
+            }
+            if (threshold) {
+                info.trait_thresholds.emplace_back(field, a ? a->value.get() : nullptr);
+                info.assessment.push_back(AssessmentField::trait_threshold);
+                continue;
             }
             info.assessed.emplace_back(field, a ? a->value.get() : nullptr);
             info.assessment.push_back(AssessmentField::assessed);
             continue;
         }
-        const auto which = static_cast<AssessmentField>(*at);
+        const auto which = known_fields[*at];
         const char* want = assessment_fields[*at].type;
         if (which == AssessmentField::values) {
             const TypeId element = types_.kind(type) == TypeKind::list ? types_.info(type).element : types_.error();
@@ -174,6 +198,17 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
                 if (!vat) return unknown(valuation, vfield, names_of(valuation_fields));
                 if (type_name(vtype) != valuation_fields[*vat].type) return wrong(valuation, vfield, valuation_fields[*vat].type, vtype);
                 info.valuation.push_back(static_cast<ValuationField>(*vat));
+            }
+        } else if (which == AssessmentField::neighbours) {
+            const TypeId element = types_.kind(type) == TypeKind::list ? types_.info(type).element : types_.error();
+            if (types_.kind(element) != TypeKind::record) return wrong(assessment, field, want, type);
+            info.neighbour_record = types_.info(element).ref;
+            const RecordInfo& neighbour = p_.records[*info.neighbour_record];
+            for (const auto& [nfield, ntype] : neighbour.fields) {
+                const auto nat = index_of(neighbour_fields, nfield);
+                if (!nat) return unknown(neighbour, nfield, names_of(neighbour_fields));
+                if (type_name(ntype) != neighbour_fields[*nat].type) return wrong(neighbour, nfield, neighbour_fields[*nat].type, ntype);
+                info.neighbour.push_back(static_cast<NeighbourField>(*nat));
             }
         } else if (type_name(type) != want) {
             return wrong(assessment, field, want, type);

@@ -16,8 +16,11 @@
 namespace ethos::check {
 
 // `assessed`: a field the governor's `assess:` gives an expression (EvaluatorInfo::assessed).
-enum class AssessmentField : std::uint8_t { rules, opinion, intention, values, risk, risk_threshold, assessed };
+// `trait_threshold`: a `threshold` field `assess:` gives from the character (EvaluatorInfo::trait_thresholds).
+// `neighbours`: the knowledge base's nearest cases, in the order retrieved (EvaluatorInfo::neighbour).
+enum class AssessmentField : std::uint8_t { rules, opinion, intention, values, risk, risk_threshold, assessed, trait_threshold, neighbours };
 enum class ValuationField : std::uint8_t { name, utility, positive, negative };
+enum class NeighbourField : std::uint8_t { id, label, intention, distance, weight };
 
 struct EvaluatorInfo {
     std::uint32_t governor = 0;                 // symbols
@@ -33,6 +36,11 @@ struct EvaluatorInfo {
     std::optional<std::uint32_t> branch_field, others_field;
     std::uint32_t outcome_enum = 0;             // enums: the explanations' keys
     std::optional<std::uint32_t> branch_enum;
+    // Per `trait_threshold` field, in the record's order: its name and the expression (over the
+    // character) whose value the threshold is; null only when no governor was given.
+    std::vector<std::pair<std::string, const ast::Expr*>> trait_thresholds;
+    std::optional<std::uint32_t> neighbour_record;   // records: the element of `neighbours`
+    std::vector<NeighbourField> neighbour;           // per field of the neighbour record
 };
 
 }  // namespace ethos::check

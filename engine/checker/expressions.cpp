@@ -71,15 +71,15 @@ TypeId ExprChecker::binary(const ast::Expr& e) {
         return t_.boolean();
     }
     if (one_of(op, {"<", "<=", ">", ">="})) {
-        // A threshold is compared with a number and with nothing else: the comparisons an
-        // evaluator makes are then all the character can change, which the analysis relies on.
+        // A threshold is compared with a number, or with another threshold (trait against trait),
+        // and with nothing else: the comparisons an evaluator makes are then all the character can
+        // change, which the analysis relies on (it refuses the second kind: not axis-aligned).
         const TypeId a = sub(l);
         const bool ta = t_.kind(a) == TypeKind::threshold;
         operand_numeric(l, a, fmt::format("the left operand of `{}`", op).c_str(), ta);
         const TypeId b = sub(r);
         const bool tb = t_.kind(b) == TypeKind::threshold;
         operand_numeric(r, b, fmt::format("the right operand of `{}`", op).c_str(), tb);
-        if (ta && tb) error("E0374", e.range, "cannot compare a threshold with a threshold; compare a number with one");
         return t_.boolean();
     }
     // + - * / %

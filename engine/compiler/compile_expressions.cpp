@@ -489,6 +489,10 @@ NodeId Compiler::lower_operator(const ast::Expr& e) {
         default: {  // binary, index
             const NodeId a = expr(*e.operands[0]);
             const NodeId b = expr(*e.operands[1]);
+            // A comparison of two thresholds (trait against trait): the analyses refuse it, here.
+            if (e.kind == ast::ExprKind::binary && cp_.types.kind(type_of(*e.operands[0])) == check::TypeKind::threshold &&
+                cp_.types.kind(type_of(*e.operands[1])) == check::TypeKind::threshold)
+                out_.threshold_pairs.push_back(e.range);
             return node(e.kind == ast::ExprKind::index ? Op::index : ops.at(e.op), &e, a, b);
         }
     }

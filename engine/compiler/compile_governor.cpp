@@ -62,6 +62,12 @@ void Compiler::evaluator(const check::EvaluatorInfo& info) {
         e.assessed.push_back(x ? expr(*x) : constant(Value::none()));
         x = nullptr;
     }
+    // A trait-threshold field's expression is a threshold: computed when it is first compared.
+    std::vector<NodeId> trait_thresholds;
+    for (auto& [field, x] : e.shape.trait_thresholds) {
+        trait_thresholds.push_back(x ? expr(*x) : constant(Value::none()));
+        x = nullptr;
+    }
     e.assessment_slot = new_slot();
     Node a;
     a.op = Op::local;
@@ -76,6 +82,8 @@ void Compiler::evaluator(const check::EvaluatorInfo& info) {
         threshold(ThresholdDesc::Kind::negative, i, out_.values[i].negative);
     }
     if (out_.risk_threshold != no_node) threshold(ThresholdDesc::Kind::risk, 0, out_.risk_threshold);
+    e.first_trait_threshold = static_cast<std::uint32_t>(e.thresholds.size());
+    for (std::uint32_t i = 0; i < trait_thresholds.size(); ++i) threshold(ThresholdDesc::Kind::assessed, i, trait_thresholds[i]);
 }
 
 void Compiler::knowledge(const check::KnowledgeInfo& info) {

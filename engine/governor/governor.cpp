@@ -142,6 +142,7 @@ void reset(CandidateReport& r) {
     r.explanation.clear();
     r.fault.reset();
     r.by_mode = false;
+    r.trait_tests.clear();
 }
 
 
@@ -324,6 +325,7 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         r.fault = fault;
         r.branch = r.branch_label = r.outcome = rules_only;
         r.checks.clear();
+        r.trait_tests.clear();
         r.others.clear();
         r.risk_threshold.reset();
         r.risk_checked = false;
@@ -347,8 +349,26 @@ Value Workspace::assessment(const CandidateReport& r) {
             }
         }, Kind::record, *shape.valuation_record);
     };
+    // The nearest cases, in the order the retrieval gave them (nearest first, exact ties in the
+    // case base's order); none without a knowledge base or when it was not consulted.
+    auto neighbour = [&](const kb::Neighbour& n) {
+        return list([&](std::vector<Value>& v) {
+            for (check::NeighbourField nf : shape.neighbour) {
+                switch (nf) {
+                    case check::NeighbourField::id: v.push_back(Value::of_int(n.case_id)); break;
+                    case check::NeighbourField::label: v.push_back(Value::of_int(n.label)); break;
+                    case check::NeighbourField::intention:
+                        v.push_back(strings(n.intention.empty() ? std::vector<std::string>{} : std::vector<std::string>{n.intention}));
+                        break;
+                    case check::NeighbourField::distance: v.push_back(Value::of_number(n.distance)); break;
+                    case check::NeighbourField::weight: v.push_back(Value::of_number(n.weight)); break;
+                }
+            }
+        }, Kind::record, *shape.neighbour_record);
+    };
     return list([&](std::vector<Value>& fields) {
         std::size_t assessed = 0;
+        std::uint32_t trait_threshold = ev.first_trait_threshold;
         for (check::AssessmentField f : shape.assessment) {
             switch (f) {
                 case check::AssessmentField::rules: fields.push_back(integers(r.rules_broken)); break;
@@ -360,10 +380,16 @@ Value Workspace::assessment(const CandidateReport& r) {
                     }));
                     break;
                 case check::AssessmentField::risk: fields.push_back(Value::of_number(r.risk)); break;
-                case check::AssessmentField::risk_threshold:
-                    fields.push_back(Value::of_threshold(static_cast<std::uint32_t>(ev.thresholds.size() - 1)));
+                case check::AssessmentField::risk_threshold:   // after the values' two each
+                    fields.push_back(Value::of_threshold(static_cast<std::uint32_t>(2 * program.values.size())));
                     break;
                 case check::AssessmentField::assessed: fields.push_back(r.assessed[assessed++].second); break;
+                case check::AssessmentField::trait_threshold: fields.push_back(Value::of_threshold(trait_threshold++)); break;
+                case check::AssessmentField::neighbours:
+                    fields.push_back(list([&](std::vector<Value>& ns) {
+                        for (const kb::Neighbour& n : r.kb.neighbours) ns.push_back(neighbour(n));
+                    }));
+                    break;
             }
         }
     }, Kind::record, shape.assessment_record);
@@ -379,6 +405,7 @@ std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_
         if (f->threshold) {
             const governor::ThresholdDesc& t = ev.thresholds[*f->threshold];
             if (t.kind == governor::ThresholdDesc::Kind::risk) return take_fault("the risk threshold");
+            if (t.kind == governor::ThresholdDesc::Kind::assessed) return take_fault("the threshold", shape.trait_thresholds[t.value].first);
             return take_fault("the threshold of", program.values[t.value].name);
         }
         return take_fault("the evaluator", ev.name);
@@ -401,6 +428,19 @@ std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_
     r.tests = eval_->threshold_tests();
     for (const graph::ThresholdTest& t : r.tests) {
         const governor::ThresholdDesc& d = ev.thresholds[t.threshold];
+        if (t.other || d.kind == governor::ThresholdDesc::Kind::assessed) {   // a trait-threshold field's, or trait against trait
+            TraitTest x;
+            const std::string name = ev.threshold_name(t.threshold, program.values);
+            const std::string other = t.other ? ev.threshold_name(*t.other, program.values) : std::string();
+            x.left = t.threshold_left ? name : other;
+            x.right = t.threshold_left ? other : name;
+            x.left_value = t.threshold_left ? t.value : t.quantity;
+            x.right_value = t.threshold_left ? t.quantity : t.value;
+            x.op = t.op == graph::Op::lt ? "<" : t.op == graph::Op::le ? "<=" : t.op == graph::Op::gt ? ">" : ">=";
+            x.holds = t.result;
+            r.trait_tests.push_back(std::move(x));
+            continue;
+        }
         if (d.kind == governor::ThresholdDesc::Kind::risk) {
             r.risk_checked = true;
             continue;

@@ -30,6 +30,16 @@ struct ValueCheck {
     bool passed = false;        // !(utility < threshold)
 };
 
+// A test of a trait-threshold field of the assessment (`assess:` from the character): with a
+// number, or with another threshold (trait against trait). Each side is a threshold, by its name
+// (EvaluatorDesc::threshold_name), or a number (an empty name); as written, left to right.
+struct TraitTest {
+    std::string left, right;    // empty: that side is a number
+    double left_value = 0, right_value = 0;
+    std::string_view op;        // "<", "<=", ">" or ">="
+    bool holds = false;
+};
+
 struct RuntimeFault {
     std::string message;        // what failed, e.g. "the utility of `safety`: the result is inf"
     Range where;                // the expression that failed; file 0 offset 0 when none
@@ -66,6 +76,9 @@ struct CandidateReport {
     std::string explanation;
     std::optional<RuntimeFault> fault;           // the evaluator was not applied because of this
     bool by_mode = false;                        // the governor's mode `rules_only` held: the rules alone decided
+    // The tests of trait-threshold fields and of two thresholds, in order (the value checks and the
+    // risk's are in checks and risk_checked).
+    std::vector<TraitTest> trait_tests;
 };
 
 struct Decision {

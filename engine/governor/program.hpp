@@ -53,12 +53,14 @@ struct ExplanationDesc {
                   cases_slot = 0, distances_slot = 0, no_case_slot = 0;
 };
 
-// One of the thresholds an evaluator compares with: a value's T_positive or T_negative, or the
-// risk threshold. The only way a character reaches a decision.
+// One of the thresholds an evaluator compares with: a value's T_positive or T_negative, the
+// risk threshold, or a `threshold` field of the assessment given by `assess:` from the character.
+// The only way a character reaches a decision.
 // Its number is graph::Program::thresholds at the same index.
 struct ThresholdDesc {
-    enum class Kind : std::uint8_t { positive, negative, risk } kind = Kind::positive;
-    std::uint32_t value = 0;                // positive, negative: index into Program::values
+    enum class Kind : std::uint8_t { positive, negative, risk, assessed } kind = Kind::positive;
+    std::uint32_t value = 0;                // positive, negative: index into Program::values;
+                                            // assessed: into EvaluatorInfo::trait_thresholds
 };
 
 // The evaluator: a function of the policy from an assessment of one candidate to its verdict
@@ -69,7 +71,20 @@ struct EvaluatorDesc {
     std::uint32_t assessment_slot = 0;
     check::EvaluatorInfo shape;
     std::vector<NodeId> assessed;           // per `assessed` field of shape.assessment, in order: per candidate
-    std::vector<ThresholdDesc> thresholds;  // 2i: T_positive of value i, 2i+1: T_negative; last: the risk's
+    std::vector<ThresholdDesc> thresholds;  // 2i: T_positive of value i, 2i+1: T_negative; then the risk's
+                                            // (when the governor has risk); then the trait-threshold fields'
+    std::uint32_t first_trait_threshold = 0;   // the index of the first trait-threshold field's
+    // The name a report gives a threshold: `T_positive(autonomy)`, `risk_threshold`, or the field's.
+    std::string threshold_name(std::uint32_t i, const std::vector<ValueDesc>& values) const {
+        const ThresholdDesc& t = thresholds.at(i);
+        switch (t.kind) {
+            case ThresholdDesc::Kind::positive: return "T_positive(" + values[t.value].name + ")";
+            case ThresholdDesc::Kind::negative: return "T_negative(" + values[t.value].name + ")";
+            case ThresholdDesc::Kind::risk: return "risk_threshold";
+            case ThresholdDesc::Kind::assessed: return shape.trait_thresholds[t.value].first;
+        }
+        return {};
+    }
 };
 
 struct CharacterDesc {
@@ -98,6 +113,9 @@ struct Program : graph::Program {
     EvaluatorDesc evaluator;
     ExplanationDesc explanations;
     std::vector<std::uint32_t> prefer;      // behaviours that win ties, in order of preference
+    // The comparisons of two thresholds the evaluator can make (trait against trait): where each is
+    // written. The analyses refuse a policy that has one: it is not axis-aligned.
+    std::vector<Range> threshold_pairs;
     std::vector<CharacterDesc> characters;
     std::vector<RecordedDesc> recorded;     // per-candidate definitions the trace shows
     std::vector<check::AllowInfo> allows;   // lint findings the program accepts (`ethos lint` applies them)

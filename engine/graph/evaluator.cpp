@@ -288,6 +288,22 @@ bool ThresholdTest::holds_at(double threshold_value) const {
 Value Evaluator::test_threshold(const Node& n, NodeId id, const Value& a, const Value& b) {
     const Value& t = a.kind == Kind::threshold ? a : b;
     const Value& q = a.kind == Kind::threshold ? b : a;
+    if (a.kind == Kind::threshold && b.kind == Kind::threshold) {   // trait against trait
+        const Value x = eval(p_.thresholds.at(a.ref));
+        if (fault_) {
+            fault_->threshold = a.ref;
+            return Value::none();
+        }
+        const Value y = eval(p_.thresholds.at(b.ref));
+        if (fault_) {
+            fault_->threshold = b.ref;
+            return Value::none();
+        }
+        ThresholdTest test{a.ref, n.op, true, y.as_double(), x.as_double(), false, b.ref};
+        test.result = test.holds_at(test.value);
+        tests_.push_back(test);
+        return Value::of_bool(test.result);
+    }
     if (!q.is_numeric()) return fail(id, "comparison of a value that is not a number");
     // Computed here, when the evaluator first needs it: a threshold it never compares with cannot
     // fault, and one that does faults where it is written, for the governor to name.
@@ -296,7 +312,7 @@ Value Evaluator::test_threshold(const Node& n, NodeId id, const Value& a, const 
         fault_->threshold = t.ref;
         return Value::none();
     }
-    ThresholdTest test{t.ref, n.op, &t == &a, q.as_double(), x.as_double(), false};
+    ThresholdTest test{t.ref, n.op, &t == &a, q.as_double(), x.as_double(), false, std::nullopt};
     test.result = test.holds_at(test.value);
     tests_.push_back(test);
     return Value::of_bool(test.result);

@@ -36,6 +36,10 @@ struct ThresholdTest {
     double quantity = 0;
     double value = 0;              // the threshold's
     bool result = false;
+    // A comparison of two thresholds (trait against trait): `threshold op other`, threshold_left,
+    // with `quantity` the other's value. Not axis-aligned: the analyses refuse an evaluator that
+    // can make one (governor::Program::threshold_pairs).
+    std::optional<std::uint32_t> other;
 
     bool holds_at(double threshold_value) const;
 };
