@@ -593,7 +593,7 @@ TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decis
           "tests/tune/shape_trait_threshold_two_traits.policy:35:27: the threshold field `caution` depends on several traits "
           "(safety, autonomy); the tuning analysis needs each threshold to depend on one");
     CHECK(shape_text("shape_trait_vs_trait.policy") ==
-          "tests/tune/shape_trait_vs_trait.policy:20:13: the evaluator compares two thresholds (trait against trait); the tuning "
+          "tests/tune/shape_trait_vs_trait.policy:23:13: the evaluator compares two thresholds (trait against trait); the tuning "
           "analysis needs each threshold test to compare one trait's threshold with a number (such a boundary is not axis-aligned)");
 }
 

@@ -74,7 +74,7 @@ struct EvaluatorDesc {
     std::vector<ThresholdDesc> thresholds;  // 2i: T_positive of value i, 2i+1: T_negative; then the risk's
                                             // (when the governor has risk); then the trait-threshold fields'
     std::uint32_t first_trait_threshold = 0;   // the index of the first trait-threshold field's
-    // The name a report gives a threshold: `T_positive(autonomy)`, `risk_threshold`, or the field's.
+    // The name a report gives a threshold: `T_positive(v)` for a value `v`, `risk_threshold`, or the field's.
     std::string threshold_name(std::uint32_t i, const std::vector<ValueDesc>& values) const {
         const ThresholdDesc& t = thresholds.at(i);
         switch (t.kind) {
