@@ -123,7 +123,39 @@ std::vector<Unfamiliar> Candidate::unfamiliar() const {
 }
 std::string_view Candidate::outcome() const { return report(*d_, i_).outcome; }
 std::string_view Candidate::branch() const { return report(*d_, i_).branch; }
-int Candidate::desirability() const { return report(*d_, i_).desirability; }
+int Candidate::desirability() const { return report(*d_, i_).desirability > 0 ? 1 : 0; }
+double Candidate::desirability_value() const { return report(*d_, i_).desirability; }
+
+namespace {
+
+FieldValue field_value(const graph::Value& v, const governor::Program& p) {
+    FieldValue out;
+    switch (v.kind) {
+        case graph::Kind::integer: out.type = FieldValue::Type::integer; out.integer = v.integer; break;
+        case graph::Kind::number: out.type = FieldValue::Type::number; out.number = v.number; break;
+        case graph::Kind::boolean: out.type = FieldValue::Type::boolean; out.boolean = v.boolean; break;
+        case graph::Kind::string: out.type = FieldValue::Type::string; out.text = v.text; break;
+        case graph::Kind::enumeration: out.type = FieldValue::Type::member; out.text = p.enums[v.ref].labels[v.member]; break;
+        case graph::Kind::behaviour: out.type = FieldValue::Type::behaviour; out.text = p.behaviours[v.ref]; break;
+        case graph::Kind::list:
+            out.type = FieldValue::Type::list;
+            if (v.items)
+                for (const graph::Value& x : *v.items) out.items.push_back(field_value(x, p));
+            break;
+        default: break;   // none (the checker admits no other kind in a verdict's reported fields)
+    }
+    return out;
+}
+
+}  // namespace
+
+std::vector<Field> Candidate::verdict() const {
+    const governor::CandidateReport& r = report(*d_, i_);
+    const governor::Program& p = d_->owner_->policy->program();
+    std::vector<Field> out;
+    for (const auto& [name, v] : r.verdict) out.push_back({name, field_value(v, p)});
+    return out;
+}
 std::optional<std::string> Candidate::fault() const {
     const governor::CandidateReport& r = report(*d_, i_);
     if (!r.fault) return std::nullopt;

@@ -7,6 +7,7 @@
 
 #include "engine/graph/format.hpp"
 #include "render/number.hpp"
+#include "render/run_text.hpp"
 
 namespace ethos::render {
 
@@ -168,7 +169,8 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
             }
         }
         j["kb"] = k;
-        j["desirability"] = c.desirability;
+        j["desirability"] = p.evaluator.shape.desirability_number ? ordered_json(c.desirability)
+                                                                  : ordered_json(static_cast<std::int64_t>(c.desirability));
         j["explanation"] = c.explanation;
         ordered_json e;
         e["branch"] = c.branch;
@@ -177,6 +179,13 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
             ordered_json assessed = ordered_json::object();
             for (const auto& [name, v] : c.assessed) assessed[name] = value_json(v, p);
             e["assessed"] = assessed;
+        }
+        // The verdict's other fields; only for an evaluator whose verdict has some, and not
+        // when it was not applied (then there is no verdict).
+        if (!p.evaluator.shape.verdict_fields.empty() && !c.fault && !c.by_mode) {
+            ordered_json verdict = ordered_json::object();
+            for (const auto& [name, v] : c.verdict) verdict[name] = value_json(v, p);
+            e["verdict"] = verdict;
         }
         ordered_json checks = ordered_json::array();
         for (const governor::ValueCheck& v : c.checks)
@@ -196,6 +205,13 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
     out["recommended"] = rec;
     out["executed"] = p.behaviours[d.candidates[d.executed].behaviour];
     out["tie_break"] = d.tie_break;
+    // A stated tie-break: where it is, and what went wrong when it gave no recommended candidate.
+    if (d.tie_break == "stated") {
+        out["tie_break_at"] = d.tie_break_at.empty() ? ordered_json(nullptr) : ordered_json(d.tie_break_at);
+        if (d.tie_break_fault)
+            out["tie_break_fault"] = {{"message", d.tie_break_fault->message},
+                                      {"at", d.tie_break_fault->at.empty() ? ordered_json(nullptr) : ordered_json(d.tie_break_fault->at)}};
+    }
     if (d.rules_only) out["mode"] = {{"rules_only", *d.rules_only}, {"explanation", d.mode}};
     return out;
 }
@@ -203,18 +219,24 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
 std::string decision_text(const governor::Decision& d, const governor::Program& p) {
     std::vector<std::string> rec;
     for (std::uint32_t i : d.recommended) rec.push_back(p.behaviours[d.candidates[i].behaviour]);
-    const char* why = d.tie_break == "single"      ? "the only recommendation"
-                      : d.tie_break == "preferred" ? "preferred among the recommended"
-                                                   : "the first recommended";
+    const std::string at = d.tie_break_at.empty() ? std::string() : fmt::format(" (at {})", d.tie_break_at);
+    const std::string why = d.tie_break == "single"      ? "the only recommendation"
+                            : d.tie_break == "preferred" ? "preferred among the recommended"
+                            : d.tie_break != "stated"    ? "the first recommended"
+                            : d.tie_break_fault          ? fmt::format("the first recommended, as the tie-break failed: {}", d.tie_break_fault->text())
+                                                         : fmt::format("chosen by the tie-break{}", at);
     std::string out = governor::any_acceptable(d)
                           ? fmt::format("decision: {} ({}; recommended: {})\n", p.behaviours[d.candidates[d.executed].behaviour], why,
                                         fmt::join(rec, ", "))
                           : fmt::format("decision: {} (no candidate is acceptable; the fallback: {})\n",
                                         p.behaviours[d.candidates[d.executed].behaviour],
-                                        d.tie_break == "preferred" ? "the preferred behaviour" : "the first candidate");
+                                        d.tie_break == "preferred"                      ? std::string("the preferred behaviour")
+                                        : d.tie_break == "stated" && !d.tie_break_fault ? fmt::format("chosen by the tie-break{}", at)
+                                        : d.tie_break == "stated" ? fmt::format("the first candidate, as the tie-break failed: {}", d.tie_break_fault->text())
+                                                                  : std::string("the first candidate"));
     if (d.rules_only) out += fmt::format("mode: {}\n", d.mode);
     for (const governor::CandidateReport& c : d.candidates) {
-        out += fmt::format("\n{}: desirability {}\n", p.behaviours[c.behaviour], c.desirability);
+        out += fmt::format("\n{}: desirability {}\n", p.behaviours[c.behaviour], governor::desirability_text(c.desirability, p));
         out += c.rules_broken.empty() ? "  rules: none broken\n" : fmt::format("  rules broken: {}\n", fmt::join(c.rules_broken, ", "));
         std::vector<std::string> utils;
         // A value that faulted has none: "not computed", never the 0.0 it holds.
@@ -252,6 +274,11 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
                 const auto [risk, threshold] = compared(c.risk, *c.risk_threshold);
                 out += fmt::format("  risk {} {} threshold {}\n", risk, c.risk > *c.risk_threshold ? ">" : "<=", threshold);
             }
+        }
+        if (!c.verdict.empty()) {
+            std::vector<std::string> verdict;
+            for (const auto& [name, v] : c.verdict) verdict.push_back(fmt::format("{} {}", name, value_text(v, p)));
+            out += fmt::format("  verdict: {}\n", fmt::join(verdict, ", "));
         }
         out += fmt::format("  explanation: {}\n", c.explanation);
     }

@@ -268,7 +268,7 @@ void draw_decided(Svg& svg, const Plot& plot, const Lane& lane, const Cells& cel
                          recommended ? recommended_colour : "#ffffff", recommended_colour,
                          recommended ? "#ffffff" : candidate_text, c.desirability <= 0,
                          fmt::format("step {}: {}, desirability {}, {}; rules broken: {}. {}", step, behaviour_name(p, c.behaviour),
-                                     c.desirability, recommended ? "recommended" : "not recommended", broken, c.explanation));
+                                     governor::desirability_text(c.desirability, p), recommended ? "recommended" : "not recommended", broken, c.explanation));
             }
         }
     }

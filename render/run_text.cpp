@@ -354,12 +354,12 @@ std::string explanation_text(const scenario::Trace& t, const governor::Program& 
     std::size_t code_w = 0, d_w = 0, rules_w = 0;
     for (const governor::CandidateReport& c : d.decision.candidates) {
         code_w = std::max(code_w, text_width(behaviour_code(p, c.behaviour)));
-        d_w = std::max(d_w, std::to_string(c.desirability).size());
+        d_w = std::max(d_w, governor::desirability_text(c.desirability, p).size());
         rules_w = std::max(rules_w, number_list(c.rules_broken).size());
     }
     for (const governor::CandidateReport& c : d.decision.candidates) {
         std::string line = fmt::format("  {}  D={}  broken: {}  ", pad(behaviour_code(p, c.behaviour), code_w),
-                                       pad(std::to_string(c.desirability), d_w), pad(number_list(c.rules_broken), rules_w));
+                                       pad(governor::desirability_text(c.desirability, p), d_w), pad(number_list(c.rules_broken), rules_w));
         const std::size_t indent = text_width(line);
         line += indented(clean(c.explanation, true), indent);
         rstrip(line);

@@ -112,6 +112,7 @@ add_executable(ethos_api_tests
   api/moves_test.cpp
   api/scenarios_test.cpp
   api/project_test.cpp
+  api/verdict_test.cpp
   api/result_test.cpp
   api/service_test.cpp)
 target_link_libraries(ethos_api_tests PRIVATE ethos::engine doctest::doctest)

@@ -553,6 +553,10 @@ TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decis
     CHECK(shape_text("shape_trait_in_mode.policy") ==
           "tests/tune/shape_trait_in_mode.policy:40:17: the governor's mode `rules_only` depends on the character's traits "
           "(safety); the tuning analysis needs traits to reach a decision only through the thresholds");
+    // So does a stated tie-break that reads the character.
+    CHECK(shape_text("shape_trait_in_tie_break.policy") ==
+          "tests/tune/shape_trait_in_tie_break.policy:40:16: the governor's tie-break `tie_break` depends on the character's traits "
+          "(safety); the tuning analysis needs traits to reach a decision only through the thresholds");
 }
 
 }  // namespace ethos::test

@@ -18,8 +18,8 @@ namespace {
 
 // What a decision does, as far as the world and the timeline can tell: the executed behaviour,
 // then each candidate's desirability.
-std::vector<int> outcome_key(const governor::Decision& d) {
-    std::vector<int> key{static_cast<int>(d.candidates[d.executed].behaviour)};
+std::vector<double> outcome_key(const governor::Decision& d) {
+    std::vector<double> key{static_cast<double>(d.candidates[d.executed].behaviour)};
     for (const governor::CandidateReport& c : d.candidates) key.push_back(c.desirability);
     return key;
 }
@@ -165,7 +165,7 @@ struct Explorer::Impl {
     // along (an evaluator tests the risk only once the values pass, say), the whole box is cut
     // again with it, until every test made anywhere in the box is a cut: then each cell decides
     // alike throughout.
-    Result<std::vector<std::pair<Box, std::vector<int>>>> rate_cells(std::uint32_t scenario, const Box& box, const scenario::DecisionRecord& d,
+    Result<std::vector<std::pair<Box, std::vector<double>>>> rate_cells(std::uint32_t scenario, const Box& box, const scenario::DecisionRecord& d,
                                                                       std::vector<Comparison> cmps, Exploration& ex,
                                                                       const CellObserver& observe, std::size_t max_cells) {
         std::vector<std::uint32_t> candidates;
@@ -174,7 +174,7 @@ struct Explorer::Impl {
             const std::size_t reasons = constraints.size();
             auto split = cells(box, cmps, d);
             if (!split) return split.error();
-            std::vector<std::pair<Box, std::vector<int>>> out;
+            std::vector<std::pair<Box, std::vector<double>>> out;
             std::vector<governor::Decision> seen;   // for `observe`, once the cells are final
             bool grew = false;
             for (Box& cell : split.value()) {
@@ -262,10 +262,10 @@ struct Explorer::Impl {
             std::vector<Box> region = std::move(p.region);
             for (std::size_t i = p.from; i < trace.decisions.size(); ++i) {
                 const scenario::DecisionRecord& d = trace.decisions[i];
-                const std::vector<int> here = outcome_key(d.decision);
+                const std::vector<double> here = outcome_key(d.decision);
                 const std::vector<Comparison> cmps = comparisons(scenario, d.step, d.decision);
                 std::vector<Box> same;
-                std::map<std::vector<int>, std::vector<Box>> elsewhere;
+                std::map<std::vector<double>, std::vector<Box>> elsewhere;
                 for (const Box& box : region) {
                     auto rated = rate_cells(scenario, box, d, cmps, ex, observe, max_cells);
                     if (!rated) return rated.error();

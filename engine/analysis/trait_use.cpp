@@ -244,6 +244,8 @@ std::optional<ShapeError> check_tunable(const governor::Program& p) {
     // The mode switches the whole governor: a character-dependent one would reach the decision
     // without a threshold test, so the analyses refuse it rather than miss the switch.
     if (auto e = trait_free(p.rules_only, "the governor's mode `rules_only`")) return e;
+    // So does a stated tie-break: which recommended candidate runs would turn on the character.
+    if (auto e = trait_free(p.tie_break, "the governor's tie-break `tie_break`")) return e;
     for (const governor::RecordedDesc& r : p.recorded)
         if (auto e = trait_free(r.node, fmt::format("the traced value `{}`", r.name))) return e;
     for (std::size_t i = 0; i < p.knowledge.queries.size(); ++i)

@@ -200,7 +200,8 @@ private:
     // The governor's `assess: R(field: e, …)`: its labelled arguments, checked against the
     // assessment record `R` (E0530–E0533); null when it is not of that form.
     const std::vector<ast::Arg>* assess_arguments(const ast::Property& assess, const RecordInfo& assessment);
-    std::vector<std::string> outcomes_of(std::uint32_t fn, Range where);   // its outcome enum's members
+    // Its outcome enum's members; `number` (when given) is told whether its desirability is a number.
+    std::vector<std::string> outcomes_of(std::uint32_t fn, Range where, bool* number = nullptr);
     void report_unused();
 
 public:

@@ -324,8 +324,9 @@ void Checker::check_knowledge(Symbol& s) {
 
 void Checker::check_explanations(Symbol& s) {
     const auto fn = evaluator_of(*s.decl, s.module);
+    bool numeric = false;   // the evaluator's desirability is a number, and so is a template's `desirability`
     if (fn) {
-        const std::vector<std::string> outcomes = outcomes_of(*fn, s.decl->names.empty() ? s.range : s.decl->names[0].range);
+        const std::vector<std::string> outcomes = outcomes_of(*fn, s.decl->names.empty() ? s.range : s.decl->names[0].range, &numeric);
         check_keys(s.decl->properties, outcomes, outcomes, fmt::format("explanations `{}`", s.name), s.range);
     } else if (s.decl->names.empty()) {
         // Their keys are an evaluator's outcomes: without one there is nothing to check them against.
@@ -339,7 +340,7 @@ void Checker::check_explanations(Symbol& s) {
         const std::size_t base = locals_.size();
         const TypeId strings = types_.list(types_.string());
         locals_.push_back({"action", types_.string(), p.key.range, true, false});
-        locals_.push_back({"desirability", types_.integer(), p.key.range, true, false});
+        locals_.push_back({"desirability", numeric ? types_.number() : types_.integer(), p.key.range, true, false});
         locals_.push_back({"rules", types_.list(types_.integer()), p.key.range, true, false});
         locals_.push_back({"intentions", strings, p.key.range, true, false});
         locals_.push_back({"others", strings, p.key.range, true, false});
@@ -355,7 +356,8 @@ void Checker::check_governor(Symbol& s) {
     const ast::Decl& d = *s.decl;
     const std::string what = fmt::format("governor `{}`", s.name);
     const std::vector<std::string> keys{"values", "positive_threshold", "negative_threshold", "risk", "risk_threshold",
-                                        "knowledge", "explanations", "prefer", "trace", "evaluator", "rules_only", "assess"};
+                                        "knowledge", "explanations", "prefer", "trace", "evaluator", "rules_only", "assess",
+                                        "tie_break"};
     // `risk` and `risk_threshold` come together or not at all; `knowledge` is optional (a governor
     // without one has no expert opinion: its evaluator is told "none", opinion -1).
     check_keys(d.properties, keys, {"values", "positive_threshold", "negative_threshold", "explanations"}, what, s.range);
@@ -418,6 +420,15 @@ void Checker::check_governor(Symbol& s) {
         Context cx = governor_context(s.module);
         cx.candidate = false;
         expect_type(*p->value, cx, types_.boolean(), "the governor's mode `rules_only`");
+    }
+    // The tie-break: once per decision, over `recommended` (the recommended behaviours, in the
+    // robot's order), giving one of them; never a candidate's.
+    if (const ast::Property* p = property(d.properties, "tie_break")) {
+        Context cx = governor_context(s.module);
+        cx.candidate = false;
+        locals_.push_back({"recommended", types_.list(types_.behaviour()), p->key.range, true, false});
+        expect_type(*p->value, cx, types_.optional(types_.behaviour()), "the governor's tie-break `tie_break`");
+        locals_.pop_back();
     }
     const std::size_t shapes = evaluators_.size();
     check_evaluator(s);

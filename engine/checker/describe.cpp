@@ -94,6 +94,7 @@ GovernorInfo Checker::describe_governor(std::uint32_t symbol) {
     g.risk = optional_value("risk");
     g.risk_threshold = optional_value("risk_threshold");
     g.rules_only = optional_value("rules_only");
+    g.tie_break = optional_value("tie_break");
     if (const ast::Expr* k = optional_value("knowledge")) {
         g.has_knowledge = true;
         g.knowledge = describe_knowledge(bound_symbol(*k));

@@ -58,6 +58,7 @@ struct GovernorInfo {
     const ast::Expr* risk = nullptr;             // both null: a governor without risk
     const ast::Expr* risk_threshold = nullptr;
     const ast::Expr* rules_only = nullptr;       // the mode: when true, the rules alone decide; null: never
+    const ast::Expr* tie_break = nullptr;        // over `recommended`, the behaviour executed; null: `prefer`, then order
     bool has_knowledge = false;                  // false: no `knowledge:`, so no expert opinion
     KnowledgeInfo knowledge;                     // when has_knowledge
     EvaluatorInfo evaluator;

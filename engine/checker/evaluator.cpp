@@ -180,6 +180,14 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
         }
         info.assessment.push_back(which);
     }
+    // What a decision can show of a verdict's other fields (docs/language.md, *Evaluator*).
+    auto scalar = [&](TypeId t) {
+        const TypeKind k = types_.kind(t);
+        return k == TypeKind::integer || k == TypeKind::number || k == TypeKind::boolean || k == TypeKind::string ||
+               k == TypeKind::enumeration || k == TypeKind::behaviour;
+    };
+    auto listed = [&](TypeId t) { return scalar(t) || (types_.kind(t) == TypeKind::list && scalar(types_.info(t).element)); };
+    auto reportable = [&](TypeId t) { return listed(t) || (types_.kind(t) == TypeKind::optional && listed(types_.info(t).element)); };
     const RecordInfo& verdict = p_.records[types_.info(result).ref];
     std::optional<std::uint32_t> outcome, desirability;
     for (std::uint32_t i = 0; i < verdict.fields.size(); ++i) {
@@ -189,26 +197,36 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
             (field == "outcome" ? outcome : info.branch_field) = i;
             (field == "outcome" ? info.outcome_enum : info.branch_enum.emplace()) = types_.info(type).ref;
         } else if (field == "desirability") {
-            if (type != types_.integer()) return wrong(verdict, field, "int", type);
+            if (type != types_.integer() && type != types_.number()) return wrong(verdict, field, "int or number", type);
             desirability = i;
+            info.desirability_number = type == types_.number();
         } else if (field == "others") {
             if (type != types_.list(types_.string())) return wrong(verdict, field, "list<string>", type);
             info.others_field = i;
         } else {
-            return fail(fmt::format("the governor cannot read field `{}` of `{}`; it reads `outcome`, `desirability`, `branch` and `others`",
-                                    field, verdict.name));
+            // Any other field is reported with the decision, when the decision can show it.
+            if (!reportable(type)) {
+                diags_.error("E0600", where,
+                             fmt::format("field `{}` of the verdict `{}` has the type `{}`, which a decision cannot report", field, verdict.name,
+                                         type_name(type)),
+                             "a verdict's other fields are int, number, bool, string, an enum, a behaviour, a list of these or an "
+                             "optional of one");
+                return std::nullopt;
+            }
+            info.verdict_fields.push_back(i);
         }
     }
     if (!outcome || !desirability)
-        return fail(fmt::format("the verdict `{}` needs the fields `outcome` (an enum) and `desirability` (an int)", verdict.name));
+        return fail(fmt::format("the verdict `{}` needs the fields `outcome` (an enum) and `desirability` (an int or a number)", verdict.name));
     info.outcome_field = *outcome;
     info.desirability_field = *desirability;
     return info;
 }
 
-std::vector<std::string> Checker::outcomes_of(std::uint32_t fn, Range where) {
+std::vector<std::string> Checker::outcomes_of(std::uint32_t fn, Range where, bool* number) {
     auto shape = evaluator_shape(fn, where, nullptr, true);
     if (!shape) return {};
+    if (number) *number = shape->desirability_number;
     std::vector<std::string> out;
     for (const EnumMember& m : p_.enums[shape->outcome_enum].members) out.push_back(m.name);
     return out;

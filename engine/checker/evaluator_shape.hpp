@@ -33,6 +33,10 @@ struct EvaluatorInfo {
     std::optional<std::uint32_t> branch_field, others_field;
     std::uint32_t outcome_enum = 0;             // enums: the explanations' keys
     std::optional<std::uint32_t> branch_enum;
+    // The verdict's other fields, which the decision reports (indices into the verdict record,
+    // in its order), and whether its desirability is a number (else an int).
+    std::vector<std::uint32_t> verdict_fields;
+    bool desirability_number = false;
 };
 
 }  // namespace ethos::check

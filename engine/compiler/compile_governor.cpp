@@ -47,6 +47,13 @@ void Compiler::assemble(const check::GovernorInfo& gov) {
         out_.rules_only = expr(*gov.rules_only);
         out_.rules_only_range = gov.rules_only->range;
     }
+    if (gov.tie_break) {
+        out_.recommended_slot = new_slot();
+        scope_.emplace_back("recommended", out_.recommended_slot);
+        out_.tie_break = expr(*gov.tie_break);
+        scope_.pop_back();
+        out_.tie_break_range = gov.tie_break->range;
+    }
     out_.has_knowledge = gov.has_knowledge;
     if (gov.has_knowledge) knowledge(gov.knowledge);
     evaluator(gov.evaluator);

@@ -35,6 +35,11 @@ Governor::Governor(Program program, const std::optional<std::string>& kb_path, k
 
 Governor::~Governor() = default;
 
+std::string desirability_text(double desirability, const Program& program) {
+    if (program.evaluator.shape.desirability_number) return graph::python_repr(desirability);
+    return fmt::format("{}", static_cast<std::int64_t>(desirability));
+}
+
 Workspace::Workspace(const Governor& governor) : gov_(&governor), eval_(std::make_unique<graph::Evaluator>(governor.program_)) {}
 Workspace::~Workspace() = default;
 Workspace::Workspace(Workspace&&) noexcept = default;
@@ -66,6 +71,10 @@ std::optional<RuntimeFault> Workspace::take_fault(std::string_view what, std::st
 
 std::string Governor::mode_at() const {
     return sources_ ? fmt::format(" (at {})", sources_->position(program_.rules_only_range)) : std::string();
+}
+
+std::string Governor::tie_break_at() const {
+    return sources_ ? sources_->position(program_.tie_break_range) : std::string();
 }
 
 std::string Governor::no_case_text(const kb::Opinion& op) const {
@@ -139,6 +148,7 @@ void reset(CandidateReport& r) {
     r.risk_threshold.reset();
     r.risk_checked = false;
     r.desirability = 0;
+    r.verdict.clear();
     r.explanation.clear();
     r.fault.reset();
     r.by_mode = false;
@@ -325,6 +335,7 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         r.branch = r.branch_label = r.outcome = rules_only;
         r.checks.clear();
         r.others.clear();
+        r.verdict.clear();
         r.risk_threshold.reset();
         r.risk_checked = false;
         r.desirability = broken ? 0 : 1;
@@ -390,11 +401,21 @@ std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_
     const Value& branch = shape.branch_field ? v[*shape.branch_field] : outcome;
     r.branch = program.enums[branch.ref].members[branch.member];
     r.branch_label = program.enums[branch.ref].labels[branch.member];
-    const std::int64_t desirability = v[shape.desirability_field].integer;
-    if (desirability != 0 && desirability != 1)
+    const Value& desirability = v[shape.desirability_field];
+    if (!shape.desirability_number && desirability.integer != 0 && desirability.integer != 1)
         return gov_->fault_at(ev.verdict, fmt::format("the evaluator `{}` gave a desirability of {}; a desirability is 0 or 1",
-                                                       ev.name, desirability));
-    r.desirability = static_cast<int>(desirability);
+                                                       ev.name, desirability.integer));
+    // A number may grade desirability, but only finitely: the recommended are compared exactly.
+    if (shape.desirability_number && !std::isfinite(desirability.number))
+        return gov_->fault_at(ev.verdict, fmt::format("the evaluator `{}` gave a desirability of {}; a desirability is finite",
+                                                       ev.name, graph::python_repr(desirability.number)));
+    r.desirability = desirability.as_double();
+    const std::vector<std::string>& fields = program.records[verdict.ref].fields;
+    r.verdict.resize(shape.verdict_fields.size());
+    for (std::size_t i = 0; i < shape.verdict_fields.size(); ++i) {
+        r.verdict[i].first.assign(fields[shape.verdict_fields[i]]);
+        r.verdict[i].second = v[shape.verdict_fields[i]];
+    }
     if (shape.others_field)
         for (const Value& o : *v[*shape.others_field].items) r.others.push_back(o.text);
     // What the evaluator compared, as the reports show it: the value checks, then the risk's.
@@ -419,7 +440,7 @@ void Workspace::explain(CandidateReport& r) {
     const std::string& action = program.behaviours[r.behaviour];
     if (r.fault) {
         r.explanation = fmt::format("Action {} desirability: {} from the rules alone{}. The evaluator `{}` was not applied: {}.", action,
-                                    r.desirability,
+                                    desirability_text(r.desirability, program),
                                     r.rules_broken.empty() ? " (no rule broken)" : fmt::format(" (rules {} broken)", fmt::join(r.rules_broken, ", ")),
                                     program.evaluator.name, r.fault->text());
         return;
@@ -427,14 +448,16 @@ void Workspace::explain(CandidateReport& r) {
     if (r.by_mode) {
         r.explanation = fmt::format("Action {} desirability: {} from the rules alone{}: the governor's mode `rules_only` holds{}, so neither "
                                     "the knowledge base nor the evaluator `{}` was consulted.",
-                                    action, r.desirability,
+                                    action, desirability_text(r.desirability, program),
                                     r.rules_broken.empty() ? " (no rule broken)" : fmt::format(" (rules {} broken)", fmt::join(r.rules_broken, ", ")),
                                     gov_->mode_at(), program.evaluator.name);
         return;
     }
     const governor::ExplanationDesc& x = program.explanations;
     eval_->set_local(x.action_slot, Value::of_string(action));
-    eval_->set_local(x.desirability_slot, Value::of_int(r.desirability));
+    eval_->set_local(x.desirability_slot, program.evaluator.shape.desirability_number
+                                              ? Value::of_number(r.desirability)
+                                              : Value::of_int(static_cast<std::int64_t>(r.desirability)));
     eval_->set_local(x.rules_slot, integers(r.rules_broken));
     eval_->set_local(x.intentions_slot, strings(r.kb.intention));
     eval_->set_local(x.others_slot, strings(r.others));
@@ -448,10 +471,33 @@ void Workspace::explain(CandidateReport& r) {
     const Value text = eval_->eval(x.templates[r.outcome_index]);
     if (auto f = take_fault("the template", r.outcome)) {
         r.explanation = fmt::format("Action {} desirability: {}. (The explanation could not be rendered: {}.)", action,
-                                    r.desirability, f->text());
+                                    desirability_text(r.desirability, program), f->text());
         return;
     }
     r.explanation = text.text;
+}
+
+std::uint32_t Workspace::stated_tie_break(Decision& d) {
+    const Program& program = gov_->program_;
+    eval_->set_local(program.recommended_slot, list([&](std::vector<Value>& out) {
+        for (std::uint32_t i : d.recommended) out.push_back(Value::of_behaviour(d.candidates[i].behaviour));
+    }));
+    const Value chosen = eval_->eval(program.tie_break);
+    if (auto f = take_fault("the governor's tie-break `tie_break`")) {
+        d.tie_break_fault = std::move(f);
+        return d.recommended[0];
+    }
+    if (chosen.kind == Kind::behaviour)
+        for (std::uint32_t i : d.recommended)
+            if (d.candidates[i].behaviour == chosen.ref) return i;
+    std::vector<std::string> names;
+    for (std::uint32_t i : d.recommended) names.push_back(program.behaviours[d.candidates[i].behaviour]);
+    d.tie_break_fault = gov_->fault_at(
+        program.tie_break, chosen.kind == Kind::behaviour
+                               ? fmt::format("the governor's tie-break `tie_break` gave `{}`, which is not recommended (the recommended are {})",
+                                             program.behaviours[chosen.ref], fmt::join(names, ", "))
+                               : fmt::format("the governor's tie-break `tie_break` gave none (the recommended are {})", fmt::join(names, ", ")));
+    return d.recommended[0];
 }
 
 std::uint64_t Workspace::operations() const { return eval_->decision_spent(); }
@@ -488,6 +534,8 @@ const Decision& Workspace::decide(const std::vector<Value>& blackboard, const st
         spare_.pop_back();
     }
     d.recommended.clear();
+    d.tie_break_at.clear();
+    d.tie_break_fault.reset();
     explained_.assign(candidates.size(), false);
     eval_->begin_decision(blackboard_, traits_);
     const Value threshold = program.risk_threshold != graph::no_node ? eval_->eval(program.risk_threshold) : Value::of_number(0.0);
@@ -515,13 +563,20 @@ const Decision& Workspace::decide(const std::vector<Value>& blackboard, const st
             explained_[i] = true;
         }
     }
-    int best = -1;
+    // The most desirable, compared exactly (every desirability is finite: a fault gives 0 or 1).
+    double best = d.candidates.empty() ? 0.0 : d.candidates[0].desirability;
     for (const CandidateReport& c : d.candidates) best = std::max(best, c.desirability);
     for (std::uint32_t i = 0; i < d.candidates.size(); ++i)
         if (d.candidates[i].desirability == best) d.recommended.push_back(i);
     if (d.recommended.size() == 1) {
         d.executed = d.recommended[0];
         d.tie_break = "single";
+        return d;
+    }
+    if (program.tie_break != graph::no_node) {
+        d.executed = stated_tie_break(d);
+        d.tie_break = "stated";
+        d.tie_break_at = gov_->tie_break_at();
         return d;
     }
     for (std::uint32_t i : d.recommended) {

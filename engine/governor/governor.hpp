@@ -62,7 +62,11 @@ struct CandidateReport {
     std::vector<std::string> others;
     std::optional<double> risk_threshold;
     bool risk_checked = false;
-    int desirability = 0;
+    // An int (0 or 1) or a number (finite), as the verdict declares it (desirability_text shows it).
+    double desirability = 0;
+    // The verdict's other fields, by name, in the record's order (EvaluatorInfo::verdict_fields);
+    // empty when the evaluator was not applied.
+    std::vector<std::pair<std::string, graph::Value>> verdict;
     std::string explanation;
     std::optional<RuntimeFault> fault;           // the evaluator was not applied because of this
     bool by_mode = false;                        // the governor's mode `rules_only` held: the rules alone decided
@@ -72,12 +76,19 @@ struct Decision {
     std::vector<CandidateReport> candidates;
     std::vector<std::uint32_t> recommended;      // indices into candidates
     std::uint32_t executed = 0;                  // index into candidates
-    std::string tie_break;                       // single | preferred | first_recommended
+    std::string tie_break;                       // single | preferred | first_recommended | stated
+    // With `stated`: where the governor's `tie_break:` is (file:line:col, when the sources are known),
+    // and what went wrong when it gave no recommended candidate (the first recommended then runs).
+    std::string tie_break_at;
+    std::optional<RuntimeFault> tie_break_fault;
     // The governor's mode, when it declares `rules_only`: whether it held, and why, as the decision
     // states it ("the rules alone decide: `rules_only` holds (at f:3:15)").
     std::optional<bool> rules_only;
     std::string mode;
 };
+
+// A desirability as the language shows it: an int's digits ("1"), a number's Python repr ("0.5", "1.0").
+std::string desirability_text(double desirability, const Program& program);
 
 // Whether any candidate is acceptable (a desirability above 0). When none is, every candidate is
 // "recommended" at 0 and the executed one is only the tie-break's fallback: reports say so.
@@ -137,6 +148,7 @@ private:
     RuntimeFault fault_at(graph::NodeId node, std::string message) const;  // with `file:line:col` when known
     std::string no_case_text(const kb::Opinion& op) const;              // the `no_case` of an explanation
     std::string mode_at() const;                                         // " (at file:line:col)" of `rules_only`, when known
+    std::string tie_break_at() const;                                    // "file:line:col" of `tie_break`, when known
 };
 
 // The per-thread half: the evaluator's caches and the decision it fills, reused from one decision
@@ -195,6 +207,8 @@ private:
     // The evaluator's fault, if any, as "<what> `<name>`: <message> (at file:line:col)"; clears it.
     std::optional<RuntimeFault> take_fault(std::string_view what, std::string_view name = {});
     void explain(CandidateReport& r);
+    // The stated tie-break among d's recommended (at least two): the index it picks.
+    std::uint32_t stated_tie_break(Decision& d);
 };
 
 }  // namespace ethos::governor

@@ -93,6 +93,9 @@ struct Program : graph::Program {
     NodeId risk_threshold = no_node;
     NodeId rules_only = no_node;            // the mode: when it holds, the rules alone decide (no_node: never)
     Range rules_only_range;                 // its expression, for the decision's explanation
+    NodeId tie_break = no_node;             // the stated tie-break over `recommended` (no_node: `prefer`, then order)
+    Range tie_break_range;                  // its expression, for the decision's `tie_break`
+    std::uint32_t recommended_slot = 0;     // the local `recommended` it reads: list<behaviour>
     bool has_knowledge = false;             // false: no knowledge base, so no candidate has an expert opinion
     KnowledgeDesc knowledge;                // when has_knowledge
     EvaluatorDesc evaluator;

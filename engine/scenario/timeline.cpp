@@ -10,7 +10,8 @@ std::vector<catalogue::TimelineEntry> timeline_of(const Trace& trace, const gove
         e.code = program.short_codes[d.decision.candidates[d.decision.executed].behaviour];
         if (d.decision.candidates.size() > 1)
             for (const governor::CandidateReport& c : d.decision.candidates)
-                e.candidates.emplace_back(program.short_codes[c.behaviour], c.desirability);
+                // A timeline writes acceptability, 0 or 1: a number desirability above 0 is 1.
+                e.candidates.emplace_back(program.short_codes[c.behaviour], c.desirability > 0 ? 1 : 0);
         out.push_back(std::move(e));
     }
     return out;

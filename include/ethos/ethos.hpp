@@ -229,6 +229,23 @@ struct Unfamiliar {
     std::string message;             // the sentence `ethos decide` prints
 };
 
+// A value the policy computed, as the API gives it (Candidate::verdict): typed, in plain C++.
+struct FieldValue {
+    enum class Type : std::uint8_t { none, integer, number, boolean, string, member, behaviour, list };
+    Type type = Type::none;           // none: an optional field without a value
+    std::int64_t integer = 0;         // integer
+    double number = 0;                // number
+    bool boolean = false;             // boolean
+    std::string text;                 // string; member: the enum member's label; behaviour: its name
+    std::vector<FieldValue> items;    // list
+};
+
+// One field of a record the policy computed, by name.
+struct Field {
+    std::string name;
+    FieldValue value;
+};
+
 // One candidate of a Decision; a view into it, valid as long as the Decision is.
 class Candidate {
 public:
@@ -248,7 +265,13 @@ public:
     // when a run-time fault left the candidate to the rules alone.
     std::string_view outcome() const;
     std::string_view branch() const;
-    int desirability() const;                                // 0 or 1
+    // An int desirability's 0 or 1; for an evaluator whose desirability is a number, 1 when it
+    // is above 0 (acceptable), else 0: desirability_value() gives the number itself.
+    int desirability() const;
+    double desirability_value() const;                       // the desirability, int or number, as a double
+    // The verdict's other fields (beyond outcome, branch, desirability and others), in the verdict
+    // record's order; empty when the evaluator was not applied (a fault, the mode `rules_only`).
+    std::vector<Field> verdict() const;
     // What failed while rating it, with `file:line:col`, when the rules alone decided.
     std::optional<std::string> fault() const;
     // The explanation, rendered from the policy's templates on first request.
@@ -271,7 +294,7 @@ public:
     std::span<const std::uint32_t> recommended() const;      // indices of the most desirable
     std::size_t executed() const;                            // the index the robot should execute
     std::optional<Behaviour> executed_behaviour() const;     // none only when empty
-    std::string_view tie_break() const;                      // single | preferred | first_recommended
+    std::string_view tie_break() const;                      // single | preferred | first_recommended | stated
     // Whether some candidate's expert opinion rests on unfamiliar ground (Candidate::unfamiliar).
     bool unfamiliar() const;
     // Every candidate's explanation, and what is recommended, as `ethos decide` prints it.

@@ -1,0 +1,80 @@
+// A verdict's own fields reach the public API's Candidate, typed and in the record's order, and a
+// number desirability and a stated tie-break decide (tests/governor/verdict.policy works them out).
+#include "support.hpp"
+
+namespace ethos::api_test {
+namespace {
+
+Policy verdict_policy(const char* governor) {
+    LoadOptions o;
+    o.governor = governor;
+    Loaded<Policy> loaded = Policy::load(source_dir() / "tests" / "governor" / "verdict.policy", o);
+    REQUIRE_MESSAGE(loaded.ok(), loaded.text());
+    return std::move(*loaded.value);
+}
+
+const Decision& decide(Decider& d, const Policy& p, std::int64_t dryness, const std::vector<std::string>& names) {
+    Blackboard b(p);
+    REQUIRE(b.set(p.input("dryness").value(), dryness).ok());
+    std::vector<Behaviour> candidates;
+    for (const std::string& n : names) candidates.push_back(p.behaviour(n).value());
+    const Status s = d.decide(b, candidates, p.character("usual").value());
+    REQUIRE_MESSAGE(s.ok(), s.error().message);
+    return d.decision();
+}
+
+}  // namespace
+
+TEST_CASE("api: Candidate::verdict gives the verdict's other fields, typed, in the record's order") {
+    const Policy p = verdict_policy("gardener");
+    Decider d(p);
+    const Decision& dry = decide(d, p, 5, {"water", "shade", "wait"});
+    const std::vector<Field> water = dry.candidate(0).verdict();
+    REQUIRE(water.size() == 4);
+    CHECK(water[0].name == "lowest");
+    CHECK(water[0].value.type == FieldValue::Type::number);
+    CHECK(water[0].value.number == -0.25);
+    CHECK(water[1].name == "first_rule");
+    CHECK(water[1].value.type == FieldValue::Type::none);   // no rule broken: none
+    CHECK(water[2].name == "clean");
+    CHECK(water[2].value.type == FieldValue::Type::boolean);
+    CHECK(water[2].value.boolean);
+    CHECK(water[3].name == "note");
+    CHECK(water[3].value.type == FieldValue::Type::string);
+    CHECK(water[3].value.text == "grows");
+    // A number desirability: only shade's 0.75 is the highest.
+    CHECK(dry.candidate(0).desirability_value() == 0.5);
+    CHECK(dry.candidate(0).desirability() == 1);
+    CHECK(dry.candidate(1).desirability_value() == 0.75);
+    CHECK(dry.candidate(2).desirability_value() == 0.0);
+    CHECK(dry.candidate(2).desirability() == 0);
+    CHECK(std::vector<std::uint32_t>(dry.recommended().begin(), dry.recommended().end()) == std::vector<std::uint32_t>{1});
+    CHECK(dry.executed() == 1);
+
+    const Decision& wet = decide(d, p, 1, {"water", "shade", "wait"});
+    const std::vector<Field> forbidden = wet.candidate(0).verdict();
+    REQUIRE(forbidden.size() == 4);
+    CHECK(forbidden[1].value.type == FieldValue::Type::integer);
+    CHECK(forbidden[1].value.integer == 1);
+    CHECK_FALSE(forbidden[2].value.boolean);
+    CHECK(forbidden[3].value.text == "wet soil");
+    CHECK(wet.candidate(0).outcome() == "forbidden");
+}
+
+TEST_CASE("api: a stated tie-break picks among the recommended, and one that picks none falls back to the first") {
+    const Policy p = verdict_policy("gardener");
+    Decider d(p);
+    const Decision& tie = decide(d, p, 5, {"water", "mulch", "shade", "wait"});
+    CHECK(std::vector<std::uint32_t>(tie.recommended().begin(), tie.recommended().end()) == std::vector<std::uint32_t>{1, 2});
+    CHECK(tie.executed() == 2);   // shade: effort 1, below mulch's 3
+    CHECK(tie.tie_break() == "stated");
+
+    const Policy careless = verdict_policy("careless");
+    Decider c(careless);
+    const Decision& fallback = decide(c, careless, 5, {"water", "mulch", "shade", "wait"});
+    CHECK(fallback.executed() == 1);   // mulch, the first recommended: water is not recommended
+    CHECK(fallback.tie_break() == "stated");
+    CHECK(fallback.text().find("the first recommended, as the tie-break failed: the governor's tie-break `tie_break` gave `water`") != std::string::npos);
+}
+
+}  // namespace ethos::api_test
