@@ -127,7 +127,13 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
         ordered_json k;
         ordered_json query = ordered_json::object();
         for (std::size_t i = 0; i < c.query.size(); ++i)
-            if (c.query[i].tag != kb::Value::Tag::missing) query[p.knowledge.schema.features[i].name] = kb_value(c.query[i]);
+            if (c.query[i].tag != kb::Value::Tag::missing) {
+                const kb::Feature& f = p.knowledge.schema.features[i];
+                // A boolean feature's query as a JSON boolean (the knowledge base compares its text).
+                const bool boolean = f.kind == kb::Kind::boolean && c.query[i].tag == kb::Value::Tag::text &&
+                                     (c.query[i].text == "true" || c.query[i].text == "false");
+                query[f.name] = boolean ? ordered_json(c.query[i].text == "true") : kb_value(c.query[i]);
+            }
         k["query"] = query;
         if (!c.fault) {
             k["subset_size"] = c.kb.subset_size;
