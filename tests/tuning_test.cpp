@@ -599,6 +599,10 @@ TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decis
     CHECK(shape_text("shape_trait_vs_trait.policy") ==
           "tests/tune/shape_trait_vs_trait.policy:23:13: the evaluator compares two thresholds (trait against trait); the tuning "
           "analysis needs each threshold test to compare one trait's threshold with a number (such a boundary is not axis-aligned)");
+    // So does a stated tie-break that reads the character.
+    CHECK(shape_text("shape_trait_in_tie_break.policy") ==
+          "tests/tune/shape_trait_in_tie_break.policy:40:16: the governor's tie-break `tie_break` depends on the character's traits "
+          "(safety); the tuning analysis needs traits to reach a decision only through the thresholds");
 }
 
 }  // namespace ethos::test

@@ -41,6 +41,10 @@ struct EvaluatorInfo {
     std::vector<std::pair<std::string, const ast::Expr*>> trait_thresholds;
     std::optional<std::uint32_t> neighbour_record;   // records: the element of `neighbours`
     std::vector<NeighbourField> neighbour;           // per field of the neighbour record
+    // The verdict's other fields, which the decision reports (indices into the verdict record,
+    // in its order), and whether its desirability is a number (else an int).
+    std::vector<std::uint32_t> verdict_fields;
+    bool desirability_number = false;
 };
 
 }  // namespace ethos::check
