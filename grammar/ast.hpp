@@ -114,7 +114,7 @@ struct Expr {
 
 // ---------------------------------------------------------------- statements (scenario half)
 
-enum class StmtKind { let, assign, if_, for_, propose, expr };
+enum class StmtKind { let, assign, if_, for_, propose, expr, end };
 
 struct Branch {
     ExprPtr condition;  // null for the final `else`
@@ -127,9 +127,10 @@ struct Stmt {
     Range range;
     Name name;                    // let / for variable
     TypePtr type;                 // let annotation
-    std::vector<Name> place;      // assign target `a.b.c`
+    std::vector<Name> place;      // assign target `a.b[i].c`: a step `[i]` has an empty name (its range the brackets')
+    std::vector<ExprPtr> place_index;   // assign: as long as `place`; the index of a `[i]` step, else null
     std::string op;               // "=", "+=", "-="
-    ExprPtr value;                // let/assign value, for source, propose/expr expression
+    ExprPtr value;                // let/assign value, for source, propose/expr expression, end reason
     std::vector<Branch> branches; // if
     std::vector<StmtPtr> body;    // for
 };

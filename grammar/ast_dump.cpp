@@ -147,7 +147,12 @@ public:
                 return fmt::format("(let{} {}{}{} {})", here, s.name.text, s.type ? " " : "", s.type ? type(*s.type) : "",
                                    expr(*s.value));
             case StmtKind::assign:
-                return fmt::format("(assign{} {} {} {})", here, dotted(s.place), s.op, expr(*s.value));
+            {
+                std::string place = s.place.empty() ? std::string() : s.place[0].text;
+                for (std::size_t i = 1; i < s.place.size(); ++i)
+                    place += i < s.place_index.size() && s.place_index[i] ? "[" + expr(*s.place_index[i]) + "]" : "." + s.place[i].text;
+                return fmt::format("(assign{} {} {} {})", here, place, s.op, expr(*s.value));
+            }
             case StmtKind::if_: {
                 std::string out = "(if" + here;
                 for (const Branch& b : s.branches) {
@@ -164,6 +169,7 @@ public:
             case StmtKind::for_:
                 return fmt::format("(for{} {} {}{})", here, s.name.text, expr(*s.value), stmts(s.body, level + 1));
             case StmtKind::propose: return fmt::format("(propose{} {})", here, expr(*s.value));
+            case StmtKind::end: return fmt::format("(end{} {})", here, expr(*s.value));
             case StmtKind::expr: return fmt::format("(do{} {})", here, expr(*s.value));
         }
         return {};

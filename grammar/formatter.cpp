@@ -591,7 +591,9 @@ private:
                 break;
             case StmtKind::assign: {
                 std::string place;
-                for (std::size_t i = 0; i < s.place.size(); ++i) place += (i ? "." : "") + s.place[i].text;
+                for (std::size_t i = 0; i < s.place.size(); ++i)
+                    place += i < s.place_index.size() && s.place_index[i] ? "[" + ExprPrinter{this}.flat(*s.place_index[i]) + "]"
+                                                                          : (i ? "." : "") + s.place[i].text;
                 emit(assignment(place + " " + s.op, *s.value) + ";", level);
                 break;
             }
@@ -616,6 +618,9 @@ private:
                 break;
             case StmtKind::expr:
                 emit(ex(*s.value) + ";", level);
+                break;
+            case StmtKind::end:
+                emit("end " + ex(*s.value) + ";", level);
                 break;
         }
     }

@@ -125,6 +125,7 @@ struct kw_catalogue : TAO_PEGTL_KEYWORD("catalogue") {};
 struct kw_table : TAO_PEGTL_KEYWORD("table") {};
 struct kw_allow : TAO_PEGTL_KEYWORD("allow") {};
 struct kw_where : TAO_PEGTL_KEYWORD("where") {};
+struct kw_end : TAO_PEGTL_KEYWORD("end") {};
 struct kw_number : TAO_PEGTL_KEYWORD("number") {};
 struct kw_int : TAO_PEGTL_KEYWORD("int") {};
 struct kw_bool : TAO_PEGTL_KEYWORD("bool") {};
@@ -260,7 +261,9 @@ struct block : if_must<lbrace, ws, star<stmt, ws>, block_close> {};
 struct block_open : lbrace {};
 struct let_stmt : if_must<kw_let, ws, name, ws, opt<colon, ws, type, ws>, equals, ws, expr, ws, semi> {};
 struct assign_op : sor<equals, TAO_PEGTL_STRING("+="), TAO_PEGTL_STRING("-=")> {};
-struct place : seq<identifier, star<ws, dot, ws, must<name>>> {};
+// `a.b[i].c`: a variable, then fields and list elements (`[` … `]` is `place_index`).
+struct place_index : seq<lbracket, ws, expr, ws, rbracket> {};
+struct place : seq<identifier, star<ws, sor<seq<dot, ws, must<name>>, place_index>>> {};
 struct assign_stmt : seq<place, ws, assign_op, ws, must<expr>, ws, must<semi>> {};
 struct if_open : at<lbrace> {};
 struct else_if : if_must<kw_if, ws, expr, ws, if_open, nest<block>> {};
@@ -270,7 +273,9 @@ struct if_stmt : if_must<kw_if, ws, expr, ws, if_open, nest<block>, star<ws, els
 struct for_stmt : if_must<kw_for, ws, name, ws, kw_in, ws, expr, ws, if_open, nest<block>> {};
 struct propose_stmt : if_must<kw_propose, ws, expr, ws, semi> {};
 struct expr_stmt : if_must<expr, ws, semi> {};
-struct stmt : sor<let_stmt, if_stmt, for_stmt, propose_stmt, assign_stmt, expr_stmt> {};
+// `end "reason";`: `end` stays a name elsewhere (`end = 3;`, `end(x);`), so the string decides.
+struct end_stmt : seq<kw_end, ws, string_lit, ws, must<semi>> {};
+struct stmt : sor<let_stmt, if_stmt, for_stmt, propose_stmt, end_stmt, assign_stmt, expr_stmt> {};
 
 // ---------------------------------------------------------------- declarations
 

@@ -52,8 +52,8 @@ using selector = pegtl::parse_tree::selector<
         g::index_suffix, g::reduce_args, g::reduce_where, g::call_arg, g::arg_label, g::list_lit, g::match_expr,
         g::match_arm, g::pattern, g::pattern_path, g::pattern_neg,
         // statements
-        g::block, g::let_stmt, g::assign_stmt, g::place, g::if_stmt, g::else_branch, g::else_if, g::for_stmt,
-        g::propose_stmt, g::expr_stmt,
+        g::block, g::let_stmt, g::assign_stmt, g::place, g::place_index, g::if_stmt, g::else_branch, g::else_if, g::for_stmt,
+        g::propose_stmt, g::end_stmt, g::expr_stmt,
         // declarations
         g::import_decl, g::dotted, g::import_alias, g::enum_decl, g::enum_member, g::member_code, g::record_decl,
         g::field_decl, g::input_decl, g::const_decl, g::def_decl, g::type_annotation, g::fn_decl, g::fn_param,
@@ -424,7 +424,16 @@ private:
             s->value = expr(*n.children.back());
         } else if (n.is_type<g::assign_stmt>()) {
             s->kind = ast::StmtKind::assign;
-            for (const auto& part : at(n, 0).children) s->place.push_back(name(*part));
+            for (const auto& part : at(n, 0).children) {
+                if (part->is_type<g::place_index>()) {
+                    s->place.push_back({std::string(), range(*part)});
+                    s->place_index.resize(s->place.size());
+                    s->place_index.back() = expr(at(*part, 0));
+                } else {
+                    s->place.push_back(name(*part));
+                }
+            }
+            s->place_index.resize(s->place.size());
             s->op = at(n, 1).string();
             s->value = expr(at(n, 2));
         } else if (n.is_type<g::if_stmt>()) {
@@ -444,6 +453,9 @@ private:
             s->body = block(at(n, 2));
         } else if (n.is_type<g::propose_stmt>()) {
             s->kind = ast::StmtKind::propose;
+            s->value = expr(at(n, 0));
+        } else if (n.is_type<g::end_stmt>()) {
+            s->kind = ast::StmtKind::end;
             s->value = expr(at(n, 0));
         } else {
             s->kind = ast::StmtKind::expr;

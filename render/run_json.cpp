@@ -46,6 +46,11 @@ ordered_json run_json(const scenario::Trace& t, const governor::Program& p, cons
         final_state[t.agents[a].name] = vars;
     }
     out["final_state"] = final_state;
+    if (t.ended) {
+        ordered_json e = {{"step", t.ended->step}, {"agent", t.agents[t.ended->agent].id}, {"reason", t.ended->reason}};
+        if (sources) e["at"] = sources->position(t.ended->where);
+        out["ended"] = e;
+    }
     if (t.fault) {
         ordered_json f = {{"step", t.fault->step}, {"message", t.fault->message}};
         if (t.fault->located && sources) f["at"] = sources->position(t.fault->where);

@@ -175,6 +175,7 @@ Header header_of(const scenario::Trace& t) {
     if (!t.policy.empty()) info.push_back("policy " + t.policy);
     if (!t.governor.empty()) info.push_back("governor " + t.governor);
     info.push_back(fmt::format("{} steps run, limit {}", t.steps_run, t.step_limit));
+    if (t.ended) info.push_back(fmt::format("ended at step {}: {}", t.ended->step, one_line(t.ended->reason)));
     h.info_line = shorten(one_line(fmt::format("{}", fmt::join(info, ", "))), 140);
     h.fault_line =
         t.fault ? shorten(fmt::format("fault at step {}: {}", t.fault->step, one_line(t.fault->message)), 140) : std::string();

@@ -386,6 +386,7 @@ std::string run_text(const scenario::Trace& t, const governor::Program& p) {
         for (const scenario::Note& n : t.notes)
             out += fmt::format("step {} ({}): {}\n", n.step, agent_label(t, n.agent), one_line(n.text));
     }
+    if (t.ended) out += fmt::format("\nEnded\nstep {} ({}): {}\n", t.ended->step, agent_label(t, t.ended->agent), one_line(t.ended->reason));
     if (t.fault) out += fmt::format("\nFault\nstep {}: {}\n", t.fault->step, one_line(t.fault->message));
     return out;
 }

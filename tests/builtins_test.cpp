@@ -337,3 +337,27 @@ TEST_CASE("builtins: range counts from 0 and append adds at the end, both paid f
 }
 
 }  // namespace ethos::test
+
+TEST_CASE("builtins: parse reads a label back into its enum's member, byte for byte, and none for any other text") {
+    const auto index = builtins::find("parse");
+    REQUIRE(index);
+    const auto parse = [&](std::string label) {
+        const std::vector<Value> args{Value::of_int(1), Value::of_string(std::move(label))};
+        LoneCall call(args);
+        call.empty.enums.push_back({"Other", {"x"}, {"x"}, {0}, {}});
+        call.empty.enums.push_back({"Room", {"hall", "kitchen", "living"}, {"hall", "KITCHEN", "living room"}, {0, 1, 2}, {}});
+        Value v = builtins::at(*index).evaluate(call);
+        CHECK(call.fault.empty());
+        return v;
+    };
+    const Value kitchen = parse("KITCHEN");
+    CHECK(kitchen.kind == Kind::enumeration);
+    CHECK(kitchen.ref == 1);
+    CHECK(kitchen.member == 1);
+    CHECK(parse("living room").member == 2);
+    CHECK(parse("hall").member == 0);
+    CHECK(parse("kitchen").kind == Kind::none);   // the member's name is not its label
+    CHECK(parse("Hall").kind == Kind::none);
+    CHECK(parse("x").kind == Kind::none);         // another enum's label
+    CHECK(parse("").kind == Kind::none);
+}

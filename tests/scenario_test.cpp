@@ -412,3 +412,37 @@ TEST_CASE("names: table --baseline names the columns and rows added or removed, 
 }
 
 }  // namespace ethos::test
+
+namespace ethos::test {
+namespace {
+
+TEST_CASE("scenario: `end` stops the run at once, in its step, and the trace keeps who ended it, why and where") {
+    auto loaded = load_run(source_dir() / "tests" / "run" / "end_world.scenario");
+    REQUIRE_MESSAGE(loaded->problems.empty(), loaded->problems);
+    const auto run_named = [&](const std::string& name) {
+        std::uint32_t index = 0;
+        while (index < loaded->run->scenarios.size() && loaded->run->scenarios[index].name != name) ++index;
+        REQUIRE(index < loaded->run->scenarios.size());
+        auto setup = loaded->interpreter->setup(index, std::nullopt);
+        REQUIRE(setup);
+        return loaded->interpreter->run(setup.value());
+    };
+    const scenario::Trace reached = run_named("reached");
+    REQUIRE(reached.ended);
+    CHECK_FALSE(reached.fault);
+    CHECK(reached.ended->reason == "reached room 3 at step 3");
+    CHECK(reached.ended->step == 3);
+    CHECK(reached.agents[reached.ended->agent].name == "robot");
+    CHECK(reached.steps_run == 3);
+    CHECK(reached.step_limit == 10);
+    CHECK(reached.decisions.size() == 1);
+    CHECK(reached.final_state[1][0].value.integer == 2);   // the resident did not act in step 3
+
+    const scenario::Trace limit = run_named("out_of_reach");
+    CHECK_FALSE(limit.ended);
+    CHECK(limit.steps_run == 10);
+    CHECK(limit.decisions.empty());
+}
+
+}  // namespace
+}  // namespace ethos::test

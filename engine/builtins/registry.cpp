@@ -109,6 +109,14 @@ Value label_of(Call& c) {
     return Value::of_string(c.program().enums[e.ref].labels[e.member]);
 }
 
+// parse(E, s): args[0] is the enum's index (the compiler's constant), args[1] the label.
+Value parse_of(Call& c) {
+    const graph::EnumDesc& e = c.program().enums[static_cast<std::size_t>(c.args[0].integer)];
+    for (std::size_t m = 0; m < e.labels.size(); ++m)
+        if (e.labels[m] == c.args[1].text) return Value::of_enum(static_cast<std::uint32_t>(c.args[0].integer), static_cast<std::uint32_t>(m));
+    return Value::none();
+}
+
 Value name_of(Call& c) {
     const Value& e = c.args[0];
     if (e.kind == Kind::behaviour) return Value::of_string(c.program().behaviours[e.ref]);
@@ -319,6 +327,9 @@ constexpr Builtin table[] = {
      .signature = "label(e: enum or behaviour) -> string", .doc = "the label of an enum member, or a behaviour's name"},
     {.name = "name", .params = {{"b"}}, .typing = Typing::enum_text, .evaluate = name_of,
      .signature = "name(b: behaviour or enum) -> string", .doc = "the name of a behaviour, or of an enum member as declared"},
+    {.name = "parse", .params = {{"E"}, {"label", "the label to parse"}}, .typing = Typing::enum_parse, .evaluate = parse_of,
+     .signature = "parse(E: an enum's name, label: string) -> E?",
+     .doc = "the member of enum E whose label (as `label` gives it) is the string, byte for byte; `none` when no member has it"},
     {.name = "len", .params = {{"list"}}, .typing = Typing::length, .evaluate = len_of, .signature = "len(list: list<T> or string) -> int",
      .doc = "the number of elements of a list, or of bytes of a string"},
     {.name = "contains", .params = {{"list"}, {"x"}}, .typing = Typing::membership, .evaluate = contains_of,

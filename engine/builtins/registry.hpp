@@ -42,6 +42,7 @@ enum class Typing : std::uint8_t {
     rounding,             // round(x, digits, mode)
     enum_code,            // code(e)
     enum_text,            // label(e), name(b)
+    enum_parse,           // parse(E, s) -> E?: the first argument names an enum
     length,               // len(list or string)
     membership,           // contains(list, x)
     first_element,        // first(list) -> T?

@@ -206,6 +206,7 @@ TypeId ExprChecker::own_rule(const builtins::Builtin& b, const ast::Expr& e) {
         case Typing::rounding: return rounding_call(b, e);
         case Typing::enum_code:
         case Typing::enum_text: return enum_call(b, e);
+        case Typing::enum_parse: return parse_call(b, e);
         case Typing::length:
         case Typing::membership:
         case Typing::first_element:
@@ -253,6 +254,32 @@ TypeId ExprChecker::enum_call(const builtins::Builtin& b, const ast::Expr& e) {
     if (!bad(t) && !ok)
         error("E0405", args[0].value->range, fmt::format("`{}` takes an enum value{}, not {}", f, f == "code" ? "" : " or a behaviour", name_of(t)));
     return f == "code" ? t_.integer() : t_.string();
+}
+
+// parse(E, s): E names an enum visible here (the argument is a name, not a value), s a string.
+TypeId ExprChecker::parse_call(const builtins::Builtin& b, const ast::Expr& e) {
+    if (!positional(e, 2, std::string(b.name))) return t_.error();
+    want(*e.args[1].value, t_.string(), "the label to parse");
+    const ast::Expr& named = *e.args[0].value;
+    std::optional<std::uint32_t> pick;
+    if (named.kind == ast::ExprKind::name)
+        for (std::uint32_t i : c_.lookup_all(cx_.module, named.name.text))
+            if (c_.sym(i).kind == SymbolKind::enumeration) pick = i;
+    if (!pick) {
+        std::vector<std::string> names;
+        for (const Symbol& s : c_.out().symbols)
+            if (s.kind == SymbolKind::enumeration && !c_.lookup_all(cx_.module, s.name).empty()) names.push_back(s.name);
+        const std::string help = named.kind == ast::ExprKind::name ? did_you_mean(named.name.text, names) : std::string();
+        error("E0650", named.range, "`parse` takes the name of an enum first, e.g. `parse(Room, text)`",
+              !help.empty()       ? help
+              : names.empty()     ? std::string("no enum is visible here")
+                                  : fmt::format("the enums visible here are {}", fmt::join(names, ", ")));
+        return t_.error();
+    }
+    ++c_.sym(*pick).uses;
+    const TypeId t = c_.sym(*pick).type;
+    c_.out().set_type(named, t);   // the compiler reads the enum from it
+    return t_.optional(t);
 }
 
 // len, contains, first, pylist and join: a list first (len: or a string).

@@ -75,6 +75,7 @@ private:
     std::uint32_t alias_module(const Symbol& s) const;
     TypeId index(const ast::Expr& e);
     TypeId list(const ast::Expr& e);
+    TypeId parse_call(const builtins::Builtin& b, const ast::Expr& e);
 
     // ------------------------------------------------ calls (expression_calls.cpp)
     bool positional(const ast::Expr& e, std::size_t n, const std::string& fname);

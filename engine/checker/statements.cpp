@@ -67,6 +67,7 @@ private:
             case ast::StmtKind::propose:
                 c_.expect_type(*s.value, cx_, t_.behaviour(), "a proposed candidate");
                 break;
+            case ast::StmtKind::end: c_.expect_type(*s.value, cx_, t_.string(), "the reason of `end`"); break;
             case ast::StmtKind::expr:
                 if (s.value->kind != ast::ExprKind::call)
                     c_.diags().error("E0421", s.value->range, "this expression has no effect",
@@ -103,12 +104,27 @@ private:
         }
         TypeId target = var->type;
         for (std::size_t i = 1; i < s.place.size(); ++i) {
+            const ast::Expr* index = i < s.place_index.size() ? s.place_index[i].get() : nullptr;
+            if (index) c_.expect_type(*index, cx_, t_.integer(), "an index");
             const TypeId inner = t_.strip_optional(target);
+            const bool after_index = i - 1 < s.place_index.size() && s.place_index[i - 1];
+            const std::string before = after_index ? std::string("the element") : fmt::format("`{}`", s.place[i - 1].text);
             if (t_.is_optional(target)) {
                 c_.diags().error("E0424", s.place[i].range,
-                                 fmt::format("`{}` may be `none`; assign the whole value instead of one field", s.place[i - 1].text));
+                                 index ? fmt::format("{} may be `none`; assign the whole value instead of one element", before)
+                                       : fmt::format("{} may be `none`; assign the whole value instead of one field", before));
                 c_.expr(*s.value, cx_);
                 return;
+            }
+            if (index) {
+                if (t_.kind(inner) != TypeKind::list) {
+                    if (t_.kind(inner) != TypeKind::error)
+                        c_.diags().error("E0378", s.place[i].range, fmt::format("only lists can be indexed, not {}", c_.type_name(inner)));
+                    c_.expr(*s.value, cx_);
+                    return;
+                }
+                target = t_.info(inner).element;
+                continue;
             }
             if (t_.kind(inner) != TypeKind::record) {
                 c_.diags().error("E0377", s.place[i].range, fmt::format("{} has no fields", c_.type_name(inner)));

@@ -333,6 +333,8 @@ NodeId Compiler::builtin_call(std::uint32_t index, const ast::Expr& e) {
     for (std::size_t i = 0; i < values.size(); ++i) {
         const builtins::Param* p = i < b.param_count() ? &b.params[i] : nullptr;
         if (p && p->keyword) text = values[i]->name.text;
+        else if (i == 0 && b.typing == builtins::Typing::enum_parse && values[i])   // the enum, by its index
+            args.push_back(constant(Value::of_int(cp_.types.info(type_of(*values[i])).ref), values[i]));
         else if (values[i]) args.push_back(expr(*values[i]));
         else args.push_back(constant(p && p->fallback ? Value::of_number(*p->fallback) : Value::none(), &e));
     }

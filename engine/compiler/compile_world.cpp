@@ -184,6 +184,10 @@ Stmt Compiler::lower_stmt(RunProgram& out, const ast::Stmt& s) {
             st.kind = Stmt::Kind::eval;
             st.value = expr(*s.value);
             break;
+        case ast::StmtKind::end:
+            st.kind = Stmt::Kind::end;
+            st.value = expr(*s.value);
+            break;
     }
     return st;
 }
@@ -195,13 +199,18 @@ void Compiler::lower_assign(Stmt& st, const ast::Stmt& s) {
     while (var < agent.vars.size() && agent.vars[var].name != s.place[0].text) ++var;
     st.slot = world_->first_slot.at(current_agent_) + var;
     check::TypeId t = agent.vars[var].type;
-    NodeId current = state(st.slot, nullptr);
     for (std::size_t i = 1; i < s.place.size(); ++i) {
+        if (i < s.place_index.size() && s.place_index[i]) {   // `[i]`: an element of a list
+            st.path.push_back(0);
+            st.path_index.push_back(expr(*s.place_index[i]));
+            t = cp_.types.info(cp_.types.strip_optional(t)).element;
+            continue;
+        }
         const check::RecordInfo& r = cp_.records[cp_.types.info(cp_.types.strip_optional(t)).ref];
         std::uint32_t f = 0;
         while (f < r.fields.size() && r.fields[f].first != s.place[i].text) ++f;
         st.path.push_back(f);
-        current = node(Op::field, nullptr, current, f);
+        st.path_index.push_back(no_node);
         t = r.fields[f].second;
     }
     const NodeId v = expr(*s.value);
@@ -209,9 +218,15 @@ void Compiler::lower_assign(Stmt& st, const ast::Stmt& s) {
     if (st.op == Stmt::Assign::set) {
         st.value = v;
     } else {
+        // The place's value now, read once by the interpreter (its indices evaluated once) into a local.
+        st.current = new_slot();
+        Node current;
+        current.op = Op::local;
+        current.slot = st.current;
+        const NodeId read = g().add(std::move(current));
         Node n;
         n.op = st.op == Stmt::Assign::add ? Op::add : Op::sub;
-        n.a = current;
+        n.a = read;
         n.b = v;
         n.origin = s.value.get();
         st.value = g().add(std::move(n));

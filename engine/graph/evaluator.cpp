@@ -524,9 +524,11 @@ Value Evaluator::index(const Node& n, NodeId id) {
     const Value l = eval(n.a);
     const Value i = eval(n.b);
     if (fault_) return Value::none();
-    if (i.integer < 0 || static_cast<std::size_t>(i.integer) >= l.items->size())
-        return fail(id, fmt::format("index {} is out of range for a list of {}", i.integer, l.items->size()));
-    return (*l.items)[static_cast<std::size_t>(i.integer)];
+    // As in Python, a negative index counts from the end: -1 is the last element.
+    const auto size = static_cast<std::int64_t>(l.items->size());
+    const std::int64_t k = i.integer < 0 ? i.integer + size : i.integer;
+    if (k < 0 || k >= size) return fail(id, fmt::format("index {} is out of range for a list of {}", i.integer, size));
+    return (*l.items)[static_cast<std::size_t>(k)];
 }
 
 Value Evaluator::aggregate(const Node& n) {   // a list or a record

@@ -17,12 +17,12 @@ using graph::Value;
 
 namespace {
 
-// A copy of `root` with the field at `path[i..]` replaced by `v`. Records are values.
-Value with_field(const Value& root, const std::vector<std::uint32_t>& path, std::size_t i, Value v) {
-    if (i == path.size()) return v;
+// A copy of `root` with the field or element at `at[i..]` replaced by `v`. Records and lists are values.
+Value with_part(const Value& root, const std::vector<std::size_t>& at, std::size_t i, Value v) {
+    if (i == at.size()) return v;
     std::vector<Value> items = *root.items;
-    items[path[i]] = with_field(items[path[i]], path, i + 1, std::move(v));
-    Value out = Value::of_list(std::move(items), Kind::record);
+    items[at[i]] = with_part(items[at[i]], at, i + 1, std::move(v));
+    Value out = Value::of_list(std::move(items), root.kind);
     out.ref = root.ref;
     return out;
 }
@@ -97,12 +97,9 @@ struct Interpreter::Impl final : graph::Host {
                     eval.set_local(s.slot, std::move(*v));
                     break;
                 }
-                case Stmt::Kind::assign: {
-                    auto v = value(s.value);
-                    if (!v) return false;
-                    state[s.slot] = with_field(state[s.slot], s.path, 0, std::move(*v));
+                case Stmt::Kind::assign:
+                    if (!assign(s)) return false;
                     break;
-                }
                 case Stmt::Kind::if_:
                     for (const auto& [condition, body] : s.branches) {
                         bool taken = true;
@@ -137,9 +134,55 @@ struct Interpreter::Impl final : graph::Host {
                     proposed.push_back(b->ref);
                     break;
                 }
+                case Stmt::Kind::end: {
+                    auto reason = value(s.value);
+                    if (!reason) return false;
+                    if (!keep(reason->text, s.value)) {
+                        stop(eval.fault()->message, eval.fault()->node);
+                        return false;
+                    }
+                    EpisodeEnd e;
+                    e.reason = std::move(reason->text);
+                    e.step = step;
+                    e.agent = agent;
+                    e.where = s.range;
+                    trace->ended = std::move(e);
+                    stopped = true;   // at once: nothing more of this step runs, and no later step
+                    return false;
+                }
             }
         }
         return !stopped;
+    }
+
+    // `place = v`, `place += v`, `place -= v`. As in Python, `=` evaluates the value before the
+    // place's indices; `+=` and `-=` the indices (once), then the value.
+    bool assign(const Stmt& s) {
+        std::optional<Value> v;
+        if (s.op == Stmt::Assign::set && !(v = value(s.value))) return false;
+        std::vector<std::size_t> at(s.path.size());
+        const Value* part = &state[s.slot];
+        for (std::size_t i = 0; i < s.path.size(); ++i) {
+            at[i] = s.path[i];
+            if (i < s.path_index.size() && s.path_index[i] != graph::no_node) {
+                auto index = value(s.path_index[i]);
+                if (!index) return false;
+                const auto size = static_cast<std::int64_t>(part->items->size());
+                const std::int64_t k = index->integer < 0 ? index->integer + size : index->integer;
+                if (k < 0 || k >= size) {
+                    stop(fmt::format("index {} is out of range for a list of {}", index->integer, size), s.path_index[i]);
+                    return false;
+                }
+                at[i] = static_cast<std::size_t>(k);
+            }
+            part = &(*part->items)[at[i]];
+        }
+        if (s.op != Stmt::Assign::set) {
+            eval.set_local(s.current, *part);
+            if (!(v = value(s.value))) return false;
+        }
+        state[s.slot] = with_part(state[s.slot], at, 0, std::move(*v));
+        return true;
     }
 
     // One operation of the step's budget for a statement (its position: `at`); false when spent.

@@ -20,12 +20,14 @@ using graph::no_node;
 using graph::NodeId;
 
 struct Stmt {
-    enum class Kind : std::uint8_t { eval, let, assign, if_, for_, propose };
+    enum class Kind : std::uint8_t { eval, let, assign, if_, for_, propose, end };
     enum class Assign : std::uint8_t { set, add, sub };
     Kind kind = Kind::eval;
-    NodeId value = no_node;                  // eval/let/assign value, for source, proposed behaviour
+    NodeId value = no_node;                  // eval/let/assign value, for source, proposed behaviour, end reason
     std::uint32_t slot = 0;                  // let, for: the local; assign: the state slot
-    std::vector<std::uint32_t> path;         // assign: field indices, outermost first
+    std::vector<std::uint32_t> path;         // assign: field indices, outermost first (0 for an element)
+    std::vector<NodeId> path_index;          // assign: per step of `path`, the index of an element `[i]`, else no_node
+    std::uint32_t current = 0;               // assign with `+=`/`-=`: the local holding the place's value, which `value` reads
     Assign op = Assign::set;
     std::vector<std::pair<NodeId, std::uint32_t>> branches;   // if: condition (no_node: else) → block
     std::uint32_t body = 0;                  // for: the block

@@ -53,6 +53,14 @@ struct RunFault {
     std::int64_t step = 0;
 };
 
+// An episode ended by an agent's `end "reason";`: the run stops there, at once.
+struct EpisodeEnd {
+    std::string reason;
+    std::int64_t step = 0;
+    std::uint32_t agent = 0;          // who ended it
+    Range where;                      // the `end` statement
+};
+
 struct Trace {
     std::string scenario;             // the scenario's name (or the world's when run bare)
     std::string description;          // the scenario's doc string
@@ -70,6 +78,7 @@ struct Trace {
     std::vector<Note> notes;
     std::vector<std::vector<VarState>> final_state;            // per agent, its vars after the run
     std::optional<RunFault> fault;
+    std::optional<EpisodeEnd> ended;                           // when an agent ended the run
 
     // The executed behaviour at `step`, if a decision was taken then.
     const DecisionRecord* decision_at(std::int64_t step) const {
