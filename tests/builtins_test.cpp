@@ -338,6 +338,8 @@ TEST_CASE("builtins: range counts from 0 and append adds at the end, both paid f
 
 }  // namespace ethos::test
 
+namespace ethos::test {
+
 TEST_CASE("builtins: parse reads a label back into its enum's member, byte for byte, and none for any other text") {
     const auto index = builtins::find("parse");
     REQUIRE(index);
@@ -361,3 +363,5 @@ TEST_CASE("builtins: parse reads a label back into its enum's member, byte for b
     CHECK(parse("x").kind == Kind::none);         // another enum's label
     CHECK(parse("").kind == Kind::none);
 }
+
+}  // namespace ethos::test
