@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string_view>
 #include <fmt/format.h>
 
 #include "engine/analysis/explorer.hpp"
@@ -142,10 +143,12 @@ TEST_CASE("explorer: a threshold field of the assessment is cut along its trait 
         CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
     }
     // Either side of the bound, as `ethos decide` would run it.
-    for (const auto& [patience, executed] : {std::pair{4.0, "mist"}, std::pair{std::nextafter(4.0, 5.0), "wait"}}) {
+    for (const auto& side : {std::pair{4.0, "mist"}, std::pair{std::nextafter(4.0, 5.0), "wait"}}) {
+        const double patience = side.first;   // not a structured binding: clang 14 cannot capture one (CAPTURE)
+        const std::string_view executed = side.second;
         CAPTURE(patience);
         const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(scenario_index(*e.loaded->run, "dry"), {patience, 5.0}, "probe"));
-        CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)).find(executed == std::string("mist") ? " M " : " W ") != std::string::npos);
+        CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)).find(executed == "mist" ? " M " : " W ") != std::string::npos);
     }
 }
 
