@@ -149,8 +149,13 @@ public:
             case StmtKind::assign:
             {
                 std::string place = s.place.empty() ? std::string() : s.place[0].text;
-                for (std::size_t i = 1; i < s.place.size(); ++i)
-                    place += i < s.place_index.size() && s.place_index[i] ? "[" + expr(*s.place_index[i]) + "]" : "." + s.place[i].text;
+                // Appended by format, not `"[" + string&&`: g++ 12 -O3 warns falsely (-Wrestrict) on that.
+                for (std::size_t i = 1; i < s.place.size(); ++i) {
+                    if (i < s.place_index.size() && s.place_index[i])
+                        place += fmt::format("[{}]", expr(*s.place_index[i]));
+                    else
+                        place += fmt::format(".{}", s.place[i].text);
+                }
                 return fmt::format("(assign{} {} {} {})", here, place, s.op, expr(*s.value));
             }
             case StmtKind::if_: {
