@@ -24,10 +24,19 @@ option(ETHOS_INSTALL "Generate the install rules (cmake/install.cmake)" ${PROJEC
 # never fails on a warning that a newer compiler invents.
 option(ETHOS_WERROR "Treat compiler warnings as errors" OFF)
 option(ETHOS_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; see tools/fuzz)" OFF)
-# Options for the code that does not ship (the tests, the benches and their baseline, the fuzz
-# replays), after the build type's: CI's sanitizer build gives -O1 there, where the suite's own
-# code costs most of the compile time, and keeps -O3 for the library and the command line.
-set(ETHOS_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options (a ;-list) for the tests, benches and fuzz replays")
+# Options for the code that does not ship, after the build type's. The suite's cost is code
+# generation, not parsing: a test file at -O2 -g takes twice as long as at -O1 -g1 (line tables
+# only), and its run time is the engine's, which keeps the build type's flags. A Debug build keeps
+# full debug information in the tests too. The benches and their baseline measure what a user's
+# build runs, so they take the build type's flags unless ETHOS_BENCH_COMPILE_OPTIONS says otherwise
+# (CI's sanitizer build, where they only compile: -O1).
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(ethos_default_test_options "")
+else()
+  set(ethos_default_test_options "-O1;-g1")
+endif()
+set(ETHOS_TEST_COMPILE_OPTIONS "${ethos_default_test_options}" CACHE STRING "Extra compile options (a ;-list) for the tests and fuzz replays")
+set(ETHOS_BENCH_COMPILE_OPTIONS "" CACHE STRING "Extra compile options (a ;-list) for the benches and their baseline")
 
 find_package(pegtl 3.2.7 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)

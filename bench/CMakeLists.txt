@@ -2,7 +2,7 @@
 # noisy). decision_bench --allocations, a count, is: tests/CMakeLists.txt.
 # docs/performance.md says what each measures and how to read it.
 find_package(benchmark REQUIRED)
-add_compile_options(${ETHOS_TEST_COMPILE_OPTIONS})   # CMakeLists.txt
+add_compile_options(${ETHOS_BENCH_COMPILE_OPTIONS})   # CMakeLists.txt
 # ethos against the hand-specialised baseline, side by side (Google Benchmark), with the counting
 # allocator that makes "no allocation per decision" a number.
 add_executable(decision_bench decision_bench.cpp support/counting_allocator.cpp)
