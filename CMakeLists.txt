@@ -50,7 +50,11 @@ if(ETHOS_WERROR)
 endif()
 # No path of the source or build tree reaches a binary (debug information, __FILE__): the CLI and
 # the library are relocatable, and an installed ethos never looks into the tree it was built in.
-add_compile_options("-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=" "-ffile-prefix-map=${PROJECT_BINARY_DIR}/=")
+# The build folder without its slash as well: it is every object's compilation directory, which a
+# build outside the source tree (cmake -B /elsewhere) would otherwise leave in the debug information.
+# Listed first, as g++ tries the maps last to first.
+add_compile_options("-ffile-prefix-map=${PROJECT_BINARY_DIR}=." "-ffile-prefix-map=${PROJECT_SOURCE_DIR}/="
+                    "-ffile-prefix-map=${PROJECT_BINARY_DIR}/=")
 if(ETHOS_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
