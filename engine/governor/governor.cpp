@@ -108,15 +108,20 @@ void to_query(kb::Value& out, const Value& v, const Program& p) {
         case Kind::enumeration: text(p.enums[v.ref].labels[v.member]); return;
         case Kind::behaviour: text(p.behaviours[v.ref]); return;
         case Kind::list: {   // a set-valued feature's query: its elements' texts, as a set
+            // Written over the strings the last candidate left, so that a set of the same size
+            // allocates nothing from one candidate to the next.
             kb::Value one;
-            out.items.clear();
+            std::size_t n = 0;
             if (v.items)
                 for (const Value& x : *v.items) {
                     to_query(one, x, p);
-                    if (one.tag == kb::Value::Tag::text) out.items.push_back(one.text);
+                    if (one.tag != kb::Value::Tag::text) continue;
+                    if (n == out.items.size()) out.items.emplace_back();
+                    out.items[n++].assign(one.text);
                 }
-            std::sort(out.items.begin(), out.items.end());
-            out.items.erase(std::unique(out.items.begin(), out.items.end()), out.items.end());
+            std::sort(out.items.begin(), out.items.begin() + static_cast<std::ptrdiff_t>(n));
+            n = static_cast<std::size_t>(std::unique(out.items.begin(), out.items.begin() + static_cast<std::ptrdiff_t>(n)) - out.items.begin());
+            out.items.resize(n);
             out.tag = kb::Value::Tag::set;
             out.text.clear();
             out.number = 0.0;

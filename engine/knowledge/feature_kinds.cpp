@@ -2,31 +2,19 @@
 // kind or a transform: the entries are in feature_kinds.hpp.
 #include "engine/knowledge/feature_kinds.hpp"
 
+#include "engine/knowledge/named.hpp"
+
 namespace ethos::kb {
 
-std::optional<Kind> kind_named(std::string_view name) {
-    for (const KindEntry& k : kinds)
-        if (k.name == name) return k.kind;
-    return std::nullopt;
-}
+std::optional<Kind> kind_named(std::string_view name) { return named(kinds, name, &KindEntry::kind); }
 
 std::optional<Transform> transform_named(std::string_view name) {
-    for (const TransformEntry& t : transforms)
-        if (t.name == name) return t.transform;
-    return std::nullopt;
+    return named(transforms, name, &TransformEntry::transform);
 }
 
-std::vector<std::string> kind_names() {
-    std::vector<std::string> out;
-    for (const KindEntry& k : kinds) out.emplace_back(k.name);
-    return out;
-}
+std::vector<std::string> kind_names() { return names(kinds); }
 
-std::vector<std::string> transform_names() {
-    std::vector<std::string> out;
-    for (const TransformEntry& t : transforms) out.emplace_back(t.name);
-    return out;
-}
+std::vector<std::string> transform_names() { return names(transforms); }
 
 std::string listed(const std::vector<std::string>& names) {
     std::string out;

@@ -1,6 +1,8 @@
 // The neighbour selections (selection.hpp), one entry each.
 #include "engine/knowledge/selection.hpp"
 
+#include "engine/knowledge/named.hpp"
+
 #include <algorithm>
 #include <array>
 
@@ -43,15 +45,9 @@ std::span<const SelectionEntry> selections() { return table; }
 const SelectionEntry& entry(Selection s) { return table[static_cast<std::size_t>(s)]; }
 
 std::optional<Selection> selection_named(std::string_view name) {
-    for (const SelectionEntry& e : table)
-        if (e.name == name) return e.selection;
-    return std::nullopt;
+    return named(table, name, &SelectionEntry::selection);
 }
 
-std::vector<std::string> selection_names() {
-    std::vector<std::string> out;
-    for (const SelectionEntry& e : table) out.emplace_back(e.name);
-    return out;
-}
+std::vector<std::string> selection_names() { return names(table); }
 
 }  // namespace ethos::kb
