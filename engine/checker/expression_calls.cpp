@@ -25,7 +25,8 @@ const std::vector<std::string>& builtin_names() {
         std::vector<std::string> out;
         for (const builtins::Builtin& b : builtins::all())
             if (b.callable) out.emplace_back(b.name);
-        for (const char* host : {"receive", "send", "note", "decide", "executed", "recommended", "timeline", "behaviour_id"})
+        for (const char* host : {"receive", "send", "note", "decide", "last_recommended", "last_desirability", "last_acceptable",
+                                 "executed", "recommended", "timeline", "behaviour_id"})
             out.emplace_back(host);
         return out;
     }();
@@ -460,7 +461,7 @@ TypeId ExprChecker::discretise_call(const builtins::Builtin& b, const ast::Expr&
 TypeId ExprChecker::scenario_builtin(const std::string& f, const ast::Expr& e) {
     const bool in_statement = cx_.where == Where::statement;
     const bool in_expect = cx_.where == Where::expectation;
-    if (one_of(f, {"receive", "send", "note", "decide"}) && !in_statement) {
+    if (one_of(f, {"receive", "send", "note", "decide", "last_recommended", "last_desirability", "last_acceptable"}) && !in_statement) {
         error("E0409", e.range, fmt::format("`{}` can only be called in an agent's handler", f));
         return t_.error();
     }
@@ -502,6 +503,17 @@ TypeId ExprChecker::scenario_builtin(const std::string& f, const ast::Expr& e) {
         return t_.unit();
     }
     if (f == "decide") return decide(e);
+    // The run's last decision, whichever agent made it: its recommended set in proposal order
+    // (empty before the first), and a candidate's desirability and acceptability (`none` before the
+    // first decision, or for a behaviour that was not proposed to it).
+    if (f == "last_recommended") {
+        positional(e, 0, f);
+        return t_.list(t_.behaviour());
+    }
+    if (f == "last_desirability" || f == "last_acceptable") {
+        if (positional(e, 1, f)) want(*args[0].value, t_.behaviour(), "a candidate's behaviour");
+        return t_.optional(f == "last_acceptable" ? t_.boolean() : t_.number());
+    }
     if (f == "executed") {
         if (positional(e, 1, f)) want(*args[0].value, t_.integer(), "a step");
         return t_.optional(t_.behaviour());

@@ -45,8 +45,12 @@ enum class Op : std::uint8_t {
     host,        // b = HostFn; args; a = catalogue index for behaviour_id. Run by the interpreter
 };
 
-// What only the scenario interpreter can do: its mailboxes, the governor, the finished run.
-enum class HostFn : std::uint8_t { step, receive, send, note, decide, executed, recommended, timeline, behaviour_id };
+// What only the scenario interpreter can do: its mailboxes, the governor and the decision it last
+// made (last_*), the finished run.
+enum class HostFn : std::uint8_t {
+    step, receive, send, note, decide, last_recommended, last_desirability, last_acceptable,
+    executed, recommended, timeline, behaviour_id
+};
 
 struct Pattern {
     enum class Kind : std::uint8_t { wildcard, none, value } kind = Kind::wildcard;

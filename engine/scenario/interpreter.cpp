@@ -249,6 +249,9 @@ struct Interpreter::Impl final : graph::Host {
                 trace->notes.push_back({step, agent, args[0].text});
                 return Value::none();
             case HostFn::decide: return decide(std::move(args), node);
+            case HostFn::last_recommended:
+            case HostFn::last_desirability:
+            case HostFn::last_acceptable: return last_decision(fn, args);
             case HostFn::executed:
             case HostFn::recommended:
             case HostFn::timeline:
@@ -284,6 +287,23 @@ struct Interpreter::Impl final : graph::Host {
         trace->decisions.push_back(std::move(record));
         if (const auto& handler = world->agents[agent].on_behaviour[executed]) exec(*handler);
         return Value::of_behaviour(executed);
+    }
+
+    // What the world sees of the run's last decision (any agent's): the recommended set in proposal
+    // order, and a candidate's desirability and acceptability, that of the first candidate of its
+    // behaviour; `none` (or no recommended) before the first decision or for a behaviour not proposed.
+    Value last_decision(HostFn fn, const std::vector<Value>& args) const {
+        if (trace->decisions.empty()) return fn == HostFn::last_recommended ? Value::of_list({}) : Value::none();
+        const governor::Decision& d = trace->decisions.back().decision;
+        if (fn == HostFn::last_recommended) {
+            std::vector<Value> out;
+            for (std::uint32_t i : d.recommended) out.push_back(Value::of_behaviour(d.candidates[i].behaviour));
+            return Value::of_list(std::move(out));
+        }
+        for (const governor::CandidateReport& c : d.candidates)
+            if (c.behaviour == args[0].ref)
+                return fn == HostFn::last_desirability ? Value::of_number(c.desirability) : Value::of_bool(c.desirability > 0);
+        return Value::none();
     }
 
     // ------------------------------------------------ expectations over the finished run
