@@ -64,6 +64,7 @@ enum class ExprKind {
     field,                                    // a.f
     index,                                    // a[i]
     list,                                     // [a, b]
+    iterate,                                  // iterate x = a up to n { b }
 };
 
 struct StringPart {
@@ -103,8 +104,8 @@ struct Expr {
     bool bool_value = false;         // boolean
     std::string spelling;            // integer/number: the literal as written (kept by the formatter)
     std::vector<StringPart> parts;   // string
-    Name name;                       // name, field (the field), let/reduce (the bound variable)
-    std::vector<ExprPtr> operands;   // unary: [a]; binary: [a, b]; conditional: [c, a, b]; let: [a, b];
+    Name name;                       // name, field (the field), let/reduce/iterate (the bound variable)
+    std::vector<ExprPtr> operands;   // unary: [a]; binary: [a, b]; conditional: [c, a, b]; let: [a, b]; iterate: [a, n, b];
                                      // match: [subject]; call/reduce: [callee]; field: [a]; index: [a, i];
                                      // list: items; reduce also [callee, source, body] and optional where
     ExprPtr where;                   // reduce filter

@@ -60,6 +60,7 @@ public:
             case ExprKind::binary: return node(e.op, join(e.operands));
             case ExprKind::conditional: return node("if", join(e.operands));
             case ExprKind::let: return node("let", fmt::format("{} {}", e.name.text, join(e.operands)));
+            case ExprKind::iterate: return node("iterate", fmt::format("{} {}", e.name.text, join(e.operands)));
             case ExprKind::match: {
                 std::string s = expr(*e.operands[0]);
                 for (const Arm& a : e.arms) {

@@ -61,6 +61,8 @@ template <> inline constexpr const char* error_message<reduce_colon> = "expected
 template <> inline constexpr const char* error_message<kw_then> = "expected `then`";
 template <> inline constexpr const char* error_message<kw_else> = "expected `else` (an `if` expression needs both branches)";
 template <> inline constexpr const char* error_message<kw_in> = "expected `in`";
+template <> inline constexpr const char* error_message<kw_up_to> = "expected `up to` and the most rounds of the `iterate`";
+template <> inline constexpr const char* error_message<iterate_close> = "expected `}` after the body of the `iterate`";
 template <> inline constexpr const char* error_message<match_open> = "expected `{` after the value to match";
 template <> inline constexpr const char* error_message<match_close> = "expected `,` or `}` after a match arm";
 template <> inline constexpr const char* error_message<arm_arrow> = "expected `=>` after the pattern";

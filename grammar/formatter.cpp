@@ -29,6 +29,7 @@ int prec(const Expr& e) {
     switch (e.kind) {
         case ExprKind::conditional:
         case ExprKind::let:
+        case ExprKind::iterate:
             return p_prefix;
         case ExprKind::binary:
             return binary_prec(e.op);
@@ -120,7 +121,7 @@ Doc bracketed(const std::string& open, std::vector<Doc> items, const std::string
 // The expressions that read better broken after their `=` than inside: a chain of conditions,
 // a `let`, a chain of operators (a comparison, which does not break, is not one).
 bool breaks_after_operator(const Expr& e) {
-    return e.kind == ExprKind::conditional || e.kind == ExprKind::let ||
+    return e.kind == ExprKind::conditional || e.kind == ExprKind::let || e.kind == ExprKind::iterate ||
            (e.kind == ExprKind::binary && binary_prec(e.op) != p_compare);
 }
 
@@ -302,6 +303,9 @@ struct ExprPrinter {
             case ExprKind::let:
                 return Doc::group("let " + e.name.text + " = " + expr(*e.operands[0]) + " in" + Doc::line() +
                                   expr(*e.operands[1]));
+            case ExprKind::iterate:
+                return Doc::group("iterate " + e.name.text + " = " + expr(*e.operands[0]) + " up to " + expr(*e.operands[1]) +
+                                  " {" + Doc::nest(Doc::line() + expr(*e.operands[2])) + Doc::line() + "}");
             case ExprKind::match:
                 return match(e);
             case ExprKind::call:

@@ -83,8 +83,9 @@ struct kw_false : TAO_PEGTL_KEYWORD("false") {};
 struct kw_none : TAO_PEGTL_KEYWORD("none") {};
 struct kw_for : TAO_PEGTL_KEYWORD("for") {};
 struct kw_propose : TAO_PEGTL_KEYWORD("propose") {};
+struct kw_iterate : TAO_PEGTL_KEYWORD("iterate") {};
 struct reserved : sor<kw_and, kw_or, kw_not, kw_if, kw_then, kw_else, kw_let, kw_in, kw_match, kw_true, kw_false,
-                      kw_none, kw_for, kw_propose> {};
+                      kw_none, kw_for, kw_propose, kw_iterate> {};
 
 // Words that open declarations and items; not reserved, so `value` or `steps` stay usable as names.
 struct kw_import : TAO_PEGTL_KEYWORD("import") {};
@@ -251,7 +252,11 @@ struct or_expr : seq<and_expr, star<ws, kw_or, ws, must<and_expr>>> {};
 struct coalesce : seq<or_expr, star<ws, op_coalesce, ws, must<or_expr>>> {};
 struct if_expr : if_must<kw_if, ws, expr, ws, kw_then, ws, expr, ws, kw_else, ws, expr> {};
 struct let_expr : if_must<kw_let, ws, name, ws, equals, ws, expr, ws, kw_in, ws, expr> {};
-struct expr : nest<sor<if_expr, let_expr, coalesce>> {};
+// `iterate x = init up to n { body }`: `up` and `to` are not reserved (`to:` labels a discretise).
+struct kw_up_to : seq<TAO_PEGTL_KEYWORD("up"), ws, TAO_PEGTL_KEYWORD("to")> {};
+struct iterate_close : rbrace {};
+struct iterate_expr : if_must<kw_iterate, ws, name, ws, equals, ws, expr, ws, kw_up_to, ws, expr, ws, lbrace, ws, expr, ws, iterate_close> {};
+struct expr : nest<sor<if_expr, let_expr, iterate_expr, coalesce>> {};
 
 // ---------------------------------------------------------------- statements
 

@@ -48,7 +48,7 @@ using selector = pegtl::parse_tree::selector<
         g::type, g::type_list, g::type_ranged, g::type_range, g::kw_number, g::kw_int, g::kw_bool, g::kw_string,
         g::kw_dist, g::kw_bin, g::kw_behaviour_type, g::type_named, g::type_optional,
         // expressions
-        g::expr, g::if_expr, g::let_expr, g::not_apply, g::neg_expr, g::field_suffix, g::call_suffix,
+        g::expr, g::if_expr, g::let_expr, g::iterate_expr, g::not_apply, g::neg_expr, g::field_suffix, g::call_suffix,
         g::index_suffix, g::reduce_args, g::reduce_where, g::call_arg, g::arg_label, g::list_lit, g::match_expr,
         g::match_arm, g::pattern, g::pattern_path, g::pattern_neg,
         // statements
@@ -348,6 +348,12 @@ private:
             e->name = name(at(n, 0));
             e->operands.push_back(expr(at(n, 1)));
             e->operands.push_back(expr(at(n, 2)));
+            return e;
+        }
+        if (n.is_type<g::iterate_expr>()) {   // children: the name, init, bound, body
+            auto e = make(ast::ExprKind::iterate, range(n));
+            e->name = name(at(n, 0));
+            for (std::size_t i = 1; i < 4; ++i) e->operands.push_back(expr(at(n, i)));
             return e;
         }
         if (n.is_type<g::identifier>()) {
@@ -738,7 +744,7 @@ SyntaxError refine(std::string message, std::string_view text, std::uint32_t at)
         if (text.substr(back, at - back).find('\n') != std::string_view::npos) e.at = back;
     }
     if (e.message == "expected a name") {
-        for (const char* word : {"and", "else", "false", "for", "if", "in", "let", "match", "none", "not", "or", "propose",
+        for (const char* word : {"and", "else", "false", "for", "if", "in", "iterate", "let", "match", "none", "not", "or", "propose",
                                  "then", "true"})
             if (starts(word)) {
                 e.message = fmt::format("`{}` is a reserved word and cannot be a name", word);

@@ -79,6 +79,13 @@ public:
             }
             case Op::native: return walk_native(n);
             case Op::reduce: return walk_reduce(n);
+            case Op::iterate: {   // the body's rounds compose: only which traits reach it is known
+                const Use init = walk(n.a);
+                locals_[n.slot] = opaque(init.traits);
+                const Use body = walk(n.b);
+                locals_[n.slot] = opaque(init.traits | body.traits);
+                return opaque(init.traits | walk(n.b).traits);
+            }
             default: return walk_opaque(n);
         }
     }

@@ -146,6 +146,32 @@ TypeId ExprChecker::let(const ast::Expr& e) {
     return body;
 }
 
+// `iterate x = init up to n { body }`; n at most 10^6 (an evaluation's budget is 10^7 operations).
+static constexpr std::int64_t max_iterate_rounds = 1'000'000;
+
+// x is init, then body's value, until body gives x again or n rounds have run; n is a positive int
+// constant (so every evaluation stays bounded), and the body gives x's type.
+TypeId ExprChecker::iterate(const ast::Expr& e) {
+    const TypeId v = sub(*e.operands[0]);
+    const ast::Expr& bound = *e.operands[1];
+    const TypeId bt = sub(bound);
+    const auto rounds = bad(bt) ? std::optional<std::int64_t>(1) : c_.constant_integer(bound, cx_.module);
+    if (!rounds || *rounds < 1 || *rounds > max_iterate_rounds)
+        error("E0690", bound.range,
+              fmt::format("the most rounds of an `iterate` must be an int constant from 1 to {}", max_iterate_rounds),
+              "write the bound as a number or a `const`, e.g. `up to 100`; the operation budget still bounds the rounds' work");
+    c_.locals().push_back({e.name.text, v, e.name.range, false, false});
+    const TypeId body = sub(*e.operands[2]);
+    if (!bad(v) && !bad(body) && !t_.assignable(body, v))
+        error("E0691", e.operands[2]->range,
+              fmt::format("the body of an `iterate` must give {}, the type of `{}`, but this is {}", name_of(v), e.name.text, name_of(body)),
+              "each round's value becomes the variable's next value; give the initial value the type of the rounds");
+    if (!c_.locals().back().used && !e.name.text.starts_with("_"))
+        c_.diags().warning("W0002", e.name.range, fmt::format("`{}` is never used", e.name.text));
+    c_.locals().pop_back();
+    return bad(v) ? body : v;
+}
+
 TypeId ExprChecker::match(const ast::Expr& e) {
     const TypeId subject = sub(*e.operands[0]);
     const TypeId base = t_.strip_optional(subject);
@@ -318,6 +344,7 @@ TypeId ExprChecker::check(const ast::Expr& e) {
         case ast::ExprKind::binary: return binary(e);
         case ast::ExprKind::conditional: return conditional(e);
         case ast::ExprKind::let: return let(e);
+        case ast::ExprKind::iterate: return iterate(e);
         case ast::ExprKind::match: return match(e);
         case ast::ExprKind::call: return call(e);
         case ast::ExprKind::reduce: return reduce(e);

@@ -58,6 +58,7 @@ private:
     TypeId join_or_report(TypeId a, TypeId b, Range r, const char* what);
     TypeId conditional(const ast::Expr& e);
     TypeId let(const ast::Expr& e);
+    TypeId iterate(const ast::Expr& e);
     TypeId match(const ast::Expr& e);
     void pattern_path(const ast::Pattern& p, TypeId base, std::set<std::string>& covered);
     TypeId reduce(const ast::Expr& e);

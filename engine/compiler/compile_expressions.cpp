@@ -434,6 +434,7 @@ NodeId Compiler::lower(const ast::Expr& e) {
         case ast::ExprKind::conditional:
         case ast::ExprKind::index: return lower_operator(e);
         case ast::ExprKind::let: return lower_let(e);
+        case ast::ExprKind::iterate: return lower_iterate(e);
         case ast::ExprKind::match: return lower_match(e);
         case ast::ExprKind::call: return call(e);
         case ast::ExprKind::reduce: return reduce(e);
@@ -508,6 +509,20 @@ NodeId Compiler::lower_let(const ast::Expr& e) {
     n.slot = new_slot();
     scope_.emplace_back(e.name.text, n.slot);
     n.b = expr(*e.operands[1]);
+    scope_.pop_back();
+    return add(std::move(n));
+}
+
+// The bound is the checker's positive int constant (at most 10^6), kept in c.
+NodeId Compiler::lower_iterate(const ast::Expr& e) {
+    Node n;
+    n.op = Op::iterate;
+    n.origin = &e;
+    n.a = expr(*e.operands[0]);
+    n.c = static_cast<NodeId>(constant_number(*e.operands[1]));
+    n.slot = new_slot();
+    scope_.emplace_back(e.name.text, n.slot);
+    n.b = expr(*e.operands[2]);
     scope_.pop_back();
     return add(std::move(n));
 }

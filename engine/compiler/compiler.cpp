@@ -104,7 +104,7 @@ std::string dump_graph(const governor::Program& program, const SourceSet& source
     static const char* ops[] = {"constant", "input", "candidate", "trait", "local", "shared", "neg", "not", "add", "sub",
                                 "mul",      "div",   "mod",       "eq",    "ne",    "lt",     "le",  "gt",  "ge",  "and",
                                 "or",       "coalesce", "cond",   "let",   "match", "field",  "bin_field", "index", "list",
-                                "record",   "native", "reduce", "state", "host"};
+                                "record",   "native", "reduce", "state", "host", "iterate"};
     std::string out;
     Evaluator shower(program);
     for (NodeId i = 0; i < program.graph.nodes.size(); ++i) {
@@ -117,7 +117,7 @@ std::string dump_graph(const governor::Program& program, const SourceSet& source
         }
         for (NodeId x : {n.a, n.b, n.c})
             if (x != no_node && n.op != Op::input && n.op != Op::trait && n.op != Op::field && n.op != Op::bin_field &&
-                n.op != Op::native && n.op != Op::reduce && n.op != Op::match && n.op != Op::record)
+                n.op != Op::native && n.op != Op::reduce && n.op != Op::match && n.op != Op::record && n.op != Op::iterate)
                 out += fmt::format(" %{}", x);
         if (n.op == Op::input) out += " " + program.inputs[n.a].name;
         if (n.op == Op::trait) out += " " + program.traits[n.a].name;
@@ -127,6 +127,7 @@ std::string dump_graph(const governor::Program& program, const SourceSet& source
         for (NodeId x : n.args)
             if (x != no_node) out += fmt::format(" %{}", x);
         if (n.op == Op::local || n.op == Op::let || n.op == Op::reduce) out += fmt::format(" slot {}", n.slot);
+        if (n.op == Op::iterate) out += fmt::format(" %{} %{} slot {} up to {}", n.a, n.b, n.slot, n.c);
         if (n.op == Op::shared) out += fmt::format(" {} per {}", n.text, n.per_candidate ? "candidate" : "decision");
         if (n.located) {
             const SourceFile& f = sources.file(n.range.file);

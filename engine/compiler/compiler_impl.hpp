@@ -162,6 +162,7 @@ private:
     [[gnu::noinline]] NodeId lower_name(const ast::Expr& e);
     [[gnu::noinline]] NodeId lower_operator(const ast::Expr& e);
     [[gnu::noinline]] NodeId lower_let(const ast::Expr& e);
+    [[gnu::noinline]] NodeId lower_iterate(const ast::Expr& e);
     [[gnu::noinline]] NodeId lower_match(const ast::Expr& e);
     [[gnu::noinline]] NodeId lower_list(const ast::Expr& e);
 

@@ -46,7 +46,7 @@ std::vector<bool> reachable(const Program& p) {
             case Op::constant: case Op::input: case Op::candidate: case Op::trait: case Op::local: case Op::state: break;
             case Op::shared: case Op::neg: case Op::not_: case Op::field: case Op::bin_field: push(n.a); break;
             case Op::add: case Op::sub: case Op::mul: case Op::div: case Op::mod: case Op::eq: case Op::ne: case Op::lt:
-            case Op::le: case Op::gt: case Op::ge: case Op::and_: case Op::or_: case Op::coalesce: case Op::let: case Op::index:
+            case Op::le: case Op::gt: case Op::ge: case Op::and_: case Op::or_: case Op::coalesce: case Op::let: case Op::iterate: case Op::index:
                 push(n.a);
                 push(n.b);
                 break;

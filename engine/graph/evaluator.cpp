@@ -397,6 +397,22 @@ Value Evaluator::reduce(const Node& n, NodeId id) {
     return result;
 }
 
+// `iterate x = init up to c { body }`: the first round whose value equals x's, or the value after
+// c rounds. Each round is charged one operation besides its body's, so the budget bounds it.
+Value Evaluator::iterate(const Node& n, NodeId id) {
+    Value x = eval(n.a);
+    for (NodeId round = 0; round < n.c && !fault_; ++round) {
+        if (++spent_ > limit_) return over_budget(id);
+        set_local(n.slot, x);
+        Value next = eval(n.b);
+        if (fault_) break;
+        if (equal(next, x)) return next;
+        x = std::move(next);
+    }
+    if (fault_) return Value::none();
+    return x;
+}
+
 std::optional<Value> Evaluator::reduce_by_kernel(const Node& n, const Value& source) {
     const Kernel& k = g_.kernels[n.c];
     const std::uint32_t r = n.b;
@@ -639,6 +655,7 @@ Value Evaluator::eval_node(NodeId id) {
         case Op::record: return aggregate(n);
         case Op::native: return native(n, id);
         case Op::reduce: return reduce(n, id);
+        case Op::iterate: return iterate(n, id);
         case Op::state: return (*state_)[n.slot];
         case Op::host: return host(n, id);
     }

@@ -207,6 +207,7 @@ private:
     [[gnu::noinline]] Value host(const Node& n, NodeId id);
     [[gnu::noinline]] Value native(const Node& n, NodeId id);
     [[gnu::noinline]] Value reduce(const Node& n, NodeId id);
+    [[gnu::noinline]] Value iterate(const Node& n, NodeId id);
     // The reduction by its kernel, or nothing when the walk must do it (kernel.hpp).
     std::optional<Value> reduce_by_kernel(const Node& n, const Value& source);
     [[gnu::noinline]] Value match(const Node& n, NodeId id);

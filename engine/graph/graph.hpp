@@ -43,6 +43,7 @@ enum class Op : std::uint8_t {
                  // c = its kernel (Graph::kernels) or no_node
     state,       // the world: slot = a param or an agent's variable
     host,        // b = HostFn; args; a = catalogue index for behaviour_id. Run by the interpreter
+    iterate,     // slot = a; then b, rebound to slot until it gives slot's value again, at most c times
 };
 
 // What only the scenario interpreter can do: its mailboxes, the governor and the decision it last
