@@ -45,6 +45,7 @@ struct Context {
     std::uint32_t module = 0;
     bool candidate = false;               // `candidate` is in scope
     bool traits = false;                  // `traits.x` is in scope
+    bool draws = false;                   // random draws are allowed: the governor's `tie_break:` (its seeded generator)
     std::optional<std::uint32_t> world;   // world symbol (world/statement/expectation)
     std::optional<std::uint32_t> agent;   // agents index of the agent whose handler this is
     // Filled while checking: what the expression turned out to depend on.

@@ -438,10 +438,12 @@ void Checker::check_governor(Symbol& s) {
         expect_type(*p->value, cx, types_.boolean(), "the governor's mode `rules_only`");
     }
     // The tie-break: once per decision, over `recommended` (the recommended behaviours, in the
-    // robot's order), giving one of them; never a candidate's.
+    // robot's order), giving one of them; never a candidate's. The one place of the governor half
+    // that may draw at random, from the decision's seeded generator.
     if (const ast::Property* p = property(d.properties, "tie_break")) {
         Context cx = governor_context(s.module);
         cx.candidate = false;
+        cx.draws = true;
         locals_.push_back({"recommended", types_.list(types_.behaviour()), p->key.range, true, false});
         expect_type(*p->value, cx, types_.optional(types_.behaviour()), "the governor's tie-break `tie_break`");
         locals_.pop_back();

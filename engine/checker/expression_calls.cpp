@@ -363,10 +363,12 @@ TypeId ExprChecker::sequence_call(const builtins::Builtin& b, const ast::Expr& e
 }
 
 // A draw from the run's generator is made by the world as it runs: in a handler or an agent's
-// initial value. The governor half may not draw (a decision stays a function of its inputs until
-// a seeded tie-break is designed), nor may a `fn`, which the governor could call.
+// initial value. The governor half may draw only in its `tie_break:`, from a generator seeded per
+// decision (the decision's seed), so that every other part of a decision stays a function of its
+// inputs; nor may a `fn`, which the governor could call.
 void ExprChecker::where_drawn(const builtins::Builtin& b, const ast::Expr& e) {
     if (cx_.where == Where::statement || cx_.where == Where::world) return;
+    if (cx_.draws) return;
     const std::string f(b.name);
     switch (cx_.where) {
         case Where::governor:

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 
+#include "engine/builtins/registry.hpp"
+
 namespace ethos::compiler::detail {
 
 void Compiler::assemble(const check::GovernorInfo& gov) {
@@ -50,9 +52,17 @@ void Compiler::assemble(const check::GovernorInfo& gov) {
     if (gov.tie_break) {
         out_.recommended_slot = new_slot();
         scope_.emplace_back("recommended", out_.recommended_slot);
+        const std::size_t first = g().nodes.size();
         out_.tie_break = expr(*gov.tie_break);
         scope_.pop_back();
         out_.tie_break_range = gov.tie_break->range;
+        // Whether it draws at random (only the tie-break's own nodes can: E0510 elsewhere), and
+        // its first draw, which a decision without a seed names.
+        for (NodeId n = static_cast<NodeId>(first); n < g().nodes.size(); ++n)
+            if (const Node& node = g().nodes[n]; node.op == Op::native && builtins::at(node.b).draws) {
+                out_.tie_break_draw = n;
+                break;
+            }
     }
     out_.has_knowledge = gov.has_knowledge;
     if (gov.has_knowledge) knowledge(gov.knowledge);

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "engine/numerics/python_random.hpp"
+
 namespace ethos::governor {
 
 using graph::Kind;
@@ -534,7 +536,21 @@ std::uint32_t Workspace::stated_tie_break(Decision& d) {
     eval_->set_local(program.recommended_slot, list([&](std::vector<Value>& out) {
         for (std::uint32_t i : d.recommended) out.push_back(Value::of_behaviour(d.candidates[i].behaviour));
     }));
+    // A tie-break that draws does so from a generator of its own, seeded with the decision's seed,
+    // never from the world's: adding one changes no draw of the world's.
+    std::optional<num::PythonRandom> random;
+    if (program.tie_break_draw != graph::no_node) {
+        if (!tie_seed_) {
+            d.tie_break_fault = gov_->fault_at(program.tie_break_draw,
+                                               "the governor's tie-break `tie_break` draws at random, but this decision has no seed: give "
+                                               "`ethos decide --seed <int>`, a `\"seed\"` in the request, or the run a seed");
+            return d.recommended[0];
+        }
+        random.emplace(*tie_seed_);
+    }
+    eval_->attach_random(random ? &*random : nullptr);
     const Value chosen = eval_->eval(program.tie_break);
+    eval_->attach_random(nullptr);
     if (auto f = take_fault("the governor's tie-break `tie_break`")) {
         d.tie_break_fault = std::move(f);
         return d.recommended[0];

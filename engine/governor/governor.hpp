@@ -190,6 +190,11 @@ public:
     const std::string& explain(std::size_t i);
     // Where what the decisions reach is told (none: nowhere, the default); it must outlive its use.
     void set_coverage(CoverageSink* sink);
+    // The seed of the stated tie-break's random draws in the decisions that follow, as CPython keys
+    // its generator with it (num::seed_key): each decision that evaluates the tie-break draws from a
+    // generator seeded afresh with it, so that a decision is reproducible alone. None (the default):
+    // a tie-break that draws is a fault, and the first recommended runs.
+    void set_tie_break_seed(std::optional<std::vector<std::uint32_t>> key) { tie_seed_ = std::move(key); }
 
 private:
     const Governor* gov_;
@@ -201,6 +206,7 @@ private:
     kb::Retriever::Scratch kb_scratch_;        // the knowledge base's buffers, reused by every query
     std::vector<CandidateReport> spare_;       // reports of earlier, larger decisions, for their capacity
     CoverageSink* coverage_ = nullptr;
+    std::optional<std::vector<std::uint32_t>> tie_seed_;
 
     void rate(CandidateReport& r, std::uint32_t behaviour, double risk_threshold, const std::optional<RuntimeFault>& decision_fault,
               bool mode_holds);

@@ -111,6 +111,7 @@ struct Program : graph::Program {
     Range rules_only_range;                 // its expression, for the decision's explanation
     NodeId tie_break = no_node;             // the stated tie-break over `recommended` (no_node: `prefer`, then order)
     Range tie_break_range;                  // its expression, for the decision's `tie_break`
+    NodeId tie_break_draw = no_node;        // its first random draw (no_node: it draws nothing)
     std::uint32_t recommended_slot = 0;     // the local `recommended` it reads: list<behaviour>
     bool has_knowledge = false;             // false: no knowledge base, so no candidate has an expert opinion
     KnowledgeDesc knowledge;                // when has_knowledge

@@ -34,6 +34,13 @@ std::optional<std::vector<std::uint32_t>> seed_key(std::string_view decimal) {
     return words;
 }
 
+std::vector<std::uint32_t> step_key(std::span<const std::uint32_t> key, std::uint64_t low) {
+    std::vector<std::uint32_t> words{static_cast<std::uint32_t>(low & 0xffffffffU), static_cast<std::uint32_t>(low >> 32)};
+    words.insert(words.end(), key.begin(), key.end());
+    while (words.size() > 1 && words.back() == 0) words.pop_back();
+    return words;
+}
+
 void PythonRandom::init_genrand(std::uint32_t s) {
     mt_[0] = s;
     for (std::size_t i = 1; i < n_; ++i)

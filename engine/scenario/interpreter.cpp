@@ -36,6 +36,9 @@ struct Interpreter::Impl final : graph::Host {
     graph::Evaluator eval;
     // The run's random generator (CPython's), reseeded at the start of each run that has a seed.
     std::optional<num::PythonRandom> random;
+    // The run's seed as CPython keys it (none without a seed), from which each decision's
+    // tie-break generator is seeded (num::step_key with the step).
+    std::optional<std::vector<std::uint32_t>> seed_key;
 
     // The run in progress.
     const scenario::WorldProgram* world = nullptr;
@@ -272,6 +275,11 @@ struct Interpreter::Impl final : graph::Host {
         DecisionRecord record;
         record.step = step;
         record.agent = agent;
+        // A tie-break that draws is seeded per decision from the run's seed and the step, apart
+        // from the world's generator, so that it changes none of the world's draws.
+        if (program.tie_break_draw != graph::no_node)
+            gov.set_tie_break_seed(seed_key ? std::optional(num::step_key(*seed_key, static_cast<std::uint64_t>(step)))
+                                            : std::nullopt);
         record.decision = gov.decide(blackboard, proposed, setup->traits);
         run_spent += gov.operations();
         if (run_spent + eval.spent() > setup->max_operations) {
@@ -330,7 +338,11 @@ struct Interpreter::Impl final : graph::Host {
         // to run), and the agents' initial values are its first work, on a budget within its own.
         eval.clear_fault();
         random.reset();
-        if (auto key = num::seed_key(s.seed); key && !s.seed.empty()) random.emplace(*key);
+        seed_key.reset();
+        if (auto key = num::seed_key(s.seed); key && !s.seed.empty()) {
+            random.emplace(*key);
+            seed_key = std::move(key);
+        }
         eval.attach_random(random ? &*random : nullptr);
         eval.begin_budget("step", "run", s.max_operations, 0);
         for (std::size_t p = 0; p < world->params.size(); ++p) state[p] = s.params[p];
