@@ -3,6 +3,7 @@
 
 #include "api/access.hpp"
 #include "engine/governor/request.hpp"
+#include "engine/numerics/python_random.hpp"
 #include "render/decision.hpp"
 #include "render/number.hpp"
 
@@ -42,6 +43,19 @@ Status Decider::decide(const Blackboard& blackboard, std::span<const Behaviour> 
         data_->candidates.push_back(candidates[i].index);
     }
     data_->workspace.decide(bb.values, data_->candidates, character.traits, governor::Explain::on_request);
+    return {};
+}
+
+Status Decider::set_seed(std::optional<std::string_view> seed) {
+    if (!seed) {
+        data_->workspace.set_tie_break_seed(std::nullopt);
+        return {};
+    }
+    auto key = num::seed_key(*seed);
+    if (!key)
+        return Error{fmt::format("expected an integer seed (decimal digits, optionally after `-`, at most {} of them), got `{}`",
+                                 num::max_seed_digits, seed->substr(0, 40))};
+    data_->workspace.set_tie_break_seed(std::move(key));
     return {};
 }
 

@@ -287,11 +287,22 @@ private:
             brief = *detail == "compact";
             asked.erase(detail);
         }
-        const nlohmann::json request = asked;
+        // "seed", of the stated tie-break's random draws, is the decision's: not part of what
+        // read_request reads, but kept in the logged request, which then replays alike.
+        std::optional<std::string> seed;
+        nlohmann::json request = asked;
+        if (const auto s = request.find("seed"); s != request.end()) {
+            if (!s->is_number_integer())
+                return bad_params(fmt::format("params.seed: expected an integer (the seed of the tie-break's random draws), got {}", cut_short(dump(*s))));
+            seed = s->dump();
+            request.erase(s);
+        }
         const Policy& policy = served_->entries[i].policy;
         auto decoded = read_request(policy, request);
         if (!decoded) return bad_params(in_params(decoded.error().message));
         Decider& decider = deciders_.at(served_, i);
+        // Each request is seeded alone: a decider serves many requests, and one without "seed" has none.
+        if (Status seeded = decider.set_seed(seed); !seeded) return bad_params("params.seed: " + seeded.error().message);
         if (Status done = decider.decide(decoded->blackboard, decoded->candidates, decoded->character); !done)
             return bad_params(in_params(done.error().message));
         Json decision = to_json(decider.decision());

@@ -86,6 +86,7 @@ int run_app(int argc, char** argv) {
     decide->add_option("--character", decide_options.character, "A character of the policy, instead of the input's");
     decide->add_option("--kb", decide_options.kb, "A case file instead of the policy's");
     decide->add_option("--governor", decide_options.governor, "The governor to use when the policy has several");
+    decide->add_option("--seed", decide_options.seed, "The seed of the tie-break's random draws (an integer of any size)");
     add_error_format(decide);
 
     SchemaOptions schema_options;

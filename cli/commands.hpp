@@ -39,6 +39,7 @@ struct DecideOptions {
     std::string character;         // overrides the input's
     std::string kb;                // overrides the policy's case file
     std::string governor;          // when the policy has several
+    std::string seed;              // of the stated tie-break's random draws; empty: none
 };
 
 int run_decide(const Common& common, const DecideOptions& options);

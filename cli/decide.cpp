@@ -35,6 +35,11 @@ int run_decide(const Common& common, const DecideOptions& o) {
         return bad_input;
     }
     Decider decider(*policy.value);
+    if (!o.seed.empty())
+        if (Status seeded = decider.set_seed(o.seed); !seeded) {
+            report_error(common, code::bad_value, "--seed " + o.seed, seeded.error().message);
+            return bad_input;
+        }
     if (Status done = decider.decide(request->blackboard, request->candidates, request->character); !done) {
         report_error(common, code::request, o.input, done.error().message);
         return bad_input;

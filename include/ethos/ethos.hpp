@@ -192,6 +192,12 @@ public:
     // an incomplete blackboard or one of another policy, no candidate, or a character of another
     // policy's shape or with a trait outside its range (or not whole, for an int trait).
     Status decide(const Blackboard& blackboard, std::span<const Behaviour> candidates, const Character& character);
+    // The seed of a stated tie-break's random draws (`ethos decide --seed`, serve's "seed"), an
+    // integer of any size in decimal: every later decision that evaluates the tie-break draws from a
+    // generator seeded afresh with it, as CPython's random.seed(seed), so the same inputs and seed
+    // give the same choice. Fails (and keeps the seed it had) on anything else. std::nullopt: no
+    // seed, the default (a draw is then the tie-break's fault, and the first recommended runs).
+    Status set_seed(std::optional<std::string_view> seed);
     // The last decision: the decider's own, reused, valid until the next decide.
     const Decision& decision() const;
 
