@@ -246,6 +246,11 @@ std::optional<ShapeError> check_tunable(const governor::Program& p) {
     if (auto e = trait_free(p.rules_only, "the governor's mode `rules_only`")) return e;
     // So does a stated tie-break: which recommended candidate runs would turn on the character.
     if (auto e = trait_free(p.tie_break, "the governor's tie-break `tie_break`")) return e;
+    // A tie-break that draws at random chooses by its seed, which the analyses do not range over:
+    // refused at its first draw rather than analysed as if it chose one way.
+    if (p.tie_break_draw != graph::no_node)
+        return at(p.tie_break_draw, "the governor's tie-break `tie_break` draws at random; the tuning analysis needs a decision to be a "
+                                    "function of the character and the blackboard, not of a seed");
     for (const governor::RecordedDesc& r : p.recorded)
         if (auto e = trait_free(r.node, fmt::format("the traced value `{}`", r.name))) return e;
     for (std::size_t i = 0; i < p.knowledge.queries.size(); ++i)
