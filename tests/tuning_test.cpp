@@ -606,6 +606,10 @@ TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decis
     CHECK(shape_text("shape_trait_in_tie_break.policy") ==
           "tests/tune/shape_trait_in_tie_break.policy:40:16: the governor's tie-break `tie_break` depends on the character's traits "
           "(safety); the tuning analysis needs traits to reach a decision only through the thresholds");
+    // And one that draws at random, named at its draw: it chooses by the decision's seed.
+    CHECK(shape_text("shape_draw_in_tie_break.policy") ==
+          "tests/tune/shape_draw_in_tie_break.policy:40:16: the governor's tie-break `tie_break` draws at random; the tuning analysis "
+          "needs a decision to be a function of the character and the blackboard, not of a seed");
 }
 
 }  // namespace ethos::test

@@ -74,6 +74,17 @@ TEST_CASE("python random: a seed's key is its magnitude in 32-bit words, least s
     CHECK(lo.next_word() == lo_text.next_word());
 }
 
+TEST_CASE("python random: a run's tie-break key is that of abs(seed) * 2**64 + step") {
+    CHECK(step_key(*seed_key("3"), 1) == std::vector<std::uint32_t>{1, 0, 3});
+    CHECK(step_key(*seed_key("-3"), 0x100000002ULL) == std::vector<std::uint32_t>{2, 1, 3});
+    CHECK(step_key(*seed_key("0"), 5) == std::vector<std::uint32_t>{5});
+    CHECK(step_key(*seed_key("0"), 0) == std::vector<std::uint32_t>{0});
+    CHECK(step_key(*seed_key("4294967296"), 7) == std::vector<std::uint32_t>{7, 0, 0, 1});
+    // python3: random.Random(3 * 2**64 + 2).random() == 0.29891655850482735 (tests/governor/draw.scenario's step 2)
+    PythonRandom r(step_key(*seed_key("3"), 2));
+    CHECK(r.random() == 0.29891655850482735);
+}
+
 TEST_CASE("python random: randrange refuses an empty range and a zero step, as CPython's ValueError does") {
     PythonRandom r = PythonRandom::from_int(1);
     CHECK(r.randrange(0).error == PythonRandom::RangeError::empty);

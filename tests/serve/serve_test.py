@@ -1745,6 +1745,35 @@ def test_compact(ctx):
         check(code == 0, lambda: f"the compact server exits with {code}; stderr:\n{server.stderr()}")
 
 
+def test_seed(ctx):
+    """"seed": the stated tie-break's draws, as `ethos decide --seed` makes them (tests/governor/draw.policy:
+    seed 1 executes close_window, seed 5 wait); each request seeded alone; a seed that is no integer."""
+    policy = "tests/governor/draw.policy"
+    server = Server([policy, "--tcp", "0"])
+    try:
+        c = Client.tcp(server.port)
+        r = {"character": "usual", "candidates": ["open_window", "close_window", "wait"], "blackboard": {"heat": 0}}
+        with tempfile.NamedTemporaryFile("w", suffix=".json", dir=ctx["tmp"], delete=False) as f:
+            json.dump({"blackboard": r["blackboard"], "candidates": r["candidates"]}, f)
+        for seed, executed in [(1, "close_window"), (5, "wait"), (1, "close_window")]:
+            a = c.call("decide", dict(r, seed=seed), id=f"seed{seed}")
+            got = ((a.get("result") or {}).get("decision") or {})
+            cli = ethos("decide", policy, "--input", f.name, "--character", "usual", "--seed", str(seed), "--format", "json")
+            check(cli.returncode == 0 and same(got, json.loads(cli.stdout)) and got.get("executed") == executed,
+                  lambda: f"seed {seed}: expected {executed}, as `ethos decide --seed {seed}`; got {short(a, 600)}; the CLI's {short(cli.stdout, 600)}")
+        a = c.call("decide", r, id="unseeded")
+        fault = (((a.get("result") or {}).get("decision") or {}).get("tie_break_fault") or {}).get("message", "")
+        check("this decision has no seed" in fault, lambda: f"a request without a seed after seeded ones: {short(a, 600)}")
+        for bad, shown in [("1", '"1"'), (1.5, "1.5"), (None, "null")]:
+            check_error(f"seed {shown}", c.call("decide", dict(r, seed=bad), id="bad"), -32602, "bad",
+                        f"params.seed: expected an integer (the seed of the tie-break's random draws), got {shown}")
+        counted(7)
+        c.close()
+    finally:
+        code = server.stop()
+        check(code == 0, lambda: f"the seed server exits with {code}; stderr:\n{server.stderr()}")
+
+
 def test_audit_flags(ctx):
     """--socket-mode and --socket-group as asked whatever the umask; their errors; the decision log's errors."""
     tmp = ctx["tmp"]
@@ -1807,7 +1836,7 @@ def test_audit_flags(ctx):
 
 def main():
     tests = [test_concurrent_clients, test_malformed, test_disconnects, test_reload, test_sigterm, test_drain_deadline, test_stdio, test_max_clients,
-             test_startup, test_deep_nesting, test_lifecycle, test_messages, test_decision_log, test_compact, test_audit_flags]
+             test_startup, test_deep_nesting, test_lifecycle, test_messages, test_decision_log, test_compact, test_seed, test_audit_flags]
     with tempfile.TemporaryDirectory(prefix="ethos-serve-test-") as tmp:
         ctx = {"tmp": tmp}
         run = ethos("schema", POLICY)
