@@ -172,6 +172,7 @@ private:
     void check_symbol(std::uint32_t index);
     void check_decl(Symbol& s);
     void check_value(Symbol& s);
+    void check_optional_values(const Symbol& s, const EvaluatorInfo& e);   // E0670
     void check_rule(Symbol& s);
     void check_traits(Symbol& s);
     void check_character(Symbol& s);

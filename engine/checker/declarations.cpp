@@ -77,9 +77,15 @@ void Checker::check_value(Symbol& s) {
             diags_.error("E0343", t->value->range, fmt::format("there is no trait named `{}`", t->value->name.text),
                          did_you_mean(t->value->name.text, names));
     }
+    // A utility is a number, or a `number?`: an optional value, whose `none` says that its
+    // stakeholder is absent for that candidate (the governor's values record must then say
+    // `utility: number?`, checked with the governor: E0670).
     if (const ast::Property* u = property(props, "utility")) {
         Context cx = governor_context(s.module);
-        expect_type(*u->value, cx, types_.number(), "a utility");
+        const TypeId got = expr(*u->value, cx);
+        if (types_.kind(got) != TypeKind::error && !types_.assignable(got, types_.optional(types_.number())))
+            diags_.error("E0379", u->value->range, fmt::format("a utility must be number, but this is {}", type_name(got)),
+                         "a utility is a number, or a `number?` that is `none` when the value's stakeholder is absent");
     }
     if (const ast::Property* t = property(props, "text")) {
         Context cx;
@@ -448,6 +454,7 @@ void Checker::check_governor(Symbol& s) {
     }
     const std::size_t shapes = evaluators_.size();
     check_evaluator(s);
+    if (evaluators_.size() > shapes) check_optional_values(s, evaluators_.back());
     // A governor without risk has none to give: its evaluator must not ask for one.
     if (!risk && !risk_threshold && evaluators_.size() > shapes) {
         const EvaluatorInfo& e = evaluators_.back();
@@ -461,6 +468,48 @@ void Checker::check_governor(Symbol& s) {
                              "give the governor `risk:` and `risk_threshold:`, or name an evaluator whose assessment has neither field");
                 break;
             }
+    }
+}
+
+// An optional value (a utility of type `number?`) gives its evaluator `none` for a candidate whose
+// stakeholder is absent: the evaluator's values record must be able to hold it.
+void Checker::check_optional_values(const Symbol& s, const EvaluatorInfo& e) {
+    if (!e.valuation_record || e.utility_optional) return;
+    const ast::Property* values = property(s.decl->properties, "values");
+    if (!values || values->value->kind != ast::ExprKind::list) return;
+    const auto field = std::find(e.valuation.begin(), e.valuation.end(), ValuationField::utility);
+    if (field == e.valuation.end()) return;   // the evaluator never sees a utility
+    for (const auto& item : values->value->operands) {
+        const Binding* b = p_.binding(*item);
+        if (!b || sym(b->a).kind != SymbolKind::value) continue;
+        check_symbol(b->a);
+        const ast::Property* u = property(sym(b->a).decl->properties, "utility");
+        const TypeId t = u ? p_.type_of(*u->value) : types_.error();
+        if (!types_.is_optional(t) && types_.kind(t) != TypeKind::none) continue;   // `utility: none` is always absent
+        const RecordInfo& record = p_.records[*e.valuation_record];
+        const ast::Decl* decl = nullptr;
+        for (const Symbol& r : p_.symbols)
+            if (r.kind == SymbolKind::record && r.index == *e.valuation_record) decl = r.decl;
+        const auto at = static_cast<std::size_t>(field - e.valuation.begin());
+        const bool stdlib = p_.program.modules[sym(e.function).module].stdlib;
+        const std::string message =
+            fmt::format("the value `{}` may be absent (its utility is {}), but the evaluator `{}` takes `utility: number` in `{}`",
+                        item->name.text, type_name(t), sym(e.function).name, record.name);
+        if (stdlib || !decl || at >= decl->fields.size()) {
+            // A record of the standard library (std.psrb's Algorithm 1 takes plain utilities).
+            diags_.error("E0670", item->range, message,
+                         fmt::format("`{}` cannot be told `none`: name an evaluator of your own whose values record declares "
+                                     "`utility: number?`, or give the value a number for every candidate",
+                                     sym(e.function).name));
+        } else {
+            auto& d = diags_.error("E0670", decl->fields[at].type->range, message,
+                                   fmt::format("write `utility: number?` in the record `{}`, and unwrap it in the evaluator, "
+                                               "`(v.utility ?? 0.0) >= v.positive`, or skip the test when it is none, "
+                                               "`v.utility != none and (v.utility ?? 0.0) >= v.positive`",
+                                               record.name));
+            d.notes.push_back({u->value->range, fmt::format("the utility of `{}` may be `none`", item->name.text)});
+        }
+        return;   // once per governor
     }
 }
 

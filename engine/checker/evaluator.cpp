@@ -196,7 +196,15 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
             for (const auto& [vfield, vtype] : valuation.fields) {
                 const auto vat = index_of(valuation_fields, vfield);
                 if (!vat) return unknown(valuation, vfield, names_of(valuation_fields));
-                if (type_name(vtype) != valuation_fields[*vat].type) return wrong(valuation, vfield, valuation_fields[*vat].type, vtype);
+                // A utility may be `number?`, which holds the `none` of an absent value (an
+                // optional value's); a record of plain values may declare it too.
+                const bool optional_utility = *vat == static_cast<std::uint32_t>(ValuationField::utility) &&
+                                              vtype == types_.optional(types_.number());
+                if (type_name(vtype) != valuation_fields[*vat].type && !optional_utility)
+                    return wrong(valuation, vfield, *vat == static_cast<std::uint32_t>(ValuationField::utility) ? "number or number?"
+                                                                                                            : valuation_fields[*vat].type,
+                                 vtype);
+                if (optional_utility) info.utility_optional = true;
                 info.valuation.push_back(static_cast<ValuationField>(*vat));
             }
         } else if (which == AssessmentField::neighbours) {

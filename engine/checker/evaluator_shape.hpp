@@ -29,6 +29,7 @@ struct EvaluatorInfo {
     std::optional<std::uint32_t> valuation_record;
     std::vector<AssessmentField> assessment;    // per field of the assessment record
     std::vector<ValuationField> valuation;      // per field of the valuation record
+    bool utility_optional = false;              // its `utility` is `number?`: an absent value is told `none`
     // Per `assessed` field, in the record's order: its name and the expression that fills it, per
     // candidate (the governor's `assess:`); null only when no governor was given (outcomes_of).
     std::vector<std::pair<std::string, const ast::Expr*>> assessed;

@@ -74,12 +74,23 @@ TypeId ExprChecker::binary(const ast::Expr& e) {
         // A threshold is compared with a number, or with another threshold (trait against trait),
         // and with nothing else: the comparisons an evaluator makes are then all the character can
         // change, which the analysis relies on (it refuses the second kind: not axis-aligned).
+        // An optional number (an absent value's utility, say) is unwrapped first: the hint shows how.
+        auto optional_operand = [&](const ast::Expr& x, TypeId t, bool left) {
+            if (!t_.is_optional(t) || !t_.is_numeric(t_.strip_optional(t))) return false;
+            const std::string text = format_expr(x);
+            const std::string fallback = fmt::format("({} ?? {})", text, t_.strip_optional(t) == t_.integer() ? "0" : "0.0");
+            const std::string compared = left ? fmt::format("{} {} {}", fallback, op, format_expr(r)) : fmt::format("{} {} {}", format_expr(l), op, fallback);
+            error("E0371", x.range, fmt::format("the {} operand of `{}` must be a number, but this is {}", left ? "left" : "right", op, name_of(t)),
+                  fmt::format("`{}` may be `none`: unwrap it with a fallback, `{}`, or skip the comparison when it is, `{} != none and {}`",
+                              text, compared, text, compared));
+            return true;
+        };
         const TypeId a = sub(l);
         const bool ta = t_.kind(a) == TypeKind::threshold;
-        operand_numeric(l, a, fmt::format("the left operand of `{}`", op).c_str(), ta);
+        if (!optional_operand(l, a, true)) operand_numeric(l, a, fmt::format("the left operand of `{}`", op).c_str(), ta);
         const TypeId b = sub(r);
         const bool tb = t_.kind(b) == TypeKind::threshold;
-        operand_numeric(r, b, fmt::format("the right operand of `{}`", op).c_str(), tb);
+        if (!optional_operand(r, b, false)) operand_numeric(r, b, fmt::format("the right operand of `{}`", op).c_str(), tb);
         return t_.boolean();
     }
     // + - * / %
