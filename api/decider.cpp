@@ -85,6 +85,11 @@ Behaviour Candidate::behaviour() const { return Behaviour{report(*d_, i_).behavi
 std::string_view Candidate::name() const { return d_->owner_->policy->program().behaviours[report(*d_, i_).behaviour]; }
 std::span<const std::int64_t> Candidate::rules_broken() const { return report(*d_, i_).rules_broken; }
 std::span<const double> Candidate::utilities() const { return report(*d_, i_).utilities; }
+std::optional<double> Candidate::utility(std::size_t i) const {
+    const governor::CandidateReport& r = report(*d_, i_);
+    if (i < r.utility_absent.size() && r.utility_absent[i]) return std::nullopt;
+    return r.utilities.at(i);
+}
 double Candidate::risk() const { return report(*d_, i_).risk; }
 int Candidate::opinion() const { return report(*d_, i_).kb.opinion; }
 std::span<const std::string> Candidate::intention() const { return report(*d_, i_).kb.intention; }

@@ -121,7 +121,9 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
         j["action"] = p.behaviours[c.behaviour];
         j["rules_broken"] = c.rules_broken;
         j["is_breaking_rule"] = !c.rules_broken.empty();
-        for (std::size_t i = 0; i < p.values.size(); ++i) j[p.values[i].name] = c.utilities[i];
+        // An absent value (an optional value's `none`) as the language shows none: null.
+        for (std::size_t i = 0; i < p.values.size(); ++i)
+            j[p.values[i].name] = i < c.utility_absent.size() && c.utility_absent[i] ? ordered_json(nullptr) : ordered_json(c.utilities[i]);
         for (const auto& [name, v] : c.recorded) j[name] = value_json(v, p);
         j["risk"] = p.risk != graph::no_node ? ordered_json(c.risk) : ordered_json(nullptr);   // null: a governor without risk
         ordered_json k;
@@ -262,8 +264,12 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
         std::vector<std::string> utils;
         // A value that faulted has none: "not computed", never the 0.0 it holds.
         auto shown = [&](double x, bool faulted) { return faulted ? std::string("not computed") : human_number(x); };
+        // An absent value has none, and says so as the language shows it: "none".
         for (std::size_t i = 0; i < p.values.size(); ++i)
-            utils.push_back(fmt::format("{} {}", p.values[i].name, shown(c.utilities[i], i < c.utility_faulted.size() && c.utility_faulted[i])));
+            utils.push_back(fmt::format("{} {}", p.values[i].name,
+                                        i < c.utility_absent.size() && c.utility_absent[i]
+                                            ? std::string("none")
+                                            : shown(c.utilities[i], i < c.utility_faulted.size() && c.utility_faulted[i])));
         out += p.risk != graph::no_node ? fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), shown(c.risk, c.risk_faulted))
                                          : fmt::format("  utilities: {}; no risk\n", fmt::join(utils, ", "));
         if (!c.assessed.empty()) {

@@ -152,6 +152,47 @@ TEST_CASE("explorer: a threshold field of the assessment is cut along its trait 
     }
 }
 
+TEST_CASE("explorer: an optional value tested only when present is cut exactly where present, and not at all where absent") {
+    // tests/governor/absent.policy: with a visitor, play_music harms them above visitor 3, so the
+    // robot stays quiet there; at 3 or below it plays music. Without one, the visitor's test is
+    // never made (its utility is none) and the robot plays music for every character.
+    Explored e = explorer_for(source_dir() / "tests" / "run" / "absent.scenario");
+    const auto& program = e.loaded->governor->program();
+    REQUIRE(program.traits.size() == 2);
+    for (const char* name : {"visited", "alone"}) {
+        CAPTURE(name);
+        const std::uint32_t at = scenario_index(*e.loaded->run, name);
+        auto ex = e.explorer->explore(at, analysis::whole_space(program.traits));
+        REQUIRE_MESSAGE(ex, error_of(ex));
+        CHECK(ex->leaves.size() == (std::string_view(name) == "visited" ? 2u : 1u));
+        const auto points = probe_points(ex.value(), program.traits, 20);
+        for (const auto& point : points) {
+            CAPTURE(point);
+            const auto holders = leaves_at(ex.value(), point);
+            REQUIRE(holders.size() == 1);
+            const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(at, point, "probe"));
+            CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
+        }
+        // Either side of the visitor's bound (≈3: (3 - 10) / 10 is -0.7, and a few doubles above
+        // 3 still round to it), as `ethos decide` would run it; without a visitor, no bound.
+        double bound = 3.0;
+        for (const analysis::Leaf& leaf : ex->leaves)
+            for (const Box& b : leaf.region)
+                if (b.traits[1].hi.why != analysis::no_reason) bound = b.traits[1].hi.value;
+        CHECK(bound >= 3.0);
+        CHECK(bound < 3.0001);
+        for (const auto& side : {std::pair{bound, "play_music"}, std::pair{analysis::next_up(bound, false), "stay_quiet"}}) {
+            const double visitor = side.first;   // not a structured binding: clang 14 cannot capture one (CAPTURE)
+            const std::string_view executed = std::string_view(name) == "visited" ? side.second : "play_music";
+            CAPTURE(visitor);
+            const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(at, {5.0, visitor}, "probe"));
+            REQUIRE(trace.decisions.size() == 1);
+            const governor::Decision& d = trace.decisions[0].decision;
+            CHECK(program.behaviours[d.candidates.at(d.executed).behaviour] == executed);
+        }
+    }
+}
+
 TEST_CASE("explorer: a fixed trait is explored as one value, and a scenario's own trait setting pins it") {
     Explored e = explorer_for(source_dir() / "scenarios" / "case1.scenario");
     const auto& program = e.loaded->governor->program();

@@ -138,6 +138,7 @@ void reset(CandidateReport& r) {
     r.rules_broken.clear();
     r.utilities.clear();
     r.utility_faulted.clear();
+    r.utility_absent.clear();
     r.risk = 0;
     r.risk_faulted = false;
     r.branch = r.branch_label = r.outcome = rules_only;
@@ -280,9 +281,17 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         return v.as_double();
     };
     for (const governor::ValueDesc& v : program.values) {
+        // An optional value's `none`: its stakeholder is absent for this candidate.
+        const Value u = eval_->eval(v.utility);
         bool faulted = false;
-        r.utilities.push_back(number(v.utility, "the utility of", v.name, faulted));
+        if (auto f = take_fault("the utility of", v.name)) {
+            if (!fault) fault = f;
+            faulted = true;
+        }
+        const bool absent = !faulted && u.kind == Kind::none;
+        r.utilities.push_back(faulted || absent ? 0.0 : u.as_double());
         r.utility_faulted.push_back(faulted);
+        r.utility_absent.push_back(absent);
     }
     r.risk_faulted = false;
     if (program.risk != graph::no_node) r.risk = number(program.risk, "the risk", {}, r.risk_faulted);
@@ -327,7 +336,7 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
     }
     // The evaluator refuses non-finite arithmetic; this also catches a non-finite constant or input.
     for (std::size_t i = 0; i < r.utilities.size() && !fault; ++i)
-        if (!std::isfinite(r.utilities[i]))
+        if (!r.utility_absent[i] && !std::isfinite(r.utilities[i]))
             fault = gov_->fault_at(program.values[i].utility, fmt::format("the utility of `{}` is {}", program.values[i].name,
                                                                      graph::python_repr(r.utilities[i])));
     if (!fault && !std::isfinite(r.risk))
@@ -365,7 +374,9 @@ Value Workspace::assessment(const CandidateReport& r) {
             for (check::ValuationField vf : shape.valuation) {
                 switch (vf) {
                     case check::ValuationField::name: v.push_back(Value::of_string(program.values[i].name)); break;
-                    case check::ValuationField::utility: v.push_back(Value::of_number(r.utilities[i])); break;
+                    case check::ValuationField::utility:   // `none` for an absent value (the record says `number?`)
+                        v.push_back(r.utility_absent[i] ? Value::none() : Value::of_number(r.utilities[i]));
+                        break;
                     case check::ValuationField::positive: v.push_back(Value::of_threshold(2 * i)); break;
                     case check::ValuationField::negative: v.push_back(Value::of_threshold(2 * i + 1)); break;
                 }

@@ -56,6 +56,9 @@ struct CandidateReport {
     double risk = 0;
     // Which of them faulted (and hold 0, which is not a value): a text must not show them as one.
     std::vector<bool> utility_faulted;
+    // Which of them are absent: an optional value (a `number?` utility) that gave `none`, its
+    // stakeholder not there. They hold 0 too, and the evaluator is told `none`; never a fault.
+    std::vector<bool> utility_absent;
     bool risk_faulted = false;
     std::vector<std::pair<std::string, graph::Value>> recorded;
     // The fields the governor's `assess:` fills, by name, aligned with EvaluatorDesc::assessed.

@@ -252,7 +252,10 @@ public:
     Behaviour behaviour() const;
     std::string_view name() const;
     std::span<const std::int64_t> rules_broken() const;       // rule ids, ascending
-    std::span<const double> utilities() const;               // aligned with Policy::values()
+    std::span<const double> utilities() const;               // aligned with Policy::values(); an absent value holds 0
+    // The utility of value i (as Policy::values()), or none when the value is absent: an optional
+    // value (a `number?` utility) that gave `none` for this candidate, its stakeholder not there.
+    std::optional<double> utility(std::size_t i) const;
     double risk() const;
     int opinion() const;                                     // 1 accept, 0 reject, -1 no eligible case
     std::span<const std::string> intention() const;          // the values the agreeing experts had in mind

@@ -77,4 +77,32 @@ TEST_CASE("api: a stated tie-break picks among the recommended, and one that pic
     CHECK(fallback.text().find("the first recommended, as the tie-break failed: the governor's tie-break `tie_break` gave `water`") != std::string::npos);
 }
 
+TEST_CASE("api: Candidate::utility is none for an absent value, and utilities() holds what it held for plain ones") {
+    // tests/governor/absent.policy: the value `visitor` is none without a visitor.
+    Loaded<Policy> loaded = Policy::load(source_dir() / "tests" / "governor" / "absent.policy");
+    REQUIRE_MESSAGE(loaded.ok(), loaded.text());
+    const Policy& p = *loaded.value;
+    Decider d(p);
+    auto decide_with = [&](bool present) -> const Decision& {
+        Blackboard b(p);
+        REQUIRE(b.set(p.input("visitor_present").value(), present).ok());
+        std::vector<Behaviour> candidates;
+        for (const char* n : {"play_music", "stay_quiet", "greet"}) candidates.push_back(p.behaviour(n).value());
+        const Status s = d.decide(b, candidates, p.character("usual").value());
+        REQUIRE_MESSAGE(s.ok(), s.error().message);
+        return d.decision();
+    };
+    const Decision& alone = decide_with(false);
+    CHECK(alone.candidate(0).utility(0) == std::optional<double>(0.4));
+    CHECK_FALSE(alone.candidate(0).utility(1).has_value());
+    REQUIRE(alone.candidate(0).utilities().size() == 2);
+    CHECK(alone.candidate(0).utilities()[0] == 0.4);
+    CHECK(alone.executed() == 0);   // play_music: no visitor to harm
+    const Decision& visited = decide_with(true);
+    CHECK(visited.candidate(0).utility(1) == std::optional<double>(-0.7));
+    CHECK(visited.candidate(0).utilities()[1] == -0.7);
+    CHECK(visited.executed() == 1);   // stay_quiet: play_music harms the visitor
+    CHECK(visited.candidate(0).outcome() == "harms");
+}
+
 }  // namespace ethos::api_test
