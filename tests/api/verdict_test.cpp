@@ -105,4 +105,44 @@ TEST_CASE("api: Candidate::utility is none for an absent value, and utilities() 
     CHECK(visited.candidate(0).outcome() == "harms");
 }
 
+TEST_CASE("api: Decider::set_seed seeds a drawing tie-break, as CPython's random.seed, and refuses what is not an integer") {
+    // tests/governor/draw.policy: close_window and wait tie; `choice(recommended)` draws. Its header
+    // gives python3's choices: close_window for seed 1, wait for seed 5.
+    Loaded<Policy> loaded = Policy::load(source_dir() / "tests" / "governor" / "draw.policy");
+    REQUIRE_MESSAGE(loaded.ok(), loaded.text());
+    const Policy& p = *loaded.value;
+    Decider d(p);
+    auto decide_now = [&]() -> const Decision& {
+        Blackboard b(p);
+        REQUIRE(b.set(p.input("heat").value(), std::int64_t{0}).ok());
+        std::vector<Behaviour> candidates;
+        for (const char* n : {"open_window", "close_window", "wait"}) candidates.push_back(p.behaviour(n).value());
+        const Status s = d.decide(b, candidates, p.character("usual").value());
+        REQUIRE_MESSAGE(s.ok(), s.error().message);
+        return d.decision();
+    };
+    const std::string no_seed = "draws at random, but this decision has no seed";
+    const Decision& unseeded = decide_now();   // no seed by default: the draw is the tie-break's fault
+    CHECK(unseeded.executed() == 1);
+    CHECK(unseeded.text().find(no_seed) != std::string::npos);
+
+    REQUIRE(d.set_seed("5").ok());
+    CHECK(decide_now().executed() == 2);   // wait
+    CHECK(decide_now().executed() == 2);   // seeded afresh for each decision: the same choice again
+    CHECK(decide_now().tie_break() == "stated");
+    CHECK(decide_now().text().find(no_seed) == std::string::npos);
+    REQUIRE(d.set_seed("1").ok());
+    CHECK(decide_now().executed() == 1);   // close_window, chosen this time
+
+    const Status bad = d.set_seed("1.5");
+    REQUIRE_FALSE(bad.ok());
+    CHECK(bad.error().message.find("expected an integer seed") != std::string::npos);
+    CHECK(decide_now().executed() == 1);   // the seed it had, 1, is kept
+    REQUIRE(d.set_seed("5").ok());
+    CHECK(decide_now().executed() == 2);
+
+    REQUIRE(d.set_seed(std::nullopt).ok());   // no seed again
+    CHECK(decide_now().text().find(no_seed) != std::string::npos);
+}
+
 }  // namespace ethos::api_test
