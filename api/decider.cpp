@@ -53,8 +53,7 @@ Status Decider::set_seed(std::optional<std::string_view> seed) {
     }
     auto key = num::seed_key(*seed);
     if (!key)
-        return Error{fmt::format("expected an integer seed (decimal digits, optionally after `-`, at most {} of them), got `{}`",
-                                 num::max_seed_digits, seed->substr(0, 40))};
+        return Error{fmt::format("{}, got `{}`", num::seed_expected(), seed->substr(0, 40))};
     data_->workspace.set_tie_break_seed(std::move(key));
     return {};
 }

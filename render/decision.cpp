@@ -282,12 +282,12 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
         } else if (c.by_mode) {
             out += "  knowledge base and evaluator: not consulted (the mode `rules_only`)\n";
         } else {
-            const char* opinion = c.kb.opinion == 1 ? "accept" : c.kb.opinion == 0 ? "reject" : "no opinion";
+            std::string opinion = c.kb.opinion == 1 ? "accept" : c.kb.opinion == 0 ? "reject" : "no opinion";
             std::vector<std::string> ns;
             for (const kb::Neighbour& n : c.kb.neighbours)
                 ns.push_back(fmt::format("case {} (distance {}, weight {}, {})", n.case_id, human_number(n.distance), human_number(n.weight),
                                          n.label == 1 ? "accepted" : "rejected"));
-            if (!p.has_knowledge) opinion = "none (the governor has no knowledge base)";
+            if (!p.has_knowledge) opinion = fmt::format("none ({})", c.kb.no_case);   // the governor says why
             out += fmt::format("  knowledge base: {}{}\n", opinion,
                                c.kb.intention.empty() ? std::string() : fmt::format(" for {}", fmt::join(c.kb.intention, ", ")));
             if (!ns.empty()) out += fmt::format("  nearest cases: {}\n", fmt::join(ns, "; "));

@@ -71,6 +71,11 @@ std::string with_article(std::string_view word) {
     return (vowel ? "an " : "a ") + std::string(word);
 }
 
+std::string unwrap_help(std::string_view optional, std::string_view compared) {
+    return fmt::format("unwrap it with a fallback, `{}`, or skip the comparison when it is none, `{} != none and {}`", compared,
+                       optional, compared);
+}
+
 std::string not_a_behaviour_help(const std::string& name, const std::vector<std::string>& behaviours) {
     if (behaviours.empty()) return "the program declares no behaviour";
     constexpr std::size_t listed = 20;   // a long list is cut: the nearest spelling matters more

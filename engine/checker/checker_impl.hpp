@@ -248,5 +248,9 @@ std::string with_article(SymbolKind kind);
 std::string with_article(std::string_view word);  // "a record", "an int"
 // The help of a name that is not a behaviour: the nearest spelling, and the behaviours there are.
 std::string not_a_behaviour_help(const std::string& name, const std::vector<std::string>& behaviours);
+// How to compare an optional number `optional` (written as in the source): "unwrap it with a
+// fallback, `compared`, or skip the comparison when it is none, `optional != none and compared`",
+// where `compared` is the comparison with the fallback in its place.
+std::string unwrap_help(std::string_view optional, std::string_view compared);
 
 }  // namespace ethos::check

@@ -505,10 +505,8 @@ void Checker::check_optional_values(const Symbol& s, const EvaluatorInfo& e) {
                                      sym(e.function).name));
         } else {
             auto& d = diags_.error("E0670", decl->fields[at].type->range, message,
-                                   fmt::format("write `utility: number?` in the record `{}`, and unwrap it in the evaluator, "
-                                               "`(v.utility ?? 0.0) >= v.positive`, or skip the test when it is none, "
-                                               "`v.utility != none and (v.utility ?? 0.0) >= v.positive`",
-                                               record.name));
+                                   fmt::format("write `utility: number?` in the record `{}`, and in the evaluator {}", record.name,
+                                               unwrap_help("v.utility", "(v.utility ?? 0.0) >= v.positive")));
             d.notes.push_back({u->value->range, fmt::format("the utility of `{}` may be `none`", item->name.text)});
         }
         return;   // once per governor

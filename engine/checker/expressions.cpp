@@ -81,8 +81,7 @@ TypeId ExprChecker::binary(const ast::Expr& e) {
             const std::string fallback = fmt::format("({} ?? {})", text, t_.strip_optional(t) == t_.integer() ? "0" : "0.0");
             const std::string compared = left ? fmt::format("{} {} {}", fallback, op, format_expr(r)) : fmt::format("{} {} {}", format_expr(l), op, fallback);
             error("E0371", x.range, fmt::format("the {} operand of `{}` must be a number, but this is {}", left ? "left" : "right", op, name_of(t)),
-                  fmt::format("`{}` may be `none`: unwrap it with a fallback, `{}`, or skip the comparison when it is, `{} != none and {}`",
-                              text, compared, text, compared));
+                  fmt::format("`{}` may be `none`: {}", text, unwrap_help(text, compared)));
             return true;
         };
         const TypeId a = sub(l);

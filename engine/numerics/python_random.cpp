@@ -34,6 +34,13 @@ std::optional<std::vector<std::uint32_t>> seed_key(std::string_view decimal) {
     return words;
 }
 
+std::string seed_expected() {
+    std::string text = "expected an integer seed (decimal digits, optionally after `-`, at most ";
+    text += std::to_string(max_seed_digits);
+    text += " of them)";
+    return text;
+}
+
 std::vector<std::uint32_t> step_key(std::span<const std::uint32_t> key, std::uint64_t low) {
     std::vector<std::uint32_t> words{static_cast<std::uint32_t>(low & 0xffffffffU), static_cast<std::uint32_t>(low >> 32)};
     words.insert(words.end(), key.begin(), key.end());

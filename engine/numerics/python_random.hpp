@@ -25,6 +25,9 @@ inline constexpr std::size_t max_seed_digits = 4096;
 // (an optional '-' then 1 to max_seed_digits digits).
 std::optional<std::vector<std::uint32_t>> seed_key(std::string_view decimal);
 
+// What seed_key accepts, for the error that refuses a seed: "expected an integer seed (…)".
+std::string seed_expected();
+
 // The key of |n| * 2^64 + low, where `key` is n's (seed_key): the words of `low` below those of n,
 // without high zero words ([0] for zero). A run's tie-break at step s is seeded with
 // step_key(key of the run's seed, s), that is CPython's random.seed(abs(seed) * 2**64 + s).

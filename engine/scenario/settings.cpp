@@ -167,7 +167,7 @@ Result<std::int64_t> parse_steps(const std::string& text) {
 Result<std::string> parse_seed(const std::string& text) {
     const std::string t(trim(text));
     if (!num::seed_key(t))
-        return Error{fmt::format("expected an integer seed (decimal digits, optionally after `-`, at most {} of them)", num::max_seed_digits)};
+        return Error{num::seed_expected()};
     return t;
 }
 
