@@ -341,9 +341,14 @@ private:
         const std::size_t i = std::get<std::size_t>(which);
         const Policy& policy = served_->entries[i].policy;
         Json schema = request_schema(policy);
-        // The `decide` request's params: read_request's format, and the policy it is for.
+        // The `decide` request's params: read_request's format, the policy it is for, and what
+        // only a served decision has (decide() reads them).
         schema["properties"]["policy"] = Json{{"description", "the policy to decide with, by its governor's name (required when the server serves several)"},
                                               {"const", policy.name()}};
+        schema["properties"]["detail"] = Json{{"description", "how much of the decision to give back: \"full\" (the default) or \"compact\""},
+                                              {"enum", {"full", "compact"}}};
+        schema["properties"]["seed"] = Json{{"description", "the seed of the stated tie-break's random draws, for this decision alone"},
+                                            {"type", "integer"}};
         Json out = named(i);
         out["schema"] = std::move(schema);
         return out;

@@ -588,8 +588,9 @@ def test_schema(ctx, client, digest):
     policy_property = served.get("properties", {}).get("policy", {})
     check(policy_property.get("const") == GOVERNOR, lambda: f"schema: params.policy is not the const {GOVERNOR!r}: {short(policy_property)}")
     without = copy.deepcopy(served)
-    without.get("properties", {}).pop("policy", None)
-    check(same(without, cli), "schema: the `schema` result is not `ethos schema`'s plus a \"policy\" property")
+    for served_only in ("policy", "detail", "seed"):
+        without.get("properties", {}).pop(served_only, None)
+    check(same(without, cli), "schema: the `schema` result is not `ethos schema`'s plus \"policy\", \"detail\" and \"seed\" properties")
     named = client.call("schema", {"policy": GOVERNOR}, id="named")
     check(same(named.get("result"), result), lambda: f"schema with \"policy\": {short(named)}")
     ctx["validator"] = Draft202012Validator(served)
@@ -599,6 +600,13 @@ def test_schema(ctx, client, digest):
             check(not errors, lambda: f"schema: the request of {label} does not validate: {errors[0].message}")
             counted(what="requests validated against the schema")
     check(not ctx["validator"].is_valid({**ctx["requests"][0][1], "policy": "door"}), "schema: accepts another policy's name")
+    # What only a served decision reads; test_seed and test_compact see decide accept and refuse the same.
+    first = ctx["requests"][0][1]
+    for label, r in (("detail compact", {**first, "detail": "compact"}), ("seed 2^70", {**first, "seed": 2 ** 70}), ("seed -3", {**first, "seed": -3})):
+        errors = list(ctx["validator"].iter_errors(r))
+        check(not errors, lambda: f"schema: the request with {label} does not validate: {errors[0].message}")
+    for label, r in (("detail brief", {**first, "detail": "brief"}), ("seed 1.5", {**first, "seed": 1.5}), ("seed \"1\"", {**first, "seed": "1"})):
+        check(not ctx["validator"].is_valid(r), f"schema: accepts the request with {label}, which decide refuses")
 
 
 def hostile(base):
