@@ -626,6 +626,12 @@ TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decis
     CHECK(shape_text("shape_not_monotone.policy") ==
           "tests/tune/shape_not_monotone.policy:5:36: the positive threshold of `autonomy` is not provably monotone in `autonomy`; "
           "the tuning analysis needs each threshold to only rise or only fall with its trait");
+    // `iterate` over the character: the analysis does not follow a trait through its rounds. One
+    // that reads no trait (a utility's fixpoint) leaves the policy tunable.
+    CHECK(shape_text("shape_iterate_threshold.policy") ==
+          "tests/tune/shape_iterate_threshold.policy:7:36: the positive threshold of `autonomy` is not provably monotone in "
+          "`autonomy`; the tuning analysis needs each threshold to only rise or only fall with its trait");
+    CHECK(shape_text("../governor/iterate_utility.policy") == "tunable");
     // The mode switches the governor to its rules alone with no threshold test: a character-dependent one is refused, at it.
     CHECK(shape_text("shape_trait_in_mode.policy") ==
           "tests/tune/shape_trait_in_mode.policy:40:17: the governor's mode `rules_only` depends on the character's traits "
