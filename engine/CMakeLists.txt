@@ -52,6 +52,7 @@ add_library(ethos_engine OBJECT
   checker/expressions.cpp
   checker/expression_names.cpp
   checker/expression_calls.cpp
+  checker/narrowing.cpp
   checker/statements.cpp
   checker/expansion.cpp
   checker/opt_in.cpp

@@ -65,6 +65,15 @@ TEST_CASE("checker: definitions are known to depend on the candidate, the blackb
     CHECK(c.dump.find("const limit: int  @") != std::string::npos);
 }
 
+TEST_CASE("checker: a none test narrows its path where it holds: `and`, `or`, `if`, `not`, fields, a reduction's `where`") {
+    // Each definition would be E0371 without narrowing; where it must not narrow, tests/diagnostics/narrowing_*.
+    const Checked c = check_file(source_dir() / "tests" / "checker" / "narrowing.policy");
+    CHECK_MESSAGE(c.diagnostics.empty(), c.diagnostics);
+    CHECK(c.errors == 0);
+    // The narrowed paths are recorded with their plain types, which the compiler then compiles.
+    CHECK(c.dump.find("in_where") != std::string::npos);
+}
+
 TEST_CASE("checker: `import std.compat.python` makes `pylist` and `pandas_floats` legal") {
     const Checked c = check_file(source_dir() / "tests" / "checker" / "python_compat.policy");
     CHECK_MESSAGE(c.errors == 0, c.diagnostics);

@@ -71,9 +71,8 @@ std::string with_article(std::string_view word) {
     return (vowel ? "an " : "a ") + std::string(word);
 }
 
-std::string unwrap_help(std::string_view optional, std::string_view compared) {
-    return fmt::format("unwrap it with a fallback, `{}`, or skip the comparison when it is none, `{} != none and {}`", compared,
-                       optional, compared);
+std::string unwrap_help(std::string_view optional, std::string_view with_fallback, std::string_view comparison) {
+    return fmt::format("unwrap it with a fallback, `{}`, or test it first, `{} != none and {}`", with_fallback, optional, comparison);
 }
 
 std::string not_a_behaviour_help(const std::string& name, const std::vector<std::string>& behaviours) {
@@ -272,6 +271,8 @@ void Checker::check_symbol(std::uint32_t index) {
     deepest_.reset();
     std::vector<Local> saved;
     saved.swap(locals_);
+    std::vector<Narrowed> saved_narrowed;
+    saved_narrowed.swap(narrowed_);
     const ast::Decl& d = *s.decl;
     Context cx;
     cx.module = s.module;
@@ -301,6 +302,7 @@ void Checker::check_symbol(std::uint32_t index) {
     s.uses_traits = cx.used_traits;
     // (A `const` naming an input or definition gets E0381, a trait E0386, where the name is.)
     locals_.swap(saved);
+    narrowed_.swap(saved_narrowed);
     checking_.pop_back();
     s.checked = true;
     s.chain = chain_ + 1;

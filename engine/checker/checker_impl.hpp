@@ -62,6 +62,14 @@ struct Local {
     bool assignable = false;
 };
 
+// A path that a `none` test narrows where it holds: in `p != none and e`, `e` reads `p` (a name
+// or its fields, `v.utility`) as its plain type (narrowing.cpp).
+struct Narrowed {
+    std::string path;                   // "v.utility"
+    std::optional<std::size_t> local;   // the root's local (index into the locals), else a symbol
+    TypeId type = 0;                    // the plain type
+};
+
 class Checker {
 public:
     Checker(CheckedProgram& out, const SourceSet& sources, const CheckOptions& options, Diagnostics& diags)
@@ -138,6 +146,7 @@ private:
 
     std::vector<std::map<std::string, std::vector<std::uint32_t>>> visible_;  // per module: name → symbols
     std::vector<Local> locals_;
+    std::vector<Narrowed> narrowed_;        // the none tests that hold where an expression is checked
     std::vector<std::uint32_t> checking_;   // symbols whose bodies are being checked (cycle detection)
     std::map<const ast::Decl*, std::uint32_t> symbol_of_decl_;
     std::optional<std::uint32_t> traits_symbol_;
@@ -230,6 +239,7 @@ public:
     Diagnostics& diags() { return diags_; }
     CheckedProgram& out() { return p_; }
     std::vector<Local>& locals() { return locals_; }
+    std::vector<Narrowed>& narrowed() { return narrowed_; }
     std::optional<std::uint32_t> traits_symbol() const { return traits_symbol_; }
     const SourceSet& sources() const { return sources_; }
     // Property lists of value/governor/knowledge: report unknown and missing keys.
@@ -249,8 +259,8 @@ std::string with_article(std::string_view word);  // "a record", "an int"
 // The help of a name that is not a behaviour: the nearest spelling, and the behaviours there are.
 std::string not_a_behaviour_help(const std::string& name, const std::vector<std::string>& behaviours);
 // How to compare an optional number `optional` (written as in the source): "unwrap it with a
-// fallback, `compared`, or skip the comparison when it is none, `optional != none and compared`",
-// where `compared` is the comparison with the fallback in its place.
-std::string unwrap_help(std::string_view optional, std::string_view compared);
+// fallback, `with_fallback`, or test it first, `optional != none and comparison`" (the test
+// narrows it: narrowing.cpp).
+std::string unwrap_help(std::string_view optional, std::string_view with_fallback, std::string_view comparison);
 
 }  // namespace ethos::check

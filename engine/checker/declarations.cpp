@@ -506,7 +506,7 @@ void Checker::check_optional_values(const Symbol& s, const EvaluatorInfo& e) {
         } else {
             auto& d = diags_.error("E0670", decl->fields[at].type->range, message,
                                    fmt::format("write `utility: number?` in the record `{}`, and in the evaluator {}", record.name,
-                                               unwrap_help("v.utility", "(v.utility ?? 0.0) >= v.positive")));
+                                               unwrap_help("v.utility", "(v.utility ?? 0.0) >= v.positive", "v.utility >= v.positive")));
             d.notes.push_back({u->value->range, fmt::format("the utility of `{}` may be `none`", item->name.text)});
         }
         return;   // once per governor

@@ -7,15 +7,20 @@
 
 namespace ethos::check {
 
+// The help for an optional number used as a number: a default, or a test that narrows it.
+std::string ExprChecker::optional_help(const ast::Expr& e) {
+    const std::string text = format_expr(e);
+    return fmt::format("it may be `none`: supply a default with `?? 0`, or test it first, `if {} != none then … else …`", text);
+}
+
 // `t` is the type of `e`, already checked; a threshold is let through when `threshold_ok`.
 TypeId ExprChecker::operand_numeric(const ast::Expr& e, TypeId t, const char* what, bool threshold_ok) {
     if (bad(t) || threshold_ok) return t;
     if (!t_.is_numeric(t)) {
         error("E0371", e.range, fmt::format("{} must be a number, but this is {}", what, name_of(t)),
               t_.kind(t) == TypeKind::threshold ? "a threshold can only be compared with a number, e.g. `v.utility >= v.positive`"
-              : t_.is_optional(t) && t_.is_numeric(t_.strip_optional(t))
-                  ? "it may be `none`: supply a default with `?? 0`"
-                  : std::string());
+              : t_.is_optional(t) && t_.is_numeric(t_.strip_optional(t)) ? optional_help(e)
+                                                                         : std::string());
         return t_.error();
     }
     return t;
@@ -42,6 +47,7 @@ TypeId ExprChecker::binary(const ast::Expr& e) {
     const ast::Expr& r = *e.operands[1];
     if (op == "and" || op == "or") {
         want(l, t_.boolean(), fmt::format("the left operand of `{}`", op).c_str());
+        const Narrowing narrowing(*this, narrowed_when(l, op == "and"));   // `r` is evaluated only then
         want(r, t_.boolean(), fmt::format("the right operand of `{}`", op).c_str());
         return t_.boolean();
     }
@@ -81,7 +87,7 @@ TypeId ExprChecker::binary(const ast::Expr& e) {
             const std::string fallback = fmt::format("({} ?? {})", text, t_.strip_optional(t) == t_.integer() ? "0" : "0.0");
             const std::string compared = left ? fmt::format("{} {} {}", fallback, op, format_expr(r)) : fmt::format("{} {} {}", format_expr(l), op, fallback);
             error("E0371", x.range, fmt::format("the {} operand of `{}` must be a number, but this is {}", left ? "left" : "right", op, name_of(t)),
-                  fmt::format("`{}` may be `none`: {}", text, unwrap_help(text, compared)));
+                  fmt::format("`{}` may be `none`: {}", text, unwrap_help(text, compared, fmt::format("{} {} {}", format_expr(l), op, format_expr(r)))));
             return true;
         };
         const TypeId a = sub(l);
@@ -116,8 +122,7 @@ TypeId ExprChecker::binary(const ast::Expr& e) {
         }
         if (!t_.is_numeric(a)) {
             error("E0371", l.range, fmt::format("the left operand of `+` must be a number, but this is {}", name_of(a)),
-                  t_.is_optional(a) && t_.is_numeric(t_.strip_optional(a)) ? "it may be `none`: supply a default with `?? 0`"
-                                                                           : std::string());
+                  t_.is_optional(a) && t_.is_numeric(t_.strip_optional(a)) ? optional_help(l) : std::string());
             sub(r);
             return t_.error();
         }
@@ -142,7 +147,15 @@ TypeId ExprChecker::join_or_report(TypeId a, TypeId b, Range r, const char* what
 
 TypeId ExprChecker::conditional(const ast::Expr& e) {
     want(*e.operands[0], t_.boolean(), "the condition of `if`");
-    const TypeId a = sub(*e.operands[1]), b = sub(*e.operands[2]);
+    TypeId a = t_.error(), b = t_.error();
+    {
+        const Narrowing narrowing(*this, narrowed_when(*e.operands[0], true));
+        a = sub(*e.operands[1]);
+    }
+    {
+        const Narrowing narrowing(*this, narrowed_when(*e.operands[0], false));
+        b = sub(*e.operands[2]);
+    }
     return join_or_report(a, b, e.range, "branches of `if`");
 }
 
@@ -306,6 +319,7 @@ TypeId ExprChecker::reduce(const ast::Expr& e) {
     }
     c_.locals().push_back({e.name.text, element, e.name.range, false, false});
     if (e.where) want(*e.where, t_.boolean(), "a reduction's `where`");
+    const Narrowing narrowing(*this, e.where ? narrowed_when(*e.where, true) : std::vector<Narrowed>{});   // the body sees only those elements
     const std::string what = fmt::format("the body of `{}`", f);
     TypeId body = t_.error();
     switch (reduction.body) {

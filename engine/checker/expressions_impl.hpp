@@ -23,7 +23,7 @@ public:
     ExprChecker(Checker& c, Context& cx) : c_(c), cx_(cx), t_(c.types()) {}
 
     TypeId run(const ast::Expr& e) {
-        const TypeId t = check(e);
+        const TypeId t = narrowed_type(e, check(e));
         c_.out().set_type(e, t);
         return t;
     }
@@ -52,6 +52,7 @@ private:
 
     // ------------------------------------------------ entry, operators, if, let, match, reductions (expressions.cpp)
     TypeId operand_numeric(const ast::Expr& e, TypeId t, const char* what, bool threshold_ok);
+    std::string optional_help(const ast::Expr& e);
     TypeId unary(const ast::Expr& e);
     bool comparable(TypeId a, TypeId b) const;
     TypeId binary(const ast::Expr& e);
@@ -64,6 +65,25 @@ private:
     TypeId reduce(const ast::Expr& e);
     TypeId string(const ast::Expr& e);
     TypeId check(const ast::Expr& e);
+
+    // ------------------------------------------------ narrowing by none tests (narrowing.cpp)
+    std::optional<Narrowed> stable_path(const ast::Expr& e);
+    std::vector<Narrowed> narrowed_when(const ast::Expr& condition, bool holds);
+    TypeId narrowed_type(const ast::Expr& e, TypeId type);
+    // The none tests `facts` hold while it lives (the right operand of `and`, a branch of `if`).
+    class Narrowing {
+    public:
+        Narrowing(ExprChecker& x, std::vector<Narrowed> facts) : stack_(x.c_.narrowed()), base_(stack_.size()) {
+            for (Narrowed& n : facts) stack_.push_back(std::move(n));
+        }
+        ~Narrowing() { stack_.resize(base_); }
+        Narrowing(const Narrowing&) = delete;
+        Narrowing& operator=(const Narrowing&) = delete;
+
+    private:
+        std::vector<Narrowed>& stack_;
+        std::size_t base_;
+    };
 
     // ------------------------------------------------ names, fields, indexing, lists (expression_names.cpp)
     TypeId name(const ast::Expr& e);
