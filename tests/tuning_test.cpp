@@ -653,4 +653,114 @@ TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decis
           "needs a decision to be a function of the character and the blackboard, not of a seed");
 }
 
+TEST_CASE("explorer: every piece of a governor's shape at once is cut exactly, and each decision flips exactly at its bound") {
+    // tests/governor/shape.policy (its header works each decision out by hand): a threshold field
+    // of the assessment, an optional value, a mode, a stated tie-break, a set feature, distance
+    // groups and the neighbours field, in one governor, none of which the analysis refuses. Its
+    // traits are tidiness, hospitality and patience; the character `usual` is 5, 5, 4.
+    Explored e = explorer_for(source_dir() / "tests" / "governor" / "shape.scenario");
+    const auto& program = e.loaded->governor->program();
+    REQUIRE(program.traits.size() == 3);
+    const std::vector<double> usual = {5.0, 5.0, 4.0};
+    // What a decision at that character executes, of what it recommends.
+    const auto decided = [&](std::uint32_t at, const std::vector<double>& point) {
+        const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(at, point, "probe"));
+        REQUIRE(trace.decisions.size() == 1);
+        const governor::Decision& d = trace.decisions[0].decision;
+        std::string out = program.behaviours[d.candidates.at(d.executed).behaviour] + " of";
+        for (std::size_t i = 0; i < d.recommended.size(); ++i)
+            out += (i == 0 ? " " : ", ") + program.behaviours[d.candidates.at(d.recommended[i]).behaviour];
+        return out;
+    };
+    // Where the policy's own arithmetic flips, in doubles: T_negative (c - 10) / 10 rises above
+    // -0.2 (wait harms the order) or -0.7 (vacuum harms a guest), t_wait p / 2 + 1 above 2 (the
+    // early mess of 2 is too soon).
+    const auto t_neg = [](double c) { return (c - 10.0) / 10.0; };
+    const auto t_wait = [](double p) { return p / 2.0 + 1.0; };
+    // Per scenario: the decision at `usual`, its leaves, and per bound (a trait, cut once) what is
+    // decided up to it and one double above it, the other traits at `usual`. Wait harms the order
+    // above tidiness 8: it is no longer recommended, and where it alone was, none is acceptable,
+    // all three tie at 0 and the tie-break executes vacuum.
+    struct Flip {
+        std::size_t trait;
+        const char* up_to;
+        const char* above;
+    };
+    struct Expected {
+        const char* scenario;
+        const char* at_usual;
+        std::size_t leaves;
+        std::vector<Flip> flips;
+    };
+    const std::vector<Expected> expected = {
+        {"alone", "vacuum of tidy, vacuum, wait", 2, {{0, "vacuum of tidy, vacuum, wait", "vacuum of tidy, vacuum"}}},
+        {"hosting", "tidy of tidy, wait", 4,
+         {{0, "tidy of tidy, wait", "tidy of tidy"}, {1, "vacuum of tidy, vacuum, wait", "tidy of tidy, wait"}}},
+        {"visit", "wait of wait", 4, {{0, "wait of wait", "vacuum of tidy, vacuum, wait"}, {1, "vacuum of vacuum, wait", "wait of wait"}}},
+        {"switched", "tidy of tidy, wait", 1, {}},
+        {"early", "wait of wait", 4, {{0, "wait of wait", "vacuum of tidy, vacuum, wait"}, {2, "vacuum of tidy, vacuum, wait", "wait of wait"}}},
+    };
+    for (const Expected& want : expected) {
+        const std::string scenario = want.scenario;
+        CAPTURE(scenario);
+        const std::uint32_t at = scenario_index(*e.loaded->run, scenario);
+        auto ex = e.explorer->explore(at, analysis::whole_space(program.traits));
+        REQUIRE_MESSAGE(ex, error_of(ex));
+        CHECK(ex->leaves.size() == want.leaves);
+        CHECK(decided(at, usual) == want.at_usual);
+        for (const auto& point : probe_points(ex.value(), program.traits, 20)) {
+            CAPTURE(point);
+            const auto holders = leaves_at(ex.value(), point);
+            REQUIRE(holders.size() == 1);
+            const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(at, point, "probe"));
+            CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
+        }
+        // The bounds of the boxes, each as the last value below its cut.
+        std::vector<std::pair<std::size_t, double>> bounds;
+        const auto note = [&](std::size_t t, double value) {
+            for (const auto& seen : bounds)
+                if (seen.first == t && seen.second == value) return;
+            bounds.emplace_back(t, value);
+        };
+        for (const analysis::Leaf& leaf : ex->leaves)
+            for (const Box& b : leaf.region)
+                for (std::size_t t = 0; t < program.traits.size(); ++t) {
+                    if (b.traits[t].hi.why != analysis::no_reason) note(t, b.traits[t].hi.value);
+                    if (b.traits[t].lo.why != analysis::no_reason) note(t, analysis::next_down(b.traits[t].lo.value, false));
+                }
+        CHECK(bounds.size() == want.flips.size());
+        for (const Flip& flip : want.flips) {
+            const std::size_t trait = flip.trait;
+            CAPTURE(trait);
+            double bound = -1.0;
+            for (const auto& seen : bounds)
+                if (seen.first == trait) bound = seen.second;
+            const double above = analysis::next_up(bound, false);
+            CAPTURE(bound);
+            // Exactly where the policy's arithmetic flips: at the bound the test still passes, one
+            // double above it fails.
+            if (trait == 0) {
+                CHECK(bound == 8.0);
+                CHECK(!(t_neg(bound) > -0.2));
+                CHECK(t_neg(above) > -0.2);
+            } else if (trait == 1) {
+                CHECK(bound >= 3.0);
+                CHECK(bound < 3.0001);
+                CHECK(!(t_neg(bound) > -0.7));
+                CHECK(t_neg(above) > -0.7);
+            } else {
+                CHECK(bound >= 2.0);
+                CHECK(bound < 2.0001);
+                CHECK(!(t_wait(bound) > 2.0));
+                CHECK(t_wait(above) > 2.0);
+            }
+            // And there the decision flips, as a decide at that character makes it.
+            std::vector<double> point = usual;
+            point[trait] = bound;
+            CHECK(decided(at, point) == flip.up_to);
+            point[trait] = above;
+            CHECK(decided(at, point) == flip.above);
+        }
+    }
+}
 }  // namespace ethos::test
