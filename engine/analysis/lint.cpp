@@ -79,8 +79,9 @@ void coverage_holes(const LintInput& in, double limit, std::vector<Finding>& out
     std::map<std::tuple<Site, std::uint32_t, double, std::size_t>, CoverageHole> holes;
     each_decision(in.explorations, [&](std::uint32_t scenario, const Leaf&, const scenario::DecisionRecord& d) {
         for (const governor::CandidateReport& c : d.decision.candidates) {
-            // A candidate that failed before the case base was consulted made no query.
-            if (c.fault && c.kb.neighbours.empty()) continue;
+            // A candidate that failed before the case base was consulted made no query, nor did one
+            // the governor's mode `rules_only` left to the rules alone.
+            if ((c.fault && c.kb.neighbours.empty()) || c.by_mode) continue;
             CoverageHole h{{scenario, d.step}, c.behaviour, std::nullopt, std::nullopt};
             if (!c.kb.neighbours.empty()) {
                 if (!(c.kb.neighbours.front().distance > limit)) continue;
