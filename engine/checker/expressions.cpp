@@ -58,6 +58,15 @@ TypeId ExprChecker::binary(const ast::Expr& e) {
             error("E0372", l.range, "the left side of `??` is always `none`", "write the fallback alone");
             return b;
         }
+        if (!t_.is_optional(a) && narrowing_of(l)) {
+            // `x != none and (x ?? 0.0) >= t`, as written before narrowing: the fallback is never
+            // taken, which changes nothing, so the policy stays valid.
+            if (!t_.assignable(b, a)) {
+                error("E0373", r.range, fmt::format("the fallback is {}, but the value is {}", name_of(b), name_of(a)));
+                return t_.error();
+            }
+            return a;
+        }
         if (!t_.is_optional(a)) {
             error("E0372", l.range, fmt::format("the left side of `??` is {}, which is never `none`", name_of(a)));
             return a;

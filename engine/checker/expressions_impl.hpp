@@ -69,6 +69,7 @@ private:
     // ------------------------------------------------ narrowing by none tests (narrowing.cpp)
     std::optional<Narrowed> stable_path(const ast::Expr& e);
     std::vector<Narrowed> narrowed_when(const ast::Expr& condition, bool holds);
+    const Narrowed* narrowing_of(const ast::Expr& e);
     TypeId narrowed_type(const ast::Expr& e, TypeId type);
     // The none tests `facts` hold while it lives (the right operand of `and`, a branch of `if`).
     class Narrowing {

@@ -58,16 +58,22 @@ std::vector<Narrowed> ExprChecker::narrowed_when(const ast::Expr& condition, boo
     return {std::move(*path)};
 }
 
-// `type`, or the plain type when a none test that holds here has narrowed `e`'s path.
-TypeId ExprChecker::narrowed_type(const ast::Expr& e, TypeId type) {
-    if (c_.narrowed().empty() || !t_.is_optional(type)) return type;
-    if (e.kind != ast::ExprKind::name && e.kind != ast::ExprKind::field) return type;
+// The none test that holds here for `e`'s path, if one does.
+const Narrowed* ExprChecker::narrowing_of(const ast::Expr& e) {
+    if (c_.narrowed().empty() || (e.kind != ast::ExprKind::name && e.kind != ast::ExprKind::field)) return nullptr;
     const std::optional<Narrowed> path = stable_path(e);
-    if (!path) return type;
+    if (!path) return nullptr;
     const std::vector<Narrowed>& facts = c_.narrowed();
     for (auto it = facts.rbegin(); it != facts.rend(); ++it)
-        if (it->path == path->path && it->local == path->local) return it->type;
-    return type;
+        if (it->path == path->path && it->local == path->local) return &*it;
+    return nullptr;
+}
+
+// `type`, or the plain type when a none test that holds here has narrowed `e`'s path.
+TypeId ExprChecker::narrowed_type(const ast::Expr& e, TypeId type) {
+    if (!t_.is_optional(type)) return type;
+    const Narrowed* n = narrowing_of(e);
+    return n ? n->type : type;
 }
 
 }  // namespace ethos::check
