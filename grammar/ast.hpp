@@ -248,6 +248,9 @@ struct Decl {
     std::vector<Name> names;         // rule behaviours; explanations: the evaluator after `for`
     // value / character / knowledge / explanations / governor / table
     std::vector<Property> properties;
+    // value `for p in people`: a per-person value, the element's name and the list (null: a plain value)
+    std::optional<Name> each;
+    ExprPtr each_list;
     std::vector<Feature> features;
     // world
     std::vector<Param> params;       // world params (type in Param, default in param_defaults)

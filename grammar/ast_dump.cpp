@@ -223,6 +223,7 @@ public:
             s += ' ';
             s += expr(*d.value);
         }
+        if (d.each && d.each_list) s += fmt::format(" (for {} {})", d.each->text, expr(*d.each_list));
         s += properties(d.properties);
         for (const auto& f : d.features) {
             s += fmt::format("\n  (feature {} {}", f.name.text, f.kind.text);

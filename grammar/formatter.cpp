@@ -750,6 +750,7 @@ private:
                                                             : "governor ") +
                         d.name.text + " ";
                 if (d.kind == DeclKind::explanations && !d.names.empty()) out_ += "for " + d.names[0].text + " ";
+                if (d.kind == DeclKind::value && d.each && d.each_list) out_ += "for " + d.each->text + " in " + ExprPrinter{this}.flat(*d.each_list) + " ";
                 braces(d.range, level, [&] { simple_list_body(d, level); });
                 break;
             case DeclKind::character:

@@ -57,7 +57,7 @@ using selector = pegtl::parse_tree::selector<
         // declarations
         g::import_decl, g::dotted, g::import_alias, g::enum_decl, g::enum_member, g::member_code, g::record_decl,
         g::field_decl, g::input_decl, g::const_decl, g::def_decl, g::type_annotation, g::fn_decl, g::fn_param,
-        g::fn_return, g::behaviour_decl, g::property, g::value_decl, g::rule_decl, g::rule_when, g::rule_effect,
+        g::fn_return, g::behaviour_decl, g::property, g::value_for, g::value_decl, g::rule_decl, g::rule_when, g::rule_effect,
         g::traits_decl, g::trait_item, g::character_decl, g::feature_decl, g::feature_kind, g::feature_transform, g::feature_column,
         g::knowledge_decl, g::explanations_for, g::explanations_decl, g::governor_decl, g::world_decl, g::param_decl, g::steps_item,
         g::agent_decl, g::receives, g::var_decl, g::handler, g::handler_event, g::sink_decl, g::scenario_decl,
@@ -598,6 +598,10 @@ private:
                                                          : ast::DeclKind::governor;
             d.name = name(at(n, 0));
             if (const Node* f = find<g::explanations_for>(n)) d.names.push_back(name(at(*f, 0)));
+            if (const Node* f = find<g::value_for>(n)) {
+                d.each = name(at(*f, 0));
+                d.each_list = expr(at(*f, 1));
+            }
             d.properties = properties(n, 1);
         } else if (n.is_type<g::character_decl>()) {
             d.kind = ast::DeclKind::character;

@@ -122,8 +122,17 @@ ordered_json decision_json(const governor::Decision& d, const governor::Program&
         j["rules_broken"] = c.rules_broken;
         j["is_breaking_rule"] = !c.rules_broken.empty();
         // An absent value (an optional value's `none`) as the language shows none: null.
-        for (std::size_t i = 0; i < p.values.size(); ++i)
+        // A per-person value as an array of {"who", "utility"}, in its list's order.
+        for (std::size_t i = 0; i < p.values.size(); ++i) {
+            if (p.values[i].per_person()) {
+                ordered_json persons = ordered_json::array();
+                for (const governor::PersonUtility& pu : governor::persons_of(c, static_cast<std::uint32_t>(i)))
+                    persons.push_back({{"who", pu.who}, {"utility", pu.absent ? ordered_json(nullptr) : ordered_json(pu.utility)}});
+                j[p.values[i].name] = i < c.utility_faulted.size() && c.utility_faulted[i] ? ordered_json(nullptr) : persons;
+                continue;
+            }
             j[p.values[i].name] = i < c.utility_absent.size() && c.utility_absent[i] ? ordered_json(nullptr) : ordered_json(c.utilities[i]);
+        }
         for (const auto& [name, v] : c.recorded) j[name] = value_json(v, p);
         j["risk"] = p.risk != graph::no_node ? ordered_json(c.risk) : ordered_json(nullptr);   // null: a governor without risk
         ordered_json k;
@@ -265,7 +274,17 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
         // A value that faulted has none: "not computed", never the 0.0 it holds.
         auto shown = [&](double x, bool faulted) { return faulted ? std::string("not computed") : human_number(x); };
         // An absent value has none, and says so as the language shows it: "none".
+        // A per-person value as its persons' utilities, `privacy [ann 0.2, bob none]`.
+        auto persons = [&](std::size_t i) {
+            std::vector<std::string> each;
+            for (const governor::PersonUtility& pu : governor::persons_of(c, static_cast<std::uint32_t>(i)))
+                each.push_back(fmt::format("{} {}", pu.who, pu.absent ? std::string("none") : human_number(pu.utility)));
+            return fmt::format("{} [{}]", p.values[i].name, fmt::join(each, ", "));
+        };
         for (std::size_t i = 0; i < p.values.size(); ++i)
+            if (p.values[i].per_person() && !(i < c.utility_faulted.size() && c.utility_faulted[i]))
+                utils.push_back(persons(i));
+            else
             utils.push_back(fmt::format("{} {}", p.values[i].name,
                                         i < c.utility_absent.size() && c.utility_absent[i]
                                             ? std::string("none")

@@ -245,8 +245,11 @@ std::optional<ShapeError> check_tunable(const governor::Program& p) {
             if (!e->located) e->where = r.range, e->located = true;
             return e;
         }
-    for (const governor::ValueDesc& v : p.values)
+    for (const governor::ValueDesc& v : p.values) {
         if (auto e = trait_free(v.utility, fmt::format("the utility of `{}`", v.name))) return e;
+        if (auto e = trait_free(v.persons, fmt::format("the list of `{}`", v.name))) return e;   // a per-person value's
+        if (auto e = trait_free(v.who, fmt::format("the `who` of `{}`", v.name))) return e;
+    }
     if (auto e = trait_free(p.risk, "the risk")) return e;
     // The mode switches the whole governor: a character-dependent one would reach the decision
     // without a threshold test, so the analyses refuse it rather than miss the switch.

@@ -174,6 +174,9 @@ private:
     void check_decl(Symbol& s);
     void check_value(Symbol& s);
     void check_optional_values(const Symbol& s, const EvaluatorInfo& e);   // E0670
+    // A per-person value's list (`for p in people`): its element type, error when it is refused.
+    TypeId check_each(const Symbol& s);
+    void check_person_values(const Symbol& s, const EvaluatorInfo& e);     // E0725, E0727
     void check_rule(Symbol& s);
     void check_traits(Symbol& s);
     void check_character(Symbol& s);

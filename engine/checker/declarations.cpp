@@ -56,9 +56,48 @@ Context governor_context(std::uint32_t module) {
 }
 }  // namespace
 
+// A per-person value's list, `for p in people`: a list of the blackboard, the same for every
+// candidate, whose element `p` is bound in `utility:` and `who:`.
+TypeId Checker::check_each(const Symbol& s) {
+    const ast::Decl& d = *s.decl;
+    Context cx = governor_context(s.module);
+    const TypeId t = expr(*d.each_list, cx);
+    if (types_.kind(t) == TypeKind::error) return types_.error();
+    bool ok = true;
+    if (types_.kind(t) != TypeKind::list) {
+        diags_.error("E0720", d.each_list->range,
+                     fmt::format("the per-person value `{}` runs over a list, but this is {}", s.name, type_name(t)),
+                     "name a `list<…>` of the blackboard, an input or a definition: `value v for p in people { … }`");
+        ok = false;
+    } else if (cx.used_candidate) {
+        diags_.error("E0721", d.each_list->range,
+                     fmt::format("the list of the per-person value `{}` depends on `candidate`", s.name),
+                     "the persons are the same for every candidate: name a list of the blackboard (an input, or a definition "
+                     "that does not read `candidate`), and let the utility read `candidate`");
+        ok = false;
+    }
+    const std::string& name = d.each->text;
+    const std::vector<std::uint32_t> seen = lookup_all(s.module, name);
+    if (!seen.empty() || name == "candidate" || name == "traits" || name == "step") {
+        auto& e = diags_.error("E0724", d.each->range,
+                               seen.empty() ? fmt::format("`{}` is a name the language gives; a per-person value's element cannot take it", name)
+                                            : fmt::format("`{}` would hide {} of that name in `utility:` and `who:`", name,
+                                                          with_article(sym(seen.front()).kind)),
+                               "choose another name for the element, e.g. `for person in …`");
+        if (!seen.empty()) e.notes.push_back({sym(seen.front()).range, fmt::format("`{}` is declared here", name)});
+        ok = false;
+    }
+    return ok ? types_.info(t).element : types_.error();
+}
+
 void Checker::check_value(Symbol& s) {
-    const auto& props = s.decl->properties;
-    check_keys(props, {"trait", "utility", "text"}, {"trait", "utility"}, fmt::format("value `{}`", s.name), s.range);
+    const ast::Decl& d = *s.decl;
+    const auto& props = d.properties;
+    const bool per_person = d.each && d.each_list;
+    if (per_person)
+        check_keys(props, {"trait", "utility", "who", "text"}, {"trait", "utility"}, fmt::format("value `{}`", s.name), s.range);
+    else
+        check_keys(props, {"trait", "utility", "text"}, {"trait", "utility"}, fmt::format("value `{}`", s.name), s.range);
     if (const ast::Property* t = property(props, "trait")) {
         const bool is_name = t->value->kind == ast::ExprKind::name;
         const ast::Decl* traits = traits_symbol_ ? sym(*traits_symbol_).decl : nullptr;
@@ -80,12 +119,36 @@ void Checker::check_value(Symbol& s) {
     // A utility is a number, or a `number?`: an optional value, whose `none` says that its
     // stakeholder is absent for that candidate (the governor's values record must then say
     // `utility: number?`, checked with the governor: E0670).
-    if (const ast::Property* u = property(props, "utility")) {
+    // A per-person value binds its element in `utility:` and `who:` (its list refused: not at all).
+    const TypeId element = per_person ? check_each(s) : types_.error();
+    const bool bound = per_person && types_.kind(element) != TypeKind::error;
+    if (bound) locals_.push_back({d.each->text, element, d.each->range, true, false});
+    if (const ast::Property* u = property(props, "utility"); u && (bound || !per_person)) {
         Context cx = governor_context(s.module);
         const TypeId got = expr(*u->value, cx);
         if (types_.kind(got) != TypeKind::error && !types_.assignable(got, types_.optional(types_.number())))
             diags_.error("E0379", u->value->range, fmt::format("a utility must be number, but this is {}", type_name(got)),
                          "a utility is a number, or a `number?` that is `none` when the value's stakeholder is absent");
+    }
+    // `who:` names each element; without it, a string is its own name and an enum member its label.
+    if (bound) {
+        const TypeKind k = types_.kind(element);
+        if (const ast::Property* w = property(props, "who")) {
+            Context cx = governor_context(s.module);
+            const TypeId got = expr(*w->value, cx);
+            if (types_.kind(got) != TypeKind::error && got != types_.string())
+                diags_.error("E0722", w->value->range,
+                             fmt::format("`who` names each element of `{}` with a string, but this is {}", s.name, type_name(got)),
+                             fmt::format("e.g. `who: {}.name;`, or `who: label({});` for an enum member", d.each->text, d.each->text));
+        } else if (k != TypeKind::string && k != TypeKind::enumeration && k != TypeKind::behaviour) {
+            diags_.error("E0723", d.each_list->range,
+                         fmt::format("the per-person value `{}` needs `who:` to name each element of its list, which are {}", s.name,
+                                     type_name(element)),
+                         fmt::format("give it a string per element, e.g. `who: {}.name;` (only strings, enum members and behaviours "
+                                     "name themselves)",
+                                     d.each->text));
+        }
+        locals_.pop_back();
     }
     if (const ast::Property* t = property(props, "text")) {
         Context cx;
@@ -457,6 +520,7 @@ void Checker::check_governor(Symbol& s) {
     const std::size_t shapes = evaluators_.size();
     check_evaluator(s);
     if (evaluators_.size() > shapes) check_optional_values(s, evaluators_.back());
+    if (evaluators_.size() > shapes) check_person_values(s, evaluators_.back());
     // A governor without risk has none to give: its evaluator must not ask for one.
     if (!risk && !risk_threshold && evaluators_.size() > shapes) {
         const EvaluatorInfo& e = evaluators_.back();
@@ -485,6 +549,7 @@ void Checker::check_optional_values(const Symbol& s, const EvaluatorInfo& e) {
         const Binding* b = p_.binding(*item);
         if (!b || sym(b->a).kind != SymbolKind::value) continue;
         check_symbol(b->a);
+        if (sym(b->a).decl->each) continue;   // a per-person value's utility is none (check_person_values)
         const ast::Property* u = property(sym(b->a).decl->properties, "utility");
         const TypeId t = u ? p_.type_of(*u->value) : types_.error();
         if (!types_.is_optional(t) && types_.kind(t) != TypeKind::none) continue;   // `utility: none` is always absent
@@ -512,6 +577,82 @@ void Checker::check_optional_values(const Symbol& s, const EvaluatorInfo& e) {
             d.notes.push_back({u->value->range, fmt::format("the utility of `{}` may be `none`", item->name.text)});
         }
         return;   // once per governor
+    }
+}
+
+// A per-person value (`value v for p in people`) gives its evaluator one utility per element of
+// its list, in the values record's `each: list<P>`; the value's own `utility` is `none`, since it
+// has no single one. The records must be able to hold both.
+void Checker::check_person_values(const Symbol& s, const EvaluatorInfo& e) {
+    const ast::Property* values = property(s.decl->properties, "values");
+    if (!values || values->value->kind != ast::ExprKind::list) return;
+    const ast::Decl* valuation = nullptr;   // the values record's declaration, when the policy's
+    if (e.valuation_record)
+        for (const Symbol& r : p_.symbols)
+            if (r.kind == SymbolKind::record && r.index == *e.valuation_record) valuation = r.decl;
+    const bool stdlib = p_.program.modules[sym(e.function).module].stdlib;
+    const std::string& evaluator = sym(e.function).name;
+    auto field_at = [&](const ast::Decl* record, const char* name) -> const ast::Field* {
+        if (!record) return nullptr;
+        for (const ast::Field& f : record->fields)
+            if (f.name.text == name) return &f;
+        return nullptr;
+    };
+    for (const auto& item : values->value->operands) {
+        const Binding* b = p_.binding(*item);
+        if (!b || sym(b->a).kind != SymbolKind::value || !sym(b->a).decl->each) continue;
+        const ast::Decl& vd = *sym(b->a).decl;
+        const ast::Property* u = property(vd.properties, "utility");
+        const TypeId t = u ? p_.type_of(*u->value) : types_.error();
+        const bool optional = types_.is_optional(t) || types_.kind(t) == TypeKind::none;
+        const bool has_each = std::find(e.valuation.begin(), e.valuation.end(), ValuationField::each) != e.valuation.end();
+        if (!has_each) {
+            const std::string record = e.valuation_record ? p_.records[*e.valuation_record].name : std::string("stake");
+            const std::string message =
+                e.valuation_record
+                    ? fmt::format("the per-person value `{}` gives one utility per element of its list, but the evaluator `{}` "
+                                  "has no `each` in `{}` to be told them",
+                                  item->name.text, evaluator, record)
+                    : fmt::format("the per-person value `{}` gives one utility per element of its list, but the evaluator `{}` "
+                                  "is told no values",
+                                  item->name.text, evaluator);
+            const std::string person = fmt::format("record person {{ who: string, utility: {} }}", optional ? "number?" : "number");
+            const std::string help =
+                stdlib ? fmt::format("`{}` cannot be told a value per person: name an evaluator of your own whose values record "
+                                     "declares `each: list<person>`, with `{}`",
+                                     evaluator, person)
+                       : fmt::format("add `each: list<person>` to the record `{}`, with `{}`, and aggregate it in the evaluator, "
+                                     "e.g. `min(x in v.each: x.utility)`",
+                                     record, person);
+            diags_.error("E0725", !stdlib && valuation ? valuation->name.range : item->range, message, help);
+            return;   // once per governor
+        }
+        // The value's own utility is `none`: a record that declares `utility` must say `number?`.
+        if (std::find(e.valuation.begin(), e.valuation.end(), ValuationField::utility) != e.valuation.end() && !e.utility_optional) {
+            const ast::Field* f = field_at(valuation, "utility");
+            auto& d = diags_.error("E0727", f ? f->type->range : item->range,
+                                   fmt::format("the per-person value `{}` has no single utility (its evaluator is told `none` for it), "
+                                               "but `{}` declares `utility: number`",
+                                               item->name.text, p_.records[*e.valuation_record].name),
+                                   "write `utility: number?` there; a per-person value's utilities are in `each`");
+            if (f) d.notes.push_back({item->range, fmt::format("`{}` is a per-person value", item->name.text)});
+            return;
+        }
+        // A person's utility may be none: the person record must say `utility: number?`.
+        if (optional && !e.person_utility_optional &&
+            std::find(e.person.begin(), e.person.end(), PersonField::utility) != e.person.end()) {
+            const ast::Decl* pd = nullptr;
+            for (const Symbol& r : p_.symbols)
+                if (r.kind == SymbolKind::record && e.person_record && r.index == *e.person_record) pd = r.decl;
+            const ast::Field* f = field_at(pd, "utility");
+            auto& d = diags_.error("E0727", f ? f->type->range : item->range,
+                                   fmt::format("a person's utility of `{}` may be `none` (it is {}), but `{}` declares `utility: number`",
+                                               item->name.text, type_name(t), p_.records[*e.person_record].name),
+                                   "write `utility: number?` there, and unwrap it in the evaluator, "
+                                   "`min(x in v.each where x.utility != none: x.utility ?? 0.0)`");
+            if (u) d.notes.push_back({u->value->range, fmt::format("the utility of `{}` may be `none`", item->name.text)});
+            return;
+        }
     }
 }
 

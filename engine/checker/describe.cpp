@@ -87,6 +87,11 @@ GovernorInfo Checker::describe_governor(std::uint32_t symbol) {
         for (std::uint32_t t = 0; t < p_.traits.size(); ++t)
             if (p_.traits[t].name == trait) v.trait = t;
         v.utility = property(vd.properties, "utility")->value.get();
+        if (vd.each && vd.each_list) {
+            v.each = vd.each->text;
+            v.each_list = vd.each_list.get();
+            if (const ast::Property* w = property(vd.properties, "who")) v.who = w->value.get();
+        }
         g.values.push_back(v);
     }
     g.positive_threshold = bound_symbol(*value_of("positive_threshold"));

@@ -40,6 +40,11 @@ struct ValueInfo {
     std::uint32_t symbol = 0;
     std::uint32_t trait = 0;                  // index into CheckedProgram::traits
     const ast::Expr* utility = nullptr;
+    // A per-person value (`for p in people`): the element's name, the list, and `who:` (null: the
+    // element names itself, a string or an enum member's label); each_list null: a plain value.
+    std::string each;
+    const ast::Expr* each_list = nullptr;
+    const ast::Expr* who = nullptr;
 };
 
 struct KnowledgeInfo {

@@ -21,7 +21,10 @@ constexpr Expected assessment_fields[] = {{"rules", "list<int>"},        {"opini
                                           {"intention", "list<string>"}, {"values", "a list of records"},
                                           {"risk", "number"},            {"risk_threshold", "threshold"},
                                           {"neighbours", "a list of records"}};
-constexpr Expected valuation_fields[] = {{"name", "string"}, {"utility", "number"}, {"positive", "threshold"}, {"negative", "threshold"}};
+constexpr Expected valuation_fields[] = {{"name", "string"},         {"utility", "number"}, {"positive", "threshold"},
+                                         {"negative", "threshold"}, {"each", "a list of records"}};
+// A per-person value's utility of one element of its list: who it is, and the utility.
+constexpr Expected person_fields[] = {{"who", "string"}, {"utility", "number"}};
 constexpr Expected neighbour_fields[] = {{"id", "int"}, {"label", "int"}, {"intention", "list<string>"}, {"distance", "number"}, {"weight", "number"}};
 // The known fields' kinds, by their index in assessment_fields.
 constexpr AssessmentField known_fields[] = {AssessmentField::rules, AssessmentField::opinion, AssessmentField::intention,
@@ -196,6 +199,37 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
             for (const auto& [vfield, vtype] : valuation.fields) {
                 const auto vat = index_of(valuation_fields, vfield);
                 if (!vat) return unknown(valuation, vfield, names_of(valuation_fields));
+                if (*vat == static_cast<std::uint32_t>(ValuationField::each)) {
+                    // The per-person utilities: `list<P>` with P's fields among `who` and `utility`.
+                    const TypeId person = types_.kind(vtype) == TypeKind::list ? types_.info(vtype).element : types_.error();
+                    auto refuse = [&](std::string message) {
+                        diags_.error("E0726", where, std::move(message),
+                                     fmt::format("declare `{}: list<person>` with `record person {{ who: string, utility: number }}` "
+                                                 "(`utility: number?` when a person's utility may be none)",
+                                                 vfield));
+                        return std::nullopt;
+                    };
+                    if (types_.kind(person) != TypeKind::record)
+                        return refuse(fmt::format("field `{}` of `{}` must be a list of records, but is {}", vfield, valuation.name,
+                                                  type_name(vtype)));
+                    info.person_record = types_.info(person).ref;
+                    const RecordInfo& pr = p_.records[*info.person_record];
+                    for (const auto& [pfield, ptype] : pr.fields) {
+                        const auto pat = index_of(person_fields, pfield);
+                        if (!pat)
+                            return refuse(fmt::format("the governor cannot fill field `{}` of `{}`; it knows {}", pfield, pr.name,
+                                                      names_of(person_fields)));
+                        const bool utility = *pat == static_cast<std::uint32_t>(PersonField::utility);
+                        const bool optional = utility && ptype == types_.optional(types_.number());
+                        if (type_name(ptype) != person_fields[*pat].type && !optional)
+                            return refuse(fmt::format("field `{}` of `{}` must be {}, but is {}", pfield, pr.name,
+                                                      utility ? "number or number?" : person_fields[*pat].type, type_name(ptype)));
+                        if (optional) info.person_utility_optional = true;
+                        info.person.push_back(static_cast<PersonField>(*pat));
+                    }
+                    info.valuation.push_back(ValuationField::each);
+                    continue;
+                }
                 // A utility may be `number?`, which holds the `none` of an absent value (an
                 // optional value's); a record of plain values may declare it too.
                 const bool optional_utility = *vat == static_cast<std::uint32_t>(ValuationField::utility) &&

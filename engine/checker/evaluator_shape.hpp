@@ -19,7 +19,10 @@ namespace ethos::check {
 // `trait_threshold`: a `threshold` field `assess:` gives from the character (EvaluatorInfo::trait_thresholds).
 // `neighbours`: the knowledge base's nearest cases, in the order retrieved (EvaluatorInfo::neighbour).
 enum class AssessmentField : std::uint8_t { rules, opinion, intention, values, risk, risk_threshold, assessed, trait_threshold, neighbours };
-enum class ValuationField : std::uint8_t { name, utility, positive, negative };
+// `each`: a per-person value's utilities, one record per element of its list (PersonField), in
+// the list's order; empty for a plain value.
+enum class ValuationField : std::uint8_t { name, utility, positive, negative, each };
+enum class PersonField : std::uint8_t { who, utility };
 enum class NeighbourField : std::uint8_t { id, label, intention, distance, weight };
 
 struct EvaluatorInfo {
@@ -30,6 +33,9 @@ struct EvaluatorInfo {
     std::vector<AssessmentField> assessment;    // per field of the assessment record
     std::vector<ValuationField> valuation;      // per field of the valuation record
     bool utility_optional = false;              // its `utility` is `number?`: an absent value is told `none`
+    std::optional<std::uint32_t> person_record; // records: the element of the valuation's `each`
+    std::vector<PersonField> person;            // per field of the person record
+    bool person_utility_optional = false;       // the person record's `utility` is `number?`
     // Per `assessed` field, in the record's order: its name and the expression that fills it, per
     // candidate (the governor's `assess:`); null only when no governor was given (outcomes_of).
     std::vector<std::pair<std::string, const ast::Expr*>> assessed;

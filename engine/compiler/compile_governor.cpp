@@ -31,7 +31,16 @@ void Compiler::assemble(const check::GovernorInfo& gov) {
         ValueDesc v;
         v.name = cp_.symbols[vi.symbol].name;
         v.trait = vi.trait;
-        v.utility = expr(*vi.utility);
+        if (vi.each_list) {   // a per-person value: its utility and `who` read the element
+            v.persons = expr(*vi.each_list);
+            v.person_slot = new_slot();
+            scope_.emplace_back(vi.each, v.person_slot);
+            v.utility = expr(*vi.utility);
+            if (vi.who) v.who = expr(*vi.who);
+            scope_.pop_back();
+        } else {
+            v.utility = expr(*vi.utility);
+        }
         Node tn;
         tn.op = Op::trait;
         tn.a = v.trait;

@@ -146,6 +146,7 @@ void reset(CandidateReport& r) {
     r.utilities.clear();
     r.utility_faulted.clear();
     r.utility_absent.clear();
+    r.persons.clear();
     r.risk = 0;
     r.risk_faulted = false;
     r.branch = r.branch_label = r.outcome = rules_only;
@@ -287,7 +288,15 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         }
         return v.as_double();
     };
-    for (const governor::ValueDesc& v : program.values) {
+    for (std::uint32_t vi = 0; vi < program.values.size(); ++vi) {
+        const governor::ValueDesc& v = program.values[vi];
+        if (v.per_person()) {
+            // One utility per element of the list, in its order; the value itself has none.
+            r.utility_faulted.push_back(!rate_persons(r, vi, fault));
+            r.utilities.push_back(0.0);
+            r.utility_absent.push_back(true);
+            continue;
+        }
         // An optional value's `none`: its stakeholder is absent for this candidate.
         const Value u = eval_->eval(v.utility);
         bool faulted = false;
@@ -346,6 +355,10 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
         if (!r.utility_absent[i] && !std::isfinite(r.utilities[i]))
             fault = gov_->fault_at(program.values[i].utility, fmt::format("the utility of `{}` is {}", program.values[i].name,
                                                                      graph::python_repr(r.utilities[i])));
+    for (const PersonUtility& pu : r.persons)
+        if (!fault && !pu.absent && !std::isfinite(pu.utility))
+            fault = gov_->fault_at(program.values[pu.value].utility, fmt::format("the utility of `{}` for `{}` is {}", program.values[pu.value].name,
+                                                                                pu.who, graph::python_repr(pu.utility)));
     if (!fault && !std::isfinite(r.risk))
         fault = gov_->fault_at(program.risk, fmt::format("the risk is {}", graph::python_repr(r.risk)));
     if (fault) {
@@ -372,6 +385,55 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
     }
 }
 
+bool Workspace::rate_persons(CandidateReport& r, std::uint32_t value, std::optional<RuntimeFault>& fault) {
+    const Program& program = gov_->program_;
+    const governor::ValueDesc& v = program.values[value];
+    const Value people = eval_->eval(v.persons);
+    if (auto f = take_fault("the list of", v.name)) {
+        if (!fault) fault = f;
+        return false;
+    }
+    const std::size_t first = r.persons.size();
+    const std::size_t n = people.items ? people.items->size() : 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        eval_->set_local(v.person_slot, (*people.items)[k]);   // rebinding a local: read each result at once
+        PersonUtility pu;
+        pu.value = value;
+        if (v.who != graph::no_node) {
+            const Value w = eval_->eval(v.who);
+            if (auto f = take_fault("the `who` of", v.name)) {
+                if (!fault) fault = f;
+                r.persons.resize(first);
+                return false;
+            }
+            pu.who = w.text;
+        } else {
+            const Value& e = (*people.items)[k];
+            pu.who = e.kind == Kind::enumeration ? program.enums[e.ref].labels[e.member]
+                     : e.kind == Kind::behaviour ? program.behaviours[e.ref]
+                                                 : e.text;
+        }
+        const Value u = eval_->eval(v.utility);
+        if (auto f = take_fault("the utility of", v.name)) {
+            if (!fault) fault = f;
+            r.persons.resize(first);
+            return false;
+        }
+        pu.absent = u.kind == Kind::none;
+        pu.utility = pu.absent ? 0.0 : u.as_double();
+        r.persons.push_back(std::move(pu));
+    }
+    return true;
+}
+
+std::span<const PersonUtility> persons_of(const CandidateReport& r, std::uint32_t value) {
+    std::size_t b = 0;
+    while (b < r.persons.size() && r.persons[b].value != value) ++b;
+    std::size_t e = b;
+    while (e < r.persons.size() && r.persons[e].value == value) ++e;
+    return std::span<const PersonUtility>(r.persons).subspan(b, e - b);
+}
+
 Value Workspace::assessment(const CandidateReport& r) {
     const Program& program = gov_->program_;
     const governor::EvaluatorDesc& ev = program.evaluator;
@@ -386,6 +448,17 @@ Value Workspace::assessment(const CandidateReport& r) {
                         break;
                     case check::ValuationField::positive: v.push_back(Value::of_threshold(2 * i)); break;
                     case check::ValuationField::negative: v.push_back(Value::of_threshold(2 * i + 1)); break;
+                    case check::ValuationField::each:   // one record per element of a per-person value's list
+                        v.push_back(list([&](std::vector<Value>& ps) {
+                            for (const PersonUtility& pu : persons_of(r, i))
+                                ps.push_back(list([&](std::vector<Value>& f) {
+                                    for (check::PersonField pf : shape.person)
+                                        f.push_back(pf == check::PersonField::who ? Value::of_string(pu.who)
+                                                    : pu.absent                   ? Value::none()
+                                                                                  : Value::of_number(pu.utility));
+                                }, Kind::record, *shape.person_record));
+                        }));
+                        break;
                 }
             }
         }, Kind::record, *shape.valuation_record);

@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,6 +41,14 @@ struct TraitTest {
     bool holds = false;
 };
 
+// One element of a per-person value's list (`value v for p in people`): who it is and its utility.
+struct PersonUtility {
+    std::uint32_t value = 0;    // index into Program::values
+    std::string who;
+    double utility = 0;         // 0 when absent
+    bool absent = false;        // the utility gave `none` (a `number?` utility)
+};
+
 struct RuntimeFault {
     std::string message;        // what failed, e.g. "the utility of `safety`: the result is inf"
     Range where;                // the expression that failed; file 0 offset 0 when none
@@ -59,6 +68,10 @@ struct CandidateReport {
     // Which of them are absent: an optional value (a `number?` utility) that gave `none`, its
     // stakeholder not there. They hold 0 too, and the evaluator is told `none`; never a fault.
     std::vector<bool> utility_absent;
+    // The per-person values' utilities, value by value, each in its list's order (a per-person
+    // value itself holds 0 in utilities and is absent: it has no single utility). persons_of gives
+    // one value's.
+    std::vector<PersonUtility> persons;
     bool risk_faulted = false;
     std::vector<std::pair<std::string, graph::Value>> recorded;
     // The fields the governor's `assess:` fills, by name, aligned with EvaluatorDesc::assessed.
@@ -102,6 +115,9 @@ struct Decision {
     std::optional<bool> rules_only;
     std::string mode;
 };
+
+// The utilities of value `value` of a per-person value, in its list's order (empty for a plain one).
+std::span<const PersonUtility> persons_of(const CandidateReport& r, std::uint32_t value);
 
 // A desirability as the language shows it: an int's digits ("1"), a number's Python repr ("0.5", "1.0").
 std::string desirability_text(double desirability, const Program& program);
@@ -215,6 +231,8 @@ private:
               bool mode_holds);
     // The rules the candidate breaks (a rule that cannot be evaluated counts as broken).
     void check_rules(CandidateReport& r, std::uint32_t behaviour, std::optional<RuntimeFault>& fault);
+    // The utilities of per-person value `value`, one per element of its list; false on a fault.
+    bool rate_persons(CandidateReport& r, std::uint32_t value, std::optional<RuntimeFault>& fault);
     // The knowledge base's opinion of the candidate's query, unless a fault came first.
     void consult(CandidateReport& r, std::optional<RuntimeFault>& fault);
     // The evaluator's verdict on a candidate whose inputs are all known; a fault when it fails.

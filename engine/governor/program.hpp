@@ -33,6 +33,13 @@ struct ValueDesc {
     NodeId utility = no_node;
     NodeId positive = no_node;              // T_positive of this value's trait
     NodeId negative = no_node;              // T_negative
+    // A per-person value (`value v for p in people`): the list, once per candidate; the utility and
+    // `who` are evaluated per element with it in `person_slot`. persons no_node: a plain value;
+    // who no_node: the element names itself (a string, an enum member's label, a behaviour's name).
+    NodeId persons = no_node;
+    NodeId who = no_node;
+    std::uint32_t person_slot = 0;
+    bool per_person() const { return persons != no_node; }
 };
 
 struct KnowledgeDesc {
