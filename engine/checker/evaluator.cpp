@@ -201,6 +201,11 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
                 if (!vat) return unknown(valuation, vfield, names_of(valuation_fields));
                 if (*vat == static_cast<std::uint32_t>(ValuationField::each)) {
                     // The per-person utilities: `list<P>` with P's fields among `who` and `utility`.
+                    // Checked with the governor, once: not again for the outcomes of its explanations.
+                    if (lenient) {
+                        info.valuation.push_back(ValuationField::each);
+                        continue;
+                    }
                     const TypeId person = types_.kind(vtype) == TypeKind::list ? types_.info(vtype).element : types_.error();
                     auto refuse = [&](std::string message) {
                         diags_.error("E0726", where, std::move(message),
