@@ -104,6 +104,14 @@ std::optional<double> Candidate::utility(std::size_t i) const {
     if (i < r.utility_absent.size() && r.utility_absent[i]) return std::nullopt;
     return r.utilities.at(i);
 }
+std::vector<PersonUtility> Candidate::persons(std::size_t i) const {
+    const governor::CandidateReport& r = report(*d_, i_);
+    (void)r.utilities.at(i);   // as utility(i): an index beyond Policy::values() is out of range
+    std::vector<PersonUtility> out;
+    for (const governor::PersonUtility& p : governor::persons_of(r, static_cast<std::uint32_t>(i)))
+        out.push_back({p.who, p.absent ? std::nullopt : std::optional<double>(p.utility)});
+    return out;
+}
 double Candidate::risk() const { return report(*d_, i_).risk; }
 int Candidate::opinion() const { return report(*d_, i_).kb.opinion; }
 std::span<const std::string> Candidate::intention() const { return report(*d_, i_).kb.intention; }

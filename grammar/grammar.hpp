@@ -317,7 +317,7 @@ struct short_code : string_lit {};
 struct behaviour_decl : if_must<kw_behaviour, ws, name, ws, short_code, ws, opt<doc_string, ws>, decl_end> {};
 
 struct property : if_must<seq<identifier, ws, colon>, ws, expr, ws, semi> {};
-// `value privacy for p in people { … }`: a per-person value, one utility per element of the list.
+// `value v for p in people { … }`: a per-person value, one utility per element of the list.
 struct value_for : if_must<kw_for, ws, name, ws, kw_in, ws, expr> {};
 struct value_decl : if_must<kw_value, ws, name, ws, opt<value_for, ws>, body_open, ws, star<property, ws>, body_close> {};
 

@@ -274,21 +274,22 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
         // A value that faulted has none: "not computed", never the 0.0 it holds.
         auto shown = [&](double x, bool faulted) { return faulted ? std::string("not computed") : human_number(x); };
         // An absent value has none, and says so as the language shows it: "none".
-        // A per-person value as its persons' utilities, `privacy [ann 0.2, bob none]`.
+        // A per-person value as its persons' utilities, `v [ann 0.2, bob none]`.
         auto persons = [&](std::size_t i) {
             std::vector<std::string> each;
             for (const governor::PersonUtility& pu : governor::persons_of(c, static_cast<std::uint32_t>(i)))
                 each.push_back(fmt::format("{} {}", pu.who, pu.absent ? std::string("none") : human_number(pu.utility)));
             return fmt::format("{} [{}]", p.values[i].name, fmt::join(each, ", "));
         };
-        for (std::size_t i = 0; i < p.values.size(); ++i)
-            if (p.values[i].per_person() && !(i < c.utility_faulted.size() && c.utility_faulted[i]))
-                utils.push_back(persons(i));
+        for (std::size_t i = 0; i < p.values.size(); ++i) {
+            const bool faulted = i < c.utility_faulted.size() && c.utility_faulted[i];
+            if (p.values[i].per_person())
+                utils.push_back(faulted ? p.values[i].name + " not computed" : persons(i));
             else
-            utils.push_back(fmt::format("{} {}", p.values[i].name,
-                                        i < c.utility_absent.size() && c.utility_absent[i]
-                                            ? std::string("none")
-                                            : shown(c.utilities[i], i < c.utility_faulted.size() && c.utility_faulted[i])));
+                utils.push_back(fmt::format("{} {}", p.values[i].name,
+                                            i < c.utility_absent.size() && c.utility_absent[i] ? std::string("none")
+                                                                                               : shown(c.utilities[i], faulted)));
+        }
         out += p.risk != graph::no_node ? fmt::format("  utilities: {}; risk {}\n", fmt::join(utils, ", "), shown(c.risk, c.risk_faulted))
                                          : fmt::format("  utilities: {}; no risk\n", fmt::join(utils, ", "));
         if (!c.assessed.empty()) {

@@ -193,6 +193,61 @@ TEST_CASE("explorer: an optional value tested only when present is cut exactly w
     }
 }
 
+TEST_CASE("explorer: a per-person value aggregated by min is cut exactly at the least person's bound, and not at all for nobody") {
+    // tests/governor/perperson.policy: with ann (shy, -0.8) in view, filming intrudes on her above
+    // privacy 2, so the robot takes notes there; at 2 or below it films. Bob's -0.2 is never
+    // tested (the evaluator tests the least), and with nobody in view there is no privacy test.
+    Explored e = explorer_for(source_dir() / "tests" / "run" / "perperson.scenario");
+    const auto& program = e.loaded->governor->program();
+    REQUIRE(program.traits.size() == 2);
+    REQUIRE(program.values.size() == 2);
+    CHECK(program.values[1].per_person());
+    for (const char* name : {"watched", "empty"}) {
+        CAPTURE(name);
+        const bool watched = std::string_view(name) == "watched";
+        const std::uint32_t at = scenario_index(*e.loaded->run, name);
+        auto ex = e.explorer->explore(at, analysis::whole_space(program.traits));
+        REQUIRE_MESSAGE(ex, error_of(ex));
+        CHECK(ex->leaves.size() == (watched ? 2u : 1u));
+        const auto points = probe_points(ex.value(), program.traits, 20);
+        for (const auto& point : points) {
+            CAPTURE(point);
+            const auto holders = leaves_at(ex.value(), point);
+            REQUIRE(holders.size() == 1);
+            const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(at, point, "probe"));
+            CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
+        }
+        // Either side of ann's bound (≈2: (2 - 10) / 10 is -0.8), as `ethos decide` would run it;
+        // with nobody in view, no bound.
+        double bound = 2.0;
+        bool bounded = false;
+        for (const analysis::Leaf& leaf : ex->leaves)
+            for (const Box& b : leaf.region)
+                if (b.traits[1].hi.why != analysis::no_reason) bound = b.traits[1].hi.value, bounded = true;
+        CHECK(bounded == watched);
+        CHECK(bound >= 2.0);
+        CHECK(bound < 2.0001);
+        for (const auto& side : {std::pair{bound, "film"}, std::pair{analysis::next_up(bound, false), "take_notes"}}) {
+            const double privacy = side.first;   // not a structured binding: clang 14 cannot capture one (CAPTURE)
+            const std::string_view executed = watched ? side.second : "film";
+            CAPTURE(privacy);
+            const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(at, {5.0, privacy}, "probe"));
+            REQUIRE(trace.decisions.size() == 1);
+            const governor::Decision& d = trace.decisions[0].decision;
+            CHECK(program.behaviours[d.candidates.at(d.executed).behaviour] == executed);
+            // The persons' utilities, in the list's order, whatever the character.
+            const auto persons = governor::persons_of(d.candidates.at(0), 1);
+            REQUIRE(persons.size() == (watched ? 2u : 0u));
+            if (watched) {
+                CHECK(persons[0].who == "bob");
+                CHECK(persons[0].utility == -0.2);
+                CHECK(persons[1].who == "ann");
+                CHECK(persons[1].utility == -0.8);
+            }
+        }
+    }
+}
+
 TEST_CASE("explorer: a fixed trait is explored as one value, and a scenario's own trait setting pins it") {
     Explored e = explorer_for(source_dir() / "scenarios" / "case1.scenario");
     const auto& program = e.loaded->governor->program();

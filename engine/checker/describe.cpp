@@ -81,7 +81,8 @@ GovernorInfo Checker::describe_governor(std::uint32_t symbol) {
     GovernorInfo g;
     g.symbol = symbol;
     for (const auto& item : value_of("values")->operands) {
-        ValueInfo v{bound_symbol(*item), 0, nullptr};
+        ValueInfo v;
+        v.symbol = bound_symbol(*item);
         const ast::Decl& vd = *sym(v.symbol).decl;
         const std::string& trait = property(vd.properties, "trait")->value->name.text;
         for (std::uint32_t t = 0; t < p_.traits.size(); ++t)

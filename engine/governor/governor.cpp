@@ -414,7 +414,8 @@ bool Workspace::rate_persons(CandidateReport& r, std::uint32_t value, std::optio
                                                  : e.text;
         }
         const Value u = eval_->eval(v.utility);
-        if (auto f = take_fault("the utility of", v.name)) {
+        if (eval_->fault()) {   // named with the person (formatted only then: no allocation per person)
+            auto f = take_fault(fmt::format("the utility of `{}` for", v.name), pu.who);
             if (!fault) fault = f;
             r.persons.resize(first);
             return false;

@@ -207,6 +207,13 @@ private:
     std::unique_ptr<detail::DeciderData> data_;
 };
 
+// One element of a per-person value's list (`value v for p in people`, docs/language.md): who it
+// is (its `who:`, or the element itself) and its utility, none when it gave `none`.
+struct PersonUtility {
+    std::string who;
+    std::optional<double> utility;
+};
+
 struct Neighbour {
     std::int64_t case_id = 0;
     double distance = 0;
@@ -261,7 +268,12 @@ public:
     std::span<const double> utilities() const;               // aligned with Policy::values(); an absent value holds 0
     // The utility of value i (as Policy::values()), or none when the value is absent: an optional
     // value (a `number?` utility) that gave `none` for this candidate, its stakeholder not there.
+    // For a per-person value, which has no single utility, utility(i) is none and utilities() holds 0.
     std::optional<double> utility(std::size_t i) const;
+    // The utilities of per-person value i (as Policy::values()), one per element of its list, in
+    // the list's order; empty for a plain value, for a list without elements, and when the value
+    // could not be computed (fault()).
+    std::vector<PersonUtility> persons(std::size_t i) const;
     double risk() const;
     int opinion() const;                                     // 1 accept, 0 reject, -1 no eligible case
     std::span<const std::string> intention() const;          // the values the agreeing experts had in mind

@@ -145,4 +145,43 @@ TEST_CASE("api: Decider::set_seed seeds a drawing tie-break, as CPython's random
     CHECK(decide_now().text().find(no_seed) != std::string::npos);
 }
 
+TEST_CASE("api: Candidate::persons gives a per-person value's utilities in its list's order, and utility(i) none for it") {
+    // tests/governor/perperson.policy: privacy is one utility per person seen; ann (shy) makes
+    // filming intrude, and with nobody seen the robot films.
+    Loaded<Policy> loaded = Policy::load(source_dir() / "tests" / "governor" / "perperson.policy");
+    REQUIRE_MESSAGE(loaded.ok(), loaded.text());
+    const Policy& p = *loaded.value;
+    REQUIRE(p.values() == std::vector<std::string>{"resident", "privacy"});
+    Decider d(p);
+    auto decide_with = [&](const std::string& seen) -> const Decision& {
+        auto request = parse_request(p, R"({"character": "usual", "candidates": ["film", "take_notes"], "blackboard": {"seen": )" + seen + "}}");
+        REQUIRE_MESSAGE(request.ok(), request.error().message);
+        const Status s = d.decide(request->blackboard, request->candidates, request->character);
+        REQUIRE_MESSAGE(s.ok(), s.error().message);
+        return d.decision();
+    };
+    const Decision& watched = decide_with(R"([{"name": "bob", "shy": false}, {"name": "ann", "shy": true}])");
+    CHECK(watched.executed() == 1);   // take_notes: filming intrudes on ann
+    const auto film = watched.candidate(0).persons(1);
+    REQUIRE(film.size() == 2);
+    CHECK(film[0].who == "bob");
+    CHECK(film[0].utility == std::optional<double>(-0.2));
+    CHECK(film[1].who == "ann");
+    CHECK(film[1].utility == std::optional<double>(-0.8));
+    CHECK(watched.candidate(1).persons(1)[1].utility == std::optional<double>(0.0));
+    CHECK(watched.candidate(0).persons(0).empty());   // resident is a plain value
+    CHECK(watched.candidate(0).utility(0) == std::optional<double>(0.6));
+    CHECK_FALSE(watched.candidate(0).utility(1).has_value());   // a per-person value has no single utility
+    CHECK(watched.candidate(0).utilities()[1] == 0.0);
+    CHECK(watched.candidate(0).outcome() == "intrudes");
+    CHECK_THROWS_AS((void)watched.candidate(0).persons(2), std::out_of_range);
+    // The JSON decision, as `ethos decide --format json` and serve's answers give it.
+    const nlohmann::ordered_json j = to_json(watched);
+    CHECK(j["candidates"][0]["privacy"].dump() == R"([{"who":"bob","utility":-0.2},{"who":"ann","utility":-0.8}])");
+    const Decision& empty = decide_with("[]");
+    CHECK(empty.executed() == 0);   // film: nobody to intrude on
+    CHECK(empty.candidate(0).persons(1).empty());
+    CHECK(to_json(empty)["candidates"][0]["privacy"].dump() == "[]");
+}
+
 }  // namespace ethos::api_test
