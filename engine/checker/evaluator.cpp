@@ -207,11 +207,12 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
                         continue;
                     }
                     const TypeId person = types_.kind(vtype) == TypeKind::list ? types_.info(vtype).element : types_.error();
+                    const std::string each_name = vfield;   // not the binding: clang 14 cannot capture one
                     auto refuse = [&](std::string message) {
                         diags_.error("E0726", where, std::move(message),
                                      fmt::format("declare `{}: list<person>` with `record person {{ who: string, utility: number }}` "
                                                  "(`utility: number?` when a person's utility may be none)",
-                                                 vfield));
+                                                 each_name));
                         return std::nullopt;
                     };
                     if (types_.kind(person) != TypeKind::record)
