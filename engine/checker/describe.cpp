@@ -81,12 +81,18 @@ GovernorInfo Checker::describe_governor(std::uint32_t symbol) {
     GovernorInfo g;
     g.symbol = symbol;
     for (const auto& item : value_of("values")->operands) {
-        ValueInfo v{bound_symbol(*item), 0, nullptr};
+        ValueInfo v;
+        v.symbol = bound_symbol(*item);
         const ast::Decl& vd = *sym(v.symbol).decl;
         const std::string& trait = property(vd.properties, "trait")->value->name.text;
         for (std::uint32_t t = 0; t < p_.traits.size(); ++t)
             if (p_.traits[t].name == trait) v.trait = t;
         v.utility = property(vd.properties, "utility")->value.get();
+        if (vd.each && vd.each_list) {
+            v.each = vd.each->text;
+            v.each_list = vd.each_list.get();
+            if (const ast::Property* w = property(vd.properties, "who")) v.who = w->value.get();
+        }
         g.values.push_back(v);
     }
     g.positive_threshold = bound_symbol(*value_of("positive_threshold"));
