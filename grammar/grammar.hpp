@@ -328,7 +328,9 @@ struct rule_effect : if_must<rule_mode, ws, rule_names, ws, semi> {};
 struct rule_decl : if_must<kw_rule, ws, rule_id, ws, rule_text, ws, body_open, ws, opt<rule_when, ws>, rule_effect, ws,
                            body_close> {};
 
-struct trait_item : if_must<identifier, ws, colon, ws, type, ws, opt<doc_string, ws>, semi> {};
+// A range after a named type (`Control in [0, 2]`) is read so that the checker can refuse it on
+// an enum trait with its own error (E0700), rather than the parser's "expected `;`".
+struct trait_item : if_must<identifier, ws, colon, ws, type, ws, opt<type_range, ws>, opt<doc_string, ws>, semi> {};
 struct traits_decl : if_must<kw_traits, ws, body_open, ws, star<trait_item, ws>, body_close> {};
 struct character_decl : if_must<kw_character, ws, name, ws, opt<doc_string, ws>, body_open, ws, star<property, ws>,
                                 body_close> {};

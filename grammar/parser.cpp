@@ -564,6 +564,16 @@ private:
             for (std::size_t i = first; i < n.children.size(); ++i) {
                 const Node& f = at(n, i);
                 d.fields.push_back({name(at(f, 0)), type(at(f, 1)), range(f)});
+                if (f.children.size() > 2 && at(f, 2).is_type<g::type_range>()) {   // `Control in [0, 2]`: E0700 in the checker
+                    ast::Type& t = *d.fields.back().type;
+                    if (t.lo) {
+                        diags_.error("E0701", range(at(f, 2)), fmt::format("trait `{}` has a second range", d.fields.back().name.text),
+                                     "a trait has one range, written once after its type");
+                    } else {
+                        t.lo = expr(at(at(f, 2), 0));
+                        t.hi = expr(at(at(f, 2), 1));
+                    }
+                }
                 const Node* doc = find<g::doc_string>(f);
                 d.field_docs.push_back(doc ? string_text(*doc) : std::string());
             }

@@ -212,6 +212,7 @@ TypeId Checker::value_type(std::uint32_t index, Range use, Context& cx) {
     if (s.per_candidate) cx.used_candidate = true;
     if (s.uses_blackboard || s.kind == SymbolKind::input) cx.used_blackboard = true;
     if (s.uses_traits) cx.used_traits = true;
+    if (s.uses_numeric_traits) cx.used_numeric_traits = true;
     return s.type;
 }
 
@@ -294,6 +295,7 @@ void Checker::check_symbol(std::uint32_t index) {
     s.per_candidate = cx.used_candidate;
     s.uses_blackboard = cx.used_blackboard;
     s.uses_traits = cx.used_traits;
+    s.uses_numeric_traits = cx.used_numeric_traits;
     // (A `const` naming an input or definition gets E0381, a trait E0386, where the name is.)
     locals_.swap(saved);
     checking_.pop_back();

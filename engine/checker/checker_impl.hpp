@@ -52,6 +52,7 @@ struct Context {
     bool used_candidate = false;
     bool used_blackboard = false;
     bool used_traits = false;
+    bool used_numeric_traits = false;     // a trait that is not an enum trait (E0620 allows enum traits in enum fields)
 };
 
 struct Local {
@@ -214,7 +215,16 @@ public:
     void check_layout(TypeId t, Range where, const std::string& what);
     // What a value of a trait must be: an int for an `int in [lo, hi]` trait (2.5 is none of its
     // values), else a number. Characters and scenarios' `set` of a trait give it.
-    TypeId trait_type(const ast::Field& trait) { return trait.type && trait.type->kind == ast::TypeKind::integer ? types_.integer() : types_.number(); }
+    // An enum trait's value is a member of its enum (its type then).
+    TypeId trait_type(const ast::Field& trait) {
+        if (auto e = enum_trait_type(trait)) return *e;
+        return trait.type && trait.type->kind == ast::TypeKind::integer ? types_.integer() : types_.number();
+    }
+    // The enum of an enum trait (`control: Control;`), found without reporting (check_traits reports).
+    std::optional<TypeId> enum_trait_type(const ast::Field& trait);
+    // A character's value of a trait: E0702–E0705 for an enum trait or a member; whether a numeric
+    // trait's value has its type (E0379 otherwise), for the constant and range checks.
+    bool check_character_value(const ast::Field& trait, const ast::Property& p, std::uint32_t module);
     std::optional<std::uint32_t> lookup(std::uint32_t module, const std::string& name, Range where, bool report);
     std::vector<std::uint32_t> lookup_all(std::uint32_t module, const std::string& name) const;
     Symbol& sym(std::uint32_t i) { return p_.symbols[i]; }

@@ -76,6 +76,16 @@ void Checker::check_value(Symbol& s) {
         else if (!found)
             diags_.error("E0343", t->value->range, fmt::format("there is no trait named `{}`", t->value->name.text),
                          did_you_mean(t->value->name.text, names));
+        else
+            for (const ast::Field& f : traits->fields)
+                if (f.name.text == t->value->name.text)
+                    if (auto e = enum_trait_type(f))
+                        diags_.error("E0706", t->value->range,
+                                     fmt::format("value `{}` weighs enum trait `{}`, but a value's trait must be a number", s.name,
+                                                 f.name.text),
+                                     fmt::format("its thresholds are numbers computed from the trait; an enum trait's level (`{}`) "
+                                                 "is read with `traits.{}` in rules, definitions and `assess:`",
+                                                 type_name(*e), f.name.text));
     }
     // A utility is a number, or a `number?`: an optional value, whose `none` says that its
     // stakeholder is absent for that candidate (the governor's values record must then say
@@ -127,8 +137,17 @@ void Checker::check_traits(Symbol& s) {
             d.notes.push_back({it->second, "first declared here"});
         }
         const TypeId t = resolve_type(*f.type, s.module);
+        if (types_.kind(t) == TypeKind::error) continue;   // E0310 said why
+        if (types_.kind(t) == TypeKind::enumeration) {     // an enum trait: its levels are the enum's members
+            if (f.type->lo)
+                diags_.error("E0700", Range{f.type->range.file, f.type->lo->range.begin, f.type->hi->range.end},
+                             fmt::format("trait `{}` is an enum trait of `{}`, which takes no range", f.name.text, type_name(t)),
+                             fmt::format("its levels are the members of `{}`: write `{}: {};`", type_name(t), f.name.text, type_name(t)));
+            continue;
+        }
         if (!types_.is_numeric(t))
-            diags_.error("E0346", f.type->range, fmt::format("trait `{}` must be a number or an int, not {}", f.name.text, type_name(t)));
+            diags_.error("E0346", f.type->range, fmt::format("trait `{}` must be a number or an int, not {}", f.name.text, type_name(t)),
+                         "or an enum of the program, whose members are the trait's levels: `control: Control;`");
         else if (!f.type->lo)
             diags_.error("E0347", f.type->range, fmt::format("trait `{}` needs a range, e.g. `number in [0, 10]`", f.name.text),
                          "`tune` searches character space within these ranges");
@@ -178,10 +197,7 @@ void Checker::check_character(Symbol& s) {
             d.notes.push_back({g->second, "first given here"});
             continue;
         }
-        Context cx;
-        cx.module = s.module;
-        const TypeId t = expect_type(*p.value, cx, trait_type(*it), "a trait value");
-        if (types_.kind(t) == TypeKind::error) continue;
+        if (!check_character_value(*it, p, s.module)) continue;
         if (!constant_number(*p.value, s.module))
             diags_.error("E0348", p.value->range, "a character's trait values must be constant numbers");
         else
@@ -190,6 +206,62 @@ void Checker::check_character(Symbol& s) {
     for (const ast::Field& f : traits.fields)
         if (!given.contains(f.name.text))
             diags_.error("E0349", s.range, fmt::format("character `{}` gives no value for trait `{}`", s.name, f.name.text));
+}
+
+std::optional<TypeId> Checker::enum_trait_type(const ast::Field& trait) {
+    if (!traits_symbol_ || !trait.type || trait.type->kind != ast::TypeKind::named || trait.type->optional) return std::nullopt;
+    for (std::uint32_t i : lookup_all(sym(*traits_symbol_).module, trait.type->name.text))
+        if (sym(i).kind == SymbolKind::enumeration) return sym(i).type;
+    return std::nullopt;
+}
+
+// An enum trait takes a member of its enum, written out (`control: Control.shared;`); a numeric
+// trait a number, never a member. Whether a numeric trait's value has the right type, for the
+// constant and range checks that follow.
+bool Checker::check_character_value(const ast::Field& trait, const ast::Property& p, std::uint32_t module) {
+    Context cx;
+    cx.module = module;
+    const std::optional<TypeId> want = enum_trait_type(trait);
+    if (!want && trait.type && trait.type->kind == ast::TypeKind::named) return false;   // E0310 or E0346 at the trait
+    const TypeId got = expr(*p.value, cx);
+    if (types_.kind(got) == TypeKind::error) return false;
+    const Binding* b = p_.binding(*p.value);
+    const bool member = b && b->kind == Binding::Kind::enum_member;
+    if (!want) {
+        const TypeId number = trait_type(trait);
+        if (types_.kind(got) == TypeKind::enumeration) {
+            diags_.error("E0704", p.value->range,
+                         fmt::format("trait `{}` is a number, but this is a member of `{}`", trait.name.text, type_name(got)),
+                         fmt::format("give it a number in its range; only an enum trait (`{}: {};`) takes a member", trait.name.text,
+                                     type_name(got)));
+            return false;
+        }
+        if (types_.assignable(got, number)) return true;
+        diags_.error("E0379", p.value->range, fmt::format("a trait value must be {}, but this is {}", type_name(number), type_name(got)),
+                     types_.kind(got) == TypeKind::number && types_.kind(number) == TypeKind::integer
+                         ? "convert with `round(x, 0, half_even)`, `floor(x)` or `ceil(x)`"
+                         : "");
+        return false;
+    }
+    const EnumInfo& e = p_.enums[types_.info(*want).ref];
+    std::vector<std::string> levels;
+    for (const EnumMember& m : e.members) levels.push_back(e.name + "." + m.name);
+    const std::string hint = fmt::format("the levels of `{}` are {}", trait.name.text, fmt::join(levels, ", "));
+    if (types_.kind(got) == TypeKind::enumeration && got != *want) {
+        diags_.error("E0703", p.value->range,
+                     fmt::format("this is a member of `{}`, but trait `{}` is an enum trait of `{}`", type_name(got), trait.name.text, e.name),
+                     hint);
+    } else if (got != *want) {
+        diags_.error("E0702", p.value->range,
+                     fmt::format("trait `{}` is an enum trait of `{}`: give it a member, not {}", trait.name.text, e.name, type_name(got)),
+                     hint);
+    } else if (!member) {
+        diags_.error("E0705", p.value->range,
+                     fmt::format("a character's value of enum trait `{}` must be a member written out, such as `{}`", trait.name.text,
+                                 levels.empty() ? e.name : levels.front()),
+                     hint);
+    }
+    return false;
 }
 
 namespace {

@@ -46,9 +46,17 @@ std::optional<bool> Checker::constant_flag(const ast::Expr& e, std::uint32_t mod
 void Checker::describe() {
     if (traits_symbol_) {
         const Symbol& t = sym(*traits_symbol_);
-        for (const ast::Field& f : t.decl->fields)
+        for (const ast::Field& f : t.decl->fields) {
+            if (auto e = enum_trait_type(f)) {
+                const std::uint32_t index = types_.info(*e).ref;
+                const double last = static_cast<double>(p_.enums[index].members.size()) - 1;
+                p_.traits.push_back({f.name.text, 0.0, std::max(last, 0.0), true, index, f.range});
+                continue;
+            }
             p_.traits.push_back({f.name.text, constant_number(*f.type->lo, t.module).value_or(0.0),
-                                 constant_number(*f.type->hi, t.module).value_or(0.0), f.type->kind == ast::TypeKind::integer});
+                                 constant_number(*f.type->hi, t.module).value_or(0.0), f.type->kind == ast::TypeKind::integer,
+                                 std::nullopt, f.range});
+        }
     }
     for (std::uint32_t i = 0; i < p_.symbols.size(); ++i) {
         const Symbol& s = sym(i);
@@ -56,7 +64,11 @@ void Checker::describe() {
             CharacterInfo c{i, std::vector<double>(p_.traits.size(), 0.0)};
             for (const ast::Property& p : s.decl->properties)
                 for (std::size_t t = 0; t < p_.traits.size(); ++t)
-                    if (p_.traits[t].name == p.key.text) c.traits[t] = constant_number(*p.value, s.module).value_or(0.0);
+                    if (p_.traits[t].name == p.key.text) {
+                        const Binding* b = p_.binding(*p.value);
+                        c.traits[t] = p_.traits[t].enumeration ? (b && b->kind == Binding::Kind::enum_member ? b->b : 0.0)
+                                                               : constant_number(*p.value, s.module).value_or(0.0);
+                    }
             p_.characters.push_back(std::move(c));
         } else if (s.kind == SymbolKind::rule) {
             RuleInfo r{i, s.decl->rule_id, s.decl->rule_mode == ast::RuleMode::require, {}, s.decl->value.get()};

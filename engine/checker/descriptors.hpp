@@ -20,12 +20,16 @@ namespace ethos::check {
 struct TraitInfo {
     std::string name;
     double lo = 0, hi = 0;
-    bool integer = false;                     // declared `int in [lo, hi]`
+    bool integer = false;                     // declared `int in [lo, hi]`; an enum trait too
+    // An enum trait (`control: Control;`): its enum's index. Its levels are the enum's members,
+    // held as their indices, so lo is 0 and hi the last member's index.
+    std::optional<std::uint32_t> enumeration;
+    Range range;                              // the declaration, `control: Control "…";`
 };
 
 struct CharacterInfo {
     std::uint32_t symbol = 0;
-    std::vector<double> traits;               // aligned with CheckedProgram::traits
+    std::vector<double> traits;               // aligned with CheckedProgram::traits; an enum trait: the member's index
 };
 
 struct RuleInfo {

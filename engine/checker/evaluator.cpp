@@ -167,7 +167,9 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
                 const TypeId got = expect_type(*a->value, cx, threshold ? types_.number() : type,
                                                threshold ? "a threshold field" : "an assessed field");
                 if (types_.kind(got) == TypeKind::error) return std::nullopt;
-                if (cx.used_traits && !threshold) {
+                // An enum-typed field may read enum traits: how an evaluator reads a character's level.
+                const bool level = types_.kind(type) == TypeKind::enumeration && !cx.used_numeric_traits;
+                if (cx.used_traits && !threshold && !level) {
                     diags_.error("E0620", a->value->range,
                                  fmt::format("the assessed field `{}` of `{}` reads the character's traits, but is {}", field,
                                              assessment.name, type_name(type)),

@@ -206,6 +206,7 @@ TypeId ExprChecker::trait(Symbol& s, const ast::Expr& e) {
         const ast::Field& f = s.decl->fields[i];
         if (f.name.text == e.name.text) {
             cx_.used_traits = true;
+            if (!c_.enum_trait_type(f)) cx_.used_numeric_traits = true;
             bind(e, Binding::Kind::trait, i);
             return t_.strip_optional(c_.resolve_type(*f.type, s.module));
         }

@@ -85,6 +85,7 @@ struct Symbol {
     bool per_candidate = false;         // its value depends on the candidate behaviour
     bool uses_blackboard = false;       // its value depends on the blackboard
     bool uses_traits = false;           // its value depends on the character
+    bool uses_numeric_traits = false;   // on a numeric trait of it (not only on enum traits)
     std::uint32_t uses = 0;
     bool checked = false;
     std::size_t height = 0;             // how deep its body nests, through what it uses (max_expression_depth)

@@ -384,6 +384,7 @@ NodeId Compiler::field(const ast::Expr& e) {
             Node n;
             n.op = Op::trait;
             n.a = b->a;
+            if (b->a < cp_.traits.size() && cp_.traits[b->a].enumeration) n.b = *cp_.traits[b->a].enumeration;
             n.origin = &e;
             return g().add(std::move(n));
         }

@@ -9,7 +9,7 @@
 namespace ethos::compiler::detail {
 
 void Compiler::assemble(const check::GovernorInfo& gov) {
-    for (const check::TraitInfo& t : cp_.traits) out_.traits.push_back({t.name, t.lo, t.hi, t.integer});
+    for (const check::TraitInfo& t : cp_.traits) out_.traits.push_back({t.name, t.lo, t.hi, t.integer, t.enumeration, t.range});
     for (const check::CharacterInfo& c : cp_.characters) {
         const check::Symbol& s = cp_.symbols[c.symbol];
         out_.characters.push_back({s.name, s.decl->doc, c.traits, s.decl->range});

@@ -582,7 +582,9 @@ Value Evaluator::eval_node(NodeId id) {
         case Op::constant: return n.constant;
         case Op::input: return (*inputs_)[n.a];
         case Op::candidate: return Value::of_behaviour(candidate_);
-        case Op::trait: return Value::of_number((*traits_)[n.a]);
+        case Op::trait:
+            if (n.b != no_node) return Value::of_enum(n.b, static_cast<std::uint32_t>((*traits_)[n.a]));   // an enum trait's level
+            return Value::of_number((*traits_)[n.a]);
         case Op::local: return locals_[n.slot];
         case Op::shared: {
             const std::uint32_t epoch = n.per_candidate ? candidate_epoch_ : decision_epoch_;

@@ -23,7 +23,7 @@ enum class Op : std::uint8_t {
     constant,    // constant
     input,       // a = input index
     candidate,   // the behaviour being rated
-    trait,       // a = trait index
+    trait,       // a = trait index; b = its enum's index for an enum trait (the value is a member), else no_node
     local,       // slot
     shared,      // a = the def's node; cached per decision or per candidate in `slot`
     neg, not_,
@@ -130,7 +130,11 @@ struct InputDesc {
 struct TraitDesc {
     std::string name;
     double lo = 0, hi = 0;
-    bool integer = false;                   // declared `int in [lo, hi]`
+    bool integer = false;                   // declared `int in [lo, hi]`; an enum trait too
+    // An enum trait (`control: Control;`): the index of its enum, whose members are its levels.
+    // A character holds a level as the member's index (0 .. hi); `traits.x` is the member.
+    std::optional<std::uint32_t> enumeration;
+    Range range;                            // its declaration
 };
 
 struct Program {

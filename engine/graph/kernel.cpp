@@ -64,7 +64,7 @@ private:
                 out.push_back(op);
                 return v.kind == Kind::number ? Static::number : v.kind == Kind::integer ? Static::integer : Static::boolean;
             }
-            case Op::trait: return leaf(n, out, Static::number);
+            case Op::trait: return n.b != no_node ? std::nullopt : leaf(n, out, Static::number);   // an enum trait's member: the walk
             case Op::input: return leaf(n, out, Static::numeric);
             case Op::local: return n.slot == element_ ? std::nullopt : leaf(n, out, Static::numeric);
             case Op::bin_field: {

@@ -438,7 +438,10 @@ Setup Interpreter::setup_for(std::uint32_t scenario, std::vector<double> traits,
     eval.begin_decision(no_inputs, no_traits);
     for (const scenario::ParamDesc& p : w.params) s.params.push_back(eval.eval(p.default_value));
     for (const auto& [p, node] : sc.param_sets) s.params[p] = eval.eval(node);
-    for (const auto& [t, node] : sc.trait_sets) s.traits[t] = eval.eval(node).as_double();
+    for (const auto& [t, node] : sc.trait_sets) {
+        const graph::Value v = eval.eval(node);
+        s.traits[t] = v.kind == graph::Kind::enumeration ? static_cast<double>(v.member) : v.as_double();   // an enum trait: the member's index
+    }
     s.steps = sc.steps.value_or(w.steps);
     if (sc.seed != graph::no_node) s.seed = std::to_string(eval.eval(sc.seed).integer);
     return s;
