@@ -299,6 +299,11 @@ std::vector<std::string> Policy::traits() const {
     return out;
 }
 
+std::vector<std::string> Policy::trait_levels(std::size_t i) const {
+    const auto& traits = data_->program().traits;
+    return i < traits.size() ? traits[i].levels : std::vector<std::string>{};
+}
+
 std::vector<std::string> Policy::values() const {
     std::vector<std::string> out;
     for (const auto& v : data_->program().values) out.push_back(v.name);

@@ -14,7 +14,11 @@ ordered_json run_json(const scenario::Trace& t, const governor::Program& p, cons
                   {"governor", t.governor}, {"character_label", t.character}, {"steps", t.steps_run},
                   {"step_limit", t.step_limit}};
     ordered_json character = ordered_json::object();
-    for (const auto& [name, v] : t.traits) character[name] = v;
+    for (std::size_t i = 0; i < t.traits.size(); ++i) {
+        const auto& [name, v] = t.traits[i];
+        if (i < t.levels.size() && !t.levels[i].empty()) character[name] = t.levels[i];   // an enum trait: its level
+        else character[name] = v;
+    }
     ordered_json params = ordered_json::object();
     for (const auto& [name, v] : t.params) params[name] = value_json(v, p);
     out["inputs"] = {{"character", character}, {"params", params}};

@@ -182,7 +182,11 @@ std::string trait_text(double x) {
 
 std::string character_text(const scenario::Trace& t) {
     std::vector<std::string> traits;
-    for (const auto& tr : t.traits) traits.push_back(fmt::format("{} {}", one_line(tr.first), trait_text(tr.second)));
+    for (std::size_t i = 0; i < t.traits.size(); ++i) {
+        const auto& tr = t.traits[i];
+        const bool level = i < t.levels.size() && !t.levels[i].empty();   // an enum trait: its level's label
+        traits.push_back(fmt::format("{} {}", one_line(tr.first), level ? one_line(t.levels[i]) : trait_text(tr.second)));
+    }
     std::string name = t.character.empty() ? std::string("(none)") : one_line(t.character);
     if (traits.empty()) return name;
     return fmt::format("{} ({})", name, fmt::join(traits, ", "));

@@ -115,7 +115,8 @@ add_executable(ethos_api_tests
   api/project_test.cpp
   api/verdict_test.cpp
   api/result_test.cpp
-  api/service_test.cpp)
+  api/service_test.cpp
+  api/level_test.cpp)
 target_link_libraries(ethos_api_tests PRIVATE ethos::engine doctest::doctest)
 target_include_directories(ethos_api_tests PRIVATE ${PROJECT_SOURCE_DIR})   # for tests/support/ only
 target_compile_definitions(ethos_api_tests PRIVATE

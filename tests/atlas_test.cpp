@@ -26,7 +26,24 @@ using analysis::Grid;
 using analysis::Span;
 using K = Behaviour::Kind;
 
-std::vector<graph::TraitDesc> traits_of(std::initializer_list<graph::TraitDesc> t) { return t; }
+// Numeric traits by name, range and whether int (a TraitDesc has more fields: an enum trait's).
+struct TraitSpec {
+    const char* name;
+    double lo, hi;
+    bool integer;
+};
+std::vector<graph::TraitDesc> traits_of(std::initializer_list<TraitSpec> specs) {
+    std::vector<graph::TraitDesc> out;
+    for (const TraitSpec& s : specs) {
+        graph::TraitDesc t;
+        t.name = s.name;
+        t.lo = s.lo;
+        t.hi = s.hi;
+        t.integer = s.integer;
+        out.push_back(std::move(t));
+    }
+    return out;
+}
 
 const std::vector<graph::TraitDesc> three = traits_of({{"w", 0, 10, false}, {"a", 0, 10, false}, {"r", 0, 10, false}});
 const std::vector<graph::TraitDesc> two = traits_of({{"x", 0, 10, false}, {"y", 0, 10, false}});

@@ -528,7 +528,11 @@ TEST_CASE("tune: a conflict's bound that only parts two boxes of a region says s
 }
 
 TEST_CASE("tune: bounds are shown with at most 6 significant digits, rounded towards the inside of the box, ≈ when not exact") {
-    const std::vector<graph::TraitDesc> traits{{"wellbeing", 0, 10, false}, {"autonomy", 0, 10, false}, {"risk_propensity", 0, 10, false}};
+    std::vector<graph::TraitDesc> traits(3);
+    for (std::size_t i = 0; i < 3; ++i) {
+        traits[i].name = std::array{"wellbeing", "autonomy", "risk_propensity"}[i];
+        traits[i].hi = 10;
+    }
     auto shown = [](double x, bool upper) {
         const render::ShownBound b = render::shown_bound(x, upper, false);
         return b.text + (b.closed ? "" : " (open)");

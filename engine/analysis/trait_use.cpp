@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unordered_map>
 
 #include "engine/builtins/registry.hpp"
@@ -232,6 +233,14 @@ std::optional<ShapeError> check_tunable(const governor::Program& p) {
         return e;
     };
     if (p.traits.size() > 64) return ShapeError{"the analysis handles at most 64 traits", {}, false};
+    // An enum trait's levels are no interval the analysis can cut at a breakpoint: refused at its
+    // declaration until the analyses enumerate levels, never explored as if it were a number.
+    for (const graph::TraitDesc& t : p.traits)
+        if (t.enumeration)
+            return ShapeError{fmt::format("trait `{}` is an enum trait (its levels are {}); the tuning analysis explores numeric "
+                                          "traits only, and does not yet enumerate an enum trait's levels",
+                                          t.name, fmt::join(t.levels, ", ")),
+                              t.range, true};
     auto trait_free = [&](NodeId node, const std::string& what) -> std::optional<ShapeError> {
         if (node == graph::no_node) return std::nullopt;
         const TraitUse u = trait_use(p.graph, node);

@@ -9,7 +9,12 @@
 namespace ethos::compiler::detail {
 
 void Compiler::assemble(const check::GovernorInfo& gov) {
-    for (const check::TraitInfo& t : cp_.traits) out_.traits.push_back({t.name, t.lo, t.hi, t.integer, t.enumeration, t.range});
+    for (const check::TraitInfo& t : cp_.traits) {
+        std::vector<std::string> levels;
+        if (t.enumeration)
+            for (const check::EnumMember& m : cp_.enums[*t.enumeration].members) levels.push_back(m.label);
+        out_.traits.push_back({t.name, t.lo, t.hi, t.integer, t.enumeration, std::move(levels), t.range});
+    }
     for (const check::CharacterInfo& c : cp_.characters) {
         const check::Symbol& s = cp_.symbols[c.symbol];
         out_.characters.push_back({s.name, s.decl->doc, c.traits, s.decl->range});

@@ -59,11 +59,29 @@ std::optional<std::string> integer_problem(double x) {
 }
 
 std::optional<std::string> trait_problem(const graph::TraitDesc& t, double v) {
+    if (t.enumeration) {
+        if (v >= 0 && v < static_cast<double>(t.levels.size()) && v == std::floor(v)) return std::nullopt;
+        std::vector<std::string> indexed;
+        for (std::size_t i = 0; i < t.levels.size(); ++i) indexed.push_back(fmt::format("{} {}", i, t.levels[i]));
+        return fmt::format("{} is not a level of this enum trait: expected the index of one ({})", v, fmt::join(indexed, ", "));
+    }
     if (std::isnan(v)) return "expected a number, got NaN";
     if (!(v >= t.lo && v <= t.hi)) return fmt::format("{} is outside its range [{}, {}]", v, t.lo, t.hi);
     if (t.integer && v != std::floor(v)) return fmt::format("{} is not a whole number", v);
     return std::nullopt;
 }
+
+std::optional<std::uint32_t> trait_level(const Program& program, const graph::TraitDesc& t, const std::string& text) {
+    if (!t.enumeration || *t.enumeration >= program.enums.size()) return std::nullopt;
+    const graph::EnumDesc& e = program.enums[*t.enumeration];
+    for (std::uint32_t m = 0; m < e.labels.size(); ++m)
+        if (e.labels[m] == text) return m;
+    for (std::uint32_t m = 0; m < e.members.size(); ++m)
+        if (e.members[m] == text) return m;
+    return std::nullopt;
+}
+
+std::string trait_levels_text(const graph::TraitDesc& t) { return fmt::format("{}", fmt::join(t.levels, ", ")); }
 
 std::optional<std::string> outside(const graph::InputType& t, double value, std::optional<std::int64_t> integer) {
     if (integer && t.int_lo && t.int_hi) {   // an int against an int's range: exactly, not in rounded doubles
@@ -295,7 +313,14 @@ nlohmann::ordered_json request_schema(const Program& program) {
     ojson traits = ojson::object();
     std::vector<std::string> trait_names;
     for (const graph::TraitDesc& t : program.traits) {
-        traits[t.name] = {{"type", "number"}, {"minimum", t.lo}, {"maximum", t.hi}};
+        if (t.enumeration) {   // a level, by its label or its member's name, as an enum input
+            std::vector<std::string> names = t.levels;
+            for (const std::string& m : program.enums[*t.enumeration].members)
+                if (std::find(names.begin(), names.end(), m) == names.end()) names.push_back(m);
+            traits[t.name] = {{"enum", names}};
+        } else {
+            traits[t.name] = {{"type", "number"}, {"minimum", t.lo}, {"maximum", t.hi}};
+        }
         trait_names.push_back(t.name);
     }
     ojson by_traits = {{"description", "a character given by its trait values"}, {"type", "object"}, {"properties", traits},
@@ -365,6 +390,17 @@ Result<Request> decode_request(const Program& program, const json& j, const std:
         r.character = "custom";
         for (const graph::TraitDesc& t : program.traits) {
             const json& c = j["character"];
+            if (t.enumeration) {   // an enum trait: a level, by its label or its member's name
+                if (!c.contains(t.name))
+                    return Error{fmt::format("character: expected a level ({}) for trait `{}`", trait_levels_text(t), t.name)};
+                const std::optional<std::uint32_t> level =
+                    c[t.name].is_string() ? trait_level(program, t, c[t.name].get<std::string>()) : std::nullopt;
+                if (!level)
+                    return Error{fmt::format("character.{}: expected a level of this enum trait ({}), got {}", t.name, trait_levels_text(t),
+                                             shown(c[t.name]))};
+                r.traits.push_back(*level);
+                continue;
+            }
             if (!c.contains(t.name)) return Error{fmt::format("character: expected a number for trait `{}`", t.name)};
             if (!c[t.name].is_number()) return Error{fmt::format("character.{}: expected a number, got {}", t.name, shown(c[t.name]))};
             const double v = c[t.name].get<double>();

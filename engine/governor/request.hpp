@@ -58,7 +58,13 @@ std::optional<std::string> integer_problem(double x);
 
 // Why `value` is not a value of the trait: not a number, outside its range, or not whole for an
 // int trait. Every character is checked by it: a request's, Policy::character's, Decider::decide's.
+// For an enum trait, why `value` is not the index of one of its levels.
 std::optional<std::string> trait_problem(const graph::TraitDesc& trait, double value);
+
+// An enum trait's level named by a member's label or name (as an enum input reads one), or none.
+std::optional<std::uint32_t> trait_level(const Program& program, const graph::TraitDesc& trait, const std::string& text);
+// The levels of an enum trait as a user writes them, "shared, robot, resident".
+std::string trait_levels_text(const graph::TraitDesc& trait);
 
 // A character by name, or an Error listing the ones the policy has.
 Result<std::vector<double>> character_traits(const Program& program, const std::string& name);

@@ -134,6 +134,7 @@ struct TraitDesc {
     // An enum trait (`control: Control;`): the index of its enum, whose members are its levels.
     // A character holds a level as the member's index (0 .. hi); `traits.x` is the member.
     std::optional<std::uint32_t> enumeration;
+    std::vector<std::string> levels;        // an enum trait: its members' labels, by index (what users read and write)
     Range range;                            // its declaration
 };
 

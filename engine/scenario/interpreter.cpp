@@ -387,7 +387,12 @@ struct Interpreter::Impl final : graph::Host {
         t.policy = sc.policy;
         t.governor = program.name;
         t.character = s.character;
-        for (std::size_t i = 0; i < program.traits.size(); ++i) t.traits.emplace_back(program.traits[i].name, s.traits[i]);
+        for (std::size_t i = 0; i < program.traits.size(); ++i) {
+            const graph::TraitDesc& trait = program.traits[i];
+            t.traits.emplace_back(trait.name, s.traits[i]);
+            const auto level = static_cast<std::size_t>(s.traits[i]);
+            t.levels.push_back(trait.enumeration && level < trait.levels.size() ? trait.levels[level] : std::string());
+        }
         for (std::size_t i = 0; i < w.params.size(); ++i) t.params.emplace_back(w.params[i].name, s.params[i]);
         t.step_limit = s.steps;
         for (const scenario::AgentProgram& a : w.agents) t.agents.push_back({a.name, a.id, a.sink});

@@ -139,6 +139,14 @@ Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program&
     for (std::size_t i = 0; i < p.traits.size(); ++i) {
         const graph::TraitDesc& trait = p.traits[i];
         if (trait.name != name) continue;
+        if (trait.enumeration) {   // an enum trait: a level, `--set control=shared`
+            const std::optional<std::uint32_t> level = governor::trait_level(p, trait, text);
+            if (!level)
+                return Error{fmt::format("trait `{}` expected a level ({}), not `{}`", name, governor::trait_levels_text(trait), text)};
+            setup.traits[i] = *level;
+            setup.character += fmt::format(" with {}={}", name, text);
+            return true;
+        }
         auto v = parse_number(text);
         if (!v) return Error{fmt::format("trait `{}` expected a number, not `{}`", name, text)};
         if (*v < trait.lo || *v > trait.hi)

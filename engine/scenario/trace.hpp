@@ -68,7 +68,8 @@ struct Trace {
     std::string policy;               // the policy file that ran, from its project's root (ScenarioDesc::policy)
     std::string governor;             // the governor's name
     std::string character;            // the character's name, or "custom" after --set of a trait
-    std::vector<std::pair<std::string, double>> traits;        // in declaration order
+    std::vector<std::pair<std::string, double>> traits;        // in declaration order; an enum trait: its level's index
+    std::vector<std::string> levels;                           // aligned with traits: an enum trait's level (its label), else ""
     std::vector<std::pair<std::string, graph::Value>> params;  // the world's params as run
     std::int64_t step_limit = 0;
     std::int64_t steps_run = 0;

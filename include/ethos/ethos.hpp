@@ -117,13 +117,18 @@ public:
     Result<Member> member(const Input& input, std::string_view name) const;   // by name or label
     Result<Behaviour> behaviour(std::string_view name) const;
     Result<Character> character(std::string_view name) const;
-    // A character from trait values in the policy's order; each must lie in its trait's range.
+    // A character from trait values in the policy's order; each must lie in its trait's range
+    // (an enum trait's value is the index of one of its levels, trait_levels(i)).
     Result<Character> character(std::span<const double> traits) const;
 
     std::vector<std::string> inputs() const;          // names, in declaration order
     std::vector<std::string> behaviours() const;      // names, by index
     std::vector<std::string> characters() const;      // names, in declaration order
     std::vector<std::string> traits() const;          // names, in the order of Character::traits
+    // The levels of trait i, by index, for an enum trait (`control: Control;`): the labels of its
+    // enum's members, Character::traits[i] holding the index of one. Empty for a numeric trait, or
+    // an i past the last trait.
+    std::vector<std::string> trait_levels(std::size_t i) const;
     std::vector<std::string> values() const;          // the stakeholder values, in check order
     std::string_view behaviour_name(Behaviour b) const;   // empty for a behaviour it does not have
 
