@@ -641,6 +641,10 @@ TEST_CASE("trait use: the analysis refuses a policy whose traits reach the decis
     // The assessment's threshold fields: one trait each, like the built-in thresholds; and no
     // comparison of two thresholds, whose boundary is not axis-aligned.
     CHECK(shape_text("../governor/character.policy") == "tunable");
+    // An enum trait: refused at its declaration, whatever reads it (its levels are not enumerated yet).
+    CHECK(shape_text("../governor/level.policy") ==
+          "tests/tune/../governor/level.policy:29:3: trait `control` is an enum trait (its levels are shared, robot, resident); the tuning "
+          "analysis explores numeric traits only, and does not yet enumerate an enum trait's levels");
     CHECK(shape_text("shape_trait_threshold_two_traits.policy") ==
           "tests/tune/shape_trait_threshold_two_traits.policy:35:27: the threshold field `caution` depends on several traits "
           "(safety, autonomy); the tuning analysis needs each threshold to depend on one");

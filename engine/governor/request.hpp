@@ -63,7 +63,7 @@ std::optional<std::string> trait_problem(const graph::TraitDesc& trait, double v
 
 // An enum trait's level named by a member's label or name (as an enum input reads one), or none.
 std::optional<std::uint32_t> trait_level(const Program& program, const graph::TraitDesc& trait, const std::string& text);
-// The levels of an enum trait as a user writes them, "shared, robot, resident".
+// The levels of an enum trait as a user writes them: its labels, separated by commas.
 std::string trait_levels_text(const graph::TraitDesc& trait);
 
 // A character by name, or an Error listing the ones the policy has.
