@@ -3,6 +3,8 @@
 // that is no level and a JSON level that is a number or unknown are errors naming the levels.
 #include "support.hpp"
 
+#include "ethos/service.hpp"
+
 namespace ethos::api_test {
 namespace {
 
@@ -80,6 +82,23 @@ TEST_CASE("api: a request's character names an enum trait's level by its label, 
     const auto missing = parse_request(p, std::string(R"j({"character": {"care": 5}, )j") + calm + "}");
     REQUIRE_FALSE(missing.ok());
     CHECK(missing.error().message == "character: expected a level (shared, robot, resident) for trait `control`");
+}
+
+TEST_CASE("serve: a decide request names an enum trait's level by its label, and a number there is an error naming params.character.control") {
+    ServiceOptions options;
+    options.policies = {source_dir() / "tests" / "governor" / "level.policy"};
+    const Loaded<Service> service = Service::start(options);
+    REQUIRE_MESSAGE(service.ok(), service.text());
+    Session session(*service.value);
+    auto answer = [&](const std::string& level) {
+        return nlohmann::json::parse(session.answer(R"j({"jsonrpc": "2.0", "id": 1, "method": "decide", "params": {"character": {"care": 5, "control": )j" +
+                                                    level + "}, " + calm + "}}"));
+    };
+    const nlohmann::json shared = answer("\"shared\"");
+    REQUIRE_MESSAGE(shared.contains("result"), shared.dump());
+    CHECK(shared["result"]["decision"]["executed"] == "hand_over");
+    CHECK(answer("\"resident\"")["result"]["decision"]["executed"] == "wait");
+    CHECK(answer("1")["error"]["message"] == "params.character.control: expected a level of this enum trait (shared, robot, resident), got 1");
 }
 
 }  // namespace ethos::api_test
