@@ -572,6 +572,7 @@ private:
                     } else {
                         t.lo = expr(at(at(f, 2), 0));
                         t.hi = expr(at(at(f, 2), 1));
+                        t.range.end = range(at(f, 2)).end;   // the type with its range, as `number in [0, 10]`
                     }
                 }
                 const Node* doc = find<g::doc_string>(f);

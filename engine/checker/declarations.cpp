@@ -140,7 +140,7 @@ void Checker::check_traits(Symbol& s) {
         if (types_.kind(t) == TypeKind::error) continue;   // E0310 said why
         if (types_.kind(t) == TypeKind::enumeration) {     // an enum trait: its levels are the enum's members
             if (f.type->lo)
-                diags_.error("E0700", Range{f.type->range.file, f.type->lo->range.begin, f.type->hi->range.end},
+                diags_.error("E0700", f.type->range,
                              fmt::format("trait `{}` is an enum trait of `{}`, which takes no range", f.name.text, type_name(t)),
                              fmt::format("its levels are the members of `{}`: write `{}: {};`", type_name(t), f.name.text, type_name(t)));
             continue;
