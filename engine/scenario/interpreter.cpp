@@ -387,7 +387,12 @@ struct Interpreter::Impl final : graph::Host {
         t.policy = sc.policy;
         t.governor = program.name;
         t.character = s.character;
-        for (std::size_t i = 0; i < program.traits.size(); ++i) t.traits.emplace_back(program.traits[i].name, s.traits[i]);
+        for (std::size_t i = 0; i < program.traits.size(); ++i) {
+            const graph::TraitDesc& trait = program.traits[i];
+            t.traits.emplace_back(trait.name, s.traits[i]);
+            const auto level = static_cast<std::size_t>(s.traits[i]);
+            t.levels.push_back(trait.enumeration && level < trait.levels.size() ? trait.levels[level] : std::string());
+        }
         for (std::size_t i = 0; i < w.params.size(); ++i) t.params.emplace_back(w.params[i].name, s.params[i]);
         t.step_limit = s.steps;
         for (const scenario::AgentProgram& a : w.agents) t.agents.push_back({a.name, a.id, a.sink});
@@ -438,7 +443,10 @@ Setup Interpreter::setup_for(std::uint32_t scenario, std::vector<double> traits,
     eval.begin_decision(no_inputs, no_traits);
     for (const scenario::ParamDesc& p : w.params) s.params.push_back(eval.eval(p.default_value));
     for (const auto& [p, node] : sc.param_sets) s.params[p] = eval.eval(node);
-    for (const auto& [t, node] : sc.trait_sets) s.traits[t] = eval.eval(node).as_double();
+    for (const auto& [t, node] : sc.trait_sets) {
+        const graph::Value v = eval.eval(node);
+        s.traits[t] = v.kind == graph::Kind::enumeration ? static_cast<double>(v.member) : v.as_double();   // an enum trait: the member's index
+    }
     s.steps = sc.steps.value_or(w.steps);
     if (sc.seed != graph::no_node) s.seed = std::to_string(eval.eval(sc.seed).integer);
     return s;
