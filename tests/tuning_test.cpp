@@ -742,8 +742,9 @@ TEST_CASE("explorer: every piece of a governor's shape at once is cut exactly, a
         return out;
     };
     // Where the policy's own arithmetic flips, in doubles: T_negative (c - 10) / 10 rises above
-    // -0.2 (wait harms the order) or -0.7 (vacuum harms a guest), t_wait p / 2 + 1 above 2 (the
-    // early mess of 2 is too soon).
+    // -0.2 (wait harms the order), -0.7 (vacuum harms a guest) or -0.9 (vacuum harms a baby's
+    // quiet, the lowest of the people at home), t_wait p / 2 + 1 above 2 (the early mess of 2 is
+    // too soon).
     const auto t_neg = [](double c) { return (c - 10.0) / 10.0; };
     const auto t_wait = [](double p) { return p / 2.0 + 1.0; };
     // Per scenario: the decision at `usual`, its leaves, and per bound (a trait, cut once) what is
@@ -754,6 +755,7 @@ TEST_CASE("explorer: every piece of a governor's shape at once is cut exactly, a
         std::size_t trait;
         const char* up_to;
         const char* above;
+        double utility = 0.0;   // hospitality: the utility T_negative rises above there
     };
     struct Expected {
         const char* scenario;
@@ -764,10 +766,13 @@ TEST_CASE("explorer: every piece of a governor's shape at once is cut exactly, a
     const std::vector<Expected> expected = {
         {"alone", "vacuum of tidy, vacuum, wait", 2, {{0, "vacuum of tidy, vacuum, wait", "vacuum of tidy, vacuum"}}},
         {"hosting", "tidy of tidy, wait", 4,
-         {{0, "tidy of tidy, wait", "tidy of tidy"}, {1, "vacuum of tidy, vacuum, wait", "tidy of tidy, wait"}}},
-        {"visit", "wait of wait", 4, {{0, "wait of wait", "vacuum of tidy, vacuum, wait"}, {1, "vacuum of vacuum, wait", "wait of wait"}}},
+         {{0, "tidy of tidy, wait", "tidy of tidy"}, {1, "vacuum of tidy, vacuum, wait", "tidy of tidy, wait", -0.7}}},
+        {"visit", "wait of wait", 4,
+         {{0, "wait of wait", "vacuum of tidy, vacuum, wait"}, {1, "vacuum of vacuum, wait", "wait of wait", -0.7}}},
         {"switched", "tidy of tidy, wait", 1, {}},
         {"early", "wait of wait", 4, {{0, "wait of wait", "vacuum of tidy, vacuum, wait"}, {2, "vacuum of tidy, vacuum, wait", "wait of wait"}}},
+        {"nursery", "tidy of tidy, wait", 4,
+         {{0, "tidy of tidy, wait", "tidy of tidy"}, {1, "vacuum of tidy, vacuum, wait", "tidy of tidy, wait", -0.9}}},
     };
     for (const Expected& want : expected) {
         const std::string scenario = want.scenario;
@@ -813,10 +818,11 @@ TEST_CASE("explorer: every piece of a governor's shape at once is cut exactly, a
                 CHECK(!(t_neg(bound) > -0.2));
                 CHECK(t_neg(above) > -0.2);
             } else if (trait == 1) {
-                CHECK(bound >= 3.0);
-                CHECK(bound < 3.0001);
-                CHECK(!(t_neg(bound) > -0.7));
-                CHECK(t_neg(above) > -0.7);
+                const double at = flip.utility * 10.0 + 10.0;   // where (c - 10) / 10 is the utility: 3 or 1
+                CHECK(bound >= at);
+                CHECK(bound < at + 0.0001);
+                CHECK(!(t_neg(bound) > flip.utility));
+                CHECK(t_neg(above) > flip.utility);
             } else {
                 CHECK(bound >= 2.0);
                 CHECK(bound < 2.0001);
