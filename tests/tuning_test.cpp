@@ -96,6 +96,19 @@ std::uint32_t scenario_index(const scenario::RunProgram& run, const std::string&
     return 0;
 }
 
+// Every probe character (probe_points: `random` random ones, and both sides of each bound) lies
+// in exactly one leaf of scenario `at`'s exploration, and running it gives that leaf's timeline.
+void check_probes(const Explored& e, std::uint32_t at, const Exploration& ex, int random) {
+    const auto& program = e.loaded->governor->program();
+    for (const auto& point : probe_points(ex, program.traits, random)) {
+        CAPTURE(point);
+        const auto holders = leaves_at(ex, point);
+        REQUIRE(holders.size() == 1);
+        const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(at, point, "probe"));
+        CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
+    }
+}
+
 }  // namespace
 
 TEST_CASE("explorer: every character's run is the run of the one leaf that holds it, on both sides of every breakpoint") {
@@ -107,14 +120,7 @@ TEST_CASE("explorer: every character's run is the run of the one leaf that holds
         REQUIRE_MESSAGE(ex, error_of(ex));
         // Cases 3, 5 and 6 give behaviour 6 for every character; the others split.
         CHECK(ex->leaves.size() >= (n == 3 || n == 5 || n == 6 ? 1u : 2u));
-        const auto points = probe_points(ex.value(), program.traits, 40);
-        for (const auto& point : points) {
-            CAPTURE(point);
-            const auto holders = leaves_at(ex.value(), point);
-            REQUIRE(holders.size() == 1);
-            const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(0, point, "probe"));
-            CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
-        }
+        check_probes(e, 0, ex.value(), 40);
     }
 }
 
@@ -134,14 +140,7 @@ TEST_CASE("explorer: a threshold field of the assessment is cut along its trait 
             cut = true;
         }
     CHECK(cut);
-    const auto points = probe_points(ex.value(), program.traits, 20);
-    for (const auto& point : points) {
-        CAPTURE(point);
-        const auto holders = leaves_at(ex.value(), point);
-        REQUIRE(holders.size() == 1);
-        const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(scenario_index(*e.loaded->run, "dry"), point, "probe"));
-        CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
-    }
+    check_probes(e, scenario_index(*e.loaded->run, "dry"), ex.value(), 20);
     // Either side of the bound, as `ethos decide` would run it.
     for (const auto& side : {std::pair{4.0, "mist"}, std::pair{std::nextafter(4.0, 5.0), "wait"}}) {
         const double patience = side.first;   // not a structured binding: clang 14 cannot capture one (CAPTURE)
@@ -165,14 +164,7 @@ TEST_CASE("explorer: an optional value tested only when present is cut exactly w
         auto ex = e.explorer->explore(at, analysis::whole_space(program.traits));
         REQUIRE_MESSAGE(ex, error_of(ex));
         CHECK(ex->leaves.size() == (std::string_view(name) == "visited" ? 2u : 1u));
-        const auto points = probe_points(ex.value(), program.traits, 20);
-        for (const auto& point : points) {
-            CAPTURE(point);
-            const auto holders = leaves_at(ex.value(), point);
-            REQUIRE(holders.size() == 1);
-            const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(at, point, "probe"));
-            CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
-        }
+        check_probes(e, at, ex.value(), 20);
         // Either side of the visitor's bound (≈3: (3 - 10) / 10 is -0.7, and a few doubles above
         // 3 still round to it), as `ethos decide` would run it; without a visitor, no bound.
         double bound = 3.0;
@@ -209,14 +201,7 @@ TEST_CASE("explorer: a per-person value aggregated by min is cut exactly at the 
         auto ex = e.explorer->explore(at, analysis::whole_space(program.traits));
         REQUIRE_MESSAGE(ex, error_of(ex));
         CHECK(ex->leaves.size() == (watched ? 2u : 1u));
-        const auto points = probe_points(ex.value(), program.traits, 20);
-        for (const auto& point : points) {
-            CAPTURE(point);
-            const auto holders = leaves_at(ex.value(), point);
-            REQUIRE(holders.size() == 1);
-            const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(at, point, "probe"));
-            CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
-        }
+        check_probes(e, at, ex.value(), 20);
         // Either side of ann's bound (≈2: (2 - 10) / 10 is -0.8), as `ethos decide` would run it;
         // with nobody in view, no bound.
         double bound = 2.0;
@@ -782,13 +767,7 @@ TEST_CASE("explorer: every piece of a governor's shape at once is cut exactly, a
         REQUIRE_MESSAGE(ex, error_of(ex));
         CHECK(ex->leaves.size() == want.leaves);
         CHECK(decided(at, usual) == want.at_usual);
-        for (const auto& point : probe_points(ex.value(), program.traits, 20)) {
-            CAPTURE(point);
-            const auto holders = leaves_at(ex.value(), point);
-            REQUIRE(holders.size() == 1);
-            const scenario::Trace trace = e.interpreter->run(e.interpreter->setup_for(at, point, "probe"));
-            CHECK(catalogue::timeline_text(scenario::timeline_of(trace, program)) == catalogue::timeline_text(holders[0]->timeline));
-        }
+        check_probes(e, at, ex.value(), 20);
         // The bounds of the boxes, each as the last value below its cut.
         std::vector<std::pair<std::size_t, double>> bounds;
         const auto note = [&](std::size_t t, double value) {
