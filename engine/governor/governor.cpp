@@ -89,6 +89,16 @@ std::string Governor::no_case_text(const kb::Opinion& op) const {
 
 namespace {
 
+// How a string, an enum member (by its label) or a behaviour (by its name) names itself: what a
+// case base compares, and who an element of a per-person value's list is.
+std::string_view name_of(const Value& v, const Program& p) {
+    switch (v.kind) {
+        case Kind::enumeration: return p.enums[v.ref].labels[v.member];
+        case Kind::behaviour: return p.behaviours[v.ref];
+        default: return v.text;
+    }
+}
+
 // What the knowledge base compares: enum members by label, behaviours by name, numbers as numbers.
 // Written into `out` in place, so that its text keeps its capacity from one candidate to the next.
 void to_query(kb::Value& out, const Value& v, const Program& p) {
@@ -106,9 +116,9 @@ void to_query(kb::Value& out, const Value& v, const Program& p) {
         case Kind::boolean: text(v.boolean ? "true" : "false"); return;
         case Kind::integer: number(static_cast<double>(v.integer)); return;
         case Kind::number: number(v.number); return;
-        case Kind::string: text(v.text); return;
-        case Kind::enumeration: text(p.enums[v.ref].labels[v.member]); return;
-        case Kind::behaviour: text(p.behaviours[v.ref]); return;
+        case Kind::string:
+        case Kind::enumeration:
+        case Kind::behaviour: text(name_of(v, p)); return;
         case Kind::list: {   // a set-valued feature's query: its elements' texts, as a set
             // Written over the strings the last candidate left, so that a set of the same size
             // allocates nothing from one candidate to the next.
@@ -408,10 +418,7 @@ bool Workspace::rate_persons(CandidateReport& r, std::uint32_t value, std::optio
             }
             pu.who = w.text;
         } else {
-            const Value& e = (*people.items)[k];
-            pu.who = e.kind == Kind::enumeration ? program.enums[e.ref].labels[e.member]
-                     : e.kind == Kind::behaviour ? program.behaviours[e.ref]
-                                                 : e.text;
+            pu.who = name_of((*people.items)[k], program);
         }
         const Value u = eval_->eval(v.utility);
         if (eval_->fault()) {   // named with the person (formatted only then: no allocation per person)

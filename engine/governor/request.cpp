@@ -34,6 +34,24 @@ std::string shown(const json& j) {
     return cut_short(j.dump(), max_bytes);
 }
 
+// The member of `e` that `text` names, by its name or, failing that, its label: how a request
+// writes an enum input and an enum trait's level alike.
+std::optional<std::uint32_t> member_named(const graph::EnumDesc& e, std::string_view text) {
+    for (std::uint32_t m = 0; m < e.members.size(); ++m)
+        if (e.members[m] == text) return m;
+    for (std::uint32_t m = 0; m < e.labels.size(); ++m)
+        if (e.labels[m] == text) return m;
+    return std::nullopt;
+}
+
+// What member_named accepts, for a schema's `enum`: the names, then the labels that differ.
+std::vector<std::string> member_spellings(const graph::EnumDesc& e) {
+    std::vector<std::string> names = e.members;
+    for (const std::string& label : e.labels)
+        if (std::find(names.begin(), names.end(), label) == names.end()) names.push_back(label);
+    return names;
+}
+
 }  // namespace
 
 std::optional<std::string> text_problem(std::string_view text) {
@@ -73,12 +91,7 @@ std::optional<std::string> trait_problem(const graph::TraitDesc& t, double v) {
 
 std::optional<std::uint32_t> trait_level(const Program& program, const graph::TraitDesc& t, const std::string& text) {
     if (!t.enumeration || *t.enumeration >= program.enums.size()) return std::nullopt;
-    const graph::EnumDesc& e = program.enums[*t.enumeration];
-    for (std::uint32_t m = 0; m < e.labels.size(); ++m)
-        if (e.labels[m] == text) return m;
-    for (std::uint32_t m = 0; m < e.members.size(); ++m)
-        if (e.members[m] == text) return m;
-    return std::nullopt;
+    return member_named(program.enums[*t.enumeration], text);
 }
 
 std::string trait_levels_text(const graph::TraitDesc& t) { return fmt::format("{}", fmt::join(t.levels, ", ")); }
@@ -181,13 +194,8 @@ public:
             }
             case InputType::Kind::enumeration: {
                 const graph::EnumDesc& e = p_.enums[t.ref];
-                if (j.is_string()) {
-                    const std::string s = j.get<std::string>();
-                    for (std::uint32_t m = 0; m < e.members.size(); ++m)
-                        if (e.members[m] == s) return Value::of_enum(t.ref, m);
-                    for (std::uint32_t m = 0; m < e.labels.size(); ++m)
-                        if (e.labels[m] == s) return Value::of_enum(t.ref, m);
-                }
+                if (j.is_string())
+                    if (const auto m = member_named(e, j.get_ref<const std::string&>())) return Value::of_enum(t.ref, *m);
                 return Error{fmt::format("{}: expected a {} ({}), got {}", path, e.name, fmt::join(e.members, ", "), shown(j))};
             }
             case InputType::Kind::record: {
@@ -274,10 +282,7 @@ private:
                 const graph::EnumDesc& e = p_.enums[t.ref];
                 if (!defs_.contains(e.name)) {
                     // A member's name or its label: both decode.
-                    std::vector<std::string> names = e.members;
-                    for (const std::string& label : e.labels)
-                        if (std::find(names.begin(), names.end(), label) == names.end()) names.push_back(label);
-                    defs_[e.name] = {{"description", fmt::format("a {}: a member's name or label", e.name)}, {"enum", names}};
+                    defs_[e.name] = {{"description", fmt::format("a {}: a member's name or label", e.name)}, {"enum", member_spellings(e)}};
                 }
                 return {{"$ref", "#/$defs/" + e.name}};
             }
@@ -314,10 +319,7 @@ nlohmann::ordered_json request_schema(const Program& program) {
     std::vector<std::string> trait_names;
     for (const graph::TraitDesc& t : program.traits) {
         if (t.enumeration) {   // a level, by its label or its member's name, as an enum input
-            std::vector<std::string> names = t.levels;
-            for (const std::string& m : program.enums[*t.enumeration].members)
-                if (std::find(names.begin(), names.end(), m) == names.end()) names.push_back(m);
-            traits[t.name] = {{"enum", names}};
+            traits[t.name] = {{"enum", member_spellings(program.enums[*t.enumeration])}};
         } else {
             traits[t.name] = {{"type", "number"}, {"minimum", t.lo}, {"maximum", t.hi}};
         }
