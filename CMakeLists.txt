@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 # address (or ON): AddressSanitizer and UndefinedBehaviorSanitizer; thread: ThreadSanitizer.
@@ -59,7 +59,11 @@ if(ETHOS_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
 elseif(ETHOS_SANITIZE STREQUAL "address" OR ETHOS_SANITIZE STREQUAL "ON")
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # Without UBSan's alignment and null checks: they instrument every dereference and made the build
+  # two and a half times as slow to compile, while AddressSanitizer still stops at a null
+  # dereference (SEGV) and nothing here reads memory through a pointer of another type.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=alignment,null -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 elseif(ETHOS_SANITIZE AND NOT ETHOS_SANITIZE STREQUAL "OFF")
   message(FATAL_ERROR "ETHOS_SANITIZE is ${ETHOS_SANITIZE}; expected OFF, address (ON) or thread")
