@@ -11,7 +11,7 @@
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
 #include "engine/analysis/lint.hpp"
-#include "engine/checker/lint_codes.hpp"
+#include "engine/shape/lint_codes.hpp"
 #include "grammar/suggest.hpp"
 #include "render/lint.hpp"
 
@@ -35,7 +35,7 @@ bool non_negative(const Common& common, const std::string& flag, const std::stri
 // `--allow CODE` / `--deny CODE`: each a code of lint's.
 bool known_codes(const Common& common, const std::string& flag, const std::vector<std::string>& given, std::vector<std::string>& out) {
     std::vector<std::string> codes;
-    for (const check::LintCode& c : check::lint_codes) codes.emplace_back(c.code);
+    for (const shape::LintCode& c : shape::lint_codes) codes.emplace_back(c.code);
     for (const std::string& code : given) {
         if (std::find(codes.begin(), codes.end(), code) == codes.end()) {
             const std::string hint = did_you_mean(code, codes);

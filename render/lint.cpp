@@ -169,12 +169,12 @@ Placed breakpoint_finding(const LintView& v, const analysis::NearBreakpoint& f) 
 }
 
 // An allow as written: `allow L001 rule 2`.
-std::string allow_text(const check::AllowInfo& a) {
-    return fmt::format("allow {} {} {}", a.code, check::subject_word(a.subject), a.name);
+std::string allow_text(const shape::AllowInfo& a) {
+    return fmt::format("allow {} {} {}", a.code, shape::subject_word(a.subject), a.name);
 }
 
 Placed allow_finding(const LintView& v, const analysis::AllowWithoutReason& f) {
-    const check::AllowInfo& a = v.program.allows[f.allow];
+    const shape::AllowInfo& a = v.program.allows[f.allow];
     Placed p = at(v, a.range, "L006");
     p.message = fmt::format("`{}` gives no reason: say why the finding is accepted, for whoever reviews the policy next", allow_text(a));
     p.data = {{"allow", allow_text(a)}};
@@ -182,10 +182,10 @@ Placed allow_finding(const LintView& v, const analysis::AllowWithoutReason& f) {
 }
 
 Placed stale_finding(const LintView& v, const analysis::StaleAllow& f) {
-    const check::AllowInfo& a = v.program.allows[f.allow];
+    const shape::AllowInfo& a = v.program.allows[f.allow];
     Placed p = at(v, a.range, "L007");
     p.message = fmt::format("`{}` allows nothing: lint finds no {} on {} {} in the {}; remove it", allow_text(a), a.code,
-                            check::subject_word(a.subject), a.subject == check::LintSubject::rule ? a.name : "`" + a.name + "`",
+                            shape::subject_word(a.subject), a.subject == shape::LintSubject::rule ? a.name : "`" + a.name + "`",
                             scenarios_text(v.run));
     p.data = {{"allow", allow_text(a)}};
     return p;

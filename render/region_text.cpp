@@ -124,7 +124,7 @@ std::string bound_reason(const Constraint& c, bool upper, const scenario::RunPro
                            human_number(c.quantity), passes ? "is within" : "exceeds");
     if (c.kind == Constraint::Kind::assessed)
         return fmt::format("at step {} of {}, `{}`{} compares {} with the threshold `{}`, which {}", c.step, scenario, candidate, what,
-                           human_number(c.quantity), program.evaluator.shape.trait_thresholds[c.value].first,
+                           human_number(c.quantity), program.evaluator.shape.trait_thresholds[c.value],
                            passes ? "passes" : "fails");
     const governor::ValueDesc& v = program.values[c.value];
     return fmt::format("at step {} of {}, `{}`{} has {} utility {}, which {} the {} threshold of `{}`", c.step, scenario, candidate,

@@ -199,7 +199,7 @@ ordered_json bound_json(const analysis::Bound& b, bool upper, const TuningView& 
         r["branch"] = c.branch;
     r["check"] = c.kind == Constraint::Kind::risk ? "risk" : c.kind == Constraint::Kind::assessed ? "threshold" : (c.positive ? "positive" : "negative");
     if (c.kind == Constraint::Kind::value) r["value"] = v.program.values[c.value].name;
-    if (c.kind == Constraint::Kind::assessed) r["threshold"] = v.program.evaluator.shape.trait_thresholds[c.value].first;
+    if (c.kind == Constraint::Kind::assessed) r["threshold"] = v.program.evaluator.shape.trait_thresholds[c.value];
     r[c.kind == Constraint::Kind::risk ? "risk" : c.kind == Constraint::Kind::assessed ? "number" : "utility"] = c.quantity;
     r["passes"] = upper ? c.passes_low : !c.passes_low;
     r["text"] = bound_reason(c, upper, v.run, v.program);

@@ -53,7 +53,7 @@ TEST_CASE("descriptors: the reference governor, resolved") {
     CHECK(name(p, g.evaluator.function) == "psrb");
     CHECK(name(p, g.explanations) == "reference");
     // One template per outcome of the evaluator, every one given by the reference set.
-    REQUIRE(g.templates.size() == p.enums[g.evaluator.outcome_enum].members.size());
+    REQUIRE(g.templates.size() == p.enums[g.evaluator.shape.outcome_enum].members.size());
     for (const ast::Expr* t : g.templates) CHECK(t != nullptr);
 
     const check::KnowledgeInfo& k = g.knowledge;

@@ -21,13 +21,15 @@ namespace ethos {
 namespace {
 
 // Modules by folder, lowest first. Modules of one rank may not include each other, except the
-// pairs allowed below.
+// pairs allowed below. The checker and the governor share a rank: the governor runs what the
+// compiler writes from the checker's output, and sees of the checker only what engine/shape holds.
 const std::map<std::string, int>& ranks() {
     static const std::map<std::string, int> r{
-        {"grammar", 0},           {"engine/compat", 0},   {"engine/numerics", 0}, {"engine/catalogue", 1},
-        {"engine/knowledge", 1},  {"engine/graph", 2},    {"engine/builtins", 2}, {"engine/reductions", 2}, {"engine/checker", 3},
-        {"engine/governor", 4},   {"engine/scenario", 5}, {"engine/compiler", 6}, {"engine/analysis", 6},
-        {"render", 7},            {"api", 8},             {"server", 8},          {"cli", 9},
+        {"grammar", 0},          {"engine/compat", 0},   {"engine/numerics", 0},   {"engine/catalogue", 1},
+        {"engine/knowledge", 1}, {"engine/shape", 1},    {"engine/graph", 2},      {"engine/builtins", 2},
+        {"engine/reductions", 2}, {"engine/checker", 3}, {"engine/governor", 3},   {"engine/scenario", 5},
+        {"engine/compiler", 6},  {"engine/analysis", 6}, {"render", 7},            {"api", 8},
+        {"server", 8},           {"cli", 9},
     };
     return r;
 }

@@ -135,7 +135,7 @@ TEST_CASE("explorer: a threshold field of the assessment is cut along its trait 
     bool cut = false;
     for (const analysis::Constraint& c : e.explorer->constraints())
         if (c.kind == analysis::Constraint::Kind::assessed) {
-            CHECK(program.evaluator.shape.trait_thresholds[c.value].first == "patience");
+            CHECK(program.evaluator.shape.trait_thresholds[c.value] == "patience");
             CHECK(c.breakpoint == 4.0);
             cut = true;
         }

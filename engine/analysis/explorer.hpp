@@ -26,7 +26,7 @@ namespace ethos::analysis {
 
 // One threshold comparison of one candidate at one decision: the reason a bound is where it is.
 struct Constraint {
-    // assessed: a trait-threshold field of the assessment (`value` indexes EvaluatorInfo::trait_thresholds)
+    // assessed: a trait-threshold field of the assessment (`value` indexes EvaluatorShape::trait_thresholds)
     enum class Kind : std::uint8_t { value, risk, assessed } kind = Kind::value;
     std::uint32_t scenario = 0;
     std::int64_t step = 0;

@@ -27,7 +27,7 @@ struct LintOptions {
     // L005: how close to a breakpoint, in trait units, a character sits a hair from it.
     double margin = 0.05;
     // `--allow CODE` and `--deny CODE`: every finding of these codes is allowed, or an error even
-    // where the policy allows it. Known codes (check::lint_codes); deny wins over allow.
+    // where the policy allows it. Known codes (shape::lint_codes); deny wins over allow.
     std::vector<std::string> allow, deny;
 };
 

@@ -1,5 +1,5 @@
 // `allow L001 rule 2 "why";`: a lint finding a facility has reviewed and accepts. The code must be
-// one of lint's (lint_codes.hpp), the subject what that code's findings are placed on and declared
+// one of lint's (engine/shape/lint_codes.hpp), the subject what that code's findings are placed on and declared
 // where the allow can see it, and each finding allowed once. `ethos lint` applies them.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -11,6 +11,12 @@
 #include "engine/checker/checker_impl.hpp"
 
 namespace ethos::check {
+
+using shape::lint_codes;
+using shape::lint_subject;
+using shape::LintCode;
+using shape::LintSubject;
+using shape::subject_word;
 
 namespace {
 

@@ -596,7 +596,7 @@ void Checker::check_governor(Symbol& s) {
     // A governor without risk has none to give: its evaluator must not ask for one.
     if (!risk && !risk_threshold && evaluators_.size() > shapes) {
         const EvaluatorInfo& e = evaluators_.back();
-        for (AssessmentField f : e.assessment)
+        for (AssessmentField f : e.shape.assessment)
             if (f == AssessmentField::risk || f == AssessmentField::risk_threshold) {
                 const char* field = f == AssessmentField::risk ? "risk" : "risk_threshold";
                 const ast::Property* named = property(d.properties, "evaluator");
@@ -612,11 +612,11 @@ void Checker::check_governor(Symbol& s) {
 // An optional value (a utility of type `number?`) gives its evaluator `none` for a candidate whose
 // stakeholder is absent: the evaluator's values record must be able to hold it.
 void Checker::check_optional_values(const Symbol& s, const EvaluatorInfo& e) {
-    if (!e.valuation_record || e.utility_optional) return;
+    if (!e.shape.valuation_record || e.shape.utility_optional) return;
     const ast::Property* values = property(s.decl->properties, "values");
     if (!values || values->value->kind != ast::ExprKind::list) return;
-    const auto field = std::find(e.valuation.begin(), e.valuation.end(), ValuationField::utility);
-    if (field == e.valuation.end()) return;   // the evaluator never sees a utility
+    const auto field = std::find(e.shape.valuation.begin(), e.shape.valuation.end(), ValuationField::utility);
+    if (field == e.shape.valuation.end()) return;   // the evaluator never sees a utility
     for (const auto& item : values->value->operands) {
         const Binding* b = p_.binding(*item);
         if (!b || sym(b->a).kind != SymbolKind::value) continue;
@@ -625,11 +625,11 @@ void Checker::check_optional_values(const Symbol& s, const EvaluatorInfo& e) {
         const ast::Property* u = property(sym(b->a).decl->properties, "utility");
         const TypeId t = u ? p_.type_of(*u->value) : types_.error();
         if (!types_.is_optional(t) && types_.kind(t) != TypeKind::none) continue;   // `utility: none` is always absent
-        const RecordInfo& record = p_.records[*e.valuation_record];
+        const RecordInfo& record = p_.records[*e.shape.valuation_record];
         const ast::Decl* decl = nullptr;
         for (const Symbol& r : p_.symbols)
-            if (r.kind == SymbolKind::record && r.index == *e.valuation_record) decl = r.decl;
-        const auto at = static_cast<std::size_t>(field - e.valuation.begin());
+            if (r.kind == SymbolKind::record && r.index == *e.shape.valuation_record) decl = r.decl;
+        const auto at = static_cast<std::size_t>(field - e.shape.valuation.begin());
         const bool stdlib = p_.program.modules[sym(e.function).module].stdlib;
         const std::string message =
             fmt::format("the value `{}` may be absent (its utility is {}), but the evaluator `{}` takes `utility: number` in `{}`",
@@ -657,9 +657,9 @@ void Checker::check_person_values(const Symbol& s, const EvaluatorInfo& e) {
     const ast::Property* values = property(s.decl->properties, "values");
     if (!values || values->value->kind != ast::ExprKind::list) return;
     const ast::Decl* valuation = nullptr;   // the values record's declaration, when the policy's
-    if (e.valuation_record)
+    if (e.shape.valuation_record)
         for (const Symbol& r : p_.symbols)
-            if (r.kind == SymbolKind::record && r.index == *e.valuation_record) valuation = r.decl;
+            if (r.kind == SymbolKind::record && r.index == *e.shape.valuation_record) valuation = r.decl;
     const bool stdlib = p_.program.modules[sym(e.function).module].stdlib;
     const std::string& evaluator = sym(e.function).name;
     auto field_at = [&](const ast::Decl* record, const char* name) -> const ast::Field* {
@@ -675,11 +675,11 @@ void Checker::check_person_values(const Symbol& s, const EvaluatorInfo& e) {
         const ast::Property* u = property(vd.properties, "utility");
         const TypeId t = u ? p_.type_of(*u->value) : types_.error();
         const bool optional = types_.is_optional(t) || types_.kind(t) == TypeKind::none;
-        const bool has_each = std::find(e.valuation.begin(), e.valuation.end(), ValuationField::each) != e.valuation.end();
+        const bool has_each = std::find(e.shape.valuation.begin(), e.shape.valuation.end(), ValuationField::each) != e.shape.valuation.end();
         if (!has_each) {
-            const std::string record = e.valuation_record ? p_.records[*e.valuation_record].name : std::string("stake");
+            const std::string record = e.shape.valuation_record ? p_.records[*e.shape.valuation_record].name : std::string("stake");
             const std::string message =
-                e.valuation_record
+                e.shape.valuation_record
                     ? fmt::format("the per-person value `{}` gives one utility per element of its list, but the evaluator `{}` "
                                   "has no `each` in `{}` to be told them",
                                   item->name.text, evaluator, record)
@@ -698,26 +698,26 @@ void Checker::check_person_values(const Symbol& s, const EvaluatorInfo& e) {
             return;   // once per governor
         }
         // The value's own utility is `none`: a record that declares `utility` must say `number?`.
-        if (std::find(e.valuation.begin(), e.valuation.end(), ValuationField::utility) != e.valuation.end() && !e.utility_optional) {
+        if (std::find(e.shape.valuation.begin(), e.shape.valuation.end(), ValuationField::utility) != e.shape.valuation.end() && !e.shape.utility_optional) {
             const ast::Field* f = field_at(valuation, "utility");
             auto& d = diags_.error("E0727", f ? f->type->range : item->range,
                                    fmt::format("the per-person value `{}` has no single utility (its evaluator is told `none` for it), "
                                                "but `{}` declares `utility: number`",
-                                               item->name.text, p_.records[*e.valuation_record].name),
+                                               item->name.text, p_.records[*e.shape.valuation_record].name),
                                    "write `utility: number?` there; a per-person value's utilities are in `each`");
             if (f) d.notes.push_back({item->range, fmt::format("`{}` is a per-person value", item->name.text)});
             return;
         }
         // A person's utility may be none: the person record must say `utility: number?`.
-        if (optional && !e.person_utility_optional &&
-            std::find(e.person.begin(), e.person.end(), PersonField::utility) != e.person.end()) {
+        if (optional && !e.shape.person_utility_optional &&
+            std::find(e.shape.person.begin(), e.shape.person.end(), PersonField::utility) != e.shape.person.end()) {
             const ast::Decl* pd = nullptr;
             for (const Symbol& r : p_.symbols)
-                if (r.kind == SymbolKind::record && e.person_record && r.index == *e.person_record) pd = r.decl;
+                if (r.kind == SymbolKind::record && e.shape.person_record && r.index == *e.shape.person_record) pd = r.decl;
             const ast::Field* f = field_at(pd, "utility");
             auto& d = diags_.error("E0727", f ? f->type->range : item->range,
                                    fmt::format("a person's utility of `{}` may be `none` (it is {}), but `{}` declares `utility: number`",
-                                               item->name.text, type_name(t), p_.records[*e.person_record].name),
+                                               item->name.text, type_name(t), p_.records[*e.shape.person_record].name),
                                    "write `utility: number?` there, and unwrap it in the evaluator, "
                                    "`min(x in v.each where x.utility != none: x.utility ?? 0.0)`");
             if (u) d.notes.push_back({u->value->range, fmt::format("the utility of `{}` may be `none`", item->name.text)});

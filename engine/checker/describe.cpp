@@ -121,7 +121,7 @@ GovernorInfo Checker::describe_governor(std::uint32_t symbol) {
     for (EvaluatorInfo& e : evaluators_)
         if (e.governor == symbol) g.evaluator = e;
     g.explanations = bound_symbol(*value_of("explanations"));
-    for (const EnumMember& outcome : p_.enums[g.evaluator.outcome_enum].members) {
+    for (const EnumMember& outcome : p_.enums[g.evaluator.shape.outcome_enum].members) {
         const ast::Property* t = property(sym(g.explanations).decl->properties, outcome.name.c_str());
         g.templates.push_back(t ? t->value.get() : nullptr);
     }

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/checker/evaluator_shape.hpp"
-#include "engine/checker/lint_codes.hpp"
 #include "engine/knowledge/schema.hpp"
+#include "engine/shape/evaluator.hpp"
+#include "engine/shape/lint_codes.hpp"
 #include "grammar/ast.hpp"
 
 namespace ethos::check {
@@ -58,6 +58,23 @@ struct KnowledgeInfo {
     std::vector<const ast::Expr*> queries;    // aligned with schema.features
     const ast::Expr* weight = nullptr;        // over the local `distance`
     const ast::Expr* k = nullptr;             // a `k` that is no constant (then per query); null: schema.k
+};
+
+// An evaluator's shape (shape::EvaluatorShape) with what only the checker and the compiler see:
+// the symbols, and the expressions of the governor's `assess:` that fill the `assessed` and
+// `trait_threshold` fields, aligned with the shape's names; null only when no governor was given
+// (outcomes_of).
+using shape::AssessmentField;
+using shape::NeighbourField;
+using shape::PersonField;
+using shape::ValuationField;
+
+struct EvaluatorInfo {
+    std::uint32_t governor = 0;                 // symbols
+    std::uint32_t function = 0;
+    shape::EvaluatorShape shape;
+    std::vector<const ast::Expr*> assessed;
+    std::vector<const ast::Expr*> trait_thresholds;
 };
 
 struct GovernorInfo {

@@ -1,5 +1,5 @@
 // A governor's evaluator: which function it is, and that its assessment and verdict records have
-// fields the governor can fill and read (evaluator_shape.hpp). Without `evaluator:`, a governor
+// fields the governor can fill and read (engine/shape/evaluator.hpp). Without `evaluator:`, a governor
 // uses std.psrb's `psrb`, the paper's Algorithm 1.
 #include <fmt/format.h>
 
@@ -131,8 +131,8 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
         return fail(fmt::format("the evaluator `{}` must be a function from one assessment record to a verdict record", sym(fn).name));
     EvaluatorInfo info;
     info.function = fn;
-    info.assessment_record = types_.info(param).ref;
-    const RecordInfo& assessment = p_.records[info.assessment_record];
+    info.shape.assessment_record = types_.info(param).ref;
+    const RecordInfo& assessment = p_.records[info.shape.assessment_record];
     auto wrong = [&](const RecordInfo& r, const std::string& field, const char* want, TypeId got) {
         return fail(fmt::format("field `{}` of `{}` must be {}, but is {}", field, r.name, want, type_name(got)));
     };
@@ -183,12 +183,14 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
                 }
             }
             if (threshold) {
-                info.trait_thresholds.emplace_back(field, a ? a->value.get() : nullptr);
-                info.assessment.push_back(AssessmentField::trait_threshold);
+                info.shape.trait_thresholds.push_back(field);
+                info.trait_thresholds.push_back(a ? a->value.get() : nullptr);
+                info.shape.assessment.push_back(AssessmentField::trait_threshold);
                 continue;
             }
-            info.assessed.emplace_back(field, a ? a->value.get() : nullptr);
-            info.assessment.push_back(AssessmentField::assessed);
+            info.shape.assessed.push_back(field);
+            info.assessed.push_back(a ? a->value.get() : nullptr);
+            info.shape.assessment.push_back(AssessmentField::assessed);
             continue;
         }
         const auto which = known_fields[*at];
@@ -196,8 +198,8 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
         if (which == AssessmentField::values) {
             const TypeId element = types_.kind(type) == TypeKind::list ? types_.info(type).element : types_.error();
             if (types_.kind(element) != TypeKind::record) return wrong(assessment, field, want, type);
-            info.valuation_record = types_.info(element).ref;
-            const RecordInfo& valuation = p_.records[*info.valuation_record];
+            info.shape.valuation_record = types_.info(element).ref;
+            const RecordInfo& valuation = p_.records[*info.shape.valuation_record];
             for (const auto& [vfield, vtype] : valuation.fields) {
                 const auto vat = index_of(valuation_fields, vfield);
                 if (!vat) return unknown(valuation, vfield, names_of(valuation_fields));
@@ -205,7 +207,7 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
                     // The per-person utilities: `list<P>` with P's fields among `who` and `utility`.
                     // Checked with the governor, once: not again for the outcomes of its explanations.
                     if (lenient) {
-                        info.valuation.push_back(ValuationField::each);
+                        info.shape.valuation.push_back(ValuationField::each);
                         continue;
                     }
                     const TypeId person = types_.kind(vtype) == TypeKind::list ? types_.info(vtype).element : types_.error();
@@ -220,8 +222,8 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
                     if (types_.kind(person) != TypeKind::record)
                         return refuse(fmt::format("field `{}` of `{}` must be a list of records, but is {}", vfield, valuation.name,
                                                   type_name(vtype)));
-                    info.person_record = types_.info(person).ref;
-                    const RecordInfo& pr = p_.records[*info.person_record];
+                    info.shape.person_record = types_.info(person).ref;
+                    const RecordInfo& pr = p_.records[*info.shape.person_record];
                     for (const auto& [pfield, ptype] : pr.fields) {
                         const auto pat = index_of(person_fields, pfield);
                         if (!pat)
@@ -232,10 +234,10 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
                         if (type_name(ptype) != person_fields[*pat].type && !optional)
                             return refuse(fmt::format("field `{}` of `{}` must be {}, but is {}", pfield, pr.name,
                                                       utility ? "number or number?" : person_fields[*pat].type, type_name(ptype)));
-                        if (optional) info.person_utility_optional = true;
-                        info.person.push_back(static_cast<PersonField>(*pat));
+                        if (optional) info.shape.person_utility_optional = true;
+                        info.shape.person.push_back(static_cast<PersonField>(*pat));
                     }
-                    info.valuation.push_back(ValuationField::each);
+                    info.shape.valuation.push_back(ValuationField::each);
                     continue;
                 }
                 // A utility may be `number?`, which holds the `none` of an absent value (an
@@ -246,24 +248,24 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
                     return wrong(valuation, vfield, *vat == static_cast<std::uint32_t>(ValuationField::utility) ? "number or number?"
                                                                                                             : valuation_fields[*vat].type,
                                  vtype);
-                if (optional_utility) info.utility_optional = true;
-                info.valuation.push_back(static_cast<ValuationField>(*vat));
+                if (optional_utility) info.shape.utility_optional = true;
+                info.shape.valuation.push_back(static_cast<ValuationField>(*vat));
             }
         } else if (which == AssessmentField::neighbours) {
             const TypeId element = types_.kind(type) == TypeKind::list ? types_.info(type).element : types_.error();
             if (types_.kind(element) != TypeKind::record) return wrong(assessment, field, want, type);
-            info.neighbour_record = types_.info(element).ref;
-            const RecordInfo& neighbour = p_.records[*info.neighbour_record];
+            info.shape.neighbour_record = types_.info(element).ref;
+            const RecordInfo& neighbour = p_.records[*info.shape.neighbour_record];
             for (const auto& [nfield, ntype] : neighbour.fields) {
                 const auto nat = index_of(neighbour_fields, nfield);
                 if (!nat) return unknown(neighbour, nfield, names_of(neighbour_fields));
                 if (type_name(ntype) != neighbour_fields[*nat].type) return wrong(neighbour, nfield, neighbour_fields[*nat].type, ntype);
-                info.neighbour.push_back(static_cast<NeighbourField>(*nat));
+                info.shape.neighbour.push_back(static_cast<NeighbourField>(*nat));
             }
         } else if (type_name(type) != want) {
             return wrong(assessment, field, want, type);
         }
-        info.assessment.push_back(which);
+        info.shape.assessment.push_back(which);
     }
     // What a decision can show of a verdict's other fields (docs/language.md, *Evaluator*).
     auto scalar = [&](TypeId t) {
@@ -279,15 +281,15 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
         const auto& [field, type] = verdict.fields[i];
         if (field == "outcome" || field == "branch") {
             if (types_.kind(type) != TypeKind::enumeration) return wrong(verdict, field, "an enum", type);
-            (field == "outcome" ? outcome : info.branch_field) = i;
-            (field == "outcome" ? info.outcome_enum : info.branch_enum.emplace()) = types_.info(type).ref;
+            (field == "outcome" ? outcome : info.shape.branch_field) = i;
+            (field == "outcome" ? info.shape.outcome_enum : info.shape.branch_enum.emplace()) = types_.info(type).ref;
         } else if (field == "desirability") {
             if (type != types_.integer() && type != types_.number()) return wrong(verdict, field, "int or number", type);
             desirability = i;
-            info.desirability_number = type == types_.number();
+            info.shape.desirability_number = type == types_.number();
         } else if (field == "others") {
             if (type != types_.list(types_.string())) return wrong(verdict, field, "list<string>", type);
-            info.others_field = i;
+            info.shape.others_field = i;
         } else {
             // Any other field is reported with the decision, when the decision can show it.
             if (!reportable(type)) {
@@ -298,22 +300,22 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
                              "optional of one");
                 return std::nullopt;
             }
-            info.verdict_fields.push_back(i);
+            info.shape.verdict_fields.push_back(i);
         }
     }
     if (!outcome || !desirability)
         return fail(fmt::format("the verdict `{}` needs the fields `outcome` (an enum) and `desirability` (an int or a number)", verdict.name));
-    info.outcome_field = *outcome;
-    info.desirability_field = *desirability;
+    info.shape.outcome_field = *outcome;
+    info.shape.desirability_field = *desirability;
     return info;
 }
 
 std::vector<std::string> Checker::outcomes_of(std::uint32_t fn, Range where, bool* number) {
-    auto shape = evaluator_shape(fn, where, nullptr, true);
-    if (!shape) return {};
-    if (number) *number = shape->desirability_number;
+    auto info = evaluator_shape(fn, where, nullptr, true);
+    if (!info) return {};
+    if (number) *number = info->shape.desirability_number;
     std::vector<std::string> out;
-    for (const EnumMember& m : p_.enums[shape->outcome_enum].members) out.push_back(m.name);
+    for (const EnumMember& m : p_.enums[info->shape.outcome_enum].members) out.push_back(m.name);
     return out;
 }
 

@@ -160,7 +160,7 @@ struct CheckedProgram {
     std::vector<CharacterInfo> characters;   // in symbol order
     std::vector<RuleInfo> rules;             // ascending id
     std::vector<GovernorInfo> governors;     // in symbol order
-    std::vector<AllowInfo> allows;           // the `allow` declarations, in module and source order
+    std::vector<shape::AllowInfo> allows;           // the `allow` declarations, in module and source order
 
     // The catalogue declared by a symbol, if it was checked.
     const CatalogueInfo* catalogue(std::uint32_t symbol) const {

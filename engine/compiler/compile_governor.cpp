@@ -87,18 +87,12 @@ void Compiler::assemble(const check::GovernorInfo& gov) {
 void Compiler::evaluator(const check::EvaluatorInfo& info) {
     EvaluatorDesc& e = out_.evaluator;
     e.name = cp_.symbols[info.function].name;
-    e.shape = info;
-    // The assessed fields' expressions become nodes; the program keeps their names, not the AST's pointers.
-    for (auto& [field, x] : e.shape.assessed) {
-        e.assessed.push_back(x ? expr(*x) : constant(Value::none()));
-        x = nullptr;
-    }
+    e.shape = info.shape;
+    // The assessed fields' expressions become nodes.
+    for (const ast::Expr* x : info.assessed) e.assessed.push_back(x ? expr(*x) : constant(Value::none()));
     // A trait-threshold field's expression is a threshold: computed when it is first compared.
     std::vector<NodeId> trait_thresholds;
-    for (auto& [field, x] : e.shape.trait_thresholds) {
-        trait_thresholds.push_back(x ? expr(*x) : constant(Value::none()));
-        x = nullptr;
-    }
+    for (const ast::Expr* x : info.trait_thresholds) trait_thresholds.push_back(x ? expr(*x) : constant(Value::none()));
     e.assessment_slot = new_slot();
     Node a;
     a.op = Op::local;

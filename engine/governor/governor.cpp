@@ -337,10 +337,10 @@ void Workspace::rate(CandidateReport& r, std::uint32_t behaviour, double risk_th
     r.assessed.resize(assessed);
     for (std::size_t i = 0; i < assessed; ++i) {
         Value v = eval_->eval(ev.assessed[i]);
-        if (auto f = take_fault("the assessed field", ev.shape.assessed[i].first)) {
+        if (auto f = take_fault("the assessed field", ev.shape.assessed[i])) {
             if (!fault) fault = f;
         }
-        r.assessed[i].first.assign(ev.shape.assessed[i].first);
+        r.assessed[i].first.assign(ev.shape.assessed[i]);
         r.assessed[i].second = std::move(v);
     }
     // In the mode `rules_only`, the knowledge base is not queried at all: no query, no neighbours,
@@ -445,23 +445,23 @@ std::span<const PersonUtility> persons_of(const CandidateReport& r, std::uint32_
 Value Workspace::assessment(const CandidateReport& r) {
     const Program& program = gov_->program_;
     const governor::EvaluatorDesc& ev = program.evaluator;
-    const check::EvaluatorInfo& shape = ev.shape;
+    const shape::EvaluatorShape& shape = ev.shape;
     auto valuation = [&](std::uint32_t i) {
         return list([&](std::vector<Value>& v) {
-            for (check::ValuationField vf : shape.valuation) {
+            for (shape::ValuationField vf : shape.valuation) {
                 switch (vf) {
-                    case check::ValuationField::name: v.push_back(Value::of_string(program.values[i].name)); break;
-                    case check::ValuationField::utility:   // `none` for an absent value (the record says `number?`)
+                    case shape::ValuationField::name: v.push_back(Value::of_string(program.values[i].name)); break;
+                    case shape::ValuationField::utility:   // `none` for an absent value (the record says `number?`)
                         v.push_back(r.utility_absent[i] ? Value::none() : Value::of_number(r.utilities[i]));
                         break;
-                    case check::ValuationField::positive: v.push_back(Value::of_threshold(2 * i)); break;
-                    case check::ValuationField::negative: v.push_back(Value::of_threshold(2 * i + 1)); break;
-                    case check::ValuationField::each:   // one record per element of a per-person value's list
+                    case shape::ValuationField::positive: v.push_back(Value::of_threshold(2 * i)); break;
+                    case shape::ValuationField::negative: v.push_back(Value::of_threshold(2 * i + 1)); break;
+                    case shape::ValuationField::each:   // one record per element of a per-person value's list
                         v.push_back(list([&](std::vector<Value>& ps) {
                             for (const PersonUtility& pu : persons_of(r, i))
                                 ps.push_back(list([&](std::vector<Value>& f) {
-                                    for (check::PersonField pf : shape.person)
-                                        f.push_back(pf == check::PersonField::who ? Value::of_string(pu.who)
+                                    for (shape::PersonField pf : shape.person)
+                                        f.push_back(pf == shape::PersonField::who ? Value::of_string(pu.who)
                                                     : pu.absent                   ? Value::none()
                                                                                   : Value::of_number(pu.utility));
                                 }, Kind::record, *shape.person_record));
@@ -475,15 +475,15 @@ Value Workspace::assessment(const CandidateReport& r) {
     // case base's order); none without a knowledge base or when it was not consulted.
     auto neighbour = [&](const kb::Neighbour& n) {
         return list([&](std::vector<Value>& v) {
-            for (check::NeighbourField nf : shape.neighbour) {
+            for (shape::NeighbourField nf : shape.neighbour) {
                 switch (nf) {
-                    case check::NeighbourField::id: v.push_back(Value::of_int(n.case_id)); break;
-                    case check::NeighbourField::label: v.push_back(Value::of_int(n.label)); break;
-                    case check::NeighbourField::intention:
+                    case shape::NeighbourField::id: v.push_back(Value::of_int(n.case_id)); break;
+                    case shape::NeighbourField::label: v.push_back(Value::of_int(n.label)); break;
+                    case shape::NeighbourField::intention:
                         v.push_back(strings(n.intention.empty() ? std::vector<std::string>{} : std::vector<std::string>{n.intention}));
                         break;
-                    case check::NeighbourField::distance: v.push_back(Value::of_number(n.distance)); break;
-                    case check::NeighbourField::weight: v.push_back(Value::of_number(n.weight)); break;
+                    case shape::NeighbourField::distance: v.push_back(Value::of_number(n.distance)); break;
+                    case shape::NeighbourField::weight: v.push_back(Value::of_number(n.weight)); break;
                 }
             }
         }, Kind::record, *shape.neighbour_record);
@@ -491,23 +491,23 @@ Value Workspace::assessment(const CandidateReport& r) {
     return list([&](std::vector<Value>& fields) {
         std::size_t assessed = 0;
         std::uint32_t trait_threshold = ev.first_trait_threshold;
-        for (check::AssessmentField f : shape.assessment) {
+        for (shape::AssessmentField f : shape.assessment) {
             switch (f) {
-                case check::AssessmentField::rules: fields.push_back(integers(r.rules_broken)); break;
-                case check::AssessmentField::opinion: fields.push_back(Value::of_int(r.kb.opinion)); break;
-                case check::AssessmentField::intention: fields.push_back(strings(r.kb.intention)); break;
-                case check::AssessmentField::values:
+                case shape::AssessmentField::rules: fields.push_back(integers(r.rules_broken)); break;
+                case shape::AssessmentField::opinion: fields.push_back(Value::of_int(r.kb.opinion)); break;
+                case shape::AssessmentField::intention: fields.push_back(strings(r.kb.intention)); break;
+                case shape::AssessmentField::values:
                     fields.push_back(list([&](std::vector<Value>& values) {
                         for (std::uint32_t i = 0; i < program.values.size(); ++i) values.push_back(valuation(i));
                     }));
                     break;
-                case check::AssessmentField::risk: fields.push_back(Value::of_number(r.risk)); break;
-                case check::AssessmentField::risk_threshold:   // after the values' two each
+                case shape::AssessmentField::risk: fields.push_back(Value::of_number(r.risk)); break;
+                case shape::AssessmentField::risk_threshold:   // after the values' two each
                     fields.push_back(Value::of_threshold(static_cast<std::uint32_t>(2 * program.values.size())));
                     break;
-                case check::AssessmentField::assessed: fields.push_back(r.assessed[assessed++].second); break;
-                case check::AssessmentField::trait_threshold: fields.push_back(Value::of_threshold(trait_threshold++)); break;
-                case check::AssessmentField::neighbours:
+                case shape::AssessmentField::assessed: fields.push_back(r.assessed[assessed++].second); break;
+                case shape::AssessmentField::trait_threshold: fields.push_back(Value::of_threshold(trait_threshold++)); break;
+                case shape::AssessmentField::neighbours:
                     fields.push_back(list([&](std::vector<Value>& ns) {
                         for (const kb::Neighbour& n : r.kb.neighbours) ns.push_back(neighbour(n));
                     }));
@@ -520,14 +520,14 @@ Value Workspace::assessment(const CandidateReport& r) {
 std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_threshold) {
     const Program& program = gov_->program_;
     const governor::EvaluatorDesc& ev = program.evaluator;
-    const check::EvaluatorInfo& shape = ev.shape;
+    const shape::EvaluatorShape& shape = ev.shape;
     eval_->set_local(ev.assessment_slot, assessment(r));
     const Value verdict = eval_->eval(ev.verdict);
     if (const auto& f = eval_->fault()) {
         if (f->threshold) {
             const governor::ThresholdDesc& t = ev.thresholds[*f->threshold];
             if (t.kind == governor::ThresholdDesc::Kind::risk) return take_fault("the risk threshold");
-            if (t.kind == governor::ThresholdDesc::Kind::assessed) return take_fault("the threshold", shape.trait_thresholds[t.value].first);
+            if (t.kind == governor::ThresholdDesc::Kind::assessed) return take_fault("the threshold", shape.trait_thresholds[t.value]);
             return take_fault("the threshold of", program.values[t.value].name);
         }
         return take_fault("the evaluator", ev.name);
@@ -581,7 +581,7 @@ std::optional<RuntimeFault> Workspace::evaluate(CandidateReport& r, double risk_
     }
     // The risk threshold is reported with the tests, when the evaluator is given it.
     const auto& given = shape.assessment;
-    if (!r.tests.empty() && std::find(given.begin(), given.end(), check::AssessmentField::risk_threshold) != given.end())
+    if (!r.tests.empty() && std::find(given.begin(), given.end(), shape::AssessmentField::risk_threshold) != given.end())
         r.risk_threshold = risk_threshold;
     return std::nullopt;
 }

@@ -90,7 +90,7 @@ struct CandidateReport {
     bool risk_checked = false;
     // An int (0 or 1) or a number (finite), as the verdict declares it (desirability_text shows it).
     double desirability = 0;
-    // The verdict's other fields, by name, in the record's order (EvaluatorInfo::verdict_fields);
+    // The verdict's other fields, by name, in the record's order (EvaluatorShape::verdict_fields);
     // empty when the evaluator was not applied.
     std::vector<std::pair<std::string, graph::Value>> verdict;
     std::string explanation;

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/checker/evaluator_shape.hpp"
-#include "engine/checker/lint_codes.hpp"
 #include "engine/graph/graph.hpp"
 #include "engine/knowledge/schema.hpp"
+#include "engine/shape/evaluator.hpp"
+#include "engine/shape/lint_codes.hpp"
 
 namespace ethos::governor {
 
@@ -68,7 +68,7 @@ struct ExplanationDesc {
 struct ThresholdDesc {
     enum class Kind : std::uint8_t { positive, negative, risk, assessed } kind = Kind::positive;
     std::uint32_t value = 0;                // positive, negative: index into Program::values;
-                                            // assessed: into EvaluatorInfo::trait_thresholds
+                                            // assessed: into EvaluatorShape::trait_thresholds
 };
 
 // The evaluator: a function of the policy from an assessment of one candidate to its verdict
@@ -77,7 +77,7 @@ struct EvaluatorDesc {
     std::string name;
     NodeId verdict = no_node;               // the call, over the local `assessment_slot`
     std::uint32_t assessment_slot = 0;
-    check::EvaluatorInfo shape;
+    shape::EvaluatorShape shape;
     std::vector<NodeId> assessed;           // per `assessed` field of shape.assessment, in order: per candidate
     std::vector<ThresholdDesc> thresholds;  // 2i: T_positive of value i, 2i+1: T_negative; then the risk's
                                             // (when the governor has risk); then the trait-threshold fields'
@@ -89,7 +89,7 @@ struct EvaluatorDesc {
             case ThresholdDesc::Kind::positive: return "T_positive(" + values[t.value].name + ")";
             case ThresholdDesc::Kind::negative: return "T_negative(" + values[t.value].name + ")";
             case ThresholdDesc::Kind::risk: return "risk_threshold";
-            case ThresholdDesc::Kind::assessed: return shape.trait_thresholds[t.value].first;
+            case ThresholdDesc::Kind::assessed: return shape.trait_thresholds[t.value];
         }
         return {};
     }
@@ -130,7 +130,7 @@ struct Program : graph::Program {
     std::vector<Range> threshold_pairs;
     std::vector<CharacterDesc> characters;
     std::vector<RecordedDesc> recorded;     // per-candidate definitions the trace shows
-    std::vector<check::AllowInfo> allows;   // lint findings the program accepts (`ethos lint` applies them)
+    std::vector<shape::AllowInfo> allows;   // lint findings the program accepts (`ethos lint` applies them)
 
     const CharacterDesc* character(const std::string& n) const {
         for (const CharacterDesc& c : characters)

@@ -1,6 +1,7 @@
 // The codes of `ethos lint`'s findings and what each is about: the one table that the checker
 // reads to check `allow` declarations, the analysis to match them, and the command line to check
-// `--allow` and `--deny`. A new finding adds its row here (and to docs/diagnostics.md).
+// `--allow` and `--deny`. A new finding adds its row here (and to docs/diagnostics.md). Below the
+// checker, which resolves the `allow`s, so that the governor's program holds them without it.
 #pragma once
 
 #include <optional>
@@ -9,7 +10,7 @@
 
 #include "grammar/source.hpp"
 
-namespace ethos::check {
+namespace ethos::shape {
 
 // What a finding is placed on, which is what an `allow` of it names.
 enum class LintSubject { rule, behaviour, knowledge, character, allow };
@@ -57,4 +58,4 @@ struct AllowInfo {
     Range range;                              // the declaration
 };
 
-}  // namespace ethos::check
+}  // namespace ethos::shape
