@@ -294,7 +294,7 @@ std::string decision_text(const governor::Decision& d, const governor::Program& 
                                          : fmt::format("  utilities: {}; no risk\n", fmt::join(utils, ", "));
         if (!c.assessed.empty()) {
             std::vector<std::string> assessed;
-            for (const auto& [name, v] : c.assessed) assessed.push_back(fmt::format("{} {}", name, value_json(v, p).dump()));
+            for (const auto& [name, v] : c.assessed) assessed.push_back(fmt::format("{} {}", name, value_text(v, p)));
             out += fmt::format("  assessed: {}\n", fmt::join(assessed, ", "));
         }
         if (c.fault) {

@@ -139,8 +139,10 @@ Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program&
     for (std::size_t i = 0; i < p.traits.size(); ++i) {
         const graph::TraitDesc& trait = p.traits[i];
         if (trait.name != name) continue;
-        if (trait.enumeration) {   // an enum trait: a level, `--set control=shared`
-            const std::optional<std::uint32_t> level = governor::trait_level(p, trait, text);
+        if (trait.enumeration) {   // an enum trait: a level, `--set control=shared` or `control=Control.shared`
+            const std::string& e = p.enums[*trait.enumeration].name;
+            const std::string member = text.starts_with(e + ".") ? text.substr(e.size() + 1) : text;
+            const std::optional<std::uint32_t> level = governor::trait_level(p, trait, member);
             if (!level)
                 return Error{fmt::format("trait `{}` expected a level ({}), not `{}`", name, governor::trait_levels_text(trait), text)};
             setup.traits[i] = *level;
