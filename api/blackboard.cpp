@@ -144,6 +144,25 @@ std::optional<Error> member_problem(const InputType& t, const detail::PolicyData
     return expected(t, p, fmt::format("`{}`, a member of {}", e.members[m.index], e.name));
 }
 
+// The value of one bool, string or behaviour for an input (or a list's element) of type t: the
+// same for a value and for each element of a list.
+Result<Value> bool_value(const InputType& t, const governor::Program& p, bool x) {
+    if (t.kind != InputType::Kind::boolean) return expected(t, p, x ? "true" : "false");
+    return Value::of_bool(x);
+}
+
+Result<Value> string_value(const InputType& t, const governor::Program& p, std::string_view x) {
+    if (t.kind != InputType::Kind::string) return expected(t, p, fmt::format("the string \"{}\"", x));
+    if (auto why = governor::text_problem(x)) return Error{*why};   // as a request's or a case file's text
+    return Value::of_string(std::string(x));
+}
+
+Result<Value> behaviour_value(const InputType& t, const governor::Program& p, Behaviour b) {
+    if (t.kind != InputType::Kind::behaviour) return expected(t, p, "a behaviour");
+    if (b.index >= p.behaviours.size()) return Error{"expected a behaviour of this policy"};
+    return Value::of_behaviour(b.index);
+}
+
 }  // namespace
 
 Status Blackboard::set(const Input& at, double value) {
@@ -166,19 +185,12 @@ Status Blackboard::set(const Input& at, std::int64_t value) {
 
 Status Blackboard::set(const Input& at, bool value) {
     const auto& p = data_->policy->program();
-    return place(*data_, at, [&](const InputType& t) -> Result<Value> {
-        if (t.kind != InputType::Kind::boolean) return expected(t, p, value ? "true" : "false");
-        return Value::of_bool(value);
-    });
+    return place(*data_, at, [&](const InputType& t) { return bool_value(t, p, value); });
 }
 
 Status Blackboard::set(const Input& at, std::string_view value) {
     const auto& p = data_->policy->program();
-    return place(*data_, at, [&](const InputType& t) -> Result<Value> {
-        if (t.kind != InputType::Kind::string) return expected(t, p, fmt::format("the string \"{}\"", value));
-        if (auto why = governor::text_problem(value)) return Error{*why};   // as a request's or a case file's text
-        return Value::of_string(std::string(value));
-    });
+    return place(*data_, at, [&](const InputType& t) { return string_value(t, p, value); });
 }
 
 Status Blackboard::set(const Input& at, Member value) {
@@ -190,11 +202,7 @@ Status Blackboard::set(const Input& at, Member value) {
 
 Status Blackboard::set(const Input& at, Behaviour value) {
     const auto& p = data_->policy->program();
-    return place(*data_, at, [&](const InputType& t) -> Result<Value> {
-        if (t.kind != InputType::Kind::behaviour) return expected(t, p, "a behaviour");
-        if (value.index >= p.behaviours.size()) return Error{"expected a behaviour of this policy"};
-        return Value::of_behaviour(value.index);
-    });
+    return place(*data_, at, [&](const InputType& t) { return behaviour_value(t, p, value); });
 }
 
 namespace {
@@ -240,6 +248,26 @@ Status Blackboard::set(const Input& at, std::span<const Member> values) {
         if (auto why = member_problem(e, *data_->policy, m)) return *why;
         return Value::of_enum(m.enumeration, m.index);
     });
+}
+
+Status Blackboard::set(const Input& at, std::span<const bool> values) {
+    const auto& p = data_->policy->program();
+    return set_list(*data_, at, values, "bools", [&](const InputType& e, bool x) { return bool_value(e, p, x); });
+}
+
+Status Blackboard::set(const Input& at, std::span<const std::string_view> values) {
+    const auto& p = data_->policy->program();
+    return set_list(*data_, at, values, "strings", [&](const InputType& e, std::string_view x) { return string_value(e, p, x); });
+}
+
+Status Blackboard::set(const Input& at, std::span<const std::string> values) {
+    std::vector<std::string_view> views(values.begin(), values.end());
+    return set(at, std::span<const std::string_view>(views));
+}
+
+Status Blackboard::set(const Input& at, std::span<const Behaviour> values) {
+    const auto& p = data_->policy->program();
+    return set_list(*data_, at, values, "behaviours", [&](const InputType& e, Behaviour b) { return behaviour_value(e, p, b); });
 }
 
 Status Blackboard::clear(const Input& at) {

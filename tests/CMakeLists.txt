@@ -107,6 +107,7 @@ add_executable(ethos_api_tests
   api/diagnostics_test.cpp
   api/policy_test.cpp
   api/handles_test.cpp
+  api/lists_test.cpp
   api/hostile_test.cpp
   api/equivalence_test.cpp
   api/threads_test.cpp

@@ -170,6 +170,10 @@ public:
     Status set(const Input& at, std::span<const double> values);         // list<number>
     Status set(const Input& at, std::span<const std::int64_t> values);   // list<int>
     Status set(const Input& at, std::span<const Member> values);         // list of an enumeration
+    Status set(const Input& at, std::span<const bool> values);           // list<bool>
+    Status set(const Input& at, std::span<const std::string_view> values);   // list<string>
+    Status set(const Input& at, std::span<const std::string> values);        // list<string>
+    Status set(const Input& at, std::span<const Behaviour> values);      // list<behaviour>
     Status clear(const Input& at);                                       // none, for an optional
 
     // The first input that is not set or was set wrongly, as an Error; ok when all are set.
