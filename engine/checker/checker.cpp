@@ -427,6 +427,10 @@ void Checker::run() {
     for (std::uint32_t i = 0; i < p_.symbols.size(); ++i)
         if (sym(i).kind == SymbolKind::input || sym(i).kind == SymbolKind::behaviour || sym(i).kind == SymbolKind::traits)
             check_symbol(i);
+    // Then the governors, at the top level: a world's `last_verdict` is typed by their evaluators'
+    // verdict (ExprChecker::last_verdict), which must be known before any world is checked.
+    for (std::uint32_t i = 0; i < p_.symbols.size(); ++i)
+        if (sym(i).kind == SymbolKind::governor) check_symbol(i);
     for (std::uint32_t i = 0; i < p_.symbols.size(); ++i) {
         const SymbolKind k = sym(i).kind;
         if (k == SymbolKind::input || k == SymbolKind::behaviour || k == SymbolKind::traits || k == SymbolKind::enumeration ||

@@ -253,6 +253,8 @@ public:
     CheckedProgram& out() { return p_; }
     std::vector<Local>& locals() { return locals_; }
     std::vector<Narrowed>& narrowed() { return narrowed_; }
+    // The evaluators of the governors checked so far (all of them once Checker::run has passed them).
+    const std::vector<EvaluatorInfo>& evaluators() const { return evaluators_; }
     std::optional<std::uint32_t> traits_symbol() const { return traits_symbol_; }
     const SourceSet& sources() const { return sources_; }
     // Property lists of value/governor/knowledge: report unknown and missing keys.

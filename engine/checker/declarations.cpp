@@ -671,6 +671,7 @@ void Checker::check_person_values(const Symbol& s, const EvaluatorInfo& e) {
     for (const auto& item : values->value->operands) {
         const Binding* b = p_.binding(*item);
         if (!b || sym(b->a).kind != SymbolKind::value || !sym(b->a).decl->each) continue;
+        check_symbol(b->a);   // its utility's type, whichever of the two is checked first
         const ast::Decl& vd = *sym(b->a).decl;
         const ast::Property* u = property(vd.properties, "utility");
         const TypeId t = u ? p_.type_of(*u->value) : types_.error();

@@ -275,7 +275,8 @@ std::optional<EvaluatorInfo> Checker::evaluator_shape(std::uint32_t fn, Range wh
     };
     auto listed = [&](TypeId t) { return scalar(t) || (types_.kind(t) == TypeKind::list && scalar(types_.info(t).element)); };
     auto reportable = [&](TypeId t) { return listed(t) || (types_.kind(t) == TypeKind::optional && listed(types_.info(t).element)); };
-    const RecordInfo& verdict = p_.records[types_.info(result).ref];
+    info.shape.verdict_record = types_.info(result).ref;
+    const RecordInfo& verdict = p_.records[info.shape.verdict_record];
     std::optional<std::uint32_t> outcome, desirability;
     for (std::uint32_t i = 0; i < verdict.fields.size(); ++i) {
         const auto& [field, type] = verdict.fields[i];

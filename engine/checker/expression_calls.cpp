@@ -26,7 +26,7 @@ const std::vector<std::string>& builtin_names() {
         for (const builtins::Builtin& b : builtins::all())
             if (b.callable) out.emplace_back(b.name);
         for (const char* host : {"receive", "send", "note", "decide", "last_recommended", "last_desirability", "last_acceptable",
-                                 "executed", "recommended", "timeline", "behaviour_id"})
+                                 "last_verdict", "executed", "recommended", "timeline", "behaviour_id"})
             out.emplace_back(host);
         return out;
     }();
@@ -463,7 +463,8 @@ TypeId ExprChecker::discretise_call(const builtins::Builtin& b, const ast::Expr&
 TypeId ExprChecker::scenario_builtin(const std::string& f, const ast::Expr& e) {
     const bool in_statement = cx_.where == Where::statement;
     const bool in_expect = cx_.where == Where::expectation;
-    if (one_of(f, {"receive", "send", "note", "decide", "last_recommended", "last_desirability", "last_acceptable"}) && !in_statement) {
+    if (one_of(f, {"receive", "send", "note", "decide", "last_recommended", "last_desirability", "last_acceptable", "last_verdict"}) &&
+        !in_statement) {
         error("E0409", e.range, fmt::format("`{}` can only be called in an agent's handler", f));
         return t_.error();
     }
@@ -516,6 +517,7 @@ TypeId ExprChecker::scenario_builtin(const std::string& f, const ast::Expr& e) {
         if (positional(e, 1, f)) want(*args[0].value, t_.behaviour(), "a candidate's behaviour");
         return t_.optional(f == "last_acceptable" ? t_.boolean() : t_.number());
     }
+    if (f == "last_verdict") return last_verdict(e);
     if (f == "executed") {
         if (positional(e, 1, f)) want(*args[0].value, t_.integer(), "a step");
         return t_.optional(t_.behaviour());
@@ -630,6 +632,46 @@ TypeId ExprChecker::decide(const ast::Expr& e) {
     if (!missing.empty())
         error("E0413", e.range, fmt::format("`decide` must supply every input; missing: {}", fmt::join(missing, ", ")));
     return t_.behaviour();
+}
+
+// `last_verdict(b)`: the verdict the evaluator gave candidate `b` at the run's last decision, of
+// type `V?` where `V` is the verdict record of the governor the run decides with. A run decides
+// with the program's governor, so the type is known only when the program has one (E0740), or
+// several whose evaluators give one verdict record (E0741); never a dynamically typed value.
+// Checker::run checks the governors before any world, so their evaluators are known here.
+TypeId ExprChecker::last_verdict(const ast::Expr& e) {
+    if (positional(e, 1, "last_verdict")) want(*e.args[0].value, t_.behaviour(), "a candidate's behaviour");
+    std::vector<std::uint32_t> governors;
+    for (std::uint32_t i = 0; i < c_.out().symbols.size(); ++i)
+        if (c_.sym(i).kind == SymbolKind::governor) governors.push_back(i);
+    if (governors.empty()) {
+        error("E0740", e.range, "`last_verdict` gives the verdict of the governor the world decides with, but this program has no governor",
+              "check the world with the policy it runs with: import it (`import \"p.policy\";`) or name it in the scenario "
+              "(`policy \"p.policy\";`)");
+        return t_.error();
+    }
+    std::vector<std::pair<std::uint32_t, const EvaluatorInfo*>> verdicts;   // per governor
+    for (std::uint32_t g : governors) {
+        const EvaluatorInfo* found = nullptr;
+        for (const EvaluatorInfo& info : c_.evaluators())
+            if (info.governor == g) found = &info;
+        if (!found) return t_.error();   // its evaluator was refused, and said so
+        verdicts.emplace_back(g, found);
+    }
+    const std::uint32_t record = verdicts.front().second->shape.verdict_record;
+    const bool one = std::all_of(verdicts.begin(), verdicts.end(),
+                                 [&](const auto& v) { return v.second->shape.verdict_record == record; });
+    if (!one) {
+        auto& d = error("E0741", e.range, "`last_verdict` cannot be typed: the governors of this program give different verdicts",
+                        "a run decides with one governor: check the world with the policy it runs with alone, or give the "
+                        "governors evaluators of one verdict record");
+        for (const auto& [g, info] : verdicts)
+            d.notes.push_back({c_.sym(g).range, fmt::format("governor `{}` decides with `{}`, whose verdict is `{}`", c_.sym(g).name,
+                                                            c_.sym(info->function).name,
+                                                            c_.out().records[info->shape.verdict_record].name)});
+        return t_.error();
+    }
+    return t_.optional(t_.record(record));
 }
 
 }  // namespace ethos::check

@@ -122,6 +122,7 @@ private:
     TypeId scenario_builtin(const std::string& f, const ast::Expr& e);
     TypeId behaviour_id(const ast::Expr& e);
     TypeId decide(const ast::Expr& e);
+    TypeId last_verdict(const ast::Expr& e);   // E0740, E0741
 };
 
 }  // namespace ethos::check

@@ -70,7 +70,8 @@ NodeId Compiler::host_call(const std::string& f, const ast::Expr& e) {
         {"receive", HostFn::receive},   {"send", HostFn::send},         {"note", HostFn::note},
         {"executed", HostFn::executed}, {"recommended", HostFn::recommended}, {"timeline", HostFn::timeline},
         {"behaviour_id", HostFn::behaviour_id}, {"last_recommended", HostFn::last_recommended},
-        {"last_desirability", HostFn::last_desirability}, {"last_acceptable", HostFn::last_acceptable}};
+        {"last_desirability", HostFn::last_desirability}, {"last_acceptable", HostFn::last_acceptable},
+        {"last_verdict", HostFn::last_verdict}};
     auto it = fns.find(f);
     if (it == fns.end()) {
         fail(fmt::format("`{}` cannot be called here", f));

@@ -49,7 +49,7 @@ enum class Op : std::uint8_t {
 // What only the scenario interpreter can do: its mailboxes, the governor and the decision it last
 // made (last_*), the finished run.
 enum class HostFn : std::uint8_t {
-    step, receive, send, note, decide, last_recommended, last_desirability, last_acceptable,
+    step, receive, send, note, decide, last_recommended, last_desirability, last_acceptable, last_verdict,
     executed, recommended, timeline, behaviour_id
 };
 

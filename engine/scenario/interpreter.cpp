@@ -1,6 +1,8 @@
 #include "engine/scenario/interpreter.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
+#include <memory>
 
 #include "engine/governor/request.hpp"
 #include "engine/graph/evaluator.hpp"
@@ -254,7 +256,8 @@ struct Interpreter::Impl final : graph::Host {
             case HostFn::decide: return decide(std::move(args), node);
             case HostFn::last_recommended:
             case HostFn::last_desirability:
-            case HostFn::last_acceptable: return last_decision(fn, args);
+            case HostFn::last_acceptable:
+            case HostFn::last_verdict: return last_decision(fn, args);
             case HostFn::executed:
             case HostFn::recommended:
             case HostFn::timeline:
@@ -308,10 +311,39 @@ struct Interpreter::Impl final : graph::Host {
             for (std::uint32_t i : d.recommended) out.push_back(Value::of_behaviour(d.candidates[i].behaviour));
             return Value::of_list(std::move(out));
         }
-        for (const governor::CandidateReport& c : d.candidates)
-            if (c.behaviour == args[0].ref)
-                return fn == HostFn::last_desirability ? Value::of_number(c.desirability) : Value::of_bool(c.desirability > 0);
+        for (const governor::CandidateReport& c : d.candidates) {
+            if (c.behaviour != args[0].ref) continue;
+            if (fn == HostFn::last_verdict) return verdict_of(c);
+            return fn == HostFn::last_desirability ? Value::of_number(c.desirability) : Value::of_bool(c.desirability > 0);
+        }
         return Value::none();
+    }
+
+    // A candidate's verdict as the evaluator gave it, a record of the evaluator's verdict type
+    // (the one the checker gave `last_verdict`), rebuilt from its report field by field: the
+    // outcome, the desirability, the branch, the others and the fields the decision reports. `none`
+    // for a candidate the evaluator did not rate (a fault, or the mode `rules_only`).
+    Value verdict_of(const governor::CandidateReport& c) const {
+        if (c.fault || c.by_mode) return Value::none();
+        const shape::EvaluatorShape& shape = program.evaluator.shape;
+        const std::size_t n = program.records[shape.verdict_record].fields.size();
+        std::vector<Value> fields(n);
+        fields[shape.outcome_field] = Value::of_enum(shape.outcome_enum, c.outcome_index);
+        fields[shape.desirability_field] = shape.desirability_number ? Value::of_number(c.desirability)
+                                                                     : Value::of_int(static_cast<std::int64_t>(c.desirability));
+        if (shape.branch_field) {
+            const std::vector<std::string>& members = program.enums[*shape.branch_enum].members;
+            const auto at = std::find(members.begin(), members.end(), c.branch);
+            fields[*shape.branch_field] = Value::of_enum(*shape.branch_enum, static_cast<std::uint32_t>(at - members.begin()));
+        }
+        if (shape.others_field) {
+            std::vector<Value> others;
+            for (const std::string& o : c.others) others.push_back(Value::of_string(o));
+            fields[*shape.others_field] = Value::of_list(std::move(others));
+        }
+        for (std::size_t i = 0; i < shape.verdict_fields.size() && i < c.verdict.size(); ++i)
+            fields[shape.verdict_fields[i]] = c.verdict[i].second;
+        return Value::of_items(std::make_shared<const std::vector<Value>>(std::move(fields)), Kind::record, shape.verdict_record);
     }
 
     // ------------------------------------------------ expectations over the finished run

@@ -35,6 +35,7 @@ struct EvaluatorShape {
     std::vector<PersonField> person;            // per field of the person record
     bool person_utility_optional = false;       // the person record's `utility` is `number?`
     std::vector<std::string> assessed;          // the names of the `assessed` fields, in the record's order
+    std::uint32_t verdict_record = 0;           // records: the evaluator's result
     std::uint32_t outcome_field = 0, desirability_field = 0;   // fields of the verdict record
     std::optional<std::uint32_t> branch_field, others_field;
     std::uint32_t outcome_enum = 0;             // enums: the explanations' keys
