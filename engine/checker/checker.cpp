@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <utility>
 
 #include "engine/checker/checker_impl.hpp"
 
@@ -409,6 +410,30 @@ void Checker::check_reserved_and_codes() {
     }
 }
 
+const EvaluatorInfo* Checker::governor_evaluator(std::uint32_t governor) {
+    if (!sym(governor).checked) {
+        // As at the top level: the governor's expressions see none of the world's locals or
+        // narrowings, and its nesting and chains are its own.
+        std::vector<Local> locals;
+        locals.swap(locals_);
+        std::vector<Narrowed> narrowed;
+        narrowed.swap(narrowed_);
+        const std::size_t depth = std::exchange(expression_depth_, 0), reached = std::exchange(reached_, 0),
+                          chain = std::exchange(chain_, 0);
+        const std::optional<std::uint32_t> deepest = std::exchange(deepest_, std::nullopt);
+        check_symbol(governor);
+        locals.swap(locals_);
+        narrowed.swap(narrowed_);
+        expression_depth_ = depth;
+        reached_ = reached;
+        chain_ = chain;
+        deepest_ = deepest;
+    }
+    for (const EvaluatorInfo& e : evaluators_)
+        if (e.governor == governor) return &e;
+    return nullptr;
+}
+
 void Checker::run() {
     collect();
     compute_visibility();
@@ -427,10 +452,6 @@ void Checker::run() {
     for (std::uint32_t i = 0; i < p_.symbols.size(); ++i)
         if (sym(i).kind == SymbolKind::input || sym(i).kind == SymbolKind::behaviour || sym(i).kind == SymbolKind::traits)
             check_symbol(i);
-    // Then the governors, at the top level: a world's `last_verdict` is typed by their evaluators'
-    // verdict (ExprChecker::last_verdict), which must be known before any world is checked.
-    for (std::uint32_t i = 0; i < p_.symbols.size(); ++i)
-        if (sym(i).kind == SymbolKind::governor) check_symbol(i);
     for (std::uint32_t i = 0; i < p_.symbols.size(); ++i) {
         const SymbolKind k = sym(i).kind;
         if (k == SymbolKind::input || k == SymbolKind::behaviour || k == SymbolKind::traits || k == SymbolKind::enumeration ||

@@ -253,8 +253,9 @@ public:
     CheckedProgram& out() { return p_; }
     std::vector<Local>& locals() { return locals_; }
     std::vector<Narrowed>& narrowed() { return narrowed_; }
-    // The evaluators of the governors checked so far (all of them once Checker::run has passed them).
-    const std::vector<EvaluatorInfo>& evaluators() const { return evaluators_; }
+    // The evaluator of `governor`, checking the governor first when it is not yet (as at the top
+    // level, from a world's `last_verdict`); null when its evaluator was refused (and said so).
+    const EvaluatorInfo* governor_evaluator(std::uint32_t governor);
     std::optional<std::uint32_t> traits_symbol() const { return traits_symbol_; }
     const SourceSet& sources() const { return sources_; }
     // Property lists of value/governor/knowledge: report unknown and missing keys.

@@ -638,7 +638,7 @@ TypeId ExprChecker::decide(const ast::Expr& e) {
 // type `V?` where `V` is the verdict record of the governor the run decides with. A run decides
 // with the program's governor, so the type is known only when the program has one (E0740), or
 // several whose evaluators give one verdict record (E0741); never a dynamically typed value.
-// Checker::run checks the governors before any world, so their evaluators are known here.
+// A governor not yet checked is checked here, apart from the world (Checker::governor_evaluator).
 TypeId ExprChecker::last_verdict(const ast::Expr& e) {
     if (positional(e, 1, "last_verdict")) want(*e.args[0].value, t_.behaviour(), "a candidate's behaviour");
     std::vector<std::uint32_t> governors;
@@ -650,25 +650,25 @@ TypeId ExprChecker::last_verdict(const ast::Expr& e) {
               "(`policy \"p.policy\";`)");
         return t_.error();
     }
-    std::vector<std::pair<std::uint32_t, const EvaluatorInfo*>> verdicts;   // per governor
+    struct Verdict {
+        std::uint32_t governor, function, record;
+    };
+    std::vector<Verdict> verdicts;   // copied: checking the next governor may move the evaluators
     for (std::uint32_t g : governors) {
-        const EvaluatorInfo* found = nullptr;
-        for (const EvaluatorInfo& info : c_.evaluators())
-            if (info.governor == g) found = &info;
+        const EvaluatorInfo* found = c_.governor_evaluator(g);
         if (!found) return t_.error();   // its evaluator was refused, and said so
-        verdicts.emplace_back(g, found);
+        verdicts.push_back({g, found->function, found->shape.verdict_record});
     }
-    const std::uint32_t record = verdicts.front().second->shape.verdict_record;
-    const bool one = std::all_of(verdicts.begin(), verdicts.end(),
-                                 [&](const auto& v) { return v.second->shape.verdict_record == record; });
+    const std::uint32_t record = verdicts.front().record;
+    const bool one = std::all_of(verdicts.begin(), verdicts.end(), [&](const Verdict& v) { return v.record == record; });
     if (!one) {
         auto& d = error("E0741", e.range, "`last_verdict` cannot be typed: the governors of this program give different verdicts",
                         "a run decides with one governor: check the world with the policy it runs with alone, or give the "
                         "governors evaluators of one verdict record");
-        for (const auto& [g, info] : verdicts)
-            d.notes.push_back({c_.sym(g).range, fmt::format("governor `{}` decides with `{}`, whose verdict is `{}`", c_.sym(g).name,
-                                                            c_.sym(info->function).name,
-                                                            c_.out().records[info->shape.verdict_record].name)});
+        for (const Verdict& v : verdicts)
+            d.notes.push_back({c_.sym(v.governor).range,
+                               fmt::format("governor `{}` decides with `{}`, whose verdict is `{}`", c_.sym(v.governor).name,
+                                           c_.sym(v.function).name, c_.out().records[v.record].name)});
         return t_.error();
     }
     return t_.optional(t_.record(record));
