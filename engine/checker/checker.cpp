@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <utility>
 
 #include "engine/checker/checker_impl.hpp"
 
@@ -407,6 +408,30 @@ void Checker::check_reserved_and_codes() {
             }
         }
     }
+}
+
+const EvaluatorInfo* Checker::governor_evaluator(std::uint32_t governor) {
+    if (!sym(governor).checked) {
+        // As at the top level: the governor's expressions see none of the world's locals or
+        // narrowings, and its nesting and chains are its own.
+        std::vector<Local> locals;
+        locals.swap(locals_);
+        std::vector<Narrowed> narrowed;
+        narrowed.swap(narrowed_);
+        const std::size_t depth = std::exchange(expression_depth_, 0), reached = std::exchange(reached_, 0),
+                          chain = std::exchange(chain_, 0);
+        const std::optional<std::uint32_t> deepest = std::exchange(deepest_, std::nullopt);
+        check_symbol(governor);
+        locals.swap(locals_);
+        narrowed.swap(narrowed_);
+        expression_depth_ = depth;
+        reached_ = reached;
+        chain_ = chain;
+        deepest_ = deepest;
+    }
+    for (const EvaluatorInfo& e : evaluators_)
+        if (e.governor == governor) return &e;
+    return nullptr;
 }
 
 void Checker::run() {
