@@ -83,7 +83,10 @@ std::string quoted(const std::string& s) {
 // Runs ethos with these arguments (cwd: the source dir, which is the bench's own) and gives stdout.
 std::string ethos_output(const std::string& ethos, const std::vector<std::string>& args) {
     std::string command = quoted(ethos);
-    for (const std::string& a : args) command += " " + quoted(a);
+    for (const std::string& a : args) {
+        command += ' ';   // not `" " + quoted(a)`: g++ 12 at -O3 warns falsely on it (-Wrestrict)
+        command += quoted(a);
+    }
     FILE* p = ::popen(command.c_str(), "r");
     if (!p) fatal("cannot run " + command);
     std::string out;
