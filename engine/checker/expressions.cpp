@@ -7,9 +7,14 @@
 
 namespace ethos::check {
 
-// The help for an optional number used as a number: a default, or a test that narrows it.
+// The help for an optional number used as a number: a default, or a test that narrows it. Only a
+// path narrows (narrowing.cpp): anything else, a call's result say, is named first.
 std::string ExprChecker::optional_help(const ast::Expr& e) {
     const std::string text = format_expr(e);
+    if (!stable_path(e))
+        return fmt::format("it may be `none`: supply a default with `?? 0`, or name it and test the name, "
+                           "`let v = {} in if v != none then … else …`",
+                           text);
     return fmt::format("it may be `none`: supply a default with `?? 0`, or test it first, `if {} != none then … else …`", text);
 }
 
