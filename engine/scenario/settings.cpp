@@ -53,6 +53,12 @@ std::string type_name(const InputType& t, const governor::Program& p) {
     return t.optional ? base + " or none" : base;
 }
 
+// A member as the command line writes it, `member` or `Enum.member`: the member's part.
+std::string_view unqualified(std::string_view text, const graph::EnumDesc& e) {
+    if (text.size() > e.name.size() && text.starts_with(e.name) && text[e.name.size()] == '.') return text.substr(e.name.size() + 1);
+    return text;
+}
+
 Result<Value> parse_value(const std::string& text, const InputType& t, const governor::Program& p) {
     if (t.optional && text == "none") return Value::none();
     auto wrong = [&]() -> Result<Value> { return Error{fmt::format("expected {}, not `{}`", type_name(t, p), text)}; };
@@ -75,8 +81,7 @@ Result<Value> parse_value(const std::string& text, const InputType& t, const gov
             return Value::of_string(text);
         case InputType::Kind::enumeration: {
             const graph::EnumDesc& e = p.enums[t.ref];
-            // `member` or `Enum.member`.
-            const std::string member = text.starts_with(e.name + ".") ? text.substr(e.name.size() + 1) : text;
+            const std::string_view member = unqualified(text, e);
             for (std::uint32_t m = 0; m < e.members.size(); ++m)
                 if (e.members[m] == member) return Value::of_enum(t.ref, m);
             return wrong();
@@ -140,8 +145,7 @@ Result<bool> apply_set(const scenario::RunProgram& run, const governor::Program&
         const graph::TraitDesc& trait = p.traits[i];
         if (trait.name != name) continue;
         if (trait.enumeration) {   // an enum trait: a level, `--set control=shared` or `control=Control.shared`
-            const std::string& e = p.enums[*trait.enumeration].name;
-            const std::string member = text.starts_with(e + ".") ? text.substr(e.size() + 1) : text;
+            const std::string member(unqualified(text, p.enums[*trait.enumeration]));
             const std::optional<std::uint32_t> level = governor::trait_level(p, trait, member);
             if (!level)
                 return Error{fmt::format("trait `{}` expected a level ({}), not `{}`", name, governor::trait_levels_text(trait), text)};
